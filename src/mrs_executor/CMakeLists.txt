@@ -1,0 +1,27 @@
+cmake_minimum_required(VERSION 3.10)
+project(mrs_executor)
+
+find_package(catkin REQUIRED COMPONENTS mrs_msgs)
+catkin_python_setup()
+catkin_package(CATKIN_DEPENDS mrs_msgs)
+
+# Every file in nodes/ is a rosrun entry point (a few lines calling a module's main()).
+file(GLOB _nodes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/nodes/*)
+if(_nodes)
+  catkin_install_python(PROGRAMS ${_nodes}
+    DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+endif()
+
+if(CATKIN_ENABLE_TESTING)
+  set(_xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-unit.xml)
+  # Unit tests: pytest, no roscore (catkin has no pytest macro; this is what it would do).
+  catkin_run_tests_target(pytest unit pytest-unit.xml
+    COMMAND "${PYTHON_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/test/unit --junitxml=${_xml}"
+    WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  # Integration tests: every test/rostest/*.test (rostest starts a master on a free port).
+  find_package(rostest REQUIRED)
+  file(GLOB _rostests CONFIGURE_DEPENDS RELATIVE ${PROJECT_SOURCE_DIR} test/rostest/*.test)
+  foreach(_t ${_rostests})
+    add_rostest(${_t})
+  endforeach()
+endif()

@@ -1,0 +1,181 @@
+"""The errors of mrs_synthesis, each holding where it happened.
+
+Two kinds of user errors:
+
+- `SpecError`: a mistake at a position of a specification (`.mrs`, TLSF, slugsin).
+  `str()` is ``path:line:col: error: message`` followed by the source line and a caret, as
+  compilers print it. Several are collected into one `SpecErrors` before raising, so a user
+  sees every mistake of a file at once.
+- `FileError`: a file that is missing or malformed as a whole (a map, a regions file, an
+  automaton): one line naming the file and the problem.
+
+Both derive from `MrsError`; a CLI catches `MrsError` at its top, prints it and exits 2.
+"""
+
+
+class SourceSpan:
+    """A range of a source file: 1-based line and column of its start (and end).
+
+    ``end_line``/``end_col`` are inclusive-exclusive like lark's (``end_col`` is one past
+    the last character); they may be None when only the start is known.
+    """
+
+    __slots__ = ("path", "line", "col", "end_line", "end_col")
+
+    def __init__(self, path, line, col, end_line=None, end_col=None):
+        self.path = str(path) if path is not None else "<string>"
+        self.line = line
+        self.col = col
+        self.end_line = end_line
+        self.end_col = end_col
+
+    def __str__(self):
+        return f"{self.path}:{self.line}:{self.col}"
+
+    def __repr__(self):
+        return f"SourceSpan({self.path!r}, {self.line}, {self.col}, {self.end_line}, {self.end_col})"
+
+    def __eq__(self, other):
+        return isinstance(other, SourceSpan) and (
+            (self.path, self.line, self.col, self.end_line, self.end_col)
+            == (other.path, other.line, other.col, other.end_line, other.end_col))
+
+    def __hash__(self):
+        return hash((self.path, self.line, self.col))
+
+    def to_json(self):
+        """The ``path:line:col`` form used in automaton files and reports."""
+        return str(self)
+
+
+class Source:
+    """The text of a source file, so errors can quote the offending line."""
+
+    def __init__(self, text, path="<string>"):
+        self.text = text
+        self.path = str(path)
+        self._lines = text.splitlines()
+
+    @classmethod
+    def read(cls, path):
+        """Read a source file; a missing or unreadable file is a `FileError`."""
+        try:
+            with open(path, encoding="utf-8") as f:
+                return cls(f.read(), path)
+        except FileNotFoundError:
+            raise FileError(path, "no such file") from None
+        except UnicodeDecodeError as exc:
+            raise FileError(path, f"not UTF-8 text ({exc.reason} at byte {exc.start})") from None
+        except OSError as exc:
+            raise FileError(path, exc.strerror or str(exc)) from None
+
+    def line(self, number):
+        """The text of 1-based line `number`, or '' when out of range."""
+        if 1 <= number <= len(self._lines):
+            return self._lines[number - 1]
+        return ""
+
+    def span(self, line, col, end_line=None, end_col=None):
+        return SourceSpan(self.path, line, col, end_line, end_col)
+
+    def end_span(self):
+        """The position just after the last character (where an unexpected EOF is)."""
+        if not self._lines:
+            return SourceSpan(self.path, 1, 1)
+        last = len(self._lines)
+        if self.text.endswith("\n"):
+            return SourceSpan(self.path, last, len(self._lines[-1]) + 1)
+        return SourceSpan(self.path, last, len(self._lines[-1]) + 1)
+
+
+class MrsError(Exception):
+    """Base of every error a user of mrs_synthesis can cause."""
+
+
+class SpecError(MrsError):
+    """A mistake at a position of a specification.
+
+    `source_line` is the text of the offending line (for the caret display); pass the
+    `Source` to `at()` to fill it in.
+    """
+
+    def __init__(self, message, span=None, source_line=None):
+        super().__init__(message)
+        self.message = message
+        self.span = span
+        self.source_line = source_line
+
+    @classmethod
+    def at(cls, source, span, message):
+        """An error at `span` of `source` (a `Source`), quoting its line."""
+        line = source.line(span.line) if span is not None else None
+        return cls(message, span, line)
+
+    def __str__(self):
+        if self.span is None:
+            return f"error: {self.message}"
+        head = f"{self.span}: error: {self.message}"
+        if not self.source_line:
+            return head
+        line = self.source_line.expandtabs(1).rstrip("\n")
+        width = 1
+        if self.span.end_line == self.span.line and self.span.end_col:
+            width = max(1, self.span.end_col - self.span.col)
+        width = min(width, max(1, len(line) - self.span.col + 1))
+        caret = " " * (self.span.col - 1) + "^" + "~" * (width - 1)
+        return f"{head}\n    {line}\n    {caret}"
+
+
+class SpecErrors(MrsError):
+    """Every error found in one specification, reported together, in source order."""
+
+    def __init__(self, errors):
+        errors = sorted(errors, key=_error_order)
+        super().__init__("\n".join(str(e) for e in errors))
+        self.errors = errors
+
+    def __str__(self):
+        return "\n".join(str(e) for e in self.errors)
+
+    def __iter__(self):
+        return iter(self.errors)
+
+    def __len__(self):
+        return len(self.errors)
+
+
+def _error_order(error):
+    span = error.span
+    if span is None:
+        return ("", 0, 0)
+    return (span.path, span.line, span.col)
+
+
+class FileError(MrsError):
+    """A file that is missing or malformed as a whole: one line, ``path: error: problem``."""
+
+    def __init__(self, path, problem):
+        super().__init__(f"{path}: error: {problem}")
+        self.path = str(path)
+        self.problem = problem
+
+
+class ErrorCollector:
+    """Collects `SpecError`s of one source; `raise_if_any()` raises them as `SpecErrors`."""
+
+    def __init__(self, source):
+        self.source = source
+        self.errors = []
+
+    def add(self, span, message):
+        self.errors.append(SpecError.at(self.source, span, message))
+
+    def extend(self, errors):
+        self.errors.extend(errors)
+
+    def raise_if_any(self):
+        if self.errors:
+            raise SpecErrors(self.errors)
+
+    def __bool__(self):
+        return bool(self.errors)

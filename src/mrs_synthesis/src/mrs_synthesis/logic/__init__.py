@@ -1,0 +1,1 @@
+"""Syntax shared by every specification language: the formula AST (`formula`)."""

@@ -1,0 +1,406 @@
+"""The formula AST shared by the .mrs language, TLSF, slugsin, the GR(1) game and exports.
+
+Nodes are immutable; equality and hashing are structural and ignore `span` (where in a
+source file the node came from). `And` and `Or` are n-ary: a parser makes one node for an
+unparenthesised chain ``a && b && c`` and keeps ``(a && b) && c`` nested, so that printing
+with `to_text` and parsing back gives the same tree. Programs that build formulas should use
+`conj`, `disj` and `neg`, which flatten and simplify constants.
+
+The printer uses TLSF's precedence as SyFCo reads it (reference/TLSF.md), loosest first:
+``R`` (left associative) < ``U`` (right) < ``W`` (right) < ``-> <->`` (right) < ``||`` <
+``&&`` < prefix ``! X G F``. So ``a -> b U c`` is ``(a -> b) U c``.
+"""
+
+
+class Formula:
+    """Base class of formula nodes. `_fields` names the attributes that make a node."""
+
+    __slots__ = ("span", "_hash")
+    _fields = ()
+
+    def __init__(self, *values, span=None):
+        if len(values) != len(self._fields):
+            raise TypeError(f"{type(self).__name__} takes {len(self._fields)} values, "
+                            f"got {len(values)}")
+        for name, value in zip(self._fields, values):
+            object.__setattr__(self, name, value)
+        object.__setattr__(self, "span", span)
+        object.__setattr__(self, "_hash", None)
+
+    def __setattr__(self, name, value):
+        raise AttributeError(f"{type(self).__name__} is immutable")
+
+    def _key(self):
+        return tuple(getattr(self, name) for name in self._fields)
+
+    def __eq__(self, other):
+        if self is other:
+            return True
+        return type(self) is type(other) and hash(self) == hash(other) and self._key() == other._key()
+
+    def __ne__(self, other):
+        return not self == other
+
+    def __hash__(self):
+        h = self._hash
+        if h is None:
+            h = hash((type(self).__name__,) + self._key())
+            object.__setattr__(self, "_hash", h)
+        return h
+
+    def __repr__(self):
+        inner = ", ".join(repr(getattr(self, name)) for name in self._fields)
+        return f"{type(self).__name__}({inner})"
+
+    def __str__(self):
+        return to_text(self)
+
+    @property
+    def children(self):
+        """The sub-formulas, in order."""
+        return ()
+
+    def with_span(self, span):
+        """The same node, carrying `span`."""
+        return type(self)(*self._key(), span=span)
+
+
+class Const(Formula):
+    __slots__ = ("value",)
+    _fields = ("value",)
+
+
+class Var(Formula):
+    """A proposition or Boolean variable, by name (``Waste``, ``R2.Mail``, ``loc@0``)."""
+
+    __slots__ = ("name",)
+    _fields = ("name",)
+
+
+class _Unary(Formula):
+    __slots__ = ("arg",)
+    _fields = ("arg",)
+
+    @property
+    def children(self):
+        return (self.arg,)
+
+
+class _Binary(Formula):
+    __slots__ = ("left", "right")
+    _fields = ("left", "right")
+
+    @property
+    def children(self):
+        return (self.left, self.right)
+
+
+class _Nary(Formula):
+    __slots__ = ("args",)
+    _fields = ("args",)
+
+    def __init__(self, args, span=None):
+        args = tuple(args)
+        if len(args) < 2:
+            raise ValueError(f"{type(self).__name__} needs at least 2 arguments, got {len(args)}; "
+                             "use conj()/disj()")
+        super().__init__(args, span=span)
+
+    @property
+    def children(self):
+        return self.args
+
+
+class Not(_Unary):
+    __slots__ = ()
+
+
+class Next(_Unary):
+    __slots__ = ()
+
+
+class Globally(_Unary):
+    __slots__ = ()
+
+
+class Finally(_Unary):
+    __slots__ = ()
+
+
+class And(_Nary):
+    __slots__ = ()
+
+
+class Or(_Nary):
+    __slots__ = ()
+
+
+class Implies(_Binary):
+    __slots__ = ()
+
+
+class Iff(_Binary):
+    __slots__ = ()
+
+
+class Xor(_Binary):
+    """Exclusive or (slugsin's ``^``); printed as ``!(a <-> b)``."""
+
+    __slots__ = ()
+
+
+class Until(_Binary):
+    __slots__ = ()
+
+
+class WeakUntil(_Binary):
+    __slots__ = ()
+
+
+class Release(_Binary):
+    __slots__ = ()
+
+
+TRUE = Const(True)
+FALSE = Const(False)
+TEMPORAL = (Globally, Finally, Until, WeakUntil, Release)
+
+
+# --- building ---------------------------------------------------------------------------
+
+def conj(*args):
+    """The conjunction of `args` (formulas or iterables of them), flattened and simplified."""
+    flat = []
+    for a in _flatten_args(args):
+        if isinstance(a, And):
+            flat.extend(a.args)
+        elif a == TRUE:
+            continue
+        elif a == FALSE:
+            return FALSE
+        else:
+            flat.append(a)
+    if not flat:
+        return TRUE
+    return flat[0] if len(flat) == 1 else And(flat)
+
+
+def disj(*args):
+    """The disjunction of `args`, flattened and simplified."""
+    flat = []
+    for a in _flatten_args(args):
+        if isinstance(a, Or):
+            flat.extend(a.args)
+        elif a == FALSE:
+            continue
+        elif a == TRUE:
+            return TRUE
+        else:
+            flat.append(a)
+    if not flat:
+        return FALSE
+    return flat[0] if len(flat) == 1 else Or(flat)
+
+
+def neg(f):
+    """The negation of `f`, without double negations or negated constants."""
+    if isinstance(f, Not):
+        return f.arg
+    if isinstance(f, Const):
+        return Const(not f.value)
+    return Not(f)
+
+
+def _flatten_args(args):
+    for a in args:
+        if isinstance(a, Formula):
+            yield a
+        else:
+            yield from a
+
+
+# --- inspecting -------------------------------------------------------------------------
+
+def walk(f):
+    """Every node of `f` once (a DAG's shared nodes once), parents before children."""
+    seen = set()
+    stack = [f]
+    while stack:
+        node = stack.pop()
+        if id(node) in seen:
+            continue
+        seen.add(id(node))
+        yield node
+        stack.extend(reversed(node.children))
+
+
+def variables(f):
+    """The pair (names used now, names used under X) of the propositions in `f`."""
+    now, nxt = set(), set()
+    _collect_vars(f, 0, now, nxt)
+    return now, nxt
+
+
+def _collect_vars(f, depth, now, nxt):
+    stack = [(f, depth)]
+    seen = set()
+    while stack:
+        node, d = stack.pop()
+        if (id(node), d) in seen:
+            continue
+        seen.add((id(node), d))
+        if isinstance(node, Var):
+            (now if d == 0 else nxt).add(node.name)
+        elif isinstance(node, Next):
+            stack.append((node.arg, d + 1))
+        else:
+            stack.extend((c, d) for c in node.children)
+
+
+def next_depth(f):
+    """The deepest nesting of X in `f` (0 for a formula without X)."""
+    memo = {}
+
+    def depth(node):
+        key = id(node)
+        if key not in memo:
+            inner = max((depth(c) for c in node.children), default=0)
+            memo[key] = inner + 1 if isinstance(node, Next) else inner
+        return memo[key]
+
+    return depth(f)
+
+
+def is_temporal(f):
+    """Whether `f` has a temporal operator other than X (G, F, U, W, R)."""
+    return any(isinstance(n, TEMPORAL) for n in walk(f))
+
+
+def evaluate(f, now, nxt=None):
+    """The truth value of `f` (Boolean connectives and X only) at a step.
+
+    `now` and `nxt` map proposition names to bools for the current and the next step;
+    a name missing from them is a `KeyError`. Raises `ValueError` on G, F, U, W or R.
+    """
+    memo = {}
+
+    def ev(node, step):
+        key = (id(node), step)
+        if key in memo:
+            return memo[key]
+        if isinstance(node, Const):
+            r = node.value
+        elif isinstance(node, Var):
+            if step == 0:
+                r = bool(now[node.name])
+            elif step == 1 and nxt is not None:
+                r = bool(nxt[node.name])
+            else:
+                raise ValueError(f"{node.name} is needed {step} steps ahead")
+        elif isinstance(node, Not):
+            r = not ev(node.arg, step)
+        elif isinstance(node, And):
+            r = all(ev(c, step) for c in node.args)
+        elif isinstance(node, Or):
+            r = any(ev(c, step) for c in node.args)
+        elif isinstance(node, Implies):
+            r = (not ev(node.left, step)) or ev(node.right, step)
+        elif isinstance(node, Iff):
+            r = ev(node.left, step) == ev(node.right, step)
+        elif isinstance(node, Xor):
+            r = ev(node.left, step) != ev(node.right, step)
+        elif isinstance(node, Next):
+            r = ev(node.arg, step + 1)
+        else:
+            raise ValueError(f"cannot evaluate {type(node).__name__} at one step")
+        memo[key] = r
+        return r
+
+    return ev(f, 0)
+
+
+def substitute(f, mapping):
+    """`f` with every `Var` whose name is in `mapping` replaced by `mapping[name]`."""
+    memo = {}
+
+    def sub(node):
+        key = id(node)
+        if key in memo:
+            return memo[key]
+        if isinstance(node, Var):
+            r = mapping.get(node.name, node)
+        elif isinstance(node, Const):
+            r = node
+        elif isinstance(node, _Nary):
+            r = type(node)([sub(c) for c in node.args], span=node.span)
+        elif isinstance(node, _Binary):
+            r = type(node)(sub(node.left), sub(node.right), span=node.span)
+        else:
+            r = type(node)(sub(node.arg), span=node.span)
+        memo[key] = r
+        return r
+
+    return sub(f)
+
+
+# --- printing ---------------------------------------------------------------------------
+
+# Binding strength, higher binds tighter; (level, associativity) for binary operators.
+_BINARY = {
+    Release: ("R", 1, "left"),
+    Until: ("U", 2, "right"),
+    WeakUntil: ("W", 3, "right"),
+    Implies: ("->", 4, "right"),
+    Iff: ("<->", 4, "right"),
+}
+_NARY = {Or: ("||", 5), And: ("&&", 6)}
+_PREFIX = {Not: "!", Next: "X", Globally: "G", Finally: "F"}
+_PREFIX_LEVEL = 7
+_ATOM_LEVEL = 8
+
+
+def level(f):
+    """How tightly `f`'s top operator binds when printed (see the module docstring)."""
+    t = type(f)
+    if t in _BINARY:
+        return _BINARY[t][1]
+    if t in _NARY:
+        return _NARY[t][1]
+    if t in _PREFIX or t is Xor:
+        return _PREFIX_LEVEL
+    return _ATOM_LEVEL
+
+
+def to_text(f):
+    """`f` in the syntax of .mrs and TLSF basic format, with only the parentheses needed."""
+    return _text(f)
+
+
+def _paren(f, min_level):
+    s = _text(f)
+    return s if level(f) >= min_level else f"({s})"
+
+
+def _text(f):
+    t = type(f)
+    if t is Const:
+        return "true" if f.value else "false"
+    if t is Var:
+        return f.name
+    if t in _PREFIX:
+        op = _PREFIX[t]
+        inner = _paren(f.arg, _PREFIX_LEVEL)
+        if op == "!":
+            return "!" + inner
+        return op + inner if inner.startswith("(") else f"{op} {inner}"
+    if t is Xor:
+        return f"!({_paren(f.left, 5)} <-> {_paren(f.right, 4)})"
+    if t in _NARY:
+        op, lv = _NARY[t]
+        return f" {op} ".join(_paren(a, lv + 1) for a in f.args)
+    if t in _BINARY:
+        op, lv, assoc = _BINARY[t]
+        left_min = lv if assoc == "left" else lv + 1
+        right_min = lv if assoc == "right" else lv + 1
+        return f"{_paren(f.left, left_min)} {op} {_paren(f.right, right_min)}"
+    raise TypeError(f"not a formula: {f!r}")

@@ -1,0 +1,1 @@
+"""Maps: map_server occupancy maps (`occupancy`) and the regions drawn on them."""

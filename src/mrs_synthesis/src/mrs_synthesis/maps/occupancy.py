@@ -1,0 +1,195 @@
+"""Occupancy-grid maps in map_server's format (a YAML file and an image), read exactly as
+map_server's `image_loader.cpp` (ROS navigation, map_server 1.16) reads them.
+
+The YAML keys: `image` (relative to the YAML file), `resolution` [m/cell], `origin`
+[x, y, yaw] (the pose of cell (0, 0)'s lower-left corner in the map frame), `negate` (0/1),
+`occupied_thresh`, `free_thresh`, and `mode` (`trinary`, the default, `scale` or `raw`).
+
+The image's first row is the top of the map, so cell (row 0, col 0) of `OccupancyMap.data`
+is the bottom-left pixel, as in nav_msgs/OccupancyGrid (row-major from the origin).
+Values: 0 free, 100 occupied, -1 unknown; `scale` mode gives 1..99 between the thresholds;
+`raw` gives the pixel value.
+"""
+
+import math
+import os
+
+import numpy as np
+import yaml
+
+from ..errors import FileError
+
+FREE, OCCUPIED, UNKNOWN = 0, 100, -1
+MODES = ("trinary", "scale", "raw")
+
+
+class OccupancyMap:
+    """An occupancy grid: `data[row, col]` (int8), row 0 at the bottom (lowest y).
+
+    Attributes: `resolution` [m/cell], `origin` (x, y, yaw) [m, m, rad], `width` and
+    `height` [cells], `path` (the YAML file), `image_path`.
+    """
+
+    def __init__(self, data, resolution, origin, path=None, image_path=None):
+        self.data = np.asarray(data, dtype=np.int8)
+        self.resolution = float(resolution)
+        self.origin = tuple(float(v) for v in origin)
+        self.path = path
+        self.image_path = image_path
+
+    @property
+    def height(self):
+        return self.data.shape[0]
+
+    @property
+    def width(self):
+        return self.data.shape[1]
+
+    @property
+    def occupied(self):
+        """Boolean grid: True where a cell is occupied (value above 50, as costmaps read it)."""
+        return self.data > 50
+
+    @property
+    def free(self):
+        """Boolean grid: True where a cell is known free (value 0..50)."""
+        return (self.data >= 0) & (self.data <= 50)
+
+    @property
+    def size(self):
+        """(width, height) of the map [m]."""
+        return self.width * self.resolution, self.height * self.resolution
+
+    def world_to_cell(self, x, y):
+        """(row, col) of the cell containing map-frame point (x, y) [m] (may be outside)."""
+        ox, oy, yaw = self.origin
+        dx, dy = x - ox, y - oy
+        if yaw:
+            c, s = math.cos(-yaw), math.sin(-yaw)
+            dx, dy = c * dx - s * dy, s * dx + c * dy
+        return int(math.floor(dy / self.resolution)), int(math.floor(dx / self.resolution))
+
+    def cell_to_world(self, row, col):
+        """Map-frame (x, y) [m] of the centre of cell (row, col)."""
+        ox, oy, yaw = self.origin
+        dx, dy = (col + 0.5) * self.resolution, (row + 0.5) * self.resolution
+        if yaw:
+            c, s = math.cos(yaw), math.sin(yaw)
+            dx, dy = c * dx - s * dy, s * dx + c * dy
+        return ox + dx, oy + dy
+
+    def contains(self, row, col):
+        return 0 <= row < self.height and 0 <= col < self.width
+
+    def is_free_point(self, x, y):
+        """Whether map-frame point (x, y) lies in a known-free cell."""
+        row, col = self.world_to_cell(x, y)
+        return self.contains(row, col) and bool(self.free[row, col])
+
+
+def load_map(yaml_path):
+    """Read a map_server map; a missing or malformed file is a `FileError` naming it."""
+    yaml_path = str(yaml_path)
+    try:
+        with open(yaml_path, encoding="utf-8") as f:
+            doc = yaml.safe_load(f)
+    except FileNotFoundError:
+        raise FileError(yaml_path, "no such map file") from None
+    except OSError as exc:
+        raise FileError(yaml_path, exc.strerror or str(exc)) from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise FileError(yaml_path, f"not valid YAML{where}") from None
+    if not isinstance(doc, dict):
+        raise FileError(yaml_path, "a map file must be a YAML mapping with the keys "
+                        "image, resolution, origin, negate, occupied_thresh, free_thresh")
+
+    def need(key):
+        if key not in doc:
+            raise FileError(yaml_path, f"missing key '{key}'")
+        return doc[key]
+
+    image = need("image")
+    if not isinstance(image, str) or not image:
+        raise FileError(yaml_path, "'image' must be a file name")
+    resolution = _number(yaml_path, "resolution", need("resolution"))
+    if resolution <= 0:
+        raise FileError(yaml_path, f"'resolution' must be positive, got {resolution}")
+    origin = need("origin")
+    if not (isinstance(origin, list) and len(origin) == 3):
+        raise FileError(yaml_path, "'origin' must be a list [x, y, yaw]")
+    origin = [_number(yaml_path, "origin", v) for v in origin]
+    negate = doc.get("negate", 0)
+    if negate not in (0, 1, True, False):
+        raise FileError(yaml_path, f"'negate' must be 0 or 1, got {negate!r}")
+    occ_th = _number(yaml_path, "occupied_thresh", need("occupied_thresh"))
+    free_th = _number(yaml_path, "free_thresh", need("free_thresh"))
+    if not (0 <= free_th <= occ_th <= 1):
+        raise FileError(yaml_path, "thresholds must satisfy 0 <= free_thresh <= occupied_thresh <= 1")
+    mode = doc.get("mode", "trinary")
+    if mode not in MODES:
+        raise FileError(yaml_path, f"unknown mode '{mode}'; valid modes: {', '.join(MODES)}")
+    image_path = image if os.path.isabs(image) else os.path.join(os.path.dirname(yaml_path), image)
+    pixels, has_alpha = _read_image(yaml_path, image_path)
+    data = pixels_to_occupancy(pixels, has_alpha, bool(negate), occ_th, free_th, mode)
+    return OccupancyMap(data, resolution, origin, path=yaml_path, image_path=image_path)
+
+
+def _number(path, key, value):
+    if isinstance(value, bool) or not isinstance(value, (int, float)):
+        raise FileError(path, f"'{key}' must be a number, got {value!r}")
+    return float(value)
+
+
+def _read_image(yaml_path, image_path):
+    """The image as a (rows, cols, channels) uint8 array, top row first, and whether the
+    last channel is alpha."""
+    from PIL import Image, UnidentifiedImageError
+    try:
+        with Image.open(image_path) as img:
+            img.load()
+            mode = img.mode
+            if mode == "P":
+                img = img.convert("RGBA" if "transparency" in img.info else "RGB")
+            elif mode in ("1", "I;16", "I", "F"):
+                img = img.convert("L")
+            elif mode not in ("L", "LA", "RGB", "RGBA"):
+                img = img.convert("RGB")
+            arr = np.asarray(img, dtype=np.uint8)
+            mode = img.mode
+    except FileNotFoundError:
+        raise FileError(yaml_path, f"image file '{image_path}' not found") from None
+    except (UnidentifiedImageError, OSError) as exc:
+        raise FileError(yaml_path, f"cannot read image '{image_path}': {exc}") from None
+    if arr.ndim == 2:
+        arr = arr[:, :, None]
+    return arr, mode in ("LA", "RGBA")
+
+
+def pixels_to_occupancy(pixels, has_alpha, negate, occ_th, free_th, mode):
+    """map_server's conversion of image pixels (top row first) to occupancy values
+    (bottom row first). Vectorised, same arithmetic as image_loader.cpp."""
+    pixels = np.asarray(pixels, dtype=np.float64)
+    n_channels = pixels.shape[2]
+    # Trinary mode averages alpha in with the colours (map_server keeps that behaviour).
+    avg_channels = n_channels if (mode == "trinary" or not has_alpha) else n_channels - 1
+    color_avg = pixels[:, :, :avg_channels].sum(axis=2) / avg_channels
+    # map_server takes the last channel as alpha for any multi-channel image (so the blue
+    # channel of an RGB image); it matters only in scale mode between the thresholds.
+    alpha = np.ones(color_avg.shape) if n_channels == 1 else pixels[:, :, n_channels - 1]
+    if negate:
+        color_avg = 255.0 - color_avg
+    if mode == "raw":
+        value = color_avg.astype(np.int64).astype(np.uint8).view(np.int8)
+        return np.flipud(value).copy()
+    occ = (255.0 - color_avg) / 255.0
+    value = np.full(occ.shape, UNKNOWN, dtype=np.int16)
+    between = (occ <= occ_th) & (occ >= free_th)
+    if mode == "scale":
+        ratio = (occ - free_th) / max(occ_th - free_th, 1e-12)
+        scaled = (1 + 98 * ratio).astype(np.int16)
+        value = np.where(between & (alpha >= 1.0), scaled, value)
+    value[occ > occ_th] = OCCUPIED
+    value[occ < free_th] = FREE
+    return np.flipud(value.astype(np.int8)).copy()
