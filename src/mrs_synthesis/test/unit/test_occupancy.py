@@ -80,3 +80,41 @@ def test_malformed_maps_give_one_line_naming_the_file(tmp_path, extra, text, fra
 def test_missing_map_file(tmp_path):
     with pytest.raises(FileError, match="no such map file"):
         load_map(tmp_path / "none.yaml")
+
+
+# --- regions files ------------------------------------------------------------------
+
+from mrs_synthesis.maps.regions import load_regions  # noqa: E402
+
+
+def test_regions_file_and_point_queries(tmp_path):
+    path = tmp_path / "m.regions.yaml"
+    path.write_text("map: m.yaml\nregions:\n"
+                    "  - name: Yard\n    polygon: [[0, 0], [4, 0], [4, 3], [0, 3]]\n"
+                    "  - name: Street\n    polygon: [[4, 0], [8, 0], [8, 3], [4, 3]]\n")
+    rm = load_regions(path)
+    assert rm.names == ["Yard", "Street"]
+    assert rm.map_path == str(tmp_path / "m.yaml")
+    assert rm.region_at(1.0, 1.0) == "Yard"
+    assert rm.region_at(6.0, 2.0) == "Street"
+    assert rm.region_at(9.0, 2.0) is None
+    assert rm["Yard"].area == 12.0
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ("regions: []\n", "the keys 'map' and 'regions'"),
+    ("map: m.yaml\nregions: []\n", "non-empty list"),
+    ("map: m.yaml\nregions:\n  - name: 1Yard\n    polygon: [[0,0],[1,0],[1,1]]\n", "not an identifier"),
+    ("map: m.yaml\nregions:\n  - name: A\n    polygon: [[0,0],[1,0],[1,1]]\n"
+     "  - name: A\n    polygon: [[0,0],[1,0],[1,1]]\n", "region 'A' is defined twice"),
+    ("map: m.yaml\nregions:\n  - name: A\n    polygon: [[0,0],[1,0]]\n", "at least 3"),
+    ("map: m.yaml\nregions:\n  - name: A\n    polygon: [[0,0],[1,1],[2,2]]\n", "has no area"),
+    ("map: m.yaml\nmaps: x\nregions:\n  - name: A\n    polygon: [[0,0],[1,0],[1,1]]\n", "unknown key 'maps'"),
+])
+def test_malformed_regions_files(tmp_path, text, fragment):
+    path = tmp_path / "bad.regions.yaml"
+    path.write_text(text)
+    with pytest.raises(FileError) as info:
+        load_regions(path)
+    msg = str(info.value)
+    assert msg.startswith(f"{path}: error: ") and fragment in msg and "\n" not in msg, msg

@@ -1,0 +1,153 @@
+"""Regions drawn on a map: the regions file of ../shared/DESIGN.md.
+
+    map: NAME.yaml                 # the map_server file these regions lie on (relative)
+    regions:
+      - name: Yard                 # an identifier; becomes a location proposition
+        polygon: [[0.0, 0.0], [6.0, 0.0], [6.0, 4.0], [0.0, 4.0]]   # metres, map frame
+
+This module reads and validates the file and answers geometric questions (which region
+contains a point). Which regions are adjacent is computed from the polygons and the map's
+free space elsewhere (`adjacency`).
+"""
+
+import os
+import re
+
+import numpy as np
+import yaml
+
+from ..errors import FileError
+
+NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+
+
+class Region:
+    """A named simple polygon (vertices in order, metres, map frame)."""
+
+    def __init__(self, name, polygon):
+        self.name = name
+        self.polygon = [(float(x), float(y)) for x, y in polygon]
+
+    def __repr__(self):
+        return f"Region({self.name!r}, {self.polygon!r})"
+
+    @property
+    def bounds(self):
+        """(xmin, ymin, xmax, ymax) [m]."""
+        xs = [p[0] for p in self.polygon]
+        ys = [p[1] for p in self.polygon]
+        return min(xs), min(ys), max(xs), max(ys)
+
+    @property
+    def area(self):
+        """Area [m^2] by the shoelace formula."""
+        return abs(_signed_area(self.polygon))
+
+    def contains(self, x, y):
+        """Whether point (x, y) lies inside the polygon (even-odd rule)."""
+        return bool(points_in_polygon(np.array([[x, y]], dtype=float), self.polygon)[0])
+
+
+def _signed_area(poly):
+    s = 0.0
+    for (x1, y1), (x2, y2) in zip(poly, poly[1:] + poly[:1]):
+        s += x1 * y2 - x2 * y1
+    return s / 2.0
+
+
+def points_in_polygon(points, polygon):
+    """Boolean array: which of `points` (N x 2, metres) lie inside `polygon` (even-odd)."""
+    pts = np.asarray(points, dtype=float)
+    x, y = pts[:, 0], pts[:, 1]
+    inside = np.zeros(len(pts), dtype=bool)
+    n = len(polygon)
+    for i in range(n):
+        x1, y1 = polygon[i]
+        x2, y2 = polygon[(i + 1) % n]
+        crosses = (y1 > y) != (y2 > y)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            xint = x1 + (y - y1) * (x2 - x1) / (y2 - y1)
+        inside ^= crosses & (x < xint)
+    return inside
+
+
+class RegionMap:
+    """The regions of one map: `regions` in file order, `map_path` (absolute or relative
+    to the current directory), `path` (the regions file)."""
+
+    def __init__(self, regions, map_path, path=None):
+        self.regions = list(regions)
+        self.map_path = map_path
+        self.path = path
+        self.by_name = {r.name: r for r in self.regions}
+
+    @property
+    def names(self):
+        return [r.name for r in self.regions]
+
+    def region_at(self, x, y):
+        """The name of the first region containing (x, y), or None."""
+        for r in self.regions:
+            if r.contains(x, y):
+                return r.name
+        return None
+
+    def __getitem__(self, name):
+        return self.by_name[name]
+
+    def __contains__(self, name):
+        return name in self.by_name
+
+
+def load_regions(path):
+    """Read and validate a regions file; problems are a one-line `FileError` naming it."""
+    path = str(path)
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = yaml.safe_load(f)
+    except FileNotFoundError:
+        raise FileError(path, "no such regions file") from None
+    except OSError as exc:
+        raise FileError(path, exc.strerror or str(exc)) from None
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
+        raise FileError(path, f"not valid YAML{where}") from None
+    if not isinstance(doc, dict) or "regions" not in doc or "map" not in doc:
+        raise FileError(path, "a regions file is a mapping with the keys 'map' and 'regions'")
+    unknown = sorted(set(doc) - {"map", "regions"})
+    if unknown:
+        raise FileError(path, f"unknown key '{unknown[0]}'; valid keys: map, regions")
+    map_name = doc["map"]
+    if not isinstance(map_name, str) or not map_name:
+        raise FileError(path, "'map' must name the map_server YAML file")
+    items = doc["regions"]
+    if not isinstance(items, list) or not items:
+        raise FileError(path, "'regions' must be a non-empty list of {name, polygon}")
+    regions = []
+    seen = set()
+    for i, item in enumerate(items):
+        where = f"region {i + 1}"
+        if not isinstance(item, dict) or set(item) != {"name", "polygon"}:
+            raise FileError(path, f"{where}: expected exactly the keys name and polygon")
+        name = item["name"]
+        if not isinstance(name, str) or not NAME_RE.match(name):
+            raise FileError(path, f"{where}: name {name!r} is not an identifier "
+                            "(a letter, then letters, digits or _)")
+        if name in seen:
+            raise FileError(path, f"region '{name}' is defined twice")
+        seen.add(name)
+        poly = item["polygon"]
+        ok = isinstance(poly, list) and len(poly) >= 3 and all(
+            isinstance(p, list) and len(p) == 2
+            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
+            for p in poly)
+        if not ok:
+            raise FileError(path, f"region '{name}': polygon must be a list of at least 3 "
+                            "[x, y] points in metres")
+        region = Region(name, poly)
+        if region.area <= 0:
+            raise FileError(path, f"region '{name}': polygon has no area")
+        regions.append(region)
+    map_path = map_name if os.path.isabs(map_name) else os.path.join(os.path.dirname(path), map_name)
+    return RegionMap(regions, map_path, path)
