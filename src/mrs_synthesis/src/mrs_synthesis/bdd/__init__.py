@@ -1,0 +1,120 @@
+"""BDD managers for the solver: the backend choice and the few operations it needs.
+
+Two backends of `dd` (tulip-control/dd): ``cudd`` (`dd.cudd`, CUDD in C, the default) and
+``autoref`` (`dd.autoref`, pure Python, the fallback when the compiled module is missing).
+`Backend` wraps a manager with the operations the fixpoints use, so that the solver does
+not care which one runs: the relational product `and_exists`, its dual `or_forall`, and
+renaming between current and next copies of variables (CUDD's `SwapVariables`).
+
+`encoding.encode(game)` turns a `Game` into BDDs over such a manager.
+"""
+
+import warnings
+
+from ..errors import MrsError
+
+BACKENDS = ("cudd", "autoref")
+
+
+def default_backend():
+    """``cudd`` when `dd.cudd` imports, else ``autoref``."""
+    try:
+        import dd.cudd  # noqa: F401
+    except ImportError:
+        return "autoref"
+    return "cudd"
+
+
+class Backend:
+    """A `dd` manager of backend `name` with the solver's operations.
+
+    `reordering` enables dynamic variable reordering (group sifting, CUDD only) from the
+    start; the encoder turns it on and off as it pays (see `encoding`).
+    """
+
+    def __init__(self, name=None, reordering=True):
+        name = name or default_backend()
+        if name not in BACKENDS:
+            raise MrsError(f"unknown BDD backend `{name}`; the backends are {', '.join(BACKENDS)}")
+        self.name = name
+        if name == "cudd":
+            try:
+                from dd import cudd
+            except ImportError:
+                raise MrsError("the BDD backend `cudd` is not available (dd.cudd does not import); "
+                               "use --backend autoref") from None
+            self._mod = cudd
+            self.bdd = cudd.BDD()
+            self.bdd.configure(reordering=reordering)
+        else:
+            from dd import autoref
+            self._mod = autoref
+            self.bdd = autoref.BDD()
+            self.bdd.configure(reordering=False)
+        self.true = self.bdd.true
+        self.false = self.bdd.false
+
+    # --- the operations the fixpoints use ------------------------------------------------
+
+    def and_exists(self, u, v, qvars):
+        """``exists qvars. u & v`` (the relational product)."""
+        if self.name == "cudd":
+            return self._mod.and_exists(u, v, qvars)
+        return self.bdd.exist(qvars, u & v)
+
+    def or_forall(self, u, v, qvars):
+        """``forall qvars. u | v``."""
+        if self.name == "cudd":
+            return self._mod.or_forall(u, v, qvars)
+        return self.bdd.forall(qvars, u | v)
+
+    def exist(self, qvars, u):
+        return self.bdd.exist(qvars, u)
+
+    def forall(self, qvars, u):
+        return self.bdd.forall(qvars, u)
+
+    def swap(self, u, pairs):
+        """`u` with each pair of variables of the dict `pairs` (a -> b) exchanged."""
+        if self.name == "cudd":
+            return self.bdd._swap(u, pairs)
+        both = dict(pairs)
+        both.update({b: a for a, b in pairs.items()})
+        return self.bdd.let(both, u)
+
+    def cofactor(self, u, values):
+        """`u` with the variables of `values` (name -> bool) fixed."""
+        return self.bdd.let(values, u)
+
+    # --- housekeeping -------------------------------------------------------------------
+
+    def reordering(self, on):
+        """Turn dynamic reordering on or off (no-op for autoref); returns the old setting."""
+        if self.name != "cudd":
+            return False
+        old = self.bdd.configure(reordering=on)["reordering"]
+        return old
+
+    def reorder(self):
+        """One round of group sifting now (CUDD only)."""
+        if self.name == "cudd":
+            self._mod.reorder(self.bdd)
+
+    def node_count(self, nodes):
+        """The number of BDD nodes shared by `nodes` (a list of functions)."""
+        nodes = [u for u in nodes if u is not None]
+        if not nodes:
+            return 0
+        if self.name == "cudd":
+            return self._mod.count_nodes(nodes)
+        return len(self.bdd._bdd.descendants([u.node for u in nodes]))
+
+    def statistics(self):
+        if self.name == "cudd":
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")     # dd's note that `mem` is now in bytes
+                s = self.bdd.statistics()
+            return {"nodes": s.get("n_nodes"), "peak_nodes": s.get("peak_live_nodes"),
+                    "reorderings": s.get("n_reorderings"), "reordering_s": s.get("reordering_time"),
+                    "memory_bytes": s.get("mem")}
+        return {"nodes": len(self.bdd)}

@@ -1,0 +1,195 @@
+"""The symbolic encoding of a `Game`: its six parts as BDDs over current and next variables.
+
+Variable order: every Boolean variable ``v`` of the game gets two BDD variables, ``v`` (its
+current value) and ``v'`` (its next value), declared next to each other and coupled into a
+group so that dynamic reordering moves them together (renaming between the copies is then
+CUDD's cheap `SwapVariables`). The game's variables are declared in the order inputs, then
+outputs, except that the bits of each `IntVar` (a robot's region) are declared together, so
+the bits of a finite-domain variable stay adjacent. Dynamic reordering (group sifting) is on
+while the formulas are built, where the order matters most and the sizes are unknown; what
+the solver does with it afterwards is its choice (`SymbolicGame.backend.reordering`).
+
+Justice: an empty list of justice conditions counts as one condition ``TRUE`` (slugs'
+convention), so `env_justice` and `sys_justice` are never empty here.
+"""
+
+import time
+
+from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor
+from . import Backend
+
+
+class SymbolicGame:
+    """The BDDs of a game over one `Backend`.
+
+    `x`/`y` are the current-state BDD variable names of inputs and outputs (the game's
+    names), `xp`/`yp` the next-state ones (``v'``); `env_init` and `sys_init` are over the
+    current variables; `env_safety` (rho_e) over x, y, x'; `sys_safety` (rho_s) over x, y,
+    x', y'; `env_justice`/`sys_justice` lists of BDDs that may use next values.
+    """
+
+    def __init__(self, game, backend):
+        self.game = game
+        self.backend = backend
+        self.bdd = backend.bdd
+        self.x = list(game.inputs)
+        self.y = list(game.outputs)
+        self.xp = [primed(v) for v in self.x]
+        self.yp = [primed(v) for v in self.y]
+        self.to_next = dict(zip(self.x + self.y, self.xp + self.yp))
+        self.env_init = self.sys_init = None
+        self.env_safety = self.sys_safety = None
+        self.env_justice = []
+        self.sys_justice = []
+        self.stats = {}
+
+    # --- renaming --------------------------------------------------------------------
+
+    def prime(self, u):
+        """`u` over current variables, moved to the next copies."""
+        return self.backend.swap(u, self.to_next)
+
+    def unprime(self, u):
+        """`u` over next variables, moved to the current copies."""
+        return self.backend.swap(u, self.to_next)
+
+    # --- conversion ----------------------------------------------------------------------
+
+    def formula_bdd(self, formula):
+        """The BDD of a formula over the game's variables (X at most once deep).
+
+        Iterative and memoised on the node, so formula DAGs (slugsin memories) cost their
+        size, not their expansion. Derived propositions of `game.defines` are expanded.
+        """
+        bdd = self.bdd
+        memo = {}
+        defines = self.game.defines
+        stack = [(formula, False, False)]
+        while stack:
+            node, nxt, ready = stack.pop()
+            key = (id(node), nxt)
+            if key in memo:
+                continue
+            t = type(node)
+            if t is Const:
+                memo[key] = bdd.true if node.value else bdd.false
+                continue
+            if t is Var:
+                if node.name in defines:
+                    sub = defines[node.name]
+                    if not ready:
+                        stack.append((node, nxt, True))
+                        stack.append((sub, nxt, False))
+                    else:
+                        memo[key] = memo[(id(sub), nxt)]
+                    continue
+                memo[key] = bdd.var(primed(node.name) if nxt else node.name)
+                continue
+            if t is Next:
+                if nxt:
+                    raise ValueError(f"X nested twice in {formula}")
+                if not ready:
+                    stack.append((node, nxt, True))
+                    stack.append((node.arg, True, False))
+                else:
+                    memo[key] = memo[(id(node.arg), True)]
+                continue
+            kids = node.children
+            if not ready:
+                stack.append((node, nxt, True))
+                stack.extend((c, nxt, False) for c in kids)
+                continue
+            vals = [memo[(id(c), nxt)] for c in kids]
+            memo[key] = _combine(t, vals, bdd)
+        return memo[(id(formula), False)]
+
+    def conjunction(self, conjuncts):
+        """The BDD of the conjunction of a list of `Conjunct` (balanced)."""
+        return balanced_and([self.formula_bdd(c.formula) for c in conjuncts], self.bdd.true)
+
+    def sizes(self):
+        """Node counts of the parts (for statistics)."""
+        count = self.backend.node_count
+        return {"env_init": count([self.env_init]), "sys_init": count([self.sys_init]),
+                "env_safety": count([self.env_safety]), "sys_safety": count([self.sys_safety]),
+                "env_justice": count(self.env_justice), "sys_justice": count(self.sys_justice)}
+
+
+def primed(name):
+    """The BDD name of the next copy of variable `name`."""
+    return name + "'"
+
+
+def _combine(t, vals, bdd):
+    if t is Not:
+        return ~vals[0]
+    if t is And:
+        return balanced_and(vals, bdd.true)
+    if t is Or:
+        return balanced_or(vals, bdd.false)
+    if t is Implies:
+        return ~vals[0] | vals[1]
+    if t is Iff:
+        return bdd.apply("<=>", vals[0], vals[1])
+    if t is Xor:
+        return bdd.apply("xor", vals[0], vals[1])
+    raise ValueError(f"temporal operator {t.__name__} cannot be encoded as a BDD")
+
+
+def balanced_and(vals, true):
+    """The conjunction of the BDDs `vals`, combined pairwise (smaller intermediates)."""
+    if not vals:
+        return true
+    vals = list(vals)
+    while len(vals) > 1:
+        vals = [vals[i] & vals[i + 1] if i + 1 < len(vals) else vals[i] for i in range(0, len(vals), 2)]
+    return vals[0]
+
+
+def balanced_or(vals, false):
+    if not vals:
+        return false
+    vals = list(vals)
+    while len(vals) > 1:
+        vals = [vals[i] | vals[i + 1] if i + 1 < len(vals) else vals[i] for i in range(0, len(vals), 2)]
+    return vals[0]
+
+
+def variable_order(game):
+    """The game's Boolean variables in declaration order, each IntVar's bits together."""
+    bit_group = {}
+    for v in game.int_vars:
+        for b in v.bits:
+            bit_group[b] = v.bits
+    order, seen = [], set()
+    for name in list(game.inputs) + list(game.outputs):
+        for b in bit_group.get(name, [name]):
+            if b not in seen:
+                seen.add(b)
+                order.append(b)
+    return order
+
+
+def encode(game, backend=None, reordering=True):
+    """The `SymbolicGame` of `game` on a new manager of `backend` (a name or a `Backend`).
+
+    `reordering`: dynamic reordering while building the BDDs (CUDD). It is left on.
+    """
+    t0 = time.perf_counter()
+    if not isinstance(backend, Backend):
+        backend = Backend(backend, reordering=reordering)
+    sg = SymbolicGame(game, backend)
+    bdd = backend.bdd
+    for name in variable_order(game):
+        bdd.declare(name, primed(name))
+    if backend.name == "cudd" and len(bdd.vars) > 0:
+        for name in variable_order(game):
+            bdd.group({name: 2})
+    sg.env_init = sg.conjunction(game.env_init)
+    sg.sys_init = sg.conjunction(game.sys_init)
+    sg.env_safety = sg.conjunction(game.env_safety)
+    sg.sys_safety = sg.conjunction(game.sys_safety)
+    sg.env_justice = [sg.formula_bdd(c.formula) for c in game.env_justice] or [bdd.true]
+    sg.sys_justice = [sg.formula_bdd(c.formula) for c in game.sys_justice] or [bdd.true]
+    sg.stats["encode_s"] = time.perf_counter() - t0
+    return sg

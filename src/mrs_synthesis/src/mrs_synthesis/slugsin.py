@@ -1,0 +1,283 @@
+"""Reading slugs' input format (``.slugsin``) into a `Game`.
+
+The format is the one of slugs (VerifiableRobotics/slugs, ``doc/input_formats.md``;
+../shared/reference/SLUGS.md): sections ``[INPUT] [OUTPUT] [ENV_INIT] [SYS_INIT]
+[ENV_TRANS] [SYS_TRANS] [ENV_LIVENESS] [SYS_LIVENESS]``, one variable or one formula per
+line, ``#`` starting a comment. Formulas are in prefix notation: ``! a``, ``& a b``,
+``| a b``, ``^ a b`` (xor), the constants ``1`` and ``0``, variables, primed variables
+``a'`` (the next value). Memory: ``$ n f0 ... f(n-1)`` evaluates the n formulas in order
+and stands for the last one; inside them ``? i`` refers to ``fi`` (i smaller than the
+current element) of the innermost ``$``. Shared memory cells stay shared in the formula
+DAG, so a file's size is what the BDD encoding pays, not its expansion.
+
+Each formula line becomes one `Conjunct` (one liveness line is one justice condition)
+whose `span` is the line and whose `text` is the line as written. Scope rules (who may
+mention what, as slugs checks them) come from `Game.check_scopes`. Every mistake of a
+file is reported at once as `SpecErrors`, each ``path:line:col: error: ...`` with the line
+and a caret.
+
+``.structuredslugs`` (integer variables ``x: 0...7`` and infix formulas with arithmetic)
+is read by `mrs_synthesis.structuredslugs`, which compiles to this module's game.
+"""
+
+import re
+
+from .errors import ErrorCollector, Source
+from .game import Conjunct, Game
+from .logic.formula import FALSE, TRUE, And, Next, Not, Or, Var, Xor
+
+SECTIONS = {
+    "INPUT": "inputs",
+    "OUTPUT": "outputs",
+    "ENV_INIT": "env_init",
+    "SYS_INIT": "sys_init",
+    "ENV_TRANS": "env_safety",
+    "SYS_TRANS": "sys_safety",
+    "ENV_LIVENESS": "env_justice",
+    "SYS_LIVENESS": "sys_justice",
+}
+
+_BINARY = {"&": "and", "|": "or", "^": "xor"}
+_TOKEN = re.compile(r"\S+")
+_NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_@.:\[\]]*$")
+_NUMBER = re.compile(r"[0-9]+$")
+
+
+class _Tok:
+    __slots__ = ("text", "line", "col")
+
+    def __init__(self, text, line, col):
+        self.text = text
+        self.line = line
+        self.col = col
+
+
+class _ParseError(Exception):
+    def __init__(self, tok, message, end=False):
+        super().__init__(message)
+        self.tok = tok
+        self.message = message
+        self.end = end
+
+
+def load_slugsin(path):
+    """The `Game` of the ``.slugsin`` file at `path`; raises `SpecErrors` or `FileError`."""
+    source = Source.read(path)
+    return parse_slugsin(source.text, str(path), source=source)
+
+
+def parse_slugsin(text, path="<string>", source=None, name=None):
+    """The `Game` of slugsin `text` (`path` names it in errors and in `Game.source`)."""
+    source = source or Source(text, path)
+    errors = ErrorCollector(source)
+    sections = _split_sections(source, errors)
+    game = Game(name=name or _game_name(path), source=str(path))
+    declared = _declare(game, sections, source, errors)
+    for key in ("env_init", "sys_init", "env_safety", "sys_safety", "env_justice", "sys_justice"):
+        part = getattr(game, key)
+        for line_no, toks in sections.get(key, []):
+            formula = _parse_line(toks, declared, source, errors)
+            if formula is not None:
+                span = source.span(line_no, toks[0].col, line_no, toks[-1].col + len(toks[-1].text))
+                part.append(Conjunct(formula, span, source.line(line_no).strip(), "spec"))
+    for conjunct, part, message in game.check_scopes():
+        errors.add(conjunct.span, f"{message} (section [{_section_of(part)}])")
+    errors.raise_if_any()
+    return game
+
+
+def _game_name(path):
+    base = re.split(r"[/\\]", str(path))[-1]
+    for ext in (".slugsin", ".structuredslugs"):
+        if base.endswith(ext):
+            return base[: -len(ext)] or base
+    return base
+
+
+def _section_of(part):
+    return next(k for k, v in SECTIONS.items() if v == part)
+
+
+def _split_sections(source, errors):
+    """{part: [(line number, tokens)]} of the non-empty lines of each section."""
+    sections = {}
+    current = None
+    for number, raw in enumerate(source.text.splitlines(), start=1):
+        line = raw.split("#", 1)[0]
+        toks = [_Tok(m.group(), number, m.start() + 1) for m in _TOKEN.finditer(line)]
+        if not toks:
+            continue
+        head = line.strip()
+        if head.startswith("["):
+            key = head[1:-1].strip() if head.endswith("]") else None
+            if key not in SECTIONS:
+                errors.add(source.span(number, toks[0].col, number, toks[0].col + len(head)),
+                           f"unknown section `{head}`; the sections are "
+                           + ", ".join(f"[{k}]" for k in SECTIONS))
+                current = "?"
+                continue
+            current = SECTIONS[key]
+            sections.setdefault(current, [])
+            continue
+        if current is None:
+            errors.add(source.span(number, toks[0].col, number, toks[0].col + len(toks[0].text)),
+                       "a line outside any section; start with a section header such as [INPUT]")
+            current = "?"
+            continue
+        if current != "?":
+            sections[current].append((number, toks))
+    return sections
+
+
+def _declare(game, sections, source, errors):
+    """Fill `game.inputs`/`outputs`; the {name: owner} of the declared variables."""
+    declared = {}
+    for key, owner in (("inputs", "env"), ("outputs", "sys")):
+        for number, toks in sections.get(key, []):
+            tok = toks[0]
+            span = source.span(number, tok.col, number, tok.col + len(tok.text))
+            if len(toks) > 1 or ":" in tok.text:
+                errors.add(span, f"`{' '.join(t.text for t in toks)}` is not a Boolean variable "
+                           "name (integer variables `x: 0...7` belong in .structuredslugs files)")
+                continue
+            name = tok.text
+            if not _NAME.match(name):
+                errors.add(span, f"`{name}` is not a variable name (a letter or `_`, then letters, "
+                           "digits, `_`, `@`, `.`)")
+                continue
+            if name in declared:
+                errors.add(span, f"variable `{name}` is declared twice")
+                continue
+            declared[name] = owner
+            (game.inputs if owner == "env" else game.outputs).append(name)
+    return declared
+
+
+def _parse_line(toks, declared, source, errors):
+    """The formula of one line, or None after reporting its error."""
+    try:
+        formula, used = parse_prefix(toks, declared)
+    except _ParseError as exc:
+        tok = exc.tok
+        if exc.end:
+            span = source.span(tok.line, tok.col + len(tok.text), tok.line, tok.col + len(tok.text) + 1)
+        else:
+            span = source.span(tok.line, tok.col, tok.line, tok.col + len(tok.text))
+        errors.add(span, exc.message)
+        return None
+    if used < len(toks):
+        tok = toks[used]
+        errors.add(source.span(tok.line, tok.col, tok.line, tok.col + len(tok.text)),
+                   f"unexpected `{tok.text}` after a complete formula (one formula per line)")
+        return None
+    return formula
+
+
+class _Frame:
+    """An operator (or a `$` memory) waiting for its operands."""
+
+    __slots__ = ("op", "need", "args", "tok")
+
+    def __init__(self, op, need, tok):
+        self.op = op
+        self.need = need
+        self.args = []
+        self.tok = tok
+
+
+def parse_prefix(toks, declared):
+    """Parse one prefix formula from `toks`; returns (formula, number of tokens used).
+
+    Iterative, so deeply nested formulas (long ``& a & b ...`` chains) need no recursion.
+    `declared` maps the variable names that may appear to anything.
+    """
+    stack = []
+    memories = []          # the element lists of the open `$`, innermost last
+    i = 0
+    while True:
+        if i >= len(toks):
+            raise _ParseError(toks[-1], _missing(stack), end=True)
+        tok = toks[i]
+        i += 1
+        t = tok.text
+        value = None
+        if t == "!":
+            stack.append(_Frame("not", 1, tok))
+        elif t in _BINARY:
+            stack.append(_Frame(_BINARY[t], 2, tok))
+        elif t == "$" or t == "?":
+            if i >= len(toks) or not _NUMBER.match(toks[i].text):
+                raise _ParseError(toks[i] if i < len(toks) else tok,
+                                  f"`{t}` must be followed by a number", end=i >= len(toks))
+            n = int(toks[i].text)
+            i += 1
+            if t == "$":
+                if n < 1:
+                    raise _ParseError(toks[i - 1], "a memory `$ n` needs n >= 1 formulas")
+                frame = _Frame("mem", n, tok)
+                stack.append(frame)
+                memories.append(frame.args)
+            else:
+                if not memories:
+                    raise _ParseError(tok, "`?` outside a memory `$ n ...`")
+                if n >= len(memories[-1]):
+                    raise _ParseError(toks[i - 1], f"`? {n}` refers to a memory element not defined "
+                                      f"yet (defined so far: {len(memories[-1])})")
+                value = memories[-1][n]
+        elif t == "1":
+            value = TRUE
+        elif t == "0":
+            value = FALSE
+        else:
+            value = _variable(tok, declared)
+        while value is not None:
+            if not stack:
+                return value, i
+            top = stack[-1]
+            top.args.append(value)
+            if len(top.args) < top.need:
+                value = None
+                break
+            stack.pop()
+            if top.op == "mem":
+                memories.pop()
+            value = _build(top)
+
+
+def _build(frame):
+    a = frame.args
+    if frame.op == "not":
+        return Not(a[0])
+    if frame.op == "and":
+        return And(a)
+    if frame.op == "or":
+        return Or(a)
+    if frame.op == "xor":
+        return Xor(a[0], a[1])
+    return a[-1]        # memory: the last element
+
+
+def _variable(tok, declared):
+    name = tok.text
+    primed = name.endswith("'")
+    if primed:
+        name = name[:-1]
+    if name not in declared:
+        if not _NAME.match(name):
+            raise _ParseError(tok, f"unexpected `{tok.text}`; expected an operator (! & | ^ $ ?), "
+                              "a constant (1, 0) or a variable")
+        names = sorted(declared)
+        shown = ", ".join(names[:12]) + (", ..." if len(names) > 12 else "")
+        raise _ParseError(tok, f"undeclared variable `{name}`; declared: {shown or 'none'}")
+    v = Var(name)
+    return Next(v) if primed else v
+
+
+def _missing(stack):
+    if not stack:
+        return "empty formula"
+    top = stack[-1]
+    if top.op == "mem":
+        return (f"the formula ends inside `$ {top.need}` after {len(top.args)} of its "
+                f"{top.need} elements")
+    return f"the formula ends early: `{top.tok.text}` needs {top.need - len(top.args)} more operand(s)"

@@ -1,0 +1,151 @@
+"""The GR(1) winning set: the three nested fixpoints of Bloem, Jobstmann, Piterman, Pnueli,
+Sa'ar, "Synthesis of Reactive(1) designs", JCSS 78(3), 2012 (Sect. 3, the nu Z. mu Y. nu X
+formula), in the form slugs implements (goals on transitions, so justice may use next
+values; ../shared/reference/SLUGS.md):
+
+    Z = nu Z. /\\_j mu Y. \\/_i nu X. cox( rho_s & ((J_s^j & Z') | Y' | (~J_e^i & X')) )
+
+with the controllable predecessor ``cox(T) = forall x'. exists y'. rho_e -> (rho_s & T')``:
+an environment without a legal move loses (its step is vacuous), a system without a legal
+answer loses. Iterates are named as in the paper: Z (outer, greatest), Y (middle, least;
+its successive values are the "rings" around goal j), X (inner, greatest; one per
+environment justice condition i).
+
+What makes it fast (each is checked against the plain algorithm in the tests):
+
+- ``cox`` is two CUDD calls: the relational product ``and_exists(rho_s & part, T', y')``
+  then ``or_forall(~rho_e, ., x')``, in that quantifier order. Because ``exists y'``
+  distributes over ``|``, the goal and ring part of each X's target is quantified once per
+  ring (and only the ring's new states, ``Y_r+1 & ~Y_r``, each time), not once per X
+  iteration.
+- The outer iteration is Gauss-Seidel: goal j+1 is solved against Z already shrunk by goal
+  j's Y. The fixpoint is the same (all operators are monotone and the iteration starts
+  from TRUE); it needs fewer outer passes. All iterates are restricted to Z: a winning
+  strategy never leaves the winning set, so states outside Z cannot help (the result is
+  the same greatest fixpoint, with smaller sets).
+- Recycling (Firman, Maoz, Ringert, "Performance heuristics for GR(1) synthesis and related
+  algorithms", Acta Informatica 57, 2020): X for (goal j, ring r, assumption i) starts from
+  its value in the previous outer pass instead of TRUE. Z only shrinks, so the rings only
+  shrink, so the old value is an upper bound that is also a post-fixpoint of the new
+  operator, and the iteration from it reaches the same greatest fixpoint, usually in one
+  or two steps.
+- Early termination: Z only shrinks, so once the initial condition fails for the current Z
+  the game is lost and the remaining passes are skipped (`stop`).
+
+The last pass, in which Z no longer changes, leaves every goal's rings and X sets computed
+against the final Z: exactly what strategy extraction needs (`GoalIterates`).
+"""
+
+import time
+
+
+class GoalIterates:
+    """The Y rings and X sets of goal j from the last outer pass.
+
+    ``rings[r]`` is the pair ``(Y_r, [X_r0, X_r1, ...])``: ``Y_r`` the value of Y before
+    ring r (``Y_0`` FALSE) and ``X_ri`` the greatest fixpoint for environment justice i with
+    target ``(J_s^j & Z') | Y_r' | (~J_e^i & X')``. The last ring adds nothing (Y's fixpoint).
+    """
+
+    __slots__ = ("goal", "rings", "attractor")
+
+    def __init__(self, goal, rings, attractor):
+        self.goal = goal
+        self.rings = rings
+        self.attractor = attractor
+
+
+class Fixpoints:
+    """The nested fixpoint computation over a `SymbolicGame` `sg`.
+
+    `restrict`: intersect iterates with Z; `recycle`: warm-start X from the previous pass.
+    `progress(text)` is called once per outer pass and goal.
+    """
+
+    def __init__(self, sg, restrict=True, recycle=True, progress=None):
+        self.sg = sg
+        self.ops = sg.backend
+        self.restrict = restrict
+        self.recycle = recycle
+        self.progress = progress
+        bdd = sg.bdd
+        self.true, self.false = bdd.true, bdd.false
+        self.not_rho_e = ~sg.env_safety
+        rho_s = sg.sys_safety
+        self.rho_s = rho_s
+        # rho_s & J_s^j (reaching goal j) and rho_s & ~J_e^i (env violating assumption i),
+        # None where the assumption is TRUE (then X needs no iteration).
+        self.rho_goal = [rho_s & js for js in sg.sys_justice]
+        self.rho_unfair = [None if je == self.true else rho_s & ~je for je in sg.env_justice]
+        self.stats = {"passes": 0, "cox": 0, "x_iterations": 0, "rings": 0}
+        self.goals = [None] * len(sg.sys_justice)
+
+    def cox_moves(self, moves):
+        """``forall x'. ~rho_e | moves`` for `moves` over (x, y, x') already ``exists y'``."""
+        self.stats["cox"] += 1
+        return self.ops.or_forall(self.not_rho_e, moves, self.sg.xp)
+
+    def moves_into(self, rel, target):
+        """``exists y'. rel & target'`` for a state set `target`."""
+        return self.ops.and_exists(rel, self.sg.prime(target), self.sg.yp)
+
+    def winning_set(self, stop=None):
+        """Z, the greatest fixpoint; `stop(Z)` True ends early (Z is then an upper bound).
+
+        Returns (Z, complete): `complete` is False when `stop` ended the iteration.
+        """
+        z = self.true
+        while True:
+            self.stats["passes"] += 1
+            z_old = z
+            for j in range(len(self.rho_goal)):
+                t0 = time.perf_counter()
+                y = self.attractor(j, z)
+                z = z & y
+                if self.progress:
+                    self.progress(f"pass {self.stats['passes']}, goal {j + 1}/{len(self.rho_goal)}: "
+                                  f"{len(self.goals[j].rings)} rings, {time.perf_counter() - t0:.2f}s")
+                if stop is not None and stop(z):
+                    return z, False
+            if z == z_old:
+                return z, True
+
+    def attractor(self, j, z):
+        """mu Y for goal j against Z = `z`; stores the iterates in ``self.goals[j]``."""
+        ops, sg = self.ops, self.sg
+        restrict = z if self.restrict else self.true
+        old = self.goals[j].rings if (self.recycle and self.goals[j] is not None) else None
+        live = self.moves_into(self.rho_goal[j], z)
+        y = self.false
+        rings = []
+        while True:
+            xs = []
+            grown = y
+            for i, rho_unfair in enumerate(self.rho_unfair):
+                if rho_unfair is None:
+                    x = self.cox_moves(live) & restrict
+                else:
+                    start = restrict
+                    if old:
+                        start = old[min(len(rings), len(old) - 1)][1][i] & restrict
+                    x = self.inner(live, rho_unfair, start, restrict)
+                xs.append(x)
+                grown = grown | x
+            rings.append((y, xs))
+            self.stats["rings"] += 1
+            if grown == y:
+                break
+            live = live | ops.and_exists(self.rho_s, sg.prime(grown & ~y), sg.yp)
+            y = grown
+        self.goals[j] = GoalIterates(j, rings, y)
+        return y
+
+    def inner(self, live, rho_unfair, x, restrict):
+        """nu X. cox(live | (rho_s & ~J_e & X')) from the upper bound `x`."""
+        while True:
+            self.stats["x_iterations"] += 1
+            moves = live | self.moves_into(rho_unfair, x)
+            x_new = self.cox_moves(moves) & restrict
+            if x_new == x:
+                return x
+            x = x_new
