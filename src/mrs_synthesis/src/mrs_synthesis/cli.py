@@ -1,8 +1,213 @@
-"""The `synthesize` command line (filled in by the solver work; see issue 5)."""
+"""The `synthesize` command line, with ltlsynt's contract.
 
+    synthesize FILE [-o DIR] [--realizability] [--init default|robotics]
+               [--backend cudd|autoref] [--json] [--symbolic] [--dot] [-P name=value ...]
+               [--map MAP] [--export-tlsf DIR] [--export-slugsin DIR] [--jobs N]
+
+For each robot (game) of FILE (.mrs, .tlsf, .slugsin, .structuredslugs) the first lines
+printed are ``R1: REALIZABLE`` or ``R1: UNREALIZABLE``, in the file's order. Exit status 0
+when every robot is realizable, 1 when one is not, 2 on an error (the error is printed,
+positioned ``path:line:col`` for specification mistakes, without a traceback). Robots are
+synthesized in parallel processes (fork; `--jobs`). On a terminal, runs longer than a
+second report their fixpoint iterations on stderr.
+
+`-o DIR` writes ``DIR/<robot>.automaton.json`` (`mrs_synthesis.automaton`), or with
+``--symbolic`` ``DIR/<robot>.strategy.json`` (a BDD, `strategy.bddfile`); ``--dot`` also
+draws ``DIR/<robot>.dot`` and ``.png`` for small automata. ``--json`` prints, after the
+verdict lines, one JSON object with each robot's times per phase [s], BDD sizes and
+states.
+"""
+
+import argparse
+import json
+import os
 import sys
+import time
+import traceback
+
+from .errors import MrsError
+from .inputs import load_games, parse_params
+from .solver import INIT_SEMANTICS, solve
+
+
+def build_parser():
+    p = argparse.ArgumentParser(
+        prog="synthesize", description="GR(1) synthesis of one controller per robot.")
+    p.add_argument("file", help="specification: .mrs, .tlsf, .slugsin or .structuredslugs")
+    p.add_argument("-o", "--output", metavar="DIR", help="write DIR/<robot>.automaton.json")
+    p.add_argument("--realizability", action="store_true", help="verdicts only, no strategies")
+    p.add_argument("--init", choices=INIT_SEMANTICS, default="default",
+                   help="initial semantics (default: slugs' default; robotics: every initial state wins)")
+    p.add_argument("--backend", choices=("cudd", "autoref"), default=None, help="BDD package (default cudd)")
+    p.add_argument("--json", action="store_true", help="print statistics as JSON after the verdicts")
+    p.add_argument("--symbolic", action="store_true", help="write the strategy as a BDD (.strategy.json)")
+    p.add_argument("--dot", action="store_true", help="also draw small automata (.dot, .png)")
+    p.add_argument("-P", dest="params", action="append", metavar="NAME=VALUE", help="TLSF parameter")
+    p.add_argument("--map", dest="map_path", help="map for a .mrs file (overrides its `map`)")
+    p.add_argument("--export-tlsf", metavar="DIR", help="write each robot's game as TLSF")
+    p.add_argument("--export-slugsin", metavar="DIR", help="write each robot's game as slugsin")
+    p.add_argument("--jobs", type=int, default=None, help="parallel processes (default: cores)")
+    return p
 
 
 def main(argv=None):
-    print("ERROR: synthesize is not implemented yet", file=sys.stderr)
-    return 2
+    args = build_parser().parse_args(argv)
+    try:
+        t0 = time.perf_counter()
+        games = load_games(args.file, parse_params(args.params), args.map_path)
+        parse_s = time.perf_counter() - t0
+        export_games(games, args)
+        for d in (args.output,):
+            if d:
+                os.makedirs(d, exist_ok=True)
+        results = run_all(games, args)
+    except MrsError as exc:
+        print(_error_text(exc), file=sys.stderr)
+        return 2
+    failed = [r for r in results if "error" in r]
+    for r in results:
+        if "error" in r:
+            print(r["error"], file=sys.stderr)
+        else:
+            print(f"{r['robot']}: {'REALIZABLE' if r['realizable'] else 'UNREALIZABLE'}")
+        for w in r.get("warnings", []):
+            print(f"{r['robot']}: warning: {w}", file=sys.stderr)
+    if args.json:
+        print(json.dumps({"file": args.file, "parse_s": round(parse_s, 4), "robots": results}, indent=1))
+    if failed:
+        return 2
+    return 0 if all(r["realizable"] for r in results) else 1
+
+
+def _error_text(exc):
+    text = str(exc)
+    return text if ": error: " in text or text.startswith("error: ") else f"error: {text}"
+
+
+def export_games(games, args):
+    """--export-tlsf / --export-slugsin: write every game through `mrs_synthesis.export`."""
+    for flag, ext, name in ((args.export_tlsf, ".tlsf", "write_tlsf"),
+                            (args.export_slugsin, ".slugsin", "write_slugsin")):
+        if not flag:
+            continue
+        try:
+            from . import export
+        except ImportError as exc:
+            if exc.name != "mrs_synthesis.export":
+                raise
+            raise MrsError("exports need mrs_synthesis.export, which this installation does not have") \
+                from None
+        os.makedirs(flag, exist_ok=True)
+        for game in games:
+            getattr(export, name)(game, os.path.join(flag, game.name + ext))
+
+
+# --- one robot ------------------------------------------------------------------------------
+
+def run_game(game, args):
+    """Solve one game and write what was asked; returns a JSON-able result dict."""
+    result = {"robot": game.name, "init": args.init, "warnings": []}
+    progress = _progress_printer(game.name) if sys.stderr.isatty() else None
+    solution = solve(game, init=args.init, backend=args.backend, early=args.realizability,
+                     progress=progress)
+    st = solution.stats
+    result.update({"realizable": solution.realizable, "backend": st["backend"],
+                   "times": {"encode_s": st["encode_s"], "solve_s": st["solve_s"]},
+                   "iterations": {k: st[k] for k in ("passes", "rings", "x_iterations", "cox")},
+                   "bdd": {"winning_nodes": st["winning_nodes"], "parts_nodes": st["parts_nodes"],
+                           **st["bdd"]},
+                   "files": []})
+    if solution.realizable and not args.realizability:
+        _strategy_outputs(solution, args, result)
+    return result
+
+
+def _strategy_outputs(solution, args, result):
+    from .automaton import automaton_path, write_automaton
+    from .strategy import SymbolicStrategy, automaton_dict, explicit_graph
+    name = solution.game.name
+    out = args.output
+    t0 = time.perf_counter()
+    strategy = SymbolicStrategy(solution)
+    strategy.compute_reachable()
+    result["times"]["strategy_symbolic_s"] = time.perf_counter() - t0
+    if args.symbolic:
+        from .strategy.bddfile import write_bdd_file
+        result["states"] = strategy.state_count()
+        if out:
+            path = os.path.join(out, f"{name}.strategy.json")
+            write_bdd_file(strategy, path)
+            result["files"].append(path)
+        if not args.dot:
+            return
+    t1 = time.perf_counter()
+    graph = explicit_graph(strategy)
+    automaton = automaton_dict(graph, solution.game)
+    result["times"]["strategy_explicit_s"] = time.perf_counter() - t1
+    result.update({"states": len(graph), "transitions": graph.transitions()})
+    if out and not args.symbolic:
+        t2 = time.perf_counter()
+        path = automaton_path(out, name)
+        write_automaton(automaton, path)
+        result["times"]["write_s"] = time.perf_counter() - t2
+        result["files"].append(path)
+    if args.dot:
+        from .strategy.dot import MAX_STATES, write_dot
+        if len(graph) > MAX_STATES:
+            result["warnings"].append(f"{len(graph)} states are too many to draw (--dot draws at most "
+                                      f"{MAX_STATES})")
+            return
+        base = os.path.join(out or ".", name)
+        result["files"] += write_dot(automaton, base + ".dot", base + ".png")
+
+
+def _progress_printer(robot):
+    start = time.perf_counter()
+    last = [start]
+
+    def report(text):
+        now = time.perf_counter()
+        if now - start >= 1.0 and now - last[0] >= 1.0:
+            last[0] = now
+            print(f"[{robot} {now - start:6.1f}s] {text}", file=sys.stderr, flush=True)
+
+    return report
+
+
+def _safe_run(game, args):
+    try:
+        return run_game(game, args)
+    except MrsError as exc:
+        return {"robot": game.name, "error": _error_text(exc)}
+    except Exception:           # a bug: report it with its traceback, keep the other robots
+        return {"robot": game.name, "error": f"internal error in robot {game.name}:\n"
+                + traceback.format_exc()}
+
+
+# --- all robots, in parallel processes --------------------------------------------------------
+
+def run_all(games, args):
+    """Results of `run_game` for every game, in order; forked processes when several."""
+    jobs = args.jobs or os.cpu_count() or 1
+    if len(games) == 1 or jobs <= 1 or not hasattr(os, "fork"):
+        return [_safe_run(g, args) for g in games]
+    import multiprocessing
+    ctx = multiprocessing.get_context("fork")
+    queue = ctx.Queue()
+    results = [None] * len(games)
+    running = {}
+    pending = list(range(len(games)))
+    while pending or running:
+        while pending and len(running) < jobs:
+            i = pending.pop(0)
+            proc = ctx.Process(target=_child, args=(queue, i, games[i], args), daemon=True)
+            proc.start()
+            running[i] = proc
+        i, result = queue.get()
+        results[i] = result
+        running.pop(i).join()
+    return results
+
+
+def _child(queue, i, game, args):
+    queue.put((i, _safe_run(game, args)))

@@ -48,6 +48,7 @@ class Solution:
         self.goals = goals
         self.complete = complete
         self.stats = stats
+        self.restricted = True
 
     @property
     def initial(self):
@@ -104,7 +105,9 @@ def solve(game, init="default", backend=None, early=False, progress=None, restri
     stats.update({"encode_s": t1 - t0, "solve_s": t2 - t1, "backend": sg.backend.name,
                   "winning_nodes": sg.backend.node_count([z]), "bdd": sg.backend.statistics(),
                   "parts_nodes": sg.sizes()})
-    return Solution(game, sg, init, realizable, z, fp.goals if complete else None, complete, stats)
+    solution = Solution(game, sg, init, realizable, z, fp.goals if complete else None, complete, stats)
+    solution.restricted = restrict
+    return solution
 
 
 def is_realizable(game, init="default", backend=None):

@@ -29,6 +29,8 @@ What makes it fast (each is checked against the plain algorithm in the tests):
   shrink, so the old value is an upper bound that is also a post-fixpoint of the new
   operator, and the iteration from it reaches the same greatest fixpoint, usually in one
   or two steps.
+- A ring whose new states add no move to the target ends Y: the next ring would compute
+  the same X sets (one ring fewer per goal and pass; safety games need one cox per pass).
 - Early termination: Z only shrinks, so once the initial condition fails for the current Z
   the game is lost and the remaining passes are skipped (`stop`).
 
@@ -135,8 +137,13 @@ class Fixpoints:
             self.stats["rings"] += 1
             if grown == y:
                 break
-            live = live | ops.and_exists(self.rho_s, sg.prime(grown & ~y), sg.yp)
-            y = grown
+            live_new = live | ops.and_exists(self.rho_s, sg.prime(grown & ~y), sg.yp)
+            if live_new == live:
+                # The next ring would see the same targets, so the same X sets: Y is done.
+                rings.append((grown, xs))
+                y = grown
+                break
+            live, y = live_new, grown
         self.goals[j] = GoalIterates(j, rings, y)
         return y
 

@@ -1,0 +1,69 @@
+"""Loading the games of a specification file, by its extension.
+
+- ``.mrs``: one game per robot (`mrs_synthesis.spec.load_mrs_games`);
+- ``.tlsf``: one game (`mrs_synthesis.tlsf.load_tlsf_games`, with parameters ``-P n=5``);
+- ``.slugsin``: one game (`mrs_synthesis.slugsin.load_slugsin`);
+- ``.structuredslugs``: one game (`mrs_synthesis.structuredslugs.load_structuredslugs`).
+
+The .mrs and TLSF readers are imported when needed, so this module (and the CLI on slugs
+files) works without them.
+"""
+
+import importlib
+import os
+
+from .errors import FileError, MrsError
+
+EXTENSIONS = (".mrs", ".tlsf", ".slugsin", ".structuredslugs")
+
+
+def load_games(path, params=None, map_path=None):
+    """The list of `Game` of the specification at `path`.
+
+    `params` (dict name -> value string) are TLSF parameters; `map_path` overrides the
+    map a .mrs file names. Errors are `MrsError` (`SpecErrors`, `FileError`).
+    """
+    path = str(path)
+    ext = os.path.splitext(path)[1]
+    if ext not in EXTENSIONS:
+        raise FileError(path, f"unknown kind of specification `{ext or path}`; the kinds are "
+                        + ", ".join(EXTENSIONS))
+    if not os.path.exists(path):
+        raise FileError(path, "no such file")
+    if params and ext != ".tlsf":
+        raise MrsError(f"-P parameters apply to TLSF specifications, not to {ext} files")
+    if ext == ".mrs":
+        return list(_reader("spec", "load_mrs_games")(path, map_path=map_path))
+    if map_path is not None:
+        raise MrsError(f"--map applies to .mrs specifications, not to {ext} files")
+    if ext == ".tlsf":
+        return list(_reader("tlsf", "load_tlsf_games")(path, params or {}))
+    if ext == ".slugsin":
+        return [_reader("slugsin", "load_slugsin")(path)]
+    return [_reader("structuredslugs", "load_structuredslugs")(path)]
+
+
+def _reader(module, function):
+    try:
+        mod = importlib.import_module(f"mrs_synthesis.{module}")
+    except ImportError as exc:
+        if exc.name != f"mrs_synthesis.{module}":
+            raise
+        raise MrsError(f"reading these files needs mrs_synthesis.{module}, "
+                       "which this installation does not have") from None
+    return getattr(mod, function)
+
+
+def parse_params(items):
+    """``["n=5", "m=x"]`` -> ``{"n": 5, "m": "x"}`` (integers parsed); malformed: `MrsError`."""
+    params = {}
+    for item in items or []:
+        name, sep, value = item.partition("=")
+        if not sep or not name.strip():
+            raise MrsError(f"-P expects name=value, got `{item}`")
+        value = value.strip()
+        try:
+            params[name.strip()] = int(value)
+        except ValueError:
+            params[name.strip()] = value
+    return params

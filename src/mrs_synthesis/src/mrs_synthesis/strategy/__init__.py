@@ -1,0 +1,34 @@
+"""Strategies of realizable games: symbolic (BDDs), explicit (the automaton file), DOT.
+
+    solution = solve(game)
+    automaton = explicit_strategy(solution)       # dict in the automaton file format
+    write_automaton(automaton, "out/R1.automaton.json")   # mrs_synthesis.automaton
+
+`symbolic.SymbolicStrategy` builds the move relations with the "stay put" preference
+(documented there and in the README, "Synthesis"); `explicit` enumerates the reachable
+part; `dot` draws small automata.
+"""
+
+import time
+
+from .explicit import automaton_dict, explicit_graph
+from .symbolic import SymbolicStrategy
+
+__all__ = ["SymbolicStrategy", "explicit_graph", "explicit_strategy", "automaton_dict"]
+
+
+def explicit_strategy(solution, prefer=True, stats=None):
+    """The explicit automaton (a dict in the file format) of a realizable `solution`.
+
+    `prefer`: the "stay put" preference (on by default). `stats`, a dict, receives
+    ``strategy_s`` (symbolic construction and enumeration [s]), ``states``, ``transitions``.
+    """
+    t0 = time.perf_counter()
+    strategy = SymbolicStrategy(solution, prefer=prefer)
+    graph = explicit_graph(strategy)
+    t1 = time.perf_counter()
+    automaton = automaton_dict(graph, solution.game, strategy)
+    if stats is not None:
+        stats.update({"strategy_s": t1 - t0, "automaton_s": time.perf_counter() - t1,
+                      "states": len(graph), "transitions": graph.transitions()})
+    return automaton

@@ -1,0 +1,185 @@
+"""A winning strategy as BDDs: per goal, a deterministic move relation; initial states;
+the goal counter; the reachable states.
+
+From the iterates of the last outer pass (`solver.gr1.GoalIterates`), as in Bloem et al.,
+JCSS 2012 (Sect. 5, the strategy of the nu Z. mu Y. nu X fixpoint) and slugs'
+``extensionExtractExplicitStrategy``:
+
+- rho_1 (reach the goal) / rho_2 (get closer) / rho_3 (stay while the environment misses a
+  justice assumption): for goal j, the entries ``(ring r, assumption i)`` in order, each
+  allowing ``rho_s & ((J_s^j & Z') | Y_r' | (~J_e^i & X_ri'))``; a state and next input
+  use the first entry that has an answer. Every move lowers (ring, assumption) or keeps it
+  while the environment violates assumption i, or reaches the goal.
+- The "stay put" preference (`determinize`): among the moves that first entry allows, the
+  system keeps its region if it can, then keeps each output (actions, then auxiliary
+  variables, in declaration order) as it is if it can, then keeps each remaining region
+  bit. Each step keeps only the moves that agree with the current value when some move
+  does, so the result answers every (state, next input) with exactly one output: a robot
+  does not wander or toggle actions for no reason.
+- Goal counter: after a move the goal index advances past every goal the move satisfies
+  (J_s^j, then J_s^j+1, ... as long as they hold), as slugs does; `advance[j]` lists
+  ``(m, relation)`` for the moves that advance by m.
+- Initial states: default semantics, one per admissible initial input (outputs chosen by
+  the same kind of preference, each output FALSE if possible); robotics semantics, every
+  state satisfying both initial conditions.
+"""
+
+from ..errors import MrsError
+
+
+class SymbolicStrategy:
+    """The strategy of a realizable `Solution`, as BDDs over its `SymbolicGame`.
+
+    `moves[j]`: deterministic relation over (x, y, x', y') for goal j, restricted to
+    winning states and environment-legal inputs. `advance[j]`: list of (m, relation) that
+    partition `moves[j]` by how far the goal index moves. `initial`: BDD over (x, y).
+    `reachable[j]`: the states reachable with goal j (after `compute_reachable`).
+    """
+
+    def __init__(self, solution, prefer=True):
+        if not solution.realizable or solution.goals is None:
+            raise MrsError(f"{solution.game.name}: no strategy, the specification is unrealizable")
+        if not solution.restricted:
+            raise MrsError("strategy extraction needs the iterates restricted to Z (solve(restrict=True))")
+        self.solution = solution
+        self.sg = solution.symbolic
+        self.prefer = prefer
+        sg = self.sg
+        n = len(sg.sys_justice)
+        self.moves = [self._goal_moves(j) for j in range(n)]
+        self.advance = [self._advance(j) for j in range(n)]
+        self.initial = self._initial()
+        self.reachable = None
+
+    # --- per-goal moves -----------------------------------------------------------------
+
+    def _goal_moves(self, j):
+        """rho_1..rho_3 of goal j: the first entry answering each (state, next input)."""
+        sg, ops = self.sg, self.sg.backend
+        z = self.solution.winning
+        rho_s = sg.sys_safety
+        reach = rho_s & sg.sys_justice[j] & sg.prime(z)
+        covered = sg.bdd.false
+        moves = sg.bdd.false
+        rings = self.solution.goals[j].rings
+        for y, xs in rings[:-1]:
+            closer = reach | (rho_s & sg.prime(y))
+            for i, x in enumerate(xs):
+                je = sg.env_justice[i]
+                entry = closer if je == sg.bdd.true else closer | (rho_s & ~je & sg.prime(x))
+                cases = ops.exist(sg.yp, entry) & ~covered
+                if cases == sg.bdd.false:
+                    continue
+                moves = moves | (cases & entry)
+                covered = covered | cases
+        moves = moves & z & sg.env_safety
+        return determinize(self.sg, moves, self._preferences()) if self.prefer else moves
+
+    def _preferences(self):
+        """The "stay put" preference: a list of BDDs over (y, y'), strongest first."""
+        sg = self.sg
+        bdd = sg.bdd
+        game = sg.game
+        region = game.region_var()
+        region_bits = list(region.bits) if region else []
+        prefs = []
+        if region_bits:
+            prefs.append(_conj_same(bdd, region_bits))
+        for name in [v for v in sg.y if v not in region_bits] + region_bits:
+            prefs.append(_same(bdd, name))
+        return prefs
+
+    def _advance(self, j):
+        """[(m, moves that advance the goal index by m)] for goal j."""
+        sg = self.sg
+        n = len(sg.sys_justice)
+        moves = self.moves[j]
+        parts = []
+        stay = moves & ~sg.sys_justice[j]
+        if stay != sg.bdd.false:
+            parts.append((0, stay))
+        rest = moves & sg.sys_justice[j]
+        m = 1
+        while rest != sg.bdd.false and m < n:
+            js = sg.sys_justice[(j + m) % n]
+            part = rest & ~js
+            if part != sg.bdd.false:
+                parts.append((m, part))
+            rest = rest & js
+            m += 1
+        if rest != sg.bdd.false:
+            parts.append((m % n if n else 0, rest))
+        return parts
+
+    def _initial(self):
+        sg = self.sg
+        sol = self.solution
+        both = sg.env_init & sg.sys_init
+        if sol.init == "robotics":
+            return both
+        chosen = both & sol.winning
+        if not self.prefer:
+            return chosen
+        for name in sg.y:
+            low = chosen & ~sg.bdd.var(name)
+            can = sg.backend.exist(sg.y, low)
+            chosen = (chosen & ~can) | low
+        return chosen
+
+    # --- reachability -------------------------------------------------------------------
+
+    def compute_reachable(self):
+        """`reachable[j]`: the states reachable from `initial` with goal j (BFS on BDDs)."""
+        sg, ops = self.sg, self.sg.backend
+        n = len(self.moves)
+        current = sg.x + sg.y
+        reach = [sg.bdd.false] * n
+        frontier = [sg.bdd.false] * n
+        reach[0] = frontier[0] = self.initial
+        while any(f != sg.bdd.false for f in frontier):
+            new = [sg.bdd.false] * n
+            for j in range(n):
+                if frontier[j] == sg.bdd.false:
+                    continue
+                for m, rel in self.advance[j]:
+                    image = sg.unprime(ops.and_exists(frontier[j], rel, current))
+                    t = (j + m) % n
+                    new[t] = new[t] | image
+            for t in range(n):
+                frontier[t] = new[t] & ~reach[t]
+                reach[t] = reach[t] | frontier[t]
+        self.reachable = reach
+        return reach
+
+    def state_count(self):
+        """The number of reachable (state, goal) pairs."""
+        if self.reachable is None:
+            self.compute_reachable()
+        nvars = len(self.sg.x) + len(self.sg.y)
+        return int(sum(self.sg.bdd.count(r, nvars) for r in self.reachable if r != self.sg.bdd.false))
+
+
+def _same(bdd, name):
+    return bdd.apply("<=>", bdd.var(name), bdd.var(name + "'"))
+
+
+def _conj_same(bdd, names):
+    u = bdd.true
+    for name in names:
+        u = u & _same(bdd, name)
+    return u
+
+
+def determinize(sg, moves, preferences):
+    """`moves` narrowed by each preference in turn, where the preference can be met.
+
+    For each preference p: where some move satisfies p (for that state and next input),
+    keep only those. With one preference per output bit (``y' <-> y``, in `preferences`
+    order), the result has exactly one output for each (state, next input) it answers.
+    """
+    ops = sg.backend
+    for p in preferences:
+        good = moves & p
+        can = ops.exist(sg.yp, good)
+        moves = good | (moves & ~can)
+    return moves
