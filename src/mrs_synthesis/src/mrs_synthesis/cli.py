@@ -2,7 +2,8 @@
 
     synthesize FILE [-o DIR] [--realizability] [--init default|robotics]
                [--backend cudd|autoref] [--json] [--symbolic] [--dot] [-P name=value ...]
-               [--map MAP] [--export-tlsf DIR] [--export-slugsin DIR] [--jobs N]
+               [--prefer stay|low] [--map MAP] [--export-tlsf DIR] [--export-slugsin DIR]
+               [--jobs N]
 
 For each robot (game) of FILE (.mrs, .tlsf, .slugsin, .structuredslugs) the first lines
 printed are ``R1: REALIZABLE`` or ``R1: UNREALIZABLE``, in the file's order. Exit status 0
@@ -42,6 +43,9 @@ def build_parser():
     p.add_argument("--json", action="store_true", help="print statistics as JSON after the verdicts")
     p.add_argument("--symbolic", action="store_true", help="write the strategy as a BDD (.strategy.json)")
     p.add_argument("--dot", action="store_true", help="also draw small automata (.dot, .png)")
+    p.add_argument("--prefer", choices=("stay", "low"), default="stay",
+                   help="among winning moves keep region and outputs (stay, default) or set outputs "
+                   "false where possible (low, as slugs)")
     p.add_argument("-P", dest="params", action="append", metavar="NAME=VALUE", help="TLSF parameter")
     p.add_argument("--map", dest="map_path", help="map for a .mrs file (overrides its `map`)")
     p.add_argument("--export-tlsf", metavar="DIR", help="write each robot's game as TLSF")
@@ -51,6 +55,9 @@ def build_parser():
 
 
 def main(argv=None):
+    argv = list(sys.argv[1:] if argv is None else argv)
+    if argv[:1] == ["synthesize"]:          # `python -m mrs_synthesis synthesize FILE`
+        argv = argv[1:]
     args = build_parser().parse_args(argv)
     try:
         t0 = time.perf_counter()
@@ -128,7 +135,7 @@ def _strategy_outputs(solution, args, result):
     name = solution.game.name
     out = args.output
     t0 = time.perf_counter()
-    strategy = SymbolicStrategy(solution)
+    strategy = SymbolicStrategy(solution, prefer=args.prefer)
     strategy.compute_reachable()
     result["times"]["strategy_symbolic_s"] = time.perf_counter() - t0
     if args.symbolic:

@@ -12,15 +12,16 @@ part; `dot` draws small automata.
 import time
 
 from .explicit import automaton_dict, explicit_graph
-from .symbolic import SymbolicStrategy
+from .symbolic import PREFERENCES, SymbolicStrategy
 
-__all__ = ["SymbolicStrategy", "explicit_graph", "explicit_strategy", "automaton_dict"]
+__all__ = ["PREFERENCES", "SymbolicStrategy", "explicit_graph", "explicit_strategy", "automaton_dict"]
 
 
-def explicit_strategy(solution, prefer=True, stats=None):
+def explicit_strategy(solution, prefer="stay", stats=None):
     """The explicit automaton (a dict in the file format) of a realizable `solution`.
 
-    `prefer`: the "stay put" preference (on by default). `stats`, a dict, receives
+    `prefer`: ``"stay"`` (keep region and outputs, the default) or ``"low"`` (outputs FALSE
+    where possible, as slugs); see `symbolic`. `stats`, a dict, receives
     ``strategy_s`` (symbolic construction and enumeration [s]), ``states``, ``transitions``.
     """
     t0 = time.perf_counter()

@@ -10,12 +10,14 @@ JCSS 2012 (Sect. 5, the strategy of the nu Z. mu Y. nu X fixpoint) and slugs'
   allowing ``rho_s & ((J_s^j & Z') | Y_r' | (~J_e^i & X_ri'))``; a state and next input
   use the first entry that has an answer. Every move lowers (ring, assumption) or keeps it
   while the environment violates assumption i, or reaches the goal.
-- The "stay put" preference (`determinize`): among the moves that first entry allows, the
-  system keeps its region if it can, then keeps each output (actions, then auxiliary
-  variables, in declaration order) as it is if it can, then keeps each remaining region
-  bit. Each step keeps only the moves that agree with the current value when some move
-  does, so the result answers every (state, next input) with exactly one output: a robot
-  does not wander or toggle actions for no reason.
+- The "stay put" preference (`determinize`, ``prefer="stay"``): among the moves that first
+  entry allows, the system keeps its region if it can, then keeps each output (actions,
+  then auxiliary variables, in declaration order) as it is if it can, then keeps each
+  remaining region bit. Each step keeps only the moves that agree with the current value
+  when some move does, so the result answers every (state, next input) with exactly one
+  output: a robot does not wander or toggle actions for no reason. ``prefer="low"`` sets
+  each output FALSE where it can instead, which is slugs' choice (genbuf_6 then has
+  slugs' 18,751 states).
 - Goal counter: after a move the goal index advances past every goal the move satisfies
   (J_s^j, then J_s^j+1, ... as long as they hold), as slugs does; `advance[j]` lists
   ``(m, relation)`` for the moves that advance by m.
@@ -25,6 +27,10 @@ JCSS 2012 (Sect. 5, the strategy of the nu Z. mu Y. nu X fixpoint) and slugs'
 """
 
 from ..errors import MrsError
+
+# "stay": keep region and outputs (the default, for robots); "low": each output FALSE where
+# possible (slugs' choice, so automata match slugs'); None: no choice made (relations).
+PREFERENCES = ("stay", "low", None)
 
 
 class SymbolicStrategy:
@@ -36,9 +42,12 @@ class SymbolicStrategy:
     `reachable[j]`: the states reachable with goal j (after `compute_reachable`).
     """
 
-    def __init__(self, solution, prefer=True):
+    def __init__(self, solution, prefer="stay"):
         if not solution.realizable or solution.goals is None:
             raise MrsError(f"{solution.game.name}: no strategy, the specification is unrealizable")
+        if prefer not in PREFERENCES:
+            raise MrsError(f"unknown strategy preference `{prefer}`; the preferences are "
+                           + ", ".join(str(p) for p in PREFERENCES))
         if not solution.restricted:
             raise MrsError("strategy extraction needs the iterates restricted to Z (solve(restrict=True))")
         self.solution = solution
@@ -76,9 +85,11 @@ class SymbolicStrategy:
         return determinize(self.sg, moves, self._preferences()) if self.prefer else moves
 
     def _preferences(self):
-        """The "stay put" preference: a list of BDDs over (y, y'), strongest first."""
+        """The preference as a list of BDDs over (y, y'), strongest first."""
         sg = self.sg
         bdd = sg.bdd
+        if self.prefer == "low":
+            return [~bdd.var(v + "'") for v in sg.y]
         game = sg.game
         region = game.region_var()
         region_bits = list(region.bits) if region else []
