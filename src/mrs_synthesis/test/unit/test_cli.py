@@ -1,0 +1,107 @@
+"""The synthesize command line through subprocess: first lines, exit codes, files, errors."""
+
+import json
+import os
+import subprocess
+import sys
+
+import pytest
+from solver_helpers import DATA, bench_dir
+
+from mrs_synthesis.automaton import read_automaton
+
+ENV = dict(os.environ)
+
+
+def run(*args, cwd=None):
+    proc = subprocess.run([sys.executable, "-m", "mrs_synthesis", "synthesize", *map(str, args)],
+                          capture_output=True, text=True, timeout=120, cwd=cwd, env=ENV)
+    return proc.returncode, proc.stdout, proc.stderr
+
+
+def test_realizable_first_line_and_exit_0():
+    rc, out, err = run(DATA / "toggle.slugsin")
+    assert (rc, out.splitlines()[0], err) == (0, "toggle: REALIZABLE", ""), (rc, out, err)
+
+
+def test_unrealizable_exit_1():
+    rc, out, err = run(DATA / "sys_deadlock.slugsin", "--realizability")
+    assert (rc, out, err) == (1, "sys_deadlock: UNREALIZABLE\n", ""), (rc, out, err)
+
+
+def test_spec_error_exit_2_positioned_without_traceback():
+    rc, out, err = run(DATA / "errors.slugsin")
+    assert rc == 2 and out == "", (rc, out)
+    lines = err.splitlines()
+    assert lines[0] == f"{DATA / 'errors.slugsin'}:8:1: error: an assumption cannot constrain the next " \
+                       "value of outputs a (section [ENV_TRANS])", lines
+    assert lines[1].strip() == "& x a'" and lines[2].strip() == "^~~~~~", lines
+    assert "Traceback" not in err
+
+
+@pytest.mark.parametrize("args, message", [
+    (["/nonexistent/x.slugsin"], "/nonexistent/x.slugsin: error: no such file"),
+    ([DATA / "verdicts.csv"], "unknown kind of specification `.csv`"),
+    ([DATA / "toggle.slugsin", "-P", "n=3"], "error: -P parameters apply to TLSF specifications"),
+    ([DATA / "toggle.slugsin", "--map", "m.yaml"], "error: --map applies to .mrs specifications"),
+])
+def test_usage_errors_exit_2(args, message):
+    rc, out, err = run(*args)
+    assert rc == 2 and message in err and "Traceback" not in err, (rc, out, err)
+
+
+def test_robotics_semantics_flag():
+    if bench_dir() is None:
+        pytest.skip("../shared/bench is not present")
+    path = bench_dir() / "gr1" / "semantics" / "sysinit_false.slugsin"
+    assert run(path)[:2] == (1, "sysinit_false: UNREALIZABLE\n")
+    assert run(path, "--init", "robotics")[:2] == (0, "sysinit_false: REALIZABLE\n")
+
+
+def test_output_dir_json_and_files(tmp_path):
+    rc, out, err = run(DATA / "follow.slugsin", "-o", tmp_path / "out", "--json")
+    assert rc == 0, err
+    first, rest = out.split("\n", 1)
+    assert first == "follow: REALIZABLE"
+    stats = json.loads(rest)
+    robot = stats["robots"][0]
+    assert robot["robot"] == "follow" and robot["realizable"] is True, robot
+    assert set(robot["times"]) >= {"encode_s", "solve_s", "strategy_symbolic_s", "strategy_explicit_s"}
+    automaton = read_automaton(tmp_path / "out" / "follow.automaton.json")
+    assert len(automaton["states"]) == robot["states"] == 2, robot
+    assert robot["files"] == [str(tmp_path / "out" / "follow.automaton.json")]
+
+
+def test_realizability_only_writes_nothing(tmp_path):
+    rc, out, _ = run(DATA / "follow.slugsin", "-o", tmp_path, "--realizability")
+    assert (rc, out, os.listdir(tmp_path)) == (0, "follow: REALIZABLE\n", [])
+
+
+def test_symbolic_dot_and_autoref(tmp_path):
+    rc, out, err = run(DATA / "toggle.slugsin", "-o", tmp_path, "--symbolic", "--dot", "--backend", "autoref")
+    assert (rc, out) == (0, "toggle: REALIZABLE\n"), err
+    assert sorted(os.listdir(tmp_path)) == ["toggle.dot", "toggle.png", "toggle.strategy.json"]
+    data = json.loads((tmp_path / "toggle.strategy.json").read_text())
+    assert data["format"] == "mrs-symbolic-strategy/1" and data["goals"] == 2, data
+
+
+def test_rosrun_script_form():
+    script = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "synthesize")
+    proc = subprocess.run([sys.executable, script, str(DATA / "toggle.slugsin"), "--realizability"],
+                          capture_output=True, text=True, timeout=60, env=ENV)
+    assert (proc.returncode, proc.stdout) == (0, "toggle: REALIZABLE\n"), proc.stderr
+
+
+def test_several_games_in_parallel_processes(tmp_path):
+    """run_all forks one process per robot; results come back in order."""
+    from argparse import Namespace
+
+    from mrs_synthesis.cli import run_all
+    from mrs_synthesis.slugsin import load_slugsin
+    games = [load_slugsin(DATA / n) for n in ("toggle.slugsin", "sys_deadlock.slugsin", "follow.slugsin")]
+    args = Namespace(init="default", backend=None, realizability=False, output=str(tmp_path),
+                     symbolic=False, dot=False, prefer="stay", jobs=2)
+    results = run_all(games, args)
+    assert [(r["robot"], r["realizable"]) for r in results] == [
+        ("toggle", True), ("sys_deadlock", False), ("follow", True)], results
+    assert sorted(os.listdir(tmp_path)) == ["follow.automaton.json", "toggle.automaton.json"]
