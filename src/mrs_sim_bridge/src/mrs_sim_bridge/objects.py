@@ -1,0 +1,122 @@
+"""The scenario's objects at run time: appearing, following paths, being carried, going.
+
+An object is `hidden` until its `appear_at` time, then `present` at its position, and
+`gone` after its `disappear_at` time or when an action removes it. A present object is
+either lying somewhere (following its path, if it has one, at its speed; with `loop` it
+goes round the path for ever) or held by a robot, and then it moves with that robot and
+stops following its path. Every change is an `Event` (the `/sim/events` messages):
+`appeared`, `moved` (into another region, or at the end of its path), `disappeared`, and
+the kinds named by the action effects (`rules.py`).
+"""
+
+import math
+from dataclasses import dataclass
+
+HIDDEN, PRESENT, GONE = "hidden", "present", "gone"
+
+
+@dataclass
+class Event:
+    time: float          # [s] simulated time
+    kind: str
+    object: str
+    object_type: str
+    robot: str           # the robot whose action caused it ("" for the scenario's own)
+    region: str          # where it happened ("" when in no region)
+    x: float
+    y: float
+    detail: str = ""
+
+
+class SimObject:
+    """The run-time state of one scenario object."""
+
+    def __init__(self, spec):
+        self.spec = spec
+        self.id = spec.id
+        self.type = spec.type
+        self.tag = spec.tag
+        self.state = HIDDEN
+        self.x, self.y = spec.position
+        self.holder = ""
+        self.region = ""
+        self._waypoints = [spec.position, *spec.path]
+        self._next = 1                   # index of the waypoint it walks to
+        self.path_done = len(spec.path) == 0
+
+    @property
+    def present(self):
+        return self.state == PRESENT
+
+    def advance(self, dt):
+        """Walk along the path for dt [s]; True when the end of the path was reached now."""
+        if self.path_done or self.holder:
+            return False
+        step = self.spec.speed * dt
+        while step > 0:
+            tx, ty = self._waypoints[self._next]
+            d = math.hypot(tx - self.x, ty - self.y)
+            if d > step:
+                self.x += (tx - self.x) * step / d
+                self.y += (ty - self.y) * step / d
+                return False
+            self.x, self.y = tx, ty
+            step -= d
+            self._next += 1
+            if self._next == len(self._waypoints):
+                if not self.spec.loop:
+                    self.path_done = True
+                    return True
+                self._next = 0
+        return False
+
+
+class ObjectSet:
+    """All objects of a scenario; `update` moves time on and returns the events."""
+
+    def __init__(self, specs, region_of):
+        """`region_of(x, y)` gives the name of the region at a point, or ""."""
+        self.objects = [SimObject(s) for s in specs]
+        self.by_id = {o.id: o for o in self.objects}
+        self.region_of = region_of
+
+    def event(self, t, kind, obj, robot="", detail=""):
+        return Event(t, kind, obj.id, obj.type, robot, obj.region, obj.x, obj.y, detail)
+
+    def update(self, t, dt, robot_xy):
+        """Advance to time t [s] (dt since the last update); `robot_xy` maps robot names to
+        their (x, y). Returns the list of events, in object order."""
+        events = []
+        for obj in self.objects:
+            if obj.state == HIDDEN and t >= obj.spec.appear_at:
+                obj.state = PRESENT
+                obj.region = self.region_of(obj.x, obj.y)
+                where = f" in {obj.spec.region}" if obj.spec.region else ""
+                events.append(self.event(t, "appeared", obj, detail=f"appeared{where}"))
+                continue
+            if obj.state != PRESENT:
+                continue
+            if obj.spec.disappear_at is not None and t >= obj.spec.disappear_at:
+                obj.state = GONE
+                held = f" while held by {obj.holder}" if obj.holder else ""
+                events.append(self.event(t, "disappeared", obj, obj.holder,
+                                         f"scenario time {obj.spec.disappear_at:g} s{held}"))
+                obj.holder = ""
+                continue
+            before = (obj.x, obj.y)
+            if obj.holder:
+                obj.x, obj.y = robot_xy[obj.holder]
+                ended = False
+            else:
+                ended = obj.advance(dt)
+            if before == (obj.x, obj.y):
+                continue
+            region = self.region_of(obj.x, obj.y)
+            if region != obj.region or ended:
+                obj.region = region
+                detail = "end of its path" if ended else f"now in {region or 'no region'}"
+                events.append(self.event(t, "moved", obj, obj.holder, detail))
+        return events
+
+    def present(self):
+        return [o for o in self.objects if o.state == PRESENT]

@@ -1,0 +1,229 @@
+"""Node `sim_bridge`: the simulated world behind the topics of real robot bases.
+
+    rosrun mrs_sim_bridge sim_bridge _scenario:=specs/home.scenario.yaml [_real_time_factor:=1]
+
+Per robot R of the scenario (namespace /R; frames R/odom, R/base_link, R/base_scan):
+  subscribes  /R/cmd_vel       geometry_msgs/Twist (linear.x, angular.z; stale after 0.5 s)
+              /R/props         mrs_msgs/Propositions (R's actions -> scenario effects)
+  publishes   /R/odom          nav_msgs/Odometry, noisy and drifting, at ~odom_rate
+              /R/scan          sensor_msgs/LaserScan at ~scan_rate (miss: +inf)
+              /R/ground_truth  nav_msgs/Odometry in `map`, at ~ground_truth_rate
+              /R/sensors       mrs_msgs/Propositions, on change and at ~sensor_rate
+Shared:       /clock (rosgraph_msgs/Clock, every 1 / ~clock_rate s of simulated time),
+              /tf (R/odom -> R/base_link, every robot in one message, with odometry),
+              /tf_static (R/base_link -> R/base_scan, latched), /map (latched),
+              /sim/events (mrs_msgs/SimEvent, every change of an object).
+It does not publish map -> R/odom (the localizer does).
+
+Params: ~scenario (required), ~map (override), ~real_time_factor (0 = as fast as the
+CPU allows), ~duration [s] (0 = forever), ~seed, ~gui, ~wait_for (topics that need a
+subscriber before time starts), ~queue_size (0 = synchronous publishing), the rates
+~physics_rate ~clock_rate ~odom_rate ~ground_truth_rate ~scan_rate ~sensor_rate
+~scenario_rate [Hz], the laser ~scan_beams ~scan_range_min ~scan_range_max ~scan_noise
+~scan_height ~scan_angle_min ~scan_fov, and the odometry errors ~odom_scale_error
+~odom_rot_scale_error ~odom_yaw_drift ~odom_sigma_trans ~odom_sigma_rot
+~odom_sigma_rot_per_m (see README, "Simulator bridge").
+
+Simulated time is the bridge's own: it stamps every message with it and never reads
+rospy's clock. Exit status 2 on a bad scenario or parameter (the error on stderr, one line).
+"""
+
+import collections
+import logging
+import sys
+import time
+import warnings
+
+import rospy
+from geometry_msgs.msg import Twist
+from nav_msgs.msg import OccupancyGrid, Odometry
+from rosgraph_msgs.msg import Clock
+from sensor_msgs.msg import LaserScan
+from tf2_msgs.msg import TFMessage
+
+from mrs_msgs.msg import Propositions, SimEvent
+from mrs_synthesis.errors import MrsError
+
+from . import ros_messages as rm
+from .params import read_params
+from .scenario import load_scenario
+from .simulation import Pacer, Simulation
+
+LOG = logging.getLogger("mrs_sim_bridge")
+REPORT_PERIOD = 10.0     # [s] of wall time between progress lines in the log
+
+
+class RosLogHandler(logging.Handler):
+    """Routes the core's `logging` records to rosout."""
+
+    def emit(self, record):
+        text = self.format(record)
+        if record.levelno >= logging.ERROR:
+            rospy.logerr(text)
+        elif record.levelno >= logging.WARNING:
+            rospy.logwarn(text)
+        else:
+            rospy.loginfo(text)
+
+
+class Bridge:
+    """Publishers, subscribers and the main loop around one `Simulation`."""
+
+    def __init__(self, config, scenario):
+        self.config = config
+        self.sim = Simulation(scenario, config.sim)
+        self.inbox = collections.deque()      # (kind, robot, payload) from callbacks
+        self.names = scenario.robot_names()
+        queue = config.queue_size or None
+        with warnings.catch_warnings():       # rospy warns about queue_size=None
+            warnings.simplefilter("ignore", SyntaxWarning)
+            self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=queue)
+            self.pub_tf = rospy.Publisher("/tf", TFMessage, queue_size=queue)
+            self.pub = {n: self._robot_publishers(n, queue) for n in self.names}
+        self.pub_tf_static = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
+        self.pub_map = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
+        self.pub_events = rospy.Publisher("/sim/events", SimEvent, queue_size=100)
+        self.msgs = [rm.RobotMessages(n, config.sim.laser, config.sim.scan_rate)
+                     for n in self.names]
+        self.tf_msg = TFMessage([m.tf for m in self.msgs])
+        self.clock_msg = Clock()
+        for n in self.names:
+            rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, n, queue_size=10)
+            rospy.Subscriber(f"/{n}/props", Propositions, self._on_props, n, queue_size=10)
+
+    def _robot_publishers(self, name, queue):
+        return {
+            "odom": rospy.Publisher(f"/{name}/odom", Odometry, queue_size=queue),
+            "truth": rospy.Publisher(f"/{name}/ground_truth", Odometry, queue_size=queue),
+            "scan": rospy.Publisher(f"/{name}/scan", LaserScan, queue_size=queue),
+            "sensors": rospy.Publisher(f"/{name}/sensors", Propositions, queue_size=10,
+                                       latch=True),
+        }
+
+    # -- callbacks: convert and queue; the main loop applies them ------------------------
+
+    def _on_cmd_vel(self, msg, name):
+        self.inbox.append(("cmd", name, (msg.linear.x, msg.angular.z)))
+
+    def _on_props(self, msg, name):
+        if len(msg.names) != len(msg.values):
+            LOG.warning("/%s/props: %d names but %d values; ignored", name, len(msg.names),
+                        len(msg.values))
+            return
+        self.inbox.append(("props", name, dict(zip(msg.names, msg.values))))
+
+    def _drain(self):
+        sim = self.sim
+        while self.inbox:
+            kind, name, payload = self.inbox.popleft()
+            if kind == "cmd":
+                sim.command(name, *payload)
+            else:
+                sim.set_actions(name, payload)
+
+    # -- publishing ----------------------------------------------------------------------
+
+    def publish_latched(self):
+        occupancy = self.sim.scenario.occupancy
+        self.pub_map.publish(rm.occupancy_grid(occupancy))
+        self.pub_tf_static.publish(rm.static_transforms(self.names, self.config.sim.laser.height))
+
+    def publish(self, step):
+        t = rm.stamp(step.time_ns)
+        sim = self.sim
+        if step.clock:
+            self.clock_msg.clock = t
+            self.pub_clock.publish(self.clock_msg)
+        if step.odom:
+            for r, m in zip(sim.robots, self.msgs):
+                self.pub[r.name]["odom"].publish(m.fill_odom(t, r.odometry, sim.dt))
+            self.pub_tf.publish(self.tf_msg)
+        if step.ground_truth:
+            for r, m in zip(sim.robots, self.msgs):
+                self.pub[r.name]["truth"].publish(m.fill_truth(t, r))
+        for index, ranges in step.scans:
+            self.pub[self.names[index]]["scan"].publish(self.msgs[index].fill_scan(t, ranges))
+        for index, values in step.sensors:
+            r = sim.robots[index]
+            region = sim.regions.region_at(r.x, r.y)
+            self.pub[r.name]["sensors"].publish(rm.propositions(t, r.name, values, region))
+        for event in step.events:
+            LOG.info("event %s %s (%s) %s", event.kind, event.object, event.object_type,
+                     event.detail)
+            self.pub_events.publish(rm.sim_event(event))
+
+    # -- main loop -----------------------------------------------------------------------
+
+    def wait_for_subscribers(self):
+        """Hold time at 0 (publishing /clock at 0) until each ~wait_for topic has a
+        subscriber."""
+        if not self.config.wait_for:
+            return
+        LOG.info("waiting for subscribers on %s", ", ".join(self.config.wait_for))
+        while not rospy.is_shutdown():
+            missing = [t for t in self.config.wait_for if self._subscribers(t) == 0]
+            if not missing:
+                return
+            self.pub_clock.publish(rm.clock(0))
+            time.sleep(0.1)
+
+    def _subscribers(self, topic):
+        topic = rospy.resolve_name(topic)
+        for pubs in self.pub.values():
+            for p in pubs.values():
+                if p.resolved_name == topic:
+                    return p.get_num_connections()
+        for p in (self.pub_clock, self.pub_tf, self.pub_events, self.pub_map, self.pub_tf_static):
+            if p.resolved_name == topic:
+                return p.get_num_connections()
+        raise MrsError(f"sim_bridge: ~wait_for: {topic} is not a topic the bridge publishes")
+
+    def run(self):
+        """Step and publish until shutdown or ~duration; returns the real-time factor."""
+        sim, config = self.sim, self.config
+        pacer = Pacer(config.real_time_factor)
+        start_wall = last_report = time.monotonic()
+        start_sim = sim.time
+        while not rospy.is_shutdown():
+            if self.inbox:
+                self._drain()
+            step = sim.step()
+            self.publish(step)
+            if config.duration and sim.time >= config.duration:
+                break
+            pacer.wait(sim.time)
+            if sim.steps % 500 == 0 and time.monotonic() - last_report > REPORT_PERIOD:
+                last_report = time.monotonic()
+                LOG.info("sim time %.1f s, real-time factor %.1f", sim.time,
+                         (sim.time - start_sim) / (last_report - start_wall))
+        wall = time.monotonic() - start_wall
+        return (sim.time - start_sim) / wall if wall > 0 else 0.0
+
+
+def main(argv=None):
+    rospy.init_node("sim_bridge", argv=argv)
+    handler = RosLogHandler()
+    logging.getLogger("mrs_sim_bridge").addHandler(handler)
+    logging.getLogger("mrs_sim_bridge").setLevel(logging.INFO)
+    try:
+        config, unknown = read_params(rospy.get_param("~", {}))
+        for name in unknown:
+            rospy.logwarn("sim_bridge: unknown parameter ~%s (ignored)", name)
+        scenario = load_scenario(config.scenario, config.map or None)
+        bridge = Bridge(config, scenario)
+    except MrsError as exc:
+        print(exc, file=sys.stderr, flush=True)
+        raise SystemExit(2) from None
+    try:
+        bridge.publish_latched()
+        bridge.wait_for_subscribers()
+        LOG.info("%d robots on %s (%d wall boxes), real-time factor cap %s",
+                 len(bridge.names), scenario.map_path, len(bridge.sim.world.rectangles),
+                 config.real_time_factor or "none")
+        factor = bridge.run()
+        LOG.info("stopped at sim time %.2f s; real-time factor %.1f", bridge.sim.time, factor)
+    except MrsError as exc:
+        print(exc, file=sys.stderr, flush=True)
+        raise SystemExit(2) from None
+    finally:
+        bridge.sim.close()

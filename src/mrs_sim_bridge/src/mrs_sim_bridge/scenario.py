@@ -1,0 +1,480 @@
+"""Scenario files (`specs/NAME.scenario.yaml`): the robots, objects, sensors and action
+effects of a simulated mission. The format is documented in the README ("Scenarios").
+
+`load_scenario(path, map_path=None)` reads and validates a file, loads the map (and the
+regions file) it names, and returns a `Scenario`. Every problem is one `YamlFileError`
+line naming the file, the line and column, and the key: `s.yaml:12:16: error:
+objects[1].appear_at: must be a number >= 0, got 'soon'`.
+"""
+
+import math
+import os
+import re
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from mrs_synthesis.errors import FileError
+from mrs_synthesis.maps.occupancy import load_map
+from mrs_synthesis.maps.regions import load_regions
+
+from . import yaml_marks
+from .drive import DriveLimits
+
+NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+OPS = {"pick": "picked", "drop": "dropped", "remove": "removed", "place": "placed",
+       "tag": "tagged"}
+FIRES = ("while", "rising")
+PLACE_CLEARANCE = 0.25     # [m] from walls, for points drawn in a region
+HELD = {True: True, False: False, "self": "self", "other": "other"}
+
+TOP_KEYS = ("description", "map", "regions", "seed", "robots", "objects", "sensors", "effects")
+ROBOT_KEYS = ("pose", "radius", "height", "max_linear", "max_angular", "max_linear_accel",
+              "max_angular_accel")
+OBJECT_KEYS = ("id", "type", "appear_at", "position", "region", "path", "speed", "loop",
+               "disappear_at", "tag")
+SELECT_KEYS = ("type", "id", "tag", "within", "region", "held")
+SENSOR_KEYS = ("robot", "name", "object", "robot_in")
+EFFECT_KEYS = ("robot", "action", "do", "object", "robot_in", "to", "set_tag", "event",
+               "fires", "all")
+
+
+@dataclass(frozen=True)
+class RobotSpec:
+    name: str
+    pose: tuple                 # (x, y, yaw) [m, m, rad], map frame
+    radius: float = 0.2         # [m]
+    height: float = 0.3         # [m]
+    limits: DriveLimits = DriveLimits()
+
+
+@dataclass(frozen=True)
+class Selector:
+    """Which objects: all present objects that meet every condition given (None = any)."""
+    types: tuple = None
+    ids: tuple = None
+    tag: str = None
+    within: float = None        # [m] from the robot
+    region: str = None          # the object lies in this region
+    held: object = None         # True, False, "self" (by this robot), "other"
+
+
+@dataclass(frozen=True)
+class ObjectSpec:
+    id: str
+    type: str
+    position: tuple             # (x, y) where it appears (drawn from `region` when given)
+    appear_at: float = 0.0      # [s]
+    region: str = None
+    path: tuple = ()            # ((x, y), ...) followed after appearing
+    speed: float = 0.5          # [m/s] along the path
+    loop: bool = False
+    disappear_at: float = None  # [s]
+    tag: str = ""
+
+
+@dataclass(frozen=True)
+class SensorSpec:
+    robot: str
+    name: str
+    select: Selector = None     # true while some object matches (None: no object condition)
+    robot_in: str = None        # and while the robot is in this region
+    key: str = ""               # where it is written, e.g. "sensors[0]"
+
+
+@dataclass(frozen=True)
+class EffectSpec:
+    robot: str
+    action: str
+    do: str
+    select: Selector = Selector()
+    robot_in: str = None
+    to: tuple = None            # (x, y) for `place`
+    set_tag: str = None
+    event: str = ""
+    fires: str = "while"
+    all: bool = False
+    key: str = ""
+
+
+@dataclass(frozen=True)
+class Scenario:
+    path: str
+    map_path: str
+    regions_path: str
+    seed: int
+    robots: tuple
+    objects: tuple
+    sensors: tuple
+    effects: tuple
+    description: str = ""
+    occupancy: object = field(default=None, compare=False, repr=False)
+    regions: object = field(default=None, compare=False, repr=False)
+
+    def robot_names(self):
+        return [r.name for r in self.robots]
+
+    def sensors_of(self, robot):
+        return [s for s in self.sensors if s.robot == robot]
+
+
+def load_scenario(path, map_path=None):
+    """Read, validate and resolve the scenario at `path`; `map_path` overrides its map."""
+    doc, marks = yaml_marks.load(path)
+    return _Reader(str(path), doc, marks, map_path).scenario()
+
+
+def _is_number(value):
+    return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
+
+
+class _Reader:
+    """Validation of one document; `fail` raises at a key path."""
+
+    def __init__(self, path, doc, marks, map_override):
+        self.path = path
+        self.doc = doc
+        self.marks = marks
+        self.map_override = map_override
+        self.base = os.path.dirname(path)
+        self.region_map = None
+        self.occupancy = None
+
+    def fail(self, keypath, problem):
+        raise self.marks.error(keypath, problem)
+
+    # -- generic checks ----------------------------------------------------------------
+
+    def mapping(self, value, keypath, keys, required=()):
+        if not isinstance(value, dict):
+            self.fail(keypath, f"must be a mapping with the keys {', '.join(keys)}")
+        for key in value:
+            if key not in keys:
+                self.fail(tuple(keypath) + (key,), f"unknown key; valid keys: {', '.join(keys)}")
+        for key in required:
+            if key not in value:
+                self.fail(keypath, f"missing key '{key}'")
+        return value
+
+    def number(self, value, keypath, minimum=None, positive=False):
+        if not _is_number(value):
+            self.fail(keypath, f"must be a number, got {value!r}")
+        if positive and value <= 0:
+            self.fail(keypath, f"must be positive, got {value!r}")
+        if minimum is not None and value < minimum:
+            self.fail(keypath, f"must be >= {minimum}, got {value!r}")
+        return float(value)
+
+    def name(self, value, keypath, what="a name"):
+        if not isinstance(value, str) or not NAME_RE.match(value):
+            self.fail(keypath, f"must be {what} (a letter, then letters, digits or _), "
+                      f"got {value!r}")
+        return value
+
+    def point(self, value, keypath, n=2):
+        shape = "[x, y]" if n == 2 else "[x, y, yaw]"
+        if not (isinstance(value, list) and len(value) == n and all(map(_is_number, value))):
+            self.fail(keypath, f"must be {shape} (numbers, metres{', radians' * (n == 3)}), "
+                      f"got {value!r}")
+        return tuple(float(v) for v in value)
+
+    def in_map(self, xy, keypath):
+        row, col = self.occupancy.world_to_cell(*xy)
+        if not self.occupancy.contains(row, col):
+            w, h = self.occupancy.size
+            ox, oy, _ = self.occupancy.origin
+            self.fail(keypath, f"({xy[0]:g}, {xy[1]:g}) is outside the map "
+                      f"(x {ox:g}..{ox + w:g}, y {oy:g}..{oy + h:g})")
+
+    def region_name(self, value, keypath):
+        if self.region_map is None:
+            self.fail(keypath, "names a region, but the scenario has no 'regions' file")
+        if value not in self.region_map:
+            self.fail(keypath, f"unknown region {value!r}; regions: "
+                      f"{', '.join(self.region_map.names)}")
+        return value
+
+    # -- the document ------------------------------------------------------------------
+
+    def scenario(self):
+        doc = self.mapping(self.doc, (), TOP_KEYS, required=("robots",))
+        description = doc.get("description", "")
+        if not isinstance(description, str):
+            self.fail(("description",), "must be text")
+        seed = doc.get("seed", 0)
+        if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
+            self.fail(("seed",), f"must be an integer >= 0, got {seed!r}")
+        regions_path, map_path = self.load_world(doc)
+        robots = self.robots(doc["robots"])
+        names = [r.name for r in robots]
+        objects = self.objects(doc.get("objects", []), seed)
+        types = sorted({o.type for o in objects})
+        sensors = self.sensors(doc.get("sensors", []), names, types)
+        effects = self.effects(doc.get("effects", []), names, types, seed)
+        return Scenario(self.path, map_path, regions_path, seed, tuple(robots), tuple(objects),
+                        tuple(sensors), tuple(effects), description, self.occupancy,
+                        self.region_map)
+
+    def resolve(self, name):
+        return name if os.path.isabs(name) else os.path.join(self.base, name)
+
+    def load_world(self, doc):
+        regions_path = None
+        if "regions" in doc:
+            if not isinstance(doc["regions"], str) or not doc["regions"]:
+                self.fail(("regions",), "must name a regions file (*.regions.yaml)")
+            regions_path = self.resolve(doc["regions"])
+            self.region_map = load_regions(regions_path)
+        if self.map_override:
+            map_path = str(self.map_override)
+        elif "map" in doc:
+            if not isinstance(doc["map"], str) or not doc["map"]:
+                self.fail(("map",), "must name a map_server YAML file")
+            map_path = self.resolve(doc["map"])
+        elif self.region_map is not None:
+            map_path = self.region_map.map_path
+        else:
+            self.fail((), "missing key 'map' (or 'regions', whose file names the map)")
+        self.occupancy = load_map(map_path)
+        return regions_path, map_path
+
+    def robots(self, value):
+        if not isinstance(value, dict) or not value:
+            self.fail(("robots",), "must map robot names to {pose: [x, y, yaw], ...}")
+        robots = []
+        for name, item in value.items():
+            kp = ("robots", name)
+            self.name(name, kp, "a robot name")
+            item = self.mapping(item, kp, ROBOT_KEYS, required=("pose",))
+            pose = self.point(item["pose"], kp + ("pose",), 3)
+            radius = self.number(item.get("radius", 0.2), kp + ("radius",), positive=True)
+            height = self.number(item.get("height", 0.3), kp + ("height",), positive=True)
+            lim = {k: self.number(item[k], kp + (k,), positive=True)
+                   for k in ROBOT_KEYS[3:] if k in item}
+            spec = RobotSpec(name, pose, radius, height, DriveLimits(**lim))
+            self.place_robot(spec, robots, kp + ("pose",))
+            robots.append(spec)
+        return robots
+
+    def place_robot(self, spec, others, keypath):
+        x, y, _ = spec.pose
+        self.in_map((x, y), keypath)
+        clearance = wall_clearance(self.occupancy, x, y, spec.radius)
+        if clearance is not None:
+            self.fail(keypath, f"robot {spec.name} of radius {spec.radius:g} m overlaps a wall "
+                      f"at ({x:g}, {y:g}) (wall {clearance:.3f} m from its centre)")
+        for other in others:
+            d = math.hypot(x - other.pose[0], y - other.pose[1])
+            if d < spec.radius + other.radius:
+                self.fail(keypath, f"robot {spec.name} overlaps robot {other.name} "
+                          f"({d:.3f} m apart, radii {spec.radius:g} and {other.radius:g})")
+
+    def objects(self, value, seed):
+        if not isinstance(value, list):
+            self.fail(("objects",), "must be a list of objects")
+        out, seen = [], set()
+        for i, item in enumerate(value):
+            kp = ("objects", i)
+            item = self.mapping(item, kp, OBJECT_KEYS, required=("id", "type"))
+            oid = item["id"]
+            if not isinstance(oid, str) or not oid:
+                self.fail(kp + ("id",), f"must be a non-empty string, got {oid!r}")
+            if oid in seen:
+                self.fail(kp + ("id",), f"object id {oid!r} is used twice")
+            seen.add(oid)
+            otype = self.name(item["type"], kp + ("type",), "an object type")
+            out.append(self.one_object(item, kp, oid, otype, seed, i))
+        return out
+
+    def one_object(self, item, kp, oid, otype, seed, index):
+        appear = self.number(item.get("appear_at", 0.0), kp + ("appear_at",), minimum=0)
+        if ("position" in item) == ("region" in item):
+            self.fail(kp, "give exactly one of 'position' and 'region' (where it appears)")
+        region = None
+        if "position" in item:
+            position = self.point(item["position"], kp + ("position",))
+            self.in_map(position, kp + ("position",))
+        else:
+            region = self.region_name(item["region"], kp + ("region",))
+            position = self.free_point(region, kp + ("region",), seed, index)
+        path = item.get("path", [])
+        if not isinstance(path, list):
+            self.fail(kp + ("path",), "must be a list of [x, y] points")
+        path = tuple(self.point(p, kp + ("path", j)) for j, p in enumerate(path))
+        for j, p in enumerate(path):
+            self.in_map(p, kp + ("path", j))
+        speed = self.number(item.get("speed", 0.5), kp + ("speed",), positive=True)
+        loop = item.get("loop", False)
+        if not isinstance(loop, bool):
+            self.fail(kp + ("loop",), f"must be true or false, got {loop!r}")
+        gone = item.get("disappear_at")
+        if gone is not None:
+            gone = self.number(gone, kp + ("disappear_at",))
+            if gone <= appear:
+                self.fail(kp + ("disappear_at",), f"must be later than appear_at ({appear:g}), "
+                          f"got {gone:g}")
+        tag = item.get("tag", "")
+        if not isinstance(tag, str):
+            self.fail(kp + ("tag",), f"must be a string, got {tag!r}")
+        return ObjectSpec(oid, otype, position, appear, region, path, speed, loop, gone, tag)
+
+    def free_point(self, region, keypath, seed, index):
+        """A point of `region` at least PLACE_CLEARANCE from any wall, drawn reproducibly
+        from (seed, index)."""
+        poly = self.region_map[region]
+        xmin, ymin, xmax, ymax = poly.bounds
+        rng = np.random.default_rng([seed, index, 7])
+        for _ in range(2000):
+            x, y = rng.uniform(xmin, xmax), rng.uniform(ymin, ymax)
+            if (poly.contains(x, y) and self.occupancy.is_free_point(x, y)
+                    and wall_clearance(self.occupancy, x, y, PLACE_CLEARANCE) is None):
+                return (float(x), float(y))
+        self.fail(keypath, f"region {region!r} has no free point {PLACE_CLEARANCE:g} m from "
+                  "the walls to place it at")
+
+    def selector(self, value, keypath, types):
+        sel = self.mapping(value, keypath, SELECT_KEYS)
+        out = {}
+        for key in ("type", "id"):
+            if key in sel:
+                v = sel[key]
+                vals = v if isinstance(v, list) else [v]
+                if not vals or not all(isinstance(x, str) and x for x in vals):
+                    self.fail(keypath + (key,), f"must be a string or a list of strings, got {v!r}")
+                if key == "type":
+                    for x in vals:
+                        if x not in types:
+                            self.fail(keypath + (key,), f"no object has type {x!r}; types: "
+                                      f"{', '.join(types) or '(no objects)'}")
+                out["types" if key == "type" else "ids"] = tuple(vals)
+        if "tag" in sel:
+            if not isinstance(sel["tag"], str):
+                self.fail(keypath + ("tag",), f"must be a string, got {sel['tag']!r}")
+            out["tag"] = sel["tag"]
+        if "within" in sel:
+            out["within"] = self.number(sel["within"], keypath + ("within",), positive=True)
+        if "region" in sel:
+            out["region"] = self.region_name(sel["region"], keypath + ("region",))
+        if "held" in sel:
+            held = sel["held"]
+            if isinstance(held, bool) or held in ("self", "other"):
+                out["held"] = HELD[held]
+            else:
+                self.fail(keypath + ("held",), f"must be true, false, self or other, got {held!r}")
+        return Selector(**out)
+
+    def robot_ref(self, item, keypath, names):
+        name = item["robot"]
+        if name not in names:
+            self.fail(keypath + ("robot",), f"unknown robot {name!r}; robots: {', '.join(names)}")
+        return name
+
+    def sensors(self, value, names, types):
+        if not isinstance(value, list):
+            self.fail(("sensors",), "must be a list of sensors")
+        out, seen = [], set()
+        for i, item in enumerate(value):
+            kp = ("sensors", i)
+            item = self.mapping(item, kp, SENSOR_KEYS, required=("robot", "name"))
+            robot = self.robot_ref(item, kp, names)
+            name = self.name(item["name"], kp + ("name",), "a proposition name")
+            if (robot, name) in seen:
+                self.fail(kp + ("name",), f"robot {robot} has sensor {name!r} twice")
+            seen.add((robot, name))
+            if "object" not in item and "robot_in" not in item:
+                self.fail(kp, "give 'object' (what it senses), 'robot_in' (a region), or both")
+            select = self.selector(item["object"], kp + ("object",), types) if "object" in item else None
+            robot_in = self.region_name(item["robot_in"], kp + ("robot_in",)) if "robot_in" in item else None
+            out.append(SensorSpec(robot, name, select, robot_in, yaml_marks.key_text(kp)))
+        return out
+
+    def effects(self, value, names, types, seed):
+        if not isinstance(value, list):
+            self.fail(("effects",), "must be a list of effects")
+        out = []
+        for i, item in enumerate(value):
+            kp = ("effects", i)
+            item = self.mapping(item, kp, EFFECT_KEYS, required=("robot", "action", "do"))
+            robot = self.robot_ref(item, kp, names)
+            action = self.name(item["action"], kp + ("action",), "a proposition name")
+            do = item["do"]
+            if do not in OPS:
+                self.fail(kp + ("do",), f"unknown operation {do!r}; valid: {', '.join(OPS)}")
+            select = self.selector(item.get("object", {}), kp + ("object",), types)
+            robot_in = self.region_name(item["robot_in"], kp + ("robot_in",)) if "robot_in" in item else None
+            to = self.target(item, kp, do, seed, i)
+            set_tag = item.get("set_tag")
+            if set_tag is not None and not isinstance(set_tag, str):
+                self.fail(kp + ("set_tag",), f"must be a string, got {set_tag!r}")
+            if do == "tag" and set_tag is None:
+                self.fail(kp, "operation 'tag' needs 'set_tag'")
+            event = self.name(item.get("event", OPS[do]), kp + ("event",), "an event kind")
+            fires = item.get("fires", "while")
+            if fires not in FIRES:
+                self.fail(kp + ("fires",), f"must be one of {', '.join(FIRES)}, got {fires!r}")
+            every = item.get("all", False)
+            if not isinstance(every, bool):
+                self.fail(kp + ("all",), f"must be true or false, got {every!r}")
+            out.append(EffectSpec(robot, action, do, select, robot_in, to, set_tag, event, fires,
+                                  every, yaml_marks.key_text(kp)))
+        return out
+
+    def target(self, item, kp, do, seed, index):
+        if do != "place":
+            if "to" in item:
+                self.fail(kp + ("to",), f"only operation 'place' takes 'to', not {do!r}")
+            return None
+        if "to" not in item:
+            self.fail(kp, "operation 'place' needs 'to' (a region name or [x, y])")
+        to = item["to"]
+        if isinstance(to, str):
+            self.region_name(to, kp + ("to",))
+            return self.free_point(to, kp + ("to",), seed, 1000 + index)
+        point = self.point(to, kp + ("to",))
+        self.in_map(point, kp + ("to",))
+        return point
+
+
+def wall_clearance(occupancy, x, y, radius):
+    """The distance [m] from (x, y) to the nearest occupied cell when it is below `radius`,
+    else None (the disc of `radius` around the point touches no wall)."""
+    res = occupancy.resolution
+    row, col = occupancy.world_to_cell(x, y)
+    k = int(math.ceil(radius / res)) + 1
+    r0, r1 = max(row - k, 0), min(row + k + 1, occupancy.height)
+    c0, c1 = max(col - k, 0), min(col + k + 1, occupancy.width)
+    if r0 >= r1 or c0 >= c1:
+        return None
+    rows, cols = np.nonzero(occupancy.occupied[r0:r1, c0:c1])
+    if len(rows) == 0:
+        return None
+    ox, oy, yaw = occupancy.origin
+    dx, dy = x - ox, y - oy
+    c, s = math.cos(-yaw), math.sin(-yaw)
+    lx, ly = c * dx - s * dy, s * dx + c * dy          # the point in grid coordinates [m]
+    lo_x, lo_y = (cols + c0) * res, (rows + r0) * res
+    ex = np.maximum(np.maximum(lo_x - lx, lx - (lo_x + res)), 0.0)
+    ey = np.maximum(np.maximum(lo_y - ly, ly - (lo_y + res)), 0.0)
+    d = float(np.min(np.hypot(ex, ey)))
+    return d if d < radius else None
+
+
+def check_main(argv=None):
+    """`check_scenario FILE...`: validate scenario files; prints `FILE: ok` or the error,
+    exits 0 when all are valid, 2 otherwise."""
+    import sys
+    argv = sys.argv[1:] if argv is None else argv
+    if not argv:
+        print("usage: check_scenario FILE.scenario.yaml...", file=sys.stderr)
+        return 2
+    status = 0
+    for path in argv:
+        try:
+            s = load_scenario(path)
+        except FileError as exc:
+            print(exc, file=sys.stderr)
+            status = 2
+        else:
+            print(f"{path}: ok ({len(s.robots)} robots, {len(s.objects)} objects, "
+                  f"{len(s.sensors)} sensors, {len(s.effects)} effects)")
+    return status

@@ -1,0 +1,273 @@
+"""The whole simulated world, ROS-free: physics, drives, odometry, lasers, scenario.
+
+`Simulation(scenario, config)` builds the PyBullet world from the scenario's map and puts
+its robots at their start poses. Each `step()` advances simulated time by one physics step
+of 1 / physics_rate seconds and returns a `Step` saying what fell due at the new time: the
+clock, odometry and ground truth (all robots at once), the scans that were taken (robots'
+scans are spread over the scan period), the sensor valuations to publish (on change and at
+sensor_rate) and the events. The scenario (objects, effects, sensors) is evaluated at
+scenario_rate. Time is counted in integer nanoseconds so that rates never drift.
+
+`command(robot, v, w)` and `set_actions(robot, values)` feed it what the robots' software
+sends (cmd_vel, props). The ROS node (`ros_bridge.py`) is a thin layer over this class,
+and so are the tests and the benchmark.
+"""
+
+import math
+import time
+from dataclasses import dataclass, field
+
+from .drive import DiffDrive, world_velocity
+from .geometry import RegionIndex
+from .laser import Laser, LaserConfig
+from .objects import ObjectSet
+from .odometry import Odometry, OdometryNoise, make_rng
+from .rules import Rules
+from .world import World
+
+NS = 1_000_000_000
+
+
+@dataclass(frozen=True)
+class SimConfig:
+    physics_rate: float = 100.0        # [Hz]
+    clock_rate: float = 100.0          # [Hz] of simulated time
+    odom_rate: float = 50.0            # [Hz] odometry and its tf
+    ground_truth_rate: float = 50.0    # [Hz]
+    scan_rate: float = 10.0            # [Hz]
+    sensor_rate: float = 2.0           # [Hz] steady re-publishing of sensor valuations
+    scenario_rate: float = 20.0        # [Hz] objects, effects and sensors are evaluated
+    laser: LaserConfig = LaserConfig()
+    odom_noise: OdometryNoise = OdometryNoise()
+    seed: int = 0
+    gui: bool = False
+
+    RATES = ("clock_rate", "odom_rate", "ground_truth_rate", "scan_rate", "sensor_rate",
+             "scenario_rate")
+
+    def check(self):
+        """Raise ValueError naming the first bad setting."""
+        if not (math.isfinite(self.physics_rate) and 1 <= self.physics_rate <= 10000):
+            raise ValueError(f"physics_rate must be in 1..10000 Hz, got {self.physics_rate}")
+        for name in self.RATES:
+            rate = getattr(self, name)
+            if not (math.isfinite(rate) and 0 < rate <= self.physics_rate):
+                raise ValueError(f"{name} must be in (0, physics_rate={self.physics_rate:g}] Hz, "
+                                 f"got {rate}")
+        self.laser.check()
+        self.odom_noise.check()
+        return self
+
+
+class Schedule:
+    """Falls due every `period_ns` nanoseconds, first at `first_ns` (the first step at or
+    after it)."""
+
+    def __init__(self, rate, first_ns=0):
+        self.period_ns = int(round(NS / rate))
+        self.next_ns = int(first_ns)
+
+    def due(self, now_ns):
+        if now_ns < self.next_ns:
+            return False
+        self.next_ns += self.period_ns
+        if self.next_ns <= now_ns:          # a rate above the step rate: once per step
+            self.next_ns = now_ns + self.period_ns
+        return True
+
+
+@dataclass
+class RobotState:
+    """One robot: its scenario entry, drive, odometry and latest true state (map frame)."""
+    spec: object
+    index: int
+    drive: DiffDrive
+    odometry: Odometry
+    scans: Schedule
+    x: float = 0.0
+    y: float = 0.0
+    yaw: float = 0.0
+    vx: float = 0.0
+    vy: float = 0.0
+    wz: float = 0.0
+
+    @property
+    def name(self):
+        return self.spec.name
+
+    def body_twist(self):
+        """(forward, lateral, turn) true velocity in the robot's frame [m/s, m/s, rad/s]."""
+        c, s = math.cos(self.yaw), math.sin(self.yaw)
+        return c * self.vx + s * self.vy, -s * self.vx + c * self.vy, self.wz
+
+
+@dataclass
+class Step:
+    """What fell due at simulated time `time_ns` (the end of the step)."""
+    time_ns: int = 0
+    clock: bool = False
+    odom: bool = False
+    ground_truth: bool = False
+    scans: list = field(default_factory=list)     # [(robot index, float32 ranges)]
+    sensors: list = field(default_factory=list)   # [(robot index, {name: bool})]
+    events: list = field(default_factory=list)    # [objects.Event]
+
+    @property
+    def time(self):
+        return self.time_ns / NS
+
+
+class Simulation:
+    """The world of one scenario; see the module docstring."""
+
+    def __init__(self, scenario, config=SimConfig()):
+        self.scenario = scenario
+        self.config = config.check()
+        self.dt_ns = int(round(NS / config.physics_rate))
+        self.dt = self.dt_ns / NS
+        self.time_ns = 0
+        self.steps = 0
+        self.world = World(scenario.occupancy, self.dt, gui=config.gui)
+        self.regions = RegionIndex(scenario.regions)
+        self.laser = Laser(config.laser, make_rng(config.seed, 10_000))
+        n = len(scenario.robots)
+        scan_period = NS / config.scan_rate
+        self.robots = []
+        for i, spec in enumerate(scenario.robots):
+            x, y, yaw = spec.pose
+            self.world.add_robot(x, y, yaw, spec.radius, spec.height, _color(i))
+            offset = int(round(i * scan_period / n / self.dt_ns)) * self.dt_ns
+            first = int(round(scan_period)) + offset
+            robot = RobotState(spec, i, DiffDrive(spec.limits),
+                               Odometry(spec.pose, config.odom_noise, make_rng(config.seed, i)),
+                               Schedule(config.scan_rate, first))
+            robot.x, robot.y, robot.yaw = x, y, yaw
+            self.robots.append(robot)
+        self.by_name = {r.name: r for r in self.robots}
+        self.robot_xy = {r.name: (r.x, r.y) for r in self.robots}
+        self.objects = ObjectSet(scenario.objects, self.regions.region_at)
+        self.rules = Rules(scenario, self.objects, self.regions, self.robot_xy)
+        self.markers = {o.id: self.world.add_marker(0.12, _object_color(o.type))
+                        for o in self.objects.objects}
+        self.sensor_values = {r.name: None for r in self.robots}
+        c = config
+        self.schedules = {name: Schedule(getattr(c, name), NS / getattr(c, name))
+                          for name in SimConfig.RATES if name != "scan_rate"}
+        self._pending = Step()
+        self._tick(self._pending, force_sensors=True)
+
+    @property
+    def time(self):
+        """Simulated time [s]."""
+        return self.time_ns / NS
+
+    def robot(self, name):
+        return self.by_name[name]
+
+    # -- inputs ------------------------------------------------------------------------
+
+    def command(self, name, v, w):
+        """A velocity command (forward [m/s], turn [rad/s]) for robot `name`, now."""
+        self.by_name[name].drive.command(float(v), float(w), self.time)
+
+    def set_actions(self, name, values):
+        """The action values {proposition: bool} that robot `name` publishes."""
+        self.rules.set_actions(name, values)
+
+    def teleport(self, name, x, y, yaw):
+        """Put robot `name` at (x, y, yaw) at rest; its odometry does not see the jump
+        (like a robot carried by hand, the kidnapped-robot case of localization)."""
+        r = self.by_name[name]
+        self.world.teleport(r.index, x, y, yaw)
+        r.x, r.y, r.yaw, r.vx, r.vy, r.wz = x, y, yaw, 0.0, 0.0, 0.0
+        r.drive.stop()
+        r.odometry.reset(x, y, yaw)
+        self.robot_xy[name] = (x, y)
+
+    # -- stepping ----------------------------------------------------------------------
+
+    def step(self):
+        """Advance one physics step; returns the `Step` of what fell due."""
+        out, self._pending = self._pending, Step()
+        t, dt = self.time, self.dt
+        world = self.world
+        for r in self.robots:
+            v, w = r.drive.update(t, dt)
+            # heading at mid-step: the step's straight motion is the chord of the arc
+            world.set_velocity(r.index, *world_velocity(v, w, r.yaw + 0.5 * w * dt))
+        world.step()
+        self.time_ns += self.dt_ns
+        self.steps += 1
+        now = self.time_ns
+        for r in self.robots:
+            r.x, r.y, r.yaw, r.vx, r.vy, r.wz = world.state(r.index)
+            r.odometry.update(r.x, r.y, r.yaw, dt)
+            self.robot_xy[r.name] = (r.x, r.y)
+        out.time_ns = now
+        s = self.schedules
+        out.clock = s["clock_rate"].due(now)
+        out.odom = s["odom_rate"].due(now)
+        out.ground_truth = s["ground_truth_rate"].due(now)
+        for r in self.robots:
+            if r.scans.due(now):
+                out.scans.append((r.index, self.scan(r)))
+        if s["scenario_rate"].due(now):
+            self._tick(out, force_sensors=s["sensor_rate"].due(now))
+        elif s["sensor_rate"].due(now):
+            out.sensors.extend((r.index, self.sensor_values[r.name]) for r in self.robots)
+        return out
+
+    def scan(self, robot):
+        """The ranges of one scan of `robot` (a RobotState) from its current pose."""
+        origins, ends = self.laser.rays(robot.x, robot.y, robot.yaw)
+        return self.laser.ranges(self.world.cast_rays(origins, ends))
+
+    def _tick(self, out, force_sensors):
+        """The scenario at the current time: objects, effects, then sensors."""
+        t = self.time
+        out.events.extend(self.objects.update(t, 1.0 / self.config.scenario_rate, self.robot_xy))
+        out.events.extend(self.rules.apply(t))
+        for r in self.robots:
+            values = self.rules.sensor_values(r.name)
+            if force_sensors or values != self.sensor_values[r.name]:
+                out.sensors.append((r.index, values))
+            self.sensor_values[r.name] = values
+        if self.world.gui:
+            for obj in self.objects.objects:
+                z = 0.1 if obj.present else -10.0
+                self.world.move_marker(self.markers[obj.id], obj.x, obj.y, z + 0.3 * bool(obj.holder))
+
+    def close(self):
+        self.world.close()
+
+
+class Pacer:
+    """Holds simulated time to at most `real_time_factor` times wall time (0: no cap)."""
+
+    def __init__(self, real_time_factor, clock=time.monotonic, sleep=time.sleep):
+        self.factor = float(real_time_factor)
+        self.clock, self.sleep = clock, sleep
+        self.start_wall = None
+        self.start_sim = 0.0
+
+    def wait(self, sim_time):
+        """Sleep until wall time has caught up with `sim_time` [s] at the factor."""
+        if self.factor <= 0:
+            return
+        if self.start_wall is None:
+            self.start_wall, self.start_sim = self.clock(), sim_time
+            return
+        ahead = (sim_time - self.start_sim) / self.factor - (self.clock() - self.start_wall)
+        if ahead > 0.001:
+            self.sleep(ahead)
+
+
+def _color(i):
+    palette = [(0.2, 0.4, 0.9, 1), (0.9, 0.3, 0.2, 1), (0.2, 0.7, 0.3, 1),
+               (0.8, 0.6, 0.1, 1), (0.6, 0.3, 0.8, 1)]
+    return palette[i % len(palette)]
+
+
+def _object_color(kind):
+    return {"waste": (0.45, 0.3, 0.1, 1), "mail": (1, 1, 1, 1),
+            "thief": (0, 0, 0, 1)}.get(kind, (1, 0, 1, 1))

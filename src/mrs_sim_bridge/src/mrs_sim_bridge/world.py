@@ -1,0 +1,169 @@
+"""The physical world in PyBullet: static walls from an occupancy map, planar robots.
+
+Walls are the occupied cells of the map, merged into few rectangles (`rectangles.py`), each
+a static box `WALL_HEIGHT` tall; neighbouring boxes overlap by `SEAM_OVERLAP` so that no
+ray can slip between two of them. Unknown cells are not walls: the world is exactly the
+map's occupied cells, as the planner and the localizer see them.
+
+A robot is a multibody fixed to the world by three joints, a prismatic joint along x, one
+along y and a revolute joint about z, carrying a frictionless cylinder. Velocity motors on
+the joints (with force and torque limits) realise the commanded planar velocity; contacts
+with walls and other robots stop it, so a robot never passes through either. The world
+knows nothing of differential drive: `drive.py` turns (v, w) into world-frame velocities.
+"""
+
+import logging
+import math
+import os
+
+import numpy as np
+
+from .rectangles import cover_rectangles
+
+LOG = logging.getLogger(__name__)
+
+WALL_HEIGHT = 1.0        # [m]
+SEAM_OVERLAP = 5e-4      # [m] each box grows by this on every side
+ROBOT_MASS = 10.0        # [kg]
+MOTOR_FORCE = 400.0      # [N] per linear joint: stops 10 kg at 1 m/s in 25 ms, holds a push
+MOTOR_TORQUE = 40.0      # [N m] about z
+MAX_RAYS = 16384         # PyBullet's limit for one rayTestBatch
+
+
+def _pybullet():
+    import pybullet
+    return pybullet
+
+
+class World:
+    """A PyBullet physics client with the map's walls; robots are added with `add_robot`.
+
+    `dt` [s] is the physics step. With `gui=True` PyBullet's viewer opens when a display
+    exists (else the world runs headless and says so in the log).
+    """
+
+    def __init__(self, occupancy, dt, gui=False):
+        self.p = p = _pybullet()
+        self.dt = float(dt)
+        self.gui = bool(gui) and bool(os.environ.get("DISPLAY"))
+        if gui and not self.gui:
+            LOG.warning("gui requested but no DISPLAY is set; running headless")
+        self.client = p.connect(p.GUI if self.gui else p.DIRECT)
+        self._kw = {"physicsClientId": self.client}
+        p.setGravity(0, 0, 0, **self._kw)
+        p.setTimeStep(self.dt, **self._kw)
+        if self.gui:
+            p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, **self._kw)
+        self.robots = []          # body ids
+        self.radii = []
+        self.wall_ids = []
+        self.rectangles = cover_rectangles(occupancy.occupied) if occupancy is not None else []
+        if occupancy is not None:
+            self._build_walls(occupancy)
+
+    # -- construction ------------------------------------------------------------------
+
+    def _build_walls(self, occupancy):
+        """One static box per rectangle of occupied cells, in the map frame."""
+        p = self.p
+        res = occupancy.resolution
+        ox, oy, oyaw = occupancy.origin
+        c, s = math.cos(oyaw), math.sin(oyaw)
+        orn = p.getQuaternionFromEuler((0, 0, oyaw))
+        for row, col, n_rows, n_cols in self.rectangles:
+            half = [n_cols * res / 2 + SEAM_OVERLAP, n_rows * res / 2 + SEAM_OVERLAP,
+                    WALL_HEIGHT / 2]
+            lx, ly = (col + n_cols / 2) * res, (row + n_rows / 2) * res
+            pos = [ox + c * lx - s * ly, oy + s * lx + c * ly, WALL_HEIGHT / 2]
+            shape = p.createCollisionShape(p.GEOM_BOX, halfExtents=half, **self._kw)
+            visual = -1
+            if self.gui:
+                visual = p.createVisualShape(p.GEOM_BOX, halfExtents=half,
+                                             rgbaColor=[0.55, 0.55, 0.6, 1], **self._kw)
+            self.wall_ids.append(p.createMultiBody(0, shape, visual, pos, orn, **self._kw))
+
+    def add_robot(self, x, y, yaw, radius, height, color=(0.2, 0.4, 0.9, 1)):
+        """Add a cylindrical robot at (x, y, yaw) [m, m, rad]; returns its index."""
+        p = self.p
+        cyl = p.createCollisionShape(p.GEOM_CYLINDER, radius=radius, height=height, **self._kw)
+        visual = -1
+        if self.gui:
+            visual = p.createVisualShape(p.GEOM_CYLINDER, radius=radius, length=height,
+                                         rgbaColor=list(color), **self._kw)
+        body = p.createMultiBody(
+            baseMass=0, baseCollisionShapeIndex=-1, baseVisualShapeIndex=-1,
+            basePosition=[0, 0, 0],
+            linkMasses=[0.1, 0.1, ROBOT_MASS], linkCollisionShapeIndices=[-1, -1, cyl],
+            linkVisualShapeIndices=[-1, -1, visual],
+            linkPositions=[[0, 0, 0], [0, 0, 0], [0, 0, height / 2]],
+            linkOrientations=[[0, 0, 0, 1]] * 3,
+            linkInertialFramePositions=[[0, 0, 0]] * 3,
+            linkInertialFrameOrientations=[[0, 0, 0, 1]] * 3,
+            linkParentIndices=[0, 1, 2],
+            linkJointTypes=[p.JOINT_PRISMATIC, p.JOINT_PRISMATIC, p.JOINT_REVOLUTE],
+            linkJointAxis=[[1, 0, 0], [0, 1, 0], [0, 0, 1]], **self._kw)
+        for j in range(3):
+            p.changeDynamics(body, j, linearDamping=0, angularDamping=0, jointDamping=0,
+                             lateralFriction=0, spinningFriction=0, rollingFriction=0,
+                             restitution=0, **self._kw)
+        for j, value in enumerate((x, y, yaw)):
+            p.resetJointState(body, j, value, 0.0, **self._kw)
+        self.robots.append(body)
+        self.radii.append(float(radius))
+        return len(self.robots) - 1
+
+    # -- simulation --------------------------------------------------------------------
+
+    def set_velocity(self, index, vx, vy, wz):
+        """Command robot `index` to move at (vx, vy) [m/s] in the map frame, turning at wz
+        [rad/s]; the motors hold this until the next command."""
+        self.p.setJointMotorControlArray(
+            self.robots[index], (0, 1, 2), self.p.VELOCITY_CONTROL,
+            targetVelocities=(vx, vy, wz), forces=(MOTOR_FORCE, MOTOR_FORCE, MOTOR_TORQUE),
+            **self._kw)
+
+    def step(self):
+        """Advance the physics by one step of `dt`."""
+        self.p.stepSimulation(**self._kw)
+
+    def state(self, index):
+        """(x, y, yaw, vx, vy, wz) of robot `index`: pose in the map frame [m, m, rad] with
+        yaw in (-pi, pi], velocity in the map frame [m/s, m/s, rad/s]."""
+        (x, vx, *_), (y, vy, *_), (yaw, wz, *_) = self.p.getJointStates(
+            self.robots[index], (0, 1, 2), **self._kw)
+        return x, y, math.atan2(math.sin(yaw), math.cos(yaw)), vx, vy, wz
+
+    def teleport(self, index, x, y, yaw):
+        """Put robot `index` at (x, y, yaw), at rest."""
+        for j, value in enumerate((x, y, yaw)):
+            self.p.resetJointState(self.robots[index], j, value, 0.0, **self._kw)
+
+    def cast_rays(self, origins, ends):
+        """Fractions in [0, 1] along each ray from `origins` to `ends` (N x 3 arrays, map
+        frame) where it first hits a wall or a robot; 1.0 where it hits nothing. One
+        `rayTestBatch` call. A ray starting inside a body does not see that body, so a
+        robot's laser at its centre does not see the robot itself."""
+        n = len(origins)
+        if n > MAX_RAYS:
+            raise ValueError(f"{n} rays in one batch; PyBullet allows at most {MAX_RAYS}")
+        hits = self.p.rayTestBatch(origins, ends, numThreads=1, **self._kw)
+        return np.fromiter((h[2] for h in hits), dtype=np.float64, count=n)
+
+    # -- markers (objects, drawn in the viewer only) ------------------------------------
+
+    def add_marker(self, radius, color):
+        """A visual-only sphere for the viewer; returns an id (or None when headless)."""
+        if not self.gui:
+            return None
+        shape = self.p.createVisualShape(self.p.GEOM_SPHERE, radius=radius,
+                                         rgbaColor=list(color), **self._kw)
+        return self.p.createMultiBody(0, -1, shape, [0, 0, -10], **self._kw)
+
+    def move_marker(self, marker, x, y, z):
+        if marker is not None:
+            self.p.resetBasePositionAndOrientation(marker, [x, y, z], [0, 0, 0, 1], **self._kw)
+
+    def close(self):
+        if self.client is not None:
+            self.p.disconnect(**self._kw)
+            self.client = None

@@ -1,0 +1,98 @@
+"""YAML documents with the position of every key and value, for errors that point at them.
+
+`load(path)` returns the document (as `yaml.safe_load` would) and a `Marks` object that
+maps a key path such as `("objects", 2, "appear_at")` to the 1-based (line, column) of that
+value in the file. A key given twice in one mapping is an error (PyYAML would silently keep
+the last one).
+"""
+
+import yaml
+
+from mrs_synthesis.errors import FileError, MrsError
+
+
+class YamlFileError(FileError):
+    """A problem in a YAML file, one line: `path[:line:col]: error: [key: ]problem`."""
+
+    def __init__(self, path, problem, key=None, line=None, col=None):
+        where = f"{path}:{line}:{col}" if line else str(path)
+        text = f"{key}: {problem}" if key else problem
+        MrsError.__init__(self, f"{where}: error: {text}")
+        self.path = str(path)
+        self.problem = problem
+        self.key = key
+        self.line = line
+        self.col = col
+
+
+def key_text(keypath):
+    """`objects[2].appear_at` for ("objects", 2, "appear_at")."""
+    out = ""
+    for part in keypath:
+        if isinstance(part, int):
+            out += f"[{part}]"
+        else:
+            out += ("." if out else "") + str(part)
+    return out
+
+
+class Marks:
+    """Positions of the values of one document, by key path."""
+
+    def __init__(self, path):
+        self.path = path
+        self.values = {}
+
+    def at(self, keypath):
+        """(line, col) of the value at `keypath`, else of its nearest ancestor, else None."""
+        keypath = tuple(keypath)
+        while keypath not in self.values and keypath:
+            keypath = keypath[:-1]
+        return self.values.get(keypath)
+
+    def error(self, keypath, problem):
+        """A `YamlFileError` at the value of `keypath`."""
+        pos = self.at(keypath) or (None, None)
+        return YamlFileError(self.path, problem, key_text(keypath) or None, *pos)
+
+    def record(self, node, keypath=()):
+        self.values[keypath] = (node.start_mark.line + 1, node.start_mark.column + 1)
+        if isinstance(node, yaml.MappingNode):
+            seen = set()
+            for key_node, value_node in node.value:
+                key = key_node.value if isinstance(key_node, yaml.ScalarNode) else None
+                if key in seen:
+                    line, col = key_node.start_mark.line + 1, key_node.start_mark.column + 1
+                    raise YamlFileError(self.path, "key given twice", key_text(keypath + (key,)),
+                                        line, col)
+                seen.add(key)
+                self.record(value_node, keypath + (key,))
+        elif isinstance(node, yaml.SequenceNode):
+            for i, item in enumerate(node.value):
+                self.record(item, keypath + (i,))
+
+
+def load(path):
+    """(document, Marks) of the YAML file at `path`; a missing file or bad YAML is a
+    `YamlFileError` naming the file (and the line where the syntax breaks)."""
+    path = str(path)
+    try:
+        with open(path, encoding="utf-8") as f:
+            text = f.read()
+    except FileNotFoundError:
+        raise YamlFileError(path, "no such file") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise YamlFileError(path, getattr(exc, "strerror", None) or str(exc)) from None
+    try:
+        doc = yaml.safe_load(text)
+        node = yaml.compose(text, Loader=yaml.SafeLoader)
+    except yaml.YAMLError as exc:
+        mark = getattr(exc, "problem_mark", None)
+        problem = f"not valid YAML: {getattr(exc, 'problem', None) or exc}"
+        if mark is None:
+            raise YamlFileError(path, problem) from None
+        raise YamlFileError(path, problem, None, mark.line + 1, mark.column + 1) from None
+    marks = Marks(path)
+    if node is not None:
+        marks.record(node)
+    return doc, marks
