@@ -140,8 +140,8 @@ class _Reader:
         self.region_map = None
         self.occupancy = None
 
-    def fail(self, keypath, problem):
-        raise self.marks.error(keypath, problem)
+    def fail(self, keypath, problem, at_key=False):
+        raise self.marks.error(keypath, problem, at_key)
 
     # -- generic checks ----------------------------------------------------------------
 
@@ -150,7 +150,8 @@ class _Reader:
             self.fail(keypath, f"must be a mapping with the keys {', '.join(keys)}")
         for key in value:
             if key not in keys:
-                self.fail(tuple(keypath) + (key,), f"unknown key; valid keys: {', '.join(keys)}")
+                self.fail(tuple(keypath) + (key,), f"unknown key; valid keys: {', '.join(keys)}",
+                          at_key=True)
         for key in required:
             if key not in value:
                 self.fail(keypath, f"missing key '{key}'")
@@ -244,7 +245,9 @@ class _Reader:
         robots = []
         for name, item in value.items():
             kp = ("robots", name)
-            self.name(name, kp, "a robot name")
+            if not isinstance(name, str) or not NAME_RE.match(name):
+                self.fail(kp, "must be a robot name (a letter, then letters, digits or _), "
+                          f"got {name!r}", at_key=True)
             item = self.mapping(item, kp, ROBOT_KEYS, required=("pose",))
             pose = self.point(item["pose"], kp + ("pose",), 3)
             radius = self.number(item.get("radius", 0.2), kp + ("radius",), positive=True)

@@ -42,6 +42,7 @@ class Marks:
     def __init__(self, path):
         self.path = path
         self.values = {}
+        self.keys = {}
 
     def at(self, keypath):
         """(line, col) of the value at `keypath`, else of its nearest ancestor, else None."""
@@ -50,9 +51,9 @@ class Marks:
             keypath = keypath[:-1]
         return self.values.get(keypath)
 
-    def error(self, keypath, problem):
-        """A `YamlFileError` at the value of `keypath`."""
-        pos = self.at(keypath) or (None, None)
+    def error(self, keypath, problem, at_key=False):
+        """A `YamlFileError` at the value of `keypath` (at its key with `at_key`)."""
+        pos = (self.keys.get(tuple(keypath)) if at_key else None) or self.at(keypath) or (None, None)
         return YamlFileError(self.path, problem, key_text(keypath) or None, *pos)
 
     def record(self, node, keypath=()):
@@ -66,6 +67,8 @@ class Marks:
                     raise YamlFileError(self.path, "key given twice", key_text(keypath + (key,)),
                                         line, col)
                 seen.add(key)
+                self.keys[keypath + (key,)] = (key_node.start_mark.line + 1,
+                                               key_node.start_mark.column + 1)
                 self.record(value_node, keypath + (key,))
         elif isinstance(node, yaml.SequenceNode):
             for i, item in enumerate(node.value):
