@@ -3,9 +3,11 @@
 The scanner sits at the robot's centre, `height` above the floor, and sweeps `beams`
 beams evenly from `angle_min`, counter-clockwise (REP 103), `angle_increment` apart. Each
 ray runs from the centre to `range_max`; the first wall or robot it meets gives the range
-(a ray does not see the body it starts in). Ranges as REP 117 and the LaserScan message
-say: a miss is +inf (> range_max), a return nearer than range_min is -inf, a hit is
-true range + N(0, noise^2), kept within [range_min, range_max].
+(never the robot itself). Walls come from one PyBullet ray batch; other robots are
+vertical cylinders, met where the beam first crosses their circle (`circle_distances`).
+Ranges as REP 117 and the LaserScan message say: a miss is +inf (> range_max), a return
+nearer than range_min is -inf, a hit is true range + N(0, noise^2), kept within
+[range_min, range_max].
 """
 
 import math
@@ -68,15 +70,39 @@ class Laser:
         e[:, 2] = c.height
         return o, e
 
-    def ranges(self, fractions):
-        """float32 ranges [m] from hit fractions along the rays (1.0 = no hit)."""
+    def ranges(self, fractions, nearer=None):
+        """float32 ranges [m] from hit fractions along the rays (1.0 = no hit) and, when
+        given, the distances [m] to other bodies (`circle_distances`), whichever is nearer."""
         c = self.config
         true = np.asarray(fractions) * c.range_max
+        if nearer is not None:
+            true = np.minimum(true, nearer)
         out = true.astype(np.float32)
-        hit = fractions < 1.0
+        hit = true < c.range_max
         if c.noise > 0:
             noisy = true + c.noise * self.rng.standard_normal(len(true))
             out = np.clip(noisy, c.range_min, c.range_max).astype(np.float32)
         out[~hit] = np.inf
         out[hit & (true < c.range_min)] = -np.inf
         return out
+
+
+def circle_distances(x, y, angles, circles, limit):
+    """Distance [m] along each beam from (x, y) at world angles `angles` [rad] to the first
+    of `circles` [(cx, cy, r), ...] it enters; `limit` where it meets none within `limit`.
+    A circle that contains (x, y) is not seen (as a ray does not see the body it starts in)."""
+    out = np.full(len(angles), float(limit))
+    if not circles:
+        return out
+    dx, dy = np.cos(angles), np.sin(angles)
+    for cx, cy, r in circles:
+        ox, oy = cx - x, cy - y
+        d2 = ox * ox + oy * oy
+        if d2 <= r * r or math.sqrt(d2) - r >= limit:
+            continue
+        b = dx * ox + dy * oy                    # distance along the beam to the closest point
+        disc = b * b - (d2 - r * r)
+        ok = (b > 0) & (disc >= 0)
+        t = b[ok] - np.sqrt(disc[ok])
+        out[ok] = np.minimum(out[ok], t)
+    return out

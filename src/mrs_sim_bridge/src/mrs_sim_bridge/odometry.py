@@ -27,6 +27,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+NORMAL_BLOCK = 4096
+
 
 @dataclass(frozen=True)
 class OdometryNoise:
@@ -75,6 +77,7 @@ class Odometry:
         self.turned = 0.0
         self.var_trans = 0.0
         self.var_rot = 0.0
+        self._normals = []
 
     def measure(self, x, y, yaw):
         """(ds, dth): what the encoders see of the motion from the last true pose to this
@@ -87,10 +90,13 @@ class Odometry:
         """Advance with the true pose at the end of a step of dt [s]; updates `pose`."""
         ds, dth = self.measure(x, y, yaw)
         self.last_true = (x, y, yaw)
+        if ds == 0.0 and dth == 0.0:            # standing: the encoders see nothing
+            self.twist = (0.0, 0.0)
+            return
         n = self.noise
         var_s = n.sigma_trans ** 2 * abs(ds)
         var_th = n.sigma_rot ** 2 * abs(dth) + n.sigma_rot_per_m ** 2 * abs(ds)
-        e_s, e_th = self.rng.standard_normal(2) if (var_s or var_th) else (0.0, 0.0)
+        e_s, e_th = self._normal(), self._normal()
         ds_m = ds * (1.0 + n.scale_error) + math.sqrt(var_s) * e_s
         dth_m = dth * (1.0 + n.rot_scale_error) + n.yaw_drift * ds + math.sqrt(var_th) * e_th
         ox, oy, oyaw = self.pose
@@ -101,6 +107,12 @@ class Odometry:
         self.turned += abs(dth)
         self.var_trans += var_s
         self.var_rot += var_th
+
+    def _normal(self):
+        """A standard normal number (drawn from the generator in blocks, for speed)."""
+        if not self._normals:
+            self._normals = self.rng.standard_normal(NORMAL_BLOCK).tolist()
+        return self._normals.pop()
 
     def reset(self, x, y, yaw):
         """Restart the encoders' reference at true pose (x, y, yaw) (after a teleport)."""

@@ -19,13 +19,14 @@ from dataclasses import dataclass, field
 
 from .drive import DiffDrive, world_velocity
 from .geometry import RegionIndex
-from .laser import Laser, LaserConfig
+from .laser import Laser, LaserConfig, circle_distances
 from .objects import ObjectSet
 from .odometry import Odometry, OdometryNoise, make_rng
 from .rules import Rules
 from .world import World
 
 NS = 1_000_000_000
+BODY_CLEARANCE = 0.05    # [m] from a robot body's top to the laser plane (> Bullet's margin)
 
 
 @dataclass(frozen=True)
@@ -33,7 +34,7 @@ class SimConfig:
     physics_rate: float = 100.0        # [Hz]
     clock_rate: float = 100.0          # [Hz] of simulated time
     odom_rate: float = 50.0            # [Hz] odometry and its tf
-    ground_truth_rate: float = 50.0    # [Hz]
+    ground_truth_rate: float = 10.0    # [Hz]
     scan_rate: float = 10.0            # [Hz]
     sensor_rate: float = 2.0           # [Hz] steady re-publishing of sensor valuations
     scenario_rate: float = 20.0        # [Hz] objects, effects and sensors are evaluated
@@ -55,6 +56,9 @@ class SimConfig:
                 raise ValueError(f"{name} must be in (0, physics_rate={self.physics_rate:g}] Hz, "
                                  f"got {rate}")
         self.laser.check()
+        if self.laser.height < 2 * BODY_CLEARANCE:
+            raise ValueError(f"height of the laser must be >= {2 * BODY_CLEARANCE:g} m, "
+                             f"got {self.laser.height}")
         self.odom_noise.check()
         return self
 
@@ -135,7 +139,9 @@ class Simulation:
         self.robots = []
         for i, spec in enumerate(scenario.robots):
             x, y, yaw = spec.pose
-            self.world.add_robot(x, y, yaw, spec.radius, spec.height, _color(i))
+            # the body stays below the laser plane (see world.py)
+            body = min(spec.height, config.laser.height - BODY_CLEARANCE)
+            self.world.add_robot(x, y, yaw, spec.radius, spec.height, body, _color(i))
             offset = int(round(i * scan_period / n / self.dt_ns)) * self.dt_ns
             first = int(round(scan_period)) + offset
             robot = RobotState(spec, i, DiffDrive(spec.limits),
@@ -218,9 +224,15 @@ class Simulation:
         return out
 
     def scan(self, robot):
-        """The ranges of one scan of `robot` (a RobotState) from its current pose."""
-        origins, ends = self.laser.rays(robot.x, robot.y, robot.yaw)
-        return self.laser.ranges(self.world.cast_rays(origins, ends))
+        """The ranges of one scan of `robot` (a RobotState) from its current pose: walls by
+        one ray batch, the other robots as circles (see world.py on why)."""
+        laser = self.laser
+        origins, ends = laser.rays(robot.x, robot.y, robot.yaw)
+        walls = self.world.cast_rays(origins, ends)
+        circles = [(o.x, o.y, o.spec.radius) for o in self.robots if o is not robot]
+        others = circle_distances(robot.x, robot.y, laser.angles + robot.yaw, circles,
+                                  laser.config.range_max)
+        return laser.ranges(walls, others)
 
     def _tick(self, out, force_sensors):
         """The scenario at the current time: objects, effects, then sensors."""

@@ -39,6 +39,8 @@ class TestScenarioEvents(unittest.TestCase):
         first = dict(zip(sensors["R1"][0].names, sensors["R1"][0].values))
         self.assertEqual(first, {"Waste": False, "Carrying": False})
         self.assertTrue(wait(lambda: r1("Waste")), "R1's Waste never turned true")
+        # the event comes on another connection: it may arrive a little later
+        self.assertTrue(wait(lambda: any(e.kind == "appeared" for e in events)), "no event")
         appeared = [e for e in events if e.kind == "appeared"]
         self.assertEqual([(e.object, e.object_type, e.region) for e in appeared[:1]],
                          [("waste1", "waste", "House")])
@@ -55,6 +57,7 @@ class TestScenarioEvents(unittest.TestCase):
         props.publish(msg)
         self.assertTrue(wait(lambda: r1("Carrying") and not r1("Waste")),
                         "Pick did not clear Waste")
+        self.assertTrue(wait(lambda: any(e.kind == "picked" for e in events)), "no event")
         picked = [e for e in events if e.kind == "picked"]
         self.assertEqual([(e.object, e.robot) for e in picked], [("waste1", "R1")])
 

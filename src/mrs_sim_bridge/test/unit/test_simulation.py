@@ -35,8 +35,9 @@ def drive(sim, commands, seconds):
         sim.step()
 
 
-def test_the_map_becomes_four_wall_boxes(box):
+def test_the_map_becomes_four_wall_rectangles(box):
     assert len(box.world.rectangles) == 4, box.world.rectangles
+    assert len(box.world.wall_ids) == 4 and box.world.mesh_id is not None
 
 
 def test_a_robot_driven_at_a_wall_stops_at_its_radius(box):
@@ -143,7 +144,7 @@ def test_outputs_fall_due_at_their_rates(box):
     assert box.time_ns == 2 * NS
     # scans: R1 at 0.1, 0.2, ... 2.0 s (20), R2 from 0.13 s (19), R3 from 0.17 s (19);
     # sensors: the initial valuation and 4 steady ones (0.5 s apart) of 3 robots
-    assert counts == {"clock": 200, "odom": 100, "truth": 100, "scans": 58, "sensors": 15}, counts
+    assert counts == {"clock": 200, "odom": 100, "truth": 20, "scans": 58, "sensors": 15}, counts
 
 
 def test_scans_of_the_robots_are_spread_over_the_period(box):
@@ -182,3 +183,5 @@ def test_schedule_and_pacer():
 def test_config_is_checked():
     with pytest.raises(ValueError, match="odom_rate"):
         SimConfig(odom_rate=500.0).check()
+    with pytest.raises(ValueError, match="height of the laser"):
+        SimConfig(laser=LaserConfig(height=0.05)).check()
