@@ -12,15 +12,19 @@ after 1 s and its last one. The same scenario is also stepped in-process without
 
     bench/run sim [--duration SECONDS] [--robots 1,3,10]
 
-Rows: case `robots=N`; metrics `real_time_factor`, `core_real_time_factor`, and the
-message rates the listener received per robot (`odom_hz`, `scan_hz`, in simulated time).
-The 1-minute load average is recorded with each case: the machine is shared.
+Rows: case `robots=N`; metrics `real_time_factor` (wall clock), `cpu_real_time_factor`
+(simulated seconds per CPU second of the bridge process while it steps, which it logs on
+exit: what it reaches with a core to itself, whatever else loads the machine),
+`core_real_time_factor` (in-process, no ROS, wall clock), and the message rates the
+listener received per robot (`odom_hz`, `scan_hz`, in simulated time). The 1-minute load
+average is recorded with each case.
 """
 
 import argparse
 import json
 import math
 import os
+import re
 import socket
 import subprocess
 import sys
@@ -67,13 +71,17 @@ def run_case(n, duration, workdir):
         bridge = subprocess.Popen(
             ["rosrun", "mrs_sim_bridge", "sim_bridge", f"_scenario:={path}",
              f"_duration:={duration}", "_wait_for:=[/clock, /R1/scan]"],
-            env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
+            env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
         procs.append(bridge)
-        _, err = bridge.communicate(timeout=duration + 600)
+        log, err = bridge.communicate(timeout=duration + 600)
         if bridge.returncode != 0:
             raise RuntimeError(f"sim_bridge failed: {err.strip()}")
         listener.wait(timeout=30)
-        return json.loads(out.read_text())
+        got = json.loads(out.read_text())
+        # the bridge's last line: "... real-time factor F, C simulated s per CPU s"
+        found = re.search(r"([0-9.]+) simulated s per CPU s", log)
+        got["per_cpu"] = float(found.group(1)) if found else float("nan")
+        return got
     finally:
         for p in reversed(procs):
             if p.poll() is None:
@@ -177,6 +185,8 @@ def main():
             results.add(case, "real_time_factor", round(got["real_time_factor"], 2), "x",
                         load1=load)
             sim_s = got["sim_s"]
+            results.add(case, "cpu_real_time_factor", round(got["per_cpu"], 2), "x",
+                        load1=load)
             c = got["counts"]
             results.add(case, "odom_hz", round(c["odom"] / sim_s / n, 2), "Hz", load1=load)
             results.add(case, "scan_hz", round(c["scan"] / sim_s / n, 2), "Hz", load1=load)

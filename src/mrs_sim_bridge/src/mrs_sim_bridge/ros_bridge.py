@@ -179,10 +179,12 @@ class Bridge:
         raise MrsError(f"sim_bridge: ~wait_for: {topic} is not a topic the bridge publishes")
 
     def run(self):
-        """Step and publish until shutdown or ~duration; returns the real-time factor."""
+        """Step and publish until shutdown or ~duration; returns the real-time factor and
+        the simulated seconds per second of the process's CPU time."""
         sim, config = self.sim, self.config
         pacer = Pacer(config.real_time_factor)
         start_wall = last_report = time.monotonic()
+        start_cpu = time.process_time()
         start_sim = sim.time
         while not rospy.is_shutdown():
             if self.inbox:
@@ -197,7 +199,9 @@ class Bridge:
                 LOG.info("sim time %.1f s, real-time factor %.1f", sim.time,
                          (sim.time - start_sim) / (last_report - start_wall))
         wall = time.monotonic() - start_wall
-        return (sim.time - start_sim) / wall if wall > 0 else 0.0
+        cpu = time.process_time() - start_cpu
+        simulated = sim.time - start_sim
+        return simulated / wall if wall > 0 else 0.0, simulated / cpu if cpu > 0 else 0.0
 
 
 def main(argv=None):
@@ -220,8 +224,9 @@ def main(argv=None):
         LOG.info("%d robots on %s (%d wall boxes), real-time factor cap %s",
                  len(bridge.names), scenario.map_path, len(bridge.sim.world.rectangles),
                  config.real_time_factor or "none")
-        factor = bridge.run()
-        LOG.info("stopped at sim time %.2f s; real-time factor %.1f", bridge.sim.time, factor)
+        factor, per_cpu = bridge.run()
+        LOG.info("stopped at sim time %.2f s: real-time factor %.2f, %.2f simulated s per "
+                 "CPU s", bridge.sim.time, factor, per_cpu)
     except MrsError as exc:
         print(exc, file=sys.stderr, flush=True)
         raise SystemExit(2) from None
