@@ -75,6 +75,17 @@ class Source:
             return self._lines[number - 1]
         return ""
 
+    def text_at(self, span):
+        """The text `span` covers (lines joined with newlines); '' without an end."""
+        if span is None or span.end_line is None or span.end_col is None:
+            return ""
+        if span.line == span.end_line:
+            return self.line(span.line)[span.col - 1:span.end_col - 1]
+        parts = [self.line(span.line)[span.col - 1:]]
+        parts += [self.line(n) for n in range(span.line + 1, span.end_line)]
+        parts.append(self.line(span.end_line)[:span.end_col - 1])
+        return "\n".join(parts)
+
     def span(self, line, col, end_line=None, end_col=None):
         return SourceSpan(self.path, line, col, end_line, end_col)
 

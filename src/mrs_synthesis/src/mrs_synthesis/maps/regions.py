@@ -1,13 +1,14 @@
 """Regions drawn on a map: the regions file of ../shared/DESIGN.md.
 
     map: NAME.yaml                 # the map_server file these regions lie on (relative)
+    robot_radius: 0.2              # optional [m]: the disc the adjacency lets pass (0.2)
     regions:
       - name: Yard                 # an identifier; becomes a location proposition
         polygon: [[0.0, 0.0], [6.0, 0.0], [6.0, 4.0], [0.0, 4.0]]   # metres, map frame
 
 This module reads and validates the file and answers geometric questions (which region
 contains a point). Which regions are adjacent is computed from the polygons and the map's
-free space elsewhere (`adjacency`).
+free space elsewhere (`adjacency`); `world.load_world` fills in `RegionMap.adjacency`.
 """
 
 import os
@@ -19,6 +20,8 @@ import yaml
 from ..errors import FileError
 
 NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
+DEFAULT_ROBOT_RADIUS = 0.2   # [m]
+KEYS = ("map", "robot_radius", "regions")
 
 
 class Region:
@@ -73,12 +76,16 @@ def points_in_polygon(points, polygon):
 
 class RegionMap:
     """The regions of one map: `regions` in file order, `map_path` (absolute or relative
-    to the current directory), `path` (the regions file)."""
+    to the current directory), `path` (the regions file), `robot_radius` [m], and
+    `adjacency` (name -> set of adjacent names; None until computed from a map)."""
 
-    def __init__(self, regions, map_path, path=None):
+    def __init__(self, regions, map_path, path=None, robot_radius=DEFAULT_ROBOT_RADIUS,
+                 adjacency=None):
         self.regions = list(regions)
         self.map_path = map_path
         self.path = path
+        self.robot_radius = float(robot_radius)
+        self.adjacency = adjacency
         self.by_name = {r.name: r for r in self.regions}
 
     @property
@@ -115,9 +122,12 @@ def load_regions(path):
         raise FileError(path, f"not valid YAML{where}") from None
     if not isinstance(doc, dict) or "regions" not in doc or "map" not in doc:
         raise FileError(path, "a regions file is a mapping with the keys 'map' and 'regions'")
-    unknown = sorted(set(doc) - {"map", "regions"})
+    unknown = sorted(set(doc) - set(KEYS))
     if unknown:
-        raise FileError(path, f"unknown key '{unknown[0]}'; valid keys: map, regions")
+        raise FileError(path, f"unknown key '{unknown[0]}'; valid keys: {', '.join(KEYS)}")
+    radius = doc.get("robot_radius", DEFAULT_ROBOT_RADIUS)
+    if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not radius > 0:
+        raise FileError(path, f"'robot_radius' must be a positive number of metres, got {radius!r}")
     map_name = doc["map"]
     if not isinstance(map_name, str) or not map_name:
         raise FileError(path, "'map' must name the map_server YAML file")
@@ -150,4 +160,4 @@ def load_regions(path):
             raise FileError(path, f"region '{name}': polygon has no area")
         regions.append(region)
     map_path = map_name if os.path.isabs(map_name) else os.path.join(os.path.dirname(path), map_name)
-    return RegionMap(regions, map_path, path)
+    return RegionMap(regions, map_path, path, robot_radius=radius)

@@ -1,0 +1,166 @@
+"""Rewrites of common non-GR(1) formulas into GR(1) with fresh system variables.
+
+Each rewrite composes the game with a small deterministic monitor of the formula, the
+standard way to bring a property that a deterministic Buechi automaton recognises into a
+GR(1) game (Bloem, Jobstmann, Piterman, Pnueli, Sa'ar, "Synthesis of Reactive(1) designs",
+JCSS 78(3), 2012, Sect. 5): the monitor's state is a fresh Boolean output whose next value
+is a function of the current step, so the system cannot choose it, only track it. The
+formulas produced (p, q propositional and without X; README "Rewrites to GR(1)"):
+
+=====================  =========================================================================
+written                produced (m, d, h, a fresh; `S` = the side the formula was written on)
+=====================  =========================================================================
+``G(p -> F q)``        sys_init ``!m``; sys_safety ``X m <-> (m || p) && !q``; S_justice ``!m``
+``F p``                sys_init ``d <-> p``; sys_safety ``X d <-> d || X p``; S_justice ``d``
+``p U q``              sys_init ``d <-> q``; sys_safety ``X d <-> d || X q``; S_safety ``d || p``;
+                       S_justice ``d``
+``p W q``              as ``p U q`` without the justice
+``p R q``              as ``q W (p && q)``
+``G f``, X-depth k>1   history ``h_v^j`` (v, j steps ago): sys_safety ``X h^1 <-> v``,
+                       ``X h^j <-> h^(j-1)``; age bits ``a_i`` (t >= i): sys_init ``!a_i``,
+                       sys_safety ``X a_1``, ``X a_i <-> a_(i-1)``; S_safety
+                       ``a_(k-1) -> f'`` where f' reads ``X^j v`` as ``h_v^(k-1-j)``
+                       (``h^0 = v``) and ``X^k v`` as ``X v``
+``G F f``, depth k>1   the histories as above; S_justice ``f'``
+``f`` (no G/F), X in   the histories and k age bits; S_safety ``t = k-1 -> f'`` where
+it, depth k >= 1       ``t = 0`` is ``!a_1`` and ``t = k-1`` is ``a_(k-1) && !a_k``
+=====================  =========================================================================
+
+Monitors of assumptions are system variables too: the system must keep them exact
+(their sys parts come from the assumption and are marked so), while the environment's
+justice or safety reads them. Every user formula gets its own variables, so dropping one
+formula (as a minimal-core search does) leaves the others' monitors intact.
+"""
+
+from ..logic.formula import And, Iff, Implies, Next, Not, Or, Var, conj, disj, neg
+
+
+class Rewriter:
+    """Makes fresh variables and the conjuncts of each rewrite.
+
+    `taken` is the set of names already in use. Each method returns a list of
+    (part, formula) pairs, where a part is ``"sys_init"`` etc. and side-dependent parts are
+    written with the `side` prefix given (``"env"`` or ``"sys"``); the fresh variables are
+    appended to `self.auxiliary`.
+    """
+
+    def __init__(self, taken):
+        self.taken = set(taken)
+        self.auxiliary = []
+        self.count = 0
+
+    # --- fresh names ---
+    def _number(self):
+        self.count += 1
+        return self.count
+
+    def _fresh(self, name):
+        if name in self.taken:
+            raise AssertionError(f"rewrite variable {name} clashes with a name in use")
+        self.taken.add(name)
+        self.auxiliary.append(name)
+        return Var(name)
+
+    # --- monitors (p, q without X or temporal operators) ---
+    def response(self, p, q, side):
+        """``G(p -> F q)``: m is "a p is pending, no q since"."""
+        m = self._fresh(f"pending@{self._number()}")
+        return [("sys_init", neg(m)),
+                ("sys_safety", Iff(Next(m), conj(disj(m, p), neg(q)))),
+                (f"{side}_justice", neg(m))]
+
+    def eventually(self, p, side):
+        """``F p``: d is "p has held"."""
+        d = self._fresh(f"reached@{self._number()}")
+        return [("sys_init", Iff(d, p)),
+                ("sys_safety", Iff(Next(d), disj(d, _next(p)))),
+                (f"{side}_justice", d)]
+
+    def until(self, p, q, side, weak=False):
+        """``p U q`` (or ``p W q`` when `weak`): d is "q has held"; p until then."""
+        d = self._fresh(f"reached@{self._number()}")
+        parts = [("sys_init", Iff(d, q)),
+                 ("sys_safety", Iff(Next(d), disj(d, _next(q)))),
+                 (f"{side}_safety", disj(d, p))]
+        if not weak:
+            parts.append((f"{side}_justice", d))
+        return parts
+
+    # --- delays (X nested k levels deep) ---
+    def delayed_safety(self, body, depth, side):
+        """``G body`` with X-depth `depth` > 1."""
+        n = self._number()
+        parts, shifted = self._histories(body, depth, n)
+        ages, age_parts = self._ages(depth - 1, n)
+        return parts + age_parts + [(f"{side}_safety", Implies(ages[-1], shifted))]
+
+    def delayed_justice(self, body, depth, side):
+        """``G F body`` with X-depth `depth` > 1."""
+        n = self._number()
+        parts, shifted = self._histories(body, depth, n)
+        return parts + [(f"{side}_justice", shifted)]
+
+    def delayed_initial(self, formula, depth, side):
+        """A formula without G/F whose X-depth `depth` >= 1: it holds at step 0."""
+        n = self._number()
+        parts, shifted = self._histories(formula, depth, n)
+        ages, age_parts = self._ages(depth, n)
+        at = neg(ages[0]) if depth == 1 else conj(ages[depth - 2], neg(ages[depth - 1]))
+        return parts + age_parts + [(f"{side}_safety", Implies(at, shifted))]
+
+    def _ages(self, count, n):
+        """Age bits a_1..a_count (a_i holds from step i on) and their conjuncts."""
+        ages = [self._fresh(f"age@{n}.{i}") for i in range(1, count + 1)]
+        parts = [("sys_init", neg(a)) for a in ages]
+        parts.append(("sys_safety", Next(ages[0])))
+        parts += [("sys_safety", Iff(Next(a), prev)) for prev, a in zip(ages, ages[1:])]
+        return ages, parts
+
+    def _histories(self, formula, depth, n):
+        """`formula` shifted `depth - 1` steps later, and the conjuncts of the history
+        variables it reads (every step of each chain, so each is defined)."""
+        wanted = {}
+
+        def hist(name, j):
+            wanted[name] = max(wanted.get(name, 0), j)
+            return Var(f"{name}@{n}.prev{j}")
+
+        shifted = _shift(formula, depth, 0, hist)
+        parts = []
+        for name in sorted(wanted):
+            chain = [self._fresh(f"{name}@{n}.prev{j}") for j in range(1, wanted[name] + 1)]
+            for j, h in enumerate(chain):
+                parts.append(("sys_safety", Iff(Next(h), Var(name) if j == 0 else chain[j - 1])))
+        return parts, shifted
+
+
+def _map_children(f, fn):
+    """A node like `f` with `fn` applied to its children (Boolean connectives only)."""
+    if isinstance(f, (And, Or)):
+        return type(f)([fn(c) for c in f.args])
+    if isinstance(f, Not):
+        return Not(fn(f.arg))
+    return type(f)(fn(f.left), fn(f.right))
+
+
+def _shift(f, depth, d, hist):
+    """`f` with each variable at X-depth d read `depth - 1` steps later (see module doc)."""
+    if isinstance(f, Var):
+        j = depth - 1 - d
+        if j > 0:
+            return hist(f.name, j)
+        return f if j == 0 else Next(f)
+    if isinstance(f, Next):
+        return _shift(f.arg, depth, d + 1, hist)
+    if not f.children:
+        return f
+    return _map_children(f, lambda c: _shift(c, depth, d, hist))
+
+
+def _next(f):
+    """``X f`` with X pushed onto the variables (f has no X)."""
+    if isinstance(f, Var):
+        return Next(f)
+    if not f.children:
+        return f
+    return _map_children(f, _next)

@@ -1,0 +1,70 @@
+"""The checks every regions file gets against its map, each problem naming the region.
+
+- two regions overlap: sampled on a grid of half the map's resolution over the
+  intersection of their bounding boxes (shared edges are not overlaps);
+- a region covers no cell of the map, or none of its cells is free ("all wall");
+- no robot can reach a region: a disc of the robot's radius fits nowhere in it, or (with
+  more than one region) it is adjacent to no other region.
+"""
+
+import numpy as np
+
+from .regions import points_in_polygon
+
+
+def region_problems(occupancy, regions, raster, adjacency):
+    """The problems of `regions` (a RegionMap) on `occupancy`, as sentences."""
+    problems = overlaps(regions, occupancy.resolution / 2)
+    for i, region in enumerate(regions.regions):
+        name = region.name
+        cells = raster.labels == i
+        if not cells.any():
+            problems.append(f"region '{name}' covers no cell of the map (it lies outside "
+                            "the map or is thinner than a cell)")
+        elif not (cells & raster.free).any():
+            problems.append(f"region '{name}' is all wall: none of its {int(cells.sum())} "
+                            "cells is free")
+        elif not (cells & raster.cspace).any():
+            problems.append(f"no robot can reach region '{name}': a disc of radius "
+                            f"{raster.robot_radius:g} m fits nowhere in it")
+        elif len(regions.regions) > 1 and not adjacency[name]:
+            problems.append(f"no robot can reach region '{name}': it is adjacent to no other "
+                            f"region (robot radius {raster.robot_radius:g} m)")
+    return problems
+
+
+def overlaps(regions, step):
+    """Sentences for each pair of overlapping regions, sampled every `step` [m]."""
+    out = []
+    rs = regions.regions
+    for i, a in enumerate(rs):
+        for b in rs[i + 1:]:
+            found = _overlap(a, b, step)
+            if found is not None:
+                area, (x, y) = found
+                out.append(f"regions '{a.name}' and '{b.name}' overlap (about {area:.2g} m^2 "
+                           f"around ({x:.2f}, {y:.2f}))")
+    return out
+
+
+def _overlap(a, b, step):
+    """(area [m^2], a point) of the overlap of regions `a` and `b`, or None."""
+    ax0, ay0, ax1, ay1 = a.bounds
+    bx0, by0, bx1, by1 = b.bounds
+    x0, y0, x1, y1 = max(ax0, bx0), max(ay0, by0), min(ax1, bx1), min(ay1, by1)
+    if x1 <= x0 or y1 <= y0:
+        return None
+    # samples at odd multiples of step/2: off the grid lines polygons are usually drawn on
+    xs = np.arange(x0 + step / 2, x1, step)
+    ys = np.arange(y0 + step / 2, y1, step)
+    if not len(xs) or not len(ys):
+        return None
+    gx, gy = np.meshgrid(xs, ys)
+    pts = np.stack([gx.ravel(), gy.ravel()], axis=1)
+    both = points_in_polygon(pts, a.polygon) & points_in_polygon(pts, b.polygon)
+    if not both.any():
+        return None
+    inside = pts[both]
+    centre = inside.mean(axis=0)
+    nearest = inside[np.argmin(((inside - centre) ** 2).sum(axis=1))]
+    return float(both.sum()) * step * step, (float(nearest[0]), float(nearest[1]))

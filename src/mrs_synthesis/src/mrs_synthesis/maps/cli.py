@@ -1,0 +1,45 @@
+"""`python -m mrs_synthesis.maps`: commands on maps with regions.
+
+    python -m mrs_synthesis.maps draw maps/home.yaml -o home.png [--robot-radius 0.2]
+    python -m mrs_synthesis.maps check maps/home.yaml
+
+`draw` writes a PNG of the map, its regions and their adjacency; `check` loads and checks
+the map and its regions and prints the adjacency. Errors print one line, exit status 2.
+"""
+
+import argparse
+import sys
+
+from ..errors import MrsError
+from .world import load_world
+
+
+def main(argv=None):
+    parser = argparse.ArgumentParser(prog="python -m mrs_synthesis.maps",
+                                     description="maps with regions")
+    sub = parser.add_subparsers(dest="command", required=True)
+    draw = sub.add_parser("draw", help="draw a map with its regions and adjacency to a PNG")
+    draw.add_argument("map", help="a map_server YAML file (regions beside it) or a regions file")
+    draw.add_argument("-o", "--output", required=True, help="the PNG to write")
+    draw.add_argument("--robot-radius", type=float, help="override the regions file's [m]")
+    check = sub.add_parser("check", help="check a map's regions and print their adjacency")
+    check.add_argument("map")
+    check.add_argument("--robot-radius", type=float)
+    args = parser.parse_args(argv)
+    try:
+        occupancy, regions = load_world(args.map, robot_radius=args.robot_radius)
+        if args.command == "draw":
+            from .draw import draw_map
+            draw_map(occupancy, regions, args.output)
+            print(args.output)
+        else:
+            for region in regions.regions:
+                print(f"{region.name}: {', '.join(sorted(regions.adjacency[region.name]))}")
+    except MrsError as exc:
+        print(exc, file=sys.stderr)
+        return 2
+    except OSError as exc:
+        print(f"{getattr(exc, 'filename', None) or args.output}: error: "
+              f"{exc.strerror or exc}", file=sys.stderr)
+        return 2
+    return 0

@@ -1,0 +1,218 @@
+"""The .mrs parser: text -> a syntax tree of blocks, sections and formulas with positions.
+
+The grammar is `mrs.lark` (LALR, contextual lexer). This module is the single boundary
+where lark's exceptions become `SpecErrors` (with the friendly messages of `syntax_errors`);
+nothing lark-specific leaves it. Formulas are the shared AST of `logic.formula`, every node
+carrying its `SourceSpan`. Names are not checked here (see `resolve`).
+"""
+
+from dataclasses import dataclass, field
+from functools import cache
+
+from lark import Lark, Token, Transformer_NonRecursive, v_args
+from lark.exceptions import UnexpectedInput, VisitError
+
+from ..errors import ErrorCollector, Source, SourceSpan, SpecErrors
+from ..logic.formula import (
+    FALSE,
+    TRUE,
+    And,
+    Finally,
+    Globally,
+    Iff,
+    Implies,
+    Next,
+    Not,
+    Or,
+    Release,
+    Until,
+    Var,
+    WeakUntil,
+)
+from . import syntax_errors
+
+# Deeper formulas are rejected: the AST's printers and rewrites recurse over formulas.
+MAX_NESTING = 200
+
+
+@dataclass
+class Statement:
+    """One `;`-terminated item of a section: one formula, or several separated by `,`."""
+
+    formulas: list
+    span: SourceSpan
+
+
+@dataclass
+class Section:
+    name: str
+    name_span: SourceSpan
+    statements: list
+    span: SourceSpan
+
+
+@dataclass
+class Block:
+    """A `main NAME { ... }` block: one robot."""
+
+    name: str
+    name_span: SourceSpan
+    sections: list
+    span: SourceSpan
+
+
+@dataclass
+class MapDecl:
+    path: str
+    span: SourceSpan
+
+
+@dataclass
+class SpecFile:
+    source: Source
+    blocks: list = field(default_factory=list)
+    maps: list = field(default_factory=list)
+
+
+@cache
+def grammar():
+    """The LALR parser of mrs.lark (built once per process)."""
+    return Lark.open("mrs.lark", rel_to=__file__, parser="lalr", lexer="contextual",
+                     start=["start", "formula_only"], propagate_positions=True,
+                     maybe_placeholders=False)
+
+
+def parse_spec(source):
+    """Parse a whole .mrs `Source` into a `SpecFile`; raises `SpecErrors`."""
+    return _parse(source, "start")
+
+
+def parse_formula(text, path="<string>"):
+    """One formula in .mrs syntax -> `Formula` (nodes carry spans); raises `SpecErrors`."""
+    source = text if isinstance(text, Source) else Source(text, path)
+    return _parse(source, "formula_only")
+
+
+def _parse(source, start):
+    try:
+        tree = grammar().parse(source.text, start=start)
+    except UnexpectedInput as exc:
+        raise SpecErrors([syntax_errors.describe(exc, source, start)]) from None
+    builder = _Builder(source)
+    try:
+        result = builder.transform(tree)
+    except VisitError as exc:        # a bug in a callback, not a user error
+        raise exc.orig_exc from None
+    errors = ErrorCollector(source)
+    formulas = [result] if start == "formula_only" else [
+        f for b in result.blocks for s in b.sections for st in s.statements for f in st.formulas]
+    for f in formulas:
+        depth_span = _too_deep(f)
+        if depth_span is not None:
+            errors.add(depth_span, f"formula nested too deeply (more than {MAX_NESTING} levels)")
+    errors.raise_if_any()
+    return result
+
+
+def _too_deep(formula):
+    """The span of the first node nested deeper than MAX_NESTING, or None (iterative)."""
+    stack = [(formula, 1)]
+    while stack:
+        node, depth = stack.pop()
+        if depth > MAX_NESTING:
+            return node.span
+        stack.extend((c, depth + 1) for c in node.children)
+    return None
+
+
+def span_of(source, meta_or_token):
+    """The `SourceSpan` of a lark token or rule meta."""
+    m = meta_or_token
+    if isinstance(m, Token):
+        return SourceSpan(source.path, m.line, m.column, m.end_line, m.end_column)
+    if getattr(m, "empty", False):
+        return None
+    return SourceSpan(source.path, m.line, m.column, m.end_line, m.end_column)
+
+
+@v_args(meta=True)
+class _Builder(Transformer_NonRecursive):
+    """Turns lark's tree into `SpecFile` and `Formula` nodes (spans from `meta`)."""
+
+    def __init__(self, source):
+        super().__init__()
+        self.source = source
+
+    def _span(self, meta):
+        return span_of(self.source, meta)
+
+    # --- structure ---
+    def start(self, meta, items):
+        spec = SpecFile(self.source)
+        for item in items:
+            (spec.maps if isinstance(item, MapDecl) else spec.blocks).append(item)
+        return spec
+
+    def formula_only(self, meta, children):
+        return children[0]
+
+    def map_decl(self, meta, children):
+        return MapDecl(str(children[0])[1:-1], self._span(meta))
+
+    def block(self, meta, children):
+        name, *sections = children
+        return Block(str(name), span_of(self.source, name), sections, self._span(meta))
+
+    def section(self, meta, children):
+        name, *statements = children
+        return Section(str(name), span_of(self.source, name), statements, self._span(meta))
+
+    def statement(self, meta, formulas):
+        return Statement(list(formulas), self._span(meta))
+
+    # --- formulas ---
+    def var(self, meta, children):
+        return Var(str(children[0]), span=self._span(meta))
+
+    def true(self, meta, children):
+        return TRUE.with_span(self._span(meta))
+
+    def false(self, meta, children):
+        return FALSE.with_span(self._span(meta))
+
+    def not_(self, meta, children):
+        return Not(children[0], span=self._span(meta))
+
+    def next_(self, meta, children):
+        return Next(children[0], span=self._span(meta))
+
+    def globally(self, meta, children):
+        return Globally(children[0], span=self._span(meta))
+
+    def eventually(self, meta, children):
+        return Finally(children[0], span=self._span(meta))
+
+    def globally_finally(self, meta, children):
+        span = self._span(meta)
+        return Globally(Finally(children[0], span=span), span=span)
+
+    def and_(self, meta, children):
+        return And(children, span=self._span(meta))
+
+    def or_(self, meta, children):
+        return Or(children, span=self._span(meta))
+
+    def implies(self, meta, children):
+        return Implies(*children, span=self._span(meta))
+
+    def iff(self, meta, children):
+        return Iff(*children, span=self._span(meta))
+
+    def until(self, meta, children):
+        return Until(*children, span=self._span(meta))
+
+    def weak_until(self, meta, children):
+        return WeakUntil(*children, span=self._span(meta))
+
+    def release(self, meta, children):
+        return Release(*children, span=self._span(meta))

@@ -1,0 +1,383 @@
+"""Friendly syntax errors for .mrs, from a table of example mistakes.
+
+As lark's own grammar loader does (`lark.load_grammar.GRAMMAR_ERRORS` with
+`UnexpectedInput.match_examples`), each message comes with a few malformed snippets; an
+error is given the message of the example that fails in the same parser state, preferring
+one that fails on the same token. Unlike `match_examples`, the comparison ignores the
+depth of the parser stack, so one example of "missing `;` after `)`" covers
+`G(a)` and `G((a))` alike. Unknown operators (`=>`, `~`, `and`, ...) come from a second
+table of lexemes. What no example matches gets a message built from the tokens lark
+expected.
+
+Messages are templates: ``{token}`` is the unexpected text, ``{prev}`` the token before it,
+``{expected}`` what could come, ``{open}`` where the unclosed bracket is, ``{suggest}``
+a "did you mean" for misspelt keywords.
+"""
+
+import difflib
+import re
+from functools import cache
+
+from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+
+from ..errors import Source, SourceSpan, SpecError
+
+AFTER_PREVIOUS = "after-previous"   # the error is reported just after the previous token
+
+# (key, message template, where, examples); `where` is AFTER_PREVIOUS or "token".
+EXAMPLES = [
+    ("missing-semicolon", "missing `;` after `{prev}`", AFTER_PREVIOUS, [
+        "main R { env { a } }",
+        "main R { env { a b; } }",
+        "main R { env { R2.a } }",
+        "main R { env { a, b } }",
+        "main R { gar { G(a -> X b) } }",
+        "main R { gar { G(a) G(b); } }",
+        "main R { gar { true } }",
+        "main R { gar { false } }",
+        'map "m.yaml" main R { }',
+    ]),
+    ("missing-semicolon-section", "missing `;`: `{token}` cannot follow `{prev}`; "
+     "end the item with `;`", "token", [
+        "main R { env { a; } sys { b } }",
+    ]),
+    ("unclosed-paren", "missing `)`: the `(` at {open} is not closed", "token", [
+        "main R { gar { G(a -> X b; } }",
+        "main R { gar { (a; } }",
+        "main R { gar { G((a); } }",
+    ]),
+    ("unclosed-brace", "missing `}}`: the `{{` at {open} is not closed", "token", [
+        "main R { gar { a; }",
+        "main R {",
+        "main R { env { a;",
+        "main R { env { a; } sys {",
+    ]),
+    ("extra-paren", "unbalanced `)`: no `(` is open here", "token", [
+        "main R { gar { a); } }",
+        "main R { gar { G(a)); } }",
+    ]),
+    ("missing-operand", "missing a formula after `{prev}`", "token", [
+        "main R { gar { a -> ; } }",
+        "main R { gar { a && ; } }",
+        "main R { gar { a || ; } }",
+        "main R { gar { a <-> ; } }",
+        "main R { gar { a U ; } }",
+        "main R { gar { G ; } }",
+        "main R { gar { !; } }",
+        "main R { gar { X; } }",
+        "main R { gar { (); } }",
+    ]),
+    ("missing-left-operand", "`{token}` needs a formula on its left", "token", [
+        "main R { gar { -> a; } }",
+        "main R { gar { && a; } }",
+        "main R { gar { || a; } }",
+        "main R { gar { U a; } }",
+        "main R { gar { (-> a); } }",
+    ]),
+    ("stray-semicolon", "stray `;`: an item is empty", "token", [
+        "main R { gar { a;; } }",
+        "main R { gar { ; } }",
+        "main R { env { a; }; ; }",
+    ]),
+    ("not-a-section", "expected a section (`env {{ ... }}`, `sys {{ ... }}`, `asm {{ ... }}`, "
+     "`gar {{ ... }}`) or the `}}` that ends the robot, found `{token}`", "token", [
+        "main R { G(a); }",
+        "main R { !a; }",
+        "main R { (a); }",
+    ]),
+    ("section-without-brace", "a section is `{prev} {{ ... }}`: missing `{{` after `{prev}`",
+     "token", [
+        "main R { env a; }",
+        "main R { gar G a; }",
+        "main R { gar ; }",
+    ]),
+    ("block-without-name", "`main` needs the robot's name: `main R1 {{ ... }}`", "token", [
+        "main { }",
+        "main ;",
+    ]),
+    ("block-without-brace", "missing `{{` after `main {prev}`", "token", [
+        "main R env { }",
+        "main R ;",
+    ]),
+    ("top-level", "expected `main NAME {{ ... }}` or `map \"FILE\";` at the top level, "
+     "found `{token}`{suggest}", "token", [
+        "mian R { }",
+        "R { }",
+        "main R { } G a;",
+        "env { a; }",
+    ]),
+    ("extra-brace", "unbalanced `}}`: no block or section is open here", "token", [
+        "main R { } }",
+        "}",
+    ]),
+    ("map-in-block", "`map` goes at the top level of the file, outside the `main` blocks",
+     "token", [
+        'main R { map "m.yaml"; }',
+    ]),
+    ("map-without-string", "`map` needs a file name in double quotes: `map \"home.yaml\";`",
+     "token", [
+        "map home.yaml;",
+        "map ;",
+    ]),
+]
+
+# Unknown operators, by the text at the error position (longest first).
+BAD_OPERATORS = [
+    ("<==>", "<->", "equivalence"), ("<=>", "<->", "equivalence"), ("==>", "->", "implication"),
+    ("-->", "->", "implication"), ("=>", "->", "implication"), ("==", "<->", "equivalence"),
+    ("!=", "!(a <-> b)", "inequality"), ("/\\", "&&", "conjunction"),
+    ("\\/", "||", "disjunction"), ("[]", "G", "always"), ("<>", "F", "eventually"),
+    ("=", "<->", "equivalence"), ("~", "!", "negation"), ("^", "!(a <-> b)", "exclusive or"),
+    ("'", "X a", "the next value"), ("-", "->", "implication"), (">", "->", "implication"),
+]
+
+# Word operators that lex as names (TLSF's word forms and English).
+WORD_OPERATORS = {
+    "and": "&&", "AND": "&&", "or": "||", "OR": "||", "not": "!", "NOT": "!",
+    "implies": "->", "IMPLIES": "->", "iff": "<->", "EQUIV": "<->", "xor": "!(a <-> b)",
+    "next": "X", "always": "G", "eventually": "F", "until": "U",
+}
+
+TERMINAL_TEXT = {
+    "NAME": "a name", "QNAME": "a name", "STRING": "a file name in quotes",
+    "_AND": "&&", "_OR": "||", "$END": "the end of the file",
+}
+KEYWORDS = ("main", "map")
+SECTIONS = ("env", "sys", "asm", "gar")
+
+
+def describe(exc, source, start):
+    """The `SpecError` for lark's `UnexpectedInput` `exc` raised while parsing `source`."""
+    ctx = _Context(exc, source)
+    if isinstance(exc, UnexpectedCharacters):
+        bad = _bad_character(ctx)
+        if bad is not None:
+            return bad
+    else:
+        token = exc.token
+        if token.type == "NAME" and str(token) in WORD_OPERATORS and _expects_operator(ctx):
+            op = WORD_OPERATORS[str(token)]
+            return ctx.error(ctx.token_span(), f"unknown operator `{token}`; write `{op}`")
+    glued = _glued_operators(ctx)
+    if glued is not None:
+        return glued
+    key = _match_example(ctx, start)
+    if key is not None:
+        return _from_template(ctx, key, start)
+    return _from_expected(ctx, start)
+
+
+class _Context:
+    """What the messages need to know about one error: its tokens and brackets."""
+
+    def __init__(self, exc, source):
+        self.exc = exc
+        self.source = source
+        self.pos = _error_pos(exc, source)
+        self.tokens = _tokens_before(source.text, self.pos)
+        self.prev = self.tokens[-1] if self.tokens else None
+        self.expected = set(exc.expected if isinstance(exc, UnexpectedToken) else exc.allowed)
+        self.at_end = isinstance(exc, UnexpectedToken) and exc.token.type == "$END"
+        self.line = exc.token.line if isinstance(exc, UnexpectedToken) else exc.line
+
+    def token_text(self):
+        exc = self.exc
+        if isinstance(exc, UnexpectedToken):
+            if exc.token.type == "$END":
+                return "end of file"
+            return str(exc.token)
+        return self.source.text[self.pos:self.pos + 1]
+
+    def token_span(self):
+        exc = self.exc
+        if isinstance(exc, UnexpectedToken) and exc.token.type == "$END":
+            return self.source.end_span()
+        if isinstance(exc, UnexpectedToken):
+            t = exc.token
+            return SourceSpan(self.source.path, t.line, t.column, t.end_line, t.end_column)
+        return SourceSpan(self.source.path, exc.line, exc.column, exc.line, exc.column + 1)
+
+    def after_previous_span(self):
+        p = self.prev
+        if p is None:
+            return self.token_span()
+        return SourceSpan(self.source.path, p.end_line, p.end_column, p.end_line, p.end_column + 1)
+
+    def open_bracket(self, opening, closing):
+        """The innermost bracket `opening` still open before the error, or None."""
+        stack = []
+        for t in self.tokens:
+            if t == opening:
+                stack.append(t)
+            elif t == closing and stack:
+                stack.pop()
+        return stack[-1] if stack else None
+
+    def error(self, span, message):
+        return SpecError.at(self.source, span, message)
+
+
+def _error_pos(exc, source):
+    if isinstance(exc, UnexpectedToken):
+        if exc.token.type == "$END":
+            return len(source.text)
+        return exc.token.start_pos
+    return exc.pos_in_stream
+
+
+def _tokens_before(text, pos):
+    """The tokens of `text[:pos]` (comments and spaces dropped)."""
+    from .parser import grammar
+    tokens = []
+    try:
+        for t in grammar().lex(text[:pos]):
+            tokens.append(t)
+    except UnexpectedInput:
+        pass
+    return tokens
+
+
+def _glued_operators(ctx):
+    """`FG p`, `XX p`: prefix operators written without spaces lex as one name."""
+    p = ctx.prev
+    if p is None or p.type != "NAME" or not re.fullmatch(r"[XGF]{2,}", str(p)) or str(p) == "GF":
+        return None
+    if not _expects_operator(ctx):
+        return None
+    spaced = " ".join(str(p))
+    span = SourceSpan(ctx.source.path, p.line, p.column, p.end_line, p.end_column)
+    return ctx.error(span, f"`{p}` is read as a name; write the operators apart: `{spaced} ...`")
+
+
+def _expects_operator(ctx):
+    return "SEMICOLON" in ctx.expected and ("_AND" in ctx.expected or "U" in ctx.expected)
+
+
+@cache
+def _example_signatures():
+    """(key, parser state, unexpected text, previous token) of every example, parsed once."""
+    from .parser import grammar
+    out = []
+    for key, _, _, examples in EXAMPLES:
+        for text in examples:
+            try:
+                grammar().parse(text, start="start")
+            except UnexpectedInput as exc:
+                ctx = _Context(exc, Source(text))
+                prev = str(ctx.prev) if ctx.prev is not None else ""
+                out.append((key, exc.state.position, ctx.token_text(), prev))
+                continue
+            raise AssertionError(f"syntax example {text!r} ({key}) parses")
+    return tuple(out)
+
+
+def _match_example(ctx, start):
+    """The key of the best example failing in the same parser state: one with the same
+    unexpected text and previous token, else the same previous token, else the same
+    unexpected text, else the first."""
+    if start != "start" or ctx.exc.state is None:
+        return None
+    state, text = ctx.exc.state.position, ctx.token_text()
+    prev = str(ctx.prev) if ctx.prev is not None else ""
+    best, best_score = None, -1
+    for key, ex_state, ex_text, ex_prev in _example_signatures():
+        if ex_state != state:
+            continue
+        score = 2 * (ex_prev == prev) + (ex_text == text)
+        if score > best_score:
+            best, best_score = key, score
+    return best
+
+
+def _template(key):
+    for k, message, where, _ in EXAMPLES:
+        if k == key:
+            return message, where
+    raise AssertionError(f"no syntax example {key!r}")
+
+
+def _from_template(ctx, key, start):
+    if key == "section-without-brace" and not difflib.get_close_matches(
+            str(ctx.prev), SECTIONS, n=1, cutoff=0.5):
+        message, _ = _template("not-a-section")
+        p = ctx.prev
+        span = SourceSpan(ctx.source.path, p.line, p.column, p.end_line, p.end_column)
+        return ctx.error(span, message.format(token=str(p)))
+    message, where = _template(key)
+    if key == "unclosed-paren":
+        bracket = ctx.open_bracket("(", ")")
+        if bracket is None:
+            return _from_expected(ctx, start)
+        fields = {"open": f"{bracket.line}:{bracket.column}"}
+    elif key == "unclosed-brace":
+        bracket = ctx.open_bracket("{", "}")
+        if bracket is None:
+            return _from_expected(ctx, start)
+        fields = {"open": f"{bracket.line}:{bracket.column}"}
+    else:
+        fields = {}
+    token = ctx.token_text()
+    suggest = ""
+    close = difflib.get_close_matches(token, KEYWORDS, n=1)
+    if close:
+        suggest = f"; did you mean `{close[0]}`?"
+    fields.update(token=token, prev=str(ctx.prev) if ctx.prev is not None else "",
+                  suggest=suggest)
+    span = ctx.after_previous_span() if where == AFTER_PREVIOUS else ctx.token_span()
+    return ctx.error(span, message.format(**fields))
+
+
+def _bad_character(ctx):
+    text = ctx.source.text[ctx.pos:]
+    span = ctx.token_span()
+    if text.startswith('"'):
+        return ctx.error(span, "unterminated string: a file name ends with `\"` on the same line")
+    for bad, good, meaning in BAD_OPERATORS:
+        if text.startswith(bad):
+            span = SourceSpan(span.path, span.line, span.col, span.line, span.col + len(bad))
+            return ctx.error(span, f"unknown operator `{bad}`; {meaning} is `{good}`")
+    char = text[:1]
+    if char.isalnum() or char in "._;,(){}!&|":
+        return None          # a known character in the wrong place: a parse error
+    shown = repr(char) if not char.isprintable() or char.isspace() else f"`{char}`"
+    return ctx.error(span, f"unexpected character {shown}; formulas use names, "
+                     "`! && || -> <-> X G F U W R true false` and parentheses")
+
+
+def _from_expected(ctx, start):
+    """A message from what lark expected, for errors no example matches."""
+    expected = ctx.expected
+    token = ctx.token_text()
+    if "RPAR" in expected and token in (";", "}", ",", "end of file"):
+        bracket = ctx.open_bracket("(", ")")
+        where = f" at {bracket.line}:{bracket.column}" if bracket is not None else ""
+        return ctx.error(ctx.token_span(), f"missing `)`: the `(`{where} is not closed")
+    if "SEMICOLON" in expected and ctx.prev is not None and (
+            token in ("}", "end of file") or ctx.line > ctx.prev.end_line):
+        return ctx.error(ctx.after_previous_span(), f"missing `;` after `{ctx.prev}`")
+    if ctx.at_end and "RBRACE" in expected:
+        brace = ctx.open_bracket("{", "}")
+        where = f" at {brace.line}:{brace.column}" if brace is not None else ""
+        return ctx.error(ctx.token_span(), f"missing `}}`: the `{{`{where} is not closed")
+    if start != "start":
+        expected = expected - {"SEMICOLON", "COMMA"}
+    names = sorted({_terminal_text(t) for t in expected})
+    return ctx.error(ctx.token_span(),
+                     f"unexpected `{token}`; expected " + _or_list(names))
+
+
+def _terminal_text(name):
+    if name in TERMINAL_TEXT:
+        return TERMINAL_TEXT[name]
+    from .parser import grammar
+    for t in grammar().terminals:
+        if t.name == name:
+            return f"`{t.pattern.value}`"
+    return name
+
+
+def _or_list(items):
+    items = list(items)
+    if len(items) <= 1:
+        return "".join(items)
+    return ", ".join(items[:-1]) + " or " + items[-1]
