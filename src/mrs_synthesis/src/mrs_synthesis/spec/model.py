@@ -1,0 +1,60 @@
+"""What loading a .mrs file gives: the specification, its robots and their games."""
+
+from dataclasses import dataclass, field
+
+
+@dataclass
+class Robot:
+    """One `main NAME { ... }` block, resolved.
+
+    `sensors`: its own inputs (``Waste``); `actions`: its outputs; `remote_inputs`: the
+    other robots' propositions and locations it reads (``R2.Mail``, ``R2.Yard``), in the
+    order of `game.inputs`; `mobile`: whether it mentions a region of its own (then
+    `regions_used` lists them and its location is the `loc` variable of its game);
+    `declared_inputs`: its env section in order; `assumptions`/`guarantees`: the
+    `gr1.Item`s of its asm and gar sections.
+    """
+
+    name: str
+    span: object
+    sensors: list = field(default_factory=list)
+    actions: list = field(default_factory=list)
+    remote_inputs: list = field(default_factory=list)
+    declared_inputs: list = field(default_factory=list)
+    mobile: bool = False
+    regions_used: list = field(default_factory=list)
+    assumptions: list = field(default_factory=list)
+    guarantees: list = field(default_factory=list)
+    game: object = None
+
+    @property
+    def inputs(self):
+        """The user-level inputs, in game order (sensors and remote inputs interleaved as
+        declared, then other robots' locations)."""
+        return list(self.game.inputs) if self.game is not None else []
+
+
+@dataclass
+class MrsSpec:
+    """A loaded .mrs file: `path`, `source` (errors.Source), `robots` in file order,
+    `occupancy` (OccupancyMap or None), `regions` (RegionMap with adjacency, or None),
+    `map_path` (the map_server file used, or None)."""
+
+    path: str
+    source: object
+    robots: list
+    occupancy: object = None
+    regions: object = None
+    map_path: str = None
+
+    @property
+    def games(self):
+        """One GR(1) game per robot, in file order."""
+        return [r.game for r in self.robots]
+
+    def robot(self, name):
+        """The robot called `name`; KeyError listing the robots when there is none."""
+        for r in self.robots:
+            if r.name == name:
+                return r
+        raise KeyError(f"no robot {name!r}; robots: {', '.join(r.name for r in self.robots)}")
