@@ -65,7 +65,7 @@ class Owners:
             last = max(by_depth)
             if last >= 1 and by_depth[last] & self.inputs and not by_depth[last] & self.outputs:
                 name = sorted(by_depth[last] & self.inputs)[0]
-                return (f"this guarantee constrains the next value of {self.describe(name)} "
+                return (f"this guarantee constrains the next value of {self.describe(name)}, "
                         f"but no next output of {self.game.name}, which cannot control it "
                         "(write e.g. X input -> X action)")
         return None

@@ -55,11 +55,14 @@ class Rewriter:
         return self.count
 
     def _fresh(self, name):
-        if name in self.taken:
-            raise AssertionError(f"rewrite variable {name} clashes with a name in use")
-        self.taken.add(name)
-        self.auxiliary.append(name)
-        return Var(name)
+        """A new variable called `name`, or `name_2`, `name_3`... when that is taken."""
+        candidate, k = name, 1
+        while candidate in self.taken:
+            k += 1
+            candidate = f"{name}_{k}"
+        self.taken.add(candidate)
+        self.auxiliary.append(candidate)
+        return Var(candidate)
 
     # --- monitors (p, q without X or temporal operators) ---
     def response(self, p, q, side):
@@ -119,16 +122,18 @@ class Rewriter:
     def _histories(self, formula, depth, n):
         """`formula` shifted `depth - 1` steps later, and the conjuncts of the history
         variables it reads (every step of each chain, so each is defined)."""
-        wanted = {}
+        made = {}
 
         def hist(name, j):
-            wanted[name] = max(wanted.get(name, 0), j)
-            return Var(f"{name}@{n}.prev{j}")
+            if (name, j) not in made:
+                made[name, j] = self._fresh(f"{name}@{n}.prev{j}")
+            return made[name, j]
 
         shifted = _shift(formula, depth, 0, hist)
         parts = []
-        for name in sorted(wanted):
-            chain = [self._fresh(f"{name}@{n}.prev{j}") for j in range(1, wanted[name] + 1)]
+        for name in sorted({name for name, _ in made}):
+            longest = max(j for v, j in made if v == name)
+            chain = [hist(name, j) for j in range(1, longest + 1)]
             for j, h in enumerate(chain):
                 parts.append(("sys_safety", Iff(Next(h), Var(name) if j == 0 else chain[j - 1])))
         return parts, shifted
