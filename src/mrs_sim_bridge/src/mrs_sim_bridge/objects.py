@@ -1,6 +1,8 @@
 """The scenario's objects at run time: appearing, following paths, being carried, going.
 
-An object is `hidden` until its `appear_at` time, then `present` at its position, and
+An object is `hidden` until its `appear_at` time, then `present` at its position (for an
+object that appears `near` a robot: `distance` from where that robot is then, in the first
+free direction of east, north, west, south and the diagonals), and
 `gone` after its `disappear_at` time or when an action removes it. A present object is
 either lying somewhere (following its path, if it has one, at its speed; with `loop` it
 goes round the path for ever) or held by a robot, and then it moves with that robot and
@@ -74,11 +76,27 @@ class SimObject:
 class ObjectSet:
     """All objects of a scenario; `update` moves time on and returns the events."""
 
-    def __init__(self, specs, region_of):
-        """`region_of(x, y)` gives the name of the region at a point, or ""."""
+    def __init__(self, specs, region_of, is_clear=None):
+        """`region_of(x, y)` gives the name of the region at a point, or ""; `is_clear(x,
+        y)` whether an object may appear there (default: anywhere)."""
         self.objects = [SimObject(s) for s in specs]
         self.by_id = {o.id: o for o in self.objects}
         self.region_of = region_of
+        self.is_clear = is_clear or (lambda x, y: True)
+
+    def place_near(self, obj, robot_xy):
+        """Put `obj` at its `distance` from its `near` robot, in the first clear direction."""
+        rx, ry = robot_xy[obj.spec.near]
+        d = obj.spec.distance
+        for k in (0, 2, 4, 6, 1, 3, 5, 7):
+            a = k * math.pi / 4
+            x, y = rx + d * math.cos(a), ry + d * math.sin(a)
+            if self.is_clear(x, y):
+                break
+        else:
+            x, y = rx, ry
+        obj.x, obj.y = x, y
+        obj._waypoints[0] = (x, y)
 
     def event(self, t, kind, obj, robot="", detail=""):
         return Event(t, kind, obj.id, obj.type, robot, obj.region, obj.x, obj.y, detail)
@@ -90,8 +108,11 @@ class ObjectSet:
         for obj in self.objects:
             if obj.state == HIDDEN and t >= obj.spec.appear_at:
                 obj.state = PRESENT
+                if obj.spec.near:
+                    self.place_near(obj, robot_xy)
                 obj.region = self.region_of(obj.x, obj.y)
-                where = f" in {obj.spec.region}" if obj.spec.region else ""
+                where = (f" in {obj.spec.region}" if obj.spec.region else
+                         f" near {obj.spec.near}" if obj.spec.near else "")
                 events.append(self.event(t, "appeared", obj, detail=f"appeared{where}"))
                 continue
             if obj.state != PRESENT:

@@ -31,8 +31,9 @@ HELD = {True: True, False: False, "self": "self", "other": "other"}
 TOP_KEYS = ("description", "map", "regions", "seed", "robots", "objects", "sensors", "effects")
 ROBOT_KEYS = ("pose", "radius", "height", "max_linear", "max_angular", "max_linear_accel",
               "max_angular_accel")
-OBJECT_KEYS = ("id", "type", "appear_at", "position", "region", "path", "speed", "loop",
-               "disappear_at", "tag")
+OBJECT_KEYS = ("id", "type", "appear_at", "position", "region", "near", "distance", "path",
+               "speed", "loop", "disappear_at", "tag")
+PLACES = ("position", "region", "near")
 SELECT_KEYS = ("type", "id", "tag", "within", "region", "held")
 SENSOR_KEYS = ("robot", "name", "object", "robot_in")
 EFFECT_KEYS = ("robot", "action", "do", "object", "robot_in", "to", "set_tag", "event",
@@ -71,6 +72,8 @@ class ObjectSpec:
     loop: bool = False
     disappear_at: float = None  # [s]
     tag: str = ""
+    near: str = None            # appears `distance` from this robot (position set then)
+    distance: float = 0.5       # [m]
 
 
 @dataclass(frozen=True)
@@ -208,7 +211,7 @@ class _Reader:
         regions_path, map_path = self.load_world(doc)
         robots = self.robots(doc["robots"])
         names = [r.name for r in robots]
-        objects = self.objects(doc.get("objects", []), seed)
+        objects = self.objects(doc.get("objects", []), seed, names)
         types = sorted({o.type for o in objects})
         sensors = self.sensors(doc.get("sensors", []), names, types)
         effects = self.effects(doc.get("effects", []), names, types, seed)
@@ -272,7 +275,7 @@ class _Reader:
                 self.fail(keypath, f"robot {spec.name} overlaps robot {other.name} "
                           f"({d:.3f} m apart, radii {spec.radius:g} and {other.radius:g})")
 
-    def objects(self, value, seed):
+    def objects(self, value, seed, names):
         if not isinstance(value, list):
             self.fail(("objects",), "must be a list of objects")
         out, seen = [], set()
@@ -286,20 +289,28 @@ class _Reader:
                 self.fail(kp + ("id",), f"object id {oid!r} is used twice")
             seen.add(oid)
             otype = self.name(item["type"], kp + ("type",), "an object type")
-            out.append(self.one_object(item, kp, oid, otype, seed, i))
+            out.append(self.one_object(item, kp, oid, otype, seed, i, names))
         return out
 
-    def one_object(self, item, kp, oid, otype, seed, index):
+    def one_object(self, item, kp, oid, otype, seed, index, names):
         appear = self.number(item.get("appear_at", 0.0), kp + ("appear_at",), minimum=0)
-        if ("position" in item) == ("region" in item):
-            self.fail(kp, "give exactly one of 'position' and 'region' (where it appears)")
-        region = None
+        if sum(key in item for key in PLACES) != 1:
+            self.fail(kp, "give exactly one of 'position', 'region' and 'near' (where it appears)")
+        region = near = None
+        if "distance" in item and "near" not in item:
+            self.fail(kp + ("distance",), "only an object that appears 'near' a robot takes 'distance'")
+        distance = self.number(item.get("distance", 0.5), kp + ("distance",), minimum=0)
         if "position" in item:
             position = self.point(item["position"], kp + ("position",))
             self.in_map(position, kp + ("position",))
-        else:
+        elif "region" in item:
             region = self.region_name(item["region"], kp + ("region",))
             position = self.free_point(region, kp + ("region",), seed, index)
+        else:
+            near = item["near"]
+            if near not in names:
+                self.fail(kp + ("near",), f"unknown robot {near!r}; robots: {', '.join(names)}")
+            position = (0.0, 0.0)                  # set when it appears
         path = item.get("path", [])
         if not isinstance(path, list):
             self.fail(kp + ("path",), "must be a list of [x, y] points")
@@ -319,7 +330,8 @@ class _Reader:
         tag = item.get("tag", "")
         if not isinstance(tag, str):
             self.fail(kp + ("tag",), f"must be a string, got {tag!r}")
-        return ObjectSpec(oid, otype, position, appear, region, path, speed, loop, gone, tag)
+        return ObjectSpec(oid, otype, position, appear, region, path, speed, loop, gone, tag,
+                          near, distance)
 
     def free_point(self, region, keypath, seed, index):
         """A point of `region` at least PLACE_CLEARANCE from any wall, drawn reproducibly

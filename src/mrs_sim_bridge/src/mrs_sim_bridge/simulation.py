@@ -23,6 +23,7 @@ from .laser import Laser, LaserConfig, circle_distances
 from .objects import ObjectSet
 from .odometry import Odometry, OdometryNoise, make_rng
 from .rules import Rules
+from .scenario import wall_clearance
 from .world import World
 
 NS = 1_000_000_000
@@ -151,7 +152,10 @@ class Simulation:
             self.robots.append(robot)
         self.by_name = {r.name: r for r in self.robots}
         self.robot_xy = {r.name: (r.x, r.y) for r in self.robots}
-        self.objects = ObjectSet(scenario.objects, self.regions.region_at)
+        occupancy = scenario.occupancy
+        self.objects = ObjectSet(scenario.objects, self.regions.region_at,
+                                 lambda x, y: occupancy.is_free_point(x, y)
+                                 and wall_clearance(occupancy, x, y, 0.1) is None)
         self.rules = Rules(scenario, self.objects, self.regions, self.robot_xy)
         self.markers = {o.id: self.world.add_marker(0.12, _object_color(o.type))
                         for o in self.objects.objects}

@@ -173,6 +173,24 @@ def test_all_applies_to_every_match(tmp_path):
                                      ("removed", "c", "R1")]
 
 
+def test_an_object_appears_near_a_robot_in_a_clear_direction(tmp_path):
+    text = (f"regions: {DATA / 'rooms.regions.yaml'}\n"
+            "robots: {R1: {pose: [3, 2, 0]}}\n"
+            "objects:\n  - {id: w, type: waste, appear_at: 1, near: R1, distance: 0.6}\n")
+    path = tmp_path / "s.yaml"
+    path.write_text(text)
+    w = World(path)
+    w.xy["R1"] = (5.7, 2.0)                       # east of R1 (0.6 m) is the house wall
+    blocked = {(round(5.7 + 0.6, 6), 2.0)}
+    w.objects.is_clear = lambda x, y: (round(x, 6), round(y, 6)) not in blocked and x < 5.9
+    events = w.run_until(1.0)
+    assert kinds(events) == [("appeared", "w", "")]
+    assert events[0].detail == "appeared near R1"
+    obj = w.obj("w")
+    assert (round(obj.x, 6), round(obj.y, 6)) == (5.7, 2.6), (obj.x, obj.y)   # north
+    assert w.sensors("R1") == {}
+
+
 @settings(max_examples=200, deadline=None)
 @given(st.floats(-1, 13), st.floats(-1, 9))
 def test_region_lookup_agrees_with_the_regions_module(x, y):

@@ -71,7 +71,11 @@ BAD = [
     (HEAD + "objects:\n  - {id: w, type: waste, appear_at: soon, position: [1, 1]}\n",
      "objects[0].appear_at: must be a number, got 'soon'", 5, 37),
     (HEAD + "objects:\n  - {id: w, type: waste}\n",
-     "objects[0]: give exactly one of 'position' and 'region'", 5, 5),
+     "objects[0]: give exactly one of 'position', 'region' and 'near'", 5, 5),
+    (HEAD + "objects:\n  - {id: w, type: waste, near: R7}\n",
+     "objects[0].near: unknown robot 'R7'; robots: R1", 5, 32),
+    (HEAD + "objects:\n  - {id: w, type: waste, position: [1, 1], distance: 2}\n",
+     "objects[0].distance: only an object that appears 'near' a robot takes 'distance'", 5, 54),
     (HEAD + "objects:\n  - {id: w, type: waste, region: Gat}\n",
      "objects[0].region: unknown region 'Gat'; regions: Dustbin, Mailbox, Gate, House, Yard", 5, 34),
     (HEAD + "objects:\n  - {id: w, type: waste, position: [1, 1]}\n"
@@ -154,7 +158,7 @@ def test_check_scenario_cli(tmp_path):
     bad = write(tmp_path, HEAD + "objects:\n  - {id: w, type: waste}\n")
     got = run_check(DATA / "box.scenario.yaml", bad)
     assert got.returncode == 2
-    assert got.stderr == (f"{bad}:5:5: error: objects[0]: give exactly one of 'position' "
-                          "and 'region' (where it appears)\n"), got.stderr
+    assert got.stderr == (f"{bad}:5:5: error: objects[0]: give exactly one of 'position', "
+                          "'region' and 'near' (where it appears)\n"), got.stderr
     assert "Traceback" not in got.stderr
     assert run_check().returncode == 2
