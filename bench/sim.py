@@ -2,8 +2,9 @@
 """Benchmark `sim`: real-time factor of the simulator bridge with 1, 3 and 10 robots.
 
 Each case runs the real node (`rosrun mrs_sim_bridge sim_bridge`, defaults: physics at
-100 Hz, 360-beam scans at 10 Hz, odometry and ground truth at 50 Hz, /clock at 100 Hz)
-against its own rosmaster on a free port, with a separate listener process that
+100 Hz, 360-beam scans at 10 Hz, odometry at 50 Hz, ground truth at 10 Hz, /clock at
+100 Hz) against its own rosmaster on a free port with /use_sim_time set, as in a
+mission, and a separate listener process that
 subscribes to every topic the bridge publishes and drives every robot (forward, turning
 away when its scan sees a wall within 0.6 m), so messages are serialised, sent and read.
 The real-time factor is simulated time over wall time between the listener's first /clock
@@ -63,6 +64,7 @@ def run_case(n, duration, workdir):
         procs.append(subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env,
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
         time.sleep(1.5)
+        subprocess.run(["rosparam", "set", "/use_sim_time", "true"], env=env, check=True)
         out = Path(workdir) / f"listen{n}.json"
         listener = subprocess.Popen([sys.executable, __file__, "--listen", str(n), str(out)],
                                     env=env)

@@ -66,6 +66,20 @@ class RosLogHandler(logging.Handler):
             rospy.loginfo(text)
 
 
+def own_the_clock():
+    """The bridge is the source of /clock. With /use_sim_time set, rospy subscribes every
+    node to /clock, this one too, which would read back each of its own messages; drop that
+    subscription (the bridge then sets rospy's time itself, `publish`). rospy 1.15 keeps it
+    in `rospy.impl.simtime._clock_sub`; returns whether there was one."""
+    from rospy.impl import simtime
+    sub = getattr(simtime, "_clock_sub", None)
+    if sub is None:
+        return False
+    sub.unregister()
+    simtime._clock_sub = None
+    return True
+
+
 class Bridge:
     """Publishers, subscribers and the main loop around one `Simulation`."""
 
@@ -87,6 +101,7 @@ class Bridge:
                      for n in self.names]
         self.tf_msg = TFMessage([m.tf for m in self.msgs])
         self.clock_msg = Clock()
+        self.sets_rostime = own_the_clock()
         for n in self.names:
             rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, n, queue_size=10)
             rospy.Subscriber(f"/{n}/props", Propositions, self._on_props, n, queue_size=10)
@@ -134,6 +149,8 @@ class Bridge:
         if step.clock:
             self.clock_msg.clock = t
             self.pub_clock.publish(self.clock_msg)
+            if self.sets_rostime:
+                rospy.rostime._set_rostime(t)       # what rospy's /clock callback does
         if step.odom:
             for r, m in zip(sim.robots, self.msgs):
                 self.pub[r.name]["odom"].publish(m.fill_odom(t, r.odometry, sim.dt))

@@ -90,3 +90,46 @@ def test_the_thief_comes_to_the_gate_and_is_caught(home):
     run_until(home, 104.2)
     assert ("caught", "thief1", "R3") in home.log
     assert sensors(home, "R3") == {"Thief": False}
+
+
+def readme_section(title):
+    text = (ROOT / "README.md").read_text()
+    start = text.index(f"\n## {title}\n")
+    end = text.find("\n## ", start + 1)
+    return text[start:end if end > 0 else None]
+
+
+def test_the_readme_scenario_example_loads(tmp_path):
+    section = readme_section("Scenarios")
+    block = section.split("```yaml\n", 1)[1].split("```", 1)[0]
+    text = block.replace("../maps/", f"{ROOT / 'maps'}/")
+    path = tmp_path / "example.scenario.yaml"
+    path.write_text(text)
+    s = load_scenario(path)
+    assert s.robot_names() == ["R1", "R3"]
+    assert [o.id for o in s.objects] == ["waste1", "thief1"]
+    assert s.objects[1].path == ((9.5, 6.5), (8.3, 5.0))
+    assert [(e.action, e.do, e.event) for e in s.effects] == [
+        ("Pick", "pick", "picked"), ("CatchThief", "remove", "caught")]
+    r3 = s.robots[1]
+    assert (r3.radius, r3.limits.max_angular_accel) == (0.2, 3.0)
+
+
+def test_the_readme_parameter_defaults_are_the_code_defaults():
+    from mrs_sim_bridge.params import read_params
+    section = readme_section("Simulator bridge")
+    config, _ = read_params({"scenario": "x"})
+    sim = config.sim
+    rates = "| 100, 100, 50, 10, 10, 2, 20 Hz |"
+    assert rates in section
+    got = (sim.physics_rate, sim.clock_rate, sim.odom_rate, sim.ground_truth_rate,
+           sim.scan_rate, sim.sensor_rate, sim.scenario_rate)
+    assert got == (100, 100, 50, 10, 10, 2, 20), got
+    laser = sim.laser
+    assert "| 360, 0.12, 8.0, 0.01, 0.2, -pi, 2 pi |" in section
+    assert (laser.beams, laser.range_min, laser.range_max, laser.noise, laser.height) == (
+        360, 0.12, 8.0, 0.01, 0.2)
+    n = sim.odom_noise
+    assert "(1 %, 2 %, 0.005 rad/m, 0.02 m/sqrt(m), 0.03 rad/sqrt(rad), 0.01 rad/sqrt(m))" in section
+    assert (n.scale_error, n.rot_scale_error, n.yaw_drift, n.sigma_trans, n.sigma_rot,
+            n.sigma_rot_per_m) == (0.01, 0.02, 0.005, 0.02, 0.03, 0.01)
