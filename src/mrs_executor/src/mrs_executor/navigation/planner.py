@@ -1,0 +1,116 @@
+"""The global planner: from a point to a point of a costmap, as move_base's global planner
+does it, with the searches of `astar` and `dijkstra` and the shortening of `lineofsight`.
+
+A start inside the inflated zone (the robot was pushed near a wall, or localization
+moved it there) escapes to the nearest passable cell within `escape_radius` (move_base
+clears the robot's footprint from the costmap before planning for the same reason). A goal
+in the inflated zone is a `NoPathError` (GOAL_BLOCKED).
+"""
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import NoPathError
+from .astar import astar
+from .dijkstra import CompiledGraph, dijkstra
+from .gridgraph import GridGraph
+from .lineofsight import shorten
+
+SEARCHES = ("auto", "astar", "dijkstra")
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A planned path: `points` (N x 2 map-frame waypoints [m], first the start, last the
+    goal), `cells` (the 8-connected grid path), `cost` (its weighted length [m])."""
+
+    points: np.ndarray
+    cells: list = field(repr=False)
+    cost: float
+
+    @property
+    def length(self):
+        """Geometric length of the waypoint polyline [m]."""
+        return float(np.linalg.norm(np.diff(self.points, axis=0), axis=1).sum())
+
+
+class GridPlanner:
+    """Plans on `costmap` (re-reading it whenever its `version` changes).
+
+    `search`: "astar" (pure Python, `astar.astar`), "dijkstra" (compiled, bounded,
+    `dijkstra.dijkstra`) or "auto": A* up to `astar_max_cells` cells, else Dijkstra
+    (measured in bench/navigation.py: the compiled search wins on large grids).
+    """
+
+    def __init__(self, costmap, cost_factor=3.0, search="auto", astar_max_cells=40_000,
+                 escape_radius=None):
+        if search not in SEARCHES:
+            raise ValueError(f"unknown search {search!r}; valid: {', '.join(SEARCHES)}")
+        self.costmap = costmap
+        self.cost_factor = cost_factor
+        rows, cols = costmap.shape
+        if search == "auto":
+            search = "astar" if rows * cols <= astar_max_cells else "dijkstra"
+        self.search = search
+        self.escape_radius = (costmap.inscribed_radius + 2 * costmap.resolution
+                              if escape_radius is None else escape_radius)
+        self._graph = None
+        self._compiled = None
+
+    def graph(self):
+        """The grid graph of the current costs (cached per costmap version)."""
+        if self._graph is None or self._graph.version != self.costmap.version:
+            self._graph = GridGraph(self.costmap, self.cost_factor)
+            self._compiled = None
+        return self._graph
+
+    def _search(self, graph, start, goal):
+        if self.search == "astar":
+            return astar(graph, start, goal)
+        if self._compiled is None or self._compiled.version != graph.version:
+            self._compiled = CompiledGraph(graph)
+        return dijkstra(graph, start, goal, self._compiled)
+
+    def plan(self, start, goal):
+        """A `Plan` from map-frame point `start` (x, y) to `goal` (x, y) [m].
+
+        Raises `NoPathError` with reason OUTSIDE_MAP, START_BLOCKED, GOAL_BLOCKED or
+        UNREACHABLE.
+        """
+        graph = self.graph()
+        s = self._cell(start, "start")
+        g = self._cell(goal, "goal")
+        if not graph.passable(*g):
+            raise NoPathError(NoPathError.GOAL_BLOCKED, f"at ({goal[0]:.2f}, {goal[1]:.2f})")
+        if not graph.passable(*s):
+            s = self._escape(graph, s, start)
+        cells = self._search(graph, s, g)
+        kept = shorten(self.costmap.cost, cells)
+        points = self.costmap.cells_to_world([r for r, _ in kept], [c for _, c in kept])
+        points[0] = start
+        points[-1] = goal
+        return Plan(points=points, cells=cells, cost=graph.path_cost(cells))
+
+    def _cell(self, xy, what):
+        row, col = self.costmap.world_to_cell(*xy)
+        if not self.costmap.contains(row, col):
+            raise NoPathError(NoPathError.OUTSIDE_MAP, f"{what} ({xy[0]:.2f}, {xy[1]:.2f})")
+        return row, col
+
+    def _escape(self, graph, cell, xy):
+        """The passable cell nearest to `cell` within the escape radius."""
+        reach = int(math.ceil(self.escape_radius / self.costmap.resolution))
+        r0, c0 = max(cell[0] - reach, 0), max(cell[1] - reach, 0)
+        r1 = min(cell[0] + reach + 1, self.costmap.shape[0])
+        c1 = min(cell[1] + reach + 1, self.costmap.shape[1])
+        window = self.costmap.traversable()[r0:r1, c0:c1]
+        rows, cols = np.nonzero(window)
+        if len(rows) == 0:
+            raise NoPathError(NoPathError.START_BLOCKED, f"at ({xy[0]:.2f}, {xy[1]:.2f})")
+        d2 = (rows + r0 - cell[0]) ** 2 + (cols + c0 - cell[1]) ** 2
+        k = int(np.argmin(d2))
+        if d2[k] * self.costmap.resolution ** 2 > self.escape_radius ** 2:
+            raise NoPathError(NoPathError.START_BLOCKED, f"at ({xy[0]:.2f}, {xy[1]:.2f})")
+        return int(rows[k] + r0), int(cols[k] + c0)
