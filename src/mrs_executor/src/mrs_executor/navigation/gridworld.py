@@ -116,3 +116,40 @@ def integrate(pose, v, w, dt):
     r = v / w
     return np.array([x + r * (math.sin(yaw + w * dt) - math.sin(yaw)),
                      y - r * (math.cos(yaw + w * dt) - math.cos(yaw)), yaw + w * dt])
+
+
+def drive_route(grid, start, route, localizer, rng, laser=None, odometry=None, dt=0.1,
+                planner=None, follower=None, max_steps=5000):
+    """Drive a robot from `start` (x, y, yaw) through the `route` points with the planner
+    and pure pursuit steering on the true pose, feeding `localizer` (a
+    MonteCarloLocalizer) one scan per step with the noisy odometry pose. Returns the
+    localization error [m] (map -> odom composed with odometry, against the truth) at
+    every step and the true poses."""
+    from .costmap import Costmap
+    from .follower import FollowerConfig, PurePursuit
+    from .mcl import Scan
+    from .planner import GridPlanner
+    from .pose2d import compose, wrap
+
+    laser = laser or Laser()
+    odometry = odometry or NoisyOdometry((0.0, 0.0, 0.0), rng)
+    planner = planner or GridPlanner(Costmap(grid, 0.15, 0.6, 4.0))
+    follower = follower or PurePursuit(FollowerConfig())
+    truth = np.array(start, dtype=float)
+    errors, poses = [], []
+    for goal in route:
+        follower.set_path(planner.plan(tuple(truth[:2]), goal).points)
+        while not follower.done and len(errors) < max_steps:
+            v, w = follower.command(truth, dt)
+            new = integrate(truth, v, w, dt)
+            step = math.copysign(math.hypot(*(new[:2] - truth[:2])), v)
+            odometry.move(step, wrap(new[2] - truth[2]))
+            truth = new
+            ranges = laser.scan(grid, truth, rng)
+            localizer.update(tuple(odometry.pose), Scan(
+                ranges, laser.angle_min, laser.angle_increment, laser.range_min,
+                laser.range_max))
+            estimate = compose(localizer.map_to_odom(), tuple(odometry.pose))
+            errors.append(math.hypot(estimate[0] - truth[0], estimate[1] - truth[1]))
+            poses.append(truth.copy())
+    return np.array(errors), np.array(poses)
