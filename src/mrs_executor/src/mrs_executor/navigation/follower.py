@@ -102,6 +102,16 @@ class PurePursuit:
         t = (s - self._cum[i]) / self._seg_len[i] if self._seg_len[i] > 0 else 0.0
         return self.points[i] + t * self._seg[i]
 
+    def ahead(self, distance, skip=0.0):
+        """The path polyline (M x 2) from `skip` [m] past the robot's projection to
+        `distance` [m] past it."""
+        end = float(self._cum[-1])
+        s0, s1 = min(self._s + skip, end), min(self._s + distance, end)
+        if s1 <= s0:
+            return np.zeros((0, 2))
+        inner = self.points[(self._cum > s0) & (self._cum < s1)]
+        return np.vstack([self._point_at(s0), inner, self._point_at(s1)])
+
     def command(self, pose, dt):
         """The velocity command (v [m/s], w [rad/s]) for the robot at `pose` (x, y, yaw) in
         the map frame, `dt` [s] after the previous command. Updates `cross_track`,

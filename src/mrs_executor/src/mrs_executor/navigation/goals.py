@@ -1,0 +1,100 @@
+"""Where to drive for a region goal: a point the robot can reach, well inside the region
+and away from walls.
+
+Every cell centre inside the region's polygon is scored by its depth, the smaller of its
+distance to the nearest obstacle and its distance to the polygon's boundary. The cells
+deep enough (depth >= `margin`, or the deepest the region offers when it is smaller) and
+in the robot's connected piece of free space (8-connected labelling of the passable
+cells, so "reachable" is exact) are candidates; the one nearest to the robot wins, so a
+robot entering a room stops soon after the door rather than crossing to the far wall.
+"""
+
+import numpy as np
+from scipy import ndimage
+
+from mrs_synthesis.maps.regions import points_in_polygon
+
+from . import NoPathError
+
+
+def boundary_distance(points, polygon):
+    """Distance [m] from each of `points` (N x 2) to the nearest edge of `polygon`."""
+    pts = np.asarray(points, dtype=float)
+    best = np.full(len(pts), np.inf)
+    for (x1, y1), (x2, y2) in zip(polygon, polygon[1:] + polygon[:1]):
+        d = np.array([x2 - x1, y2 - y1])
+        length2 = max(float(d @ d), 1e-12)
+        t = np.clip(((pts[:, 0] - x1) * d[0] + (pts[:, 1] - y1) * d[1]) / length2, 0.0, 1.0)
+        best = np.minimum(best, np.hypot(pts[:, 0] - x1 - t * d[0], pts[:, 1] - y1 - t * d[1]))
+    return best
+
+
+def region_cells(costmap, region):
+    """(rows, cols, centres) of the costmap cells whose centres lie inside `region`."""
+    xmin, ymin, xmax, ymax = region.bounds
+    corners = np.array([[xmin, ymin], [xmax, ymin], [xmin, ymax], [xmax, ymax]])
+    rows, cols = costmap.world_to_cells(corners)
+    r0, r1 = max(int(rows.min()), 0), min(int(rows.max()) + 1, costmap.shape[0])
+    c0, c1 = max(int(cols.min()), 0), min(int(cols.max()) + 1, costmap.shape[1])
+    rr, cc = np.mgrid[r0:r1, c0:c1]
+    rr, cc = rr.ravel(), cc.ravel()
+    centres = costmap.cells_to_world(rr, cc)
+    inside = points_in_polygon(centres, region.polygon) if len(centres) else np.zeros(0, bool)
+    return rr[inside], cc[inside], centres[inside]
+
+
+def depth(costmap, region, rows, cols, centres):
+    """The depth [m] of region cells: min(clearance from obstacles, boundary distance)."""
+    return np.minimum(costmap.distance[rows, cols], boundary_distance(centres, region.polygon))
+
+
+def region_goal(costmap, region, start, margin=0.4):
+    """The point (x, y) to drive to for `region`, from the robot at `start` (x, y).
+
+    Raises `NoPathError`: GOAL_BLOCKED when no cell of the region fits the robot,
+    UNREACHABLE when none is connected to the robot's free space, START_BLOCKED or
+    OUTSIDE_MAP for the start.
+    """
+    rows, cols, centres = region_cells(costmap, region)
+    passable = costmap.traversable()
+    ok = passable[rows, cols]
+    if not ok.any():
+        raise NoPathError(NoPathError.GOAL_BLOCKED, f"no free cell of region {region.name} "
+                          f"fits the robot")
+    rows, cols, centres = rows[ok], cols[ok], centres[ok]
+    labels, _ = ndimage.label(passable, structure=np.ones((3, 3)))
+    here = _start_label(costmap, labels, start)
+    reachable = labels[rows, cols] == here
+    if not reachable.any():
+        raise NoPathError(NoPathError.UNREACHABLE, f"region {region.name} is not connected "
+                          f"to the robot's free space")
+    rows, cols, centres = rows[reachable], cols[reachable], centres[reachable]
+    d = depth(costmap, region, rows, cols, centres)
+    deep = d >= min(margin, float(d.max())) - 1e-9
+    candidates = centres[deep]
+    k = int(np.argmin(np.hypot(candidates[:, 0] - start[0], candidates[:, 1] - start[1])))
+    return float(candidates[k, 0]), float(candidates[k, 1])
+
+
+def _start_label(costmap, labels, start):
+    """The component label of the robot's cell, or of the nearest passable cell around
+    it when the robot stands in the inflated zone (as the planner escapes)."""
+    row, col = costmap.world_to_cell(*start)
+    if not costmap.contains(row, col):
+        raise NoPathError(NoPathError.OUTSIDE_MAP, f"start ({start[0]:.2f}, {start[1]:.2f})")
+    reach = int(np.ceil((costmap.inscribed_radius + 2 * costmap.resolution) / costmap.resolution))
+    r0, c0 = max(row - reach, 0), max(col - reach, 0)
+    window = labels[r0:row + reach + 1, c0:col + reach + 1]
+    rr, cc = np.nonzero(window)
+    if len(rr) == 0:
+        raise NoPathError(NoPathError.START_BLOCKED, f"at ({start[0]:.2f}, {start[1]:.2f})")
+    k = int(np.argmin((rr + r0 - row) ** 2 + (cc + c0 - col) ** 2))
+    return window[rr[k], cc[k]]
+
+
+def arrived(region, xy, margin):
+    """Whether point `xy` lies inside `region` at least `margin` [m] from its boundary."""
+    point = np.array([xy], dtype=float)
+    if not points_in_polygon(point, region.polygon)[0]:
+        return False
+    return bool(boundary_distance(point, region.polygon)[0] >= margin)
