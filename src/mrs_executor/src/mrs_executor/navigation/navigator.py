@@ -94,12 +94,12 @@ class Navigator:
     """
 
     def __init__(self, costmap, static_costmap, regions, config=NavigatorConfig(),
-                 follower_config=None, search="auto"):
+                 follower_config=None, search="auto", cost_factor=3.0):
         self.costmap = costmap
         self.regions = regions
         self.config = config
-        self.planner = GridPlanner(costmap, search=search)
-        self.static_planner = GridPlanner(static_costmap, search=search)
+        self.planner = GridPlanner(costmap, cost_factor=cost_factor, search=search)
+        self.static_planner = GridPlanner(static_costmap, cost_factor=cost_factor, search=search)
         self.follower = PurePursuit(follower_config or FollowerConfig())
         self.state = IDLE
         self.goal = None

@@ -1,0 +1,247 @@
+"""Node `localizer`: Monte Carlo localization for one robot, the stand-in for amcl
+(`rosrun mrs_executor localizer` in the robot's namespace, e.g. `__ns:=R1`).
+
+Subscribes:
+  odom (nav_msgs/Odometry, R/odom -> R/base_link)    the odometry pose at each scan's time
+  scan (sensor_msgs/LaserScan, frame R/base_scan)    one filter step per scan
+  initialpose (geometry_msgs/PoseWithCovarianceStamped, map frame)  resets the filter
+  /map (nav_msgs/OccupancyGrid, latched)             unless ~map names a file
+Publishes:
+  amcl_pose (geometry_msgs/PoseWithCovarianceStamped)  after every filter update
+  particlecloud (geometry_msgs/PoseArray)              after every filter update
+  tf map -> R/odom, on every scan, stamped scan time + ~transform_tolerance (REP 105)
+Services:
+  global_localization (std_srvs/Empty)   spread the particles over the free space
+Params (amcl's names and defaults, see mrs_executor.navigation.mcl.MclConfig):
+  ~min_particles, ~max_particles, ~kld_err, ~kld_z, ~odom_alpha1..4, ~laser_z_hit,
+  ~laser_z_rand, ~laser_sigma_hit, ~laser_likelihood_max_dist, ~laser_max_beams,
+  ~laser_min_range, ~laser_max_range, ~update_min_d, ~update_min_a, ~resample_interval,
+  ~selective_resampling, ~recovery_alpha_slow, ~recovery_alpha_fast, ~initial_pose_x,
+  ~initial_pose_y, ~initial_pose_a, ~initial_cov_xx, ~initial_cov_yy, ~initial_cov_aa;
+  ~map (str, "": use /map), ~global_frame_id ("map"), ~odom_frame_id ("<ns>/odom"),
+  ~base_frame_id ("<ns>/base_link"), ~transform_tolerance (0.1 s), ~tf_broadcast (true),
+  ~seed (int, -1: random).
+Times are ROS time, so simulated time when /use_sim_time is set.
+"""
+
+import bisect
+import threading
+from collections import deque
+from dataclasses import dataclass
+
+import numpy as np
+import rospy
+import tf2_ros
+from geometry_msgs.msg import Pose as PoseMsg
+from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
+from nav_msgs.msg import Odometry
+from sensor_msgs.msg import LaserScan
+from std_srvs.srv import Empty, EmptyResponse
+
+from mrs_synthesis.errors import MrsError
+
+from .navigation.mcl import MclConfig, MonteCarloLocalizer, Scan
+from .navigation.pose2d import wrap
+from .ros_nav_common import (
+    ParamError,
+    convert,
+    fill_pose,
+    get_map,
+    pose_of,
+    pose_of_msg,
+    read_config,
+    robot_frames,
+    route_logging,
+    transform_msg,
+)
+
+ODOM_HISTORY = 4.0  # seconds of odometry kept to look poses up at scan times
+
+
+@dataclass(frozen=True)
+class NodeConfig:
+    map: str
+    global_frame_id: str
+    odom_frame_id: str
+    base_frame_id: str
+    transform_tolerance: float
+    tf_broadcast: bool
+    seed: int
+
+
+def read_node_config():
+    prefix = robot_frames()
+    frame = (prefix + "/") if prefix else ""
+
+    def get(name, default):
+        return convert(name, rospy.get_param("~" + name, default), type(default))
+
+    return NodeConfig(get("map", ""), get("global_frame_id", "map"),
+                      get("odom_frame_id", frame + "odom"),
+                      get("base_frame_id", frame + "base_link"),
+                      get("transform_tolerance", 0.1), get("tf_broadcast", True),
+                      get("seed", -1))
+
+
+def read_mcl_config():
+    try:
+        return read_config(MclConfig).check()
+    except ValueError as exc:
+        raise ParamError(str(exc)) from None
+
+
+class OdometryHistory:
+    """Recent odometry poses, looked up at a time by linear interpolation."""
+
+    def __init__(self, span=ODOM_HISTORY):
+        self.span = span
+        self.times = deque()
+        self.poses = deque()
+
+    def add(self, t, pose):
+        if self.times and t < self.times[-1]:  # time jumped back (a restarted simulation)
+            self.times.clear()
+            self.poses.clear()
+        self.times.append(t)
+        self.poses.append(pose)
+        while self.times and self.times[0] < t - self.span:
+            self.times.popleft()
+            self.poses.popleft()
+
+    def at(self, t, tolerance=0.2):
+        """The pose at time t, or None when t lies outside the history (by more than
+        `tolerance` [s] past its end)."""
+        if not self.times or t < self.times[0] or t > self.times[-1] + tolerance:
+            return None
+        times = list(self.times)
+        i = bisect.bisect_left(times, t)
+        if i >= len(times):
+            return self.poses[-1]
+        if i == 0 or times[i] == t:
+            return self.poses[i]
+        t0, t1 = times[i - 1], times[i]
+        a, b = self.poses[i - 1], self.poses[i]
+        u = (t - t0) / (t1 - t0)
+        return (a[0] + u * (b[0] - a[0]), a[1] + u * (b[1] - a[1]),
+                wrap(a[2] + u * wrap(b[2] - a[2])))
+
+
+class LocalizerNode:
+    def __init__(self, node, mcl, grid):
+        self.node = node
+        self.grid = grid
+        seed = None if node.seed < 0 else node.seed
+        self.filter = MonteCarloLocalizer(grid, mcl, np.random.default_rng(seed))
+        self.lock = threading.Lock()
+        self.odometry = OdometryHistory()
+        self.laser_poses = {}
+        self.tf_buffer = tf2_ros.Buffer()
+        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.tf_broadcaster = tf2_ros.TransformBroadcaster()
+        self.pose_pub = rospy.Publisher("amcl_pose", PoseWithCovarianceStamped, queue_size=2,
+                                        latch=True)
+        self.cloud_pub = rospy.Publisher("particlecloud", PoseArray, queue_size=2)
+        rospy.Subscriber("odom", Odometry, self.on_odom, queue_size=50)
+        rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=1, buff_size=2 ** 20)
+        rospy.Subscriber("initialpose", PoseWithCovarianceStamped, self.on_initial_pose)
+        rospy.Service("global_localization", Empty, self.on_global_localization)
+
+    # -- callbacks: convert and forward -------------------------------------------------
+    def on_odom(self, msg):
+        with self.lock:
+            self.odometry.add(msg.header.stamp.to_sec(), pose_of_msg(msg.pose.pose))
+
+    def on_initial_pose(self, msg):
+        frame = msg.header.frame_id.lstrip("/")
+        if frame and frame != self.node.global_frame_id:
+            rospy.logwarn("initialpose in frame %s ignored: expected %s", frame,
+                          self.node.global_frame_id)
+            return
+        c = np.asarray(msg.pose.covariance).reshape(6, 6)
+        cov = np.array([[c[0, 0], c[0, 1], 0.0], [c[1, 0], c[1, 1], 0.0], [0.0, 0.0, c[5, 5]]])
+        pose = pose_of_msg(msg.pose.pose)
+        with self.lock:
+            self.filter.reset_gaussian(pose, cov)
+        rospy.loginfo("initial pose (%.2f, %.2f, %.2f)", *pose)
+
+    def on_global_localization(self, _request):
+        with self.lock:
+            self.filter.reset_uniform()
+        rospy.loginfo("global localization: %d particles over the free space",
+                      len(self.filter.particles))
+        return EmptyResponse()
+
+    def on_scan(self, msg):
+        laser_pose = self.laser_pose(msg.header.frame_id)
+        if laser_pose is None:
+            return
+        t = msg.header.stamp.to_sec()
+        with self.lock:
+            odom = self.odometry.at(t)
+            if odom is None:
+                rospy.logwarn_throttle(5.0, "no odometry at scan time %.2f", t)
+                return
+            scan = Scan(np.asarray(msg.ranges, dtype=float), msg.angle_min,
+                        msg.angle_increment, msg.range_min, msg.range_max, laser_pose)
+            updated = self.filter.update(odom, scan)
+            estimate = self.filter.estimate
+            map_to_odom = self.filter.map_to_odom()
+            cloud = self.filter.particles.copy() if updated else None
+        if updated:
+            self.publish_estimate(msg.header.stamp, estimate.pose, estimate.covariance, cloud)
+        if self.node.tf_broadcast and map_to_odom is not None:
+            stamp = msg.header.stamp + rospy.Duration(self.node.transform_tolerance)
+            self.tf_broadcaster.sendTransform(transform_msg(
+                self.node.global_frame_id, self.node.odom_frame_id, map_to_odom, stamp))
+
+    # -- helpers ------------------------------------------------------------------------
+    def laser_pose(self, frame):
+        """The laser's (x, y, yaw) in the robot frame (static; looked up once)."""
+        if frame not in self.laser_poses:
+            try:
+                tf = self.tf_buffer.lookup_transform(self.node.base_frame_id, frame,
+                                                     rospy.Time(0), rospy.Duration(1.0))
+            except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                    tf2_ros.ExtrapolationException) as exc:
+                rospy.logwarn_throttle(5.0, "no transform %s -> %s: %s",
+                                       self.node.base_frame_id, frame, exc)
+                return None
+            self.laser_poses[frame] = pose_of(tf.transform)
+        return self.laser_poses[frame]
+
+    def publish_estimate(self, stamp, pose, covariance, cloud):
+        msg = PoseWithCovarianceStamped()
+        msg.header.stamp = stamp
+        msg.header.frame_id = self.node.global_frame_id
+        fill_pose(msg.pose.pose, pose)
+        cov = np.zeros((6, 6))
+        cov[:2, :2] = covariance[:2, :2]
+        cov[5, 5] = covariance[2, 2]
+        msg.pose.covariance = cov.ravel().tolist()
+        self.pose_pub.publish(msg)
+        if self.cloud_pub.get_num_connections() == 0:
+            return
+        array = PoseArray()
+        array.header = msg.header
+        for x, y, yaw in cloud:
+            p = PoseMsg()
+            fill_pose(p, (x, y, yaw))
+            array.poses.append(p)
+        self.cloud_pub.publish(array)
+
+
+def main():
+    rospy.init_node("localizer")
+    route_logging()
+    try:
+        node = read_node_config()
+        mcl = read_mcl_config()
+        grid = get_map(node.map)
+    except (MrsError, ParamError) as exc:
+        rospy.logfatal("localizer: %s", exc)
+        raise SystemExit(2) from None
+    LocalizerNode(node, mcl, grid)
+    rospy.loginfo("localizer: %d x %d map, %d particles at (%.2f, %.2f, %.2f)",
+                  grid.width, grid.height, mcl.max_particles, mcl.initial_pose_x,
+                  mcl.initial_pose_y, mcl.initial_pose_a)
+    rospy.spin()
