@@ -56,6 +56,7 @@ from .ros_nav_common import (
 )
 
 ODOM_HISTORY = 4.0  # seconds of odometry kept to look poses up at scan times
+ODOM_WAIT = 0.2     # wall seconds a scan waits for the odometry of its time
 
 
 @dataclass(frozen=True)
@@ -108,9 +109,13 @@ class OdometryHistory:
             self.times.popleft()
             self.poses.popleft()
 
-    def at(self, t, tolerance=0.2):
+    def reached(self, t):
+        """Whether the history extends to time t."""
+        return bool(self.times) and self.times[-1] >= t
+
+    def at(self, t, tolerance=0.05):
         """The pose at time t, or None when t lies outside the history (by more than
-        `tolerance` [s] past its end)."""
+        `tolerance` [s] past its end: then the last pose stands for it)."""
         if not self.times or t < self.times[0] or t > self.times[-1] + tolerance:
             return None
         times = list(self.times)
@@ -132,7 +137,7 @@ class LocalizerNode:
         self.grid = grid
         seed = None if node.seed < 0 else node.seed
         self.filter = MonteCarloLocalizer(grid, mcl, np.random.default_rng(seed))
-        self.lock = threading.Lock()
+        self.lock = threading.Condition()  # guards the filter; notified on odometry
         self.odometry = OdometryHistory()
         self.laser_poses = {}
         self.tf_buffer = tf2_ros.Buffer()
@@ -150,6 +155,7 @@ class LocalizerNode:
     def on_odom(self, msg):
         with self.lock:
             self.odometry.add(msg.header.stamp.to_sec(), pose_of_msg(msg.pose.pose))
+            self.lock.notify_all()
 
     def on_initial_pose(self, msg):
         frame = msg.header.frame_id.lstrip("/")
@@ -177,9 +183,14 @@ class LocalizerNode:
             return
         t = msg.header.stamp.to_sec()
         with self.lock:
+            # odometry of the scan's time may still be on its way (amcl's tf message filter
+            # waits likewise): up to ODOM_WAIT of wall time
+            self.lock.wait_for(lambda: self.odometry.reached(t), timeout=ODOM_WAIT)
             odom = self.odometry.at(t)
             if odom is None:
-                rospy.logwarn_throttle(5.0, "no odometry at scan time %.2f", t)
+                last = self.odometry.times[-1] if self.odometry.times else float("nan")
+                rospy.logwarn_throttle(5.0, "scan at %.2f s skipped: odometry ends at %.2f s",
+                                       t, last)
                 return
             scan = Scan(np.asarray(msg.ranges, dtype=float), msg.angle_min,
                         msg.angle_increment, msg.range_min, msg.range_max, laser_pose)
