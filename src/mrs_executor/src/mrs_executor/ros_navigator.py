@@ -20,7 +20,7 @@ Params:
   ~global_frame_id ("map"), ~base_frame_id ("<ns>/base_link")
   ~controller_frequency (10.0 Hz), ~robot_radius (0.105 m), ~footprint_padding (0.03 m),
   ~inflation_radius (0.55 m), ~cost_scaling_factor (5.0), ~cost_factor (3.0),
-  ~search ("auto"|"astar"|"dijkstra"), ~obstacle_range (2.5 m),
+  ~search ("dijkstra"|"astar"), ~obstacle_range (2.5 m),
   ~obstacle_min_map_distance (0.2 m), ~obstacle_rate (5.0 Hz);
   the follower's ~max_vel_x, ~max_vel_theta, ~acc_lim_x, ~acc_lim_theta, ~lookahead,
   ~rotate_in_place_angle, ~turn_gain, ~xy_goal_tolerance, ~yaw_goal_tolerance
@@ -80,7 +80,7 @@ class NodeConfig:
     inflation_radius: float = 0.55
     cost_scaling_factor: float = 5.0
     cost_factor: float = 3.0
-    search: str = "auto"
+    search: str = "dijkstra"
     obstacle_range: float = 2.5
     obstacle_min_map_distance: float = 0.2
     obstacle_rate: float = 5.0

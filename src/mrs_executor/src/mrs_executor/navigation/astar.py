@@ -4,8 +4,9 @@ the Heuristic Determination of Minimum Cost Paths", IEEE Trans. SSC 4(2), 1968).
 The heuristic is the octile distance, admissible and consistent because every cell weight
 is at least 1, so the first time the goal leaves the open list its cost is minimal. Ties
 in f are broken towards the larger g (deeper nodes first), which keeps the expansions near
-the straight line in open space. Pure Python over flat lists and a binary heap: fast on
-the maps robots drive (a few 10^4 cells); `dijkstra` searches large grids in compiled code.
+the straight line in open space. Pure Python over flat lists and a binary heap: the
+reference search (and the one to read); `dijkstra` finds the same costs in compiled code,
+several times faster, and is the planner's default.
 """
 
 import heapq

@@ -6,8 +6,8 @@ The graph's passable cells become a CSR matrix built with numpy alone (no sortin
 rows come out grouped because the (node, direction) table is raveled row-major). The
 search is bounded: first to a cost of a few times the octile lower bound, then without a
 bound only if the goal was not reached, so a short trip on a large map stays cheap. It
-returns the same optimal cost as `astar` (ties between equal paths may differ); the
-planner uses it for grids too large for pure Python.
+returns the same optimal cost as `astar` (ties between equal paths may differ) and is the
+planner's default search.
 """
 
 import numpy as np
@@ -19,23 +19,41 @@ from . import NoPathError
 
 class CompiledGraph:
     """A `GridGraph`'s passable cells as a CSR matrix (`matrix`), with `ids` (padded node
-    -> compressed id, -1 when blocked) and `nodes` (compressed id -> padded node)."""
+    -> compressed id, -1 when blocked) and `nodes` (compressed id -> padded node).
+
+    Built from shifted views of the padded weight grid, one neighbour direction at a
+    time, so no step gathers from random places of a large array."""
 
     def __init__(self, graph):
-        weight = graph.weight
-        passable = np.isfinite(weight)
-        self.nodes = np.flatnonzero(passable)
-        self.ids = np.full(len(weight), -1, dtype=np.int64)
-        self.ids[self.nodes] = np.arange(len(self.nodes))
-        nbr_nodes = self.nodes[:, None] + graph.offsets[None, :]
-        nbr_ids = self.ids[nbr_nodes]
-        valid = nbr_ids >= 0
-        w = graph.steps[None, :] * 0.5 * (weight[self.nodes][:, None] + weight[nbr_nodes])
-        indptr = np.concatenate([[0], np.cumsum(valid.sum(axis=1))])
-        n = len(self.nodes)
-        self.matrix = csr_matrix((w[valid], nbr_ids[valid].astype(np.int32), indptr),
-                                 shape=(n, n))
+        rows, cols = graph.shape
+        weight = graph.weight.reshape(rows + 2, cols + 2)
+        inner = weight[1:-1, 1:-1]
+        passable = np.isfinite(inner)
+        n = int(passable.sum())
+        ids = np.full((rows + 2, cols + 2), -1, dtype=np.int32)
+        ids[1:-1, 1:-1][passable] = np.arange(n, dtype=np.int32)
+        self.ids = ids.ravel()
+        self.nodes = np.flatnonzero(self.ids >= 0)
+        stride = graph.stride
+        nbr = np.empty((n, 8), dtype=np.int32)
+        w = np.empty((n, 8))
+        for k, offset in enumerate(graph.offsets):
+            dr, dc = _direction(int(offset), stride)
+            nbr[:, k] = ids[1 + dr:rows + 1 + dr, 1 + dc:cols + 1 + dc][passable]
+            w[:, k] = weight[1 + dr:rows + 1 + dr, 1 + dc:cols + 1 + dc][passable]
+        w += inner[passable][:, None]
+        w *= 0.5 * graph.steps
+        valid = nbr >= 0
+        indptr = np.zeros(n + 1, dtype=np.int64)
+        np.cumsum(valid.sum(axis=1), out=indptr[1:])
+        self.matrix = csr_matrix((w[valid], nbr[valid], indptr), shape=(n, n))
         self.version = graph.version
+
+
+def _direction(offset, stride):
+    """(drow, dcol) of a neighbour offset on the padded grid."""
+    dr = (offset + 1) // stride if offset > 0 else -((-offset + 1) // stride)
+    return dr, offset - dr * stride
 
 
 def dijkstra(graph, start, goal, compiled=None, bound_factor=3.0):

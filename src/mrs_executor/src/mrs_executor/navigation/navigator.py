@@ -94,7 +94,7 @@ class Navigator:
     """
 
     def __init__(self, costmap, static_costmap, regions, config=NavigatorConfig(),
-                 follower_config=None, search="auto", cost_factor=3.0):
+                 follower_config=None, search="dijkstra", cost_factor=3.0):
         self.costmap = costmap
         self.regions = regions
         self.config = config

@@ -18,7 +18,7 @@ from .dijkstra import CompiledGraph, dijkstra
 from .gridgraph import GridGraph
 from .lineofsight import shorten
 
-SEARCHES = ("auto", "astar", "dijkstra")
+SEARCHES = ("dijkstra", "astar")
 
 
 @dataclass(frozen=True)
@@ -39,20 +39,17 @@ class Plan:
 class GridPlanner:
     """Plans on `costmap` (re-reading it whenever its `version` changes).
 
-    `search`: "astar" (pure Python, `astar.astar`), "dijkstra" (compiled, bounded,
-    `dijkstra.dijkstra`) or "auto": A* up to `astar_max_cells` cells, else Dijkstra
-    (measured in bench/navigation.py: the compiled search wins on large grids).
+    `search`: "dijkstra" (compiled and bounded, `dijkstra.dijkstra`; the default) or
+    "astar" (pure Python, `astar.astar`). Both return optimal costs (the unit tests hold
+    both to a brute-force Dijkstra); bench/navigation.py measures the compiled search
+    faster at every grid size from 100 x 100 cells up, hence the default.
     """
 
-    def __init__(self, costmap, cost_factor=3.0, search="auto", astar_max_cells=40_000,
-                 escape_radius=None):
+    def __init__(self, costmap, cost_factor=3.0, search="dijkstra", escape_radius=None):
         if search not in SEARCHES:
             raise ValueError(f"unknown search {search!r}; valid: {', '.join(SEARCHES)}")
         self.costmap = costmap
         self.cost_factor = cost_factor
-        rows, cols = costmap.shape
-        if search == "auto":
-            search = "astar" if rows * cols <= astar_max_cells else "dijkstra"
         self.search = search
         self.escape_radius = (costmap.inscribed_radius + 2 * costmap.resolution
                               if escape_radius is None else escape_radius)
