@@ -14,6 +14,8 @@ from mrs_synthesis.maps.occupancy import OccupancyMap, load_map
 
 from .navigation.pose2d import quaternion_from_yaw, yaw_from_quaternion
 
+KINDS = {bool: "true or false", int: "an integer", float: "a number", str: "a string"}
+
 
 class ParamError(ValueError):
     """A `~param` of the wrong type or value (the node prints it and exits 2)."""
@@ -49,7 +51,7 @@ def convert(name, raw, kind):
             return float(raw)
         return kind(raw)
     except (TypeError, ValueError):
-        raise ParamError(f"~{name} must be a {kind.__name__}, got {raw!r}") from None
+        raise ParamError(f"~{name} must be {KINDS.get(kind, kind.__name__)}, got {raw!r}") from None
 
 
 def occupancy_from_msg(msg):

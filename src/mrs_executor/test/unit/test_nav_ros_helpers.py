@@ -1,0 +1,62 @@
+"""The parts of the localizer and navigator nodes that need no ROS master: parameter
+conversion, maps from OccupancyGrid messages, odometry lookup at scan times."""
+
+import math
+
+import numpy as np
+import pytest
+from nav_msgs.msg import OccupancyGrid
+
+from mrs_executor.navigation.pose2d import compose, inverse, quaternion_from_yaw
+from mrs_executor.ros_localizer import OdometryHistory
+from mrs_executor.ros_nav_common import ParamError, convert, occupancy_from_msg
+
+
+@pytest.mark.parametrize("raw, kind, want", [
+    (3, float, 3.0), ("0.5", float, 0.5), (7, int, 7), (7.0, int, 7), (True, bool, True),
+    ("false", bool, False), ("R1/odom", str, "R1/odom")])
+def test_convert_accepts(raw, kind, want):
+    got = convert("x", raw, kind)
+    assert got == want and type(got) is kind, got
+
+
+@pytest.mark.parametrize("raw, kind, message", [
+    ("fast", float, "~max_vel_x must be a number, got 'fast'"),
+    (2.5, int, "~max_vel_x must be an integer, got 2.5"),
+    (True, float, "~max_vel_x must be a number, got True"),
+    ("maybe", bool, "~max_vel_x must be true or false, got 'maybe'")])
+def test_convert_rejects_with_the_param_name(raw, kind, message):
+    with pytest.raises(ParamError) as err:
+        convert("max_vel_x", raw, kind)
+    assert str(err.value) == message, str(err.value)
+
+
+def test_occupancy_grid_message_becomes_the_same_map():
+    msg = OccupancyGrid()
+    msg.info.width, msg.info.height, msg.info.resolution = 3, 2, 0.1
+    msg.info.origin.position.x, msg.info.origin.position.y = -1.0, 2.0
+    o = msg.info.origin.orientation
+    o.x, o.y, o.z, o.w = quaternion_from_yaw(0.25)
+    msg.data = [0, 100, -1, 0, 0, 100]  # row-major from the origin: bottom row first
+    grid = occupancy_from_msg(msg)
+    assert grid.data.tolist() == [[0, 100, -1], [0, 0, 100]]
+    assert grid.origin == pytest.approx((-1.0, 2.0, 0.25)) and grid.resolution == 0.1
+
+
+def test_odometry_history_interpolates_at_scan_times():
+    history = OdometryHistory(span=1.0)
+    history.add(10.0, (0.0, 0.0, 3.1))
+    history.add(10.1, (0.1, 0.2, -3.1))  # across the +-pi seam
+    x, y, yaw = history.at(10.05)
+    assert (x, y) == pytest.approx((0.05, 0.1)) and abs(abs(yaw) - math.pi) < 1e-9, yaw
+    assert history.at(9.9) is None        # before the history
+    assert history.at(10.12) == (0.1, 0.2, -3.1)  # just past its end: the last pose
+    assert history.at(10.5) is None        # too far past it
+    history.add(11.5, (1.0, 0.0, 0.0))
+    assert history.times[0] == 11.5 and history.reached(11.5) and not history.reached(11.6)
+
+
+def test_map_to_odom_composes_back_to_the_estimate():
+    estimate, odom = (2.0, 1.0, 0.5), (0.7, -0.3, -1.2)
+    map_to_odom = compose(estimate, inverse(odom))
+    assert np.allclose(compose(map_to_odom, odom), estimate), compose(map_to_odom, odom)
