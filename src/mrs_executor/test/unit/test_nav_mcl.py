@@ -174,3 +174,23 @@ def test_global_localization_finds_the_robot():
     errors, _ = drive_route(grid, (4.5, 1.2, 2.0), [(4.8, 3.3), (2.0, 3.0)], mcl, rng,
                             laser=Laser(n_beams=120))
     assert errors[-20:].max() < 0.1, errors[-20:]
+
+
+@pytest.mark.parametrize("recovery, recovers", [
+    ({}, False), ({"recovery_alpha_slow": 0.001, "recovery_alpha_fast": 0.1}, True)])
+def test_kidnapped_robot_needs_amcls_random_particles(recovery, recovers):
+    grid, _ = house()
+    rng = np.random.default_rng(3)
+    config = MclConfig(initial_pose_x=1.0, initial_pose_y=2.0, initial_cov_xx=0.01,
+                       initial_cov_yy=0.01, **TUNED, **recovery)
+    mcl = MonteCarloLocalizer(grid, config, np.random.default_rng(4))
+    odometry = NoisyOdometry((0.0, 0.0, 0.0), rng)
+    before, _ = drive_route(grid, (1.0, 2.0, 0.0), [(2.0, 3.0)], mcl, rng,
+                            laser=Laser(n_beams=120), odometry=odometry)
+    assert before[-1] < 0.05, before[-1]
+    # carried into the right room: the odometry does not see it
+    after, _ = drive_route(grid, (4.8, 1.0, 1.5), [(5.0, 3.3), (3.2, 3.3), (3.2, 0.6), (5.0, 1.0)],
+                           mcl, rng, laser=Laser(n_beams=120), odometry=odometry)
+    assert after[0] > 3.0, after[0]
+    final = after[-20:].max()
+    assert (final < 0.1) if recovers else (final > 1.0), final

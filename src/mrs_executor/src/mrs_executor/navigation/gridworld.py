@@ -10,6 +10,12 @@ import numpy as np
 from mrs_synthesis.maps.occupancy import OccupancyMap
 from mrs_synthesis.maps.regions import Region, RegionMap
 
+from .costmap import Costmap
+from .follower import FollowerConfig, PurePursuit
+from .mcl import Scan
+from .planner import GridPlanner
+from .pose2d import compose, wrap
+
 
 def grid_from_text(text, resolution=0.05, origin=(0.0, 0.0, 0.0), scale=1):
     """An OccupancyMap from rows of text ('#' occupied, '?' unknown, anything else free);
@@ -125,12 +131,6 @@ def drive_route(grid, start, route, localizer, rng, laser=None, odometry=None, d
     MonteCarloLocalizer) one scan per step with the noisy odometry pose. Returns the
     localization error [m] (map -> odom composed with odometry, against the truth) at
     every step and the true poses."""
-    from .costmap import Costmap
-    from .follower import FollowerConfig, PurePursuit
-    from .mcl import Scan
-    from .planner import GridPlanner
-    from .pose2d import compose, wrap
-
     laser = laser or Laser()
     odometry = odometry or NoisyOdometry((0.0, 0.0, 0.0), rng)
     planner = planner or GridPlanner(Costmap(grid, 0.15, 0.6, 4.0))
