@@ -119,7 +119,6 @@ class Navigator:
         self.goal = goal
         self.target = goal.pose[:2] if goal.pose is not None else None
         self.state = ACTIVE
-        self.started = now
         self.last_plan_time = None
         self.last_check = None
         self.last_step = None
