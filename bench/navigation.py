@@ -50,7 +50,7 @@ def drive_route(mcl_params, seed):
     from mrs_sim_bridge.simulation import SimConfig, Simulation
 
     scenario = load_scenario(str(SCENARIO))
-    sim = Simulation(scenario, SimConfig(seed=seed))
+    sim = Simulation(scenario, SimConfig(seed=seed, ground_truth_rate=50.0))
     robot = sim.robots[0]
     x0, y0, yaw0 = robot.spec.pose
     mcl = MonteCarloLocalizer(scenario.occupancy, MclConfig(

@@ -25,27 +25,34 @@ MAX_ERROR = 0.15  # [m]
 
 
 class Tracker:
-    """Localization error at every ground-truth message (tf looked up at its stamp)."""
+    """Localization error at every ground-truth message: the messages are kept as they
+    arrive and compared later (`evaluate`) with tf map -> R1/base_link at their stamps,
+    so a slow machine delays the comparison but loses no sample."""
 
     def __init__(self):
-        self.buffer = tf2_ros.Buffer(rospy.Duration(30.0))
+        self.buffer = tf2_ros.Buffer(rospy.Duration(600.0))
         self.listener = tf2_ros.TransformListener(self.buffer)
-        self.errors, self.misses = [], 0
+        self.pending, self.errors, self.misses = [], [], 0
         self.truth = None
-        rospy.Subscriber("/R1/ground_truth", Odometry, self.on_truth, queue_size=100)
+        rospy.Subscriber("/R1/ground_truth", Odometry, self.on_truth, queue_size=1000)
 
     def on_truth(self, msg):
         self.truth = msg
-        try:
-            # map -> R1/odom comes with each scan: wait for the one covering this stamp
-            tf = self.buffer.lookup_transform("map", "R1/base_link", msg.header.stamp,
-                                              rospy.Duration(0.3))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-                tf2_ros.ExtrapolationException):
-            self.misses += 1
-            return
-        p, t = msg.pose.pose.position, tf.transform.translation
-        self.errors.append((msg.header.stamp.to_sec(), math.hypot(t.x - p.x, t.y - p.y)))
+        self.pending.append(msg)
+
+    def evaluate(self):
+        """Compare the messages received so far (waiting up to 1 s for their tf)."""
+        pending, self.pending = self.pending, []
+        for msg in pending:
+            try:
+                tf = self.buffer.lookup_transform("map", "R1/base_link", msg.header.stamp,
+                                                  rospy.Duration(1.0))
+            except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                    tf2_ros.ExtrapolationException):
+                self.misses += 1
+                continue
+            p, t = msg.pose.pose.position, tf.transform.translation
+            self.errors.append(math.hypot(t.x - p.x, t.y - p.y))
 
 
 class TestNavigationOnHome(unittest.TestCase):
@@ -73,7 +80,8 @@ class TestNavigationOnHome(unittest.TestCase):
             p = self.tracker.truth.pose.pose.position
             self.assertTrue(self.regions[region].contains(p.x, p.y),
                             f"{region}: the robot is really at ({p.x:.2f}, {p.y:.2f})")
-        errors = [e for _, e in self.tracker.errors]
+            self.tracker.evaluate()
+        errors = self.tracker.errors
         worst = max(errors)
         rospy.loginfo("localization error over %d samples (%d without tf): mean %.3f m, "
                       "max %.3f m", len(errors), self.tracker.misses,
