@@ -118,59 +118,86 @@ def brute_force(game, init="default"):
 # --- checking an explicit automaton ----------------------------------------------------------
 
 def check_automaton(game, automaton, init="default"):
-    """The list of problems of `automaton` (file-format dict) as a strategy for `game`."""
-    problems = []
+    """The list of problems of `automaton` (file-format dict) as a strategy for `game`.
+
+    For games whose propositions are their variables (slugsin): values come from the file.
+    """
     states = automaton["states"]
-    val = [{**s["inputs"], **s["outputs"]} for s in states]
     for s in states:
         if set(s["inputs"]) != set(game.inputs) or set(s["outputs"]) != set(game.outputs):
             return [f"state {s['id']}: propositions differ from the game's variables"]
-    problems += _check_initial(game, automaton, val, init)
-    for s in states:
-        k = s["id"]
+    val = [{**s["inputs"], **s["outputs"]} for s in states]
+    return check_moves(game, val, [s["successors"] for s in states], automaton["initial"], init)
+
+
+def check_graph(game, graph, init="default"):
+    """The problems of an `ExplicitGraph` (variable bits) as a strategy for `game`."""
+    val = [dict(zip(graph.names, map(bool, row))) for row in graph.bits.tolist()]
+    succ = [graph.successors(k).tolist() for k in range(len(graph))]
+    return check_moves(game, val, succ, graph.initial, init)
+
+
+def check_moves(game, val, succ, initial, init="default"):
+    """Initial states, safety of each move, every allowed input answered, fairness.
+
+    `val[k]` gives every variable of state k; formulas are expanded (`game.defines`).
+    """
+    g = _expanded(game)
+    problems = _check_initial(g, val, initial, init)
+    for k, targets in enumerate(succ):
         seen = set()
-        for t in s["successors"]:
-            key = tuple(sorted(states[t]["inputs"].items()))
+        for t in targets:
+            key = tuple(val[t][x] for x in g.inputs)
             if key in seen:
                 problems.append(f"state {k}: two successors with the same inputs")
             seen.add(key)
-            if not holds(game.env_safety, val[k], val[t]):
+            if not holds(g.env_safety, val[k], val[t]):
                 problems.append(f"state {k} -> {t}: the environment's safety forbids this input")
-            if not holds(game.sys_safety, val[k], val[t]):
+            if not holds(g.sys_safety, val[k], val[t]):
                 problems.append(f"state {k} -> {t}: violates the system's safety")
-        for xv in valuations(game.inputs):
-            nxt = {**xv, **{y: False for y in game.outputs}}
-            allowed = holds(game.env_safety, val[k], nxt)
-            if allowed and tuple(sorted(xv.items())) not in seen:
+        for xv in valuations(g.inputs):
+            nxt = {**xv, **{y: False for y in g.outputs}}
+            if holds(g.env_safety, val[k], nxt) and tuple(xv[x] for x in g.inputs) not in seen:
                 problems.append(f"state {k}: the allowed input {xv} has no successor")
-    problems += _check_fairness(game, states, val)
-    return problems
+        if len(problems) > 20:
+            break
+    return problems + _check_fairness(g, succ, val)
 
 
-def _check_initial(game, automaton, val, init):
+def _expanded(game):
+    """A copy of `game` whose formulas mention variables only."""
+    g = Game(name=game.name, inputs=list(game.inputs), outputs=list(game.outputs))
+    for part, conjuncts in game.parts():
+        getattr(g, part).extend(Conjunct(game.expand(c.formula), c.span, c.text, c.origin)
+                                for c in conjuncts)
+    return g
+
+
+def _check_initial(game, val, initial, init):
     problems = []
-    initial = automaton["initial"]
     for k in initial:
         if not holds(game.env_init, val[k]) or not holds(game.sys_init, val[k]):
             problems.append(f"initial state {k} violates an initial condition")
-    got_inputs = sorted(tuple(sorted(automaton["states"][k]["inputs"].items())) for k in initial)
+    got_inputs = sorted(tuple(val[k][x] for x in game.inputs) for k in initial)
     if init == "default":
-        want = sorted(tuple(sorted(xv.items())) for xv in valuations(game.inputs) if holds(game.env_init, xv))
+        want = sorted(tuple(xv[x] for x in game.inputs)
+                      for xv in valuations(game.inputs) if holds(game.env_init, xv))
         if got_inputs != want:
             problems.append(f"initial inputs {got_inputs} differ from the admissible ones {want}")
     else:
-        want = sorted(tuple(sorted(v.items())) for v in valuations(game.inputs + game.outputs)
+        names = game.inputs + game.outputs
+        want = sorted(tuple(v[n] for n in names) for v in valuations(names)
                       if holds(game.env_init, v) and holds(game.sys_init, v))
-        got = sorted(tuple(sorted(val[k].items())) for k in initial)
+        got = sorted(tuple(val[k][n] for n in names) for k in initial)
         if got != want:
             problems.append("initial states differ from the states satisfying both initial conditions")
     return problems
 
 
-def _check_fairness(game, states, val):
+def _check_fairness(game, succ, val):
     """A cycle meeting every env justice but avoiding sys justice k is a violation."""
-    n = len(states)
-    edges = [(s["id"], t) for s in states for t in s["successors"]]
+    n = len(succ)
+    edges = [(a, b) for a, targets in enumerate(succ) for b in targets]
     je = [c.formula for c in game.env_justice] or [TRUE]
     js = [c.formula for c in game.sys_justice] or [TRUE]
     for k, goal in enumerate(js):

@@ -1,11 +1,12 @@
 """Strategies: well-formed automata that win, the stay-put preference, files and drawings."""
 
 import json
+from pathlib import Path
 
 import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
-from solver_helpers import DATA, bench_dir, check_automaton, random_games
+from solver_helpers import DATA, bench_dir, check_automaton, check_graph, random_games
 
 from mrs_synthesis.automaton import automaton_path, read_automaton, write_automaton
 from mrs_synthesis.bdd import Backend
@@ -15,7 +16,7 @@ from mrs_synthesis.game import Conjunct, Game, IntVar
 from mrs_synthesis.logic.formula import Var, disj
 from mrs_synthesis.slugsin import load_slugsin
 from mrs_synthesis.solver import solve
-from mrs_synthesis.strategy import SymbolicStrategy, explicit_strategy
+from mrs_synthesis.strategy import SymbolicStrategy, automaton_dict, explicit_graph, explicit_strategy
 from mrs_synthesis.strategy.bddfile import read_bdd_file, symbolic_roots, write_bdd_file
 from mrs_synthesis.strategy.dot import automaton_dot, write_dot
 
@@ -220,3 +221,43 @@ def test_minterm_keys_match_pick_iter():
         got = keys_to_bits(minterm_keys(backend, u, [care], threshold=16)[0], len(care))
         want = [[m[v] for v in care] for m in bdd.pick_iter(u, care_vars=set(care))]
         assert sorted(map(tuple, got.tolist())) == sorted(map(tuple, want))
+
+
+SPECS = sorted((Path(__file__).resolve().parents[4] / "specs").rglob("*.mrs"))
+
+
+@pytest.mark.parametrize("path", SPECS, ids=[p.name for p in SPECS])
+def test_mrs_robot_strategies_win(path):
+    """Every robot of the workspace's .mrs examples that is realizable gets a winning automaton."""
+    from mrs_synthesis.errors import SpecErrors
+    from mrs_synthesis.inputs import load_games
+    try:
+        games = load_games(path)
+    except SpecErrors:
+        pytest.skip(f"{path.name} is an example of mistakes")
+    for game in games:
+        for init in ("default", "robotics"):
+            solution = solve(game, init=init)
+            if not solution.realizable:
+                continue
+            strategy = SymbolicStrategy(solution)
+            graph = explicit_graph(strategy)
+            assert check_graph(game, graph, init) == [], (path.name, game.name, init)
+            automaton = automaton_dict(graph, game)
+            _check_visible(game, automaton, graph)
+
+
+def _check_visible(game, automaton, graph):
+    """The file's proposition values and regions agree with the states' bits."""
+    from mrs_synthesis.logic.formula import evaluate
+    region = game.region_var()
+    for k, s in enumerate(automaton["states"]):
+        bits = dict(zip(graph.names, map(bool, graph.bits[k].tolist())))
+        for kind in ("inputs", "outputs"):
+            for name, value in s[kind].items():
+                assert evaluate(game.expand(Var(name)), bits) == value, (game.name, k, name)
+        if region is None:
+            assert s["region"] is None
+        else:
+            code = sum(bits[b] << i for i, b in enumerate(region.bits))
+            assert s["region"] == region.values[code], (game.name, k)
