@@ -2,8 +2,11 @@
 
 import json
 import os
+import re
+import shlex
 import subprocess
 import sys
+from pathlib import Path
 
 import pytest
 from solver_helpers import DATA, bench_dir
@@ -105,3 +108,38 @@ def test_several_games_in_parallel_processes(tmp_path):
     assert [(r["robot"], r["realizable"]) for r in results] == [
         ("toggle", True), ("sys_deadlock", False), ("follow", True)], results
     assert sorted(os.listdir(tmp_path)) == ["follow.automaton.json", "toggle.automaton.json"]
+
+
+ROOT = Path(__file__).resolve().parents[4]
+
+
+def _readme_blocks(kind):
+    text = (ROOT / "README.md").read_text()
+    section = text.split("\n## Synthesis\n", 1)[1].split("\n## ", 1)[0]
+    return re.findall(rf"```{kind}\n(.*?)```", section, re.S)
+
+
+def test_readme_examples_run(tmp_path, monkeypatch):
+    """The README's Synthesis examples, run as written (in a copy of the layout)."""
+    for name in ("specs", "src", "maps"):
+        (tmp_path / name).symlink_to(ROOT / name)
+    (console,) = _readme_blocks("console")
+    commands = []
+    for line in console.splitlines():
+        if line.startswith("$ "):
+            commands.append([line[2:], []])
+        else:
+            commands[-1][1].append(line)
+    assert len(commands) == 2, commands
+    for command, want in commands:
+        argv = shlex.split(command)
+        assert argv[:3] == ["python", "-m", "mrs_synthesis"], argv
+        proc = subprocess.run([sys.executable] + argv[1:], capture_output=True, text=True, timeout=120,
+                              cwd=tmp_path, env=ENV)
+        assert proc.stdout.splitlines() == want and proc.returncode in (0, 1), (command, proc.stderr)
+    (code,) = _readme_blocks("python")
+    monkeypatch.chdir(tmp_path)
+    namespace = {}
+    exec(compile(code, "README.md", "exec"), namespace)
+    assert namespace["solution"].realizable is True
+    assert read_automaton(tmp_path / "out" / "R1.automaton.json") == namespace["automaton"]
