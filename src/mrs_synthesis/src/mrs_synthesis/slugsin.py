@@ -43,7 +43,7 @@ _NAME = re.compile(r"[A-Za-z_][A-Za-z0-9_@.:\[\]]*$")
 _NUMBER = re.compile(r"[0-9]+$")
 
 
-class _Tok:
+class Tok:
     __slots__ = ("text", "line", "col")
 
     def __init__(self, text, line, col):
@@ -52,7 +52,7 @@ class _Tok:
         self.col = col
 
 
-class _ParseError(Exception):
+class ParseFailed(Exception):
     def __init__(self, tok, message, end=False):
         super().__init__(message)
         self.tok = tok
@@ -70,23 +70,23 @@ def parse_slugsin(text, path="<string>", source=None, name=None):
     """The `Game` of slugsin `text` (`path` names it in errors and in `Game.source`)."""
     source = source or Source(text, path)
     errors = ErrorCollector(source)
-    sections = _split_sections(source, errors)
-    game = Game(name=name or _game_name(path), source=str(path))
+    sections = split_sections(source, errors)
+    game = Game(name=name or game_name(path), source=str(path))
     declared = _declare(game, sections, source, errors)
     for key in ("env_init", "sys_init", "env_safety", "sys_safety", "env_justice", "sys_justice"):
         part = getattr(game, key)
         for line_no, toks in sections.get(key, []):
-            formula = _parse_line(toks, declared, source, errors)
+            formula = parse_line(toks, declared, source, errors)
             if formula is not None:
                 span = source.span(line_no, toks[0].col, line_no, toks[-1].col + len(toks[-1].text))
                 part.append(Conjunct(formula, span, source.line(line_no).strip(), "spec"))
     for conjunct, part, message in game.check_scopes():
-        errors.add(conjunct.span, f"{message} (section [{_section_of(part)}])")
+        errors.add(conjunct.span, f"{message} (section [{section_of(part)}])")
     errors.raise_if_any()
     return game
 
 
-def _game_name(path):
+def game_name(path):
     base = re.split(r"[/\\]", str(path))[-1]
     for ext in (".slugsin", ".structuredslugs"):
         if base.endswith(ext):
@@ -94,17 +94,17 @@ def _game_name(path):
     return base
 
 
-def _section_of(part):
+def section_of(part):
     return next(k for k, v in SECTIONS.items() if v == part)
 
 
-def _split_sections(source, errors):
+def split_sections(source, errors):
     """{part: [(line number, tokens)]} of the non-empty lines of each section."""
     sections = {}
     current = None
     for number, raw in enumerate(source.text.splitlines(), start=1):
         line = raw.split("#", 1)[0]
-        toks = [_Tok(m.group(), number, m.start() + 1) for m in _TOKEN.finditer(line)]
+        toks = [Tok(m.group(), number, m.start() + 1) for m in _TOKEN.finditer(line)]
         if not toks:
             continue
         head = line.strip()
@@ -153,11 +153,11 @@ def _declare(game, sections, source, errors):
     return declared
 
 
-def _parse_line(toks, declared, source, errors):
+def parse_line(toks, declared, source, errors):
     """The formula of one line, or None after reporting its error."""
     try:
         formula, used = parse_prefix(toks, declared)
-    except _ParseError as exc:
+    except ParseFailed as exc:
         tok = exc.tok
         if exc.end:
             span = source.span(tok.line, tok.col + len(tok.text), tok.line, tok.col + len(tok.text) + 1)
@@ -196,7 +196,7 @@ def parse_prefix(toks, declared):
     i = 0
     while True:
         if i >= len(toks):
-            raise _ParseError(toks[-1], _missing(stack), end=True)
+            raise ParseFailed(toks[-1], _missing(stack), end=True)
         tok = toks[i]
         i += 1
         t = tok.text
@@ -207,21 +207,21 @@ def parse_prefix(toks, declared):
             stack.append(_Frame(_BINARY[t], 2, tok))
         elif t == "$" or t == "?":
             if i >= len(toks) or not _NUMBER.match(toks[i].text):
-                raise _ParseError(toks[i] if i < len(toks) else tok,
+                raise ParseFailed(toks[i] if i < len(toks) else tok,
                                   f"`{t}` must be followed by a number", end=i >= len(toks))
             n = int(toks[i].text)
             i += 1
             if t == "$":
                 if n < 1:
-                    raise _ParseError(toks[i - 1], "a memory `$ n` needs n >= 1 formulas")
+                    raise ParseFailed(toks[i - 1], "a memory `$ n` needs n >= 1 formulas")
                 frame = _Frame("mem", n, tok)
                 stack.append(frame)
                 memories.append(frame.args)
             else:
                 if not memories:
-                    raise _ParseError(tok, "`?` outside a memory `$ n ...`")
+                    raise ParseFailed(tok, "`?` outside a memory `$ n ...`")
                 if n >= len(memories[-1]):
-                    raise _ParseError(toks[i - 1], f"`? {n}` refers to a memory element not defined "
+                    raise ParseFailed(toks[i - 1], f"`? {n}` refers to a memory element not defined "
                                       f"yet (defined so far: {len(memories[-1])})")
                 value = memories[-1][n]
         elif t == "1":
@@ -264,11 +264,11 @@ def _variable(tok, declared):
         name = name[:-1]
     if name not in declared:
         if not _NAME.match(name):
-            raise _ParseError(tok, f"unexpected `{tok.text}`; expected an operator (! & | ^ $ ?), "
+            raise ParseFailed(tok, f"unexpected `{tok.text}`; expected an operator (! & | ^ $ ?), "
                               "a constant (1, 0) or a variable")
         names = sorted(declared)
         shown = ", ".join(names[:12]) + (", ..." if len(names) > 12 else "")
-        raise _ParseError(tok, f"undeclared variable `{name}`; declared: {shown or 'none'}")
+        raise ParseFailed(tok, f"undeclared variable `{name}`; declared: {shown or 'none'}")
     v = Var(name)
     return Next(v) if primed else v
 
