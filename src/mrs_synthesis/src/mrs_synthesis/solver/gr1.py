@@ -78,6 +78,7 @@ class Fixpoints:
         # rho_s & J_s^j (reaching goal j) and rho_s & ~J_e^i (env violating assumption i),
         # None where the assumption is TRUE (then X needs no iteration).
         self.rho_goal = [rho_s & js for js in sg.sys_justice]
+        self.goal_true = [js == self.true for js in sg.sys_justice]
         self.rho_unfair = [None if je == self.true else rho_s & ~je for je in sg.env_justice]
         self.stats = {"passes": 0, "cox": 0, "x_iterations": 0, "rings": 0}
         self.goals = [None] * len(sg.sys_justice)
@@ -136,6 +137,11 @@ class Fixpoints:
             rings.append((y, xs))
             self.stats["rings"] += 1
             if grown == y:
+                break
+            if self.restrict and self.goal_true[j]:
+                # J_s^j TRUE: the first ring's target already holds every move into Z.
+                rings.append((grown, xs))
+                y = grown
                 break
             live_new = live | ops.and_exists(self.rho_s, sg.prime(grown & ~y), sg.yp)
             if live_new == live:
