@@ -20,6 +20,7 @@ states.
 """
 
 import argparse
+import importlib
 import json
 import os
 import sys
@@ -98,7 +99,7 @@ def export_games(games, args):
         if not flag:
             continue
         try:
-            from . import export
+            export = importlib.import_module("mrs_synthesis.export")
         except ImportError as exc:
             if exc.name != "mrs_synthesis.export":
                 raise

@@ -143,3 +143,28 @@ def test_readme_examples_run(tmp_path, monkeypatch):
     exec(compile(code, "README.md", "exec"), namespace)
     assert namespace["solution"].realizable is True
     assert read_automaton(tmp_path / "out" / "R1.automaton.json") == namespace["automaton"]
+
+
+def test_exports(tmp_path):
+    """--export-slugsin/--export-tlsf go through mrs_synthesis.export when it is installed."""
+    import importlib.util
+    rc, out, err = run(DATA / "follow.slugsin", "--realizability", "--export-slugsin", tmp_path / "s",
+                       "--export-tlsf", tmp_path / "t")
+    if importlib.util.find_spec("mrs_synthesis.export") is None:
+        assert rc == 2 and "exports need mrs_synthesis.export" in err, (rc, err)
+        return
+    assert (rc, out) == (0, "follow: REALIZABLE\n"), err
+    assert os.listdir(tmp_path / "s") == ["follow.slugsin"] and os.listdir(tmp_path / "t") == ["follow.tlsf"]
+    rc2, out2, _ = run(tmp_path / "s" / "follow.slugsin", "--realizability")
+    assert (rc2, out2) == (0, "follow: REALIZABLE\n")
+
+
+def test_progress_reports_after_a_second(monkeypatch, capsys):
+    from mrs_synthesis import cli
+    clock = iter([0.0, 0.5, 1.5, 1.7, 3.0])
+    monkeypatch.setattr(cli.time, "perf_counter", lambda: next(clock))
+    report = cli._progress_printer("R1")
+    for text in ("a", "b", "c", "d"):
+        report(text)
+    lines = capsys.readouterr().err.splitlines()
+    assert lines == ["[R1    1.5s] b", "[R1    3.0s] d"], lines
