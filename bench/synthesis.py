@@ -30,6 +30,14 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 from common import Results  # noqa: E402
 
+# imported here, before the children fork, so that their times exclude Python's imports
+from mrs_synthesis.bdd.encoding import encode  # noqa: E402
+from mrs_synthesis.errors import MrsError  # noqa: E402
+from mrs_synthesis.inputs import load_games  # noqa: E402
+from mrs_synthesis.solver import solve  # noqa: E402
+from mrs_synthesis.solver.omega_peer import omega_solve  # noqa: E402
+from mrs_synthesis.strategy import SymbolicStrategy, automaton_dict, explicit_graph  # noqa: E402
+
 
 def bench_root():
     env = os.environ.get("MRS_BENCH_DIR")
@@ -60,72 +68,79 @@ def cases(root, only, tlsf):
 
 # --- work done in a child process ---------------------------------------------------------------
 
-def ours(path, opts):
-    from mrs_synthesis.inputs import load_games
-    from mrs_synthesis.solver import solve
-    from mrs_synthesis.strategy import SymbolicStrategy, automaton_dict, explicit_graph
+def ours(path, opts, send):
+    """Solve, `send` the verdict, then extract the strategy and `send` its numbers."""
+    t0, c0 = time.perf_counter(), time.process_time()
     game = load_games(str(path))[0]
-    t0 = time.perf_counter()
     solution = solve(game)
-    r = {"verdict": "REALIZABLE" if solution.realizable else "UNREALIZABLE",
-         "solve_s": solution.stats["solve_s"], "encode_s": solution.stats["encode_s"],
-         "passes": solution.stats["passes"], "cox": solution.stats["cox"]}
+    send({"verdict": "REALIZABLE" if solution.realizable else "UNREALIZABLE",
+          "solve_s": solution.stats["solve_s"], "total_s": time.perf_counter() - t0,
+          "cpu_s": time.process_time() - c0, "passes": solution.stats["passes"]})
     if solution.realizable and not opts.no_strategy:
         t1 = time.perf_counter()
         strategy = SymbolicStrategy(solution)
         count = strategy.state_count()
-        r["states"] = count
+        r = {"states": count, "strategy_s": "skipped"}
         if count <= opts.max_states:
             graph = explicit_graph(strategy)
             automaton_dict(graph, game)
-            r["strategy_s"] = time.perf_counter() - t1
-            r["transitions"] = graph.transitions()
-    r["total_s"] = time.perf_counter() - t0
-    return r
+            r.update(strategy_s=time.perf_counter() - t1, transitions=graph.transitions())
+        send(r)
 
 
-def peer(path, opts):
-    from mrs_synthesis.bdd.encoding import encode
-    from mrs_synthesis.errors import MrsError
-    from mrs_synthesis.inputs import load_games
-    from mrs_synthesis.solver.omega_peer import omega_solve
+def peer(path, opts, send):
     sg = encode(load_games(str(path))[0])
     t0 = time.perf_counter()
     try:
         _, realizable = omega_solve(sg)
     except MrsError:
-        return {"verdict": "n/a", "solve_s": "n/a"}
-    return {"verdict": "REALIZABLE" if realizable else "UNREALIZABLE", "solve_s": time.perf_counter() - t0}
+        send({"verdict": "n/a", "solve_s": "n/a"})
+        return
+    send({"verdict": "REALIZABLE" if realizable else "UNREALIZABLE", "solve_s": time.perf_counter() - t0})
 
 
 def _child(conn, fn, path, opts):
     try:
-        conn.send(fn(path, opts))
+        fn(path, opts, conn.send)
     except Exception as exc:            # reported as the cell's value, the run goes on
-        conn.send({"verdict": f"ERROR: {type(exc).__name__}: {exc}"[:200], "solve_s": "error"})
+        conn.send({"error": f"{type(exc).__name__}: {exc}"[:200]})
+    conn.send(None)
 
 
-def run_limited(fn, path, opts, timeout):
-    """`fn(path, opts)` in a forked process, or {"verdict": "TIMEOUT"} after `timeout` s."""
+def run_limited(fn, path, opts, timeout, extra=0.0):
+    """What `fn(path, opts, send)` sent from a forked process (merged messages).
+
+    The verdict must come within `timeout` s (else ``TIMEOUT``); what follows it (the
+    strategy) gets `extra` more seconds (else ``strategy_s`` is ``timeout``).
+    """
     ctx = multiprocessing.get_context("fork")
     here, there = ctx.Pipe(duplex=False)
     proc = ctx.Process(target=_child, args=(there, fn, path, opts), daemon=True)
     proc.start()
     there.close()
-    result = None
-    if here.poll(timeout):
+    result, deadline, done = {}, time.monotonic() + timeout, False
+    while not done and here.poll(max(0.0, deadline - time.monotonic())):
         try:
-            result = here.recv()
+            msg = here.recv()
         except EOFError:
-            result = {"verdict": "CRASHED", "solve_s": "crashed"}
-    proc.kill() if proc.is_alive() and result is None else None
-    proc.join(5)
+            result.setdefault("verdict", f"CRASHED ({proc.exitcode})")
+            break
+        if msg is None:
+            done = True
+        else:
+            if "verdict" in msg and "verdict" not in result:
+                deadline = time.monotonic() + extra
+            result.update(msg)
     if proc.is_alive():
         proc.kill()
-        proc.join()
-    if result is None:
-        code = proc.exitcode
-        result = {"verdict": "TIMEOUT" if code in (None, -9) else f"CRASHED ({code})", "solve_s": "timeout"}
+    proc.join()
+    if "error" in result and "verdict" not in result:
+        result["verdict"] = "ERROR: " + result["error"]
+    if "verdict" not in result:
+        result["verdict"] = "TIMEOUT"
+    result.setdefault("solve_s", result["verdict"].lower() if result["verdict"] == "TIMEOUT" else "n/a")
+    if not done and "states" not in result and result["verdict"] == "REALIZABLE" and not opts.no_strategy:
+        result["strategy_s"] = "timeout"
     return result
 
 
@@ -139,22 +154,33 @@ def main(argv=None):
     p.add_argument("--no-strategy", action="store_true", help="verdicts and solve times only")
     p.add_argument("--max-states", type=int, default=2_000_000, help="enumerate strategies up to this")
     p.add_argument("--no-peer", action="store_true", help="skip omega")
+    p.add_argument("--peer-after-timeout", action="store_true",
+                   help="run omega even where ours timed out (by default it is not run there)")
+    p.add_argument("--strategy-timeout", type=float, default=120.0,
+                   help="extra time for the strategy after the verdict [s]")
     p.add_argument("--tlsf", action="store_true", help="also the expanded TLSF corpus")
     opts = p.parse_args(argv)
     results = Results("synthesis")
     for case, path, ref_verdict, ref_s in cases(bench_root(), opts.only, opts.tlsf):
-        mine = run_limited(ours, path, opts, opts.timeout)
-        other = {"verdict": "skipped", "solve_s": "skipped"} if opts.no_peer else \
-            run_limited(peer, path, opts, opts.peer_timeout)
+        mine = run_limited(ours, path, opts, opts.timeout, 0 if opts.no_strategy else opts.strategy_timeout)
+        if opts.no_peer:
+            other = {"verdict": "skipped", "solve_s": "skipped"}
+        elif mine["verdict"] == "TIMEOUT" and not opts.peer_after_timeout:
+            other = {"verdict": "not run (ours timed out)", "solve_s": "not run"}
+        else:
+            other = run_limited(peer, path, opts, opts.peer_timeout)
         ref = {"slugs_verdict": ref_verdict, "slugs_s": ref_s}
         results.add(case, "verdict", mine["verdict"], "", peer="omega", peer_value=other["verdict"], **ref)
         results.add(case, "solve_s", _round(mine.get("solve_s")), "s", peer="omega",
-                    peer_value=_round(other.get("solve_s")), **ref)
-        if "states" in mine:
-            results.add(case, "strategy_s", _round(mine.get("strategy_s", "skipped")), "s")
-            results.add(case, "states", mine["states"], "states")
+                    peer_value=_round(other.get("solve_s")), cpu_s=_round(mine.get("cpu_s", "")),
+                    total_s=_round(mine.get("total_s", "")), **ref)
+        if "states" in mine or "strategy_s" in mine:
+            results.add(case, "strategy_s", _round(mine.get("strategy_s")), "s")
+            results.add(case, "states", mine.get("states", "unknown"), "states")
         print(f"{case}: {mine['verdict']} {_round(mine.get('solve_s'))} s (omega {other['verdict']} "
-              f"{_round(other.get('solve_s'))}, slugs {ref_verdict} {ref_s})", file=sys.stderr, flush=True)
+              f"{_round(other.get('solve_s'))}, slugs {ref_verdict} {ref_s}) strategy "
+              f"{_round(mine.get('strategy_s', '-'))} states {mine.get('states', '-')}",
+              file=sys.stderr, flush=True)
     results.write()
 
 
