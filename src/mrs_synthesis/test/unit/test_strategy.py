@@ -261,3 +261,13 @@ def _check_visible(game, automaton, graph):
         else:
             code = sum(bits[b] << i for i, b in enumerate(region.bits))
             assert s["region"] == region.values[code], (game.name, k)
+
+
+@pytest.mark.parametrize("text, states", [("", 1), ("[OUTPUT]\na\n[SYS_LIVENESS]\na\n! a\n", 4),
+                                          ("[INPUT]\nx\n[ENV_LIVENESS]\nx\n", 2)])
+def test_games_without_inputs_or_outputs(text, states):
+    from mrs_synthesis.slugsin import parse_slugsin
+    game = parse_slugsin(text, "g.slugsin")
+    automaton = explicit_strategy(solve(game))
+    assert len(automaton["states"]) == states, automaton["states"]
+    assert check_automaton(game, automaton) == []

@@ -28,7 +28,7 @@ def explicit_strategy(solution, prefer="stay", stats=None):
     strategy = SymbolicStrategy(solution, prefer=prefer)
     graph = explicit_graph(strategy)
     t1 = time.perf_counter()
-    automaton = automaton_dict(graph, solution.game, strategy)
+    automaton = automaton_dict(graph, solution.game)
     if stats is not None:
         stats.update({"strategy_s": t1 - t0, "automaton_s": time.perf_counter() - t1,
                       "states": len(graph), "transitions": graph.transitions()})

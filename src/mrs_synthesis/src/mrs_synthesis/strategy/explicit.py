@@ -80,8 +80,6 @@ def explicit_graph(strategy):
     if strategy.reachable is None:
         strategy.compute_reachable()
     cur, nxt = sg.x + sg.y, sg.xp + sg.yp
-    if not cur:
-        raise AssertionError("explicit_graph: a game without variables")
     n = len(strategy.moves)
     index = _StateIndex(strategy, cur)
     init_ids = index.ids(0, minterm_keys(backend, strategy.initial, [cur])[0])
@@ -131,7 +129,7 @@ def _bfs_order(n, init_ids, ptr, dst):
     return order
 
 
-def automaton_dict(graph, game, strategy=None):
+def automaton_dict(graph, game):
     """The automaton file's dict (README, "The automaton file") of an `ExplicitGraph`."""
     inputs, in_cols = proposition_columns(game, graph, "inputs")
     outputs, out_cols = proposition_columns(game, graph, "outputs")
