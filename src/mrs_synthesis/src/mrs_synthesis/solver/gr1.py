@@ -38,7 +38,10 @@ The last pass, in which Z no longer changes, leaves every goal's rings and X set
 against the final Z: exactly what strategy extraction needs (`GoalIterates`).
 """
 
+import logging
 import time
+
+log = logging.getLogger(__name__)
 
 
 class GoalIterates:
@@ -110,6 +113,7 @@ class Fixpoints:
                                   f"{len(self.goals[j].rings)} rings, {time.perf_counter() - t0:.2f}s")
                 if stop is not None and stop(z):
                     return z, False
+            log.debug("pass %d: %d controllable predecessors so far", self.stats["passes"], self.stats["cox"])
             if z == z_old:
                 return z, True
 
@@ -136,6 +140,9 @@ class Fixpoints:
                 grown = grown | x
             rings.append((y, xs))
             self.stats["rings"] += 1
+            if self.progress:
+                self.progress(f"pass {self.stats['passes']}, goal {j + 1}/{len(self.rho_goal)}, "
+                              f"ring {len(rings)}")
             if grown == y:
                 break
             if self.restrict and self.goal_true[j]:

@@ -12,6 +12,7 @@ The result is a dict in the automaton file format (README, "The automaton file")
 """
 
 import gc
+import logging
 
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -21,6 +22,7 @@ from ..bdd.minterms import keys_to_bits, minterm_keys, row_keys
 from .props import assumption_entries, proposition_columns, region_column, spec_entry
 
 FORMAT = "mrs-automaton/1"
+log = logging.getLogger(__name__)
 
 
 class ExplicitGraph:
@@ -112,6 +114,7 @@ def explicit_graph(strategy):
     state_bits = keys_to_bits(keys, len(cur))
     state_goal = index.goals()[order]
     initial = sorted(set(rank[init_ids].tolist()))
+    log.debug("%s: %d states, %d transitions", sg.game.name, total, len(dst))
     return ExplicitGraph(cur, state_bits, state_goal, initial, new_ptr, matrix.indices.astype(np.int64))
 
 
