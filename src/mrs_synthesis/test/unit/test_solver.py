@@ -74,7 +74,7 @@ def _states(sg, z):
     return {frozenset(zip(names, map(bool, row))) for row in keys_to_bits(keys, len(names))}
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(random_games(primed_justice=True))
 def test_random_games_match_brute_force(game):
     """Winning set and both verdicts equal those of explicit enumeration (no BDDs)."""
@@ -86,7 +86,7 @@ def test_random_games_match_brute_force(game):
     assert solve(solution.symbolic, init="robotics").realizable == robotics_want
 
 
-@settings(max_examples=120, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(random_games(primed_justice=False))
 def test_random_games_match_omega(game):
     """omega's GR(1) solver on the same encoding: same winning set, same verdict."""

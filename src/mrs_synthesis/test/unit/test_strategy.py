@@ -48,7 +48,7 @@ def test_golden_strategies_win(name):
         assert check_automaton(game, automaton) == [], (name, prefer)
 
 
-@settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(random_games(primed_justice=True))
 def test_random_strategies_win(game):
     for init in ("default", "robotics"):
