@@ -1,7 +1,7 @@
 """Synthesis benchmark: our GR(1) solver beside omega on every game of ../shared/bench/gr1.
 
     bench/run synthesis [--only genbuf] [--timeout 120] [--peer-timeout 120]
-                        [--no-strategy] [--max-states 2000000] [--no-peer] [--tlsf]
+                        [--no-strategy] [--max-transitions 20000000] [--no-peer] [--tlsf]
 
 For each file (`case` = its path under ../shared/bench): our verdict and solve time
 (`solve_s`, the fixpoints after encoding) beside omega's (`omega.games.gr1` on the same
@@ -10,8 +10,8 @@ slugs' recorded verdict and time from the manifest as `slugs_verdict`/`slugs_s`;
 realizable games, the explicit strategy's extraction time (`strategy_s`: the symbolic
 strategy, reachability, enumeration and the automaton dict) and its `states`. A file runs
 in a child process with a wall-clock timeout (slugs' manifest used 120 s); a timeout is
-recorded as the verdict ``TIMEOUT``. Strategies whose reachable state count exceeds
-`--max-states` are counted but not enumerated (``strategy_s`` then is ``skipped``).
+recorded as the verdict ``TIMEOUT``. Strategies with more than `--max-transitions`
+transitions are counted (states) but not listed (``strategy_s`` then is ``skipped``).
 omega cannot read justice that uses next values: its cells say ``n/a`` there.
 
 `--tlsf` adds the expanded SYNTCOMP TLSF instances of ../shared/bench/tlsf (when
@@ -81,7 +81,7 @@ def ours(path, opts, send):
         strategy = SymbolicStrategy(solution)
         count = strategy.state_count()
         r = {"states": count, "strategy_s": "skipped"}
-        if count <= opts.max_states:
+        if strategy.transition_count() <= opts.max_transitions:
             graph = explicit_graph(strategy)
             automaton_dict(graph, game)
             r.update(strategy_s=time.perf_counter() - t1, transitions=graph.transitions())
@@ -152,7 +152,8 @@ def main(argv=None):
     p.add_argument("--timeout", type=float, default=120.0, help="per file, ours [s]")
     p.add_argument("--peer-timeout", type=float, default=120.0, help="per file, omega [s]")
     p.add_argument("--no-strategy", action="store_true", help="verdicts and solve times only")
-    p.add_argument("--max-states", type=int, default=2_000_000, help="enumerate strategies up to this")
+    p.add_argument("--max-transitions", type=int, default=20_000_000,
+                   help="list explicit strategies up to this many transitions")
     p.add_argument("--no-peer", action="store_true", help="skip omega")
     p.add_argument("--peer-after-timeout", action="store_true",
                    help="run omega even where ours timed out (by default it is not run there)")

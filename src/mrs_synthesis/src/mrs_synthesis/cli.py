@@ -31,6 +31,9 @@ from .errors import MrsError
 from .inputs import load_games, parse_params
 from .solver import INIT_SEMANTICS, solve
 
+# An explicit automaton beyond this many transitions is refused (memory: tens of bytes each).
+MAX_TRANSITIONS = 50_000_000
+
 
 def build_parser():
     p = argparse.ArgumentParser(
@@ -149,6 +152,10 @@ def _strategy_outputs(solution, args, result):
         if not args.dot:
             return
     t1 = time.perf_counter()
+    transitions = strategy.transition_count()
+    if transitions > MAX_TRANSITIONS:
+        raise MrsError(f"{name}: the automaton would have {transitions} transitions (at most "
+                       f"{MAX_TRANSITIONS} are listed); write it as a BDD with --symbolic")
     graph = explicit_graph(strategy)
     automaton = automaton_dict(graph, solution.game)
     result["times"]["strategy_explicit_s"] = time.perf_counter() - t1

@@ -243,6 +243,7 @@ def test_mrs_robot_strategies_win(path):
             strategy = SymbolicStrategy(solution)
             graph = explicit_graph(strategy)
             assert check_graph(game, graph, init) == [], (path.name, game.name, init)
+            assert (strategy.state_count(), strategy.transition_count()) == (len(graph), graph.transitions())
             automaton = automaton_dict(graph, game)
             _check_visible(game, automaton, graph)
 

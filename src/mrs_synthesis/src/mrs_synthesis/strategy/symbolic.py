@@ -169,6 +169,19 @@ class SymbolicStrategy:
         nvars = len(self.sg.x) + len(self.sg.y)
         return int(sum(self.sg.bdd.count(r, nvars) for r in self.reachable if r != self.sg.bdd.false))
 
+    def transition_count(self):
+        """The number of transitions of the reachable part (the explicit automaton's size)."""
+        if self.reachable is None:
+            self.compute_reachable()
+        bdd, nvars = self.sg.bdd, 2 * (len(self.sg.x) + len(self.sg.y))
+        total = 0
+        for reach, parts in zip(self.reachable, self.advance):
+            for _, rel in parts:
+                u = reach & rel
+                if u != bdd.false:
+                    total += bdd.count(u, nvars)
+        return int(total)
+
 
 def _same(bdd, name):
     return bdd.apply("<=>", bdd.var(name), bdd.var(name + "'"))
