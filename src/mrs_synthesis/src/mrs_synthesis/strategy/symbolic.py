@@ -170,16 +170,21 @@ class SymbolicStrategy:
         return int(sum(self.sg.bdd.count(r, nvars) for r in self.reachable if r != self.sg.bdd.false))
 
     def transition_count(self):
-        """The number of transitions of the reachable part (the explicit automaton's size)."""
+        """The number of transitions of the reachable part (the explicit automaton's size).
+
+        Each reachable state answers each input its environment allows exactly once, so
+        this counts (state, next input) pairs of ``reachable & rho_e`` (cheaper than the
+        moves themselves, whose conjunction with the reachable states can be huge).
+        """
         if self.reachable is None:
             self.compute_reachable()
-        bdd, nvars = self.sg.bdd, 2 * (len(self.sg.x) + len(self.sg.y))
+        sg = self.sg
+        nvars = 2 * len(sg.x) + len(sg.y)
         total = 0
-        for reach, parts in zip(self.reachable, self.advance):
-            for _, rel in parts:
-                u = reach & rel
-                if u != bdd.false:
-                    total += bdd.count(u, nvars)
+        for reach in self.reachable:
+            u = reach & sg.env_safety
+            if u != sg.bdd.false:
+                total += sg.bdd.count(u, nvars)
         return int(total)
 
 
