@@ -1,0 +1,121 @@
+"""A ROS master for one mission: a free port, roscore bound to loopback, the master API.
+
+The master API is XML-RPC (ROS wiki, "Master API"): `getSystemState`, `setParam`,
+`getParam`, `getUri`, each answering ``[code, status message, value]`` with code 1 on
+success. Talking to it through `xmlrpc.client` keeps this module free of rospy, so the
+runner can watch nodes register without being a node itself. roscore binds to loopback
+only when ROS_IP (or ROS_HOSTNAME) is a loopback address, which `master_env` sets.
+"""
+
+import socket
+import time
+import xmlrpc.client
+from dataclasses import dataclass
+
+from .procs import ProcessSpec
+
+LOOPBACK = "127.0.0.1"
+CALLER = "/mission_runner"
+
+
+class MasterError(RuntimeError):
+    """The master did not answer, or answered with an error."""
+
+
+def free_port(host=LOOPBACK):
+    """A TCP port that nothing listens on at `host` right now."""
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
+        s.bind((host, 0))
+        return s.getsockname()[1]
+
+
+def master_uri(port, host=LOOPBACK):
+    return f"http://{host}:{port}/"
+
+
+def master_env(uri, log_dir=None):
+    """The environment entries every process of a mission gets (a tuple of pairs)."""
+    env = [("ROS_MASTER_URI", uri), ("ROS_IP", LOOPBACK), ("ROS_HOSTNAME", LOOPBACK)]
+    if log_dir:
+        env.append(("ROS_LOG_DIR", log_dir))
+    return tuple(env)
+
+
+def roscore_spec(port, log_dir=None):
+    """roscore on `port`, bound to loopback, stopped last (with SIGINT, then SIGTERM)."""
+    uri = master_uri(port)
+    return ProcessSpec("roscore", ("roscore", "-p", str(port)), "master",
+                       env=master_env(uri, log_dir), stop_timeout=10.0)
+
+
+@dataclass(frozen=True)
+class SystemState:
+    """Who publishes and subscribes what: topic -> frozenset of node names."""
+    publishers: dict
+    subscribers: dict
+    services: dict
+
+    def publishes(self, node, topic):
+        return node in self.publishers.get(topic, ())
+
+    def subscribes(self, node, topic):
+        return node in self.subscribers.get(topic, ())
+
+    def nodes(self):
+        out = set()
+        for table in (self.publishers, self.subscribers, self.services):
+            for names in table.values():
+                out.update(names)
+        return out
+
+
+class Master:
+    """A client of the master at `uri`."""
+
+    def __init__(self, uri, timeout=5.0):
+        self.uri = uri
+        self.timeout = timeout
+
+    def _call(self, method, *args):
+        proxy = xmlrpc.client.ServerProxy(self.uri)
+        old = socket.getdefaulttimeout()
+        socket.setdefaulttimeout(self.timeout)
+        try:
+            code, message, value = getattr(proxy, method)(CALLER, *args)
+        except (OSError, xmlrpc.client.Error) as exc:
+            raise MasterError(f"master {self.uri}: {method}: {exc}") from None
+        finally:
+            socket.setdefaulttimeout(old)
+        if code != 1:
+            raise MasterError(f"master {self.uri}: {method}: {message}")
+        return value
+
+    def is_up(self):
+        try:
+            self._call("getUri")
+        except MasterError:
+            return False
+        return True
+
+    def wait_up(self, timeout=30.0, alive=lambda: True):
+        """Wait until the master answers; MasterError after `timeout` [s] or when `alive()`
+        (e.g. "roscore is still running") turns false."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            if self.is_up():
+                return
+            if not alive():
+                raise MasterError(f"master {self.uri} exited before it answered")
+            time.sleep(0.1)
+        raise MasterError(f"master {self.uri} did not answer within {timeout:g} s")
+
+    def set_param(self, name, value):
+        self._call("setParam", name, value)
+
+    def get_param(self, name):
+        return self._call("getParam", name)
+
+    def system_state(self):
+        pubs, subs, srvs = self._call("getSystemState")
+        table = lambda rows: {name: frozenset(nodes) for name, nodes in rows}  # noqa: E731
+        return SystemState(table(pubs), table(subs), table(srvs))

@@ -1,0 +1,130 @@
+"""The runner's view of a mission under way: one line per event, halts, the end.
+
+`MissionMonitor` is fed the records of `records` as they arrive (`feed`) and answers with
+the lines to print: each transition of an executor (simulated time, robot, state, region,
+the state's actions, what triggered it), each navigation goal and failed navigation, a
+robot waiting for inputs or halted, and each simulator event. It also knows when the
+mission is over: the simulated `duration` has passed, or (`until_done`) every scenario
+object is handled (`progress.ObjectTracker`), and which robots halted.
+"""
+
+import json
+from dataclasses import dataclass
+
+from .records import HALTED, PHASES
+
+WIDTH_ROBOT = 8
+
+
+@dataclass(frozen=True)
+class StateInfo:
+    actions: tuple              # names of the actions true in the state
+    region: str
+
+
+def automaton_table(path):
+    """state id -> `StateInfo` of an automaton file (actions: outputs minus auxiliary)."""
+    with open(path, encoding="utf-8") as f:
+        data = json.load(f)
+    aux = set(data.get("auxiliary", []))
+    out = {}
+    for s in data["states"]:
+        acts = tuple(n for n in data["outputs"] if n not in aux and s["outputs"].get(n))
+        out[s["id"]] = StateInfo(acts, s.get("region") or "")
+    return out
+
+
+def line(t, who, text):
+    """One event line: simulated time [s], who, what."""
+    return f"{t:9.2f}  {who:<{WIDTH_ROBOT}} {text}"
+
+
+def transition_text(status, info):
+    acts = ", ".join(info.actions) if info and info.actions else "-"
+    region = (info.region if info else status.region) or "-"
+    return f"state {status.to_state:<5} {region:<12} {acts:<24} {status.trigger}"
+
+
+def event_text(event):
+    by = f" by {event.robot}" if event.robot else ""
+    where = f" in {event.region}" if event.region else ""
+    return f"{event.object} ({event.object_type}) {event.kind}{by}{where}"
+
+
+class MissionMonitor:
+    """Lines and end conditions of a running mission.
+
+    `tables`: robot -> {state id: StateInfo}; `tracker`: an ObjectTracker or None;
+    `duration` [s] of simulated time (0: no limit); `until_done`: stop when every scenario
+    object is handled.
+    """
+
+    def __init__(self, robots, tables=None, tracker=None, duration=0.0, until_done=False):
+        self.robots = tuple(robots)
+        self.tables = tables or {}
+        self.tracker = tracker
+        self.duration = duration
+        self.until_done = until_done
+        self.time = 0.0                  # [s] the latest simulated time seen
+        self.halted = {}                 # robot -> the Status that halted it
+        self._last = {}                  # robot -> (from, to, trigger) of the last transition
+        self._phase = {}
+        self._waiting = {}
+        self.done_at = None              # [s] when every object was handled
+
+    def feed(self, kind, record):
+        """Take one record ("status", "event", "goal", "result", "clock"); return lines."""
+        self.time = max(self.time, record.t if kind != "clock" else record)
+        if kind == "clock":
+            return []
+        handler = getattr(self, f"_on_{kind}")
+        return handler(record)
+
+    def _on_status(self, s):
+        out = []
+        key = (s.from_state, s.to_state, s.trigger)
+        if s.to_state >= 0 and self._last.get(s.robot) != key:
+            self._last[s.robot] = key
+            info = self.tables.get(s.robot, {}).get(s.to_state)
+            out.append(line(s.t, s.robot, transition_text(s, info)))
+        waiting = tuple(s.waiting_for) if s.phase_name == "WAITING" else ()
+        if waiting and self._waiting.get(s.robot) != waiting:
+            out.append(line(s.t, s.robot, "waiting for " + ", ".join(waiting)))
+        self._waiting[s.robot] = waiting
+        if s.phase == HALTED and s.robot not in self.halted:
+            self.halted[s.robot] = s
+            where = f" ({s.assumption_location})" if s.assumption_location else ""
+            out.append(line(s.t, s.robot, f"HALTED: {s.error or 'no reason given'}{where}"))
+        self._phase[s.robot] = s.phase
+        return out
+
+    def _on_goal(self, g):
+        return [line(g.t, g.robot, f"-> {g.region} (navigating)")]
+
+    def _on_result(self, g):
+        if g.outcome in ("SUCCEEDED", "PREEMPTED"):
+            return []
+        return [line(g.t, g.robot, f"navigation failed: {g.outcome} {g.message}".rstrip())]
+
+    def _on_event(self, e):
+        out = [line(e.t, "sim", event_text(e))]
+        if self.tracker is not None:
+            done = self.tracker.on_event(e)
+            if done is not None:
+                out.append(line(e.t, "sim", f"{done.id} handled"))
+                if self.tracker.done() and self.done_at is None:
+                    self.done_at = e.t
+                    out.append(line(e.t, "mission", "every scenario object is handled"))
+        return out
+
+    def phase(self, robot):
+        p = self._phase.get(robot)
+        return PHASES[p] if p is not None else "-"
+
+    def finished(self):
+        """Why the mission is over ("" while it goes on)."""
+        if self.duration and self.time >= self.duration:
+            return f"{self.duration:g} s of simulated time have passed"
+        if self.until_done and (self.tracker is None or self.tracker.done()):
+            return "every scenario object is handled"
+        return ""

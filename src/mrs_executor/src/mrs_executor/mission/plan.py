@@ -1,0 +1,216 @@
+"""Which processes a mission runs, with which `rosrun` arguments, and when each is ready.
+
+A mission is the simulator bridge, and per robot a localizer, a navigator and an executor,
+each started with rosrun, then `rosbag record`. Simulated time starts only once the
+recorder listens: the bridge holds its clock at 0 until every `/R/ground_truth` has a
+subscriber (`~wait_for`), and only the recorder subscribes to ground truth, last in its
+topic list. So the bag holds the mission from its first simulated instant.
+
+Readiness is read from the master (`master.SystemState`): a node is ready when it is
+registered with the publications and subscriptions listed in its `ReadyCheck`.
+"""
+
+import json
+import os
+from dataclasses import dataclass, field
+
+from mrs_synthesis.errors import FileError
+
+from .procs import ProcessSpec
+
+# amcl-named localizer settings for the bridge's default noise (README, "Navigation"),
+# with a known start pose.
+LOCALIZER_PARAMS = (
+    ("laser_max_beams", 60), ("laser_sigma_hit", 0.1), ("update_min_d", 0.1),
+    ("update_min_a", 0.2), ("odom_alpha1", 0.05), ("odom_alpha2", 0.05),
+    ("odom_alpha3", 0.05), ("odom_alpha4", 0.05), ("initial_cov_xx", 0.01),
+    ("initial_cov_yy", 0.01), ("initial_cov_aa", 0.01),
+)
+
+INFO_TOPIC = "/mission/info"
+
+
+@dataclass(frozen=True)
+class RobotPlan:
+    """One robot of the mission: where it starts and what runs it."""
+    name: str
+    pose: tuple                  # (x, y, yaw) [m, m, rad]
+    region: str                  # its start region ("" when in none)
+    radius: float                # [m]
+    automaton: str               # path of R.automaton.json
+    mobile: bool                 # whether its automaton has regions
+    sensors: tuple = ()          # its own sensor propositions
+
+
+@dataclass(frozen=True)
+class MissionConfig:
+    """Everything the processes of a mission are planned from."""
+    scenario: str                # path of the scenario file
+    regions: str                 # path of the regions file (the navigators' ~regions)
+    robots: tuple                # RobotPlan, in the spec's order
+    bag: str                     # where rosbag writes
+    real_time_factor: float = 3.0
+    seed: int = 1
+    policy: str = "halt"         # the executors' ~policy
+    max_vel_x: float = 0.4       # [m/s] the navigators' speed limit
+    record_particles: bool = False
+    executor_rate: float = 2.0   # [Hz] the executors' ~rate
+    bridge_params: tuple = ()    # ((name, value), ...) more ~params of the bridge
+
+
+@dataclass(frozen=True)
+class ReadyCheck:
+    node: str
+    publishes: tuple = ()
+    subscribes: tuple = ()
+
+    def missing(self, state):
+        """What the master does not show yet (a list of short phrases)."""
+        if self.node not in state.nodes():
+            return [f"{self.node} is not registered"]
+        out = [f"{self.node} does not publish {t}" for t in self.publishes
+               if not state.publishes(self.node, t)]
+        out += [f"{self.node} does not subscribe to {t}" for t in self.subscribes
+                if not state.subscribes(self.node, t)]
+        return out
+
+
+@dataclass(frozen=True)
+class PlannedProcess:
+    spec: ProcessSpec
+    ready: ReadyCheck = field(default=None)
+
+
+def robot_plans(games, scenario, automata):
+    """A `RobotPlan` per game (robot of the spec), from the scenario's robots and the
+    automata (robot -> path). Raises `FileError` naming the scenario when a robot of the
+    spec has no start pose there, or a sensor of the spec is not a sensor of the scenario."""
+    poses = {r.name: r for r in scenario.robots}
+    problems = []
+    plans = []
+    for game in games:
+        robot = poses.get(game.name)
+        if robot is None:
+            problems.append(f"robot {game.name} of the specification has no entry under "
+                            f"robots (robots: {', '.join(poses) or 'none'})")
+            continue
+        own = [n for n in (game.visible_inputs or game.inputs) if "." not in n]
+        provided = {s.name for s in scenario.sensors_of(game.name)}
+        missing = [n for n in own if n not in provided]
+        if missing:
+            problems.append(f"no sensor {', '.join(missing)} of robot {game.name} under "
+                            f"sensors (its sensors: {', '.join(sorted(provided)) or 'none'})")
+        x, y, yaw = robot.pose
+        region = ""
+        if scenario.regions is not None:
+            region = scenario.regions.region_at(x, y) or ""
+        path = automata[game.name]
+        plans.append(RobotPlan(game.name, (x, y, yaw), region, robot.radius, path,
+                               bool(_automaton_regions(path)), tuple(own)))
+    if problems:
+        raise FileError(scenario.path, "; ".join(problems))
+    return tuple(plans)
+
+
+def _automaton_regions(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            return json.load(f).get("regions", [])
+    except (OSError, ValueError) as exc:
+        raise FileError(path, f"cannot read the automaton: {exc}") from None
+
+
+def param(name, value):
+    """A rosrun private parameter argument, `_name:=value` (YAML for lists and bools)."""
+    if isinstance(value, bool):
+        text = "true" if value else "false"
+    elif isinstance(value, (list, tuple)):
+        text = "[" + ", ".join(str(v) for v in value) + "]"
+    elif isinstance(value, float):
+        text = repr(value)
+    else:
+        text = str(value)
+    return f"_{name}:={text}"
+
+
+def bag_topics(robots, particles=False):
+    """The topics rosbag records; ground truth last (its subscription starts the clock)."""
+    topics = [INFO_TOPIC, "/clock", "/tf", "/tf_static", "/sim/events", "/map"]
+    for r in robots:
+        n = r.name
+        topics += [f"/{n}/props", f"/{n}/status", f"/{n}/sensors", f"/{n}/odom",
+                   f"/{n}/amcl_pose", f"/{n}/plan", f"/{n}/navigate/goal",
+                   f"/{n}/navigate/result"]
+        if particles:
+            topics.append(f"/{n}/particlecloud")
+    topics += [f"/{r.name}/ground_truth" for r in robots]
+    return topics
+
+
+def bridge(config):
+    gates = [f"/{r.name}/ground_truth" for r in config.robots]
+    argv = ["rosrun", "mrs_sim_bridge", "sim_bridge", "__name:=sim_bridge",
+            param("scenario", os.path.abspath(config.scenario)),
+            param("real_time_factor", float(config.real_time_factor)),
+            param("seed", config.seed), param("wait_for", gates)]
+    argv += [param(k, v) for k, v in config.bridge_params]
+    spec = ProcessSpec("sim_bridge", tuple(argv), "bridge", node="/sim_bridge")
+    return PlannedProcess(spec, ReadyCheck("/sim_bridge", publishes=("/clock", *gates)))
+
+
+def localizer(config, robot, index):
+    x, y, yaw = robot.pose
+    node = f"/{robot.name}/localizer"
+    argv = ["rosrun", "mrs_executor", "localizer", f"__ns:=/{robot.name}", "__name:=localizer",
+            param("initial_pose_x", float(x)), param("initial_pose_y", float(y)),
+            param("initial_pose_a", float(yaw)), param("seed", config.seed + index)]
+    argv += [param(k, v) for k, v in LOCALIZER_PARAMS]
+    spec = ProcessSpec(f"{robot.name}_localizer", tuple(argv), "localizer", robot.name, node)
+    return PlannedProcess(spec, ReadyCheck(node, publishes=(f"/{robot.name}/amcl_pose",),
+                                           subscribes=(f"/{robot.name}/scan",)))
+
+
+def navigator(config, robot):
+    node = f"/{robot.name}/navigator"
+    argv = ["rosrun", "mrs_executor", "navigator", f"__ns:=/{robot.name}", "__name:=navigator",
+            param("regions", os.path.abspath(config.regions)),
+            param("robot_radius", float(robot.radius)),
+            param("max_vel_x", float(config.max_vel_x))]
+    spec = ProcessSpec(f"{robot.name}_navigator", tuple(argv), "navigator", robot.name, node)
+    return PlannedProcess(spec, ReadyCheck(node, subscribes=(f"/{robot.name}/navigate/goal",)))
+
+
+def executor(config, robot):
+    node = f"/{robot.name}/executor"
+    argv = ["rosrun", "mrs_executor", "executor", f"__ns:=/{robot.name}", "__name:=executor",
+            param("robot", robot.name), param("automaton", os.path.abspath(robot.automaton)),
+            param("policy", config.policy), param("rate", float(config.executor_rate)),
+            param("robots", [r.name for r in config.robots])]
+    if robot.sensors:
+        argv.append(param("sensors", list(robot.sensors)))
+    if robot.mobile and robot.region:
+        argv.append(param("region", robot.region))
+    spec = ProcessSpec(f"{robot.name}_executor", tuple(argv), "executor", robot.name, node)
+    return PlannedProcess(spec, ReadyCheck(node, publishes=(f"/{robot.name}/props",
+                                                            f"/{robot.name}/status"),
+                                           subscribes=(f"/{robot.name}/sensors",)))
+
+
+def recorder(config):
+    topics = bag_topics(config.robots, config.record_particles)
+    argv = ["rosrun", "rosbag", "record", "__name:=recorder", "-O", os.path.abspath(config.bag)]
+    argv += topics
+    spec = ProcessSpec("rosbag_record", tuple(argv), "recorder", node="/recorder",
+                       stop_timeout=20.0)
+    gates = tuple(f"/{r.name}/ground_truth" for r in config.robots)
+    return PlannedProcess(spec, ReadyCheck("/recorder", subscribes=gates))
+
+
+def plan_nodes(config):
+    """The bridge, then per robot a localizer, a navigator and an executor (start order)."""
+    out = [bridge(config)]
+    for i, robot in enumerate(config.robots):
+        out.append(localizer(config, robot, i))
+    out += [navigator(config, r) for r in config.robots]
+    out += [executor(config, r) for r in config.robots]
+    return out

@@ -1,0 +1,182 @@
+"""A group of child processes started in order and stopped in stages.
+
+Each child runs in its own session (its own process group), so a Ctrl-C at the terminal
+reaches only the runner, which then stops the children itself, in the order of their
+`stage` (`STOP_ORDER`): executors first so that robots stop, then navigation, the
+localizers, the simulator bridge, the recorder (SIGINT, so that rosbag closes and indexes
+the bag) and the master last. A child that does not exit within its `stop_timeout` after
+its signal gets SIGTERM, then SIGKILL. Output of each child goes to `LOG_DIR/NAME.log`.
+"""
+
+import logging
+import os
+import signal
+import subprocess
+import time
+from dataclasses import dataclass, field
+
+log = logging.getLogger(__name__)
+
+# The order in which stages are stopped; stages not listed stop after these, in start order.
+STOP_ORDER = ("executor", "navigator", "localizer", "bridge", "recorder", "monitor", "master")
+
+
+@dataclass(frozen=True)
+class ProcessSpec:
+    """One child: `argv`, `stage` (see STOP_ORDER), the `robot` it belongs to ("" for none).
+
+    `env` entries are added to the runner's environment; `node` is the ROS node name it
+    registers (for readiness checks), `stop_signal` what asks it to stop.
+    """
+
+    name: str
+    argv: tuple
+    stage: str
+    robot: str = ""
+    node: str = ""
+    env: tuple = ()                  # ((key, value), ...)
+    stop_signal: int = signal.SIGINT
+    stop_timeout: float = 10.0       # [s] of wall time before SIGTERM, then as long before SIGKILL
+
+    def command_line(self):
+        """The command as one shell-readable line (for logs and the report)."""
+        import shlex
+        return " ".join(shlex.quote(a) for a in self.argv)
+
+
+@dataclass
+class Child:
+    spec: ProcessSpec
+    popen: object
+    log_path: str
+    started: float                   # time.monotonic() at start
+    returncode: int = None
+    stopped_by: str = ""             # "" (exited on its own), or the signal that ended it
+    reported: bool = field(default=False)
+
+    @property
+    def pid(self):
+        return self.popen.pid
+
+
+@dataclass(frozen=True)
+class Stopped:
+    """How one child ended: its name, exit status and what it took (`how`)."""
+    name: str
+    stage: str
+    returncode: int
+    how: str        # "exited" (before the stop), "SIGINT", "SIGTERM", "SIGKILL"
+
+
+class ProcessGroup:
+    """Children started with `start`, watched with `poll`, stopped with `stop`."""
+
+    def __init__(self, log_dir, env=None):
+        self.log_dir = log_dir
+        self.env = dict(os.environ if env is None else env)
+        self.children = []
+        os.makedirs(log_dir, exist_ok=True)
+
+    def start(self, spec):
+        """Start `spec` now; returns its `Child`. Raises OSError when it cannot be run."""
+        env = dict(self.env)
+        env.update(dict(spec.env))
+        log_path = os.path.join(self.log_dir, f"{spec.name}.log")
+        with open(log_path, "ab") as out:
+            out.write(f"$ {spec.command_line()}\n".encode())
+            out.flush()
+            popen = subprocess.Popen(list(spec.argv), stdout=out, stderr=subprocess.STDOUT,
+                                     stdin=subprocess.DEVNULL, env=env, start_new_session=True)
+        child = Child(spec, popen, log_path, time.monotonic())
+        self.children.append(child)
+        log.debug("started %s (pid %d): %s", spec.name, popen.pid, spec.command_line())
+        return child
+
+    def get(self, name):
+        for child in self.children:
+            if child.spec.name == name:
+                return child
+        raise KeyError(f"no process {name!r}; processes: {', '.join(c.spec.name for c in self.children)}")
+
+    def poll(self):
+        """Children that exited since the last call (each reported once), in start order."""
+        out = []
+        for child in self.children:
+            if child.returncode is None:
+                child.returncode = child.popen.poll()
+            if child.returncode is not None and not child.reported:
+                child.reported = True
+                out.append(child)
+        return out
+
+    def running(self):
+        return [c for c in self.children if c.popen.poll() is None]
+
+    def stop(self, order=STOP_ORDER, keep=()):
+        """Stop every child still running, stage by stage, except the stages in `keep`;
+        returns a `Stopped` per child stopped (or found exited), in start order."""
+        ranks = {stage: i for i, stage in enumerate(order)}
+        stages = []
+        for child in self.children:
+            stage = child.spec.stage
+            if stage not in stages and stage not in keep:
+                stages.append(stage)
+        stages.sort(key=lambda s: ranks.get(s, len(order)))
+        results = {}
+        for stage in stages:
+            members = [c for c in self.children if c.spec.stage == stage]
+            for child in members:
+                results[child.spec.name] = self._stop_stage_member(child)
+            self._wait_stage(members, results)
+        return [results[c.spec.name] for c in self.children if c.spec.name in results]
+
+    def _stop_stage_member(self, child):
+        if child.popen.poll() is not None:
+            child.returncode = child.popen.returncode
+            return Stopped(child.spec.name, child.spec.stage, child.returncode, "exited")
+        _signal(child, child.spec.stop_signal)
+        child.stopped_by = signal.Signals(child.spec.stop_signal).name
+        return None
+
+    def _wait_stage(self, members, results):
+        """Wait for the signalled members of a stage, escalating to SIGTERM and SIGKILL."""
+        pending = [c for c in members if results[c.spec.name] is None]
+        for escalation in (None, signal.SIGTERM, signal.SIGKILL):
+            if escalation is not None:
+                for child in pending:
+                    _signal(child, escalation)
+                    child.stopped_by = escalation.name
+            deadline = time.monotonic() + max((c.spec.stop_timeout for c in pending), default=0)
+            while pending and time.monotonic() < deadline:
+                pending = [c for c in pending if c.popen.poll() is None]
+                if pending:
+                    time.sleep(0.05)
+            if not pending:
+                break
+        for child in members:
+            if results[child.spec.name] is None:
+                child.returncode = child.popen.wait()
+                child.reported = True
+                results[child.spec.name] = Stopped(child.spec.name, child.spec.stage,
+                                                   child.returncode, child.stopped_by)
+
+
+def _signal(child, sig):
+    """Send `sig` to the child's process group (rosrun execs the node, roscore forks)."""
+    try:
+        os.killpg(child.popen.pid, sig)
+    except ProcessLookupError:
+        pass
+
+
+def tail(path, lines=15):
+    """The last `lines` lines of a log file ("" when it cannot be read)."""
+    try:
+        with open(path, "rb") as f:
+            f.seek(0, os.SEEK_END)
+            size = f.tell()
+            f.seek(max(0, size - 8192))
+            text = f.read().decode("utf-8", "replace")
+    except OSError:
+        return ""
+    return "\n".join(text.splitlines()[-lines:])

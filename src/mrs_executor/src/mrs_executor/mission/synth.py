@@ -1,0 +1,162 @@
+"""Synthesis for a mission: one automaton per robot, reused while its game is unchanged.
+
+`synthesize(spec, out_dir)` loads the .mrs file, and for each robot either reuses
+`out_dir/<robot>.automaton.json` or solves the robot's GR(1) game again
+(`mrs_synthesis.solver.solve`, `mrs_synthesis.strategy.explicit_strategy`). An automaton is
+reused when the robot's fingerprint recorded beside it in `out_dir/synthesis.json` equals
+the current one: a hash of everything the automaton depends on (the robot's game: its
+variables, every conjunct's formula and source position, the map's regions and adjacency
+as the game encodes them, and the initial semantics). Editing a comment above a robot
+moves its positions and so synthesizes it again; editing another robot does not.
+"""
+
+import hashlib
+import json
+import os
+from dataclasses import dataclass
+
+from mrs_synthesis.errors import FileError
+from mrs_synthesis.logic.formula import to_text
+
+STAMP = "synthesis.json"
+
+
+@dataclass(frozen=True)
+class RobotSynthesis:
+    robot: str
+    realizable: bool
+    automaton: str          # path of the automaton file ("" when unrealizable)
+    reused: bool
+    states: int = 0
+    seconds: float = 0.0    # [s] solving and strategy (0 when reused)
+    diagnosis: str = ""     # why it is unrealizable, for the user
+
+
+@dataclass(frozen=True)
+class Synthesis:
+    spec: str
+    init: str
+    robots: tuple           # RobotSynthesis per robot, in the spec's order
+
+    @property
+    def realizable(self):
+        return all(r.realizable for r in self.robots)
+
+    def automata(self):
+        return {r.robot: r.automaton for r in self.robots if r.realizable}
+
+    def lines(self):
+        """One line per robot, ltlsynt style: ``R1: REALIZABLE (reused, 762 states)``."""
+        out = []
+        for r in self.robots:
+            verdict = "REALIZABLE" if r.realizable else "UNREALIZABLE"
+            how = "reused" if r.reused else f"{r.seconds:.2f} s"
+            extra = f" ({how}, {r.states} states)" if r.realizable else ""
+            out.append(f"{r.robot}: {verdict}{extra}")
+        return out
+
+
+def fingerprint(game, init):
+    """A hash of what the robot's automaton depends on (see the module docstring)."""
+    h = hashlib.sha256()
+
+    def put(*items):
+        for item in items:
+            h.update(str(item).encode())
+            h.update(b"\0")
+
+    put("mrs-mission-synthesis/1", init, game.name, game.inputs, game.outputs,
+        game.visible_inputs, game.visible_outputs, game.auxiliary, game.source)
+    for v in game.int_vars:
+        put(v.name, v.bits, v.values, v.owner)
+    for name in sorted(game.defines):
+        put(name, to_text(game.defines[name]))
+    for part, conjuncts in game.parts():
+        for c in conjuncts:
+            put(part, to_text(c.formula), c.where(), c.origin, c.text)
+    return h.hexdigest()
+
+
+def _read_stamp(path):
+    try:
+        with open(path, encoding="utf-8") as f:
+            data = json.load(f)
+    except (OSError, ValueError):
+        return {}
+    return data.get("robots", {}) if isinstance(data, dict) else {}
+
+
+def _write_stamp(path, spec, init, entries):
+    tmp = f"{path}.tmp{os.getpid()}"
+    with open(tmp, "w", encoding="utf-8") as f:
+        json.dump({"spec": spec, "init": init, "robots": entries}, f, indent=1)
+        f.write("\n")
+    os.replace(tmp, path)
+
+
+def synthesize(spec_path, out_dir, init="robotics", force=False, map_path=None, log=None):
+    """A `Synthesis` of every robot of `spec_path`, automata in `out_dir`.
+
+    `force` solves every robot again; `log(text)` receives progress lines. Specification
+    errors raise `SpecErrors`/`FileError` (MrsError) from the loader.
+    """
+    from mrs_synthesis.spec import load_mrs
+    spec = load_mrs(spec_path, map_path=map_path)
+    os.makedirs(out_dir, exist_ok=True)
+    stamp_path = os.path.join(out_dir, STAMP)
+    old = {} if force else _read_stamp(stamp_path)
+    results, entries = [], {}
+    for game in spec.games:
+        fp = fingerprint(game, init)
+        path = os.path.join(out_dir, f"{game.name}.automaton.json")
+        prev = old.get(game.name, {})
+        if prev.get("fingerprint") == fp and prev.get("realizable") and os.path.isfile(path):
+            results.append(RobotSynthesis(game.name, True, path, True, prev.get("states", 0)))
+            entries[game.name] = prev
+            continue
+        if log:
+            log(f"{game.name}: synthesizing")
+        result = _solve(game, init, path)
+        results.append(result)
+        entries[game.name] = {"fingerprint": fp, "realizable": result.realizable,
+                              "states": result.states}
+    try:
+        _write_stamp(stamp_path, os.path.abspath(spec_path), init, entries)
+    except OSError as exc:
+        raise FileError(stamp_path, f"cannot write: {exc.strerror or exc}") from None
+    return Synthesis(os.path.abspath(spec_path), init, tuple(results))
+
+
+def _solve(game, init, path):
+    import time
+
+    from mrs_synthesis.automaton import write_automaton
+    from mrs_synthesis.solver import solve
+    from mrs_synthesis.strategy import explicit_strategy
+    t0 = time.perf_counter()
+    solution = solve(game, init=init)
+    if not solution.realizable:
+        if os.path.exists(path):
+            os.remove(path)          # never run a stale controller of an unrealizable robot
+        return RobotSynthesis(game.name, False, "", False, 0, time.perf_counter() - t0,
+                              diagnosis(game, init))
+    automaton = explicit_strategy(solution)
+    write_automaton(automaton, path)
+    return RobotSynthesis(game.name, True, path, False, len(automaton["states"]),
+                          time.perf_counter() - t0)
+
+
+def diagnosis(game, init):
+    """Why `game` is unrealizable, as text for the user.
+
+    Uses `mrs_synthesis.diagnose` (minimal core, counter-run) when the installation has
+    it; otherwise says where to look.
+    """
+    try:
+        from mrs_synthesis import diagnose
+    except ImportError as exc:
+        if exc.name not in ("mrs_synthesis.diagnose",):
+            raise
+        return (f"{game.name} is unrealizable (no diagnosis: this installation has no "
+                f"mrs_synthesis.diagnose); its guarantees are in {game.source}")
+    return str(diagnose.diagnose(game, init=init))

@@ -1,0 +1,337 @@
+"""`run_mission`: synthesize a spec, run the team in the simulator, record a bag.
+
+    rosrun mrs_executor run_mission SPEC --scenario FILE [--bag FILE] [--duration S]
+        [--until-done] [--master URI] [--strict] [--out DIR] [--real-time-factor F]
+
+1. Synthesizes every robot of SPEC into OUT/automata (`mission.synth`: automata whose
+   robot's game did not change are reused); an unrealizable robot stops here (exit 1)
+   with its diagnosis. Runs the team check when the installation has one (a warning;
+   fatal with --strict).
+2. Starts roscore on a free port bound to 127.0.0.1 (unless --master), sets
+   /use_sim_time, publishes /mission/info (latched std_msgs/String, JSON: spec, scenario,
+   automata, ...), then starts with rosrun the simulator bridge and per robot a
+   localizer, a navigator and an executor (`mission.plan`), waits until the master shows
+   them ready, then `rosbag record` (simulated time starts once it listens).
+3. Prints one line per event (`mission.monitor`) until --duration simulated seconds have
+   passed, or with --until-done every scenario object is handled, or a robot halts, or a
+   node dies, or Ctrl-C.
+4. Stops every process in order (executors, navigators, localizers, bridge, rosbag with
+   SIGINT so the bag is closed and indexed, roscore) and prints where the bag is.
+
+Exit status: 0; 1 when a robot is unrealizable, halted or a node died (named), or the
+team check failed under --strict; 2 on a usage, spec or scenario error; 130 on Ctrl-C.
+
+The monitor is this process's rospy node `/mission_runner`. It subscribes /R/status,
+/R/navigate/goal, /R/navigate/result, /sim/events, /clock, never /R/ground_truth (the
+recorder's subscription to it starts the clock).
+"""
+
+import argparse
+import collections
+import json
+import os
+import signal
+import sys
+import time
+
+from mrs_synthesis.errors import MrsError
+
+from . import ros_report as convert
+from .mission import plan as mplan
+from .mission.master import Master, MasterError, free_port, master_env, master_uri, roscore_spec
+from .mission.monitor import MissionMonitor, automaton_table, line
+from .mission.procs import STOP_ORDER, ProcessGroup, tail
+from .mission.progress import ObjectTracker
+from .mission.synth import synthesize
+from .mission.team import team_check
+
+
+def build_parser():
+    p = argparse.ArgumentParser(prog="run_mission", description=__doc__.split("\n\n")[0])
+    p.add_argument("spec", help="the .mrs specification")
+    p.add_argument("--scenario", required=True, help="the *.scenario.yaml file")
+    p.add_argument("--bag", help="rosbag to write (default OUT/mission.bag)")
+    p.add_argument("--out", help="directory for automata, logs, bag (default out/missions/NAME)")
+    p.add_argument("--duration", type=float, default=0.0, help="stop after S simulated seconds")
+    p.add_argument("--until-done", action="store_true",
+                   help="stop when every scenario object is handled")
+    p.add_argument("--master", help="use this ROS master instead of starting roscore")
+    p.add_argument("--strict", action="store_true", help="a failed team check is fatal")
+    p.add_argument("--init", choices=("robotics", "default"), default="robotics",
+                   help="initial semantics of synthesis (default robotics)")
+    p.add_argument("--resynthesize", action="store_true", help="do not reuse automata")
+    p.add_argument("--real-time-factor", type=float, default=3.0,
+                   help="cap on simulated/wall time (0: as fast as possible; default 3)")
+    p.add_argument("--policy", choices=("halt", "wait", "resync"), default="halt",
+                   help="the executors' policy on invalid input (default halt)")
+    p.add_argument("--seed", type=int, default=1, help="simulator and localizer seed")
+    p.add_argument("--max-vel", type=float, default=0.4, help="navigators' speed [m/s]")
+    p.add_argument("--record-particles", action="store_true", help="also record particle clouds")
+    p.add_argument("--startup-timeout", type=float, default=120.0,
+                   help="wall seconds for the nodes to come up (default 120)")
+    p.add_argument("--wall-timeout", type=float, default=0.0,
+                   help="stop after this many wall seconds (0: no limit)")
+    return p
+
+
+class MonitorNode:
+    """This process as the rospy node /mission_runner: publishes /mission/info, queues the
+    records the monitor reads (`drain`)."""
+
+    def __init__(self, robots, info_json):
+        import rospy
+        from actionlib_msgs.msg import GoalStatus  # noqa: F401 (loaded with the action msgs)
+        from rosgraph_msgs.msg import Clock
+        from std_msgs.msg import String
+
+        from mrs_msgs.msg import ExecutorStatus, NavigateActionGoal, NavigateActionResult, SimEvent
+        self.rospy = rospy
+        rospy.init_node("mission_runner", disable_signals=True)
+        self.queue = collections.deque()
+        self.sim_time = 0.0
+        self.info = rospy.Publisher(mplan.INFO_TOPIC, String, queue_size=1, latch=True)
+        self.info.publish(String(info_json))
+        put = self.queue.append
+        for r in robots:
+            rospy.Subscriber(f"/{r}/status", ExecutorStatus,
+                             lambda m: put(("status", convert.status(m))), queue_size=100)
+            rospy.Subscriber(f"/{r}/navigate/goal", NavigateActionGoal,
+                             lambda m, r=r: put(("goal", convert.nav_goal(m, r))), queue_size=20)
+            rospy.Subscriber(f"/{r}/navigate/result", NavigateActionResult,
+                             lambda m, r=r: put(("result", convert.nav_result(m, r))),
+                             queue_size=20)
+        rospy.Subscriber("/sim/events", SimEvent, lambda m: put(("event", convert.event(m))),
+                         queue_size=200)
+        rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=1)
+
+    def _on_clock(self, msg):
+        self.sim_time = msg.clock.to_sec()
+        self.queue.append(("clock", self.sim_time))
+
+    def drain(self):
+        out = []
+        while self.queue:
+            out.append(self.queue.popleft())
+        return out
+
+    def sleep_sim(self, seconds, wall_limit=5.0):
+        """Wait until `seconds` of simulated time have passed (at most `wall_limit` [s])."""
+        until = self.sim_time + seconds
+        deadline = time.monotonic() + wall_limit
+        while self.sim_time < until and time.monotonic() < deadline:
+            time.sleep(0.05)
+
+    def close(self):
+        self.rospy.signal_shutdown("mission over")
+
+
+class Interrupted(Exception):
+    pass
+
+
+class Failure(Exception):
+    """The mission failed: a robot halted or a node died (the message names it)."""
+
+
+def main(argv=None):
+    args = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
+    stop = {"signal": None}
+
+    def on_signal(signum, frame):
+        stop["signal"] = signum
+
+    signal.signal(signal.SIGINT, on_signal)
+    signal.signal(signal.SIGTERM, on_signal)
+    try:
+        return Runner(args, stop).run()
+    except MrsError as exc:
+        text = str(exc)
+        print(text if "error:" in text else f"error: {text}", file=sys.stderr)
+        return 2
+
+
+class Runner:
+    def __init__(self, args, stop):
+        self.args = args
+        self.stop_flag = stop
+        name = os.path.splitext(os.path.basename(args.spec))[0]
+        self.out = args.out or os.path.join("out", "missions", name)
+        self.bag = os.path.abspath(args.bag or os.path.join(self.out, "mission.bag"))
+        self.group = None
+        self.node = None
+
+    # -- before any process --------------------------------------------------------------
+
+    def prepare(self):
+        """Scenario, synthesis, team check, plan; returns (config, tables) or an exit code."""
+        from mrs_sim_bridge.scenario import load_scenario
+        from mrs_synthesis.spec import load_mrs
+        args = self.args
+        scenario = load_scenario(args.scenario)
+        games = load_mrs(args.spec).games
+        print(f"== synthesize {args.spec} ({args.init} initial semantics)", flush=True)
+        synth = synthesize(args.spec, os.path.join(self.out, "automata"), init=args.init,
+                           force=args.resynthesize, log=lambda s: print(s, flush=True))
+        for text in synth.lines():
+            print(text, flush=True)
+        if not synth.realizable:
+            for r in synth.robots:
+                if not r.realizable:
+                    print(r.diagnosis, file=sys.stderr)
+            bad = ", ".join(r.robot for r in synth.robots if not r.realizable)
+            print(f"run_mission: not starting: {bad} unrealizable", file=sys.stderr)
+            return 1
+        ok, report = team_check(args.spec, synth.automata())
+        print(report, flush=True)
+        if not ok and args.strict:
+            print("run_mission: not starting: the team check failed (--strict)", file=sys.stderr)
+            return 1
+        robots = mplan.robot_plans(games, scenario, synth.automata())
+        self.scenario = scenario
+        self.synthesis = synth
+        config = mplan.MissionConfig(
+            scenario=args.scenario, regions=scenario.regions_path, robots=robots, bag=self.bag,
+            real_time_factor=args.real_time_factor, seed=args.seed, policy=args.policy,
+            max_vel_x=args.max_vel, record_particles=args.record_particles)
+        tables = {r.name: automaton_table(r.automaton) for r in robots}
+        return config, tables
+
+    def info(self, config):
+        return {"format": "mrs-mission/1", "spec": os.path.abspath(self.args.spec),
+                "scenario": os.path.abspath(self.args.scenario),
+                "regions": os.path.abspath(config.regions) if config.regions else "",
+                "map": os.path.abspath(self.scenario.map_path),
+                "init": self.args.init, "robots": [r.name for r in config.robots],
+                "automata": {r.name: os.path.abspath(r.automaton) for r in config.robots},
+                "start_regions": {r.name: r.region for r in config.robots},
+                "bag": self.bag, "duration": self.args.duration,
+                "until_done": self.args.until_done,
+                "real_time_factor": self.args.real_time_factor,
+                "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "argv": sys.argv}
+
+    # -- the run -------------------------------------------------------------------------
+
+    def run(self):
+        prepared = self.prepare()
+        if isinstance(prepared, int):
+            return prepared
+        config, tables = prepared
+        os.makedirs(os.path.dirname(self.bag), exist_ok=True)
+        logs = os.path.abspath(os.path.join(self.out, "logs"))
+        self.group = ProcessGroup(logs)
+        code = 0
+        try:
+            self.start(config, logs)
+            monitor = MissionMonitor([r.name for r in config.robots], tables,
+                                     ObjectTracker(self.scenario), self.args.duration,
+                                     self.args.until_done)
+            code = self.watch(monitor)
+        except Interrupted:
+            print("run_mission: interrupted; stopping", flush=True)
+            code = 130
+        except (Failure, MasterError) as exc:
+            print(f"run_mission: {exc}", file=sys.stderr, flush=True)
+            code = 1
+        finally:
+            self.shutdown()
+        return code if code else self.bag_code()
+
+    def check_signal(self):
+        if self.stop_flag["signal"] is not None:
+            raise Interrupted()
+
+    def start(self, config, logs):
+        args = self.args
+        if args.master:
+            uri = args.master
+        else:
+            port = free_port()
+            uri = master_uri(port)
+            core = self.group.start(roscore_spec(port, logs))
+            Master(uri).wait_up(30.0, alive=lambda: core.popen.poll() is None)
+        self.group.env.update(dict(master_env(uri, logs)))
+        os.environ.update(dict(master_env(uri, logs)))
+        master = Master(uri)
+        master.wait_up(10.0)
+        master.set_param("/use_sim_time", True)
+        print(f"== master {uri}; logs in {logs}", flush=True)
+        self.node = MonitorNode([r.name for r in config.robots], json.dumps(self.info(config)))
+        planned = mplan.plan_nodes(config)
+        for p in planned:
+            self.group.start(p.spec)
+        self.wait_ready(master, planned)
+        rec = mplan.recorder(config)
+        self.group.start(rec.spec)
+        self.wait_ready(master, [rec])
+        print(f"== recording {self.bag}", flush=True)
+
+    def wait_ready(self, master, planned):
+        deadline = time.monotonic() + self.args.startup_timeout
+        while True:
+            self.check_signal()
+            self.check_children()
+            state = master.system_state()
+            missing = [m for p in planned for m in p.ready.missing(state)]
+            if not missing:
+                return
+            if time.monotonic() > deadline:
+                raise Failure(f"nodes not ready after {self.args.startup_timeout:g} s: "
+                              + "; ".join(missing))
+            time.sleep(0.2)
+
+    def check_children(self):
+        for child in self.group.poll():
+            raise Failure(f"{child.spec.name} died (exit status {child.returncode}); "
+                          f"the end of {child.log_path}:\n{tail(child.log_path)}")
+
+    def watch(self, monitor):
+        wall_end = time.monotonic() + self.args.wall_timeout if self.args.wall_timeout else None
+        print(line(0.0, "robot", "what"), flush=True)
+        while True:
+            self.check_signal()
+            for kind, record in self.node.drain():
+                for text in monitor.feed(kind, record):
+                    print(text, flush=True)
+            if monitor.halted:
+                robot, status = next(iter(monitor.halted.items()))
+                self.node.sleep_sim(1.0)      # let the bag take the halted status
+                raise Failure(f"robot {robot} halted: {status.error}")
+            self.check_children()
+            reason = monitor.finished()
+            if reason:
+                print(line(monitor.time, "mission", f"end: {reason}"), flush=True)
+                return 0
+            if wall_end is not None and time.monotonic() > wall_end:
+                print(line(monitor.time, "mission", f"end: wall-clock limit "
+                           f"{self.args.wall_timeout:g} s"), flush=True)
+                return 0
+            time.sleep(0.05)
+
+    # -- the end -------------------------------------------------------------------------
+
+    def shutdown(self):
+        if self.group is None:
+            return
+        stopped = self.group.stop(STOP_ORDER, keep=("master",))
+        if self.node is not None:
+            self.node.close()
+        stopped += self.group.stop()
+        for s in stopped:
+            if s.how not in ("exited", "SIGINT"):
+                print(f"run_mission: {s.name} needed {s.how} to stop", file=sys.stderr)
+        self.group = None
+
+    def bag_code(self):
+        if os.path.isfile(self.bag):
+            print(f"== bag: {self.bag}", flush=True)
+            return 0
+        active = self.bag + ".active"
+        if os.path.isfile(active):
+            print(f"run_mission: the recorder left {active} unclosed", file=sys.stderr)
+        else:
+            print(f"run_mission: no bag was written ({self.bag})", file=sys.stderr)
+        return 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
