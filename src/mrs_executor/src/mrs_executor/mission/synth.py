@@ -152,8 +152,9 @@ def diagnosis(game, init):
     Uses `mrs_synthesis.diagnose` (minimal core, counter-run) when the installation has
     it; otherwise says where to look.
     """
+    import importlib
     try:
-        from mrs_synthesis import diagnose
+        diagnose = importlib.import_module("mrs_synthesis.diagnose")
     except ImportError as exc:
         if exc.name not in ("mrs_synthesis.diagnose",):
             raise

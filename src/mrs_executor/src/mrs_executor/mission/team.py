@@ -9,8 +9,9 @@ runner goes on (with --strict it refuses to start).
 
 
 def team_check(spec, automata):
+    import importlib
     try:
-        from mrs_synthesis import team
+        team = importlib.import_module("mrs_synthesis.team")
     except ImportError as exc:
         if exc.name != "mrs_synthesis.team":
             raise

@@ -1,0 +1,128 @@
+"""The report's two pictures (matplotlib, Agg backend: no display needed).
+
+- `draw_trajectories`: the map with its regions, each robot's ground-truth path (solid)
+  and localized path (dotted), its start (circle) and end (square), and a numbered marker
+  where each simulator event happened (numbers as in the report's event table).
+- `draw_timeline`: one band per robot: its region over time (ground truth) as coloured
+  bars, and below it one row per proposition (its actions from /R/props, its sensors from
+  /R/sensors) drawn where true; event times as thin vertical lines.
+"""
+
+import numpy as np
+
+ROBOT_COLORS = ("tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange",
+                "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray")
+REGION_CMAP = "Pastel1"
+
+
+def _pyplot():
+    import matplotlib
+    matplotlib.use("Agg")
+    from matplotlib import pyplot as plt
+    return plt
+
+
+def draw_trajectories(path, occupancy, regions, truth, localized, events, title=""):
+    """Write the map PNG to `path`. `truth`/`localized`: robot -> [Pose]; `events`:
+    [(number, Event)]."""
+    plt = _pyplot()
+    from matplotlib.patches import Polygon
+    width, height = occupancy.size
+    ox, oy, _ = occupancy.origin
+    shade = np.where(occupancy.data > 50, 0.0, np.where(occupancy.data < 0, 0.6, 1.0))
+    fig, ax = plt.subplots(figsize=(max(5.0, width * 0.6), max(4.0, height * 0.6) + 0.8),
+                           dpi=100)
+    ax.imshow(shade, cmap="gray", vmin=0, vmax=1, origin="lower",
+              extent=(ox, ox + width, oy, oy + height), interpolation="nearest")
+    cmap = plt.get_cmap(REGION_CMAP)
+    if regions is not None:
+        from mrs_synthesis.maps.draw import anchor_points
+        anchors = anchor_points(occupancy, regions)
+        for i, region in enumerate(regions.regions):
+            ax.add_patch(Polygon(region.polygon, closed=True, alpha=0.25, color=cmap(i % 9)))
+            x, y = anchors[region.name]
+            ax.text(x, y, region.name, fontsize=8, color="0.3", ha="center", va="center")
+    for k, robot in enumerate(sorted(set(truth) | set(localized))):
+        color = ROBOT_COLORS[k % len(ROBOT_COLORS)]
+        gt = truth.get(robot, [])
+        if gt:
+            ax.plot([p.x for p in gt], [p.y for p in gt], "-", color=color, lw=1.6,
+                    label=f"{robot} ground truth")
+            ax.plot(gt[0].x, gt[0].y, "o", color=color, ms=8)
+            ax.plot(gt[-1].x, gt[-1].y, "s", color=color, ms=7)
+        loc = localized.get(robot, [])
+        if loc:
+            ax.plot([p.x for p in loc], [p.y for p in loc], ":", color=color, lw=1.2,
+                    label=f"{robot} localized")
+    for number, e in events:
+        ax.plot(e.x, e.y, marker="*", color="black", ms=11, zorder=5)
+        ax.annotate(str(number), (e.x, e.y), textcoords="offset points", xytext=(5, 4),
+                    fontsize=8, zorder=6)
+    ax.set_xlim(ox, ox + width)
+    ax.set_ylim(oy, oy + height)
+    ax.set_aspect("equal")
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_title(title or "trajectories (solid: ground truth, dotted: localized; * events)",
+                 fontsize=10)
+    ax.legend(fontsize=7, loc="upper center", bbox_to_anchor=(0.5, -0.08), ncol=4)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def draw_timeline(path, robots, region_names, tracks, props, event_times, end_time):
+    """Write the timeline PNG to `path`.
+
+    `tracks`: robot -> [(t0, t1, region)]; `props`: robot -> [(name, [(t0, t1)])] rows
+    where each proposition is true; `event_times`: [(number, t)].
+    """
+    plt = _pyplot()
+    cmap = plt.get_cmap(REGION_CMAP)
+    colors = {name: cmap(i % 9) for i, name in enumerate(region_names)}
+    rows = []                    # (label, kind, data)
+    for robot in robots:
+        rows.append((f"{robot} region", "region", tracks.get(robot, [])))
+        for name, spans in props.get(robot, []):
+            rows.append((f"{robot} {name}", "prop", spans))
+    fig, ax = plt.subplots(figsize=(11, 0.32 * len(rows) + 1.6), dpi=100)
+    least = max(end_time, 1.0) / 300.0       # [s] the narrowest bar drawn, so pulses show
+    for i, (label, kind, data) in enumerate(rows):
+        y = len(rows) - 1 - i
+        if kind == "region":
+            for t0, t1, region in data:
+                ax.barh(y, max(t1 - t0, 1e-3), left=t0, height=0.8,
+                        color=colors.get(region, "white"), edgecolor="none")
+                if t1 - t0 > 0.04 * max(end_time, 1.0):
+                    ax.text((t0 + t1) / 2, y, region, ha="center", va="center", fontsize=6)
+        else:
+            for t0, t1 in data:
+                ax.barh(y, max(t1 - t0, least), left=t0, height=0.5, color="0.3")
+    for number, t in event_times:
+        ax.axvline(t, color="tab:red", lw=0.6, alpha=0.6)
+        ax.text(t, len(rows) - 0.4, str(number), fontsize=6, color="tab:red", ha="center")
+    ax.set_yticks(range(len(rows)))
+    ax.set_yticklabels([r[0] for r in reversed(rows)], fontsize=7)
+    ax.set_xlim(0, max(end_time, 1.0))
+    ax.set_ylim(-0.6, len(rows) - 0.1)
+    ax.set_xlabel("simulated time [s]")
+    ax.set_title("regions (ground truth) and propositions (bars: true); red: events",
+                 fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def true_spans(records, name, end_time):
+    """[(t0, t1)] where proposition `name` is true in a robot's Props records."""
+    out, start = [], None
+    for p in records:
+        value = bool(p.values.get(name, False))
+        if value and start is None:
+            start = p.t
+        elif not value and start is not None:
+            out.append((start, p.t))
+            start = None
+    if start is not None:
+        out.append((start, end_time))
+    return out

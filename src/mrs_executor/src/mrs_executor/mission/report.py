@@ -1,0 +1,195 @@
+"""The mission report: two pictures and a Markdown + JSON summary of a `Recording`.
+
+`summarize(rec, world)` computes the summary (a JSON-able dict): the simulator's events
+and, for each event no robot caused, which robots reacted and after how long
+(`analysis.sensed_reactions`); each scenario object from its appearance to when it was
+handled (`progress`); each call between robots and its answer (`analysis.calls`); per
+robot its transitions, halt, distance, regions visited, navigation failures and
+localization error; and for every guarantee and assumption of every robot whether a
+recorded step violated it (`runcheck`). `write_report(rec, out_dir)` loads what the
+recording names (spec, scenario, automata), writes map.png, timeline.png, report.json
+and report.md, and returns their paths.
+"""
+
+import json
+import os
+import statistics
+from dataclasses import dataclass
+
+from mrs_synthesis.errors import FileError
+
+from . import analysis, plots, runcheck
+from .progress import ObjectTracker
+
+MAX_VIOLATIONS = 5       # violations listed per formula (all are counted)
+
+
+@dataclass
+class World:
+    """What the recording refers to: scenario, the robots' games and automata."""
+    scenario: object
+    games: dict             # robot -> Game
+    automata: dict          # robot -> automaton dict
+
+
+def load_world(info):
+    from mrs_sim_bridge.scenario import load_scenario
+    from mrs_synthesis.spec import load_mrs
+    scenario = load_scenario(info["scenario"])
+    games = {g.name: g for g in load_mrs(info["spec"]).games}
+    automata = {}
+    for robot, path in info.get("automata", {}).items():
+        try:
+            with open(path, encoding="utf-8") as f:
+                automata[robot] = json.load(f)
+        except (OSError, ValueError) as exc:
+            raise FileError(path, f"cannot read the automaton: {exc}") from None
+    return World(scenario, games, automata)
+
+
+def _r(x, nd=2):
+    return None if x is None else round(x, nd)
+
+
+CALL_WINDOW = 1.0        # [s] a call made this soon after a reaction is part of it
+
+
+def _reaction(x, since=None, via=""):
+    latency = x.latency if since is None or x.reacted is None else x.reacted - since
+    return {"robot": x.robot, "input": x.input, "value": x.value, "changed_s": _r(x.changed),
+            "reacted_s": _r(x.reacted), "latency_s": _r(latency), "state": x.state, "via": via}
+
+
+def _event_reactions(event, sensed, all_calls):
+    """The robots that sensed `event`, then those their reactions called (one hop)."""
+    out = [_reaction(x) for x in sensed]
+    for x in sensed:
+        if x.reacted is None:
+            continue
+        for c in all_calls:
+            if c.caller == x.robot and x.reacted - analysis.EPS <= c.t <= x.reacted + CALL_WINDOW:
+                out += [_reaction(y, event.t, f"{c.caller}.{c.prop}") for y in c.reactions]
+    return out
+
+
+def summarize(rec, world):
+    trans = {r: analysis.transitions(rec.status.get(r, [])) for r in rec.robots()}
+    sensed = analysis.sensed_reactions(rec, world.scenario, trans)
+    all_calls = analysis.calls(rec, analysis.readers_of(world.automata), trans)
+    events = []
+    for k, e in enumerate(rec.events):
+        events.append({"number": k + 1, "t": _r(e.t), "kind": e.kind, "object": e.object,
+                       "type": e.object_type, "robot": e.robot, "region": e.region,
+                       "x": _r(e.x), "y": _r(e.y), "detail": e.detail,
+                       "reactions": _event_reactions(e, sensed.get(k, []), all_calls)})
+    tracker = ObjectTracker(world.scenario)
+    for e in rec.events:
+        tracker.on_event(e)
+    objects = [{"id": o.id, "type": o.type, "appeared_s": _r(o.appeared),
+                "handled_s": _r(o.handled), "holder": o.holder, "tag": o.tag,
+                "history": [{"t": _r(t), "kind": k, "robot": r} for t, k, r in o.history]}
+               for o in tracker.objects.values()]
+    calls = [{"caller": c.caller, "prop": c.prop, "value": c.value, "t": _r(c.t),
+              "reactions": [_reaction(x) for x in c.reactions]}
+             for c in all_calls]
+    robots, checks = {}, {}
+    for robot in rec.robots():
+        robots[robot] = _robot_summary(rec, robot, trans.get(robot, []), world)
+        checks[robot] = _robot_checks(rec, robot, world)
+    halted = [r for r, s in robots.items() if s["halted"]]
+    violated = [f"{r}: {v['location']}" for r, c in checks.items() for v in c["formulas"]
+                if v["role"] == "guarantee" and v["verdict"] == "violated"]
+    return {"format": "mrs-mission-report/1", "spec": rec.info.get("spec"),
+            "scenario": rec.info.get("scenario"), "bag": rec.info.get("bag"),
+            "duration_s": _r(rec.end_time), "robots": list(rec.robots()), "events": events,
+            "objects": objects, "calls": calls, "robot_summaries": robots, "checks": checks,
+            "topics": dict(sorted(rec.topics.items())),
+            "halted": halted, "violated_guarantees": violated,
+            "ok": not halted and not violated}
+
+
+def _robot_summary(rec, robot, trans, world):
+    statuses = rec.status.get(robot, [])
+    last = statuses[-1] if statuses else None
+    halt = next((s for s in statuses if s.halted), None)
+    truth = rec.truth.get(robot, [])
+    regions = world.scenario.regions
+    visited = []
+    if regions is not None:
+        for _, _, name in analysis.region_track(truth, regions):
+            if name and name not in visited:
+                visited.append(name)
+    errors = analysis.localization_errors(truth, rec.localized.get(robot, []))
+    nav = rec.navigation.get(robot, [])
+    failures = [{"t": _r(g.t), "outcome": g.outcome, "message": g.message} for g in nav
+                if g.outcome and g.outcome not in ("SUCCEEDED", "PREEMPTED")]
+    return {"transitions": len(trans), "halted": halt is not None,
+            "error": halt.error if halt else "",
+            "assumption": halt.assumption if halt else "",
+            "assumption_location": halt.assumption_location if halt else "",
+            "final_state": last.state if last else -1,
+            "final_phase": last.phase_name if last else "",
+            "distance_m": _r(analysis.distance(truth)), "regions_visited": visited,
+            "navigation_goals": sum(1 for g in nav if not g.outcome),
+            "navigation_failures": failures,
+            "localization_error_m": {"mean": _r(statistics.fmean(errors), 3) if errors else None,
+                                     "max": _r(max(errors), 3) if errors else None}}
+
+
+def _robot_checks(rec, robot, world):
+    game = world.games.get(robot)
+    automaton = world.automata.get(robot)
+    if game is None or automaton is None:
+        return {"steps": 0, "gaps": 0, "formulas": []}
+    run = runcheck.steps(rec.props.get(robot, []), automaton, game, rec.truth.get(robot, []),
+                         world.scenario.regions)
+    out = []
+    for v in runcheck.check(robot, game, run):
+        out.append({"location": v.location, "text": v.text, "role": v.role, "kinds": v.kinds,
+                    "verdict": v.verdict, "steps": len(run), "checked": v.checked,
+                    "justice_held": v.justice_held, "violation_count": len(v.violations),
+                    "violations": [{"t": _r(t), "conjunct": f}
+                                   for t, f in v.violations[:MAX_VIOLATIONS]]})
+    return {"steps": len(run), "gaps": runcheck.gaps(run), "formulas": out}
+
+
+# -- files -----------------------------------------------------------------------------------
+
+def write_report(rec, out_dir):
+    """Write map.png, timeline.png, report.json and report.md to `out_dir`; their paths."""
+    world = load_world(rec.info)
+    summary = summarize(rec, world)
+    os.makedirs(out_dir, exist_ok=True)
+    paths = [os.path.join(out_dir, n) for n in ("map.png", "timeline.png", "report.json",
+                                                 "report.md")]
+    scenario = world.scenario
+    numbered = list(enumerate(rec.events, 1))
+    plots.draw_trajectories(paths[0], scenario.occupancy, scenario.regions, rec.truth,
+                            rec.localized, [(k, e) for k, e in numbered if e.kind != "moved"],
+                            title=f"{os.path.basename(rec.info.get('spec', ''))}: trajectories")
+    _timeline(paths[1], rec, world, numbered)
+    with open(paths[2], "w", encoding="utf-8") as f:
+        json.dump(summary, f, indent=1)
+        f.write("\n")
+    from .report_md import markdown
+    with open(paths[3], "w", encoding="utf-8") as f:
+        f.write(markdown(summary))
+    return paths
+
+
+def _timeline(path, rec, world, numbered):
+    regions = world.scenario.regions
+    names = regions.names if regions is not None else []
+    robots = rec.robots()
+    tracks = {r: analysis.region_track(rec.truth.get(r, []), regions) if regions else []
+              for r in robots}
+    rows = {}
+    for r in robots:
+        props = rec.props.get(r, [])
+        sensors = rec.sensors.get(r, [])
+        acts = list(props[-1].values) if props else []
+        sens = list(sensors[-1].values) if sensors else []
+        rows[r] = [(n, plots.true_spans(props, n, rec.end_time)) for n in acts] + \
+                  [(f"{n} (sensor)", plots.true_spans(sensors, n, rec.end_time)) for n in sens]
+    plots.draw_timeline(path, robots, names, tracks, rows,
+                        [(k, e.t) for k, e in numbered if e.kind != "moved"], rec.end_time)

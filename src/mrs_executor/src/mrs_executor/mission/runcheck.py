@@ -1,0 +1,165 @@
+"""The recorded run of each robot checked against its specification (runtime verification).
+
+A robot's recorded *steps* are the states its executor entered, in order (/R/props, one
+step per new state id), each with the inputs of that automaton state (the executor enters
+a state only when the inputs it observed equal them), the actions it published, the
+auxiliary outputs of the state (monitor variables of rewrites, which are not published)
+and the region the robot was really in when it entered the state (ground truth; the
+state's region when there is none). Two consecutive recorded states that are not a
+transition of the automaton (a state the executor passed through without publishing it)
+are a *gap*: conjuncts over current and next values are not evaluated across it.
+
+Every conjunct of the robot's GR(1) game (`mrs_synthesis.game.Game`) is then evaluated on
+the steps with `mrs_synthesis.logic.formula.evaluate`, as GR(1) reads them: an initial
+condition on the first step, a safety conjunct on each pair of consecutive steps, a
+justice conjunct on each step (with the next one for `X`), where it must hold at least
+once. The conjuncts of one source formula (a guarantee and what its rewrite added) are
+reported together, by its `path:line:col`; generated ones (topology) by their text.
+Assumptions are checked the same way, so a report says which one the world broke.
+
+This is finite-trace monitoring of the GR(1) parts: a safety verdict "violated" is
+definite; "held" means on the recorded steps; justice "held" means at least once.
+"""
+
+from dataclasses import dataclass, field
+
+from mrs_synthesis.logic.formula import evaluate, variables
+
+from .analysis import EPS, Timeline
+
+GUARANTEE_PARTS = ("sys_init", "sys_safety", "sys_justice")
+ASSUMPTION_PARTS = ("env_init", "env_safety", "env_justice")
+KIND = {"sys_init": "initial", "env_init": "initial", "sys_safety": "safety",
+        "env_safety": "safety", "sys_justice": "justice", "env_justice": "justice"}
+
+
+@dataclass(frozen=True)
+class Step:
+    t: float
+    state: int
+    values: dict            # every proposition of the game's formulas -> bool
+    region: str             # where the robot was (ground truth, else the state's)
+    state_region: str
+    follows: bool = True    # a transition of the automaton from the step before
+
+
+@dataclass
+class Verdict:
+    """One source formula of a robot: held or violated on the recorded steps."""
+    robot: str
+    location: str
+    text: str
+    role: str               # "guarantee" or "assumption"
+    kinds: list = field(default_factory=list)     # initial / safety / justice of its conjuncts
+    checked: int = 0        # evaluations made
+    violations: list = field(default_factory=list)   # [(t, conjunct formula text)]
+    justice_held: int = None     # steps on which its justice part held (None: no justice)
+
+    @property
+    def verdict(self):
+        if self.violations:
+            return "violated"
+        if self.justice_held == 0:
+            return "never held"
+        if not self.checked and self.justice_held is None:
+            return "not checked"
+        return "held"
+
+
+def steps(props, automaton, game, truth=(), regions=None):
+    """The recorded `Step`s of one robot (see the module docstring)."""
+    by_id = {s["id"]: s for s in automaton["states"]}
+    line = Timeline(truth)
+    var = game.region_var()
+    out, last = [], None
+    for p in props:
+        if p.state < 0 or p.state == last or p.state not in by_id:
+            continue
+        last = p.state
+        q = by_id[p.state]
+        values = dict(q["inputs"])
+        values.update(q["outputs"])
+        values.update({k: bool(v) for k, v in p.values.items()})
+        state_region = q.get("region") or ""
+        region = state_region
+        pose = line.at(p.t)
+        if pose is not None and regions is not None:
+            region = regions.region_at(pose.x, pose.y) or state_region
+        if var is not None:
+            _put_region(values, var, region)
+        follows = not out or p.state in by_id[out[-1].state]["successors"]
+        out.append(Step(p.t, p.state, values, region, state_region, follows))
+    return out
+
+
+def gaps(run):
+    """How many recorded steps do not follow their predecessor in the automaton."""
+    return sum(1 for s in run[1:] if not s.follows)
+
+
+def _put_region(values, var, region):
+    """The region propositions and the bits of the robot's location variable."""
+    for name in var.values:
+        values[name] = name == region
+    if region in var.values:
+        k = var.values.index(region)
+        for i, bit in enumerate(var.bits):
+            values[bit] = bool(k >> i & 1)
+
+
+def check(robot, game, run):
+    """[Verdict] for every source formula of `game` on the steps `run`, guarantees first."""
+    verdicts = {}
+    for part, conjuncts in game.parts():
+        role = "guarantee" if part in GUARANTEE_PARTS else "assumption"
+        for c in conjuncts:
+            key = (role, c.where() if c.span is not None else c.text)
+            v = verdicts.get(key)
+            if v is None:
+                v = verdicts[key] = Verdict(robot, c.where(), c.text, role)
+            if KIND[part] not in v.kinds:
+                v.kinds.append(KIND[part])
+            _check_conjunct(v, part, c, run)
+    return sorted(verdicts.values(), key=lambda v: v.role != "guarantee")
+
+
+def _check_conjunct(v, part, c, run):
+    f = c.formula
+    if not run:
+        return
+    if KIND[part] == "initial":
+        v.checked += 1
+        if not _holds(f, run[0], None):
+            v.violations.append((run[0].t, _text(c)))
+    elif KIND[part] == "safety":
+        for a, b in zip(run, run[1:]):
+            if not b.follows:
+                continue
+            v.checked += 1
+            if not _holds(f, a, b):
+                v.violations.append((b.t, _text(c)))
+    else:
+        nxt = bool(variables(f)[1])
+        pairs = [(a, b if b is not None and b.follows else None)
+                 for a, b in zip(run, run[1:] + [None])]
+        held = sum(1 for a, b in pairs if (b is not None or not nxt) and _holds(f, a, b))
+        v.justice_held = held if v.justice_held is None else min(v.justice_held, held)
+
+
+def _holds(f, a, b):
+    return evaluate(f, a.values, b.values if b is not None else None)
+
+
+def _text(c):
+    from mrs_synthesis.logic.formula import to_text
+    return to_text(c.formula)
+
+
+def first_violation(verdicts):
+    """The earliest violation among `verdicts` as (t, Verdict), or None."""
+    best = None
+    for v in verdicts:
+        for t, _ in v.violations:
+            if best is None or t < best[0] - EPS:
+                best = (t, v)
+    return best
