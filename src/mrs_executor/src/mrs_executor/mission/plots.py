@@ -87,7 +87,7 @@ def draw_timeline(path, robots, region_names, tracks, props, event_times, end_ti
             rows.append((f"{robot} {name}", "prop", spans))
     fig, ax = plt.subplots(figsize=(11, 0.32 * len(rows) + 1.6), dpi=100)
     least = max(end_time, 1.0) / 300.0       # [s] the narrowest bar drawn, so pulses show
-    for i, (label, kind, data) in enumerate(rows):
+    for i, (_label, kind, data) in enumerate(rows):
         y = len(rows) - 1 - i
         if kind == "region":
             for t0, t1, region in data:

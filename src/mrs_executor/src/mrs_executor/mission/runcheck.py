@@ -13,7 +13,7 @@ Every conjunct of the robot's GR(1) game (`mrs_synthesis.game.Game`) is then eva
 the steps with `mrs_synthesis.logic.formula.evaluate`, as GR(1) reads them: an initial
 condition on the first step, a safety conjunct on each pair of consecutive steps, a
 justice conjunct on each step (with the next one for `X`), where it must hold at least
-once. The conjuncts of one source formula (a guarantee and what its rewrite added) are
+once; a safety conjunct without `X` is evaluated on every step. The conjuncts of one source formula (a guarantee and what its rewrite added) are
 reported together, by its `path:line:col`; generated ones (topology) by their text.
 Assumptions are checked the same way, so a report says which one the world broke.
 
@@ -131,6 +131,11 @@ def _check_conjunct(v, part, c, run):
         v.checked += 1
         if not _holds(f, run[0], None):
             v.violations.append((run[0].t, _text(c)))
+    elif KIND[part] == "safety" and not variables(f)[1]:
+        for a in run:                    # over current values only: every step
+            v.checked += 1
+            if not _holds(f, a, None):
+                v.violations.append((a.t, _text(c)))
     elif KIND[part] == "safety":
         for a, b in zip(run, run[1:]):
             if not b.follows:
