@@ -13,8 +13,9 @@ Every conjunct of the robot's GR(1) game (`mrs_synthesis.game.Game`) is then eva
 the steps with `mrs_synthesis.logic.formula.evaluate`, as GR(1) reads them: an initial
 condition on the first step, a safety conjunct on each pair of consecutive steps, a
 justice conjunct on each step (with the next one for `X`), where it must hold at least
-once; a safety conjunct without `X` is evaluated on every step. The conjuncts of one source formula (a guarantee and what its rewrite added) are
-reported together, by its `path:line:col`; generated ones (topology) by their text.
+once; a safety conjunct without `X` is evaluated on every step. The conjuncts of one
+source formula (a guarantee and what its rewrite added) are reported together, by its
+`path:line:col`; generated ones (topology) by their text.
 Assumptions are checked the same way, so a report says which one the world broke.
 
 This is finite-trace monitoring of the GR(1) parts: a safety verdict "violated" is
