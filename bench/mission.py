@@ -1,0 +1,174 @@
+#!/usr/bin/env python3
+"""Benchmark `mission`: the home-service mission end to end, and where its CPU goes.
+
+Runs `rosrun mrs_executor run_mission specs/home_service.mrs --scenario S --until-done`
+(its own roscore, the simulator bridge, per robot a localizer, a navigator and an
+executor, rosbag) once per real-time-factor cap, samples every process the runner started
+with psutil, and makes the report of the bag for the reaction latencies.
+
+    bench/run mission [--scenario FILE] [--caps 3,0] [--duration S]
+
+Rows, per case `rtf_cap=C` (C = 0: as fast as the machine allows):
+- `wall_s`: the whole run (synthesis, start, mission, stop) [s of wall time];
+- `mission_wall_s`, `sim_s`, `real_time_factor`: from the moment simulated time starts
+  (the runner prints "== recording") to the end of the mission;
+- `cpu_share` per node (case `rtf_cap=C,node=R1/localizer`): its CPU seconds over those
+  of all the mission's processes [fraction]; also `cpu_s` per node;
+- `latency_s` per event (case `rtf_cap=C,event=N:object kind,robot=R`): from the event to
+  the robot's reacting transition [s of simulated time], as the report computes it.
+The 1-minute load average at the end of each case is recorded with its rows.
+"""
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+
+import psutil
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT / "bench"))
+
+from common import Results  # noqa: E402
+
+SPEC = ROOT / "specs" / "home_service.mrs"
+SCENARIO = ROOT / "specs" / "home.scenario.yaml"
+
+
+def label(proc):
+    """A node name for a process of the mission (R1/localizer, roscore/rosmaster, ...)."""
+    try:
+        cmd = proc.cmdline()
+    except (psutil.NoSuchProcess, psutil.AccessDenied):
+        return None
+    text = " ".join(cmd)
+    if "catkin_find" in text or "rospack" in text or (cmd and cmd[0] == "find"):
+        return "rosrun (finding executables)"
+    name = ns = None
+    for arg in cmd:
+        if arg.startswith("__name:="):
+            name = arg.split(":=", 1)[1]
+        elif arg.startswith("__ns:="):
+            ns = arg.split(":=", 1)[1].strip("/")
+    if name:
+        return f"{ns}/{name}" if ns else name
+    for key in ("rosmaster", "rosout", "roscore"):
+        if key in text:
+            return f"roscore/{key}" if key != "roscore" else "roscore"
+    if "run_mission" in text:
+        return "run_mission"
+    return os.path.basename(cmd[0]) if cmd else None
+
+
+class Sampler:
+    """CPU seconds of the runner and every descendant, sampled until they are gone (the
+    last sample of a process is what it used)."""
+
+    def __init__(self, root_pid):
+        self.root = psutil.Process(root_pid)
+        self.cpu = {}          # pid -> (label, user + system [s])
+
+    def sample(self):
+        try:
+            procs = [self.root] + self.root.children(recursive=True)
+        except psutil.NoSuchProcess:
+            return
+        for p in procs:
+            try:
+                t = p.cpu_times()
+                lab = self.cpu.get(p.pid, (None, 0))[0] or label(p)
+                self.cpu[p.pid] = (lab, t.user + t.system)   # children's are their own rows
+            except (psutil.NoSuchProcess, psutil.AccessDenied):
+                continue
+
+    def labels(self):
+        return {pid: lab for pid, (lab, _) in self.cpu.items()}
+
+    def by_node(self):
+        out = {}
+        for lab, cpu in self.cpu.values():
+            out[lab or "?"] = out.get(lab or "?", 0.0) + cpu
+        return out
+
+
+def run_case(cap, scenario, duration, workdir):
+    out = Path(workdir) / f"cap{cap:g}"
+    bag = out / "mission.bag"
+    cmd = ["rosrun", "mrs_executor", "run_mission", str(SPEC), "--scenario", str(scenario),
+           "--until-done", "--duration", str(duration), "--out", str(out), "--bag", str(bag),
+           "--real-time-factor", str(cap)]
+    marks, lines = {}, []
+    t0 = time.monotonic()
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
+                            cwd=ROOT)
+
+    def reader():
+        for text in proc.stdout:
+            lines.append(text)
+            if text.startswith("== recording"):
+                marks["start"] = time.monotonic()
+            elif " end: " in text:
+                marks["end"] = time.monotonic()
+                marks["sim_end"] = float(text.split()[0])
+
+    thread = threading.Thread(target=reader, daemon=True)
+    thread.start()
+    sampler = Sampler(proc.pid)
+    while proc.poll() is None:
+        sampler.sample()
+        time.sleep(0.5)
+    thread.join(10)
+    wall = time.monotonic() - t0
+    if proc.returncode != 0 or "end" not in marks:
+        sys.stdout.write("".join(lines[-40:]))
+        raise SystemExit(f"run_mission failed (exit status {proc.returncode})")
+    report_dir = out / "report"
+    subprocess.run(["rosrun", "mrs_executor", "mission_report", str(bag), "-o", str(report_dir)],
+                   check=True, capture_output=True, cwd=ROOT)
+    with open(report_dir / "report.json") as f:
+        summary = json.load(f)
+    return wall, marks, sampler.by_node(), summary
+
+
+def add_case(results, cap, wall, marks, cpu, summary):
+    case = f"rtf_cap={cap:g}"
+    load = round(os.getloadavg()[0], 2)
+    mission_wall = marks["end"] - marks["start"]
+    results.add(case, "wall_s", round(wall, 2), "s", load1=load)
+    results.add(case, "mission_wall_s", round(mission_wall, 2), "s", load1=load)
+    results.add(case, "sim_s", marks["sim_end"], "s", load1=load)
+    results.add(case, "real_time_factor", round(marks["sim_end"] / mission_wall, 3), "x",
+                load1=load)
+    total = sum(cpu.values())
+    for node, seconds in sorted(cpu.items(), key=lambda kv: -kv[1]):
+        results.add(f"{case},node={node}", "cpu_share", round(seconds / total, 4), "fraction")
+        results.add(f"{case},node={node}", "cpu_s", round(seconds, 2), "s")
+    for e in summary["events"]:
+        for x in e["reactions"]:
+            if x["latency_s"] is None:
+                continue
+            via = f",via={x['via']}" if x["via"] else ""
+            results.add(f"{case},event={e['number']}:{e['object']} {e['kind']},robot={x['robot']}"
+                        f"{via}", "latency_s", x["latency_s"], "s")
+
+
+def main(argv=None):
+    p = argparse.ArgumentParser(prog="bench/run mission", description=__doc__.split("\n\n")[0])
+    p.add_argument("--scenario", default=str(SCENARIO))
+    p.add_argument("--caps", default="3,0", help="real-time-factor caps, comma separated")
+    p.add_argument("--duration", type=float, default=600.0, help="simulated seconds at most")
+    args = p.parse_args(argv)
+    results = Results("mission")
+    with tempfile.TemporaryDirectory(prefix="bench_mission_") as workdir:
+        for cap in (float(c) for c in args.caps.split(",")):
+            add_case(results, cap, *run_case(cap, args.scenario, args.duration, workdir))
+    results.write()
+
+
+if __name__ == "__main__":
+    main()
