@@ -183,8 +183,9 @@ class Runner:
             return 1
         ok, report = team_check(args.spec, synth.automata())
         print(report, flush=True)
-        if not ok and args.strict:
-            print("run_mission: not starting: the team check failed (--strict)", file=sys.stderr)
+        if ok is not True and args.strict:
+            why = "failed" if ok is False else "is not available"
+            print(f"run_mission: not starting: the team check {why} (--strict)", file=sys.stderr)
             return 1
         robots = mplan.robot_plans(games, scenario, synth.automata())
         self.scenario = scenario

@@ -191,9 +191,10 @@ def executor(config, robot):
     if robot.mobile and robot.region:
         argv.append(param("region", robot.region))
     spec = ProcessSpec(f"{robot.name}_executor", tuple(argv), "executor", robot.name, node)
+    sensors = (f"/{robot.name}/sensors",) if robot.sensors else ()
     return PlannedProcess(spec, ReadyCheck(node, publishes=(f"/{robot.name}/props",
                                                             f"/{robot.name}/status"),
-                                           subscribes=(f"/{robot.name}/sensors",)))
+                                           subscribes=sensors))
 
 
 def recorder(config):
