@@ -3,7 +3,8 @@
 # dustbin (outside, in the south-east corner), and it fetches the mail R2 put into the
 # postbox. R2 waits outside, in the north-east: when mail comes it delivers it to the
 # postbox. R3 watches the gate from outside: a thief walks up to the gate from the
-# north-east, R3 catches it from where it stands and calls R1, who comes to the gate.
+# north-east, R3 catches it from where it stands (within 3.5 m) and calls R1, who comes
+# to the gate.
 # Two waste items, two mail deliveries and a thief in about four minutes.
 # Run it: rosrun mrs_executor run_mission specs/home_service.mrs --scenario specs/home.scenario.yaml
 description: home service (Zhao et al., Fig. 5) - waste, mail and a thief
@@ -14,12 +15,12 @@ robots:
   R2: {pose: [13.0, 8.5, 3.1416]}           # Outside, north-east, facing the postbox
   R3: {pose: [10.0, 2.5, 2.3562]}           # Outside, south of the gate, facing it
 objects:
-  - {id: waste1, type: waste, appear_at: 15.0, near: R1, distance: 0.6}
-  - {id: mail1, type: mail, appear_at: 30.0, region: Outside, tag: waiting}
+  - {id: waste1, type: waste, appear_at: 20.0, near: R1, distance: 0.6}
+  - {id: mail1, type: mail, appear_at: 40.0, region: Outside, tag: waiting}
   - id: thief1
     type: thief
-    appear_at: 100.0
-    position: [15.5, 9.5]
+    appear_at: 90.0
+    position: [13.0, 8.5]
     path: [[9.5, 6.5], [8.3, 5.0]]         # ends in the Gate, just outside the fence
     speed: 0.5
   - {id: waste2, type: waste, appear_at: 170.0, near: R1, distance: 0.6}
@@ -38,5 +39,5 @@ effects:
      object: {type: mail, tag: delivered}, set_tag: fetched, event: fetched}
   - {robot: R1, action: Catch, do: remove, robot_in: Gate,
      object: {type: thief, within: 2.0}, event: caught}
-  - {robot: R3, action: CatchThief, do: remove, robot_in: Outside,
+  - {robot: R3, action: CatchThief, do: remove,
      object: {type: thief, region: Gate, within: 3.5}, event: caught}

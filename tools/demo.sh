@@ -1,8 +1,19 @@
 #!/usr/bin/env bash
-# make demo: the paper's example as far as the workspace goes (the mission, once it lands).
+# make demo: the paper's home-service example (its Sect. IV) end to end, headless:
+# synthesize specs/home_service.mrs, run R1, R2 and R3 in the simulator through
+# run_mission until every waste item, mail and the thief are dealt with, record a bag,
+# then write the mission report. Prints where the bag and the report are.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
-echo "== the paper's Fig. 2 specification (specs/paper/fig2.mrs)"
-cat specs/paper/fig2.mrs
-echo "== synthesize"
-rosrun mrs_synthesis synthesize specs/paper/fig2.mrs -o out/fig2
+out=out/demo
+bag=$out/home_service.bag
+rm -f "$bag"
+echo "== the paper's home-service mission: specs/home_service.mrs on maps/home,"
+echo "   world and events from specs/home.scenario.yaml"
+rosrun mrs_executor run_mission specs/home_service.mrs --scenario specs/home.scenario.yaml \
+  --until-done --duration 600 --out "$out" --bag "$bag"
+echo "== the report"
+rosrun mrs_executor mission_report "$bag" -o "$out/report" >/dev/null
+sed -n '/^## Events/,/^## Robots/p' "$out/report/report.md" | sed '$d'
+echo "bag:    $bag"
+echo "report: $out/report/report.md (with map.png, timeline.png and report.json beside it)"

@@ -80,7 +80,6 @@ class MonitorNode:
 
     def __init__(self, robots, info_json):
         import rospy
-        from actionlib_msgs.msg import GoalStatus  # noqa: F401 (loaded with the action msgs)
         from rosgraph_msgs.msg import Clock
         from std_msgs.msg import String
 

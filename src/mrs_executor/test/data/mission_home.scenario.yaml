@@ -15,7 +15,7 @@ objects:
   - id: thief1
     type: thief
     appear_at: 60.0
-    position: [15.5, 9.5]
+    position: [13.0, 8.5]
     path: [[9.5, 6.5], [8.3, 5.0]]         # ends in the Gate, just outside the fence
     speed: 0.5
   - {id: waste2, type: waste, appear_at: 110.0, near: R1, distance: 0.6}
@@ -34,5 +34,5 @@ effects:
      object: {type: mail, tag: delivered}, set_tag: fetched, event: fetched}
   - {robot: R1, action: Catch, do: remove, robot_in: Gate,
      object: {type: thief, within: 2.0}, event: caught}
-  - {robot: R3, action: CatchThief, do: remove, robot_in: Outside,
+  - {robot: R3, action: CatchThief, do: remove,
      object: {type: thief, region: Gate, within: 3.5}, event: caught}

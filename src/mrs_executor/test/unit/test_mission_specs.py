@@ -1,0 +1,50 @@
+"""The missions in specs/ stay runnable: each spec loads, its scenario validates and has
+every robot and sensor the spec needs, and (with the solver) every robot is realizable
+under the robotics initial semantics the runner uses."""
+
+import os
+
+import pytest
+
+from mrs_executor.mission import plan
+from mrs_sim_bridge.scenario import load_scenario
+from mrs_synthesis.spec import load_mrs
+
+ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..", ".."))
+MISSIONS = [("home_service.mrs", "home.scenario.yaml", ["R1", "R2", "R3"]),
+            ("office.mrs", "office.scenario.yaml", ["Desk", "Courier", "Runner", "Cleaner"]),
+            ("two_robots.mrs", "two_robots.scenario.yaml", ["R1", "R2"])]
+TEST_SCENARIO = os.path.join(ROOT, "src", "mrs_executor", "test", "data",
+                             "mission_home.scenario.yaml")
+
+
+@pytest.mark.parametrize("spec,scenario,robots", MISSIONS)
+def test_each_mission_spec_fits_its_scenario(spec, scenario, robots, tmp_path):
+    games = load_mrs(os.path.join(ROOT, "specs", spec)).games
+    world = load_scenario(os.path.join(ROOT, "specs", scenario))
+    assert [g.name for g in games] == robots
+    fake = {}
+    for g in games:
+        path = tmp_path / f"{g.name}.automaton.json"
+        path.write_text('{"regions": []}')
+        fake[g.name] = str(path)
+    plans = plan.robot_plans(games, world, fake)
+    assert [p.name for p in plans] == robots
+    assert all(p.region for p in plans), [(p.name, p.region) for p in plans]
+
+
+def test_the_rostest_scenario_is_the_demo_world_with_earlier_events():
+    demo = load_scenario(os.path.join(ROOT, "specs", "home.scenario.yaml"))
+    test = load_scenario(TEST_SCENARIO)
+    assert test.robots == demo.robots and test.sensors == demo.sensors
+    assert test.effects == demo.effects
+    assert [o.id for o in test.objects] == [o.id for o in demo.objects]
+    assert all(a.appear_at <= b.appear_at for a, b in zip(test.objects, demo.objects))
+
+
+@pytest.mark.parametrize("spec,robots", [(m[0], m[2]) for m in MISSIONS])
+def test_every_robot_is_realizable(spec, robots):
+    solver = pytest.importorskip("mrs_synthesis.solver", reason="the GR(1) solver is not installed")
+    games = load_mrs(os.path.join(ROOT, "specs", spec)).games
+    got = [(g.name, solver.solve(g, init="robotics").realizable) for g in games]
+    assert got == [(r, True) for r in robots]
