@@ -1,0 +1,339 @@
+"""Reading and checking an automaton file (`<robot>.automaton.json`, format mrs-automaton/1).
+
+The file is the strategy automaton A = (X, Y, Q, Q0, gamma, delta) of Zhao et al.,
+*Controller Synthesis for ROS-based Multi-Robot Collaboration*, Section III.B: inputs X,
+outputs Y, states Q labelled with their input and output values (gamma), initial states Q0
+and successors (delta). The format is the contract of README.md, "The automaton file"; this
+reader is independent of the writer in mrs_synthesis, so it checks everything: an unknown
+format, missing or mistyped fields, duplicate ids, unknown successor ids, successors with
+equal inputs and inputs the robot cannot observe are each one line naming the file
+(`FileError`).
+
+Besides the paper's successor lists, every state gets an index from the input valuation
+(an int, bit i = input i) to its successor, so a step of the executor is one dict lookup
+instead of the paper's scan over the successors (`successor` vs `scan_successor`).
+"""
+
+import json
+import re
+
+from mrs_synthesis.errors import FileError
+
+from .assumption import KINDS, Assumption, ExprError, check_expr
+
+FORMAT = "mrs-automaton/1"
+TOP_KEYS = ("format", "robot", "spec", "inputs", "outputs", "auxiliary", "regions", "initial",
+            "states", "assumptions")
+STATE_KEYS = frozenset(("id", "inputs", "outputs", "region", "goal", "successors"))
+ASSUMPTION_KEYS = ("kind", "text", "location", "formula", "expr")
+IDENT = r"[A-Za-z_][A-Za-z0-9_]*"
+INPUT_RE = re.compile(rf"(?:({IDENT})\.)?({IDENT})\Z")
+
+
+class State:
+    """One state: its label (input and output values in the file's order), region, goal."""
+
+    __slots__ = ("id", "inputs", "outputs", "region", "goal", "successors", "key", "next")
+
+    def __init__(self, sid, inputs, outputs, region, goal, successors, key):
+        self.id = sid
+        self.inputs = inputs          # tuple of bool, in Automaton.inputs order
+        self.outputs = outputs        # tuple of bool, in Automaton.outputs order
+        self.region = region          # region name, or None for a robot that does not move
+        self.goal = goal              # index of the system justice condition pursued
+        self.successors = successors  # tuple of state ids, as in the file
+        self.key = key                # the input valuation as an int (bit i = inputs[i])
+        self.next = None              # {input key: successor State}, set by the loader
+
+    def __repr__(self):
+        return f"State({self.id}, region={self.region!r}, goal={self.goal})"
+
+
+class Automaton:
+    """A checked automaton file. States are looked up by id in `states`."""
+
+    def __init__(self, path, robot, spec, inputs, outputs, auxiliary, regions, initial,
+                 states, assumptions):
+        self.path = path
+        self.robot = robot
+        self.spec = spec                    # {"path": ..., "sha256": ...}
+        self.inputs = inputs                # tuple of names
+        self.outputs = outputs              # tuple of names: actions, then auxiliary
+        self.auxiliary = auxiliary          # frozenset of names
+        self.actions = tuple(n for n in outputs if n not in auxiliary)
+        self.regions = regions              # tuple of names; () for a robot that does not move
+        self.initial = initial              # tuple of state ids
+        self.states = states                # {id: State}
+        self.assumptions = assumptions      # tuple of Assumption
+        self._by_key = None
+
+    @property
+    def mobile(self):
+        return bool(self.regions)
+
+    def input_key(self, values):
+        """The int key of an input valuation given as {name: bool} (every input present)."""
+        key = 0
+        bit = 1
+        for name in self.inputs:
+            if values[name]:
+                key |= bit
+            bit <<= 1
+        return key
+
+    def valuation(self, key):
+        """The {name: bool} of an input key."""
+        return {name: bool(key >> i & 1) for i, name in enumerate(self.inputs)}
+
+    def successor(self, state, key):
+        """The successor of `state` whose inputs have `key`, or None: one dict lookup."""
+        return state.next.get(key)
+
+    def scan_successor(self, state, values):
+        """The paper's Algorithm 1 lookup: scan the successors for inputs equal to `values`.
+
+        `values` is the tuple of input values in `inputs` order. O(successors).
+        """
+        states = self.states
+        for sid in state.successors:
+            candidate = states[sid]
+            if candidate.inputs == values:
+                return candidate
+        return None
+
+    def initial_states(self, key, region=None):
+        """Initial states with input key `key` (and `region`, unless None), by id."""
+        found = [self.states[i] for i in self.initial if self.states[i].key == key]
+        if region is not None:
+            found = [s for s in found if s.region == region]
+        return sorted(found, key=lambda s: s.id)
+
+    def states_with_inputs(self, key):
+        """Every state whose inputs have `key`, by id (index built on first use)."""
+        if self._by_key is None:
+            by_key = {}
+            for sid in sorted(self.states):
+                by_key.setdefault(self.states[sid].key, []).append(self.states[sid])
+            self._by_key = by_key
+        return list(self._by_key.get(key, ()))
+
+    def action_values(self, state):
+        """{action: bool} of `state`, auxiliary outputs left out."""
+        return {n: v for n, v in zip(self.outputs, state.outputs) if n not in self.auxiliary}
+
+
+def load_automaton(path, robot=None, robots=None, sensors=None):
+    """Read and check the automaton file at `path`.
+
+    `robot`: the robot the file must be for. `robots`: the team (robot names), if known, so
+    an input `Rk.p` of an unknown robot is rejected. `sensors`: the robot's own sensor names,
+    if known. Raises FileError (one line naming the file) on any problem.
+    """
+    path = str(path)
+    try:
+        with open(path, encoding="utf-8") as f:
+            doc = json.load(f)
+    except FileNotFoundError:
+        raise FileError(path, "no such file") from None
+    except json.JSONDecodeError as exc:
+        raise FileError(path, f"not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
+    except (OSError, UnicodeDecodeError) as exc:
+        raise FileError(path, f"cannot read: {exc}") from None
+    return parse_automaton(doc, path, robot=robot, robots=robots, sensors=sensors)
+
+
+def parse_automaton(doc, path="<automaton>", robot=None, robots=None, sensors=None):
+    """Check an automaton given as parsed JSON; see `load_automaton`."""
+    def fail(problem):
+        raise FileError(path, problem)
+
+    if not isinstance(doc, dict):
+        fail("the top level must be a JSON object")
+    if "format" not in doc:
+        fail(f"no 'format' key; expected \"format\": \"{FORMAT}\"")
+    if doc["format"] != FORMAT:
+        fail(f"unknown format {doc['format']!r}; this executor reads {FORMAT!r}")
+    missing = [k for k in TOP_KEYS if k not in doc]
+    if missing:
+        fail(f"missing top-level key(s): {', '.join(missing)}")
+    name = doc["robot"]
+    if not isinstance(name, str) or not re.fullmatch(IDENT, name):
+        fail(f"'robot' must be a robot name, got {name!r}")
+    if robot is not None and name != robot:
+        fail(f"the automaton is for robot {name}, not {robot}")
+    spec = doc["spec"]
+    if not isinstance(spec, dict) or not all(isinstance(spec.get(k), str) for k in ("path", "sha256")):
+        fail("'spec' must be {\"path\": str, \"sha256\": str}")
+    inputs = _names(doc, "inputs", fail)
+    outputs = _names(doc, "outputs", fail)
+    auxiliary = _names(doc, "auxiliary", fail)
+    regions = _names(doc, "regions", fail)
+    _check_names(name, inputs, outputs, auxiliary, regions, robots, sensors, fail)
+    states = _states(doc["states"], inputs, outputs, regions, fail)
+    initial = _initial(doc["initial"], states, fail)
+    _index(states, fail)
+    assumptions = _assumptions(doc["assumptions"], set(inputs) | set(outputs) | set(regions), fail)
+    return Automaton(path, name, dict(spec), inputs, outputs, frozenset(auxiliary), regions,
+                     initial, states, assumptions)
+
+
+def _names(doc, key, fail):
+    value = doc[key]
+    if not isinstance(value, list) or not all(isinstance(n, str) and n for n in value):
+        fail(f"'{key}' must be a list of names, got {_short(value)}")
+    dup = sorted({n for n in value if value.count(n) > 1})
+    if dup:
+        fail(f"'{key}' lists {', '.join(dup)} more than once")
+    return tuple(value)
+
+
+def _check_names(robot, inputs, outputs, auxiliary, regions, robots, sensors, fail):
+    """Inputs must be observable by `robot`: own sensors or another robot's propositions."""
+    both = sorted(set(inputs) & set(outputs))
+    if both:
+        fail(f"{', '.join(both)} listed as both input and output")
+    extra = sorted(set(auxiliary) - set(outputs))
+    if extra:
+        fail(f"auxiliary {', '.join(extra)} not among the outputs")
+    for name in inputs:
+        m = INPUT_RE.match(name)
+        if not m:
+            fail(f"input {name!r} is neither a sensor name nor ROBOT.proposition")
+        owner, prop = m.groups()
+        if owner == robot:
+            fail(f"input {name} is {robot}'s own proposition; {robot} cannot observe it as an input")
+        if owner is None and name in regions:
+            fail(f"input {name} is one of {robot}'s regions; its location is an output")
+        if owner is not None and robots is not None and owner not in robots:
+            fail(f"input {name}: {robot} cannot observe robot {owner}, not in the team "
+                 f"({', '.join(sorted(robots)) or 'none'})")
+        if owner is None and sensors is not None and name not in sensors:
+            fail(f"input {name}: {robot} has no sensor {name} (sensors: "
+                 f"{', '.join(sorted(sensors)) or 'none'})")
+    clash = sorted(set(outputs) & set(regions))
+    if clash:
+        fail(f"{', '.join(clash)} listed as both output and region")
+
+
+def _states(items, inputs, outputs, regions, fail):
+    if not isinstance(items, list) or not items:
+        fail("'states' must be a non-empty list")
+    input_set, output_set, region_set = set(inputs), set(outputs), set(regions)
+    states = {}
+    for pos, st in enumerate(items):
+        where = f"states[{pos}]"
+        if not isinstance(st, dict):
+            fail(f"{where} is not an object")
+        if st.keys() != STATE_KEYS:
+            lacking = sorted(STATE_KEYS - st.keys())
+            unknown = sorted(st.keys() - STATE_KEYS)
+            fail(f"{where}: " + "; ".join(
+                ([f"missing {', '.join(lacking)}"] if lacking else [])
+                + ([f"unknown key(s) {', '.join(unknown)}"] if unknown else [])))
+        sid = st["id"]
+        if not _is_int(sid):
+            fail(f"{where}: 'id' must be an integer, got {_short(sid)}")
+        where = f"state {sid}"
+        if sid in states:
+            fail(f"duplicate state id {sid}")
+        ins = _valuation(st["inputs"], inputs, input_set, f"{where}: 'inputs'", fail)
+        outs = _valuation(st["outputs"], outputs, output_set, f"{where}: 'outputs'", fail)
+        region = st["region"]
+        if regions and region not in region_set:
+            fail(f"{where}: region {_short(region)} is not one of {', '.join(regions)}")
+        if not regions and region is not None:
+            fail(f"{where}: region {_short(region)} but the robot has no regions (expected null)")
+        if not _is_int(st["goal"]) or st["goal"] < 0:
+            fail(f"{where}: 'goal' must be an integer >= 0, got {_short(st['goal'])}")
+        succ = st["successors"]
+        if not isinstance(succ, list) or not all(_is_int(i) for i in succ):
+            fail(f"{where}: 'successors' must be a list of state ids")
+        key = 0
+        for i, v in enumerate(ins):
+            if v:
+                key |= 1 << i
+        states[sid] = State(sid, ins, outs, region, st["goal"], tuple(succ), key)
+    return states
+
+
+def _valuation(value, names, name_set, where, fail):
+    if not isinstance(value, dict):
+        fail(f"{where} must be an object {{name: bool}}")
+    if value.keys() != name_set:
+        lacking = sorted(name_set - value.keys())
+        unknown = sorted(value.keys() - name_set)
+        fail(f"{where}: " + "; ".join(
+            ([f"no value for {', '.join(lacking)}"] if lacking else [])
+            + ([f"unknown name(s) {', '.join(unknown)}"] if unknown else [])))
+    try:
+        out = tuple(value[n] for n in names)
+    except KeyError as exc:  # pragma: no cover - keys were compared above
+        fail(f"{where}: no value for {exc.args[0]}")
+    for n, v in zip(names, out):
+        if v is not True and v is not False:
+            fail(f"{where}: {n} must be true or false, got {_short(v)}")
+    return out
+
+
+def _initial(value, states, fail):
+    if not isinstance(value, list) or not all(_is_int(i) for i in value):
+        fail("'initial' must be a list of state ids")
+    if not value:
+        fail("'initial' is empty: the automaton has no initial state")
+    unknown = sorted({i for i in value if i not in states})
+    if unknown:
+        fail(f"initial state(s) {', '.join(map(str, unknown))} not among the states")
+    return tuple(dict.fromkeys(value))
+
+
+def _index(states, fail):
+    """Set each state's {input key: successor}; successors must have distinct inputs."""
+    for state in states.values():
+        nxt = {}
+        for sid in state.successors:
+            target = states.get(sid)
+            if target is None:
+                fail(f"state {state.id}: successor {sid} is not a state")
+            other = nxt.get(target.key)
+            if other is not None and other is not target:
+                fail(f"state {state.id}: successors {other.id} and {sid} have equal inputs")
+            nxt[target.key] = target
+        state.next = nxt
+
+
+def _assumptions(items, names, fail):
+    if not isinstance(items, list):
+        fail("'assumptions' must be a list")
+    out = []
+    for pos, item in enumerate(items):
+        where = f"assumptions[{pos}]"
+        if not isinstance(item, dict):
+            fail(f"{where} is not an object")
+        lacking = [k for k in ASSUMPTION_KEYS if k not in item]
+        if lacking:
+            fail(f"{where}: missing {', '.join(lacking)}")
+        if item["kind"] not in KINDS:
+            fail(f"{where}: kind {_short(item['kind'])}; valid: {', '.join(KINDS)}")
+        for k in ("text", "location", "formula"):
+            if not isinstance(item[k], str):
+                fail(f"{where}: '{k}' must be a string")
+        try:
+            depth = check_expr(item["expr"], names)
+        except ExprError as exc:
+            fail(f"{where} ({item['location']}): expr: {exc}")
+        limit = 0 if item["kind"] == "initial" else 1
+        if depth > limit:
+            fail(f"{where} ({item['location']}): expr nests X {depth} deep; "
+                 f"{item['kind']} assumptions allow {limit}")
+        out.append(Assumption(item["kind"], item["text"], item["location"], item["formula"],
+                              item["expr"]))
+    return tuple(out)
+
+
+def _is_int(value):
+    return isinstance(value, int) and not isinstance(value, bool)
+
+
+def _short(value):
+    text = json.dumps(value) if not isinstance(value, str) else repr(value)
+    return text if len(text) <= 40 else text[:37] + "..."

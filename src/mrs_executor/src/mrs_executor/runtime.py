@@ -1,0 +1,388 @@
+"""Running an automaton: the paper's Algorithms 1 and 2 as a pure state machine.
+
+Zhao et al., *Controller Synthesis for ROS-based Multi-Robot Collaboration*, Section III.C:
+
+- Algorithm 1 (discrete automaton to continuous controllers): start in an initial state
+  q0, execute its actions; then repeatedly sense the inputs (own sensors, other robots),
+  find the successor of the current state whose inputs equal them, execute the transition;
+  when none matches, report 'Invalid Input' and stop.
+- Algorithm 2 (execution of a transition q -> q'): when q' lies in another region than q,
+  run the navigation controller to that region first, then the actions of q'; otherwise
+  the actions at once.
+
+This module is that loop without ROS. The binding (`ros_executor`) feeds it observations
+(`observe`), steps (`step` on an input change, `tick` at a steady rate), and the ends of
+navigation (`navigation_done`) and of actions (`actions_done`); each call returns the
+commands to carry out (`Navigate`, `Stop`, `Execute`). Where the paper is weak it goes
+further:
+
+- the successor is found by a lookup indexed on the input valuation (O(1)); the paper's
+  scan over the successors is kept as ``lookup="scan"`` for comparison;
+- the initial state is chosen to match the current inputs and the robot's region;
+- inputs with no value yet, or stale past `stale_timeout`, keep the robot waiting
+  (stopped) with the status naming them; a navigation under way is stopped and resumed;
+- on invalid input the status names the environment assumption the inputs break (its text
+  and path:line:col, evaluated from the file's `assumptions`), and a policy decides what
+  follows: ``halt`` (the paper: stop for good), ``wait`` (stay stopped until a successor
+  matches again, then go on), ``resync`` (move to a state consistent with the current
+  inputs, region and outputs).
+"""
+
+import enum
+import logging
+from dataclasses import dataclass, field
+
+from . import assumption
+
+log = logging.getLogger(__name__)
+
+POLICIES = ("halt", "wait", "resync")
+LOOKUPS = ("indexed", "scan")
+
+
+class Phase(enum.IntEnum):
+    """As mrs_msgs/ExecutorStatus."""
+    IDLE = 0
+    NAVIGATING = 1
+    ACTING = 2
+    WAITING = 3
+    HALTED = 4
+
+
+@dataclass(frozen=True)
+class Navigate:
+    """Send the robot to `region` (the navigation controller of Algorithm 2)."""
+    region: str
+
+
+@dataclass(frozen=True)
+class Stop:
+    """Stop the robot: cancel a navigation under way, zero velocity."""
+    reason: str
+
+
+@dataclass(frozen=True)
+class Execute:
+    """Execute the actions of `state` (the execute controller of Algorithm 2).
+
+    `actions`: every action's value in that state; `changed`: those that differ from the
+    actions executed so far (all of them for the first state). Answer with `actions_done`.
+    """
+    state: int
+    actions: dict
+    changed: dict
+
+
+@dataclass(frozen=True)
+class Status:
+    """What the executor is doing; the fields of mrs_msgs/ExecutorStatus."""
+    phase: Phase
+    state: int
+    goal: int
+    region: str
+    from_state: int
+    to_state: int
+    trigger: str
+    inputs: tuple = ()            # ((name, bool), ...) seen at the last step
+    waiting_for: tuple = ()
+    error: str = ""
+    assumption: str = ""
+    assumption_location: str = ""
+
+
+@dataclass
+class _Violation:
+    error: str
+    values: dict = None
+    assumption: str = ""
+    location: str = ""
+    broken: list = field(default_factory=list)
+
+
+class Inputs:
+    """The latest value of each input and when it arrived [s]."""
+
+    def __init__(self, names, stale_timeout=None):
+        self.names = tuple(names)
+        self.stale_timeout = stale_timeout    # [s]; None or 0: never stale
+        self._values = {}
+        self._stamps = {}
+
+    def set(self, name, value, stamp):
+        """Record `name` = `value` at time `stamp` [s]; return whether the value changed."""
+        changed = self._values.get(name) is not bool(value)
+        self._values[name] = bool(value)
+        self._stamps[name] = stamp
+        return changed
+
+    def forget(self, name):
+        """Drop what is known of `name` (it becomes missing)."""
+        self._values.pop(name, None)
+        self._stamps.pop(name, None)
+
+    def missing(self, now):
+        """Inputs with no value yet or older than the stale timeout, in input order."""
+        limit = self.stale_timeout
+        out = []
+        for name in self.names:
+            stamp = self._stamps.get(name)
+            if stamp is None or (limit and now - stamp > limit):
+                out.append(name)
+        return out
+
+    def values(self):
+        return dict(self._values)
+
+
+class Runtime:
+    """Algorithm 1 and 2 over one automaton (`mrs_executor.automaton.Automaton`).
+
+    `region`: the robot's region at start, when known (a mobile robot's initial state must
+    then lie in it). `nav_retries`: failed navigations retried before halting.
+    """
+
+    def __init__(self, automaton, policy="halt", lookup="indexed", stale_timeout=None,
+                 region=None, nav_retries=1):
+        if policy not in POLICIES:
+            raise ValueError(f"unknown policy {policy!r}; valid: {', '.join(POLICIES)}")
+        if lookup not in LOOKUPS:
+            raise ValueError(f"unknown lookup {lookup!r}; valid: {', '.join(LOOKUPS)}")
+        if region is not None and automaton.mobile and region not in automaton.regions:
+            raise ValueError(f"start region {region!r} is not one of {', '.join(automaton.regions)}")
+        self.automaton = automaton
+        self.policy = policy
+        self.lookup = lookup
+        self.inputs = Inputs(automaton.inputs, stale_timeout)
+        self.region = region if automaton.mobile else None   # where the robot is
+        self.nav_retries = nav_retries
+        self.current = None        # State entered last (None before the initial state)
+        self.pending = None        # State being entered (navigating to it or acting)
+        self.phase = Phase.WAITING if automaton.inputs else Phase.IDLE
+        self._outputs = None       # outputs executed so far (None: nothing yet)
+        self._seen = {}
+        self._waiting_for = tuple(automaton.inputs)
+        self._violation = None     # the last invalid input, while it is unresolved
+        self._last = (-1, -1, "")  # from_state, to_state, trigger
+        self._pending_trigger = ""
+        self._nav_failures = 0
+        self._navigated = False
+        self._interrupted = False  # a navigation stopped for missing inputs, to resume
+
+    # -- observations -------------------------------------------------------------------
+
+    def observe(self, name, value, stamp):
+        """Record input `name` at time `stamp` [s]; return whether its value changed."""
+        return self.inputs.set(name, value, stamp)
+
+    def forget(self, name):
+        """Input `name` is no longer known (its source sent bad data)."""
+        self.inputs.forget(name)
+
+    # -- Algorithm 1 --------------------------------------------------------------------
+
+    def step(self, now, trigger):
+        """One iteration of Algorithm 1's loop with the inputs observed so far."""
+        if self.phase in (Phase.HALTED, Phase.NAVIGATING, Phase.ACTING):
+            return []    # halted for good, or Execution (Algorithm 2) still under way
+        missing = self.inputs.missing(now)
+        if missing:
+            return self._wait_for(missing)
+        self._waiting_for = ()
+        values = self.inputs.values()
+        self._seen = values
+        if self._interrupted:
+            self._interrupted = False
+            self.phase = Phase.NAVIGATING
+            return [Navigate(self.pending.region)]
+        if self.current is None:
+            return self._start(values, trigger)
+        target = self._lookup(values)
+        if target is None:
+            return self._invalid(values, trigger)
+        if self._violation is not None:
+            if self.phase is Phase.WAITING:    # the `wait` policy (or `resync` found none)
+                trigger = f"inputs valid again ({trigger})"
+            self._violation = None
+        return self._transition(target, trigger)
+
+    def tick(self, now):
+        """The steady-rate step; also stops a navigation whose inputs went stale."""
+        if self.phase is Phase.NAVIGATING:
+            missing = self.inputs.missing(now)
+            if missing:
+                self._interrupted = True
+                return self._wait_for(missing)
+            return []
+        return self.step(now, "steady rate")
+
+    def _lookup(self, values):
+        a = self.automaton
+        if self.lookup == "indexed":
+            return a.successor(self.current, a.input_key(values))
+        return a.scan_successor(self.current, tuple(values[n] for n in a.inputs))
+
+    def _start(self, values, trigger):
+        a = self.automaton
+        key = a.input_key(values)
+        found = a.initial_states(key, self.region)
+        if found:
+            return self._transition(found[0], f"initial state ({trigger})")
+        return self._invalid(values, trigger)
+
+    def _wait_for(self, missing):
+        cmds = []
+        if self.phase is not Phase.WAITING:
+            cmds.append(Stop("waiting for inputs: " + ", ".join(missing)))
+        self.phase = Phase.WAITING
+        self._waiting_for = tuple(missing)
+        return cmds
+
+    # -- invalid input and the policies -------------------------------------------------
+
+    def _invalid(self, values, trigger):
+        repeated = (self.phase is Phase.WAITING and self._violation is not None
+                    and self._violation.values == values)
+        if not repeated:
+            self._violation = self._diagnose(values)
+            log.warning("%s: %s", self.automaton.robot, self._violation.error)
+        if self.policy == "resync":
+            target = self._resync_target(values)
+            if target is not None:
+                return self._transition(target, f"resync to state {target.id} ({trigger})")
+        if repeated:
+            return []     # still stopped, already reported
+        self.phase = Phase.HALTED if self.policy == "halt" else Phase.WAITING
+        return [Stop(self._violation.error)]
+
+    def _diagnose(self, values):
+        """Which environment assumptions the observed `values` break, as a _Violation."""
+        a = self.automaton
+        shown = ", ".join(f"{n}={'true' if values[n] else 'false'}" for n in a.inputs)
+        if self.current is None:
+            cur = dict(values)
+            if self.region is not None:
+                cur.update({r: r == self.region for r in a.regions})
+            broken = assumption.broken(a.assumptions, "initial", cur, {})
+            where = "no initial state has inputs " + (shown or "(none)")
+            if self.region is not None:
+                where += f" and region {self.region}"
+        else:
+            q = self.current
+            cur = dict(zip(a.inputs, q.inputs))
+            cur.update(zip(a.outputs, q.outputs))
+            if q.region is not None:
+                cur.update({r: r == q.region for r in a.regions})
+            broken = assumption.broken(a.assumptions, "safety", cur, dict(values))
+            where = f"no successor of state {q.id} has inputs {shown}"
+        if not broken:
+            return _Violation(f"invalid input: {where}; they break no environment assumption "
+                              "of the file (the automaton lacks this case)", dict(values))
+        first = broken[0]
+        more = f" (and {len(broken) - 1} more: " + ", ".join(b.location for b in broken[1:]) + ")" \
+            if len(broken) > 1 else ""
+        return _Violation(f"invalid input: {where}; they break the assumption {first.text} "
+                          f"at {first.location}{more}", dict(values), first.text, first.location,
+                          broken)
+
+    def _resync_target(self, values):
+        """A state with the observed inputs: same region and outputs, else same region, else any."""
+        a = self.automaton
+        found = a.states_with_inputs(a.input_key(values))
+        if not found:
+            return None
+        region = self.region
+        outputs = self._outputs
+        for ok in (lambda s: s.region == region and s.outputs == outputs,
+                   lambda s: s.region == region,
+                   lambda s: True):
+            for state in found:
+                if ok(state):
+                    return state
+        return None  # pragma: no cover - the last test accepts every state
+
+    # -- Algorithm 2 --------------------------------------------------------------------
+
+    def _transition(self, target, trigger):
+        self.pending = target
+        self._pending_trigger = trigger
+        if target.region is not None and target.region != self.region:
+            self.phase = Phase.NAVIGATING
+            self._nav_failures = 0
+            self._navigated = True
+            return [Navigate(target.region)]
+        self._navigated = False
+        return [self._execute(target)]
+
+    def _execute(self, target):
+        self.phase = Phase.ACTING
+        a = self.automaton
+        actions = a.action_values(target)
+        if self._outputs is None:
+            changed = dict(actions)
+        else:
+            before = dict(zip(a.outputs, self._outputs))
+            changed = {n: v for n, v in actions.items() if before[n] != v}
+        return Execute(target.id, actions, changed)
+
+    def navigation_done(self, success, message, now):
+        """The navigation to the pending state's region ended (`message` says why on failure)."""
+        if self.phase is not Phase.NAVIGATING:
+            return []
+        target = self.pending
+        if success:
+            self.region = target.region
+            return [self._execute(target)]
+        self._nav_failures += 1
+        if self._nav_failures <= self.nav_retries:
+            log.warning("%s: navigation to %s failed (%s); retrying", self.automaton.robot,
+                        target.region, message)
+            return [Navigate(target.region)]
+        self.phase = Phase.HALTED
+        self._violation = _Violation(f"navigation to {target.region} for state {target.id} "
+                                     f"failed: {message}")
+        return [Stop(self._violation.error)]
+
+    def actions_done(self, ok, message, now):
+        """The actions of the pending state are executed (or failed: `message` says why)."""
+        if self.phase is not Phase.ACTING:
+            return []
+        target = self.pending
+        if not ok:
+            self.phase = Phase.HALTED
+            self._violation = _Violation(f"actions of state {target.id} failed: {message}")
+            return [Stop(self._violation.error)]
+        before = self.current
+        self.current = target
+        self.pending = None
+        self._outputs = target.outputs
+        if before is None or before.id != target.id:
+            self._last = (before.id if before is not None else -1, target.id, self._pending_trigger)
+        self.phase = Phase.IDLE
+        if self._navigated:
+            self._navigated = False
+            return self.step(now, "navigation done")
+        return []
+
+    # -- what the binding publishes -----------------------------------------------------
+
+    def props(self):
+        """(actions {name: bool}, region or "", state id or -1) for /R/props."""
+        a = self.automaton
+        if self.current is None:
+            return {n: False for n in a.actions}, self.region or "", -1
+        return a.action_values(self.current), self.current.region or "", self.current.id
+
+    def status(self):
+        q = self.current
+        v = self._violation
+        return Status(
+            phase=self.phase,
+            state=q.id if q is not None else -1,
+            goal=q.goal if q is not None else -1,
+            region=(q.region or "") if q is not None else (self.region or ""),
+            from_state=self._last[0], to_state=self._last[1], trigger=self._last[2],
+            inputs=tuple((n, self._seen[n]) for n in self.automaton.inputs if n in self._seen),
+            waiting_for=self._waiting_for,
+            error=v.error if v is not None else "",
+            assumption=v.assumption if v is not None else "",
+            assumption_location=v.location if v is not None else "")
