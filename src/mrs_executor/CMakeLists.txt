@@ -1,9 +1,16 @@
 cmake_minimum_required(VERSION 3.10)
 project(mrs_executor)
 
-find_package(catkin REQUIRED COMPONENTS mrs_msgs)
+find_package(catkin REQUIRED COMPONENTS mrs_msgs roscpp std_msgs std_srvs)
 catkin_python_setup()
 catkin_package(CATKIN_DEPENDS mrs_msgs)
+
+# The C++ action handler (robot side of a service-bound action), see cpp/action_switch.cpp.
+add_executable(action_switch cpp/action_switch.cpp)
+target_include_directories(action_switch PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(action_switch ${catkin_LIBRARIES})
+add_dependencies(action_switch ${catkin_EXPORTED_TARGETS})
+install(TARGETS action_switch RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # Every file in nodes/ is a rosrun entry point (a few lines calling a module's main()).
 file(GLOB _nodes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/nodes/*)

@@ -1,0 +1,346 @@
+"""Node `executor`: runs one robot's automaton (the paper's Algorithms 1 and 2).
+
+    rosrun mrs_executor executor _robot:=R1 _automaton:=out/R1.automaton.json
+
+The core is `mrs_executor.runtime`; this binding feeds it the inputs and carries out its
+commands. Topic names are absolute, built from ~robot (R):
+
+Subscribes:
+  /R/sensors   mrs_msgs/Propositions  R's own sensors (inputs without a dot)
+  /Rk/props    mrs_msgs/Propositions  for inputs `Rk.p`: p's value, or when p is not among
+                                      the names, whether the message's region is p
+Publishes:
+  /R/props     mrs_msgs/Propositions  latched: R's actions (not the auxiliary outputs),
+                                      region and state id; all actions false and state -1
+                                      before the initial state (nothing runs yet)
+  /R/status    mrs_msgs/ExecutorStatus latched, on every change and at ~rate
+  /R/cmd_vel   geometry_msgs/Twist    one zero twist whenever the robot is stopped
+Action client:
+  /R/navigate  mrs_msgs/NavigateAction  goal.region = the next state's region
+Params:
+  ~robot (str, required)      ~automaton (str, required): path of R.automaton.json
+  ~policy (str, "halt")       halt | wait | resync, on invalid input
+  ~lookup (str, "indexed")    indexed | scan (the paper's scan, for comparison)
+  ~rate (float, 2.0) [Hz]     steady stepping and re-publishing rate
+  ~stale_timeout (float, 0) [s]  an input older than this counts as missing; 0: never
+  ~region (str, "")           R's region at start; "" when unknown (then it navigates to
+                              the initial state's region first)
+  ~nav_retries (int, 1)       failed navigations retried before halting
+  ~actions (dict, {})         action bindings, see `mrs_executor.handlers`
+  ~robots (list, [])          the team, to check `Rk.p` inputs; [] for no check
+  ~sensors (list, [])         R's sensor names, to check inputs; [] for no check
+Bad data never crashes the node: a malformed automaton or parameter leaves it HALTED with
+the error on /R/status; a malformed message makes its inputs missing (robot stopped).
+"""
+
+import logging
+import threading
+from dataclasses import dataclass
+
+import actionlib
+import rospy
+from actionlib_msgs.msg import GoalStatus
+from geometry_msgs.msg import Twist
+
+from mrs_msgs.msg import ExecutorStatus, NavigateAction, NavigateGoal, NavigateResult, Propositions
+from mrs_synthesis.errors import MrsError
+
+from .automaton import load_automaton
+from .handlers import BindingError, Dispatcher, parse_bindings
+from .ros_handlers import make_bindings
+from .runtime import LOOKUPS, POLICIES, Execute, Navigate, Phase, Runtime, Stop
+
+REASONS = {getattr(NavigateResult, k): k for k in
+           ("SUCCEEDED", "NO_PATH", "BLOCKED", "LOCALIZATION_LOST", "PREEMPTED", "INVALID_GOAL")}
+GOAL_STATES = {getattr(GoalStatus, k): k for k in
+               ("PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED", "ABORTED", "REJECTED",
+                "PREEMPTING", "RECALLING", "RECALLED", "LOST")}
+
+
+class ConfigError(ValueError):
+    """A bad ~param; the message names it."""
+
+
+@dataclass(frozen=True)
+class Config:
+    robot: str
+    automaton: str
+    policy: str
+    lookup: str
+    rate: float
+    stale_timeout: float
+    region: str
+    nav_retries: int
+    actions: object
+    robots: tuple
+    sensors: tuple
+
+
+def read_config():
+    """Every ~param, read once and checked."""
+    robot = str(rospy.get_param("~robot", ""))
+    path = str(rospy.get_param("~automaton", ""))
+    config = Config(
+        robot, path, rospy.get_param("~policy", "halt"), rospy.get_param("~lookup", "indexed"),
+        rospy.get_param("~rate", 2.0), rospy.get_param("~stale_timeout", 0.0),
+        str(rospy.get_param("~region", "")), rospy.get_param("~nav_retries", 1),
+        rospy.get_param("~actions", {}), tuple(rospy.get_param("~robots", [])),
+        tuple(rospy.get_param("~sensors", [])))
+    if not path:
+        raise ConfigError("~automaton is required (the path of the robot's automaton file)")
+    if config.policy not in POLICIES:
+        raise ConfigError(f"~policy {config.policy!r}; valid: {', '.join(POLICIES)}")
+    if config.lookup not in LOOKUPS:
+        raise ConfigError(f"~lookup {config.lookup!r}; valid: {', '.join(LOOKUPS)}")
+    for name in ("rate", "stale_timeout"):
+        value = getattr(config, name)
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0 \
+                or (name == "rate" and value == 0):
+            raise ConfigError(f"~{name} must be a number of {'Hz > 0' if name == 'rate' else 's >= 0'}, "
+                              f"got {value!r}")
+    if isinstance(config.nav_retries, bool) or not isinstance(config.nav_retries, int) \
+            or config.nav_retries < 0:
+        raise ConfigError(f"~nav_retries must be an integer >= 0, got {config.nav_retries!r}")
+    return config
+
+
+class ExecutorNode:
+    """Wires one Runtime to ROS. Every call into the runtime holds `lock`."""
+
+    def __init__(self, config, automaton):
+        self.config = config
+        self.automaton = automaton
+        robot = config.robot
+        self.lock = threading.RLock()
+        self.runtime = Runtime(automaton, config.policy, config.lookup,
+                               config.stale_timeout or None, config.region or None,
+                               config.nav_retries)
+        self.dispatcher = Dispatcher(make_bindings(parse_bindings(config.actions, automaton.actions)))
+        self.props_pub = rospy.Publisher(f"/{robot}/props", Propositions, queue_size=20, latch=True)
+        self.status_pub = rospy.Publisher(f"/{robot}/status", ExecutorStatus, queue_size=20,
+                                          latch=True)
+        self.cmd_vel_pub = rospy.Publisher(f"/{robot}/cmd_vel", Twist, queue_size=1)
+        self.nav = None
+        if automaton.mobile:
+            self.nav = actionlib.SimpleActionClient(f"/{robot}/navigate", NavigateAction)
+        self._nav_seq = 0
+        self._data_errors = {}     # topic -> problem with its last message
+        self._last_props = None
+        self._last_status = None
+        self._sensor_inputs = [n for n in automaton.inputs if "." not in n]
+        self._peer_inputs = {}     # robot -> [(input name, proposition)]
+        for name in automaton.inputs:
+            if "." in name:
+                owner, prop = name.split(".", 1)
+                self._peer_inputs.setdefault(owner, []).append((name, prop))
+
+    def start(self):
+        """Wait for the navigation server (mobile robots), then subscribe and run."""
+        self.publish(force=True)
+        if self.nav is not None:
+            self._wait_for_navigation()
+        robot = self.config.robot
+        if self._sensor_inputs:
+            rospy.Subscriber(f"/{robot}/sensors", Propositions, self._on_sensors, queue_size=50)
+        for owner in self._peer_inputs:
+            rospy.Subscriber(f"/{owner}/props", Propositions, self._on_peer, callback_args=owner,
+                             queue_size=50)
+        rospy.Timer(rospy.Duration(1.0 / self.config.rate), self._on_tick)
+        with self.lock:
+            self._run(self.runtime.step(rospy.get_time(), "start"))
+
+    def _wait_for_navigation(self):
+        name = f"/{self.config.robot}/navigate"
+        while not rospy.is_shutdown() and not self.nav.wait_for_server(rospy.Duration(1.0)):
+            self._data_errors["navigate"] = f"waiting for the navigation action server {name}"
+            self.publish(force=True)
+        self._data_errors.pop("navigate", None)
+
+    # -- callbacks: convert and forward ---------------------------------------------------
+
+    def _on_sensors(self, msg):
+        values = self._message_values(msg, f"/{self.config.robot}/sensors", self._sensor_inputs)
+        if values is not None:
+            self._observe({n: values[n] for n in self._sensor_inputs if n in values})
+
+    def _on_peer(self, msg, owner):
+        pairs = self._peer_inputs[owner]
+        values = self._message_values(msg, f"/{owner}/props", [n for n, _ in pairs], owner)
+        if values is None:
+            return
+        seen = {}
+        for name, prop in pairs:
+            if prop in values:
+                seen[name] = values[prop]
+            elif msg.region:
+                seen[name] = msg.region == prop    # a location proposition Rk.Region
+        self._observe(seen)
+
+    def _message_values(self, msg, topic, names, owner=None):
+        """{name: value} of a Propositions message, or None (inputs forgotten) when malformed."""
+        problem = None
+        if len(msg.names) != len(msg.values):
+            problem = f"{len(msg.names)} names but {len(msg.values)} values"
+        elif owner is not None and msg.robot and msg.robot != owner:
+            problem = f"robot {msg.robot!r} on the topic of {owner}"
+        with self.lock:
+            if problem is None:
+                self._data_errors.pop(topic, None)
+                return dict(zip(msg.names, msg.values))
+            self._data_errors[topic] = f"malformed message on {topic}: {problem}"
+            rospy.logwarn("%s", self._data_errors[topic])
+            for name in names:
+                self.runtime.forget(name)
+            self._guarded(lambda: self.runtime.step(rospy.get_time(), f"bad message on {topic}"))
+        return None
+
+    def _observe(self, values):
+        with self.lock:
+            now = rospy.get_time()
+            changed = [f"{n}={'true' if v else 'false'}" for n, v in values.items()
+                       if self.runtime.observe(n, v, now)]
+            if changed:
+                self._guarded(lambda: self.runtime.step(now, "input " + ", ".join(changed)))
+
+    def _on_tick(self, _event):
+        with self.lock:
+            self._guarded(lambda: self.runtime.tick(rospy.get_time()))
+            self.publish(force=True)
+
+    def _on_nav_done(self, seq, state, result):
+        with self.lock:
+            if seq != self._nav_seq:
+                return   # a goal we cancelled or replaced
+            ok = state == GoalStatus.SUCCEEDED and result is not None and result.success
+            if result is not None:
+                why = f"{REASONS.get(result.reason, result.reason)}: {result.message}"
+            else:
+                why = f"goal {GOAL_STATES.get(state, state)} without a result"
+            self._guarded(lambda: self.runtime.navigation_done(ok, why, rospy.get_time()))
+
+    def _on_actions_done(self, ok, message):
+        with self.lock:
+            self._guarded(lambda: self.runtime.actions_done(ok, message, rospy.get_time()))
+
+    # -- commands -------------------------------------------------------------------------
+
+    def _guarded(self, call):
+        """Run a runtime call and its commands; a bug halts the robot instead of the node."""
+        try:
+            self._run(call())
+        except Exception as exc:   # the node's error boundary: report, stop, keep running
+            rospy.logerr("executor %s: internal error: %s", self.config.robot, exc, exc_info=True)
+            self.runtime.phase = Phase.HALTED
+            self._data_errors["internal"] = f"internal error: {type(exc).__name__}: {exc}"
+            self._stop()
+        self.publish()
+
+    def _run(self, commands):
+        for cmd in commands:
+            if isinstance(cmd, Navigate):
+                self._navigate(cmd.region)
+            elif isinstance(cmd, Stop):
+                rospy.loginfo("executor %s: stop: %s", self.config.robot, cmd.reason)
+                self._stop()
+            elif isinstance(cmd, Execute):
+                self.publish()
+                self.dispatcher.execute(cmd.changed, self._on_actions_done)
+            else:
+                raise TypeError(f"unknown command {cmd!r}")
+
+    def _navigate(self, region):
+        self._nav_seq += 1
+        seq = self._nav_seq
+        goal = NavigateGoal(region=region)
+        self.nav.send_goal(goal, done_cb=lambda state, result: self._on_nav_done(seq, state, result))
+
+    def _stop(self):
+        self._nav_seq += 1
+        if self.nav is not None:
+            self.nav.cancel_all_goals()
+        self.cmd_vel_pub.publish(Twist())
+
+    # -- output -------------------------------------------------------------------------
+
+    def publish(self, force=False):
+        """Publish /R/props and /R/status when they changed (or `force`)."""
+        actions, region, state = self.runtime.props()
+        props = (tuple(actions.items()), region, state)
+        if force or props != self._last_props:
+            msg = Propositions(robot=self.config.robot, names=list(actions),
+                               values=list(actions.values()), region=region, state=state)
+            msg.header.stamp = rospy.Time.now()
+            self.props_pub.publish(msg)
+            self._last_props = props
+        status = self.runtime.status()
+        key = (status, tuple(sorted(self._data_errors.items())))
+        if force or key != self._last_status:
+            self.status_pub.publish(status_msg(self.config.robot, status, self._data_errors))
+            self._last_status = key
+
+
+def status_msg(robot, status, data_errors=None):
+    """mrs_msgs/ExecutorStatus of a runtime Status (plus the node's data errors)."""
+    msg = ExecutorStatus(robot=robot, phase=int(status.phase), state=status.state,
+                         goal=status.goal, region=status.region, from_state=status.from_state,
+                         to_state=status.to_state, trigger=status.trigger,
+                         input_names=[n for n, _ in status.inputs],
+                         input_values=[v for _, v in status.inputs],
+                         waiting_for=list(status.waiting_for),
+                         assumption=status.assumption,
+                         assumption_location=status.assumption_location)
+    errors = [status.error] if status.error else []
+    errors += [e for _, e in sorted((data_errors or {}).items())]
+    msg.error = "; ".join(errors)
+    msg.header.stamp = rospy.Time.now()
+    return msg
+
+
+def halted_forever(robot, error):
+    """Publish a HALTED status with `error` and a zero twist, then spin (bad set-up)."""
+    rospy.logerr("executor %s: %s", robot, error)
+    status_pub = rospy.Publisher(f"/{robot}/status", ExecutorStatus, queue_size=1, latch=True)
+    cmd_vel = rospy.Publisher(f"/{robot}/cmd_vel", Twist, queue_size=1, latch=True)
+    msg = ExecutorStatus(robot=robot, phase=ExecutorStatus.HALTED, state=-1, goal=-1,
+                         from_state=-1, to_state=-1, error=error)
+    cmd_vel.publish(Twist())
+    while not rospy.is_shutdown():
+        msg.header.stamp = rospy.Time.now()
+        status_pub.publish(msg)
+        rospy.sleep(1.0)
+
+
+class _RosoutHandler(logging.Handler):
+    """Routes the core's `logging` records to rosout."""
+
+    def emit(self, record):
+        text = self.format(record)
+        if record.levelno >= logging.ERROR:
+            rospy.logerr(text)
+        elif record.levelno >= logging.WARNING:
+            rospy.logwarn(text)
+        else:
+            rospy.logdebug(text)
+
+
+def main():
+    rospy.init_node("executor")
+    core = logging.getLogger("mrs_executor")
+    core.addHandler(_RosoutHandler())
+    core.setLevel(logging.INFO)
+    robot = str(rospy.get_param("~robot", ""))
+    if not robot:
+        rospy.logfatal("executor: ~robot is required (the robot's name, e.g. R1)")
+        raise SystemExit(2)
+    try:
+        config = read_config()
+        automaton = load_automaton(config.automaton, robot=robot,
+                                   robots=config.robots or None, sensors=config.sensors or None)
+        node = ExecutorNode(config, automaton)
+    except (ConfigError, BindingError, MrsError, ValueError) as exc:
+        halted_forever(robot, str(exc))
+        return
+    rospy.loginfo("executor %s: %d states, inputs %s, policy %s", robot, len(automaton.states),
+                  ", ".join(automaton.inputs) or "none", config.policy)
+    node.start()
+    rospy.spin()
