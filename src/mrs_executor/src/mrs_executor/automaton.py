@@ -246,12 +246,9 @@ def _states(items, inputs, outputs, regions, fail):
         if not _is_int(st["goal"]) or st["goal"] < 0:
             fail(f"{where}: 'goal' must be an integer >= 0, got {_short(st['goal'])}")
         succ = st["successors"]
-        if not isinstance(succ, list) or not all(_is_int(i) for i in succ):
+        if type(succ) is not list or not all(type(i) is int for i in succ):
             fail(f"{where}: 'successors' must be a list of state ids")
-        key = 0
-        for i, v in enumerate(ins):
-            if v:
-                key |= 1 << i
+        key = sum(1 << i for i, v in enumerate(ins) if v)
         states[sid] = State(sid, ins, outs, region, st["goal"], tuple(succ), key)
     return states
 
@@ -265,13 +262,10 @@ def _valuation(value, names, name_set, where, fail):
         fail(f"{where}: " + "; ".join(
             ([f"no value for {', '.join(lacking)}"] if lacking else [])
             + ([f"unknown name(s) {', '.join(unknown)}"] if unknown else [])))
-    try:
-        out = tuple(value[n] for n in names)
-    except KeyError as exc:  # pragma: no cover - keys were compared above
-        fail(f"{where}: no value for {exc.args[0]}")
-    for n, v in zip(names, out):
-        if v is not True and v is not False:
-            fail(f"{where}: {n} must be true or false, got {_short(v)}")
+    out = tuple([value[n] for n in names])
+    if not all(type(v) is bool for v in out):
+        n, v = next((n, v) for n, v in zip(names, out) if type(v) is not bool)
+        fail(f"{where}: {n} must be true or false, got {_short(v)}")
     return out
 
 
@@ -289,15 +283,16 @@ def _initial(value, states, fail):
 def _index(states, fail):
     """Set each state's {input key: successor}; successors must have distinct inputs."""
     for state in states.values():
-        nxt = {}
-        for sid in state.successors:
-            target = states.get(sid)
-            if target is None:
-                fail(f"state {state.id}: successor {sid} is not a state")
-            other = nxt.get(target.key)
-            if other is not None and other is not target:
-                fail(f"state {state.id}: successors {other.id} and {sid} have equal inputs")
-            nxt[target.key] = target
+        try:
+            nxt = {t.key: t for t in [states[sid] for sid in state.successors]}
+        except KeyError as exc:
+            fail(f"state {state.id}: successor {exc.args[0]} is not a state")
+        if len(nxt) != len(state.successors) and len(nxt) != len(set(state.successors)):
+            seen = {}
+            for sid in state.successors:
+                other = seen.setdefault(states[sid].key, sid)
+                if other != sid:
+                    fail(f"state {state.id}: successors {other} and {sid} have equal inputs")
         state.next = nxt
 
 
