@@ -11,7 +11,7 @@ from mrs_msgs.msg import ExecutorStatus, NavigateActionGoal, Propositions
 class Recorder:
     """Every /R/props (consecutive duplicates dropped), /R/status, navigation goal, cmd_vel."""
 
-    def __init__(self, robot):
+    def __init__(self, robot, gate_sensors=True):
         self.robot = robot
         self.lock = threading.Lock()
         self.props = []       # (state, region, {action: value})
@@ -22,10 +22,11 @@ class Recorder:
         rospy.Subscriber(f"/{robot}/status", ExecutorStatus, self._on_status, queue_size=100)
         rospy.Subscriber(f"/{robot}/navigate/goal", NavigateActionGoal, self._on_goal, queue_size=100)
         rospy.Subscriber(f"/{robot}/cmd_vel", Twist, self._on_twist, queue_size=100)
-        # Scripted sensors wait for this subscriber too (wait_for_subscribers: 2), so the
-        # script starts once the executor's first, latched messages are recorded.
-        self.wait_until(lambda r: r.props and r.statuses, 30.0)
-        self._sensors = rospy.Subscriber(f"/{robot}/sensors", Propositions, lambda m: None)
+        if gate_sensors:
+            # Scripted sensors wait for this subscriber too (wait_for_subscribers: 2), so the
+            # script starts once the executor's first, latched messages are recorded.
+            self.wait_until(lambda r: r.props and r.statuses, 30.0)
+            self._sensors = rospy.Subscriber(f"/{robot}/sensors", Propositions, lambda m: None)
 
     def _on_props(self, msg):
         entry = (msg.state, msg.region, dict(zip(msg.names, msg.values)))
