@@ -8,7 +8,9 @@ commands. Topic names are absolute, built from ~robot (R):
 Subscribes:
   /R/sensors   mrs_msgs/Propositions  R's own sensors (inputs without a dot)
   /Rk/props    mrs_msgs/Propositions  for inputs `Rk.p`: p's value, or when p is not among
-                                      the names, whether the message's region is p
+                                      the names (an executor lists all its actions) and
+                                      the message has a region, whether that region is p
+                                      (for a mobile R: only when p is one of R's regions)
 Publishes:
   /R/props     mrs_msgs/Propositions  latched: R's actions (not the auxiliary outputs),
                                       region and state id; all actions false and state -1
@@ -172,7 +174,7 @@ class ExecutorNode:
         for name, prop in pairs:
             if prop in values:
                 seen[name] = values[prop]
-            elif msg.region:
+            elif msg.region and (not self.automaton.mobile or prop in self.automaton.regions):
                 seen[name] = msg.region == prop    # a location proposition Rk.Region
         self._observe(seen)
 
@@ -208,6 +210,11 @@ class ExecutorNode:
             self.publish(force=True)
 
     def _on_nav_done(self, seq, state, result):
+        # actionlib calls this holding its goal-list lock, which send_goal takes too: hand
+        # over to another thread, or a goal sent under our lock meanwhile would deadlock.
+        threading.Thread(target=self._nav_done, args=(seq, state, result), daemon=True).start()
+
+    def _nav_done(self, seq, state, result):
         with self.lock:
             if seq != self._nav_seq:
                 return   # a goal we cancelled or replaced
