@@ -107,12 +107,14 @@ class Inputs:
         self.stale_timeout = stale_timeout    # [s]; None or 0: never stale
         self._values = {}
         self._stamps = {}
+        self.version = 0      # counts value changes
 
     def set(self, name, value, stamp):
         """Record `name` = `value` at time `stamp` [s]; return whether the value changed."""
         changed = self._values.get(name) is not bool(value)
         self._values[name] = bool(value)
         self._stamps[name] = stamp
+        self.version += changed
         return changed
 
     def forget(self, name):
@@ -166,6 +168,7 @@ class Runtime:
         self._pending_trigger = ""
         self._nav_failures = 0
         self._navigated = False
+        self._version = 0          # inputs.version when the pending transition began
         self._interrupted = False  # a navigation stopped for missing inputs, to resume
 
     # -- observations -------------------------------------------------------------------
@@ -305,6 +308,7 @@ class Runtime:
     def _transition(self, target, trigger):
         self.pending = target
         self._pending_trigger = trigger
+        self._version = self.inputs.version
         if target.region is not None and target.region != self.region:
             self.phase = Phase.NAVIGATING
             self._nav_failures = 0
@@ -361,6 +365,8 @@ class Runtime:
         if self._navigated:
             self._navigated = False
             return self.step(now, "navigation done")
+        if self.inputs.version != self._version:
+            return self.step(now, "inputs changed while acting")
         return []
 
     # -- what the binding publishes -----------------------------------------------------

@@ -244,3 +244,13 @@ def test_forgotten_input_is_missing_again():
     cmds = rt.step(1.0, "bad message")
     assert len(cmds) == 1 and isinstance(cmds[0], Stop), cmds
     assert rt.status().waiting_for == ("Thief",), rt.status()
+
+
+def test_inputs_that_change_while_acting_are_stepped_on_when_done():
+    rt = runtime()
+    assert see(rt, 0.0, Waste=False, Thief=False) == [Execute(0, {"Pick": False}, {"Pick": False})]
+    assert see(rt, 0.1, Thief=True) == []         # acting (a slow service, say)
+    assert rt.actions_done(True, "", 0.2) == [Execute(3, {"Pick": False}, {})]
+    assert rt.actions_done(True, "", 0.2) == []
+    st = rt.status()
+    assert (st.from_state, st.to_state, st.trigger) == (0, 3, "inputs changed while acting"), st
