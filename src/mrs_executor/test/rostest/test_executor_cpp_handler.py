@@ -36,8 +36,8 @@ class TestCppHandler(unittest.TestCase):
         with rec.lock:
             props = list(rec.props)
         self.assertTrue(ok, props)
-        self.assertEqual(props, [(-1, "Home", {"Pick": False}), (0, "Home", {"Pick": False}),
-                                 (1, "Yard", {"Pick": True}), (2, "Home", {"Pick": False})])
+        self.assertEqual(props, [(-1, "Gate", {"Pick": False}), (0, "Gate", {"Pick": False}),
+                                 (1, "Yard", {"Pick": True}), (2, "Gate", {"Pick": False})])
         with lock:
             switch = [e[1] for e in events]
         self.assertEqual(switch, [False, True, False])

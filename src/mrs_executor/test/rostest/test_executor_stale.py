@@ -39,7 +39,7 @@ class TestStale(unittest.TestCase):
         self.publish_for(pub, 5.0, True)
         with rec.lock:
             props, goals, last = list(rec.props), list(rec.goals), rec.statuses[-1]
-        self.assertEqual(props, [(-1, "Home", {"Pick": False}), (0, "Home", {"Pick": False}),
+        self.assertEqual(props, [(-1, "Gate", {"Pick": False}), (0, "Gate", {"Pick": False}),
                                  (1, "Yard", {"Pick": True})])
         self.assertEqual(goals, ["Yard", "Yard"])
         self.assertTrue(status_matches(last, {"phase": 0, "state": 1, "error": ""}), last)

@@ -36,14 +36,14 @@ def make_doc(inputs, outputs, states, regions=(), initial=(0,), robot="R1"):
 def test_valid_file_loads_with_its_labels():
     a = load_automaton(YARD, robot="R1")
     assert (a.robot, a.inputs, a.outputs, a.regions) == ("R1", ("Waste", "Thief"), ("Pick",),
-                                                        ("Home", "Yard")), a
+                                                        ("Yard", "Gate")), a
     assert a.initial == (0,), a.initial
     assert sorted(a.states) == [0, 1, 2, 3], sorted(a.states)
     s1 = a.states[1]
     assert (s1.inputs, s1.outputs, s1.region, s1.goal) == ((True, False), (True,), "Yard", 1)
     assert a.action_values(s1) == {"Pick": True}, a.action_values(s1)
     assert [x.kind for x in a.assumptions] == ["initial", "safety", "safety"]
-    assert a.assumptions[1].location == "yard.mrs:5:9", a.assumptions[1]
+    assert a.assumptions[1].location == "yard.mrs:6:9", a.assumptions[1]
 
 
 def test_index_gives_the_successor_with_the_observed_inputs():
@@ -69,7 +69,7 @@ def test_initial_states_match_inputs_and_region():
     a = parse_automaton(yard_doc(), "y.json")
     key = a.input_key({"Waste": False, "Thief": False})
     assert [s.id for s in a.initial_states(key)] == [0]
-    assert [s.id for s in a.initial_states(key, "Home")] == [0]
+    assert [s.id for s in a.initial_states(key, "Gate")] == [0]
     assert a.initial_states(key, "Yard") == []
     assert [s.id for s in a.states_with_inputs(key)] == [0, 2]
     assert a.valuation(a.input_key({"Waste": True, "Thief": False})) == {"Waste": True,
@@ -113,7 +113,7 @@ ERRORS = [
     (_delete(["states", 1, "inputs", "Thief"]), "state 1: 'inputs': no value for Thief"),
     (_set(["states", 1, "outputs", "Drop"], True), "state 1: 'outputs': unknown name(s) Drop"),
     (_set(["states", 1, "outputs", "Pick"], 1), "state 1: 'outputs': Pick must be true or false"),
-    (_set(["states", 1, "region"], "Attic"), "state 1: region 'Attic' is not one of Home, Yard"),
+    (_set(["states", 1, "region"], "Attic"), "state 1: region 'Attic' is not one of Yard, Gate"),
     (_set(["states", 1, "goal"], -1), "state 1: 'goal' must be an integer >= 0"),
     (_set(["states", 1, "successors"], [1, 7]), "state 1: successor 7 is not a state"),
     (_set(["states", 0, "successors"], [0, 2]), "state 0: successors 0 and 2 have equal inputs"),
@@ -128,7 +128,7 @@ ERRORS = [
     (_set(["assumptions", 1, "kind"], "justice"),
      "assumptions[1]: kind 'justice'; valid: initial, safety"),
     (_set(["assumptions", 1, "expr"], ["&&", "Waste", "Smoke"]),
-     "assumptions[1] (yard.mrs:5:9): expr: unknown proposition 'Smoke'"),
+     "assumptions[1] (yard.mrs:6:9): expr: unknown proposition 'Smoke'"),
     (_set(["assumptions", 1, "expr"], ["->", "Waste"]), "'->' takes 2 operand(s), got 1"),
     (_set(["assumptions", 1, "expr"], ["U", "Waste", "Thief"]), "unknown operator 'U'"),
     (_set(["assumptions", 0, "expr"], ["X", "Thief"]),
@@ -174,7 +174,18 @@ def test_unreadable_files(tmp_path):
 
 
 def test_a_robot_without_regions_has_null_regions():
-    doc = make_doc(["R2.act2"], ["act1"], [(0, "0", "0", "Home", 0, [0])])
+    doc = make_doc(["R2.act2"], ["act1"], [(0, "0", "0", "Gate", 0, [0])])
     with pytest.raises(FileError) as info:
         parse_automaton(doc, "a.json")
-    assert "state 0: region 'Home' but the robot has no regions" in str(info.value)
+    assert "state 0: region 'Gate' but the robot has no regions" in str(info.value)
+
+
+def test_yard_assumptions_are_those_of_its_spec():
+    """The hand-written yard automaton names its spec's conjuncts with their positions."""
+    from mrs_synthesis.spec import load_mrs
+
+    game = load_mrs(DATA / "yard.mrs").games[0]
+    want = [("initial", c.text, f"yard.mrs:{c.span.line}:{c.span.col}") for c in game.env_init]
+    want += [("safety", c.text, f"yard.mrs:{c.span.line}:{c.span.col}") for c in game.env_safety]
+    got = [(a.kind, a.text, a.location) for a in load_automaton(YARD).assumptions]
+    assert got == want, got

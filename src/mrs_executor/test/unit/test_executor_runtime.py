@@ -12,7 +12,7 @@ YARD = Path(__file__).resolve().parent.parent / "data" / "yard.automaton.json"
 
 
 def runtime(**kwargs):
-    kwargs.setdefault("region", "Home")
+    kwargs.setdefault("region", "Gate")
     return Runtime(load_automaton(YARD), **kwargs)
 
 
@@ -23,7 +23,7 @@ def see(rt, now, **values):
 
 
 def started(**kwargs):
-    """A runtime in state 0 (Home, no waste)."""
+    """A runtime in state 0 (Gate, no waste)."""
     rt = runtime(**kwargs)
     assert see(rt, 0.0, Waste=False, Thief=False) == [Execute(0, {"Pick": False}, {"Pick": False})]
     assert rt.actions_done(True, "", 0.0) == []
@@ -48,18 +48,18 @@ def test_missing_inputs_keep_the_robot_waiting():
     rt.observe("Waste", False, 0.0)
     assert rt.step(0.0, "input") == []
     assert rt.status().waiting_for == ("Thief",), rt.status()
-    assert rt.props() == ({"Pick": False}, "Home", -1)
+    assert rt.props() == ({"Pick": False}, "Gate", -1)
 
 
 def test_a_run_navigates_before_acting():
     rt = started()
     st = rt.status()
-    assert (st.phase, st.state, st.goal, st.region) == (Phase.IDLE, 0, 0, "Home"), st
+    assert (st.phase, st.state, st.goal, st.region) == (Phase.IDLE, 0, 0, "Gate"), st
     assert (st.from_state, st.to_state) == (-1, 0), st
     assert st.trigger.startswith("initial state"), st.trigger
     assert see(rt, 1.0, Waste=True) == [Navigate("Yard")]
     assert rt.status().phase == Phase.NAVIGATING
-    assert rt.props() == ({"Pick": False}, "Home", 0)     # still in state 0 while moving
+    assert rt.props() == ({"Pick": False}, "Gate", 0)     # still in state 0 while moving
     assert see(rt, 1.5, Waste=False) == []                 # Algorithm 2 is under way
     rt.observe("Waste", True, 1.6)
     assert rt.navigation_done(True, "", 2.0) == [Execute(1, {"Pick": True}, {"Pick": True})]
@@ -69,12 +69,12 @@ def test_a_run_navigates_before_acting():
     st = rt.status()
     assert (st.from_state, st.to_state, st.trigger) == (0, 1, "input Waste=True"), st
     assert rt.actions_done(True, "", 2.0) == []
-    assert see(rt, 3.0, Waste=False) == [Navigate("Home")]
+    assert see(rt, 3.0, Waste=False) == [Navigate("Gate")]
     assert rt.navigation_done(True, "", 4.0) == [Execute(2, {"Pick": False}, {"Pick": False})]
     assert rt.actions_done(True, "", 4.0) == [Execute(2, {"Pick": False}, {})]
     assert rt.actions_done(True, "", 4.0) == []
     assert rt.status().inputs == (("Waste", False), ("Thief", False)), rt.status()
-    assert rt.props() == ({"Pick": False}, "Home", 2)
+    assert rt.props() == ({"Pick": False}, "Gate", 2)
 
 
 def test_scan_and_index_give_the_same_run():
@@ -98,14 +98,14 @@ def test_scan_and_index_give_the_same_run():
 
 def test_start_region_selects_the_initial_state_and_unknown_region_navigates():
     rt = runtime(region=None)
-    assert see(rt, 0.0, Waste=False, Thief=False) == [Navigate("Home")]
+    assert see(rt, 0.0, Waste=False, Thief=False) == [Navigate("Gate")]
     assert rt.navigation_done(True, "", 1.0) == [Execute(0, {"Pick": False}, {"Pick": False})]
     rt = runtime(region="Yard")     # no initial state lies in the Yard
     assert see(rt, 0.0, Waste=False, Thief=False) == [Stop(rt.status().error)]
     st = rt.status()
     assert st.phase == Phase.HALTED, st
     assert "no initial state has inputs Waste=false, Thief=false and region Yard" in st.error, st
-    with pytest.raises(ValueError, match="start region 'Attic' is not one of Home, Yard"):
+    with pytest.raises(ValueError, match="start region 'Attic' is not one of Yard, Gate"):
         runtime(region="Attic")
 
 
@@ -115,7 +115,7 @@ def test_halt_names_the_initial_assumption_broken_at_start():
     st = rt.status()
     assert cmds == [Stop(st.error)], cmds
     assert (st.phase, st.assumption, st.assumption_location) == (
-        Phase.HALTED, "!Thief", "yard.mrs:4:9"), st
+        Phase.HALTED, "!Thief", "yard.mrs:5:9"), st
 
 
 def test_halt_policy_stops_for_good_naming_the_first_broken_assumption():
@@ -124,10 +124,10 @@ def test_halt_policy_stops_for_good_naming_the_first_broken_assumption():
     st = rt.status()
     assert cmds == [Stop(st.error)], cmds
     assert st.phase == Phase.HALTED, st
-    assert (st.assumption, st.assumption_location) == ("G(!(X Waste && X Thief))", "yard.mrs:5:9")
+    assert (st.assumption, st.assumption_location) == ("G(!(X Waste && X Thief))", "yard.mrs:6:9")
     assert st.error == ("invalid input: no successor of state 1 has inputs Waste=true, Thief=true;"
-                        " they break the assumption G(!(X Waste && X Thief)) at yard.mrs:5:9 "
-                        "(and 1 more: yard.mrs:6:9)"), st.error
+                        " they break the assumption G(!(X Waste && X Thief)) at yard.mrs:6:9 "
+                        "(and 1 more: yard.mrs:7:9)"), st.error
     assert st.inputs == (("Waste", True), ("Thief", True)), st
     assert see(rt, 6.0, Thief=False) == []        # halted: valid inputs do not resume
     assert rt.status().phase == Phase.HALTED
@@ -138,10 +138,10 @@ def test_wait_policy_resumes_when_inputs_are_valid_again():
     cmds = see(rt, 5.0, Waste=False, Thief=True)
     st = rt.status()
     assert cmds == [Stop(st.error)] and st.phase == Phase.WAITING, (cmds, st)
-    assert (st.assumption, st.assumption_location) == ("G(Pick -> X !Thief)", "yard.mrs:6:9"), st
+    assert (st.assumption, st.assumption_location) == ("G(Pick -> X !Thief)", "yard.mrs:7:9"), st
     assert rt.tick(5.5) == []                     # still invalid: stays stopped, no new Stop
     assert rt.status().phase == Phase.WAITING
-    assert see(rt, 6.0, Thief=False) == [Navigate("Home")]
+    assert see(rt, 6.0, Thief=False) == [Navigate("Gate")]
     assert rt.status().error == "", rt.status()
     assert rt.navigation_done(True, "", 7.0) == [Execute(2, {"Pick": False}, {"Pick": False})]
     rt.actions_done(True, "", 7.0)
@@ -153,9 +153,9 @@ def test_wait_policy_resumes_when_inputs_are_valid_again():
 def test_resync_policy_moves_to_a_state_consistent_with_the_inputs():
     rt = in_yard(policy="resync")
     cmds = see(rt, 5.0, Waste=False, Thief=True)
-    assert cmds == [Navigate("Home")], cmds       # state 3 is the only one with these inputs
+    assert cmds == [Navigate("Gate")], cmds       # state 3 is the only one with these inputs
     st = rt.status()
-    assert st.phase == Phase.NAVIGATING and st.assumption_location == "yard.mrs:6:9", st
+    assert st.phase == Phase.NAVIGATING and st.assumption_location == "yard.mrs:7:9", st
     assert rt.navigation_done(True, "", 6.0) == [Execute(3, {"Pick": False}, {"Pick": False})]
     assert rt.actions_done(True, "", 6.0) == [Execute(3, {"Pick": False}, {})]
     assert rt.actions_done(True, "", 6.0) == []
@@ -171,7 +171,7 @@ def test_resync_prefers_same_region_and_outputs_then_waits_when_nothing_matches(
                           "outputs": {"Pick": True}, "region": "Yard", "goal": 0,
                           "successors": [2]})
     a = parse_automaton(doc, "y.json")
-    rt = Runtime(a, policy="resync", region="Home")
+    rt = Runtime(a, policy="resync", region="Gate")
     see(rt, 0.0, Waste=False, Thief=False)
     rt.actions_done(True, "", 0.0)
     see(rt, 1.0, Waste=True)
@@ -184,7 +184,7 @@ def test_resync_prefers_same_region_and_outputs_then_waits_when_nothing_matches(
     doc["states"][3]["successors"] = [2, 1]
     doc["states"][0]["successors"] = [0, 1]
     doc["states"][2]["successors"] = [2, 1]
-    rt = Runtime(parse_automaton(doc, "y.json"), policy="resync", region="Home")
+    rt = Runtime(parse_automaton(doc, "y.json"), policy="resync", region="Gate")
     see(rt, 0.0, Waste=False, Thief=False)
     rt.actions_done(True, "", 0.0)
     cmds = see(rt, 1.0, Thief=True)
@@ -227,7 +227,7 @@ def test_failed_actions_halt():
     st = rt.status()
     assert cmds == [Stop(st.error)] and st.phase == Phase.HALTED, (cmds, st)
     assert st.error == "actions of state 0 failed: Pick: gripper jammed"
-    assert rt.props() == ({"Pick": False}, "Home", -1)
+    assert rt.props() == ({"Pick": False}, "Gate", -1)
 
 
 def test_bad_policy_and_lookup_are_rejected():
