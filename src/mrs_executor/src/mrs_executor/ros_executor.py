@@ -29,6 +29,8 @@ Params:
                               the initial state's region first)
   ~nav_retries (int, 1)       failed navigations retried before halting
   ~actions (dict, {})         action bindings, see `mrs_executor.handlers`
+  ~wait_for_subscribers (int, 0)  start once /R/props has this many subscribers (other
+                              robots, a recorder), so that a run is recorded from its start
   ~robots (list, [])          the team, to check `Rk.p` inputs; [] for no check
   ~sensors (list, [])         R's sensor names, to check inputs; [] for no check
 Bad data never crashes the node: a malformed automaton or parameter leaves it HALTED with
@@ -76,6 +78,7 @@ class Config:
     actions: object
     robots: tuple
     sensors: tuple
+    wait_for_subscribers: int
 
 
 def read_config():
@@ -87,7 +90,7 @@ def read_config():
         rospy.get_param("~rate", 2.0), rospy.get_param("~stale_timeout", 0.0),
         str(rospy.get_param("~region", "")), rospy.get_param("~nav_retries", 1),
         rospy.get_param("~actions", {}), tuple(rospy.get_param("~robots", [])),
-        tuple(rospy.get_param("~sensors", [])))
+        tuple(rospy.get_param("~sensors", [])), rospy.get_param("~wait_for_subscribers", 0))
     if not path:
         raise ConfigError("~automaton is required (the path of the robot's automaton file)")
     if config.policy not in POLICIES:
@@ -100,9 +103,10 @@ def read_config():
                 or (name == "rate" and value == 0):
             raise ConfigError(f"~{name} must be a number of {'Hz > 0' if name == 'rate' else 's >= 0'}, "
                               f"got {value!r}")
-    if isinstance(config.nav_retries, bool) or not isinstance(config.nav_retries, int) \
-            or config.nav_retries < 0:
-        raise ConfigError(f"~nav_retries must be an integer >= 0, got {config.nav_retries!r}")
+    for name in ("nav_retries", "wait_for_subscribers"):
+        value = getattr(config, name)
+        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
+            raise ConfigError(f"~{name} must be an integer >= 0, got {value!r}")
     return config
 
 
@@ -141,6 +145,9 @@ class ExecutorNode:
         self.publish(force=True)
         if self.nav is not None:
             self._wait_for_navigation()
+        while not rospy.is_shutdown() and \
+                self.props_pub.get_num_connections() < self.config.wait_for_subscribers:
+            rospy.sleep(0.05)
         robot = self.config.robot
         if self._sensor_inputs:
             rospy.Subscriber(f"/{robot}/sensors", Propositions, self._on_sensors, queue_size=50)
