@@ -130,6 +130,7 @@ class ExecutorNode:
         if automaton.mobile:
             self.nav = actionlib.SimpleActionClient(f"/{robot}/navigate", NavigateAction)
         self._nav_seq = 0
+        self._started = False      # steps begin once start() has waited for what it must
         self._data_errors = {}     # topic -> problem with its last message
         self._last_props = None
         self._last_status = None
@@ -143,20 +144,21 @@ class ExecutorNode:
     def start(self):
         """Wait for the navigation server (mobile robots), then subscribe and run."""
         self.publish(force=True)
-        if self.nav is not None:
-            self._wait_for_navigation()
-        while not rospy.is_shutdown() and \
-                self.props_pub.get_num_connections() < self.config.wait_for_subscribers:
-            rospy.sleep(0.05)
         robot = self.config.robot
         if self._sensor_inputs:
             rospy.Subscriber(f"/{robot}/sensors", Propositions, self._on_sensors, queue_size=50)
         for owner in self._peer_inputs:
             rospy.Subscriber(f"/{owner}/props", Propositions, self._on_peer, callback_args=owner,
                              queue_size=50)
+        if self.nav is not None:
+            self._wait_for_navigation()
+        while not rospy.is_shutdown() and \
+                self.props_pub.get_num_connections() < self.config.wait_for_subscribers:
+            rospy.sleep(0.05)
         rospy.Timer(rospy.Duration(1.0 / self.config.rate), self._on_tick)
         with self.lock:
-            self._run(self.runtime.step(rospy.get_time(), "start"))
+            self._started = True     # inputs were recorded meanwhile; now they are stepped on
+            self._guarded(lambda: self.runtime.step(rospy.get_time(), "start"))
 
     def _wait_for_navigation(self):
         name = f"/{self.config.robot}/navigate"
@@ -200,7 +202,8 @@ class ExecutorNode:
             rospy.logwarn("%s", self._data_errors[topic])
             for name in names:
                 self.runtime.forget(name)
-            self._guarded(lambda: self.runtime.step(rospy.get_time(), f"bad message on {topic}"))
+            if self._started:
+                self._guarded(lambda: self.runtime.step(rospy.get_time(), f"bad message on {topic}"))
         return None
 
     def _observe(self, values):
@@ -208,7 +211,7 @@ class ExecutorNode:
             now = rospy.get_time()
             changed = [f"{n}={'true' if v else 'false'}" for n, v in values.items()
                        if self.runtime.observe(n, v, now)]
-            if changed:
+            if changed and self._started:
                 self._guarded(lambda: self.runtime.step(now, "input " + ", ".join(changed)))
 
     def _on_tick(self, _event):
