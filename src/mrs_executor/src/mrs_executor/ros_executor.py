@@ -163,9 +163,11 @@ class ExecutorNode:
     def _wait_for_navigation(self):
         name = f"/{self.config.robot}/navigate"
         while not rospy.is_shutdown() and not self.nav.wait_for_server(rospy.Duration(1.0)):
-            self._data_errors["navigate"] = f"waiting for the navigation action server {name}"
-            self.publish(force=True)
-        self._data_errors.pop("navigate", None)
+            with self.lock:
+                self._data_errors["navigate"] = f"waiting for the navigation action server {name}"
+                self.publish(force=True)
+        with self.lock:
+            self._data_errors.pop("navigate", None)
 
     # -- callbacks: convert and forward ---------------------------------------------------
 
