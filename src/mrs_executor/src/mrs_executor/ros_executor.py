@@ -39,6 +39,7 @@ the error on /R/status; a malformed message makes its inputs missing (robot stop
 
 import logging
 import threading
+import time
 from dataclasses import dataclass
 
 import actionlib
@@ -227,6 +228,13 @@ class ExecutorNode:
         threading.Thread(target=self._nav_done, args=(seq, state, result), daemon=True).start()
 
     def _nav_done(self, seq, state, result):
+        # SimpleActionClient marks its goal DONE only after done_cb has returned; a goal
+        # sent before that (here, for the next state) would be marked DONE with it and never
+        # report its own end, leaving the robot NAVIGATING for good. Let actionlib finish.
+        deadline = time.monotonic() + 0.5
+        while self.nav.simple_state != actionlib.SimpleGoalState.DONE and \
+                time.monotonic() < deadline:
+            time.sleep(0.001)
         with self.lock:
             if seq != self._nav_seq:
                 return   # a goal we cancelled or replaced
