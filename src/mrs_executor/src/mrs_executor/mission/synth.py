@@ -15,7 +15,7 @@ import json
 import os
 from dataclasses import dataclass
 
-from mrs_synthesis.errors import FileError
+from mrs_synthesis.errors import FileError, MrsError
 from mrs_synthesis.logic.formula import to_text
 
 STAMP = "synthesis.json"
@@ -130,9 +130,15 @@ def synthesize(spec_path, out_dir, init="robotics", force=False, map_path=None, 
 def _solve(game, init, path):
     import time
 
-    from mrs_synthesis.automaton import write_automaton
-    from mrs_synthesis.solver import solve
-    from mrs_synthesis.strategy import explicit_strategy
+    try:
+        from mrs_synthesis.automaton import write_automaton
+        from mrs_synthesis.solver import solve
+        from mrs_synthesis.strategy import explicit_strategy
+    except ImportError as exc:
+        if not (exc.name or "").startswith("mrs_synthesis."):
+            raise
+        raise MrsError(f"synthesis of {game.name} needs {exc.name}, which this installation "
+                       "does not have") from None
     t0 = time.perf_counter()
     solution = solve(game, init=init)
     if not solution.realizable:
