@@ -92,7 +92,8 @@ class Sampler:
     def by_node(self):
         out = {}
         for lab, cpu in self.cpu.values():
-            out[lab or "?"] = out.get(lab or "?", 0.0) + cpu
+            key = lab or "(short-lived processes)"
+            out[key] = out.get(key, 0.0) + cpu
         return out
 
 
@@ -146,6 +147,8 @@ def add_case(results, cap, wall, marks, cpu, summary):
                 load1=load)
     total = sum(cpu.values())
     for node, seconds in sorted(cpu.items(), key=lambda kv: -kv[1]):
+        if seconds < 0.005:
+            continue
         results.add(f"{case},node={node}", "cpu_share", round(seconds / total, 4), "fraction")
         results.add(f"{case},node={node}", "cpu_s", round(seconds, 2), "s")
     for e in summary["events"]:

@@ -48,3 +48,40 @@ def test_every_robot_is_realizable(spec, robots):
     games = load_mrs(os.path.join(ROOT, "specs", spec)).games
     got = [(g.name, solver.solve(g, init="robotics").realizable) for g in games]
     assert got == [(r, True) for r in robots]
+
+
+def test_the_team_check_adapter(monkeypatch):
+    import sys
+    import types
+
+    from mrs_executor.mission.team import team_check
+    monkeypatch.setitem(sys.modules, "mrs_synthesis.team", None)       # not installed
+    assert team_check("x.mrs", {}) == \
+        (None, "team check: skipped (this installation has no mrs_synthesis.team)")
+
+    class Result:
+        def __init__(self, ok):
+            self.ok = ok
+
+        def __str__(self):
+            return f"team check: {'ok' if self.ok else 'R1 GF(R2.act2) can be violated'}"
+
+    seen = []
+    fake = types.ModuleType("mrs_synthesis.team")
+    fake.check_team = lambda spec, automata: seen.append((spec, automata)) or Result(False)
+    monkeypatch.setitem(sys.modules, "mrs_synthesis.team", fake)
+    assert team_check("x.mrs", {"R1": "a.json"}) == \
+        (False, "team check: R1 GF(R2.act2) can be violated")
+    assert seen == [("x.mrs", {"R1": "a.json"})]
+
+
+def test_the_files_the_readme_missions_section_names_exist():
+    text = open(os.path.join(ROOT, "README.md")).read()
+    section = text[text.index("## Missions"):]
+    import re
+    names = set(re.findall(r"`((?:specs|tools|bench)/[\w./-]+)`", section))
+    names |= set(re.findall(r"(specs/[\w.-]+\.(?:mrs|yaml))", section))
+    assert {"specs/home_service.mrs", "specs/office.mrs", "specs/two_robots.mrs",
+            "tools/demo.sh"} <= names, names
+    missing = sorted(n for n in names if not os.path.exists(os.path.join(ROOT, n)))
+    assert missing == []
