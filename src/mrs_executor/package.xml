@@ -31,4 +31,5 @@
   <exec_depend>mrs_sim_bridge</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
+  <test_depend>python3-psutil</test_depend>
 </package>
