@@ -242,15 +242,10 @@ class Runner:
 
     def start(self, config, logs):
         args = self.args
-        if args.master:
-            uri = args.master
-        else:
-            port = free_port()
-            uri = master_uri(port)
-            core = self.group.start(roscore_spec(port, logs))
-            Master(uri).wait_up(30.0, alive=lambda: core.popen.poll() is None)
-        self.group.env.update(dict(master_env(uri, logs)))
-        os.environ.update(dict(master_env(uri, logs)))
+        uri = args.master or self.start_roscore(logs)
+        env = dict(master_env(uri, logs, loopback=not args.master))
+        self.group.env.update(env)
+        os.environ.update(env)
         master = Master(uri)
         master.wait_up(10.0)
         master.set_param("/use_sim_time", True)
@@ -264,6 +259,20 @@ class Runner:
         self.group.start(rec.spec)
         self.wait_ready(master, [rec])
         print(f"== recording {self.bag}", flush=True)
+
+    def start_roscore(self, logs, attempts=3):
+        """roscore on a free port of 127.0.0.1; another port when one was taken meanwhile."""
+        for attempt in range(attempts):
+            port = free_port()
+            uri = master_uri(port)
+            core = self.group.start(roscore_spec(port, logs))
+            try:
+                Master(uri).wait_up(30.0, alive=lambda c=core: c.popen.poll() is None)
+                return uri
+            except MasterError:
+                if core.popen.poll() is None or attempt + 1 == attempts:
+                    raise
+                core.reported = True      # a roscore that lost its port is no dead node
 
     def wait_ready(self, master, planned):
         deadline = time.monotonic() + self.args.startup_timeout

@@ -126,6 +126,8 @@ def test_free_port_is_free_and_roscore_binds_to_loopback():
     assert dict(master_env("http://127.0.0.1:1/")) == {
         "ROS_MASTER_URI": "http://127.0.0.1:1/", "ROS_IP": "127.0.0.1",
         "ROS_HOSTNAME": "127.0.0.1"}
+    assert master_env("http://robot:11311/", loopback=False) == \
+        (("ROS_MASTER_URI", "http://robot:11311/"),)      # someone else's master: no rebinding
 
 
 class FakeMaster:

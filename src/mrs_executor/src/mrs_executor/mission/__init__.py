@@ -11,7 +11,7 @@ group, follow the mission as it goes, and analyse its recording.
 - `progress`: which scenario objects are handled;
 - `analysis`: trajectories, timelines, events and reaction latencies of a recording;
 - `runcheck`: the recorded steps of each robot checked against its spec's guarantees;
-- `plots`, `report`: the report's pictures and its Markdown and JSON summary.
+- `plots`, `report`, `report_md`: the report's pictures, its JSON summary and its Markdown.
 
 The ROS parts are `mrs_executor.ros_mission` (the runner) and `mrs_executor.ros_report`.
 """

@@ -33,9 +33,12 @@ def master_uri(port, host=LOOPBACK):
     return f"http://{host}:{port}/"
 
 
-def master_env(uri, log_dir=None):
-    """The environment entries every process of a mission gets (a tuple of pairs)."""
-    env = [("ROS_MASTER_URI", uri), ("ROS_IP", LOOPBACK), ("ROS_HOSTNAME", LOOPBACK)]
+def master_env(uri, log_dir=None, loopback=True):
+    """The environment entries every process of a mission gets (a tuple of pairs); with
+    `loopback` (a master of our own) every node binds to and advertises 127.0.0.1."""
+    env = [("ROS_MASTER_URI", uri)]
+    if loopback:
+        env += [("ROS_IP", LOOPBACK), ("ROS_HOSTNAME", LOOPBACK)]
     if log_dir:
         env.append(("ROS_LOG_DIR", log_dir))
     return tuple(env)

@@ -18,8 +18,12 @@ source formula (a guarantee and what its rewrite added) are reported together, b
 `path:line:col`; generated ones (topology) by their text.
 Assumptions are checked the same way, so a report says which one the world broke.
 
-This is finite-trace monitoring of the GR(1) parts: a safety verdict "violated" is
-definite; "held" means on the recorded steps; justice "held" means at least once.
+This is finite-trace monitoring of the GR(1) parts (the GR(1) reading of Bloem,
+Jobstmann, Piterman, Pnueli, Sa'ar, JCSS 2012; on finite traces in the sense of Bauer,
+Leucker, Schallhart, "Runtime verification for LTL and TLTL", ACM TOSEM 20(4), 2011): a
+safety verdict "violated" is definite, since no continuation repairs a bad prefix;
+"held" means on the recorded steps; justice "held" means at least once, which a finite
+run can show but never refute.
 """
 
 from dataclasses import dataclass, field
