@@ -75,7 +75,8 @@ def _event_reactions(event, sensed, all_calls):
 def summarize(rec, world):
     trans = {r: analysis.transitions(rec.status.get(r, [])) for r in rec.robots()}
     sensed = analysis.sensed_reactions(rec, world.scenario, trans)
-    all_calls = analysis.calls(rec, analysis.readers_of(world.automata), trans)
+    all_calls = sorted(analysis.calls(rec, analysis.readers_of(world.automata), trans),
+                       key=lambda c: c.t)
     events = []
     for k, e in enumerate(rec.events):
         events.append({"number": k + 1, "t": _r(e.t), "kind": e.kind, "object": e.object,
