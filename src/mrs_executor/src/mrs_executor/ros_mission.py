@@ -134,6 +134,20 @@ class Failure(Exception):
 
 def main(argv=None):
     args = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        return Runner(args).run()
+    except MrsError as exc:
+        text = str(exc)
+        print(text if "error:" in text else f"error: {text}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:            # before any process was started
+        print("run_mission: interrupted", file=sys.stderr)
+        return 130
+
+
+def catch_signals():
+    """From now on SIGINT and SIGTERM only set a flag: the runner stops its processes in
+    order itself. Returns the flag (a dict)."""
     stop = {"signal": None}
 
     def on_signal(signum, frame):
@@ -141,18 +155,13 @@ def main(argv=None):
 
     signal.signal(signal.SIGINT, on_signal)
     signal.signal(signal.SIGTERM, on_signal)
-    try:
-        return Runner(args, stop).run()
-    except MrsError as exc:
-        text = str(exc)
-        print(text if "error:" in text else f"error: {text}", file=sys.stderr)
-        return 2
+    return stop
 
 
 class Runner:
-    def __init__(self, args, stop):
+    def __init__(self, args):
         self.args = args
-        self.stop_flag = stop
+        self.stop_flag = {"signal": None}
         name = os.path.splitext(os.path.basename(args.spec))[0]
         self.out = args.out or os.path.join("out", "missions", name)
         self.bag = os.path.abspath(args.bag or os.path.join(self.out, "mission.bag"))
@@ -218,6 +227,7 @@ class Runner:
         config, tables = prepared
         os.makedirs(os.path.dirname(self.bag), exist_ok=True)
         logs = os.path.abspath(os.path.join(self.out, "logs"))
+        self.stop_flag = catch_signals()
         self.group = ProcessGroup(logs)
         code = 0
         try:
@@ -229,7 +239,7 @@ class Runner:
         except Interrupted:
             print("run_mission: interrupted; stopping", flush=True)
             code = 130
-        except (Failure, MasterError) as exc:
+        except (Failure, MasterError, OSError) as exc:
             print(f"run_mission: {exc}", file=sys.stderr, flush=True)
             code = 1
         finally:
