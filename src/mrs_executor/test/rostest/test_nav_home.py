@@ -114,8 +114,9 @@ class TestNavigationOnHome(unittest.TestCase):
         poses = []
         rospy.Subscriber("/R1/amcl_pose", PoseWithCovarianceStamped, poses.append)
         rospy.wait_for_service("/R1/global_localization", 10.0)
+        called = rospy.Time.now()
         rospy.ServiceProxy("/R1/global_localization", Empty)()
-        spread = self.wait_for_pose(poses)
+        spread = self.wait_for_pose(poses, after=called)
         self.assertGreater(spread, 1.0)  # particles all over the map [m^2]
         truth = self.tracker.truth.pose.pose
         initial = PoseWithCovarianceStamped()
@@ -128,19 +129,26 @@ class TestNavigationOnHome(unittest.TestCase):
                                     latch=True)
         del poses[:]
         publisher.publish(initial)
-        spread = self.wait_for_pose(poses)
+        spread = self.wait_for_pose(poses, after=initial.header.stamp)
         self.assertLess(spread, 0.02)
         p, q = poses[-1].pose.pose.position, truth.position
         self.assertLess(math.hypot(p.x - q.x, p.y - q.y), 0.15)
 
-    def wait_for_pose(self, poses):
-        """The x + y variance of the next amcl_pose [m^2]."""
+    def wait_for_pose(self, poses, after):
+        """The x + y variance of the first amcl_pose stamped after `after` [m^2].
+
+        Poses of updates that ran before the reset may still be on their way; they are
+        skipped by their stamps."""
         del poses[:]
         deadline = rospy.Time.now() + rospy.Duration(5.0)
-        while not poses and rospy.Time.now() < deadline:
+
+        def fresh():
+            return [p for p in poses if p.header.stamp > after]
+
+        while not fresh() and rospy.Time.now() < deadline:
             rospy.sleep(0.05)
-        self.assertTrue(poses, "no amcl_pose after the reset")
-        c = poses[-1].pose.covariance
+        self.assertTrue(fresh(), "no amcl_pose after the reset")
+        c = fresh()[0].pose.covariance
         return c[0] + c[7]
 
     def speed(self):
