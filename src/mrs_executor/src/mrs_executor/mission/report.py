@@ -47,6 +47,15 @@ def load_world(info):
     return World(scenario, games, automata)
 
 
+def _short(location):
+    """`path:line:col` with the path relative to the working directory when inside it."""
+    path, sep, rest = location.partition(":")
+    if not sep or not os.path.isabs(path):
+        return location
+    rel = os.path.relpath(path)
+    return f"{rel}:{rest}" if not rel.startswith("..") else location
+
+
 def _r(x, nd=2):
     return None if x is None else round(x, nd)
 
@@ -146,7 +155,7 @@ def _robot_checks(rec, robot, world):
                          world.scenario.regions)
     out = []
     for v in runcheck.check(robot, game, run):
-        out.append({"location": v.location, "text": v.text, "role": v.role, "kinds": v.kinds,
+        out.append({"location": _short(v.location), "text": v.text, "role": v.role, "kinds": v.kinds,
                     "verdict": v.verdict, "steps": len(run), "checked": v.checked,
                     "justice_held": v.justice_held, "violation_count": len(v.violations),
                     "violations": [{"t": _r(t), "conjunct": f}
