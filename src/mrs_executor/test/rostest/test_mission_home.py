@@ -9,6 +9,7 @@ never entered the yard, no robot halted, every expected topic has messages, and 
 report made from the bag finds no guarantee violated on the recorded steps.
 """
 
+import importlib.util
 import json
 import os
 import subprocess
@@ -31,6 +32,10 @@ SCENARIO = os.path.join(HERE, "..", "data", "mission_home.scenario.yaml")
 WALL_LIMIT = 250.0   # [s] for the runner; the rostest time-limit is 290 s
 
 
+HAVE_SOLVER = importlib.util.find_spec("mrs_synthesis.solver") is not None
+
+
+@unittest.skipUnless(HAVE_SOLVER, "run_mission synthesizes: needs mrs_synthesis.solver")
 class TestMissionHome(unittest.TestCase):
     @classmethod
     def setUpClass(cls):

@@ -8,6 +8,7 @@
   some at 10 s: R1 halts, exit status 1, the message names R1 and the assumption's line.
 """
 
+import importlib.util
 import os
 import re
 import signal
@@ -76,6 +77,10 @@ def processes_of(out, port):
     return found
 
 
+HAVE_SOLVER = importlib.util.find_spec("mrs_synthesis.solver") is not None
+
+
+@unittest.skipUnless(HAVE_SOLVER, "run_mission synthesizes: needs mrs_synthesis.solver")
 class TestMissionEnds(unittest.TestCase):
     def test_ctrl_c_stops_everything_and_leaves_an_indexed_bag(self):
         out = tempfile.mkdtemp(prefix="mission_int_")
