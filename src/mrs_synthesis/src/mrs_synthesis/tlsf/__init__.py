@@ -1,0 +1,1 @@
+"""TLSF input (full format, as SyFCo reads it)."""

@@ -1,0 +1,630 @@
+"""TLSF syntax: the lexer, the LALR parser of ``tlsf.lark`` and SyFCo's operator precedence.
+
+The grammar lives in ``tlsf.lark`` beside this module. Three things are done here because a
+context-free grammar with a regular lexer cannot do them, or cannot do them fast enough for
+the 150 kB basic-format files SyFCo writes:
+
+- `TlsfLexer` compiles the grammar's terminals (in lark's order: priority, then length),
+  blanks nested ``/* */`` comments, and makes a word a keyword only where SyFCo reserves it:
+  ``INFO``/``GLOBAL``/``MAIN`` at the top, ``TITLE`` & co. inside INFO, ``PARAMETERS`` and
+  ``DEFINITIONS`` inside GLOBAL, section names inside MAIN, ``enum`` at the start of a
+  definition, operator words (``X``, ``AND``, ``IN``, ...) inside the sections. So
+  ``Mealy`` is an identifier in a formula and ``Xa`` is an identifier everywhere.
+- An expression is parsed as a flat chain (prefix operators, operands, binary operators) and
+  grouped by `_group` with SyFCo's Parsec ``buildExpressionParser`` table
+  (``Reader/Parser/Expression.hs``), reproduced in `BINARY` and `PREFIX_LEVEL`. Loosest
+  first: ``:`` < ``~`` < ``T`` < ``S`` (right) < ``R`` (left) < ``U`` (right) < ``W``
+  (right) < ``-> <->`` (right) < ``||`` < ``&&`` < prefix ``! X G F ...`` and big
+  ``&&[..]``/``||[..]`` < ``IN`` < comparisons < ``(+)`` < ``(*)`` < ``(-)`` < big set
+  operators < ``+ -`` < ``/ %`` (right) < ``*`` < ``SIZEOF MIN MAX SUM PROD``. As in
+  Parsec, a prefix operator cannot be the operand of a tighter binary operator without
+  parentheses (``a == !b`` is an error).
+- Positions: lark's ``propagate_positions`` doubles the parse time, so `Node` carries the
+  first and last position of its tokens itself.
+
+`parse_tlsf(source)` returns the `Spec` syntax tree; errors are `SpecErrors` positioned
+like the .mrs language's.
+"""
+
+import re
+from functools import lru_cache
+from re import _parser as _re_parser
+
+from lark import Lark, Token
+from lark.exceptions import UnexpectedInput, UnexpectedToken
+from lark.lexer import Lexer
+
+from ..errors import Source, SourceSpan, SpecError, SpecErrors
+
+# --- syntax tree ------------------------------------------------------------------------
+
+
+class Node:
+    """An expression node: `kind`, `args` and the span (1-based, end exclusive).
+
+    Kinds and their args: ``num`` (int,), ``ident`` (name,), ``const`` (bool,),
+    ``otherwise`` (), ``wild`` (), ``call`` (name, [nodes]), ``index`` (name, node),
+    ``set`` ([nodes]), ``range`` (first, second, last), ``size`` (node,),
+    ``bin`` (op, left, right, op_line, op_col), ``prefix`` (op, [params], operand,
+    op_line, op_col).
+    """
+
+    __slots__ = ("kind", "args", "line", "col", "end_line", "end_col")
+
+    def __init__(self, kind, args, line, col, end_line, end_col):
+        self.kind = kind
+        self.args = args
+        self.line = line
+        self.col = col
+        self.end_line = end_line
+        self.end_col = end_col
+
+    def __repr__(self):
+        return f"Node({self.kind!r}, {self.args!r})"
+
+
+class Spec:
+    """A parsed TLSF file: INFO entries, GLOBAL parts and MAIN sections, unevaluated.
+
+    `info`: list of (key token, value) where value is a STRING token or a list of IDENT
+    tokens. `parameters`/`definitions`: lists of `Binding` (and `Enum` in definitions).
+    `sections`: list of (section token, [Signal] or [Node]).
+    """
+
+    def __init__(self, info, parameters, definitions, sections):
+        self.info = info
+        self.parameters = parameters
+        self.definitions = definitions
+        self.sections = sections
+
+
+class Binding:
+    """``name(params) = body body ...``: a parameter, a constant or a function."""
+
+    def __init__(self, name, params, bodies):
+        self.name = name            # IDENT token
+        self.params = params        # list of IDENT tokens, or None without parentheses
+        self.bodies = bodies        # list of Node
+
+
+class Enum:
+    """``enum Name = V1: 01 V2: 1*, 00 ...``: `values` are (IDENT token, [BITS tokens])."""
+
+    def __init__(self, name, values):
+        self.name = name
+        self.values = values
+
+
+class Signal:
+    """A declared signal: ``a`` (kind single), ``r[n]`` (bus, size node), ``Color c`` (typed)."""
+
+    def __init__(self, kind, name, size=None, type_name=None):
+        self.kind = kind
+        self.name = name            # IDENT token
+        self.size = size            # Node for a bus
+        self.type_name = type_name  # IDENT token for an enum-typed signal
+
+
+class _Prefix:
+    """A prefix operator inside a flat expression chain (before grouping)."""
+
+    __slots__ = ("op", "params", "line", "col")
+
+    def __init__(self, op, params, line, col):
+        self.op = op
+        self.params = params
+        self.line = line
+        self.col = col
+
+
+class SyntaxProblem(Exception):
+    """Raised inside the parse with a position; `parse_tlsf` turns it into a `SpecError`."""
+
+    def __init__(self, line, col, message, end_line=None, end_col=None):
+        super().__init__(message)
+        self.line, self.col, self.end_line, self.end_col = line, col, end_line, end_col
+        self.message = message
+
+
+# --- SyFCo's precedence table -----------------------------------------------------------
+
+# Canonical operator of each binary token type.
+BINARY_OP = {
+    "COLON": ":", "TILDE": "~", "T": "T", "S": "S", "R": "R", "U": "U", "W": "W",
+    "IMPLIES": "->", "EQUIV": "<->", "OR": "||", "AND": "&&", "ELEM": "IN", "EQ": "==",
+    "NEQ": "!=", "GT": ">", "GE": ">=", "LT": "<", "LE": "<=", "CUP": "(+)", "CAP": "(*)",
+    "SETMINUS": "(-)", "PLUS": "+", "MINUS": "-", "DIV": "/", "MOD": "%", "MUL": "*",
+}
+# Level (1 = tightest, as the entries of SyFCo's table) and associativity.
+BINARY = {
+    "*": (2, "left"), "/": (3, "right"), "%": (3, "right"), "+": (4, "left"),
+    "-": (4, "left"), "(-)": (6, "right"), "(*)": (7, "left"), "(+)": (8, "left"),
+    "==": (9, "left"), "!=": (9, "left"), ">": (9, "left"), ">=": (9, "left"),
+    "<": (9, "left"), "<=": (9, "left"), "IN": (10, "left"), "&&": (12, "left"),
+    "||": (13, "left"), "->": (14, "right"), "<->": (14, "right"), "W": (15, "right"),
+    "U": (16, "right"), "R": (17, "left"), "S": (18, "right"), "T": (19, "left"),
+    "~": (20, "left"), ":": (21, "left"),
+}
+TOP_LEVEL = 21
+# Canonical operator of each prefix token type; bracketed ones end in "[]".
+PREFIX_OP = {
+    "NOT": "!", "X": "X", "G": "G", "F": "F", "Y": "Y", "H": "H", "O": "O",
+    "X_STRONG": "X", "SIZEOF": "SIZEOF", "SIZE": "SIZE", "MIN": "MIN", "MAX": "MAX",
+    "X_BR": "X[]", "X_BR_STRONG": "X[]", "G_BR": "G[]", "G_BR_STRONG": "G[]",
+    "F_BR": "F[]", "F_BR_STRONG": "F[]", "Y_BR": "Y[]", "H_BR": "H[]", "O_BR": "O[]",
+    "BIG_AND": "&&[]", "BIG_OR": "||[]", "BIG_SUM": "+[]", "BIG_PROD": "*[]",
+    "BIG_CUP": "(+)[]", "BIG_CUP_WORD": "CUP[]", "BIG_CAP": "(*)[]", "BIG_SETMINUS": "(-)[]",
+}
+PREFIX_LEVEL = {"SIZEOF": 1, "SIZE": 1, "MIN": 1, "MAX": 1, "+[]": 1, "*[]": 1,
+                "(+)[]": 5, "CUP[]": 5, "(*)[]": 5, "(-)[]": 5}
+LTL_PREFIX_LEVEL = 11
+
+
+def prefix_level(op):
+    return PREFIX_LEVEL.get(op, LTL_PREFIX_LEVEL)
+
+
+def _group(chain):
+    """Group a flat chain [prefix* operand (binop prefix* operand)*] by precedence."""
+    pos = 0
+
+    def operand(max_level):
+        nonlocal pos
+        item = chain[pos]
+        if isinstance(item, Node):
+            pos += 1
+            return item
+        level = prefix_level(item.op)
+        if level > max_level:
+            raise SyntaxProblem(item.line, item.col,
+                                f"`{_show_prefix(item.op)}` binds looser than the operator "
+                                "before it; add parentheses")
+        ops = []
+        while pos < len(chain) and isinstance(chain[pos], _Prefix) \
+                and prefix_level(chain[pos].op) == level:
+            ops.append(chain[pos])
+            pos += 1
+        node = expression(level - 1)
+        for p in reversed(ops):
+            node = Node("prefix", (p.op, p.params, node, p.line, p.col),
+                        p.line, p.col, node.end_line, node.end_col)
+        return node
+
+    def expression(max_level):
+        nonlocal pos
+        left = operand(max_level)
+        while pos < len(chain):
+            tok = chain[pos]
+            op = BINARY_OP[tok.type]
+            level, assoc = BINARY[op]
+            if level > max_level:
+                break
+            pos += 1
+            right = expression(level - 1 if assoc == "left" else level)
+            left = Node("bin", (op, left, right, tok.line, tok.column),
+                        left.line, left.col, right.end_line, right.end_col)
+        return left
+
+    return expression(TOP_LEVEL)
+
+
+def _show_prefix(op):
+    return op[:-2] + "[...]" if op.endswith("[]") else op
+
+
+# --- the tree builder (lark calls it during the LALR parse) -------------------------------
+
+def _tok_node(kind, args, tok):
+    return Node(kind, args, tok.line, tok.column, tok.end_line, tok.end_column)
+
+
+def _nodes(children):
+    return [c for c in children if isinstance(c, Node)]
+
+
+class _Builder:
+    """Callbacks named after the grammar's rules; each gets the rule's children."""
+
+    def start(self, children):
+        info = children[0]
+        glob = children[1] if len(children) == 3 else None
+        main = children[-1]
+        params, defs = [], []
+        for kind, items in glob or ():
+            (params if kind == "parameters" else defs).extend(items)
+        return Spec(info, params, defs, main)
+
+    def info(self, children):
+        return [c for c in children if isinstance(c, tuple)]
+
+    def info_string(self, children):
+        return (children[0], children[2])
+
+    def info_words(self, children):
+        return (children[0], [c for c in children[2:] if isinstance(c, Token) and c.type == "IDENT"])
+
+    def global_block(self, children):
+        return [c for c in children if isinstance(c, tuple)]
+
+    def parameters(self, children):
+        return ("parameters", [c for c in children if isinstance(c, Binding)])
+
+    def definitions(self, children):
+        return ("definitions", [c for c in children if isinstance(c, (Binding, Enum))])
+
+    def binding(self, children):
+        params = children[1]
+        return Binding(children[0], params, _nodes(children[3:]))
+
+    def params(self, children):
+        return [c for c in children if isinstance(c, Token) and c.type == "IDENT"]
+
+    def enum(self, children):
+        return Enum(children[1], [c for c in children[3:] if isinstance(c, tuple)])
+
+    def enum_value(self, children):
+        return (children[0], [c for c in children[2:] if c.type == "BITS"])
+
+    def main(self, children):
+        return [c for c in children if isinstance(c, tuple)]
+
+    def signal_section(self, children):
+        return (children[0], [c for c in children[2:] if isinstance(c, Signal)])
+
+    def formula_section(self, children):
+        return (children[0], _nodes(children[2:]))
+
+    def single(self, children):
+        return Signal("single", children[0])
+
+    def bus(self, children):
+        return Signal("bus", children[0], size=children[2])
+
+    def typed(self, children):
+        return Signal("typed", children[1], type_name=children[0])
+
+    def expr(self, children):
+        if len(children) == 1:
+            return children[0]
+        chain = []
+        for c in children:
+            if isinstance(c, Token):
+                if c.type in PREFIX_OP:
+                    c = _Prefix(PREFIX_OP[c.type], (), c.line, c.column)
+            chain.append(c)
+        return _group(chain)
+
+    def indexed(self, children):
+        tok = children[0]
+        return _Prefix(PREFIX_OP[tok.type], tuple(_nodes(children[1:])), tok.line, tok.column)
+
+    def paren(self, children):
+        inner, lpar, rpar = children[1], children[0], children[2]
+        return Node(inner.kind, inner.args, lpar.line, lpar.column, rpar.end_line, rpar.end_column)
+
+    def set_explicit(self, children):
+        first, last = children[0], children[-1]
+        return Node("set", _nodes(children), first.line, first.column, last.end_line, last.end_column)
+
+    def set_range(self, children):
+        first, last = children[0], children[-1]
+        return Node("range", tuple(_nodes(children)), first.line, first.column,
+                    last.end_line, last.end_column)
+
+    def set_size(self, children):
+        first, last = children[0], children[-1]
+        return Node("size", (children[1],), first.line, first.column, last.end_line, last.end_column)
+
+    def const(self, children):
+        return _tok_node("const", (children[0] == "true",), children[0])
+
+    def otherwise(self, children):
+        return _tok_node("otherwise", (), children[0])
+
+    def wild(self, children):
+        return _tok_node("wild", (), children[0])
+
+    def number(self, children):
+        return _tok_node("num", (int(children[0]),), children[0])
+
+    def ident(self, children):
+        return _tok_node("ident", (str(children[0]),), children[0])
+
+    def call(self, children):
+        name, last = children[0], children[-1]
+        return Node("call", (str(name), _nodes(children[2:])), name.line, name.column,
+                    last.end_line, last.end_column)
+
+    def index(self, children):
+        name, last = children[0], children[-1]
+        return Node("index", (str(name), children[2]), name.line, name.column,
+                    last.end_line, last.end_column)
+
+
+# --- the lexer ----------------------------------------------------------------------------
+
+# Keyword terminals allowed only at one nesting level (depth of braces) and block.
+_TOP_WORDS = {"KW_INFO", "KW_GLOBAL", "KW_MAIN"}
+_LEVEL1_WORDS = {"KW_INFO": {"INFO_KEY"}, "KW_GLOBAL": {"KW_PARAMETERS", "KW_DEFINITIONS"},
+                 "KW_MAIN": {"SIGNAL_SECTION", "FORMULA_SECTION"}}
+_CONTEXT_WORDS = _TOP_WORDS | {"INFO_KEY", "KW_PARAMETERS", "KW_DEFINITIONS",
+                               "SIGNAL_SECTION", "FORMULA_SECTION", "KW_ENUM"}
+_NOT_WORDS = {"IDENT", "NUMBER", "BITS", "STRING"}
+_SPACES = re.compile(r"\s*")
+
+
+def _first_chars(pattern):
+    """The characters a parsed regex can start with, or None when any (or unknown)."""
+    chars = set()
+    for op, av in pattern:
+        name = str(op)
+        if name == "LITERAL":
+            return {chr(av)}
+        if name == "IN":
+            for iop, iav in av:
+                iname = str(iop)
+                if iname == "LITERAL":
+                    chars.add(chr(iav))
+                elif iname == "RANGE":
+                    chars.update(chr(c) for c in range(iav[0], min(iav[1], 127) + 1))
+                else:
+                    return None
+            return chars
+        if name == "SUBPATTERN":
+            return _first_chars(av[-1])
+        if name == "BRANCH":
+            for branch in av[1]:
+                sub = _first_chars(branch)
+                if sub is None:
+                    return None
+                chars |= sub
+            return chars
+        if name in ("MAX_REPEAT", "MIN_REPEAT") and av[0] >= 1:
+            return _first_chars(av[2])
+        return None
+    return None
+
+
+def _start_chars(regex):
+    """`_first_chars` of a regex string; None (any) when Python's regex parser changes."""
+    try:
+        return _first_chars(_re_parser.parse(regex))
+    except Exception:       # re._parser is internal API: fall back to "any character"
+        return None
+
+
+class TlsfLexer(Lexer):
+    """The grammar's terminals plus nested comments and context-dependent keywords."""
+
+    def __init__(self, lexer_conf):
+        terminals = sorted(lexer_conf.terminals,
+                           key=lambda t: (-t.priority, -t.pattern.max_width,
+                                          -len(t.pattern.value), t.name))
+        self._word_terminals = []
+        ordered = []
+        for t in terminals:
+            if t.name == "BITS":
+                self._bits = re.compile(t.pattern.to_regexp())
+                continue
+            ordered.append((t.name, t.pattern.to_regexp()))
+            if t.name not in _NOT_WORDS:
+                self._word_terminals.append((t.name, re.compile(t.pattern.to_regexp())))
+        # One alternation per first character, keeping lark's order (a long alternation
+        # tried from the start for every token is several times slower).
+        space = [("_SPACE", r"\s+|//[^\n]*"), ("_COMMENT", r"/\*")] + ordered
+        firsts = [(name, rx, _start_chars(rx)) for name, rx in space]
+        self._by_char = {}
+        for code in range(128):
+            c = chr(code)
+            alts = [f"(?P<{name}>{rx})" for name, rx, first in firsts
+                    if first is None or c in first]
+            if alts:
+                self._by_char[c] = re.compile("|".join(alts))
+        self._master = re.compile("|".join(f"(?P<{name}>{rx})" for name, rx in space))
+        self._keyword_of = {}
+
+    def keyword(self, word):
+        """The keyword terminal `word` would be, or None (cached)."""
+        kw = self._keyword_of.get(word, 0)
+        if kw == 0:
+            kw = next((name for name, rx in self._word_terminals if rx.fullmatch(word)), None)
+            self._keyword_of[word] = kw
+        return kw
+
+    def lex(self, text):
+        return _LexRun(self, text).tokens()
+
+
+class TlsfExpressionLexer(TlsfLexer):
+    """`TlsfLexer` for a lone expression: operator words are keywords from the start."""
+
+    def lex(self, text):
+        run = _LexRun(self, text)
+        run.openers = ["KW_MAIN", "FORMULA_SECTION"]
+        return run.tokens()
+
+
+class _LexRun:
+    """One pass of `TlsfLexer` over a text, with the keyword context."""
+
+    def __init__(self, lexer, text):
+        self.lexer = lexer
+        self.text = text
+        self.line = 1
+        self.line_start = 0
+        self.openers = []           # for each open brace, the keyword before it
+        self.last_kw = None
+        self.enum_mode = False
+        self.want_bits = False
+        self.item_start = False
+
+    def _kind_of_word(self, word):
+        kw = self.lexer.keyword(word)
+        if kw is None:
+            return "IDENT"
+        depth = len(self.openers)
+        if kw in _TOP_WORDS:
+            return kw if depth == 0 else "IDENT"
+        if kw in _CONTEXT_WORDS:
+            if depth == 1 and kw in _LEVEL1_WORDS.get(self.openers[0], ()):
+                return kw
+            if kw == "KW_ENUM" and depth == 2 and self.openers[1] == "KW_DEFINITIONS" \
+                    and self.item_start:
+                return kw
+            return "IDENT"
+        return kw if depth >= 2 else "IDENT"
+
+    def _advance_lines(self, start, value):
+        n = value.count("\n")
+        if n:
+            self.line += n
+            self.line_start = start + value.rfind("\n") + 1
+
+    def _skip_comment(self, start):
+        depth, pos, text = 0, start, self.text
+        while True:
+            opening = text.find("/*", pos)
+            closing = text.find("*/", pos)
+            if closing < 0:
+                raise SyntaxProblem(self.line, start - self.line_start + 1, "unterminated comment")
+            if 0 <= opening < closing:
+                depth += 1
+                pos = opening + 2
+            else:
+                depth -= 1
+                pos = closing + 2
+                if depth == 0:
+                    return pos
+
+    def _make(self, kind, value, start):
+        col = start - self.line_start + 1
+        line = self.line
+        self._advance_lines(start, value)
+        end_col = (start + len(value)) - self.line_start + 1
+        return Token(kind, value, start, line, col, self.line, end_col, start + len(value))
+
+    def tokens(self):
+        text, by_char, pos, n = self.text, self.lexer._by_char, 0, len(self.text)
+        master = self.lexer._master
+        while pos < n:
+            if self.want_bits:
+                m = _SPACES.match(text, pos)
+                self._advance_lines(pos, m.group())
+                pos = m.end()
+                b = self.lexer._bits.match(text, pos)
+                self.want_bits = False
+                if b:
+                    yield self._make("BITS", b.group(), pos)
+                    pos = b.end()
+                    continue
+            m = by_char.get(text[pos], master).match(text, pos)
+            if m is None:
+                col = pos - self.line_start + 1
+                raise SyntaxProblem(self.line, col, f"unexpected character `{text[pos]}`")
+            kind, value = m.lastgroup, m.group()
+            if kind == "_SPACE":
+                self._advance_lines(pos, value)
+                pos = m.end()
+                continue
+            if kind == "_COMMENT":
+                end = self._skip_comment(pos)
+                self._advance_lines(pos, text[pos:end])
+                pos = end
+                continue
+            if kind == "IDENT":
+                kind = self._kind_of_word(value)
+            yield self._make(kind, value, pos)
+            self._track(kind)
+            pos = m.end()
+
+    def _track(self, kind):
+        """Update the keyword context after a token of type `kind`."""
+        depth = len(self.openers)
+        if kind in _CONTEXT_WORDS:
+            self.last_kw = kind
+            if kind == "KW_ENUM":
+                self.enum_mode = True
+        self.item_start = False
+        if kind == "LBRACE":
+            self.openers.append(self.last_kw if depth < 2 else "LBRACE")
+            self.item_start = len(self.openers) == 2
+        elif kind == "RBRACE":
+            if self.openers:
+                self.openers.pop()
+            if len(self.openers) < 2:
+                self.enum_mode = False
+        elif kind == "SEMICOLON" and depth == 2:
+            self.item_start = True
+            self.enum_mode = False
+        elif self.enum_mode and kind in ("COLON", "COMMA"):
+            self.want_bits = True
+
+
+# --- the parse boundary -------------------------------------------------------------------
+
+@lru_cache(maxsize=2)
+def grammar(start="start"):
+    """The TLSF LALR parser for the rule `start` (built once per process)."""
+    lexer = TlsfLexer if start == "start" else TlsfExpressionLexer
+    return Lark.open("tlsf.lark", rel_to=__file__, parser="lalr", lexer=lexer, start=start,
+                     transformer=_Builder(), maybe_placeholders=True)
+
+
+_SHOW = {
+    "SEMICOLON": "`;`", "RBRACE": "`}`", "LBRACE": "`{`", "LPAR": "`(`", "RPAR": "`)`",
+    "LSQB": "`[`", "RSQB": "`]`", "COMMA": "`,`", "EQUAL": "`=`", "COLON": "`:`",
+    "IDENT": "an identifier", "STRING": "a string", "NUMBER": "a number", "BITS": "bits (0, 1, *)",
+    "KW_INFO": "INFO", "KW_GLOBAL": "GLOBAL", "KW_MAIN": "MAIN", "KW_PARAMETERS": "PARAMETERS",
+    "KW_DEFINITIONS": "DEFINITIONS", "KW_ENUM": "enum",
+    "INFO_KEY": "TITLE, DESCRIPTION, SEMANTICS, TARGET or TAGS",
+    "SIGNAL_SECTION": "INPUTS or OUTPUTS",
+    "FORMULA_SECTION": "a section (INITIALLY, PRESET, REQUIRE, ASSUME, ASSERT, GUARANTEE, ...)",
+    "$END": "the end of the file",
+}
+_EXPRESSION_START = {"IDENT", "NUMBER", "LPAR", "LBRACE", "BAR", "TRUE", "FALSE", "NOT", "X", "G", "F"}
+
+
+def _expected_text(expected):
+    names = set(expected)
+    parts = []
+    if _EXPRESSION_START <= names:
+        parts.append("an expression")
+        names -= set(PREFIX_OP) | _EXPRESSION_START | {"OTHERWISE", "WILD"}
+    if names & set(BINARY_OP):
+        parts.append("an operator")
+        names -= set(BINARY_OP)
+    parts.extend(sorted(_SHOW.get(n, n) for n in names))
+    if len(parts) > 1:
+        return "one of " + ", ".join(parts[:-1]) + " or " + parts[-1]
+    return parts[0] if parts else "something else"
+
+
+def _show_token(tok):
+    if tok.type == "$END":
+        return "end of file"
+    return f"`{tok}`"
+
+
+def parse_tlsf(source, start="start"):
+    """The `Spec` of a `Source` (or the `Node` with start="expr"); errors are `SpecErrors`."""
+    try:
+        return grammar(start).parse(source.text)
+    except SyntaxProblem as p:
+        span = SourceSpan(source.path, p.line, p.col, p.end_line, p.end_col)
+        raise SpecErrors([SpecError.at(source, span, p.message)]) from None
+    except UnexpectedToken as e:
+        tok = e.token
+        if tok.type == "$END" or tok.line is None or tok.line < 0:
+            span = source.end_span()
+        else:
+            span = SourceSpan(source.path, tok.line, tok.column, tok.end_line, tok.end_column)
+        message = f"unexpected {_show_token(tok)}; expected {_expected_text(e.expected)}"
+        raise SpecErrors([SpecError.at(source, span, message)]) from None
+    except UnexpectedInput as e:
+        span = SourceSpan(source.path, max(e.line, 1), max(e.column, 1))
+        raise SpecErrors([SpecError.at(source, span, "syntax error")]) from None
+
+
+def parse_expression(text, path="<string>"):
+    """One TLSF expression, grouped (for tests and tools); errors are `SpecErrors`."""
+    return parse_tlsf(Source(text, path), start="expr")
