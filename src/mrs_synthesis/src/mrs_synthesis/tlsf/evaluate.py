@@ -1,0 +1,520 @@
+"""Evaluation of a parsed TLSF specification: GLOBAL, signals and the formulas of MAIN.
+
+Follows SyFCo's reader and evaluator (``Reader/Abstraction.hs``, ``Reader/Sugar.hs``,
+``Reader/Bindings.hs``, ``Writer/Eval.hs``, reactive-systems/syfco 1.2):
+
+- One namespace holds parameters, enum values, definitions and signals; a name defined
+  twice is an error. Function parameters may shadow it; the variable of a big operator
+  (``&&[0 <= i < n]``) and a name bound by a pattern may not.
+- PARAMETERS are constants that `params` (``-P n=5``) overrides. DEFINITIONS are
+  constants, sets and functions (recursion allowed; a cycle of constants is an error).
+  A definition with several right-hand sides is a guarded case list
+  ``c1 : e1  c2 : e2  otherwise : e3``; ``otherwise`` holds when no other guard does.
+- ``&&[..]``, ``||[..]``, ``+[..]``, ``*[..]``, ``(+)[..]``, ``CAP[..]`` iterate over
+  ``i IN S``, ``i <- S`` or ranges ``l <= i < u`` (``<`` or ``<=`` on either side), in
+  the order SyFCo does (sets sorted, later bindings may use earlier ones).
+- Buses ``r[n]`` have bits ``r_0 .. r_{n-1}``; enums ``enum C = A: 01 B: 1*`` (character
+  ``k`` of a pattern is bit ``k``, ``*`` any) give ``c == A`` as a formula over the bits of
+  an enum-typed signal ``C c``, and the values an enum misses become constraints (SyFCo adds
+  them to REQUIRE for inputs and to ASSERT for outputs).
+- ``X[n]``, ``X[!]``, ``G[a:b]``, ``F[a:b]`` unfold as SyFCo does; strong variants equal
+  the weak ones under infinite semantics. Past-time operators (``Y H O S T``) and the
+  ``Finite`` semantics have no GR(1) counterpart and are errors saying so.
+
+Deliberate differences: when several guards hold, the first one in the source wins (SyFCo
+takes the least value in its internal order); ``CUP[..]`` and ``(-)[..]`` are errors
+because SyFCo reads them as an intersection and a union (its parser maps them so).
+
+Every error is collected with its position; `Evaluator.run()` raises them as `SpecErrors`.
+"""
+
+import difflib
+import itertools
+
+from ..errors import SourceSpan, SpecError
+from ..logic.formula import FALSE, TRUE, And, Const, Formula, Or, Var, conj, disj
+from . import values as v
+from .operators import BINARY_EVAL, PATTERN_SHAPES, PREFIX_EVAL
+from .values import BusValue, EnumValue, Problem, SignalValue
+
+# The canonical section names and their aliases.
+SECTION_ALIASES = {
+    "INITIALLY": "INITIALLY", "PRESET": "PRESET", "REQUIRE": "REQUIRE",
+    "REQUIREMENTS": "REQUIRE", "ASSUME": "ASSUME", "ASSUMPTIONS": "ASSUME",
+    "ASSERT": "ASSERT", "INVARIANTS": "ASSERT", "GUARANTEE": "GUARANTEE",
+    "GUARANTEES": "GUARANTEE",
+}
+SECTIONS = ("INITIALLY", "PRESET", "REQUIRE", "ASSUME", "ASSERT", "GUARANTEE")
+MAX_ENUM_BITS = 16
+
+
+class Entry:
+    """A global name: what it is, where it was defined, and its value once known."""
+
+    __slots__ = ("kind", "where", "binding", "value")
+
+    def __init__(self, kind, where, binding=None, value=None):
+        self.kind = kind            # "param", "def", "enum", "signal", "bus", "typed"
+        self.where = where
+        self.binding = binding
+        self.value = value
+
+
+class Item:
+    """One evaluated conjunct of a MAIN section: its formula and the node it came from."""
+
+    __slots__ = ("formula", "node", "origin")
+
+    def __init__(self, formula, node, origin="spec"):
+        self.formula = formula
+        self.node = node
+        self.origin = origin
+
+
+def _pos(where):
+    """(line, col, end_line, end_col) of a Node or a lark Token."""
+    if hasattr(where, "kind"):
+        return where.line, where.col, where.end_line, where.end_col
+    return where.line, where.column, where.end_line, where.end_column
+
+
+class Evaluator:
+    """Evaluates one parsed specification (`syntax.Spec`) of a `Source`.
+
+    After `run()`: `inputs`/`outputs` are the Boolean variables in declaration order,
+    `sections` maps each canonical section name to its list of `Item`, `parameters` the
+    values of the parameters used.
+    """
+
+    def __init__(self, source, spec, params=None, free_signals=False):
+        self.source = source
+        self.free_signals = free_signals
+        self.spec = spec
+        self.params = dict(params or {})
+        self.names = {}
+        self.errors = []
+        self.inputs, self.outputs = [], []
+        self.sections = {name: [] for name in SECTIONS}
+        self.parameters = {}
+        self._evaluating = []
+        self._memo = {}
+        self._bits = {}
+
+    # --- errors -------------------------------------------------------------------------
+
+    def span(self, where):
+        line, col, end_line, end_col = _pos(where)
+        return SourceSpan(self.source.path, line, col, end_line, end_col)
+
+    def error(self, where, message):
+        self.errors.append(SpecError.at(self.source, self.span(where), message))
+
+    def where_text(self, where):
+        line, col, _, _ = _pos(where)
+        return f"{line}:{col}"
+
+    # --- the whole specification ------------------------------------------------------------
+
+    def run(self):
+        """Evaluate everything; return the list of `SpecError` (empty when fine)."""
+        self._declare()
+        self._apply_overrides()
+        self._evaluate_signals()
+        for tok, items in self.spec.sections:
+            if tok.type != "FORMULA_SECTION":
+                continue
+            section = SECTION_ALIASES[str(tok)]
+            for node in items:
+                try:
+                    f = self.formula(node, {})
+                except Problem as p:
+                    self.error(p.where, p.message)
+                    continue
+                self.sections[section].extend(Item(c, node) for c in _split(f))
+        return self.errors
+
+    def _declare(self):
+        for b in self.spec.parameters:
+            if b.params is not None:
+                self.error(b.name, f"parameter `{b.name}` cannot take arguments")
+            self._add(str(b.name), Entry("param", b.name, b))
+        for d in self.spec.definitions:
+            if hasattr(d, "values"):
+                self._declare_enum(d)
+            else:
+                self._add(str(d.name), Entry("def", d.name, d))
+        for tok, signals in self.spec.sections:
+            if tok.type != "SIGNAL_SECTION":
+                continue
+            for s in signals:
+                self._add(str(s.name), Entry({"single": "signal"}.get(s.kind, s.kind), s.name, s))
+
+    def _add(self, name, entry):
+        old = self.names.get(name)
+        if old is not None:
+            self.error(entry.where, f"`{name}` is already defined at {self.where_text(old.where)}")
+            return
+        self.names[name] = entry
+
+    def _declare_enum(self, enum):
+        size = None
+        patterns_of = {}
+        for name_tok, bits in enum.values:
+            pats = []
+            for b in bits:
+                if size is None:
+                    size = len(b)
+                    if size > MAX_ENUM_BITS:
+                        self.error(b, f"enum `{enum.name}` has {size} bits; at most {MAX_ENUM_BITS} "
+                                   "are supported")
+                if len(b) != size:
+                    self.error(b, f"`{b}` has {len(b)} bits, but the values of enum `{enum.name}` "
+                               f"have {size}")
+                    continue
+                pats.append(str(b))
+            value = EnumValue(str(enum.name), str(name_tok), tuple(pats))
+            patterns_of[str(name_tok)] = (name_tok, value)
+            self._add(str(name_tok), Entry("enum", name_tok, value=value))
+        self._enum_types = getattr(self, "_enum_types", {})
+        self._enum_types[str(enum.name)] = (enum, size or 0, patterns_of)
+
+    def _apply_overrides(self):
+        for name, value in self.params.items():
+            entry = self.names.get(name)
+            if entry is None or entry.kind != "param":
+                known = sorted(n for n, e in self.names.items() if e.kind == "param")
+                listed = ", ".join(known) if known else "none"
+                self.errors.append(SpecError(
+                    f"{self.source.path}: -P {name}={value}: no parameter `{name}` in this "
+                    f"specification; its parameters: {listed}"))
+                continue
+            if isinstance(value, bool) or not isinstance(value, int):
+                self.errors.append(SpecError(f"-P {name}={value!r}: a parameter value is an integer"))
+                continue
+            entry.value = value
+            entry.kind = "const"
+
+    # --- signals ------------------------------------------------------------------------------
+
+    def _evaluate_signals(self):
+        for tok, signals in self.spec.sections:
+            if tok.type != "SIGNAL_SECTION":
+                continue
+            io = "input" if str(tok) == "INPUTS" else "output"
+            for s in signals:
+                try:
+                    self._evaluate_signal(s, io)
+                except Problem as p:
+                    self.error(p.where, p.message)
+
+    def _evaluate_signal(self, s, io):
+        name = str(s.name)
+        entry = self.names.get(name)
+        if entry is None or entry.binding is not s:
+            return      # a duplicate, already reported
+        target = self.inputs if io == "input" else self.outputs
+        if s.kind == "single":
+            entry.value = SignalValue(name, io)
+            self._claim_bit(name, s.name)
+            target.append(name)
+            return
+        if s.kind == "bus":
+            size = self.number(s.size, {})
+            if size < 0:
+                raise Problem(s.size, f"bus `{name}` has size {size}; a size is at least 0")
+            entry.value = BusValue(name, size, io)
+        else:
+            enum = getattr(self, "_enum_types", {}).get(str(s.type_name))
+            if enum is None:
+                raise Problem(s.type_name, f"unknown enum `{s.type_name}`"
+                              + _suggest(str(s.type_name), getattr(self, "_enum_types", {})))
+            entry.value = BusValue(name, enum[1], io)
+            self._add_missing_values(s, entry.value, enum)
+        for i in range(entry.value.size):
+            self._claim_bit(entry.value.bit(i), s.name)
+            target.append(entry.value.bit(i))
+
+    def _claim_bit(self, bit, where):
+        other = self._bits.get(bit)
+        if other is not None:
+            self.error(where, f"signal `{bit}` clashes with `{bit}` declared at {self.where_text(other)}"
+                       " (bit i of a bus r is r_i)")
+        self._bits[bit] = where
+
+    def _add_missing_values(self, s, bus, enum):
+        enum_node, size, patterns_of = enum
+        covered = {}
+        for name_tok, value in patterns_of.values():
+            for pat in value.patterns:
+                for full in _expand(pat):
+                    prev = covered.get(full)
+                    if prev is not None and prev != value.name:
+                        self.error(name_tok, f"enum `{enum_node.name}`: `{value.name}` and `{prev}` "
+                                   f"both match {full}")
+                    covered[full] = value.name
+        missing = [full for full in map("".join, itertools.product("01", repeat=size))
+                   if full not in covered]
+        if not missing:
+            return
+        # For each missing assignment, some bit differs from it.
+        constraint = conj(disj(v.f_not(Var(bus.bit(i))) if bit == "1" else Var(bus.bit(i))
+                               for i, bit in enumerate(full)) for full in missing)
+        section = "REQUIRE" if bus.io == "input" else "ASSERT"
+        self.sections[section].append(Item(constraint, s.name, origin="enum"))
+
+    # --- names ------------------------------------------------------------------------------
+
+    def lookup(self, name, node, scope):
+        if name in scope:
+            return scope[name]
+        entry = self.names.get(name)
+        if entry is None and self.free_signals:
+            return SignalValue(name, "input")
+        if entry is None:
+            raise Problem(node, f"unknown identifier `{name}`" + _suggest(name, set(self.names) | set(scope)))
+        if entry.kind in ("param", "def"):
+            if entry.binding.params:
+                raise Problem(node, f"`{name}` takes {len(entry.binding.params)} arguments; "
+                              f"call it as {name}(...)")
+            return self.constant(name, entry, node)
+        if entry.value is None:
+            raise Problem(node, f"`{name}` is used before its declaration could be evaluated")
+        return entry.value
+
+    def constant(self, name, entry, node):
+        """The value of a parameter or a definition without arguments (evaluated once)."""
+        if entry.kind == "const":
+            return entry.value
+        if name in self._evaluating:
+            cycle = self._evaluating[self._evaluating.index(name):] + [name]
+            raise Problem(entry.where, "circular definition: " + " -> ".join(cycle))
+        self._evaluating.append(name)
+        try:
+            value = self.apply(entry.binding, {}, node)
+        finally:
+            self._evaluating.pop()
+        entry.kind, entry.value = "const", value
+        if entry.binding in self.spec.parameters:
+            self.parameters[name] = value
+        return value
+
+    def call(self, node, scope):
+        name, arg_nodes = node.args
+        entry = self.names.get(name)
+        if entry is None or entry.kind not in ("param", "def", "const"):
+            what = "unknown function" if entry is None else f"`{name}` is not a function;"
+            raise Problem(node, f"{what} `{name}`" + (_suggest(name, self.names) if entry is None else ""))
+        params = entry.binding.params or []
+        if len(arg_nodes) != len(params):
+            raise Problem(node, f"`{name}` takes {len(params)} arguments, got {len(arg_nodes)}")
+        if not params:
+            return self.lookup(name, node, {})
+        args = tuple(self.value(a, scope) for a in arg_nodes)
+        key = (name, args)
+        try:
+            return self._memo[key]
+        except KeyError:
+            pass
+        except TypeError:           # an unhashable argument: no memo
+            key = None
+        local = {str(p): a for p, a in zip(params, args)}
+        result = self.apply(entry.binding, local, node)
+        if key is not None:
+            self._memo[key] = result
+        return result
+
+    def apply(self, binding, local, call_node):
+        """The value of `binding`'s right-hand side(s) with `local` bound (cases by guard)."""
+        bodies = binding.bodies
+        guarded = any(_is_colon(b) for b in bodies)
+        if not guarded:
+            if len(bodies) > 1:
+                raise Problem(bodies[1], f"`{binding.name}` has {len(bodies)} right-hand sides but no "
+                              "guards; write `condition : value` for each")
+            return self.value(bodies[0], local)
+        cases = [(b.args[1], b.args[2]) if _is_colon(b) else (None, b) for b in bodies]
+        results = []
+        for guard, _ in cases:
+            if guard is not None and guard.kind == "otherwise":
+                results.append(None)
+            else:
+                results.append(self.guard(guard, local))
+        any_true = any(r is not None and r[0] for r in results)
+        for (_guard, body), r in zip(cases, results):
+            holds = (not any_true) if r is None else r[0]
+            if holds:
+                scope = dict(local)
+                if r is not None:
+                    scope.update(r[1])
+                return self.value(body, scope)
+        args = ", ".join(f"{k}={_show(a)}" for k, a in local.items())
+        raise Problem(call_node, f"no case of `{binding.name}` applies" + (f" to {args}" if args else ""))
+
+    def guard(self, node, scope):
+        """(holds, names bound by a pattern) of a guard; None guard = true."""
+        if node is None:
+            return True, {}
+        if node.kind == "bin" and node.args[0] == "~":
+            bound = {}
+            f = self.formula(node.args[1], scope)
+            return self.match(f, node.args[2], scope, bound), bound
+        value = self.value(node, scope)
+        if isinstance(value, Const):
+            return value.value, {}
+        raise Problem(node, "a guard is a condition on numbers or sets (or a pattern `f ~ p`); "
+                      f"this one is {v.describe(value)}")
+
+    # --- evaluation -----------------------------------------------------------------------
+
+    def value(self, node, scope):
+        """The value of expression `node` with local names `scope`."""
+        method = _DISPATCH.get(node.kind)
+        return method(self, node, scope)
+
+    def formula(self, node, scope):
+        return self.as_formula(self.value(node, scope), node)
+
+    def number(self, node, scope):
+        x = self.value(node, scope)
+        if isinstance(x, bool) or not isinstance(x, int):
+            raise Problem(node, f"expected a number, found {v.describe(x)}")
+        return x
+
+    def set_value(self, node, scope):
+        x = self.value(node, scope)
+        if not isinstance(x, frozenset):
+            raise Problem(node, f"expected a set, found {v.describe(x)}")
+        return x
+
+    def bus(self, node, scope):
+        x = self.value(node, scope)
+        if not isinstance(x, BusValue):
+            raise Problem(node, f"expected a bus, found {v.describe(x)}")
+        return x
+
+    def as_formula(self, x, node):
+        if isinstance(x, Formula):
+            return x
+        if isinstance(x, SignalValue):
+            return Var(x.name)
+        if isinstance(x, BusValue):
+            raise Problem(node, f"the bus `{x.name}` is not a formula; index it, as in {x.name}[0]")
+        raise Problem(node, f"expected a formula, found {v.describe(x)}")
+
+    def _num(self, node, scope):
+        return node.args[0]
+
+    def _const(self, node, scope):
+        return TRUE if node.args[0] else FALSE
+
+    def _ident(self, node, scope):
+        return self.lookup(node.args[0], node, scope)
+
+    def _otherwise(self, node, scope):
+        raise Problem(node, "`otherwise` is only a guard of a definition's case list")
+
+    def _wild(self, node, scope):
+        raise Problem(node, "`_` is only allowed in a pattern (`f ~ G _ : ...`)")
+
+    def _index(self, node, scope):
+        name, index = node.args
+        bus = self.lookup(name, node, scope)
+        if not isinstance(bus, BusValue):
+            raise Problem(node, f"`{name}` is {v.describe(bus)}, not a bus; only buses are indexed")
+        i = self.number(index, scope)
+        if not 0 <= i < bus.size:
+            raise Problem(index, f"index {i} is out of range for bus `{name}` of size {bus.size}"
+                          + (f" (0..{bus.size - 1})" if bus.size else ""))
+        return Var(bus.bit(i))
+
+    def _set(self, node, scope):
+        return frozenset(self.value(e, scope) for e in node.args)
+
+    def _range(self, node, scope):
+        first, second, last = (self.number(e, scope) for e in node.args)
+        step = second - first
+        if step == 0:
+            raise Problem(node, "the range's first two elements are equal: its step would be 0")
+        return frozenset(range(first, last + (1 if step > 0 else -1), step))
+
+    def _size(self, node, scope):
+        return len(self.set_value(node.args[0], scope))
+
+    def _bin(self, node, scope):
+        op = node.args[0]
+        return BINARY_EVAL[op](self, node, scope)
+
+    def _prefix(self, node, scope):
+        op = node.args[0]
+        return PREFIX_EVAL[op](self, node, scope)
+
+    # --- pattern matching (``f ~ p`` in a guard) ----------------------------------------------
+
+    def match(self, f, p, scope, bound):
+        """Whether formula `f` has the shape of pattern node `p`; binds names into `bound`."""
+        if p.kind == "wild":
+            return True
+        if p.kind == "ident":
+            name = p.args[0]
+            if name in scope or name in self.names or name in bound:
+                raise Problem(p, f"`{name}` is already defined; a pattern binds fresh names")
+            bound[name] = f
+            return True
+        if p.kind == "const":
+            return isinstance(f, Const) and f.value == p.args[0]
+        cls = PATTERN_SHAPES.get((p.kind, p.args[0]) if p.kind in ("bin", "prefix") else None)
+        if cls is None:
+            raise Problem(p, "a pattern is built from ! X G F && || -> <-> U W R, names, "
+                          "true, false and _")
+        if p.kind == "prefix":
+            return isinstance(f, cls) and self.match(f.arg, p.args[2], scope, bound)
+        if cls in (And, Or):
+            if not isinstance(f, cls):
+                return False
+            rest = f.args[1:]
+            left, right = f.args[0], rest[0] if len(rest) == 1 else cls(rest)
+        elif isinstance(f, cls):
+            left, right = f.left, f.right
+        else:
+            return False
+        return self.match(left, p.args[1], scope, bound) and self.match(right, p.args[2], scope, bound)
+
+
+def _is_colon(node):
+    return node.kind == "bin" and node.args[0] == ":"
+
+
+def _split(f):
+    """The top-level conjuncts of `f` (SyFCo splits items at top-level conjunctions)."""
+    if f == TRUE:
+        return []
+    if isinstance(f, And):
+        return list(f.args)
+    return [f]
+
+
+def _expand(pattern):
+    """Every full assignment (string of 0/1) a pattern with `*` matches."""
+    choices = ["01" if c == "*" else c for c in pattern]
+    return ["".join(p) for p in itertools.product(*choices)]
+
+
+def _suggest(name, candidates):
+    close = difflib.get_close_matches(name, list(candidates), n=3)
+    return "; did you mean " + " or ".join(f"`{c}`" for c in close) + "?" if close else ""
+
+
+def _show(value):
+    if isinstance(value, (SignalValue, BusValue, EnumValue)):
+        return value.name
+    if isinstance(value, frozenset):
+        return "{" + ", ".join(_show(x) for x in sorted(value, key=v.order_key)) + "}"
+    return str(value)
+
+
+_DISPATCH = {
+    "num": Evaluator._num, "const": Evaluator._const, "ident": Evaluator._ident,
+    "otherwise": Evaluator._otherwise, "wild": Evaluator._wild, "call": Evaluator.call,
+    "index": Evaluator._index, "set": Evaluator._set, "range": Evaluator._range,
+    "size": Evaluator._size, "bin": Evaluator._bin, "prefix": Evaluator._prefix,
+}
