@@ -99,6 +99,7 @@ class Evaluator:
         self._evaluating = []
         self._memo = {}
         self._bits = {}
+        self._enum_types = {}
 
     # --- errors -------------------------------------------------------------------------
 
@@ -120,6 +121,9 @@ class Evaluator:
         self._declare()
         self._apply_overrides()
         self._evaluate_signals()
+        self._evaluate_constants()
+        enum_items = {name: list(items) for name, items in self.sections.items()}
+        self.sections = {name: [] for name in SECTIONS}
         for tok, items in self.spec.sections:
             if tok.type != "FORMULA_SECTION":
                 continue
@@ -131,6 +135,8 @@ class Evaluator:
                     self.error(p.where, p.message)
                     continue
                 self.sections[section].extend(Item(c, node) for c in _split(f))
+        for name, items in enum_items.items():      # SyFCo appends them after the items
+            self.sections[name].extend(items)
         return self.errors
 
     def _declare(self):
@@ -158,7 +164,7 @@ class Evaluator:
 
     def _declare_enum(self, enum):
         size = None
-        patterns_of = {}
+        covered = {}        # full assignment -> the value that names it
         for name_tok, bits in enum.values:
             pats = []
             for b in bits:
@@ -167,16 +173,21 @@ class Evaluator:
                     if size > MAX_ENUM_BITS:
                         self.error(b, f"enum `{enum.name}` has {size} bits; at most {MAX_ENUM_BITS} "
                                    "are supported")
+                        return
                 if len(b) != size:
                     self.error(b, f"`{b}` has {len(b)} bits, but the values of enum `{enum.name}` "
                                f"have {size}")
                     continue
                 pats.append(str(b))
+                for full in _expand(str(b)):
+                    prev = covered.get(full)
+                    if prev is not None and prev != str(name_tok):
+                        self.error(name_tok, f"enum `{enum.name}`: `{name_tok}` and `{prev}` both "
+                                   f"match {full}")
+                    covered[full] = str(name_tok)
             value = EnumValue(str(enum.name), str(name_tok), tuple(pats))
-            patterns_of[str(name_tok)] = (name_tok, value)
             self._add(str(name_tok), Entry("enum", name_tok, value=value))
-        self._enum_types = getattr(self, "_enum_types", {})
-        self._enum_types[str(enum.name)] = (enum, size or 0, patterns_of)
+        self._enum_types[str(enum.name)] = (enum, size or 0, covered)
 
     def _apply_overrides(self):
         for name, value in self.params.items():
@@ -193,6 +204,16 @@ class Evaluator:
                 continue
             entry.value = value
             entry.kind = "const"
+            self.parameters[name] = value
+
+    def _evaluate_constants(self):
+        """Evaluate every parameter and argument-less definition (SyFCo does, used or not)."""
+        for name, entry in list(self.names.items()):
+            if entry.kind in ("param", "def") and not entry.binding.params:
+                try:
+                    self.constant(name, entry, entry.where)
+                except Problem as p:
+                    self.error(p.where, p.message)
 
     # --- signals ------------------------------------------------------------------------------
 
@@ -224,10 +245,10 @@ class Evaluator:
                 raise Problem(s.size, f"bus `{name}` has size {size}; a size is at least 0")
             entry.value = BusValue(name, size, io)
         else:
-            enum = getattr(self, "_enum_types", {}).get(str(s.type_name))
+            enum = self._enum_types.get(str(s.type_name))
             if enum is None:
                 raise Problem(s.type_name, f"unknown enum `{s.type_name}`"
-                              + _suggest(str(s.type_name), getattr(self, "_enum_types", {})))
+                              + _suggest(str(s.type_name), self._enum_types))
             entry.value = BusValue(name, enum[1], io)
             self._add_missing_values(s, entry.value, enum)
         for i in range(entry.value.size):
@@ -242,16 +263,7 @@ class Evaluator:
         self._bits[bit] = where
 
     def _add_missing_values(self, s, bus, enum):
-        enum_node, size, patterns_of = enum
-        covered = {}
-        for name_tok, value in patterns_of.values():
-            for pat in value.patterns:
-                for full in _expand(pat):
-                    prev = covered.get(full)
-                    if prev is not None and prev != value.name:
-                        self.error(name_tok, f"enum `{enum_node.name}`: `{value.name}` and `{prev}` "
-                                   f"both match {full}")
-                    covered[full] = value.name
+        _, size, covered = enum
         missing = [full for full in map("".join, itertools.product("01", repeat=size))
                    if full not in covered]
         if not missing:
