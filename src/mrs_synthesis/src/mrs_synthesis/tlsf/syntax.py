@@ -128,12 +128,15 @@ class SyntaxProblem(Exception):
 
 # --- SyFCo's precedence table -----------------------------------------------------------
 
-# Canonical operator of each binary token type.
+# Canonical operator of each binary operator's text (BINOP tokens; COLON is ":").
 BINARY_OP = {
-    "COLON": ":", "TILDE": "~", "T": "T", "S": "S", "R": "R", "U": "U", "W": "W",
-    "IMPLIES": "->", "EQUIV": "<->", "OR": "||", "AND": "&&", "ELEM": "IN", "EQ": "==",
-    "NEQ": "!=", "GT": ">", "GE": ">=", "LT": "<", "LE": "<=", "CUP": "(+)", "CAP": "(*)",
-    "SETMINUS": "(-)", "PLUS": "+", "MINUS": "-", "DIV": "/", "MOD": "%", "MUL": "*",
+    ":": ":", "~": "~", "T": "T", "S": "S", "R": "R", "U": "U", "W": "W",
+    "->": "->", "IMPLIES": "->", "<->": "<->", "EQUIV": "<->", "||": "||", "OR": "||",
+    "&&": "&&", "AND": "&&", "<-": "IN", "IN": "IN", "ELEM": "IN", "==": "==", "EQ": "==",
+    "!=": "!=", "/=": "!=", "NEQ": "!=", ">": ">", "GE": ">", ">=": ">=", "GEQ": ">=",
+    "<": "<", "LE": "<", "<=": "<=", "LEQ": "<=", "(+)": "(+)", "CUP": "(+)", "(*)": "(*)",
+    "CAP": "(*)", "(-)": "(-)", "(\\)": "(-)", "SETMINUS": "(-)", "+": "+", "PLUS": "+",
+    "-": "-", "MINUS": "-", "/": "/", "DIV": "/", "%": "%", "MOD": "%", "*": "*", "MUL": "*",
 }
 # Level (1 = tightest, as the entries of SyFCo's table) and associativity.
 BINARY = {
@@ -146,10 +149,12 @@ BINARY = {
     "~": (20, "left"), ":": (21, "left"),
 }
 TOP_LEVEL = 21
-# Canonical operator of each prefix token type; bracketed ones end in "[]".
+# Canonical operator of each prefix: PREFIX tokens by text, bracketed ones by type ("[]").
+PREFIX_TEXT = {
+    "!": "!", "NOT": "!", "X": "X", "G": "G", "F": "F", "Y": "Y", "H": "H", "O": "O",
+    "SIZEOF": "SIZEOF", "SIZE": "SIZE", "MIN": "MIN", "MAX": "MAX", "X[!]": "X",
+}
 PREFIX_OP = {
-    "NOT": "!", "X": "X", "G": "G", "F": "F", "Y": "Y", "H": "H", "O": "O",
-    "X_STRONG": "X", "SIZEOF": "SIZEOF", "SIZE": "SIZE", "MIN": "MIN", "MAX": "MAX",
     "X_BR": "X[]", "X_BR_STRONG": "X[]", "G_BR": "G[]", "G_BR_STRONG": "G[]",
     "F_BR": "F[]", "F_BR_STRONG": "F[]", "Y_BR": "Y[]", "H_BR": "H[]", "O_BR": "O[]",
     "BIG_AND": "&&[]", "BIG_OR": "||[]", "BIG_SUM": "+[]", "BIG_PROD": "*[]",
@@ -195,7 +200,7 @@ def _group(chain):
         left = operand(max_level)
         while pos < len(chain):
             tok = chain[pos]
-            op = BINARY_OP[tok.type]
+            op = BINARY_OP[tok]
             level, assoc = BINARY[op]
             if level > max_level:
                 break
@@ -284,15 +289,25 @@ class _Builder:
         return Signal("typed", children[1], type_name=children[0])
 
     def expr(self, children):
+        chain = children[0]
+        return chain[0] if len(chain) == 1 else _group(chain)
+
+    def chain(self, children):
         if len(children) == 1:
             return children[0]
-        chain = []
-        for c in children:
-            if isinstance(c, Token):
-                if c.type in PREFIX_OP:
-                    c = _Prefix(PREFIX_OP[c.type], (), c.line, c.column)
-            chain.append(c)
-        return _group(chain)
+        chain = children[0]
+        chain.append(children[1])
+        chain.extend(children[2])
+        return chain
+
+    def operand(self, children):
+        if len(children) == 1:
+            return children
+        first, rest = children
+        if not isinstance(first, _Prefix):
+            first = _Prefix(PREFIX_TEXT[first], (), first.line, first.column)
+        rest.insert(0, first)
+        return rest
 
     def indexed(self, children):
         tok = children[0]
@@ -351,6 +366,9 @@ _CONTEXT_WORDS = _TOP_WORDS | {"INFO_KEY", "KW_PARAMETERS", "KW_DEFINITIONS",
                                "SIGNAL_SECTION", "FORMULA_SECTION", "KW_ENUM"}
 _NOT_WORDS = {"IDENT", "NUMBER", "BITS", "STRING"}
 _SPACES = re.compile(r"\s*")
+_TRACKED = _CONTEXT_WORDS | {"LBRACE", "RBRACE", "SEMICOLON"}
+# lark's Token constructor without the keyword-argument shim of Token.__new__
+_new_token = getattr(Token, "_future_new", None) or Token
 
 
 def _first_chars(pattern):
@@ -499,13 +517,14 @@ class _LexRun:
     def _make(self, kind, value, start):
         col = start - self.line_start + 1
         line = self.line
-        self._advance_lines(start, value)
-        end_col = (start + len(value)) - self.line_start + 1
-        return Token(kind, value, start, line, col, self.line, end_col, start + len(value))
+        if kind == "STRING":
+            self._advance_lines(start, value)
+        end = start + len(value)
+        return _new_token(kind, value, start, line, col, self.line, end - self.line_start + 1, end)
 
     def tokens(self):
         text, by_char, pos, n = self.text, self.lexer._by_char, 0, len(self.text)
-        master = self.lexer._master
+        master, track, make = self.lexer._master, self._track, self._make
         while pos < n:
             if self.want_bits:
                 m = _SPACES.match(text, pos)
@@ -514,16 +533,18 @@ class _LexRun:
                 b = self.lexer._bits.match(text, pos)
                 self.want_bits = False
                 if b:
-                    yield self._make("BITS", b.group(), pos)
+                    yield make("BITS", b.group(), pos)
                     pos = b.end()
                     continue
             m = by_char.get(text[pos], master).match(text, pos)
             if m is None:
                 col = pos - self.line_start + 1
                 raise SyntaxProblem(self.line, col, f"unexpected character `{text[pos]}`")
-            kind, value = m.lastgroup, m.group()
+            kind = m.lastgroup
             if kind == "_SPACE":
-                self._advance_lines(pos, value)
+                value = m.group()
+                if "\n" in value:
+                    self._advance_lines(pos, value)
                 pos = m.end()
                 continue
             if kind == "_COMMENT":
@@ -531,10 +552,14 @@ class _LexRun:
                 self._advance_lines(pos, text[pos:end])
                 pos = end
                 continue
+            value = m.group()
             if kind == "IDENT":
                 kind = self._kind_of_word(value)
-            yield self._make(kind, value, pos)
-            self._track(kind)
+            yield make(kind, value, pos)
+            if kind in _TRACKED or self.enum_mode:
+                track(kind)
+            else:
+                self.item_start = False
             pos = m.end()
 
     def _track(self, kind):
@@ -581,7 +606,7 @@ _SHOW = {
     "FORMULA_SECTION": "a section (INITIALLY, PRESET, REQUIRE, ASSUME, ASSERT, GUARANTEE, ...)",
     "$END": "the end of the file",
 }
-_EXPRESSION_START = {"IDENT", "NUMBER", "LPAR", "LBRACE", "BAR", "TRUE", "FALSE", "NOT", "X", "G", "F"}
+_EXPRESSION_START = {"IDENT", "NUMBER", "LPAR", "LBRACE", "BAR", "TRUE", "FALSE", "PREFIX"}
 
 
 def _expected_text(expected):
@@ -589,10 +614,10 @@ def _expected_text(expected):
     parts = []
     if _EXPRESSION_START <= names:
         parts.append("an expression")
-        names -= set(PREFIX_OP) | _EXPRESSION_START | {"OTHERWISE", "WILD"}
-    if names & set(BINARY_OP):
+        names -= set(PREFIX_OP) | _EXPRESSION_START | {"OTHERWISE", "WILD", "X_STRONG"}
+    if "BINOP" in names:
         parts.append("an operator")
-        names -= set(BINARY_OP)
+        names -= {"BINOP", "COLON"}
     parts.extend(sorted(_SHOW.get(n, n) for n in names))
     if len(parts) > 1:
         return "one of " + ", ".join(parts[:-1]) + " or " + parts[-1]
