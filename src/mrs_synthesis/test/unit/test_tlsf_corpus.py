@@ -1,49 +1,33 @@
-"""The SYNTCOMP GR(1) corpus (../shared/bench/tlsf): every file loads, and every original
-read with the manifest's parameters equals SyFCo's expansion of it.
-
-The corpus lives outside the repository: ``$MRS_BENCH_DIR`` or ``../shared/bench`` beside
-the workspace (or ``/work/shared/bench``); without it these tests are skipped.
-"""
+"""The SYNTCOMP GR(1) corpus (../shared/bench/tlsf, see tlsf_corpus.py): every file loads,
+and every original read with the manifest's parameters equals SyFCo's expansion of it."""
 
 import collections
-import csv
-import os
+import importlib.util
+import sys
 from pathlib import Path
 
 import pytest
 
-from mrs_synthesis.tlsf import load_tlsf
 from mrs_synthesis.tlsf.evaluate import SECTIONS
 
 
-def _bench_dir():
-    root = Path(__file__).resolve().parents[4]
-    for candidate in (os.environ.get("MRS_BENCH_DIR"), root.parent / "shared" / "bench",
-                      "/work/shared/bench"):
-        if candidate and (Path(candidate) / "tlsf" / "manifest.csv").is_file():
-            return Path(candidate)
-    return None
+def _corpus_module():
+    """tlsf_corpus.py beside this file, imported once (pytest's importlib mode does not put
+    the test directory on sys.path)."""
+    if "tlsf_corpus" not in sys.modules:
+        path = Path(__file__).with_name("tlsf_corpus.py")
+        spec = importlib.util.spec_from_file_location("tlsf_corpus", path)
+        sys.modules["tlsf_corpus"] = module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    return sys.modules["tlsf_corpus"]
 
 
-BENCH = _bench_dir()
-TLSF = BENCH / "tlsf" if BENCH else None
-FILES = sorted(str(p.relative_to(TLSF)) for p in TLSF.rglob("*.tlsf")) if TLSF else []
-ROWS = list(csv.DictReader(open(TLSF / "manifest.csv"))) if TLSF else []
-needs_corpus = pytest.mark.skipif(TLSF is None, reason="the SYNTCOMP corpus (../shared/bench) is absent")
-
-_loaded = {}
-
-
-def load(rel, params=None):
-    """Each (file, parameters) once per session: the corpus is large."""
-    key = (rel, tuple(sorted((params or {}).items())))
-    if key not in _loaded:
-        _loaded[key] = load_tlsf(TLSF / rel, params)
-    return _loaded[key]
-
-
-def row_params(row):
-    return {k: int(v) for k, v in (kv.split("=") for kv in row["parameters"].split(";") if kv)}
+_corpus = _corpus_module()
+FILES = _corpus.FILES
+ROWS = _corpus.ROWS
+load = _corpus.load
+needs_corpus = _corpus.needs_corpus
+row_params = _corpus.row_params
 
 
 @needs_corpus

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 from ..errors import Source, SpecError, SpecErrors
-from ..logic.formula import Next, Var, conj, substitute
+from ..logic.formula import And, Globally, Next, Var, conj, is_temporal, substitute
 from . import values as v
 from .evaluate import SECTIONS, Evaluator
 from .syntax import parse_expression, parse_tlsf
@@ -113,48 +113,68 @@ class TlsfSpec:
         """The GR(1) game (built on first use); `SpecErrors` explains a non-GR(1) spec."""
         from ..gr1 import Item, sort_into_game
         assumptions, guarantees = self.gr1_items()
+        # TLSF lets a guarantee speak about inputs only: no .mrs ownership rule here.
         game = sort_into_game(
             self.name, list(self.inputs), list(self.outputs),
             [Item(i.formula, i.span, i.text) for i in assumptions],
             [Item(i.formula, i.span, i.text) for i in guarantees],
-            source=self.path)
+            source=self.source, check_ownership=False)
         game.notes.extend(semantic_notes(self, game))
         return game
 
 
 # --- semantics notes ------------------------------------------------------------------------
 
-def semantic_notes(spec, game):
-    """Why this GR(1) game's verdict may differ from the TLSF reading, one note per cause."""
-    notes = []
-    if spec.moore_conversion:
-        notes.append(spec.moore_conversion)
-    if not game.env_safety:
+def semantic_notes(spec, game=None):
+    """Why a GR(1) game's verdict may differ from the TLSF reading, one note per cause.
+
+    The game reads every safety strictly: the system keeps it until the environment first
+    breaks its own safety. TLSF asks for ASSERT that way only under Strict semantics, for
+    safety in GUARANTEE only on runs where the environment keeps its safety forever, and
+    for safety in PRESET unconditionally. These differ only when the environment has
+    safety (REQUIRE, or ``G`` formulas in ASSUME).
+    """
+    notes = [spec.moore_conversion] if spec.moore_conversion else []
+    env = environment_safety(spec)
+    if not env:
         return notes
-    spans = {section: {i.span for i in spec.sections[section]} for section in SECTIONS}
-
-    def from_section(section):
-        return [c for c in game.sys_safety if c.span is not None and c.span in spans[section]]
-
-    env_where = game.env_safety[0].where()
-    if not spec.strict and from_section("ASSERT"):
+    env_where = env[0].span
+    if not spec.strict and spec.sections["ASSERT"]:
         notes.append(
             f"{spec.path}: non-strict semantics with environment safety (e.g. {env_where}): TLSF "
             "asks for the ASSERT invariants only on runs where the environment keeps its safety "
             "forever; the GR(1) game asks for them until the environment first breaks it, so "
             "UNREALIZABLE here may be an artifact (REALIZABLE carries over)")
-    if from_section("GUARANTEE"):
+    guarantee = _safety_items(spec, "GUARANTEE")
+    if guarantee:
         notes.append(
-            f"{spec.path}: safety in GUARANTEE (e.g. {from_section('GUARANTEE')[0].where()}) holds "
-            "in TLSF only on runs where the environment keeps its safety forever; the GR(1) game "
-            "asks for it until the environment first breaks its safety, so UNREALIZABLE here may "
-            "be an artifact")
-    if from_section("PRESET"):
+            f"{spec.path}: the safety guarantee at {guarantee[0].span} holds in TLSF only on runs "
+            "where the environment keeps its safety forever; the GR(1) game asks for it until the "
+            "environment first breaks its safety, so UNREALIZABLE here may be an artifact")
+    preset = _safety_items(spec, "PRESET")
+    if preset:
         notes.append(
-            f"{spec.path}: safety in PRESET (e.g. {from_section('PRESET')[0].where()}) must hold "
-            "unconditionally in TLSF; the GR(1) game excuses it once the environment breaks its "
-            "safety, so REALIZABLE here may be an artifact")
+            f"{spec.path}: the PRESET safety at {preset[0].span} must hold unconditionally in TLSF; "
+            "the GR(1) game excuses it once the environment breaks its safety, so REALIZABLE here "
+            "may be an artifact")
     return notes
+
+
+def environment_safety(spec):
+    """The items that give the environment safety: REQUIRE, and ``G`` safety in ASSUME."""
+    return spec.sections["REQUIRE"] + _safety_items(spec, "ASSUME")
+
+
+def _safety_items(spec, section):
+    return [i for i in spec.sections[section] if _is_safety(i.formula)]
+
+
+def _is_safety(f):
+    """Whether `f` is, or has as a conjunct under G, a safety formula (G of an X-only formula)."""
+    if not isinstance(f, Globally):
+        return False
+    parts = f.arg.args if isinstance(f.arg, And) else [f.arg]
+    return any(not is_temporal(p) for p in parts)
 
 
 # --- Moore to Mealy -------------------------------------------------------------------------

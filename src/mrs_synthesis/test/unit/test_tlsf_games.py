@@ -1,0 +1,139 @@
+"""TLSF to GR(1) games: the sections' mapping, the semantics notes, and every instance of the
+SYNTCOMP corpus yielding a game or a positioned explanation of why it is not GR(1)."""
+
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+from mrs_synthesis.errors import Source, SpecErrors
+from mrs_synthesis.logic.formula import to_text
+from mrs_synthesis.tlsf import load_source, load_tlsf_games
+from mrs_synthesis.tlsf.spec import environment_safety
+
+
+def _corpus_module():
+    """tlsf_corpus.py beside this file, imported once (pytest's importlib mode does not put
+    the test directory on sys.path)."""
+    if "tlsf_corpus" not in sys.modules:
+        path = Path(__file__).with_name("tlsf_corpus.py")
+        spec = importlib.util.spec_from_file_location("tlsf_corpus", path)
+        sys.modules["tlsf_corpus"] = module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    return sys.modules["tlsf_corpus"]
+
+
+_corpus = _corpus_module()
+ROWS, TLSF, load, needs_corpus = _corpus.ROWS, _corpus.TLSF, _corpus.load, _corpus.needs_corpus
+
+DATA = Path(__file__).resolve().parent.parent / "data" / "tlsf"
+
+
+def spec_of(main, semantics="Mealy"):
+    text = (f'INFO {{ TITLE: "t" DESCRIPTION: "d" SEMANTICS: {semantics} TARGET: Mealy }}\n'
+            f"MAIN {{\n{main}\n}}\n")
+    return load_source(Source(text, "g.tlsf"))
+
+
+ARBITER = ("INPUTS { r; } OUTPUTS { g; } INITIALLY { !r; } PRESET { !g; }\n"
+           "REQUIRE { r && !g -> X r; } ASSUME { G F !r; }\n"
+           "ASSERT { g -> X !g; } GUARANTEE { G F (r -> g); }")
+
+
+def texts(conjuncts):
+    return [to_text(c.formula) for c in conjuncts]
+
+
+def test_sections_become_the_parts_of_the_game():
+    game = spec_of(ARBITER, "Mealy,Strict").game
+    assert (game.inputs, game.outputs) == (["r"], ["g"])
+    assert texts(game.env_init) == ["!r"]
+    assert texts(game.sys_init) == ["!g"]
+    assert texts(game.env_safety) == ["r && !g -> X r"]
+    assert texts(game.sys_safety) == ["g -> X !g"]
+    assert texts(game.env_justice) == ["!r"]
+    assert texts(game.sys_justice) == ["r -> g"]
+    assert game.notes == [], game.notes       # strict: the GR(1) reading is TLSF's
+    assert str(game.sys_safety[0].span) == "g.tlsf:5:10", game.sys_safety[0].span
+    assert game.sys_safety[0].text == "g -> X !g"
+
+
+def test_non_strict_environment_safety_is_noted():
+    game = spec_of(ARBITER).game
+    assert len(game.notes) == 1, game.notes
+    assert game.notes[0].startswith("g.tlsf: non-strict semantics with environment safety "
+                                    "(e.g. g.tlsf:4:11)"), game.notes[0]
+
+
+def test_preset_and_guarantee_safety_are_noted_when_the_environment_has_safety():
+    game = spec_of("INPUTS { r; } OUTPUTS { g; } REQUIRE { r -> X r; }\n"
+                   "PRESET { G (g -> X g); } GUARANTEE { G (r -> g); }", "Strict,Mealy").game
+    assert [n.split(": ", 1)[1][:40] for n in game.notes] == [
+        "the safety guarantee at g.tlsf:4:38 hold",
+        "the PRESET safety at g.tlsf:4:10 must ho"], game.notes
+
+
+def test_no_note_without_environment_safety():
+    game = spec_of("INPUTS { r; } OUTPUTS { g; } ASSERT { r -> g; } GUARANTEE { G (g -> X g); }").game
+    assert game.notes == [], game.notes
+
+
+def test_rewrites_apply_and_auxiliary_outputs_are_listed():
+    game = spec_of("INPUTS { r; } OUTPUTS { g; } GUARANTEE { G (r -> F g); }").game
+    assert game.outputs[:1] == ["g"] and len(game.auxiliary) == 1, (game.outputs, game.auxiliary)
+    assert game.outputs[1:] == game.auxiliary
+    assert game.check_scopes() == []
+
+
+def test_a_guarantee_about_inputs_only_is_allowed_in_tlsf():
+    game = spec_of("INPUTS { r; } OUTPUTS { g; } GUARANTEE { G F r; }").game
+    assert texts(game.sys_justice) == ["r"]
+
+
+def test_not_gr1_is_explained_at_the_formula():
+    spec = spec_of("INPUTS { r; } OUTPUTS { g; }\nGUARANTEE { F G g; }")
+    with pytest.raises(SpecErrors) as info:
+        _ = spec.game
+    err = info.value.errors[0]
+    assert "F G p (eventually always) is not GR(1)" in err.message, err.message
+    assert (err.span.line, err.span.col) == (4, 13), str(err)
+
+
+def test_load_tlsf_games_gives_one_game():
+    games = load_tlsf_games(DATA / "features.tlsf")
+    assert [g.name for g in games] == ["features"], games
+    assert games[0].source == str(DATA / "features.tlsf")
+
+
+# --- the corpus ---------------------------------------------------------------------------
+
+# Assumptions like G(cancel -> X(go || X go)) are environment safety (with deeper X); the
+# manifest's env_safety column counts them as none.
+ENV_SAFETY_BEYOND_MANIFEST = {
+    "expanded/lily__lilydemo04.basic.tlsf", "expanded/lily__lilydemo04_modified.basic.tlsf",
+    "expanded/lily__lilydemo05.basic.tlsf", "expanded/lily__lilydemo06.basic.tlsf",
+    "expanded/lily__lilydemo07.basic.tlsf",
+}
+
+
+@needs_corpus
+@pytest.mark.parametrize("row", ROWS, ids=[r["expanded_file"].split("/")[-1] for r in ROWS])
+def test_every_instance_yields_a_game_or_says_why_not(row):
+    spec = load(row["expanded_file"])
+    path = str(TLSF / row["expanded_file"])
+    has_env_safety = bool(environment_safety(spec))
+    expected = (row["env_safety"] == "True") != (row["expanded_file"] in ENV_SAFETY_BEYOND_MANIFEST)
+    assert has_env_safety == expected, (has_env_safety, row["env_safety"])
+    try:
+        game = spec.game
+    except SpecErrors as e:
+        for err in e.errors:
+            assert err.span is not None and err.span.path == path, str(err)
+            assert err.source_line.strip(), str(err)
+        return
+    assert game.inputs == spec.inputs
+    assert game.outputs == spec.outputs + game.auxiliary
+    assert game.check_scopes() == []
+    noted = any("semantics with environment safety" in n for n in game.notes)
+    assert noted == (has_env_safety and not spec.strict and bool(spec.sections["ASSERT"])), game.notes
