@@ -137,3 +137,30 @@ def test_every_instance_yields_a_game_or_says_why_not(row):
     assert game.check_scopes() == []
     noted = any("semantics with environment safety" in n for n in game.notes)
     assert noted == (has_env_safety and not spec.strict and bool(spec.sections["ASSERT"])), game.notes
+
+
+# --- the README's examples -------------------------------------------------------------------
+
+ROOT = Path(__file__).resolve().parents[4]
+
+
+def _readme_block(section):
+    text = (ROOT / "README.md").read_text()
+    body = text.split(f"## {section}\n", 1)[1].split("\n## ", 1)[0]
+    return body.split("```python\n", 1)[1].split("```", 1)[0]
+
+
+def test_readme_tlsf_and_export_examples_run(tmp_path, monkeypatch):
+    monkeypatch.chdir(ROOT)
+    scope = {}
+    exec(_readme_block("TLSF input"), scope)
+    spec, game = scope["spec"], scope["game"]
+    assert (spec.info.title, spec.semantics, spec.strict) == ("Arbiter", "Mealy", True)
+    assert spec.inputs == ["r_0", "r_1", "r_2", "r_3"], spec.inputs
+    assert len(game.sys_justice) == 4 and game.auxiliary, game
+    scope["games"] = [game]
+    monkeypatch.chdir(tmp_path)
+    exec(_readme_block("Exports"), scope)
+    assert load_tlsf_games(tmp_path / "R1.tlsf")[0].inputs == spec.inputs
+    assert "[SYS_LIVENESS]" in (tmp_path / "R1.slugsin").read_text()
+    assert (tmp_path / "out" / "arbiter.tlsf").is_file()
