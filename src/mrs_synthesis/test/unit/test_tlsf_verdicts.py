@@ -1,0 +1,60 @@
+"""SYNTCOMP's recorded status against the GR(1) verdict of the corpus instances that yield a
+game (skipped until the solver, `mrs_synthesis.solver`, is present).
+
+A verdict may differ from SYNTCOMP's only where `game.notes` explains why the GR(1) reading
+differs from the TLSF one (non-strict semantics with environment safety, or safety in
+PRESET/GUARANTEE), and then only in the direction the note says; or where
+``data/tlsf/status_disagreements.csv`` records the verdict and why SYNTCOMP's status is
+not the TLSF file's. Only instances with at most `MAX_VARIABLES` variables are solved here,
+to keep the test short.
+"""
+
+import csv
+import importlib.util
+import sys
+from pathlib import Path
+
+import pytest
+
+from mrs_synthesis.errors import SpecErrors
+
+
+def _corpus_module():
+    """tlsf_corpus.py beside this file, imported once (pytest's importlib mode does not put
+    the test directory on sys.path)."""
+    if "tlsf_corpus" not in sys.modules:
+        path = Path(__file__).with_name("tlsf_corpus.py")
+        spec = importlib.util.spec_from_file_location("tlsf_corpus", path)
+        sys.modules["tlsf_corpus"] = module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+    return sys.modules["tlsf_corpus"]
+
+
+_corpus = _corpus_module()
+ROWS, load, needs_corpus = _corpus.ROWS, _corpus.load, _corpus.needs_corpus
+MAX_VARIABLES = 24
+KNOWN = [r for r in ROWS if r["expected_realizability"] in ("realizable", "unrealizable")]
+DISAGREEMENTS = {r["expanded_file"]: r for r in csv.DictReader(
+    open(Path(__file__).resolve().parent.parent / "data" / "tlsf" / "status_disagreements.csv"))}
+
+
+@needs_corpus
+@pytest.mark.parametrize("row", KNOWN, ids=[r["expanded_file"].split("/")[-1] for r in KNOWN])
+def test_known_status_is_the_gr1_verdict(row):
+    solver = pytest.importorskip("mrs_synthesis.solver")
+    try:
+        game = load(row["expanded_file"]).game
+    except SpecErrors:
+        pytest.skip("not GR(1) with the current rewrites")
+    if len(game.inputs) + len(game.outputs) > MAX_VARIABLES:
+        pytest.skip(f"more than {MAX_VARIABLES} variables")
+    got = "realizable" if solver.is_realizable(game) else "unrealizable"
+    want = row["expected_realizability"]
+    if row["expanded_file"] in DISAGREEMENTS:
+        want = DISAGREEMENTS[row["expanded_file"]]["gr1_verdict"]
+    if got == want:
+        return
+    # a difference is allowed only in the direction a note warns about
+    artifact = "UNREALIZABLE here may be an artifact" if got == "unrealizable" else \
+        "REALIZABLE here may be an artifact"
+    assert any(artifact in n for n in game.notes), (got, want, game.notes)
