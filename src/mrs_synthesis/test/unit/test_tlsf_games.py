@@ -79,6 +79,17 @@ def test_no_note_without_environment_safety():
     assert game.notes == [], game.notes
 
 
+def test_environment_safety_on_current_inputs_binds_the_next_move():
+    # G p over current inputs is p now and X p at every step: the game then forbids the
+    # environment's move that breaks p, instead of noticing it one step later.
+    game = spec_of("INPUTS { a; b; } OUTPUTS { l; }\n"
+                   "ASSUME { G (!a || !b); G ((a || b) && (l -> X a)); }\n"
+                   "ASSERT { X a -> (X l <-> X b); }").game
+    assert texts(game.env_init) == ["!a || !b", "a || b"], texts(game.env_init)
+    assert texts(game.env_safety) == ["X(!a || !b)", "X(a || b)", "l -> X a"], texts(game.env_safety)
+    assert {str(c.span) for c in game.env_safety} == {"g.tlsf:4:10", "g.tlsf:4:24"}
+
+
 def test_rewrites_apply_and_auxiliary_outputs_are_listed():
     game = spec_of("INPUTS { r; } OUTPUTS { g; } GUARANTEE { G (r -> F g); }").game
     assert game.outputs[:1] == ["g"] and len(game.auxiliary) == 1, (game.outputs, game.auxiliary)
