@@ -140,7 +140,8 @@ class TestNavigationOnHome(unittest.TestCase):
         Poses of updates that ran before the reset may still be on their way; they are
         skipped by their stamps."""
         del poses[:]
-        deadline = rospy.Time.now() + rospy.Duration(5.0)
+        # [s] of sim time; the first update after a global reset weighs max_particles
+        deadline = rospy.Time.now() + rospy.Duration(30.0)
 
         def fresh():
             return [p for p in poses if p.header.stamp > after]
