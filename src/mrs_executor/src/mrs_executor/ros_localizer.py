@@ -7,7 +7,7 @@ Subscribes:
   initialpose (geometry_msgs/PoseWithCovarianceStamped, map frame)  resets the filter
   /map (nav_msgs/OccupancyGrid, latched)             unless ~map names a file
 Publishes:
-  amcl_pose (geometry_msgs/PoseWithCovarianceStamped)  after every filter update
+  amcl_pose (geometry_msgs/PoseWithCovarianceStamped)  after every filter update and reset
   particlecloud (geometry_msgs/PoseArray)              after every filter update
   tf map -> R/odom, on every scan, stamped scan time + ~transform_tolerance (REP 105)
 Services:
@@ -168,11 +168,13 @@ class LocalizerNode:
         pose = pose_of_msg(msg.pose.pose)
         with self.lock:
             self.filter.reset_gaussian(pose, cov)
+            self.publish_reset()
         rospy.loginfo("initial pose (%.2f, %.2f, %.2f)", *pose)
 
     def on_global_localization(self, _request):
         with self.lock:
             self.filter.reset_uniform()
+            self.publish_reset()
         rospy.loginfo("global localization: %d particles over the free space",
                       len(self.filter.particles))
         return EmptyResponse()
@@ -206,6 +208,13 @@ class LocalizerNode:
                 self.node.global_frame_id, self.node.odom_frame_id, map_to_odom, stamp))
 
     # -- helpers ------------------------------------------------------------------------
+    def publish_reset(self):
+        """Publish the belief right after a reset (amcl waits for the next scan update),
+        so that listeners see the reset at once even while the robot stands still."""
+        estimate = self.filter.estimate
+        self.publish_estimate(rospy.Time.now(), estimate.pose, estimate.covariance,
+                              self.filter.particles.copy())
+
     def laser_pose(self, frame):
         """The laser's (x, y, yaw) in the robot frame (static; looked up once)."""
         if frame not in self.laser_poses:

@@ -144,7 +144,7 @@ class TestNavigationOnHome(unittest.TestCase):
         deadline = rospy.Time.now() + rospy.Duration(30.0)
 
         def fresh():
-            return [p for p in poses if p.header.stamp > after]
+            return [p for p in poses if p.header.stamp >= after]
 
         while not fresh() and rospy.Time.now() < deadline:
             rospy.sleep(0.05)
