@@ -9,13 +9,17 @@ Checked on the recorded /R1/props and /R2/props of both executors:
 - each robot makes at least ~transitions transitions, and the actions in ~expect_values
   take each of the values listed (the robots' actions propagate from one to the other).
 
-Params: ~automata {robot: path}, ~guarantees [[robot, input, output], ...],
-~expect_values {robot: {action: [bool, ...]}}, ~transitions (8), ~window (0.6) [s],
+Params: ~automata {robot: path} (read once each executor has published: they may be
+synthesized as the test starts), ~cleanup (a directory to remove afterwards),
+~guarantees [[robot, input, output], ...], ~expect_values {robot: {action: [bool, ...]}},
+~transitions (8), ~observe (0) [s]: record at least this long, ~window (0.6) [s],
 ~timeout (40) [s].
 """
 
+import shutil
 import sys
 import threading
+import time
 import unittest
 
 import rospy
@@ -28,12 +32,19 @@ from mrs_msgs.msg import Propositions
 class TestFig2(unittest.TestCase):
     def setUp(self):
         paths = rospy.get_param("~automata")
-        self.automata = {r: load_automaton(p, robot=r) for r, p in paths.items()}
         self.lock = threading.Lock()
-        self.runs = {r: [] for r in self.automata}      # (stamp, state, {action: bool})
-        for robot in self.automata:
+        self.runs = {r: [] for r in paths}      # (stamp, state, {action: bool})
+        for robot in paths:
             rospy.Subscriber(f"/{robot}/props", Propositions, self.on_props, callback_args=robot,
                              queue_size=200)
+        # An executor publishes once it has read its automaton: the file is complete then.
+        deadline = time.monotonic() + 120.0
+        while not all(self.runs.values()) and time.monotonic() < deadline:
+            time.sleep(0.1)
+        self.automata = {r: load_automaton(p, robot=r) for r, p in paths.items()}
+        cleanup = rospy.get_param("~cleanup", "")
+        if cleanup:
+            self.addCleanup(shutil.rmtree, cleanup, True)
 
     def on_props(self, msg, robot):
         entry = (msg.header.stamp.to_sec(), msg.state, dict(zip(msg.names, msg.values)))
@@ -47,10 +58,13 @@ class TestFig2(unittest.TestCase):
 
     def test_robots_drive_each_other(self):
         need = rospy.get_param("~transitions", 8)
-        deadline = rospy.Time.now() + rospy.Duration(rospy.get_param("~timeout", 40.0))
+        start = rospy.Time.now()
+        deadline = start + rospy.Duration(rospy.get_param("~timeout", 40.0))
+        observe = rospy.Duration(rospy.get_param("~observe", 0.0))
         while rospy.Time.now() < deadline and not rospy.is_shutdown():
             with self.lock:
-                if all(len(self.states(r)) > need for r in self.runs):
+                if all(len(self.states(r)) > need for r in self.runs) \
+                        and rospy.Time.now() - start >= observe:
                     break
             rospy.sleep(0.1)
         with self.lock:

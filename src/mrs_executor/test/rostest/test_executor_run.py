@@ -4,7 +4,7 @@
 Params (of this test node):
   ~robot                 the robot whose executor is watched
   ~expected_props        [[state, region, {action: bool}], ...]: /R/props, consecutive
-                         duplicates dropped, from the first message on
+                         duplicates dropped, from the first message on (unchecked if absent)
   ~expected_goals        [region, ...]: the /R/navigate goals, in order
   ~expect_status         [{field: value}, ...]: status messages that must appear, in order
                          (error/trigger match as substrings)
@@ -12,10 +12,12 @@ Params (of this test node):
   ~expect_stop (bool)    a zero /R/cmd_vel must have been published
   ~spec_dir              where the paths of assumption locations are resolved; the line at
                          each reported path:line:col must begin there with the assumption
+  ~cleanup               a directory to remove afterwards (synthesized automata)
   ~timeout (30) [s], ~settle (1.5) [s]: wait for the expected props, then for stray ones
 """
 
 import os
+import shutil
 import sys
 import unittest
 
@@ -36,18 +38,24 @@ def subsequence(statuses, wants):
 class TestExecutorRun(unittest.TestCase):
     def test_run(self):
         robot = rospy.get_param("~robot")
-        expected = [(s, r, dict(a)) for s, r, a in rospy.get_param("~expected_props")]
+        expected = rospy.get_param("~expected_props", None)
+        if expected is not None:
+            expected = [(s, r, dict(a)) for s, r, a in expected]
         goals = rospy.get_param("~expected_goals", None)
         wants = rospy.get_param("~expect_status", [])
         final = rospy.get_param("~final_status", {})
         rec = Recorder(robot)
-        done = rec.wait_until(lambda r: len(r.props) >= len(expected)
+        cleanup = rospy.get_param("~cleanup", "")
+        if cleanup:
+            self.addCleanup(shutil.rmtree, cleanup, True)
+        done = rec.wait_until(lambda r: len(r.props) >= len(expected or ())
                               and subsequence(r.statuses, wants) == len(wants),
                               rospy.get_param("~timeout", 30.0))
         rospy.sleep(rospy.get_param("~settle", 1.5))
         with rec.lock:
             props, statuses, nav, stops = list(rec.props), list(rec.statuses), list(rec.goals), rec.stops
-        self.assertEqual(props, expected)
+        if expected is not None:
+            self.assertEqual(props, expected)
         self.assertTrue(done, "timed out")
         if goals is not None:
             self.assertEqual(nav, goals)
@@ -63,7 +71,7 @@ class TestExecutorRun(unittest.TestCase):
     def check_locations(self, statuses):
         spec_dir = rospy.get_param("~spec_dir", "")
         for msg in statuses:
-            if not msg.assumption_location or not spec_dir:
+            if not msg.assumption_location:
                 continue
             path, line, col = msg.assumption_location.rsplit(":", 2)
             with open(os.path.join(spec_dir, path), encoding="utf-8") as f:
