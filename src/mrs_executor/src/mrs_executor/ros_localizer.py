@@ -200,8 +200,9 @@ class LocalizerNode:
             estimate = self.filter.estimate
             map_to_odom = self.filter.map_to_odom()
             cloud = self.filter.particles.copy() if updated else None
-        if updated:
-            self.publish_estimate(msg.header.stamp, estimate.pose, estimate.covariance, cloud)
+            if updated:
+                # under the lock: a reset's pose is never followed by the pose of an older belief
+                self.publish_estimate(msg.header.stamp, estimate.pose, estimate.covariance, cloud)
         if self.node.tf_broadcast and map_to_odom is not None:
             stamp = msg.header.stamp + rospy.Duration(self.node.transform_tolerance)
             self.tf_broadcaster.sendTransform(transform_msg(

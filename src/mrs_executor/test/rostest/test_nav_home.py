@@ -6,6 +6,7 @@ global_localization service and /R1/initialpose reset the filter."""
 
 import math
 import sys
+import time
 import unittest
 
 import actionlib
@@ -116,8 +117,8 @@ class TestNavigationOnHome(unittest.TestCase):
         rospy.wait_for_service("/R1/global_localization", 10.0)
         called = rospy.Time.now()
         rospy.ServiceProxy("/R1/global_localization", Empty)()
-        spread = self.wait_for_pose(poses, after=called)
-        self.assertGreater(spread, 1.0)  # particles all over the map [m^2]
+        spreads = [spread for spread, _ in self.poses_after(poses, called)]
+        self.assertGreater(max(spreads), 1.0, spreads)  # particles all over the map [m^2]
         truth = self.tracker.truth.pose.pose
         initial = PoseWithCovarianceStamped()
         initial.header.frame_id = "map"
@@ -127,30 +128,31 @@ class TestNavigationOnHome(unittest.TestCase):
         initial.pose.covariance[35] = 0.01
         publisher = rospy.Publisher("/R1/initialpose", PoseWithCovarianceStamped, queue_size=1,
                                     latch=True)
-        del poses[:]
         publisher.publish(initial)
-        spread = self.wait_for_pose(poses, after=initial.header.stamp)
-        self.assertLess(spread, 0.02)
-        p, q = poses[-1].pose.pose.position, truth.position
-        self.assertLess(math.hypot(p.x - q.x, p.y - q.y), 0.15)
+        q = truth.position
+        near = [(spread, math.hypot(p.x - q.x, p.y - q.y))
+                for spread, p in self.poses_after(poses, initial.header.stamp)]
+        self.assertTrue(any(s < 0.02 and d < 0.15 for s, d in near), near)
 
-    def wait_for_pose(self, poses, after):
-        """The x + y variance of the first amcl_pose stamped after `after` [m^2].
+    def poses_after(self, poses, after):
+        """(x + y variance [m^2], position) of every amcl_pose stamped at or after `after`,
+        gathered for a second of wall time once the first arrived.
 
-        Poses of updates that ran before the reset may still be on their way; they are
-        skipped by their stamps."""
+        A reset publishes its belief at once, stamped with the time of the reset; a scan
+        update that ran just before it may carry a later scan stamp, so the reset's pose is
+        one of the fresh poses, not necessarily the first."""
         del poses[:]
         # [s] of sim time; the first update after a global reset weighs max_particles
         deadline = rospy.Time.now() + rospy.Duration(30.0)
 
         def fresh():
-            return [p for p in poses if p.header.stamp >= after]
+            return [p for p in list(poses) if p.header.stamp >= after]
 
         while not fresh() and rospy.Time.now() < deadline:
             rospy.sleep(0.05)
         self.assertTrue(fresh(), "no amcl_pose after the reset")
-        c = fresh()[0].pose.covariance
-        return c[0] + c[7]
+        time.sleep(1.0)
+        return [(p.pose.covariance[0] + p.pose.covariance[7], p.pose.pose.position) for p in fresh()]
 
     def speed(self):
         v = self.tracker.truth.twist.twist.linear
