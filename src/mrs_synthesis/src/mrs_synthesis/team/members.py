@@ -1,0 +1,202 @@
+"""One robot of a team check: its game, its automaton indexed for stepping, its assumptions
+sorted into those about its sensors alone and those about other robots.
+
+An assumption *mentions another robot* when its formula (or, for a formula a rewrite to
+GR(1) turned into a monitor, any conjunct made from it) reads a proposition ``Rk.p`` of
+another robot of the team. The others are the *sensor assumptions*: they mention only the
+robot's own sensors, actions, region and monitor variables, and they are what constrains
+the environment (the sensors) in the composed team.
+"""
+
+import itertools
+
+from ..errors import FileError, MrsError
+from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor, variables
+
+_PARTS = {"env_init": "initial", "env_safety": "safety", "env_justice": "justice"}
+
+
+def compile_formula(formula):
+    """A function ``f(now, nxt) -> bool`` evaluating `formula` (Boolean connectives and X)."""
+    def expr(node, step):
+        t = type(node)
+        if t is Var:
+            return f"{'now' if step == 0 else 'nxt'}[{node.name!r}]"
+        if t is Const:
+            return "True" if node.value else "False"
+        if t is Next:
+            if step:
+                raise MrsError(f"cannot evaluate X X in {node}")
+            return expr(node.arg, 1)
+        if t is Not:
+            return f"(not {expr(node.arg, step)})"
+        if t in (And, Or):
+            op = " and " if t is And else " or "
+            return "(" + op.join(expr(a, step) for a in node.args) + ")"
+        if t is Implies:
+            return f"((not {expr(node.left, step)}) or {expr(node.right, step)})"
+        if t in (Iff, Xor):
+            op = "==" if t is Iff else "!="
+            return f"(bool({expr(node.left, step)}) {op} bool({expr(node.right, step)}))"
+        raise MrsError(f"cannot evaluate {t.__name__} on a step")
+    return eval(f"lambda now, nxt: {expr(formula, 0)}", {})  # noqa: S307 - our own AST
+
+
+class Assumption:
+    """One environment conjunct of a robot: `kind` initial, safety or justice; `mixed` when
+    it mentions another robot; `test(now, nxt)` evaluates it on a step of the robot."""
+
+    def __init__(self, kind, conjunct, mixed):
+        self.kind = kind
+        self.conjunct = conjunct
+        self.mixed = mixed
+        self.test = compile_formula(conjunct.formula)
+
+    @property
+    def location(self):
+        return self.conjunct.where()
+
+    @property
+    def text(self):
+        return self.conjunct.text
+
+
+class Member:
+    """A robot of the team: `game`, the automaton dict, and what stepping it needs.
+
+    `remote[i]` is ``(robot, prop)`` for the i-th of `remote_inputs` (the inputs naming
+    another robot's proposition); `sensors` are the other inputs. `succ[s]` maps
+    ``(sensor values, remote values)`` to the successor of state s; `allowed[s]` lists the
+    sensor values the sensor safety assumptions allow after s.
+    """
+
+    def __init__(self, game, automaton, team_names, origin="<automaton>"):
+        self.name = game.name
+        self.game = game
+        self.automaton = automaton
+        self.origin = origin
+        _check_matches(game, automaton, origin)
+        self.inputs = list(automaton["inputs"])
+        self.outputs = list(automaton["outputs"])
+        aux = set(automaton.get("auxiliary", []))
+        self.actions = [o for o in self.outputs if o not in aux]
+        self.regions = list(automaton["regions"])
+        self.states = automaton["states"]
+        self.initial = list(automaton["initial"])
+        self.remote_inputs, self.remote, self.sensors = [], [], []
+        for name in self.inputs:
+            robot, _, prop = name.partition(".")
+            if prop and robot in team_names and robot != self.name:
+                self.remote_inputs.append(name)
+                self.remote.append((robot, prop))
+            else:
+                self.sensors.append(name)
+        self.reads = sorted({r for r, _ in self.remote})
+        self.assumptions = _assumptions(game, set(self.remote_inputs))
+        self.values = [self._valuation(s) for s in self.states]
+        self.succ = [self._successors(s) for s in self.states]
+        self.remote_of = [tuple(s["inputs"][n] for n in self.remote_inputs) for s in self.states]
+        self._sensor_safety = [a for a in self.assumptions if a.kind == "safety" and not a.mixed]
+        self.sensor_choices = [tuple(v) for v in itertools.product((False, True),
+                                                                   repeat=len(self.sensors))]
+        self.allowed = [self._allowed(i) for i in range(len(self.states))]
+
+    def of(self, kind, mixed):
+        """The assumptions of `kind` that mention another robot (`mixed`) or only sensors."""
+        return [a for a in self.assumptions if a.kind == kind and a.mixed == mixed]
+
+    def prop(self, state, prop):
+        """The value robot's proposition `prop` has in state number `state` (as others read it)."""
+        s = self.states[state]
+        if prop in s["outputs"]:
+            return s["outputs"][prop]
+        if prop in s["inputs"]:
+            return s["inputs"][prop]
+        if prop in self.regions:
+            return s["region"] == prop
+        raise MrsError(f"robot {self.name} has no proposition {prop!r}; it has "
+                       + ", ".join(self.outputs + self.inputs + self.regions))
+
+    def stale(self, state, remote):
+        """A mask with bit i set when remote input i as the others publish it differs from
+        the value `state` read."""
+        mine = self.remote_of[state]
+        return sum(1 << i for i, (a, b) in enumerate(zip(mine, remote)) if a != b)
+
+    def next_inputs(self, sensors, remote):
+        """The input valuation {name: bool} made of sensor values and remote values."""
+        d = dict(zip(self.sensors, sensors))
+        d.update(zip(self.remote_inputs, remote))
+        return d
+
+    def label(self, state):
+        """``R1 3 Yard Pick,Patrol``: state id, region (if it moves), the actions set."""
+        s = self.states[state]
+        acts = ",".join(a for a in self.actions if s["outputs"][a]) or "-"
+        where = f" {s['region']}" if s["region"] is not None else ""
+        return f"{self.name} {state}{where} {acts}"
+
+    def _valuation(self, s):
+        v = dict(s["inputs"])
+        v.update(s["outputs"])
+        var = self.game.region_var()
+        if var is not None and s["region"] is not None:
+            k = var.values.index(s["region"])
+            for name in var.values:
+                v[name] = name == s["region"]
+            for i, bit in enumerate(var.bits):
+                v[bit] = bool(k >> i & 1)
+        return v
+
+    def _successors(self, s):
+        out = {}
+        for t in s["successors"]:
+            ins = self.states[t]["inputs"]
+            key = (tuple(ins[n] for n in self.sensors), tuple(ins[n] for n in self.remote_inputs))
+            out[key] = t
+        return out
+
+    def _allowed(self, i):
+        now = self.values[i]
+        ok = []
+        for v in self.sensor_choices:
+            nxt = dict(zip(self.sensors, v))
+            if all(a.test(now, nxt) for a in self._sensor_safety):
+                ok.append(v)
+        return ok
+
+
+def _assumptions(game, remote):
+    """The environment conjuncts of `game` as `Assumption`s, each marked mixed or not."""
+    mixed_spans = set()
+    for _, part in game.parts():
+        for c in part:
+            if c.span is not None and _mentions(game, c.formula, remote):
+                mixed_spans.add(c.span)
+    out = []
+    for part, kind in _PARTS.items():
+        for c in getattr(game, part):
+            mixed = _mentions(game, c.formula, remote) or (
+                c.origin.startswith("rewrite") and c.span in mixed_spans)
+            out.append(Assumption(kind, c, mixed))
+    return out
+
+
+def _mentions(game, formula, remote):
+    now, nxt = variables(game.expand(formula))
+    return bool((now | nxt) & remote)
+
+
+def _check_matches(game, automaton, origin):
+    want_in = list(game.inputs if game.visible_inputs is None else game.visible_inputs)
+    want_out = (list(game.outputs) if game.visible_outputs is None
+                else list(game.visible_outputs) + list(game.auxiliary))
+    if automaton.get("robot") != game.name:
+        raise FileError(origin, f"the automaton is robot {automaton.get('robot')!r}'s, "
+                        f"not {game.name}'s")
+    if list(automaton["inputs"]) != want_in:
+        raise FileError(origin, f"{game.name}'s automaton reads {automaton['inputs']}, "
+                        f"the spec's {game.name} reads {want_in}")
+    if list(automaton["outputs"]) != want_out:
+        raise FileError(origin, f"{game.name}'s automaton writes {automaton['outputs']}, "
+                        f"the spec's {game.name} writes {want_out}")

@@ -1,0 +1,251 @@
+"""The interleaved composition of the robots' automata, explored breadth first.
+
+A team state is one automaton state per robot. In a team step one robot steps, as its
+executor does on its own (the paper's Algorithm 1, Zhao et al., Sect. III.C): it reads the
+latest propositions the others published (their current states' actions, sensors and
+regions) and new values of its own sensors, which the environment picks among those the
+robot's sensor safety assumptions allow, and it moves to the successor with those inputs.
+The others keep their states. A step whose inputs break an assumption of the robot about
+another robot is a safety violation; a step without a successor that breaks none is a
+deadlock. Breadth first order makes the path recorded to each team state a shortest one.
+
+Initial team states are the combinations of the robots' initial states in which every
+robot's inputs agree with what the others publish.
+"""
+
+from array import array
+from dataclasses import dataclass, field
+
+from ..errors import MrsError
+
+
+@dataclass
+class Violation:
+    """A step of robot `robot` (an index into the product's members) from team state
+    `state` reading `inputs`: it breaks `assumptions` (mixed safety ones), or, with
+    `assumptions` empty, has no successor (a deadlock). `state` is -1 for the initial step."""
+    state: int
+    robot: int
+    inputs: dict
+    assumptions: list
+    successor: int = -1
+
+
+@dataclass
+class Product:
+    """The reachable team states of `members` (in that order) and the steps between them.
+
+    `states[i]` is a tuple of state ids; `parent[i]`/`by[i]` give the team state and the
+    robot whose step first reached i (-1 for initial ones), `depth[i]` its distance.
+    Edge e goes `src[e] -> dst[e]` by robot `robot[e]`, and `mask[e]` has bit j set when
+    the stepping robot's j-th justice assumption holds on that step. `stale[i]` has bit
+    ``offset[k] + j`` set when robot k's j-th remote input in team state i differs from
+    what the others publish (robot k has a change to read).
+    """
+    members: list
+    states: list = field(default_factory=list)
+    parent: array = field(default_factory=lambda: array("q"))
+    by: array = field(default_factory=lambda: array("b"))
+    depth: array = field(default_factory=lambda: array("q"))
+    src: array = field(default_factory=lambda: array("q"))
+    dst: array = field(default_factory=lambda: array("q"))
+    robot: array = field(default_factory=lambda: array("b"))
+    mask: array = field(default_factory=lambda: array("q"))
+    stale: array = field(default_factory=lambda: array("q"))
+    offset: list = field(default_factory=list)
+    violations: list = field(default_factory=list)
+    initial_violations: list = field(default_factory=list)
+
+    def path_to(self, i):
+        """The team states from an initial one to i, each with the index of the robot that
+        stepped into it (None for the initial one)."""
+        out = []
+        while i >= 0:
+            out.append((self.by[i] if self.parent[i] >= 0 else None, i))
+            i = self.parent[i]
+        return out[::-1]
+
+
+def explore(members, limit=None):
+    """The `Product` of `members` (`Member`s): every reachable team state and step.
+
+    `limit` bounds the number of team states (a `MemoryError`-free stop: the product is
+    then incomplete, `Product.truncated` is True).
+    """
+    product = Product(members)
+    product.truncated = False
+    pos = {m.name: k for k, m in enumerate(members)}
+    readers = [_reader(m, members, pos) for m in members]
+    steppers = [_Stepper(m) for m in members]
+    justice = [[a for a in m.assumptions if a.kind == "justice"] for m in members]
+    product.offset = [sum(len(mm.remote) for mm in members[:k]) for k in range(len(members))]
+    if sum(len(mm.remote) for mm in members) > 63:
+        raise MrsError("the team check handles at most 63 remote inputs per product; "
+                       f"{', '.join(m.name for m in members)} read "
+                       f"{sum(len(mm.remote) for mm in members)}")
+    index = {}
+    for tup in initial_states(members, readers, product):
+        index[tup] = len(product.states)
+        product.states.append(tup)
+        product.parent.append(-1)
+        product.by.append(-1)
+        product.depth.append(0)
+    head = 0
+    while head < len(product.states):
+        S = product.states[head]
+        stale = 0
+        for k, m in enumerate(members):
+            s = S[k]
+            remote = readers[k](S)
+            stale |= m.stale(s, remote) << product.offset[k]
+            for sensors, t, broken in steppers[k].moves(s, remote):
+                if broken or t < 0:
+                    product.violations.append(Violation(head, k, m.next_inputs(sensors, remote),
+                                                        broken, t))
+                if t < 0:
+                    continue
+                T = S[:k] + (t,) + S[k + 1:]
+                j = index.get(T)
+                if j is None:
+                    if limit is not None and len(product.states) >= limit:
+                        product.truncated = True
+                        continue
+                    j = index[T] = len(product.states)
+                    product.states.append(T)
+                    product.parent.append(head)
+                    product.by.append(k)
+                    product.depth.append(product.depth[head] + 1)
+                product.src.append(head)
+                product.dst.append(j)
+                product.robot.append(k)
+                product.mask.append(steppers[k].justice_mask(s, t, justice[k]))
+        product.stale.append(stale)
+        head += 1
+    return product
+
+
+class _Stepper:
+    """The moves of one robot from a state for given remote values, memoized."""
+
+    def __init__(self, member):
+        self.m = member
+        self.safety = member.of("safety", True)
+        self._moves = {}
+        self._masks = {}
+
+    def moves(self, s, remote):
+        """[(sensor values, successor or -1, [broken mixed safety assumptions])]."""
+        key = (s, remote)
+        got = self._moves.get(key)
+        if got is None:
+            m = self.m
+            got = []
+            now = m.values[s]
+            for sensors in m.allowed[s]:
+                t = m.succ[s].get((sensors, remote), -1)
+                nxt = m.next_inputs(sensors, remote)
+                broken = [a for a in self.safety if not a.test(now, nxt)]
+                got.append((sensors, t, broken))
+            self._moves[key] = got
+        return got
+
+    def justice_mask(self, s, t, justice):
+        key = (s, t)
+        got = self._masks.get(key)
+        if got is None:
+            now, nxt = self.m.values[s], self.m.values[t]
+            got = 0
+            for j, a in enumerate(justice):
+                if a.test(now, nxt):
+                    got |= 1 << j
+            self._masks[key] = got
+        return got
+
+
+def _reader(member, members, pos):
+    """A function from a team state to the remote input values `member` reads in it."""
+    columns = []
+    for robot, prop in member.remote:
+        if robot not in pos:
+            raise KeyError(f"{member.name} reads {robot}, which is not in the product")
+        other = members[pos[robot]]
+        columns.append((pos[robot], [other.prop(i, prop) for i in range(len(other.states))]))
+    if not columns:
+        return lambda S: ()
+    return lambda S: tuple(col[S[k]] for k, col in columns)
+
+
+def initial_states(members, readers, product):
+    """The consistent combinations of initial states (backtracking over the robots), and,
+    into `product.initial_violations`, each robot's initial assumptions about the others
+    that the others' initial states break."""
+    links = _links(members)
+    for k, m in enumerate(members):
+        _check_initial_assumptions(k, m, members, readers, links, product)
+    out = []
+    for combo in _consistent([m.initial for m in members], members, links):
+        out.append(combo)
+    return out
+
+
+def _links(members):
+    """[(reader index, input name, read robot index, prop)] of the team."""
+    pos = {m.name: k for k, m in enumerate(members)}
+    return [(k, name, pos[robot], prop)
+            for k, m in enumerate(members)
+            for name, (robot, prop) in zip(m.remote_inputs, m.remote)]
+
+
+def _agree(members, links, i, j, si, sj):
+    """Do robot i in state si and robot j in state sj read each other right?"""
+    for reader, name, read, prop in links:
+        if (reader, read) == (i, j):
+            if members[i].states[si]["inputs"][name] != members[j].prop(sj, prop):
+                return False
+        elif (reader, read) == (j, i):
+            if members[j].states[sj]["inputs"][name] != members[i].prop(si, prop):
+                return False
+    return True
+
+
+def _consistent(choices, members, links, skip=None):
+    """Tuples picking one state of each `choices[i]` (None where i == skip) such that
+    every pair of robots reads each other right."""
+    n = len(choices)
+    picked = []
+
+    def extend():
+        i = len(picked)
+        if i == n:
+            yield tuple(picked)
+            return
+        for s in ([None] if i == skip else choices[i]):
+            if s is None or all(picked[j] is None or _agree(members, links, j, i, picked[j], s)
+                                for j in range(i)):
+                picked.append(s)
+                yield from extend()
+                picked.pop()
+
+    yield from extend()
+
+
+def _check_initial_assumptions(k, m, members, readers, links, product):
+    """Robot k's initial assumptions about the others, against every consistent
+    combination of the others' initial states (their own readings of robot k aside)."""
+    tests = m.of("initial", True)
+    sensor_init = m.of("initial", False)
+    seen = set()
+    for combo in _consistent([mm.initial for mm in members], members, links, skip=k):
+        S = tuple(0 if s is None else s for s in combo)
+        remote = readers[k](S)
+        for sensors in m.sensor_choices:
+            now = m.next_inputs(sensors, remote)
+            if not all(a.test(now, None) for a in sensor_init):
+                continue
+            broken = [a for a in tests if not a.test(now, None)]
+            has = any(all(m.states[s]["inputs"][x] == now[x] for x in m.inputs)
+                      for s in m.initial)
+            key = (remote, tuple(id(a) for a in broken))
+            if (broken or not has) and key not in seen:
+                seen.add(key)
+                product.initial_violations.append((S, Violation(-1, k, now, broken)))

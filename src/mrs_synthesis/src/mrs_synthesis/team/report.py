@@ -1,0 +1,117 @@
+"""What a team check found, printable: `Finding`, `TeamReport`."""
+
+from dataclasses import dataclass, field
+
+KINDS = ("initial", "safety", "justice", "deadlock")
+MAX_LINES = 12          # lasso lines printed per finding part (the rest is elided)
+
+
+@dataclass
+class Finding:
+    """One problem of the team.
+
+    `kind`: ``"initial"``, ``"safety"`` or ``"justice"`` (an assumption of `robot` about
+    another robot the team can violate) or ``"deadlock"`` (`robot`'s automaton has no
+    successor for what the others do, though none of its assumptions is broken).
+    `location` is the assumption's ``path:line:col`` (the robot's name for a deadlock),
+    `text` its source text. `prefix` and `cycle` are the lasso: lists of ``(stepper,
+    state)``, where `state` maps each robot of the product to ``(state id, region,
+    [actions set])`` and `stepper` names the robot whose step led there (None at the
+    start); `cycle` is empty for a finite run. `step` describes the last, bad step.
+    """
+    kind: str
+    robot: str
+    location: str
+    text: str
+    prefix: list = field(default_factory=list)
+    cycle: list = field(default_factory=list)
+    step: str = ""
+
+    def headline(self):
+        if self.kind == "deadlock":
+            return f"{self.location}: deadlock: {self.robot} has no successor {self.step}"
+        what = {"initial": "initially", "safety": "in a step",
+                "justice": "for ever (on a fair cycle)"}[self.kind]
+        return f"{self.location}: {self.robot}'s assumption {self.text} can be violated {what}"
+
+    def lines(self):
+        out = [self.headline()]
+        out += _run_lines("run", self.prefix)
+        if self.cycle:
+            out += _run_lines("loop", self.cycle)
+        if self.step and self.kind != "deadlock":
+            out.append(f"    then {self.step}")
+        return out
+
+    def __str__(self):
+        return "\n".join(self.lines())
+
+
+def _run_lines(title, run):
+    out = [f"  {title}:"]
+    shown = run if len(run) <= MAX_LINES else run[:MAX_LINES // 2] + [None] + run[-MAX_LINES // 2:]
+    for item in shown:
+        if item is None:
+            out.append(f"    ... {len(run) - 2 * (MAX_LINES // 2)} more team states ...")
+            continue
+        stepper, state = item
+        who = f"{stepper} steps:" if stepper else "start:"
+        out.append(f"    {who:<14}" + " | ".join(_robot_text(r, s) for r, s in state.items()))
+    return out
+
+
+def _robot_text(robot, value):
+    sid, region, actions = value
+    where = f" {region}" if region is not None else ""
+    return f"{robot} {sid}{where} {','.join(actions) or '-'}"
+
+
+@dataclass
+class ConeStats:
+    """One explored product: its robots, team states, steps and time [s]."""
+    robots: list
+    states: int
+    steps: int
+    seconds: float
+    truncated: bool = False
+
+
+@dataclass
+class TeamReport:
+    """The result of `check_team`: `ok` when no finding; `findings` in spec order;
+    `products` the explored products (one per cone of influence); `checked` the number
+    of assumptions about other robots that were checked."""
+    spec: str
+    robots: list
+    findings: list = field(default_factory=list)
+    products: list = field(default_factory=list)
+    checked: int = 0
+    seconds: float = 0.0
+    semantics: str = "interleaved"
+
+    @property
+    def ok(self):
+        return not self.findings and not any(p.truncated for p in self.products)
+
+    def lines(self):
+        states = sum(p.states for p in self.products)
+        out = [f"team check: {len(self.robots)} robots ({', '.join(self.robots)}), "
+               f"{self.semantics} steps, {self.checked} assumptions about other robots, "
+               f"{states} team states in {len(self.products)} product(s), {self.seconds:.2f} s"]
+        for f in self.findings:
+            out += f.lines()
+        for p in self.products:
+            if p.truncated:
+                out.append(f"team check: the product of {', '.join(p.robots)} was cut at "
+                           f"{p.states} team states; the check is incomplete")
+        n = {k: sum(f.kind == k for f in self.findings) for k in KINDS}
+        violable = n["initial"] + n["safety"] + n["justice"]
+        if self.ok:
+            out.append("team check: OK (every assumption about other robots holds, no deadlock)")
+        else:
+            out.append(f"team check: FAILED ({violable} violable assumption(s), "
+                       f"{n['deadlock']} deadlock(s))")
+        return out
+
+    def __str__(self):
+        return "\n".join(self.lines())
