@@ -5,8 +5,8 @@
 
 1. Synthesizes every robot of SPEC into OUT/automata (`mission.synth`: automata whose
    robot's game did not change are reused); an unrealizable robot stops here (exit 1)
-   with its diagnosis. Runs the team check when the installation has one (a warning;
-   fatal with --strict).
+   with its diagnosis. Runs the team check (`mrs_synthesis.team`: a warning; fatal
+   with --strict).
 2. Starts roscore on a free port bound to 127.0.0.1 (unless --master), sets
    /use_sim_time, publishes /mission/info (latched std_msgs/String, JSON: spec, scenario,
    automata, ...), then starts with rosrun the simulator bridge and per robot a
@@ -191,9 +191,8 @@ class Runner:
             return 1
         ok, report = team_check(args.spec, synth.automata())
         print(report, flush=True)
-        if ok is not True and args.strict:
-            why = "failed" if ok is False else "is not available"
-            print(f"run_mission: not starting: the team check {why} (--strict)", file=sys.stderr)
+        if not ok and args.strict:
+            print("run_mission: not starting: the team check failed (--strict)", file=sys.stderr)
             return 1
         robots = mplan.robot_plans(games, scenario, synth.automata())
         self.scenario = scenario

@@ -50,29 +50,26 @@ def test_every_robot_is_realizable(spec, robots):
     assert got == [(r, True) for r in robots]
 
 
-def test_the_team_check_adapter(monkeypatch):
-    import sys
-    import types
-
+def test_the_team_check_adapter(tmp_path):
+    """The runner's adapter on the real checker: Fig. 2 (specs/two_robots.mrs) fails on
+    R1's GF(R2.act2), which R2 never has to make true."""
+    pytest.importorskip("mrs_synthesis.solver", reason="the GR(1) solver is not installed")
     from mrs_executor.mission.team import team_check
-    monkeypatch.setitem(sys.modules, "mrs_synthesis.team", None)       # not installed
-    assert team_check("x.mrs", {}) == \
-        (None, "team check: skipped (this installation has no mrs_synthesis.team)")
+    from mrs_synthesis.automaton import write_automaton
+    from mrs_synthesis.solver import solve
+    from mrs_synthesis.strategy import explicit_strategy
 
-    class Result:
-        def __init__(self, ok):
-            self.ok = ok
-
-        def __str__(self):
-            return f"team check: {'ok' if self.ok else 'R1 GF(R2.act2) can be violated'}"
-
-    seen = []
-    fake = types.ModuleType("mrs_synthesis.team")
-    fake.check_team = lambda spec, automata: seen.append((spec, automata)) or Result(False)
-    monkeypatch.setitem(sys.modules, "mrs_synthesis.team", fake)
-    assert team_check("x.mrs", {"R1": "a.json"}) == \
-        (False, "team check: R1 GF(R2.act2) can be violated")
-    assert seen == [("x.mrs", {"R1": "a.json"})]
+    spec = os.path.join(ROOT, "specs", "two_robots.mrs")
+    files = {}
+    for g in load_mrs(spec).games:
+        files[g.name] = str(tmp_path / f"{g.name}.automaton.json")
+        write_automaton(explicit_strategy(solve(g, init="robotics")), files[g.name])
+    ok, text = team_check(spec, files)
+    assert ok is False, text
+    lines = text.splitlines()
+    assert f"{spec}:9:9: R1's assumption GF(R2.act2) can be violated for ever (on a fair cycle)" \
+        in lines, text
+    assert lines[-1] == "team check: FAILED (2 violable assumption(s), 0 deadlock(s))", text
 
 
 def test_the_files_the_readme_missions_section_names_exist():

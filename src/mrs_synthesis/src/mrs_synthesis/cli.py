@@ -3,7 +3,7 @@
     synthesize FILE [-o DIR] [--realizability] [--init default|robotics]
                [--backend cudd|autoref] [--json] [--symbolic] [--dot] [-P name=value ...]
                [--prefer stay|low] [--map MAP] [--export-tlsf DIR] [--export-slugsin DIR]
-               [--jobs N]
+               [--jobs N] [--check-team]
 
 For each robot (game) of FILE (.mrs, .tlsf, .slugsin, .structuredslugs) the first lines
 printed are ``R1: REALIZABLE`` or ``R1: UNREALIZABLE``, in the file's order. Exit status 0
@@ -16,7 +16,8 @@ second report their fixpoint iterations on stderr.
 ``--symbolic`` ``DIR/<robot>.strategy.json`` (a BDD, `strategy.bddfile`); ``--dot`` also
 draws ``DIR/<robot>.dot`` and ``.png`` for small automata. ``--json`` prints, after the
 verdict lines, one JSON object with each robot's times per phase [s], BDD sizes and
-states.
+states. ``--check-team`` (a .mrs file) then prints the team check of `mrs_synthesis.team`
+and exits 1 when it fails.
 """
 
 import argparse
@@ -55,6 +56,9 @@ def build_parser():
     p.add_argument("--export-tlsf", metavar="DIR", help="write each robot's game as TLSF")
     p.add_argument("--export-slugsin", metavar="DIR", help="write each robot's game as slugsin")
     p.add_argument("--jobs", type=int, default=None, help="parallel processes (default: cores)")
+    p.add_argument("--check-team", action="store_true",
+                   help="after the verdicts, check the robots' assumptions about each other "
+                   "(.mrs only; exit 1 when the check fails)")
     return p
 
 
@@ -87,7 +91,25 @@ def main(argv=None):
         print(json.dumps({"file": args.file, "parse_s": round(parse_s, 4), "robots": results}, indent=1))
     if failed:
         return 2
+    if args.check_team and all(r["realizable"] for r in results):
+        try:
+            return check_team_lines(args, results)
+        except MrsError as exc:
+            print(_error_text(exc), file=sys.stderr)
+            return 2
     return 0 if all(r["realizable"] for r in results) else 1
+
+
+def check_team_lines(args, results):
+    """--check-team: print the team report (README "Team checks"); 0 when it passes, 1 not."""
+    from .team import check_team
+    if not args.file.endswith(".mrs"):
+        raise MrsError(f"{args.file}: --check-team needs a .mrs specification (a team of robots)")
+    files = {r["robot"]: f for r in results for f in r.get("files", ())
+             if f.endswith(".automaton.json")}
+    report = check_team(args.file, files or None, init=args.init)
+    print(report)
+    return 0 if report.ok else 1
 
 
 def _error_text(exc):
