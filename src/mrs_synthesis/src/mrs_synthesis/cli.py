@@ -68,6 +68,8 @@ def main(argv=None):
         argv = argv[1:]
     args = build_parser().parse_args(argv)
     try:
+        if args.check_team and not args.file.endswith(".mrs"):
+            raise MrsError(f"{args.file}: --check-team needs a .mrs specification (a team of robots)")
         t0 = time.perf_counter()
         games = load_games(args.file, parse_params(args.params), args.map_path)
         parse_s = time.perf_counter() - t0
@@ -103,8 +105,6 @@ def main(argv=None):
 def check_team_lines(args, results):
     """--check-team: print the team report (README "Team checks"); 0 when it passes, 1 not."""
     from .team import check_team
-    if not args.file.endswith(".mrs"):
-        raise MrsError(f"{args.file}: --check-team needs a .mrs specification (a team of robots)")
     files = {r["robot"]: f for r in results for f in r.get("files", ())
              if f.endswith(".automaton.json")}
     report = check_team(args.file, files or None, init=args.init)

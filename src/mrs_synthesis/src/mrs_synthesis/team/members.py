@@ -192,8 +192,8 @@ def _check_matches(game, automaton, origin):
     want_out = (list(game.outputs) if game.visible_outputs is None
                 else list(game.visible_outputs) + list(game.auxiliary))
     if automaton.get("robot") != game.name:
-        raise FileError(origin, f"the automaton is robot {automaton.get('robot')!r}'s, "
-                        f"not {game.name}'s")
+        raise FileError(origin, f"this is the automaton of robot {automaton.get('robot')}, "
+                        f"not of {game.name}")
     if list(automaton["inputs"]) != want_in:
         raise FileError(origin, f"{game.name}'s automaton reads {automaton['inputs']}, "
                         f"the spec's {game.name} reads {want_in}")
