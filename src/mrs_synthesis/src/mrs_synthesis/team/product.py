@@ -76,9 +76,9 @@ def explore(members, limit=None):
     product.truncated = False
     pos = {m.name: k for k, m in enumerate(members)}
     readers = [_reader(m, members, pos) for m in members]
-    steppers = [_Stepper(m) for m in members]
-    justice = [[a for a in m.assumptions if a.kind == "justice"] for m in members]
     product.offset = [sum(len(mm.remote) for mm in members[:k]) for k in range(len(members))]
+    steppers = [_Stepper(m, product.offset[k]) for k, m in enumerate(members)]
+    firsts = set()
     if sum(len(mm.remote) for mm in members) > 63:
         raise MrsError("the team check handles at most 63 remote inputs per product; "
                        f"{', '.join(m.name for m in members)} read "
@@ -94,14 +94,14 @@ def explore(members, limit=None):
     while head < len(product.states):
         S = product.states[head]
         stale = 0
-        for k, m in enumerate(members):
+        for k in range(len(members)):
             s = S[k]
             remote = readers[k](S)
-            stale |= m.stale(s, remote) << product.offset[k]
-            for sensors, t, broken in steppers[k].moves(s, remote):
+            unread, moves = steppers[k].moves(s, remote)
+            stale |= unread
+            for sensors, t, broken, mask in moves:
                 if broken or t < 0:
-                    product.violations.append(Violation(head, k, m.next_inputs(sensors, remote),
-                                                        broken, t))
+                    _violation(product, firsts, head, k, sensors, remote, broken, t)
                 if t < 0:
                     continue
                 T = S[:k] + (t,) + S[k + 1:]
@@ -118,44 +118,58 @@ def explore(members, limit=None):
                 product.src.append(head)
                 product.dst.append(j)
                 product.robot.append(k)
-                product.mask.append(steppers[k].justice_mask(s, t, justice[k]))
+                product.mask.append(mask)
         product.stale.append(stale)
         head += 1
     return product
 
 
+def _violation(product, firsts, head, k, sensors, remote, broken, t):
+    """Record the first (so, breadth first, a shortest) violation of each assumption and
+    the first deadlock of each robot."""
+    keys = [(k, id(a)) for a in broken] or [(k, None)]
+    if all(key in firsts for key in keys):
+        return
+    firsts.update(keys)
+    m = product.members[k]
+    product.violations.append(Violation(head, k, m.next_inputs(sensors, remote), broken, t))
+
+
 class _Stepper:
     """The moves of one robot from a state for given remote values, memoized."""
 
-    def __init__(self, member):
+    def __init__(self, member, offset):
         self.m = member
+        self.offset = offset
         self.safety = member.of("safety", True)
+        self.justice = [a for a in member.assumptions if a.kind == "justice"]
         self._moves = {}
         self._masks = {}
 
     def moves(self, s, remote):
-        """[(sensor values, successor or -1, [broken mixed safety assumptions])]."""
+        """(stale bits, [(sensor values, successor or -1, [broken mixed safety
+        assumptions], justice mask of the step)])."""
         key = (s, remote)
         got = self._moves.get(key)
         if got is None:
             m = self.m
-            got = []
+            moves = []
             now = m.values[s]
             for sensors in m.allowed[s]:
                 t = m.succ[s].get((sensors, remote), -1)
                 nxt = m.next_inputs(sensors, remote)
                 broken = [a for a in self.safety if not a.test(now, nxt)]
-                got.append((sensors, t, broken))
-            self._moves[key] = got
+                moves.append((sensors, t, broken, self.justice_mask(s, t) if t >= 0 else 0))
+            got = self._moves[key] = (m.stale(s, remote) << self.offset, moves)
         return got
 
-    def justice_mask(self, s, t, justice):
+    def justice_mask(self, s, t):
         key = (s, t)
         got = self._masks.get(key)
         if got is None:
             now, nxt = self.m.values[s], self.m.values[t]
             got = 0
-            for j, a in enumerate(justice):
+            for j, a in enumerate(self.justice):
                 if a.test(now, nxt):
                     got |= 1 << j
             self._masks[key] = got
