@@ -163,3 +163,30 @@ def test_synthesize_check_team_needs_a_team():
     assert p.returncode == 2, p.stdout
     assert p.stderr.strip() == ("error: src/mrs_synthesis/test/data/solver/sys_deadlock.slugsin: "
                                 "--check-team needs a .mrs specification (a team of robots)"), p.stderr
+
+
+def test_readme_team_checks_examples_run(tmp_path, monkeypatch):
+    """The README's "Team checks" console and Python examples, run as written."""
+    import re
+    text = open(os.path.join(ROOT, "README.md")).read()
+    section = text.split("\n## Team checks\n", 1)[1].split("\n## ", 1)[0]
+    (console,) = re.findall(r"```console\n(.*?)```", section, re.S)
+    (code,) = re.findall(r"```python\n(.*?)```", section, re.S)
+    for name in ("specs", "src", "maps"):
+        (tmp_path / name).symlink_to(os.path.join(ROOT, name))
+    command, *want = console.splitlines()
+    assert command.startswith("$ python -m mrs_synthesis synthesize ")
+    p = subprocess.run([sys.executable, *command[2:].split()[1:]], capture_output=True,
+                       text=True, cwd=tmp_path, timeout=120)
+    assert p.returncode == 1, p.stderr
+    got = p.stdout.splitlines()
+    cut = want.index("...")
+    times = re.compile(r"\d+\.\d+ s$")
+    assert [times.sub("", x) for x in got[:cut]] == [times.sub("", x) for x in want[:cut]], p.stdout
+    assert got[-1] == want[-1], p.stdout
+    monkeypatch.chdir(tmp_path)
+    namespace = {}
+    exec(compile(code, "README.md", "exec"), namespace)
+    assert namespace["report"].ok is True
+    assert [f.location for f in namespace["fig2"].findings] == \
+        ["specs/paper/fig2.mrs:4:9", "specs/paper/fig2.mrs:11:9"]

@@ -24,7 +24,7 @@ from .members import Member
 from .product import explore
 from .report import ConeStats, Finding, TeamReport
 
-DEFAULT_LIMIT = 5_000_000     # team states per product before the check gives up
+DEFAULT_LIMIT = 2_000_000     # team states per product before the check gives up
 
 
 def check_team(spec, automata=None, init="default", cones=True, limit=DEFAULT_LIMIT):

@@ -56,7 +56,7 @@ def _run_lines(title, run):
             continue
         stepper, state = item
         who = f"{stepper} steps:" if stepper else "start:"
-        out.append(f"    {who:<14}" + " | ".join(_robot_text(r, s) for r, s in state.items()))
+        out.append(f"    {who:<14} " + " | ".join(_robot_text(r, s) for r, s in state.items()))
     return out
 
 
