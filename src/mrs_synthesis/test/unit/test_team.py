@@ -190,3 +190,14 @@ def test_readme_team_checks_examples_run(tmp_path, monkeypatch):
     assert namespace["report"].ok is True
     assert [f.location for f in namespace["fig2"].findings] == \
         ["specs/paper/fig2.mrs:4:9", "specs/paper/fig2.mrs:11:9"]
+
+
+def test_a_robot_whose_sensor_assumptions_allow_no_move_deadlocks():
+    spec = loads_mrs("main A { env { s; B.b; } sys { a; } asm { !s; G(s -> X false); } "
+                     "gar { G(X s -> X a); } }\n"
+                     "main B { env { A.a; } sys { b; } gar { GF b; } }\n", "stuck.mrs")
+    report = check_team(spec)
+    assert kinds(report) == [("deadlock", "A", "A", "")], str(report)
+    f = report.findings[0]
+    assert f.prefix[-1][1]["A"][2] == ["a"], f.prefix        # A saw s and acted
+    assert f.step.endswith("(its sensor assumptions allow no sensor values)"), f.step

@@ -21,7 +21,8 @@ SPECS = 30
 
 ASM = {
     "A": ["!s", "!B.b", "GF !s", "GF B.b", "GF(!B.b || a)", "G(B.b -> X B.b)", "G(a -> X !B.b)",
-          "G(s -> X !s)", "G(!a -> X !B.b)", "GF(s || B.b)", "GF !B.b"],
+          "G(s -> X !s)", "G(!a -> X !B.b)", "GF(s || B.b)", "GF !B.b",
+          "G(s && a -> X false)"],
     "B": ["!t", "!A.a", "GF A.a", "GF(!A.a || b)", "G(A.a && !b -> X A.a)", "G(b -> X !A.a)",
           "GF !t", "G(t -> X t)", "GF !A.a"],
 }
@@ -107,11 +108,13 @@ def brute_force(spec, automata):
             o = robots[1 - k]
             pub = o.publish(S[1 - k])
             now = r.val(S[k])
+            legal = 0
             for bits in itertools.product((False, True), repeat=len(r.sensors)):
                 nxt = {**dict(zip(r.sensors, bits)), **{n: pub[n] for n in r.remote}}
                 if not all(evaluate(c.formula, now, nxt) for p, c in r.env
                            if p == "env_safety" and not r.mixed(c)):
                     continue
+                legal += 1
                 broken = [c for p, c in r.env if p == "env_safety" and r.mixed(c)
                           and not evaluate(c.formula, now, nxt)]
                 for c in broken:
@@ -126,6 +129,8 @@ def brute_force(spec, automata):
                     if T not in seen:
                         seen.add(T)
                         todo.append(T)
+            if not legal:
+                findings.add(("deadlock", r.a["robot"], r.a["robot"]))
     _brute_justice(robots, seen, edges, findings)
     return seen, findings
 
@@ -229,4 +234,4 @@ def test_the_random_specs_cover_every_kind_of_verdict():
     kinds = set()
     for _, spec, automata in CASES:
         kinds |= {f.kind for f in check_team(spec, automata).findings} or {"ok"}
-    assert kinds >= {"ok", "justice", "safety", "initial"}, kinds
+    assert kinds >= {"ok", "justice", "safety", "initial", "deadlock"}, kinds

@@ -145,7 +145,9 @@ def _sensor_mask(member):
 def _step_findings(product, v, S, seen):
     """The first-found violation of each assumption (and deadlock of each robot)."""
     m = product.members[v.robot]
-    ins = ", ".join(f"{n}={int(v.inputs[n])}" for n in m.inputs)
+    ins = ", ".join(f"{n}={int(v.inputs[n])}" for n in m.inputs if n in v.inputs)
+    if len(v.inputs) < len(m.inputs):
+        ins += " (its sensor assumptions allow no sensor values)"
     prefix = _states(product, product.path_to(v.state)) if v.state >= 0 else \
         [(None, _team(product, S, skip=v.robot))]
     out = []

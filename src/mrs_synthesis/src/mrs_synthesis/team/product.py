@@ -132,7 +132,8 @@ def _violation(product, firsts, head, k, sensors, remote, broken, t):
         return
     firsts.update(keys)
     m = product.members[k]
-    product.violations.append(Violation(head, k, m.next_inputs(sensors, remote), broken, t))
+    inputs = dict(zip(m.remote_inputs, remote)) if sensors is None else m.next_inputs(sensors, remote)
+    product.violations.append(Violation(head, k, inputs, broken, t))
 
 
 class _Stepper:
@@ -155,6 +156,8 @@ class _Stepper:
             m = self.m
             moves = []
             now = m.values[s]
+            if not m.allowed[s]:
+                moves.append((None, -1, [], 0))      # the environment has no move
             for sensors in m.allowed[s]:
                 t = m.succ[s].get((sensors, remote), -1)
                 nxt = m.next_inputs(sensors, remote)
