@@ -201,3 +201,14 @@ def test_a_robot_whose_sensor_assumptions_allow_no_move_deadlocks():
     f = report.findings[0]
     assert f.prefix[-1][1]["A"][2] == ["a"], f.prefix        # A saw s and acted
     assert f.step.endswith("(its sensor assumptions allow no sensor values)"), f.step
+
+
+def test_a_product_cut_at_the_limit_is_not_ok():
+    report = check_team(CALL_HELP, limit=4)
+    assert report.findings == [] and not report.ok
+    assert [(p.robots, p.states, p.truncated) for p in report.products] == \
+        [(["Caller", "Helper"], 4, True)]
+    assert "team check: the product of Caller, Helper was cut at 4 team states; the check " \
+        "is incomplete" in str(report).splitlines(), str(report)
+    assert str(report).splitlines()[-1] == \
+        "team check: INCOMPLETE (nothing found in the team states explored)"

@@ -55,6 +55,7 @@ class Product:
     offset: list = field(default_factory=list)
     violations: list = field(default_factory=list)
     initial_violations: list = field(default_factory=list)
+    truncated: bool = False
 
     def path_to(self, i):
         """The team states from an initial one to i, each with the index of the robot that
@@ -69,11 +70,10 @@ class Product:
 def explore(members, limit=None):
     """The `Product` of `members` (`Member`s): every reachable team state and step.
 
-    `limit` bounds the number of team states (a `MemoryError`-free stop: the product is
-    then incomplete, `Product.truncated` is True).
+    `limit` bounds the number of team states (a stop before memory runs out: the product
+    is then incomplete and `Product.truncated` True).
     """
     product = Product(members)
-    product.truncated = False
     pos = {m.name: k for k, m in enumerate(members)}
     readers = [_reader(m, members, pos) for m in members]
     product.offset = [sum(len(mm.remote) for mm in members[:k]) for k in range(len(members))]
@@ -144,6 +144,9 @@ class _Stepper:
         self.offset = offset
         self.safety = member.of("safety", True)
         self.justice = [a for a in member.assumptions if a.kind == "justice"]
+        if len(self.justice) > 62:
+            raise MrsError(f"the team check handles at most 62 justice assumptions per robot; "
+                           f"{member.name} has {len(self.justice)}")
         self._moves = {}
         self._masks = {}
 

@@ -108,6 +108,8 @@ class TeamReport:
         violable = n["initial"] + n["safety"] + n["justice"]
         if self.ok:
             out.append("team check: OK (every assumption about other robots holds, no deadlock)")
+        elif not self.findings:
+            out.append("team check: INCOMPLETE (nothing found in the team states explored)")
         else:
             out.append(f"team check: FAILED ({violable} violable assumption(s), "
                        f"{n['deadlock']} deadlock(s))")
