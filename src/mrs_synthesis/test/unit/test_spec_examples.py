@@ -16,7 +16,7 @@ from mrs_synthesis.spec import load_mrs, loads_mrs
 ROOT = Path(__file__).resolve().parents[4]
 SPECS = ROOT / "specs"
 REALIZABLE = ["paper/fig2.mrs", "paper/fig6_corrected.mrs", "home_service.mrs",
-              "office_courier.mrs", "office.mrs", "two_robots.mrs"]
+              "office_courier.mrs", "office.mrs", "office6.mrs", "two_robots.mrs"]
 
 
 def omega_expr(f, names, primed=False):
