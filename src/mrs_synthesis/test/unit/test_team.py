@@ -212,3 +212,18 @@ def test_a_product_cut_at_the_limit_is_not_ok():
         "is incomplete" in str(report).splitlines(), str(report)
     assert str(report).splitlines()[-1] == \
         "team check: INCOMPLETE (nothing found in the team states explored)"
+
+
+def test_an_automaton_of_another_version_of_the_spec_is_noted(tmp_path):
+    from mrs_synthesis.automaton import write_automaton
+    old = tmp_path / "team.mrs"
+    old.write_text(open(CALL_HELP).read())
+    helper = explicit_strategy(solve(load_mrs(str(old)).robots[1].game))
+    path = str(tmp_path / "Helper.automaton.json")
+    write_automaton(helper, path)
+    assert check_team(str(old), {"Helper": path}).notes == []
+    old.write_text(open(CALL_HELP).read() + "// edited\n")
+    report = check_team(str(old), {"Helper": path})
+    assert report.notes == [f"Helper's automaton ({path}) was synthesized from another version "
+                            f"of {old}"], report.notes
+    assert f"team check: note: {report.notes[0]}" in str(report).splitlines()

@@ -40,7 +40,7 @@ def check_team(spec, automata=None, init="default", cones=True, limit=DEFAULT_LI
     spec = _load(spec)
     members = _members(spec, automata or {}, init)
     names = [m.name for m in members]
-    report = TeamReport(spec=spec.path, robots=names)
+    report = TeamReport(spec=spec.path, robots=names, notes=_stale_notes(spec, members))
     report.checked = sum(a.mixed for m in members for a in m.assumptions)
     by_cone = {}
     for m in members:
@@ -86,6 +86,19 @@ def _members(spec, automata, init):
             data, origin = read_automaton(os.fspath(given)), os.fspath(given)
         out.append(Member(r.game, data, names, origin))
     return out
+
+
+def _stale_notes(spec, members):
+    """A note for each given automaton synthesized from another version of the spec file."""
+    from ..strategy.props import spec_entry
+    here = spec_entry(spec.robots[0].game)["sha256"] if spec.robots else None
+    notes = []
+    for m in members:
+        theirs = (m.automaton.get("spec") or {}).get("sha256")
+        if here and theirs and theirs != here:
+            notes.append(f"{m.name}'s automaton ({m.origin}) was synthesized from another "
+                         f"version of {spec.path}")
+    return notes
 
 
 def _synthesize(game, init):

@@ -80,7 +80,8 @@ class ConeStats:
 class TeamReport:
     """The result of `check_team`: `ok` when no finding; `findings` in spec order;
     `products` the explored products (one per cone of influence); `checked` the number
-    of assumptions about other robots that were checked."""
+    of assumptions about other robots that were checked; `notes` facts worth knowing (an
+    automaton synthesized from another version of the spec)."""
     spec: str
     robots: list
     findings: list = field(default_factory=list)
@@ -88,6 +89,7 @@ class TeamReport:
     checked: int = 0
     seconds: float = 0.0
     semantics: str = "interleaved"
+    notes: list = field(default_factory=list)
 
     @property
     def ok(self):
@@ -98,6 +100,7 @@ class TeamReport:
         out = [f"team check: {len(self.robots)} robots ({', '.join(self.robots)}), "
                f"{self.semantics} steps, {self.checked} assumptions about other robots, "
                f"{states} team states in {len(self.products)} product(s), {self.seconds:.2f} s"]
+        out += [f"team check: note: {n}" for n in self.notes]
         for f in self.findings:
             out += f.lines()
         for p in self.products:
