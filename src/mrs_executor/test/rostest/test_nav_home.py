@@ -115,7 +115,9 @@ class TestNavigationOnHome(unittest.TestCase):
         poses = []
         rospy.Subscriber("/R1/amcl_pose", PoseWithCovarianceStamped, poses.append)
         rospy.wait_for_service("/R1/global_localization", 10.0)
-        called = rospy.Time.now()
+        del poses[:]
+        # each node has its own view of /clock: the localizer's may lag this one a little
+        called = rospy.Time.now() - rospy.Duration(1.0)
         rospy.ServiceProxy("/R1/global_localization", Empty)()
         spreads = [spread for spread, _ in self.poses_after(poses, called)]
         self.assertGreater(max(spreads), 1.0, spreads)  # particles all over the map [m^2]
@@ -128,10 +130,11 @@ class TestNavigationOnHome(unittest.TestCase):
         initial.pose.covariance[35] = 0.01
         publisher = rospy.Publisher("/R1/initialpose", PoseWithCovarianceStamped, queue_size=1,
                                     latch=True)
+        del poses[:]
         publisher.publish(initial)
         q = truth.position
         near = [(spread, math.hypot(p.x - q.x, p.y - q.y))
-                for spread, p in self.poses_after(poses, initial.header.stamp)]
+                for spread, p in self.poses_after(poses, initial.header.stamp - rospy.Duration(1.0))]
         self.assertTrue(any(s < 0.02 and d < 0.15 for s, d in near), near)
 
     def poses_after(self, poses, after):
@@ -140,8 +143,8 @@ class TestNavigationOnHome(unittest.TestCase):
 
         A reset publishes its belief at once, stamped with the time of the reset; a scan
         update that ran just before it may carry a later scan stamp, so the reset's pose is
-        one of the fresh poses, not necessarily the first."""
-        del poses[:]
+        one of the fresh poses, not necessarily the first. The caller empties `poses`
+        before the reset: the reset's pose may arrive before the service call returns."""
         # [s] of sim time; the first update after a global reset weighs max_particles
         deadline = rospy.Time.now() + rospy.Duration(30.0)
 
