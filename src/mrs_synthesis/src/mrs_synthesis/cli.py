@@ -3,7 +3,7 @@
     synthesize FILE [-o DIR] [--realizability] [--init default|robotics]
                [--backend cudd|autoref] [--json] [--symbolic] [--dot] [-P name=value ...]
                [--prefer stay|low] [--map MAP] [--export-tlsf DIR] [--export-slugsin DIR]
-               [--jobs N]
+               [--jobs N] [--verify]
 
 For each robot (game) of FILE (.mrs, .tlsf, .slugsin, .structuredslugs) the first lines
 printed are ``R1: REALIZABLE`` or ``R1: UNREALIZABLE``, in the file's order. Exit status 0
@@ -16,7 +16,9 @@ second report their fixpoint iterations on stderr.
 ``--symbolic`` ``DIR/<robot>.strategy.json`` (a BDD, `strategy.bddfile`); ``--dot`` also
 draws ``DIR/<robot>.dot`` and ``.png`` for small automata. ``--json`` prints, after the
 verdict lines, one JSON object with each robot's times per phase [s], BDD sizes and
-states.
+states. ``--verify`` checks every explicit automaton (read back from its file when one is
+written) with `verify.verify_automaton` and prints the outcome on stderr; a failed check
+is an error of this tool, so the exit status is then 2.
 """
 
 import argparse
@@ -55,6 +57,9 @@ def build_parser():
     p.add_argument("--export-tlsf", metavar="DIR", help="write each robot's game as TLSF")
     p.add_argument("--export-slugsin", metavar="DIR", help="write each robot's game as slugsin")
     p.add_argument("--jobs", type=int, default=None, help="parallel processes (default: cores)")
+    p.add_argument("--verify", action="store_true",
+                   help="check each automaton against its game independently (mrs_synthesis.verify); "
+                   "a failed check exits 2")
     return p
 
 
@@ -83,9 +88,12 @@ def main(argv=None):
             print(f"{r['robot']}: {'REALIZABLE' if r['realizable'] else 'UNREALIZABLE'}")
         for w in r.get("warnings", []):
             print(f"{r['robot']}: warning: {w}", file=sys.stderr)
+    for r in results:
+        if "verify" in r:
+            print(r["verify"]["text"], file=sys.stderr)
     if args.json:
         print(json.dumps({"file": args.file, "parse_s": round(parse_s, 4), "robots": results}, indent=1))
-    if failed:
+    if failed or any(not r["verify"]["ok"] for r in results if "verify" in r):
         return 2
     return 0 if all(r["realizable"] for r in results) else 1
 
@@ -144,6 +152,8 @@ def _strategy_outputs(solution, args, result):
     result["times"]["strategy_symbolic_s"] = time.perf_counter() - t0
     if args.symbolic:
         from .strategy.bddfile import write_bdd_file
+        if getattr(args, "verify", False):
+            result["warnings"].append("--verify checks explicit automata, not --symbolic strategies")
         result["states"] = strategy.state_count()
         if out:
             path = os.path.join(out, f"{name}.strategy.json")
@@ -166,6 +176,8 @@ def _strategy_outputs(solution, args, result):
         write_automaton(automaton, path)
         result["times"]["write_s"] = time.perf_counter() - t2
         result["files"].append(path)
+    if getattr(args, "verify", False) and not args.symbolic:
+        _verify(solution, automaton, path if out else None, result)
     if args.dot:
         from .strategy.dot import MAX_STATES, write_dot
         if len(graph) > MAX_STATES:
@@ -174,6 +186,18 @@ def _strategy_outputs(solution, args, result):
             return
         base = os.path.join(out or ".", name)
         result["files"] += write_dot(automaton, base + ".dot", base + ".png")
+
+
+def _verify(solution, automaton, path, result):
+    """--verify: check the automaton (read back from `path` when written) independently."""
+    from .automaton import read_automaton
+    from .verify import verify_automaton
+    t0 = time.perf_counter()
+    if path is not None:
+        automaton = read_automaton(path)
+    report = verify_automaton(solution.game, automaton, init=solution.init)
+    result["times"]["verify_s"] = time.perf_counter() - t0
+    result["verify"] = {"ok": report.ok, "text": str(report)}
 
 
 def _progress_printer(robot):
