@@ -18,7 +18,9 @@ draws ``DIR/<robot>.dot`` and ``.png`` for small automata. ``--json`` prints, af
 verdict lines, one JSON object with each robot's times per phase [s], BDD sizes and
 states. ``--verify`` checks every explicit automaton (read back from its file when one is
 written) with `verify.verify_automaton` and prints the outcome on stderr; a failed check
-is an error of this tool, so the exit status is then 2.
+is an error of this tool, so the exit status is then 2. For an unrealizable robot the
+diagnosis (`diagnose.diagnose`: the reason, a minimal unrealizable core, a counter-run)
+follows the verdict lines on stderr (not with ``--realizability``).
 """
 
 import argparse
@@ -88,7 +90,10 @@ def main(argv=None):
             print(f"{r['robot']}: {'REALIZABLE' if r['realizable'] else 'UNREALIZABLE'}")
         for w in r.get("warnings", []):
             print(f"{r['robot']}: warning: {w}", file=sys.stderr)
+    sys.stdout.flush()
     for r in results:
+        if "diagnosis" in r:
+            print(r["diagnosis"], file=sys.stderr)
         if "verify" in r:
             print(r["verify"]["text"], file=sys.stderr)
     if args.json:
@@ -138,6 +143,11 @@ def run_game(game, args):
                    "files": []})
     if solution.realizable and not args.realizability:
         _strategy_outputs(solution, args, result)
+    elif not solution.realizable and not args.realizability:
+        from .diagnose import diagnose
+        t0 = time.perf_counter()
+        result["diagnosis"] = str(diagnose(game, init=args.init))
+        result["times"]["diagnose_s"] = time.perf_counter() - t0
     return result
 
 

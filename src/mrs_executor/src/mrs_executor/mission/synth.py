@@ -153,17 +153,7 @@ def _solve(game, init, path):
 
 
 def diagnosis(game, init):
-    """Why `game` is unrealizable, as text for the user.
-
-    Uses `mrs_synthesis.diagnose` (minimal core, counter-run) when the installation has
-    it; otherwise says where to look.
-    """
-    import importlib
-    try:
-        diagnose = importlib.import_module("mrs_synthesis.diagnose")
-    except ImportError as exc:
-        if exc.name not in ("mrs_synthesis.diagnose",):
-            raise
-        return (f"{game.name} is unrealizable (no diagnosis: this installation has no "
-                f"mrs_synthesis.diagnose); its guarantees are in {game.source}")
+    """Why `game` is unrealizable, as text for the user (`mrs_synthesis.diagnose`: the
+    reason, a minimal unrealizable core, a counter-run)."""
+    from mrs_synthesis import diagnose
     return str(diagnose.diagnose(game, init=init))

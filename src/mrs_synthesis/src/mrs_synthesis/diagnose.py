@@ -1,0 +1,218 @@
+"""Why a GR(1) game is unrealizable, in words a user can act on, with a minimal core.
+
+    diagnosis = diagnose(game, init="default")
+    print(diagnosis)               # the full text (what `synthesize` and the mission runner print)
+    diagnosis.kind                 # "initial", "safety", "justice" (or "realizable")
+    diagnosis.core                 # [CoreMember]: the guarantees of a minimal unrealizable core
+
+The minimal unrealizable core is found by deletion, the classic way to shrink an
+unsatisfiable set to an irreducible one, applied to GR(1) guarantees as in Cimatti,
+Roveri, Schuppan, Tchaltsev, "Diagnostic information for realizability", VMCAI 2008 (and
+Könighofer, Hofferek, Bloem, "Debugging formal specifications using simple
+counterstrategies", FMCAD 2009): start from all of the robot's guarantees, drop each in
+turn and keep it dropped when the rest is still
+unrealizable (every assumption is kept). The result is irreducible: removing any one of
+its members makes the game realizable. A guarantee is one user formula: the conjuncts a
+rewrite made from it (monitor variables and their parts share its position) go and stay
+together; conjuncts that belong to no guarantee (the map's topology, the other robots'
+region exclusivity, the monitors of rewritten assumptions, range constraints) are kept.
+
+The reason is found on the core, from the simplest to the most general:
+
+- ``initial``: the initial guarantees cannot be met at all (default semantics: some input
+  the initial assumptions allow has no output satisfying the initial guarantees);
+- ``safety``: the game without any justice guarantee is still lost: the environment,
+  keeping its assumptions, can force a safety guarantee to fail or leave the system no
+  legal move;
+- ``justice``: only the justice guarantees of the core make it lost: the environment can
+  keep the system from meeting one of them infinitely often (named).
+
+Each check is a solve of a smaller game (`solver.solve`); the number of solves is about
+the number of guarantees.
+"""
+
+import dataclasses
+import time
+from dataclasses import dataclass, field
+
+from .solver import is_realizable, solve
+
+# Guarantees are the conjuncts of these origins; every other conjunct stays in every game.
+GUARANTEE_ORIGINS = ("spec", "rewrite")
+SYS_PARTS = ("sys_init", "sys_safety", "sys_justice")
+# A core member's text is cut to this many characters (slugsin lines can be very long).
+MAX_TEXT = 160
+
+
+@dataclass
+class CoreMember:
+    """One guarantee of the core: where it is written, its text, its conjuncts [(part, Conjunct)]."""
+
+    where: str
+    text: str
+    conjuncts: list
+
+    def parts(self):
+        return sorted({part for part, _ in self.conjuncts}, key=SYS_PARTS.index)
+
+    def __str__(self):
+        text = self.text if len(self.text) <= MAX_TEXT else self.text[:MAX_TEXT - 3] + "..."
+        return f"{self.where}: {text}"
+
+
+@dataclass
+class Diagnosis:
+    """The result of `diagnose`; `str()` is the text for the user."""
+
+    robot: str
+    init: str
+    kind: str
+    reason: str
+    core: list = field(default_factory=list)
+    guarantees: int = 0
+    assumptions: int = 0
+    witness: str = ""
+    counter_run: str = ""
+    stats: dict = field(default_factory=dict)
+
+    @property
+    def realizable(self):
+        return self.kind == "realizable"
+
+    def __str__(self):
+        if self.realizable:
+            return f"{self.robot}: REALIZABLE ({self.init} semantics): nothing to diagnose"
+        lines = [f"{self.robot}: UNREALIZABLE ({self.init} semantics): {self.reason}"]
+        if self.witness:
+            lines.append(f"  {self.witness}")
+        kept = (f"all {self.assumptions} assumption{'s' if self.assumptions != 1 else ''} kept"
+                if self.assumptions else "there are no assumptions")
+        if self.core:
+            lines.append(f"  Minimal unrealizable core: {len(self.core)} of {self.guarantees} "
+                         f"guarantee{'s' if self.guarantees != 1 else ''} ({kept}; without any one "
+                         "of them the rest is realizable):")
+            lines += [f"    {m}" for m in self.core]
+        else:
+            lines.append(f"  Unrealizable without any guarantee ({kept}): the assumptions and the "
+                         "constraints added for the map leave the robot no way to play.")
+        if self.counter_run:
+            lines.append("  How the environment wins:")
+            lines += ["    " + line for line in self.counter_run.splitlines()]
+        return "\n".join(lines)
+
+
+def guarantee_groups(game):
+    """The user's guarantees of `game` as `CoreMember`s in source order, and the list of
+    (part, Conjunct) that belong to none (kept in every game)."""
+    groups, kept = {}, []
+    for part in SYS_PARTS:
+        for c in getattr(game, part):
+            if c.origin not in GUARANTEE_ORIGINS:
+                kept.append((part, c))
+                continue
+            key = (c.where(), c.text) if c.span is not None else ("", id(c))
+            if key not in groups:
+                groups[key] = CoreMember(c.where(), c.text, [])
+            groups[key].conjuncts.append((part, c))
+
+    def position(member):
+        span = member.conjuncts[0][1].span
+        return (0, span.path, span.line, span.col) if span is not None else (1, "", 0, 0)
+
+    return sorted(groups.values(), key=position), kept
+
+
+def restricted_game(game, members, kept):
+    """`game` with only the guarantees `members` (and the `kept` conjuncts) on the system's side."""
+    parts = {p: [] for p in SYS_PARTS}
+    chosen = {id(c) for m in members for _, c in m.conjuncts} | {id(c) for _, c in kept}
+    for p in SYS_PARTS:
+        parts[p] = [c for c in getattr(game, p) if id(c) in chosen]
+    return dataclasses.replace(game, **parts, notes=list(game.notes))
+
+
+def minimal_core(game, init="default", stats=None):
+    """A minimal unrealizable core of unrealizable `game` (a list of `CoreMember`), by deletion."""
+    members, kept = guarantee_groups(game)
+    core = list(members)
+    solves = 0
+    for member in members:
+        trial = [m for m in core if m is not member]
+        solves += 1
+        if not is_realizable(restricted_game(game, trial, kept), init=init):
+            core = trial
+    if stats is not None:
+        stats["core_solves"] = solves
+    return core
+
+
+def diagnose(game, init="default"):
+    """Why `game` is unrealizable under semantics `init`: a `Diagnosis` (kind ``realizable``
+    when it is not)."""
+    t0 = time.perf_counter()
+    members, kept = guarantee_groups(game)
+    assumptions = len(game.env_init) + len(game.env_safety) + len(game.env_justice)
+    result = Diagnosis(game.name, init, "realizable", "", guarantees=len(members),
+                       assumptions=assumptions)
+    if is_realizable(game, init=init):
+        return result
+    result.core = minimal_core(game, init, result.stats)
+    core_game = restricted_game(game, result.core, kept)
+    result.kind, result.reason = _reason(core_game, init, result.core)
+    result.witness = losing_start(core_game, init, result.kind)
+    result.stats["diagnose_s"] = time.perf_counter() - t0
+    return result
+
+
+def _reason(core_game, init, core):
+    initial_only = dataclasses.replace(core_game, env_safety=[], sys_safety=[], env_justice=[],
+                                       sys_justice=[])
+    if init == "default" and not is_realizable(initial_only, init=init):
+        return "initial", ("the initial guarantees cannot be met: some start the initial "
+                           "assumptions allow has no outputs that satisfy them")
+    no_justice = dataclasses.replace(core_game, sys_justice=[])
+    if not is_realizable(no_justice, init=init):
+        return "safety", ("the safety guarantees cannot be kept forever: keeping every assumption, "
+                          "the environment can lead the robot where no move keeps them")
+    goals = [m for m in core if "sys_justice" in m.parts()]
+    named = " or ".join(f"{m.text} ({m.where})" for m in goals) or "its justice guarantees"
+    return "justice", ("a justice guarantee cannot be met: keeping every assumption, the environment "
+                       f"can stop the robot from satisfying {named} while it keeps the other guarantees "
+                       "of the core")
+
+
+def losing_start(game, init, kind):
+    """A start from which the system loses, in words (inputs, or inputs and outputs)."""
+    solution = solve(game, init=init)
+    sg = solution.symbolic
+    bdd, ops = sg.bdd, sg.backend
+    if init == "default":
+        good = sg.sys_init if kind == "initial" else sg.sys_init & solution.winning
+        losing = sg.env_init & ~ops.exist(sg.y, good)
+        if losing == bdd.false:
+            return ""
+        values = bdd.pick(losing, care_vars=sg.x)
+        what = "satisfy the initial guarantees." if kind == "initial" else "win."
+        if not sg.x:
+            return "No initial outputs " + what
+        return (f"For the initial inputs {show(game, values, sg.x)} (which the initial assumptions "
+                "allow) no initial outputs " + what)
+    losing = sg.env_init & sg.sys_init & ~solution.winning
+    if losing == bdd.false:
+        return ""
+    values = bdd.pick(losing, care_vars=sg.x + sg.y)
+    return (f"The initial state {show(game, values, sg.x + sg.y)} (which both initial conditions "
+            "allow) loses; under robotics semantics every such state must win.")
+
+
+def show(game, values, names):
+    """A valuation as the user wrote the propositions: ``Waste=1, Pick=0, region=Yard``
+    (region bits by region name, monitor variables left out)."""
+    region = game.region_var()
+    bits = set(region.bits) if region else set()
+    hidden = bits | set(game.auxiliary)
+    parts = [f"{v}={int(bool(values[v]))}" for v in names if v not in hidden and v in values]
+    if region is not None and all(b in values for b in region.bits):
+        code = sum(int(bool(values[b])) << i for i, b in enumerate(region.bits))
+        parts.append("region=" + (region.values[code] if code < len(region.values) else f"#{code}"))
+    return ", ".join(parts) or "(no variables)"
