@@ -35,6 +35,7 @@ import dataclasses
 import time
 from dataclasses import dataclass, field
 
+from .counterrun import counter_run
 from .solver import is_realizable, solve
 
 # Guarantees are the conjuncts of these origins; every other conjunct stays in every game.
@@ -159,7 +160,13 @@ def diagnose(game, init="default"):
     result.core = minimal_core(game, init, result.stats)
     core_game = restricted_game(game, result.core, kept)
     result.kind, result.reason = _reason(core_game, init, result.core)
-    result.witness = losing_start(core_game, init, result.kind)
+    # the run of a safety reason is played without the justice guarantees: it ends where
+    # the robot has no legal move
+    run_game = dataclasses.replace(core_game, sys_justice=[]) if result.kind == "safety" else core_game
+    solution = solve(run_game, init=init)
+    result.witness, start = losing_start(solution, init, result.kind)
+    if start is not None and result.kind != "initial":
+        result.counter_run = describe_run(core_game, counter_run(solution, start))
     result.stats["diagnose_s"] = time.perf_counter() - t0
     return result
 
@@ -181,28 +188,49 @@ def _reason(core_game, init, core):
                        "of the core")
 
 
-def losing_start(game, init, kind):
-    """A start from which the system loses, in words (inputs, or inputs and outputs)."""
-    solution = solve(game, init=init)
+def losing_start(solution, init, kind):
+    """A start from which the system loses: (text, values of the current variables, or of
+    the inputs only when the system is to choose its outputs); ("", None) if none."""
     sg = solution.symbolic
+    game = solution.game
     bdd, ops = sg.bdd, sg.backend
     if init == "default":
         good = sg.sys_init if kind == "initial" else sg.sys_init & solution.winning
         losing = sg.env_init & ~ops.exist(sg.y, good)
         if losing == bdd.false:
-            return ""
+            return "", None
         values = bdd.pick(losing, care_vars=sg.x)
         what = "satisfy the initial guarantees." if kind == "initial" else "win."
-        if not sg.x:
-            return "No initial outputs " + what
+        if not [v for v in sg.x if v not in game.auxiliary]:
+            return "No initial outputs " + what, values
         return (f"For the initial inputs {show(game, values, sg.x)} (which the initial assumptions "
-                "allow) no initial outputs " + what)
+                "allow) no initial outputs " + what), values
     losing = sg.env_init & sg.sys_init & ~solution.winning
     if losing == bdd.false:
-        return ""
+        return "", None
     values = bdd.pick(losing, care_vars=sg.x + sg.y)
     return (f"The initial state {show(game, values, sg.x + sg.y)} (which both initial conditions "
-            "allow) loses; under robotics semantics every such state must win.")
+            "allow) loses; under robotics semantics every such state must win."), values
+
+
+def describe_run(game, run):
+    """The lines of a `counterrun.CounterRun`: one step a line, inputs | outputs."""
+    lines = ["(a run of the environment's counter-strategy; the robot keeps its safety guarantees "
+             "and its outputs where it can; any other answers lose too)"]
+    for k, values in enumerate(run.steps):
+        inputs = show(game, values, game.inputs)
+        if k == len(run.steps) - 1 and run.end == "deadlock":
+            lines.append(f"{k}: {inputs} | no outputs keep the safety guarantees of the core")
+        else:
+            lines.append(f"{k}: {inputs} | {show(game, values, game.outputs)}")
+    if run.end == "loop":
+        goal = game.sys_justice[run.goal] if game.sys_justice else None
+        missed = f"{goal.text} ({goal.where()})" if goal is not None else "the justice guarantee"
+        lines.append(f"then back to step {run.loop}, forever: every justice assumption holds on the "
+                     f"loop and {missed} never does")
+    elif run.end == "cut":
+        lines.append(f"... (cut after {len(run.steps)} steps)")
+    return "\n".join(lines)
 
 
 def show(game, values, names):
@@ -212,7 +240,7 @@ def show(game, values, names):
     bits = set(region.bits) if region else set()
     hidden = bits | set(game.auxiliary)
     parts = [f"{v}={int(bool(values[v]))}" for v in names if v not in hidden and v in values]
-    if region is not None and all(b in values for b in region.bits):
+    if region is not None and all(b in values and b in names for b in region.bits):
         code = sum(int(bool(values[b])) << i for i, b in enumerate(region.bits))
         parts.append("region=" + (region.values[code] if code < len(region.values) else f"#{code}"))
-    return ", ".join(parts) or "(no variables)"
+    return ", ".join(parts) or "-"

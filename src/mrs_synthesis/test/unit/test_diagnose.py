@@ -145,3 +145,15 @@ def test_readme_example():
     proc = subprocess.run([sys.executable] + argv[1:], capture_output=True, text=True, timeout=120, cwd=root)
     assert proc.returncode == 1, proc.stderr
     assert proc.stdout.splitlines() + proc.stderr.splitlines() == want, (proc.stdout, proc.stderr)
+
+
+def test_readme_lasso_example():
+    import re
+    root = Path(__file__).resolve().parents[4]
+    text = (root / "README.md").read_text()
+    section = text.split("\n## Diagnosing unrealizable specifications\n", 1)[1].split("\n## ", 1)[0]
+    (lasso,) = re.findall(r"```text\n(.*?)```", section, re.S)
+    game = load_games(DIAG / "region.mrs")[0]
+    got = diagnose(game).counter_run.replace(str(DIAG / "region.mrs"),
+                                             "src/mrs_synthesis/test/data/diagnose/region.mrs")
+    assert got.splitlines() == lasso.splitlines(), got
