@@ -23,6 +23,7 @@ from mrs_synthesis.logic.formula import (
     Var,
     WeakUntil,
     Xor,
+    to_text,
     variables,
 )
 from mrs_synthesis.spec import parse_formula
@@ -138,7 +139,17 @@ SHAPES = [
     "G(a -> F b)", "F a", "F(a && !b)", "a U b", "a W b", "a R b", "(a || b) U (a && b)",
     "!G !a", "G(a && (b -> F a))", "G(X X a -> X X b)", "G(a -> X X b)", "G(X a -> X X X b)",
     "GF(a && X X b)", "GF(X X X !a)", "X X a", "X a", "X X (a -> X b)", "G(X(a && X !b))",
+    # G(p -> X^j phi), p, q, r with X
+    "G(a && X b -> F(a && b))", "G(a -> F X b)", "G(a -> X F b)", "G(a -> X X F !b)",
+    "G(a -> X(!b U a))", "G(a -> X X (b U a))", "G(a -> ((b <-> X a) U !b))",
+    "G(a -> (b W !a))", "G(a -> X(b W !a))", "G(a && b -> X(b R a))", "G(!a || (b U a))",
+    "G(X X a -> F b)", "G(X X X a -> (X b W a))", "G(a -> (b U X X a))", "G(a -> G b)",
+    "G(a -> X G !b)", "G(a -> F b && X !b)", "G(a -> X(F b && G a))",
+    # top-level F, U, W with X in the arguments
+    "F X a", "a U X b", "X a W (b && X b)",
 ]
+# G(q U r), G(q W r), G(q R r) and G X^j of them need no monitor: G(q || r) (and G F r)
+DECOMPOSED = ["G(a U b)", "G(a W b)", "G((a -> b) R a)", "G(X(a U b))", "G(a U X X b)"]
 
 lassos = st.integers(1, 6).flatmap(lambda n: st.tuples(
     st.lists(st.fixed_dictionaries({v: st.booleans() for v in INPUTS + OUTPUTS}),
@@ -147,7 +158,7 @@ lassos = st.integers(1, 6).flatmap(lambda n: st.tuples(
 
 
 @pytest.mark.parametrize("side", ["sys", "env"])
-@pytest.mark.parametrize("text", SHAPES)
+@pytest.mark.parametrize("text", SHAPES + DECOMPOSED)
 @settings(max_examples=30, deadline=None)
 @given(lasso=lassos)
 def test_rewrite_is_equivalent_on_lassos(text, side, lasso):
@@ -172,3 +183,66 @@ def test_every_shape_is_rewritten_with_fresh_variables():
         assert bool(game.auxiliary) != needs_none, (text, game.auxiliary)
         assert all("@" in v for v in game.auxiliary), game.auxiliary
         assert game.outputs == OUTPUTS + game.auxiliary, game.outputs
+
+
+def test_decomposed_shapes_need_no_fresh_variables():
+    for text in DECOMPOSED:
+        f = parse_formula(text)
+        game = sort_into_game("R", INPUTS, OUTPUTS, [], [Item(f, f.span, text)],
+                              source="<test>", check_ownership=False)
+        assert game.auxiliary == [] or text == "G(a U X X b)", (text, game.auxiliary)
+
+
+def test_obligation_parts_are_the_documented_ones():
+    def parts(text, side="sys"):
+        f = parse_formula(text)
+        item = [Item(f, f.span, text)]
+        game = sort_into_game("R", INPUTS, OUTPUTS, item if side == "env" else [],
+                              item if side == "sys" else [], source="<test>",
+                              check_ownership=False)
+        return {name: [to_text(c.formula) for c in cs] for name, cs in game.parts() if cs}
+
+    assert parts("G(a -> X(!b U a))") == {
+        "sys_init": ["!open@1"],
+        "sys_safety": ["X open@1 <-> a || open@1 && !a", "open@1 -> a || !b"],
+        "sys_justice": ["!open@1 || a"]}
+    assert parts("G(a && X b -> F(c && d))") == {
+        "sys_init": ["!pending@1"],
+        "sys_safety": ["X pending@1 <-> (pending@1 || a && X b) && !(c && d)"],
+        "sys_justice": ["!pending@1"]}
+    assert parts("G(a -> X X (b W c))", "env") == {
+        "sys_init": ["!trigger@1.prev1", "!open@1"],
+        "sys_safety": ["X trigger@1.prev1 <-> a", "X open@1 <-> trigger@1.prev1 || open@1 && !c"],
+        "env_safety": ["open@1 -> c || b"]}
+    assert parts("G(a U b)", "env") == {
+        "env_init": ["a || b"], "env_safety": ["X(a || b)"], "env_justice": ["b"]}
+
+
+GF_IMPLICATIONS = [
+    "(GF a && GF !b) -> GF c", "(GF a) -> (GF c && G(c -> X d) && !d)", "!(GF a && GF !a)",
+    "(G G F(a && X b)) -> G(a -> X c)", "GF a -> false", "GF a -> (G F X X c && d)",
+]
+
+
+@pytest.mark.parametrize("text", GF_IMPLICATIONS)
+@settings(max_examples=30, deadline=None)
+@given(lasso=lassos)
+def test_gf_implication_is_equivalent_on_lassos(text, lasso):
+    """The guarantee holds iff the GR(1) winning condition does: the system's init and
+    safety (the monitors' definitions), and all environment goals -> all system goals."""
+    trace, loop = lasso
+    f = parse_formula(text)
+    game = sort_into_game("R", INPUTS, OUTPUTS, [], [Item(f, f.span, text)], source="<test>",
+                          check_ownership=False)
+    assert game.env_justice and not (game.env_init or game.env_safety), game
+    states, states_loop = with_auxiliary(game, trace, loop)
+
+    def in_loop(c):
+        return any(evaluate_on_lasso(c.formula, states, states_loop)[states_loop:])
+
+    defined = all(evaluate_on_lasso(c.formula, states, states_loop)[0] for c in game.sys_init) \
+        and all(all(evaluate_on_lasso(c.formula, states, states_loop)) for c in game.sys_safety)
+    assert defined, "definitions"
+    got = not all(map(in_loop, game.env_justice)) or all(map(in_loop, game.sys_justice))
+    want = evaluate_on_lasso(f, trace, loop)[0]
+    assert got == want, (text, trace, loop, states, states_loop)

@@ -41,12 +41,12 @@ def test_split_conjuncts_keep_their_own_span_and_text():
 
 
 def test_without_a_source_texts_are_printed_and_errors_name_the_path():
-    f = parse_formula("c && G(a -> F X c)", path="x.tlsf")
+    f = parse_formula("c && G(a -> F G c)", path="x.tlsf")
     with pytest.raises(SpecErrors) as info:
         sort_into_game("M", ["a"], ["c"], [], [Item(f, f.span, "")], source="x.tlsf")
     (err,) = info.value.errors
-    assert str(err) == ("x.tlsf:1:6: error: G(p -> F q) is rewritten to GR(1) only when p and "
-                        "q have no X"), str(err)
+    assert str(err).startswith("x.tlsf:1:6: error: under G, F, U, W and R are GR(1) only as "
+                               "G(p -> X..X phi)"), str(err)
     game = sort_into_game("M", ["a"], ["c"], [], [Item(f.args[0], None, "")], source="x.tlsf")
     assert game.sys_init[0].text == "c"
 
@@ -114,3 +114,60 @@ def test_an_assumption_may_react_to_an_output_two_steps_back():
     with pytest.raises(SpecErrors) as info:
         sort_into_game("M", ["a"], ["c"], [Item(g, g.span, "")], [], source="t")
     assert "constrains the next value of `c`" in info.value.errors[0].message
+
+
+# --- environment safety over the current state ---------------------------------------------
+
+def test_an_assumption_over_current_inputs_binds_the_next_move():
+    src = Source("G(!a || !b)\nG((a || b) && (c -> X a))\nG(X a -> b)", "s.mrs")
+    game = sort_into_game("M", ["a", "b"], ["c"], items(src), [], source=src)
+    assert parts(game) == {"env_init": ["!a || !b", "a || b"],
+                           "env_safety": ["X(!a || !b)", "X(a || b)", "c -> X a", "X a -> b"]}
+    assert [c.span.line for c in game.env_safety] == [1, 2, 2, 3]
+    assert [c.text for c in game.env_init] == ["G(!a || !b)", "G((a || b) && (c -> X a))"]
+
+
+def test_an_assumption_over_current_outputs_is_an_error_with_ownership_checks():
+    src = Source("G(c -> a)", "s.mrs")
+    with pytest.raises(SpecErrors) as info:
+        sort_into_game("M", ["a"], ["c"], items(src), [], source=src)
+    assert str(info.value.errors[0]).startswith(
+        "s.mrs:1:1: error: this assumption constrains the current value of `c`, an output of M, "
+        "which M chooses after the environment's move"), str(info.value)
+    # without them (TLSF) it stays as written: the system may break it, as in LTL
+    game = sort_into_game("M", ["a"], ["c"], items(src), [], source=src, check_ownership=False)
+    assert parts(game) == {"env_safety": ["c -> a"]}, parts(game)
+
+
+# --- the guarantee (G F a && ..) -> c --------------------------------------------------------
+
+def test_a_gf_implication_gives_environment_justice():
+    src = Source("G(c -> X !c)\n(GF a && GF !a) -> (GF c && G(c -> X d) && !d)", "s.tlsf")
+    game = sort_into_game("M", ["a"], ["c", "d"], [], items(src), source=src)
+    assert parts(game) == {
+        "env_justice": ["a", "!a"],
+        "sys_init": ["violated@1 <-> d"],
+        "sys_safety": ["c -> X !c", "X violated@1 <-> violated@1 || !(c -> X d)"],
+        "sys_justice": ["c", "!violated@1"]}, parts(game)
+    assert {c.origin for _, cs in game.parts() for c in cs if c.span.line == 2} == {"rewrite"}
+    assert game.auxiliary == ["violated@1"]
+
+
+def test_a_gf_implication_must_be_the_only_liveness_of_the_guarantees():
+    src = Source("GF c\n!(GF a && GF !a)\n(GF a) -> GF c", "s.tlsf")
+    with pytest.raises(SpecErrors) as info:
+        sort_into_game("M", ["a"], ["c"], [], items(src), source=src)
+    got = [(e.span.line, e.message[:60]) for e in info.value.errors]
+    assert got == [(2, "a guarantee (G F a && ..) -> (..) is GR(1) only when it is t"),
+                   (3, "only one guarantee (G F a && ..) -> (..) is GR(1) (its antec")], got
+    assert "`GF c` at s.tlsf:1:1 is another" in info.value.errors[0].message
+    game = sort_into_game("M", ["a"], ["c"], [], items(src)[1:2], source=src)
+    assert parts(game) == {"env_justice": ["a", "!a"], "sys_justice": ["false"]}, parts(game)
+
+
+def test_a_gf_implication_as_an_assumption_is_not_gr1():
+    src = Source("(GF a) -> GF c", "s.tlsf")
+    with pytest.raises(SpecErrors) as info:
+        sort_into_game("M", ["a"], ["c"], items(src), [], source=src)
+    assert "an implication or equivalence with temporal operators at the top is not GR(1)" \
+        in info.value.errors[0].message

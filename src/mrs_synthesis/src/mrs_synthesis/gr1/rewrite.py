@@ -32,7 +32,21 @@ justice or safety reads them. Every user formula gets its own variables, so drop
 formula (as a minimal-core search does) leaves the others' monitors intact.
 """
 
-from ..logic.formula import And, Iff, Implies, Next, Not, Or, Var, conj, disj, neg
+from ..logic.formula import (
+    FALSE,
+    TRUE,
+    And,
+    Iff,
+    Implies,
+    Next,
+    Not,
+    Or,
+    Var,
+    conj,
+    disj,
+    neg,
+    next_depth,
+)
 
 
 class Rewriter:
@@ -65,12 +79,77 @@ class Rewriter:
         return Var(candidate)
 
     # --- monitors (p, q without X or temporal operators) ---
-    def response(self, p, q, side):
-        """``G(p -> F q)``: m is "a p is pending, no q since"."""
-        m = self._fresh(f"pending@{self._number()}")
-        return [("sys_init", neg(m)),
-                ("sys_safety", Iff(Next(m), conj(disj(m, p), neg(q)))),
-                (f"{side}_justice", neg(m))]
+    def obligation(self, ob, side):
+        """``G(p -> X^j (q U r))`` (W when `ob.weak`; `ob` a `shapes.Obligation`, or with
+        trigger None the single obligation ``q U r`` at step 0), p, q, r propositional.
+
+        With j = 0 and X-depths at most 1, m is "an obligation is pending from an earlier
+        step": sys_init ``!m``; sys_safety ``X m <-> (m || p) && !r``; S_safety
+        ``m || p -> r || q``; S_justice ``!m``. With j >= 1, o is "an obligation is open
+        now" and d_i "p held i steps ago" (sys_init false, ``X d_1 <-> p``,
+        ``X d_(i+1) <-> d_i``): sys_init ``!o``; sys_safety ``X o <-> d_(j-1) || o && !r``
+        (``d_0 = p``); S_safety ``o -> r || q``; S_justice ``!o || r``. Deeper X in q or r
+        shifts q, r and the trigger e steps later (variable histories, as `delayed_safety`);
+        a trigger deeper than 1 is shifted likewise and guarded by an age bit. The safety
+        is left out when q is true, the justice when weak.
+        """
+        n = self._number()
+        e = max(next_depth(ob.hold), next_depth(ob.goal), 1) - 1
+        if ob.trigger is None:
+            assert e == 0, "an obligation at step 0 has arguments at most one X deep"
+            return self._open_obligation(None, ob.hold, ob.goal, ob.weak, side, n, initial=True)
+        trigger, depth = ob.trigger, next_depth(ob.trigger)
+        e = max(e, depth - 1 - ob.delay)
+        shifts = [(ob.hold, e + 1), (ob.goal, e + 1)] + ([(trigger, depth)] if depth > 1 else [])
+        parts, shifted = self._histories_of(shifts, n)
+        hold, goal, delay = shifted[0], shifted[1], ob.delay + e
+        if depth > 1:
+            ages, age_parts = self._ages(depth - 1, n)
+            parts += age_parts
+            trigger, delay = conj(ages[-1], shifted[2]), delay - (depth - 1)
+        if delay == 0:
+            return parts + self._pending(trigger, hold, goal, ob.weak, side, n)
+        for i in range(1, delay):
+            d = self._fresh(f"trigger@{n}.prev{i}")
+            parts += [("sys_init", neg(d)), ("sys_safety", Iff(Next(d), trigger))]
+            trigger = d
+        return parts + self._open_obligation(trigger, hold, goal, ob.weak, side, n)
+
+    def _pending(self, p, q, r, weak, side, n):
+        """m: an obligation from an earlier step is pending (see `obligation`)."""
+        m = self._fresh(f"pending@{n}")
+        parts = [("sys_init", neg(m)), ("sys_safety", Iff(Next(m), conj(disj(m, p), neg(r))))]
+        if q != TRUE:
+            parts.append((f"{side}_safety", Implies(disj(m, p), disj(r, q))))
+        if not weak:
+            parts.append((f"{side}_justice", neg(m)))
+        return parts
+
+    def _open_obligation(self, before, q, r, weak, side, n, initial=False):
+        """o: an obligation is open now; `before` is the trigger one step before a new one
+        opens (None: only the obligation open at step 0, when `initial`)."""
+        o = self._fresh(f"open@{n}")
+        parts = [("sys_init", o if initial else neg(o)),
+                 ("sys_safety", Iff(Next(o), disj(before if before is not None else FALSE,
+                                                  conj(o, neg(r)))))]
+        if q != TRUE:
+            parts.append((f"{side}_safety", Implies(o, disj(r, q))))
+        if not weak:
+            parts.append((f"{side}_justice", disj(neg(o), r)))
+        return parts
+
+    def _histories_of(self, shifts, n):
+        """Each (formula, depth) of `shifts` shifted `depth - 1` steps later, the history
+        variables shared, and their definitions."""
+        made = {}
+
+        def hist(name, j):
+            if (name, j) not in made:
+                made[name, j] = self._fresh(f"{name}@{n}.prev{j}")
+            return made[name, j]
+
+        shifted = [_shift(f, depth, 0, hist) for f, depth in shifts]
+        return self._chains(made, hist), shifted
 
     def eventually(self, p, side):
         """``F p``: d is "p has held"."""
@@ -88,6 +167,18 @@ class Rewriter:
         if not weak:
             parts.append((f"{side}_justice", d))
         return parts
+
+    def violation(self, initial, safety, side):
+        """v: "the initial condition `initial` or the safety `safety` (X-depth <= 1) has
+        failed": sys_init ``v <-> !initial``; sys_safety ``X v <-> v || !safety``;
+        S_justice ``!v``, which holds infinitely often iff ``initial && G safety``. When
+        `initial` is false that is the justice ``false``, without v."""
+        if initial == FALSE:
+            return [(f"{side}_justice", FALSE)]
+        v = self._fresh(f"violated@{self._number()}")
+        start = neg(v) if initial == TRUE else Iff(v, neg(initial))
+        return [("sys_init", start), ("sys_safety", Iff(Next(v), disj(v, neg(safety)))),
+                (f"{side}_justice", neg(v))]
 
     # --- delays (X nested k levels deep) ---
     def delayed_safety(self, body, depth, side):
@@ -122,22 +213,18 @@ class Rewriter:
     def _histories(self, formula, depth, n):
         """`formula` shifted `depth - 1` steps later, and the conjuncts of the history
         variables it reads (every step of each chain, so each is defined)."""
-        made = {}
+        parts, (shifted,) = self._histories_of([(formula, depth)], n)
+        return parts, shifted
 
-        def hist(name, j):
-            if (name, j) not in made:
-                made[name, j] = self._fresh(f"{name}@{n}.prev{j}")
-            return made[name, j]
-
-        shifted = _shift(formula, depth, 0, hist)
+    def _chains(self, made, hist):
+        """The definitions of the history variables `made` ({(name, j): var})."""
         parts = []
         for name in sorted({name for name, _ in made}):
             longest = max(j for v, j in made if v == name)
             chain = [hist(name, j) for j in range(1, longest + 1)]
             for j, h in enumerate(chain):
                 parts.append(("sys_safety", Iff(Next(h), Var(name) if j == 0 else chain[j - 1])))
-        return parts, shifted
-
+        return parts
 
 def _map_children(f, fn):
     """A node like `f` with `fn` applied to its children (Boolean connectives only)."""

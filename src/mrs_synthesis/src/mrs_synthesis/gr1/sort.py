@@ -20,26 +20,23 @@ from dataclasses import dataclass
 from ..errors import Source, SpecError, SpecErrors
 from ..game import Conjunct, Game
 from ..logic.formula import (
+    TRUE,
     And,
     Finally,
     Globally,
-    Iff,
     Implies,
     Next,
-    Not,
-    Or,
     Release,
     Until,
     WeakUntil,
-    Xor,
     conj,
+    disj,
     is_temporal,
-    neg,
     next_depth,
     to_text,
     variables,
 )
-from . import ownership
+from . import ownership, shapes
 from .rewrite import Rewriter
 
 
@@ -91,6 +88,7 @@ class _Sorter:
         self.declared = names
         self.owner = ownership.Owners(game)
         self.rewriter = Rewriter(names)
+        self.implications = []
 
     def error(self, span, message):
         line = self.source.line(span.line) if (self.source and span is not None) else None
@@ -104,7 +102,7 @@ class _Sorter:
                        + f" in {self.game.name}; declared: "
                        + ", ".join(self.game.inputs + self.game.outputs + list(self.game.defines)))
             return
-        for f in _split(item.formula):
+        for f in shapes.split(item.formula):
             span = f.span if f.span is not None else item.span
             text = self._text(f, item)
             origin = "spec"
@@ -122,7 +120,7 @@ class _Sorter:
 
     # --- classification ---
     def _classify(self, f, at):
-        f = _normalize(f)
+        f = shapes.normalize(f)
         if not is_temporal(f):
             return self._initial(f, at)
         if isinstance(f, Globally):
@@ -131,7 +129,11 @@ class _Sorter:
             return self._finally(f, at)
         if isinstance(f, (Until, WeakUntil, Release)):
             return self._until(f, at)
-        self.error(at.span, _reason(f))
+        implication = shapes.gf_implication(f) if at.side == "sys" else None
+        if implication is not None:
+            self.implications.append((implication, at))
+            return None
+        self.error(at.span, shapes.reason(f))
 
     def _initial(self, f, at):
         if not self._owned(f, at, "init"):
@@ -145,14 +147,7 @@ class _Sorter:
     def _globally(self, f, at):
         body = f.arg
         if not is_temporal(body):
-            depth = next_depth(body)
-            if not self._owned(body, at, "safety" if depth <= 1 else "delayed"):
-                return
-            if depth <= 1:
-                self._put(f"{at.side}_safety", body, at)
-            else:
-                self._rewritten(self.rewriter.delayed_safety(body, depth, at.side), at)
-            return
+            return self._safety(body, at)
         if isinstance(body, Finally) and not is_temporal(body.arg):
             if not self._owned(body.arg, at, "justice"):
                 return
@@ -162,29 +157,76 @@ class _Sorter:
             else:
                 self._rewritten(self.rewriter.delayed_justice(body.arg, depth, at.side), at)
             return
-        response = _response(body)
-        if response is not None:
-            p, q = response
-            if next_depth(p) or next_depth(q):
-                self.error(at.span, "G(p -> F q) is rewritten to GR(1) only when p and q "
-                           "have no X")
-            elif self._owned(conj(p, q), at, "liveness"):
-                self._rewritten(self.rewriter.response(p, q, at.side), at)
-            return
         if isinstance(body, And):
             for arg in body.args:
                 self._classify(Globally(arg, span=f.span), at)
             return
-        self.error(at.span, _reason(f))
+        found = shapes.obligations(body)
+        if found is None:
+            self.error(at.span, shapes.reason(f))
+            return
+        trigger, consequences = found
+        derived = at.derived()
+        for ob in consequences:
+            if not isinstance(ob, shapes.Obligation):
+                delay, phi = ob
+                self._classify(Globally(_implies(trigger, _nexts(phi, delay)), span=f.span),
+                               derived)
+            elif ob.trigger == TRUE:
+                self._always_until(ob, derived)
+            elif not (ob.weak and ob.hold == TRUE) and self._owned(
+                    conj(ob.trigger, ob.hold, ob.goal), at, "liveness"):
+                self._rewritten(self.rewriter.obligation(ob, at.side), at)
+
+    def _safety(self, body, at):
+        """``G body``, body propositional; an assumption over current inputs only is
+        ``body`` and ``G X body`` (README "Rewrites to GR(1)")."""
+        rest = shapes.split(body) if at.side == "env" else [body]
+        if at.side == "env":
+            now = [p for p in rest if not next_depth(p) and _names(p)]
+            current = [p for p in now if _names(p) <= self.owner.inputs]
+            outputs = sorted(set().union(*(_names(p) for p in now)) & self.owner.outputs)
+            if outputs and self.check_ownership:
+                self.error(at.span, f"this assumption constrains the current value of "
+                           f"{self.owner.describe(outputs[0])}, which {self.game.name} chooses "
+                           "after the environment's move, so it could break the assumption "
+                           "itself; write G(... -> X ...) for the environment's response, "
+                           "or make it a guarantee")
+                return
+            for p in current:
+                self._put("env_init", p, at)
+                self._put("env_safety", Next(p), at)
+            rest = [p for p in rest if not any(p is c for c in current)]
+            if not rest:
+                return
+        body = conj(rest)
+        depth = next_depth(body)
+        if not self._owned(body, at, "safety" if depth <= 1 else "delayed"):
+            return
+        if depth <= 1:
+            self._put(f"{at.side}_safety", body, at)
+        else:
+            self._rewritten(self.rewriter.delayed_safety(body, depth, at.side), at)
+
+    def _always_until(self, ob, at):
+        """``G X^j (q U r)`` is ``G X^j (q || r)`` and ``G F X^j r``; W without the F."""
+        if ob.hold != TRUE:
+            self._classify(Globally(_nexts(disj(ob.hold, ob.goal), ob.delay), span=at.span), at)
+        if not ob.weak:
+            self._classify(Globally(Finally(_nexts(ob.goal, ob.delay))), at)
 
     def _finally(self, f, at):
         body = f.arg
         if is_temporal(body):
-            self.error(at.span, _reason(f))
-        elif next_depth(body):
-            self.error(at.span, "F p is rewritten to GR(1) only when p has no X")
+            self.error(at.span, shapes.reason(f))
+        elif next_depth(body) > 1:
+            self.error(at.span, "F p is rewritten to GR(1) only when p is at most one X deep")
         elif self._owned(body, at, "liveness"):
-            self._rewritten(self.rewriter.eventually(body, at.side), at)
+            if next_depth(body):
+                ob = shapes.Obligation(None, 0, TRUE, body, False)
+                self._rewritten(self.rewriter.obligation(ob, at.side), at)
+            else:
+                self._rewritten(self.rewriter.eventually(body, at.side), at)
 
     def _until(self, f, at):
         p, q = f.left, f.right
@@ -193,12 +235,52 @@ class _Sorter:
         if is_temporal(p) or is_temporal(q):
             self.error(at.span, f"{_op(f)} is rewritten to GR(1) only with propositional "
                        "arguments")
-        elif next_depth(p) or next_depth(q):
+        elif max(next_depth(p), next_depth(q)) > 1:
             self.error(at.span, f"{_op(f)} is rewritten to GR(1) only when its arguments "
-                       "have no X")
+                       "are at most one X deep")
         elif self._owned(conj(p, q), at, "liveness"):
             weak = not isinstance(f, Until)
-            self._rewritten(self.rewriter.until(p, q, at.side, weak=weak), at)
+            if next_depth(p) or next_depth(q):
+                ob = shapes.Obligation(None, 0, p, q, weak)
+                self._rewritten(self.rewriter.obligation(ob, at.side), at)
+            else:
+                self._rewritten(self.rewriter.until(p, q, at.side, weak=weak), at)
+
+    # --- the guarantee (G F a && ..) -> c ---
+    def _implications(self):
+        """Sort the guarantees ``(G F a && ..) -> c``: GR(1) when there is one and it is the
+        only liveness of the guarantees (its goals a become environment justice)."""
+        if not self.implications:
+            return
+        (goals, consequent), at = self.implications[0]
+        for _, other in self.implications[1:]:
+            self.error(other.span, "only one guarantee (G F a && ..) -> (..) is GR(1) (its "
+                       f"antecedent becomes environment justice); another is at {_where(at)}")
+        if self.game.sys_justice:
+            other = self.game.sys_justice[0]
+            self.error(at.span, "a guarantee (G F a && ..) -> (..) is GR(1) only when it is the "
+                       f"only liveness of the guarantees; `{other.text}` at {other.where()} "
+                       "is another")
+            return
+        env = _At("env", at.span, at.text, "rewrite")
+        for goal in goals:
+            self._classify(Globally(Finally(goal)), env)
+        initial, safety = [], []
+        sys = _At("sys", at.span, at.text, "rewrite")
+        for c in shapes.split(shapes.normalize(consequent)):
+            c = shapes.normalize(c)
+            if isinstance(c, Globally) and isinstance(c.arg, Finally):
+                self._classify(c, sys)
+            elif not is_temporal(c) and not next_depth(c):
+                initial.append(c)
+            elif isinstance(c, Globally) and not is_temporal(c.arg) and next_depth(c.arg) <= 1:
+                safety.append(c.arg)
+            else:
+                self.error(at.span, "in a guarantee (G F a && ..) -> c, c is a conjunction of "
+                           f"G F b, G s and propositional s; `{to_text(c)}` is not")
+                return
+        if initial or safety:
+            self._rewritten(self.rewriter.violation(conj(initial), conj(safety), "sys"), sys)
 
     # --- output ---
     def _owned(self, f, at, kind):
@@ -213,7 +295,7 @@ class _Sorter:
         getattr(self.game, part).append(Conjunct(formula, at.span, at.text, origin or at.origin))
 
     def _rewritten(self, parts, at):
-        origin = "rewrite" if at.side == "sys" else "rewrite-assumption"
+        origin = at.origin if at.origin != "spec" else at.derived().origin
         for part, formula in parts:
             if part == "env_safety":
                 message = self.owner.problem(formula, "env", "safety", False)
@@ -224,6 +306,7 @@ class _Sorter:
             self._put(part, formula, at, origin)
 
     def finish(self):
+        self._implications()
         game = self.game
         for name in self.rewriter.auxiliary:
             game.outputs.append(name)
@@ -247,91 +330,30 @@ class _At:
     text: str
     origin: str
 
+    def derived(self):
+        """The same place, for the parts a rewrite derives from it."""
+        return _At(self.side, self.span, self.text,
+                   "rewrite" if self.side == "sys" else "rewrite-assumption")
+
 
 def _names(f):
     now, nxt = variables(f)
     return now | nxt
 
 
-def _split(f):
-    """The top-level conjuncts of `f` (nested conjunctions flattened)."""
-    if isinstance(f, And):
-        return [c for a in f.args for c in _split(a)]
-    return [f]
+def _implies(p, q):
+    return q if p == TRUE else Implies(p, q)
 
 
-def _normalize(f):
-    """Push negations through G/F and collapse G G / F F at the top of `f`."""
-    while True:
-        if isinstance(f, Not) and isinstance(f.arg, Not):
-            f = f.arg.arg
-        elif isinstance(f, Not) and isinstance(f.arg, Globally):
-            f = Finally(neg(f.arg.arg), span=f.span)
-        elif isinstance(f, Not) and isinstance(f.arg, Finally):
-            f = Globally(neg(f.arg.arg), span=f.span)
-        elif isinstance(f, Globally) and isinstance(f.arg, Globally):
-            f = f.arg
-        elif isinstance(f, Finally) and isinstance(f.arg, Finally):
-            f = f.arg
-        elif isinstance(f, Globally) and isinstance(f.arg, Not) and isinstance(
-                f.arg.arg, (Globally, Finally)):
-            f = Globally(_normalize(f.arg), span=f.span)
-        else:
-            return f
+def _nexts(f, k):
+    for _ in range(k):
+        f = Next(f)
+    return f
 
 
-def _response(body):
-    """(p, q) when `body` is ``p -> F q`` with propositional p and q, else None."""
-    if isinstance(body, Implies) and isinstance(body.right, Finally):
-        p, q = body.left, body.right.arg
-        if not is_temporal(p) and not is_temporal(q):
-            return p, q
-    return None
+def _where(at):
+    return f"line {at.span.line}" if at.span is not None else f"`{at.text}`"
 
 
 def _op(f):
     return {Until: "p U q", WeakUntil: "p W q", Release: "p R q"}[type(f)]
-
-
-def _reason(f):
-    """Why `f` (already normalised) is not GR(1) and no rewrite applies."""
-    if isinstance(f, Globally):
-        body = f.arg
-        if isinstance(body, Finally) and isinstance(_normalize(body.arg), Globally):
-            return "G F G p is not GR(1): only G F p with propositional p is a goal"
-        if isinstance(body, Finally):
-            return ("G F p is GR(1) only with propositional p; here p has temporal "
-                    "operators")
-        if any(isinstance(n, (Until, WeakUntil, Release)) for n in _nodes(body)):
-            return ("U, W and R under G are not GR(1); only a top-level p U q or p W q "
-                    "is rewritten")
-        if any(isinstance(n, Finally) for n in _nodes(body)):
-            return ("F under G is GR(1) only as G F p or G(p -> F q) with propositional "
-                    "p and q")
-        return "G of a formula with G inside is GR(1) only when it is a conjunction of such"
-    if isinstance(f, Finally):
-        if isinstance(f.arg, Globally):
-            return ("F G p (eventually always) is not GR(1): a GR(1) game has only G F "
-                    "goals")
-        return "F of a temporal formula is not GR(1); only F p with propositional p is"
-    if isinstance(f, Or):
-        return ("a disjunction of temporal formulas is not GR(1); write each part as "
-                "its own G, G F or initial formula")
-    if isinstance(f, (Implies, Iff, Xor)):
-        return ("an implication or equivalence with temporal operators at the top is not "
-                "GR(1); put it under G, e.g. G(a -> X b)")
-    if isinstance(f, Not):
-        return "a negated temporal formula other than !G p or !F p is not GR(1)"
-    if isinstance(f, Next):
-        return "X before a temporal operator is not GR(1); write G, F, U or W outermost"
-    return "not a GR(1) formula"
-
-
-def _nodes(f):
-    stack = [f]
-    while stack:
-        n = stack.pop()
-        yield n
-        stack.extend(n.children)
-
-

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from functools import cached_property
 
 from ..errors import Source, SpecError, SpecErrors
-from ..logic.formula import And, Globally, Next, Var, conj, is_temporal, substitute, variables
+from ..logic.formula import And, Globally, Next, Var, conj, is_temporal, substitute
 from . import values as v
 from .evaluate import SECTIONS, Evaluator
 from .syntax import parse_expression, parse_tlsf
@@ -102,19 +102,13 @@ class TlsfSpec:
     def gr1_items(self):
         """(assumptions, guarantees): `TlsfItem` lists for the GR(1) sorter (module docstring).
 
-        An environment safety ``G p`` over current inputs only becomes ``p`` and ``G X p``:
-        the same formula, but the game then stops the environment before a move that breaks
-        ``p`` instead of one step after it, when the system may already have been forced
-        into a violation (SyFCo-style assumptions on current inputs, as in the AMBA specs).
+        The sorter turns an environment safety ``G p`` over current inputs only into ``p``
+        and ``G X p`` (README "Rewrites to GR(1)"), as the AMBA specifications need.
         """
         def items(section, wrap):
             return [TlsfItem(v.f_globally(it.formula) if wrap else it.formula, it.span, it.text,
                              it.origin) for it in self.sections[section]]
-        inputs = set(self.inputs)
-        assumptions = []
-        for it in items("INITIALLY", False) + items("REQUIRE", True) + items("ASSUME", False):
-            assumptions.extend(TlsfItem(f, it.span, it.text, it.origin)
-                               for f in shift_input_safety(it.formula, inputs))
+        assumptions = items("INITIALLY", False) + items("REQUIRE", True) + items("ASSUME", False)
         guarantees = items("PRESET", False) + items("ASSERT", True) + items("GUARANTEE", False)
         return assumptions, guarantees
 
@@ -131,26 +125,6 @@ class TlsfSpec:
             source=self.source, check_ownership=False)
         game.notes.extend(semantic_notes(self, game))
         return game
-
-
-def shift_input_safety(f, inputs):
-    """``G p`` with `p` over current `inputs` only as [p, G X p]; other formulas as [f].
-
-    A ``G`` of a conjunction is split first, so that its input-only conjuncts shift.
-    """
-    if not isinstance(f, Globally):
-        return [f]
-    parts = f.arg.args if isinstance(f.arg, And) else [f.arg]
-    shifted, rest = [], []
-    for p in parts:
-        now, nxt = variables(p)
-        if not is_temporal(p) and not nxt and now and now <= inputs:
-            shifted += [p, Globally(Next(p))]
-        else:
-            rest.append(p)
-    if not shifted:
-        return [f]
-    return shifted + ([Globally(conj(rest))] if rest else [])
 
 
 # --- semantics notes ------------------------------------------------------------------------
