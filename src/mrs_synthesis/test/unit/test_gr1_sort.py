@@ -162,7 +162,9 @@ def test_a_gf_implication_must_be_the_only_liveness_of_the_guarantees():
                    (3, "only one guarantee (G F a && ..) -> (..) is GR(1) (its antec")], got
     assert "`GF c` at s.tlsf:1:1 is another" in info.value.errors[0].message
     game = sort_into_game("M", ["a"], ["c"], [], items(src)[1:2], source=src)
-    assert parts(game) == {"env_justice": ["a", "!a"], "sys_justice": ["false"]}, parts(game)
+    assert parts(game) == {"env_justice": ["a", "!a"], "sys_init": ["violated@1"],
+                           "sys_safety": ["X violated@1 <-> violated@1"],
+                           "sys_justice": ["!violated@1"]}, parts(game)
 
 
 def test_a_gf_implication_as_an_assumption_is_not_gr1():

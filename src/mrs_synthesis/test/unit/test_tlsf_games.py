@@ -1,5 +1,6 @@
 """TLSF to GR(1) games: the sections' mapping, the semantics notes, and every instance of the
-SYNTCOMP corpus yielding a game or a positioned explanation of why it is not GR(1)."""
+SYNTCOMP corpus yielding a game, except the one the manifest flags as outside GR(1), which
+gets a positioned explanation."""
 
 import importlib.util
 import sys
@@ -130,19 +131,22 @@ ENV_SAFETY_BEYOND_MANIFEST = {
 
 @needs_corpus
 @pytest.mark.parametrize("row", ROWS, ids=[r["expanded_file"].split("/")[-1] for r in ROWS])
-def test_every_instance_yields_a_game_or_says_why_not(row):
+def test_every_instance_yields_a_game_unless_the_manifest_flags_it(row):
     spec = load(row["expanded_file"])
     path = str(TLSF / row["expanded_file"])
     has_env_safety = bool(environment_safety(spec))
     expected = (row["env_safety"] == "True") != (row["expanded_file"] in ENV_SAFETY_BEYOND_MANIFEST)
     assert has_env_safety == expected, (has_env_safety, row["env_safety"])
-    try:
-        game = spec.game
-    except SpecErrors as e:
-        for err in e.errors:
+    if "env_trans_X_output" in row["flags"].split():
+        # the one instance outside GR(1): an assumption on the next output
+        with pytest.raises(SpecErrors) as info:
+            _ = spec.game
+        for err in info.value.errors:
             assert err.span is not None and err.span.path == path, str(err)
             assert err.source_line.strip(), str(err)
+            assert "this assumption constrains the next value of" in err.message, str(err)
         return
+    game = spec.game
     assert game.inputs == spec.inputs
     assert game.outputs == spec.outputs + game.auxiliary
     assert game.check_scopes() == []

@@ -171,12 +171,15 @@ class Rewriter:
     def violation(self, initial, safety, side):
         """v: "the initial condition `initial` or the safety `safety` (X-depth <= 1) has
         failed": sys_init ``v <-> !initial``; sys_safety ``X v <-> v || !safety``;
-        S_justice ``!v``, which holds infinitely often iff ``initial && G safety``. When
-        `initial` is false that is the justice ``false``, without v."""
-        if initial == FALSE:
-            return [(f"{side}_justice", FALSE)]
+        S_justice ``!v``, which holds infinitely often iff ``initial && G safety`` (also
+        for `initial` false: a justice ``false`` would read back from TLSF as ``false``)."""
         v = self._fresh(f"violated@{self._number()}")
-        start = neg(v) if initial == TRUE else Iff(v, neg(initial))
+        if initial == TRUE:
+            start = neg(v)
+        elif initial == FALSE:
+            start = v
+        else:
+            start = Iff(v, neg(initial))
         return [("sys_init", start), ("sys_safety", Iff(Next(v), disj(v, neg(safety)))),
                 (f"{side}_justice", neg(v))]
 
