@@ -261,8 +261,8 @@ def bench_dir():
     env = os.environ.get("MRS_BENCH_DIR")
     if env:
         return Path(env)
-    for parent in Path(__file__).resolve().parents:
-        candidate = parent / "shared" / "bench"
+    candidates = [parent / "shared" / "bench" for parent in Path(__file__).resolve().parents]
+    for candidate in candidates + [Path("/work/shared/bench")]:    # as tlsf_corpus.py looks
         if (candidate / "gr1" / "manifest.csv").is_file():
             return candidate
     return None

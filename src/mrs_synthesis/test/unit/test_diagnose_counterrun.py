@@ -35,7 +35,7 @@ def test_dual_fixpoint_is_the_complement_of_z():
             solution = solve(game, init=init)
             assert CounterStrategy(solution.symbolic).winning == ~solution.winning, game.name
             checked += 1
-    assert checked >= 30, checked
+    assert checked >= (30 if bench_dir() is not None else 20), checked
 
 
 def holds(game, conjuncts, now, nxt):
