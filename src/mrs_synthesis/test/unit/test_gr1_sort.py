@@ -109,7 +109,7 @@ def test_derived_propositions_count_as_the_variables_they_stand_for():
 def test_an_assumption_may_react_to_an_output_two_steps_back():
     f = parse_formula("G(X c -> X X a)")
     game = sort_into_game("M", ["a"], ["c"], [Item(f, f.span, "")], [], source="t")
-    assert parts(game)["env_safety"] == ["age@1.1 -> c -> X a"], parts(game)
+    assert parts(game)["env_safety"] == ["age@1 -> c -> X a"], parts(game)
     g = parse_formula("G(c -> X X X c)", path="t")
     with pytest.raises(SpecErrors) as info:
         sort_into_game("M", ["a"], ["c"], [Item(g, g.span, "")], [], source="t")

@@ -126,7 +126,7 @@ def test_the_readme_rewrite_example_is_what_the_rewrite_produces():
     f = parse_formula("G(a -> X X c)")
     game = sort_into_game("R", ["a"], ["c"], [], [Item(f, f.span, "")], source="<t>")
     got = [to_text(c.formula) for c in game.all_conjuncts()]
-    assert got == ["!age@1.1", "X a@1.prev1 <-> a", "X age@1.1", "age@1.1 -> a@1.prev1 -> X c"]
+    assert got == ["!age@1", "X a@prev1 <-> a", "X age@1", "age@1 -> a@prev1 -> X c"]
     g = parse_formula("G(X c -> X X a)")
     game = sort_into_game("R", ["a"], ["c"], [Item(g, g.span, "")], [], source="<t>")
-    assert [to_text(c.formula) for c in game.env_safety] == ["age@1.1 -> c -> X a"]
+    assert [to_text(c.formula) for c in game.env_safety] == ["age@1 -> c -> X a"]

@@ -62,6 +62,11 @@ class Rewriter:
         self.taken = set(taken)
         self.auxiliary = []
         self.count = 0
+        # history variables ("p held j steps ago") and age bits ("step i has passed") mean the
+        # same in every formula, so one of each serves them all; every formula that reads one
+        # still carries its definition, so each rewritten formula stands alone (cores)
+        self.histories = {}     # (name, j) -> Var
+        self.age_bits = []      # a_1, a_2, ...
 
     # --- fresh names ---
     def _number(self):
@@ -144,8 +149,9 @@ class Rewriter:
         made = {}
 
         def hist(name, j):
-            if (name, j) not in made:
-                made[name, j] = self._fresh(f"{name}@{n}.prev{j}")
+            if (name, j) not in self.histories:
+                self.histories[name, j] = self._fresh(f"{name}@prev{j}")
+            made[name, j] = self.histories[name, j]
             return made[name, j]
 
         shifted = [_shift(f, depth, 0, hist) for f, depth in shifts]
@@ -206,8 +212,11 @@ class Rewriter:
         return parts + age_parts + [(f"{side}_safety", Implies(at, shifted))]
 
     def _ages(self, count, n):
-        """Age bits a_1..a_count (a_i holds from step i on) and their conjuncts."""
-        ages = [self._fresh(f"age@{n}.{i}") for i in range(1, count + 1)]
+        """Age bits a_1..a_count (a_i holds from step i on, shared by every formula) and
+        their conjuncts."""
+        while len(self.age_bits) < count:
+            self.age_bits.append(self._fresh(f"age@{len(self.age_bits) + 1}"))
+        ages = self.age_bits[:count]
         parts = [("sys_init", neg(a)) for a in ages]
         parts.append(("sys_safety", Next(ages[0])))
         parts += [("sys_safety", Iff(Next(a), prev)) for prev, a in zip(ages, ages[1:])]
