@@ -308,7 +308,7 @@ class _Sorter:
     def finish(self):
         self._implications()
         game = self.game
-        for name in self.rewriter.auxiliary:
+        for name in self.rewriter.ordered_auxiliary():
             game.outputs.append(name)
             game.auxiliary.append(name)
         if self.errors:
