@@ -118,10 +118,10 @@ class Rewriter:
         trigger, depth = ob.trigger, next_depth(ob.trigger)
         e = max(e, depth - 1 - ob.delay)
         shifts = [(ob.hold, e + 1), (ob.goal, e + 1)] + ([(trigger, depth)] if depth > 1 else [])
-        parts, shifted = self._histories_of(shifts, n)
+        parts, shifted = self._histories_of(shifts)
         hold, goal, delay = shifted[0], shifted[1], ob.delay + e
         if depth > 1:
-            ages, age_parts = self._ages(depth - 1, n)
+            ages, age_parts = self._ages(depth - 1)
             parts += age_parts
             trigger, delay = conj(ages[-1], shifted[2]), delay - (depth - 1)
         if delay == 0:
@@ -155,7 +155,7 @@ class Rewriter:
             parts.append((f"{side}_justice", disj(neg(o), r)))
         return parts
 
-    def _histories_of(self, shifts, n):
+    def _histories_of(self, shifts):
         """Each (formula, depth) of `shifts` shifted `depth - 1` steps later, the history
         variables shared, and their definitions."""
         made = {}
@@ -204,26 +204,26 @@ class Rewriter:
     # --- delays (X nested k levels deep) ---
     def delayed_safety(self, body, depth, side):
         """``G body`` with X-depth `depth` > 1."""
-        n = self._number()
-        parts, shifted = self._histories(body, depth, n)
-        ages, age_parts = self._ages(depth - 1, n)
+        self._number()  # every rewritten formula takes a number (later names follow)
+        parts, shifted = self._histories(body, depth)
+        ages, age_parts = self._ages(depth - 1)
         return parts + age_parts + [(f"{side}_safety", Implies(ages[-1], shifted))]
 
     def delayed_justice(self, body, depth, side):
         """``G F body`` with X-depth `depth` > 1."""
-        n = self._number()
-        parts, shifted = self._histories(body, depth, n)
+        self._number()  # every rewritten formula takes a number (later names follow)
+        parts, shifted = self._histories(body, depth)
         return parts + [(f"{side}_justice", shifted)]
 
     def delayed_initial(self, formula, depth, side):
         """A formula without G/F whose X-depth `depth` >= 1: it holds at step 0."""
-        n = self._number()
-        parts, shifted = self._histories(formula, depth, n)
-        ages, age_parts = self._ages(depth, n)
+        self._number()  # every rewritten formula takes a number (later names follow)
+        parts, shifted = self._histories(formula, depth)
+        ages, age_parts = self._ages(depth)
         at = neg(ages[0]) if depth == 1 else conj(ages[depth - 2], neg(ages[depth - 1]))
         return parts + age_parts + [(f"{side}_safety", Implies(at, shifted))]
 
-    def _ages(self, count, n):
+    def _ages(self, count):
         """Age bits a_1..a_count (a_i holds from step i on, shared by every formula) and
         their conjuncts."""
         while len(self.age_bits) < count:
@@ -234,10 +234,10 @@ class Rewriter:
         parts += [("sys_safety", Iff(Next(a), prev)) for prev, a in zip(ages, ages[1:])]
         return ages, parts
 
-    def _histories(self, formula, depth, n):
+    def _histories(self, formula, depth):
         """`formula` shifted `depth - 1` steps later, and the conjuncts of the history
         variables it reads (every step of each chain, so each is defined)."""
-        parts, (shifted,) = self._histories_of([(formula, depth)], n)
+        parts, (shifted,) = self._histories_of([(formula, depth)])
         return parts, shifted
 
     def _chains(self, made, hist):
@@ -249,6 +249,7 @@ class Rewriter:
             for j, h in enumerate(chain):
                 parts.append(("sys_safety", Iff(Next(h), Var(name) if j == 0 else chain[j - 1])))
         return parts
+
 
 def _map_children(f, fn):
     """A node like `f` with `fn` applied to its children (Boolean connectives only)."""

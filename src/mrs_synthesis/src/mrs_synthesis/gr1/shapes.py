@@ -34,6 +34,7 @@ from ..logic.formula import (
     disj,
     is_temporal,
     neg,
+    walk,
 )
 
 
@@ -195,16 +196,7 @@ def _reason_globally(body):
     if isinstance(body, (Implies, Or)) and _trigger(body) is None:
         return ("G(p -> phi) is GR(1) only with a propositional p; here the left side has "
                 "temporal operators")
-    if any(isinstance(n, (Until, WeakUntil, Release, Finally)) for n in nodes(body)):
+    if any(isinstance(n, (Until, WeakUntil, Release, Finally)) for n in walk(body)):
         return ("under G, F, U, W and R are GR(1) only as G(p -> X..X phi) with phi one of "
                 "F r, q U r, q W r, q R r, G q and p, q, r propositional")
     return "G of a formula with G inside is GR(1) only when it is a conjunction of such"
-
-
-def nodes(f):
-    """Every node of `f`."""
-    stack = [f]
-    while stack:
-        n = stack.pop()
-        yield n
-        stack.extend(n.children)
