@@ -176,10 +176,11 @@ class Runner:
         from mrs_synthesis.spec import load_mrs
         args = self.args
         scenario = load_scenario(args.scenario)
-        games = load_mrs(args.spec).games
+        spec = load_mrs(args.spec)
         print(f"== synthesize {args.spec} ({args.init} initial semantics)", flush=True)
         synth = synthesize(args.spec, os.path.join(self.out, "automata"), init=args.init,
-                           force=args.resynthesize, log=lambda s: print(s, flush=True))
+                           force=args.resynthesize, log=lambda s: print(s, flush=True),
+                           spec=spec)
         for text in synth.lines():
             print(text, flush=True)
         if not synth.realizable:
@@ -194,7 +195,7 @@ class Runner:
         if not ok and args.strict:
             print("run_mission: not starting: the team check failed (--strict)", file=sys.stderr)
             return 1
-        robots = mplan.robot_plans(games, scenario, synth.automata())
+        robots = mplan.robot_plans(spec.games, scenario, synth.automata())
         self.scenario = scenario
         self.synthesis = synth
         config = mplan.MissionConfig(

@@ -94,14 +94,17 @@ def _write_stamp(path, spec, init, entries):
     os.replace(tmp, path)
 
 
-def synthesize(spec_path, out_dir, init="robotics", force=False, map_path=None, log=None):
+def synthesize(spec_path, out_dir, init="robotics", force=False, map_path=None, log=None,
+               spec=None):
     """A `Synthesis` of every robot of `spec_path`, automata in `out_dir`.
 
-    `force` solves every robot again; `log(text)` receives progress lines. Specification
+    `force` solves every robot again; `log(text)` receives progress lines; `spec`: the
+    already loaded specification of `spec_path`, if the caller has it. Specification
     errors raise `SpecErrors`/`FileError` (MrsError) from the loader.
     """
-    from mrs_synthesis.spec import load_mrs
-    spec = load_mrs(spec_path, map_path=map_path)
+    if spec is None:
+        from mrs_synthesis.spec import load_mrs
+        spec = load_mrs(spec_path, map_path=map_path)
     os.makedirs(out_dir, exist_ok=True)
     stamp_path = os.path.join(out_dir, STAMP)
     old = {} if force else _read_stamp(stamp_path)
