@@ -86,9 +86,6 @@ class Sampler:
             except (psutil.NoSuchProcess, psutil.AccessDenied):
                 continue
 
-    def labels(self):
-        return {pid: lab for pid, (lab, _) in self.cpu.items()}
-
     def by_node(self):
         out = {}
         for lab, cpu in self.cpu.values():
