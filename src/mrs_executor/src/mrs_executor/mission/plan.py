@@ -106,16 +106,17 @@ def robot_plans(games, scenario, automata):
             region = scenario.regions.region_at(x, y) or ""
         path = automata[game.name]
         plans.append(RobotPlan(game.name, (x, y, yaw), region, robot.radius, path,
-                               bool(_automaton_regions(path)), tuple(own)))
+                               bool(read_automaton_json(path).get("regions", [])), tuple(own)))
     if problems:
         raise FileError(scenario.path, "; ".join(problems))
     return tuple(plans)
 
 
-def _automaton_regions(path):
+def read_automaton_json(path):
+    """The parsed automaton file at `path` (unchecked); `FileError` when unreadable."""
     try:
         with open(path, encoding="utf-8") as f:
-            return json.load(f).get("regions", [])
+            return json.load(f)
     except (OSError, ValueError) as exc:
         raise FileError(path, f"cannot read the automaton: {exc}") from None
 

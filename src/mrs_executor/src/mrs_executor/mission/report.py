@@ -16,9 +16,8 @@ import os
 import statistics
 from dataclasses import dataclass
 
-from mrs_synthesis.errors import FileError
-
 from . import analysis, plots, runcheck
+from .plan import read_automaton_json
 from .progress import ObjectTracker
 
 MAX_VIOLATIONS = 5       # violations listed per formula (all are counted)
@@ -39,11 +38,7 @@ def load_world(info):
     games = {g.name: g for g in load_mrs(info["spec"]).games}
     automata = {}
     for robot, path in info.get("automata", {}).items():
-        try:
-            with open(path, encoding="utf-8") as f:
-                automata[robot] = json.load(f)
-        except (OSError, ValueError) as exc:
-            raise FileError(path, f"cannot read the automaton: {exc}") from None
+        automata[robot] = read_automaton_json(path)
     return World(scenario, games, automata)
 
 
