@@ -2,10 +2,7 @@
 TLSF and as slugsin, says the same thing part by part (compared as BDDs over the current
 and next values of the variables)."""
 
-import importlib.util
 import random
-import sys
-from pathlib import Path
 
 import pytest
 
@@ -14,6 +11,8 @@ try:
 except ImportError:           # the pure-Python backend; same interface, slower
     from dd import autoref as _bdd
 
+from tlsf_corpus import ROOT, ROWS, TLSF, load, needs_corpus
+
 from mrs_synthesis.errors import Source, SpecErrors
 from mrs_synthesis.export import slugsin_text, tlsf_text
 from mrs_synthesis.export.common import Renaming
@@ -21,25 +20,6 @@ from mrs_synthesis.logic.formula import And, Const, Iff, Implies, Next, Not, Or,
 from mrs_synthesis.spec import load_mrs_games
 from mrs_synthesis.tlsf import load_source
 
-
-def _corpus_module():
-    """tlsf_corpus.py beside this file, imported once (pytest's importlib mode does not put
-    the test directory on sys.path)."""
-    if "tlsf_corpus" not in sys.modules:
-        path = Path(__file__).with_name("tlsf_corpus.py")
-        spec = importlib.util.spec_from_file_location("tlsf_corpus", path)
-        sys.modules["tlsf_corpus"] = module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    return sys.modules["tlsf_corpus"]
-
-
-_corpus = _corpus_module()
-ROWS = _corpus.ROWS
-TLSF = _corpus.TLSF
-load = _corpus.load
-needs_corpus = _corpus.needs_corpus
-
-ROOT = Path(__file__).resolve().parents[4]
 # fig6.mrs reproduces the paper's Fig. 6 with its mistakes, on purpose: it has no games.
 MRS_SPECS = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "specs").rglob("*.mrs")
                    if p.name != "fig6.mrs")

@@ -2,32 +2,11 @@
 and every original read with the manifest's parameters equals SyFCo's expansion of it."""
 
 import collections
-import importlib.util
-import sys
-from pathlib import Path
 
 import pytest
+from tlsf_corpus import FILES, ROWS, load, needs_corpus, row_params
 
 from mrs_synthesis.tlsf.evaluate import SECTIONS
-
-
-def _corpus_module():
-    """tlsf_corpus.py beside this file, imported once (pytest's importlib mode does not put
-    the test directory on sys.path)."""
-    if "tlsf_corpus" not in sys.modules:
-        path = Path(__file__).with_name("tlsf_corpus.py")
-        spec = importlib.util.spec_from_file_location("tlsf_corpus", path)
-        sys.modules["tlsf_corpus"] = module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    return sys.modules["tlsf_corpus"]
-
-
-_corpus = _corpus_module()
-FILES = _corpus.FILES
-ROWS = _corpus.ROWS
-load = _corpus.load
-needs_corpus = _corpus.needs_corpus
-row_params = _corpus.row_params
 
 
 @needs_corpus

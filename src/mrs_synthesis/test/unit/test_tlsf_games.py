@@ -2,31 +2,15 @@
 SYNTCOMP corpus yielding a game, except the one the manifest flags as outside GR(1), which
 gets a positioned explanation."""
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import pytest
+from tlsf_corpus import ROOT, ROWS, TLSF, load, needs_corpus
 
 from mrs_synthesis.errors import Source, SpecErrors
 from mrs_synthesis.logic.formula import to_text
 from mrs_synthesis.tlsf import load_source, load_tlsf_games
 from mrs_synthesis.tlsf.spec import environment_safety
-
-
-def _corpus_module():
-    """tlsf_corpus.py beside this file, imported once (pytest's importlib mode does not put
-    the test directory on sys.path)."""
-    if "tlsf_corpus" not in sys.modules:
-        path = Path(__file__).with_name("tlsf_corpus.py")
-        spec = importlib.util.spec_from_file_location("tlsf_corpus", path)
-        sys.modules["tlsf_corpus"] = module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    return sys.modules["tlsf_corpus"]
-
-
-_corpus = _corpus_module()
-ROWS, TLSF, load, needs_corpus = _corpus.ROWS, _corpus.TLSF, _corpus.load, _corpus.needs_corpus
 
 DATA = Path(__file__).resolve().parent.parent / "data" / "tlsf"
 
@@ -155,9 +139,6 @@ def test_every_instance_yields_a_game_unless_the_manifest_flags_it(row):
 
 
 # --- the README's examples -------------------------------------------------------------------
-
-ROOT = Path(__file__).resolve().parents[4]
-
 
 def _readme_block(section):
     text = (ROOT / "README.md").read_text()

@@ -12,28 +12,13 @@ solves all of them under a time limit.
 """
 
 import csv
-import importlib.util
-import sys
 from pathlib import Path
 
 import pytest
+from tlsf_corpus import ROWS, load, needs_corpus
 
 from mrs_synthesis.errors import SpecErrors
 
-
-def _corpus_module():
-    """tlsf_corpus.py beside this file, imported once (pytest's importlib mode does not put
-    the test directory on sys.path)."""
-    if "tlsf_corpus" not in sys.modules:
-        path = Path(__file__).with_name("tlsf_corpus.py")
-        spec = importlib.util.spec_from_file_location("tlsf_corpus", path)
-        sys.modules["tlsf_corpus"] = module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    return sys.modules["tlsf_corpus"]
-
-
-_corpus = _corpus_module()
-ROWS, load, needs_corpus = _corpus.ROWS, _corpus.load, _corpus.needs_corpus
 MAX_VARIABLES = 40
 KNOWN = [r for r in ROWS if r["expected_realizability"] in ("realizable", "unrealizable")]
 DISAGREEMENTS = {r["expanded_file"]: r for r in csv.DictReader(
