@@ -4,6 +4,7 @@ renaming, the mistakes they report, and reading a TLSF export back."""
 import itertools
 
 import pytest
+from export_helpers import SLUGS_PARTS, slugs_value, slugsin_sections
 
 from mrs_synthesis.errors import SourceSpan, SpecErrors
 from mrs_synthesis.export import export_games, slugsin_text, tlsf_text, write_tlsf
@@ -64,48 +65,6 @@ def same_on_every_step(f, g, names):
 
 # --- slugsin ---------------------------------------------------------------------------------
 
-def slugs_value(line, now, nxt):
-    """A slugsin line evaluated as slugs reads it (prefix, primes, `$` memory, `?` recall)."""
-    tokens = iter(line.split())
-
-    def rec(memory):
-        t = next(tokens)
-        if t == "!":
-            return not rec(memory)
-        if t in ("&", "|", "^"):
-            a, b = rec(memory), rec(memory)
-            return {"&": a and b, "|": a or b, "^": a != b}[t]
-        if t in ("0", "1"):
-            return t == "1"
-        if t == "$":
-            cells = []
-            for _ in range(int(next(tokens))):
-                cells.append(rec(cells))
-            return cells[-1]
-        if t == "?":
-            return memory[int(next(tokens))]
-        return nxt[t[:-1]] if t.endswith("'") else now[t]
-
-    value = rec([])
-    assert next(tokens, None) is None, line
-    return value
-
-
-def slugsin_sections(text):
-    sections, current = {}, None
-    for line in text.splitlines():
-        line = line.strip()
-        if not line or line.startswith("#"):
-            continue
-        if line.startswith("["):
-            current = sections.setdefault(line[1:-1], [])
-        else:
-            current.append(line)
-    return sections
-
-
-SLUGS_PARTS = {"env_init": "ENV_INIT", "sys_init": "SYS_INIT", "env_safety": "ENV_TRANS",
-               "sys_safety": "SYS_TRANS", "env_justice": "ENV_LIVENESS", "sys_justice": "SYS_LIVENESS"}
 RENAMED = {"R2.Mail": "R2.Mail", "Waste": "Waste", "pick": "pick", "loc@0": "loc_0", "loc@1": "loc_1"}
 
 

@@ -11,6 +11,7 @@ try:
 except ImportError:           # the pure-Python backend; same interface, slower
     from dd import autoref as _bdd
 
+from export_helpers import SLUGS_PARTS, slugs_value, slugsin_sections
 from tlsf_corpus import ROOT, ROWS, TLSF, load, needs_corpus
 
 from mrs_synthesis.errors import Source, SpecErrors
@@ -135,30 +136,6 @@ def value(x, now, nxt):
     return evaluate(x, now, nxt)
 
 
-def slugs_value(line, now, nxt):
-    tokens = iter(line.split())
-
-    def rec(memory):
-        t = next(tokens)
-        if t == "!":
-            return not rec(memory)
-        if t in ("&", "|", "^"):
-            a, b = rec(memory), rec(memory)
-            return {"&": a and b, "|": a or b, "^": a != b}[t]
-        if t in ("0", "1"):
-            return t == "1"
-        if t == "$":
-            cells = []
-            for _ in range(int(next(tokens))):
-                cells.append(rec(cells))
-            return cells[-1]
-        if t == "?":
-            return memory[int(next(tokens))]
-        return nxt[t[:-1]] if t.endswith("'") else now[t]
-
-    return rec([])
-
-
 def renamed_parts(game, rename):
     return {part: [rename.apply(game.expand(c.formula)) for c in conjuncts]
             for part, conjuncts in game.parts()}
@@ -203,24 +180,12 @@ def substitute_xor(f):
 
 def slugsin_round_trip(game):
     rename = Renaming(list(game.inputs) + list(game.outputs), "slugsin")
-    sections, current = {}, None
-    for line in slugsin_text(game).splitlines():
-        if not line.strip() or line.startswith("#"):
-            continue
-        if line.startswith("["):
-            current = sections.setdefault(line.strip("[]"), [])
-        else:
-            current.append(line)
+    sections = slugsin_sections(slugsin_text(game))
     assert sections["INPUT"] == [rename(n) for n in game.inputs]
     assert sections["OUTPUT"] == [rename(n) for n in game.outputs]
     names = sections["INPUT"] + sections["OUTPUT"]
-    got = {part: sections.get(SLUGSIN_SECTION[part], []) for part in SLUGSIN_SECTION}
+    got = {part: sections.get(SLUGS_PARTS[part], []) for part in SLUGS_PARTS}
     same_parts(renamed_parts(game, rename), got, names, Encoder(names))
-
-
-SLUGSIN_SECTION = {"env_init": "ENV_INIT", "sys_init": "SYS_INIT", "env_safety": "ENV_TRANS",
-                   "sys_safety": "SYS_TRANS", "env_justice": "ENV_LIVENESS",
-                   "sys_justice": "SYS_LIVENESS"}
 
 
 @pytest.mark.parametrize("spec", MRS_SPECS)
