@@ -13,7 +13,7 @@ the mapping for the file's header.
 import re
 
 from ..errors import FileError, Source, SpecError, SpecErrors
-from ..logic.formula import TEMPORAL, Var, next_depth, substitute
+from ..logic.formula import TEMPORAL, Var, next_depth, substitute, walk
 
 # Words TLSF reserves in expressions (SyFCo's reserved names and operator words).
 TLSF_RESERVED = frozenset("""
@@ -83,7 +83,7 @@ def game_parts(game, target):
         out = []
         for c in conjuncts:
             f = game.expand(c.formula)
-            bad = next((type(n).__name__ for n in _walk(f) if isinstance(n, TEMPORAL)), None)
+            bad = next((type(n).__name__ for n in walk(f) if isinstance(n, TEMPORAL)), None)
             if bad is not None:
                 problems.append(_error(c, f"{part}: a {_OPERATOR[bad]} operator cannot be written "
                                        f"as {target}; a GR(1) part has no temporal operator but X"))
@@ -102,29 +102,15 @@ def game_parts(game, target):
 _OPERATOR = {"Globally": "G", "Finally": "F", "Until": "U", "WeakUntil": "W", "Release": "R"}
 
 
-def _walk(f):
-    stack = [f]
-    while stack:
-        n = stack.pop()
-        yield n
-        stack.extend(n.children)
-
-
-_sources = {}
-
-
 def _error(conjunct, message):
     """A `SpecError` at the conjunct's position, quoting its line when the file is readable."""
     span = conjunct.span
     if span is None:
         return SpecError(f"{conjunct.where()}: {message} (in `{conjunct.text}`)")
-    source = _sources.get(span.path)
-    if source is None:
-        try:
-            source = Source.read(span.path)
-        except FileError:
-            source = Source("", span.path)
-        _sources[span.path] = source
+    try:
+        source = Source.read(span.path)
+    except FileError:
+        source = Source("", span.path)
     return SpecError.at(source, span, message)
 
 
