@@ -1,5 +1,5 @@
 """SYNTCOMP's recorded status against the GR(1) verdict of the corpus instances that yield a
-game (skipped until the solver, `mrs_synthesis.solver`, is present).
+game (`mrs_synthesis.solver`).
 
 A verdict may differ from SYNTCOMP's only where `game.notes` explains why the GR(1) reading
 differs from the TLSF one (non-strict semantics with environment safety, or safety in
@@ -17,6 +17,7 @@ from pathlib import Path
 import pytest
 from tlsf_corpus import ROWS, load, needs_corpus
 
+from mrs_synthesis import solver
 from mrs_synthesis.errors import SpecErrors
 
 MAX_VARIABLES = 40
@@ -28,7 +29,6 @@ DISAGREEMENTS = {r["expanded_file"]: r for r in csv.DictReader(
 @needs_corpus
 @pytest.mark.parametrize("row", KNOWN, ids=[r["expanded_file"].split("/")[-1] for r in KNOWN])
 def test_known_status_is_the_gr1_verdict(row):
-    solver = pytest.importorskip("mrs_synthesis.solver")
     if "env_trans_X_output" in row["flags"].split():
         # outside GR(1) (an assumption on the next output); test_tlsf_games checks the error
         with pytest.raises(SpecErrors):
