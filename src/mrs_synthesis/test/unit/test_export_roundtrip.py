@@ -2,10 +2,7 @@
 TLSF and as slugsin, says the same thing part by part (compared as BDDs over the current
 and next values of the variables)."""
 
-import importlib.util
 import random
-import sys
-from pathlib import Path
 
 import pytest
 
@@ -14,6 +11,9 @@ try:
 except ImportError:           # the pure-Python backend; same interface, slower
     from dd import autoref as _bdd
 
+from export_helpers import SLUGS_PARTS, slugs_value, slugsin_sections
+from tlsf_corpus import ROOT, ROWS, TLSF, load, needs_corpus
+
 from mrs_synthesis.errors import Source, SpecErrors
 from mrs_synthesis.export import slugsin_text, tlsf_text
 from mrs_synthesis.export.common import Renaming
@@ -21,25 +21,6 @@ from mrs_synthesis.logic.formula import And, Const, Iff, Implies, Next, Not, Or,
 from mrs_synthesis.spec import load_mrs_games
 from mrs_synthesis.tlsf import load_source
 
-
-def _corpus_module():
-    """tlsf_corpus.py beside this file, imported once (pytest's importlib mode does not put
-    the test directory on sys.path)."""
-    if "tlsf_corpus" not in sys.modules:
-        path = Path(__file__).with_name("tlsf_corpus.py")
-        spec = importlib.util.spec_from_file_location("tlsf_corpus", path)
-        sys.modules["tlsf_corpus"] = module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    return sys.modules["tlsf_corpus"]
-
-
-_corpus = _corpus_module()
-ROWS = _corpus.ROWS
-TLSF = _corpus.TLSF
-load = _corpus.load
-needs_corpus = _corpus.needs_corpus
-
-ROOT = Path(__file__).resolve().parents[4]
 # fig6.mrs reproduces the paper's Fig. 6 with its mistakes, on purpose: it has no games.
 MRS_SPECS = sorted(str(p.relative_to(ROOT)) for p in (ROOT / "specs").rglob("*.mrs")
                    if p.name != "fig6.mrs")
@@ -155,30 +136,6 @@ def value(x, now, nxt):
     return evaluate(x, now, nxt)
 
 
-def slugs_value(line, now, nxt):
-    tokens = iter(line.split())
-
-    def rec(memory):
-        t = next(tokens)
-        if t == "!":
-            return not rec(memory)
-        if t in ("&", "|", "^"):
-            a, b = rec(memory), rec(memory)
-            return {"&": a and b, "|": a or b, "^": a != b}[t]
-        if t in ("0", "1"):
-            return t == "1"
-        if t == "$":
-            cells = []
-            for _ in range(int(next(tokens))):
-                cells.append(rec(cells))
-            return cells[-1]
-        if t == "?":
-            return memory[int(next(tokens))]
-        return nxt[t[:-1]] if t.endswith("'") else now[t]
-
-    return rec([])
-
-
 def renamed_parts(game, rename):
     return {part: [rename.apply(game.expand(c.formula)) for c in conjuncts]
             for part, conjuncts in game.parts()}
@@ -223,24 +180,12 @@ def substitute_xor(f):
 
 def slugsin_round_trip(game):
     rename = Renaming(list(game.inputs) + list(game.outputs), "slugsin")
-    sections, current = {}, None
-    for line in slugsin_text(game).splitlines():
-        if not line.strip() or line.startswith("#"):
-            continue
-        if line.startswith("["):
-            current = sections.setdefault(line.strip("[]"), [])
-        else:
-            current.append(line)
+    sections = slugsin_sections(slugsin_text(game))
     assert sections["INPUT"] == [rename(n) for n in game.inputs]
     assert sections["OUTPUT"] == [rename(n) for n in game.outputs]
     names = sections["INPUT"] + sections["OUTPUT"]
-    got = {part: sections.get(SLUGSIN_SECTION[part], []) for part in SLUGSIN_SECTION}
+    got = {part: sections.get(SLUGS_PARTS[part], []) for part in SLUGS_PARTS}
     same_parts(renamed_parts(game, rename), got, names, Encoder(names))
-
-
-SLUGSIN_SECTION = {"env_init": "ENV_INIT", "sys_init": "SYS_INIT", "env_safety": "ENV_TRANS",
-                   "sys_safety": "SYS_TRANS", "env_justice": "ENV_LIVENESS",
-                   "sys_justice": "SYS_LIVENESS"}
 
 
 @pytest.mark.parametrize("spec", MRS_SPECS)

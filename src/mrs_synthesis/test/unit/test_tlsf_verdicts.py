@@ -1,5 +1,5 @@
 """SYNTCOMP's recorded status against the GR(1) verdict of the corpus instances that yield a
-game (skipped until the solver, `mrs_synthesis.solver`, is present).
+game (`mrs_synthesis.solver`).
 
 A verdict may differ from SYNTCOMP's only where `game.notes` explains why the GR(1) reading
 differs from the TLSF one (non-strict semantics with environment safety, or safety in
@@ -12,28 +12,14 @@ solves all of them under a time limit.
 """
 
 import csv
-import importlib.util
-import sys
 from pathlib import Path
 
 import pytest
+from tlsf_corpus import ROWS, load, needs_corpus
 
+from mrs_synthesis import solver
 from mrs_synthesis.errors import SpecErrors
 
-
-def _corpus_module():
-    """tlsf_corpus.py beside this file, imported once (pytest's importlib mode does not put
-    the test directory on sys.path)."""
-    if "tlsf_corpus" not in sys.modules:
-        path = Path(__file__).with_name("tlsf_corpus.py")
-        spec = importlib.util.spec_from_file_location("tlsf_corpus", path)
-        sys.modules["tlsf_corpus"] = module = importlib.util.module_from_spec(spec)
-        spec.loader.exec_module(module)
-    return sys.modules["tlsf_corpus"]
-
-
-_corpus = _corpus_module()
-ROWS, load, needs_corpus = _corpus.ROWS, _corpus.load, _corpus.needs_corpus
 MAX_VARIABLES = 40
 KNOWN = [r for r in ROWS if r["expected_realizability"] in ("realizable", "unrealizable")]
 DISAGREEMENTS = {r["expanded_file"]: r for r in csv.DictReader(
@@ -43,7 +29,6 @@ DISAGREEMENTS = {r["expanded_file"]: r for r in csv.DictReader(
 @needs_corpus
 @pytest.mark.parametrize("row", KNOWN, ids=[r["expanded_file"].split("/")[-1] for r in KNOWN])
 def test_known_status_is_the_gr1_verdict(row):
-    solver = pytest.importorskip("mrs_synthesis.solver")
     if "env_trans_X_output" in row["flags"].split():
         # outside GR(1) (an assumption on the next output); test_tlsf_games checks the error
         with pytest.raises(SpecErrors):
