@@ -159,11 +159,11 @@ def diagnose(game, init="default"):
         return result
     result.core = minimal_core(game, init, result.stats)
     core_game = restricted_game(game, result.core, kept)
-    result.kind, result.reason = _reason(core_game, init, result.core)
-    # the run of a safety reason is played without the justice guarantees: it ends where
-    # the robot has no legal move
-    run_game = dataclasses.replace(core_game, sys_justice=[]) if result.kind == "safety" else core_game
-    solution = solve(run_game, init=init)
+    result.kind, result.reason, solution = _reason(core_game, init, result.core)
+    # the run of a safety reason is played without the justice guarantees (the solution
+    # `_reason` found it with): it ends where the robot has no legal move
+    if solution is None:
+        solution = solve(core_game, init=init)
     result.witness, start = losing_start(solution, init, result.kind)
     if start is not None and result.kind != "initial":
         result.counter_run = describe_run(core_game, counter_run(solution, start))
@@ -172,20 +172,23 @@ def diagnose(game, init="default"):
 
 
 def _reason(core_game, init, core):
+    """(kind, reason, the lost solution of the game without justice guarantees when the
+    kind is safety, else None)."""
     initial_only = dataclasses.replace(core_game, env_safety=[], sys_safety=[], env_justice=[],
                                        sys_justice=[])
     if init == "default" and not is_realizable(initial_only, init=init):
         return "initial", ("the initial guarantees cannot be met: some start the initial "
-                           "assumptions allow has no outputs that satisfy them")
-    no_justice = dataclasses.replace(core_game, sys_justice=[])
-    if not is_realizable(no_justice, init=init):
+                           "assumptions allow has no outputs that satisfy them"), None
+    # a full solve (not `is_realizable`): a lost one is the counter-run's solution
+    no_justice = solve(dataclasses.replace(core_game, sys_justice=[]), init=init)
+    if not no_justice.realizable:
         return "safety", ("the safety guarantees cannot be kept forever: keeping every assumption, "
-                          "the environment can lead the robot where no move keeps them")
+                          "the environment can lead the robot where no move keeps them"), no_justice
     goals = [m for m in core if "sys_justice" in m.parts()]
     named = " or ".join(f"{m.text} ({m.where})" for m in goals) or "its justice guarantees"
     return "justice", ("a justice guarantee cannot be met: keeping every assumption, the environment "
                        f"can stop the robot from satisfying {named} while it keeps the other guarantees "
-                       "of the core")
+                       "of the core"), None
 
 
 def losing_start(solution, init, kind):

@@ -134,13 +134,12 @@ def _findings(product, owners):
         if members[v.robot].name in owners:
             out += _step_findings(product, v, product.states[v.state], seen)
     edges = EdgeArrays(product)
+    required = [_sensor_mask(mm) for mm in members]
+    reads = [[product.offset[r] + i for i in range(len(mm.remote))] for r, mm in enumerate(members)]
     for k, m in enumerate(members):
         if m.name not in owners:
             continue
         justice = [a for a in m.assumptions if a.kind == "justice"]
-        required = [_sensor_mask(mm) for mm in members]
-        reads = [[product.offset[r] + i for i in range(len(mm.remote))]
-                 for r, mm in enumerate(members)]
         for bit, a in enumerate(justice):
             if not a.mixed:
                 continue

@@ -32,18 +32,17 @@ class EdgeArrays:
 
     def __init__(self, product):
         self.n = len(product.states)
-        self.src = np.frombuffer(product.src, dtype=np.int64) if len(product.src) else \
-            np.zeros(0, np.int64)
-        self.dst = np.frombuffer(product.dst, dtype=np.int64) if len(product.dst) else \
-            np.zeros(0, np.int64)
-        self.robot = np.frombuffer(product.robot, dtype=np.int8) if len(product.robot) else \
-            np.zeros(0, np.int8)
-        self.mask = np.frombuffer(product.mask, dtype=np.int64) if len(product.mask) else \
-            np.zeros(0, np.int64)
-        self.depth = np.frombuffer(product.depth, dtype=np.int64) if len(product.depth) else \
-            np.zeros(0, np.int64)
-        self.stale = np.frombuffer(product.stale, dtype=np.int64) if len(product.stale) else \
-            np.zeros(0, np.int64)
+        self.src = _array(product.src, np.int64)
+        self.dst = _array(product.dst, np.int64)
+        self.robot = _array(product.robot, np.int8)
+        self.mask = _array(product.mask, np.int64)
+        self.depth = _array(product.depth, np.int64)
+        self.stale = _array(product.stale, np.int64)
+
+
+def _array(buffer, dtype):
+    """A product's `array.array` as a numpy view (an empty array when it is empty)."""
+    return np.frombuffer(buffer, dtype=dtype) if len(buffer) else np.zeros(0, dtype)
 
 
 def fair_cycle(edges, robots, robot, bit, required, reads):

@@ -202,10 +202,7 @@ def initial_states(members, readers, product):
     links = _links(members)
     for k, m in enumerate(members):
         _check_initial_assumptions(k, m, members, readers, links, product)
-    out = []
-    for combo in _consistent([m.initial for m in members], members, links):
-        out.append(combo)
-    return out
+    return list(_consistent([m.initial for m in members], members, links))
 
 
 def _links(members):
