@@ -31,10 +31,12 @@ Each check is a solve of a smaller game (`solver.solve`); the number of solves i
 the number of guarantees.
 """
 
+import copy
 import dataclasses
 import time
 from dataclasses import dataclass, field
 
+from .bdd.encoding import balanced_and, encode
 from .counterrun import counter_run
 from .solver import is_realizable, solve
 
@@ -135,16 +137,42 @@ def restricted_game(game, members, kept):
 def minimal_core(game, init="default", stats=None):
     """A minimal unrealizable core of unrealizable `game` (a list of `CoreMember`), by deletion."""
     members, kept = guarantee_groups(game)
+    return _shrink(members, subgame_verdicts(game, kept, init), stats)
+
+
+def _shrink(members, realizable, stats):
     core = list(members)
     solves = 0
     for member in members:
         trial = [m for m in core if m is not member]
         solves += 1
-        if not is_realizable(restricted_game(game, trial, kept), init=init):
+        if not realizable(trial):
             core = trial
     if stats is not None:
         stats["core_solves"] = solves
     return core
+
+
+def subgame_verdicts(game, kept, init="default"):
+    """A function telling whether `game` with only the guarantees of a list of `CoreMember`s
+    (and the `kept` conjuncts) is realizable under `init` (`solver.is_realizable` of
+    `restricted_game`). The game is encoded once and each system conjunct's BDD built
+    once; a trial conjoins the chosen ones on that manager (for small games encoding costs
+    about ten times the solve)."""
+    sg = encode(game)
+    own = {id(c): sg.formula_bdd(c.formula) for p in SYS_PARTS for c in getattr(game, p)}
+    true = sg.bdd.true
+
+    def realizable(members):
+        chosen = {id(c) for m in members for _, c in m.conjuncts} | {id(c) for _, c in kept}
+        parts = {p: [own[id(c)] for c in getattr(game, p) if id(c) in chosen] for p in SYS_PARTS}
+        trial = copy.copy(sg)
+        trial.sys_init = balanced_and(parts["sys_init"], true)
+        trial.sys_safety = balanced_and(parts["sys_safety"], true)
+        trial.sys_justice = parts["sys_justice"] or [true]
+        return solve(trial, init=init, early=True).realizable
+
+    return realizable
 
 
 def diagnose(game, init="default"):
@@ -155,9 +183,10 @@ def diagnose(game, init="default"):
     assumptions = len(game.env_init) + len(game.env_safety) + len(game.env_justice)
     result = Diagnosis(game.name, init, "realizable", "", guarantees=len(members),
                        assumptions=assumptions)
-    if is_realizable(game, init=init):
+    realizable = subgame_verdicts(game, kept, init)
+    if realizable(members):
         return result
-    result.core = minimal_core(game, init, result.stats)
+    result.core = _shrink(members, realizable, result.stats)
     core_game = restricted_game(game, result.core, kept)
     result.kind, result.reason, solution = _reason(core_game, init, result.core)
     # the run of a safety reason is played without the justice guarantees (the solution
