@@ -12,6 +12,7 @@ import itertools
 
 from ..errors import FileError, MrsError
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor, variables
+from ..strategy.props import visible
 
 _PARTS = {"env_init": "initial", "env_safety": "safety", "env_justice": "justice"}
 
@@ -188,9 +189,7 @@ def _mentions(game, formula, remote):
 
 
 def _check_matches(game, automaton, origin):
-    want_in = list(game.inputs if game.visible_inputs is None else game.visible_inputs)
-    want_out = (list(game.outputs) if game.visible_outputs is None
-                else list(game.visible_outputs) + list(game.auxiliary))
+    want_in, want_out = visible(game, "inputs"), visible(game, "outputs")
     if automaton.get("robot") != game.name:
         raise FileError(origin, f"this is the automaton of robot {automaton.get('robot')}, "
                         f"not of {game.name}")
