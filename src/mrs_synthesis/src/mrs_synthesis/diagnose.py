@@ -31,10 +31,12 @@ Each check is a solve of a smaller game (`solver.solve`); the number of solves i
 the number of guarantees.
 """
 
+import copy
 import dataclasses
 import time
 from dataclasses import dataclass, field
 
+from .bdd.encoding import balanced_and, encode
 from .counterrun import counter_run
 from .solver import is_realizable, solve
 
@@ -135,16 +137,42 @@ def restricted_game(game, members, kept):
 def minimal_core(game, init="default", stats=None):
     """A minimal unrealizable core of unrealizable `game` (a list of `CoreMember`), by deletion."""
     members, kept = guarantee_groups(game)
+    return _shrink(members, subgame_verdicts(game, kept, init), stats)
+
+
+def _shrink(members, realizable, stats):
     core = list(members)
     solves = 0
     for member in members:
         trial = [m for m in core if m is not member]
         solves += 1
-        if not is_realizable(restricted_game(game, trial, kept), init=init):
+        if not realizable(trial):
             core = trial
     if stats is not None:
         stats["core_solves"] = solves
     return core
+
+
+def subgame_verdicts(game, kept, init="default"):
+    """A function telling whether `game` with only the guarantees of a list of `CoreMember`s
+    (and the `kept` conjuncts) is realizable under `init` (`solver.is_realizable` of
+    `restricted_game`). The game is encoded once and each system conjunct's BDD built
+    once; a trial conjoins the chosen ones on that manager (for small games encoding costs
+    about ten times the solve)."""
+    sg = encode(game)
+    own = {id(c): sg.formula_bdd(c.formula) for p in SYS_PARTS for c in getattr(game, p)}
+    true = sg.bdd.true
+
+    def realizable(members):
+        chosen = {id(c) for m in members for _, c in m.conjuncts} | {id(c) for _, c in kept}
+        parts = {p: [own[id(c)] for c in getattr(game, p) if id(c) in chosen] for p in SYS_PARTS}
+        trial = copy.copy(sg)
+        trial.sys_init = balanced_and(parts["sys_init"], true)
+        trial.sys_safety = balanced_and(parts["sys_safety"], true)
+        trial.sys_justice = parts["sys_justice"] or [true]
+        return solve(trial, init=init, early=True).realizable
+
+    return realizable
 
 
 def diagnose(game, init="default"):
@@ -155,15 +183,16 @@ def diagnose(game, init="default"):
     assumptions = len(game.env_init) + len(game.env_safety) + len(game.env_justice)
     result = Diagnosis(game.name, init, "realizable", "", guarantees=len(members),
                        assumptions=assumptions)
-    if is_realizable(game, init=init):
+    realizable = subgame_verdicts(game, kept, init)
+    if realizable(members):
         return result
-    result.core = minimal_core(game, init, result.stats)
+    result.core = _shrink(members, realizable, result.stats)
     core_game = restricted_game(game, result.core, kept)
-    result.kind, result.reason = _reason(core_game, init, result.core)
-    # the run of a safety reason is played without the justice guarantees: it ends where
-    # the robot has no legal move
-    run_game = dataclasses.replace(core_game, sys_justice=[]) if result.kind == "safety" else core_game
-    solution = solve(run_game, init=init)
+    result.kind, result.reason, solution = _reason(core_game, init, result.core)
+    # the run of a safety reason is played without the justice guarantees (the solution
+    # `_reason` found it with): it ends where the robot has no legal move
+    if solution is None:
+        solution = solve(core_game, init=init)
     result.witness, start = losing_start(solution, init, result.kind)
     if start is not None and result.kind != "initial":
         result.counter_run = describe_run(core_game, counter_run(solution, start))
@@ -172,20 +201,23 @@ def diagnose(game, init="default"):
 
 
 def _reason(core_game, init, core):
+    """(kind, reason, the lost solution of the game without justice guarantees when the
+    kind is safety, else None)."""
     initial_only = dataclasses.replace(core_game, env_safety=[], sys_safety=[], env_justice=[],
                                        sys_justice=[])
     if init == "default" and not is_realizable(initial_only, init=init):
         return "initial", ("the initial guarantees cannot be met: some start the initial "
-                           "assumptions allow has no outputs that satisfy them")
-    no_justice = dataclasses.replace(core_game, sys_justice=[])
-    if not is_realizable(no_justice, init=init):
+                           "assumptions allow has no outputs that satisfy them"), None
+    # a full solve (not `is_realizable`): a lost one is the counter-run's solution
+    no_justice = solve(dataclasses.replace(core_game, sys_justice=[]), init=init)
+    if not no_justice.realizable:
         return "safety", ("the safety guarantees cannot be kept forever: keeping every assumption, "
-                          "the environment can lead the robot where no move keeps them")
+                          "the environment can lead the robot where no move keeps them"), no_justice
     goals = [m for m in core if "sys_justice" in m.parts()]
     named = " or ".join(f"{m.text} ({m.where})" for m in goals) or "its justice guarantees"
     return "justice", ("a justice guarantee cannot be met: keeping every assumption, the environment "
                        f"can stop the robot from satisfying {named} while it keeps the other guarantees "
-                       "of the core")
+                       "of the core"), None
 
 
 def losing_start(solution, init, kind):
