@@ -74,7 +74,7 @@ class Rewriter:
         ``v@prev1`` of every v and ``age@1``, then delay 2, ... A trigger ``p && X q``
         read 13 steps late compares histories of the same age; with each variable's chain
         kept together instead, the BDDs of such specifications grow exponentially
-        (prioritized_arbiter_unreal1, n=4, u=14: 94 s instead of no verdict in 15 min)."""
+        (prioritized_arbiter_unreal1, n=4, u=14: 47 s instead of no verdict in 15 min)."""
         rank = {v.name: (j, 0, i) for i, ((_, j), v) in enumerate(self.histories.items())}
         rank.update({a.name: (i, 1, 0) for i, a in enumerate(self.age_bits, start=1)})
         monitors = [n for n in self.auxiliary if n not in rank]
