@@ -30,17 +30,12 @@ def write_automaton(automaton, path):
     lines = ["{"]
     for k, v in head.items():
         lines.append(f"  {json.dumps(k)}: {json.dumps(v)},")
-    states = automaton["states"]
-    lines.append('  "states": [')
     enc = json.JSONEncoder(separators=(", ", ": ")).encode
-    for i, s in enumerate(states):
-        lines.append("    " + enc(s) + ("," if i + 1 < len(states) else ""))
-    lines.append("  ],")
-    lines.append('  "assumptions": [')
-    assumptions = automaton["assumptions"]
-    for i, a in enumerate(assumptions):
-        lines.append("    " + enc(a) + ("," if i + 1 < len(assumptions) else ""))
-    lines.append("  ]")
+    for key, end in (("states", "  ],"), ("assumptions", "  ]")):
+        items = automaton[key]
+        lines.append(f'  "{key}": [')
+        lines += ["    " + enc(x) + ("," if i + 1 < len(items) else "") for i, x in enumerate(items)]
+        lines.append(end)
     lines.append("}")
     tmp = f"{path}.tmp{os.getpid()}"
     try:

@@ -25,7 +25,6 @@ follows the verdict lines on stderr (not with ``--realizability``). ``--check-te
 """
 
 import argparse
-import importlib
 import json
 import os
 import sys
@@ -81,9 +80,8 @@ def main(argv=None):
         games = load_games(args.file, parse_params(args.params), args.map_path)
         parse_s = time.perf_counter() - t0
         export_games(games, args)
-        for d in (args.output,):
-            if d:
-                os.makedirs(d, exist_ok=True)
+        if args.output:
+            os.makedirs(args.output, exist_ok=True)
         results = run_all(games, args)
     except MrsError as exc:
         print(_error_text(exc), file=sys.stderr)
@@ -131,21 +129,11 @@ def _error_text(exc):
 
 
 def export_games(games, args):
-    """--export-tlsf / --export-slugsin: write every game through `mrs_synthesis.export`."""
-    for flag, ext, name in ((args.export_tlsf, ".tlsf", "write_tlsf"),
-                            (args.export_slugsin, ".slugsin", "write_slugsin")):
-        if not flag:
-            continue
-        try:
-            export = importlib.import_module("mrs_synthesis.export")
-        except ImportError as exc:
-            if exc.name != "mrs_synthesis.export":
-                raise
-            raise MrsError("exports need mrs_synthesis.export, which this installation does not have") \
-                from None
-        os.makedirs(flag, exist_ok=True)
-        for game in games:
-            getattr(export, name)(game, os.path.join(flag, game.name + ext))
+    """--export-tlsf / --export-slugsin: write every game with `mrs_synthesis.export.export_games`."""
+    for directory, fmt in ((args.export_tlsf, "tlsf"), (args.export_slugsin, "slugsin")):
+        if directory:
+            from .export import export_games as write_games
+            write_games(games, directory, fmt)
 
 
 # --- one robot ------------------------------------------------------------------------------

@@ -5,11 +5,10 @@
 - ``.slugsin``: one game (`mrs_synthesis.slugsin.load_slugsin`);
 - ``.structuredslugs``: one game (`mrs_synthesis.structuredslugs.load_structuredslugs`).
 
-The .mrs and TLSF readers are imported when needed, so this module (and the CLI on slugs
-files) works without them.
+Each reader is imported when needed (the CLI on slugs files does not load the .mrs and
+TLSF front ends).
 """
 
-import importlib
 import os
 
 from .errors import FileError, MrsError
@@ -33,25 +32,18 @@ def load_games(path, params=None, map_path=None):
     if params and ext != ".tlsf":
         raise MrsError(f"-P parameters apply to TLSF specifications, not to {ext} files")
     if ext == ".mrs":
-        return list(_reader("spec", "load_mrs_games")(path, map_path=map_path))
+        from .spec import load_mrs_games
+        return list(load_mrs_games(path, map_path=map_path))
     if map_path is not None:
         raise MrsError(f"--map applies to .mrs specifications, not to {ext} files")
     if ext == ".tlsf":
-        return list(_reader("tlsf", "load_tlsf_games")(path, params or {}))
+        from .tlsf import load_tlsf_games
+        return list(load_tlsf_games(path, params or {}))
     if ext == ".slugsin":
-        return [_reader("slugsin", "load_slugsin")(path)]
-    return [_reader("structuredslugs", "load_structuredslugs")(path)]
-
-
-def _reader(module, function):
-    try:
-        mod = importlib.import_module(f"mrs_synthesis.{module}")
-    except ImportError as exc:
-        if exc.name != f"mrs_synthesis.{module}":
-            raise
-        raise MrsError(f"reading these files needs mrs_synthesis.{module}, "
-                       "which this installation does not have") from None
-    return getattr(mod, function)
+        from .slugsin import load_slugsin
+        return [load_slugsin(path)]
+    from .structuredslugs import load_structuredslugs
+    return [load_structuredslugs(path)]
 
 
 def parse_params(items):

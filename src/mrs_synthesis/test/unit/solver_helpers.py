@@ -10,7 +10,10 @@
 Only for small games (a few variables): everything is enumerated.
 """
 
+import csv
 import itertools
+import os
+from pathlib import Path
 
 import numpy as np
 from hypothesis import strategies as st
@@ -254,23 +257,23 @@ def random_games(draw, primed_justice=False, max_inputs=2, max_outputs=2):
 
 # --- the shared benchmark corpus ---------------------------------------------------------------
 
-def bench_dir():
-    """../shared/bench of the workspace (``$MRS_BENCH_DIR`` overrides), or None if absent."""
-    import os
-    from pathlib import Path
+def bench_dir(corpus="gr1"):
+    """The benchmark directory holding ``<corpus>/manifest.csv``, or None if absent.
+
+    The first of ``$MRS_BENCH_DIR``, ``shared/bench`` beside the workspace (or any parent
+    of this file) and ``/work/shared/bench`` that has it (tlsf_corpus.py looks here too).
+    """
     env = os.environ.get("MRS_BENCH_DIR")
-    if env:
-        return Path(env)
-    candidates = [parent / "shared" / "bench" for parent in Path(__file__).resolve().parents]
-    for candidate in candidates + [Path("/work/shared/bench")]:    # as tlsf_corpus.py looks
-        if (candidate / "gr1" / "manifest.csv").is_file():
+    candidates = [Path(env)] if env else []
+    candidates += [parent / "shared" / "bench" for parent in Path(__file__).resolve().parents]
+    for candidate in candidates + [Path("/work/shared/bench")]:
+        if (candidate / corpus / "manifest.csv").is_file():
             return candidate
     return None
 
 
 def manifest_rows(max_slugs_s=None):
     """Rows of gr1/manifest.csv (dicts), those slugs decided within `max_slugs_s` if given."""
-    import csv
     root = bench_dir()
     if root is None:
         return []
@@ -281,4 +284,4 @@ def manifest_rows(max_slugs_s=None):
     return rows
 
 
-DATA = __import__("pathlib").Path(__file__).resolve().parent.parent / "data" / "solver"
+DATA = Path(__file__).resolve().parent.parent / "data" / "solver"

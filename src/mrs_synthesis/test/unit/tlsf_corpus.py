@@ -6,25 +6,15 @@ the workspace (or ``/work/shared/bench``); without it the corpus tests are skipp
 """
 
 import csv
-import os
 from pathlib import Path
 
 import pytest
+from solver_helpers import bench_dir
 
 from mrs_synthesis.tlsf import load_tlsf
 
-ROOT = Path(__file__).resolve().parents[4]
-
-
-def _tlsf_dir():
-    for candidate in (os.environ.get("MRS_BENCH_DIR"), ROOT.parent / "shared" / "bench",
-                      "/work/shared/bench"):
-        if candidate and (Path(candidate) / "tlsf" / "manifest.csv").is_file():
-            return Path(candidate) / "tlsf"
-    return None
-
-
-TLSF = _tlsf_dir()
+_BENCH = bench_dir("tlsf")
+TLSF = _BENCH / "tlsf" if _BENCH else None
 FILES = sorted(str(p.relative_to(TLSF)) for p in TLSF.rglob("*.tlsf")) if TLSF else []
 ROWS = list(csv.DictReader(open(TLSF / "manifest.csv"))) if TLSF else []
 needs_corpus = pytest.mark.skipif(TLSF is None, reason="the SYNTCOMP corpus (../shared/bench) is absent")

@@ -13,6 +13,7 @@ Justice: an empty list of justice conditions counts as one condition ``TRUE`` (s
 convention), so `env_justice` and `sys_justice` are never empty here.
 """
 
+import operator
 import time
 
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor
@@ -136,23 +137,24 @@ def _combine(t, vals, bdd):
     raise ValueError(f"temporal operator {t.__name__} cannot be encoded as a BDD")
 
 
-def balanced_and(vals, true):
-    """The conjunction of the BDDs `vals`, combined pairwise (smaller intermediates)."""
+def _balanced(vals, op, unit):
+    """`vals` combined pairwise with `op` (smaller intermediates); `unit` when empty."""
     if not vals:
-        return true
+        return unit
     vals = list(vals)
     while len(vals) > 1:
-        vals = [vals[i] & vals[i + 1] if i + 1 < len(vals) else vals[i] for i in range(0, len(vals), 2)]
+        vals = [op(vals[i], vals[i + 1]) if i + 1 < len(vals) else vals[i] for i in range(0, len(vals), 2)]
     return vals[0]
+
+
+def balanced_and(vals, true):
+    """The conjunction of the BDDs `vals`, combined pairwise (smaller intermediates)."""
+    return _balanced(vals, operator.and_, true)
 
 
 def balanced_or(vals, false):
-    if not vals:
-        return false
-    vals = list(vals)
-    while len(vals) > 1:
-        vals = [vals[i] | vals[i + 1] if i + 1 < len(vals) else vals[i] for i in range(0, len(vals), 2)]
-    return vals[0]
+    """The disjunction of the BDDs `vals`, combined pairwise."""
+    return _balanced(vals, operator.or_, false)
 
 
 def variable_order(game):
@@ -183,10 +185,11 @@ def encode(game, backend=None, reordering=True):
         backend = Backend(backend, reordering=reordering)
     sg = SymbolicGame(game, backend)
     bdd = backend.bdd
-    for name in variable_order(game):
+    order = variable_order(game)
+    for name in order:
         bdd.declare(name, primed(name))
     if backend.name == "cudd" and len(bdd.vars) > 0:
-        for name in variable_order(game):
+        for name in order:
             bdd.group({name: 2})
     sg.env_init = sg.conjunction(game.env_init)
     sg.sys_init = sg.conjunction(game.sys_init)

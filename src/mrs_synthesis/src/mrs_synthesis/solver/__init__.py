@@ -36,10 +36,12 @@ class Solution:
     `GoalIterates` per system justice condition (None when the iteration stopped early,
     `complete` False), `initial` the BDD of the initial states the strategy may start
     from (default semantics: theta_e & theta_s & Z; robotics: theta_e & theta_s), `stats`
-    times [s], iteration counts and BDD sizes.
+    times [s], iteration counts and BDD sizes, `restricted` whether the iterates were
+    restricted to Z (strategy extraction needs it).
     """
 
-    def __init__(self, game, symbolic, init, realizable, winning, goals, complete, stats):
+    def __init__(self, game, symbolic, init, realizable, winning, goals, complete, stats,
+                 restricted=True):
         self.game = game
         self.symbolic = symbolic
         self.init = init
@@ -48,7 +50,7 @@ class Solution:
         self.goals = goals
         self.complete = complete
         self.stats = stats
-        self.restricted = True
+        self.restricted = restricted
 
     @property
     def initial(self):
@@ -69,8 +71,11 @@ def initial_condition_holds(sg, z, init="default"):
         return ops.or_forall(~sg.env_init, answer, sg.x) == sg.bdd.true
     if init == "robotics":
         return (sg.env_init & sg.sys_init & ~z) == sg.bdd.false
-    raise MrsError(f"unknown initial semantics `{init}`; the semantics are "
-                   + ", ".join(INIT_SEMANTICS))
+    raise _unknown_init(init)
+
+
+def _unknown_init(init):
+    return MrsError(f"unknown initial semantics `{init}`; the semantics are " + ", ".join(INIT_SEMANTICS))
 
 
 def solve(game, init="default", backend=None, early=False, progress=None, restrict=True,
@@ -85,8 +90,7 @@ def solve(game, init="default", backend=None, early=False, progress=None, restri
     dynamic variable reordering (CUDD).
     """
     if init not in INIT_SEMANTICS:
-        raise MrsError(f"unknown initial semantics `{init}`; the semantics are "
-                       + ", ".join(INIT_SEMANTICS))
+        raise _unknown_init(init)
     t0 = time.perf_counter()
     if isinstance(game, SymbolicGame):
         sg = game
@@ -105,9 +109,8 @@ def solve(game, init="default", backend=None, early=False, progress=None, restri
     stats.update({"encode_s": t1 - t0, "solve_s": t2 - t1, "backend": sg.backend.name,
                   "winning_nodes": sg.backend.node_count([z]), "bdd": sg.backend.statistics(),
                   "parts_nodes": sg.sizes()})
-    solution = Solution(game, sg, init, realizable, z, fp.goals if complete else None, complete, stats)
-    solution.restricted = restrict
-    return solution
+    return Solution(game, sg, init, realizable, z, fp.goals if complete else None, complete, stats,
+                    restricted=restrict)
 
 
 def is_realizable(game, init="default", backend=None):

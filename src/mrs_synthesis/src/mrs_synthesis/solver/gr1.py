@@ -119,7 +119,6 @@ class Fixpoints:
 
     def attractor(self, j, z):
         """mu Y for goal j against Z = `z`; stores the iterates in ``self.goals[j]``."""
-        ops, sg = self.ops, self.sg
         restrict = z if self.restrict else self.true
         old = self.goals[j].rings if (self.recycle and self.goals[j] is not None) else None
         live = self.moves_into(self.rho_goal[j], z)
@@ -150,7 +149,7 @@ class Fixpoints:
                 rings.append((grown, xs))
                 y = grown
                 break
-            live_new = live | ops.and_exists(self.rho_s, sg.prime(grown & ~y), sg.yp)
+            live_new = live | self.moves_into(self.rho_s, grown & ~y)
             if live_new == live:
                 # The next ring would see the same targets, so the same X sets: Y is done.
                 rings.append((grown, xs))

@@ -76,24 +76,20 @@ def bdd_file_dict(strategy):
 
 def _export(root, bdd, var_index, nodes, ids):
     """The signed edge of `root`, appending the nodes below it (children first)."""
-    def edge(u):
-        if u == bdd.true:
-            return 1
-        if u == bdd.false:
-            return -1
-        return None
-
-    stack = [(root, False)]
+    stack = [(root, None)]
     while stack:
-        u, ready = stack.pop()
-        reg = u if edge(u) is not None else _regular(u, bdd)
-        if edge(reg) is not None or id_of(reg) in ids:
+        u, kids = stack.pop()
+        if u == bdd.true or u == bdd.false:
             continue
-        lo, hi = bdd.let({reg.var: False}, reg), bdd.let({reg.var: True}, reg)
-        if not ready:
-            stack.append((reg, True))
-            stack.extend((c, False) for c in (lo, hi))
+        reg = _regular(u)
+        if id_of(reg) in ids:
             continue
+        if kids is None:        # first visit: the cofactors, computed once, below the node
+            kids = (bdd.let({reg.var: False}, reg), bdd.let({reg.var: True}, reg))
+            stack.append((reg, kids))
+            stack.extend((c, None) for c in kids)
+            continue
+        lo, hi = kids
         nodes.append([var_index[reg.var], _signed(lo, bdd, ids), _signed(hi, bdd, ids)])
         ids[id_of(reg)] = len(nodes) + 1
     return _signed(root, bdd, ids)
@@ -103,7 +99,7 @@ def id_of(u):
     return int(u)
 
 
-def _regular(u, bdd):
+def _regular(u):
     """`u` or its complement, whichever is the non-complemented node."""
     if getattr(u, "negated", False):
         return ~u
@@ -115,7 +111,7 @@ def _signed(u, bdd, ids):
         return 1
     if u == bdd.false:
         return -1
-    reg = _regular(u, bdd)
+    reg = _regular(u)
     k = ids[id_of(reg)]
     return -k if reg != u else k
 

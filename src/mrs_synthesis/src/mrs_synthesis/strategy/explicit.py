@@ -18,10 +18,10 @@ import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import breadth_first_order
 
+from ..automaton import FORMAT
 from ..bdd.minterms import keys_to_bits, minterm_keys, row_keys
 from .props import assumption_entries, proposition_columns, region_column, spec_entry
 
-FORMAT = "mrs-automaton/1"
 log = logging.getLogger(__name__)
 
 

@@ -56,11 +56,10 @@ def region_column(game, graph):
     return list(region.values), code.tolist()
 
 
-def fold(formula, fn, leaf=None):
+def fold(formula, fn):
     """Post-order fold of a formula DAG without recursion: ``fn(node, child values)``.
 
-    Each shared node is visited once. `leaf(node)` (default `fn(node, [])`) for leaves;
-    ``fn`` may return a formula to substitute (then that formula is folded in its place).
+    Each shared node is visited once; leaves get ``fn(node, [])``.
     """
     memo = {}
     stack = [(formula, False)]
@@ -140,20 +139,14 @@ def assumption_entries(game):
 
 
 def _check_size(conjunct):
-    sizes = {}
-    stack = [(conjunct.formula, False)]
-    while stack:
-        node, done = stack.pop()
-        if id(node) in sizes:
-            continue
-        if not done:
-            stack.append((node, True))
-            stack.extend((c, False) for c in node.children if id(c) not in sizes)
-            continue
-        sizes[id(node)] = 1 + sum(sizes[id(c)] for c in node.children)
-        if sizes[id(node)] > MAX_EXPR_NODES:
+    def size(node, vals):
+        total = 1 + sum(vals)
+        if total > MAX_EXPR_NODES:
             raise MrsError(f"{conjunct.where()}: the assumption expands to more than "
                            f"{MAX_EXPR_NODES} nodes; it cannot be written into an automaton file")
+        return total
+
+    fold(conjunct.formula, size)
 
 
 def flatten(formula):

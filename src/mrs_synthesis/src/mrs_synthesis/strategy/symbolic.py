@@ -124,12 +124,8 @@ class SymbolicStrategy:
 
     def _initial(self):
         sg = self.sg
-        sol = self.solution
-        both = sg.env_init & sg.sys_init
-        if sol.init == "robotics":
-            return both
-        chosen = both & sol.winning
-        if not self.prefer:
+        chosen = self.solution.initial
+        if self.solution.init == "robotics" or not self.prefer:
             return chosen
         for name in sg.y:
             low = chosen & ~sg.bdd.var(name)
