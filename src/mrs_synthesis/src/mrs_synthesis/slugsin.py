@@ -78,12 +78,17 @@ def parse_slugsin(text, path="<string>", source=None, name=None):
         for line_no, toks in sections.get(key, []):
             formula = parse_line(toks, declared, source, errors)
             if formula is not None:
-                span = source.span(line_no, toks[0].col, line_no, toks[-1].col + len(toks[-1].text))
-                part.append(Conjunct(formula, span, source.line(line_no).strip(), "spec"))
+                part.append(line_conjunct(source, line_no, toks, formula))
     for conjunct, part, message in game.check_scopes():
         errors.add(conjunct.span, f"{message} (section [{section_of(part)}])")
     errors.raise_if_any()
     return game
+
+
+def line_conjunct(source, line_no, toks, formula):
+    """The `Conjunct` of `formula`, read from the tokens `toks` of line `line_no`."""
+    span = source.span(line_no, toks[0].col, line_no, toks[-1].col + len(toks[-1].text))
+    return Conjunct(formula, span, source.line(line_no).strip(), "spec")
 
 
 def game_name(path):

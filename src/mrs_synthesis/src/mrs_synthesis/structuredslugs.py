@@ -28,7 +28,7 @@ import re
 from .errors import ErrorCollector, Source
 from .game import Conjunct, Game
 from .logic.formula import FALSE, TRUE, Iff, Implies, Next, Var, Xor, conj, disj, neg
-from .slugsin import SECTIONS, ParseFailed, game_name, parse_prefix, section_of, split_sections
+from .slugsin import SECTIONS, ParseFailed, game_name, line_conjunct, parse_prefix, section_of, split_sections
 
 _DECL = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_.]*)\s*(?::\s*(-?\d+)\s*\.\.\.\s*(-?\d+)\s*)?$")
 _TOKENS = re.compile(r"\s*(?:(?P<word>[A-Za-z_.'@][A-Za-z0-9_.'@]*)|(?P<num>\d+)|"
@@ -66,8 +66,7 @@ def parse_structuredslugs(text, path="<string>", source=None):
         for line_no, toks in sections.get(key, []):
             formula = _line_formula(source, line_no, toks, booleans, compiler, errors)
             if formula is not None:
-                span = source.span(line_no, toks[0].col, line_no, toks[-1].col + len(toks[-1].text))
-                getattr(game, key).append(Conjunct(formula, span, source.line(line_no).strip(), "spec"))
+                getattr(game, key).append(line_conjunct(source, line_no, toks, formula))
     for decl in integers.values():
         _add_range(game, decl)
     for conjunct, part, message in game.check_scopes():
