@@ -13,6 +13,7 @@ from solver_helpers import bench_dir
 
 from mrs_synthesis.tlsf import load_tlsf
 
+ROOT = Path(__file__).resolve().parents[4]    # the workspace
 _BENCH = bench_dir("tlsf")
 TLSF = _BENCH / "tlsf" if _BENCH else None
 FILES = sorted(str(p.relative_to(TLSF)) for p in TLSF.rglob("*.tlsf")) if TLSF else []
