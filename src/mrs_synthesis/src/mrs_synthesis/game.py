@@ -82,6 +82,10 @@ class Game:
     they differ from the variables (derived region propositions, monitor variables).
     `notes` carries facts a front end wants reported with the verdict (for example a
     non-strict TLSF specification whose environment safety makes GR(1) semantics differ).
+    `slow_outputs` are the outputs of slugs' ``[OUTPUT_S]`` section (``--IROSfastslow``):
+    when there are any, every transition must also pass through a safe intermediate state
+    in which the fast outputs have their new values and the slow ones their old values
+    (`bdd.encoding.fastslow_safety`).
     """
 
     name: str
@@ -100,6 +104,7 @@ class Game:
     auxiliary: list = field(default_factory=list)
     source: str = None
     notes: list = field(default_factory=list)
+    slow_outputs: list = field(default_factory=list)
 
     def parts(self):
         """(part name, list of conjuncts) for the six parts, in the order of `PARTS`."""

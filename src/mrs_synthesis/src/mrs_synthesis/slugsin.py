@@ -16,6 +16,11 @@ mention what, as slugs checks them) come from `Game.check_scopes`. Every mistake
 file is reported at once as `SpecErrors`, each ``path:line:col: error: ...`` with the line
 and a caret.
 
+slugs' fast/slow format (``--IROSfastslow``; Raman, Finucane, Kress-Gazit, IROS 2012) is
+read too: outputs declared in ``[OUTPUT_S]`` are slow, those in ``[OUTPUT_F]`` (or
+``[OUTPUT]``) fast, and a file with slow outputs is solved with that semantics
+(`Game.slow_outputs`, `bdd.encoding.fastslow_safety`); no command-line flag is needed.
+
 ``.structuredslugs`` (integer variables ``x: 0...7`` and infix formulas with arithmetic)
 is read by `mrs_synthesis.structuredslugs`, which compiles to this module's game.
 """
@@ -29,6 +34,8 @@ from .logic.formula import FALSE, TRUE, And, Next, Not, Or, Var, Xor
 SECTIONS = {
     "INPUT": "inputs",
     "OUTPUT": "outputs",
+    "OUTPUT_F": "outputs",
+    "OUTPUT_S": "slow_outputs",
     "ENV_INIT": "env_init",
     "SYS_INIT": "sys_init",
     "ENV_TRANS": "env_safety",
@@ -137,8 +144,12 @@ def split_sections(source, errors):
 def _declare(game, sections, source, errors):
     """Fill `game.inputs`/`outputs`; the {name: owner} of the declared variables."""
     declared = {}
-    for key, owner in (("inputs", "env"), ("outputs", "sys")):
-        for number, toks in sections.get(key, []):
+    slow_lines = {number for number, _ in sections.get("slow_outputs", [])}
+    outputs = sorted(sections.get("outputs", []) + sections.get("slow_outputs", []),
+                     key=lambda line: line[0])        # in file order, fast and slow
+    for key, owner, lines in (("inputs", "env", sections.get("inputs", [])),
+                              ("outputs", "sys", outputs)):
+        for number, toks in lines:
             tok = toks[0]
             span = source.span(number, tok.col, number, tok.col + len(tok.text))
             if len(toks) > 1 or ":" in tok.text:
@@ -155,6 +166,8 @@ def _declare(game, sections, source, errors):
                 continue
             declared[name] = owner
             (game.inputs if owner == "env" else game.outputs).append(name)
+            if number in slow_lines:
+                game.slow_outputs.append(name)
     return declared
 
 

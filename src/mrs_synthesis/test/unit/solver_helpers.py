@@ -50,10 +50,25 @@ class Explicit:
                        for s in self.states for xi in range(len(self.xs))}
         self.sys_ok = {(s, t): holds(game.sys_safety, self.val[s], self.val[t])
                        for s in self.states for t in self.states}
+        if game.slow_outputs:
+            self._fastslow(game.slow_outputs)
         self.je = [{(s, t): evaluate(f, self.val[s], self.val[t]) for s in self.states for t in self.states}
                    for f in _justice(game.env_justice)]
         self.js = [{(s, t): evaluate(f, self.val[s], self.val[t]) for s in self.states for t in self.states}
                    for f in _justice(game.sys_justice)]
+
+    def _fastslow(self, slow):
+        """slugs' --IROSfastslow: a move must pass through a safe intermediate state (the new
+        inputs and fast outputs, the old slow outputs): one with a safe successor that some
+        safe move reaches."""
+        index = {frozenset(self.val[s].items()): s for s in self.states}
+        safe = {m for m in self.states
+                if any(self.sys_ok[(m, t)] for t in self.states)
+                and any(self.sys_ok[(p, m)] for p in self.states)}
+        for (s, t), ok in list(self.sys_ok.items()):
+            if ok:
+                mid = {**self.val[t], **{y: self.val[s][y] for y in slow}}
+                self.sys_ok[(s, t)] = index[frozenset(mid.items())] in safe
 
     def cox(self, target):
         """States from which, for every legal next input, some legal output meets `target`."""
@@ -231,8 +246,9 @@ def _formula(atoms):
 
 
 @st.composite
-def random_games(draw, primed_justice=False, max_inputs=2, max_outputs=2):
-    """A small `Game`; justice uses next values only when `primed_justice`."""
+def random_games(draw, primed_justice=False, max_inputs=2, max_outputs=2, slow=False):
+    """A small `Game`; justice uses next values only when `primed_justice`; with `slow`,
+    some outputs are slow (slugs' --IROSfastslow)."""
     nx = draw(st.integers(1, max_inputs))
     ny = draw(st.integers(1, max_outputs))
     xs = [f"x{i}" for i in range(nx)]
@@ -252,6 +268,8 @@ def random_games(draw, primed_justice=False, max_inputs=2, max_outputs=2):
         count = draw(st.integers(0, 2))
         formulas = draw(st.lists(_formula(atoms), min_size=count, max_size=count))
         getattr(game, part).extend(Conjunct(f, None, str(f), "test") for f in formulas)
+    if slow:
+        game.slow_outputs = draw(st.lists(st.sampled_from(ys), min_size=1, unique=True))
     return game
 
 

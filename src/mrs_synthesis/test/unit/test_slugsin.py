@@ -24,6 +24,21 @@ def test_sections_and_formulas():
     assert (str(c.span), c.text) == ("t.slugsin:11:1", "| & a b' ^ x a"), (str(c.span), c.text)
 
 
+def test_fast_and_slow_output_sections():
+    """slugs' --IROSfastslow format: [OUTPUT_S] outputs are slow, [OUTPUT_F] fast, in file
+    order; the slugsin export writes the same sections back, TLSF refuses them."""
+    g = parse_slugsin("[INPUT]\nx\n[OUTPUT_F]\nf\n[OUTPUT_S]\ns\nt\n[OUTPUT_F]\ng\n"
+                      "[SYS_TRANS]\n| s' f'\n", "fs.slugsin")
+    assert (g.outputs, g.slow_outputs) == (["f", "s", "t", "g"], ["s", "t"])
+    from mrs_synthesis.errors import MrsError
+    from mrs_synthesis.export.slugsin_writer import slugsin_text
+    from mrs_synthesis.export.tlsf_writer import tlsf_text
+    back = parse_slugsin(slugsin_text(g), "back.slugsin")
+    assert (sorted(back.outputs), back.slow_outputs) == (["f", "g", "s", "t"], ["s", "t"])
+    with pytest.raises(MrsError, match="slow outputs .* which TLSF cannot express"):
+        tlsf_text(g)
+
+
 def test_memory_cells_are_shared_and_innermost():
     g = load_slugsin(DATA / "memory.slugsin")
     f1, f2 = (c.formula for c in g.sys_safety)

@@ -86,6 +86,39 @@ def test_random_games_match_brute_force(game):
     assert solve(solution.symbolic, init="robotics").realizable == robotics_want
 
 
+@settings(max_examples=60, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(random_games(primed_justice=True, slow=True))
+def test_random_fastslow_games_match_brute_force(game):
+    """slugs' --IROSfastslow semantics (slow outputs): the safe intermediate state of every
+    move, against its explicit definition."""
+    solution = solve(game)
+    z_want, real_want = brute_force(game, "default")
+    assert _states(solution.symbolic, solution.winning) == z_want
+    assert solution.realizable == real_want
+
+
+FASTSLOW = {"fastslow_ICRA.slugsin": [], "fastslow_orig.slugsin": [],
+            "fastslow_IROS.slugsin": ["r1", "r2", "r3", "r4", "r5", "r6", "r7", "r8", "start", "goal"]}
+
+
+@pytest.mark.skipif(bench_dir() is None, reason="../shared/bench is not present")
+@pytest.mark.parametrize("name", sorted(FASTSLOW))
+def test_slugs_fastslow_examples(name):
+    """The three fast/slow examples of slugs: realizable under both initial semantics, as
+    slugs says (../shared/bench/fastslow/README.md); [OUTPUT_S] outputs are slow."""
+    game = load_slugsin(bench_dir() / "fastslow" / name)
+    assert game.slow_outputs == FASTSLOW[name]
+    for init in ("default", "robotics"):
+        assert solve(game, init=init).realizable, init
+
+
+def test_fastslow_intermediate_state_decides():
+    """The same game with and without a slow output: only the slow one is unrealizable."""
+    iros, plain = load_slugsin(DATA / "iros_toggle.slugsin"), load_slugsin(DATA / "plain_toggle.slugsin")
+    assert (iros.slow_outputs, iros.outputs, plain.slow_outputs) == (["s"], ["s", "f"], [])
+    assert (solve(iros).realizable, solve(plain).realizable) == (False, True)
+
+
 @settings(max_examples=80, deadline=None, suppress_health_check=[HealthCheck.too_slow])
 @given(random_games(primed_justice=False))
 def test_random_games_match_omega(game):

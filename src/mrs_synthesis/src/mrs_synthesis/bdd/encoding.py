@@ -157,6 +157,25 @@ def balanced_or(vals, false):
     return _balanced(vals, operator.or_, false)
 
 
+def fastslow_safety(sg, slow):
+    """The intermediate-state condition of slugs' ``--IROSfastslow`` (IROS 2012 semantics).
+
+    Fast outputs take their new values at once, slow ones (`slow`, names of outputs) only
+    when their motion completes, so between a state and its successor the robot passes
+    through the state with the new inputs and fast outputs and the old slow outputs. That
+    state must be *safe*: one from which some transition satisfies rho_s, and one that some
+    transition satisfying rho_s reaches. Returned over x, y, x', y' (slow outputs read at
+    their current value); slugs conjoins it to rho_s (`extensionIROSfastslow.hpp`,
+    ``newSafetySys``), and so does `encode`.
+    """
+    backend = sg.backend
+    rho = sg.sys_safety
+    has_successor = backend.exist(sg.xp + sg.yp, rho)                       # over x, y
+    reached = sg.unprime(backend.exist(sg.x + sg.y, rho))                   # over x, y
+    safe_next = sg.prime(has_successor & reached)                           # over x', y'
+    return backend.swap(safe_next, {primed(v): v for v in slow})            # slow: y, not y'
+
+
 def variable_order(game):
     """The game's Boolean variables in declaration order, each IntVar's bits together."""
     bit_group = {}
@@ -195,6 +214,8 @@ def encode(game, backend=None, reordering=True):
     sg.sys_init = sg.conjunction(game.sys_init)
     sg.env_safety = sg.conjunction(game.env_safety)
     sg.sys_safety = sg.conjunction(game.sys_safety)
+    if game.slow_outputs:
+        sg.sys_safety &= fastslow_safety(sg, game.slow_outputs)
     sg.env_justice = [sg.formula_bdd(c.formula) for c in game.env_justice] or [bdd.true]
     sg.sys_justice = [sg.formula_bdd(c.formula) for c in game.sys_justice] or [bdd.true]
     if reordering:

@@ -111,7 +111,12 @@ def slugsin_text(game):
     parts, renaming = game_parts(game, "slugsin")
     lines = ["# " + line.replace("\n", " ") for line in header_lines(game, renaming, "slugsin")]
     lines += ["", "[INPUT]"] + [renaming(n) for n in game.inputs]
-    lines += ["", "[OUTPUT]"] + [renaming(n) for n in game.outputs]
+    if game.slow_outputs:     # slugs' --IROSfastslow format (Game.slow_outputs)
+        slow = set(game.slow_outputs)
+        lines += ["", "[OUTPUT_S]"] + [renaming(n) for n in game.outputs if n in slow]
+        lines += ["", "[OUTPUT_F]"] + [renaming(n) for n in game.outputs if n not in slow]
+    else:
+        lines += ["", "[OUTPUT]"] + [renaming(n) for n in game.outputs]
     for part, items in parts:
         lines += ["", f"[{SECTION_OF[part]}]"]
         for conjunct, f in items:

@@ -7,6 +7,7 @@ REQUIRE = env_safety, ASSERT = sys_safety (both sections put the ``G`` around), 
 Reading the file back (`mrs_synthesis.tlsf.load_tlsf`) gives the same game.
 """
 
+from ..errors import MrsError
 from ..logic.formula import Finally, Globally, to_text
 from .common import game_parts, header_lines
 
@@ -21,6 +22,10 @@ ORDER = ("INITIALLY", "PRESET", "REQUIRE", "ASSUME", "ASSERT", "GUARANTEE")
 
 def tlsf_text(game):
     """The TLSF text of `game`; `SpecErrors` when a part cannot be written."""
+    if game.slow_outputs:
+        raise MrsError(f"{game.source or game.name}: the game has slow outputs (slugs' "
+                       "--IROSfastslow semantics: " + ", ".join(game.slow_outputs)
+                       + "), which TLSF cannot express; export it as slugsin")
     parts, renaming = game_parts(game, "tlsf")
     sections = {name: [] for name in ORDER}
     for part, items in parts:
