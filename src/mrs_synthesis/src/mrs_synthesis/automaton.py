@@ -1,8 +1,10 @@
 """The automaton file (``<robot>.automaton.json``): writing it and reading it back.
 
-The format is the README's "The automaton file" (../shared/DESIGN.md): top-level keys
-``format`` (``"mrs-automaton/1"``), ``robot``, ``spec``, ``inputs``, ``outputs``,
-``auxiliary``, ``regions``, ``initial``, ``states`` and ``assumptions``. `write_automaton`
+The format is the README's "The automaton file": top-level keys ``format``
+(``"mrs-automaton/2"``), ``robot``, ``semantics`` (``sync`` or ``fastslow``), ``spec``,
+``inputs``, ``outputs``, ``auxiliary``, ``regions``, ``initial``, ``states`` and
+``assumptions``; under fast/slow semantics each state also has ``inside`` and ``goto``.
+Files of format ``mrs-automaton/1`` (before the semantics existed) read as ``sync``. `write_automaton`
 puts one state per line so large files stay readable and diffable; `read_automaton`
 checks every field an independent reader relies on and reports the first problem as a
 `FileError` (one line naming the file), never a traceback.
@@ -11,12 +13,52 @@ checks every field an independent reader relies on and reports the first problem
 import json
 import os
 
+import numpy as np
+
 from .errors import FileError
 
-FORMAT = "mrs-automaton/1"
-KEYS = ("format", "robot", "spec", "inputs", "outputs", "auxiliary", "regions", "initial", "states",
-        "assumptions")
+FORMAT = "mrs-automaton/2"
+FORMAT_V1 = "mrs-automaton/1"      # without `semantics` (then sync) and fast/slow states
+KEYS = ("format", "robot", "semantics", "spec", "inputs", "outputs", "auxiliary", "regions",
+        "initial", "states", "assumptions")
+SEMANTICS = ("sync", "fastslow")
 STATE_KEYS = ("id", "inputs", "outputs", "region", "goal", "successors")
+FASTSLOW_STATE_KEYS = ("inside", "goto")
+INSIDE = "loc@inside"               # the game's input behind a fast/slow state's `inside`
+
+
+def location_fields(game):
+    """The state fields of the automaton file that hold the robot's location, as
+    ``(key, variable)``: an `IntVar` (the field is a region name) or a Boolean variable.
+
+    Synchronous semantics: ``region``, the robot's region (an output). Fast/slow
+    semantics: ``region``, the region it is sensed in, ``inside``, whether it is inside it
+    now (both inputs), and ``goto``, the region it is commanded to (an output). None for a
+    robot that does not move.
+    """
+    sensed = game.sensed_var()
+    region = game.region_var()
+    if sensed is not None:
+        return [("region", sensed), ("inside", INSIDE), ("goto", region)]
+    if region is not None:
+        return [("region", region)]
+    return []
+
+
+def location_bits(game, states):
+    """{bit: bool array} of the location variables from file states (the inverse of
+    `location_columns`); raises KeyError or ValueError on a malformed field."""
+    n = len(states)
+    out = {}
+    for key, var in location_fields(game):
+        if isinstance(var, str):
+            out[var] = np.fromiter((bool(s[key]) for s in states), bool, n)
+            continue
+        index = {r: k for k, r in enumerate(var.values)}
+        code = np.fromiter((index[s[key]] for s in states), np.int64, n)
+        for i, bit in enumerate(var.bits):
+            out[bit] = (code >> i & 1).astype(bool)
+    return out
 
 
 def automaton_path(directory, robot):
@@ -26,7 +68,7 @@ def automaton_path(directory, robot):
 
 def write_automaton(automaton, path):
     """Write `automaton` (a dict in the file format) to `path`, atomically."""
-    head = {k: automaton[k] for k in KEYS if k not in ("states", "assumptions")}
+    head = {k: automaton[k] for k in KEYS if k not in ("states", "assumptions") and k in automaton}
     lines = ["{"]
     for k, v in head.items():
         lines.append(f"  {json.dumps(k)}: {json.dumps(v)},")
@@ -67,11 +109,15 @@ def check_automaton(data):
     """The first structural problem of an automaton dict, or None."""
     if not isinstance(data, dict):
         return "not an automaton (the top level is not an object)"
+    if data.get("format") == FORMAT_V1 and "semantics" not in data:
+        data["semantics"] = "sync"
     missing = [k for k in KEYS if k not in data]
     if missing:
         return "missing key(s) " + ", ".join(missing)
-    if data["format"] != FORMAT:
+    if data["format"] not in (FORMAT, FORMAT_V1):
         return f"format is {data['format']!r}, expected {FORMAT!r}"
+    if data["semantics"] not in SEMANTICS:
+        return f"semantics is {data['semantics']!r}; expected one of {', '.join(SEMANTICS)}"
     for key in ("inputs", "outputs", "auxiliary", "regions", "initial", "states", "assumptions"):
         if not isinstance(data[key], list):
             return f"`{key}` is not a list"
@@ -88,7 +134,8 @@ def check_automaton(data):
 def _check_state(k, state, data, n):
     if not isinstance(state, dict):
         return "not an object"
-    missing = [key for key in STATE_KEYS if key not in state]
+    keys = STATE_KEYS + (FASTSLOW_STATE_KEYS if data["semantics"] == "fastslow" else ())
+    missing = [key for key in keys if key not in state]
     if missing:
         return "missing " + ", ".join(missing)
     if state["id"] != k:
@@ -104,6 +151,11 @@ def _check_state(k, state, data, n):
         return f"region {region!r} is not one of the regions"
     if not data["regions"] and region is not None:
         return "region must be null for a robot without regions"
+    if data["semantics"] == "fastslow" and data["regions"]:
+        if not isinstance(state["inside"], bool):
+            return "inside must be true or false"
+        if state["goto"] not in data["regions"]:
+            return f"goto {state['goto']!r} is not one of the regions"
     if not isinstance(state["goal"], int) or state["goal"] < 0:
         return "goal must be a non-negative integer"
     succ = state["successors"]

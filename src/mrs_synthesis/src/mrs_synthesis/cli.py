@@ -3,7 +3,7 @@
     synthesize FILE [-o DIR] [--realizability] [--init default|robotics]
                [--backend cudd|autoref] [--json] [--symbolic] [--dot] [-P name=value ...]
                [--prefer stay|low] [--map MAP] [--export-tlsf DIR] [--export-slugsin DIR]
-               [--jobs N] [--verify] [--check-team]
+               [--jobs N] [--verify] [--check-team] [--semantics sync|fastslow]
 
 For each robot (game) of FILE (.mrs, .tlsf, .slugsin, .structuredslugs) the first lines
 printed are ``R1: REALIZABLE`` or ``R1: UNREALIZABLE``, in the file's order. Exit status 0
@@ -45,6 +45,10 @@ def build_parser():
     p.add_argument("file", help="specification: .mrs, .tlsf, .slugsin or .structuredslugs")
     p.add_argument("-o", "--output", metavar="DIR", help="write DIR/<robot>.automaton.json")
     p.add_argument("--realizability", action="store_true", help="verdicts only, no strategies")
+    p.add_argument("--semantics", choices=("sync", "fastslow"), default=None,
+                   help="how a .mrs robot's motion is modelled: sync (the paper's: a move is one "
+                   "step; the default) or fastslow (a commanded and a sensed region; the robot "
+                   "reacts while it moves)")
     p.add_argument("--init", choices=INIT_SEMANTICS, default="default",
                    help="initial semantics (default: slugs' default; robotics: every initial state wins)")
     p.add_argument("--backend", choices=("cudd", "autoref"), default=None, help="BDD package (default cudd)")
@@ -77,7 +81,7 @@ def main(argv=None):
         if args.check_team and not args.file.endswith(".mrs"):
             raise MrsError(f"{args.file}: --check-team needs a .mrs specification (a team of robots)")
         t0 = time.perf_counter()
-        games = load_games(args.file, parse_params(args.params), args.map_path)
+        games = load_games(args.file, parse_params(args.params), args.map_path, args.semantics)
         parse_s = time.perf_counter() - t0
         export_games(games, args)
         if args.output:

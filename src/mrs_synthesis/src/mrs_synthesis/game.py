@@ -85,7 +85,10 @@ class Game:
     `slow_outputs` are the outputs of slugs' ``[OUTPUT_S]`` section (``--IROSfastslow``):
     when there are any, every transition must also pass through a safe intermediate state
     in which the fast outputs have their new values and the slow ones their old values
-    (`bdd.encoding.fastslow_safety`).
+    (`bdd.encoding.fastslow_safety`). `semantics` is how a .mrs robot's motion is
+    modelled: ``"sync"`` (the paper's: a move between regions is one step, the region an
+    output) or ``"fastslow"`` (`spec.motion`: a commanded region, output `command_var`,
+    and a sensed one, input `sensed_var` with the input ``loc@inside``).
     """
 
     name: str
@@ -105,6 +108,7 @@ class Game:
     source: str = None
     notes: list = field(default_factory=list)
     slow_outputs: list = field(default_factory=list)
+    semantics: str = "sync"
 
     def parts(self):
         """(part name, list of conjuncts) for the six parts, in the order of `PARTS`."""
@@ -117,9 +121,18 @@ class Game:
         return substitute(formula, self.defines)
 
     def region_var(self):
-        """The system `IntVar` of the robot's region, or None for a robot that does not move."""
+        """The system `IntVar` of the robot's region (under fast/slow semantics its motion
+        command), or None for a robot that does not move."""
         for v in self.int_vars:
             if v.owner == "sys":
+                return v
+        return None
+
+    def sensed_var(self):
+        """The environment `IntVar` of the region the robot is sensed in (fast/slow
+        semantics), or None."""
+        for v in self.int_vars:
+            if v.owner == "env":
                 return v
         return None
 

@@ -16,11 +16,12 @@ from .errors import FileError, MrsError
 EXTENSIONS = (".mrs", ".tlsf", ".slugsin", ".structuredslugs")
 
 
-def load_games(path, params=None, map_path=None):
+def load_games(path, params=None, map_path=None, semantics=None):
     """The list of `Game` of the specification at `path`.
 
     `params` (dict name -> value string) are TLSF parameters; `map_path` overrides the
-    map a .mrs file names. Errors are `MrsError` (`SpecErrors`, `FileError`).
+    map a .mrs file names; `semantics` (``sync``, the default, or ``fastslow``) is how a
+    .mrs robot's motion is modelled. Errors are `MrsError` (`SpecErrors`, `FileError`).
     """
     path = str(path)
     ext = os.path.splitext(path)[1]
@@ -33,9 +34,12 @@ def load_games(path, params=None, map_path=None):
         raise MrsError(f"-P parameters apply to TLSF specifications, not to {ext} files")
     if ext == ".mrs":
         from .spec import load_mrs_games
-        return list(load_mrs_games(path, map_path=map_path))
+        return list(load_mrs_games(path, map_path=map_path, semantics=semantics or "sync"))
     if map_path is not None:
         raise MrsError(f"--map applies to .mrs specifications, not to {ext} files")
+    if semantics is not None:
+        raise MrsError(f"--semantics applies to .mrs specifications, not to {ext} files "
+                       "(a slugsin file with an [OUTPUT_S] section has slugs' fast/slow semantics)")
     if ext == ".tlsf":
         from .tlsf import load_tlsf_games
         return list(load_tlsf_games(path, params or {}))

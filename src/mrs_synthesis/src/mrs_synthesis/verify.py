@@ -43,7 +43,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .automaton import check_automaton
+from .automaton import check_automaton, location_bits, location_fields
 from .logic.formula import TRUE, And, Const, Iff, Implies, Next, Not, Or, Var, Xor
 
 # Listed in a message about a cycle, at most.
@@ -153,20 +153,20 @@ class _Model:
                 raise _Failed(Violation("file", f"the automaton's output `{name}` is not an output "
                                         f"of {game.name}"))
             self.cols[name] = self._column("outputs", name)
-        region = game.region_var()
-        if region is None:
+        fields = location_fields(game)
+        if not fields:
             return
-        if list(automaton["regions"]) != list(region.values):
+        regions = list(fields[0][1].values)
+        if list(automaton["regions"]) != regions:
             raise _Failed(Violation("file", "the automaton's regions " + ", ".join(automaton["regions"])
-                                    + " are not the game's: " + ", ".join(region.values)))
-        index = {r: k for k, r in enumerate(region.values)}
-        code = np.zeros(self.n, dtype=np.int64)
-        for k, s in enumerate(self.states):
-            if s["region"] is None:
-                raise _Failed(Violation("file", f"state {k} has no region", (k,)))
-            code[k] = index[s["region"]]
-        for i, bit in enumerate(region.bits):
-            self.cols[bit] = (code >> i & 1).astype(bool)
+                                    + " are not the game's: " + ", ".join(regions)))
+        for key, var in fields:
+            for k, s in enumerate(self.states):
+                value = s.get(key)
+                ok = isinstance(value, bool) if isinstance(var, str) else value in regions
+                if not ok:
+                    raise _Failed(Violation("file", f"state {k} has no {key}", (k,)))
+        self.cols.update(location_bits(game, self.states))
 
     def _column(self, kind, name):
         return np.fromiter((s[kind][name] for s in self.states), bool, self.n)

@@ -142,7 +142,8 @@ def test_automaton_file_round_trip(tmp_path):
     write_automaton(automaton, path)
     assert read_automaton(path) == automaton
     head = automaton
-    assert head["format"] == "mrs-automaton/1" and head["robot"] == "follow"
+    assert head["format"] == "mrs-automaton/2" and head["robot"] == "follow"
+    assert head["semantics"] == "sync"
     assert head["spec"]["path"].endswith("follow.slugsin") and len(head["spec"]["sha256"]) == 64
     assert head["inputs"] == ["x"] and head["outputs"] == ["a"] and head["regions"] == []
     kinds = [(a["kind"], a["expr"]) for a in head["assumptions"]]

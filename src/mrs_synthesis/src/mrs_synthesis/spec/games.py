@@ -12,11 +12,17 @@ proposition (`Game.defines`) over the bits. Added automatically:
   and always (exactly one when all its regions are mentioned).
 
 A game depends on the other robots only through the names of their propositions.
+
+That is the synchronous semantics of the paper (``semantics="sync"``): a move between
+regions is one step. Under ``semantics="fastslow"`` motion takes time: the location is a
+commanded region (output) and a sensed one (inputs), with the assumptions of
+`spec.motion`, which also says how region names are read.
 """
 
 from ..game import Conjunct, IntVar
 from ..gr1 import sort_into_game
 from ..logic.formula import Implies, Next, Var, conj, disj, neg
+from . import motion
 
 LOCATION = "loc"
 
@@ -27,8 +33,11 @@ def location_var(region_names):
     return IntVar(LOCATION, [f"{LOCATION}@{i}" for i in range(nbits)], list(region_names), "sys")
 
 
-def build_game(robot, region_map, source):
-    """The `Game` of `robot` (a resolved `model.Robot`); raises `SpecErrors`."""
+def build_game(robot, region_map, source, semantics="sync"):
+    """The `Game` of `robot` (a resolved `model.Robot`) under `semantics` (``sync`` or
+    ``fastslow``); raises `SpecErrors`."""
+    if semantics == "fastslow":
+        return _fastslow_game(robot, region_map, source)
     inputs = list(robot.declared_inputs)
     inputs += [q for q in robot.remote_inputs if q not in inputs]
     outputs = list(robot.actions)
@@ -94,3 +103,34 @@ def _add_mutex(game, region_names):
                 + ", ".join(names))
         game.env_init.append(Conjunct(formula, None, text, "mutex"))
         game.env_safety.append(Conjunct(Next(formula), None, text, "mutex"))
+
+
+def _fastslow_game(robot, region_map, source):
+    """The fast/slow game of `robot` (`spec.motion`)."""
+    region_names = list(region_map.names) if region_map is not None else []
+    regions = set(region_names)
+    remote = [q for q in robot.remote_inputs if q.split(".", 1)[1] in regions]
+    sensed = command = None
+    own = []
+    if robot.mobile:
+        sensed, command = motion.sensed_var(region_names), motion.command_var(region_names)
+        own = region_names
+    reader = motion.Reader(own, remote, sensed, command)
+    assumptions, guarantees = motion.read_items(reader, robot.assumptions, robot.guarantees)
+    declared = [q for q in robot.declared_inputs if q not in remote]
+    readings = [r for q in remote for r in (q, q + motion.CERTAIN) if r in reader.used]
+    inputs = declared + [q for q in robot.remote_inputs if q not in remote and q not in declared]
+    visible = inputs + readings
+    inputs = visible + (sensed.bits + [motion.INSIDE] if sensed else [])
+    outputs = list(robot.actions) + (command.bits if command else [])
+    int_vars = [sensed, command] if sensed else []
+    defines = motion.region_defines(sensed, command) if sensed else {}
+    game = sort_into_game(robot.name, inputs, outputs, assumptions, guarantees, source=source,
+                          defines=defines, int_vars=int_vars, visible_inputs=visible,
+                          visible_outputs=list(robot.actions))
+    game.semantics = "fastslow"
+    if sensed is not None:
+        motion.add_motion(game, sensed, command, region_map)
+    if region_map is not None:
+        motion.add_remote_mutex(game, reader.used, region_names)
+    return game

@@ -2,25 +2,31 @@
 
 import os
 
-from ..errors import Source, SpecErrors
+from ..errors import MrsError, Source, SpecErrors
 from ..maps.world import load_world
 from .games import build_game
 from .model import MrsSpec
+from .motion import SEMANTICS
 from .parser import parse_spec
 from .resolve import resolve
 
 
-def load_mrs(path, map_path=None):
+def load_mrs(path, map_path=None, semantics="sync"):
     """The `MrsSpec` of the .mrs file at `path`. `map_path` (a map_server YAML file, its
-    regions beside it) overrides the file's `map` statement. Raises `SpecErrors` (every
-    problem of the spec) or `FileError` (a missing or malformed spec, map or regions file).
+    regions beside it) overrides the file's `map` statement; `semantics` is ``sync`` (the
+    paper's: a move is one step) or ``fastslow`` (`spec.motion`). Raises `SpecErrors`
+    (every problem of the spec) or `FileError` (a missing or malformed spec, map or regions
+    file).
     """
-    return loads_mrs(Source.read(path), map_path=map_path)
+    return loads_mrs(Source.read(path), map_path=map_path, semantics=semantics)
 
 
-def loads_mrs(text, path="<string>", map_path=None):
+def loads_mrs(text, path="<string>", map_path=None, semantics="sync"):
     """`load_mrs` of `text` (a str, or an `errors.Source`); a relative `map` statement is
     relative to the directory of `path`."""
+    if semantics not in SEMANTICS:
+        raise MrsError(f"unknown semantics `{semantics}`; the semantics are "
+                       + ", ".join(SEMANTICS))
     source = text if isinstance(text, Source) else Source(text, path)
     spec_file = parse_spec(source)
     map_file = _map_file(spec_file, source, map_path)
@@ -32,16 +38,16 @@ def loads_mrs(text, path="<string>", map_path=None):
         if robot.name in failed:
             continue
         try:
-            robot.game = build_game(robot, regions, source)
+            robot.game = build_game(robot, regions, source, semantics)
         except SpecErrors as exc:
             errors.extend(exc.errors)
     errors.raise_if_any()
-    return MrsSpec(source.path, source, robots, occupancy, regions, map_file)
+    return MrsSpec(source.path, source, robots, occupancy, regions, map_file, semantics)
 
 
-def load_mrs_games(path, map_path=None):
-    """The games of `load_mrs(path, map_path)`, one per robot in file order."""
-    return load_mrs(path, map_path).games
+def load_mrs_games(path, map_path=None, semantics="sync"):
+    """The games of `load_mrs(path, map_path, semantics)`, one per robot in file order."""
+    return load_mrs(path, map_path, semantics).games
 
 
 def _map_file(spec_file, source, map_path):

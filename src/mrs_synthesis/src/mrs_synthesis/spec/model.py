@@ -38,7 +38,8 @@ class Robot:
 class MrsSpec:
     """A loaded .mrs file: `path`, `source` (errors.Source), `robots` in file order,
     `occupancy` (OccupancyMap or None), `regions` (RegionMap with adjacency, or None),
-    `map_path` (the map_server file used, or None)."""
+    `map_path` (the map_server file used, or None), `semantics` (``sync`` or
+    ``fastslow``, how motion is modelled: `spec.motion`)."""
 
     path: str
     source: object
@@ -46,6 +47,7 @@ class MrsSpec:
     occupancy: object = None
     regions: object = None
     map_path: str = None
+    semantics: str = "sync"
 
     @property
     def games(self):

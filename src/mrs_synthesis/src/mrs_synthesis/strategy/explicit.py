@@ -20,7 +20,7 @@ from scipy.sparse.csgraph import breadth_first_order
 
 from ..automaton import FORMAT
 from ..bdd.minterms import keys_to_bits, minterm_keys, row_keys
-from .props import assumption_entries, proposition_columns, region_column, spec_entry
+from .props import assumption_entries, location_columns, location_fields, proposition_columns, spec_entry
 
 log = logging.getLogger(__name__)
 
@@ -138,21 +138,23 @@ def automaton_dict(graph, game):
     outputs, out_cols = proposition_columns(game, graph, "outputs")
     in_tpl, in_of = _templates(inputs, in_cols)
     out_tpl, out_of = _templates(outputs, out_cols)
-    regions, region_idx = region_column(game, graph)
+    fields = location_fields(game)
+    regions = list(fields[0][1].values) if fields else []
+    location = location_columns(game, graph)
     ptr, succ = graph.succ_ptr.tolist(), graph.succ.tolist()
     goals = graph.goal.tolist()
     states = []
     gc_was = gc.isenabled()
     gc.disable()            # hundreds of thousands of small dicts: no collection while building
     try:
-        _fill_states(states, graph, in_tpl, in_of, out_tpl, out_of, regions, region_idx, ptr, succ,
-                     goals)
+        _fill_states(states, graph, in_tpl, in_of, out_tpl, out_of, location, ptr, succ, goals)
     finally:
         if gc_was:
             gc.enable()
     return {
         "format": FORMAT,
         "robot": game.name,
+        "semantics": game.semantics,
         "spec": spec_entry(game),
         "inputs": inputs,
         "outputs": outputs,
@@ -164,14 +166,16 @@ def automaton_dict(graph, game):
     }
 
 
-def _fill_states(states, graph, in_tpl, in_of, out_tpl, out_of, regions, region_idx, ptr, succ,
-                 goals):
+def _fill_states(states, graph, in_tpl, in_of, out_tpl, out_of, location, ptr, succ, goals):
+    regions = location.get("region")
+    extra = [(key, col) for key, col in location.items() if key != "region"]
     for k in range(len(graph)):
-        region = None
-        if region_idx is not None and region_idx[k] >= 0:
-            region = regions[region_idx[k]]
-        states.append({"id": k, "inputs": in_tpl[in_of[k]].copy(), "outputs": out_tpl[out_of[k]].copy(),
-                       "region": region, "goal": goals[k], "successors": succ[ptr[k]:ptr[k + 1]]})
+        state = {"id": k, "inputs": in_tpl[in_of[k]].copy(), "outputs": out_tpl[out_of[k]].copy(),
+                 "region": regions[k] if regions is not None else None, "goal": goals[k],
+                 "successors": succ[ptr[k]:ptr[k + 1]]}
+        for key, col in extra:
+            state[key] = col[k]
+        states.append(state)
 
 
 def _templates(names, cols):

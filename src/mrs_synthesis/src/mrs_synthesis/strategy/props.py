@@ -12,6 +12,7 @@ import os
 
 import numpy as np
 
+from ..automaton import location_fields
 from ..errors import MrsError
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor, to_text
 
@@ -25,8 +26,8 @@ def visible(game, kind):
     if names is None:
         names = list(game.inputs if kind == "inputs" else game.outputs)
         if kind == "outputs":
-            region = game.region_var()
-            hidden = set(region.bits) if region else set()
+            hidden = {b for _, v in location_fields(game)
+                      for b in ([v] if isinstance(v, str) else v.bits)}
             names = [n for n in names if n not in hidden and n not in game.auxiliary]
     names = list(names)
     if kind == "outputs":
@@ -43,17 +44,21 @@ def proposition_columns(game, graph, kind):
     return names, arr
 
 
-def region_column(game, graph):
-    """(region names, index per state or -1); (`[]`, None) for a robot that does not move."""
-    region = game.region_var()
-    if region is None:
-        return [], None
+def location_columns(game, graph):
+    """{key: list per state} of `location_fields`: region names (None for a code that
+    names no region) or bools."""
     col = {n: k for k, n in enumerate(graph.names)}
-    code = np.zeros(len(graph), dtype=np.int64)
-    for i, bit in enumerate(region.bits):
-        code |= graph.bits[:, col[bit]].astype(np.int64) << i
-    code[code >= len(region.values)] = -1
-    return list(region.values), code.tolist()
+    out = {}
+    for key, var in location_fields(game):
+        if isinstance(var, str):
+            out[key] = graph.bits[:, col[var]].astype(bool).tolist()
+            continue
+        code = np.zeros(len(graph), dtype=np.int64)
+        for i, bit in enumerate(var.bits):
+            code |= graph.bits[:, col[bit]].astype(np.int64) << i
+        names = list(var.values) + [None] * (2 ** len(var.bits) - len(var.values))
+        out[key] = [names[c] for c in code.tolist()]
+    return out
 
 
 def fold(formula, fn):
