@@ -11,7 +11,9 @@ uint8 phase
 
 int32 state          # current automaton state id; -1 before the initial state is chosen
 int32 goal           # the state's goal index (which system justice it pursues)
-string region        # the state's region; "" for a robot that does not move
+string region        # the state's region; "" for a robot that does not move (fast/slow:
+                     # the region it is sensed in)
+string target_region # fast/slow: the region the state commands; "" otherwise
 int32 from_state     # the last transition, from_state -> to_state (-1 when none yet)
 int32 to_state
 string trigger       # what caused the last step, e.g. "input Waste=true", "navigation done"

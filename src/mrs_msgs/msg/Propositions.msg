@@ -7,5 +7,10 @@ std_msgs/Header header
 string robot        # the robot these propositions belong to, e.g. "R1"
 string[] names      # proposition names as declared in the robot's spec, e.g. "Pick"
 bool[] values       # values[i] is the truth value of names[i]; same length as names
-string region       # the robot's region (of its automaton state); "" if it does not move
+string region       # the robot's region (of its automaton state); "" if it does not move;
+                    # under fast/slow semantics the region it was last sensed inside
+bool inside         # fast/slow: sensed inside `region` now (false: at its border, leaving);
+                    # true otherwise
+string target_region  # fast/slow: the region the robot is commanded to (= region when it
+                    # stays); under synchronous semantics = region, or "" when not set
 int32 state         # automaton state id; -1 when the message does not come from an executor

@@ -1,4 +1,4 @@
-"""Reading and checking an automaton file (`<robot>.automaton.json`, format mrs-automaton/1).
+"""Reading and checking an automaton file (`<robot>.automaton.json`, format mrs-automaton/2).
 
 The file is the strategy automaton A = (X, Y, Q, Q0, gamma, delta) of Zhao et al.,
 *Controller Synthesis for ROS-based Multi-Robot Collaboration*, Section III.B: inputs X,
@@ -11,39 +11,46 @@ equal inputs and inputs the robot cannot observe are each one line naming the fi
 
 Besides the paper's successor lists, every state gets an index from the input valuation
 (an int, bit i = input i) to its successor, so a step of the executor is one dict lookup
-instead of the paper's scan over the successors (`successor` vs `scan_successor`).
+instead of the paper's scan over the successors (`successor` vs `scan_successor`). Under
+fast/slow semantics (`semantics` "fastslow") the region a robot is sensed in and whether
+it is inside it are inputs too: they follow the propositions in the key (`input_key`).
 """
 
 import json
 import re
 
+from mrs_synthesis.automaton import FASTSLOW_STATE_KEYS, FORMAT, FORMAT_V1, SEMANTICS
 from mrs_synthesis.errors import FileError
 
 from .assumption import KINDS, Assumption, ExprError, check_expr
 
-FORMAT = "mrs-automaton/1"
-TOP_KEYS = ("format", "robot", "spec", "inputs", "outputs", "auxiliary", "regions", "initial",
-            "states", "assumptions")
+TOP_KEYS = ("format", "robot", "semantics", "spec", "inputs", "outputs", "auxiliary", "regions",
+            "initial", "states", "assumptions")
 STATE_KEYS = frozenset(("id", "inputs", "outputs", "region", "goal", "successors"))
 ASSUMPTION_KEYS = ("kind", "text", "location", "formula", "expr")
 IDENT = r"[A-Za-z_][A-Za-z0-9_]*"
-INPUT_RE = re.compile(rf"(?:({IDENT})\.)?({IDENT})\Z")
+INPUT_RE = re.compile(rf"(?:({IDENT})\.)?({IDENT})(@in)?\Z")
+CERTAIN = "@in"      # suffix of a fast/slow reading "Rk is certainly in region p"
 
 
 class State:
     """One state: its label (input and output values in the file's order), region, goal."""
 
-    __slots__ = ("id", "inputs", "outputs", "region", "goal", "successors", "key", "next")
+    __slots__ = ("id", "inputs", "outputs", "region", "goal", "successors", "key", "next",
+                 "inside", "goto")
 
-    def __init__(self, sid, inputs, outputs, region, goal, successors, key):
+    def __init__(self, sid, inputs, outputs, region, goal, successors, key, inside=True,
+                 goto=None):
         self.id = sid
         self.inputs = inputs          # tuple of bool, in Automaton.inputs order
         self.outputs = outputs        # tuple of bool, in Automaton.outputs order
         self.region = region          # region name, or None for a robot that does not move
         self.goal = goal              # index of the system justice condition pursued
         self.successors = successors  # tuple of state ids, as in the file
-        self.key = key                # the input valuation as an int (bit i = inputs[i])
+        self.key = key                # the input valuation as an int (`Automaton.input_key`)
         self.next = None              # {input key: successor State}, set by the loader
+        self.inside = inside          # fast/slow: sensed inside `region` (else True)
+        self.goto = goto if goto is not None else region   # fast/slow: the commanded region
 
     def __repr__(self):
         return f"State({self.id}, region={self.region!r}, goal={self.goal})"
@@ -53,9 +60,10 @@ class Automaton:
     """A checked automaton file. States are looked up by id in `states`."""
 
     def __init__(self, path, robot, spec, inputs, outputs, auxiliary, regions, initial,
-                 states, assumptions):
+                 states, assumptions, semantics="sync"):
         self.path = path
         self.robot = robot
+        self.semantics = semantics          # "sync" or "fastslow"
         self.spec = spec                    # {"path": ..., "sha256": ...}
         self.inputs = inputs                # tuple of names
         self.outputs = outputs              # tuple of names: actions, then auxiliary
@@ -71,18 +79,26 @@ class Automaton:
     def mobile(self):
         return bool(self.regions)
 
-    def input_key(self, values):
-        """The int key of an input valuation given as {name: bool} (every input present)."""
+    @property
+    def sensed(self):
+        """Whether the robot's region and `inside` are inputs (fast/slow and mobile)."""
+        return self.semantics == "fastslow" and self.mobile
+
+    def input_key(self, values, region=None, inside=True):
+        """The int key of an input valuation given as {name: bool} (every input present),
+        with the sensed `region` and `inside` of a fast/slow robot (ignored otherwise)."""
         key = 0
         bit = 1
         for name in self.inputs:
             if values[name]:
                 key |= bit
             bit <<= 1
+        if self.sensed:
+            key |= (self.regions.index(region) << 1 | bool(inside)) * bit
         return key
 
     def valuation(self, key):
-        """The {name: bool} of an input key."""
+        """The {name: bool} of an input key (its propositions; not a sensed region)."""
         return {name: bool(key >> i & 1) for i, name in enumerate(self.inputs)}
 
     def successor(self, state, key):
@@ -104,7 +120,7 @@ class Automaton:
     def initial_states(self, key, region=None):
         """Initial states with input key `key` (and `region`, unless None), by id."""
         found = [self.states[i] for i in self.initial if self.states[i].key == key]
-        if region is not None:
+        if region is not None and not self.sensed:
             found = [s for s in found if s.region == region]
         return sorted(found, key=lambda s: s.id)
 
@@ -151,8 +167,10 @@ def parse_automaton(doc, path="<automaton>", robot=None, robots=None, sensors=No
         fail("the top level must be a JSON object")
     if "format" not in doc:
         fail(f"no 'format' key; expected \"format\": \"{FORMAT}\"")
-    if doc["format"] != FORMAT:
-        fail(f"unknown format {doc['format']!r}; this executor reads {FORMAT!r}")
+    if doc["format"] == FORMAT_V1 and "semantics" not in doc:
+        doc = dict(doc, semantics="sync")      # written before fast/slow semantics existed
+    elif doc["format"] != FORMAT:
+        fail(f"unknown format {_short(doc['format'])}; this executor reads {FORMAT!r}")
     missing = [k for k in TOP_KEYS if k not in doc]
     if missing:
         fail(f"missing top-level key(s): {', '.join(missing)}")
@@ -168,13 +186,20 @@ def parse_automaton(doc, path="<automaton>", robot=None, robots=None, sensors=No
     outputs = _names(doc, "outputs", fail)
     auxiliary = _names(doc, "auxiliary", fail)
     regions = _names(doc, "regions", fail)
+    semantics = doc["semantics"]
+    if semantics not in SEMANTICS:
+        fail(f"'semantics' must be one of {', '.join(SEMANTICS)}, got {_short(semantics)}")
     _check_names(name, inputs, outputs, auxiliary, regions, robots, sensors, fail)
-    states = _states(doc["states"], inputs, outputs, regions, fail)
+    sensed = semantics == "fastslow" and bool(regions)
+    states = _states(doc["states"], inputs, outputs, regions, sensed, fail)
     initial = _initial(doc["initial"], states, fail)
     _index(states, fail)
-    assumptions = _assumptions(doc["assumptions"], set(inputs) | set(outputs) | set(regions), fail)
+    names = set(inputs) | set(outputs) | set(regions)
+    if sensed:
+        names |= {f"{r}@{v}" for r in regions for v in ("loc", "goto")} | {"loc@inside"}
+    assumptions = _assumptions(doc["assumptions"], names, fail)
     return Automaton(path, name, dict(spec), inputs, outputs, frozenset(auxiliary), regions,
-                     initial, states, assumptions)
+                     initial, states, assumptions, semantics)
 
 
 def _names(doc, key, fail):
@@ -197,9 +222,10 @@ def _check_names(robot, inputs, outputs, auxiliary, regions, robots, sensors, fa
         fail(f"auxiliary {', '.join(extra)} not among the outputs")
     for name in inputs:
         m = INPUT_RE.match(name)
-        if not m:
-            fail(f"input {name!r} is neither a sensor name nor ROBOT.proposition")
-        owner, prop = m.groups()
+        if not m or (m.group(3) and (m.group(1) is None or m.group(2) not in regions)):
+            fail(f"input {name!r} is neither a sensor name nor ROBOT.proposition "
+                 "(or ROBOT.region@in)")
+        owner, prop, _ = m.groups()
         if owner == robot:
             fail(f"input {name} is {robot}'s own proposition; {robot} cannot observe it as an input")
         if owner is None and name in regions:
@@ -215,18 +241,19 @@ def _check_names(robot, inputs, outputs, auxiliary, regions, robots, sensors, fa
         fail(f"{', '.join(clash)} listed as both output and region")
 
 
-def _states(items, inputs, outputs, regions, fail):
+def _states(items, inputs, outputs, regions, sensed, fail):
     if not isinstance(items, list) or not items:
         fail("'states' must be a non-empty list")
     input_set, output_set, region_set = set(inputs), set(outputs), set(regions)
+    keys = STATE_KEYS | set(FASTSLOW_STATE_KEYS) if sensed else STATE_KEYS
     states = {}
     for pos, st in enumerate(items):
         where = f"states[{pos}]"
         if not isinstance(st, dict):
             fail(f"{where} is not an object")
-        if st.keys() != STATE_KEYS:
-            lacking = sorted(STATE_KEYS - st.keys())
-            unknown = sorted(st.keys() - STATE_KEYS)
+        if st.keys() != keys:
+            lacking = sorted(keys - st.keys())
+            unknown = sorted(st.keys() - keys)
             fail(f"{where}: " + "; ".join(
                 ([f"missing {', '.join(lacking)}"] if lacking else [])
                 + ([f"unknown key(s) {', '.join(unknown)}"] if unknown else [])))
@@ -249,7 +276,15 @@ def _states(items, inputs, outputs, regions, fail):
         if type(succ) is not list or not all(type(i) is int for i in succ):
             fail(f"{where}: 'successors' must be a list of state ids")
         key = sum(1 << i for i, v in enumerate(ins) if v)
-        states[sid] = State(sid, ins, outs, region, st["goal"], tuple(succ), key)
+        inside, goto = True, None
+        if sensed:
+            inside, goto = st["inside"], st["goto"]
+            if type(inside) is not bool:
+                fail(f"{where}: 'inside' must be true or false, got {_short(inside)}")
+            if goto not in region_set:
+                fail(f"{where}: goto {_short(goto)} is not one of {', '.join(regions)}")
+            key |= (regions.index(region) << 1 | inside) << len(inputs)
+        states[sid] = State(sid, ins, outs, region, st["goal"], tuple(succ), key, inside, goto)
     return states
 
 

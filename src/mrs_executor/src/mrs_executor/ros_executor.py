@@ -10,7 +10,15 @@ Subscribes:
   /Rk/props    mrs_msgs/Propositions  for inputs `Rk.p`: p's value, or when p is not among
                                       the names (an executor lists all its actions) and
                                       the message has a region, whether that region is p
-                                      (for a mobile R: only when p is one of R's regions)
+                                      (for a mobile R: only when p is one of R's regions);
+                                      under fast/slow semantics `Rk.p` is whether Rk may be
+                                      in p (its region or its target_region is p) and
+                                      `Rk.p@in` whether it certainly is (both are p)
+  /R/amcl_pose geometry_msgs/PoseWithCovarianceStamped  fast/slow: the position's standard
+                                      deviation, for the sensed region
+tf: fast/slow robots read map -> R/base_link at ~location_rate: the sensed region and
+  whether R is inside it (`mrs_executor.location`, the regions of ~regions), inputs of
+  the automaton.
 Publishes:
   /R/props     mrs_msgs/Propositions  latched: R's actions (not the auxiliary outputs),
                                       region and state id; all actions false and state -1
@@ -33,6 +41,13 @@ Params:
                               robots, a recorder), so that a run is recorded from its start
   ~robots (list, [])          the team, to check `Rk.p` inputs; [] for no check
   ~sensors (list, [])         R's sensor names, to check inputs; [] for no check
+  ~regions (str, "")          fast/slow: the regions file (`NAME.regions.yaml`); required
+                              for a fast/slow automaton of a robot that moves
+  ~location_rate (float, 20.0) [Hz]  fast/slow: how often the sensed region is updated
+  ~enter_margin (float, 0.12), ~exit_margin (float, 0.05) [m], ~sigmas (float, 2.0):
+                              fast/slow: inside a region means deeper than the margin plus
+                              sigmas x the position std (`mrs_executor.location`)
+  ~global_frame (str, "map"), ~base_frame (str, "R/base_link")
 Bad data never crashes the node: a malformed automaton or parameter leaves it HALTED with
 the error on /R/status; a malformed message makes its inputs missing (robot stopped).
 """
@@ -43,15 +58,20 @@ import time
 from dataclasses import dataclass
 
 import actionlib
+import numpy as np
 import rospy
+import tf2_ros
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import Twist
+from geometry_msgs.msg import PoseWithCovarianceStamped, Twist
 
 from mrs_msgs.msg import ExecutorStatus, NavigateAction, NavigateGoal, NavigateResult, Propositions
 from mrs_synthesis.errors import MrsError
 
-from .automaton import load_automaton
+from mrs_synthesis.maps.regions import load_regions
+
+from .automaton import CERTAIN, load_automaton
 from .handlers import BindingError, Dispatcher, parse_bindings
+from .location import RegionSensor, SensorConfig
 from .ros_handlers import make_bindings
 from .runtime import LOOKUPS, POLICIES, Execute, Navigate, Phase, Runtime, Stop
 
@@ -80,6 +100,13 @@ class Config:
     robots: tuple
     sensors: tuple
     wait_for_subscribers: int
+    regions: str = ""
+    location_rate: float = 20.0
+    enter_margin: float = 0.12
+    exit_margin: float = 0.05
+    sigmas: float = 2.0
+    global_frame: str = "map"
+    base_frame: str = ""
 
 
 def read_config():
@@ -91,18 +118,24 @@ def read_config():
         rospy.get_param("~rate", 2.0), rospy.get_param("~stale_timeout", 0.0),
         str(rospy.get_param("~region", "")), rospy.get_param("~nav_retries", 1),
         rospy.get_param("~actions", {}), tuple(rospy.get_param("~robots", [])),
-        tuple(rospy.get_param("~sensors", [])), rospy.get_param("~wait_for_subscribers", 0))
+        tuple(rospy.get_param("~sensors", [])), rospy.get_param("~wait_for_subscribers", 0),
+        str(rospy.get_param("~regions", "")), rospy.get_param("~location_rate", 20.0),
+        rospy.get_param("~enter_margin", 0.12), rospy.get_param("~exit_margin", 0.05),
+        rospy.get_param("~sigmas", 2.0), str(rospy.get_param("~global_frame", "map")),
+        str(rospy.get_param("~base_frame", f"{robot}/base_link")))
     if not path:
         raise ConfigError("~automaton is required (the path of the robot's automaton file)")
     if config.policy not in POLICIES:
         raise ConfigError(f"~policy {config.policy!r}; valid: {', '.join(POLICIES)}")
     if config.lookup not in LOOKUPS:
         raise ConfigError(f"~lookup {config.lookup!r}; valid: {', '.join(LOOKUPS)}")
-    for name in ("rate", "stale_timeout"):
+    for name in ("rate", "stale_timeout", "location_rate", "enter_margin", "exit_margin",
+                 "sigmas"):
         value = getattr(config, name)
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or value < 0 \
-                or (name == "rate" and value == 0):
-            raise ConfigError(f"~{name} must be a number of {'Hz > 0' if name == 'rate' else 's >= 0'}, "
+        positive = name in ("rate", "location_rate")
+        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value >= 0 \
+                or value == float("inf") or (positive and value == 0):
+            raise ConfigError(f"~{name} must be a number {'> 0' if positive else '>= 0'}, "
                               f"got {value!r}")
     for name in ("nav_retries", "wait_for_subscribers"):
         value = getattr(config, name)
@@ -130,6 +163,21 @@ class ExecutorNode:
         self.nav = None
         if automaton.mobile:
             self.nav = actionlib.SimpleActionClient(f"/{robot}/navigate", NavigateAction)
+        self.sensor = None
+        if automaton.sensed:
+            if not config.regions:
+                raise ConfigError("~regions is required for a fast/slow automaton of a robot "
+                                  "that moves (the regions file, NAME.regions.yaml)")
+            region_map = load_regions(config.regions)
+            if region_map.names != list(automaton.regions):
+                raise ConfigError(f"~regions {config.regions} has the regions "
+                                  f"{', '.join(region_map.names)}, the automaton "
+                                  f"{', '.join(automaton.regions)}")
+            self.sensor = RegionSensor(region_map.regions, SensorConfig(
+                config.enter_margin, config.exit_margin, config.sigmas))
+            self._std = 0.0
+            self.tf_buffer = tf2_ros.Buffer()
+            self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self._nav_seq = 0
         self._started = False      # steps begin once start() has waited for what it must
         self._data_errors = {}     # topic -> problem with its last message
@@ -151,6 +199,10 @@ class ExecutorNode:
         for owner in self._peer_inputs:
             rospy.Subscriber(f"/{owner}/props", Propositions, self._on_peer, callback_args=owner,
                              queue_size=50)
+        if self.sensor is not None:
+            rospy.Subscriber(f"/{robot}/amcl_pose", PoseWithCovarianceStamped, self._on_amcl_pose,
+                             queue_size=5)
+            rospy.Timer(rospy.Duration(1.0 / self.config.location_rate), self._on_location)
         if self.nav is not None:
             self._wait_for_navigation()
         while not rospy.is_shutdown() and \
@@ -183,9 +235,15 @@ class ExecutorNode:
         if values is None:
             return
         seen = {}
+        target = msg.target_region or msg.region
         for name, prop in pairs:
             if prop in values:
                 seen[name] = values[prop]
+            elif prop.endswith(CERTAIN):           # fast/slow: Rk is certainly in the region
+                region = prop[:-len(CERTAIN)]
+                seen[name] = msg.region == region and target == region
+            elif self.automaton.sensed and msg.region:   # fast/slow: Rk may be in the region
+                seen[name] = prop in (msg.region, target)
             elif msg.region and (not self.automaton.mobile or prop in self.automaton.regions):
                 seen[name] = msg.region == prop    # a location proposition Rk.Region
         self._observe(seen)
@@ -216,6 +274,29 @@ class ExecutorNode:
                        if self.runtime.observe(n, v, now)]
             if changed and self._started:
                 self._guarded(lambda: self.runtime.step(now, "input " + ", ".join(changed)))
+
+    def _on_amcl_pose(self, msg):
+        c = np.asarray(msg.pose.covariance, dtype=float).reshape(6, 6)[:2, :2]
+        std = float(np.sqrt(max(np.trace(c) / 2.0, 0.0)))
+        if np.isfinite(std):
+            self._std = std
+
+    def _on_location(self, _event):
+        try:
+            tf = self.tf_buffer.lookup_transform(self.config.global_frame, self.config.base_frame,
+                                                 rospy.Time(0))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                tf2_ros.ExtrapolationException):
+            return      # no pose yet: the region stays missing (WAITING) or as it was
+        t = tf.transform.translation
+        region, inside = self.sensor.update(t.x, t.y, self._std)
+        if region is None:
+            return
+        with self.lock:
+            now = rospy.get_time()
+            if self.runtime.observe_location(region, inside, now) and self._started:
+                what = f"region {region}" + ("" if inside else " (leaving)")
+                self._guarded(lambda: self.runtime.step(now, "sensed " + what))
 
     def _on_tick(self, _event):
         with self.lock:
@@ -291,11 +372,12 @@ class ExecutorNode:
 
     def publish(self, force=False):
         """Publish /R/props and /R/status when they changed (or `force`)."""
-        actions, region, state = self.runtime.props()
-        props = (tuple(actions.items()), region, state)
+        p = self.runtime.props()
+        props = (tuple(p.actions.items()), p.region, p.state, p.inside, p.goto)
         if force or props != self._last_props:
-            msg = Propositions(robot=self.config.robot, names=list(actions),
-                               values=list(actions.values()), region=region, state=state)
+            msg = Propositions(robot=self.config.robot, names=list(p.actions),
+                               values=list(p.actions.values()), region=p.region, state=p.state,
+                               inside=p.inside, target_region=p.goto)
             msg.header.stamp = rospy.Time.now()
             self.props_pub.publish(msg)
             self._last_props = props
@@ -314,6 +396,7 @@ def status_msg(robot, status, data_errors=None):
                          input_names=[n for n, _ in status.inputs],
                          input_values=[v for _, v in status.inputs],
                          waiting_for=list(status.waiting_for),
+                         target_region=status.target_region,
                          assumption=status.assumption,
                          assumption_location=status.assumption_location)
     errors = [status.error] if status.error else []

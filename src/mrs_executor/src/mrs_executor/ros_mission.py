@@ -57,6 +57,10 @@ def build_parser():
                    help="stop when every scenario object is handled")
     p.add_argument("--master", help="use this ROS master instead of starting roscore")
     p.add_argument("--strict", action="store_true", help="a failed team check is fatal")
+    p.add_argument("--semantics", choices=("fastslow", "sync"), default="fastslow",
+                   help="how motion is modelled: fastslow (the default: a commanded and a sensed "
+                   "region, the robots react while they move) or sync (the paper's: a move is one "
+                   "step, inputs are read on arrival)")
     p.add_argument("--init", choices=("robotics", "default"), default="robotics",
                    help="initial semantics of synthesis (default robotics)")
     p.add_argument("--resynthesize", action="store_true", help="do not reuse automata")
@@ -176,8 +180,9 @@ class Runner:
         from mrs_synthesis.spec import load_mrs
         args = self.args
         scenario = load_scenario(args.scenario)
-        spec = load_mrs(args.spec)
-        print(f"== synthesize {args.spec} ({args.init} initial semantics)", flush=True)
+        spec = load_mrs(args.spec, semantics=args.semantics)
+        print(f"== synthesize {args.spec} ({args.semantics} semantics, {args.init} initial "
+              "semantics)", flush=True)
         synth = synthesize(args.spec, os.path.join(self.out, "automata"), init=args.init,
                            force=args.resynthesize, log=lambda s: print(s, flush=True),
                            spec=spec)
@@ -190,7 +195,7 @@ class Runner:
             bad = ", ".join(r.robot for r in synth.robots if not r.realizable)
             print(f"run_mission: not starting: {bad} unrealizable", file=sys.stderr)
             return 1
-        ok, report = team_check(args.spec, synth.automata())
+        ok, report = team_check(spec, synth.automata())
         print(report, flush=True)
         if not ok and args.strict:
             print("run_mission: not starting: the team check failed (--strict)", file=sys.stderr)
@@ -210,7 +215,8 @@ class Runner:
                 "scenario": os.path.abspath(self.args.scenario),
                 "regions": os.path.abspath(config.regions) if config.regions else "",
                 "map": os.path.abspath(self.scenario.map_path),
-                "init": self.args.init, "robots": [r.name for r in config.robots],
+                "init": self.args.init, "semantics": self.args.semantics,
+                "robots": [r.name for r in config.robots],
                 "automata": {r.name: os.path.abspath(r.automaton) for r in config.robots},
                 "start_regions": {r.name: r.region for r in config.robots},
                 "bag": self.bag, "duration": self.args.duration,

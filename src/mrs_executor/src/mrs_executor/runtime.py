@@ -11,10 +11,10 @@ Zhao et al., *Controller Synthesis for ROS-based Multi-Robot Collaboration*, Sec
   the actions at once.
 
 This module is that loop without ROS. The binding (`ros_executor`) feeds it observations
-(`observe`), steps (`step` on an input change, `tick` at a steady rate), and the ends of
-navigation (`navigation_done`) and of actions (`actions_done`); each call returns the
-commands to carry out (`Navigate`, `Stop`, `Execute`). Where the paper is weak it goes
-further:
+(`observe`, and `observe_location` for the region a fast/slow robot is sensed in), steps
+(`step` on an input change, `tick` at a steady rate), and the ends of navigation
+(`navigation_done`) and of actions (`actions_done`); each call returns the commands to
+carry out (`Navigate`, `Stop`, `Execute`). Where the paper is weak it goes further:
 
 - the successor is found by a lookup indexed on the input valuation (O(1)); the paper's
   scan over the successors is kept as ``lookup="scan"`` for comparison;
@@ -26,11 +26,20 @@ further:
   follows: ``halt`` (the paper: stop for good), ``wait`` (stay stopped until a successor
   matches again, then go on), ``resync`` (move to a state consistent with the current
   inputs, region and outputs).
+
+Under fast/slow semantics (an automaton with `semantics` "fastslow", README "Motion under
+fast/slow semantics") motion is not part of a transition: a state's inputs include the
+region the robot is sensed in and whether it is inside it, its outputs the region it is
+commanded to (`State.goto`). Every input change is a step at once, also while the robot
+drives; a transition executes the new state's actions first (so an action the state turns
+off is off before the robot moves), then sends the robot to the commanded region, or lets
+a navigation already heading there go on, or stops one heading elsewhere.
 """
 
 import enum
 import logging
 from dataclasses import dataclass, field
+from typing import NamedTuple
 
 from . import assumption
 
@@ -73,6 +82,16 @@ class Execute:
     changed: dict
 
 
+class Props(NamedTuple):
+    """What /R/props says: the actions, the region (sensed, under fast/slow semantics),
+    the state id, whether the robot is inside the region and the commanded region."""
+    actions: dict
+    region: str
+    state: int
+    inside: bool = True
+    goto: str = ""
+
+
 @dataclass(frozen=True)
 class Status:
     """What the executor is doing; the fields of mrs_msgs/ExecutorStatus."""
@@ -88,6 +107,7 @@ class Status:
     error: str = ""
     assumption: str = ""
     assumption_location: str = ""
+    target_region: str = ""       # fast/slow: the commanded region
 
 
 @dataclass
@@ -156,13 +176,17 @@ class Runtime:
         self.lookup = lookup
         self.inputs = Inputs(automaton.inputs, stale_timeout)
         self.region = region if automaton.mobile else None   # where the robot is
+        self.sensed = automaton.sensed   # fast/slow: the region is an input (observe_location)
+        self.inside = True
+        self._location_stamp = None      # when the sensed region was last observed
+        self._nav_goal = None            # fast/slow: the region the navigator drives to
         self.nav_retries = nav_retries
         self.current = None        # State entered last (None before the initial state)
         self.pending = None        # State being entered (navigating to it or acting)
-        self.phase = Phase.WAITING if automaton.inputs else Phase.IDLE
+        self.phase = Phase.WAITING if automaton.inputs or self.sensed else Phase.IDLE
         self._outputs = None       # outputs executed so far (None: nothing yet)
         self._seen = {}
-        self._waiting_for = tuple(automaton.inputs)
+        self._waiting_for = tuple(automaton.inputs) + (("region",) if self.sensed else ())
         self._violation = None     # the last invalid input, while it is unresolved
         self._last = (-1, -1, "")  # from_state, to_state, trigger
         self._pending_trigger = ""
@@ -181,13 +205,34 @@ class Runtime:
         """Input `name` is no longer known (its source sent bad data)."""
         self.inputs.forget(name)
 
+    def observe_location(self, region, inside, stamp):
+        """Record where a fast/slow robot is sensed: `region` (the region it was last
+        sensed inside) and whether it is `inside` it now; return whether that changed."""
+        changed = (region, bool(inside)) != (self.region, self.inside) or \
+            self._location_stamp is None
+        self.region, self.inside = region, bool(inside)
+        self._location_stamp = stamp
+        self.inputs.version += changed
+        return changed
+
+    def _missing(self, now):
+        missing = self.inputs.missing(now)
+        if self.sensed:
+            limit = self.inputs.stale_timeout
+            stamp = self._location_stamp
+            if stamp is None or (limit and now - stamp > limit) or self.region is None:
+                missing.append("region")
+        return missing
+
     # -- Algorithm 1 --------------------------------------------------------------------
 
     def step(self, now, trigger):
         """One iteration of Algorithm 1's loop with the inputs observed so far."""
-        if self.phase in (Phase.HALTED, Phase.NAVIGATING, Phase.ACTING):
-            return []    # halted for good, or Execution (Algorithm 2) still under way
-        missing = self.inputs.missing(now)
+        if self.phase in (Phase.HALTED, Phase.ACTING):
+            return []    # halted for good, or a state's actions still under way
+        if self.phase is Phase.NAVIGATING and not self.sensed:
+            return []    # Algorithm 2: the synchronous step waits for the navigation
+        missing = self._missing(now)
         if missing:
             return self._wait_for(missing)
         self._waiting_for = ()
@@ -210,7 +255,7 @@ class Runtime:
 
     def tick(self, now):
         """The steady-rate step; also stops a navigation whose inputs went stale."""
-        if self.phase is Phase.NAVIGATING:
+        if self.phase is Phase.NAVIGATING and not self.sensed:
             missing = self.inputs.missing(now)
             if missing:
                 self._interrupted = True
@@ -218,15 +263,22 @@ class Runtime:
             return []
         return self.step(now, "steady rate")
 
+    def _key(self, values):
+        return self.automaton.input_key(values, self.region, self.inside)
+
     def _lookup(self, values):
         a = self.automaton
         if self.lookup == "indexed":
-            return a.successor(self.current, a.input_key(values))
-        return a.scan_successor(self.current, tuple(values[n] for n in a.inputs))
+            return a.successor(self.current, self._key(values))
+        found = a.scan_successor(self.current, tuple(values[n] for n in a.inputs))
+        if found is not None and self.sensed and found.key != self._key(values):
+            found = next((a.states[i] for i in self.current.successors
+                          if a.states[i].key == self._key(values)), None)
+        return found
 
     def _start(self, values, trigger):
         a = self.automaton
-        key = a.input_key(values)
+        key = self._key(values)
         found = a.initial_states(key, self.region)
         if found:
             return self._transition(found[0], f"initial state ({trigger})")
@@ -236,6 +288,7 @@ class Runtime:
         cmds = []
         if self.phase is not Phase.WAITING:
             cmds.append(Stop("waiting for inputs: " + ", ".join(missing)))
+            self._nav_goal = None
         self.phase = Phase.WAITING
         self._waiting_for = tuple(missing)
         return cmds
@@ -255,27 +308,34 @@ class Runtime:
         if repeated:
             return []     # still stopped, already reported
         self.phase = Phase.HALTED if self.policy == "halt" else Phase.WAITING
+        self._nav_goal = None
         return [Stop(self._violation.error)]
 
     def _diagnose(self, values):
         """Which environment assumptions the observed `values` break, as a _Violation."""
         a = self.automaton
         shown = ", ".join(f"{n}={'true' if values[n] else 'false'}" for n in a.inputs)
+        if self.sensed:
+            shown = ", ".join(filter(None, [shown, f"region={self.region}",
+                                            f"inside={'true' if self.inside else 'false'}"]))
         if self.current is None:
             cur = dict(values)
             if self.region is not None:
-                cur.update({r: r == self.region for r in a.regions})
+                cur.update(self._location_values(self.region, self.inside, None))
             broken = assumption.broken(a.assumptions, "initial", cur, {})
             where = "no initial state has inputs " + (shown or "(none)")
-            if self.region is not None:
+            if self.region is not None and not self.sensed:
                 where += f" and region {self.region}"
         else:
             q = self.current
             cur = dict(zip(a.inputs, q.inputs))
             cur.update(zip(a.outputs, q.outputs))
             if q.region is not None:
-                cur.update({r: r == q.region for r in a.regions})
-            broken = assumption.broken(a.assumptions, "safety", cur, dict(values))
+                cur.update(self._location_values(q.region, q.inside, q.goto))
+            nxt = dict(values)
+            if self.sensed:
+                nxt.update(self._location_values(self.region, self.inside, None))
+            broken = assumption.broken(a.assumptions, "safety", cur, nxt)
             where = f"no successor of state {q.id} has inputs {shown}"
         if not broken:
             return _Violation(f"invalid input: {where}; they break no environment assumption "
@@ -287,16 +347,29 @@ class Runtime:
                           f"at {first.location}{more}", dict(values), first.text, first.location,
                           broken)
 
+    def _location_values(self, region, inside, goto):
+        """The propositions of the automaton's assumptions that name the robot's location:
+        ``Yard`` (synchronous), or ``Yard@loc``, ``loc@inside`` and (when `goto` is known)
+        ``Yard@goto`` (fast/slow)."""
+        regions = self.automaton.regions
+        if not self.sensed:
+            return {r: r == region for r in regions}
+        out = {f"{r}@loc": r == region for r in regions}
+        out["loc@inside"] = bool(inside)
+        if goto is not None:
+            out.update({f"{r}@goto": r == goto for r in regions})
+        return out
+
     def _resync_target(self, values):
         """A state with the observed inputs: same region and outputs, else same region, else any."""
         a = self.automaton
-        found = a.states_with_inputs(a.input_key(values))
+        found = a.states_with_inputs(self._key(values))
         if not found:
             return None
-        region = self.region
+        region = self.region if not self.sensed else (self._nav_goal or self.region)
         outputs = self._outputs
-        for ok in (lambda s: s.region == region and s.outputs == outputs,
-                   lambda s: s.region == region,
+        for ok in (lambda s: s.goto == region and s.outputs == outputs,
+                   lambda s: s.goto == region,
                    lambda s: True):
             for state in found:
                 if ok(state):
@@ -309,6 +382,9 @@ class Runtime:
         self.pending = target
         self._pending_trigger = trigger
         self._version = self.inputs.version
+        if self.sensed:                        # fast/slow: actions first, then motion
+            self._navigated = False
+            return [self._execute(target)]
         if target.region is not None and target.region != self.region:
             self.phase = Phase.NAVIGATING
             self._nav_failures = 0
@@ -328,8 +404,49 @@ class Runtime:
             changed = {n: v for n, v in actions.items() if before[n] != v}
         return Execute(target.id, actions, changed)
 
+    def _motion(self):
+        """Fast/slow: the navigation the current state asks for (its `goto`)."""
+        q = self.current
+        if q.goto is None:
+            return []
+        if q.goto != q.region:
+            if self._nav_goal != q.goto:
+                self._nav_goal = q.goto
+                self._nav_failures = 0
+                return [Navigate(q.goto)]
+            return []
+        if self._nav_goal is not None and self._nav_goal != q.goto:
+            self._nav_goal = None
+            return [Stop(f"commanded to stay in {q.region}")]
+        return []   # a navigation into the region it is in finishes; else the robot stands
+
+    def _sensed_phase(self):
+        return Phase.NAVIGATING if self._nav_goal is not None else Phase.IDLE
+
+    def _navigation_done_sensed(self, success, message, now):
+        region = self._nav_goal
+        if region is None:
+            return []
+        if success:
+            self._nav_goal = None
+            if self.phase is Phase.NAVIGATING:
+                self.phase = Phase.IDLE
+            return self.step(now, "navigation done")
+        self._nav_failures += 1
+        if self._nav_failures <= self.nav_retries:
+            log.warning("%s: navigation to %s failed (%s); retrying", self.automaton.robot,
+                        region, message)
+            return [Navigate(region)]
+        self.phase = Phase.HALTED
+        self._nav_goal = None
+        q = self.current
+        self._violation = _Violation(f"navigation to {region} for state {q.id} failed: {message}")
+        return [Stop(self._violation.error)]
+
     def navigation_done(self, success, message, now):
         """The navigation to the pending state's region ended (`message` says why on failure)."""
+        if self.sensed:
+            return self._navigation_done_sensed(success, message, now)
         if self.phase is not Phase.NAVIGATING:
             return []
         target = self.pending
@@ -362,6 +479,12 @@ class Runtime:
         if before is None or before.id != target.id:
             self._last = (before.id if before is not None else -1, target.id, self._pending_trigger)
         self.phase = Phase.IDLE
+        if self.sensed:
+            cmds = self._motion()
+            self.phase = self._sensed_phase()
+            if self.inputs.version != self._version:
+                cmds += self.step(now, "inputs changed while acting")
+            return cmds
         if self._navigated:
             self._navigated = False
             return self.step(now, "navigation done")
@@ -372,11 +495,13 @@ class Runtime:
     # -- what the binding publishes -----------------------------------------------------
 
     def props(self):
-        """(actions {name: bool}, region or "", state id or -1) for /R/props."""
+        """`Props` for /R/props: every action false and state -1 before the initial state."""
         a = self.automaton
-        if self.current is None:
-            return {n: False for n in a.actions}, self.region or "", -1
-        return a.action_values(self.current), self.current.region or "", self.current.id
+        q = self.current
+        if q is None:
+            region = self.region or ""
+            return Props({n: False for n in a.actions}, region, -1, self.inside, region)
+        return Props(a.action_values(q), q.region or "", q.id, q.inside, q.goto or "")
 
     def status(self):
         q = self.current
@@ -391,4 +516,5 @@ class Runtime:
             waiting_for=self._waiting_for,
             error=v.error if v is not None else "",
             assumption=v.assumption if v is not None else "",
-            assumption_location=v.location if v is not None else "")
+            assumption_location=v.location if v is not None else "",
+            target_region=(q.goto or "") if q is not None else "")

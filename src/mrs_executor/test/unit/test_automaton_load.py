@@ -78,6 +78,7 @@ def test_initial_states_match_inputs_and_region():
 
 def _edit(change):
     doc = copy.deepcopy(yard_doc())
+    doc["format"], doc["semantics"] = "mrs-automaton/2", "sync"
     change(doc)
     return doc
 
@@ -101,7 +102,8 @@ def _delete(path):
 
 
 ERRORS = [
-    (_set(["format"], "mrs-automaton/2"), "unknown format 'mrs-automaton/2'"),
+    (_set(["format"], "mrs-automaton/3"), "unknown format 'mrs-automaton/3'"),
+    (_set(["semantics"], "fast"), "'semantics' must be one of sync, fastslow, got 'fast'"),
     (_delete(["format"]), "no 'format' key"),
     (_delete(["assumptions"]), "missing top-level key(s): assumptions"),
     (_set(["robot"], "R 1"), "'robot' must be a robot name"),

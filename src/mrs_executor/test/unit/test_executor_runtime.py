@@ -48,7 +48,7 @@ def test_missing_inputs_keep_the_robot_waiting():
     rt.observe("Waste", False, 0.0)
     assert rt.step(0.0, "input") == []
     assert rt.status().waiting_for == ("Thief",), rt.status()
-    assert rt.props() == ({"Pick": False}, "Gate", -1)
+    assert rt.props()[:3] == ({"Pick": False}, "Gate", -1)
 
 
 def test_a_run_navigates_before_acting():
@@ -59,13 +59,13 @@ def test_a_run_navigates_before_acting():
     assert st.trigger.startswith("initial state"), st.trigger
     assert see(rt, 1.0, Waste=True) == [Navigate("Yard")]
     assert rt.status().phase == Phase.NAVIGATING
-    assert rt.props() == ({"Pick": False}, "Gate", 0)     # still in state 0 while moving
+    assert rt.props()[:3] == ({"Pick": False}, "Gate", 0)     # still in state 0 while moving
     assert see(rt, 1.5, Waste=False) == []                 # Algorithm 2 is under way
     rt.observe("Waste", True, 1.6)
     assert rt.navigation_done(True, "", 2.0) == [Execute(1, {"Pick": True}, {"Pick": True})]
     assert rt.status().phase == Phase.ACTING
     assert rt.actions_done(True, "", 2.0) == [Execute(1, {"Pick": True}, {})]   # steps again
-    assert rt.props() == ({"Pick": True}, "Yard", 1)
+    assert rt.props()[:3] == ({"Pick": True}, "Yard", 1)
     st = rt.status()
     assert (st.from_state, st.to_state, st.trigger) == (0, 1, "input Waste=True"), st
     assert rt.actions_done(True, "", 2.0) == []
@@ -74,7 +74,7 @@ def test_a_run_navigates_before_acting():
     assert rt.actions_done(True, "", 4.0) == [Execute(2, {"Pick": False}, {})]
     assert rt.actions_done(True, "", 4.0) == []
     assert rt.status().inputs == (("Waste", False), ("Thief", False)), rt.status()
-    assert rt.props() == ({"Pick": False}, "Gate", 2)
+    assert rt.props()[:3] == ({"Pick": False}, "Gate", 2)
 
 
 def test_scan_and_index_give_the_same_run():
@@ -227,7 +227,7 @@ def test_failed_actions_halt():
     st = rt.status()
     assert cmds == [Stop(st.error)] and st.phase == Phase.HALTED, (cmds, st)
     assert st.error == "actions of state 0 failed: Pick: gripper jammed"
-    assert rt.props() == ({"Pick": False}, "Gate", -1)
+    assert rt.props()[:3] == ({"Pick": False}, "Gate", -1)
 
 
 def test_bad_policy_and_lookup_are_rejected():

@@ -40,7 +40,7 @@ def test_unrealizable_robot_is_refused_with_its_diagnosis(tmp_path):
     text = open(os.path.join(DATA, "tiny.mrs")).read()
     text = text.replace('"../../../../../maps/home.yaml"', f'"{MAP}"')
     spec = tmp_path / "tiny.mrs"
-    spec.write_text(text.replace("asm { !Waste; GF !Waste; }", "asm { !Waste; }"))
+    spec.write_text(text.replace("GF !Waste;", ""))
     p = run("ros_mission", str(spec), "--scenario", os.path.join(DATA, "tiny.scenario.yaml"),
             "--out", str(tmp_path / "out"))
     assert p.returncode == 1, p.stdout + p.stderr

@@ -71,7 +71,7 @@ def test_an_unrealizable_robot_is_reported_and_leaves_no_automaton(tmp_path):
     out = str(tmp_path / "automata")
     synthesize(tiny(tmp_path), out)
     assert os.path.exists(os.path.join(out, "R1.automaton.json"))
-    broken = tiny(tmp_path, lambda s: s.replace("asm { !Waste; GF !Waste; }", "asm { !Waste; }"))
+    broken = tiny(tmp_path, lambda s: s.replace("GF !Waste;", ""))
     result = synthesize(broken, out)
     r1, r2 = result.robots
     assert (r1.realizable, r1.automaton, r2.realizable, r2.reused) == (False, "", True, True)

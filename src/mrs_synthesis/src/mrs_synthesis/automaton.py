@@ -134,7 +134,8 @@ def check_automaton(data):
 def _check_state(k, state, data, n):
     if not isinstance(state, dict):
         return "not an object"
-    keys = STATE_KEYS + (FASTSLOW_STATE_KEYS if data["semantics"] == "fastslow" else ())
+    sensed = data["semantics"] == "fastslow" and data["regions"]
+    keys = STATE_KEYS + (FASTSLOW_STATE_KEYS if sensed else ())
     missing = [key for key in keys if key not in state]
     if missing:
         return "missing " + ", ".join(missing)
@@ -151,7 +152,7 @@ def _check_state(k, state, data, n):
         return f"region {region!r} is not one of the regions"
     if not data["regions"] and region is not None:
         return "region must be null for a robot without regions"
-    if data["semantics"] == "fastslow" and data["regions"]:
+    if sensed:
         if not isinstance(state["inside"], bool):
             return "inside must be true or false"
         if state["goto"] not in data["regions"]:

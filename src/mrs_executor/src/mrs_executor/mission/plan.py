@@ -186,7 +186,8 @@ def executor(config, robot):
     argv = ["rosrun", "mrs_executor", "executor", f"__ns:=/{robot.name}", "__name:=executor",
             param("robot", robot.name), param("automaton", os.path.abspath(robot.automaton)),
             param("policy", config.policy), param("rate", float(config.executor_rate)),
-            param("robots", [r.name for r in config.robots])]
+            param("robots", [r.name for r in config.robots]),
+            param("regions", os.path.abspath(config.regions))]
     if robot.sensors:
         argv.append(param("sensors", list(robot.sensors)))
     if robot.mobile and robot.region:

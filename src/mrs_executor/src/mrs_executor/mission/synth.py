@@ -65,7 +65,7 @@ def fingerprint(game, init):
             h.update(str(item).encode())
             h.update(b"\0")
 
-    put("mrs-mission-synthesis/1", init, game.name, game.inputs, game.outputs,
+    put("mrs-mission-synthesis/2", init, game.semantics, game.name, game.inputs, game.outputs,
         game.visible_inputs, game.visible_outputs, game.auxiliary, game.source)
     for v in game.int_vars:
         put(v.name, v.bits, v.values, v.owner)
@@ -95,16 +95,17 @@ def _write_stamp(path, spec, init, entries):
 
 
 def synthesize(spec_path, out_dir, init="robotics", force=False, map_path=None, log=None,
-               spec=None):
+               spec=None, semantics="fastslow"):
     """A `Synthesis` of every robot of `spec_path`, automata in `out_dir`.
 
     `force` solves every robot again; `log(text)` receives progress lines; `spec`: the
-    already loaded specification of `spec_path`, if the caller has it. Specification
-    errors raise `SpecErrors`/`FileError` (MrsError) from the loader.
+    already loaded specification of `spec_path`, if the caller has it (its semantics
+    then wins over `semantics`, ``fastslow`` or ``sync``). Specification errors raise
+    `SpecErrors`/`FileError` (MrsError) from the loader.
     """
     if spec is None:
         from mrs_synthesis.spec import load_mrs
-        spec = load_mrs(spec_path, map_path=map_path)
+        spec = load_mrs(spec_path, map_path=map_path, semantics=semantics)
     os.makedirs(out_dir, exist_ok=True)
     stamp_path = os.path.join(out_dir, STAMP)
     old = {} if force else _read_stamp(stamp_path)

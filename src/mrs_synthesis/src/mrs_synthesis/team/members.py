@@ -6,13 +6,23 @@ GR(1) turned into a monitor, any conjunct made from it) reads a proposition ``Rk
 another robot of the team. The others are the *sensor assumptions*: they mention only the
 robot's own sensors, actions, region and monitor variables, and they are what constrains
 the environment (the sensors) in the composed team.
+
+Under fast/slow semantics the region a robot is sensed in and whether it is inside it are
+inputs too, which the environment changes as the robot moves: they are sensors here (the
+bits of the game's ``loc`` variable and ``loc@inside``), constrained by the motion
+assumptions of the encoding, which mention no other robot. Another robot reads a
+fast/slow robot's region as the executors do: ``R1.P`` when R1 may be in P (sensed in it
+or commanded to it), ``R1.P@in`` when it certainly is (both).
 """
 
 import itertools
 
+from ..automaton import INSIDE
 from ..errors import FileError, MrsError
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor, variables
 from ..strategy.props import visible
+
+CERTAIN = "@in"
 
 _PARTS = {"env_init": "initial", "env_safety": "safety", "env_justice": "justice"}
 
@@ -84,6 +94,8 @@ class Member:
         self.regions = list(automaton["regions"])
         self.states = automaton["states"]
         self.initial = list(automaton["initial"])
+        self.sensed = game.sensed_var()           # fast/slow: the location is an input
+        self.command = game.region_var() if self.sensed is not None else None
         self.remote_inputs, self.remote, self.sensors = [], [], []
         for name in self.inputs:
             robot, _, prop = name.partition(".")
@@ -92,11 +104,14 @@ class Member:
                 self.remote.append((robot, prop))
             else:
                 self.sensors.append(name)
+        if self.sensed is not None:
+            self.sensors += list(self.sensed.bits) + [INSIDE]
+        self.state_inputs = [self._inputs(s) for s in self.states]
         self.reads = sorted({r for r, _ in self.remote})
         self.assumptions = _assumptions(game, set(self.remote_inputs))
         self.values = [self._valuation(s) for s in self.states]
         self.succ = [self._successors(s) for s in self.states]
-        self.remote_of = [tuple(s["inputs"][n] for n in self.remote_inputs) for s in self.states]
+        self.remote_of = [tuple(s[n] for n in self.remote_inputs) for s in self.state_inputs]
         self._sensor_safety = [a for a in self.assumptions if a.kind == "safety" and not a.mixed]
         self.sensor_choices = [tuple(v) for v in itertools.product((False, True),
                                                                    repeat=len(self.sensors))]
@@ -113,8 +128,12 @@ class Member:
             return s["outputs"][prop]
         if prop in s["inputs"]:
             return s["inputs"][prop]
+        goto = s.get("goto", s["region"])
+        if prop.endswith(CERTAIN) and prop[:-len(CERTAIN)] in self.regions:
+            region = prop[:-len(CERTAIN)]
+            return s["region"] == region and goto == region
         if prop in self.regions:
-            return s["region"] == prop
+            return prop in (s["region"], goto)
         raise MrsError(f"robot {self.name} has no proposition {prop!r}; it has "
                        + ", ".join(self.outputs + self.inputs + self.regions))
 
@@ -128,31 +147,48 @@ class Member:
         """The input valuation {name: bool} made of sensor values and remote values."""
         d = dict(zip(self.sensors, sensors))
         d.update(zip(self.remote_inputs, remote))
+        if self.sensed is not None:
+            d.update(_region_props(self.sensed, d))
         return d
 
     def label(self, state):
-        """``R1 3 Yard Pick,Patrol``: state id, region (if it moves), the actions set."""
+        """``R1 3 Yard Pick,Patrol``: state id, region (if it moves; fast/slow: the sensed
+        region, ``>`` and the commanded one when they differ), the actions set."""
         s = self.states[state]
         acts = ",".join(a for a in self.actions if s["outputs"][a]) or "-"
         where = f" {s['region']}" if s["region"] is not None else ""
+        if self.sensed is not None and s["goto"] != s["region"]:
+            where += f">{s['goto']}"
         return f"{self.name} {state}{where} {acts}"
 
-    def _valuation(self, s):
+    def _inputs(self, s):
+        """The state's input values, the bits of a fast/slow robot's location included."""
+        if self.sensed is None:
+            return s["inputs"]
         v = dict(s["inputs"])
+        v.update(_bits(self.sensed, s["region"]))
+        v[INSIDE] = bool(s["inside"])
+        return v
+
+    def _valuation(self, s):
+        v = dict(self._inputs(s))
         v.update(s["outputs"])
+        if self.sensed is not None:
+            v.update(_region_props(self.sensed, v))
+            v.update(_bits(self.command, s["goto"]))
+            v.update(_region_props(self.command, v))
+            return v
         var = self.game.region_var()
         if var is not None and s["region"] is not None:
-            k = var.values.index(s["region"])
             for name in var.values:
                 v[name] = name == s["region"]
-            for i, bit in enumerate(var.bits):
-                v[bit] = bool(k >> i & 1)
+            v.update(_bits(var, s["region"]))
         return v
 
     def _successors(self, s):
         out = {}
         for t in s["successors"]:
-            ins = self.states[t]["inputs"]
+            ins = self.state_inputs[t]
             key = (tuple(ins[n] for n in self.sensors), tuple(ins[n] for n in self.remote_inputs))
             out[key] = t
         return out
@@ -162,9 +198,23 @@ class Member:
         ok = []
         for v in self.sensor_choices:
             nxt = dict(zip(self.sensors, v))
+            if self.sensed is not None:
+                nxt.update(_region_props(self.sensed, nxt))
             if all(a.test(now, nxt) for a in self._sensor_safety):
                 ok.append(v)
         return ok
+
+
+def _bits(var, value):
+    """{bit: bool} of the `IntVar` `var` holding the value named `value`."""
+    k = var.values.index(value)
+    return {bit: bool(k >> i & 1) for i, bit in enumerate(var.bits)}
+
+
+def _region_props(var, values):
+    """{``Yard@loc``: bool, ...} of the `IntVar` `var` from its bits in `values`."""
+    k = sum(1 << i for i, bit in enumerate(var.bits) if values[bit])
+    return {f"{r}@{var.name}": i == k for i, r in enumerate(var.values)}
 
 
 def _assumptions(game, remote):
