@@ -30,8 +30,8 @@ from mrs_synthesis.maps.regions import points_in_polygon
 
 @dataclass(frozen=True)
 class SensorConfig:
-    enter_margin: float = 0.12    # [m] depth to enter a region, beyond the uncertainty
-    exit_margin: float = 0.05     # [m] depth below which the robot is no longer inside
+    enter_margin: float = 0.05    # [m] depth to enter a region, beyond the uncertainty
+    exit_margin: float = 0.02     # [m] depth below which the robot is no longer inside
     sigmas: float = 2.0           # localization standard deviations added to both margins
 
     def __post_init__(self):

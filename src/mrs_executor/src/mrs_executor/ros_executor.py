@@ -44,7 +44,7 @@ Params:
   ~regions (str, "")          fast/slow: the regions file (`NAME.regions.yaml`); required
                               for a fast/slow automaton of a robot that moves
   ~location_rate (float, 20.0) [Hz]  fast/slow: how often the sensed region is updated
-  ~enter_margin (float, 0.12), ~exit_margin (float, 0.05) [m], ~sigmas (float, 2.0):
+  ~enter_margin (float, 0.05), ~exit_margin (float, 0.02) [m], ~sigmas (float, 2.0):
                               fast/slow: inside a region means deeper than the margin plus
                               sigmas x the position std (`mrs_executor.location`)
   ~global_frame (str, "map"), ~base_frame (str, "R/base_link")
@@ -66,7 +66,6 @@ from geometry_msgs.msg import PoseWithCovarianceStamped, Twist
 
 from mrs_msgs.msg import ExecutorStatus, NavigateAction, NavigateGoal, NavigateResult, Propositions
 from mrs_synthesis.errors import MrsError
-
 from mrs_synthesis.maps.regions import load_regions
 
 from .automaton import CERTAIN, load_automaton
@@ -102,8 +101,8 @@ class Config:
     wait_for_subscribers: int
     regions: str = ""
     location_rate: float = 20.0
-    enter_margin: float = 0.12
-    exit_margin: float = 0.05
+    enter_margin: float = 0.05
+    exit_margin: float = 0.02
     sigmas: float = 2.0
     global_frame: str = "map"
     base_frame: str = ""
@@ -120,7 +119,7 @@ def read_config():
         rospy.get_param("~actions", {}), tuple(rospy.get_param("~robots", [])),
         tuple(rospy.get_param("~sensors", [])), rospy.get_param("~wait_for_subscribers", 0),
         str(rospy.get_param("~regions", "")), rospy.get_param("~location_rate", 20.0),
-        rospy.get_param("~enter_margin", 0.12), rospy.get_param("~exit_margin", 0.05),
+        rospy.get_param("~enter_margin", 0.05), rospy.get_param("~exit_margin", 0.02),
         rospy.get_param("~sigmas", 2.0), str(rospy.get_param("~global_frame", "map")),
         str(rospy.get_param("~base_frame", f"{robot}/base_link")))
     if not path:
@@ -417,7 +416,10 @@ def halted_forever(robot, error):
     while not rospy.is_shutdown():
         msg.header.stamp = rospy.Time.now()
         status_pub.publish(msg)
-        rospy.sleep(1.0)
+        try:
+            rospy.sleep(1.0)
+        except rospy.ROSInterruptException:
+            return
 
 
 class _RosoutHandler(logging.Handler):

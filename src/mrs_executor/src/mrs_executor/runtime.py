@@ -180,6 +180,7 @@ class Runtime:
         self.inside = True
         self._location_stamp = None      # when the sensed region was last observed
         self._nav_goal = None            # fast/slow: the region the navigator drives to
+        self._arrived = None             # fast/slow: reached by the navigator, not yet sensed
         self.nav_retries = nav_retries
         self.current = None        # State entered last (None before the initial state)
         self.pending = None        # State being entered (navigating to it or acting)
@@ -255,6 +256,7 @@ class Runtime:
 
     def tick(self, now):
         """The steady-rate step; also stops a navigation whose inputs went stale."""
+        self._arrived = None
         if self.phase is Phase.NAVIGATING and not self.sensed:
             missing = self.inputs.missing(now)
             if missing:
@@ -410,7 +412,7 @@ class Runtime:
         if q.goto is None:
             return []
         if q.goto != q.region:
-            if self._nav_goal != q.goto:
+            if self._nav_goal != q.goto and self._arrived != q.goto:
                 self._nav_goal = q.goto
                 self._nav_failures = 0
                 return [Navigate(q.goto)]
@@ -428,7 +430,11 @@ class Runtime:
         if region is None:
             return []
         if success:
+            # the navigator says the robot is there; until the sensed region says so too
+            # (it asks for more depth when the localization is uncertain), the goal is not
+            # sent again before the next tick
             self._nav_goal = None
+            self._arrived = region
             if self.phase is Phase.NAVIGATING:
                 self.phase = Phase.IDLE
             return self.step(now, "navigation done")

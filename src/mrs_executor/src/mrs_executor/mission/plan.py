@@ -28,6 +28,10 @@ LOCALIZER_PARAMS = (
 )
 
 INFO_TOPIC = "/mission/info"
+# [m] the navigators' arrival depth: deeper than an executor needs to sense a robot inside
+# a region (mrs_executor.location: 0.05 m + 2 standard deviations of the localization,
+# 4-7 cm on the missions), so a navigation ends after the sensed region has changed
+ARRIVAL_MARGIN = 0.35
 
 
 @dataclass(frozen=True)
@@ -176,7 +180,8 @@ def navigator(config, robot):
     argv = ["rosrun", "mrs_executor", "navigator", f"__ns:=/{robot.name}", "__name:=navigator",
             param("regions", os.path.abspath(config.regions)),
             param("robot_radius", float(robot.radius)),
-            param("max_vel_x", float(config.max_vel_x))]
+            param("max_vel_x", float(config.max_vel_x)),
+            param("arrival_margin", ARRIVAL_MARGIN)]
     spec = ProcessSpec(f"{robot.name}_navigator", tuple(argv), "navigator", robot.name, node)
     return PlannedProcess(spec, ReadyCheck(node, subscribes=(f"/{robot.name}/navigate/goal",)))
 

@@ -64,6 +64,7 @@ class Costmap:
         self.shape = data.shape
         self.static_distance = self._distance(self.static_obstacles)
         self.marked = np.zeros(self.shape, dtype=bool)
+        self.allowed = None   # cells the robot's centre may use (None: all), see `restrict`
         self.distance = self.static_distance
         self.cost = self._costs(self.distance)
         self.version = 0  # bumped whenever the costs change
@@ -74,8 +75,22 @@ class Costmap:
         return ndimage.distance_transform_edt(~obstacles, sampling=self.resolution)
 
     def _costs(self, distance):
-        return inflation_cost(distance, self.inscribed_radius, self.inflation_radius,
+        cost = inflation_cost(distance, self.inscribed_radius, self.inflation_radius,
                               self.cost_scaling_factor)
+        if self.allowed is not None:
+            cost[~self.allowed] = LETHAL
+        return cost
+
+    def restrict(self, allowed):
+        """Keep the robot's centre to the cells of the bool grid `allowed` (None: lift the
+        restriction): the others become LETHAL, without inflation (the body may reach
+        over the border of the allowed cells, the centre may not). Modifies `allowed`,
+        `cost`, `version`."""
+        if allowed is None and self.allowed is None:
+            return
+        self.allowed = None if allowed is None else np.asarray(allowed, dtype=bool)
+        self.cost = self._costs(self.distance)
+        self.version += 1
 
     # -- geometry -----------------------------------------------------------------------
     def world_to_cells(self, xy):

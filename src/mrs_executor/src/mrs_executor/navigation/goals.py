@@ -43,6 +43,21 @@ def region_cells(costmap, region):
     return rr[inside], cc[inside], centres[inside]
 
 
+def corridor(costmap, regions, names):
+    """Bool grid of the cells whose centres lie in one of the regions `names` of the
+    RegionMap `regions`, or in no region at all: where a move between adjacent regions
+    may take the robot's centre without entering a third region (the adjacency of
+    `mrs_synthesis.maps.adjacency`)."""
+    mask = np.zeros(costmap.shape, dtype=bool)
+    anywhere = np.zeros(costmap.shape, dtype=bool)
+    for region in regions.regions:
+        rows, cols, _ = region_cells(costmap, region)
+        anywhere[rows, cols] = True
+        if region.name in names:
+            mask[rows, cols] = True
+    return mask | ~anywhere
+
+
 def depth(costmap, region, rows, cols, centres):
     """The depth [m] of region cells: min(clearance from obstacles, boundary distance)."""
     return np.minimum(costmap.distance[rows, cols], boundary_distance(centres, region.polygon))

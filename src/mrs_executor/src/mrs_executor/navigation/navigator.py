@@ -10,7 +10,11 @@ replan, give up), for a goal that is a region or a pose.
 
 - A region goal drives to `goals.region_goal` (reachable, deep inside the region) and
   succeeds as soon as the localized pose is `arrival_margin` inside the region; a pose
-  goal succeeds at the pose within the follower's tolerances.
+  goal succeeds at the pose within the follower's tolerances. With `keep_to_regions`
+  (the default) the path of a region goal keeps the robot's centre in the region it
+  starts in, the goal region and cells of no region (`goals.corridor`), so a move
+  between adjacent regions never crosses a third one, as the synthesized controllers
+  assume (the map's adjacency guarantees such a path).
 - Replanning: at `planner_frequency`, when the robot is `off_path_distance` from the
   path, and when marked obstacles (laser points the map does not explain) block the path
   ahead.
@@ -27,7 +31,7 @@ from dataclasses import dataclass
 from . import NoPathError
 from .costmap import INSCRIBED
 from .follower import FollowerConfig, PurePursuit
-from .goals import arrived, depth, region_cells, region_goal
+from .goals import arrived, corridor, depth, region_cells, region_goal
 from .lineofsight import segment_cells
 from .planner import GridPlanner
 
@@ -53,6 +57,7 @@ class NavigatorConfig:
     progress_timeout: float = 20.0      # [s]
     localization_max_std: float = 0.5   # [m]
     localization_timeout: float = 3.0   # [s]
+    keep_to_regions: bool = True        # a region goal's path stays in its start and goal regions
 
 
 @dataclass(frozen=True)
@@ -104,6 +109,7 @@ class Navigator:
         self.state = IDLE
         self.goal = None
         self.plan = None
+        self.restricted = False
 
     # -- goals --------------------------------------------------------------------------
     def start(self, goal, now):
@@ -113,6 +119,7 @@ class Navigator:
         self.plan = None
         self.goal = None
         self.state = IDLE
+        self._unrestrict()
         problem = self._check(goal)
         if problem:
             return Outcome(INVALID_GOAL, problem)
@@ -155,7 +162,26 @@ class Navigator:
         """Stop the current goal (PREEMPTED) and the robot."""
         self.follower.stop()
         self.state, self.goal, self.plan = IDLE, None, None
+        self._unrestrict()
         return Outcome(PREEMPTED, "cancelled")
+
+    def _restrict(self, pose):
+        """Keep a region goal's path to its start region, goal region and no region."""
+        if not (self.config.keep_to_regions and self.goal.region) or self.restricted:
+            return
+        names = {self.goal.region}
+        here = self.regions.region_at(pose[0], pose[1])
+        if here is not None:
+            names.add(here)
+        for cm in (self.costmap, self.static_planner.costmap):
+            cm.restrict(corridor(cm, self.regions, names))
+        self.restricted = True
+
+    def _unrestrict(self):
+        if self.restricted:
+            for cm in (self.costmap, self.static_planner.costmap):
+                cm.restrict(None)
+        self.restricted = False
 
     # -- obstacles ----------------------------------------------------------------------
     def observe(self, points):
@@ -197,6 +223,7 @@ class Navigator:
         self.follower.stop()
         remaining = 0.0 if outcome.success else self.follower.remaining
         self.state, self.goal = IDLE, None
+        self._unrestrict()
         level = logging.INFO if outcome.success else logging.WARNING
         log.log(level, "navigation %s: %s", REASONS[outcome.reason], outcome.message)
         return Step(0.0, 0.0, remaining, outcome)
@@ -271,6 +298,7 @@ class Navigator:
 
     def _replan(self, now, pose):
         """Plan from `pose`; returns a finished Step when the goal ends (NO_PATH)."""
+        self._restrict(pose)
         self.last_plan_time = now
         self.plan_version = self.costmap.version
         try:

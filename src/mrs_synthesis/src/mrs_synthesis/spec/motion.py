@@ -276,10 +276,12 @@ def add_motion(game, sensed, command, region_map):
         getattr(game, part).append(Conjunct(formula, None, text, origin))
 
     if n < 2 ** len(sensed.bits):
-        add("env_init", _valid(sensed, False), f"{name} is sensed in one of its {n} regions")
-        add("env_safety", _valid(sensed, True), f"{name} is sensed in one of its {n} regions")
-        add("sys_init", _valid(command, False), f"{name} commands one of its {n} regions")
-        add("sys_safety", _valid(command, True), f"{name} commands one of its {n} regions")
+        sensed_some = disj(is_(sensed, r) for r in regions)
+        command_some = disj(is_(command, r) for r in regions)
+        add("env_init", sensed_some, f"{name} is sensed in one of its {n} regions")
+        add("env_safety", Next(sensed_some), f"{name} is sensed in one of its {n} regions")
+        add("sys_init", command_some, f"{name} commands one of its {n} regions")
+        add("sys_safety", Next(command_some), f"{name} commands one of its {n} regions")
     add("env_init", inside, f"{name} starts inside a region")
     same = disj(conj(is_(sensed, r), is_(command, r)) for r in regions)
     add("sys_init", same, f"{name} starts without a motion command (goto = loc)")
@@ -302,15 +304,6 @@ def add_motion(game, sensed, command, region_map):
     keep = conj(Implies(is_(command, r), Next(is_(command, r))) for r in regions)
     add("sys_safety", Implies(Next(neg(inside)), keep),
         f"{name} keeps its motion command while it is between regions")
-
-
-def _valid(var, primed):
-    """"`var` has one of its values" (the shorter of the valid and invalid codes)."""
-    n = len(var.values)
-    valid, invalid = range(n), range(n, 2 ** len(var.bits))
-    if len(invalid) < len(valid):
-        return neg(disj(var.value_formula(i, primed) for i in invalid))
-    return disj(var.value_formula(i, primed) for i in valid)
 
 
 def add_remote_mutex(game, used, region_names):
