@@ -5,8 +5,10 @@ and, for each event no robot caused, which robots reacted and after how long
 (`analysis.sensed_reactions`); each scenario object from its appearance to when it was
 handled (`progress`); each call between robots and its answer (`analysis.calls`); per
 robot its transitions, halt, distance, regions visited, navigation failures and
-localization error; and for every guarantee and assumption of every robot whether a
-recorded step violated it (`runcheck`). `write_report(rec, out_dir)` loads what the
+localization error; for every guarantee and assumption of every robot whether a
+recorded step violated it (`runcheck`), and the same formulas on ground truth at every
+instant (`continuous`: violation intervals, reactions, response counts), with how long
+each robot took to read each change of its inputs. `write_report(rec, out_dir)` loads what the
 recording names (spec, scenario, automata), writes map.png, timeline.png, report.json
 and report.md, and returns their paths.
 """
@@ -16,7 +18,7 @@ import os
 import statistics
 from dataclasses import dataclass
 
-from . import analysis, plots, runcheck
+from . import analysis, continuous, plots, runcheck
 from .plan import read_automaton_json
 from .progress import ObjectTracker
 
@@ -25,21 +27,26 @@ MAX_VIOLATIONS = 5       # violations listed per formula (all are counted)
 
 @dataclass
 class World:
-    """What the recording refers to: scenario, the robots' games and automata."""
+    """What the recording refers to: scenario, the robots' games and automata, the spec."""
     scenario: object
     games: dict             # robot -> Game
     automata: dict          # robot -> automaton dict
+    spec: object = None     # the MrsSpec (its robots' formulas as written)
 
 
 def load_world(info):
+    """The `World` of a recording's /mission/info (the semantics it ran under; an older
+    bag without one ran synchronous automata)."""
     from mrs_sim_bridge.scenario import load_scenario
     from mrs_synthesis.spec import load_mrs
     scenario = load_scenario(info["scenario"])
-    games = {g.name: g for g in load_mrs(info["spec"]).games}
+    spec = load_mrs(info["spec"], semantics=info.get("semantics", "sync"))
+    games = {g.name: g for g in spec.games}
     automata = {}
     for robot, path in info.get("automata", {}).items():
-        automata[robot] = read_automaton_json(path)
-    return World(scenario, games, automata)
+        if os.path.isfile(path):
+            automata[robot] = read_automaton_json(path)
+    return World(scenario, games, automata, spec)
 
 
 def _short(location):
@@ -101,13 +108,18 @@ def summarize(rec, world):
     for robot in rec.robots():
         robots[robot] = _robot_summary(rec, robot, trans.get(robot, []), world)
         checks[robot] = _robot_checks(rec, robot, world)
+    ground = _continuous(rec, world)
     halted = [r for r, s in robots.items() if s["halted"]]
     violated = [f"{r}: {v['location']}" for r, c in checks.items() for v in c["formulas"]
                 if v["role"] == "guarantee" and v["verdict"] == "violated"]
+    violated += [f"{r}: {v['location']} (ground truth)" for r, c in ground["robots"].items()
+                 for v in c if v["role"] == "guarantee" and v["verdict"] == "violated"]
     return {"format": "mrs-mission-report/1", "spec": rec.info.get("spec"),
             "scenario": rec.info.get("scenario"), "bag": rec.info.get("bag"),
             "duration_s": _r(rec.end_time), "robots": list(rec.robots()), "events": events,
+            "semantics": rec.info.get("semantics", "sync"),
             "objects": objects, "calls": calls, "robot_summaries": robots, "checks": checks,
+            "continuous": ground,
             "topics": dict(sorted(rec.topics.items())),
             "halted": halted, "violated_guarantees": violated,
             "ok": not halted and not violated}
@@ -156,6 +168,48 @@ def _robot_checks(rec, robot, world):
                     "violations": [{"t": _r(t), "conjunct": f}
                                    for t, f in v.violations[:MAX_VIOLATIONS]]})
     return {"steps": len(run), "gaps": runcheck.gaps(run), "formulas": out}
+
+
+def _continuous(rec, world):
+    """The continuous check (`continuous`) and the input reactions, as JSON."""
+    if world.spec is None:
+        return {"robots": {}, "reactions": [], "totals": {}}
+    regions = world.scenario.regions
+    robots = {}
+    for robot, checks in continuous.check_recording(rec, world.spec, regions).items():
+        robots[robot] = [_formula_json(c) for c in checks]
+    reacts = continuous.reactions(rec, world.spec)
+    return {"window_s": continuous.WINDOW, "robots": robots,
+            "reactions": [{"robot": x.robot, "input": x.input, "value": x.value,
+                           "t": _r(x.t), "latency_s": _r(x.latency, 3), "moving": x.moving}
+                          for x in reacts],
+            "totals": _totals(robots, reacts)}
+
+
+def _formula_json(c):
+    return {"location": _short(c.location), "text": c.text, "role": c.role, "shape": c.shape,
+            "verdict": c.verdict, "checked": c.checked, "held": c.held,
+            "violation_count": len(c.violations), "violation_s": _r(c.violation_time, 3),
+            "intervals": [{"start_s": _r(i.start), "duration_s": _r(i.duration, 3),
+                           "kind": i.kind, "cause": i.cause}
+                          for i in c.intervals[:MAX_VIOLATIONS * 4]],
+            "triggered": c.triggered, "answered": c.answered, "pending": c.pending,
+            "longest_wait_s": _r(c.longest_wait)}
+
+
+def _totals(robots, reacts):
+    """Violation time of the guarantees and reaction latencies (all and while moving)."""
+    guarantees = [f for checks in robots.values() for f in checks if f["role"] == "guarantee"]
+    lat = [x.latency for x in reacts if x.latency is not None]
+    moving = [x.latency for x in reacts if x.latency is not None and x.moving]
+    return {"guarantee_violations": sum(f["violation_count"] for f in guarantees),
+            "guarantee_violation_s": _r(sum(f["violation_s"] or 0 for f in guarantees), 3),
+            "reactions": len(reacts), "unread": sum(1 for x in reacts if x.latency is None),
+            "latency_median_s": _r(statistics.median(lat), 3) if lat else None,
+            "latency_max_s": _r(max(lat), 3) if lat else None,
+            "moving_reactions": len(moving),
+            "moving_latency_median_s": _r(statistics.median(moving), 3) if moving else None,
+            "moving_latency_max_s": _r(max(moving), 3) if moving else None}
 
 
 # -- files -----------------------------------------------------------------------------------

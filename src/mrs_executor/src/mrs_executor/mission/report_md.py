@@ -22,6 +22,50 @@ def _reactions(rs):
     return "; ".join(parts)
 
 
+def _continuous(c):
+    """The continuous check and the reaction table."""
+    if not c.get("robots"):
+        return []
+    t = c["totals"]
+    lines = ["## Specification checked on ground truth, at every instant", "",
+             "Each formula as written, on the robots' true regions and every change of a "
+             "proposition: an invariant `G p` at every instant, a formula with `X` on steps "
+             f"(a change and the robot's output changes within {c['window_s']} s), `GF p` and "
+             "`G(p -> F q)` as counts. A violation that starts at an input change and ends "
+             f"within {c['window_s']} s by the robot's answer is its reaction, not a violation.",
+             "", f"Guarantee violations: **{t['guarantee_violations']}**, "
+             f"{t['guarantee_violation_s']} s in all. Inputs read after a change: median "
+             f"{_cell(t['latency_median_s'])} s, max {_cell(t['latency_max_s'])} s "
+             f"({t['reactions']} changes, {t['unread']} never read); while moving: median "
+             f"{_cell(t['moving_latency_median_s'])} s, max {_cell(t['moving_latency_max_s'])} s "
+             f"({t['moving_reactions']} changes).", ""]
+    for robot, checks in c["robots"].items():
+        rows = []
+        for f in checks:
+            if f["shape"] == "response":
+                detail = (f"{f['answered']} of {f['triggered']} answered, longest wait "
+                          f"{f['longest_wait_s']} s, {f['pending']} pending")
+            elif f["shape"] == "justice":
+                detail = f"held on {f['held']} of {f['checked']} steps"
+            else:
+                detail = "; ".join(f"{i['kind']} at {i['start_s']} s for {i['duration_s']} s"
+                                   f" ({i['cause']})" for i in f["intervals"][:5])
+            rows.append((f["role"], f["location"], f"`{f['text']}`", f["shape"], f["verdict"],
+                         f["violation_count"], f["violation_s"], detail))
+        lines += [f"### {robot}", ""]
+        lines += _table(["role", "where", "formula", "shape", "verdict", "violations",
+                         "violated [s]", "details"], rows)
+        lines.append("")
+    late = [x for x in c["reactions"] if x["latency_s"] is None or x["latency_s"] > c["window_s"]]
+    lines += ["### Input changes read later than the window", ""]
+    lines += _table(["t [s]", "robot", "input", "read after [s]", "moving"],
+                    [(x["t"], x["robot"], f"{x['input']}={'true' if x['value'] else 'false'}",
+                      x["latency_s"] if x["latency_s"] is not None else "never",
+                      "yes" if x["moving"] else "no") for x in late]) if late else ["none"]
+    lines.append("")
+    return lines
+
+
 def markdown(s):
     lines = [f"# Mission report: {_cell(s['spec'])}", "",
              f"- scenario: `{s['scenario']}`", f"- bag: `{s['bag']}`",
@@ -75,6 +119,7 @@ def markdown(s):
                           "; ".join(f"{v['t']} s" for v in c["violations"]))
                          for c in checks])
         lines.append("")
+    lines += _continuous(s.get("continuous") or {})
     lines += ["## Topics in the bag", ""]
     lines += _table(["topic", "messages"], sorted(s["topics"].items()))
     return "\n".join(lines) + "\n"

@@ -17,6 +17,10 @@ once; a safety conjunct without `X` is evaluated on every step. The conjuncts of
 source formula (a guarantee and what its rewrite added) are reported together, by its
 `path:line:col`; generated ones (topology) by their text.
 Assumptions are checked the same way, so a report says which one the world broke.
+Under fast/slow semantics the location variables of a step (the sensed region, whether
+the robot is inside it, the commanded region) are the automaton state's: this check says
+whether the executor followed its automaton; the continuous check (`continuous`) says
+whether the formulas held on the ground.
 
 This is finite-trace monitoring of the GR(1) parts (the GR(1) reading of Bloem,
 Jobstmann, Piterman, Pnueli, Sa'ar, JCSS 2012; on finite traces in the sense of Bauer,
@@ -76,6 +80,7 @@ def steps(props, automaton, game, truth=(), regions=None):
     by_id = {s["id"]: s for s in automaton["states"]}
     line = Timeline(truth)
     var = game.region_var()
+    sensed = game.sensed_var()
     out, last = [], None
     for p in props:
         if p.state < 0 or p.state == last or p.state not in by_id:
@@ -90,7 +95,12 @@ def steps(props, automaton, game, truth=(), regions=None):
         pose = line.at(p.t)
         if pose is not None and regions is not None:
             region = regions.region_at(pose.x, pose.y) or state_region
-        if var is not None:
+        if sensed is not None:
+            region = state_region
+            _put_location(values, sensed, state_region)
+            _put_location(values, var, q.get("goto", state_region))
+            values["loc@inside"] = bool(q.get("inside", True))
+        elif var is not None:
             _put_region(values, var, region)
         follows = not out or p.state in by_id[out[-1].state]["successors"]
         out.append(Step(p.t, p.state, values, region, state_region, follows))
@@ -110,6 +120,15 @@ def _put_region(values, var, region):
         k = var.values.index(region)
         for i, bit in enumerate(var.bits):
             values[bit] = bool(k >> i & 1)
+
+
+def _put_location(values, var, region):
+    """Fast/slow: ``Yard@loc`` (``Yard@goto``) and the bits of `var` holding `region`."""
+    for name in var.values:
+        values[f"{name}@{var.name}"] = name == region
+    k = var.values.index(region)
+    for i, bit in enumerate(var.bits):
+        values[bit] = bool(k >> i & 1)
 
 
 def check(robot, game, run):

@@ -1,0 +1,357 @@
+"""The continuous runtime check: each robot's formulas evaluated on ground truth at every
+instant of a recorded mission, not only where its automaton changed state.
+
+A robot's *trace* is the sequence of valuations of the propositions its formulas name,
+one at each instant any of them changes: its sensors (/R/sensors), its actions
+(/R/props), the region it is really in (/R/ground_truth, each pose: a region name is true
+exactly when the robot's centre lies in that region), and what it reads of the others:
+their actions and sensors as they publish them, their regions from their ground truth. A
+formula is read over these as the user wrote it (`spec.robots[i].guarantees`, before any
+rewrite or reading of the fast/slow encoding), so what is checked is the promise of the
+specification on the ground:
+
+- ``G p`` (p without X): an *invariant*, evaluated at every instant; each maximal time
+  it is false is an interval (start, duration). An interval that starts when an input
+  changes (a sensor, another robot's proposition) and ends within `window` by a change of
+  the robot's own outputs is the robot's *reaction* (the discrete game answers in the same
+  step; an executor takes a few milliseconds): listed, and kept apart from violations.
+- ``G p`` with X: a *step* formula, evaluated on consecutive steps; a step is an instant
+  at which something changes together with the changes of the robot's outputs within
+  `window` after it (its reaction). A violation lasts until the next step where the
+  formula holds again.
+- ``G F p``: how many steps satisfy it; ``G(p -> F q)``: how many times p triggered it,
+  how often q answered and the longest wait, how many are pending at the end.
+- an initial condition: on the first valuation (when the robot's executor has entered
+  its initial state). Other shapes are not checked here (the step check of `runcheck`
+  still is).
+
+`check_recording(rec, spec, regions)` -> {robot: [FormulaCheck]}; `reactions(rec, spec)`
+gives, for every change of an input of a robot, how long its executor took to read it.
+"""
+
+import bisect
+from dataclasses import dataclass, field
+
+from mrs_synthesis.gr1 import shapes
+from mrs_synthesis.logic.formula import (
+    Finally,
+    Globally,
+    Implies,
+    Var,
+    evaluate,
+    is_temporal,
+    next_depth,
+    walk,
+)
+
+from .analysis import EPS
+
+WINDOW = 0.1           # [s] an output change this soon after a change is the same step
+CLOCK_SLACK = 0.02     # [s] nodes stamp with /clock, which ticks every 10 ms
+INPUT, OUTPUT, REGION = "input", "output", "region"
+
+
+@dataclass
+class Interval:
+    start: float
+    end: float
+    kind: str             # "violation" or "reaction"
+    cause: str = ""       # what changed at `start`: input, output or region (and its name)
+
+    @property
+    def duration(self):
+        return self.end - self.start
+
+
+@dataclass
+class FormulaCheck:
+    """One formula of one robot on its continuous trace."""
+    robot: str
+    location: str
+    text: str
+    role: str                 # "guarantee" or "assumption"
+    shape: str                # invariant, step, justice, response, initial, unchecked
+    checked: int = 0          # instants or steps evaluated
+    held: int = 0             # of them, where it held (justice: satisfying steps)
+    intervals: list = field(default_factory=list)
+    triggered: int = 0        # response: times the trigger started a wait
+    answered: int = 0
+    pending: int = 0          # response: still waiting at the end
+    longest_wait: float = 0.0
+
+    @property
+    def violations(self):
+        return [i for i in self.intervals if i.kind == "violation"]
+
+    @property
+    def violation_time(self):
+        return sum(i.duration for i in self.violations)
+
+    @property
+    def verdict(self):
+        if self.violations:
+            return "violated"
+        if self.shape == "justice" and self.checked and not self.held:
+            return "never held"
+        if self.shape == "unchecked" or not self.checked:
+            return "not checked"
+        return "held"
+
+
+# -- the trace ------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Point:
+    t: float
+    values: dict              # every named proposition -> bool (a shared dict per change)
+    causes: tuple             # ((source, name), ...) of what changed at t
+
+
+def names_of(robot):
+    """The proposition names a robot's formulas mention."""
+    out = set()
+    for item in robot.assumptions + robot.guarantees:
+        out |= {n.name for n in walk(item.formula) if isinstance(n, Var)}
+    return out
+
+
+def _source_edges(rec, robot, name, own_regions, region_at):
+    """[(t, value)] of proposition `name` as `robot` reads it, and its source kind."""
+    owner, dot, prop = name.partition(".")
+    if not dot:
+        owner, prop = robot, name
+    if prop in own_regions:
+        kind = REGION if owner == robot else INPUT
+        poses = rec.truth.get(owner, [])
+        return kind, _changes((p.t, region_at(p.x, p.y) == prop) for p in poses)
+    for table, kind in ((rec.props, OUTPUT), (rec.sensors, INPUT)):
+        records = [p for p in table.get(owner, []) if prop in p.values]
+        if records:
+            kind = kind if owner == robot else INPUT
+            return kind, _changes((p.t, bool(p.values[prop])) for p in records)
+    return INPUT, []
+
+
+def _changes(samples):
+    out, last = [], None
+    for t, v in samples:
+        if v is not last:
+            out.append((t, v))
+            last = v
+    return out
+
+
+def trace(rec, robot, names, regions):
+    """The `Point`s of `robot` from the instant every name has a value and its executor
+    has entered its initial state."""
+    own = set(regions.names) if regions is not None else set()
+    region_at = regions.region_at if regions is not None else (lambda x, y: None)
+    edges = []
+    for name in sorted(names):
+        kind, changes = _source_edges(rec, robot, name, own, region_at)
+        edges += [(t, name, v, kind) for t, v in changes]
+    started = next((p.t for p in rec.props.get(robot, []) if p.state >= 0), None)
+    if started is None:
+        return []
+    edges.sort(key=lambda e: e[0])
+    values, points, pending = {}, [], []
+    for t, name, v, kind in edges:
+        if not points and t > started + EPS and len(values) == len(names):
+            points.append(Point(started, dict(values), tuple(pending)))    # the start
+            pending = []
+        values[name] = v
+        pending.append((kind, name))
+        if t < started - EPS or len(values) < len(names):
+            continue
+        if points and abs(points[-1].t - t) <= EPS:
+            points[-1] = Point(points[-1].t, dict(values), points[-1].causes + tuple(pending))
+        else:
+            points.append(Point(max(t, started), dict(values), tuple(pending)))
+        pending = []
+    if not points and len(values) == len(names):
+        points.append(Point(started, dict(values), tuple(pending)))
+    return points
+
+
+def steps(points, window=WINDOW):
+    """The points grouped into steps: a point and the output changes within `window`."""
+    out = []
+    for p in points:
+        if out and p.t - out[-1][0] <= window + EPS and all(k == OUTPUT for k, _ in p.causes):
+            out[-1] = (out[-1][0], p.values, out[-1][2])
+        else:
+            out.append((p.t, p.values, p.causes))
+    return out
+
+
+# -- the checks -----------------------------------------------------------------------------
+
+def classify(formula):
+    """(shape, parts) of a user formula: see the module docstring."""
+    f = shapes.normalize(formula)
+    if not is_temporal(f):
+        return ("initial", f) if next_depth(f) == 0 else ("unchecked", f)
+    if isinstance(f, Globally):
+        body = f.arg
+        if not is_temporal(body):
+            return ("invariant" if next_depth(body) == 0 else "step"), body
+        if isinstance(body, Finally) and not is_temporal(body.arg):
+            return "justice", body.arg
+        if isinstance(body, Implies) and isinstance(body.right, Finally) and \
+                not is_temporal(body.left) and not is_temporal(body.right.arg) and \
+                next_depth(body.left) == next_depth(body.right.arg) == 0:
+            return "response", (body.left, body.right.arg)
+    return "unchecked", f
+
+
+def check_formula(fc, shape, parts, points, end, window=WINDOW):
+    """Fill the `FormulaCheck` `fc` from the trace `points` (up to time `end`)."""
+    if not points:
+        return fc
+    if shape == "initial":
+        fc.checked = 1
+        fc.held = int(evaluate(parts, points[0].values))
+        if not fc.held:
+            fc.intervals.append(Interval(points[0].t, points[0].t, "violation", "start"))
+    elif shape == "invariant":
+        _invariant(fc, parts, points, end, window)
+    elif shape == "step":
+        _steps(fc, parts, steps(points, window), end)
+    elif shape == "justice":
+        run = steps(points, window)
+        nxt = next_depth(parts) > 0
+        pairs = zip(run, run[1:]) if nxt else ((s, None) for s in run)
+        for a, b in pairs:
+            fc.checked += 1
+            fc.held += evaluate(parts, a[1], b[1] if b is not None else None)
+    elif shape == "response":
+        _response(fc, parts, points)
+    return fc
+
+
+def _invariant(fc, body, points, end, window):
+    start = None
+    for k, p in enumerate(points):
+        fc.checked += 1
+        ok = evaluate(body, p.values)
+        fc.held += ok
+        if not ok and start is None:
+            start = k
+        elif ok and start is not None:
+            fc.intervals.append(_interval(points, start, p, window))
+            start = None
+    if start is not None:
+        fc.intervals.append(Interval(points[start].t, end, "violation", _cause(points[start])))
+
+
+def _interval(points, start, until, window):
+    first = points[start]
+    reaction = (any(k == INPUT for k, _ in first.causes)
+                and all(k == OUTPUT for k, _ in until.causes)
+                and until.t - first.t <= window + EPS)
+    return Interval(first.t, until.t, "reaction" if reaction else "violation", _cause(first))
+
+
+def _cause(point):
+    return ", ".join(f"{k} {n}" for k, n in point.causes)
+
+
+def _steps(fc, body, run, end):
+    open_at = None
+    for (t0, a, _), (t1, b, causes) in zip(run, run[1:]):
+        fc.checked += 1
+        ok = evaluate(body, a, b)
+        fc.held += ok
+        if not ok and open_at is None:
+            open_at = (t1, ", ".join(f"{k} {n}" for k, n in causes))
+        elif ok and open_at is not None:
+            fc.intervals.append(Interval(open_at[0], t1, "violation", open_at[1]))
+            open_at = None
+    if open_at is not None:
+        fc.intervals.append(Interval(open_at[0], end, "violation", open_at[1]))
+
+
+def _response(fc, parts, points):
+    trigger, goal = parts
+    waiting = None
+    for p in points:
+        fc.checked += 1
+        if waiting is None and evaluate(trigger, p.values):
+            waiting = p.t
+            fc.triggered += 1
+        if waiting is not None and evaluate(goal, p.values):
+            fc.answered += 1
+            fc.longest_wait = max(fc.longest_wait, p.t - waiting)
+            waiting = None
+    fc.pending = int(waiting is not None)
+    fc.held = fc.answered
+
+
+def check_robot(rec, robot, regions, window=WINDOW):
+    """[FormulaCheck] of every assumption and guarantee of `robot` (a spec `Robot`)."""
+    names = names_of(robot)
+    points = trace(rec, robot.name, names, regions)
+    end = rec.end_time
+    out = []
+    for role, items in (("guarantee", robot.guarantees), ("assumption", robot.assumptions)):
+        for item in items:
+            for part in shapes.split(item.formula):
+                shape, parts = classify(part)
+                text = item.text if part is item.formula else str(part)
+                fc = FormulaCheck(robot.name, str(part.span or item.span), text, role, shape)
+                out.append(check_formula(fc, shape, parts, points, end, window))
+    return out
+
+
+def check_recording(rec, spec, regions, window=WINDOW):
+    """{robot name: [FormulaCheck]} for every robot of `spec` (an `MrsSpec`)."""
+    return {r.name: check_robot(rec, r, regions, window) for r in spec.robots}
+
+
+# -- reactions ------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class InputReaction:
+    robot: str
+    input: str
+    value: bool
+    t: float                  # [s] when the input changed
+    latency: float            # [s] until a step of the executor read it (None: never)
+    moving: bool              # whether the robot was navigating when it changed
+
+
+def reactions(rec, spec):
+    """[InputReaction] for each change of a sensor or another robot's action that a robot
+    reads, after its executor started: the time until its status shows the new value
+    among the inputs of a step."""
+    out = []
+    regions = set(spec.regions.names) if spec.regions is not None else set()
+    for robot in spec.robots:
+        statuses = [s for s in rec.status.get(robot.name, []) if s.state >= 0]
+        if not statuses:
+            continue
+        times = [s.t for s in statuses]
+        started = statuses[0].t
+        for name in _input_names(robot, regions):
+            owner, dot, prop = name.partition(".")
+            if not dot:
+                owner, prop = robot.name, name
+            table = rec.props if dot else rec.sensors
+            records = [p for p in table.get(owner, []) if prop in p.values]
+            for t, v in _changes((p.t, bool(p.values[prop])) for p in records)[1:]:
+                if t < started:
+                    continue
+                k = bisect.bisect_left(times, t - CLOCK_SLACK)
+                seen = next((s for s in statuses[k:] if s.inputs.get(name) is v), None)
+                before = statuses[max(bisect.bisect_left(times, t - EPS) - 1, 0)]
+                out.append(InputReaction(robot.name, name, v, t,
+                                         None if seen is None else max(seen.t - t, 0.0),
+                                         before.phase_name == "NAVIGATING"))
+    return sorted(out, key=lambda r: r.t)
+
+
+def _input_names(robot, regions):
+    """A robot's sensors and the other robots' actions and sensors it reads."""
+    out = list(robot.sensors)
+    out += [q for q in robot.remote_inputs if q not in out and q.split(".", 1)[1] not in regions]
+    return out
