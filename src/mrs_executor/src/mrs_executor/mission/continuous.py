@@ -258,7 +258,7 @@ def _cause(point):
 
 def _steps(fc, body, run, end):
     open_at = None
-    for (t0, a, _), (t1, b, causes) in zip(run, run[1:]):
+    for (_, a, _), (t1, b, causes) in zip(run, run[1:]):
         fc.checked += 1
         ok = evaluate(body, a, b)
         fc.held += ok
