@@ -122,7 +122,9 @@ def check_team_lines(args, results):
     from .team import check_team
     files = {r["robot"]: f for r in results for f in r.get("files", ())
              if f.endswith(".automaton.json")}
-    report = check_team(args.file, files or None, init=args.init)
+    from .spec import load_mrs
+    spec = load_mrs(args.file, args.map_path, args.semantics or "sync")
+    report = check_team(spec, files or None, init=args.init)
     print(report)
     return 0 if report.ok else 1
 

@@ -28,7 +28,8 @@ DEFAULT_LIMIT = 2_000_000     # team states per product before the check gives u
 
 
 def check_team(spec, automata=None, init="default", cones=True, limit=DEFAULT_LIMIT):
-    """The `TeamReport` of the team of `spec` (a .mrs path or a loaded `MrsSpec`).
+    """The `TeamReport` of the team of `spec` (a .mrs path, read under the synchronous
+    semantics, or a loaded `MrsSpec` of either semantics).
 
     `automata` maps robot names to automaton files or loaded automaton dicts; robots
     missing from it (all, when None) are synthesized with initial semantics `init`.

@@ -243,6 +243,11 @@ def _check_matches(game, automaton, origin):
     if automaton.get("robot") != game.name:
         raise FileError(origin, f"this is the automaton of robot {automaton.get('robot')}, "
                         f"not of {game.name}")
+    theirs = automaton.get("semantics", "sync")
+    if theirs != game.semantics and (game.region_var() is not None or theirs == "fastslow"
+                                     and automaton.get("regions")):
+        raise FileError(origin, f"{game.name}'s automaton was synthesized under {theirs} "
+                        f"semantics, the spec is read under {game.semantics} semantics")
     if list(automaton["inputs"]) != want_in:
         raise FileError(origin, f"{game.name}'s automaton reads {automaton['inputs']}, "
                         f"the spec's {game.name} reads {want_in}")
