@@ -1,6 +1,8 @@
 """The specs of specs/ load, and every robot of the corrected paper specs and of the
 examples is realizable, under the robotics initial semantics too, as decided by a peer
-GR(1) solver (omega, Bloem et al. 2012's algorithm) fed the games this package builds."""
+GR(1) solver (omega, Bloem et al. 2012's algorithm) fed the games this package builds;
+under fast/slow semantics too, by this package's solver (the motion justice reads the next
+command, which omega's justice cannot) with the automaton verified."""
 
 import re
 from pathlib import Path
@@ -16,7 +18,7 @@ from mrs_synthesis.spec import load_mrs, loads_mrs
 ROOT = Path(__file__).resolve().parents[4]
 SPECS = ROOT / "specs"
 REALIZABLE = ["paper/fig2.mrs", "paper/fig6_corrected.mrs", "home_service.mrs",
-              "office_courier.mrs", "office.mrs", "office6.mrs", "two_robots.mrs"]
+              "office_courier.mrs", "office.mrs", "office6.mrs", "patrol.mrs", "two_robots.mrs"]
 
 
 def omega_expr(f, names, primed=False):
@@ -90,6 +92,21 @@ def test_every_robot_is_realizable(path, robotics):
     spec = load_mrs(SPECS / path)
     got = {g.name: realizable(g, robotics) for g in spec.games}
     assert all(got.values()), got
+
+
+@pytest.mark.parametrize("init", ["robotics", "default"])
+@pytest.mark.parametrize("path", REALIZABLE)
+def test_every_robot_is_realizable_under_fastslow(path, init):
+    from mrs_synthesis.solver import solve
+    from mrs_synthesis.strategy import explicit_strategy
+    from mrs_synthesis.verify import verify_automaton
+    spec = load_mrs(SPECS / path, semantics="fastslow")
+    for game in spec.games:
+        solution = solve(game, init=init)
+        assert solution.realizable, (game.name, init)
+        if path not in ("office6.mrs",):          # its Courier's automaton is large
+            report = verify_automaton(game, explicit_strategy(solution), init=init)
+            assert report.ok, str(report)
 
 
 def test_a_robot_that_may_start_in_the_yard_cannot_promise_never_to_be_there():
