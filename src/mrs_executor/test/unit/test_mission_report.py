@@ -133,7 +133,24 @@ def test_summary(rec):
     assert verdicts["GF Gate"] == ("held", "guarantee")
     assert verdicts["!Waste"] == ("held", "assumption")
     assert s["checks"]["R2"]["steps"] == 2
-    assert (s["ok"], s["halted"], s["violated_guarantees"]) == (True, [], [])
+    # on the recorded steps every guarantee holds; on ground truth R1's pick came 0.25 s
+    # after the waste, later than a same-step reaction (continuous.WINDOW): a violation
+    where = s["continuous"]["robots"]["R1"][3]["location"]
+    assert where.endswith("tiny.mrs:12:5"), where
+    assert (s["ok"], s["halted"], s["violated_guarantees"]) == \
+        (False, [], [f"R1: {where} (ground truth)"])
+    ground = {f["text"]: f for f in s["continuous"]["robots"]["R1"]}
+    late = ground["G(X Waste -> X Pick)"]
+    assert (late["verdict"], late["shape"], late["violation_count"], late["intervals"]) == \
+        ("violated", "step", 1, [{"start_s": 10.05, "duration_s": 0.25, "kind": "violation",
+                                 "cause": "input Waste"}]), late
+    assert {t: f["verdict"] for t, f in ground.items() if t != "G(X Waste -> X Pick)"} == \
+        {"Yard": "held", "!Pick": "held", "G(Pick -> Yard)": "held", "GF Gate": "held",
+         "!Waste": "held", "GF !Waste": "held", "G(!Yard -> X !Waste)": "held"}
+    totals = s["continuous"]["totals"]
+    assert (totals["guarantee_violations"], totals["guarantee_violation_s"]) == (1, 0.25)
+    assert [(x["input"], x["latency_s"]) for x in s["continuous"]["reactions"]] == \
+        [("Waste", 0.25), ("Waste", 0.2), ("R2.Ready", 0.4)]
 
 
 def test_a_halt_and_a_violation_make_the_verdict(rec):
@@ -164,5 +181,7 @@ def test_write_report_writes_pictures_json_and_markdown(rec, tmp_path):
     text = open(files[3]).read()
     assert "| 2 | 10.0 | w1 appeared | Yard | R1 after 0.30 s (Waste) |" in text
     assert "| 20.0 | R2 | Ready=true | R1 after 0.40 s (R2.Ready) |" in text
-    assert "- verdict: **ok**" in text
+    assert "- verdict: **problems** (violated: R1: " in text
+    assert "Guarantee violations: **1**, 0.25 s in all." in text
+    assert "| 10.05 | R1 | Waste=true | 0.25 | no |" in text
     assert "4 recorded steps, 0 gaps" in text

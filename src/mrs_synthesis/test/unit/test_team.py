@@ -17,6 +17,7 @@ from mrs_synthesis.team import check_team
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..", ".."))
 FIG2 = os.path.join(ROOT, "specs", "paper", "fig2.mrs")
 CALL_HELP = os.path.join(ROOT, "src", "mrs_synthesis", "test", "data", "team", "call_help.mrs")
+OFFICE_YIELD = os.path.join(ROOT, "src", "mrs_synthesis", "test", "data", "team", "office_yield.mrs")
 HELPER_GUARANTEE = "GF(Coming || !Caller.Call);"
 
 
@@ -44,10 +45,36 @@ def test_the_home_service_team_passes():
     report = check_team(os.path.join(ROOT, "specs", "home_service.mrs"), init="robotics")
     assert kinds(report) == [], str(report)
     assert report.ok
-    assert report.checked == 12, report.checked
+    assert report.checked == 14, report.checked
     assert [p.robots for p in report.products] == [["R1", "R2", "R3"]]
     assert str(report).splitlines()[-1] == \
         "team check: OK (every assumption about other robots holds, no deadlock)"
+
+
+def test_the_home_service_team_passes_under_fastslow():
+    """Another robot's region is what it is sensed in or commanded to, and it changes while
+    the robot moves (the motion assumptions are sensor assumptions of each robot)."""
+    spec = load_mrs(os.path.join(ROOT, "specs", "home_service.mrs"), semantics="fastslow")
+    report = check_team(spec, init="robotics")
+    assert kinds(report) == [], str(report)
+    assert report.ok and report.checked == 18, report.checked   # also R2.Postbox vs @in
+    sync = check_team(os.path.join(ROOT, "specs", "home_service.mrs"), init="robotics")
+    assert report.products[0].states > sync.products[0].states
+
+
+def test_fastslow_makes_an_instant_evasion_a_violation():
+    """R1 keeps out of the postbox while R2 may be there; without R2's promise to keep out
+    while R1 is there (and on its way), R1 cannot leave in time: under fast/slow semantics
+    R2's guarantee is what R1's assumption needs, and without it R1 is unrealizable."""
+    from mrs_synthesis.solver import is_realizable
+    text = open(os.path.join(ROOT, "specs", "home_service.mrs")).read()
+    promise = "    G(Postbox -> X !R2.Postbox);"
+    assert text.count(promise) == 1
+    spec = loads_mrs(text.replace(promise, ""), os.path.join(ROOT, "specs", "x.mrs"),
+                     semantics="fastslow")
+    sync = loads_mrs(text.replace(promise, ""), os.path.join(ROOT, "specs", "x.mrs"))
+    assert not is_realizable(spec.robot("R1").game, init="robotics")
+    assert is_realizable(sync.robot("R1").game, init="robotics")
 
 
 def test_call_help_passes_only_because_of_the_helpers_guarantee():
@@ -113,7 +140,7 @@ def test_a_stale_automaton_deadlocks_the_team():
 
 
 def test_cones_of_influence_give_the_whole_products_verdicts():
-    spec = load_mrs(os.path.join(ROOT, "specs", "office.mrs"))
+    spec = load_mrs(OFFICE_YIELD)
     autos = {r.name: explicit_strategy(solve(r.game, init="robotics")) for r in spec.robots}
     cones = check_team(spec, autos)
     whole = check_team(spec, autos, cones=False)
@@ -121,8 +148,8 @@ def test_cones_of_influence_give_the_whole_products_verdicts():
     assert sorted(p.robots for p in cones.products) == [
         ["Desk", "Courier"], ["Desk", "Courier", "Cleaner"], ["Desk", "Courier", "Runner"]]
     assert whole.products[0].states > max(p.states for p in cones.products)
-    bad = loads_mrs(open(os.path.join(ROOT, "specs", "office.mrs")).read().replace(
-        "G(X Courier.CorridorMid -> X !CorridorMid);", ""), os.path.join(ROOT, "specs", "x.mrs"))
+    bad = loads_mrs(open(OFFICE_YIELD).read().replace(
+        "G(X Courier.CorridorMid -> X !CorridorMid);", ""), OFFICE_YIELD)
     assert kinds(check_team(bad, init="robotics")) == \
         kinds(check_team(bad, init="robotics", cones=False))
 
