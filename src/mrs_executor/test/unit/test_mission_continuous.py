@@ -12,15 +12,19 @@ import pytest
 
 rosbag = pytest.importorskip("rosbag", reason="reading a bag needs python3-rosbag")
 
+import sys  # noqa: E402
+
 from mrs_executor.mission import continuous  # noqa: E402
 from mrs_executor.ros_report import read_bag  # noqa: E402
-from mrs_synthesis.maps.regions import load_regions, points_in_polygon  # noqa: E402
 from mrs_synthesis.spec import load_mrs  # noqa: E402
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", "..", "..", ".."))
 BAG = os.path.join(HERE, "..", "data", "patrol_sync.bag")
 SPEC = os.path.join(ROOT, "specs", "patrol.mrs")
+REGIONS = os.path.join(ROOT, "maps", "office.regions.yaml")
+sys.path.insert(0, os.path.join(HERE, ".."))
+import independent  # noqa: E402  (test/independent.py)
 
 
 @pytest.fixture(scope="module")
@@ -29,32 +33,6 @@ def checked():
     spec = load_mrs(SPEC)
     by_text = {c.text: c for c in continuous.check_recording(rec, spec, spec.regions)["Guard"]}
     return rec, spec, by_text
-
-
-def raw_outside(path, robot, action, region):
-    """An independent reading of the raw bag: [(start, end)] of the times `action` was
-    published true while `robot`'s ground-truth position lay outside `region` (the regions
-    file's polygon), sampled at the ground truth's rate."""
-    polygon = next(r.polygon for r in load_regions(os.path.join(ROOT, "maps", "office.regions.yaml")).regions
-                   if r.name == region)
-    on, out, start, last = False, [], None, None
-    with rosbag.Bag(path) as bag:
-        for topic, msg, _ in bag.read_messages(topics=[f"/{robot}/props", f"/{robot}/ground_truth"]):
-            t = msg.header.stamp.to_sec()
-            if topic.endswith("props"):
-                on = dict(zip(msg.names, msg.values)).get(action, False)
-                continue
-            p = msg.pose.pose.position
-            bad = on and not points_in_polygon([[p.x, p.y]], polygon)[0]
-            if bad and start is None:
-                start = t
-            elif not bad and start is not None:
-                out.append((start, t))
-                start = None
-            last = t
-    if start is not None:
-        out.append((start, last))
-    return out
 
 
 def test_the_late_alarm_of_the_synchronous_executor_is_found(checked):
@@ -74,7 +52,7 @@ def test_the_report_that_outlives_the_reception_is_found_as_the_raw_bag_shows(ch
     rec, spec, by_text = checked
     report = by_text["G(Report -> Reception)"]
     assert (report.shape, report.verdict) == ("invariant", "violated")
-    raw = raw_outside(BAG, "Guard", "Report", "Reception")
+    raw = independent.outside(BAG, REGIONS, "Guard", "Report", "Reception")
     assert len(raw) == len(report.violations) >= 1, (raw, report.violations)
     for (a, b), i in zip(raw, report.violations):
         # the check sees every change; the raw reading samples ground truth at 10 Hz

@@ -77,7 +77,8 @@ def test_a_run_of_the_spec_holds_everything(game, regions):
     got = verdicts(game, run)
     assert {t: v.verdict for t, v in got.items()} == {
         "Yard": "held", "!Pick": "held", "G(Pick -> Yard)": "held",
-        "G(X Waste -> X Pick)": "held", "GF Gate": "held", "!Waste": "held", "GF !Waste": "held", "G(!Yard -> X !Waste)": "held",
+        "G(X Waste -> X Pick)": "held", "GF Gate": "held", "!Waste": "held", "GF !Waste": "held",
+        "G(!Yard -> X !Waste)": "held",
         "R1 is in one of its 5 regions": "held",
         "R1 moves from Yard only to Gate or stays": "held",
         "R1 moves from Gate only to Yard, Outside or stays": "held",
