@@ -40,8 +40,9 @@ def status(m, t=0.0):
                   tuple(m.waiting_for), m.error, m.assumption, m.assumption_location)
 
 
-def props(m, t=0.0):
-    return Props(_t(m.header, t), m.robot, dict(zip(m.names, m.values)), m.region, m.state)
+def props(m, t=0.0, seq=-1):
+    return Props(_t(m.header, t), m.robot, dict(zip(m.names, m.values)), m.region, m.state,
+                 recv=t, seq=seq)
 
 
 def event(m, t=0.0):
@@ -64,9 +65,10 @@ def nav_result(m, robot, t=0.0):
     return NavGoal(_t(m.header, t), robot, "", outcome, r.message)
 
 
-def odom_pose(m, robot, t=0.0):
+def odom_pose(m, robot, t=0.0, seq=-1):
     p = m.pose.pose
-    return Pose(_t(m.header, t), robot, p.position.x, p.position.y, _yaw(p.orientation))
+    return Pose(_t(m.header, t), robot, p.position.x, p.position.y, _yaw(p.orientation), recv=t,
+                seq=seq)
 
 
 def _robot_of(topic):
@@ -74,19 +76,20 @@ def _robot_of(topic):
     return parts[0], "/".join(parts[1:])
 
 
-def to_record(topic, msg, t):
-    """(kind, record) for a message of the bag, or None for topics the report ignores."""
+def to_record(topic, msg, t, seq=-1):
+    """(kind, record) for a message of the bag (the `seq`-th), or None for topics the report
+    ignores."""
     if topic == "/sim/events":
         return "events", event(msg, t)
     robot, rest = _robot_of(topic)
     if rest == "props":
-        return "props", props(msg, t)
+        return "props", props(msg, t, seq)
     if rest == "sensors":
-        return "sensors", props(msg, t)
+        return "sensors", props(msg, t, seq)
     if rest == "status":
         return "status", status(msg, t)
     if rest == "ground_truth":
-        return "truth", odom_pose(msg, robot, t)
+        return "truth", odom_pose(msg, robot, t, seq)
     if rest == "amcl_pose":
         return "localized", odom_pose(msg, robot, t)
     if rest == "navigate/goal":
@@ -107,13 +110,13 @@ def read_bag(path):
     with bag:
         info = bag.get_type_and_topic_info()
         rec.topics = {name: t.message_count for name, t in info.topics.items()}
-        for topic, msg, stamp in bag.read_messages():
+        for seq, (topic, msg, stamp) in enumerate(bag.read_messages()):
             t = stamp.to_sec()
             rec.end_time = max(rec.end_time, t)
             if topic == "/mission/info":
                 rec.info = _info(path, msg.data)
                 continue
-            got = to_record(topic, msg, t)
+            got = to_record(topic, msg, t, seq)
             if got is not None:
                 rec.add(*got)
     rec.sort()

@@ -2,7 +2,10 @@
 instant of a recorded mission, not only where its automaton changed state.
 
 A robot's *trace* is the sequence of valuations of the propositions its formulas name,
-one at each instant any of them changes: its sensors (/R/sensors), its actions
+one at each instant any of them changes, in the order and at the time the recorder
+received them (`recv`: one clock for every message; the nodes' own stamps come from
+/clock, which ticks every 10 ms and reaches each node at its own moment, so a cause and
+its effect published by two nodes may be stamped a tick apart in either order): its sensors (/R/sensors), its actions
 (/R/props), the region it is really in (/R/ground_truth, each pose: a region name is true
 exactly when the robot's centre lies in that region), and what it reads of the others:
 their actions and sensors as they publish them, their regions from their ground truth. A
@@ -30,6 +33,7 @@ gives, for every change of an input of a robot, how long its executor took to re
 """
 
 import bisect
+import itertools
 from dataclasses import dataclass, field
 
 from mrs_synthesis.gr1 import shapes
@@ -123,13 +127,20 @@ def _source_edges(rec, robot, name, own_regions, region_at):
     if prop in own_regions:
         kind = REGION if owner == robot else INPUT
         poses = rec.truth.get(owner, [])
-        return kind, _changes((p.t, region_at(p.x, p.y) == prop) for p in poses)
+        return kind, _changes((_when(p), region_at(p.x, p.y) == prop) for p in poses)
     for table, kind in ((rec.props, OUTPUT), (rec.sensors, INPUT)):
         records = [p for p in table.get(owner, []) if prop in p.values]
         if records:
             kind = kind if owner == robot else INPUT
-            return kind, _changes((p.t, bool(p.values[prop])) for p in records)
+            return kind, _changes((_when(p), bool(p.values[prop])) for p in records)
     return INPUT, []
+
+
+def _when(record):
+    """(time, order) of `record`: when the recorder received it and its place in the bag
+    (its stamp when unknown)."""
+    t = record.recv if record.recv is not None else record.t
+    return (t, record.seq)
 
 
 def _changes(samples):
@@ -150,37 +161,92 @@ def trace(rec, robot, names, regions):
     for name in sorted(names):
         kind, changes = _source_edges(rec, robot, name, own, region_at)
         edges += [(t, name, v, kind) for t, v in changes]
-    started = next((p.t for p in rec.props.get(robot, []) if p.state >= 0), None)
+    started = next((_when(p) for p in rec.props.get(robot, []) if p.state >= 0), None)
     if started is None:
         return []
-    edges.sort(key=lambda e: e[0])
-    values, points, pending = {}, [], []
-    for t, name, v, kind in edges:
-        if not points and t > started + EPS and len(values) == len(names):
-            points.append(Point(started, dict(values), tuple(pending)))    # the start
+    edges.sort(key=lambda e: e[0])       # by receipt; messages of one instant in bag order
+    values, points, pending, last = {}, [], [], None
+    for when, name, v, kind in edges:
+        t = when[0]
+        if not points and when > started and len(values) == len(names):
+            points.append(Point(started[0], dict(values), tuple(pending)))    # the start
             pending = []
         values[name] = v
         pending.append((kind, name))
-        if t < started - EPS or len(values) < len(names):
+        if when < started or len(values) < len(names):
             continue
-        if points and abs(points[-1].t - t) <= EPS:
+        if points and last == when:         # several propositions of one message
             points[-1] = Point(points[-1].t, dict(values), points[-1].causes + tuple(pending))
         else:
-            points.append(Point(max(t, started), dict(values), tuple(pending)))
-        pending = []
+            points.append(Point(max(t, started[0]), dict(values), tuple(pending)))
+        pending, last = [], when
     if not points and len(values) == len(names):
-        points.append(Point(started, dict(values), tuple(pending)))
+        points.append(Point(started[0], dict(values), tuple(pending)))
     return points
 
 
-def steps(points, window=WINDOW):
-    """The points grouped into steps: a point and the output changes within `window`."""
-    out = []
+def instants(points):
+    """The points grouped into instants: changes less than `CLOCK_SLACK` apart (their order
+    is beyond what the stamps can tell). Each is a `Step` from the valuation before it."""
+    out, before = [], None
     for p in points:
-        if out and p.t - out[-1][0] <= window + EPS and all(k == OUTPUT for k, _ in p.causes):
-            out[-1] = (out[-1][0], p.values, out[-1][2])
+        if out and p.t - out[-1].last <= CLOCK_SLACK + EPS:
+            out[-1].points.append(p)
+            out[-1].last = p.t
         else:
-            out.append((p.t, p.values, p.causes))
+            out.append(Step(p.t, p.t, before if before is not None else p.values, [p]))
+        before = p.values
+    return out
+
+
+class Step:
+    """Changes of one instant (or a step: an instant and the robot's answer, the output
+    changes within `window` after it): from `before`, through `points`, in the bag's order."""
+
+    def __init__(self, t, last, before, points):
+        self.t, self.last, self.before, self.points = t, last, before, points
+
+    @property
+    def after(self):
+        return self.points[-1].values
+
+    @property
+    def causes(self):
+        return tuple(c for p in self.points for c in p.causes)
+
+    def orders(self, limit=5):
+        """The valuations an instant may have passed through: in the bag's order and, for
+        a few changes, in every other order (`after` always last)."""
+        diffs = []
+        prev = self.before
+        for p in self.points:
+            diffs.append({k: v for k, v in p.values.items() if prev.get(k) != v})
+            prev = p.values
+        if len(diffs) > limit:
+            return [[p.values for p in self.points]]
+        out = []
+        for perm in itertools.permutations(diffs):
+            v, seq = dict(self.before), []
+            for d in perm:
+                v = dict(v)
+                v.update(d)
+                seq.append(v)
+            seq[-1] = self.after
+            out.append(seq)
+        return out
+
+
+def steps(points, window=WINDOW):
+    """The instants grouped into steps: an instant and the robot's own output changes
+    within `window` after it (its answer, the same step of the discrete game)."""
+    out = []
+    for step in instants(points):
+        if out and step.t - out[-1].t <= window + EPS and \
+                all(k == OUTPUT for k, _ in step.causes):
+            out[-1].points += step.points
+            out[-1].last = step.last
+        else:
+            out.append(step)
     return out
 
 
@@ -214,58 +280,74 @@ def check_formula(fc, shape, parts, points, end, window=WINDOW):
         if not fc.held:
             fc.intervals.append(Interval(points[0].t, points[0].t, "violation", "start"))
     elif shape == "invariant":
-        _invariant(fc, parts, points, end, window)
+        _invariant(fc, parts, instants(points), end, window)
     elif shape == "step":
         _steps(fc, parts, steps(points, window), end)
     elif shape == "justice":
-        run = steps(points, window)
         nxt = next_depth(parts) > 0
-        pairs = zip(run, run[1:]) if nxt else ((s, None) for s in run)
-        for a, b in pairs:
+        for step in steps(points, window):
             fc.checked += 1
-            fc.held += evaluate(parts, a[1], b[1] if b is not None else None)
+            fc.held += evaluate(parts, step.before, step.after) if nxt else \
+                evaluate(parts, step.after)
     elif shape == "response":
         _response(fc, parts, points)
     return fc
 
 
-def _invariant(fc, body, points, end, window):
+def _invariant(fc, body, run, end, window):
+    """At every instant (the valuation it ends in: what lasts)."""
     start = None
-    for k, p in enumerate(points):
+    for k, step in enumerate(run):
         fc.checked += 1
-        ok = evaluate(body, p.values)
+        ok = evaluate(body, step.after)
         fc.held += ok
         if not ok and start is None:
             start = k
         elif ok and start is not None:
-            fc.intervals.append(_interval(points, start, p, window))
+            fc.intervals.append(_interval(run[start], step, window))
             start = None
     if start is not None:
-        fc.intervals.append(Interval(points[start].t, end, "violation", _cause(points[start])))
+        fc.intervals.append(Interval(run[start].t, end, "violation", _cause(run[start])))
 
 
-def _interval(points, start, until, window):
-    first = points[start]
+def _interval(first, until, window):
     reaction = (any(k == INPUT for k, _ in first.causes)
                 and all(k == OUTPUT for k, _ in until.causes)
                 and until.t - first.t <= window + EPS)
     return Interval(first.t, until.t, "reaction" if reaction else "violation", _cause(first))
 
 
-def _cause(point):
-    return ", ".join(f"{k} {n}" for k, n in point.causes)
+def _cause(step):
+    return ", ".join(dict.fromkeys(f"{k} {n}" for k, n in step.causes))
+
+
+def _step_holds(body, step):
+    """Whether the step satisfies `body`: as one step of the game, or as a sequence of
+    steps through some order of its changes."""
+    if evaluate(body, step.before, step.after):
+        return True
+    for seq in step.orders():
+        prev, ok = step.before, True
+        for v in seq:
+            if not evaluate(body, prev, v):
+                ok = False
+                break
+            prev = v
+        if ok:
+            return True
+    return False
 
 
 def _steps(fc, body, run, end):
     open_at = None
-    for (_, a, _), (t1, b, causes) in zip(run, run[1:]):
+    for step in run[1:]:
         fc.checked += 1
-        ok = evaluate(body, a, b)
+        ok = _step_holds(body, step)
         fc.held += ok
         if not ok and open_at is None:
-            open_at = (t1, ", ".join(f"{k} {n}" for k, n in causes))
+            open_at = (step.t, _cause(step))
         elif ok and open_at is not None:
-            fc.intervals.append(Interval(open_at[0], t1, "violation", open_at[1]))
+            fc.intervals.append(Interval(open_at[0], step.t, "violation", open_at[1]))
             open_at = None
     if open_at is not None:
         fc.intervals.append(Interval(open_at[0], end, "violation", open_at[1]))

@@ -19,6 +19,8 @@ class Props:
     values: dict                 # name -> bool
     region: str = ""
     state: int = -1
+    recv: float = None           # [s] when the recorder received it (None: unknown)
+    seq: int = -1                # its place among the bag's messages (-1: unknown)
 
 
 @dataclass(frozen=True)
@@ -70,6 +72,8 @@ class Pose:
     x: float
     y: float
     yaw: float = 0.0
+    recv: float = None           # [s] when the recorder received it (None: unknown)
+    seq: int = -1                # its place among the bag's messages (-1: unknown)
 
 
 @dataclass(frozen=True)
