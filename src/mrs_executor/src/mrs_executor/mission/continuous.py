@@ -2,26 +2,28 @@
 instant of a recorded mission, not only where its automaton changed state.
 
 A robot's *trace* is the sequence of valuations of the propositions its formulas name,
-one at each instant any of them changes, in the order and at the time the recorder
-received them (`recv`: one clock for every message; the nodes' own stamps come from
-/clock, which ticks every 10 ms and reaches each node at its own moment, so a cause and
-its effect published by two nodes may be stamped a tick apart in either order): its sensors (/R/sensors), its actions
-(/R/props), the region it is really in (/R/ground_truth, each pose: a region name is true
-exactly when the robot's centre lies in that region), and what it reads of the others:
-their actions and sensors as they publish them, their regions from their ground truth. A
-formula is read over these as the user wrote it (`spec.robots[i].guarantees`, before any
-rewrite or reading of the fast/slow encoding), so what is checked is the promise of the
-specification on the ground:
+one at each change of any of them: its sensors (/R/sensors), its actions (/R/props), the
+region it is really in (/R/ground_truth, each pose: a region name is true exactly when
+the robot's centre lies in that region), and what it reads of the others: their actions
+and sensors as they publish them, their regions from their ground truth. Changes are
+taken in the order and at the time the recorder received them (one clock for every
+message; the nodes' own stamps come from /clock, which ticks every 10 ms and reaches
+each node at its own moment). Changes less than `CLOCK_SLACK` apart are one *instant*:
+their order is beyond what the stamps can tell. A formula is read over the trace as the
+user wrote it (`spec.robots[i].guarantees`, before any rewrite or reading of the
+fast/slow encoding), so what is checked is the promise of the specification on the
+ground:
 
-- ``G p`` (p without X): an *invariant*, evaluated at every instant; each maximal time
-  it is false is an interval (start, duration). An interval that starts when an input
+- ``G p`` (p without X): an *invariant*, evaluated at every instant (the valuation it
+  ends in); each maximal time it is false is an interval (start, duration). An interval that starts when an input
   changes (a sensor, another robot's proposition) and ends within `window` by a change of
   the robot's own outputs is the robot's *reaction* (the discrete game answers in the same
   step; an executor takes a few milliseconds): listed, and kept apart from violations.
 - ``G p`` with X: a *step* formula, evaluated on consecutive steps; a step is an instant
-  at which something changes together with the changes of the robot's outputs within
-  `window` after it (its reaction). A violation lasts until the next step where the
-  formula holds again.
+  together with the changes of the robot's outputs within `window` after it (its
+  reaction). It holds on a step taken as one step of the game or as a sequence of steps
+  through some order of the instant's changes. A violation lasts until the next step
+  where the formula holds again.
 - ``G F p``: how many steps satisfy it; ``G(p -> F q)``: how many times p triggered it,
   how often q answered and the longest wait, how many are pending at the end.
 - an initial condition: on the first valuation (when the robot's executor has entered
