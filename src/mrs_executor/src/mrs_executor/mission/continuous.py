@@ -15,10 +15,11 @@ fast/slow encoding), so what is checked is the promise of the specification on t
 ground:
 
 - ``G p`` (p without X): an *invariant*, evaluated at every instant (the valuation it
-  ends in); each maximal time it is false is an interval (start, duration). An interval that starts when an input
-  changes (a sensor, another robot's proposition) and ends within `window` by a change of
-  the robot's own outputs is the robot's *reaction* (the discrete game answers in the same
-  step; an executor takes a few milliseconds): listed, and kept apart from violations.
+  ends in); each maximal time it is false is an interval (start, duration). An interval
+  that starts when an input changes (a sensor, another robot's proposition) and ends
+  within `window` by a change of the robot's own outputs is the robot's *reaction* (the
+  discrete game answers in the same step; an executor takes a few milliseconds): listed,
+  and kept apart from violations.
 - ``G p`` with X: a *step* formula, evaluated on consecutive steps; a step is an instant
   together with the changes of the robot's outputs within `window` after it (its
   reaction). It holds on a step taken as one step of the game or as a sequence of steps
