@@ -99,6 +99,15 @@ def to_record(topic, msg, t, seq=-1):
     return None
 
 
+def _wanted(topic):
+    """Whether the report reads `topic` (not /tf, /clock, odometry, plans, scans)."""
+    if topic in ("/sim/events", "/mission/info"):
+        return True
+    rest = _robot_of(topic)[1]
+    return rest in ("props", "sensors", "status", "ground_truth", "amcl_pose", "navigate/goal",
+                    "navigate/result")
+
+
 def read_bag(path):
     """The `Recording` of a bag; FileError when it cannot be read."""
     import rosbag
@@ -110,7 +119,10 @@ def read_bag(path):
     with bag:
         info = bag.get_type_and_topic_info()
         rec.topics = {name: t.message_count for name, t in info.topics.items()}
-        for seq, (topic, msg, stamp) in enumerate(bag.read_messages()):
+        if rec.topics:
+            rec.end_time = bag.get_end_time()
+        wanted = [t for t in rec.topics if _wanted(t)]
+        for seq, (topic, msg, stamp) in enumerate(bag.read_messages(topics=wanted)):
             t = stamp.to_sec()
             rec.end_time = max(rec.end_time, t)
             if topic == "/mission/info":

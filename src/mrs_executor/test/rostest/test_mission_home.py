@@ -27,6 +27,14 @@ from mrs_sim_bridge.scenario import load_scenario
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", "..", "..", ".."))
+sys.path.insert(0, os.path.join(HERE, ".."))
+import independent  # noqa: E402  (test/independent.py)
+from missionrun import run_mission  # noqa: E402  (test/missionrun.py)
+
+REGIONS = os.path.join(ROOT, "maps", "home.regions.yaml")
+# G(action -> region) guarantees of specs/home_service.mrs
+CONFINED = [("R1", "Drop", "Dustbin"), ("R1", "Fetch", "Postbox"), ("R1", "Patrol", "Yard"),
+            ("R1", "Catch", "Gate"), ("R2", "Deliver", "Postbox")]
 SPEC = os.path.join(ROOT, "specs", "home_service.mrs")
 SCENARIO = os.path.join(HERE, "..", "data", "mission_home.scenario.yaml")
 WALL_LIMIT = 250.0   # [s] for the runner; the rostest time-limit is 290 s
@@ -44,8 +52,7 @@ class TestMissionHome(unittest.TestCase):
         cmd = ["rosrun", "mrs_executor", "run_mission", SPEC, "--scenario", SCENARIO,
                "--until-done", "--duration", "300", "--out", cls.dir, "--bag", cls.bag_path,
                "--wall-timeout", str(WALL_LIMIT - 20)]
-        cls.result = subprocess.run(cmd, capture_output=True, text=True, timeout=WALL_LIMIT,
-                                 cwd=ROOT)
+        cls.result = run_mission(cmd, WALL_LIMIT, ROOT)
         print(cls.result.stdout[-6000:], file=sys.stderr)
         print(cls.result.stderr[-3000:], file=sys.stderr)
         cls.rec = read_bag(cls.bag_path) if os.path.exists(cls.bag_path) else None
@@ -123,8 +130,10 @@ class TestMissionHome(unittest.TestCase):
         self.assertEqual(p.returncode, 0, p.stderr)
         with open(os.path.join(out, "report.json")) as f:
             summary = json.load(f)
+        self.assertEqual(summary["semantics"], "fastslow")
         self.assertEqual(summary["violated_guarantees"], [])
         self.assertEqual(summary["halted"], [])
+        self.assertEqual(summary["continuous"]["totals"]["guarantee_violations"], 0)
         reacted = [x["robot"] for e in summary["events"] if e["object"] == "waste1"
                    for x in e["reactions"]]
         self.assertEqual(reacted, ["R1"])
@@ -132,6 +141,18 @@ class TestMissionHome(unittest.TestCase):
         self.assertTrue(all(t is not None for t in handled.values()), handled)
         for name in ("map.png", "timeline.png", "report.md"):
             self.assertTrue(os.path.getsize(os.path.join(out, name)) > 1000, name)
+
+
+    def test_8_no_action_outside_its_region_and_no_shared_postbox_on_ground_truth(self):
+        for robot, action, region in CONFINED:
+            self.assertEqual(independent.outside(self.bag_path, REGIONS, robot, action, region),
+                             [], (robot, action))
+        regions = self.scenario.regions
+        from mrs_executor.mission.analysis import Timeline
+        r2 = Timeline(self.rec.truth["R2"])
+        shared = [p.t for p in self.rec.truth["R1"] if regions.region_at(p.x, p.y) == "Postbox"
+                  and regions.region_at(r2.at(p.t).x, r2.at(p.t).y) == "Postbox"]
+        self.assertEqual(shared, [])
 
 
 if __name__ == "__main__":

@@ -25,6 +25,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.abspath(os.path.join(HERE, "..", "..", "..", ".."))
 sys.path.insert(0, os.path.join(HERE, ".."))
 import independent  # noqa: E402  (test/independent.py)
+from missionrun import run_mission  # noqa: E402  (test/missionrun.py)
 
 SPEC = os.path.join(ROOT, "specs", "patrol.mrs")
 SCENARIO = os.path.join(ROOT, "specs", "patrol.scenario.yaml")
@@ -43,8 +44,7 @@ class TestMissionPatrol(unittest.TestCase):
         cmd = ["rosrun", "mrs_executor", "run_mission", SPEC, "--scenario", SCENARIO,
                "--duration", "100", "--out", cls.dir, "--bag", cls.bag,
                "--wall-timeout", str(WALL_LIMIT - 20)]
-        cls.result = subprocess.run(cmd, capture_output=True, text=True, timeout=WALL_LIMIT,
-                                    cwd=ROOT)
+        cls.result = run_mission(cmd, WALL_LIMIT, ROOT)
         print(cls.result.stdout[-4000:], file=sys.stderr)
         print(cls.result.stderr[-2000:], file=sys.stderr)
 

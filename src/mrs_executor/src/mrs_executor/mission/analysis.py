@@ -118,8 +118,9 @@ class Timeline:
 def region_track(poses, regions):
     """[(t_start, t_end, region or "")] of a robot's ground truth."""
     out = []
-    for p in poses:
-        name = regions.region_at(p.x, p.y) or ""
+    names = regions.regions_at([(p.x, p.y) for p in poses]) if poses else []
+    for p, name in zip(poses, names):
+        name = name or ""
         if out and out[-1][2] == name:
             out[-1][1] = p.t
         else:

@@ -122,21 +122,43 @@ def names_of(robot):
     return out
 
 
-def _source_edges(rec, robot, name, own_regions, region_at):
-    """[(t, value)] of proposition `name` as `robot` reads it, and its source kind."""
+def _source_edges(rec, robot, name, own_regions, track):
+    """[(t, value)] of proposition `name` as `robot` reads it, and its source kind.
+
+    `track(owner)` gives [(when, region or None)] of a robot's ground truth."""
     owner, dot, prop = name.partition(".")
     if not dot:
         owner, prop = robot, name
     if prop in own_regions:
         kind = REGION if owner == robot else INPUT
-        poses = rec.truth.get(owner, [])
-        return kind, _changes((_when(p), region_at(p.x, p.y) == prop) for p in poses)
+        return kind, _changes((t, region == prop) for t, region in track(owner))
     for table, kind in ((rec.props, OUTPUT), (rec.sensors, INPUT)):
         records = [p for p in table.get(owner, []) if prop in p.values]
         if records:
             kind = kind if owner == robot else INPUT
             return kind, _changes((_when(p), bool(p.values[prop])) for p in records)
     return INPUT, []
+
+
+def region_tracks(rec, regions):
+    """A function owner -> [(when, region or None)] of its ground truth (computed once per
+    robot, and only where its region changes)."""
+    cache = {}
+
+    def track(owner):
+        if owner not in cache:
+            out, last = [], object()
+            poses = rec.truth.get(owner, [])
+            names = regions.regions_at([(p.x, p.y) for p in poses]) if regions is not None \
+                and poses else [None] * len(poses)
+            for p, region in zip(poses, names):
+                if region != last:
+                    out.append((_when(p), region))
+                    last = region
+            cache[owner] = out
+        return cache[owner]
+
+    return track
 
 
 def _when(record):
@@ -155,14 +177,14 @@ def _changes(samples):
     return out
 
 
-def trace(rec, robot, names, regions):
+def trace(rec, robot, names, regions, track=None):
     """The `Point`s of `robot` from the instant every name has a value and its executor
-    has entered its initial state."""
+    has entered its initial state (`track`: `region_tracks` of the recording, if made)."""
     own = set(regions.names) if regions is not None else set()
-    region_at = regions.region_at if regions is not None else (lambda x, y: None)
+    track = track or region_tracks(rec, regions)
     edges = []
     for name in sorted(names):
-        kind, changes = _source_edges(rec, robot, name, own, region_at)
+        kind, changes = _source_edges(rec, robot, name, own, track)
         edges += [(t, name, v, kind) for t, v in changes]
     started = next((_when(p) for p in rec.props.get(robot, []) if p.state >= 0), None)
     if started is None:
@@ -372,10 +394,10 @@ def _response(fc, parts, points):
     fc.held = fc.answered
 
 
-def check_robot(rec, robot, regions, window=WINDOW):
+def check_robot(rec, robot, regions, window=WINDOW, track=None):
     """[FormulaCheck] of every assumption and guarantee of `robot` (a spec `Robot`)."""
     names = names_of(robot)
-    points = trace(rec, robot.name, names, regions)
+    points = trace(rec, robot.name, names, regions, track)
     end = rec.end_time
     out = []
     for role, items in (("guarantee", robot.guarantees), ("assumption", robot.assumptions)):
@@ -390,7 +412,8 @@ def check_robot(rec, robot, regions, window=WINDOW):
 
 def check_recording(rec, spec, regions, window=WINDOW):
     """{robot name: [FormulaCheck]} for every robot of `spec` (an `MrsSpec`)."""
-    return {r.name: check_robot(rec, r, regions, window) for r in spec.robots}
+    track = region_tracks(rec, regions)
+    return {r.name: check_robot(rec, r, regions, window, track) for r in spec.robots}
 
 
 # -- reactions ------------------------------------------------------------------------------

@@ -99,6 +99,21 @@ class RegionMap:
                 return r.name
         return None
 
+    def regions_at(self, points):
+        """`region_at` of each of `points` (N x 2), as a list: one polygon test per region
+        for all points at once."""
+        pts = np.asarray(points, dtype=float).reshape(-1, 2)
+        found = np.full(len(pts), -1, dtype=np.int64)
+        for k, r in enumerate(self.regions):
+            todo = found < 0
+            if not todo.any():
+                break
+            inside = points_in_polygon(pts[todo], r.polygon)
+            idx = np.nonzero(todo)[0][inside]
+            found[idx] = k
+        names = self.names
+        return [names[k] if k >= 0 else None for k in found.tolist()]
+
     def __getitem__(self, name):
         return self.by_name[name]
 
