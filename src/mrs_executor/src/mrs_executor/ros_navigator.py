@@ -4,8 +4,9 @@
 Action server:
   navigate (mrs_msgs/NavigateAction)  goal: a region name, or a pose in the map frame;
       feedback: distance remaining along the plan and the current pose; result: success
-      or the reason (NO_PATH, BLOCKED, LOCALIZATION_LOST, PREEMPTED, INVALID_GOAL). A new
-      goal or a cancel preempts the current one and stops the robot.
+      or the reason (NO_PATH, BLOCKED, LOCALIZATION_LOST, PREEMPTED, INVALID_GOAL). A cancel
+      preempts the current goal and stops the robot; a new goal preempts it and takes
+      over from the robot's current velocity (re-targeting without a stop).
 Subscribes:
   amcl_pose (geometry_msgs/PoseWithCovarianceStamped)  the localization's covariance
   scan (sensor_msgs/LaserScan)       end points the map does not explain are obstacles
@@ -27,7 +28,8 @@ Params:
   (mrs_executor.navigation.follower.FollowerConfig) and the state machine's
   ~region_margin, ~arrival_margin, ~planner_frequency, ~off_path_distance,
   ~blocked_check_distance, ~retry_period, ~blocked_timeout, ~progress_distance,
-  ~progress_timeout, ~localization_max_std, ~localization_timeout
+  ~progress_timeout, ~localization_max_std, ~localization_timeout, ~keep_to_regions
+  (true: a region goal's path keeps to the start and goal regions and cells of no region)
   (mrs_executor.navigation.navigator.NavigatorConfig).
 """
 
@@ -106,6 +108,7 @@ class NavigatorNode:
         self.navigator = Navigator(layers[0], layers[1], regions, machine, follower,
                                    search=node.search, cost_factor=node.cost_factor)
         self.lock = threading.Lock()
+        self.handover = False     # the next goal takes over from a preempted one, no stop
         self.position_std = None
         self.last_observed = None
         self.tf_buffer = tf2_ros.Buffer()
@@ -166,16 +169,22 @@ class NavigatorNode:
     def execute(self, request):
         goal = self.to_goal(request)
         now = rospy.Time.now().to_sec()
+        handover, self.handover = self.handover, False
         with self.lock:
-            problem = goal if isinstance(goal, nav.Outcome) else self.navigator.start(goal, now)
+            problem = goal if isinstance(goal, nav.Outcome) else \
+                self.navigator.start(goal, now, keep_velocity=handover)
         if problem is not None:
             self.finish(problem, self.lookup(self.node.base_frame_id))
             return
         rate = rospy.Rate(self.node.controller_frequency)
         while not rospy.is_shutdown():
             if self.server.is_preempt_requested():
+                # a new goal takes over without stopping the robot (re-targeting while
+                # it drives); a cancel stops it
+                self.handover = self.server.is_new_goal_available()
                 with self.lock:
-                    self.finish(self.navigator.cancel(), self.lookup(self.node.base_frame_id))
+                    self.finish(self.navigator.cancel(), self.lookup(self.node.base_frame_id),
+                                stop=not self.handover)
                 return
             pose = self.lookup(self.node.base_frame_id)
             std = 0.0 if self.position_std is None else self.position_std
@@ -207,8 +216,9 @@ class NavigatorNode:
                                f"'{self.node.global_frame_id}', got '{frame}'")
         return Goal(pose=pose_of_msg(request.pose.pose))
 
-    def finish(self, outcome, pose):
-        self.drive(0.0, 0.0)
+    def finish(self, outcome, pose, stop=True):
+        if stop:
+            self.drive(0.0, 0.0)
         result = NavigateResult()
         result.success = outcome.success
         result.reason = outcome.reason

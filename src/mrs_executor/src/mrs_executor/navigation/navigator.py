@@ -112,10 +112,15 @@ class Navigator:
         self.restricted = False
 
     # -- goals --------------------------------------------------------------------------
-    def start(self, goal, now):
+    def start(self, goal, now, keep_velocity=False):
         """Accept `goal` (replacing any current one, which the caller reports PREEMPTED).
-        Returns an Outcome (INVALID_GOAL) when the goal cannot be accepted, else None."""
+        With `keep_velocity` the robot is not stopped in between: the new goal starts from
+        the velocity the last one left (a re-targeting while the robot drives). Returns an
+        Outcome (INVALID_GOAL) when the goal cannot be accepted, else None."""
+        last = self.follower.last
         self.follower.stop()
+        if keep_velocity:
+            self.follower.last = last
         self.plan = None
         self.goal = None
         self.state = IDLE
