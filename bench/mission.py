@@ -1,14 +1,23 @@
 #!/usr/bin/env python3
-"""Benchmark `mission`: the home-service mission end to end, and where its CPU goes.
+"""Benchmark `mission`: the missions of specs/ end to end under both semantics, and where
+the CPU goes.
 
-Runs `rosrun mrs_executor run_mission specs/home_service.mrs --scenario S --until-done`
-(its own roscore, the simulator bridge, per robot a localizer, a navigator and an
-executor, rosbag) once per real-time-factor cap, samples every process the runner started
-with psutil, and makes the report of the bag for the reaction latencies.
+Runs `rosrun mrs_executor run_mission SPEC --scenario S` (its own roscore, the simulator
+bridge, per robot a localizer, a navigator and an executor, rosbag) for each mission and
+semantics asked, and for the home-service mission under fast/slow semantics once more per
+extra real-time-factor cap; samples every process the runner started with psutil, and
+makes the report of the bag for the reaction latencies and the continuous check.
 
-    bench/run mission [--scenario FILE] [--caps 3,0] [--duration S]
+    bench/run mission [--missions home,office,patrol,two_robots] [--semantics fastslow,sync]
+                      [--caps 3,0] [--duration S]
 
-Rows, per case `rtf_cap=C` (C = 0: as fast as the machine allows):
+Rows, per case `mission=M,semantics=S,rtf_cap=C` (C = 0: as fast as the machine allows):
+- `guarantee_violations`, `guarantee_violation_s`: the report's continuous check, on ground
+  truth at every instant (README "Missions");
+- `latency_median_s`, `latency_max_s` and `moving_latency_median_s`,
+  `moving_latency_max_s`: from a change of an input to the step of the robot's executor
+  that read it, over all changes and over those while the robot was moving [s of
+  simulated time]; `unread`: changes never read;
 - `wall_s`: the whole run (synthesis, start, mission, stop) [s of wall time];
 - `mission_wall_s`, `sim_s`, `real_time_factor`: from the moment simulated time starts
   (the runner prints "== recording") to the end of the mission;
@@ -36,8 +45,14 @@ sys.path.insert(0, str(ROOT / "bench"))
 
 from common import Results  # noqa: E402
 
-SPEC = ROOT / "specs" / "home_service.mrs"
-SCENARIO = ROOT / "specs" / "home.scenario.yaml"
+SPECS = ROOT / "specs"
+# mission name: (spec, scenario, run_mission arguments to end it)
+MISSIONS = {
+    "home": ("home_service.mrs", "home.scenario.yaml", ["--until-done"]),
+    "office": ("office.mrs", "office.scenario.yaml", ["--until-done"]),
+    "patrol": ("patrol.mrs", "patrol.scenario.yaml", ["--duration", "100"]),
+    "two_robots": ("two_robots.mrs", "two_robots.scenario.yaml", ["--duration", "30"]),
+}
 
 
 def label(proc):
@@ -94,12 +109,15 @@ class Sampler:
         return out
 
 
-def run_case(cap, scenario, duration, workdir):
-    out = Path(workdir) / f"cap{cap:g}"
+def run_case(mission, semantics, cap, duration, workdir):
+    spec, scenario, ending = MISSIONS[mission]
+    out = Path(workdir) / f"{mission}_{semantics}_cap{cap:g}"
     bag = out / "mission.bag"
-    cmd = ["rosrun", "mrs_executor", "run_mission", str(SPEC), "--scenario", str(scenario),
-           "--until-done", "--duration", str(duration), "--out", str(out), "--bag", str(bag),
-           "--real-time-factor", str(cap)]
+    cmd = ["rosrun", "mrs_executor", "run_mission", str(SPECS / spec), "--scenario",
+           str(SPECS / scenario), *ending, "--out", str(out), "--bag", str(bag),
+           "--real-time-factor", str(cap), "--semantics", semantics]
+    if "--duration" not in ending:
+        cmd += ["--duration", str(duration)]
     marks, lines = {}, []
     t0 = time.monotonic()
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
@@ -133,8 +151,7 @@ def run_case(cap, scenario, duration, workdir):
     return wall, marks, sampler.by_node(), summary
 
 
-def add_case(results, cap, wall, marks, cpu, summary):
-    case = f"rtf_cap={cap:g}"
+def add_case(results, case, wall, marks, cpu, summary, nodes=True):
     load = round(os.getloadavg()[0], 2)
     mission_wall = marks["end"] - marks["start"]
     results.add(case, "wall_s", round(wall, 2), "s", load1=load)
@@ -142,6 +159,14 @@ def add_case(results, cap, wall, marks, cpu, summary):
     results.add(case, "sim_s", marks["sim_end"], "s", load1=load)
     results.add(case, "real_time_factor", round(marks["sim_end"] / mission_wall, 3), "x",
                 load1=load)
+    totals = summary["continuous"]["totals"]
+    for key in ("guarantee_violations", "guarantee_violation_s", "latency_median_s",
+                "latency_max_s", "moving_latency_median_s", "moving_latency_max_s", "unread",
+                "reactions", "moving_reactions"):
+        unit = "s" if key.endswith("_s") else "count"
+        results.add(case, key, totals[key], unit, load1=load)
+    if not nodes:
+        return
     total = sum(cpu.values())
     for node, seconds in sorted(cpu.items(), key=lambda kv: -kv[1]):
         if seconds < 0.005:
@@ -159,14 +184,24 @@ def add_case(results, cap, wall, marks, cpu, summary):
 
 def main(argv=None):
     p = argparse.ArgumentParser(prog="bench/run mission", description=__doc__.split("\n\n")[0])
-    p.add_argument("--scenario", default=str(SCENARIO))
-    p.add_argument("--caps", default="3,0", help="real-time-factor caps, comma separated")
+    p.add_argument("--missions", default=",".join(MISSIONS), help="comma separated: "
+                   + ", ".join(MISSIONS))
+    p.add_argument("--semantics", default="fastslow,sync", help="comma separated")
+    p.add_argument("--caps", default="3,0", help="real-time-factor caps, comma separated: "
+                   "the first for every mission, the others for home under fastslow")
     p.add_argument("--duration", type=float, default=600.0, help="simulated seconds at most")
     args = p.parse_args(argv)
+    caps = [float(c) for c in args.caps.split(",")]
+    cases = [(m, sem, caps[0]) for m in args.missions.split(",") for sem in args.semantics.split(",")]
+    if "home" in args.missions.split(","):
+        cases += [("home", "fastslow", c) for c in caps[1:]]
     results = Results("mission")
     with tempfile.TemporaryDirectory(prefix="bench_mission_") as workdir:
-        for cap in (float(c) for c in args.caps.split(",")):
-            add_case(results, cap, *run_case(cap, args.scenario, args.duration, workdir))
+        for mission, semantics, cap in cases:
+            case = f"mission={mission},semantics={semantics},rtf_cap={cap:g}"
+            print(f"== {case}", flush=True)
+            add_case(results, case, *run_case(mission, semantics, cap, args.duration, workdir),
+                     nodes=(mission, semantics) == ("home", "fastslow"))
     results.write()
 
 
