@@ -136,21 +136,7 @@ class Reader:
 
     def _read(self, f, positive):
         """`f` with each maximal propositional part read for `positive` occurrence."""
-        if not is_temporal(f):
-            return self._propositional(f, positive)
-        t = type(f)
-        if t is Not:
-            return Not(self._read(f.arg, not positive), span=f.span)
-        if t is Implies:
-            return Implies(self._read(f.left, not positive), self._read(f.right, positive),
-                           span=f.span)
-        if t in (Iff, Xor):
-            return self._read(_expand(f), positive)
-        if t in (And, Or):
-            return t([self._read(a, positive) for a in f.args], span=f.span)
-        if isinstance(f, Next) or isinstance(f, TEMPORAL):
-            return type(f)(*[self._read(c, positive) for c in f.children], span=f.span)
-        raise TypeError(f"unexpected {t.__name__}")  # pragma: no cover - every node is above
+        return _by_polarity(f, positive, lambda g: not is_temporal(g), self._propositional)
 
     def _propositional(self, f, positive):
         """A propositional part: every (positive) or some (negative) choice of the sensed
@@ -167,25 +153,39 @@ class Reader:
 
     def _polarize(self, f, positive):
         """`f` with each occurrence of another robot's region read by its polarity."""
-        if not any(isinstance(n, Var) and n.name in self.remote for n in walk(f)):
+        def leaf(g):
+            return isinstance(g, Var) or not any(isinstance(n, Var) and n.name in self.remote
+                                                  for n in walk(g))
+        return _by_polarity(f, positive, leaf, self._remote_reading)
+
+    def _remote_reading(self, f, positive):
+        if not isinstance(f, Var) or f.name not in self.remote:
             return f
-        t = type(f)
-        if t is Var:
-            if f.name not in self.remote:
-                return f
-            name = f.name + CERTAIN if positive else f.name
-            self.used.add(name)
-            return Var(name, span=f.span)
-        if t is Not:
-            return Not(self._polarize(f.arg, not positive), span=f.span)
-        if t is Implies:
-            return Implies(self._polarize(f.left, not positive), self._polarize(f.right, positive),
-                           span=f.span)
-        if t in (Iff, Xor):
-            return self._polarize(_expand(f), positive)
-        if t in (And, Or):
-            return t([self._polarize(a, positive) for a in f.args], span=f.span)
-        return type(f)(*[self._polarize(c, positive) for c in f.children], span=f.span)
+        name = f.name + CERTAIN if positive else f.name
+        self.used.add(name)
+        return Var(name, span=f.span)
+
+
+def _by_polarity(f, positive, is_leaf, leaf):
+    """`f` rebuilt with ``leaf(g, positive)`` in place of each maximal subformula g for
+    which ``is_leaf(g)``, `positive` being the polarity of its occurrence (``<->`` and
+    ``^`` are expanded so that each operand has one)."""
+    if is_leaf(f):
+        return leaf(f, positive)
+    t = type(f)
+    if t is Not:
+        return Not(_by_polarity(f.arg, not positive, is_leaf, leaf), span=f.span)
+    if t is Implies:
+        return Implies(_by_polarity(f.left, not positive, is_leaf, leaf),
+                       _by_polarity(f.right, positive, is_leaf, leaf), span=f.span)
+    if t in (Iff, Xor):
+        return _by_polarity(_expand(f), positive, is_leaf, leaf)
+    if t in (And, Or):
+        return t([_by_polarity(a, positive, is_leaf, leaf) for a in f.args], span=f.span)
+    if isinstance(f, Next) or isinstance(f, TEMPORAL):
+        return type(f)(*[_by_polarity(c, positive, is_leaf, leaf) for c in f.children],
+                       span=f.span)
+    raise TypeError(f"unexpected {t.__name__}")  # pragma: no cover - every node is above
 
 
 def _expand(f):
