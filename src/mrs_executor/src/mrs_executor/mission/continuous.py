@@ -23,8 +23,8 @@ ground:
 - ``G p`` with X: a *step* formula, evaluated on consecutive steps; a step is an instant
   together with the changes of the robot's outputs within `window` after it (its
   reaction). It holds on a step taken as one step of the game or as a sequence of steps
-  through some order of the instant's changes. A violation lasts until the next step
-  where the formula holds again.
+  through some order of the instant's changes, cut into steps in some way. A violation
+  lasts until the next step where the formula holds again.
 - ``G F p``: how many steps satisfy it; ``G(p -> F q)``: how many times p triggered it,
   how often q answered and the longest wait, how many are pending at the end.
 - an initial condition: on the first valuation (when the robot's executor has entered
@@ -240,8 +240,10 @@ class Step:
         return tuple(c for p in self.points for c in p.causes)
 
     def orders(self, limit=5):
-        """The valuations an instant may have passed through: in the bag's order and, for
-        a few changes, in every other order (`after` always last)."""
+        """The sequences of valuations the instant may have passed through, one valuation
+        per step of the game: its changes in the bag's order and, for a few changes, in
+        every other order, each cut into consecutive steps in every way (a change and the
+        answer to it may be one step); `after` is always last."""
         diffs = []
         prev = self.before
         for p in self.points:
@@ -251,13 +253,15 @@ class Step:
             return [[p.values for p in self.points]]
         out = []
         for perm in itertools.permutations(diffs):
-            v, seq = dict(self.before), []
-            for d in perm:
-                v = dict(v)
-                v.update(d)
-                seq.append(v)
-            seq[-1] = self.after
-            out.append(seq)
+            for cuts in itertools.product((False, True), repeat=len(perm) - 1):
+                v, seq = dict(self.before), []
+                for d, cut in zip(perm, cuts + (True,)):
+                    v = dict(v)
+                    v.update(d)
+                    if cut:
+                        seq.append(v)
+                seq[-1] = self.after
+                out.append(seq)
         return out
 
 
@@ -348,7 +352,7 @@ def _cause(step):
 
 def _step_holds(body, step):
     """Whether the step satisfies `body`: as one step of the game, or as a sequence of
-    steps through some order of its changes."""
+    steps through some order of its changes (`Step.orders`)."""
     if evaluate(body, step.before, step.after):
         return True
     for seq in step.orders():
