@@ -180,3 +180,50 @@ def test_knocked_off_the_path_replans():
     assert outcome.reason == nav.SUCCEEDED, outcome
     replans_after = [s for s in steps[41:45] if s.new_plan]
     assert replans_after, "the push must trigger a replan at once"
+
+
+def three_rooms():
+    """A 6 m x 4 m room: A (left) and B (right) joined at the bottom, under a wall at x = 3
+    from y = 1 to y = 3, and C, the top strip, open to both: from the top of A the short
+    way to B crosses C."""
+    from mrs_synthesis.maps.occupancy import OccupancyMap
+    from mrs_synthesis.maps.regions import Region, RegionMap
+    res = 0.05
+    data = np.zeros((int(round(4.0 / res)), int(round(6.0 / res))), dtype=np.int8)
+    for box in [(0, 0, 6, 0.05), (0, 3.95, 6, 4), (0, 0, 0.05, 4), (5.95, 0, 6, 4),
+                (2.95, 1.0, 3.05, 3.0)]:
+        draw_box(data, res, *box)
+    regions = RegionMap([Region("A", [(0, 0), (3, 0), (3, 3), (0, 3)]),
+                         Region("B", [(3, 0), (6, 0), (6, 3), (3, 3)]),
+                         Region("C", [(0, 3), (6, 3), (6, 4), (0, 4)])], map_path=None)
+    return OccupancyMap(data, res, (0.0, 0.0, 0.0)), regions
+
+
+def test_a_region_goal_keeps_to_the_start_and_goal_regions():
+    """The synthesized controllers assume a move between adjacent regions crosses no
+    third one: the path from A to B goes round the bottom, not through C."""
+    grid, regions = three_rooms()
+    for keep, crosses in ((True, False), (False, True)):
+        navigator = make(grid, regions, keep_to_regions=keep)
+        seen = set()
+
+        def where(t, pose, seen=seen):
+            seen.add(regions.region_at(pose[0], pose[1]))
+            return pose
+
+        outcome, pose, _ = run(navigator, (1.5, 2.6, 0.0), Goal(region="B"), each_step=where)
+        assert outcome.reason == nav.SUCCEEDED and regions["B"].contains(*pose[:2]), outcome
+        assert ("C" in seen) is crosses, (keep, seen)
+        assert navigator.costmap.allowed is None        # lifted at the end of the goal
+
+
+def test_a_goal_not_adjacent_to_the_start_is_planned_across_other_regions():
+    """From the nook the right room is reached only through the left one (not adjacent):
+    the navigator, unlike a synthesized controller, may be asked for it."""
+    grid, regions = house()
+    navigator = make(grid, regions)
+    seen = set()
+    outcome, pose, _ = run(navigator, (0.4, 0.4, 0.0), Goal(region="Right"),
+                           each_step=lambda t, p: seen.add(regions.region_at(*p[:2])) or p)
+    assert outcome.reason == nav.SUCCEEDED, outcome
+    assert "Left" in seen and navigator.costmap.allowed is None, seen

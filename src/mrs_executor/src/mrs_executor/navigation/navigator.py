@@ -110,6 +110,7 @@ class Navigator:
         self.goal = None
         self.plan = None
         self.restricted = False
+        self.widened = False     # the current region goal is planned across other regions
 
     # -- goals --------------------------------------------------------------------------
     def start(self, goal, now, keep_velocity=False):
@@ -125,6 +126,7 @@ class Navigator:
         self.goal = None
         self.state = IDLE
         self._unrestrict()
+        self.widened = False
         problem = self._check(goal)
         if problem:
             return Outcome(INVALID_GOAL, problem)
@@ -172,7 +174,8 @@ class Navigator:
 
     def _restrict(self, pose):
         """Keep a region goal's path to its start region, goal region and no region."""
-        if not (self.config.keep_to_regions and self.goal.region) or self.restricted:
+        if not (self.config.keep_to_regions and self.goal.region) or self.restricted \
+                or self.widened:
             return
         names = {self.goal.region}
         here = self.regions.region_at(pose[0], pose[1])
@@ -320,10 +323,19 @@ class Navigator:
         return None
 
     def _no_path(self, now, pose, exc):
-        """No path with the marked obstacles: wait if the static map has one."""
+        """No path with the marked obstacles: wait if the static map has one. A region goal
+        that is not adjacent to the start region has no path within the two: it is planned
+        across the others (a synthesized controller never asks for one)."""
         try:
             self.static_planner.plan(pose[:2], self._target(self.static_planner.costmap, pose))
         except NoPathError as static_exc:
+            if self.restricted:
+                log.info("navigation: no path to %s through the start and goal regions "
+                         "only (%s); planning across other regions", self.goal.region,
+                         static_exc)
+                self._unrestrict()
+                self.widened = True
+                return self._replan(now, pose)
             return self._finish(Outcome(NO_PATH, str(static_exc)))
         if self.state != WAITING:
             log.info("navigation: path blocked (%s); waiting", exc)
