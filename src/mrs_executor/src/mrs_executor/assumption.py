@@ -16,6 +16,9 @@ reported broken only when it is false whatever the unknown values are.
 
 from dataclasses import dataclass
 
+from mrs_synthesis.files import shown
+from mrs_synthesis.limits import MAX_NESTING
+
 UNARY = ("!", "X")
 BINARY = ("->", "<->", "^")
 NARY = ("&&", "||")
@@ -36,29 +39,39 @@ class Assumption:
     expr: object       # the checked JSON form (nested lists, strings, bools)
 
 
-def check_expr(expr, names, depth=0):
+def check_expr(expr, names):
     """Validate `expr` against the proposition `names`; return its X depth.
 
-    Raises ExprError naming the first problem (unknown operator, arity, unknown name).
+    Raises ExprError naming the first problem (unknown operator, arity, unknown name, a
+    nesting deeper than MAX_NESTING). Iterative.
     """
-    if isinstance(expr, bool):
-        return depth
-    if isinstance(expr, str):
-        if expr not in names:
-            raise ExprError(f"unknown proposition {expr!r}")
-        return depth
-    if not isinstance(expr, list) or not expr or not isinstance(expr[0], str):
-        raise ExprError(f"{_short(expr)} is not a proposition, a constant or [operator, ...]")
-    op, args = expr[0], expr[1:]
-    if op not in OPERATORS:
-        raise ExprError(f"unknown operator {op!r}; valid: {', '.join(OPERATORS)}")
-    want = 1 if op in UNARY else 2 if op in BINARY else None
-    if want is not None and len(args) != want:
-        raise ExprError(f"{op!r} takes {want} operand(s), got {len(args)}")
-    if want is None and not args:
-        raise ExprError(f"{op!r} takes at least one operand")
-    inner = depth + 1 if op == "X" else depth
-    return max(check_expr(a, names, inner) for a in args)
+    deepest = 0
+    stack = [(expr, 0, 1)]              # (expression, X depth, nesting)
+    while stack:
+        e, depth, nesting = stack.pop()
+        if nesting > MAX_NESTING:
+            raise ExprError(f"nested more than {MAX_NESTING} levels deep")
+        if isinstance(e, bool):
+            deepest = max(deepest, depth)
+            continue
+        if isinstance(e, str):
+            if e not in names:
+                raise ExprError(f"unknown proposition {_short(e)}")
+            deepest = max(deepest, depth)
+            continue
+        if not isinstance(e, list) or not e or not isinstance(e[0], str):
+            raise ExprError(f"{_short(e)} is not a proposition, a constant or [operator, ...]")
+        op, args = e[0], e[1:]
+        if op not in OPERATORS:
+            raise ExprError(f"unknown operator {_short(op)}; valid: {', '.join(OPERATORS)}")
+        want = 1 if op in UNARY else 2 if op in BINARY else None
+        if want is not None and len(args) != want:
+            raise ExprError(f"{op!r} takes {want} operand(s), got {len(args)}")
+        if want is None and not args:
+            raise ExprError(f"{op!r} takes at least one operand")
+        inner = depth + 1 if op == "X" else depth
+        stack.extend((a, inner, nesting + 1) for a in reversed(args))
+    return deepest
 
 
 def evaluate(expr, current, nxt):
@@ -105,5 +118,4 @@ def broken(assumptions, kind, current, nxt):
 
 
 def _short(value):
-    text = repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
+    return shown(value, 40)

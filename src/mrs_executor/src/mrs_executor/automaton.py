@@ -14,10 +14,11 @@ Besides the paper's successor lists, every state gets an index from the input va
 instead of the paper's scan over the successors (`successor` vs `scan_successor`).
 """
 
-import json
+import collections
 import re
 
 from mrs_synthesis.errors import FileError
+from mrs_synthesis.files import load_json, shown
 
 from .assumption import KINDS, Assumption, ExprError, check_expr
 
@@ -130,15 +131,7 @@ def load_automaton(path, robot=None, robots=None, sensors=None):
     if known. Raises FileError (one line naming the file) on any problem.
     """
     path = str(path)
-    try:
-        with open(path, encoding="utf-8") as f:
-            doc = json.load(f)
-    except FileNotFoundError:
-        raise FileError(path, "no such file") from None
-    except json.JSONDecodeError as exc:
-        raise FileError(path, f"not JSON: {exc.msg} at line {exc.lineno} column {exc.colno}") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FileError(path, f"cannot read: {exc}") from None
+    doc = load_json(path, limit=None)       # automata of millions of transitions are large
     return parse_automaton(doc, path, robot=robot, robots=robots, sensors=sensors)
 
 
@@ -152,13 +145,13 @@ def parse_automaton(doc, path="<automaton>", robot=None, robots=None, sensors=No
     if "format" not in doc:
         fail(f"no 'format' key; expected \"format\": \"{FORMAT}\"")
     if doc["format"] != FORMAT:
-        fail(f"unknown format {doc['format']!r}; this executor reads {FORMAT!r}")
+        fail(f"unknown format {_short(doc['format'])}; this executor reads {FORMAT!r}")
     missing = [k for k in TOP_KEYS if k not in doc]
     if missing:
         fail(f"missing top-level key(s): {', '.join(missing)}")
     name = doc["robot"]
     if not isinstance(name, str) or not re.fullmatch(IDENT, name):
-        fail(f"'robot' must be a robot name, got {name!r}")
+        fail(f"'robot' must be a robot name, got {_short(name)}")
     if robot is not None and name != robot:
         fail(f"the automaton is for robot {name}, not {robot}")
     spec = doc["spec"]
@@ -181,7 +174,7 @@ def _names(doc, key, fail):
     value = doc[key]
     if not isinstance(value, list) or not all(isinstance(n, str) and n for n in value):
         fail(f"'{key}' must be a list of names, got {_short(value)}")
-    dup = sorted({n for n in value if value.count(n) > 1})
+    dup = sorted(n for n, k in collections.Counter(value).items() if k > 1)
     if dup:
         fail(f"'{key}' lists {', '.join(dup)} more than once")
     return tuple(value)
@@ -239,6 +232,8 @@ def _states(items, inputs, outputs, regions, fail):
         ins = _valuation(st["inputs"], inputs, input_set, f"{where}: 'inputs'", fail)
         outs = _valuation(st["outputs"], outputs, output_set, f"{where}: 'outputs'", fail)
         region = st["region"]
+        if region is not None and not isinstance(region, str):
+            fail(f"{where}: region {_short(region)} is neither a region name nor null")
         if regions and region not in region_set:
             fail(f"{where}: region {_short(region)} is not one of {', '.join(regions)}")
         if not regions and region is not None:
@@ -307,7 +302,7 @@ def _assumptions(items, names, fail):
         lacking = [k for k in ASSUMPTION_KEYS if k not in item]
         if lacking:
             fail(f"{where}: missing {', '.join(lacking)}")
-        if item["kind"] not in KINDS:
+        if not isinstance(item["kind"], str) or item["kind"] not in KINDS:
             fail(f"{where}: kind {_short(item['kind'])}; valid: {', '.join(KINDS)}")
         for k in ("text", "location", "formula"):
             if not isinstance(item[k], str):
@@ -330,5 +325,4 @@ def _is_int(value):
 
 
 def _short(value):
-    text = json.dumps(value) if not isinstance(value, str) else repr(value)
-    return text if len(text) <= 40 else text[:37] + "..."
+    return shown(value, 40)

@@ -34,7 +34,7 @@ import signal
 import sys
 import time
 
-from mrs_synthesis.errors import MrsError
+from mrs_synthesis.errors import MrsError, internal_error
 
 from . import ros_report as convert
 from .mission import plan as mplan
@@ -143,6 +143,9 @@ def main(argv=None):
     except KeyboardInterrupt:            # before any process was started
         print("run_mission: interrupted", file=sys.stderr)
         return 130
+    except Exception as exc:             # a bug: one line, exit 2 (the processes are stopped)
+        print(internal_error(exc, "running the mission"), file=sys.stderr)
+        return 2
 
 
 def catch_signals():

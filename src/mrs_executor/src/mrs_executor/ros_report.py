@@ -12,11 +12,11 @@ Exit status 0, or 2 with one error line (a missing or unreadable bag, a bag with
 """
 
 import argparse
-import json
 import math
 import sys
 
-from mrs_synthesis.errors import FileError, MrsError
+from mrs_synthesis.errors import FileError, MrsError, internal_error
+from mrs_synthesis.files import loads_json
 
 from .mission.records import Event, NavGoal, Pose, Props, Recording, Status
 
@@ -122,8 +122,8 @@ def read_bag(path):
 
 def _info(path, text):
     try:
-        data = json.loads(text)
-    except ValueError:
+        data = loads_json(text, path)
+    except MrsError:
         raise FileError(path, "/mission/info is not JSON") from None
     if not isinstance(data, dict):
         raise FileError(path, "/mission/info is not a JSON object")
@@ -152,6 +152,9 @@ def main(argv=None):
         files = write_report(rec, args.output)
     except MrsError as exc:
         print(str(exc), file=sys.stderr)
+        return 2
+    except Exception as exc:            # a bug: one line, exit 2
+        print(internal_error(exc, f"reporting on {args.bag}"), file=sys.stderr)
         return 2
     for f in files:
         print(f)

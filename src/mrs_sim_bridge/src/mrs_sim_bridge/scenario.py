@@ -14,7 +14,9 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mrs_synthesis.errors import FileError
+from mrs_synthesis.errors import MrsError, internal_error
+from mrs_synthesis.files import shown
+from mrs_synthesis.limits import MAX_COORDINATE
 from mrs_synthesis.maps.occupancy import load_map
 from mrs_synthesis.maps.regions import load_regions
 
@@ -131,6 +133,11 @@ def _is_number(value):
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
+def _in_range(value):
+    """Within +-MAX_COORDINATE (metres, seconds, m/s: no scenario needs more)."""
+    return abs(value) <= MAX_COORDINATE
+
+
 class _Reader:
     """Validation of one document; `fail` raises at a key path."""
 
@@ -162,24 +169,27 @@ class _Reader:
 
     def number(self, value, keypath, minimum=None, positive=False):
         if not _is_number(value):
-            self.fail(keypath, f"must be a number, got {value!r}")
+            self.fail(keypath, f"must be a number, got {shown(value)}")
+        if not _in_range(value):
+            self.fail(keypath, f"must lie within +-{MAX_COORDINATE:g}, got {shown(value)}")
         if positive and value <= 0:
-            self.fail(keypath, f"must be positive, got {value!r}")
+            self.fail(keypath, f"must be positive, got {shown(value)}")
         if minimum is not None and value < minimum:
-            self.fail(keypath, f"must be >= {minimum}, got {value!r}")
+            self.fail(keypath, f"must be >= {minimum}, got {shown(value)}")
         return float(value)
 
     def name(self, value, keypath, what="a name"):
         if not isinstance(value, str) or not NAME_RE.match(value):
             self.fail(keypath, f"must be {what} (a letter, then letters, digits or _), "
-                      f"got {value!r}")
+                      f"got {shown(value)}")
         return value
 
     def point(self, value, keypath, n=2):
         shape = "[x, y]" if n == 2 else "[x, y, yaw]"
-        if not (isinstance(value, list) and len(value) == n and all(map(_is_number, value))):
+        if not (isinstance(value, list) and len(value) == n and all(map(_is_number, value))
+                and all(map(_in_range, value))):
             self.fail(keypath, f"must be {shape} (numbers, metres{', radians' * (n == 3)}), "
-                      f"got {value!r}")
+                      f"got {shown(value)}")
         return tuple(float(v) for v in value)
 
     def in_map(self, xy, keypath):
@@ -193,8 +203,8 @@ class _Reader:
     def region_name(self, value, keypath):
         if self.region_map is None:
             self.fail(keypath, "names a region, but the scenario has no 'regions' file")
-        if value not in self.region_map:
-            self.fail(keypath, f"unknown region {value!r}; regions: "
+        if not isinstance(value, str) or value not in self.region_map:
+            self.fail(keypath, f"unknown region {shown(value)}; regions: "
                       f"{', '.join(self.region_map.names)}")
         return value
 
@@ -207,7 +217,7 @@ class _Reader:
             self.fail(("description",), "must be text")
         seed = doc.get("seed", 0)
         if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-            self.fail(("seed",), f"must be an integer >= 0, got {seed!r}")
+            self.fail(("seed",), f"must be an integer >= 0, got {shown(seed)}")
         regions_path, map_path = self.load_world(doc)
         robots = self.robots(doc["robots"])
         names = [r.name for r in robots]
@@ -250,7 +260,7 @@ class _Reader:
             kp = ("robots", name)
             if not isinstance(name, str) or not NAME_RE.match(name):
                 self.fail(kp, "must be a robot name (a letter, then letters, digits or _), "
-                          f"got {name!r}", at_key=True)
+                          f"got {shown(name)}", at_key=True)
             item = self.mapping(item, kp, ROBOT_KEYS, required=("pose",))
             pose = self.point(item["pose"], kp + ("pose",), 3)
             radius = self.number(item.get("radius", 0.2), kp + ("radius",), positive=True)
@@ -284,9 +294,9 @@ class _Reader:
             item = self.mapping(item, kp, OBJECT_KEYS, required=("id", "type"))
             oid = item["id"]
             if not isinstance(oid, str) or not oid:
-                self.fail(kp + ("id",), f"must be a non-empty string, got {oid!r}")
+                self.fail(kp + ("id",), f"must be a non-empty string, got {shown(oid)}")
             if oid in seen:
-                self.fail(kp + ("id",), f"object id {oid!r} is used twice")
+                self.fail(kp + ("id",), f"object id {shown(oid)} is used twice")
             seen.add(oid)
             otype = self.name(item["type"], kp + ("type",), "an object type")
             out.append(self.one_object(item, kp, oid, otype, seed, i, names))
@@ -308,8 +318,8 @@ class _Reader:
             position = self.free_point(region, kp + ("region",), seed, index)
         else:
             near = item["near"]
-            if near not in names:
-                self.fail(kp + ("near",), f"unknown robot {near!r}; robots: {', '.join(names)}")
+            if not isinstance(near, str) or near not in names:
+                self.fail(kp + ("near",), f"unknown robot {shown(near)}; robots: {', '.join(names)}")
             position = (0.0, 0.0)                  # set when it appears
         path = item.get("path", [])
         if not isinstance(path, list):
@@ -320,7 +330,7 @@ class _Reader:
         speed = self.number(item.get("speed", 0.5), kp + ("speed",), positive=True)
         loop = item.get("loop", False)
         if not isinstance(loop, bool):
-            self.fail(kp + ("loop",), f"must be true or false, got {loop!r}")
+            self.fail(kp + ("loop",), f"must be true or false, got {shown(loop)}")
         gone = item.get("disappear_at")
         if gone is not None:
             gone = self.number(gone, kp + ("disappear_at",))
@@ -329,7 +339,7 @@ class _Reader:
                           f"got {gone:g}")
         tag = item.get("tag", "")
         if not isinstance(tag, str):
-            self.fail(kp + ("tag",), f"must be a string, got {tag!r}")
+            self.fail(kp + ("tag",), f"must be a string, got {shown(tag)}")
         return ObjectSpec(oid, otype, position, appear, region, path, speed, loop, gone, tag,
                           near, distance)
 
@@ -344,7 +354,7 @@ class _Reader:
             if (poly.contains(x, y) and self.occupancy.is_free_point(x, y)
                     and wall_clearance(self.occupancy, x, y, PLACE_CLEARANCE) is None):
                 return (float(x), float(y))
-        self.fail(keypath, f"region {region!r} has no free point {PLACE_CLEARANCE:g} m from "
+        self.fail(keypath, f"region {shown(region)} has no free point {PLACE_CLEARANCE:g} m from "
                   "the walls to place it at")
 
     def selector(self, value, keypath, types):
@@ -355,16 +365,16 @@ class _Reader:
                 v = sel[key]
                 vals = v if isinstance(v, list) else [v]
                 if not vals or not all(isinstance(x, str) and x for x in vals):
-                    self.fail(keypath + (key,), f"must be a string or a list of strings, got {v!r}")
+                    self.fail(keypath + (key,), f"must be a string or a list of strings, got {shown(v)}")
                 if key == "type":
                     for x in vals:
                         if x not in types:
-                            self.fail(keypath + (key,), f"no object has type {x!r}; types: "
+                            self.fail(keypath + (key,), f"no object has type {shown(x)}; types: "
                                       f"{', '.join(types) or '(no objects)'}")
                 out["types" if key == "type" else "ids"] = tuple(vals)
         if "tag" in sel:
             if not isinstance(sel["tag"], str):
-                self.fail(keypath + ("tag",), f"must be a string, got {sel['tag']!r}")
+                self.fail(keypath + ("tag",), f"must be a string, got {shown(sel['tag'])}")
             out["tag"] = sel["tag"]
         if "within" in sel:
             out["within"] = self.number(sel["within"], keypath + ("within",), positive=True)
@@ -372,16 +382,16 @@ class _Reader:
             out["region"] = self.region_name(sel["region"], keypath + ("region",))
         if "held" in sel:
             held = sel["held"]
-            if isinstance(held, bool) or held in ("self", "other"):
+            if isinstance(held, bool) or isinstance(held, str) and held in ("self", "other"):
                 out["held"] = HELD[held]
             else:
-                self.fail(keypath + ("held",), f"must be true, false, self or other, got {held!r}")
+                self.fail(keypath + ("held",), f"must be true, false, self or other, got {shown(held)}")
         return Selector(**out)
 
     def robot_ref(self, item, keypath, names):
         name = item["robot"]
-        if name not in names:
-            self.fail(keypath + ("robot",), f"unknown robot {name!r}; robots: {', '.join(names)}")
+        if not isinstance(name, str) or name not in names:
+            self.fail(keypath + ("robot",), f"unknown robot {shown(name)}; robots: {', '.join(names)}")
         return name
 
     def sensors(self, value, names, types):
@@ -394,7 +404,7 @@ class _Reader:
             robot = self.robot_ref(item, kp, names)
             name = self.name(item["name"], kp + ("name",), "a proposition name")
             if (robot, name) in seen:
-                self.fail(kp + ("name",), f"robot {robot} has sensor {name!r} twice")
+                self.fail(kp + ("name",), f"robot {robot} has sensor {shown(name)} twice")
             seen.add((robot, name))
             if "object" not in item and "robot_in" not in item:
                 self.fail(kp, "give 'object' (what it senses), 'robot_in' (a region), or both")
@@ -413,23 +423,23 @@ class _Reader:
             robot = self.robot_ref(item, kp, names)
             action = self.name(item["action"], kp + ("action",), "a proposition name")
             do = item["do"]
-            if do not in OPS:
-                self.fail(kp + ("do",), f"unknown operation {do!r}; valid: {', '.join(OPS)}")
+            if not isinstance(do, str) or do not in OPS:
+                self.fail(kp + ("do",), f"unknown operation {shown(do)}; valid: {', '.join(OPS)}")
             select = self.selector(item.get("object", {}), kp + ("object",), types)
             robot_in = self.region_name(item["robot_in"], kp + ("robot_in",)) if "robot_in" in item else None
             to = self.target(item, kp, do, seed, i)
             set_tag = item.get("set_tag")
             if set_tag is not None and not isinstance(set_tag, str):
-                self.fail(kp + ("set_tag",), f"must be a string, got {set_tag!r}")
+                self.fail(kp + ("set_tag",), f"must be a string, got {shown(set_tag)}")
             if do == "tag" and set_tag is None:
                 self.fail(kp, "operation 'tag' needs 'set_tag'")
             event = self.name(item.get("event", OPS[do]), kp + ("event",), "an event kind")
             fires = item.get("fires", "while")
-            if fires not in FIRES:
-                self.fail(kp + ("fires",), f"must be one of {', '.join(FIRES)}, got {fires!r}")
+            if not isinstance(fires, str) or fires not in FIRES:
+                self.fail(kp + ("fires",), f"must be one of {', '.join(FIRES)}, got {shown(fires)}")
             every = item.get("all", False)
             if not isinstance(every, bool):
-                self.fail(kp + ("all",), f"must be true or false, got {every!r}")
+                self.fail(kp + ("all",), f"must be true or false, got {shown(every)}")
             out.append(EffectSpec(robot, action, do, select, robot_in, to, set_tag, event, fires,
                                   every, yaml_marks.key_text(kp)))
         return out
@@ -437,7 +447,7 @@ class _Reader:
     def target(self, item, kp, do, seed, index):
         if do != "place":
             if "to" in item:
-                self.fail(kp + ("to",), f"only operation 'place' takes 'to', not {do!r}")
+                self.fail(kp + ("to",), f"only operation 'place' takes 'to', not {shown(do)}")
             return None
         if "to" not in item:
             self.fail(kp, "operation 'place' needs 'to' (a region name or [x, y])")
@@ -486,8 +496,11 @@ def check_main(argv=None):
     for path in argv:
         try:
             s = load_scenario(path)
-        except FileError as exc:
+        except MrsError as exc:
             print(exc, file=sys.stderr)
+            status = 2
+        except Exception as exc:        # a bug; still one line and exit 2
+            print(internal_error(exc, f"reading {path}"), file=sys.stderr)
             status = 2
         else:
             print(f"{path}: ok ({len(s.robots)} robots, {len(s.objects)} objects, "

@@ -3,26 +3,16 @@
 `load(path)` returns the document (as `yaml.safe_load` would) and a `Marks` object that
 maps a key path such as `("objects", 2, "appear_at")` to the 1-based (line, column) of that
 value in the file. A key given twice in one mapping is an error (PyYAML would silently keep
-the last one).
+the last one). The file is read with `mrs_synthesis.files.load_yaml`: bounded nesting, no
+alias bombs, bad tags and values reported at their position.
 """
 
 import yaml
 
-from mrs_synthesis.errors import FileError, MrsError
+from mrs_synthesis.files import TextFileError as YamlFileError
+from mrs_synthesis.files import load_yaml
 
-
-class YamlFileError(FileError):
-    """A problem in a YAML file, one line: `path[:line:col]: error: [key: ]problem`."""
-
-    def __init__(self, path, problem, key=None, line=None, col=None):
-        where = f"{path}:{line}:{col}" if line else str(path)
-        text = f"{key}: {problem}" if key else problem
-        MrsError.__init__(self, f"{where}: error: {text}")
-        self.path = str(path)
-        self.problem = problem
-        self.key = key
-        self.line = line
-        self.col = col
+__all__ = ["YamlFileError", "Marks", "key_text", "load"]
 
 
 def key_text(keypath):
@@ -79,22 +69,7 @@ def load(path):
     """(document, Marks) of the YAML file at `path`; a missing file or bad YAML is a
     `YamlFileError` naming the file (and the line where the syntax breaks)."""
     path = str(path)
-    try:
-        with open(path, encoding="utf-8") as f:
-            text = f.read()
-    except FileNotFoundError:
-        raise YamlFileError(path, "no such file") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise YamlFileError(path, getattr(exc, "strerror", None) or str(exc)) from None
-    try:
-        doc = yaml.safe_load(text)
-        node = yaml.compose(text, Loader=yaml.SafeLoader)
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        problem = f"not valid YAML: {getattr(exc, 'problem', None) or exc}"
-        if mark is None:
-            raise YamlFileError(path, problem) from None
-        raise YamlFileError(path, problem, None, mark.line + 1, mark.column + 1) from None
+    doc, node = load_yaml(path)
     marks = Marks(path)
     if node is not None:
         marks.record(node)

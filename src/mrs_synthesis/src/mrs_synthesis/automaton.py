@@ -12,6 +12,7 @@ import json
 import os
 
 from .errors import FileError
+from .files import load_json, shown
 
 FORMAT = "mrs-automaton/1"
 KEYS = ("format", "robot", "spec", "inputs", "outputs", "auxiliary", "regions", "initial", "states",
@@ -48,15 +49,7 @@ def write_automaton(automaton, path):
 
 def read_automaton(path):
     """The automaton dict of the file at `path`, checked; a `FileError` names what is wrong."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
-    except FileNotFoundError:
-        raise FileError(path, "no such file") from None
-    except json.JSONDecodeError as exc:
-        raise FileError(path, f"not JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FileError(path, f"cannot read: {exc}") from None
+    data = load_json(path, limit=None)      # automata of millions of transitions are large
     problem = check_automaton(data)
     if problem:
         raise FileError(path, problem)
@@ -71,10 +64,13 @@ def check_automaton(data):
     if missing:
         return "missing key(s) " + ", ".join(missing)
     if data["format"] != FORMAT:
-        return f"format is {data['format']!r}, expected {FORMAT!r}"
+        return f"format is {shown(data['format'])}, expected {FORMAT!r}"
     for key in ("inputs", "outputs", "auxiliary", "regions", "initial", "states", "assumptions"):
         if not isinstance(data[key], list):
             return f"`{key}` is not a list"
+    for key in ("inputs", "outputs", "auxiliary", "regions"):
+        if not all(isinstance(n, str) for n in data[key]):
+            return f"`{key}` must list names (strings)"
     n = len(data["states"])
     if any(not isinstance(i, int) or not 0 <= i < n for i in data["initial"]):
         return "`initial` lists an id that is not a state"
@@ -92,7 +88,7 @@ def _check_state(k, state, data, n):
     if missing:
         return "missing " + ", ".join(missing)
     if state["id"] != k:
-        return f"id is {state['id']!r}; ids must be 0, 1, 2, ... in order"
+        return f"id is {shown(state['id'])}; ids must be 0, 1, 2, ... in order"
     for key in ("inputs", "outputs"):
         values = state[key]
         if not isinstance(values, dict) or set(values) != set(data[key]):
@@ -101,7 +97,7 @@ def _check_state(k, state, data, n):
             return f"`{key}` values must be true or false"
     region = state["region"]
     if data["regions"] and region not in data["regions"]:
-        return f"region {region!r} is not one of the regions"
+        return f"region {shown(region)} is not one of the regions"
     if not data["regions"] and region is not None:
         return "region must be null for a robot without regions"
     if not isinstance(state["goal"], int) or state["goal"] < 0:

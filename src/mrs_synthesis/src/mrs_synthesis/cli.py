@@ -29,9 +29,8 @@ import json
 import os
 import sys
 import time
-import traceback
 
-from .errors import MrsError
+from .errors import MrsError, internal_error
 from .inputs import load_games, parse_params
 from .solver import INIT_SEMANTICS, solve
 
@@ -86,6 +85,9 @@ def main(argv=None):
     except MrsError as exc:
         print(_error_text(exc), file=sys.stderr)
         return 2
+    except Exception as exc:            # a bug: exit 2 (an error of this tool), not 1 (a verdict)
+        print(internal_error(exc, f"reading {args.file}"), file=sys.stderr)
+        return 2
     failed = [r for r in results if "error" in r]
     for r in results:
         if "error" in r:
@@ -109,6 +111,9 @@ def main(argv=None):
             return check_team_lines(args, results)
         except MrsError as exc:
             print(_error_text(exc), file=sys.stderr)
+            return 2
+        except Exception as exc:
+            print(internal_error(exc, "checking the team"), file=sys.stderr)
             return 2
     return 0 if all(r["realizable"] for r in results) else 1
 
@@ -238,9 +243,8 @@ def _safe_run(game, args):
         return run_game(game, args)
     except MrsError as exc:
         return {"robot": game.name, "error": _error_text(exc)}
-    except Exception:           # a bug: report it with its traceback, keep the other robots
-        return {"robot": game.name, "error": f"internal error in robot {game.name}:\n"
-                + traceback.format_exc()}
+    except Exception as exc:    # a bug: report it, keep the other robots
+        return {"robot": game.name, "error": internal_error(exc, f"synthesizing robot {game.name}")}
 
 
 # --- all robots, in parallel processes --------------------------------------------------------

@@ -10,7 +10,12 @@ Two kinds of user errors:
   automaton): one line naming the file and the problem.
 
 Both derive from `MrsError`; a CLI catches `MrsError` at its top, prints it and exits 2.
+Any other exception is a bug (or a bound a reader missed): a CLI prints `internal_error`'s
+one line for it and exits 2 too, never a traceback (unless MRS_DEBUG is set).
 """
+
+import os
+import traceback
 
 
 class SourceSpan:
@@ -190,3 +195,16 @@ class ErrorCollector:
 
     def __bool__(self):
         return bool(self.errors)
+
+
+def internal_error(exc, context):
+    """One line for an exception that is not an `MrsError`, for a CLI's top boundary:
+    ``error: internal error while CONTEXT: Type: message``; with the environment variable
+    MRS_DEBUG set, the traceback follows."""
+    text = " ".join(str(exc).split())
+    if len(text) > 200:
+        text = text[:197] + "..."
+    line = f"error: internal error while {context}: {type(exc).__name__}" + (f": {text}" if text else "")
+    if os.environ.get("MRS_DEBUG"):
+        return line + "\n" + "".join(traceback.format_exception(exc)).rstrip()
+    return line + " (set MRS_DEBUG=1 for the traceback)"

@@ -29,7 +29,20 @@ import re
 
 from .errors import ErrorCollector, Source
 from .game import Conjunct, Game
-from .logic.formula import FALSE, TRUE, And, Next, Not, Or, Var, Xor
+from .limits import MAX_DIGITS, MAX_EXPANDED_NODES, MAX_NESTING, too_many_digits
+from .logic.formula import (
+    FALSE,
+    TRUE,
+    And,
+    Next,
+    Not,
+    Or,
+    Var,
+    Xor,
+    expanded_size,
+    flatten_chains,
+    nesting_depth,
+)
 
 SECTIONS = {
     "INPUT": "inputs",
@@ -147,8 +160,8 @@ def _declare(game, sections, source, errors):
     slow_lines = {number for number, _ in sections.get("slow_outputs", [])}
     outputs = sorted(sections.get("outputs", []) + sections.get("slow_outputs", []),
                      key=lambda line: line[0])        # in file order, fast and slow
-    for key, owner, lines in (("inputs", "env", sections.get("inputs", [])),
-                              ("outputs", "sys", outputs)):
+    for _key, owner, lines in (("inputs", "env", sections.get("inputs", [])),
+                               ("outputs", "sys", outputs)):
         for number, toks in lines:
             tok = toks[0]
             span = source.span(number, tok.col, number, tok.col + len(tok.text))
@@ -188,7 +201,26 @@ def parse_line(toks, declared, source, errors):
         errors.add(source.span(tok.line, tok.col, tok.line, tok.col + len(tok.text)),
                    f"unexpected `{tok.text}` after a complete formula (one formula per line)")
         return None
+    formula = flatten_chains(formula)
+    problem = formula_size_problem(formula)
+    if problem:
+        errors.add(source.span(toks[0].line, toks[0].col, toks[0].line,
+                               toks[0].col + len(toks[0].text)), problem)
+        return None
     return formula
+
+
+def formula_size_problem(formula):
+    """Why `formula` (chains flattened) is too deep or, written out, too large
+    (`mrs_synthesis.limits`), or ""."""
+    depth = nesting_depth(formula)
+    if depth > MAX_NESTING:
+        return f"the formula nests {depth} levels deep; at most {MAX_NESTING} are supported"
+    size = expanded_size(formula)
+    if size > MAX_EXPANDED_NODES:
+        return (f"the formula has {size} nodes once its memory is written out; at most "
+                f"{MAX_EXPANDED_NODES} are supported")
+    return ""
 
 
 class _Frame:
@@ -227,6 +259,9 @@ def parse_prefix(toks, declared):
             if i >= len(toks) or not _NUMBER.match(toks[i].text):
                 raise ParseFailed(toks[i] if i < len(toks) else tok,
                                   f"`{t}` must be followed by a number", end=i >= len(toks))
+            if too_many_digits(toks[i].text):
+                raise ParseFailed(toks[i], f"a number of {len(toks[i].text)} digits; numbers "
+                                  f"have at most {MAX_DIGITS}")
             n = int(toks[i].text)
             i += 1
             if t == "$":

@@ -27,8 +27,18 @@ import re
 
 from .errors import ErrorCollector, Source
 from .game import Conjunct, Game
-from .logic.formula import FALSE, TRUE, Iff, Implies, Next, Var, Xor, conj, disj, neg
-from .slugsin import SECTIONS, ParseFailed, game_name, line_conjunct, parse_prefix, section_of, split_sections
+from .limits import MAX_DIGITS, MAX_NESTING, recursion_limit, too_many_digits
+from .logic.formula import FALSE, TRUE, Iff, Implies, Next, Var, Xor, conj, disj, flatten_chains, neg
+from .slugsin import (
+    SECTIONS,
+    ParseFailed,
+    formula_size_problem,
+    game_name,
+    line_conjunct,
+    parse_prefix,
+    section_of,
+    split_sections,
+)
 
 _DECL = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_.]*)\s*(?::\s*(-?\d+)\s*\.\.\.\s*(-?\d+)\s*)?$")
 _TOKENS = re.compile(r"\s*(?:(?P<word>[A-Za-z_.'@][A-Za-z0-9_.'@]*)|(?P<num>\d+)|"
@@ -88,6 +98,11 @@ def _declare(game, sections, source, errors):
                            "names may not contain `@` or `'`)")
                 continue
             name = m.group(1)
+            long = next((g for g in m.groups()[1:] if g is not None and too_many_digits(g)), None)
+            if long is not None:
+                errors.add(span, f"a number of {len(long.lstrip('-'))} digits; numbers have at "
+                           f"most {MAX_DIGITS}")
+                continue
             if name in booleans or name in integers:
                 errors.add(span, f"variable `{name}` is declared twice")
                 continue
@@ -128,19 +143,28 @@ def _add_range(game, decl):
 
 def _line_formula(source, line_no, toks, booleans, compiler, errors):
     """A line's formula: prefix slugsin if it parses as such, else infix."""
+    formula = None
     try:
-        formula, used = parse_prefix(toks, booleans)
+        prefix, used = parse_prefix(toks, booleans)
         if used == len(toks):
-            return formula
+            formula = flatten_chains(prefix)
     except ParseFailed:
         pass
-    raw = source.line(line_no).split("#", 1)[0]
-    try:
-        return _Parser(raw, booleans, compiler).formula()
-    except _InfixError as exc:
-        col = exc.col
-        errors.add(source.span(line_no, col, line_no, col + max(1, exc.width)), exc.message)
+    if formula is None:
+        raw = source.line(line_no).split("#", 1)[0]
+        try:
+            # the parser recurses about ten frames per level of nesting, which it bounds
+            with recursion_limit(12 * MAX_NESTING + 1000):
+                formula = _Parser(raw, booleans, compiler).formula()
+        except _InfixError as exc:
+            col = exc.col
+            errors.add(source.span(line_no, col, line_no, col + max(1, exc.width)), exc.message)
+            return None
+    problem = formula_size_problem(formula)
+    if problem:
+        errors.add(source.span(line_no, toks[0].col, line_no, toks[0].col + len(toks[0].text)), problem)
         return None
+    return formula
 
 
 class _InfixError(Exception):
@@ -167,6 +191,7 @@ class _Parser:
             pos = m.end()
         self.end_col = len(text.rstrip()) + 1
         self.i = 0
+        self.depth = 0              # nesting of brackets and prefix operators now
         self.booleans = booleans
         self.c = compiler
 
@@ -225,7 +250,16 @@ class _Parser:
         return left
 
     def unary(self):
+        self.depth += 1
+        try:
+            return self._unary()
+        finally:
+            self.depth -= 1
+
+    def _unary(self):
         kind, text, col = self.take()
+        if self.depth > MAX_NESTING:
+            raise _InfixError(f"formula nested too deeply (more than {MAX_NESTING} levels)", col)
         if kind == "op" and text in ("!", "~"):
             inner = self.unary()
             self._boolean(inner, text, col)
@@ -242,6 +276,9 @@ class _Parser:
                 raise _InfixError(f"expected `{close}` to close the `{text}` at column {col}", c2, len(t2))
             return inner
         if kind == "num":
+            if too_many_digits(text):
+                raise _InfixError(f"a number of {len(text)} digits; numbers have at most "
+                                  f"{MAX_DIGITS}", col, len(text))
             return ("num", self.c.numeral(int(text)), col)
         if kind == "word":
             return self.atom(text, col)

@@ -8,8 +8,9 @@ mission is over: the simulated `duration` has passed, or (`until_done`) every sc
 object is handled (`progress.ObjectTracker`), and which robots halted.
 """
 
-import json
 from dataclasses import dataclass
+
+from mrs_synthesis.files import load_json
 
 from .records import HALTED, PHASES
 
@@ -24,8 +25,7 @@ class StateInfo:
 
 def automaton_table(path):
     """state id -> `StateInfo` of an automaton file (actions: outputs minus auxiliary)."""
-    with open(path, encoding="utf-8") as f:
-        data = json.load(f)
+    data = load_json(path, limit=None)
     aux = set(data.get("auxiliary", []))
     out = {}
     for s in data["states"]:

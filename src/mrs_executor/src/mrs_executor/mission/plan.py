@@ -10,11 +10,11 @@ Readiness is read from the master (`master.SystemState`): a node is ready when i
 registered with the publications and subscriptions listed in its `ReadyCheck`.
 """
 
-import json
 import os
 from dataclasses import dataclass, field
 
 from mrs_synthesis.errors import FileError
+from mrs_synthesis.files import load_json
 
 from .procs import ProcessSpec
 
@@ -114,11 +114,7 @@ def robot_plans(games, scenario, automata):
 
 def read_automaton_json(path):
     """The parsed automaton file at `path` (unchecked); `FileError` when unreadable."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            return json.load(f)
-    except (OSError, ValueError) as exc:
-        raise FileError(path, f"cannot read the automaton: {exc}") from None
+    return load_json(path, limit=None)
 
 
 def param(name, value):

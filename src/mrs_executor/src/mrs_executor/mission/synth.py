@@ -8,15 +8,22 @@ the current one: a hash of everything the automaton depends on (the robot's game
 variables, every conjunct's formula and source position, the map's regions and adjacency
 as the game encodes them, and the initial semantics). Editing a comment above a robot
 moves its positions and so synthesizes it again; editing another robot does not.
+
+A cached automaton is reused only when it is the file that was written (its sha256,
+recorded in `synthesis.json`) and the executor's reader accepts it for its robot
+(`mrs_executor.automaton.load_automaton`); otherwise the robot is synthesized again and
+the log says why. A `synthesis.json` that cannot be read counts as no cache.
 """
 
 import hashlib
-import json
 import os
 from dataclasses import dataclass
 
 from mrs_synthesis.errors import FileError, MrsError
+from mrs_synthesis.files import load_json
 from mrs_synthesis.logic.formula import to_text
+
+from ..automaton import load_automaton
 
 STAMP = "synthesis.json"
 
@@ -78,20 +85,51 @@ def fingerprint(game, init):
 
 
 def _read_stamp(path):
-    try:
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
-    except (OSError, ValueError):
+    """robot -> its entry of `synthesis.json` ({} when missing or unreadable)."""
+    if not os.path.exists(path):
         return {}
-    return data.get("robots", {}) if isinstance(data, dict) else {}
+    try:
+        data = load_json(path)
+    except MrsError:
+        return {}
+    robots = data.get("robots") if isinstance(data, dict) else None
+    if not isinstance(robots, dict):
+        return {}
+    return {name: entry for name, entry in robots.items() if isinstance(entry, dict)}
 
 
 def _write_stamp(path, spec, init, entries):
+    import json
     tmp = f"{path}.tmp{os.getpid()}"
     with open(tmp, "w", encoding="utf-8") as f:
         json.dump({"spec": spec, "init": init, "robots": entries}, f, indent=1)
         f.write("\n")
     os.replace(tmp, path)
+
+
+def file_sha256(path):
+    h = hashlib.sha256()
+    with open(path, "rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            h.update(block)
+    return h.hexdigest()
+
+
+def cached(entry, fingerprint_now, path, robot):
+    """(the checked `Automaton`, "") when the automaton at `path` may be reused for `robot`,
+    else (None, why not) ("" when it simply is not cached for this game)."""
+    if entry.get("fingerprint") != fingerprint_now or entry.get("realizable") is not True:
+        return None, ""
+    if not os.path.isfile(path):
+        return None, f"the cached automaton {path} is gone"
+    try:
+        if entry.get("sha256") != file_sha256(path):
+            return None, f"the cached automaton {path} is not the file that was written"
+        return load_automaton(path, robot=robot), ""
+    except OSError as exc:
+        return None, f"the cached automaton {path} cannot be read ({exc.strerror or exc})"
+    except MrsError as exc:
+        return None, f"the cached automaton is bad ({exc})"
 
 
 def synthesize(spec_path, out_dir, init="robotics", force=False, map_path=None, log=None,
@@ -112,17 +150,19 @@ def synthesize(spec_path, out_dir, init="robotics", force=False, map_path=None, 
     for game in spec.games:
         fp = fingerprint(game, init)
         path = os.path.join(out_dir, f"{game.name}.automaton.json")
-        prev = old.get(game.name, {})
-        if prev.get("fingerprint") == fp and prev.get("realizable") and os.path.isfile(path):
-            results.append(RobotSynthesis(game.name, True, path, True, prev.get("states", 0)))
-            entries[game.name] = prev
+        automaton, why = cached(old.get(game.name, {}), fp, path, game.name)
+        if automaton is not None:
+            results.append(RobotSynthesis(game.name, True, path, True, len(automaton.states)))
+            entries[game.name] = old[game.name]
             continue
         if log:
-            log(f"{game.name}: synthesizing")
+            log(f"{game.name}: {why}; synthesizing again" if why else f"{game.name}: synthesizing")
         result = _solve(game, init, path)
         results.append(result)
         entries[game.name] = {"fingerprint": fp, "realizable": result.realizable,
                               "states": result.states}
+        if result.realizable:
+            entries[game.name]["sha256"] = file_sha256(path)
     try:
         _write_stamp(stamp_path, os.path.abspath(spec_path), init, entries)
     except OSError as exc:

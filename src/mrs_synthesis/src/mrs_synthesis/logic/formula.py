@@ -234,6 +234,75 @@ def walk(f):
         stack.extend(reversed(node.children))
 
 
+def nesting_depth(f):
+    """How deep `f` nests: 1 for a proposition or a constant, else 1 + its deepest child
+    (iterative, and each shared node of a DAG visited once)."""
+    return _fold(f, lambda node, kids: 1 + max(kids, default=0))
+
+
+def expanded_size(f):
+    """The number of nodes of `f` written out as a tree (a DAG's shared nodes counted at
+    every use), computed without writing it out."""
+    return _fold(f, lambda node, kids: 1 + sum(kids))
+
+
+def flatten_chains(f):
+    """`f` with every chain of `And` under `And` (of `Or` under `Or`) made one n-ary node, as
+    `conj` builds them: ``And(a, And(b, c))`` becomes ``And(a, b, c)``. Iterative and linear
+    in the size of `f` (a DAG's shared nodes are rebuilt once), so that the long binary
+    chains of prefix formats (slugsin's ``& a & b & c d``) cost one level of nesting."""
+    memo = {}
+    stack = [(f, False)]
+    while stack:
+        node, ready = stack.pop()
+        if id(node) in memo:
+            continue
+        kids = _chain_operands(node) if isinstance(node, (And, Or)) else list(node.children)
+        if not ready:
+            stack.append((node, True))
+            stack.extend((k, False) for k in kids if id(k) not in memo)
+            continue
+        new = [memo[id(k)] for k in kids]
+        if isinstance(node, (And, Or)):
+            same = len(new) == len(node.args) and all(a is b for a, b in zip(new, node.args))
+            memo[id(node)] = node if same else type(node)(new, span=node.span)
+        elif all(a is b for a, b in zip(new, kids)):
+            memo[id(node)] = node
+        else:
+            memo[id(node)] = type(node)(*new, span=node.span)
+    return memo[id(f)]
+
+
+def _chain_operands(node):
+    """The operands of the chain of `node`'s type (And or Or) rooted at `node`, in order."""
+    kind = type(node)
+    out, stack = [], [node]
+    while stack:
+        n = stack.pop()
+        if type(n) is kind:
+            stack.extend(reversed(n.args))
+        else:
+            out.append(n)
+    return out
+
+
+def _fold(f, combine):
+    """`combine(node, [values of its children])` bottom-up over `f`, once per node."""
+    value = {}
+    stack = [(f, False)]
+    while stack:
+        node, expanded = stack.pop()
+        key = id(node)
+        if key in value:
+            continue
+        if expanded:
+            value[key] = combine(node, [value[id(c)] for c in node.children])
+        else:
+            stack.append((node, True))
+            stack.extend((c, False) for c in node.children if id(c) not in value)
+    return value[id(f)]
+
+
 def variables(f):
     """The pair (names used now, names used under X) of the propositions in `f`."""
     now, nxt = set(), set()

@@ -7,14 +7,17 @@
   more than one region) it is adjacent to no other region.
 """
 
+import math
+
 import numpy as np
 
+from ..limits import MAX_OVERLAP_SAMPLES
 from .regions import points_in_polygon
 
 
 def region_problems(occupancy, regions, raster, adjacency):
     """The problems of `regions` (a RegionMap) on `occupancy`, as sentences."""
-    problems = overlaps(regions, occupancy.resolution / 2)
+    problems = overlaps(regions, occupancy.resolution / 2, map_bounds(occupancy))
     for i, region in enumerate(regions.regions):
         name = region.name
         cells = raster.labels == i
@@ -33,13 +36,25 @@ def region_problems(occupancy, regions, raster, adjacency):
     return problems
 
 
-def overlaps(regions, step):
-    """Sentences for each pair of overlapping regions, sampled every `step` [m]."""
+def map_bounds(occupancy):
+    """(xmin, ymin, xmax, ymax) [m] of the map's area in the map frame."""
+    w, h = occupancy.width * occupancy.resolution, occupancy.height * occupancy.resolution
+    ox, oy, yaw = occupancy.origin
+    c, s = math.cos(yaw), math.sin(yaw)
+    xs = [ox + c * x - s * y for x, y in ((0, 0), (w, 0), (0, h), (w, h))]
+    ys = [oy + s * x + c * y for x, y in ((0, 0), (w, 0), (0, h), (w, h))]
+    return min(xs), min(ys), max(xs), max(ys)
+
+
+def overlaps(regions, step, bounds=None):
+    """Sentences for each pair of overlapping regions, sampled every `step` [m] (within
+    `bounds`, the map's, when given; coarser where a pair would need more than
+    MAX_OVERLAP_SAMPLES samples)."""
     out = []
     rs = regions.regions
     for i, a in enumerate(rs):
         for b in rs[i + 1:]:
-            found = _overlap(a, b, step)
+            found = _overlap(a, b, step, bounds)
             if found is not None:
                 area, (x, y) = found
                 out.append(f"regions '{a.name}' and '{b.name}' overlap (about {area:.2g} m^2 "
@@ -47,13 +62,16 @@ def overlaps(regions, step):
     return out
 
 
-def _overlap(a, b, step):
+def _overlap(a, b, step, bounds=None):
     """(area [m^2], a point) of the overlap of regions `a` and `b`, or None."""
     ax0, ay0, ax1, ay1 = a.bounds
     bx0, by0, bx1, by1 = b.bounds
     x0, y0, x1, y1 = max(ax0, bx0), max(ay0, by0), min(ax1, bx1), min(ay1, by1)
+    if bounds is not None:
+        x0, y0, x1, y1 = max(x0, bounds[0]), max(y0, bounds[1]), min(x1, bounds[2]), min(y1, bounds[3])
     if x1 <= x0 or y1 <= y0:
         return None
+    step = max(step, math.sqrt((x1 - x0) * (y1 - y0) / MAX_OVERLAP_SAMPLES))
     # samples at odd multiples of step/2: off the grid lines polygons are usually drawn on
     xs = np.arange(x0 + step / 2, x1, step)
     ys = np.arange(y0 + step / 2, y1, step)

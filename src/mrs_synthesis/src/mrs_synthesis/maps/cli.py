@@ -10,7 +10,7 @@ the map and its regions and prints the adjacency. Errors print one line, exit st
 import argparse
 import sys
 
-from ..errors import MrsError
+from ..errors import MrsError, internal_error
 from .world import load_world
 
 
@@ -39,7 +39,10 @@ def main(argv=None):
         print(exc, file=sys.stderr)
         return 2
     except OSError as exc:
-        print(f"{getattr(exc, 'filename', None) or args.output}: error: "
+        print(f"{getattr(exc, 'filename', None) or getattr(args, 'output', args.map)}: error: "
               f"{exc.strerror or exc}", file=sys.stderr)
+        return 2
+    except Exception as exc:
+        print(internal_error(exc, f"reading {args.map}"), file=sys.stderr)
         return 2
     return 0

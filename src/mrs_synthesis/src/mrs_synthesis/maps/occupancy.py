@@ -15,9 +15,10 @@ import math
 import os
 
 import numpy as np
-import yaml
 
 from ..errors import FileError
+from ..files import TextFileError, load_yaml, shown
+from ..limits import MAX_COORDINATE, MAX_MAP_CELLS, MAX_RESOLUTION, MIN_RESOLUTION
 
 FREE, OCCUPIED, UNKNOWN = 0, 100, -1
 MODES = ("trinary", "scale", "raw")
@@ -91,16 +92,10 @@ def load_map(yaml_path):
     """Read a map_server map; a missing or malformed file is a `FileError` naming it."""
     yaml_path = str(yaml_path)
     try:
-        with open(yaml_path, encoding="utf-8") as f:
-            doc = yaml.safe_load(f)
-    except FileNotFoundError:
-        raise FileError(yaml_path, "no such map file") from None
-    except OSError as exc:
-        raise FileError(yaml_path, exc.strerror or str(exc)) from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise FileError(yaml_path, f"not valid YAML{where}") from None
+        doc, _ = load_yaml(yaml_path)
+    except TextFileError as exc:
+        problem = "no such map file" if exc.problem == "no such file" else exc.sentence()
+        raise FileError(yaml_path, problem) from None
     if not isinstance(doc, dict):
         raise FileError(yaml_path, "a map file must be a YAML mapping with the keys "
                         "image, resolution, origin, negate, occupied_thresh, free_thresh")
@@ -116,20 +111,26 @@ def load_map(yaml_path):
     resolution = _number(yaml_path, "resolution", need("resolution"))
     if resolution <= 0:
         raise FileError(yaml_path, f"'resolution' must be positive, got {resolution}")
+    if not MIN_RESOLUTION <= resolution <= MAX_RESOLUTION:
+        raise FileError(yaml_path, f"'resolution' must lie between {MIN_RESOLUTION:g} and "
+                        f"{MAX_RESOLUTION:g} m per cell, got {resolution:g}")
     origin = need("origin")
     if not (isinstance(origin, list) and len(origin) == 3):
         raise FileError(yaml_path, "'origin' must be a list [x, y, yaw]")
     origin = [_number(yaml_path, "origin", v) for v in origin]
+    if any(abs(v) > MAX_COORDINATE for v in origin):
+        raise FileError(yaml_path, f"'origin' coordinates must lie within +-{MAX_COORDINATE:g} m, "
+                        f"got {shown(origin)}")
     negate = doc.get("negate", 0)
     if negate not in (0, 1, True, False):
-        raise FileError(yaml_path, f"'negate' must be 0 or 1, got {negate!r}")
+        raise FileError(yaml_path, f"'negate' must be 0 or 1, got {shown(negate)}")
     occ_th = _number(yaml_path, "occupied_thresh", need("occupied_thresh"))
     free_th = _number(yaml_path, "free_thresh", need("free_thresh"))
     if not (0 <= free_th <= occ_th <= 1):
         raise FileError(yaml_path, "thresholds must satisfy 0 <= free_thresh <= occupied_thresh <= 1")
     mode = doc.get("mode", "trinary")
     if mode not in MODES:
-        raise FileError(yaml_path, f"unknown mode '{mode}'; valid modes: {', '.join(MODES)}")
+        raise FileError(yaml_path, f"unknown mode {shown(mode)}; valid modes: {', '.join(MODES)}")
     image_path = image if os.path.isabs(image) else os.path.join(os.path.dirname(yaml_path), image)
     pixels, has_alpha = _read_image(yaml_path, image_path)
     data = pixels_to_occupancy(pixels, has_alpha, bool(negate), occ_th, free_th, mode)
@@ -137,17 +138,29 @@ def load_map(yaml_path):
 
 
 def _number(path, key, value):
-    if isinstance(value, bool) or not isinstance(value, (int, float)):
-        raise FileError(path, f"'{key}' must be a number, got {value!r}")
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
+        raise FileError(path, f"'{key}' must be a finite number, got {shown(value)}")
     return float(value)
 
 
 def _read_image(yaml_path, image_path):
     """The image as a (rows, cols, channels) uint8 array, top row first, and whether the
-    last channel is alpha."""
-    from PIL import Image, UnidentifiedImageError
+    last channel is alpha. At most MAX_MAP_CELLS pixels; whatever PIL refuses (a truncated
+    or broken file, a decompression bomb) is a `FileError` naming both files."""
+    import warnings
+
+    from PIL import Image
+    if os.path.exists(image_path) and not os.path.isfile(image_path):
+        raise FileError(yaml_path, f"image '{image_path}' is not a regular file")
     try:
-        with Image.open(image_path) as img:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", Image.DecompressionBombWarning)   # checked below
+            img = Image.open(image_path)
+        with img:
+            width, height = img.size
+            if width * height > MAX_MAP_CELLS or not width or not height:
+                raise FileError(yaml_path, f"image '{image_path}' has {width} x {height} pixels; "
+                                f"a map has 1 to {MAX_MAP_CELLS} cells")
             img.load()
             mode = img.mode
             if mode == "P":
@@ -160,11 +173,18 @@ def _read_image(yaml_path, image_path):
             mode = img.mode
     except FileNotFoundError:
         raise FileError(yaml_path, f"image file '{image_path}' not found") from None
-    except (UnidentifiedImageError, OSError) as exc:
-        raise FileError(yaml_path, f"cannot read image '{image_path}': {exc}") from None
+    except FileError:
+        raise
+    except Exception as exc:        # PIL's plugins raise OSError, ValueError, SyntaxError, ...
+        raise FileError(yaml_path, f"cannot read image '{image_path}': {_one_line(exc)}") from None
     if arr.ndim == 2:
         arr = arr[:, :, None]
     return arr, mode in ("LA", "RGBA")
+
+
+def _one_line(exc):
+    text = " ".join(str(exc).split()) or type(exc).__name__
+    return text if len(text) <= 160 else text[:157] + "..."
 
 
 def pixels_to_occupancy(pixels, has_alpha, negate, occ_th, free_th, mode):

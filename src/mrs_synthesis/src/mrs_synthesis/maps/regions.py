@@ -11,13 +11,15 @@ contains a point). Which regions are adjacent is computed from the polygons and 
 free space elsewhere (`adjacency`); `world.load_world` fills in `RegionMap.adjacency`.
 """
 
+import math
 import os
 import re
 
 import numpy as np
-import yaml
 
 from ..errors import FileError
+from ..files import TextFileError, load_yaml, shown
+from ..limits import MAX_COORDINATE, MAX_POLYGON_POINTS, MAX_REGIONS
 
 NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
 DEFAULT_ROBOT_RADIUS = 0.2   # [m]
@@ -106,34 +108,36 @@ class RegionMap:
         return name in self.by_name
 
 
+def _coordinate(v):
+    return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) \
+        and abs(v) <= MAX_COORDINATE
+
+
 def load_regions(path):
     """Read and validate a regions file; problems are a one-line `FileError` naming it."""
     path = str(path)
     try:
-        with open(path, encoding="utf-8") as f:
-            doc = yaml.safe_load(f)
-    except FileNotFoundError:
-        raise FileError(path, "no such regions file") from None
-    except OSError as exc:
-        raise FileError(path, exc.strerror or str(exc)) from None
-    except yaml.YAMLError as exc:
-        mark = getattr(exc, "problem_mark", None)
-        where = f" at line {mark.line + 1}, column {mark.column + 1}" if mark else ""
-        raise FileError(path, f"not valid YAML{where}") from None
+        doc, _ = load_yaml(path)
+    except TextFileError as exc:
+        problem = "no such regions file" if exc.problem == "no such file" else exc.sentence()
+        raise FileError(path, problem) from None
     if not isinstance(doc, dict) or "regions" not in doc or "map" not in doc:
         raise FileError(path, "a regions file is a mapping with the keys 'map' and 'regions'")
     unknown = sorted(set(doc) - set(KEYS))
     if unknown:
         raise FileError(path, f"unknown key '{unknown[0]}'; valid keys: {', '.join(KEYS)}")
     radius = doc.get("robot_radius", DEFAULT_ROBOT_RADIUS)
-    if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not radius > 0:
-        raise FileError(path, f"'robot_radius' must be a positive number of metres, got {radius!r}")
+    if isinstance(radius, bool) or not isinstance(radius, (int, float)) or not radius > 0 \
+            or not radius <= MAX_COORDINATE:
+        raise FileError(path, f"'robot_radius' must be a positive number of metres, got {shown(radius)}")
     map_name = doc["map"]
     if not isinstance(map_name, str) or not map_name:
         raise FileError(path, "'map' must name the map_server YAML file")
     items = doc["regions"]
     if not isinstance(items, list) or not items:
         raise FileError(path, "'regions' must be a non-empty list of {name, polygon}")
+    if len(items) > MAX_REGIONS:
+        raise FileError(path, f"{len(items)} regions; at most {MAX_REGIONS} are supported")
     regions = []
     seen = set()
     for i, item in enumerate(items):
@@ -142,19 +146,18 @@ def load_regions(path):
             raise FileError(path, f"{where}: expected exactly the keys name and polygon")
         name = item["name"]
         if not isinstance(name, str) or not NAME_RE.match(name):
-            raise FileError(path, f"{where}: name {name!r} is not an identifier "
+            raise FileError(path, f"{where}: name {shown(name)} is not an identifier "
                             "(a letter, then letters, digits or _)")
         if name in seen:
             raise FileError(path, f"region '{name}' is defined twice")
         seen.add(name)
         poly = item["polygon"]
-        ok = isinstance(poly, list) and len(poly) >= 3 and all(
-            isinstance(p, list) and len(p) == 2
-            and all(isinstance(v, (int, float)) and not isinstance(v, bool) for v in p)
-            for p in poly)
+        ok = isinstance(poly, list) and 3 <= len(poly) <= MAX_POLYGON_POINTS and all(
+            isinstance(p, list) and len(p) == 2 and all(_coordinate(v) for v in p) for p in poly)
         if not ok:
-            raise FileError(path, f"region '{name}': polygon must be a list of at least 3 "
-                            "[x, y] points in metres")
+            raise FileError(path, f"region '{name}': polygon must be a list of 3 to "
+                            f"{MAX_POLYGON_POINTS} [x, y] points in metres (each within "
+                            f"+-{MAX_COORDINATE:g})")
         region = Region(name, poly)
         if region.area <= 0:
             raise FileError(path, f"region '{name}': polygon has no area")

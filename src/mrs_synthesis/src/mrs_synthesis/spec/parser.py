@@ -13,6 +13,7 @@ from lark import Lark, Token, Transformer_NonRecursive, v_args
 from lark.exceptions import UnexpectedInput, VisitError
 
 from ..errors import ErrorCollector, Source, SourceSpan, SpecErrors
+from ..limits import MAX_NESTING
 from ..logic.formula import (
     FALSE,
     TRUE,
@@ -30,9 +31,6 @@ from ..logic.formula import (
     WeakUntil,
 )
 from . import syntax_errors
-
-# Deeper formulas are rejected: the AST's printers and rewrites recurse over formulas.
-MAX_NESTING = 200
 
 
 @dataclass

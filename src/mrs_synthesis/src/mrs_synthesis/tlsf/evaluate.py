@@ -32,7 +32,17 @@ import difflib
 import itertools
 
 from ..errors import SourceSpan, SpecError
-from ..logic.formula import FALSE, TRUE, And, Const, Formula, Or, Var, conj, disj
+from ..limits import (
+    MAX_BUS_BITS,
+    MAX_DIGITS,
+    MAX_EVAL_DEPTH,
+    MAX_EVAL_STEPS,
+    MAX_INT,
+    MAX_NESTING,
+    MAX_SET_SIZE,
+    recursion_limit,
+)
+from ..logic.formula import FALSE, TRUE, And, Const, Formula, Or, Var, conj, disj, nesting_depth
 from . import values as v
 from .operators import BINARY_EVAL, PATTERN_SHAPES, PREFIX_EVAL
 from .values import BusValue, EnumValue, Problem, SignalValue
@@ -46,6 +56,10 @@ SECTION_ALIASES = {
 }
 SECTIONS = ("INITIALLY", "PRESET", "REQUIRE", "ASSUME", "ASSERT", "GUARANTEE")
 MAX_ENUM_BITS = 16
+
+
+class Exhausted(Problem):
+    """A bound on the work of evaluation is reached: the evaluation stops at once."""
 
 
 class Entry:
@@ -98,6 +112,8 @@ class Evaluator:
         self.parameters = {}
         self._evaluating = []
         self._memo = {}
+        self.steps = 0              # evaluation steps so far (MAX_EVAL_STEPS)
+        self.depth = 0              # nesting of `value` calls now (MAX_EVAL_DEPTH)
         self._bits = {}
         self._enum_types = {}
 
@@ -117,7 +133,19 @@ class Evaluator:
     # --- the whole specification ------------------------------------------------------------
 
     def run(self):
-        """Evaluate everything; return the list of `SpecError` (empty when fine)."""
+        """Evaluate everything; return the list of `SpecError` (empty when fine).
+
+        The work is bounded (`mrs_synthesis.limits`): evaluation steps, the nesting of
+        evaluation (a recursive definition that does not end), set and bus sizes and the
+        nesting of each resulting formula; reaching a bound is an error at the node."""
+        try:
+            with recursion_limit(8 * MAX_EVAL_DEPTH + 2000):
+                self._run()
+        except Exhausted as p:
+            self.error(p.where, p.message)
+        return self.errors
+
+    def _run(self):
         self._declare()
         self._apply_overrides()
         self._evaluate_signals()
@@ -131,13 +159,19 @@ class Evaluator:
             for node in items:
                 try:
                     f = self.formula(node, {})
+                except Exhausted:
+                    raise
                 except Problem as p:
                     self.error(p.where, p.message)
+                    continue
+                depth = nesting_depth(f)
+                if depth > MAX_NESTING:
+                    self.error(node, f"the formula nests {depth} levels deep once evaluated; at "
+                               f"most {MAX_NESTING} are supported")
                     continue
                 self.sections[section].extend(Item(c, node) for c in _split(f))
         for name, items in enum_items.items():      # SyFCo appends them after the items
             self.sections[name].extend(items)
-        return self.errors
 
     def _declare(self):
         for b in self.spec.parameters:
@@ -202,6 +236,10 @@ class Evaluator:
             if isinstance(value, bool) or not isinstance(value, int):
                 self.errors.append(SpecError(f"-P {name}={value!r}: a parameter value is an integer"))
                 continue
+            if abs(value) > MAX_INT:
+                self.errors.append(SpecError(f"-P {name}={value}: parameter values lie between "
+                                             f"-{MAX_INT} and {MAX_INT}"))
+                continue
             entry.value = value
             entry.kind = "const"
             self.parameters[name] = value
@@ -212,6 +250,8 @@ class Evaluator:
             if entry.kind in ("param", "def") and not entry.binding.params:
                 try:
                     self.constant(name, entry, entry.where)
+                except Exhausted:
+                    raise
                 except Problem as p:
                     self.error(p.where, p.message)
 
@@ -225,6 +265,8 @@ class Evaluator:
             for s in signals:
                 try:
                     self._evaluate_signal(s, io)
+                except Exhausted:
+                    raise
                 except Problem as p:
                     self.error(p.where, p.message)
 
@@ -243,6 +285,9 @@ class Evaluator:
             size = self.number(s.size, {})
             if size < 0:
                 raise Problem(s.size, f"bus `{name}` has size {size}; a size is at least 0")
+            if size > MAX_BUS_BITS:
+                raise Problem(s.size, f"bus `{name}` has size {size}; at most {MAX_BUS_BITS} "
+                              "bits are supported")
             entry.value = BusValue(name, size, io)
         else:
             enum = self._enum_types.get(str(s.type_name))
@@ -379,9 +424,30 @@ class Evaluator:
     # --- evaluation -----------------------------------------------------------------------
 
     def value(self, node, scope):
-        """The value of expression `node` with local names `scope`."""
-        method = _DISPATCH.get(node.kind)
-        return method(self, node, scope)
+        """The value of expression `node` with local names `scope` (one step of work)."""
+        self.charge(1, node)
+        self.depth += 1
+        try:
+            if self.depth > MAX_EVAL_DEPTH:
+                raise Exhausted(node, f"the evaluation nests more than {MAX_EVAL_DEPTH} levels deep "
+                                "here (a recursive definition that does not end?)")
+            return _DISPATCH[node.kind](self, node, scope)
+        finally:
+            self.depth -= 1
+
+    def charge(self, steps, node):
+        """Count `steps` of work at `node`; `Exhausted` past MAX_EVAL_STEPS."""
+        self.steps += steps
+        if self.steps > MAX_EVAL_STEPS:
+            raise Exhausted(node, f"the evaluation takes more than {MAX_EVAL_STEPS} steps "
+                            "(a parameter, a set or a range too large?)")
+
+    def int_result(self, x, node):
+        """`x` when within +-MAX_INT, else a Problem at `node`."""
+        if abs(x) > MAX_INT:
+            raise Problem(node, f"the result is out of range: numbers lie between -10^{MAX_DIGITS} "
+                          f"and 10^{MAX_DIGITS}")
+        return x
 
     def formula(self, node, scope):
         return self.as_formula(self.value(node, scope), node)
@@ -440,14 +506,22 @@ class Evaluator:
         return Var(bus.bit(i))
 
     def _set(self, node, scope):
-        return frozenset(self.value(e, scope) for e in node.args)
+        return frozenset([self.value(e, scope) for e in node.args])
 
     def _range(self, node, scope):
         first, second, last = (self.number(e, scope) for e in node.args)
         step = second - first
         if step == 0:
             raise Problem(node, "the range's first two elements are equal: its step would be 0")
-        return frozenset(range(first, last + (1 if step > 0 else -1), step))
+        values = range(first, last + (1 if step > 0 else -1), step)
+        self.set_size(len(values), node)
+        return frozenset(values)
+
+    def set_size(self, size, node):
+        """Charge building a set of `size` elements; a Problem beyond MAX_SET_SIZE."""
+        if size > MAX_SET_SIZE:
+            raise Problem(node, f"a set of {size} elements; at most {MAX_SET_SIZE} are supported")
+        self.charge(size, node)
 
     def _size(self, node, scope):
         return len(self.set_value(node.args[0], scope))

@@ -6,6 +6,7 @@ Each entry takes the evaluator, the operator's node and the local scope. Binary 
 
 import math
 
+from ..limits import MAX_NESTING
 from ..logic.formula import (
     FALSE,
     TRUE,
@@ -26,6 +27,7 @@ from ..logic.formula import (
     disj,
 )
 from . import values as v
+from .syntax import CHAIN_OPS
 from .values import BusValue, EnumValue, Problem, SignalValue, order_key
 
 
@@ -49,9 +51,30 @@ def _unsupported_past(ev, node, scope):
                   "past; rewrite it with a monitor output")
 
 
+def chain_operands(node):
+    """The operands of the chain of `node`'s operator (in CHAIN_OPS) rooted at `node`, in
+    order: ``(a && b) && c`` and ``a && (b && c)`` both give a, b, c. Iterative, so a chain
+    of any length costs one level of the evaluator's recursion."""
+    op = node.args[0]
+    out, stack = [], [node]
+    while stack:
+        n = stack.pop()
+        if n.kind == "bin" and n.args[0] == op:
+            stack += [n.args[2], n.args[1]]
+        else:
+            out.append(n)
+    return out
+
+
 def _formula_bin(build):
     def apply(ev, node, scope):
         _, left, right, _, _ = node.args
+        if node.args[0] in CHAIN_OPS:
+            result = None
+            for operand in chain_operands(node):
+                f = ev.formula(operand, scope)
+                result = f if result is None else build(result, f)
+            return result
         return build(ev.formula(left, scope), ev.formula(right, scope))
     return apply
 
@@ -59,10 +82,16 @@ def _formula_bin(build):
 def _number_bin(fn, op):
     def apply(ev, node, scope):
         _, left, right, _, _ = node.args
+        if op in CHAIN_OPS:
+            operands = chain_operands(node)
+            result = ev.number(operands[0], scope)
+            for operand in operands[1:]:
+                result = ev.int_result(fn(result, ev.number(operand, scope)), node)
+            return result
         a, b = ev.number(left, scope), ev.number(right, scope)
         if op in "/%" and b == 0:
             raise Problem(right, f"`{op}` by zero")
-        return fn(a, b)
+        return ev.int_result(fn(a, b), node)
     return apply
 
 
@@ -73,10 +102,15 @@ def _compare(fn):
     return apply
 
 
-def _set_bin(fn):
+def _set_bin(fn, op):
     def apply(ev, node, scope):
         _, left, right, _, _ = node.args
-        return fn(ev.set_value(left, scope), ev.set_value(right, scope))
+        operands = chain_operands(node) if op in CHAIN_OPS else [left, right]
+        result = ev.set_value(operands[0], scope)
+        for operand in operands[1:]:
+            result = fn(result, ev.set_value(operand, scope))
+            ev.set_size(len(result), node)
+        return result
     return apply
 
 
@@ -140,8 +174,8 @@ BINARY_EVAL = {
     "IN": _elem, "==": _equal(False), "!=": _equal(True),
     "<": _compare(lambda a, b: a < b), "<=": _compare(lambda a, b: a <= b),
     ">": _compare(lambda a, b: a > b), ">=": _compare(lambda a, b: a >= b),
-    "(+)": _set_bin(frozenset.union), "(*)": _set_bin(frozenset.intersection),
-    "(-)": _set_bin(frozenset.difference),
+    "(+)": _set_bin(frozenset.union, "(+)"), "(*)": _set_bin(frozenset.intersection, "(*)"),
+    "(-)": _set_bin(frozenset.difference, "(-)"),
     "+": _number_bin(lambda a, b: a + b, "+"), "-": _number_bin(lambda a, b: a - b, "-"),
     "*": _number_bin(lambda a, b: a * b, "*"), "/": _number_bin(lambda a, b: a // b, "/"),
     "%": _number_bin(lambda a, b: a % b, "%"),
@@ -170,6 +204,8 @@ def _next_n(ev, node, scope):
     n = ev.number(_one_param(node), scope)
     if n < 0:
         raise Problem(_one_param(node), f"X[{n}]: the number of steps is at least 0")
+    if n > MAX_NESTING:
+        raise Problem(_one_param(node), f"X[{n}]: at most {MAX_NESTING} steps are supported")
     return v.f_next_n(ev.formula(node.args[2], scope), n)
 
 
@@ -181,6 +217,9 @@ def _bounded(combine):
         first, last = ev.number(rng.args[1], scope), ev.number(rng.args[2], scope)
         if first < 0:
             raise Problem(rng, f"the range starts at {first}; steps are at least 0")
+        if last > MAX_NESTING:
+            raise Problem(rng, f"the range ends at step {last}; at most {MAX_NESTING} steps are "
+                          "supported")
         return v.f_bounded(ev.formula(node.args[2], scope), first, last, combine)
     return apply
 
@@ -216,7 +255,9 @@ def iterations(ev, params, scope):
         bound.add(name)
         extended = []
         for s in scopes:
-            for x in sorted(_domain(ev, p, s), key=order_key):
+            domain = _domain(ev, p, s)
+            ev.charge(len(domain), p)
+            for x in sorted(domain, key=order_key):
                 t = dict(s)
                 t[name] = x
                 extended.append(t)
@@ -241,7 +282,9 @@ def _domain(ev, p, scope):
     inner = p.args[1]
     low = ev.number(inner.args[1], scope) + (1 if inner.args[0] == "<" else 0)
     high = ev.number(p.args[2], scope) - (1 if p.args[0] == "<" else 0)
-    return range(low, high + 1)
+    domain = range(low, high + 1)
+    ev.set_size(len(domain), p)
+    return domain
 
 
 def _big(combine, kind):
@@ -257,8 +300,21 @@ def _big(combine, kind):
                 results.append(ev.set_value(body, s))
         if kind == "set" and not results and combine is _intersection:
             raise Problem(_op_where(node), "intersection over an empty range")
-        return combine(results)
+        if kind == "number":
+            return _fold_numbers(ev, combine, results, node)
+        result = combine(results)
+        if kind == "set":
+            ev.set_size(len(result), node)
+        return result
     return apply
+
+
+def _fold_numbers(ev, combine, numbers, node):
+    """sum or product of `numbers`, each partial result within the evaluator's range."""
+    result = combine([])
+    for x in numbers:
+        result = ev.int_result(combine([result, x]), node)
+    return result
 
 
 def _intersection(sets):

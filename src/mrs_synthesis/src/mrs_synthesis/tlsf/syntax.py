@@ -35,6 +35,7 @@ from lark.exceptions import UnexpectedInput, UnexpectedToken
 from lark.lexer import Lexer
 
 from ..errors import Source, SourceSpan, SpecError, SpecErrors
+from ..limits import MAX_DIGITS, MAX_NESTING, too_many_digits
 
 # --- syntax tree ------------------------------------------------------------------------
 
@@ -170,15 +171,21 @@ def prefix_level(op):
 
 
 def _group(chain):
-    """Group a flat chain [prefix* operand (binop prefix* operand)*] by precedence."""
+    """Group a flat chain [prefix* operand (binop prefix* operand)*] by precedence.
+
+    Recursive in the nesting of the result, which is bounded by MAX_NESTING."""
     pos = 0
+    depth = 0
 
     def operand(max_level):
-        nonlocal pos
+        nonlocal pos, depth
         item = chain[pos]
         if isinstance(item, Node):
             pos += 1
             return item
+        depth += 1
+        if depth > MAX_NESTING:
+            raise SyntaxProblem(item.line, item.col, _TOO_DEEP)
         level = prefix_level(item.op)
         if level > max_level:
             raise SyntaxProblem(item.line, item.col,
@@ -190,13 +197,14 @@ def _group(chain):
             ops.append(chain[pos])
             pos += 1
         node = expression(level - 1)
+        depth -= 1
         for p in reversed(ops):
             node = Node("prefix", (p.op, p.params, node, p.line, p.col),
                         p.line, p.col, node.end_line, node.end_col)
         return node
 
     def expression(max_level):
-        nonlocal pos
+        nonlocal pos, depth
         left = operand(max_level)
         while pos < len(chain):
             tok = chain[pos]
@@ -205,12 +213,44 @@ def _group(chain):
             if level > max_level:
                 break
             pos += 1
+            depth += 1
+            if depth > MAX_NESTING:
+                raise SyntaxProblem(tok.line, tok.column, _TOO_DEEP)
             right = expression(level - 1 if assoc == "left" else level)
+            depth -= 1
             left = Node("bin", (op, left, right, tok.line, tok.column),
                         left.line, left.col, right.end_line, right.end_col)
         return left
 
     return expression(TOP_LEVEL)
+
+
+_TOO_DEEP = f"expression nested too deeply (more than {MAX_NESTING} levels)"
+# Chains of these operators (`a && b && c`) are one level deep: the evaluator folds them.
+CHAIN_OPS = frozenset(("&&", "||", "+", "*", "(+)", "(*)"))
+
+
+def too_deep(node):
+    """The first node of expression `node` nested deeper than MAX_NESTING, or None
+    (iterative; a chain of one operator of CHAIN_OPS counts as one level)."""
+    stack = [(node, 1)]
+    while stack:
+        n, d = stack.pop()
+        if d > MAX_NESTING:
+            return n
+        for child in _subnodes(n):
+            same = n.kind == "bin" and n.args[0] in CHAIN_OPS and child.kind == "bin" \
+                and child.args[0] == n.args[0]
+            stack.append((child, d if same else d + 1))
+    return None
+
+
+def _subnodes(n):
+    for a in n.args:
+        if isinstance(a, Node):
+            yield a
+        elif isinstance(a, (list, tuple)):
+            yield from (b for b in a if isinstance(b, Node))
 
 
 def _show_prefix(op):
@@ -340,7 +380,11 @@ class _Builder:
         return _tok_node("wild", (), children[0])
 
     def number(self, children):
-        return _tok_node("num", (int(children[0]),), children[0])
+        tok = children[0]
+        if too_many_digits(tok):
+            raise SyntaxProblem(tok.line, tok.column, f"a number of {len(tok)} digits; numbers "
+                                f"have at most {MAX_DIGITS}", tok.end_line, tok.end_column)
+        return _tok_node("num", (int(tok),), tok)
 
     def ident(self, children):
         return _tok_node("ident", (str(children[0]),), children[0])
@@ -633,7 +677,9 @@ def _show_token(tok):
 def parse_tlsf(source, start="start"):
     """The `Spec` of a `Source` (or the `Node` with start="expr"); errors are `SpecErrors`."""
     try:
-        return grammar(start).parse(source.text)
+        tree = grammar(start).parse(source.text)
+        _check_depth(tree)
+        return tree
     except SyntaxProblem as p:
         span = SourceSpan(source.path, p.line, p.col, p.end_line, p.end_col)
         raise SpecErrors([SpecError.at(source, span, p.message)]) from None
@@ -648,6 +694,21 @@ def parse_tlsf(source, start="start"):
     except UnexpectedInput as e:
         span = SourceSpan(source.path, max(e.line, 1), max(e.column, 1))
         raise SpecErrors([SpecError.at(source, span, "syntax error")]) from None
+
+
+def _check_depth(tree):
+    """SyntaxProblem at the first expression node nested deeper than MAX_NESTING."""
+    if isinstance(tree, Node):
+        roots = [tree]
+    else:
+        roots = [body for b in tree.parameters + tree.definitions for body in getattr(b, "bodies", ())]
+        roots += [s.size for _, items in tree.sections for s in items
+                  if isinstance(s, Signal) and s.size is not None]
+        roots += [n for _, items in tree.sections for n in items if isinstance(n, Node)]
+    for root in roots:
+        deep = too_deep(root)
+        if deep is not None:
+            raise SyntaxProblem(deep.line, deep.col, _TOO_DEEP)
 
 
 def parse_expression(text, path="<string>"):
