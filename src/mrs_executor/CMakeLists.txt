@@ -12,6 +12,12 @@ target_link_libraries(action_switch ${catkin_LIBRARIES})
 add_dependencies(action_switch ${catkin_EXPORTED_TARGETS})
 install(TARGETS action_switch RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
+# LD_PRELOAD library that makes roscpp's XML-RPC server bind MRS_BIND_ADDRESS instead of
+# every address (see cpp/bind_address.c); the mission runner preloads it.
+add_library(mrs_bind SHARED cpp/bind_address.c)
+target_link_libraries(mrs_bind ${CMAKE_DL_LIBS})
+install(TARGETS mrs_bind LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
 # Every file in nodes/ is a rosrun entry point (a few lines calling a module's main()).
 file(GLOB _nodes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/nodes/*)
 if(_nodes)

@@ -1,22 +1,27 @@
 """`run_mission`: synthesize a spec, run the team in the simulator, record a bag.
 
     rosrun mrs_executor run_mission SPEC --scenario FILE [--bag FILE] [--duration S]
-        [--until-done] [--master URI] [--strict] [--out DIR] [--real-time-factor F]
+        [--until-done] [--master URI] [--bind ADDRESS] [--strict] [--out DIR]
+        [--real-time-factor F]
 
 1. Synthesizes every robot of SPEC into OUT/automata (`mission.synth`: automata whose
    robot's game did not change are reused); an unrealizable robot stops here (exit 1)
    with its diagnosis. Runs the team check (`mrs_synthesis.team`: a warning; fatal
    with --strict).
-2. Starts roscore on a free port bound to 127.0.0.1 (unless --master), sets
-   /use_sim_time, publishes /mission/info (latched std_msgs/String, JSON: spec, scenario,
-   automata, ...), then starts with rosrun the simulator bridge and per robot a
-   localizer, a navigator and an executor (`mission.plan`), waits until the master shows
-   them ready, then `rosbag record` (simulated time starts once it listens).
+2. Starts roscore on a free port bound to 127.0.0.1 (unless --master); every process
+   binds 127.0.0.1 (roscpp's too, `mission.master`), or the address of --bind, with a
+   warning (ROS 1 has no authentication). Sets /use_sim_time, publishes /mission/info
+   (latched std_msgs/String, JSON: spec, scenario, automata, ...), then starts with
+   rosrun the simulator bridge and per robot a localizer, a navigator and an executor
+   (`mission.plan`), waits until the master shows them ready, then `rosbag record`
+   (simulated time starts once it listens).
 3. Prints one line per event (`mission.monitor`) until --duration simulated seconds have
    passed, or with --until-done every scenario object is handled, or a robot halts, or a
    node dies, or Ctrl-C.
-4. Stops every process in order (executors, navigators, localizers, bridge, rosbag with
-   SIGINT so the bag is closed and indexed, roscore) and prints where the bag is.
+4. Stops every process in order (navigators, executors, localizers, bridge, rosbag with
+   SIGINT so the bag is closed and indexed, roscore) and prints where the bag is. A bag
+   the recorder left unclosed (it died) is reindexed (`mission.recovery`). A watchdog
+   process stops everything in the same order if the runner itself is killed.
 
 Exit status: 0; 1 when a robot is unrealizable, halted or a node died (named), or the
 team check failed under --strict; 2 on a usage, spec or scenario error; 130 on Ctrl-C.
@@ -28,20 +33,33 @@ recorder's subscription to it starts the clock).
 
 import argparse
 import collections
+import ipaddress
 import json
 import os
 import signal
 import sys
 import time
+import urllib.parse
 
 from mrs_synthesis.errors import MrsError, internal_error
 
 from . import ros_report as convert
 from .mission import plan as mplan
-from .mission.master import Master, MasterError, free_port, master_env, master_uri, roscore_spec
+from .mission.master import (
+    LOOPBACK,
+    Master,
+    MasterError,
+    bind_library,
+    free_port,
+    is_loopback,
+    master_env,
+    master_uri,
+    roscore_spec,
+)
 from .mission.monitor import MissionMonitor, automaton_table, line
 from .mission.procs import STOP_ORDER, ProcessGroup, tail
 from .mission.progress import ObjectTracker
+from .mission.recovery import reindex
 from .mission.synth import synthesize
 from .mission.team import team_check
 
@@ -56,6 +74,9 @@ def build_parser():
     p.add_argument("--until-done", action="store_true",
                    help="stop when every scenario object is handled")
     p.add_argument("--master", help="use this ROS master instead of starting roscore")
+    p.add_argument("--bind", default=LOOPBACK, metavar="ADDRESS",
+                   help="the IPv4 address every process listens on (default 127.0.0.1; another "
+                   "exposes the robots to anyone who can reach it: ROS 1 has no authentication)")
     p.add_argument("--strict", action="store_true", help="a failed team check is fatal")
     p.add_argument("--init", choices=("robotics", "default"), default="robotics",
                    help="initial semantics of synthesis (default robotics)")
@@ -124,6 +145,11 @@ class MonitorNode:
         self.rospy.signal_shutdown("mission over")
 
 
+NO_BIND_LIBRARY = ("libmrs_bind.so is not on LD_LIBRARY_PATH (catkin_make builds it): the "
+                   "XML-RPC servers of roscpp processes (rosbag record, rosout) will listen on "
+                   "every address")
+
+
 class Interrupted(Exception):
     pass
 
@@ -133,7 +159,12 @@ class Failure(Exception):
 
 
 def main(argv=None):
-    args = build_parser().parse_args(sys.argv[1:] if argv is None else argv)
+    parser = build_parser()
+    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    try:
+        ipaddress.IPv4Address(args.bind)
+    except ValueError:
+        parser.error(f"--bind {args.bind}: not an IPv4 address")
     try:
         return Runner(args).run()
     except MrsError as exc:
@@ -170,6 +201,7 @@ class Runner:
         self.bag = os.path.abspath(args.bag or os.path.join(self.out, "mission.bag"))
         self.group = None
         self.node = None
+        self.bind, self.preload = args.bind, None
 
     # -- before any process --------------------------------------------------------------
 
@@ -247,18 +279,38 @@ class Runner:
             code = 1
         finally:
             self.shutdown()
+            self.recover_bag()
         return code if code else self.bag_code()
 
     def check_signal(self):
         if self.stop_flag["signal"] is not None:
             raise Interrupted()
 
+    def binding(self):
+        """(address, libmrs_bind.so or None) for every process; warns about what it means."""
+        args = self.args
+        preload = bind_library()
+        if not is_loopback(args.bind):
+            print(f"run_mission: warning: --bind {args.bind}: every process of the mission listens "
+                  f"on {args.bind}; ROS 1 has no authentication, so anyone who can reach that "
+                  "address can command the robots or stop the mission", file=sys.stderr, flush=True)
+        if args.master:
+            host = urllib.parse.urlparse(args.master).hostname or ""
+            if not is_loopback(host) and is_loopback(args.bind):
+                print(f"run_mission: note: the master {args.master} is not on this host; its other "
+                      f"nodes cannot reach this mission's, which listen on {args.bind} (give --bind "
+                      "ADDRESS to opt in)", file=sys.stderr, flush=True)
+        if preload is None:
+            print(f"run_mission: warning: {NO_BIND_LIBRARY}", file=sys.stderr, flush=True)
+        return args.bind, preload
+
     def start(self, config, logs):
         args = self.args
+        self.bind, self.preload = self.binding()
         uri = args.master or self.start_roscore(logs)
-        env = dict(master_env(uri, logs, loopback=not args.master))
+        env = dict(master_env(uri, logs, self.bind, self.preload))
         self.group.env.update(env)
-        os.environ.update(env)
+        os.environ.update({k: v for k, v in env.items() if k != "LD_PRELOAD"})
         master = Master(uri)
         master.wait_up(10.0)
         master.set_param("/use_sim_time", True)
@@ -276,9 +328,9 @@ class Runner:
     def start_roscore(self, logs, attempts=3):
         """roscore on a free port of 127.0.0.1; another port when one was taken meanwhile."""
         for attempt in range(attempts):
-            port = free_port()
-            uri = master_uri(port)
-            core = self.group.start(roscore_spec(port, logs))
+            port = free_port(self.bind)
+            uri = master_uri(port, self.bind)
+            core = self.group.start(roscore_spec(port, logs, self.bind, self.preload))
             try:
                 Master(uri).wait_up(30.0, alive=lambda c=core: c.popen.poll() is None)
                 return uri
@@ -303,7 +355,8 @@ class Runner:
 
     def check_children(self):
         for child in self.group.poll():
-            raise Failure(f"{child.spec.name} died (exit status {child.returncode}); "
+            what = f" while recording {self.bag}" if child.spec.stage == "recorder" else ""
+            raise Failure(f"{child.spec.name} died{what} (exit status {child.returncode}); "
                           f"the end of {child.log_path}:\n{tail(child.log_path)}")
 
     def watch(self, monitor):
@@ -342,6 +395,17 @@ class Runner:
             if s.how not in ("exited", "SIGINT"):
                 print(f"run_mission: {s.name} needed {s.how} to stop", file=sys.stderr)
         self.group = None
+
+    def recover_bag(self):
+        """When the recorder left BAG.active (it died, or needed SIGKILL), reindex it into
+        BAG so that a report can still be made."""
+        active = self.bag + ".active"
+        if os.path.isfile(self.bag) or not os.path.isfile(active):
+            return
+        print(f"run_mission: the recorder left {active} unclosed; reindexing it", file=sys.stderr,
+              flush=True)
+        result = reindex(active, self.bag)
+        print(f"run_mission: {result.message}", file=sys.stderr, flush=True)
 
     def bag_code(self):
         if os.path.isfile(self.bag):

@@ -485,12 +485,14 @@ def signature(exc):
 
 
 def run_case(reader, directory, name, data):
-    """(outcome, detail) of reading `data` as file `name` of the case directory."""
+    """(outcome, detail) of reading `data` as file `name` of the case directory (the other
+    files as in the template)."""
     from mrs_synthesis.errors import MrsError
-    for rel, content in reader.template(directory).items():
+    template = reader.template(directory)
+    for rel in (template if reader.must_accept else reader.seeds):   # what a case may change
         path = Path(directory) / rel
         path.parent.mkdir(parents=True, exist_ok=True)
-        path.write_bytes(content)
+        path.write_bytes(template[rel])
     (Path(directory) / name).write_bytes(data)
     try:
         reader.load(directory, name)
@@ -565,6 +567,7 @@ class ReaderResult:
     findings: dict = field(default_factory=dict)    # signature -> [case numbers]
     slowest: float = 0.0                            # [s] CPU of the slowest case
     slowest_case: int = -1
+    cpu: float = 0.0                                # [s] CPU of all cases
 
     @property
     def cases(self):
@@ -572,6 +575,7 @@ class ReaderResult:
 
     def add(self, index, outcome, detail, seconds=0.0):
         self.counts[outcome] += 1
+        self.cpu += seconds
         if outcome in ("crash", "hang", "unnamed"):
             self.findings.setdefault(f"{outcome}: {detail}", []).append(index)
         if seconds > self.slowest:
@@ -600,15 +604,16 @@ class _Slot:
 
 
 def fuzz(names=None, cases=200, seed=0, workers=2, timeout=20.0, memory=2 << 30, crash_dir=None,
-         progress=None):
-    """Run `cases` cases of each reader in `names` (default all); {reader: ReaderResult}.
+         progress=None, table=None):
+    """Run `cases` cases of each reader in `names` (default all of `table`, by default
+    `readers()`); {reader: ReaderResult}.
 
     `workers` forked processes read the cases, each with `memory` bytes of address space
     beyond its start; a case running past `timeout` wall seconds is a hang (its worker is
     killed and replaced). Crashing inputs are written to `crash_dir` when given.
     `progress(done, total)` is called now and then.
     """
-    table = readers()
+    table = readers() if table is None else table
     names = list(table) if names is None else list(names)
     for name in names:
         table[name].template(tempfile.mkdtemp(prefix=f"fuzz_{name}_"))   # fails early, not per worker
@@ -673,12 +678,14 @@ def fuzz(names=None, cases=200, seed=0, workers=2, timeout=20.0, memory=2 << 30,
 def table_lines(results):
     """The per-reader table: cases, accepted, rejected, unnamed, crashes, hangs, slowest."""
     head = f"{'reader':<20} {'cases':>7} {'accepted':>9} {'rejected':>9} {'unnamed':>8} " \
-           f"{'crashes':>8} {'hangs':>6} {'slowest [s]':>12}"
+           f"{'crashes':>8} {'hangs':>6} {'mean [ms]':>10} {'slowest [s]':>12}"
     lines = [head, "-" * len(head)]
     for r in results.values():
         c = r.counts
+        mean = 1000 * r.cpu / max(1, r.cases - c["hang"])
         lines.append(f"{r.reader:<20} {r.cases:>7} {c['accepted']:>9} {c['rejected']:>9} "
-                     f"{c['unnamed']:>8} {c['crash']:>8} {c['hang']:>6} {r.slowest:>12.3f}")
+                     f"{c['unnamed']:>8} {c['crash']:>8} {c['hang']:>6} {mean:>10.1f} "
+                     f"{r.slowest:>12.3f}")
     return lines
 
 

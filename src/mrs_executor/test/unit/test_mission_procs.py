@@ -11,7 +11,15 @@ import xmlrpc.server
 
 import pytest
 
-from mrs_executor.mission.master import Master, MasterError, free_port, master_env, roscore_spec
+from mrs_executor.mission.master import (
+    Master,
+    MasterError,
+    bind_library,
+    free_port,
+    is_loopback,
+    master_env,
+    roscore_spec,
+)
 from mrs_executor.mission.procs import STOP_ORDER, ProcessGroup, ProcessSpec, tail
 
 # A child that writes "NAME" to the order file when SIGINT arrives, then exits 0.
@@ -63,8 +71,8 @@ def test_stop_follows_the_stage_order_whatever_the_start_order(tmp_path):
         wait_for_line(str(tmp_path / "logs" / f"{name}.log"), "ready")
     results = group.stop()
     stopped = open(order).read().split()
-    assert stopped[2:] == ["nav", "loc", "bridge", "rec"], stopped
-    assert sorted(stopped[:2]) == ["ex1", "ex2"], stopped
+    assert stopped[0] == "nav" and stopped[3:] == ["loc", "bridge", "rec"], stopped
+    assert sorted(stopped[1:3]) == ["ex1", "ex2"], stopped
     assert [(r.name, r.returncode, r.how) for r in results] == \
         [(name, 0, "SIGINT") for name, _ in started]
     assert group.running() == []
@@ -122,12 +130,36 @@ def test_free_port_is_free_and_roscore_binds_to_loopback():
     assert core.argv == ("roscore", "-p", str(port))
     assert core.stage == "master"
     assert dict(core.env) == {"ROS_MASTER_URI": f"http://127.0.0.1:{port}/", "ROS_IP": "127.0.0.1",
-                              "ROS_HOSTNAME": "127.0.0.1", "ROS_LOG_DIR": "/tmp/logs"}
+                              "ROS_HOSTNAME": "127.0.0.1", "MRS_BIND_ADDRESS": "127.0.0.1",
+                              "ROS_LOG_DIR": "/tmp/logs"}
     assert dict(master_env("http://127.0.0.1:1/")) == {
         "ROS_MASTER_URI": "http://127.0.0.1:1/", "ROS_IP": "127.0.0.1",
-        "ROS_HOSTNAME": "127.0.0.1"}
-    assert master_env("http://robot:11311/", loopback=False) == \
-        (("ROS_MASTER_URI", "http://robot:11311/"),)      # someone else's master: no rebinding
+        "ROS_HOSTNAME": "127.0.0.1", "MRS_BIND_ADDRESS": "127.0.0.1"}
+
+
+def test_every_process_binds_the_address_asked_for_and_roscpp_gets_the_library(monkeypatch):
+    # someone else's master: the mission's processes still bind loopback unless asked
+    monkeypatch.delenv("LD_PRELOAD", raising=False)
+    assert dict(master_env("http://robot:11311/", preload="/x/libmrs_bind.so")) == {
+        "ROS_MASTER_URI": "http://robot:11311/", "ROS_IP": "127.0.0.1",
+        "ROS_HOSTNAME": "127.0.0.1", "MRS_BIND_ADDRESS": "127.0.0.1",
+        "LD_PRELOAD": "/x/libmrs_bind.so"}
+    monkeypatch.setenv("LD_PRELOAD", "/y/other.so")
+    env = dict(master_env("http://10.0.0.5:11311/", bind="10.0.0.7", preload="/x/libmrs_bind.so"))
+    assert (env["ROS_IP"], env["MRS_BIND_ADDRESS"], env["LD_PRELOAD"]) == \
+        ("10.0.0.7", "10.0.0.7", "/x/libmrs_bind.so:/y/other.so")
+    core = roscore_spec(11999, bind="10.0.0.7")
+    assert dict(core.env)["ROS_MASTER_URI"] == "http://10.0.0.7:11999/"
+    assert [is_loopback(a) for a in ("127.0.0.1", "127.3.0.1", "localhost", "::1", "10.0.0.7",
+                                     "robot")] == [True, True, True, True, False, False]
+
+
+def test_the_bind_library_is_found_on_the_library_path(tmp_path):
+    lib = tmp_path / "lib"
+    lib.mkdir()
+    assert bind_library(f"/nonexistent{os.pathsep}{lib}") is None
+    (lib / "libmrs_bind.so").write_bytes(b"")
+    assert bind_library(f"/nonexistent{os.pathsep}{lib}") == str(lib / "libmrs_bind.so")
 
 
 class FakeMaster:
@@ -187,3 +219,76 @@ def test_master_that_is_not_there_fails_with_its_uri():
         m.wait_up(0.3)
     with pytest.raises(MasterError, match="exited before it answered"):
         m.wait_up(5.0, alive=lambda: False)
+
+
+# A runner that starts a navigator and a recorder (POLITE children), prints their pids and
+# waits to be killed.
+RUNNER = """
+import sys, time
+from mrs_executor.mission.procs import ProcessGroup, ProcessSpec
+logs, code, order = sys.argv[1:4]
+group = ProcessGroup(logs)
+for name, stage in (("rec", "recorder"), ("nav", "navigator")):
+    group.start(ProcessSpec(name, (sys.executable, "-c", code, name, order), stage, stop_timeout=2.0))
+print(" ".join(str(c.pid) for c in group.children), flush=True)
+time.sleep(600)
+"""
+
+
+def test_a_killed_runner_leaves_nothing_behind_and_stops_motion_first(tmp_path):
+    import subprocess
+
+    import psutil
+    order, logs = str(tmp_path / "order"), str(tmp_path / "logs")
+    runner = subprocess.Popen([sys.executable, "-c", RUNNER, logs, POLITE, order],
+                              stdout=subprocess.PIPE, text=True)
+    pids = [int(p) for p in runner.stdout.readline().split()]
+    for name in ("rec", "nav"):
+        wait_for_line(os.path.join(logs, f"{name}.log"), "ready")
+    runner.kill()                                   # SIGKILL: the runner stops nothing itself
+    runner.wait(10)
+    deadline = time.monotonic() + 15.0
+    while time.monotonic() < deadline and any(psutil.pid_exists(p) and
+                                              psutil.Process(p).status() != psutil.STATUS_ZOMBIE
+                                              for p in pids):
+        time.sleep(0.05)
+    assert [p for p in pids if psutil.pid_exists(p)
+            and psutil.Process(p).status() != psutil.STATUS_ZOMBIE] == []
+    assert open(order).read().split() == ["nav", "rec"]      # the stop order, navigators first
+    assert "stopping 2 process groups" in open(os.path.join(logs, "watchdog.log")).read()
+
+
+def test_a_group_stopped_by_the_runner_leaves_the_watchdog_nothing_to_do(tmp_path):
+    group = ProcessGroup(str(tmp_path / "logs"))
+    group.start(spec("nav", "navigator", POLITE, "nav", str(tmp_path / "order")))
+    wait_for_line(str(tmp_path / "logs" / "nav.log"), "ready")
+    watchdog = group.watchdog.proc
+    group.stop()
+    assert watchdog.wait(5) == 0 and group.watchdog is None
+    assert open(tmp_path / "logs" / "watchdog.log").read() == ""
+
+
+# `rosbag reindex --output-dir DIR FILE` stand-in: copies FILE into DIR, or fails on "bad".
+REINDEX = """
+import os, shutil, sys
+out, src = sys.argv[2], sys.argv[3]
+if "bad" in src:
+    sys.exit("ERROR: not a bag")
+shutil.copyfile(src, os.path.join(out, os.path.basename(src)))
+"""
+
+
+def test_an_unclosed_bag_is_reindexed_beside_itself(tmp_path):
+    from mrs_executor.mission.recovery import reindex
+    command = (sys.executable, "-c", REINDEX)
+    active, bag = tmp_path / "m.bag.active", tmp_path / "m.bag"
+    active.write_bytes(b"chunks")
+    result = reindex(str(active), str(bag), command=command)
+    assert (result.ok, result.bag, bag.read_bytes(), active.exists()) == (True, str(bag), b"chunks", False)
+    assert result.message == f"reindexed {active} into {bag}"
+    bad = tmp_path / "bad.bag.active"
+    bad.write_bytes(b"junk")
+    failed = reindex(str(bad), str(tmp_path / "bad.bag"), command=command)
+    assert (failed.ok, bad.exists(), (tmp_path / "bad.bag").exists()) == (False, True, False)
+    assert failed.message == f"rosbag reindex {bad} failed: ERROR: not a bag"
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["bad.bag.active", "m.bag"]   # no scratch left

@@ -9,7 +9,7 @@ import pytest
 
 pytest.importorskip("mrs_synthesis.solver", reason="the GR(1) solver is not installed")
 
-from mrs_executor.mission.synth import STAMP, fingerprint, synthesize  # noqa: E402
+from mrs_executor.mission.synth import STAMP, file_sha256, fingerprint, synthesize  # noqa: E402
 from mrs_synthesis.spec import load_mrs  # noqa: E402
 
 DATA = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "data", "mission"))
@@ -84,3 +84,51 @@ def test_an_unrealizable_robot_is_reported_and_leaves_no_automaton(tmp_path):
     fixed = synthesize(tiny(tmp_path), out)
     assert [(r.robot, r.realizable, r.reused) for r in fixed.robots] == \
         [("R1", True, False), ("R2", True, True)]
+
+
+@pytest.mark.parametrize("damage, why", [
+    (lambda text: text[: len(text) // 2], "is not the file that was written"),
+    (lambda text: text.replace('"goal": 0', '"goal": 1', 1), "is not the file that was written"),
+    (lambda text: "", "is not the file that was written"),
+])
+def test_a_damaged_cached_automaton_is_synthesized_again(tmp_path, damage, why):
+    spec, out = tiny(tmp_path), str(tmp_path / "automata")
+    first = synthesize(spec, out)
+    path = first.automata()["R2"]
+    good = open(path).read()
+    with open(path, "w") as f:
+        f.write(damage(good))
+    lines = []
+    again = synthesize(spec, out, log=lines.append)
+    assert [(r.robot, r.reused) for r in again.robots] == [("R1", True), ("R2", False)]
+    assert lines == [f"R2: the cached automaton {path} {why}; synthesizing again"]
+    assert open(path).read() == good           # the same strategy, written again
+
+
+def test_a_cached_automaton_that_matches_its_stamp_but_is_bad_is_synthesized_again(tmp_path):
+    spec, out = tiny(tmp_path), str(tmp_path / "automata")
+    path = synthesize(spec, out).automata()["R2"]
+    with open(path, "w") as f:
+        f.write('{"format": "mrs-automaton/1"}')
+    stamp_path = os.path.join(out, STAMP)
+    stamp = json.load(open(stamp_path))
+    stamp["robots"]["R2"]["sha256"] = file_sha256(path)       # the stamp agrees with it
+    json.dump(stamp, open(stamp_path, "w"))
+    lines = []
+    again = synthesize(spec, out, log=lines.append)
+    assert [r.reused for r in again.robots] == [True, False]
+    assert lines == [f"R2: the cached automaton is bad ({path}: error: missing top-level key(s): "
+                     "robot, spec, inputs, outputs, auxiliary, regions, initial, states, "
+                     "assumptions); synthesizing again"]
+
+
+@pytest.mark.parametrize("stamp", ["", "[]", '{"robots": []}', '{"robots": {"R1": 3}}',
+                                   "9" * 5000, "\xff", '{"robots": {"R1": {"fingerprint": [1]}}}'])
+def test_an_unreadable_stamp_counts_as_no_cache(tmp_path, stamp):
+    spec, out = tiny(tmp_path), str(tmp_path / "automata")
+    synthesize(spec, out)
+    with open(os.path.join(out, STAMP), "w", encoding="utf-8", errors="surrogateescape") as f:
+        f.write(stamp)
+    again = synthesize(spec, out)
+    assert [r.reused for r in again.robots] == [False, False]
+    assert synthesize(spec, out).robots[0].reused       # and the stamp is good again

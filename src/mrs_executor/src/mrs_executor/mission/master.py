@@ -3,10 +3,18 @@
 The master API is XML-RPC (ROS wiki, "Master API"): `getSystemState`, `setParam`,
 `getParam`, `getUri`, each answering ``[code, status message, value]`` with code 1 on
 success. Talking to it through `xmlrpc.client` keeps this module free of rospy, so the
-runner can watch nodes register without being a node itself. roscore binds to loopback
-only when ROS_IP (or ROS_HOSTNAME) is a loopback address, which `master_env` sets.
+runner can watch nodes register without being a node itself.
+
+Binding (ROS 1 has no authentication, so where a process listens is the protection):
+`master_env` gives every process of a mission ROS_IP and ROS_HOSTNAME, which rosmaster,
+rospy (XML-RPC and TCPROS) and roscpp's TCPROS server bind to, and for roscpp's XML-RPC
+server, which binds every address whatever ROS_IP says, MRS_BIND_ADDRESS with
+LD_PRELOAD of `libmrs_bind.so` (cpp/bind_address.c), which makes it bind that address.
+The address is loopback unless the user asks for another (`run_mission --bind`).
 """
 
+import ipaddress
+import os
 import socket
 import time
 import xmlrpc.client
@@ -33,22 +41,49 @@ def master_uri(port, host=LOOPBACK):
     return f"http://{host}:{port}/"
 
 
-def master_env(uri, log_dir=None, loopback=True):
-    """The environment entries every process of a mission gets (a tuple of pairs); with
-    `loopback` (a master of our own) every node binds to and advertises 127.0.0.1."""
-    env = [("ROS_MASTER_URI", uri)]
-    if loopback:
-        env += [("ROS_IP", LOOPBACK), ("ROS_HOSTNAME", LOOPBACK)]
+BIND_LIBRARY = "libmrs_bind.so"
+
+
+def is_loopback(address):
+    """Whether `address` (an IP address or a host name) is a loopback address."""
+    if address == "localhost":
+        return True
+    try:
+        return ipaddress.ip_address(address).is_loopback
+    except ValueError:
+        return False
+
+
+def bind_library(search=None):
+    """The path of libmrs_bind.so on LD_LIBRARY_PATH (catkin's devel or install `lib`),
+    or None when it is not built."""
+    path = os.environ.get("LD_LIBRARY_PATH", "") if search is None else search
+    for directory in filter(None, path.split(os.pathsep)):
+        candidate = os.path.join(directory, BIND_LIBRARY)
+        if os.path.isfile(candidate):
+            return candidate
+    return None
+
+
+def master_env(uri, log_dir=None, bind=LOOPBACK, preload=None):
+    """The environment entries every process of a mission gets (a tuple of pairs): the
+    master, and the address every process binds to and advertises (`bind`; with
+    `preload`, the path of libmrs_bind.so, roscpp's XML-RPC servers bind it too)."""
+    env = [("ROS_MASTER_URI", uri), ("ROS_IP", bind), ("ROS_HOSTNAME", bind),
+           ("MRS_BIND_ADDRESS", bind)]
+    if preload:
+        others = [p for p in os.environ.get("LD_PRELOAD", "").split(":") if p and p != preload]
+        env.append(("LD_PRELOAD", ":".join([preload] + others)))
     if log_dir:
         env.append(("ROS_LOG_DIR", log_dir))
     return tuple(env)
 
 
-def roscore_spec(port, log_dir=None):
-    """roscore on `port`, bound to loopback, stopped last (with SIGINT, then SIGTERM)."""
-    uri = master_uri(port)
+def roscore_spec(port, log_dir=None, bind=LOOPBACK, preload=None):
+    """roscore on `port` of `bind` (loopback), stopped last (with SIGINT, then SIGTERM)."""
+    uri = master_uri(port, bind)
     return ProcessSpec("roscore", ("roscore", "-p", str(port)), "master",
-                       env=master_env(uri, log_dir), stop_timeout=10.0)
+                       env=master_env(uri, log_dir, bind, preload), stop_timeout=10.0)
 
 
 @dataclass(frozen=True)

@@ -2,10 +2,14 @@
 
 Each child runs in its own session (its own process group), so a Ctrl-C at the terminal
 reaches only the runner, which then stops the children itself, in the order of their
-`stage` (`STOP_ORDER`): executors first so that robots stop, then navigation, the
+`stage` (`STOP_ORDER`): motion first, the navigators (whose last word is a zero command;
+an executor stopped first would leave its navigator driving), then the executors, the
 localizers, the simulator bridge, the recorder (SIGINT, so that rosbag closes and indexes
 the bag) and the master last. A child that does not exit within its `stop_timeout` after
 its signal gets SIGTERM, then SIGKILL. Output of each child goes to `LOG_DIR/NAME.log`.
+
+A `watchdog.Watchdog` knows every child's group: if the runner dies without stopping
+them (SIGKILL), it stops them in the same order, so nothing is left behind.
 """
 
 import logging
@@ -18,7 +22,7 @@ from dataclasses import dataclass, field
 log = logging.getLogger(__name__)
 
 # The order in which stages are stopped; stages not listed stop after these, in start order.
-STOP_ORDER = ("executor", "navigator", "localizer", "bridge", "recorder", "monitor", "master")
+STOP_ORDER = ("navigator", "executor", "localizer", "bridge", "recorder", "monitor", "master")
 
 
 @dataclass(frozen=True)
@@ -69,13 +73,17 @@ class Stopped:
 
 
 class ProcessGroup:
-    """Children started with `start`, watched with `poll`, stopped with `stop`."""
+    """Children started with `start`, watched with `poll`, stopped with `stop`; `close()`
+    once every child is stopped (`stop()` without `keep` does it)."""
 
-    def __init__(self, log_dir, env=None):
+    def __init__(self, log_dir, env=None, order=STOP_ORDER):
+        from .watchdog import Watchdog
         self.log_dir = log_dir
         self.env = dict(os.environ if env is None else env)
         self.children = []
+        self.order = order
         os.makedirs(log_dir, exist_ok=True)
+        self.watchdog = Watchdog(os.path.join(log_dir, "watchdog.log"))
 
     def start(self, spec):
         """Start `spec` now; returns its `Child`. Raises OSError when it cannot be run."""
@@ -89,6 +97,9 @@ class ProcessGroup:
                                      stdin=subprocess.DEVNULL, env=env, start_new_session=True)
         child = Child(spec, popen, log_path, time.monotonic())
         self.children.append(child)
+        rank = self.order.index(spec.stage) if spec.stage in self.order else len(self.order)
+        if self.watchdog is not None:
+            self.watchdog.add(popen.pid, spec.stop_signal, spec.stop_timeout, rank)
         log.debug("started %s (pid %d): %s", spec.name, popen.pid, spec.command_line())
         return child
 
@@ -112,9 +123,10 @@ class ProcessGroup:
     def running(self):
         return [c for c in self.children if c.popen.poll() is None]
 
-    def stop(self, order=STOP_ORDER, keep=()):
+    def stop(self, order=None, keep=()):
         """Stop every child still running, stage by stage, except the stages in `keep`;
         returns a `Stopped` per child stopped (or found exited), in start order."""
+        order = self.order if order is None else order
         ranks = {stage: i for i, stage in enumerate(order)}
         stages = []
         for child in self.children:
@@ -128,7 +140,15 @@ class ProcessGroup:
             for child in members:
                 results[child.spec.name] = self._stop_stage_member(child)
             self._wait_stage(members, results)
+        if not keep:
+            self.close()
         return [results[c.spec.name] for c in self.children if c.spec.name in results]
+
+    def close(self):
+        """Tell the watchdog that every child is stopped (it then exits, acting on nothing)."""
+        if self.watchdog is not None:
+            self.watchdog.done()
+            self.watchdog = None
 
     def _stop_stage_member(self, child):
         if child.popen.poll() is not None:

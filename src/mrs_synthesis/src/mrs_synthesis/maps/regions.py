@@ -155,9 +155,9 @@ def load_regions(path):
         ok = isinstance(poly, list) and 3 <= len(poly) <= MAX_POLYGON_POINTS and all(
             isinstance(p, list) and len(p) == 2 and all(_coordinate(v) for v in p) for p in poly)
         if not ok:
-            raise FileError(path, f"region '{name}': polygon must be a list of 3 to "
-                            f"{MAX_POLYGON_POINTS} [x, y] points in metres (each within "
-                            f"+-{MAX_COORDINATE:g})")
+            raise FileError(path, f"region '{name}': polygon must be a list of at least 3 (and "
+                            f"at most {MAX_POLYGON_POINTS}) [x, y] points in metres, each "
+                            f"coordinate within +-{MAX_COORDINATE:g}")
         region = Region(name, poly)
         if region.area <= 0:
             raise FileError(path, f"region '{name}': polygon has no area")
