@@ -98,8 +98,26 @@ class _Refused(yaml.MarkedYAMLError):
         super().__init__(problem=problem, problem_mark=mark)
 
 
+def _construct_object(self, node, deep=False):
+    """SafeConstructor.construct_object, with any failure of a constructor (`!!int x`,
+    ...) and integers beyond MAX_INT reported at the node."""
+    try:
+        value = super(type(self), self).construct_object(node, deep)
+    except yaml.YAMLError:
+        raise
+    except Exception as exc:
+        raise _Refused(f"cannot read this {_tag(node)} value: {_short(str(exc))}",
+                       node.start_mark) from None
+    if isinstance(value, int) and not isinstance(value, bool) and abs(value) > MAX_INT:
+        raise _Refused(f"an integer of {len(str(abs(value)))} digits; at most {MAX_DIGITS} are "
+                       "read", node.start_mark)
+    return value
+
+
 class _Loader(yaml.SafeLoader):
-    """PyYAML's safe loader with a bound on nesting and positions on constructor errors."""
+    """PyYAML's pure-Python safe loader with a bound on nesting (its composer recurses)."""
+
+    construct_object = _construct_object
 
     def __init__(self, stream):
         super().__init__(stream)
@@ -115,18 +133,28 @@ class _Loader(yaml.SafeLoader):
         finally:
             self._depth -= 1
 
-    def construct_object(self, node, deep=False):
-        try:
-            value = super().construct_object(node, deep)
-        except yaml.YAMLError:
-            raise
-        except Exception as exc:       # any other failure of a constructor (`!!int x`, ...)
-            raise _Refused(f"cannot read this {_tag(node)} value: {_short(str(exc))}",
-                           node.start_mark) from None
-        if isinstance(value, int) and not isinstance(value, bool) and abs(value) > MAX_INT:
-            raise _Refused(f"an integer of {len(str(abs(value)))} digits; at most {MAX_DIGITS} are "
-                           "read", node.start_mark)
-        return value
+
+if yaml.__with_libyaml__:
+    class _CLoader(yaml.CSafeLoader):
+        """libyaml's parser and composer (several times faster) with the same constructor;
+        `_check_depth` reads the events first, since its composer recurses in C."""
+
+        construct_object = _construct_object
+else:                                   # pragma: no cover (Debian's python3-yaml has it)
+    _CLoader = None
+
+
+def _check_depth(text):
+    """`_Refused` at the first collection nested deeper than MAX_YAML_DEPTH (libyaml's
+    events; iterative); syntax errors surface here as the YAMLError they are."""
+    depth = 0
+    for event in yaml.parse(text, Loader=yaml.CSafeLoader):
+        if isinstance(event, (yaml.SequenceStartEvent, yaml.MappingStartEvent)):
+            depth += 1
+            if depth > MAX_YAML_DEPTH:
+                raise _Refused(f"nested more than {MAX_YAML_DEPTH} levels deep", event.start_mark)
+        elif isinstance(event, (yaml.SequenceEndEvent, yaml.MappingEndEvent)):
+            depth -= 1
 
 
 def shown(value, width=60):
@@ -155,9 +183,13 @@ def load_yaml(path):
     path = str(path)
     text = read_text(path)
     try:
-        loader = _Loader(text)
+        if _CLoader is not None:
+            _check_depth(text)
+        loader = (_CLoader or _Loader)(text)
     except yaml.reader.ReaderError as exc:        # a character YAML does not allow
         raise _reader_error(path, text, exc) from None
+    except yaml.YAMLError as exc:
+        raise _yaml_error(path, exc) from None
     try:
         node = loader.get_single_node()
         if node is None:

@@ -33,6 +33,9 @@ MAX_BUS_BITS = 4096
 # nodes, since every consumer downstream of the reader (exports, automaton files) writes it
 # out (the largest in the slugs corpus: 414,000).
 MAX_EXPANDED_NODES = 10_000_000
+# structuredslugs: terms of one sum (each `+` adds a ripple-carry adder whose carry chain
+# deepens the formula; slugs' examples add one or two).
+MAX_SUM_TERMS = 32
 # Maps: cells of one map image (4096 x 4096), and the range of its resolution [m/cell] and
 # of every coordinate [m] of maps, regions and scenarios.
 MAX_MAP_CELLS = 1 << 24

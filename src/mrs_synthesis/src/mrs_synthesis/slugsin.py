@@ -39,9 +39,8 @@ from .logic.formula import (
     Or,
     Var,
     Xor,
-    expanded_size,
+    depth_and_size,
     flatten_chains,
-    nesting_depth,
 )
 
 SECTIONS = {
@@ -213,13 +212,12 @@ def parse_line(toks, declared, source, errors):
 def formula_size_problem(formula):
     """Why `formula` (chains flattened) is too deep or, written out, too large
     (`mrs_synthesis.limits`), or ""."""
-    depth = nesting_depth(formula)
+    depth, size = depth_and_size(formula)
     if depth > MAX_NESTING:
         return f"the formula nests {depth} levels deep; at most {MAX_NESTING} are supported"
-    size = expanded_size(formula)
     if size > MAX_EXPANDED_NODES:
-        return (f"the formula has {size} nodes once its memory is written out; at most "
-                f"{MAX_EXPANDED_NODES} are supported")
+        return (f"the formula has {size} nodes written out as a tree (its shared parts "
+                f"repeated); at most {MAX_EXPANDED_NODES} are supported")
     return ""
 
 

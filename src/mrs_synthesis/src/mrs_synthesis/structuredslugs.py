@@ -27,7 +27,7 @@ import re
 
 from .errors import ErrorCollector, Source
 from .game import Conjunct, Game
-from .limits import MAX_DIGITS, MAX_NESTING, recursion_limit, too_many_digits
+from .limits import MAX_DIGITS, MAX_NESTING, MAX_SUM_TERMS, recursion_limit, too_many_digits
 from .logic.formula import FALSE, TRUE, Iff, Implies, Next, Var, Xor, conj, disj, flatten_chains, neg
 from .slugsin import (
     SECTIONS,
@@ -238,10 +238,14 @@ class _Parser:
 
     def sum(self):
         left = self.unary()
+        terms = 1
         while self.peek()[0] == "op" and self.peek()[1] in "+-*":
             _, op, col = self.take()
             if op != "+":
                 raise _InfixError(f"`{op}` is not supported (slugs' compiler supports only `+`)", col)
+            terms += 1
+            if terms > MAX_SUM_TERMS:
+                raise _InfixError(f"a sum of more than {MAX_SUM_TERMS} terms", col)
             right = self.unary()
             for side in (left, right):
                 if side[0] != "num":

@@ -237,13 +237,37 @@ def walk(f):
 def nesting_depth(f):
     """How deep `f` nests: 1 for a proposition or a constant, else 1 + its deepest child
     (iterative, and each shared node of a DAG visited once)."""
-    return _fold(f, lambda node, kids: 1 + max(kids, default=0))
+    return depth_and_size(f)[0]
 
 
 def expanded_size(f):
     """The number of nodes of `f` written out as a tree (a DAG's shared nodes counted at
     every use), computed without writing it out."""
-    return _fold(f, lambda node, kids: 1 + sum(kids))
+    return depth_and_size(f)[1]
+
+
+def depth_and_size(f):
+    """(`nesting_depth(f)`, `expanded_size(f)`) in one iterative pass over the DAG."""
+    memo = {}
+    stack = [f]
+    while stack:
+        node = stack[-1]
+        if id(node) in memo:
+            stack.pop()
+            continue
+        kids = node.children
+        pending = [c for c in kids if id(c) not in memo]
+        if pending:
+            stack.extend(pending)
+            continue
+        stack.pop()
+        depth = size = 0
+        for c in kids:
+            d, n = memo[id(c)]
+            depth = d if d > depth else depth
+            size += n
+        memo[id(node)] = (depth + 1, size + 1)
+    return memo[id(f)]
 
 
 def flatten_chains(f):
@@ -284,23 +308,6 @@ def _chain_operands(node):
         else:
             out.append(n)
     return out
-
-
-def _fold(f, combine):
-    """`combine(node, [values of its children])` bottom-up over `f`, once per node."""
-    value = {}
-    stack = [(f, False)]
-    while stack:
-        node, expanded = stack.pop()
-        key = id(node)
-        if key in value:
-            continue
-        if expanded:
-            value[key] = combine(node, [value[id(c)] for c in node.children])
-        else:
-            stack.append((node, True))
-            stack.extend((c, False) for c in node.children if id(c) not in value)
-    return value[id(f)]
 
 
 def variables(f):
