@@ -273,15 +273,17 @@ def depth_and_size(f):
 def flatten_chains(f):
     """`f` with every chain of `And` under `And` (of `Or` under `Or`) made one n-ary node, as
     `conj` builds them: ``And(a, And(b, c))`` becomes ``And(a, b, c)``. Iterative and linear
-    in the size of `f` (a DAG's shared nodes are rebuilt once), so that the long binary
-    chains of prefix formats (slugsin's ``& a & b & c d``) cost one level of nesting."""
+    in the size of the DAG `f`: a node shared by several parents stays one node (and is
+    flattened once), so that memory-shared formulas (slugsin's `$`) keep their sharing. The
+    long binary chains of prefix formats (``& a & b & c d``) so cost one level of nesting."""
+    parents = _parent_counts(f)
     memo = {}
     stack = [(f, False)]
     while stack:
         node, ready = stack.pop()
         if id(node) in memo:
             continue
-        kids = _chain_operands(node) if isinstance(node, (And, Or)) else list(node.children)
+        kids = _chain_operands(node, parents) if isinstance(node, (And, Or)) else list(node.children)
         if not ready:
             stack.append((node, True))
             stack.extend((k, False) for k in kids if id(k) not in memo)
@@ -297,13 +299,28 @@ def flatten_chains(f):
     return memo[id(f)]
 
 
-def _chain_operands(node):
-    """The operands of the chain of `node`'s type (And or Or) rooted at `node`, in order."""
+def _parent_counts(f):
+    """id -> how many parent edges point at the node, over the DAG `f` (iterative)."""
+    count = {id(f): 0}
+    stack = [f]
+    while stack:
+        node = stack.pop()
+        for c in node.children:
+            seen = id(c) in count
+            count[id(c)] = count.get(id(c), 0) + 1
+            if not seen:
+                stack.append(c)
+    return count
+
+
+def _chain_operands(node, parents):
+    """The operands of the chain of `node`'s type (And or Or) rooted at `node`, in order; a
+    node of the chain with other parents too is an operand, not inlined."""
     kind = type(node)
-    out, stack = [], [node]
+    out, stack = [], list(reversed(node.args))
     while stack:
         n = stack.pop()
-        if type(n) is kind:
+        if type(n) is kind and parents[id(n)] == 1:
             stack.extend(reversed(n.args))
         else:
             out.append(n)

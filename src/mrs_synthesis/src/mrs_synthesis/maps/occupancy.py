@@ -175,6 +175,9 @@ def _read_image(yaml_path, image_path):
         raise FileError(yaml_path, f"image file '{image_path}' not found") from None
     except FileError:
         raise
+    except Image.DecompressionBombError as exc:
+        raise FileError(yaml_path, f"image '{image_path}' is too large ({_one_line(exc)}); a map "
+                        f"has 1 to {MAX_MAP_CELLS} cells") from None
     except Exception as exc:        # PIL's plugins raise OSError, ValueError, SyntaxError, ...
         raise FileError(yaml_path, f"cannot read image '{image_path}': {_one_line(exc)}") from None
     if arr.ndim == 2:

@@ -114,6 +114,7 @@ class Evaluator:
         self._memo = {}
         self.steps = 0              # evaluation steps so far (MAX_EVAL_STEPS)
         self.depth = 0              # nesting of `value` calls now (MAX_EVAL_DEPTH)
+        self._calls = []            # the function calls under way, innermost last
         self._bits = {}
         self._enum_types = {}
 
@@ -375,7 +376,11 @@ class Evaluator:
         except TypeError:           # an unhashable argument: no memo
             key = None
         local = {str(p): a for p, a in zip(params, args)}
-        result = self.apply(entry.binding, local, node)
+        self._calls.append(node)
+        try:
+            result = self.apply(entry.binding, local, node)
+        finally:
+            self._calls.pop()
         if key is not None:
             self._memo[key] = result
         return result
@@ -429,7 +434,8 @@ class Evaluator:
         self.depth += 1
         try:
             if self.depth > MAX_EVAL_DEPTH:
-                raise Exhausted(node, f"the evaluation nests more than {MAX_EVAL_DEPTH} levels deep "
+                where = self._calls[-1] if self._calls else node
+                raise Exhausted(where, f"the evaluation nests more than {MAX_EVAL_DEPTH} levels deep "
                                 "here (a recursive definition that does not end?)")
             return _DISPATCH[node.kind](self, node, scope)
         finally:
