@@ -162,3 +162,42 @@ def test_check_scenario_cli(tmp_path):
                           "'region' and 'near' (where it appears)\n"), got.stderr
     assert "Traceback" not in got.stderr
     assert run_check().returncode == 2
+
+
+LAUGHS = 'a: &a ["l","l","l","l","l","l","l","l","l"]\n' + "".join(
+    f"{chr(98 + i)}: &{chr(98 + i)} [{', '.join(['*' + chr(97 + i)] * 9)}]\n" for i in range(9))
+HOSTILE = [
+    # (text, message fragment, line, col): bad tags, huge ints, aliases, lists for names
+    (HEAD + "seed: !!int x\n", "cannot read this int value: invalid literal", 4, 7),
+    (HEAD + "seed: " + "9" * 5000 + "\n", "an integer of 5000 digits; at most 18 are read", 4, 7),
+    (HEAD + "seed: !!float nope\n", "cannot read this float value", 4, 7),
+    (HEAD + "description: !!binary =\n", "description: must be text", 4, 14),
+    (HEAD + LAUGHS, "aliases expand the document to more than 100000 nodes", None, None),
+    ("robots: &r\n  R1: *r\n", "an alias refers to the node that contains it", 1, 9),
+    (HEAD + "objects: " + "[" * 3000 + "]" * 3000 + "\n", "nested more than 100 levels deep", 4, None),
+    (HEAD + "sensors:\n  - {robot: [R1], name: Waste, robot_in: Yard}\n",
+     "sensors[0].robot: unknown robot ['R1']; robots: R1", 5, 13),
+    (HEAD + "sensors:\n  - {robot: R1, name: In, robot_in: {Yard: 1}}\n",
+     "sensors[0].robot_in: unknown region {'Yard': 1}", 5, 37),
+    (HEAD + "effects:\n  - {robot: R1, action: Pick, do: [pick]}\n",
+     "effects[0].do: unknown operation ['pick']", 5, 35),
+    (HEAD + "objects:\n  - {id: w, type: waste, near: [R1]}\n",
+     "objects[0].near: unknown robot ['R1']", 5, 32),
+    ("regions: " + str(DATA / "rooms.regions.yaml") + "\nrobots:\n  R1: {pose: [1.0e+308, 2.0, 0.0]}\n",
+     "robots.R1.pose: must be [x, y, yaw]", 3, 14),
+    (HEAD + "objects:\n  - {id: w, type: waste, position: [1, 1], speed: 1.0e+300}\n",
+     "objects[0].speed: must lie within +-1e+07, got 1e+300", 5, 51),
+]
+
+
+@pytest.mark.parametrize("text,fragment,line,col", HOSTILE)
+def test_hostile_scenarios_are_one_positioned_line(tmp_path, text, fragment, line, col):
+    path = write(tmp_path, text)
+    with pytest.raises(YamlFileError) as info:
+        load_scenario(path)
+    message = str(info.value)
+    assert "\n" not in message and fragment in message, message
+    if line is not None:
+        assert info.value.line == line and col in (None, info.value.col), message
+    got = run_check(path)
+    assert (got.returncode, got.stderr) == (2, message + "\n"), got

@@ -101,6 +101,11 @@ class _Refused(yaml.MarkedYAMLError):
 def _construct_object(self, node, deep=False):
     """SafeConstructor.construct_object, with any failure of a constructor (`!!int x`,
     ...) and integers beyond MAX_INT reported at the node."""
+    if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:int":
+        digits = sum(c.isdigit() for c in node.value)
+        if digits > MAX_DIGITS:             # before int(), which refuses 4,300 digits anyway
+            raise _Refused(f"an integer of {digits} digits; at most {MAX_DIGITS} are read",
+                           node.start_mark)
     try:
         value = super(type(self), self).construct_object(node, deep)
     except yaml.YAMLError:

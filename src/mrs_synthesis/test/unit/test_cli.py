@@ -53,6 +53,47 @@ def test_usage_errors_exit_2(args, message):
     assert rc == 2 and message in err and "Traceback" not in err, (rc, out, err)
 
 
+TLSF_HEAD = 'INFO { TITLE: "t" DESCRIPTION: "d" SEMANTICS: Mealy TARGET: Mealy }\n'
+
+
+@pytest.mark.parametrize("name, text, message", [
+    ("deep.tlsf", TLSF_HEAD + "MAIN { OUTPUTS { g; } GUARANTEE { " + "!" * 5000 + "g; } }\n",
+     "expression nested too deeply (more than 200 levels)"),
+    ("next.tlsf", TLSF_HEAD + "MAIN { OUTPUTS { g; } GUARANTEE { X[99999999] g; } }\n",
+     "X[99999999]: at most 200 steps are supported"),
+    ("loop.tlsf", TLSF_HEAD + "GLOBAL { DEFINITIONS { f(x) = f(x); } }\n"
+     "MAIN { OUTPUTS { g; } GUARANTEE { f(1); } }\n", "a recursive definition that does not end?"),
+    ("digits.slugsin", "[OUTPUT]\ng\n[SYS_INIT]\n$ " + "9" * 5000 + " g\n",
+     "a number of 5000 digits; numbers have at most 18"),
+    ("deep.structuredslugs", "[OUTPUT]\ng\n[SYS_INIT]\n" + "(" * 5000 + "g" + ")" * 5000 + "\n",
+     "formula nested too deeply (more than 200 levels)"),
+    ("bytes.tlsf", "INFO {\xff", "not UTF-8 text"),
+])
+def test_a_reader_bound_is_exit_2_with_a_positioned_error_never_a_traceback(tmp_path, name, text, message):
+    path = tmp_path / name
+    path.write_bytes(text.encode("latin-1"))        # "\xff" stays one byte
+    rc, out, err = run(path)
+    assert (rc, out) == (2, ""), (rc, out, err)
+    assert err.startswith(f"{path}:") and message in err.splitlines()[0], err
+    assert "Traceback" not in err
+
+
+def test_a_loader_bug_is_exit_2_not_1_and_one_line(monkeypatch, capsys, tmp_path):
+    from mrs_synthesis import cli
+
+    def broken(*args, **kwargs):
+        raise KeyError("boom")
+    monkeypatch.setattr(cli, "load_games", broken)
+    monkeypatch.delenv("MRS_DEBUG", raising=False)
+    assert cli.main([str(DATA / "toggle.slugsin")]) == 2          # not 1, the UNREALIZABLE code
+    err = capsys.readouterr().err
+    assert err == (f"error: internal error while reading {DATA / 'toggle.slugsin'}: KeyError: 'boom' "
+                   "(set MRS_DEBUG=1 for the traceback)\n"), err
+    monkeypatch.setenv("MRS_DEBUG", "1")
+    assert cli.main([str(DATA / "toggle.slugsin")]) == 2
+    assert "Traceback (most recent call last)" in capsys.readouterr().err
+
+
 def test_robotics_semantics_flag():
     if bench_dir() is None:
         pytest.skip("../shared/bench is not present")

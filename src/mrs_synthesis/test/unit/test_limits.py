@@ -140,7 +140,7 @@ YAML_ERRORS = [
     (b"a: 1\nb: \xff\n", "not UTF-8 text (byte 0xff)", 2, 4),
     (b"a: !!int x\n", "cannot read this int value", 1, 4),
     (b"a: !!float x\n", "cannot read this float value", 1, 4),
-    (b"a: !!int " + b"9" * 5000 + b"\n", "cannot read this int value: Exceeds the limit", 1, 4),
+    (b"a: !!int " + b"9" * 5000 + b"\n", "an integer of 5000 digits; at most 18 are read", 1, 4),
     (b"a: 1234567890123456789\n", "an integer of 19 digits; at most 18 are read", 1, 4),
     (b"a: !!python/object:os.system x\n", "not valid YAML: could not determine a constructor", 1, 4),
     (LAUGHS.encode(), "aliases expand the document to more than 100000 nodes", None, None),
@@ -271,3 +271,21 @@ def test_bad_regions_are_one_line_naming_the_file(tmp_path, text, fragment):
     message = str(info.value)
     assert message.startswith(f"{tmp_path / 'm.regions.yaml'}: error: ") and "\n" not in message, message
     assert fragment in message, message
+
+
+@pytest.mark.parametrize("regions, fragment", [
+    (LAUGHS.replace("a: &a", "map: m.yaml\nregions: []\na: &a"), "aliases expand the document"),
+    ("map: m.yaml\nregions:\n  - name: !!int x\n", "cannot read this int value"),
+    ("map: m.yaml\nregions: " + "[" * 5000 + "]" * 5000 + "\n", "nested more than 100 levels deep"),
+])
+def test_maps_check_exits_2_with_one_line(tmp_path, regions, fragment):
+    import subprocess
+    import sys
+    (tmp_path / "m.yaml").write_text(MAP)
+    (tmp_path / "m.pgm").write_bytes(PGM)
+    (tmp_path / "m.regions.yaml").write_text(regions)
+    proc = subprocess.run([sys.executable, "-m", "mrs_synthesis.maps", "check", str(tmp_path / "m.yaml")],
+                          capture_output=True, text=True, timeout=60)
+    assert (proc.returncode, proc.stdout) == (2, ""), proc
+    assert proc.stderr.startswith(f"{tmp_path / 'm.regions.yaml'}: error: ") and fragment in proc.stderr
+    assert proc.stderr.count("\n") == 1 and "Traceback" not in proc.stderr, proc.stderr
