@@ -100,6 +100,13 @@ def _delete(path):
     return change
 
 
+def _deep(leaf, depth):
+    expr = leaf
+    for _ in range(depth - 1):
+        expr = ["!", expr]
+    return expr
+
+
 ERRORS = [
     (_set(["format"], "mrs-automaton/2"), "unknown format 'mrs-automaton/2'"),
     (_delete(["format"]), "no 'format' key"),
@@ -134,6 +141,14 @@ ERRORS = [
     (_set(["assumptions", 0, "expr"], ["X", "Thief"]),
      "expr nests X 1 deep; initial assumptions allow 0"),
     (_delete(["assumptions", 2, "location"]), "assumptions[2]: missing location"),
+    # hostile values (issue 14): unhashable where names are expected, deep expressions
+    (_set(["states", 1, "region"], ["Yard"]), "state 1: region ['Yard'] is neither a region name nor null"),
+    (_set(["states", 1, "region"], {"Yard": 1}), "state 1: region {'Yard': 1} is neither"),
+    (_set(["inputs"], ["Waste", ["Thief"]]), "'inputs' must be a list of names, got ['Waste', ['Thief']]"),
+    (_set(["assumptions", 1, "kind"], ["safety"]), "assumptions[1]: kind ['safety']; valid"),
+    (_set(["assumptions", 1, "expr"], _deep("Waste", 250)),
+     "assumptions[1] (yard.mrs:6:9): expr: nested more than 200 levels deep"),
+    (_set(["states", 1, "id"], 10 ** 17), "state 0: successor 1 is not a state"),
 ]
 
 
@@ -189,3 +204,27 @@ def test_yard_assumptions_are_those_of_its_spec():
     want += [("safety", c.text, f"yard.mrs:{c.span.line}:{c.span.col}") for c in game.env_safety]
     got = [(a.kind, a.text, a.location) for a in load_automaton(YARD).assumptions]
     assert got == want, got
+
+
+@pytest.mark.parametrize("text, fragment", [
+    ('{"format": "mrs-automaton/1", "robot": "R1", "initial": [' + "9" * 5000 + "]}",
+     "a number of 5000 digits; at most 18 are read"),
+    ("[" * 100000 + "]" * 100000, "nested too deeply"),
+    ('{"format": NaN}', "NaN is not a JSON number"),
+    ("\xff{}", "not UTF-8 text (byte 0xff)"),
+])
+def test_hostile_json_is_one_line_naming_the_file(tmp_path, text, fragment):
+    path = tmp_path / "a.automaton.json"
+    path.write_bytes(text.encode("latin-1"))
+    with pytest.raises(FileError) as info:
+        load_automaton(path)
+    assert str(info.value).startswith(f"{path}") and fragment in str(info.value), str(info.value)
+    assert "\n" not in str(info.value)
+
+
+def test_a_deep_but_allowed_expr_loads_and_evaluates():
+    from mrs_executor.assumption import evaluate
+    doc = yard_doc()
+    doc["assumptions"][1]["expr"] = _deep("Waste", 200)       # 199 negations, 200 levels
+    a = parse_automaton(doc, "y.json")
+    assert evaluate(a.assumptions[1].expr, {"Waste": True}, {}) is False
