@@ -6,6 +6,9 @@ Subscribes:
   scan (sensor_msgs/LaserScan, frame R/base_scan)    one filter step per scan
   initialpose (geometry_msgs/PoseWithCovarianceStamped, map frame)  resets the filter
   /map (nav_msgs/OccupancyGrid, latched)             unless ~map names a file
+A message with a pose, covariance or scan geometry that is not finite (or a covariance
+that is not symmetric positive semi-definite) is rejected with a warning on rosout that
+counts the rejections; the filter keeps its last good estimate.
 Publishes:
   amcl_pose (geometry_msgs/PoseWithCovarianceStamped)  after every filter update and reset
   particlecloud (geometry_msgs/PoseArray)              after every filter update
@@ -25,6 +28,7 @@ Times are ROS time, so simulated time when /use_sim_time is set.
 """
 
 import bisect
+import math
 import threading
 from collections import deque
 from dataclasses import dataclass
@@ -40,7 +44,7 @@ from std_srvs.srv import Empty, EmptyResponse
 
 from mrs_synthesis.errors import MrsError
 
-from .navigation.mcl import MclConfig, MonteCarloLocalizer, Scan
+from .navigation.mcl import MclConfig, MonteCarloLocalizer, Scan, pose_problem
 from .navigation.pose2d import wrap
 from .ros_nav_common import (
     ParamError,
@@ -143,6 +147,7 @@ class LocalizerNode:
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.tf_broadcaster = tf2_ros.TransformBroadcaster()
+        self.rejected = {"initialpose": 0, "odom": 0, "scan": 0}
         self.pose_pub = rospy.Publisher("amcl_pose", PoseWithCovarianceStamped, queue_size=2,
                                         latch=True)
         self.cloud_pub = rospy.Publisher("particlecloud", PoseArray, queue_size=2)
@@ -152,9 +157,19 @@ class LocalizerNode:
         rospy.Service("global_localization", Empty, self.on_global_localization)
 
     # -- callbacks: convert and forward -------------------------------------------------
+    def reject(self, topic, why):
+        """Count and warn about a message that was not used (the estimate stays as it is)."""
+        self.rejected[topic] += 1
+        rospy.logwarn_throttle(2.0, "localizer: %s rejected (%d so far): %s; the estimate is kept",
+                               topic, self.rejected[topic], why)
+
     def on_odom(self, msg):
+        pose = pose_of_msg(msg.pose.pose)
+        if not all(math.isfinite(v) for v in pose):
+            self.reject("odom", "the pose is not finite")
+            return
         with self.lock:
-            self.odometry.add(msg.header.stamp.to_sec(), pose_of_msg(msg.pose.pose))
+            self.odometry.add(msg.header.stamp.to_sec(), pose)
             self.lock.notify_all()
 
     def on_initial_pose(self, msg):
@@ -166,6 +181,10 @@ class LocalizerNode:
         c = np.asarray(msg.pose.covariance).reshape(6, 6)
         cov = np.array([[c[0, 0], c[0, 1], 0.0], [c[1, 0], c[1, 1], 0.0], [0.0, 0.0, c[5, 5]]])
         pose = pose_of_msg(msg.pose.pose)
+        problem = pose_problem(pose, cov)
+        if problem:
+            self.reject("initialpose", problem)
+            return
         with self.lock:
             self.filter.reset_gaussian(pose, cov)
             self.publish_reset()
@@ -180,6 +199,10 @@ class LocalizerNode:
         return EmptyResponse()
 
     def on_scan(self, msg):
+        geometry = (msg.angle_min, msg.angle_increment, msg.range_min, msg.range_max)
+        if not all(math.isfinite(v) for v in geometry):
+            self.reject("scan", "its angles or range limits are not finite")
+            return
         laser_pose = self.laser_pose(msg.header.frame_id)
         if laser_pose is None:
             return

@@ -11,7 +11,9 @@ Subscribes:
   scan (sensor_msgs/LaserScan)       end points the map does not explain are obstacles
   /map (nav_msgs/OccupancyGrid, latched)  when neither ~map nor ~regions names a map
 Publishes:
-  cmd_vel (geometry_msgs/Twist)      only while a goal runs, then one stop
+  cmd_vel (geometry_msgs/Twist)      only while a goal runs, then one stop; a stop is the
+                                     last command at shutdown and in every exit path of a
+                                     goal (`navigation.commands.CommandGate`)
   plan (nav_msgs/Path, latched)      every new plan, in the map frame
 Pose: tf map -> <ns>/base_link (the localizer's map -> odom and the odometry tf).
 Params:
@@ -48,6 +50,7 @@ from mrs_synthesis.errors import MrsError
 from mrs_synthesis.maps.regions import load_regions
 
 from .navigation import navigator as nav
+from .navigation.commands import CommandGate
 from .navigation.costmap import Costmap
 from .navigation.follower import FollowerConfig
 from .navigation.navigator import Goal, Navigator, NavigatorConfig
@@ -111,17 +114,25 @@ class NavigatorNode:
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
+        self.gate = CommandGate(self._publish_twist)
+        self.rejected = 0
         self.plan_pub = rospy.Publisher("plan", Path, queue_size=1, latch=True)
         rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, self.on_amcl_pose)
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=1, buff_size=2 ** 20)
         self.server = actionlib.SimpleActionServer("navigate", NavigateAction,
                                                    execute_cb=self.execute, auto_start=False)
         self.server.start()
-        rospy.on_shutdown(lambda: self.cmd_pub.publish(Twist()))
+        rospy.on_shutdown(self.gate.close)      # client hooks run first, while topics are open
 
     # -- inputs -------------------------------------------------------------------------
     def on_amcl_pose(self, msg):
         c = np.asarray(msg.pose.covariance).reshape(6, 6)[:2, :2]
+        if not np.isfinite(c).all():
+            self.rejected += 1
+            rospy.logwarn_throttle(2.0, "navigator: amcl_pose rejected (%d so far): its covariance "
+                                   "is not finite; the last localization quality is kept",
+                                   self.rejected)
+            return
         self.position_std = math.sqrt(max(float(np.linalg.eigvalsh(c).max()), 0.0))
 
     def on_scan(self, msg):
@@ -160,10 +171,17 @@ class NavigatorNode:
             if stamp is None:
                 return None
             return self.lookup(frame)
-        return pose_of(tf.transform)
+        pose = pose_of(tf.transform)
+        return pose if all(math.isfinite(v) for v in pose) else None     # as if no pose
 
     # -- the action ---------------------------------------------------------------------
     def execute(self, request):
+        try:
+            self._execute(request)
+        finally:
+            self.drive(0.0, 0.0)        # whatever ended the goal, the robot stops
+
+    def _execute(self, request):
         goal = self.to_goal(request)
         now = rospy.Time.now().to_sec()
         with self.lock:
@@ -196,7 +214,6 @@ class NavigatorNode:
                 rate.sleep()
             except rospy.ROSInterruptException:
                 break
-        self.drive(0.0, 0.0)
 
     def to_goal(self, request):
         if request.region:
@@ -205,7 +222,10 @@ class NavigatorNode:
         if frame and frame != self.node.global_frame_id:
             return nav.Outcome(nav.INVALID_GOAL, f"a pose goal must be in frame "
                                f"'{self.node.global_frame_id}', got '{frame}'")
-        return Goal(pose=pose_of_msg(request.pose.pose))
+        pose = pose_of_msg(request.pose.pose)
+        if not all(math.isfinite(v) for v in pose):
+            return nav.Outcome(nav.INVALID_GOAL, "the goal pose is not finite")
+        return Goal(pose=pose)
 
     def finish(self, outcome, pose):
         self.drive(0.0, 0.0)
@@ -223,8 +243,11 @@ class NavigatorNode:
 
     # -- outputs ------------------------------------------------------------------------
     def drive(self, v, w):
+        self.gate.send(v, w)
+
+    def _publish_twist(self, v, w):
         twist = Twist()
-        twist.linear.x, twist.angular.z = float(v), float(w)
+        twist.linear.x, twist.angular.z = v, w
         self.cmd_pub.publish(twist)
 
     def stamp_pose(self, msg, pose):

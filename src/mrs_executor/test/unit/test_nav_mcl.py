@@ -194,3 +194,28 @@ def test_kidnapped_robot_needs_amcls_random_particles(recovery, recovers):
     assert after[0] > 3.0, after[0]
     final = after[-20:].max()
     assert (final < 0.1) if recovers else (final > 1.0), final
+
+
+# -- bad initial poses (issue 14) -----------------------------------------------------------
+NAN, INF = float("nan"), float("inf")
+
+
+@pytest.mark.parametrize("mean, cov, problem", [
+    ((NAN, 1.0, 0.0), np.eye(3) * 0.01, "the pose (nan, 1, 0) is not finite"),
+    ((1.0, 1.0, INF), np.eye(3) * 0.01, "the pose (1, 1, inf) is not finite"),
+    ((1.0, 1.0, 0.0), np.diag([0.01, NAN, 0.01]), "the covariance is not finite"),
+    ((1.0, 1.0, 0.0), np.diag([0.01, -0.5, 0.01]), "the covariance is not positive semi-definite"),
+    ((1.0, 1.0, 0.0), [[0.01, 0.5, 0], [0, 0.01, 0], [0, 0, 0.01]], "the covariance is not symmetric"),
+    ((1.0, 1.0), np.eye(3), "a pose is (x, y, yaw) with a 3 x 3 covariance"),
+])
+def test_a_bad_initial_pose_is_refused_and_the_belief_kept(mean, cov, problem):
+    grid, _ = house()
+    mcl = MonteCarloLocalizer(grid, MclConfig(initial_pose_x=2.0, initial_pose_y=2.0,
+                                              max_particles=300, **TUNED), np.random.default_rng(3))
+    before = mcl.particles.copy(), mcl.estimate.pose
+    with pytest.raises(ValueError) as info:
+        mcl.reset_gaussian(mean, cov)
+    assert str(info.value).startswith(problem), str(info.value)
+    assert np.array_equal(mcl.particles, before[0]) and mcl.estimate.pose == before[1]
+    mcl.reset_gaussian((3.0, 2.0, 0.0), np.zeros((3, 3)))         # a known pose is fine
+    assert mcl.estimate.pose == pytest.approx((3.0, 2.0, 0.0))

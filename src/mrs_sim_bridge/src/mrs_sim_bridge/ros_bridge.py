@@ -3,8 +3,12 @@
     rosrun mrs_sim_bridge sim_bridge _scenario:=specs/home.scenario.yaml [_real_time_factor:=1]
 
 Per robot R of the scenario (namespace /R; frames R/odom, R/base_link, R/base_scan):
-  subscribes  /R/cmd_vel       geometry_msgs/Twist (linear.x, angular.z; stale after 0.5 s)
-              /R/props         mrs_msgs/Propositions (R's actions -> scenario effects)
+  subscribes  /R/cmd_vel       geometry_msgs/Twist (linear.x, angular.z; stale after 0.5 s);
+                               a non-finite one is rejected with a warning (the robot then
+                               stops once the last good command goes stale)
+              /R/props         mrs_msgs/Propositions (R's actions -> scenario effects); one
+                               whose `robot` is another robot, or whose names and values
+                               differ in length, is rejected with a warning
   publishes   /R/odom          nav_msgs/Odometry, noisy and drifting, at ~odom_rate
               /R/scan          sensor_msgs/LaserScan at ~scan_rate (miss: +inf)
               /R/ground_truth  nav_msgs/Odometry in `map`, at ~ground_truth_rate
@@ -30,6 +34,7 @@ rospy's clock. Exit status 2 on a bad scenario or parameter (the error on stderr
 
 import collections
 import logging
+import math
 import sys
 import time
 import warnings
@@ -102,6 +107,7 @@ class Bridge:
         self.tf_msg = TFMessage([m.tf for m in self.msgs])
         self.clock_msg = Clock()
         self.sets_rostime = own_the_clock()
+        self.rejected = collections.Counter()     # (topic kind, robot) -> messages rejected
         for n in self.names:
             rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, n, queue_size=10)
             rospy.Subscriber(f"/{n}/props", Propositions, self._on_props, n, queue_size=10)
@@ -117,13 +123,26 @@ class Bridge:
 
     # -- callbacks: convert and queue; the main loop applies them ------------------------
 
+    def _reject(self, topic, name, why):
+        key = (topic, name)
+        self.rejected[key] += 1
+        count = self.rejected[key]
+        if count & (count - 1) == 0:          # the 1st, 2nd, 4th, 8th, ... of each kind
+            LOG.warning("/%s/%s rejected (%d so far): %s", name, topic, count, why)
+
     def _on_cmd_vel(self, msg, name):
-        self.inbox.append(("cmd", name, (msg.linear.x, msg.angular.z)))
+        v, w = msg.linear.x, msg.angular.z
+        if not (math.isfinite(v) and math.isfinite(w)):
+            self._reject("cmd_vel", name, f"linear.x {v} and angular.z {w} must be finite")
+            return
+        self.inbox.append(("cmd", name, (v, w)))
 
     def _on_props(self, msg, name):
         if len(msg.names) != len(msg.values):
-            LOG.warning("/%s/props: %d names but %d values; ignored", name, len(msg.names),
-                        len(msg.values))
+            self._reject("props", name, f"{len(msg.names)} names but {len(msg.values)} values")
+            return
+        if msg.robot and msg.robot != name:
+            self._reject("props", name, f"the message is of robot {msg.robot!r}, not {name}")
             return
         self.inbox.append(("props", name, dict(zip(msg.names, msg.values))))
 

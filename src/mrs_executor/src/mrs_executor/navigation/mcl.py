@@ -121,7 +121,12 @@ class MonteCarloLocalizer:
     # -- initialisation -----------------------------------------------------------------
     def reset_gaussian(self, mean, covariance):
         """max_particles drawn around `mean` (x, y, yaw) with 3 x 3 `covariance`; the next
-        scan updates the filter whatever the motion (amcl's handling of /initialpose)."""
+        scan updates the filter whatever the motion (amcl's handling of /initialpose).
+        A mean or covariance that `pose_problem` refuses raises ValueError and changes
+        nothing: the filter keeps its belief."""
+        problem = pose_problem(mean, covariance)
+        if problem:
+            raise ValueError(problem)
         cov = np.asarray(covariance, dtype=float)
         draws = self.rng.multivariate_normal(np.zeros(3), cov, self.config.max_particles,
                                              method="eigh")
@@ -236,6 +241,25 @@ class MonteCarloLocalizer:
         """n particles drawn by weight (for publishing a particle cloud)."""
         n = min(n, len(self.particles))
         return self.particles[low_variance(self.weights, n, self.rng)]
+
+
+def pose_problem(mean, covariance, tolerance=1e-9):
+    """Why (x, y, yaw) `mean` with 3 x 3 `covariance` cannot start a filter, or "": a value
+    that is not finite, a covariance that is not symmetric or has a negative variance
+    (beyond `tolerance`)."""
+    mean = np.asarray(mean, dtype=float)
+    cov = np.asarray(covariance, dtype=float)
+    if mean.shape != (3,) or cov.shape != (3, 3):
+        return f"a pose is (x, y, yaw) with a 3 x 3 covariance, got shapes {mean.shape} and {cov.shape}"
+    if not np.isfinite(mean).all():
+        return f"the pose ({', '.join(f'{v:g}' for v in mean)}) is not finite"
+    if not np.isfinite(cov).all():
+        return "the covariance is not finite"
+    if not np.allclose(cov, cov.T, atol=tolerance):
+        return "the covariance is not symmetric"
+    if np.linalg.eigvalsh(cov).min() < -tolerance:
+        return "the covariance is not positive semi-definite"
+    return ""
 
 
 def cluster(particles):
