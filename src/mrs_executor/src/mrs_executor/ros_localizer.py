@@ -158,10 +158,14 @@ class LocalizerNode:
 
     # -- callbacks: convert and forward -------------------------------------------------
     def reject(self, topic, why):
-        """Count and warn about a message that was not used (the estimate stays as it is)."""
+        """Count and warn about a message that was not used (the estimate stays as it is):
+        each initial pose, at most every 2 s for the streams (odom, scan)."""
         self.rejected[topic] += 1
-        rospy.logwarn_throttle(2.0, "localizer: %s rejected (%d so far): %s; the estimate is kept",
-                               topic, self.rejected[topic], why)
+        text = "localizer: %s rejected (%d so far): %s; the estimate is kept"
+        if topic == "initialpose":
+            rospy.logwarn(text, topic, self.rejected[topic], why)
+        else:
+            rospy.logwarn_throttle(2.0, text, topic, self.rejected[topic], why)
 
     def on_odom(self, msg):
         pose = pose_of_msg(msg.pose.pose)

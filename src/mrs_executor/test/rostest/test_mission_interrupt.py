@@ -50,10 +50,11 @@ class Runner:
     def text(self):
         return "".join(self.lines)
 
-    def wait_for(self, pattern, timeout=120.0):
+    def wait_for(self, pattern, timeout=120.0, start=0):
+        """The first match of `pattern` in the output from character `start` on."""
         deadline = time.monotonic() + timeout
         while time.monotonic() < deadline:
-            m = re.search(pattern, self.text())
+            m = re.search(pattern, self.text()[start:])
             if m:
                 return m
             if self.proc.poll() is not None:
