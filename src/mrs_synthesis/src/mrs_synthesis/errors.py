@@ -63,8 +63,15 @@ class Source:
 
     @classmethod
     def read(cls, path):
-        """Read a source file; a missing or unreadable file is a `FileError`."""
+        """Read a source file (a regular file of at most `limits.MAX_TEXT_BYTES`); a missing,
+        unreadable or too large file is a `FileError`."""
+        from .limits import MAX_TEXT_BYTES
         try:
+            if os.path.exists(path) and not os.path.isfile(path):
+                raise FileError(path, "not a regular file")
+            if os.path.getsize(path) > MAX_TEXT_BYTES:
+                raise FileError(path, f"the file has {os.path.getsize(path)} bytes; at most "
+                                f"{MAX_TEXT_BYTES} are read")
             with open(path, encoding="utf-8") as f:
                 return cls(f.read(), path)
         except FileNotFoundError:

@@ -57,19 +57,19 @@ def read_bytes(path, limit=MAX_TEXT_BYTES):
     naming the file when it is missing, unreadable or too large."""
     path = str(path)
     try:
+        if os.path.exists(path) and not os.path.isfile(path) and not os.path.isdir(path):
+            raise TextFileError(path, "not a regular file")     # a FIFO or a terminal would block
         with open(path, "rb") as f:
             size = os.fstat(f.fileno()).st_size
             if limit is not None and size > limit:
                 raise TextFileError(path, f"the file has {size} bytes; at most {limit} are read")
-            data = f.read() if limit is None else f.read(limit + 1)
+            data = f.read()
     except FileNotFoundError:
         raise TextFileError(path, "no such file") from None
     except IsADirectoryError:
         raise TextFileError(path, "a directory, not a file") from None
     except OSError as exc:
         raise TextFileError(path, exc.strerror or str(exc)) from None
-    if limit is not None and len(data) > limit:      # a device or a pipe
-        raise TextFileError(path, f"the file has more than {limit} bytes")
     return data
 
 
