@@ -24,7 +24,8 @@
    process stops everything in the same order if the runner itself is killed.
 
 Exit status: 0; 1 when a robot is unrealizable, halted or a node died (named), or the
-team check failed under --strict; 2 on a usage, spec or scenario error; 130 on Ctrl-C.
+team check failed under --strict; 2 on a usage, spec or scenario error, or a bug of the
+runner (one line, no traceback); 130 on Ctrl-C.
 
 The monitor is this process's rospy node `/mission_runner`. It subscribes /R/status,
 /R/navigate/goal, /R/navigate/result, /sim/events, /clock, never /R/ground_truth (the

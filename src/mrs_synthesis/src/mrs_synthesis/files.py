@@ -107,7 +107,7 @@ def _construct_object(self, node, deep=False):
             raise _Refused(f"an integer of {digits} digits; at most {MAX_DIGITS} are read",
                            node.start_mark)
     try:
-        value = super(type(self), self).construct_object(node, deep)
+        value = yaml.constructor.BaseConstructor.construct_object(self, node, deep)
     except yaml.YAMLError:
         raise
     except Exception as exc:
