@@ -12,7 +12,9 @@ worker with a memory cap and a wall-time limit, and ends as one of
 - ``unnamed``: the project's error without the file's name in it;
 - ``crash``: any other exception (a traceback), or the worker died (a signal, the memory
   cap);
-- ``hang``: the case ran past the time limit (the worker is killed and replaced).
+- ``hang``: the case used more CPU time than the limit, or five times as much wall time
+  (the worker is killed and replaced); CPU time, so that a loaded machine does not turn a
+  slow case into a hang.
 
 Cases are numbered and generated from (seed, reader, number), so a run is reproducible and a
 finding can be regenerated with `case_bytes`. `test_fuzz.py` runs a few hundred cases per
@@ -484,6 +486,9 @@ def signature(exc):
     return f"{type(exc).__name__} at {where}: {str(exc)[:120]}"
 
 
+_NAMED = re.compile(r"\S[^\n]*?(?::\d+:\d+)?: error: ")    # `path[:line:col]: error: ...`
+
+
 def run_case(reader, directory, name, data):
     """(outcome, detail) of reading `data` as file `name` of the case directory (the other
     files as in the template)."""
@@ -501,7 +506,7 @@ def run_case(reader, directory, name, data):
         first = text.splitlines()[0] if text else ""
         if reader.must_accept:
             return "crash", f"MrsError (the reader should recover): {first[:160]}"
-        if str(directory) not in text:       # it names no file of the case
+        if not _NAMED.match(first) or first.startswith("error: "):   # names no file
             return "unnamed", first[:200]
         return "rejected", first[:200]
     except BaseException as exc:        # noqa: B036 (what the fuzzer is looking for)
@@ -545,6 +550,16 @@ def _worker(conn, table, seed, memory, crash_dir):
             conn.send((name, index, outcome, detail, time.process_time() - t0))
     finally:
         shutil.rmtree(base, ignore_errors=True)
+
+
+def _cpu_seconds(pid):
+    """User and system CPU time [s] of process `pid` (0 when it is gone)."""
+    try:
+        with open(f"/proc/{pid}/stat") as f:
+            fields = f.read().rsplit(")", 1)[1].split()
+    except OSError:
+        return 0.0
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
 
 
 def _virtual_size():
@@ -595,7 +610,14 @@ class _Slot:
     def send(self, job):
         self.job = job
         self.started = time.monotonic()
+        self.cpu_start = _cpu_seconds(self.proc.pid)
         self.conn.send(job)
+
+    def over(self, timeout):
+        """Whether the case under way has used more than `timeout` CPU seconds (or five
+        times as many wall seconds)."""
+        cpu = _cpu_seconds(self.proc.pid) - self.cpu_start
+        return cpu > timeout or time.monotonic() - self.started > 5 * timeout
 
     def kill(self):
         self.proc.kill()
@@ -609,14 +631,16 @@ def fuzz(names=None, cases=200, seed=0, workers=2, timeout=20.0, memory=2 << 30,
     `readers()`); {reader: ReaderResult}.
 
     `workers` forked processes read the cases, each with `memory` bytes of address space
-    beyond its start; a case running past `timeout` wall seconds is a hang (its worker is
-    killed and replaced). Crashing inputs are written to `crash_dir` when given.
-    `progress(done, total)` is called now and then.
+    beyond its start; a case using more than `timeout` CPU seconds (or five times as many
+    wall seconds) is a hang (its worker is killed and replaced). The inputs of crashes and
+    hangs are written to `crash_dir` when given. `progress(done, total)` is called now and
+    then.
     """
     table = readers() if table is None else table
     names = list(table) if names is None else list(names)
-    for name in names:
-        table[name].template(tempfile.mkdtemp(prefix=f"fuzz_{name}_"))   # fails early, not per worker
+    scratch = tempfile.mkdtemp(prefix="fuzz_")
+    templates = {name: dict(table[name].template(os.path.join(scratch, name))) for name in names}
+    for name in names:          # each worker writes its own (paths differ); this failed early
         table[name]._template = None
     ctx = multiprocessing.get_context("fork")
     jobs = collections.deque((name, i) for i in range(cases) for name in names)
@@ -631,7 +655,6 @@ def fuzz(names=None, cases=200, seed=0, workers=2, timeout=20.0, memory=2 << 30,
         while any(s.job is not None for s in slots):
             busy = [s for s in slots if s.job is not None]
             ready = wait([s.conn for s in busy] + [s.proc.sentinel for s in busy], timeout=0.5)
-            now = time.monotonic()
             for i, slot in enumerate(slots):
                 if slot.job is None:
                     continue
@@ -651,8 +674,11 @@ def fuzz(names=None, cases=200, seed=0, workers=2, timeout=20.0, memory=2 << 30,
                     results[name].add(index, "crash", f"worker died (exit status {code})")
                     slot.kill()
                     slots[i] = slot = _Slot(ctx, table, seed, memory, crash_dir)
-                elif now - slot.started > timeout:
+                elif slot.over(timeout):
                     results[name].add(index, "hang", f"over {timeout:g} s")
+                    if crash_dir:
+                        _save(crash_dir, name, index, *case_bytes(table[name], seed, index,
+                                                                  templates[name]))
                     slot.kill()
                     slots[i] = slot = _Slot(ctx, table, seed, memory, crash_dir)
                 else:
@@ -672,6 +698,7 @@ def fuzz(names=None, cases=200, seed=0, workers=2, timeout=20.0, memory=2 << 30,
             slot.proc.join(2)
             if slot.proc.is_alive():
                 slot.kill()
+        shutil.rmtree(scratch, ignore_errors=True)
     return results
 
 

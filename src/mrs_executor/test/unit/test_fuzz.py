@@ -5,7 +5,6 @@ names a file of the case. The cases are seeded, so a failure here is reproducibl
 tells crashes, hangs, deaths and unnamed errors apart."""
 
 import os
-import time
 
 import pytest
 from fuzz_readers import Reader, _copy, fuzz, readers, table_lines
@@ -39,8 +38,9 @@ def _raise(directory, name):
     return 1 / 0
 
 
-def _sleep(directory, name):
-    time.sleep(60)
+def _spin(directory, name):
+    while True:         # a hang burns CPU time, which is what the fuzzer measures
+        pass
 
 
 def _die(directory, name):
@@ -62,15 +62,15 @@ def _unnamed(directory, name):
 def test_the_fuzzer_tells_crashes_hangs_deaths_and_unnamed_errors_apart():
     table = {r.name: r for r in (
         Reader(name, ("x.txt",), _copy(("x.txt", b"a b c\n")), load)
-        for name, load in (("raises", _raise), ("sleeps", _sleep), ("dies", _die),
+        for name, load in (("raises", _raise), ("spins", _spin), ("dies", _die),
                            ("bomb", _bomb), ("named", _named), ("unnamed", _unnamed)))}
     got = fuzz(cases=2, seed=1, workers=2, timeout=2.0, memory=512 << 20, table=table)
     assert {n: dict(r.counts) for n, r in got.items()} == {
-        "raises": {"crash": 2}, "sleeps": {"hang": 2}, "dies": {"crash": 2},
+        "raises": {"crash": 2}, "spins": {"hang": 2}, "dies": {"crash": 2},
         "bomb": {"crash": 2}, "named": {"rejected": 2}, "unnamed": {"unnamed": 2}}
     line = _raise.__code__.co_firstlineno + 1
     assert list(got["raises"].findings) == [
         f"crash: ZeroDivisionError at src/mrs_executor/test/unit/test_fuzz.py:{line}: division by zero"]
     assert list(got["dies"].findings) == ["crash: worker died (exit status 3)"]
     assert list(got["bomb"].findings)[0].startswith("crash: MemoryError at ")
-    assert list(got["sleeps"].findings) == ["hang: over 2 s"]
+    assert list(got["spins"].findings) == ["hang: over 2 s"]

@@ -111,6 +111,10 @@ class Source:
         return SourceSpan(self.path, last, len(self._lines[-1]) + 1)
 
 
+QUOTE_WIDTH = 160       # characters of a long source line quoted around the caret
+MAX_SHOWN = 50          # errors of one file shown in its text
+
+
 class MrsError(Exception):
     """Base of every error a user of mrs_synthesis can cause."""
 
@@ -140,25 +144,36 @@ class SpecError(MrsError):
         head = f"{self.span}: error: {self.message}"
         if not self.source_line:
             return head
-        line = self.source_line.expandtabs(1).rstrip("\n")
+        line = self.source_line.rstrip("\n")
+        col = self.span.col
         width = 1
         if self.span.end_line == self.span.line and self.span.end_col:
             width = max(1, self.span.end_col - self.span.col)
-        width = min(width, max(1, len(line) - self.span.col + 1))
-        caret = " " * (self.span.col - 1) + "^" + "~" * (width - 1)
+        if len(line) > QUOTE_WIDTH:        # a window of the line around the caret
+            start = max(0, col - 1 - QUOTE_WIDTH // 2)
+            cut = line[start:start + QUOTE_WIDTH]
+            line = ("..." if start else "") + cut + ("..." if start + QUOTE_WIDTH < len(line) else "")
+            col = col - start + (3 if start else 0)
+        line = line.expandtabs(1)
+        width = min(width, max(1, len(line) - col + 1))
+        caret = " " * (col - 1) + "^" + "~" * (width - 1)
         return f"{head}\n    {line}\n    {caret}"
 
 
 class SpecErrors(MrsError):
-    """Every error found in one specification, reported together, in source order."""
+    """Every error found in one specification, reported together, in source order; its text
+    shows the first MAX_SHOWN of them (a mangled file can have thousands)."""
 
     def __init__(self, errors):
         errors = sorted(errors, key=_error_order)
-        super().__init__("\n".join(str(e) for e in errors))
         self.errors = errors
+        super().__init__(str(self))
 
     def __str__(self):
-        return "\n".join(str(e) for e in self.errors)
+        shown = [str(e) for e in self.errors[:MAX_SHOWN]]
+        if len(self.errors) > MAX_SHOWN:
+            shown.append(f"(and {len(self.errors) - MAX_SHOWN} more errors)")
+        return "\n".join(shown)
 
     def __iter__(self):
         return iter(self.errors)

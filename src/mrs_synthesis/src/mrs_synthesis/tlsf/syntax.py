@@ -576,6 +576,8 @@ class _LexRun:
                 pos = m.end()
                 b = self.lexer._bits.match(text, pos)
                 self.want_bits = False
+                if pos >= n:                # the text ends where bits were due
+                    break
                 if b:
                     yield make("BITS", b.group(), pos)
                     pos = b.end()

@@ -72,7 +72,7 @@ class EnumValue:
 
     @property
     def size(self):
-        return len(self.patterns[0])
+        return len(self.patterns[0]) if self.patterns else 0    # none valid: reported already
 
 
 def describe(value):
