@@ -16,6 +16,7 @@ import os
 import numpy as np
 
 from .errors import FileError
+from .files import load_json, shown
 
 FORMAT = "mrs-automaton/2"
 FORMAT_V1 = "mrs-automaton/1"      # without `semantics` (then sync) and fast/slow states
@@ -90,15 +91,7 @@ def write_automaton(automaton, path):
 
 def read_automaton(path):
     """The automaton dict of the file at `path`, checked; a `FileError` names what is wrong."""
-    try:
-        with open(path, encoding="utf-8") as f:
-            data = json.load(f)
-    except FileNotFoundError:
-        raise FileError(path, "no such file") from None
-    except json.JSONDecodeError as exc:
-        raise FileError(path, f"not JSON (line {exc.lineno}, column {exc.colno}: {exc.msg})") from None
-    except (OSError, UnicodeDecodeError) as exc:
-        raise FileError(path, f"cannot read: {exc}") from None
+    data = load_json(path, limit=None)      # automata of millions of transitions are large
     problem = check_automaton(data)
     if problem:
         raise FileError(path, problem)
@@ -115,12 +108,15 @@ def check_automaton(data):
     if missing:
         return "missing key(s) " + ", ".join(missing)
     if data["format"] not in (FORMAT, FORMAT_V1):
-        return f"format is {data['format']!r}, expected {FORMAT!r}"
+        return f"format is {shown(data['format'])}, expected {FORMAT!r}"
     if data["semantics"] not in SEMANTICS:
-        return f"semantics is {data['semantics']!r}; expected one of {', '.join(SEMANTICS)}"
+        return f"semantics is {shown(data['semantics'])}; expected one of {', '.join(SEMANTICS)}"
     for key in ("inputs", "outputs", "auxiliary", "regions", "initial", "states", "assumptions"):
         if not isinstance(data[key], list):
             return f"`{key}` is not a list"
+    for key in ("inputs", "outputs", "auxiliary", "regions"):
+        if not all(isinstance(n, str) for n in data[key]):
+            return f"`{key}` must list names (strings)"
     n = len(data["states"])
     if any(not isinstance(i, int) or not 0 <= i < n for i in data["initial"]):
         return "`initial` lists an id that is not a state"
@@ -140,7 +136,7 @@ def _check_state(k, state, data, n):
     if missing:
         return "missing " + ", ".join(missing)
     if state["id"] != k:
-        return f"id is {state['id']!r}; ids must be 0, 1, 2, ... in order"
+        return f"id is {shown(state['id'])}; ids must be 0, 1, 2, ... in order"
     for key in ("inputs", "outputs"):
         values = state[key]
         if not isinstance(values, dict) or set(values) != set(data[key]):
@@ -149,7 +145,7 @@ def _check_state(k, state, data, n):
             return f"`{key}` values must be true or false"
     region = state["region"]
     if data["regions"] and region not in data["regions"]:
-        return f"region {region!r} is not one of the regions"
+        return f"region {shown(region)} is not one of the regions"
     if not data["regions"] and region is not None:
         return "region must be null for a robot without regions"
     if sensed:

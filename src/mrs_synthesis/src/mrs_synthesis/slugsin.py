@@ -29,7 +29,19 @@ import re
 
 from .errors import ErrorCollector, Source
 from .game import Conjunct, Game
-from .logic.formula import FALSE, TRUE, And, Next, Not, Or, Var, Xor
+from .limits import MAX_DIGITS, MAX_EXPANDED_NODES, MAX_NESTING, too_many_digits
+from .logic.formula import (
+    FALSE,
+    TRUE,
+    And,
+    Next,
+    Not,
+    Or,
+    Var,
+    Xor,
+    depth_and_size,
+    flatten_chains,
+)
 
 SECTIONS = {
     "INPUT": "inputs",
@@ -188,7 +200,25 @@ def parse_line(toks, declared, source, errors):
         errors.add(source.span(tok.line, tok.col, tok.line, tok.col + len(tok.text)),
                    f"unexpected `{tok.text}` after a complete formula (one formula per line)")
         return None
+    formula = flatten_chains(formula)
+    problem = formula_size_problem(formula)
+    if problem:
+        errors.add(source.span(toks[0].line, toks[0].col, toks[0].line,
+                               toks[0].col + len(toks[0].text)), problem)
+        return None
     return formula
+
+
+def formula_size_problem(formula):
+    """Why `formula` (chains flattened) is too deep or, written out, too large
+    (`mrs_synthesis.limits`), or ""."""
+    depth, size = depth_and_size(formula)
+    if depth > MAX_NESTING:
+        return f"the formula nests {depth} levels deep; at most {MAX_NESTING} are supported"
+    if size > MAX_EXPANDED_NODES:
+        return (f"the formula has {size} nodes written out as a tree (its shared parts "
+                f"repeated); at most {MAX_EXPANDED_NODES} are supported")
+    return ""
 
 
 class _Frame:
@@ -227,6 +257,9 @@ def parse_prefix(toks, declared):
             if i >= len(toks) or not _NUMBER.match(toks[i].text):
                 raise ParseFailed(toks[i] if i < len(toks) else tok,
                                   f"`{t}` must be followed by a number", end=i >= len(toks))
+            if too_many_digits(toks[i].text):
+                raise ParseFailed(toks[i], f"a number of {len(toks[i].text)} digits; numbers "
+                                  f"have at most {MAX_DIGITS}")
             n = int(toks[i].text)
             i += 1
             if t == "$":

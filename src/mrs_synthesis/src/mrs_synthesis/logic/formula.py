@@ -234,6 +234,99 @@ def walk(f):
         stack.extend(reversed(node.children))
 
 
+def nesting_depth(f):
+    """How deep `f` nests: 1 for a proposition or a constant, else 1 + its deepest child
+    (iterative, and each shared node of a DAG visited once)."""
+    return depth_and_size(f)[0]
+
+
+def expanded_size(f):
+    """The number of nodes of `f` written out as a tree (a DAG's shared nodes counted at
+    every use), computed without writing it out."""
+    return depth_and_size(f)[1]
+
+
+def depth_and_size(f):
+    """(`nesting_depth(f)`, `expanded_size(f)`) in one iterative pass over the DAG."""
+    memo = {}
+    stack = [f]
+    while stack:
+        node = stack[-1]
+        if id(node) in memo:
+            stack.pop()
+            continue
+        kids = node.children
+        pending = [c for c in kids if id(c) not in memo]
+        if pending:
+            stack.extend(pending)
+            continue
+        stack.pop()
+        depth = size = 0
+        for c in kids:
+            d, n = memo[id(c)]
+            depth = d if d > depth else depth
+            size += n
+        memo[id(node)] = (depth + 1, size + 1)
+    return memo[id(f)]
+
+
+def flatten_chains(f):
+    """`f` with every chain of `And` under `And` (of `Or` under `Or`) made one n-ary node, as
+    `conj` builds them: ``And(a, And(b, c))`` becomes ``And(a, b, c)``. Iterative and linear
+    in the size of the DAG `f`: a node shared by several parents stays one node (and is
+    flattened once), so that memory-shared formulas (slugsin's `$`) keep their sharing. The
+    long binary chains of prefix formats (``& a & b & c d``) so cost one level of nesting."""
+    parents = _parent_counts(f)
+    memo = {}
+    stack = [(f, False)]
+    while stack:
+        node, ready = stack.pop()
+        if id(node) in memo:
+            continue
+        kids = _chain_operands(node, parents) if isinstance(node, (And, Or)) else list(node.children)
+        if not ready:
+            stack.append((node, True))
+            stack.extend((k, False) for k in kids if id(k) not in memo)
+            continue
+        new = [memo[id(k)] for k in kids]
+        if isinstance(node, (And, Or)):
+            same = len(new) == len(node.args) and all(a is b for a, b in zip(new, node.args))
+            memo[id(node)] = node if same else type(node)(new, span=node.span)
+        elif all(a is b for a, b in zip(new, kids)):
+            memo[id(node)] = node
+        else:
+            memo[id(node)] = type(node)(*new, span=node.span)
+    return memo[id(f)]
+
+
+def _parent_counts(f):
+    """id -> how many parent edges point at the node, over the DAG `f` (iterative)."""
+    count = {id(f): 0}
+    stack = [f]
+    while stack:
+        node = stack.pop()
+        for c in node.children:
+            seen = id(c) in count
+            count[id(c)] = count.get(id(c), 0) + 1
+            if not seen:
+                stack.append(c)
+    return count
+
+
+def _chain_operands(node, parents):
+    """The operands of the chain of `node`'s type (And or Or) rooted at `node`, in order; a
+    node of the chain with other parents too is an operand, not inlined."""
+    kind = type(node)
+    out, stack = [], list(reversed(node.args))
+    while stack:
+        n = stack.pop()
+        if type(n) is kind and parents[id(n)] == 1:
+            stack.extend(reversed(n.args))
+        else:
+            out.append(n)
+    return out
+
+
 def variables(f):
     """The pair (names used now, names used under X) of the propositions in `f`."""
     now, nxt = set(), set()
