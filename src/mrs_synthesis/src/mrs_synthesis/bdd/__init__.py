@@ -7,8 +7,14 @@ not care which one runs: the relational product `and_exists`, its dual `or_foral
 renaming between current and next copies of variables (CUDD's `SwapVariables`).
 
 `encoding.encode(game)` turns a `Game` into BDDs over such a manager.
+
+`dd` is imported through `import_dd`, without networkx: `dd._utils` imports networkx when
+it is installed (only `dd.bdd.to_nx` uses it), which costs 0.1-0.2 s of every run's
+start-up, more than the rest of a small game's synthesis.
 """
 
+import importlib
+import sys
 import warnings
 
 from ..errors import MrsError
@@ -16,10 +22,28 @@ from ..errors import MrsError
 BACKENDS = ("cudd", "autoref")
 
 
+def import_dd(name):
+    """The module `dd.<name>` (``cudd``, ``autoref``), imported without loading networkx.
+
+    While `dd` is first imported, ``sys.modules["networkx"]`` is None, so `dd._utils`'s
+    optional ``import networkx`` fails as if it were not installed; the entry is removed
+    afterwards, so later imports of networkx (by other code) work as usual. Only dd's
+    conversion to networkx graphs, which nothing here uses, is lost.
+    """
+    if "dd._utils" in sys.modules or "networkx" in sys.modules:
+        return importlib.import_module(f"dd.{name}")
+    sys.modules["networkx"] = None
+    try:
+        return importlib.import_module(f"dd.{name}")
+    finally:
+        if sys.modules.get("networkx", 0) is None:
+            del sys.modules["networkx"]
+
+
 def default_backend():
     """``cudd`` when `dd.cudd` imports, else ``autoref``."""
     try:
-        import dd.cudd  # noqa: F401
+        import_dd("cudd")
     except ImportError:
         return "autoref"
     return "cudd"
@@ -39,7 +63,7 @@ class Backend:
         self.name = name
         if name == "cudd":
             try:
-                from dd import cudd
+                cudd = import_dd("cudd")
             except ImportError:
                 raise MrsError("the BDD backend `cudd` is not available (dd.cudd does not import); "
                                "use --backend autoref") from None
@@ -47,7 +71,7 @@ class Backend:
             self.bdd = cudd.BDD()
             self.bdd.configure(reordering=reordering)
         else:
-            from dd import autoref
+            autoref = import_dd("autoref")
             self._mod = autoref
             self.bdd = autoref.BDD()
             self.bdd.configure(reordering=False)
