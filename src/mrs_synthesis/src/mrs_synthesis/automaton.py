@@ -6,6 +6,9 @@ The format is the README's "The automaton file" (../shared/DESIGN.md): top-level
 puts one state per line so large files stay readable and diffable; `read_automaton`
 checks every field an independent reader relies on and reports the first problem as a
 `FileError` (one line naming the file), never a traceback.
+
+Both also handle the compact form of the same automaton, ``<robot>.automaton.npz``
+(columns, `mrs_synthesis.compact`), chosen by the file's extension.
 """
 
 import json
@@ -19,13 +22,31 @@ KEYS = ("format", "robot", "spec", "inputs", "outputs", "auxiliary", "regions", 
 STATE_KEYS = ("id", "inputs", "outputs", "region", "goal", "successors")
 
 
-def automaton_path(directory, robot):
-    """``DIR/<robot>.automaton.json``."""
-    return os.path.join(directory, f"{robot}.automaton.json")
+COMPACT_EXTENSION = ".npz"
+
+
+def automaton_path(directory, robot, compact=False):
+    """``DIR/<robot>.automaton.json`` (``.npz`` when `compact`)."""
+    return os.path.join(directory, f"{robot}.automaton" + (COMPACT_EXTENSION if compact else ".json"))
+
+
+def is_compact(path):
+    """Whether `path` names a compact automaton file (``.npz``)."""
+    return os.fspath(path).endswith(COMPACT_EXTENSION)
 
 
 def write_automaton(automaton, path):
-    """Write `automaton` (a dict in the file format) to `path`, atomically."""
+    """Write `automaton` (a dict in the file format) to `path`, atomically.
+
+    A ``.npz`` path gets the compact form (`compact.write_compact`, which also takes an
+    `AutomatonColumns`).
+    """
+    if is_compact(path):
+        from .compact import write_compact
+        write_compact(automaton, path)
+        return
+    if not isinstance(automaton, dict):
+        automaton = automaton.to_dict()             # an AutomatonColumns
     head = {k: automaton[k] for k in KEYS if k not in ("states", "assumptions")}
     lines = ["{"]
     for k, v in head.items():
@@ -47,7 +68,17 @@ def write_automaton(automaton, path):
 
 
 def read_automaton(path):
-    """The automaton dict of the file at `path`, checked; a `FileError` names what is wrong."""
+    """The automaton dict of the file at `path`, checked; a `FileError` names what is wrong.
+
+    A ``.npz`` file is read as the compact form and returned as the same dict.
+    """
+    if is_compact(path):
+        from .compact import read_compact
+        data = read_compact(path).to_dict()
+        problem = check_automaton(data)
+        if problem:
+            raise FileError(os.fspath(path), problem)
+        return data
     try:
         with open(path, encoding="utf-8") as f:
             data = json.load(f)

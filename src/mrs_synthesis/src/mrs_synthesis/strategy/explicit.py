@@ -5,8 +5,8 @@ are computed on BDDs, each goal's states are enumerated as packed keys and sorte
 state's id is its goal's offset plus its rank), the transitions of each (goal, advance)
 part are enumerated as (source key, target key) pairs (`bdd.minterms`) and mapped to ids
 with `numpy.searchsorted`; then ids are renumbered in breadth-first order from the initial
-states (`scipy.sparse.csgraph`), so state 0 is initial and ids grow with the distance from
-the start. Python loops run over states only, to build the file's dicts.
+states (one numpy step per BFS level), so state 0 is initial and ids grow with the distance
+from the start. Python loops run over states only, to build the file's dicts.
 
 The result is a dict in the automaton file format (README, "The automaton file").
 """
@@ -15,11 +15,10 @@ import gc
 import logging
 
 import numpy as np
-from scipy.sparse import csr_matrix
-from scipy.sparse.csgraph import breadth_first_order
 
 from ..automaton import FORMAT
 from ..bdd.minterms import keys_to_bits, minterm_keys, row_keys
+from ..compact import AutomatonColumns, Column
 from .props import assumption_entries, proposition_columns, region_column, spec_entry
 
 log = logging.getLogger(__name__)
@@ -95,62 +94,73 @@ def explicit_graph(strategy):
             dst.append(index.ids((j + m) % n, dkeys))
     src, dst = np.concatenate(src), np.concatenate(dst)
     total = index.total
-    by_src = np.argsort(src, kind="stable")
-    dst = dst[by_src]
     counts = np.bincount(src, minlength=total)
     ptr = np.zeros(total + 1, dtype=np.int64)
     ptr[1:] = np.cumsum(counts)
+    dst = dst[np.argsort(src, kind="stable")]
+    log.debug("%s: %d states, %d transitions", sg.game.name, total, len(dst))
+    return renumbered(cur, keys_to_bits(index.keys(), len(cur)), index.goals(), init_ids, ptr, dst)
+
+
+def renumbered(names, bits, goal, init_ids, ptr, dst):
+    """The `ExplicitGraph` of states `bits`/`goal` with successor lists ``dst[ptr[k]:ptr[k+1]]``,
+    renumbered breadth-first from the initial states `init_ids`, successor lists sorted."""
+    total = len(goal)
+    rows = np.repeat(np.arange(total, dtype=np.int64), np.diff(ptr))
+    dst = dst[np.argsort(rows * max(total, 1) + dst, kind="stable")]       # each row by target
     order = _bfs_order(total, init_ids, ptr, dst)
     rank = np.empty(total, dtype=np.int64)
     rank[order] = np.arange(total)
-    # the same successor lists, rows in the new order, each sorted by target id
-    new_counts = counts[order]
+    new_counts = np.diff(ptr)[order]
     new_ptr = np.zeros(total + 1, dtype=np.int64)
     new_ptr[1:] = np.cumsum(new_counts)
-    gather = np.repeat(ptr[order] - new_ptr[:-1], new_counts) + np.arange(len(dst))
-    matrix = csr_matrix((np.ones(len(dst), np.int8), rank[dst[gather]], new_ptr), shape=(total, total))
-    matrix.sort_indices()
-    keys = index.keys()[order]
-    state_bits = keys_to_bits(keys, len(cur))
-    state_goal = index.goals()[order]
-    initial = sorted(set(rank[init_ids].tolist()))
-    log.debug("%s: %d states, %d transitions", sg.game.name, total, len(dst))
-    return ExplicitGraph(cur, state_bits, state_goal, initial, new_ptr, matrix.indices.astype(np.int64))
+    targets = rank[dst[_gather(ptr, order, new_counts)]]
+    new_rows = np.repeat(np.arange(total, dtype=np.int64), new_counts)
+    targets = targets[np.argsort(new_rows * max(total, 1) + targets, kind="stable")]
+    initial = sorted(set(rank[np.asarray(init_ids, dtype=np.int64)].tolist()))
+    return ExplicitGraph(names, bits[order], goal[order], initial, new_ptr, targets)
+
+
+def _gather(ptr, rows, counts):
+    """Indices into the CSR data of `ptr` of the rows `rows` (with `counts` entries each), in turn."""
+    starts = np.zeros(len(rows) + 1, dtype=np.int64)
+    np.cumsum(counts, out=starts[1:])
+    return np.repeat(ptr[rows] - starts[:-1], counts) + np.arange(starts[-1], dtype=np.int64)
 
 
 def _bfs_order(n, init_ids, ptr, dst):
-    """State ids in breadth-first order from the initial states (then any unreached)."""
-    indptr = np.r_[ptr, ptr[-1] + len(init_ids)]
-    indices = np.r_[dst, init_ids]
-    graph = csr_matrix((np.ones(len(indices), dtype=np.int8), indices, indptr), shape=(n + 1, n + 1))
-    order = breadth_first_order(graph, n, directed=True, return_predecessors=False)
-    order = order[order != n]
-    if len(order) < n:
-        seen = np.zeros(n, bool)
-        seen[order] = True
-        order = np.concatenate([order, np.flatnonzero(~seen)])
-    return order
+    """State ids in breadth-first order from the initial states (then any unreached).
+
+    Level by level: a level's successors in the order of its states and of their successor
+    lists (sorted by id), each kept at its first occurrence, as a queue-based search visits
+    them.
+    """
+    seen = np.zeros(n, bool)
+    levels = []
+    frontier = np.sort(np.asarray(init_ids, dtype=np.int64))
+    frontier = frontier[np.r_[True, frontier[1:] != frontier[:-1]]] if len(frontier) else frontier
+    while len(frontier):
+        seen[frontier] = True
+        levels.append(frontier)
+        nxt = dst[_gather(ptr, frontier, ptr[frontier + 1] - ptr[frontier])]
+        frontier = _first_occurrences(nxt[~seen[nxt]])
+    levels.append(np.flatnonzero(~seen))
+    return np.concatenate(levels)
 
 
-def automaton_dict(graph, game):
-    """The automaton file's dict (README, "The automaton file") of an `ExplicitGraph`."""
+def _first_occurrences(ids):
+    """`ids` without repetitions, each at its first position."""
+    _, first = np.unique(ids, return_index=True)
+    return ids[np.sort(first)]
+
+
+def automaton_columns(graph, game):
+    """The automaton of an `ExplicitGraph` as columns (`compact.AutomatonColumns`): the file's
+    top-level keys and one column per per-state field (README, "The automaton file")."""
     inputs, in_cols = proposition_columns(game, graph, "inputs")
     outputs, out_cols = proposition_columns(game, graph, "outputs")
-    in_tpl, in_of = _templates(inputs, in_cols)
-    out_tpl, out_of = _templates(outputs, out_cols)
     regions, region_idx = region_column(game, graph)
-    ptr, succ = graph.succ_ptr.tolist(), graph.succ.tolist()
-    goals = graph.goal.tolist()
-    states = []
-    gc_was = gc.isenabled()
-    gc.disable()            # hundreds of thousands of small dicts: no collection while building
-    try:
-        _fill_states(states, graph, in_tpl, in_of, out_tpl, out_of, regions, region_idx, ptr, succ,
-                     goals)
-    finally:
-        if gc_was:
-            gc.enable()
-    return {
+    header = {
         "format": FORMAT,
         "robot": game.name,
         "spec": spec_entry(game),
@@ -158,28 +168,24 @@ def automaton_dict(graph, game):
         "outputs": outputs,
         "auxiliary": list(game.auxiliary),
         "regions": list(regions),
-        "initial": list(graph.initial),
-        "states": states,
         "assumptions": assumption_entries(game),
     }
+    region = np.full(len(graph), -1, dtype=np.int64) if region_idx is None else np.asarray(region_idx)
+    columns = {"inputs": Column("bits", in_cols, "inputs"), "outputs": Column("bits", out_cols, "outputs"),
+               "region": Column("name", region, "regions"), "goal": Column("int", graph.goal)}
+    return AutomatonColumns(header, graph.initial, columns, graph.succ_ptr, graph.succ)
 
 
-def _fill_states(states, graph, in_tpl, in_of, out_tpl, out_of, regions, region_idx, ptr, succ,
-                 goals):
-    for k in range(len(graph)):
-        region = None
-        if region_idx is not None and region_idx[k] >= 0:
-            region = regions[region_idx[k]]
-        states.append({"id": k, "inputs": in_tpl[in_of[k]].copy(), "outputs": out_tpl[out_of[k]].copy(),
-                       "region": region, "goal": goals[k], "successors": succ[ptr[k]:ptr[k + 1]]})
-
-
-def _templates(names, cols):
-    """One {name: value} dict per distinct row of `cols`, and each state's row index."""
-    if not names:
-        return [{}], [0] * len(cols)
-    packed = np.ascontiguousarray(np.packbits(cols, axis=1))
-    keys = packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
-    _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
-    rows = cols[first].tolist()
-    return [dict(zip(names, row)) for row in rows], inverse.ravel().tolist()
+def automaton_dict(graph, game):
+    """The automaton file's dict (README, "The automaton file") of an `ExplicitGraph`."""
+    columns = automaton_columns(graph, game)
+    gc_was = gc.isenabled()
+    gc.disable()            # hundreds of thousands of small dicts: no collection while building
+    try:
+        automaton = columns.to_dict()
+    finally:
+        if gc_was:
+            gc.enable()
+    order = ("format", "robot", "spec", "inputs", "outputs", "auxiliary", "regions", "initial", "states",
+             "assumptions")
+    return {k: automaton[k] for k in order}

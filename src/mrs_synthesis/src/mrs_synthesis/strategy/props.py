@@ -44,7 +44,7 @@ def proposition_columns(game, graph, kind):
 
 
 def region_column(game, graph):
-    """(region names, index per state or -1); (`[]`, None) for a robot that does not move."""
+    """(region names, index array per state, -1 for none); (`[]`, None) for a robot that does not move."""
     region = game.region_var()
     if region is None:
         return [], None
@@ -53,7 +53,7 @@ def region_column(game, graph):
     for i, bit in enumerate(region.bits):
         code |= graph.bits[:, col[bit]].astype(np.int64) << i
     code[code >= len(region.values)] = -1
-    return list(region.values), code.tolist()
+    return list(region.values), code
 
 
 def fold(formula, fn):
