@@ -130,6 +130,9 @@ def load_automaton(path, robot=None, robots=None, sensors=None):
     if known. Raises FileError (one line naming the file) on any problem.
     """
     path = str(path)
+    if path.endswith(".npz"):                     # the compact form (columns)
+        from .compact import load_compact_automaton
+        return load_compact_automaton(path, robot=robot, robots=robots, sensors=sensors)
     try:
         with open(path, encoding="utf-8") as f:
             doc = json.load(f)

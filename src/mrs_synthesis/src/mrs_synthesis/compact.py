@@ -249,11 +249,15 @@ def read_compact(path):
 def _load_arrays(path):
     try:
         with np.load(path, allow_pickle=False) as npz:
-            return {name: npz[name] for name in npz.files}
+            arrays = {name: npz[name] for name in npz.files}
     except FileNotFoundError:
         raise FileError(path, "no such file") from None
     except (OSError, ValueError, zipfile.BadZipFile, EOFError) as exc:
         raise FileError(path, f"not a compact automaton (.npz): {exc}") from None
+    odd = sorted(name for name, value in arrays.items() if not isinstance(value, np.ndarray))
+    if odd:
+        raise FileError(path, f"not a compact automaton (.npz): {', '.join(odd)} not .npy arrays")
+    return arrays
 
 
 def _successors(arrays, n, fail):
