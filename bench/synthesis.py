@@ -38,6 +38,7 @@ import csv
 import json
 import multiprocessing
 import os
+import resource
 import subprocess
 import sys
 import tempfile
@@ -88,13 +89,21 @@ def cases(root, only, tlsf):
 # --- processes timed from outside: our CLI and slugs ------------------------------------------
 
 def timed_process(cmd, timeout, env=None):
-    """(wall seconds, completed process or None on timeout) of running `cmd`."""
+    """(wall seconds, completed process or None on timeout) of running `cmd`.
+
+    The process's CPU seconds (user + system, from the children's resource usage) are
+    left in ``proc.cpu_s``: on a loaded machine they vary much less than wall seconds.
+    """
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
     t0 = time.perf_counter()
     try:
         proc = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout, env=env)
     except subprocess.TimeoutExpired:
         return time.perf_counter() - t0, None
-    return time.perf_counter() - t0, proc
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    proc.cpu_s = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, proc
 
 
 def ours_cli(path, timeout, src=None):
@@ -118,7 +127,8 @@ def ours_cli(path, timeout, src=None):
     robot = report["robots"][0]
     phases = {"parse_s": report["parse_s"], "encode_s": robot["times"]["encode_s"],
               "solve_s": robot["times"]["solve_s"]}
-    return {"verdict": verdict, "wall_s": wall, "start_s": wall - sum(phases.values()), **phases}
+    return {"verdict": verdict, "wall_s": wall, "cpu_s": proc.cpu_s, "start_s": wall - sum(phases.values()),
+            **phases}
 
 
 def base_tree(rev):
@@ -151,7 +161,7 @@ def slugs_run(slugs, path, timeout):
     wall, proc = timed_process([slugs, str(path)], timeout)
     if proc is None:
         return {"verdict": "TIMEOUT", "wall_s": "timeout"}
-    return {"verdict": slugs_verdict(proc), "wall_s": wall}
+    return {"verdict": slugs_verdict(proc), "wall_s": wall, "cpu_s": proc.cpu_s}
 
 
 def slugs_states(slugs, path, timeout):
@@ -274,15 +284,18 @@ def run_case(case, path, ref_verdict, ref_s, opts, results):
     """Run ours, slugs, omega and the strategy on one file; add the rows; the summary line."""
     mine, theirs, base = side_by_side(path, ref_verdict, ref_s, opts)
     ratio = _ratio(mine["wall_s"], theirs["wall_s"])
+    cpu_ratio = _ratio(mine.get("cpu_s"), theirs.get("cpu_s"))
     ref = {"slugs_verdict": theirs["verdict"], "slugs_source": theirs["source"]}
     results.add(case, "verdict", mine["verdict"], "", peer="slugs", peer_value=theirs["verdict"],
                 manifest_verdict=ref_verdict)
     results.add(case, "wall_s", _round(mine["wall_s"]), "s", peer="slugs",
                 peer_value=_round(theirs["wall_s"]), ratio=ratio, slugs_source=theirs["source"],
+                cpu_s=_round(mine.get("cpu_s")), slugs_cpu_s=_round(theirs.get("cpu_s")), cpu_ratio=cpu_ratio,
                 **{k: _round(mine[k]) for k in PHASES if k in mine})
     if base is not None:
         results.add(case, "base_wall_s", _round(base["wall_s"]), "s", peer="slugs",
                     peer_value=_round(theirs["wall_s"]), ratio=_ratio(base["wall_s"], theirs["wall_s"]),
+                    cpu_s=_round(base.get("cpu_s")),
                     base_verdict=base["verdict"], revision=opts.base,
                     **{k: _round(base[k]) for k in PHASES if k in base})
     strategy = {}
@@ -300,7 +313,7 @@ def run_case(case, path, ref_verdict, ref_s, opts, results):
             results.add(case, "slugs_states", count, "states", slugs_strategy_s=_round(wall))
             strategy["slugs_states"] = count
     print(f"{case}: {mine['verdict']} {_round(mine['wall_s'])} s (slugs [{theirs['source']}] "
-          f"{theirs['verdict']} {_round(theirs['wall_s'])}, ratio {ratio}) states "
+          f"{theirs['verdict']} {_round(theirs['wall_s'])}, ratio {ratio}, cpu ratio {cpu_ratio}) states "
           f"{strategy.get('states', '-')} low {strategy.get('states_low', '-')} slugs "
           f"{strategy.get('slugs_states', '-')}", file=sys.stderr, flush=True)
     return case, mine, theirs, ratio, base
