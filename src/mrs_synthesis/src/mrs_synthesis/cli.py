@@ -2,7 +2,8 @@
 
     synthesize FILE [-o DIR] [--realizability] [--init default|robotics]
                [--backend cudd|autoref] [--json] [--symbolic] [--dot] [-P name=value ...]
-               [--prefer stay|low] [--map MAP] [--export-tlsf DIR] [--export-slugsin DIR]
+               [--prefer auto|stay|low|rest] [--compact] [--no-minimize] [--map MAP]
+               [--export-tlsf DIR] [--export-slugsin DIR]
                [--jobs N] [--verify] [--check-team]
 
 For each robot (game) of FILE (.mrs, .tlsf, .slugsin, .structuredslugs) the first lines
@@ -12,8 +13,10 @@ positioned ``path:line:col`` for specification mistakes, without a traceback). R
 synthesized in parallel processes (fork; `--jobs`). On a terminal, runs longer than a
 second report their fixpoint iterations on stderr.
 
-`-o DIR` writes ``DIR/<robot>.automaton.json`` (`mrs_synthesis.automaton`), or with
-``--symbolic`` ``DIR/<robot>.strategy.json`` (a BDD, `strategy.bddfile`); ``--dot`` also
+`-o DIR` writes ``DIR/<robot>.automaton.json`` (`mrs_synthesis.automaton`), with
+``--compact`` ``DIR/<robot>.automaton.npz`` (the same automaton as columns,
+`mrs_synthesis.compact`), or with ``--symbolic`` ``DIR/<robot>.strategy.json`` (a BDD,
+`strategy.bddfile`); ``--dot`` also
 draws ``DIR/<robot>.dot`` and ``.png`` for small automata. ``--json`` prints, after the
 verdict lines, one JSON object with each robot's times per phase [s], BDD sizes and
 states. ``--verify`` checks every explicit automaton (read back from its file when one is
@@ -35,8 +38,10 @@ from .errors import MrsError
 from .inputs import load_games, parse_params
 from .solver import INIT_SEMANTICS, solve
 
-# An explicit automaton beyond this many transitions is refused (memory: tens of bytes each).
+# An explicit automaton beyond this many transitions is refused: the JSON form costs hundreds
+# of bytes per transition in memory, the compact form (--compact) tens while it is enumerated.
 MAX_TRANSITIONS = 50_000_000
+MAX_COMPACT_TRANSITIONS = 400_000_000
 
 
 def build_parser():
@@ -51,9 +56,14 @@ def build_parser():
     p.add_argument("--json", action="store_true", help="print statistics as JSON after the verdicts")
     p.add_argument("--symbolic", action="store_true", help="write the strategy as a BDD (.strategy.json)")
     p.add_argument("--dot", action="store_true", help="also draw small automata (.dot, .png)")
-    p.add_argument("--prefer", choices=("stay", "low"), default="stay",
-                   help="among winning moves keep region and outputs (stay, default) or set outputs "
-                   "false where possible (low, as slugs)")
+    p.add_argument("--prefer", choices=("auto", "stay", "low", "rest"), default="auto",
+                   help="among winning moves: keep region and outputs (stay), set outputs false where "
+                   "possible (low, as slugs), keep the region and set outputs false (rest); auto "
+                   "(default): stay for .mrs robots, low for other games")
+    p.add_argument("--compact", action="store_true",
+                   help="write the automaton as DIR/<robot>.automaton.npz (columns) instead of JSON")
+    p.add_argument("--no-minimize", action="store_true",
+                   help="keep every reachable (state, goal) pair instead of merging equivalent states")
     p.add_argument("-P", dest="params", action="append", metavar="NAME=VALUE", help="TLSF parameter")
     p.add_argument("--map", dest="map_path", help="map for a .mrs file (overrides its `map`)")
     p.add_argument("--export-tlsf", metavar="DIR", help="write each robot's game as TLSF")
@@ -162,50 +172,77 @@ def run_game(game, args):
 
 
 def _strategy_outputs(solution, args, result):
-    from .automaton import automaton_path, write_automaton
-    from .strategy import SymbolicStrategy, automaton_dict, explicit_graph
-    name = solution.game.name
-    out = args.output
+    """The strategy of a realizable robot: symbolic file, explicit automaton, checks, drawing."""
+    from .strategy import SymbolicStrategy
     t0 = time.perf_counter()
     strategy = SymbolicStrategy(solution, prefer=args.prefer)
     strategy.compute_reachable()
     result["times"]["strategy_symbolic_s"] = time.perf_counter() - t0
     if args.symbolic:
-        from .strategy.bddfile import write_bdd_file
-        if getattr(args, "verify", False):
-            result["warnings"].append("--verify checks explicit automata, not --symbolic strategies")
-        result["states"] = strategy.state_count()
-        if out:
-            path = os.path.join(out, f"{name}.strategy.json")
-            write_bdd_file(strategy, path)
-            result["files"].append(path)
+        _symbolic_file(strategy, args, result)
         if not args.dot:
             return
-    t1 = time.perf_counter()
-    transitions = strategy.transition_count()
-    if transitions > MAX_TRANSITIONS:
-        raise MrsError(f"{name}: the automaton would have {transitions} transitions (at most "
-                       f"{MAX_TRANSITIONS} are listed); write it as a BDD with --symbolic")
-    graph = explicit_graph(strategy)
-    automaton = automaton_dict(graph, solution.game)
-    result["times"]["strategy_explicit_s"] = time.perf_counter() - t1
-    result.update({"states": len(graph), "transitions": graph.transitions()})
-    if out and not args.symbolic:
+    compact = getattr(args, "compact", False)
+    columns, states = _explicit_columns(strategy, compact, getattr(args, "no_minimize", False), result)
+    automaton, path = None, None
+    if args.output and not args.symbolic:
+        from .automaton import automaton_path, write_automaton
         t2 = time.perf_counter()
-        path = automaton_path(out, name)
-        write_automaton(automaton, path)
+        path = automaton_path(args.output, solution.game.name, compact=compact)
+        if not compact:
+            automaton = _as_dict(columns)
+        write_automaton(columns if compact else automaton, path)
         result["times"]["write_s"] = time.perf_counter() - t2
         result["files"].append(path)
     if getattr(args, "verify", False) and not args.symbolic:
-        _verify(solution, automaton, path if out else None, result)
+        _verify(solution, automaton or _as_dict(columns), path, result)
     if args.dot:
         from .strategy.dot import MAX_STATES, write_dot
-        if len(graph) > MAX_STATES:
-            result["warnings"].append(f"{len(graph)} states are too many to draw (--dot draws at most "
+        if states > MAX_STATES:
+            result["warnings"].append(f"{states} states are too many to draw (--dot draws at most "
                                       f"{MAX_STATES})")
             return
-        base = os.path.join(out or ".", name)
-        result["files"] += write_dot(automaton, base + ".dot", base + ".png")
+        base = os.path.join(args.output or ".", solution.game.name)
+        result["files"] += write_dot(automaton or _as_dict(columns), base + ".dot", base + ".png")
+
+
+def _as_dict(columns):
+    from .strategy.explicit import columns_dict
+    return columns_dict(columns)
+
+
+def _symbolic_file(strategy, args, result):
+    """--symbolic: the strategy as a BDD file, DIR/<robot>.strategy.json."""
+    from .strategy.bddfile import write_bdd_file
+    if getattr(args, "verify", False):
+        result["warnings"].append("--verify checks explicit automata, not --symbolic strategies")
+    result["states"] = strategy.state_count()
+    if args.output:
+        path = os.path.join(args.output, f"{strategy.sg.game.name}.strategy.json")
+        write_bdd_file(strategy, path)
+        result["files"].append(path)
+
+
+def _explicit_columns(strategy, compact, no_minimize, result):
+    """The explicit automaton (minimized unless --no-minimize) as columns, and its size."""
+    from .strategy import automaton_columns, explicit_graph, minimize
+    name = strategy.sg.game.name
+    t1 = time.perf_counter()
+    transitions = strategy.transition_count()
+    cap = MAX_COMPACT_TRANSITIONS if compact else MAX_TRANSITIONS
+    if transitions > cap:
+        hint = "write it as a BDD with --symbolic" if compact else \
+            "write the compact form with --compact, or a BDD with --symbolic"
+        raise MrsError(f"{name}: the automaton would have {transitions} transitions (at most {cap} are "
+                       f"listed{'' if compact else ' in JSON'}); {hint}")
+    graph = explicit_graph(strategy)
+    result["reachable_states"] = len(graph)
+    if not no_minimize:
+        graph = minimize(graph)
+    columns = automaton_columns(graph, strategy.sg.game)
+    result["times"]["strategy_explicit_s"] = time.perf_counter() - t1
+    result.update({"states": len(graph), "transitions": graph.transitions()})
+    return columns, len(graph)
 
 
 def _verify(solution, automaton, path, result):

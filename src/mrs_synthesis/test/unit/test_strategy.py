@@ -77,12 +77,18 @@ def test_free_outputs_stay_put():
 
 
 def test_toggling_when_the_goals_demand_it():
-    automaton = explicit_strategy(solve(load_slugsin(DATA / "toggle.slugsin")))
-    states = automaton["states"]
+    solution = solve(load_slugsin(DATA / "toggle.slugsin"))
+    states = explicit_strategy(solution, prefer="stay")["states"]
     for s in states:
         for t in s["successors"]:
             # goal 0 wants a, goal 1 wants !a: a changes exactly when the pursued goal needs it
             assert states[t]["outputs"]["a"] == (s["goal"] == 0), (s, states[t])
+    # rest: a is on only for the step that meets goal 0, so the cycle is off, on, off
+    states = explicit_strategy(solution)["states"]
+    assert len(states) == 6, states
+    for s in states:
+        for t in s["successors"]:
+            assert states[t]["outputs"]["a"] == (s["goal"] == 0 and not s["outputs"]["a"]), (s, states[t])
 
 
 def _region_game():
@@ -121,9 +127,11 @@ def test_slugs_preference_reproduces_slugs_state_count():
         pytest.skip("../shared/bench is not present")
     solution = solve(load_slugsin(bench_dir() / "gr1" / "genbuf/genbuf_6.slugsin"))
     stats = {}
-    explicit_strategy(solution, prefer="low", stats=stats)
+    explicit_strategy(solution, prefer="low", stats=stats, minimal=False)
     assert stats["states"] == 18751, stats      # slugs' --explicitStrategy count (SLUGS.md)
     assert SymbolicStrategy(solution, prefer="low").state_count() == 18751
+    explicit_strategy(solution, stats=stats)    # the default: rest (here low: no regions), minimized
+    assert (stats["reachable_states"], stats["states"]) == (18751, 17661), stats
 
 
 def test_no_strategy_for_unrealizable_games():
@@ -264,7 +272,7 @@ def _check_visible(game, automaton, graph):
             assert s["region"] == region.values[code], (game.name, k)
 
 
-@pytest.mark.parametrize("text, states", [("", 1), ("[OUTPUT]\na\n[SYS_LIVENESS]\na\n! a\n", 4),
+@pytest.mark.parametrize("text, states", [("", 1), ("[OUTPUT]\na\n[SYS_LIVENESS]\na\n! a\n", 3),
                                           ("[INPUT]\nx\n[ENV_LIVENESS]\nx\n", 2)])
 def test_games_without_inputs_or_outputs(text, states):
     from mrs_synthesis.slugsin import parse_slugsin

@@ -125,11 +125,11 @@ def test_robotics_coverage_names_the_missing_state():
 def test_a_cycle_missing_a_goal_is_rejected():
     game, automaton = strategy_of(DATA / "toggle.slugsin")
     bad = copy.deepcopy(automaton)
-    assert [s["outputs"]["a"] for s in bad["states"][4:6]] == [True, True]
-    bad["states"][4]["successors"] = [4, 5]      # stay with a on forever from state 4
+    assert [s["outputs"]["a"] for s in bad["states"][2:4]] == [True, True]
+    bad["states"][2]["successors"] = [2, 3]      # stay with a on forever from state 2
     report = verify_automaton(game, bad)
     assert (report.violation.check, report.violation.message) == (
-        "justice", f"a reachable cycle through states 4 meets every justice assumption but never "
+        "justice", f"a reachable cycle through states 2 meets every justice assumption but never "
         f"the guarantee {DATA / 'toggle.slugsin'}:10:1: ! a"), str(report)
 
 

@@ -16,7 +16,7 @@ import logging
 
 import numpy as np
 
-from ..automaton import FORMAT
+from ..automaton import FORMAT, KEYS
 from ..bdd.minterms import keys_to_bits, minterm_keys, row_keys
 from ..compact import AutomatonColumns, Column
 from .props import assumption_entries, proposition_columns, region_column, spec_entry
@@ -97,17 +97,20 @@ def explicit_graph(strategy):
     counts = np.bincount(src, minlength=total)
     ptr = np.zeros(total + 1, dtype=np.int64)
     ptr[1:] = np.cumsum(counts)
-    dst = dst[np.argsort(src, kind="stable")]
+    dst = dst[np.argsort(src * max(total, 1) + dst)]           # by source, each row by target
     log.debug("%s: %d states, %d transitions", sg.game.name, total, len(dst))
-    return renumbered(cur, keys_to_bits(index.keys(), len(cur)), index.goals(), init_ids, ptr, dst)
+    return renumbered(cur, keys_to_bits(index.keys(), len(cur)), index.goals(), init_ids, ptr, dst,
+                      rows_sorted=True)
 
 
-def renumbered(names, bits, goal, init_ids, ptr, dst):
-    """The `ExplicitGraph` of states `bits`/`goal` with successor lists ``dst[ptr[k]:ptr[k+1]]``,
-    renumbered breadth-first from the initial states `init_ids`, successor lists sorted."""
+def renumbered(names, bits, goal, init_ids, ptr, dst, rows_sorted=False):
+    """The `ExplicitGraph` of states `bits`/`goal` with successor lists ``dst[ptr[k]:ptr[k+1]]``
+    (`rows_sorted`: already ascending), renumbered breadth-first from the initial states
+    `init_ids`, successor lists sorted."""
     total = len(goal)
-    rows = np.repeat(np.arange(total, dtype=np.int64), np.diff(ptr))
-    dst = dst[np.argsort(rows * max(total, 1) + dst, kind="stable")]       # each row by target
+    if not rows_sorted:
+        rows = np.repeat(np.arange(total, dtype=np.int64), np.diff(ptr))
+        dst = dst[np.argsort(rows * max(total, 1) + dst)]
     order = _bfs_order(total, init_ids, ptr, dst)
     rank = np.empty(total, dtype=np.int64)
     rank[order] = np.arange(total)
@@ -116,7 +119,7 @@ def renumbered(names, bits, goal, init_ids, ptr, dst):
     new_ptr[1:] = np.cumsum(new_counts)
     targets = rank[dst[_gather(ptr, order, new_counts)]]
     new_rows = np.repeat(np.arange(total, dtype=np.int64), new_counts)
-    targets = targets[np.argsort(new_rows * max(total, 1) + targets, kind="stable")]
+    targets = targets[np.argsort(new_rows * max(total, 1) + targets)]
     initial = sorted(set(rank[np.asarray(init_ids, dtype=np.int64)].tolist()))
     return ExplicitGraph(names, bits[order], goal[order], initial, new_ptr, targets)
 
@@ -178,7 +181,11 @@ def automaton_columns(graph, game):
 
 def automaton_dict(graph, game):
     """The automaton file's dict (README, "The automaton file") of an `ExplicitGraph`."""
-    columns = automaton_columns(graph, game)
+    return columns_dict(automaton_columns(graph, game))
+
+
+def columns_dict(columns):
+    """The automaton dict of an `AutomatonColumns`, top-level keys in the file's order."""
     gc_was = gc.isenabled()
     gc.disable()            # hundreds of thousands of small dicts: no collection while building
     try:
@@ -186,6 +193,5 @@ def automaton_dict(graph, game):
     finally:
         if gc_was:
             gc.enable()
-    order = ("format", "robot", "spec", "inputs", "outputs", "auxiliary", "regions", "initial", "states",
-             "assumptions")
+    order = [k for k in KEYS if k in automaton] + [k for k in automaton if k not in KEYS]
     return {k: automaton[k] for k in order}

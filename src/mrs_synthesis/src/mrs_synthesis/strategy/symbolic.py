@@ -28,9 +28,28 @@ JCSS 2012 (Sect. 5, the strategy of the nu Z. mu Y. nu X fixpoint) and slugs'
 
 from ..errors import MrsError
 
-# "stay": keep region and outputs (the default, for robots); "low": each output FALSE where
-# possible (slugs' choice, so automata match slugs'); None: no choice made (relations).
-PREFERENCES = ("stay", "low", None)
+# "stay": keep region and outputs; "low": each output FALSE where possible (slugs' choice, so
+# automata match slugs'); "rest": keep the region, each other output FALSE where possible;
+# "auto" (the default): "stay" for a robot of a .mrs team, "low" for any other game (see
+# `resolve_preference`); None: no choice made (relations).
+PREFERENCES = ("auto", "stay", "low", "rest", None)
+DEFAULT_PREFERENCE = "auto"
+
+
+def resolve_preference(prefer, game):
+    """The preference ``"auto"`` stands for in `game`; other preferences unchanged.
+
+    A robot of a .mrs team (its game names its actions, `Game.visible_outputs`) keeps its
+    region and actions (``"stay"``): its teammates may rely on that, e.g. home_service's
+    R1 assumes R3 keeps InformR1_Thief on until the thief is caught, which R3's own
+    guarantees do not say and which ``"rest"`` (actions FALSE where possible) violates.
+    Any other game (slugsin, structuredslugs, TLSF: no regions, no teammates) sets outputs
+    FALSE where possible (``"low"``, slugs' choice), which gives the fewest states on the
+    benchmark corpus (README, "Synthesis").
+    """
+    if prefer != "auto":
+        return prefer
+    return "stay" if game.visible_outputs is not None else "low"
 
 
 class SymbolicStrategy:
@@ -42,7 +61,7 @@ class SymbolicStrategy:
     `reachable[j]`: the states reachable with goal j (after `compute_reachable`).
     """
 
-    def __init__(self, solution, prefer="stay"):
+    def __init__(self, solution, prefer=DEFAULT_PREFERENCE):
         if not solution.realizable or solution.goals is None:
             raise MrsError(f"{solution.game.name}: no strategy, the specification is unrealizable")
         if prefer not in PREFERENCES:
@@ -52,7 +71,7 @@ class SymbolicStrategy:
             raise MrsError("strategy extraction needs the iterates restricted to Z (solve(restrict=True))")
         self.solution = solution
         self.sg = solution.symbolic
-        self.prefer = prefer
+        self.prefer = resolve_preference(prefer, solution.game)
         sg = self.sg
         n = len(sg.sys_justice)
         self.moves = [self._goal_moves(j) for j in range(n)]
@@ -96,8 +115,12 @@ class SymbolicStrategy:
         prefs = []
         if region_bits:
             prefs.append(_conj_same(bdd, region_bits))
-        for name in [v for v in sg.y if v not in region_bits] + region_bits:
-            prefs.append(_same(bdd, name))
+        others = [v for v in sg.y if v not in region_bits]
+        if self.prefer == "rest":
+            prefs += [~bdd.var(v + "'") for v in others]
+        else:
+            prefs += [_same(bdd, v) for v in others]
+        prefs += [_same(bdd, v) for v in region_bits]
         return prefs
 
     def _advance(self, j):

@@ -1,0 +1,133 @@
+"""Minimizing an explicit strategy: merge states with the same label and equivalent futures.
+
+The automaton is deterministic in the environment's input: a state's successors have
+pairwise different inputs, and a state's label is its valuation of every game variable
+(inputs, outputs, region bits; the goal index is bookkeeping, not part of the label). Two
+states are equivalent when they have the same label and, for every next input, equivalent
+successors (or neither has one): then every input sequence produces the same outputs from
+either, so the quotient automaton wins exactly where the original does (its runs are the
+original's runs, label by label). This is Moore's partition refinement (E. F. Moore,
+"Gedanken-experiments on sequential machines", 1956; the coarsest congruence refining
+the labels), one numpy pass over the transitions per round:
+
+1. blocks := the distinct labels;
+2. repeat: a state's signature is (its block, the set of its successors' blocks), hashed
+   as a sum of random 64-bit words per block (two independent sums), and states are
+   re-blocked by signature; until the number of blocks stops growing;
+3. the result is checked exactly (every state has its block representative's successor
+   blocks), so a hash collision cannot merge inequivalent states; a failed check starts
+   again with other random words.
+
+The quotient keeps one representative per block (the lowest id, so the earliest in the
+breadth-first numbering), whose goal index it keeps, and is renumbered breadth-first.
+"""
+
+import numpy as np
+
+from .explicit import renumbered
+
+_ATTEMPTS = 4
+
+
+def minimize(graph, seed=0):
+    """The smallest `ExplicitGraph` equivalent to `graph` (states merged as above)."""
+    n = len(graph)
+    if n == 0:
+        return graph
+    src = np.repeat(np.arange(n, dtype=np.int64), np.diff(graph.succ_ptr))
+    labels = _label_blocks(graph.bits)
+    rng = np.random.default_rng(seed)
+    for _ in range(_ATTEMPTS):
+        block = _refine(labels, src, graph.succ, n, rng)
+        if int(block.max()) + 1 == n:
+            return graph
+        block, first = _by_first_member(block)
+        sorted_blocks = _successor_blocks(block, graph.succ_ptr, graph.succ)
+        if _is_congruence(block, first, graph.succ_ptr, sorted_blocks):
+            return _quotient(graph, block, first, sorted_blocks)
+    raise AssertionError("minimize: no exact partition after repeated hashing")
+
+
+def _label_blocks(bits):
+    """Block ids (0..k-1) of the distinct rows of the bool matrix `bits`."""
+    if bits.shape[1] == 0:
+        return np.zeros(len(bits), dtype=np.int64)
+    packed = np.ascontiguousarray(np.packbits(bits, axis=1))
+    keys = packed.view(np.dtype((np.void, packed.shape[1]))).ravel()
+    _, _, inverse = np.unique(keys, return_index=True, return_inverse=True)
+    return inverse.ravel().astype(np.int64)
+
+
+def _refine(block, src, dst, n, rng):
+    """Moore's refinement from `block` until stable (hashed signatures)."""
+    count = int(block.max()) + 1
+    while True:
+        words = rng.integers(0, 2**63, size=(2, count), dtype=np.int64).astype(np.uint64)
+        sums = [_row_sums(words[h][block[dst]], src, n) for h in (0, 1)]
+        new_block, new_count = _group(block, *sums)
+        if new_count == count:
+            return block
+        block, count = new_block, new_count
+
+
+def _group(*keys):
+    """Ids 0..k-1 of the distinct rows of the integer columns `keys`, and k."""
+    order = np.lexsort(keys[::-1])
+    change = np.zeros(len(order), dtype=bool)
+    change[0] = True
+    for key in keys:
+        ordered = key[order]
+        change[1:] |= ordered[1:] != ordered[:-1]
+    ids = np.empty(len(order), dtype=np.int64)
+    ids[order] = np.cumsum(change) - 1
+    return ids, int(ids.max()) + 1
+
+
+def _row_sums(values, src, n):
+    """Per state, the sum (mod 2**64) of `values` over its transitions (`src` sorted)."""
+    out = np.zeros(n, dtype=np.uint64)
+    if len(values):
+        starts = np.flatnonzero(np.r_[True, src[1:] != src[:-1]])
+        out[src[starts]] = np.add.reduceat(values, starts)
+    return out
+
+
+def _successor_blocks(block, ptr, succ):
+    """Each state's successor blocks, sorted within its row (CSR rows of `ptr`)."""
+    rows = np.repeat(np.arange(len(block), dtype=np.int64), np.diff(ptr))
+    values = block[succ]
+    return values[np.argsort(rows * (int(block.max()) + 1) + values)]
+
+
+def _is_congruence(block, first, ptr, sorted_blocks):
+    """Whether every state has the same successor blocks (`sorted_blocks`) as its block's first state."""
+    rep = first[block]
+    counts = np.diff(ptr)
+    if np.any(counts != counts[rep]):
+        return False
+    rows = np.repeat(np.arange(len(block), dtype=np.int64), counts)
+    offsets = np.arange(len(sorted_blocks), dtype=np.int64) - ptr[rows]
+    return bool(np.array_equal(sorted_blocks, sorted_blocks[ptr[rep[rows]] + offsets]))
+
+
+def _by_first_member(block):
+    """`block` renumbered in the order of each block's lowest state id, and those ids."""
+    n = len(block)
+    first = np.full(int(block.max()) + 1, n, dtype=np.int64)
+    np.minimum.at(first, block, np.arange(n, dtype=np.int64))
+    order = np.argsort(first)
+    rank = np.empty(len(first), dtype=np.int64)
+    rank[order] = np.arange(len(first))
+    return rank[block], first[order]
+
+
+def _quotient(graph, block, first, sorted_blocks):
+    """The automaton of the blocks: each block's first state with its successors' blocks."""
+    count = len(first)
+    counts = np.diff(graph.succ_ptr)[first]
+    ptr = np.zeros(count + 1, dtype=np.int64)
+    np.cumsum(counts, out=ptr[1:])
+    gather = np.repeat(graph.succ_ptr[first] - ptr[:-1], counts) + np.arange(ptr[-1], dtype=np.int64)
+    initial = np.asarray(graph.initial, dtype=np.int64)
+    return renumbered(graph.names, graph.bits[first], graph.goal[first], block[initial], ptr,
+                      sorted_blocks[gather], rows_sorted=True)
