@@ -19,9 +19,11 @@ For each file (`case` = its path under ../shared/bench), in this order, one afte
    states (`slugs_states`).
 3. omega (`omega.games.gr1` on the same encoding, a fresh manager built the same way),
    forked from this process, beside our `solve_s` measured the same way.
-4. for realizable games, the explicit strategy (forked): `strategy_s` (symbolic strategy,
-   reachability, enumeration, minimization and the automaton dict), `states`, and
-   `states_low`, the states with ``--prefer low`` (slugs' preference).
+4. for realizable games, the explicit strategy as ``synthesize`` builds it by default
+   (forked): `strategy_s` (symbolic strategy, reachability, enumeration, minimization and
+   the automaton's columns), `states` (minimized), `reachable_states` (before minimizing),
+   and `states_low`, the reachable states with ``--prefer low`` (slugs' preference: slugs'
+   own count).
 
 A timeout is recorded as the verdict ``TIMEOUT``. Strategies with more than
 `--max-transitions` transitions are counted (states) but not listed (``strategy_s`` then is
@@ -54,7 +56,7 @@ from mrs_synthesis.errors import MrsError  # noqa: E402
 from mrs_synthesis.inputs import load_games  # noqa: E402
 from mrs_synthesis.solver import solve  # noqa: E402
 from mrs_synthesis.solver.omega_peer import omega_solve  # noqa: E402
-from mrs_synthesis.strategy import SymbolicStrategy, automaton_dict, explicit_graph  # noqa: E402
+from mrs_synthesis.strategy import SymbolicStrategy, automaton_columns, explicit_graph, minimize  # noqa: E402
 
 PHASES = ("start_s", "parse_s", "encode_s", "solve_s")
 
@@ -192,7 +194,9 @@ def ours_child(path, opts, send):
     r = {"states": strategy.state_count(), "strategy_s": "skipped"}
     if strategy.transition_count() <= opts.max_transitions:
         graph = explicit_graph(strategy)
-        automaton_dict(graph, game)
+        r["reachable_states"] = len(graph)
+        graph = minimize(graph)
+        automaton_columns(graph, game)
         r.update(strategy_s=time.perf_counter() - t1, states=len(graph), transitions=graph.transitions())
     send(r)
     send({"states_low": SymbolicStrategy(solution, prefer="low").state_count()})
@@ -306,7 +310,8 @@ def run_case(case, path, ref_verdict, ref_s, opts, results):
         results.add(case, "solve_s", _round(strategy.get("solve_s")), "s", peer="omega",
                     peer_value=_round(other.get("solve_s")), omega_verdict=other["verdict"], **ref)
     if strategy.get("verdict") == "REALIZABLE" and not opts.no_strategy:
-        for metric, unit in (("strategy_s", "s"), ("states", "states"), ("states_low", "states")):
+        for metric, unit in (("strategy_s", "s"), ("states", "states"), ("reachable_states", "states"),
+                             ("states_low", "states")):
             results.add(case, metric, _round(strategy.get(metric, "timeout")), unit)
         if opts.slugs and opts.slugs_strategy:
             count, wall = slugs_states(opts.slugs, path, opts.strategy_timeout)
