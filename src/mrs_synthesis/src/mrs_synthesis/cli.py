@@ -28,15 +28,16 @@ follows the verdict lines on stderr (not with ``--realizability``). ``--check-te
 """
 
 import argparse
-import json
 import os
 import sys
 import time
-import traceback
 
 from .errors import MrsError
 from .inputs import load_games, parse_params
 from .solver import INIT_SEMANTICS, solve
+
+# Start-up: a run imports what its input needs (json, traceback, the .mrs/TLSF front ends,
+# numpy for explicit strategies, diagnosis, team checks) when it needs it, nothing else.
 
 # An explicit automaton beyond this many transitions is refused: the JSON form costs hundreds
 # of bytes per transition in memory, the compact form (--compact) tens while it is enumerated.
@@ -44,9 +45,30 @@ MAX_TRANSITIONS = 50_000_000
 MAX_COMPACT_TRANSITIONS = 400_000_000
 
 
+class _Formatter(argparse.HelpFormatter):
+    """argparse's formatter with the terminal width found without importing shutil
+    (argparse builds a formatter for every option it adds; shutil costs start-up)."""
+
+    def __init__(self, prog, **kw):
+        kw.setdefault("width", _columns() - 2)
+        super().__init__(prog, **kw)
+
+
+def _columns():
+    try:
+        return int(os.environ["COLUMNS"])
+    except (KeyError, ValueError):
+        pass
+    try:
+        return os.get_terminal_size(sys.__stdout__.fileno()).columns
+    except (AttributeError, ValueError, OSError):
+        return 80
+
+
 def build_parser():
     p = argparse.ArgumentParser(
-        prog="synthesize", description="GR(1) synthesis of one controller per robot.")
+        prog="synthesize", description="GR(1) synthesis of one controller per robot.",
+        formatter_class=_Formatter)
     p.add_argument("file", help="specification: .mrs, .tlsf, .slugsin or .structuredslugs")
     p.add_argument("-o", "--output", metavar="DIR", help="write DIR/<robot>.automaton.json")
     p.add_argument("--realizability", action="store_true", help="verdicts only, no strategies")
@@ -111,6 +133,7 @@ def main(argv=None):
         if "verify" in r:
             print(r["verify"]["text"], file=sys.stderr)
     if args.json:
+        import json
         print(json.dumps({"file": args.file, "parse_s": round(parse_s, 4), "robots": results}, indent=1))
     if failed or any(not r["verify"]["ok"] for r in results if "verify" in r):
         return 2
@@ -276,6 +299,7 @@ def _safe_run(game, args):
     except MrsError as exc:
         return {"robot": game.name, "error": _error_text(exc)}
     except Exception:           # a bug: report it with its traceback, keep the other robots
+        import traceback
         return {"robot": game.name, "error": f"internal error in robot {game.name}:\n"
                 + traceback.format_exc()}
 

@@ -27,7 +27,6 @@ strategy: README, "The automaton file".
 
 import json
 import os
-import zipfile
 
 import numpy as np
 
@@ -165,6 +164,7 @@ def write_compact(data, path):
     counts = np.diff(data.succ_ptr)
     arrays["successors.count"] = _smallest(counts)
     arrays["successors.delta"] = _smallest(_deltas(data.succ, data.succ_ptr))
+    import zipfile
     tmp = f"{path}.tmp{os.getpid()}"
     try:
         with zipfile.ZipFile(tmp, "w", zipfile.ZIP_DEFLATED, compresslevel=COMPRESSLEVEL) as zf:
@@ -247,6 +247,7 @@ def read_compact(path):
 
 
 def _load_arrays(path):
+    import zipfile
     try:
         with np.load(path, allow_pickle=False) as npz:
             arrays = {name: npz[name] for name in npz.files}

@@ -12,11 +12,12 @@ the labels), one numpy pass over the transitions per round:
 
 1. blocks := the distinct labels;
 2. repeat: a state's signature is (its block, the set of its successors' blocks), hashed
-   as a sum of random 64-bit words per block (two independent sums), and states are
-   re-blocked by signature; until the number of blocks stops growing;
+   as a sum of pseudo-random 64-bit words per block (two independent sums; the words are
+   SplitMix64 of the block id and a round number), and states are re-blocked by
+   signature; until the number of blocks stops growing;
 3. the result is checked exactly (every state has its block representative's successor
    blocks), so a hash collision cannot merge inequivalent states; a failed check starts
-   again with other random words.
+   again with other words.
 
 The quotient keeps one representative per block (the lowest id, so the earliest in the
 breadth-first numbering), whose goal index it keeps, and is renumbered breadth-first.
@@ -36,9 +37,8 @@ def minimize(graph, seed=0):
         return graph
     src = np.repeat(np.arange(n, dtype=np.int64), np.diff(graph.succ_ptr))
     labels = _label_blocks(graph.bits)
-    rng = np.random.default_rng(seed)
-    for _ in range(_ATTEMPTS):
-        block = _refine(labels, src, graph.succ, n, rng)
+    for attempt in range(_ATTEMPTS):
+        block = _refine(labels, src, graph.succ, n, seed + attempt)
         if int(block.max()) + 1 == n:
             return graph
         block, first = _by_first_member(block)
@@ -58,16 +58,27 @@ def _label_blocks(bits):
     return inverse.ravel().astype(np.int64)
 
 
-def _refine(block, src, dst, n, rng):
+def _refine(block, src, dst, n, seed):
     """Moore's refinement from `block` until stable (hashed signatures)."""
     count = int(block.max()) + 1
+    rounds = 0
     while True:
-        words = rng.integers(0, 2**63, size=(2, count), dtype=np.int64).astype(np.uint64)
-        sums = [_row_sums(words[h][block[dst]], src, n) for h in (0, 1)]
+        ids = np.arange(count, dtype=np.uint64)
+        sums = [_row_sums(_splitmix64(ids, (seed * 1_000_003 + rounds) * 2 + h)[block[dst]], src, n)
+                for h in (0, 1)]
         new_block, new_count = _group(block, *sums)
         if new_count == count:
             return block
-        block, count = new_block, new_count
+        block, count, rounds = new_block, new_count, rounds + 1
+
+
+def _splitmix64(x, stream):
+    """SplitMix64 (Steele, Lea, Flood 2014) of the uint64 array `x` in stream `stream`."""
+    with np.errstate(over="ignore"):
+        z = x * np.uint64(0x9E3779B97F4A7C15) + np.uint64(stream) * np.uint64(0xD1B54A32D192ED03)
+        z = (z ^ (z >> np.uint64(30))) * np.uint64(0xBF58476D1CE4E5B9)
+        z = (z ^ (z >> np.uint64(27))) * np.uint64(0x94D049BB133111EB)
+        return z ^ (z >> np.uint64(31))
 
 
 def _group(*keys):
