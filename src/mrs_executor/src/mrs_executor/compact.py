@@ -276,8 +276,14 @@ def _check_distinct_inputs(keys, ptr, succ, fail):
                 fail(f"state {sid}: two successors have equal inputs")
         return
     rows = np.repeat(np.arange(len(ptr) - 1, dtype=np.int64), np.diff(ptr))
-    order = np.lexsort((succ, keys[succ], rows))
-    r, k, s = rows[order], keys[succ][order], succ[order]
+    succ_keys = keys[succ]
+    width = int(keys.max()) + 1
+    if width * (len(ptr) - 1) < 2 ** 62:           # one sort of (state, input key) pairs
+        pairs = np.sort(rows * width + succ_keys)
+        if not np.any(pairs[1:] == pairs[:-1]):
+            return
+    order = np.lexsort((succ, succ_keys, rows))      # equal pairs (or huge keys): which ids?
+    r, k, s = rows[order], succ_keys[order], succ[order]
     clash = (r[1:] == r[:-1]) & (k[1:] == k[:-1]) & (s[1:] != s[:-1])
     if np.any(clash):
         at = int(np.flatnonzero(clash)[0])

@@ -589,10 +589,15 @@ class _LexRun:
 
 @lru_cache(maxsize=2)
 def grammar(start="start"):
-    """The TLSF LALR parser for the rule `start` (built once per process)."""
+    """The TLSF LALR parser for the rule `start` (built once per process).
+
+    ``cache=True``: lark keeps the analysed grammar in a per-user file of the temporary
+    directory, keyed by the grammar, the options and lark's version, so a run loads the
+    tables (0.04 s) instead of computing them (0.2-0.5 s of every TLSF file's start-up).
+    """
     lexer = TlsfLexer if start == "start" else TlsfExpressionLexer
     return Lark.open("tlsf.lark", rel_to=__file__, parser="lalr", lexer=lexer, start=start,
-                     transformer=_Builder(), maybe_placeholders=True)
+                     transformer=_Builder(), maybe_placeholders=True, cache=True)
 
 
 _SHOW = {
