@@ -40,9 +40,11 @@ from .solver import INIT_SEMANTICS, solve
 # numpy for explicit strategies, diagnosis, team checks) when it needs it, nothing else.
 
 # An explicit automaton beyond this many transitions is refused: the JSON form costs hundreds
-# of bytes per transition in memory, the compact form (--compact) tens while it is enumerated.
+# of bytes per transition in memory; the compact form (--compact) is written from the arrays,
+# about 85 bytes per transition at the peak of the enumeration (genbuf_10: 26 million
+# transitions, 2.3 GB), so its cap is the memory of a workstation, not the format.
 MAX_TRANSITIONS = 50_000_000
-MAX_COMPACT_TRANSITIONS = 400_000_000
+MAX_COMPACT_TRANSITIONS = 150_000_000
 
 
 class _Formatter(argparse.HelpFormatter):
