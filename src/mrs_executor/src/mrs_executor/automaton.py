@@ -147,6 +147,9 @@ def load_automaton(path, robot=None, robots=None, sensors=None):
     if known. Raises FileError (one line naming the file) on any problem.
     """
     path = str(path)
+    if path.endswith(".npz"):                     # the compact form (columns)
+        from .compact import load_compact_automaton
+        return load_compact_automaton(path, robot=robot, robots=robots, sensors=sensors)
     doc = load_json(path, limit=None)       # automata of millions of transitions are large
     return parse_automaton(doc, path, robot=robot, robots=robots, sensors=sensors)
 

@@ -45,19 +45,20 @@ def proposition_columns(game, graph, kind):
 
 
 def location_columns(game, graph):
-    """{key: list per state} of `location_fields`: region names (None for a code that
-    names no region) or bools."""
+    """{key: (encoding, array)} of `automaton.location_fields`, one row per state: a region
+    field as ``("name", index into the region names, -1 for a code that names none)``, a
+    Boolean one as ``("bool", bools)``. Empty for a robot that does not move."""
     col = {n: k for k, n in enumerate(graph.names)}
     out = {}
     for key, var in location_fields(game):
         if isinstance(var, str):
-            out[key] = graph.bits[:, col[var]].astype(bool).tolist()
+            out[key] = ("bool", graph.bits[:, col[var]].astype(bool))
             continue
         code = np.zeros(len(graph), dtype=np.int64)
         for i, bit in enumerate(var.bits):
             code |= graph.bits[:, col[bit]].astype(np.int64) << i
-        names = list(var.values) + [None] * (2 ** len(var.bits) - len(var.values))
-        out[key] = [names[c] for c in code.tolist()]
+        code[code >= len(var.values)] = -1
+        out[key] = ("name", code)
     return out
 
 
