@@ -40,10 +40,13 @@ class SymbolicStrategy:
     winning states and environment-legal inputs. `advance[j]`: list of (m, relation) that
     partition `moves[j]` by how far the goal index moves. `initial`: BDD over (x, y).
     `reachable[j]`: the states reachable with goal j (after `compute_reachable`).
+
+    `partial`: also for a lost game whose fixpoint completed (`solution.goals`): the moves
+    then win from Z only (analyses play them from chosen states, `mrs_synthesis.analysis`).
     """
 
-    def __init__(self, solution, prefer="stay"):
-        if not solution.realizable or solution.goals is None:
+    def __init__(self, solution, prefer="stay", partial=False):
+        if solution.goals is None or not (solution.realizable or partial):
             raise MrsError(f"{solution.game.name}: no strategy, the specification is unrealizable")
         if prefer not in PREFERENCES:
             raise MrsError(f"unknown strategy preference `{prefer}`; the preferences are "
@@ -54,7 +57,8 @@ class SymbolicStrategy:
         self.sg = solution.symbolic
         self.prefer = prefer
         sg = self.sg
-        n = len(sg.sys_justice)
+        self.goals = list(sg.sys_justice)       # what the goal counter cycles through
+        n = len(self.goals)
         self.moves = [self._goal_moves(j) for j in range(n)]
         self.advance = [self._advance(j) for j in range(n)]
         self.initial = self._initial()
@@ -103,16 +107,17 @@ class SymbolicStrategy:
     def _advance(self, j):
         """[(m, moves that advance the goal index by m)] for goal j."""
         sg = self.sg
-        n = len(sg.sys_justice)
+        goals = self.goals
+        n = len(goals)
         moves = self.moves[j]
         parts = []
-        stay = moves & ~sg.sys_justice[j]
+        stay = moves & ~goals[j]
         if stay != sg.bdd.false:
             parts.append((0, stay))
-        rest = moves & sg.sys_justice[j]
+        rest = moves & goals[j]
         m = 1
         while rest != sg.bdd.false and m < n:
-            js = sg.sys_justice[(j + m) % n]
+            js = goals[(j + m) % n]
             part = rest & ~js
             if part != sg.bdd.false:
                 parts.append((m, part))

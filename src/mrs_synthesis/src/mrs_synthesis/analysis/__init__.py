@@ -1,0 +1,102 @@
+"""Specification analysis beyond the verdict, per robot (README "Analysing specifications").
+
+    analysis = analyze(game, init="default")      # a realizable or an unrealizable game
+    print(analysis)                               # what `synthesize --analyze` prints
+    analysis.separation.well_separated            # can the robot force an assumption to fail?
+
+One algorithm per module, each on the game's BDDs (`common.Encoded`: encoded once, variants
+solved by `solver.solve`):
+
+- `separation`: well-separation (Maoz and Ringert, ESEC/FSE 2016);
+- `needed`: the assumptions needed, and those that shorten the way to a goal (slugs'
+  ``--analyzeAssumptions``);
+- `weaken`: for an unrealizable robot, a weakest new safety assumption that makes it
+  realizable (after slugs' ``--computeWeakenedSafetyAssumptions``);
+- `vacuity`: guarantees that hold whatever the robot does, goals no run keeping the
+  assumptions meets;
+- `recovery`: strategies with transitions back to the winning region after a sparse
+  violation of a safety assumption (slugs' ``--simpleRecovery``);
+- `cooperative`: a strategy that cooperates with the environment (for unrealizable robots);
+- `interesting`: a short run of a strategy that meets every goal.
+"""
+
+import time
+from dataclasses import dataclass, field
+
+from ..bdd.encoding import encode
+from ..solver import solve
+from .common import Encoded
+from .needed import needed_assumptions
+from .separation import well_separation
+from .vacuity import vacuous_requirements
+from .weaken import weakened_assumptions
+
+__all__ = ["Analysis", "analyze"]
+
+
+@dataclass
+class Analysis:
+    """The analyses of one robot: `separation`, `needed` (realizable robots), `weakening`
+    (unrealizable robots), `vacuity`; `times` [s] per analysis."""
+
+    robot: str
+    init: str
+    realizable: bool
+    separation: object = None
+    needed: object = None
+    weakening: object = None
+    vacuity: object = None
+    times: dict = field(default_factory=dict)
+
+    def lines(self, game):
+        verdict = "REALIZABLE" if self.realizable else "UNREALIZABLE"
+        lines = [f"{self.robot}: analysis ({verdict}, {self.init} semantics):"]
+        parts = [self.separation.lines(game)]
+        parts.append(self.needed.lines() if self.needed is not None else [])
+        parts.append(self.weakening.lines() if self.weakening is not None else [])
+        parts.append(self.vacuity.lines())
+        for part in parts:
+            lines += ["  " + line for line in part]
+        return lines
+
+    def summary(self):
+        """A JSON-able summary (for ``--json`` and the benchmark)."""
+        s = self.separation
+        out = {"well_separated": s.well_separated, "forced_states": s.forced,
+               "only_by_breaking": s.only_by_breaking, "core": [str(m) for m in s.core],
+               "vacuous": [str(m) for m in self.vacuity.trivial],
+               "unreachable_goals": [c.where() for c in self.vacuity.unreachable],
+               "times": {k: round(v, 4) for k, v in self.times.items()}}
+        if self.needed is not None and self.needed.realizable:
+            out["assumptions"] = {str(u.member): u.kind for u in self.needed.uses}
+        if self.weakening is not None:
+            out["weakened"] = self.weakening.text if self.weakening.found else None
+        return out
+
+
+def analyze(game, init="default", solution=None, backend=None):
+    """Every analysis of `game` under `init` (an `Analysis`); `solution`: the game's
+    `solver.Solution`, when already solved (its encoding is then reused)."""
+    t0 = time.perf_counter()
+    sg = solution.symbolic if solution is not None else encode(game, backend)
+    if solution is None:
+        solution = solve(sg, init=init)
+    enc = Encoded(sg)
+    result = Analysis(game.name, init, solution.realizable)
+    times = result.times
+    times["solve_s"] = time.perf_counter() - t0
+    result.separation = _timed(times, "separation_s", well_separation, enc, init, solution.realizable)
+    if solution.realizable:
+        result.needed = _timed(times, "needed_s", needed_assumptions, enc, init, solution)
+    else:
+        result.weakening = _timed(times, "weaken_s", weakened_assumptions, enc, init)
+    result.vacuity = _timed(times, "vacuity_s", vacuous_requirements, enc)
+    times["analysis_s"] = time.perf_counter() - t0
+    return result
+
+
+def _timed(times, key, fn, *args):
+    t0 = time.perf_counter()
+    out = fn(*args)
+    times[key] = time.perf_counter() - t0
+    return out
