@@ -5,7 +5,10 @@ The format is the README's "The automaton file" (../shared/DESIGN.md): top-level
 ``auxiliary``, ``regions``, ``initial``, ``states`` and ``assumptions``. `write_automaton`
 puts one state per line so large files stay readable and diffable; `read_automaton`
 checks every field an independent reader relies on and reports the first problem as a
-`FileError` (one line naming the file), never a traceback.
+`FileError` (one line naming the file), never a traceback. Optional top-level keys:
+``recovery`` (transitions for inputs the environment's safety forbids,
+`analysis.recovery`) and ``cooperative`` (true in a cooperative strategy's file,
+`analysis.cooperative`), written after the others when present.
 """
 
 import json
@@ -17,6 +20,8 @@ FORMAT = "mrs-automaton/1"
 KEYS = ("format", "robot", "spec", "inputs", "outputs", "auxiliary", "regions", "initial", "states",
         "assumptions")
 STATE_KEYS = ("id", "inputs", "outputs", "region", "goal", "successors")
+OPTIONAL_KEYS = ("cooperative", "recovery")
+RECOVERY_KEYS = ("state", "inputs", "successor")
 
 
 def automaton_path(directory, robot):
@@ -26,16 +31,18 @@ def automaton_path(directory, robot):
 
 def write_automaton(automaton, path):
     """Write `automaton` (a dict in the file format) to `path`, atomically."""
-    head = {k: automaton[k] for k in KEYS if k not in ("states", "assumptions")}
+    head = {k: automaton[k] for k in KEYS + OPTIONAL_KEYS
+            if k in automaton and k not in ("states", "assumptions", "recovery")}
+    lists = [k for k in ("states", "assumptions", "recovery") if k in automaton]
     lines = ["{"]
     for k, v in head.items():
         lines.append(f"  {json.dumps(k)}: {json.dumps(v)},")
     enc = json.JSONEncoder(separators=(", ", ": ")).encode
-    for key, end in (("states", "  ],"), ("assumptions", "  ]")):
+    for n, key in enumerate(lists):
         items = automaton[key]
         lines.append(f'  "{key}": [')
         lines += ["    " + enc(x) + ("," if i + 1 < len(items) else "") for i, x in enumerate(items)]
-        lines.append(end)
+        lines.append("  ]" + ("," if n + 1 < len(lists) else ""))
     lines.append("}")
     tmp = f"{path}.tmp{os.getpid()}"
     try:
@@ -82,6 +89,27 @@ def check_automaton(data):
         problem = _check_state(k, state, data, n)
         if problem:
             return f"state {k}: {problem}"
+    if "cooperative" in data and not isinstance(data["cooperative"], bool):
+        return "`cooperative` must be true or false"
+    return _check_recovery(data, n) if "recovery" in data else None
+
+
+def _check_recovery(data, n):
+    """The first structural problem of the optional ``recovery`` list, or None."""
+    if not isinstance(data["recovery"], list):
+        return "`recovery` is not a list"
+    for k, entry in enumerate(data["recovery"]):
+        if not isinstance(entry, dict) or set(entry) != set(RECOVERY_KEYS):
+            return f"recovery entry {k}: must have exactly the keys " + ", ".join(RECOVERY_KEYS)
+        s, t = entry["state"], entry["successor"]
+        if any(not isinstance(i, int) or isinstance(i, bool) or not 0 <= i < n for i in (s, t)):
+            return f"recovery entry {k}: state and successor must be state ids"
+        values = entry["inputs"]
+        if not isinstance(values, dict) or set(values) != set(data["inputs"]) or \
+                any(not isinstance(v, bool) for v in values.values()):
+            return f"recovery entry {k}: `inputs` must give true or false to exactly the top-level inputs"
+        if values != data["states"][t]["inputs"]:
+            return f"recovery entry {k}: `inputs` differ from the inputs of its successor {t}"
     return None
 
 

@@ -27,12 +27,18 @@ The checks, in order; the first that fails is reported, at its lowest state id:
    environment's safety reads now) equals the number of successors. Cost: one cofactor
    and count per distinct current valuation plus O(1) per state, so it scales with the
    automaton, not with 2^inputs;
-6. no reachable cycle meets every environment justice condition while missing a system
+6. recovery transitions (the optional ``recovery`` list, `analysis.recovery`): each has
+   inputs that the environment's safety forbids after its state (else an ordinary
+   successor answers them), a state has at most one for the same inputs, and each
+   satisfies the system's safety; the states they reach count as reachable below, so
+   that after a violation the automaton is winning again;
+7. no reachable cycle meets every environment justice condition while missing a system
    one: for each system justice condition j, the strongly connected components (Tarjan,
    iterative) of the reachable graph without the transitions that meet j; a component
    whose own transitions meet every environment justice condition is a losing cycle.
    Justice conditions are evaluated on transitions (they may use next values), as the
-   solver does. Cost: O(transitions) per system justice condition.
+   solver does (recovery transitions are not on cycles a run keeping the assumptions
+   takes). Cost: O(transitions) per system justice condition.
 
 The goal index of the states is the strategy's bookkeeping; the check does not trust it.
 """
@@ -52,7 +58,8 @@ MAX_LISTED = 12
 
 @dataclass
 class Violation:
-    """One violated check: `check` (file, initial, coverage, transition, answers, justice),
+    """One violated check: `check` (file, initial, coverage, transition, answers, recovery,
+    justice),
     the `message` in words, the state ids concerned."""
 
     check: str
@@ -77,9 +84,11 @@ class VerifyReport:
         if self.violation is not None:
             return f"{self.robot}: verification failed: {self.violation.message}"
         s = self.stats
+        recovery = (f", {s['recovery']} recovery transitions back to winning states"
+                    if s.get("recovery") else "")
         return (f"{self.robot}: verified: {s.get('states', 0)} states ({s.get('reachable', 0)} "
                 f"reachable), {s.get('transitions', 0)} transitions: initial states, both "
-                "safeties, every allowed input answered, justice on every cycle")
+                f"safeties, every allowed input answered{recovery}, justice on every cycle")
 
 
 class _Failed(Exception):
@@ -104,7 +113,7 @@ def verify_automaton(game, automaton, init="default"):
         _check_initial(model, init)
         _check_transitions(model)
         _check_answers(model)
-        reach = model.reachable()
+        reach = _check_recovery(model, automaton.get("recovery") or [], report.stats)
         report.stats["reachable"] = int(reach.sum())
         _check_justice(model, reach)
     except _Failed as failed:
@@ -186,13 +195,18 @@ class _Model:
         """The conjunct's value on each transition (source now, target next)."""
         src = self.src if edges is None else self.src[edges]
         dst = self.dst if edges is None else self.dst[edges]
+        return self.on_pairs(conjunct, src, dst)
+
+    def on_pairs(self, conjunct, src, dst):
+        """The conjunct's value on each pair (src[k] now, dst[k] next) of state ids."""
         return evaluate_columns(self.formula(conjunct),
                                 lambda v, step: self.cols[v][src if step == 0 else dst], len(src))
 
-    def reachable(self):
-        """Bool per state: reachable from an initial state."""
-        seen = np.zeros(self.n, bool)
-        frontier = np.unique(np.asarray(self.initial, dtype=np.int64))
+    def reachable(self, start=None, seen=None):
+        """Bool per state: reachable from an initial state (or from the ids `start`, adding
+        to the bool array `seen`)."""
+        seen = np.zeros(self.n, bool) if seen is None else seen
+        frontier = np.unique(np.asarray(self.initial if start is None else start, dtype=np.int64))
         seen[frontier] = True
         ptr, dst = self.ptr, self.dst
         while len(frontier):
@@ -338,7 +352,50 @@ def _check_answers(model):
                             f"{int(allowed[k])} allowed inputs answered)", (k,)))
 
 
-# --- check 6: justice on every reachable cycle ------------------------------------------------
+# --- check 6: recovery transitions ------------------------------------------------------------
+
+def _check_recovery(model, entries, stats):
+    """Check the recovery transitions; returns the reachable states (bool per state), those
+    they reach included."""
+    reach = model.reachable()
+    if not entries:
+        return reach
+    game = model.game
+    src = np.fromiter((e["state"] for e in entries), np.int64, len(entries))
+    dst = np.fromiter((e["successor"] for e in entries), np.int64, len(entries))
+    allowed = np.ones(len(entries), bool)
+    for c in game.env_safety:
+        allowed &= model.on_pairs(c, src, dst)
+    if allowed.any():
+        k = int(np.flatnonzero(allowed)[0])
+        s, t = int(src[k]), int(dst[k])
+        raise _Failed(Violation("recovery", f"recovery transition {s} -> {t} has inputs the "
+                                f"environment's safety allows after state {s} "
+                                f"({model.valuation(t, game.inputs)}); an ordinary successor "
+                                "must answer them", (s, t)))
+    keys = src * max(1, model.n) + _row_keys(model, game.inputs, dst)
+    order = np.argsort(keys, kind="stable")
+    same = np.flatnonzero(keys[order][1:] == keys[order][:-1])
+    if len(same):
+        s = int(src[order[same[0]]])
+        raise _Failed(Violation("recovery", f"state {s} has two recovery transitions for the same "
+                                f"inputs ({model.valuation(int(dst[order[same[0]]]), game.inputs)})",
+                                (s,)))
+    first = _first_false(model.on_pairs(c, src, dst) for c in game.sys_safety)
+    if first is not None:
+        k, c = first
+        s, t = int(src[k]), int(dst[k])
+        raise _Failed(Violation("recovery", f"recovery transition {s} -> {t} violates "
+                                + _describe(game.sys_safety[c], "sys"), (s, t)))
+    stats["recovery"] = len(entries)
+    while True:
+        new = np.unique(dst[reach[src] & ~reach[dst]])
+        if not len(new):
+            return reach
+        reach = model.reachable(new, reach)
+
+
+# --- check 7: justice on every reachable cycle ------------------------------------------------
 
 def _check_justice(model, reach):
     game = model.game

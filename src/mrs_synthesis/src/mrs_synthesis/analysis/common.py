@@ -241,7 +241,8 @@ class Run:
     only: no outputs follow), ``"deadlock"`` (no inputs follow the last step) or
     ``"cut"``; `notes[k]`: what step k says (goals met on the move into it, ...); `ids[k]`:
     an automaton state id, when the run is one of an automaton; `closing`: the note of the
-    move from the last step back to `loop`."""
+    move from the last step back to `loop`; `always`: conditions every move of the run
+    meets (listed once instead of at every step)."""
 
     steps: list
     loop: int = None
@@ -250,6 +251,7 @@ class Run:
     ids: list = None
     closing: str = ""
     final: str = ""
+    always: list = field(default_factory=list)
 
     def lines(self, game):
         """The run in words, one step a line: ``k: inputs | outputs``."""
@@ -266,6 +268,8 @@ class Run:
         if self.end == "loop" and self.loop is not None:
             closing = f"; {self.closing}" if self.closing else ""
             lines.append(f"then back to step {self.loop}, forever{closing}")
+            if self.always:
+                lines.append("every move of the run meets " + ", ".join(self.always))
         elif self.end == "deadlock":
             lines.append(f"{len(self.steps)}: {self.final}")
         elif self.end == "cut":

@@ -66,8 +66,10 @@ class SymbolicStrategy:
 
     # --- per-goal moves -----------------------------------------------------------------
 
-    def _goal_moves(self, j):
-        """rho_1..rho_3 of goal j: the first entry answering each (state, next input)."""
+    def _goal_moves(self, j, legal=True):
+        """rho_1..rho_3 of goal j: the first entry answering each (state, next input); for
+        the inputs the environment's safety allows, or (`legal` False) for those it forbids
+        (recovery transitions, `analysis.recovery`)."""
         sg, ops = self.sg, self.sg.backend
         z = self.solution.winning
         rho_s = sg.sys_safety
@@ -85,7 +87,7 @@ class SymbolicStrategy:
                     continue
                 moves = moves | (cases & entry)
                 covered = covered | cases
-        moves = moves & z & sg.env_safety
+        moves = moves & z & (sg.env_safety if legal else ~sg.env_safety)
         return determinize(self.sg, moves, self._preferences()) if self.prefer else moves
 
     def _preferences(self):
@@ -104,12 +106,13 @@ class SymbolicStrategy:
             prefs.append(_same(bdd, name))
         return prefs
 
-    def _advance(self, j):
-        """[(m, moves that advance the goal index by m)] for goal j."""
+    def _advance(self, j, moves=None):
+        """[(m, moves that advance the goal index by m)] for goal j (of `moves`, a relation
+        of goal j; default `self.moves[j]`)."""
         sg = self.sg
         goals = self.goals
         n = len(goals)
-        moves = self.moves[j]
+        moves = self.moves[j] if moves is None else moves
         parts = []
         stay = moves & ~goals[j]
         if stay != sg.bdd.false:
@@ -140,6 +143,10 @@ class SymbolicStrategy:
 
     # --- reachability -------------------------------------------------------------------
 
+    def step_relations(self, j):
+        """The (m, relation) pairs the reachable states of goal j are explored with."""
+        return self.advance[j]
+
     def compute_reachable(self):
         """`reachable[j]`: the states reachable from `initial` with goal j (BFS on BDDs)."""
         sg, ops = self.sg, self.sg.backend
@@ -153,7 +160,7 @@ class SymbolicStrategy:
             for j in range(n):
                 if frontier[j] == sg.bdd.false:
                     continue
-                for m, rel in self.advance[j]:
+                for m, rel in self.step_relations(j):
                     image = sg.unprime(ops.and_exists(frontier[j], rel, current))
                     t = (j + m) % n
                     new[t] = new[t] | image
