@@ -4,6 +4,7 @@
                [--backend cudd|autoref] [--json] [--symbolic] [--dot] [-P name=value ...]
                [--prefer stay|low] [--map MAP] [--export-tlsf DIR] [--export-slugsin DIR]
                [--jobs N] [--verify] [--check-team]
+               [--analyze] [--recovery] [--cooperative] [--interesting-run]
 
 For each robot (game) of FILE (.mrs, .tlsf, .slugsin, .structuredslugs) the first lines
 printed are ``R1: REALIZABLE`` or ``R1: UNREALIZABLE``, in the file's order. Exit status 0
@@ -22,6 +23,12 @@ is an error of this tool, so the exit status is then 2. For an unrealizable robo
 diagnosis (`diagnose.diagnose`: the reason, a minimal unrealizable core, a counter-run)
 follows the verdict lines on stderr (not with ``--realizability``). ``--check-team`` (a
 .mrs file) then prints the team check of `mrs_synthesis.team` and exits 1 when it fails.
+The analyses of `mrs_synthesis.analysis` (on stderr too, none changes the exit status):
+``--analyze`` (well-separation, needed assumptions, weakened safety assumptions,
+vacuity; for an unrealizable robot a section of its diagnosis), ``--recovery``
+(automata with recovery transitions, the file's ``recovery`` field), ``--cooperative``
+(an unrealizable robot's cooperative strategy, ``DIR/<robot>.cooperative.automaton.json``,
+and a run of it) and ``--interesting-run`` (a run of the strategy that meets every goal).
 """
 
 import argparse
@@ -65,6 +72,17 @@ def build_parser():
     p.add_argument("--check-team", action="store_true",
                    help="after the verdicts, check the robots' assumptions about each other "
                    "(.mrs only; exit 1 when the check fails)")
+    p.add_argument("--analyze", action="store_true",
+                   help="per robot: well-separation, needed assumptions, weakened safety "
+                   "assumptions (unrealizable robots), vacuity (mrs_synthesis.analysis)")
+    p.add_argument("--recovery", action="store_true",
+                   help="add recovery transitions for inputs that break a safety assumption "
+                   "(the automaton's `recovery` field)")
+    p.add_argument("--cooperative", action="store_true",
+                   help="for an unrealizable robot, a strategy that cooperates with the environment "
+                   "(DIR/<robot>.cooperative.automaton.json) and a run of it")
+    p.add_argument("--interesting-run", action="store_true",
+                   help="print a short run of the strategy that meets every goal")
     return p
 
 
@@ -96,10 +114,14 @@ def main(argv=None):
             print(f"{r['robot']}: warning: {w}", file=sys.stderr)
     sys.stdout.flush()
     for r in results:
-        if "diagnosis" in r:
-            print(r["diagnosis"], file=sys.stderr)
+        for key in ("diagnosis", "analysis"):
+            if key in r:
+                print(r[key], file=sys.stderr)
         if "verify" in r:
             print(r["verify"]["text"], file=sys.stderr)
+        for key in ("interesting_run", "cooperative"):
+            if key in r:
+                print(r[key], file=sys.stderr)
     if args.json:
         print(json.dumps({"file": args.file, "parse_s": round(parse_s, 4), "robots": results}, indent=1))
     if failed or any(not r["verify"]["ok"] for r in results if "verify" in r):
@@ -156,9 +178,68 @@ def run_game(game, args):
     elif not solution.realizable and not args.realizability:
         from .diagnose import diagnose
         t0 = time.perf_counter()
-        result["diagnosis"] = str(diagnose(game, init=args.init))
+        result["diagnosis"] = str(diagnose(game, init=args.init, analyze=getattr(args, "analyze", False)))
         result["times"]["diagnose_s"] = time.perf_counter() - t0
+    if solution.realizable and getattr(args, "analyze", False):
+        _analysis_outputs(game, solution, args, result)
+    if not solution.realizable and (getattr(args, "cooperative", False)
+                                    or getattr(args, "interesting_run", False)):
+        _cooperative_outputs(solution, args, result)
     return result
+
+
+# --- the analyses (mrs_synthesis.analysis) -----------------------------------------------------
+
+def _analysis_outputs(game, solution, args, result):
+    """--analyze for a realizable robot (an unrealizable one's is part of its diagnosis)."""
+    from .analysis import analyze
+    t0 = time.perf_counter()
+    analysis = analyze(game, init=args.init, solution=solution if solution.complete else None)
+    result["analysis"] = "\n".join(analysis.lines(game))
+    result["analysis_summary"] = analysis.summary()
+    result["times"]["analyze_s"] = time.perf_counter() - t0
+
+
+def _cooperative_outputs(solution, args, result):
+    """--cooperative (or --interesting-run) for an unrealizable robot: the cooperative
+    strategy's run, and its automaton (written with -o and --cooperative)."""
+    from .analysis.cooperative import cooperative_automaton
+    from .analysis.interesting import interesting_run
+    from .automaton import write_automaton
+    name = solution.game.name
+    t0 = time.perf_counter()
+    stats = {}
+    automaton, graph = cooperative_automaton(solution.symbolic, init=args.init, prefer=args.prefer,
+                                             stats=stats)
+    where = ""
+    if args.output and getattr(args, "cooperative", False):
+        path = os.path.join(args.output, f"{name}.cooperative.automaton.json")
+        write_automaton(automaton, path)
+        result["files"].append(path)
+        where = f", written to {path}"
+    run = interesting_run(solution.game, graph)
+    lines = [f"{name}: cooperative strategy (if the environment helps; not a winning strategy): "
+             f"{stats['states']} states, {stats['transitions']} transitions{where}"]
+    if run is None:
+        lines.append("  no run of it meets every goal and every justice assumption: even an environment "
+                     "that helps cannot let the robot meet them all (see --analyze, vacuity)")
+    else:
+        lines.append("  a run in which the environment helps and every goal and justice assumption is "
+                     "met ([state k]: the automaton's state):")
+        lines += ["    " + line for line in run.lines(solution.game)]
+    result["cooperative"] = "\n".join(lines)
+    result["times"]["cooperative_s"] = time.perf_counter() - t0
+
+
+def _interesting_lines(game, graph):
+    from .analysis.interesting import interesting_run
+    run = interesting_run(game, graph)
+    if run is None:
+        return (f"{game.name}: no run of the strategy meets every goal and every justice assumption: "
+                "in every run the environment breaks an assumption (see --analyze, well-separation)")
+    lines = [f"{game.name}: interesting run (the environment keeps every assumption and the robot "
+             "meets every goal; [state k]: the automaton's state):"]
+    return "\n".join(lines + ["  " + line for line in run.lines(game)])
 
 
 def _strategy_outputs(solution, args, result):
@@ -167,13 +248,22 @@ def _strategy_outputs(solution, args, result):
     name = solution.game.name
     out = args.output
     t0 = time.perf_counter()
-    strategy = SymbolicStrategy(solution, prefer=args.prefer)
+    recovery = getattr(args, "recovery", False)
+    if recovery:
+        from .analysis.recovery import RecoveringStrategy, recovery_entries
+        strategy = RecoveringStrategy(solution, prefer=args.prefer)
+    else:
+        strategy = SymbolicStrategy(solution, prefer=args.prefer)
     strategy.compute_reachable()
     result["times"]["strategy_symbolic_s"] = time.perf_counter() - t0
     if args.symbolic:
         from .strategy.bddfile import write_bdd_file
         if getattr(args, "verify", False):
             result["warnings"].append("--verify checks explicit automata, not --symbolic strategies")
+        for flag, what in (("recovery", "--recovery lists recovery transitions"),
+                           ("interesting_run", "--interesting-run finds runs")):
+            if getattr(args, flag, False):
+                result["warnings"].append(f"{what} in explicit automata only, not --symbolic strategies")
         result["states"] = strategy.state_count()
         if out:
             path = os.path.join(out, f"{name}.strategy.json")
@@ -188,8 +278,15 @@ def _strategy_outputs(solution, args, result):
                        f"{MAX_TRANSITIONS} are listed); write it as a BDD with --symbolic")
     graph = explicit_graph(strategy)
     automaton = automaton_dict(graph, solution.game)
+    if recovery:
+        automaton["recovery"] = recovery_entries(strategy, graph, automaton)
+        result["recovery"] = len(automaton["recovery"])
     result["times"]["strategy_explicit_s"] = time.perf_counter() - t1
     result.update({"states": len(graph), "transitions": graph.transitions()})
+    if getattr(args, "interesting_run", False):
+        t3 = time.perf_counter()
+        result["interesting_run"] = _interesting_lines(solution.game, graph)
+        result["times"]["interesting_run_s"] = time.perf_counter() - t3
     if out and not args.symbolic:
         t2 = time.perf_counter()
         path = automaton_path(out, name)

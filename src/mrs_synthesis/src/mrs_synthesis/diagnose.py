@@ -28,7 +28,9 @@ The reason is found on the core, from the simplest to the most general:
   keep the system from meeting one of them infinitely often (named).
 
 Each check is a solve of a smaller game (`solver.solve`); the number of solves is about
-the number of guarantees.
+the number of guarantees. With ``analyze=True`` the diagnosis ends with the section of
+`mrs_synthesis.analysis` for the whole game: well-separation, a weakened safety
+assumption that would make the robot realizable, vacuity.
 """
 
 import copy
@@ -76,6 +78,7 @@ class Diagnosis:
     assumptions: int = 0
     witness: str = ""
     counter_run: str = ""
+    analysis: list = field(default_factory=list)
     stats: dict = field(default_factory=dict)
 
     @property
@@ -101,6 +104,9 @@ class Diagnosis:
         if self.counter_run:
             lines.append("  How the environment wins:")
             lines += ["    " + line for line in self.counter_run.splitlines()]
+        if self.analysis:
+            lines.append("  Analysis:")
+            lines += ["    " + line for line in self.analysis]
         return "\n".join(lines)
 
 
@@ -175,9 +181,10 @@ def subgame_verdicts(game, kept, init="default"):
     return realizable
 
 
-def diagnose(game, init="default"):
+def diagnose(game, init="default", analyze=False):
     """Why `game` is unrealizable under semantics `init`: a `Diagnosis` (kind ``realizable``
-    when it is not)."""
+    when it is not). `analyze`: add the section of `mrs_synthesis.analysis` (well-separation,
+    weakened safety assumptions, vacuity) to an unrealizable game's diagnosis."""
     t0 = time.perf_counter()
     members, kept = guarantee_groups(game)
     assumptions = len(game.env_init) + len(game.env_safety) + len(game.env_justice)
@@ -196,6 +203,10 @@ def diagnose(game, init="default"):
     result.witness, start = losing_start(solution, init, result.kind)
     if start is not None and result.kind != "initial":
         result.counter_run = describe_run(core_game, counter_run(solution, start))
+    if analyze:
+        # imported here: the analyses build on this module (its grouping and `show`)
+        from .analysis import analyze as analyze_game
+        result.analysis = analyze_game(game, init).section_lines(game)
     result.stats["diagnose_s"] = time.perf_counter() - t0
     return result
 

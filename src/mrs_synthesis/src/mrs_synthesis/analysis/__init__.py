@@ -49,15 +49,19 @@ class Analysis:
     times: dict = field(default_factory=dict)
 
     def lines(self, game):
+        """The text: a header line, then each analysis indented."""
         verdict = "REALIZABLE" if self.realizable else "UNREALIZABLE"
-        lines = [f"{self.robot}: analysis ({verdict}, {self.init} semantics):"]
-        parts = [self.separation.lines(game)]
-        parts.append(self.needed.lines() if self.needed is not None else [])
-        parts.append(self.weakening.lines() if self.weakening is not None else [])
-        parts.append(self.vacuity.lines())
-        for part in parts:
-            lines += ["  " + line for line in part]
-        return lines
+        return [f"{self.robot}: analysis ({verdict}, {self.init} semantics):"] + \
+            ["  " + line for line in self.section_lines(game)]
+
+    def section_lines(self, game):
+        """Each analysis's lines, without a header (the diagnosis's section)."""
+        lines = self.separation.lines(game)
+        if self.needed is not None:
+            lines += self.needed.lines()
+        if self.weakening is not None:
+            lines += self.weakening.lines()
+        return lines + self.vacuity.lines()
 
     def summary(self):
         """A JSON-able summary (for ``--json`` and the benchmark)."""

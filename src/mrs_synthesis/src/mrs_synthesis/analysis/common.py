@@ -14,11 +14,16 @@ import copy
 from dataclasses import dataclass, field
 
 from ..bdd.encoding import balanced_and, fastslow_safety
-from ..diagnose import GUARANTEE_ORIGINS, SYS_PARTS, show
+from ..diagnose import SYS_PARTS, show
 from ..game import PARTS
 
-ASSUMPTION_ORIGINS = ("spec", "rewrite-assumption")
 ENV_PARTS = ("env_init", "env_safety", "env_justice")
+# Conjuncts of these origins belong to no user formula and stay in every variant: the map's
+# topology, the other robots' region exclusivity, slugs' ranges, TLSF's enum constraints,
+# and (on the system's side) the monitors of rewritten assumptions.
+STRUCTURAL = ("topology", "mutex", "range", "enum")
+KEPT_ENV = STRUCTURAL
+KEPT_SYS = STRUCTURAL + ("rewrite-assumption",)
 # A member's text is cut to this many characters (slugsin lines can be very long).
 MAX_TEXT = 160
 # Runs are cut after this many steps (a screen).
@@ -43,13 +48,14 @@ class Member:
         return f"{self.where}: {self.short()}"
 
 
-def groups(game, parts, origins):
-    """The formulas of `parts` whose conjuncts have one of `origins`, as `Member`s in source
-    order, and the list of (part, Conjunct) that belong to none (kept in every variant)."""
+def groups(game, parts, kept_origins):
+    """The formulas of `parts` whose conjuncts have none of `kept_origins`, as `Member`s in
+    source order, and the list of (part, Conjunct) that belong to none (kept in every
+    variant)."""
     found, kept = {}, []
     for part in parts:
         for c in getattr(game, part):
-            if c.origin not in origins:
+            if c.origin in kept_origins:
                 kept.append((part, c))
                 continue
             key = (c.where(), c.text) if c.span is not None else ("", id(c))
@@ -67,13 +73,14 @@ def groups(game, parts, origins):
 def assumption_groups(game):
     """The user's assumptions of `game` (`Member`s) and the environment conjuncts of no
     assumption (other robots' region exclusivity and the like)."""
-    return groups(game, ENV_PARTS, ASSUMPTION_ORIGINS)
+    return groups(game, ENV_PARTS, KEPT_ENV)
 
 
 def guarantee_groups(game):
     """The user's guarantees of `game` (`Member`s) and the system conjuncts of none (the
-    map's topology, monitors of rewritten assumptions), as `diagnose` groups them."""
-    return groups(game, SYS_PARTS, GUARANTEE_ORIGINS)
+    map's topology, monitors of rewritten assumptions), as `diagnose` groups them (which
+    counts only the origins ``spec`` and ``rewrite``: the same for every front end's games)."""
+    return groups(game, SYS_PARTS, KEPT_SYS)
 
 
 class Encoded:
