@@ -84,8 +84,8 @@ class VerifyReport:
         if self.violation is not None:
             return f"{self.robot}: verification failed: {self.violation.message}"
         s = self.stats
-        recovery = (f", {s['recovery']} recovery transitions back to winning states"
-                    if s.get("recovery") else "")
+        n = s.get("recovery", 0)
+        recovery = f", {n} recovery transition{'s' if n != 1 else ''} back to winning states" if n else ""
         return (f"{self.robot}: verified: {s.get('states', 0)} states ({s.get('reachable', 0)} "
                 f"reachable), {s.get('transitions', 0)} transitions: initial states, both "
                 f"safeties, every allowed input answered{recovery}, justice on every cycle")

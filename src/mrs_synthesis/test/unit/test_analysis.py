@@ -212,6 +212,9 @@ def test_vacuity(game):
     enc = encoded(game)
     result = vacuous_requirements(enc)
     start = start_states(ex)
+    assert result.no_start == (not start)
+    if not start:
+        return
     trivial = {id(m) for m in result.trivial}
     for member in enc.guarantees:
         checked = [(p, c) for p, c in member.conjuncts if not defines_monitor(game, p, c)]

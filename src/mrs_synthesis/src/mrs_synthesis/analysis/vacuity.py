@@ -33,16 +33,21 @@ from .common import fair_states, gr1_initial, reachable
 class Vacuity:
     """The outcome of `vacuity`: `trivial` (guarantee `Member`s that hold whatever the robot
     does), `unreachable` (justice conjuncts no run keeping the assumptions meets),
-    `together` (False when each goal can be met but not all in one run)."""
+    `together` (False when each goal can be met but not all in one run), `no_start` (no
+    initial state: nothing else is computed)."""
 
     robot: str
     goals: int = 0
+    no_start: bool = False
     trivial: list = field(default_factory=list)
     unreachable: list = field(default_factory=list)
     together: bool = True
     stats: dict = field(default_factory=dict)
 
     def lines(self):
+        if self.no_start:
+            return ["vacuity: no state satisfies both initial conditions, so every requirement "
+                    "holds vacuously (see the diagnosis)"]
         lines = ["vacuity:"]
         if self.trivial:
             lines.append("  guarantees that hold whatever the robot does (while the environment keeps its "
@@ -69,6 +74,9 @@ def vacuous_requirements(enc):
     t0 = time.perf_counter()
     sg = enc.sg
     result = Vacuity(enc.game.name, len(enc.game.sys_justice))
+    if gr1_initial(sg) == sg.bdd.false:
+        result.no_start = True
+        return result
     trans = sg.env_safety & sg.sys_safety
     reach, _ = reachable(sg, gr1_initial(sg), trans)
     for member in enc.guarantees:
