@@ -5,24 +5,31 @@ debugging and analysis", SYNT 2014): each assumption (one user formula, all its 
 conjuncts together) is dropped in turn and the game solved again (`solver.solve`).
 
 - *needed*: without it the robot is unrealizable;
-- *helps*: not needed, but without it the strategy is slower: from some state the
-  strategy reaches (for the goal it pursues there) the reactive distance to that goal grows,
-  or the state is no longer winning. The reactive distance of a state to goal j is its
-  ring in the least fixpoint Y of the GR(1) fixpoint (Bloem, Jobstmann, Piterman, Pnueli,
-  Sa'ar, JCSS 2012, Sect. 5): the number of moves that bring the robot closer to the goal,
-  each of which may wait while the environment misses one of its justice assumptions.
+- *helps*: not needed, but without it the strategy is slower: from some state the robot
+  can reach while it wins (by moves that keep both safeties and stay in the winning region
+  Z: the states of slugs' "most general" winning strategy, whatever choices a strategy
+  makes) the reactive distance to a goal grows, or the state is no longer winning. The
+  reactive distance of a state to goal j is its ring in the least fixpoint Y of the GR(1)
+  fixpoint (Bloem, Jobstmann, Piterman, Pnueli, Sa'ar, JCSS 2012, Sect. 5): the number of
+  moves that bring the robot closer to the goal, each of which may wait while the
+  environment misses one of its justice assumptions.
   Dropping an assumption only strengthens the environment, so rings only shrink and
   distances only grow;
-- *widens*: neither, but more states are winning with it (none the strategy reaches);
+- *widens*: neither, but more states are winning with it (none of those reachable states);
 - *not needed*: the same winning states and distances without it.
+
+A solve stops as soon as the verdict is lost (`solver.solve(early=True)`); an initial
+assumption needs no solve at all (the fixpoints do not read it: only the initial condition
+is checked again on the same winning states).
 """
 
 import time
 from dataclasses import dataclass, field
 
-from ..solver import solve
-from ..strategy import SymbolicStrategy
-from .common import conjunct_label, count
+from ..solver import initial_condition_holds, solve
+from .common import conjunct_label, count, reachable
+
+SAME = "the same winning states and distances without it"
 
 
 @dataclass
@@ -68,10 +75,17 @@ def needed_assumptions(enc, init="default", solution=None):
     result = Needed(enc.game.name, ref.realizable)
     if not ref.realizable:
         return result
-    reach = SymbolicStrategy(ref).compute_reachable()
+    reach, _ = reachable(sg, ref.initial, sg.env_safety & sg.sys_safety & sg.prime(ref.winning))
     for member in enc.assumptions:
         rest = [m for m in enc.assumptions if m is not member]
-        without = solve(enc.variant(rest), init=init)
+        variant = enc.variant(rest)
+        if set(member.parts()) <= {"env_init"}:
+            # the fixpoints do not read the initial condition: same winning states, same rings
+            needed = not initial_condition_holds(variant, ref.winning, init)
+            result.uses.append(Use(member, "needed", f"without it {enc.game.name} is unrealizable")
+                               if needed else Use(member, "not needed", SAME))
+            continue
+        without = solve(variant, init=init, early=True)   # complete when realizable
         result.uses.append(_use(enc, member, ref, without, reach))
     result.stats["needed_s"] = time.perf_counter() - t0
     return result
@@ -82,10 +96,8 @@ def _use(enc, member, ref, without, reach):
     if not without.realizable:
         return Use(member, "needed", f"without it {game.name} is unrealizable")
     slower = []
+    states = reach
     for j in range(len(game.sys_justice)):
-        states = reach[j]
-        if states == sg.bdd.false:
-            continue
         before = worst_distance(ref.goals[j].rings, states)
         after = worst_distance(without.goals[j].rings, states)
         farther = count(sg, states & farther_states(ref.goals[j].rings, without.goals[j].rings))
@@ -93,21 +105,21 @@ def _use(enc, member, ref, without, reach):
             slower.append((j, before, after, farther))
     if slower:
         return Use(member, "helps", "without it " + "; ".join(
-            _slower_text(game, j, before, after, farther, count(sg, reach[j]))
+            _slower_text(game, j, before, after, farther, count(sg, reach))
             for j, before, after, farther in slower), slower)
     lost = count(sg, ref.winning & ~without.winning)
     if lost:
-        return Use(member, "widens", f"without it {lost} winning states lose, none that the strategy "
-                   "reaches")
-    return Use(member, "not needed", "the same winning states and distances without it")
+        return Use(member, "widens", f"without it {lost} winning states lose, none of them reachable "
+                   "while the robot wins")
+    return Use(member, "not needed", SAME)
 
 
 def _slower_text(game, j, before, after, farther, total):
     goal = conjunct_label(game.sys_justice[j])
     if after is None:
-        return f"{farther} of the {total} states reached while pursuing {goal} lose or are farther"
+        return f"{farther} of the {total} reachable winning states lose or are farther from {goal}"
     return (f"the reactive distance to {goal} grows from at most {before} to at most {after} "
-            f"({farther} of {total} states farther)")
+            f"({farther} of {total} reachable winning states farther)")
 
 
 def worst_distance(rings, states):

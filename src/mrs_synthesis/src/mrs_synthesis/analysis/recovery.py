@@ -23,28 +23,66 @@ being those of state t.
 import numpy as np
 
 from ..bdd.minterms import keys_to_bits, minterm_keys
+from ..errors import MrsError
 from ..strategy import SymbolicStrategy, automaton_dict, explicit_graph
+from ..strategy.symbolic import determinize
+
+# Recovery transitions beyond this many are refused (a list in the file: some 60 bytes
+# each); games with many inputs, most of them forbidden in most states, have millions.
+MAX_RECOVERY = 1_000_000
 
 
 class RecoveringStrategy(SymbolicStrategy):
     """A `SymbolicStrategy` with `recover[j]`, the moves of goal j for the inputs the
-    environment's safety forbids, and `recover_advance[j]` (as `advance[j]`); the reachable
-    states are explored with both."""
+    environment's safety forbids, and `recover_advance[j]` (as `advance[j]`), both from
+    the reachable states only; the reachable states include those that recovery moves
+    reach (and their ordinary successors), found in rounds by `compute_reachable`."""
 
     def __init__(self, solution, prefer="stay"):
         super().__init__(solution, prefer=prefer)
         n = len(self.goals)
-        self.recover = [self._goal_moves(j, legal=False) for j in range(n)]
-        self.recover_advance = [self._advance(j, self.recover[j]) for j in range(n)]
+        self.forbidden = [self._goal_moves(j, legal=False, choose=False) for j in range(n)]
+        self.recover = self.recover_advance = None
 
-    def step_relations(self, j):
-        return self.advance[j] + self.recover_advance[j]
+    def compute_reachable(self, start=None):
+        """The reachable states (ordinary and recovery moves from `initial`); each round
+        chooses the recovery moves of the states reached so far (determinized only there,
+        which is what keeps it cheap) and adds the ordinary closure of their targets."""
+        sg, ops = self.sg, self.sg.backend
+        n, false = len(self.goals), sg.bdd.false
+        reach = super().compute_reachable(start)
+        done, self.recover = [false] * n, [false] * n
+        while True:
+            todo = [reach[j] & ~done[j] for j in range(n)]
+            if all(t == false for t in todo):
+                break
+            start = list(reach)
+            for j in range(n):
+                if todo[j] == false:
+                    continue
+                moves = determinize(sg, self.forbidden[j] & todo[j], self._preferences())
+                self.recover[j] |= moves
+                done[j] |= todo[j]
+                check_recovery_count(self)
+                for m, rel in self._advance(j, moves):
+                    start[(j + m) % n] |= sg.unprime(ops.and_exists(todo[j], rel, sg.x + sg.y))
+            reach = super().compute_reachable(start)
+        self.recover_advance = [self._advance(j, self.recover[j]) for j in range(n)]
+        return reach
+
+    def recovery_count(self):
+        """The number of recovery transitions (reachable state, forbidden input) so far."""
+        sg = self.sg
+        nvars = 2 * len(sg.x) + len(sg.y)
+        return int(sum(sg.bdd.count(sg.backend.exist(sg.yp, r), nvars) for r in self.recover
+                       if r != sg.bdd.false))
 
 
 def recovery_automaton(solution, prefer="stay", stats=None):
     """The automaton dict (file format) of the realizable `solution`'s strategy with its
     recovery transitions in ``"recovery"``; `stats` (a dict) receives ``states``,
-    ``transitions`` and ``recovery`` (their number)."""
+    ``transitions`` and ``recovery`` (their number). More than `MAX_RECOVERY` recovery
+    transitions are refused (an `MrsError`)."""
     strategy = RecoveringStrategy(solution, prefer=prefer)
     strategy.compute_reachable()
     graph = explicit_graph(strategy)
@@ -54,6 +92,16 @@ def recovery_automaton(solution, prefer="stay", stats=None):
         stats.update({"states": len(graph), "transitions": graph.transitions(),
                       "recovery": len(automaton["recovery"])})
     return automaton
+
+
+def check_recovery_count(strategy):
+    """Raise an `MrsError` when the strategy has more than `MAX_RECOVERY` recovery moves."""
+    count = strategy.recovery_count()
+    if count > MAX_RECOVERY:
+        raise MrsError(f"{strategy.sg.game.name}: the automaton would have at least {count} "
+                       f"recovery transitions (at most {MAX_RECOVERY} are listed): most of its "
+                       "inputs break a safety assumption in most states")
+    return count
 
 
 def recovery_entries(strategy, graph, automaton):

@@ -29,9 +29,9 @@ FMCAD 2013), and then the same generalization makes that assumption as weak as i
    first), and add literals over inputs to clauses.
 
 The result is checked and locally weakest: no variable can be quantified away, no clause
-dropped and no literal over an input added without losing realizability or well-separation (within
-`MAX_CHECKS` checks; a cut search says so). It need not be the unique weakest: there may
-be incomparable ones.
+dropped and no literal over an input added without losing realizability or
+well-separation (within `MAX_CHECKS` checks and `MAX_SECONDS` of them; a cut search says
+so). It need not be the unique weakest: there may be incomparable ones.
 """
 
 import time
@@ -42,8 +42,10 @@ from ..logic.formula import Globally, Implies, Next, Var, conj, disj, neg, to_te
 from ..solver import solve
 from .common import fair_states, gr1_initial
 
-# Each check solves the game and its forcing game once.
+# Each check solves the game and its forcing game once; the search stops after this many
+# checks or seconds of checking (then the result says that it was cut).
 MAX_CHECKS = 160
+MAX_SECONDS = 20.0
 # Rounds of forbidding the environment's blocking moves.
 MAX_ROUNDS = 24
 
@@ -89,9 +91,10 @@ class _Checker:
         self.keepable = gr1_initial(enc.sg) & ~forcing_region(enc).winning
         self.checks = 0
         self.cut = False
+        self.deadline = time.perf_counter() + MAX_SECONDS
 
     def ok(self, safety, initial):
-        if self.checks >= MAX_CHECKS:
+        if self.checks >= MAX_CHECKS or time.perf_counter() > self.deadline:
             self.cut = True
             return False
         self.checks += 1
@@ -113,7 +116,9 @@ def weakened_assumptions(enc, init="default"):
     checker = _Checker(enc, init)
     base = _base(enc, init, checker)
     if isinstance(base, str):
-        result.reason = base
+        result.reason = base if not checker.cut else (
+            f"the search was cut after {checker.checks} checks (at most {MAX_CHECKS}, "
+            f"{MAX_SECONDS:g} s)")
     else:
         safety, initial = base
         safety = _abstract(enc, checker, safety, initial)

@@ -66,10 +66,10 @@ class SymbolicStrategy:
 
     # --- per-goal moves -----------------------------------------------------------------
 
-    def _goal_moves(self, j, legal=True):
+    def _goal_moves(self, j, legal=True, choose=True):
         """rho_1..rho_3 of goal j: the first entry answering each (state, next input); for
         the inputs the environment's safety allows, or (`legal` False) for those it forbids
-        (recovery transitions, `analysis.recovery`)."""
+        (recovery transitions, `analysis.recovery`); `choose` False: before `determinize`."""
         sg, ops = self.sg, self.sg.backend
         z = self.solution.winning
         rho_s = sg.sys_safety
@@ -88,7 +88,7 @@ class SymbolicStrategy:
                 moves = moves | (cases & entry)
                 covered = covered | cases
         moves = moves & z & (sg.env_safety if legal else ~sg.env_safety)
-        return determinize(self.sg, moves, self._preferences()) if self.prefer else moves
+        return determinize(self.sg, moves, self._preferences()) if self.prefer and choose else moves
 
     def _preferences(self):
         """The preference as a list of BDDs over (y, y'), strongest first."""
@@ -143,24 +143,21 @@ class SymbolicStrategy:
 
     # --- reachability -------------------------------------------------------------------
 
-    def step_relations(self, j):
-        """The (m, relation) pairs the reachable states of goal j are explored with."""
-        return self.advance[j]
-
-    def compute_reachable(self):
-        """`reachable[j]`: the states reachable from `initial` with goal j (BFS on BDDs)."""
+    def compute_reachable(self, start=None):
+        """`reachable[j]`: the states reachable from `initial` with goal j (BFS on BDDs), or
+        from `start` (a list of state sets, one per goal)."""
         sg, ops = self.sg, self.sg.backend
         n = len(self.moves)
         current = sg.x + sg.y
-        reach = [sg.bdd.false] * n
-        frontier = [sg.bdd.false] * n
-        reach[0] = frontier[0] = self.initial
+        if start is None:
+            start = [self.initial] + [sg.bdd.false] * (n - 1)
+        reach, frontier = list(start), list(start)
         while any(f != sg.bdd.false for f in frontier):
             new = [sg.bdd.false] * n
             for j in range(n):
                 if frontier[j] == sg.bdd.false:
                     continue
-                for m, rel in self.step_relations(j):
+                for m, rel in self.advance[j]:
                     image = sg.unprime(ops.and_exists(frontier[j], rel, current))
                     t = (j + m) % n
                     new[t] = new[t] | image
