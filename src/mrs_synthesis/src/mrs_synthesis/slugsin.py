@@ -147,7 +147,7 @@ def _declare(game, sections, source, errors):
     slow_lines = {number for number, _ in sections.get("slow_outputs", [])}
     outputs = sorted(sections.get("outputs", []) + sections.get("slow_outputs", []),
                      key=lambda line: line[0])        # in file order, fast and slow
-    for key, owner, lines in (("inputs", "env", sections.get("inputs", [])),
+    for _key, owner, lines in (("inputs", "env", sections.get("inputs", [])),
                               ("outputs", "sys", outputs)):
         for number, toks in lines:
             tok = toks[0]

@@ -26,7 +26,8 @@ ROOT = Path(__file__).resolve().parents[4]
 DATA = Path(__file__).resolve().parent.parent / "data"
 AN = DATA / "analysis"
 DIAG = DATA / "diagnose"
-SPECS = sorted(p for p in (ROOT / "specs").rglob("*.mrs") if p.name != "fig6.mrs")   # fig6: the paper's errors
+# fig6.mrs is the paper's text with its errors (specs/paper/fig6_corrected.mrs beside it)
+SPECS = sorted(p for p in (ROOT / "specs").rglob("*.mrs") if p.name != "fig6.mrs")
 
 
 def game_of(path, robot):
@@ -89,7 +90,8 @@ def test_weakened_safety_assumption(path, robot, want, init):
 
 def test_the_printed_assumption_makes_the_robot_realizable():
     path = DIAG / "justice.mrs"
-    text = path.read_text().replace("  sys { Pick; }", "  sys { Pick; }\n  asm { G(R2.Call -> X !R2.Call); }", 1)
+    added = "  sys { Pick; }\n  asm { G(R2.Call -> X !R2.Call); }"
+    text = path.read_text().replace("  sys { Pick; }", added, 1)
     spec = loads_mrs(text, str(path))
     assert is_realizable(spec.robots[0].game), text
     assert not is_realizable(game_of(path, "R1"))
@@ -145,6 +147,9 @@ def _tampered(change):
     return verify_automaton(game, automaton)
 
 
+MALFORMED = "the automaton file is malformed: "
+
+
 def _extra_state(a):
     """A state 3 like 1 but not picking (unreachable), and a recovery transition into it."""
     a["states"].append({"id": 3, "inputs": {"Waste": True}, "outputs": {"Pick": False, "Beep": False},
@@ -159,12 +164,12 @@ def _extra_state(a):
      "state 1 has two recovery transitions for the same inputs (Waste=1)"),
     (_extra_state, "recovery transition 1 -> 3 violates the guarantee"),
     (lambda a: a["recovery"][0].update(successor=2),
-     "the automaton file is malformed: recovery entry 0: `inputs` differ from the inputs of its successor 2"),
+     MALFORMED + "recovery entry 0: `inputs` differ from the inputs of its successor 2"),
     (lambda a: a["recovery"][0].pop("inputs"),
-     "the automaton file is malformed: recovery entry 0: must have exactly the keys state, inputs, successor"),
+     MALFORMED + "recovery entry 0: must have exactly the keys state, inputs, successor"),
     (lambda a: a["recovery"][0].update(state=9),
-     "the automaton file is malformed: recovery entry 0: state and successor must be state ids"),
-    (lambda a: a.update(recovery={}), "the automaton file is malformed: `recovery` is not a list"),
+     MALFORMED + "recovery entry 0: state and successor must be state ids"),
+    (lambda a: a.update(recovery={}), MALFORMED + "`recovery` is not a list"),
 ])
 def test_verify_rejects_bad_recovery_transitions(change, message):
     report = _tampered(change)
