@@ -231,6 +231,18 @@ def _cooperative_outputs(solution, args, result):
     result["times"]["cooperative_s"] = time.perf_counter() - t0
 
 
+def _explicit_analyses(strategy, graph, automaton, args, result):
+    """--recovery (the automaton's `recovery` list) and --interesting-run of a strategy."""
+    if getattr(args, "recovery", False):
+        from .analysis.recovery import recovery_entries
+        automaton["recovery"] = recovery_entries(strategy, graph, automaton)
+        result["recovery"] = len(automaton["recovery"])
+    if getattr(args, "interesting_run", False):
+        t0 = time.perf_counter()
+        result["interesting_run"] = _interesting_lines(strategy.sg.game, graph)
+        result["times"]["interesting_run_s"] = time.perf_counter() - t0
+
+
 def _interesting_lines(game, graph):
     from .analysis.interesting import interesting_run
     run = interesting_run(game, graph)
@@ -248,9 +260,8 @@ def _strategy_outputs(solution, args, result):
     name = solution.game.name
     out = args.output
     t0 = time.perf_counter()
-    recovery = getattr(args, "recovery", False)
-    if recovery:
-        from .analysis.recovery import RecoveringStrategy, recovery_entries
+    if getattr(args, "recovery", False):
+        from .analysis.recovery import RecoveringStrategy
         strategy = RecoveringStrategy(solution, prefer=args.prefer)
     else:
         strategy = SymbolicStrategy(solution, prefer=args.prefer)
@@ -258,12 +269,10 @@ def _strategy_outputs(solution, args, result):
     result["times"]["strategy_symbolic_s"] = time.perf_counter() - t0
     if args.symbolic:
         from .strategy.bddfile import write_bdd_file
-        if getattr(args, "verify", False):
-            result["warnings"].append("--verify checks explicit automata, not --symbolic strategies")
-        for flag, what in (("recovery", "--recovery lists recovery transitions"),
-                           ("interesting_run", "--interesting-run finds runs")):
+        for flag, what in (("verify", "--verify checks"), ("recovery", "--recovery lists recovery "
+                           "transitions in"), ("interesting_run", "--interesting-run finds runs of")):
             if getattr(args, flag, False):
-                result["warnings"].append(f"{what} in explicit automata only, not --symbolic strategies")
+                result["warnings"].append(f"{what} explicit automata, not --symbolic strategies")
         result["states"] = strategy.state_count()
         if out:
             path = os.path.join(out, f"{name}.strategy.json")
@@ -278,15 +287,9 @@ def _strategy_outputs(solution, args, result):
                        f"{MAX_TRANSITIONS} are listed); write it as a BDD with --symbolic")
     graph = explicit_graph(strategy)
     automaton = automaton_dict(graph, solution.game)
-    if recovery:
-        automaton["recovery"] = recovery_entries(strategy, graph, automaton)
-        result["recovery"] = len(automaton["recovery"])
+    _explicit_analyses(strategy, graph, automaton, args, result)
     result["times"]["strategy_explicit_s"] = time.perf_counter() - t1
     result.update({"states": len(graph), "transitions": graph.transitions()})
-    if getattr(args, "interesting_run", False):
-        t3 = time.perf_counter()
-        result["interesting_run"] = _interesting_lines(solution.game, graph)
-        result["times"]["interesting_run_s"] = time.perf_counter() - t3
     if out and not args.symbolic:
         t2 = time.perf_counter()
         path = automaton_path(out, name)
