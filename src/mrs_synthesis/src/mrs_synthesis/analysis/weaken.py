@@ -43,9 +43,11 @@ from ..solver import solve
 from .common import fair_states, gr1_initial
 
 # Each check solves the game and its forcing game once; the search stops after this many
-# checks or seconds of checking (then the result says that it was cut).
+# checks or seconds (then the result says that it was cut).
 MAX_CHECKS = 160
 MAX_SECONDS = 20.0
+# An assumption with more prime clauses than this is not printed (it would not help a user).
+MAX_CLAUSES = 24
 # Rounds of forbidding the environment's blocking moves.
 MAX_ROUNDS = 24
 
@@ -65,11 +67,16 @@ class Weakening:
     initial: list = field(default_factory=list)
     checks: int = 0
     cut: bool = False
+    too_large: bool = False
     stats: dict = field(default_factory=dict)
 
     def lines(self):
         if not self.found:
             return [f"weakened safety assumptions: none found: {self.reason}"]
+        if self.too_large:
+            return [f"weakened safety assumptions: one exists ({self.robot} realizable with it and "
+                    f"cannot win by breaking it), but it has more than {MAX_CLAUSES} clauses, so it "
+                    "is not printed"]
         if not self.text:
             return [f"weakened safety assumptions: {self.robot} is realizable without a change"]
         weakest = (f"the search for weaker ones was cut after {self.checks} checks" if self.cut
@@ -122,11 +129,15 @@ def weakened_assumptions(enc, init="default"):
     else:
         safety, initial = base
         safety = _abstract(enc, checker, safety, initial)
-        clauses = _generalize(enc, checker, prime_clauses(sg, safety), initial)
         result.found = True
-        result.clauses = clauses
-        result.initial = prime_clauses(sg, initial) if initial != sg.bdd.true else []
-        result.text, result.notes = clauses_text(enc.game, sg, result.clauses, result.initial)
+        cubes = prime_clauses(sg, safety, MAX_CLAUSES)
+        start = prime_clauses(sg, initial, MAX_CLAUSES) if initial != sg.bdd.true else []
+        if cubes is None or start is None:
+            result.too_large = True
+        else:
+            result.clauses = _generalize(enc, checker, cubes, initial)
+            result.initial = start
+            result.text, result.notes = clauses_text(enc.game, sg, result.clauses, result.initial)
     result.checks, result.cut = checker.checks, checker.cut
     result.stats["weaken_s"] = time.perf_counter() - t0
     return result
@@ -143,6 +154,9 @@ def _base(enc, init, checker):
                 "environment's help")
     safety = ~keep | ops.and_exists(sg.sys_safety, sg.prime(keep), sg.yp)
     for _ in range(MAX_ROUNDS):
+        if time.perf_counter() > checker.deadline:
+            checker.cut = True
+            break
         solution = solve(enc.variant(env_safety=safety), init=init)
         if solution.realizable:
             return _checked(checker, safety, true)
@@ -218,14 +232,17 @@ def abstraction_order(game, sg, support):
     return [g for g in groups if g]
 
 
-def prime_clauses(sg, u):
+def prime_clauses(sg, u, limit=None):
     """A CNF of `u`: a list of falsifying cubes ({variable: value}); clause k is the
     negation of cube k, and the clauses' conjunction is `u`. Each cube is a prime implicant
-    of ~u (no literal can be dropped), found by expanding a minterm of what is left."""
+    of ~u (no literal can be dropped), found by expanding a minterm of what is left. None
+    when there would be more than `limit` clauses."""
     bdd = sg.bdd
     care = sorted(bdd.support(u), key=_var_order(sg))
     cubes, rest = [], ~u
     while rest != bdd.false:
+        if limit is not None and len(cubes) >= limit:
+            return None
         cube = bdd.pick(rest, care_vars=care)
         for v in care:
             trial = {k: b for k, b in cube.items() if k != v}
