@@ -97,6 +97,7 @@ def emit(row, times, partial=False):
 
 
 def summary(analysis):
+    from mrs_synthesis.analysis.weaken import MAX_CLAUSES
     s, v = analysis.separation, analysis.vacuity
     sep = "ok" if s.well_separated else (
         "INITIAL CONTRADICTION" if s.contradiction else f"FORCED {s.forced}")
@@ -108,7 +109,8 @@ def summary(analysis):
         row["needed"] = "/".join(str(kinds.count(k)) for k in ("needed", "helps", "widens", "not needed"))
     if analysis.weakening is not None:
         w = analysis.weakening
-        row["weakened"] = "; ".join(w.text) if w.found else "none"
+        row["weakened"] = ("none" if not w.found else f"found, over {MAX_CLAUSES} clauses"
+                           if w.too_large else "; ".join(w.text))
     return row
 
 

@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 from solver_helpers import bench_dir
 
-from mrs_synthesis.analysis import analyze
+from mrs_synthesis.analysis import analyze, separation_of
 from mrs_synthesis.analysis.cooperative import cooperative_automaton
 from mrs_synthesis.analysis.recovery import recovery_automaton
 from mrs_synthesis.automaton import check_automaton, read_automaton, write_automaton
@@ -55,6 +55,8 @@ def test_the_loader_wins_only_by_breaking_its_assumptions_about_the_conveyor(ini
                              f"G(Stop -> X !R2.Moving) ({path}:13:5)")
     conveyor = analyze(game_of(path, "R2"), init).separation
     assert (conveyor.well_separated, conveyor.core) == (True, [])
+    alone = separation_of(game, init)             # what a mission runner would call
+    assert (alone.well_separated, alone.only_by_breaking, alone.core) == (False, True, sep.core)
 
 
 @pytest.mark.parametrize("path", SPECS, ids=[str(p.relative_to(ROOT)) for p in SPECS])

@@ -31,7 +31,7 @@ from .separation import well_separation
 from .vacuity import vacuous_requirements
 from .weaken import weakened_assumptions
 
-__all__ = ["Analysis", "analyze"]
+__all__ = ["Analysis", "analyze", "separation_of"]
 
 
 @dataclass
@@ -74,7 +74,8 @@ class Analysis:
         if self.needed is not None and self.needed.realizable:
             out["assumptions"] = {str(u.member): u.kind for u in self.needed.uses}
         if self.weakening is not None:
-            out["weakened"] = self.weakening.text if self.weakening.found else None
+            w = self.weakening
+            out["weakened"] = (None if not w.found else "too large" if w.too_large else w.text)
         return out
 
 
@@ -97,6 +98,13 @@ def analyze(game, init="default", solution=None, backend=None):
     result.vacuity = _timed(times, "vacuity_s", vacuous_requirements, enc)
     times["analysis_s"] = time.perf_counter() - t0
     return result
+
+
+def separation_of(game, init="default", backend=None):
+    """The well-separation check alone (a `separation.Separation`; milliseconds for a
+    robot), for callers that refuse a robot that wins by breaking an assumption (a
+    mission runner, before it starts the executors)."""
+    return well_separation(Encoded(encode(game, backend)), init)
 
 
 def _timed(times, key, fn, *args):
