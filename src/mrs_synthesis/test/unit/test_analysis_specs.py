@@ -244,7 +244,7 @@ def test_readme_example():
     section = text.split("\n## Analysing specifications\n", 1)[1].split("\n## ", 1)[0]
     (console,) = re.findall(r"```console\n(.*?)```", section, re.S)
     command, *want = console.splitlines()
-    rc, out, err = run_cli(*shlex.split(command[2:])[3:], cwd=ROOT)
+    rc, out, err = run_cli(*shlex.split(command[2:])[4:], cwd=ROOT)
     assert rc == 0, err
     assert out.splitlines() + err.splitlines() == want, (out, err)
 
