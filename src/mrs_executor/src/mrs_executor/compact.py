@@ -26,8 +26,17 @@ import numpy as np
 from mrs_synthesis.errors import FileError
 
 from . import automaton as _json_reader
-from .automaton import FASTSLOW_STATE_KEYS, FORMAT, FORMAT_V1, IDENT, SEMANTICS, STATE_KEYS, TOP_KEYS, \
-    Automaton, State
+from .automaton import (
+    FASTSLOW_STATE_KEYS,
+    FORMAT,
+    FORMAT_V1,
+    IDENT,
+    SEMANTICS,
+    STATE_KEYS,
+    TOP_KEYS,
+    Automaton,
+    State,
+)
 
 CONTAINER = "mrs-columns/1"
 REQUIRED_COLUMNS = ("inputs", "outputs", "region", "goal")
@@ -175,7 +184,7 @@ def _top_level(header, robot, robots, sensors, fail):
     """The checks of the JSON reader on names, robot, spec and assumptions; the robot name."""
     name = header["robot"]
     if not isinstance(name, str) or not re.fullmatch(IDENT, name):
-        fail(f"'robot' must be a robot name, got {name!r}")
+        fail(f"'robot' must be a robot name, got {_json_reader._short(name)}")
     if robot is not None and name != robot:
         fail(f"the automaton is for robot {name}, not {robot}")
     spec = header["spec"]
@@ -183,10 +192,11 @@ def _top_level(header, robot, robots, sensors, fail):
         fail("'spec' must be {\"path\": str, \"sha256\": str}")
     names = {key: _json_reader._names(header, key, fail)
              for key in ("inputs", "outputs", "auxiliary", "regions")}
-    _json_reader._check_names(name, names["inputs"], names["outputs"], names["auxiliary"], names["regions"],
-                              robots, sensors, fail)
+    _json_reader._check_names(name, names["inputs"], names["outputs"], names["auxiliary"],
+                              names["regions"], robots, sensors, fail)
     if header["semantics"] not in SEMANTICS:
-        fail(f"'semantics' must be one of {', '.join(SEMANTICS)}, got {_json_reader._short(header['semantics'])}")
+        fail(f"'semantics' must be one of {', '.join(SEMANTICS)}, "
+             f"got {_json_reader._short(header['semantics'])}")
     known = set(names["inputs"]) | set(names["outputs"]) | set(names["regions"])
     if header["semantics"] == "fastslow" and names["regions"]:
         known |= {f"{r}@{v}" for r in names["regions"] for v in ("loc", "goto")} | {"loc@inside"}

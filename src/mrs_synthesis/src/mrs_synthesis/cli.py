@@ -5,6 +5,7 @@
                [--prefer auto|stay|low|rest] [--compact] [--no-minimize] [--map MAP]
                [--export-tlsf DIR] [--export-slugsin DIR]
                [--jobs N] [--verify] [--check-team] [--semantics sync|fastslow]
+               [--analyze] [--recovery] [--cooperative] [--interesting-run]
 
 For each robot (game) of FILE (.mrs, .tlsf, .slugsin, .structuredslugs) the first lines
 printed are ``R1: REALIZABLE`` or ``R1: UNREALIZABLE``, in the file's order. Exit status 0
@@ -25,6 +26,12 @@ is an error of this tool, so the exit status is then 2. For an unrealizable robo
 diagnosis (`diagnose.diagnose`: the reason, a minimal unrealizable core, a counter-run)
 follows the verdict lines on stderr (not with ``--realizability``). ``--check-team`` (a
 .mrs file) then prints the team check of `mrs_synthesis.team` and exits 1 when it fails.
+The analyses of `mrs_synthesis.analysis` (on stderr too, none changes the exit status):
+``--analyze`` (well-separation, needed assumptions, weakened safety assumptions,
+vacuity; for an unrealizable robot a section of its diagnosis), ``--recovery``
+(automata with recovery transitions, the file's ``recovery`` field), ``--cooperative``
+(an unrealizable robot's cooperative strategy, ``DIR/<robot>.cooperative.automaton.json``,
+and a run of it) and ``--interesting-run`` (a run of the strategy that meets every goal).
 """
 
 import argparse
@@ -103,6 +110,17 @@ def build_parser():
     p.add_argument("--check-team", action="store_true",
                    help="after the verdicts, check the robots' assumptions about each other "
                    "(.mrs only; exit 1 when the check fails)")
+    p.add_argument("--analyze", action="store_true",
+                   help="per robot: well-separation, needed assumptions, weakened safety "
+                   "assumptions (unrealizable robots), vacuity (mrs_synthesis.analysis)")
+    p.add_argument("--recovery", action="store_true",
+                   help="add recovery transitions for inputs that break a safety assumption "
+                   "(the automaton's `recovery` field)")
+    p.add_argument("--cooperative", action="store_true",
+                   help="for an unrealizable robot, a strategy that cooperates with the environment "
+                   "(DIR/<robot>.cooperative.automaton.json) and a run of it")
+    p.add_argument("--interesting-run", action="store_true",
+                   help="print a short run of the strategy that meets every goal")
     return p
 
 
@@ -137,10 +155,14 @@ def main(argv=None):
             print(f"{r['robot']}: warning: {w}", file=sys.stderr)
     sys.stdout.flush()
     for r in results:
-        if "diagnosis" in r:
-            print(r["diagnosis"], file=sys.stderr)
+        for key in ("diagnosis", "analysis"):
+            if key in r:
+                print(r[key], file=sys.stderr)
         if "verify" in r:
             print(r["verify"]["text"], file=sys.stderr)
+        for key in ("interesting_run", "cooperative"):
+            if key in r:
+                print(r[key], file=sys.stderr)
     if args.json:
         import json
         print(json.dumps({"file": args.file, "parse_s": round(parse_s, 4), "robots": results}, indent=1))
@@ -203,16 +225,91 @@ def run_game(game, args):
     elif not solution.realizable and not args.realizability:
         from .diagnose import diagnose
         t0 = time.perf_counter()
-        result["diagnosis"] = str(diagnose(game, init=args.init))
+        result["diagnosis"] = str(diagnose(game, init=args.init, analyze=getattr(args, "analyze", False)))
         result["times"]["diagnose_s"] = time.perf_counter() - t0
+    if solution.realizable and getattr(args, "analyze", False):
+        _analysis_outputs(game, solution, args, result)
+    if not solution.realizable and (getattr(args, "cooperative", False)
+                                    or getattr(args, "interesting_run", False)):
+        _cooperative_outputs(solution, args, result)
     return result
+
+
+# --- the analyses (mrs_synthesis.analysis) -----------------------------------------------------
+
+def _analysis_outputs(game, solution, args, result):
+    """--analyze for a realizable robot (an unrealizable one's is part of its diagnosis)."""
+    from .analysis import analyze
+    t0 = time.perf_counter()
+    analysis = analyze(game, init=args.init, solution=solution if solution.complete else None)
+    result["analysis"] = "\n".join(analysis.lines(game))
+    result["analysis_summary"] = analysis.summary()
+    result["times"]["analyze_s"] = time.perf_counter() - t0
+
+
+def _cooperative_outputs(solution, args, result):
+    """--cooperative (or --interesting-run) for an unrealizable robot: the cooperative
+    strategy's run, and its automaton (written with -o and --cooperative)."""
+    from .analysis.cooperative import cooperative_automaton
+    from .analysis.interesting import interesting_run
+    from .automaton import write_automaton
+    name = solution.game.name
+    t0 = time.perf_counter()
+    stats = {}
+    automaton, graph = cooperative_automaton(solution.symbolic, init=args.init, prefer=args.prefer,
+                                             stats=stats)
+    where = ""
+    if args.output and getattr(args, "cooperative", False):
+        path = os.path.join(args.output, f"{name}.cooperative.automaton.json")
+        write_automaton(automaton, path)
+        result["files"].append(path)
+        where = f", written to {path}"
+    run = interesting_run(solution.game, graph)
+    lines = [f"{name}: cooperative strategy (if the environment helps; not a winning strategy): "
+             f"{stats['states']} states, {stats['transitions']} transitions{where}"]
+    if run is None:
+        lines.append("  no run of it meets every goal and every justice assumption: even an environment "
+                     "that helps cannot let the robot meet them all (see --analyze, vacuity)")
+    else:
+        lines.append("  a run in which the environment helps and every goal and justice assumption is "
+                     "met ([state k]: the automaton's state):")
+        lines += ["    " + line for line in run.lines(solution.game)]
+    result["cooperative"] = "\n".join(lines)
+    result["times"]["cooperative_s"] = time.perf_counter() - t0
+
+
+def _explicit_analyses(strategy, graph, automaton, args, result):
+    """--recovery (the automaton's `recovery` list) and --interesting-run of a strategy."""
+    if getattr(args, "recovery", False):
+        from .analysis.recovery import recovery_entries
+        automaton["recovery"] = recovery_entries(strategy, graph, automaton)
+        result["recovery"] = len(automaton["recovery"])
+    if getattr(args, "interesting_run", False):
+        t0 = time.perf_counter()
+        result["interesting_run"] = _interesting_lines(strategy.sg.game, graph)
+        result["times"]["interesting_run_s"] = time.perf_counter() - t0
+
+
+def _interesting_lines(game, graph):
+    from .analysis.interesting import interesting_run
+    run = interesting_run(game, graph)
+    if run is None:
+        return (f"{game.name}: no run of the strategy meets every goal and every justice assumption: "
+                "in every run the environment breaks an assumption (see --analyze, well-separation)")
+    lines = [f"{game.name}: interesting run (the environment keeps every assumption and the robot "
+             "meets every goal; [state k]: the automaton's state):"]
+    return "\n".join(lines + ["  " + line for line in run.lines(game)])
 
 
 def _strategy_outputs(solution, args, result):
     """The strategy of a realizable robot: symbolic file, explicit automaton, checks, drawing."""
     from .strategy import SymbolicStrategy
     t0 = time.perf_counter()
-    strategy = SymbolicStrategy(solution, prefer=args.prefer)
+    if getattr(args, "recovery", False):
+        from .analysis.recovery import RecoveringStrategy
+        strategy = RecoveringStrategy(solution, prefer=args.prefer)
+    else:
+        strategy = SymbolicStrategy(solution, prefer=args.prefer)
     strategy.compute_reachable()
     result["times"]["strategy_symbolic_s"] = time.perf_counter() - t0
     if args.symbolic:
@@ -220,15 +317,22 @@ def _strategy_outputs(solution, args, result):
         if not args.dot:
             return
     compact = getattr(args, "compact", False)
-    columns, states = _explicit_columns(strategy, compact, getattr(args, "no_minimize", False), result)
+    recovery = getattr(args, "recovery", False)
+    # recovery entries name states of the enumerated strategy: it is not minimized then
+    minimal = not (getattr(args, "no_minimize", False) or recovery)
+    columns, graph = _explicit_columns(strategy, compact, minimal, result)
+    states = len(graph)
     automaton, path = None, None
+    if recovery or getattr(args, "interesting_run", False):
+        automaton = _as_dict(columns)
+        _explicit_analyses(strategy, graph, automaton, args, result)
     if args.output and not args.symbolic:
         from .automaton import automaton_path, write_automaton
         t2 = time.perf_counter()
         path = automaton_path(args.output, solution.game.name, compact=compact)
-        if not compact:
+        if automaton is None and not compact:
             automaton = _as_dict(columns)
-        write_automaton(columns if compact else automaton, path)
+        write_automaton(columns if automaton is None else automaton, path)
         result["times"]["write_s"] = time.perf_counter() - t2
         result["files"].append(path)
     if getattr(args, "verify", False) and not args.symbolic:
@@ -251,8 +355,10 @@ def _as_dict(columns):
 def _symbolic_file(strategy, args, result):
     """--symbolic: the strategy as a BDD file, DIR/<robot>.strategy.json."""
     from .strategy.bddfile import write_bdd_file
-    if getattr(args, "verify", False):
-        result["warnings"].append("--verify checks explicit automata, not --symbolic strategies")
+    for flag, what in (("verify", "--verify checks"), ("recovery", "--recovery lists recovery "
+                       "transitions in"), ("interesting_run", "--interesting-run finds runs of")):
+        if getattr(args, flag, False):
+            result["warnings"].append(f"{what} explicit automata, not --symbolic strategies")
     result["states"] = strategy.state_count()
     if args.output:
         path = os.path.join(args.output, f"{strategy.sg.game.name}.strategy.json")
@@ -260,8 +366,8 @@ def _symbolic_file(strategy, args, result):
         result["files"].append(path)
 
 
-def _explicit_columns(strategy, compact, no_minimize, result):
-    """The explicit automaton (minimized unless --no-minimize) as columns, and its size."""
+def _explicit_columns(strategy, compact, minimal, result):
+    """The explicit automaton (minimized when `minimal`) as columns, and its `ExplicitGraph`."""
     from .strategy import automaton_columns, explicit_graph, minimize
     name = strategy.sg.game.name
     t1 = time.perf_counter()
@@ -274,12 +380,12 @@ def _explicit_columns(strategy, compact, no_minimize, result):
                        f"listed{'' if compact else ' in JSON'}); {hint}")
     graph = explicit_graph(strategy)
     result["reachable_states"] = len(graph)
-    if not no_minimize:
+    if minimal:
         graph = minimize(graph)
     columns = automaton_columns(graph, strategy.sg.game)
     result["times"]["strategy_explicit_s"] = time.perf_counter() - t1
     result.update({"states": len(graph), "transitions": graph.transitions()})
-    return columns, len(graph)
+    return columns, graph
 
 
 def _verify(solution, automaton, path, result):

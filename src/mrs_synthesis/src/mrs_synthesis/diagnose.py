@@ -28,7 +28,9 @@ The reason is found on the core, from the simplest to the most general:
   keep the system from meeting one of them infinitely often (named).
 
 Each check is a solve of a smaller game (`solver.solve`); the number of solves is about
-the number of guarantees.
+the number of guarantees. With ``analyze=True`` the diagnosis ends with the section of
+`mrs_synthesis.analysis` for the whole game: well-separation, a weakened safety
+assumption that would make the robot realizable, vacuity.
 """
 
 import copy
@@ -36,6 +38,7 @@ import dataclasses
 import time
 from dataclasses import dataclass, field
 
+from .automaton import INSIDE
 from .bdd.encoding import balanced_and, encode
 from .counterrun import counter_run
 from .solver import is_realizable, solve
@@ -76,6 +79,7 @@ class Diagnosis:
     assumptions: int = 0
     witness: str = ""
     counter_run: str = ""
+    analysis: list = field(default_factory=list)
     stats: dict = field(default_factory=dict)
 
     @property
@@ -101,6 +105,9 @@ class Diagnosis:
         if self.counter_run:
             lines.append("  How the environment wins:")
             lines += ["    " + line for line in self.counter_run.splitlines()]
+        if self.analysis:
+            lines.append("  Analysis:")
+            lines += ["    " + line for line in self.analysis]
         return "\n".join(lines)
 
 
@@ -175,9 +182,10 @@ def subgame_verdicts(game, kept, init="default"):
     return realizable
 
 
-def diagnose(game, init="default"):
+def diagnose(game, init="default", analyze=False):
     """Why `game` is unrealizable under semantics `init`: a `Diagnosis` (kind ``realizable``
-    when it is not)."""
+    when it is not). `analyze`: add the section of `mrs_synthesis.analysis` (well-separation,
+    weakened safety assumptions, vacuity) to an unrealizable game's diagnosis."""
     t0 = time.perf_counter()
     members, kept = guarantee_groups(game)
     assumptions = len(game.env_init) + len(game.env_safety) + len(game.env_justice)
@@ -196,6 +204,10 @@ def diagnose(game, init="default"):
     result.witness, start = losing_start(solution, init, result.kind)
     if start is not None and result.kind != "initial":
         result.counter_run = describe_run(core_game, counter_run(solution, start))
+    if analyze:
+        # imported here: the analyses build on this module (its grouping and `show`)
+        from .analysis import analyze as analyze_game
+        result.analysis = analyze_game(game, init).section_lines(game)
     result.stats["diagnose_s"] = time.perf_counter() - t0
     return result
 
@@ -267,12 +279,19 @@ def describe_run(game, run):
 
 def show(game, values, names):
     """A valuation as the user wrote the propositions: ``Waste=1, Pick=0, region=Yard``
-    (region bits by region name, monitor variables left out)."""
-    region = game.region_var()
-    bits = set(region.bits) if region else set()
-    hidden = bits | set(game.auxiliary)
-    parts = [f"{v}={int(bool(values[v]))}" for v in names if v not in hidden and v in values]
-    if region is not None and all(b in values and b in names for b in region.bits):
-        code = sum(int(bool(values[b])) << i for i, b in enumerate(region.bits))
-        parts.append("region=" + (region.values[code] if code < len(region.values) else f"#{code}"))
+    (region bits by region name, monitor variables left out). Under fast/slow semantics
+    the sensed location reads ``sensed=Yard, inside=1`` and the command ``goto=Gate``."""
+    sensed, region = game.sensed_var(), game.region_var()
+    located = [(v, label) for v, label in ((sensed, "sensed"), (region, "goto" if sensed else "region"))
+               if v is not None]
+    hidden = {b for v, _ in located for b in v.bits} | set(game.auxiliary)
+    inside = INSIDE if sensed is not None else None
+    parts = [f"{v}={int(bool(values[v]))}" for v in names
+             if v not in hidden and v != inside and v in values]
+    for var, label in located:
+        if all(b in values and b in names for b in var.bits):
+            code = sum(int(bool(values[b])) << i for i, b in enumerate(var.bits))
+            parts.append(f"{label}=" + (var.values[code] if code < len(var.values) else f"#{code}"))
+            if var is sensed and inside in values:
+                parts.append(f"inside={int(bool(values[inside]))}")
     return ", ".join(parts) or "-"

@@ -30,7 +30,8 @@ def graph_of(bits, successors, goal=None, initial=(0,)):
     ptr[1:] = np.cumsum([len(s) for s in successors])
     succ = np.array([t for s in successors for t in sorted(s)], dtype=np.int64)
     goal = np.zeros(len(bits), dtype=np.int64) if goal is None else np.array(goal)
-    return ExplicitGraph(["x", "a"], np.array(bits, dtype=bool).reshape(-1, 2), goal, list(initial), ptr, succ)
+    bits = np.array(bits, dtype=bool).reshape(-1, 2)
+    return ExplicitGraph(["x", "a"], bits, goal, list(initial), ptr, succ)
 
 
 def test_states_with_the_same_label_and_future_merge():

@@ -59,10 +59,13 @@ class SymbolicStrategy:
     winning states and environment-legal inputs. `advance[j]`: list of (m, relation) that
     partition `moves[j]` by how far the goal index moves. `initial`: BDD over (x, y).
     `reachable[j]`: the states reachable with goal j (after `compute_reachable`).
+
+    `partial`: also for a lost game whose fixpoint completed (`solution.goals`): the moves
+    then win from Z only (analyses play them from chosen states, `mrs_synthesis.analysis`).
     """
 
-    def __init__(self, solution, prefer=DEFAULT_PREFERENCE):
-        if not solution.realizable or solution.goals is None:
+    def __init__(self, solution, prefer=DEFAULT_PREFERENCE, partial=False):
+        if solution.goals is None or not (solution.realizable or partial):
             raise MrsError(f"{solution.game.name}: no strategy, the specification is unrealizable")
         if prefer not in PREFERENCES:
             raise MrsError(f"unknown strategy preference `{prefer}`; the preferences are "
@@ -73,7 +76,8 @@ class SymbolicStrategy:
         self.sg = solution.symbolic
         self.prefer = resolve_preference(prefer, solution.game)
         sg = self.sg
-        n = len(sg.sys_justice)
+        self.goals = list(sg.sys_justice)       # what the goal counter cycles through
+        n = len(self.goals)
         self.moves = [self._goal_moves(j) for j in range(n)]
         self.advance = [self._advance(j) for j in range(n)]
         self.initial = self._initial()
@@ -81,8 +85,10 @@ class SymbolicStrategy:
 
     # --- per-goal moves -----------------------------------------------------------------
 
-    def _goal_moves(self, j):
-        """rho_1..rho_3 of goal j: the first entry answering each (state, next input)."""
+    def _goal_moves(self, j, legal=True, choose=True):
+        """rho_1..rho_3 of goal j: the first entry answering each (state, next input); for
+        the inputs the environment's safety allows, or (`legal` False) for those it forbids
+        (recovery transitions, `analysis.recovery`); `choose` False: before `determinize`."""
         sg, ops = self.sg, self.sg.backend
         z = self.solution.winning
         rho_s = sg.sys_safety
@@ -100,8 +106,8 @@ class SymbolicStrategy:
                     continue
                 moves = moves | (cases & entry)
                 covered = covered | cases
-        moves = moves & z & sg.env_safety
-        return determinize(self.sg, moves, self._preferences()) if self.prefer else moves
+        moves = moves & z & (sg.env_safety if legal else ~sg.env_safety)
+        return determinize(self.sg, moves, self._preferences()) if self.prefer and choose else moves
 
     def _preferences(self):
         """The preference as a list of BDDs over (y, y'), strongest first."""
@@ -123,19 +129,21 @@ class SymbolicStrategy:
         prefs += [_same(bdd, v) for v in region_bits]
         return prefs
 
-    def _advance(self, j):
-        """[(m, moves that advance the goal index by m)] for goal j."""
+    def _advance(self, j, moves=None):
+        """[(m, moves that advance the goal index by m)] for goal j (of `moves`, a relation
+        of goal j; default `self.moves[j]`)."""
         sg = self.sg
-        n = len(sg.sys_justice)
-        moves = self.moves[j]
+        goals = self.goals
+        n = len(goals)
+        moves = self.moves[j] if moves is None else moves
         parts = []
-        stay = moves & ~sg.sys_justice[j]
+        stay = moves & ~goals[j]
         if stay != sg.bdd.false:
             parts.append((0, stay))
-        rest = moves & sg.sys_justice[j]
+        rest = moves & goals[j]
         m = 1
         while rest != sg.bdd.false and m < n:
-            js = sg.sys_justice[(j + m) % n]
+            js = goals[(j + m) % n]
             part = rest & ~js
             if part != sg.bdd.false:
                 parts.append((m, part))
@@ -158,14 +166,15 @@ class SymbolicStrategy:
 
     # --- reachability -------------------------------------------------------------------
 
-    def compute_reachable(self):
-        """`reachable[j]`: the states reachable from `initial` with goal j (BFS on BDDs)."""
+    def compute_reachable(self, start=None):
+        """`reachable[j]`: the states reachable from `initial` with goal j (BFS on BDDs), or
+        from `start` (a list of state sets, one per goal)."""
         sg, ops = self.sg, self.sg.backend
         n = len(self.moves)
         current = sg.x + sg.y
-        reach = [sg.bdd.false] * n
-        frontier = [sg.bdd.false] * n
-        reach[0] = frontier[0] = self.initial
+        if start is None:
+            start = [self.initial] + [sg.bdd.false] * (n - 1)
+        reach, frontier = list(start), list(start)
         while any(f != sg.bdd.false for f in frontier):
             new = [sg.bdd.false] * n
             for j in range(n):
