@@ -243,8 +243,8 @@ def test_cli_cooperative_writes_the_strategy(tmp_path):
     assert rc == 1, err
     assert read_automaton(tmp_path / "R1.cooperative.automaton.json")["cooperative"] is True
     assert not (tmp_path / "R2.cooperative.automaton.json").exists()
-    assert (f"R1: cooperative strategy (if the environment helps; not a winning strategy): 6 states, "
-            f"12 transitions, written to {tmp_path / 'R1.cooperative.automaton.json'}") in err.splitlines()
+    assert (f"R1: cooperative strategy (if the environment helps; not a winning strategy): 5 states, "
+            f"10 transitions, written to {tmp_path / 'R1.cooperative.automaton.json'}") in err.splitlines()
 
 
 def test_readme_example():

@@ -6,7 +6,7 @@
 reused when the robot's fingerprint recorded beside it in `out_dir/synthesis.json` equals
 the current one: a hash of everything the automaton depends on (the robot's game: its
 variables, every conjunct's formula and source position, the map's regions and adjacency
-as the game encodes them, and the initial semantics). Editing a comment above a robot
+as the game encodes them, the initial semantics and the strategy's preference). Editing a comment above a robot
 moves its positions and so synthesizes it again; editing another robot does not.
 
 A cached automaton is reused only when it is the file that was written (its sha256,
@@ -72,7 +72,9 @@ def fingerprint(game, init):
             h.update(str(item).encode())
             h.update(b"\0")
 
-    put("mrs-mission-synthesis/2", init, game.semantics, game.name, game.inputs, game.outputs,
+    from mrs_synthesis.strategy.symbolic import DEFAULT_PREFERENCE, resolve_preference
+    # /3: minimized strategies; the preference the strategy is built with
+    put("mrs-mission-synthesis/3", init, resolve_preference(DEFAULT_PREFERENCE, game), game.semantics, game.name, game.inputs, game.outputs,
         game.visible_inputs, game.visible_outputs, game.auxiliary, game.source)
     for v in game.int_vars:
         put(v.name, v.bits, v.values, v.owner)

@@ -40,16 +40,16 @@ def resolve_preference(prefer, game):
     """The preference ``"auto"`` stands for in `game`; other preferences unchanged.
 
     A robot of a .mrs team (its game names its actions, `Game.visible_outputs`) keeps its
-    region and actions (``"stay"``): its teammates may rely on that, e.g. home_service's
-    R1 assumes R3 keeps InformR1_Thief on until the thief is caught, which R3's own
-    guarantees do not say and which ``"rest"`` (actions FALSE where possible) violates.
-    Any other game (slugsin, structuredslugs, TLSF: no regions, no teammates) sets outputs
-    FALSE where possible (``"low"``, slugs' choice), which gives the fewest states on the
-    benchmark corpus (README, "Synthesis").
+    region and sets its actions FALSE where possible (``"rest"``): an action is on only
+    while a guarantee needs it, not left on while the robot stands idle (``"stay"`` keeps
+    it). Teammates rely on guarantees only (home_service's R3 guarantees to keep calling
+    until R1 has come). Any other game (slugsin, structuredslugs, TLSF: no regions, no
+    teammates) sets outputs FALSE where possible (``"low"``, slugs' choice), which gives
+    the fewest states on the benchmark corpus (README, "Synthesis").
     """
     if prefer != "auto":
         return prefer
-    return "stay" if game.visible_outputs is not None else "low"
+    return "rest" if game.visible_outputs is not None else "low"
 
 
 class SymbolicStrategy:
