@@ -6,8 +6,9 @@
 reused when the robot's fingerprint recorded beside it in `out_dir/synthesis.json` equals
 the current one: a hash of everything the automaton depends on (the robot's game: its
 variables, every conjunct's formula and source position, the map's regions and adjacency
-as the game encodes them, the initial semantics and the strategy's preference). Editing a comment above a robot
-moves its positions and so synthesizes it again; editing another robot does not.
+as the game encodes them, the initial semantics and the strategy's preference). Editing a
+comment above a robot moves its positions and so synthesizes it again; editing another
+robot does not.
 
 A cached automaton is reused only when it is the file that was written (its sha256,
 recorded in `synthesis.json`) and the executor's reader accepts it for its robot
@@ -74,7 +75,8 @@ def fingerprint(game, init):
 
     from mrs_synthesis.strategy.symbolic import DEFAULT_PREFERENCE, resolve_preference
     # /3: minimized strategies; the preference the strategy is built with
-    put("mrs-mission-synthesis/3", init, resolve_preference(DEFAULT_PREFERENCE, game), game.semantics, game.name, game.inputs, game.outputs,
+    put("mrs-mission-synthesis/3", init, resolve_preference(DEFAULT_PREFERENCE, game),
+        game.semantics, game.name, game.inputs, game.outputs,
         game.visible_inputs, game.visible_outputs, game.auxiliary, game.source)
     for v in game.int_vars:
         put(v.name, v.bits, v.values, v.owner)
