@@ -49,9 +49,13 @@ Params:
                               sigmas x the position std (`mrs_executor.location`)
   ~global_frame (str, "map"), ~base_frame (str, "R/base_link")
 Bad data never crashes the node: a malformed automaton or parameter leaves it HALTED with
-the error on /R/status; a malformed message makes its inputs missing (robot stopped).
+the error on /R/status; a malformed message (names and values of different lengths, a name
+twice, another robot's name in its `robot` field) or a non-finite covariance is rejected
+and counted, the count and the problem on /R/status until a good one comes, and the robot
+goes on with the last good data (which goes stale after ~stale_timeout, if set).
 """
 
+import collections
 import logging
 import threading
 import time
@@ -72,7 +76,7 @@ from .automaton import CERTAIN, load_automaton
 from .handlers import BindingError, Dispatcher, parse_bindings
 from .location import RegionSensor, SensorConfig
 from .ros_handlers import make_bindings
-from .runtime import LOOKUPS, POLICIES, Execute, Navigate, Phase, Runtime, Stop
+from .runtime import LOOKUPS, POLICIES, Execute, Navigate, Phase, Runtime, Stop, message_problem
 
 REASONS = {getattr(NavigateResult, k): k for k in
            ("SUCCEEDED", "NO_PATH", "BLOCKED", "LOCALIZATION_LOST", "PREEMPTED", "INVALID_GOAL")}
@@ -180,6 +184,7 @@ class ExecutorNode:
         self._nav_seq = 0
         self._started = False      # steps begin once start() has waited for what it must
         self._data_errors = {}     # topic -> problem with its last message
+        self._rejected = collections.Counter()   # topic -> messages rejected so far
         self._last_props = None
         self._last_status = None
         self._sensor_inputs = [n for n in automaton.inputs if "." not in n]
@@ -224,7 +229,8 @@ class ExecutorNode:
     # -- callbacks: convert and forward ---------------------------------------------------
 
     def _on_sensors(self, msg):
-        values = self._message_values(msg, f"/{self.config.robot}/sensors", self._sensor_inputs)
+        values = self._message_values(msg, f"/{self.config.robot}/sensors", self._sensor_inputs,
+                                      self.config.robot)
         if values is not None:
             self._observe({n: values[n] for n in self._sensor_inputs if n in values})
 
@@ -248,22 +254,20 @@ class ExecutorNode:
         self._observe(seen)
 
     def _message_values(self, msg, topic, names, owner=None):
-        """{name: value} of a Propositions message, or None (inputs forgotten) when malformed."""
-        problem = None
-        if len(msg.names) != len(msg.values):
-            problem = f"{len(msg.names)} names but {len(msg.values)} values"
-        elif owner is not None and msg.robot and msg.robot != owner:
-            problem = f"robot {msg.robot!r} on the topic of {owner}"
+        """{name: value} of a Propositions message, or None when it is malformed or claims
+        another robot than the topic's: then it is rejected and counted, the problem is on
+        the status until a good message comes, and the inputs keep their last good values
+        (a source that stops sending good ones goes stale, `~stale_timeout`)."""
+        problem = message_problem(msg.names, msg.values, msg.robot, owner)
         with self.lock:
             if problem is None:
                 self._data_errors.pop(topic, None)
                 return dict(zip(msg.names, msg.values))
-            self._data_errors[topic] = f"malformed message on {topic}: {problem}"
+            self._rejected[topic] += 1
+            self._data_errors[topic] = (f"rejected {self._rejected[topic]} message(s) on {topic}, "
+                                        f"the last: {problem}")
             rospy.logwarn("%s", self._data_errors[topic])
-            for name in names:
-                self.runtime.forget(name)
-            if self._started:
-                self._guarded(lambda: self.runtime.step(rospy.get_time(), f"bad message on {topic}"))
+            self.publish(force=True)
         return None
 
     def _observe(self, values):
@@ -275,10 +279,19 @@ class ExecutorNode:
                 self._guarded(lambda: self.runtime.step(now, "input " + ", ".join(changed)))
 
     def _on_amcl_pose(self, msg):
-        c = np.asarray(msg.pose.covariance, dtype=float).reshape(6, 6)[:2, :2]
-        std = float(np.sqrt(max(np.trace(c) / 2.0, 0.0)))
-        if np.isfinite(std):
-            self._std = std
+        topic = f"/{self.config.robot}/amcl_pose"
+        cov = np.asarray(msg.pose.covariance, dtype=float)
+        c = cov.reshape(6, 6)[:2, :2] if cov.size == 36 else np.full((2, 2), np.nan)
+        std = float(np.sqrt(max(np.trace(c) / 2.0, 0.0))) if np.all(np.isfinite(c)) else np.nan
+        with self.lock:
+            if np.isfinite(std):
+                self._std = std
+                self._data_errors.pop(topic, None)
+                return
+            self._rejected[topic] += 1      # the region is sensed with the last good uncertainty
+            self._data_errors[topic] = (f"rejected {self._rejected[topic]} message(s) on {topic}, "
+                                        "the last: a non-finite covariance")
+            self.publish(force=True)
 
     def _on_location(self, _event):
         try:

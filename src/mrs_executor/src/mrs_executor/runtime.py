@@ -41,6 +41,8 @@ import logging
 from dataclasses import dataclass, field
 from typing import NamedTuple
 
+from mrs_synthesis.files import shown
+
 from . import assumption
 
 log = logging.getLogger(__name__)
@@ -524,3 +526,17 @@ class Runtime:
             assumption=v.assumption if v is not None else "",
             assumption_location=v.location if v is not None else "",
             target_region=(q.goto or "") if q is not None else "")
+
+
+def message_problem(names, values, robot, owner=None):
+    """What is wrong with a Propositions message (`names`, `values`, its `robot` field) on
+    the topic of robot `owner`, or None: names and values of different lengths, a name
+    twice, or another robot named (an empty `robot` field names none)."""
+    if len(names) != len(values):
+        return f"{len(names)} names but {len(values)} values"
+    if len(set(names)) != len(names):
+        twice = sorted({n for n in names if names.count(n) > 1})
+        return f"{shown(twice[0], 40)} named twice"
+    if owner is not None and robot and robot != owner:
+        return f"robot {shown(robot, 40)} on the topic of {owner}"
+    return None

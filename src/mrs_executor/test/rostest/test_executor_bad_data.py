@@ -2,8 +2,9 @@
 """rostest: bad data never crashes an executor; it reports on its status and stays stopped.
 
 - R9 is started with R1's automaton: HALTED, the error names the file, zero velocity.
-- R1 gets a malformed /R1/sensors message (2 names, 1 value): its inputs become missing,
-  it waits stopped with the problem on its status, and goes on after a good message.
+- R1 gets a malformed /R1/sensors message (2 names, 1 value) and one that claims robot R2:
+  each is rejected and counted on its status, its inputs keep their last good values (no
+  step: Waste=true in the impostor would have been one), and a good message clears it.
 """
 
 import sys
@@ -29,18 +30,24 @@ class TestBadData(unittest.TestCase):
         self.assertEqual(msg.phase, 4)
         self.assertIn("yard.automaton.json: error: the automaton is for robot R1, not R9", msg.error)
 
-    def test_malformed_message_stops_and_good_one_resumes(self):
+    def test_malformed_messages_are_rejected_and_counted_and_the_robot_goes_on(self):
         pub = rospy.Publisher("/R1/sensors", Propositions, queue_size=10, latch=True)
         rec = Recorder("R1")   # also subscribes to /R1/sensors; nobody waits for it here
         pub.publish(sensors(["Waste", "Thief"], [False, False]))
         self.assertTrue(rec.wait_until(lambda r: r.statuses[-1].state == 0, 20.0))
-        stops = rec.stops
         pub.publish(sensors(["Waste", "Thief"], [True]))
-        want = {"phase": 3, "state": 0, "waiting_for": ["Waste", "Thief"],
-                "error": "malformed message on /R1/sensors: 2 names but 1 values"}
+        want = {"phase": 0, "state": 0, "waiting_for": [],
+                "error": "rejected 1 message(s) on /R1/sensors, the last: 2 names but 1 values"}
         self.assertTrue(rec.wait_until(lambda r: status_matches(r.statuses[-1], want), 20.0),
                         [(s.phase, s.error) for s in rec.statuses])
-        self.assertTrue(rec.wait_until(lambda r: r.stops > stops, 5.0))
+        impostor = sensors(["Waste", "Thief"], [True, False])
+        impostor.robot = "R2"
+        pub.publish(impostor)
+        want = {"phase": 0, "state": 0, "waiting_for": [],
+                "error": "rejected 2 message(s) on /R1/sensors, the last: robot 'R2' on the topic of R1"}
+        self.assertTrue(rec.wait_until(lambda r: status_matches(r.statuses[-1], want), 20.0),
+                        [(s.phase, s.error) for s in rec.statuses])
+        self.assertEqual({s.to_state for s in rec.statuses if s.to_state >= 0} - {0}, set())
         pub.publish(sensors(["Waste", "Thief"], [False, False]))
         self.assertTrue(rec.wait_until(
             lambda r: status_matches(r.statuses[-1], {"phase": 0, "state": 0, "error": ""}), 20.0),

@@ -254,3 +254,13 @@ def test_inputs_that_change_while_acting_are_stepped_on_when_done():
     assert rt.actions_done(True, "", 0.2) == []
     st = rt.status()
     assert (st.from_state, st.to_state, st.trigger) == (0, 3, "inputs changed while acting"), st
+
+
+def test_message_problems_name_what_is_wrong():
+    from mrs_executor.runtime import message_problem
+    assert message_problem(["Waste", "Thief"], [True, False], "R1", "R1") is None
+    assert message_problem(["Waste"], [True], "", "R1") is None        # no robot named
+    assert message_problem(["Waste", "Thief"], [True], "R1", "R1") == "2 names but 1 values"
+    assert message_problem(["Waste", "Waste"], [True, False], "R1") == "'Waste' named twice"
+    assert message_problem(["Waste"], [True], "R2", "R1") == "robot 'R2' on the topic of R1"
+    assert message_problem(["Waste"], [True], "R" * 500, "R1").startswith("robot 'RRR")
