@@ -59,7 +59,11 @@ class Source:
     def __init__(self, text, path="<string>"):
         self.text = text
         self.path = str(path)
-        self._lines = text.splitlines()
+        # lines end at "\n" only, as the parsers count them (str.splitlines also ends a
+        # line at \x0b, \x1c, \x85, \u2028, ...: the quoted line would not be the one named)
+        self._lines = [line[:-1] if line.endswith("\r") else line for line in text.split("\n")]
+        if self._lines and self._lines[-1] == "" and text.endswith("\n"):
+            self._lines.pop()
 
     @classmethod
     def read(cls, path):
@@ -154,7 +158,7 @@ class SpecError(MrsError):
             cut = line[start:start + QUOTE_WIDTH]
             line = ("..." if start else "") + cut + ("..." if start + QUOTE_WIDTH < len(line) else "")
             col = col - start + (3 if start else 0)
-        line = line.expandtabs(1)
+        line = "".join(c if c.isprintable() else "?" for c in line.expandtabs(1))
         width = min(width, max(1, len(line) - col + 1))
         caret = " " * (col - 1) + "^" + "~" * (width - 1)
         return f"{head}\n    {line}\n    {caret}"
@@ -189,11 +193,17 @@ def _error_order(error):
     return (span.path, span.line, span.col)
 
 
+def printable(text):
+    """`text` (a path, a name) with every non-printable character escaped (``\\x1c``), so a
+    message stays one line that shows what the file system holds."""
+    return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
+
+
 class FileError(MrsError):
     """A file that is missing or malformed as a whole: one line, ``path: error: problem``."""
 
     def __init__(self, path, problem):
-        super().__init__(f"{path}: error: {problem}")
+        super().__init__(f"{printable(path)}: error: {problem}")
         self.path = str(path)
         self.problem = problem
 

@@ -168,8 +168,30 @@ def test_a_missing_spec_file_is_one_line_naming_it(tmp_path):
     assert str(info.value) == f"{tmp_path / 'nope.mrs'}: error: no such file"
 
 
+def test_a_map_the_spec_names_that_is_not_there_is_an_error_at_the_map_statement(tmp_path):
+    spec = tmp_path / "s.mrs"
+    spec.write_text('// a robot\nmap "nothere.yaml";\nmain R { sys { a; } gar { GF a; } }\n')
+    with pytest.raises(SpecErrors) as info:
+        load_mrs(spec)
+    assert str(info.value).splitlines() == [
+        f"{spec}:2:1: error: no such map file {tmp_path / 'nothere.yaml'} (a relative path is "
+        "relative to the spec's folder)",
+        '    map "nothere.yaml";',
+        "    ^~~~~~~~~~~~~~~~~~~"]
+
+
+def test_a_quoted_line_is_the_line_named_whatever_control_characters_it_holds(tmp_path):
+    """str.splitlines ends lines at \\x0b or \\x1c too; the parser does not."""
+    spec = tmp_path / "s.mrs"
+    spec.write_text('main R {\x0b sys { a; }\n  gar { GF b; } }\n')
+    with pytest.raises(SpecErrors) as info:
+        load_mrs(spec)
+    lines = str(info.value).splitlines()
+    assert lines[0].startswith(f"{spec}:1:9: error: unexpected character '\\x0b'"), lines
+    assert lines[1:] == ["    main R {? sys { a; }", "            ^"]
+
+
 @pytest.mark.parametrize("files, fragment", [
-    ({}, "nothere.yaml: error: no such map file"),
     ({"nothere.yaml": "image: x.pgm\n"}, "nothere.yaml: error: the map has no regions file"),
     ({"nothere.yaml": "image: x.pgm\n", "nothere.regions.yaml": "map: [\n"},
      "nothere.regions.yaml: error: not valid YAML at line 2"),

@@ -2,7 +2,7 @@
 
 import os
 
-from ..errors import MrsError, Source, SpecErrors
+from ..errors import FileError, MrsError, Source, SpecError, SpecErrors, printable
 from ..maps.world import load_world
 from .games import build_game
 from .model import MrsSpec
@@ -32,7 +32,14 @@ def loads_mrs(text, path="<string>", map_path=None, semantics="sync"):
     map_file = _map_file(spec_file, source, map_path)
     occupancy = regions = None
     if map_file is not None:
-        occupancy, regions = load_world(map_file)
+        try:
+            occupancy, regions = load_world(map_file)
+        except FileError as exc:
+            if exc.path != map_file or exc.problem != "no such map file" or map_path is not None:
+                raise
+            decl = spec_file.maps[0]                  # the spec names a map that is not there
+            raise SpecErrors([SpecError.at(source, decl.span, f"no such map file {printable(map_file)} "
+                                           "(a relative path is relative to the spec's folder)")]) from None
     robots, errors, failed = resolve(spec_file, regions.names if regions else ())
     for robot in robots:
         if robot.name in failed:
