@@ -3,7 +3,6 @@
 import os
 
 from ..errors import FileError, MrsError, Source, SpecError, SpecErrors, printable
-from ..maps.world import load_world
 from .games import build_game
 from .model import MrsSpec
 from .motion import SEMANTICS
@@ -32,6 +31,7 @@ def loads_mrs(text, path="<string>", map_path=None, semantics="sync"):
     map_file = _map_file(spec_file, source, map_path)
     occupancy = regions = None
     if map_file is not None:
+        from ..maps.world import load_world       # numpy and scipy: only for a spec with a map
         try:
             occupancy, regions = load_world(map_file)
         except FileError as exc:
