@@ -16,7 +16,9 @@ Per robot R of the scenario (namespace /R; frames R/odom, R/base_link, R/base_sc
 Shared:       /clock (rosgraph_msgs/Clock, every 1 / ~clock_rate s of simulated time),
               /tf (R/odom -> R/base_link, every robot in one message, with odometry),
               /tf_static (R/base_link -> R/base_scan, latched), /map (latched),
+              /map_metadata (nav_msgs/MapMetaData, latched),
               /sim/events (mrs_msgs/SimEvent, every change of an object).
+  serves      /static_map (nav_msgs/GetMap): the map, as map_server serves it.
 It does not publish map -> R/odom (the localizer does).
 
 Params: ~scenario (required), ~map (override), ~real_time_factor (0 = as fast as the
@@ -41,7 +43,8 @@ import warnings
 
 import rospy
 from geometry_msgs.msg import Twist
-from nav_msgs.msg import OccupancyGrid, Odometry
+from nav_msgs.msg import MapMetaData, OccupancyGrid, Odometry
+from nav_msgs.srv import GetMap, GetMapResponse
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from tf2_msgs.msg import TFMessage
@@ -101,6 +104,10 @@ class Bridge:
             self.pub = {n: self._robot_publishers(n, queue) for n in self.names}
         self.pub_tf_static = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
         self.pub_map = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
+        self.pub_map_metadata = rospy.Publisher("/map_metadata", MapMetaData, queue_size=1,
+                                                latch=True)
+        self.map_msg = rm.occupancy_grid(scenario.occupancy)
+        self.map_service = rospy.Service("/static_map", GetMap, self._on_static_map)
         self.pub_events = rospy.Publisher("/sim/events", SimEvent, queue_size=100)
         self.msgs = [rm.RobotMessages(n, config.sim.laser, config.sim.scan_rate)
                      for n in self.names]
@@ -146,6 +153,9 @@ class Bridge:
             return
         self.inbox.append(("props", name, dict(zip(msg.names, msg.values))))
 
+    def _on_static_map(self, request):
+        return GetMapResponse(self.map_msg)
+
     def _drain(self):
         sim = self.sim
         while self.inbox:
@@ -158,8 +168,8 @@ class Bridge:
     # -- publishing ----------------------------------------------------------------------
 
     def publish_latched(self):
-        occupancy = self.sim.scenario.occupancy
-        self.pub_map.publish(rm.occupancy_grid(occupancy))
+        self.pub_map.publish(self.map_msg)
+        self.pub_map_metadata.publish(self.map_msg.info)
         self.pub_tf_static.publish(rm.static_transforms(self.names, self.config.sim.laser.height))
 
     def publish(self, step):
@@ -209,7 +219,8 @@ class Bridge:
             for p in pubs.values():
                 if p.resolved_name == topic:
                     return p.get_num_connections()
-        for p in (self.pub_clock, self.pub_tf, self.pub_events, self.pub_map, self.pub_tf_static):
+        for p in (self.pub_clock, self.pub_tf, self.pub_events, self.pub_map,
+                  self.pub_map_metadata, self.pub_tf_static):
             if p.resolved_name == topic:
                 return p.get_num_connections()
         raise MrsError(f"sim_bridge: ~wait_for: {topic} is not a topic the bridge publishes")
