@@ -2,7 +2,7 @@
 
     rosrun mrs_executor run_mission SPEC --scenario FILE [--bag FILE] [--duration S]
         [--until-done] [--master URI] [--bind ADDRESS] [--strict] [--out DIR]
-        [--real-time-factor F]
+        [--real-time-factor F] [--record-particles] [--record-scans]
 
 1. Synthesizes every robot of SPEC into OUT/automata (`mission.synth`: automata whose
    robot's game did not change are reused); an unrealizable robot stops here (exit 1)
@@ -14,7 +14,8 @@
    (latched std_msgs/String, JSON: spec, scenario, automata, ...), then starts with
    rosrun the simulator bridge and per robot a localizer, a navigator and an executor
    (`mission.plan`), waits until the master shows them ready, then `rosbag record`
-   (simulated time starts once it listens).
+   (simulated time starts once it listens). The bag has no /clock: replay it with
+   `rosbag play --clock`, which publishes the clock from the record times.
 3. Prints one line per event (`mission.monitor`) until --duration simulated seconds have
    passed, or with --until-done every scenario object is handled, or a robot halts, or a
    node dies, or Ctrl-C.
@@ -93,6 +94,7 @@ def build_parser():
     p.add_argument("--seed", type=int, default=1, help="simulator and localizer seed")
     p.add_argument("--max-vel", type=float, default=0.4, help="navigators' speed [m/s]")
     p.add_argument("--record-particles", action="store_true", help="also record particle clouds")
+    p.add_argument("--record-scans", action="store_true", help="also record the laser scans")
     p.add_argument("--startup-timeout", type=float, default=120.0,
                    help="wall seconds for the nodes to come up (default 120)")
     p.add_argument("--wall-timeout", type=float, default=0.0,
@@ -242,7 +244,8 @@ class Runner:
         config = mplan.MissionConfig(
             scenario=args.scenario, regions=scenario.regions_path, robots=robots, bag=self.bag,
             real_time_factor=args.real_time_factor, seed=args.seed, policy=args.policy,
-            max_vel_x=args.max_vel, record_particles=args.record_particles)
+            max_vel_x=args.max_vel, record_particles=args.record_particles,
+            record_scans=args.record_scans)
         tables = {r.name: automaton_table(r.automaton) for r in robots}
         return config, tables
 

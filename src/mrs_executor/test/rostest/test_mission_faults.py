@@ -133,8 +133,9 @@ class TestMissionFaults(unittest.TestCase):
         self.assertFalse(os.path.exists(self.bag + ".active"))
         with rosbag.Bag(self.bag) as bag:
             topics = bag.get_type_and_topic_info().topics
-        for t in ("/mission/info", "/clock", "/R1/props", "/R1/status", "/R1/ground_truth"):
+        for t in ("/mission/info", "/tf", "/R1/props", "/R1/status", "/R1/ground_truth"):
             self.assertGreater(topics[t].message_count, 0, t)
+        self.assertNotIn("/clock", topics)         # rosbag play --clock publishes it
         report = subprocess.run(["rosrun", "mrs_executor", "mission_report", self.bag, "-o",
                                  os.path.join(self.out, "report")], capture_output=True, text=True,
                                 timeout=180, cwd=ROOT)

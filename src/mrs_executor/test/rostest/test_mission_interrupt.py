@@ -101,9 +101,10 @@ class TestMissionEnds(unittest.TestCase):
         self.assertFalse(os.path.exists(bag_path + ".active"))
         with rosbag.Bag(bag_path) as bag:
             topics = bag.get_type_and_topic_info().topics
-        for t in ("/mission/info", "/clock", "/R1/props", "/R2/props", "/R1/status",
+        for t in ("/mission/info", "/tf", "/R1/props", "/R2/props", "/R1/status",
                   "/R2/ground_truth"):
             self.assertGreater(topics[t].message_count, 0, t)
+        self.assertNotIn("/clock", topics)         # rosbag play --clock publishes it
 
     def test_a_node_that_dies_is_named(self):
         out = tempfile.mkdtemp(prefix="mission_die_")

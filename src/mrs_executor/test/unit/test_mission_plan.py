@@ -1,5 +1,6 @@
 """Mission planning: which rosrun command lines, in which order, ready when."""
 
+import dataclasses
 import json
 import os
 
@@ -98,14 +99,20 @@ def test_the_recorder_records_everything_the_report_needs_ground_truth_last(conf
     argv = rec.spec.argv
     assert argv[:6] == ("rosrun", "rosbag", "record", "__name:=recorder", "-O", config.bag)
     topics = list(argv[6:])
-    assert topics[:6] == ["/mission/info", "/clock", "/tf", "/tf_static", "/sim/events", "/map"]
+    assert topics[:5] == ["/mission/info", "/tf", "/tf_static", "/sim/events", "/map"]
+    assert "/clock" not in topics        # rosbag play --clock publishes it
     assert topics[-3:] == ["/R1/ground_truth", "/R2/ground_truth", "/R3/ground_truth"]
     for robot in ("R1", "R2", "R3"):
         for t in ("props", "status", "sensors", "odom", "amcl_pose", "plan", "navigate/goal",
                   "navigate/result"):
             assert f"/{robot}/{t}" in topics
-    assert not any("particlecloud" in t for t in topics)
+    assert not any("particlecloud" in t or t.endswith("/scan") for t in topics)
     assert "/R2/particlecloud" in plan.bag_topics(config.robots, particles=True)
+    with_scans = plan.bag_topics(config.robots, scans=True)
+    assert [t for t in with_scans if t.endswith("/scan")] == ["/R1/scan", "/R2/scan", "/R3/scan"]
+    assert with_scans[-3:] == topics[-3:]                  # ground truth still last
+    scans_config = dataclasses.replace(config, record_scans=True)
+    assert "/R3/scan" in plan.recorder(scans_config).spec.argv
     assert rec.spec.stage == "recorder" and rec.spec.stop_signal == 2   # SIGINT
     assert rec.ready.subscribes == ("/R1/ground_truth", "/R2/ground_truth", "/R3/ground_truth")
 

@@ -58,6 +58,7 @@ class MissionConfig:
     policy: str = "halt"         # the executors' ~policy
     max_vel_x: float = 0.4       # [m/s] the navigators' speed limit
     record_particles: bool = False
+    record_scans: bool = False
     executor_rate: float = 2.0   # [Hz] the executors' ~rate
     bridge_params: tuple = ()    # ((name, value), ...) more ~params of the bridge
 
@@ -134,14 +135,19 @@ def param(name, value):
     return f"_{name}:={text}"
 
 
-def bag_topics(robots, particles=False):
-    """The topics rosbag records; ground truth last (its subscription starts the clock)."""
-    topics = [INFO_TOPIC, "/clock", "/tf", "/tf_static", "/sim/events", "/map"]
+def bag_topics(robots, particles=False, scans=False):
+    """The topics rosbag records; ground truth last (its subscription starts the clock).
+    Not /clock: `rosbag play --clock` publishes the clock from the record times, and a
+    recorded /clock would be a second, interleaved one (time jumping back and forth).
+    Laser scans (`scans`) and particle clouds (`particles`) only when asked for."""
+    topics = [INFO_TOPIC, "/tf", "/tf_static", "/sim/events", "/map"]
     for r in robots:
         n = r.name
         topics += [f"/{n}/props", f"/{n}/status", f"/{n}/sensors", f"/{n}/odom",
                    f"/{n}/amcl_pose", f"/{n}/plan", f"/{n}/navigate/goal",
                    f"/{n}/navigate/result"]
+        if scans:
+            topics.append(f"/{n}/scan")
         if particles:
             topics.append(f"/{n}/particlecloud")
     topics += [f"/{r.name}/ground_truth" for r in robots]
@@ -201,7 +207,7 @@ def executor(config, robot):
 
 
 def recorder(config):
-    topics = bag_topics(config.robots, config.record_particles)
+    topics = bag_topics(config.robots, config.record_particles, config.record_scans)
     argv = ["rosrun", "rosbag", "record", "__name:=recorder", "-O", os.path.abspath(config.bag)]
     argv += topics
     spec = ProcessSpec("rosbag_record", tuple(argv), "recorder", node="/recorder",
