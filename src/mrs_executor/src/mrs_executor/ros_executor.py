@@ -48,6 +48,7 @@ Params:
                               fast/slow: inside a region means deeper than the margin plus
                               sigmas x the position std (`mrs_executor.location`)
   ~global_frame (str, "map"), ~base_frame (str, "R/base_link")
+  Each other ~param given is warned about once at start-up, naming the nearest known one.
 Bad data never crashes the node: a malformed automaton or parameter leaves it HALTED with
 the error on /R/status; a malformed message (names and values of different lengths, a name
 twice, another robot's name in its `robot` field) or a non-finite covariance is rejected
@@ -59,7 +60,7 @@ import collections
 import logging
 import threading
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import actionlib
 import numpy as np
@@ -69,6 +70,7 @@ from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseWithCovarianceStamped, Twist
 
 from mrs_msgs.msg import ExecutorStatus, NavigateAction, NavigateGoal, NavigateResult, Propositions
+from mrs_sim_bridge.param_names import parameter_warnings
 from mrs_synthesis.errors import MrsError
 from mrs_synthesis.maps.regions import load_regions
 
@@ -453,6 +455,9 @@ def main():
     core = logging.getLogger("mrs_executor")
     core.addHandler(_RosoutHandler())
     core.setLevel(logging.INFO)
+    given = rospy.get_param("~", {})
+    for line in parameter_warnings("executor", given, {f.name for f in fields(Config)}):
+        rospy.logwarn(line)
     robot = str(rospy.get_param("~robot", ""))
     if not robot:
         rospy.logfatal("executor: ~robot is required (the robot's name, e.g. R1)")

@@ -23,7 +23,9 @@ Params (amcl's names and defaults, see mrs_executor.navigation.mcl.MclConfig):
   ~initial_pose_y, ~initial_pose_a, ~initial_cov_xx, ~initial_cov_yy, ~initial_cov_aa;
   ~map (str, "": use /map), ~global_frame_id ("map"), ~odom_frame_id ("<ns>/odom"),
   ~base_frame_id ("<ns>/base_link"), ~transform_tolerance (0.1 s), ~tf_broadcast (true),
-  ~seed (int, -1: random).
+  ~seed (int, -1: random). Each other ~param given is warned about once at start-up:
+  unknown, naming the nearest known one, or amcl's but not implemented
+  (mrs_executor.navigation.mcl.AMCL_UNIMPLEMENTED; README, "Navigation").
 Times are ROS time, so simulated time when /use_sim_time is set.
 """
 
@@ -31,7 +33,7 @@ import bisect
 import math
 import threading
 from collections import deque
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import numpy as np
 import rospy
@@ -42,9 +44,10 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty, EmptyResponse
 
+from mrs_sim_bridge.param_names import parameter_warnings
 from mrs_synthesis.errors import MrsError
 
-from .navigation.mcl import MclConfig, MonteCarloLocalizer, Scan, pose_problem
+from .navigation.mcl import AMCL_UNIMPLEMENTED, MclConfig, MonteCarloLocalizer, Scan, pose_problem
 from .navigation.pose2d import wrap
 from .ros_nav_common import (
     ParamError,
@@ -86,6 +89,19 @@ def read_node_config():
                       get("base_frame_id", frame + "base_link"),
                       get("transform_tolerance", 0.1), get("tf_broadcast", True),
                       get("seed", -1))
+
+
+def known_parameters():
+    """Every ~param the localizer reads."""
+    return {f.name for f in fields(NodeConfig)} | {f.name for f in fields(MclConfig)}
+
+
+def warn_parameters():
+    """Warn once about each ~param given that the localizer does not read: unknown (with
+    the nearest known name) or amcl's but not implemented (`AMCL_UNIMPLEMENTED`)."""
+    for line in parameter_warnings("localizer", rospy.get_param("~", {}), known_parameters(),
+                                   AMCL_UNIMPLEMENTED):
+        rospy.logwarn(line)
 
 
 def read_mcl_config():
@@ -281,6 +297,7 @@ class LocalizerNode:
 def main():
     rospy.init_node("localizer")
     route_logging()
+    warn_parameters()
     try:
         node = read_node_config()
         mcl = read_mcl_config()

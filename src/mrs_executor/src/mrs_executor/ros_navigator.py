@@ -32,12 +32,13 @@ Params:
   ~blocked_check_distance, ~retry_period, ~blocked_timeout, ~progress_distance,
   ~progress_timeout, ~localization_max_std, ~localization_timeout, ~keep_to_regions
   (true: a region goal's path keeps to the start and goal regions and cells of no region)
-  (mrs_executor.navigation.navigator.NavigatorConfig).
+  (mrs_executor.navigation.navigator.NavigatorConfig). Each other ~param given is
+  warned about once at start-up, naming the nearest known one.
 """
 
 import math
 import threading
-from dataclasses import dataclass
+from dataclasses import dataclass, fields
 
 import actionlib
 import numpy as np
@@ -48,6 +49,7 @@ from nav_msgs.msg import Path
 from sensor_msgs.msg import LaserScan
 
 from mrs_msgs.msg import NavigateAction, NavigateFeedback, NavigateResult
+from mrs_sim_bridge.param_names import parameter_warnings
 from mrs_synthesis.errors import MrsError
 from mrs_synthesis.maps.regions import load_regions
 
@@ -89,6 +91,12 @@ class NodeConfig:
     obstacle_range: float = 2.5
     obstacle_min_map_distance: float = 0.2
     obstacle_rate: float = 5.0
+
+
+def known_parameters():
+    """Every ~param the navigator reads."""
+    return {f.name for cls in (NodeConfig, FollowerConfig, NavigatorConfig)
+            for f in fields(cls)}
 
 
 def read_configs():
@@ -283,6 +291,8 @@ class NavigatorNode:
 def main():
     rospy.init_node("navigator")
     route_logging()
+    for line in parameter_warnings("navigator", rospy.get_param("~", {}), known_parameters()):
+        rospy.logwarn(line)
     try:
         node, follower, machine = read_configs()
         regions = load_regions(node.regions) if node.regions else None

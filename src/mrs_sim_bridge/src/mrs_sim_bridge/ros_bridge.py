@@ -31,7 +31,8 @@ subscriber before time starts), ~queue_size (0 = synchronous publishing), the ra
 ~odom_sigma_rot_per_m (see README, "Simulator bridge").
 
 Simulated time is the bridge's own: it stamps every message with it and never reads
-rospy's clock. Exit status 2 on a bad scenario or parameter (the error on stderr, one line).
+rospy's clock. Exit status 2 on a bad scenario or parameter (the error on stderr, one line);
+an unknown parameter is warned about once at start-up, naming the nearest known one.
 """
 
 import collections
@@ -53,7 +54,8 @@ from mrs_msgs.msg import Propositions, SimEvent
 from mrs_synthesis.errors import MrsError
 
 from . import ros_messages as rm
-from .params import read_params
+from .param_names import parameter_warnings
+from .params import KNOWN, read_params
 from .scenario import load_scenario
 from .simulation import Pacer, Simulation
 
@@ -257,9 +259,10 @@ def main(argv=None):
     logging.getLogger("mrs_sim_bridge").addHandler(handler)
     logging.getLogger("mrs_sim_bridge").setLevel(logging.INFO)
     try:
-        config, unknown = read_params(rospy.get_param("~", {}))
-        for name in unknown:
-            rospy.logwarn("sim_bridge: unknown parameter ~%s (ignored)", name)
+        given = rospy.get_param("~", {})
+        for line in parameter_warnings("sim_bridge", given, KNOWN):
+            rospy.logwarn(line)
+        config, _ = read_params(given)
         scenario = load_scenario(config.scenario, config.map or None)
         bridge = Bridge(config, scenario)
     except MrsError as exc:

@@ -31,6 +31,32 @@ from .motion_model import sample_odometry
 from .pose2d import compose, inverse, wrap
 from .resampling import BIN_SIZE, effective_sample_size, low_variance, resample
 
+# amcl's parameters (ROS wiki, amcl, "Parameters") that the localizer accepts but does not
+# implement: each is ignored, with a warning at start-up, and this is what happens instead.
+AMCL_UNIMPLEMENTED = {
+    "use_map_topic": "the map always comes from the latched /map topic (or ~map), as with "
+                     "use_map_topic true; the static_map service is not called",
+    "first_map_only": "only the first map is used, as with first_map_only true",
+    "gui_publish_rate": "particlecloud is published after every filter update, as with "
+                        "amcl's default -1",
+    "save_pose_rate": "the estimate is not saved to ~initial_pose_* and ~initial_cov_*",
+    "laser_model_type": "always likelihood_field (amcl's default); beam and "
+                        "likelihood_field_prob are not implemented",
+    "laser_z_short": "a parameter of the beam model only, unused by the likelihood field",
+    "laser_z_max": "a parameter of the beam model only, unused by the likelihood field",
+    "laser_lambda_short": "a parameter of the beam model only, unused by the likelihood field",
+    "do_beamskip": "no beam skipping (amcl's default false)",
+    "beam_skip_distance": "no beam skipping",
+    "beam_skip_threshold": "no beam skipping",
+    "beam_skip_error_threshold": "no beam skipping",
+    "odom_model_type": "always diff (amcl's default); omni and the -corrected models are "
+                       "not implemented",
+    "odom_alpha5": "a parameter of the omni model only",
+    "force_update_after_initialpose": "the first scan after an initialpose always updates "
+                                      "the filter, as with true (amcl's default false)",
+    "force_update_after_set_map": "the map is never replaced (no set_map service)",
+}
+
 
 @dataclass(frozen=True)
 class MclConfig:
