@@ -9,6 +9,7 @@ tf map -> R1/base_link resolves through the replay, at the replayed time, near R
 recorded ground truth."""
 
 import bisect
+import collections
 import math
 import os
 import subprocess
@@ -22,6 +23,7 @@ import rospy
 import rostest
 import tf2_ros
 from rosgraph_msgs.msg import Clock
+from std_srvs.srv import SetBool
 
 from mrs_executor.mission.master import Master, free_port, master_env, master_uri, roscore_spec
 from mrs_executor.mission.procs import ProcessGroup
@@ -83,11 +85,13 @@ class TestMissionReplay(unittest.TestCase):
         rospy.Subscriber("/clock", Clock, lambda m: cls.clock.append(m.clock.to_sec()))
         buffer = tf2_ros.Buffer(cache_time=rospy.Duration(30.0))
         cls.listener = CountingListener(buffer)
-        play = subprocess.Popen(["rosbag", "play", "--clock", "-d", "2", "-r", str(RATE),
+        clock_sub = rospy.Subscriber("/clock", Clock, lambda m: None)
+        play = subprocess.Popen(["rosbag", "play", "--clock", "--pause", "-r", str(RATE),
                                  cls.bag], stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
                                 text=True, env={**os.environ, **env})
+        cls.resume(Master(uri), [cls.listener.tf_sub, cls.listener.tf_static_sub, clock_sub])
         cls.lookups, cls.failures = [], []
-        deadline = time.monotonic() + 2.0 + DURATION / RATE + 60.0
+        deadline = time.monotonic() + 3 * DURATION / RATE + 60.0
         while play.poll() is None and time.monotonic() < deadline:
             time.sleep(0.2)
             now = rospy.Time.now()
@@ -107,6 +111,22 @@ class TestMissionReplay(unittest.TestCase):
         cls.play_code = play.wait()
         cls.play_err = play.stderr.read()
         rospy.signal_shutdown("replay over")
+
+    @staticmethod
+    def resume(master, subscribers, timeout=30.0):
+        """Once every subscriber is connected to the paused player, start playing (its
+        pause_playback service, std_srvs/SetBool)."""
+        deadline = time.monotonic() + timeout
+        service = None
+        while time.monotonic() < deadline:
+            names = [n for n in master.system_state().services if n.endswith("/pause_playback")]
+            if names and all(s.get_num_connections() > 0 for s in subscribers):
+                service = names[0]
+                break
+            time.sleep(0.1)
+        if service is None:
+            raise AssertionError("rosbag play did not come up with its pause_playback service")
+        rospy.ServiceProxy(service, SetBool)(False)
 
     def test_the_bag_holds_no_clock_and_the_scans(self):
         with rosbag.Bag(self.bag) as bag:
@@ -144,26 +164,35 @@ class TestMissionReplay(unittest.TestCase):
         self.assertEqual(back, [])
 
     def test_map_to_base_link_resolves_near_the_ground_truth(self):
-        # The runner stops the localizers before the bridge and the recorder, so the bag
-        # ends with a few seconds of odometry without map -> R1/odom: lookups there fail.
+        # The bag has the chain from the first instant it holds both transforms (the
+        # recorder's connection to the bridge's /tf can come a few seconds after the one to
+        # ground truth, which starts the clock) until the last map -> R1/odom (the runner
+        # stops the localizers before the bridge and the recorder).
         with rosbag.Bag(self.bag) as bag:
             truth = [(m.header.stamp.to_sec(), m.pose.pose.position.x, m.pose.pose.position.y)
                      for _, m, _ in bag.read_messages(["/R1/ground_truth"])]
-            localized = [t.header.stamp.to_sec() for _, m, _ in bag.read_messages(["/tf"])
-                         for t in m.transforms if t.child_frame_id == "R1/odom"]
-        inside = [f for f in self.failures if f[0] <= localized[-1]]
+            stamps = collections.defaultdict(list)
+            for _, m, _ in bag.read_messages(["/tf"]):
+                for t in m.transforms:
+                    stamps[t.child_frame_id].append(t.header.stamp.to_sec())
+        complete = max(stamps["R1/odom"][0], stamps["R1/base_link"][0])
+        localized = stamps["R1/odom"][-1]
+        first = self.lookups[0][0] if self.lookups else math.inf
+        self.assertLess(first, complete + 1.0)
+        inside = [f for f in self.failures if complete + LAG <= f[0] <= localized]
         self.assertEqual(inside, [], f"{len(inside)} of {len(self.lookups) + len(inside)} "
-                         f"lookups before {localized[-1]:.2f} s failed")
-        self.assertGreater(len(self.lookups), 0.6 * DURATION / RATE / 0.2)   # at 5 Hz wall
+                         f"lookups between {complete:.2f} s and {localized:.2f} s failed")
+        self.assertGreater(len(self.lookups), 0.5 * (localized - complete) / RATE / 0.2)
         times = [t for t, _, _ in truth]
         worst = 0.0
         for stamp, x, y in self.lookups:
             i = min(bisect.bisect_left(times, stamp), len(times) - 1)
             _, tx, ty = truth[i]
             worst = max(worst, math.hypot(x - tx, y - ty))
-        print(f"replay: {len(self.lookups)} lookups resolved, {len(self.failures)} failed after "
-              f"the last map -> R1/odom at {localized[-1]:.2f} s; worst distance to ground "
-              f"truth {worst:.3f} m", flush=True)
+        print(f"replay: the bag has map -> R1/base_link from {complete:.2f} s to "
+              f"{localized:.2f} s; {len(self.lookups)} lookups resolved from {first:.2f} s, "
+              f"{len(self.failures)} failed outside; worst distance to ground truth "
+              f"{worst:.3f} m", flush=True)
         self.assertLess(worst, 0.3)
 
 if __name__ == "__main__":
