@@ -36,7 +36,8 @@ ROOT = os.path.abspath(os.path.join(HERE, "..", "..", "..", ".."))
 DATA = os.path.join(HERE, "..", "data", "mission")
 DURATION = 9.0         # [s] simulated, of the mission (before tiny's waste comes, at 10 s)
 RATE = 1.0             # rosbag play -r
-LAG = 0.3              # [s] of replayed time a lookup asks behind the clock
+LAG = 1.0              # [s] of replayed time a lookup asks behind the clock: the
+                       # localizers' map -> odom lags it by up to a few scans under load
 
 
 class CountingListener(tf2_ros.TransformListener):
@@ -95,7 +96,7 @@ class TestMissionReplay(unittest.TestCase):
         while play.poll() is None and time.monotonic() < deadline:
             time.sleep(0.2)
             now = rospy.Time.now()
-            if now.to_sec() < 2 * LAG:
+            if now.to_sec() <= LAG:
                 continue
             at = now - rospy.Duration(LAG)
             try:
@@ -165,9 +166,9 @@ class TestMissionReplay(unittest.TestCase):
 
     def test_map_to_base_link_resolves_near_the_ground_truth(self):
         # The bag has the chain from the first instant it holds both transforms (the
-        # recorder's connection to the bridge's /tf can come a few seconds after the one to
-        # ground truth, which starts the clock) until the last map -> R1/odom (the runner
-        # stops the localizers before the bridge and the recorder).
+        # localizer's first scan: the bridge's clock waits for the recorder to connect to
+        # its /tf, ~wait_for_node) until the last map -> R1/odom (the runner stops the
+        # localizers before the bridge and the recorder).
         with rosbag.Bag(self.bag) as bag:
             truth = [(m.header.stamp.to_sec(), m.pose.pose.position.x, m.pose.pose.position.y)
                      for _, m, _ in bag.read_messages(["/R1/ground_truth"])]
@@ -178,6 +179,7 @@ class TestMissionReplay(unittest.TestCase):
         complete = max(stamps["R1/odom"][0], stamps["R1/base_link"][0])
         localized = stamps["R1/odom"][-1]
         first = self.lookups[0][0] if self.lookups else math.inf
+        self.assertLess(complete, 1.0)
         self.assertLess(first, complete + 1.0)
         inside = [f for f in self.failures if complete + LAG <= f[0] <= localized]
         self.assertEqual(inside, [], f"{len(inside)} of {len(self.lookups) + len(inside)} "

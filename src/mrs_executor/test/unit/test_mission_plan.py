@@ -78,7 +78,9 @@ def test_command_lines(config):
     assert bridge[:4] == ("rosrun", "mrs_sim_bridge", "sim_bridge", "__name:=sim_bridge")
     assert f"_scenario:={os.path.abspath(HOME_SCENARIO)}" in bridge
     assert "_real_time_factor:=2.5" in bridge and "_seed:=7" in bridge
-    assert "_wait_for:=[/R1/ground_truth, /R2/ground_truth, /R3/ground_truth]" in bridge
+    assert ("_wait_for:=[/tf, /tf_static, /R1/ground_truth, /R2/ground_truth, "
+            "/R3/ground_truth]") in bridge
+    assert "_wait_for_node:=/recorder" in bridge
     loc = nodes["R2_localizer"].argv
     assert loc[:5] == ("rosrun", "mrs_executor", "localizer", "__ns:=/R2", "__name:=localizer")
     assert {"_initial_pose_x:=13.0", "_initial_pose_y:=8.5", "_initial_pose_a:=3.1416",

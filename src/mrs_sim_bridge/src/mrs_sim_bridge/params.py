@@ -31,6 +31,7 @@ class BridgeConfig:
     duration: float = 0.0         # [s] of simulated time, then exit; 0: run until shut down
     queue_size: int = 0           # 0: publish synchronously (fastest)
     wait_for: tuple = ()          # topics that need a subscriber before time starts
+    wait_for_node: str = ""       # when set, the subscriber must be this node
     sim: SimConfig = SimConfig()
 
 
@@ -40,7 +41,8 @@ SIM_FIELDS = {name: ("sim", name) for name in
                "sensor_rate", "scenario_rate", "seed", "gui")}
 LASER_FIELDS = {f"scan_{f.name}": ("laser", f.name) for f in fields(LaserConfig)}
 NOISE_FIELDS = {f"odom_{f.name}": ("odom_noise", f.name) for f in fields(OdometryNoise)}
-BRIDGE_FIELDS = ("scenario", "map", "real_time_factor", "duration", "queue_size", "wait_for")
+BRIDGE_FIELDS = ("scenario", "map", "real_time_factor", "duration", "queue_size", "wait_for",
+                 "wait_for_node")
 KNOWN = set(SIM_FIELDS) | set(LASER_FIELDS) | set(NOISE_FIELDS) | set(BRIDGE_FIELDS)
 
 
@@ -88,6 +90,8 @@ def read_params(params):
         wait_for = [wait_for] if wait_for else []
     if not (isinstance(wait_for, list) and all(isinstance(t, str) and t for t in wait_for)):
         raise ParamError("wait_for", f"must be a list of topic names, got {wait_for!r}")
+    if "wait_for_node" in params:
+        bridge["wait_for_node"] = _convert("wait_for_node", params["wait_for_node"], "")
     for name in ("real_time_factor", "duration"):
         if bridge.get(name, 0.0) < 0:
             raise ParamError(name, f"must be >= 0, got {bridge[name]}")

@@ -23,7 +23,8 @@ It does not publish map -> R/odom (the localizer does).
 
 Params: ~scenario (required), ~map (override), ~real_time_factor (0 = as fast as the
 CPU allows), ~duration [s] (0 = forever), ~seed, ~gui, ~wait_for (topics that need a
-subscriber before time starts), ~queue_size (0 = synchronous publishing), the rates
+subscriber before time starts), ~wait_for_node (that subscriber must be this node),
+~queue_size (0 = synchronous publishing), the rates
 ~physics_rate ~clock_rate ~odom_rate ~ground_truth_rate ~scan_rate ~sensor_rate
 ~scenario_rate [Hz], the laser ~scan_beams ~scan_range_min ~scan_range_max ~scan_noise
 ~scan_height ~scan_angle_min ~scan_fov, and the odometry errors ~odom_scale_error
@@ -204,27 +205,33 @@ class Bridge:
 
     def wait_for_subscribers(self):
         """Hold time at 0 (publishing /clock at 0) until each ~wait_for topic has a
-        subscriber."""
+        subscriber (with ~wait_for_node, a connection from that node: a recorder then has
+        every one of them from the first instant, not only the first to connect)."""
         if not self.config.wait_for:
             return
-        LOG.info("waiting for subscribers on %s", ", ".join(self.config.wait_for))
+        node = self.config.wait_for_node
+        LOG.info("waiting for %s on %s", node or "subscribers", ", ".join(self.config.wait_for))
+        publishers = [self._publisher(t) for t in self.config.wait_for]
         while not rospy.is_shutdown():
-            missing = [t for t in self.config.wait_for if self._subscribers(t) == 0]
+            if node:
+                missing = [p for p in publishers if not p.impl.has_connection(node)]
+            else:
+                missing = [p for p in publishers if p.get_num_connections() == 0]
             if not missing:
                 return
             self.pub_clock.publish(rm.clock(0))
             time.sleep(0.1)
 
-    def _subscribers(self, topic):
+    def _publisher(self, topic):
         topic = rospy.resolve_name(topic)
         for pubs in self.pub.values():
             for p in pubs.values():
                 if p.resolved_name == topic:
-                    return p.get_num_connections()
+                    return p
         for p in (self.pub_clock, self.pub_tf, self.pub_events, self.pub_map,
                   self.pub_map_metadata, self.pub_tf_static):
             if p.resolved_name == topic:
-                return p.get_num_connections()
+                return p
         raise MrsError(f"sim_bridge: ~wait_for: {topic} is not a topic the bridge publishes")
 
     def run(self):

@@ -2,9 +2,10 @@
 
 A mission is the simulator bridge, and per robot a localizer, a navigator and an executor,
 each started with rosrun, then `rosbag record`. Simulated time starts only once the
-recorder listens: the bridge holds its clock at 0 until every `/R/ground_truth` has a
-subscriber (`~wait_for`), and only the recorder subscribes to ground truth, last in its
-topic list. So the bag holds the mission from its first simulated instant.
+recorder listens: the bridge holds its clock at 0 until the recorder (`~wait_for_node`)
+is connected to every `/R/ground_truth`, `/tf` and `/tf_static` (`~wait_for`); only the
+recorder subscribes to ground truth, last in its topic list. So the bag holds the mission,
+the bridge's tf included, from its first simulated instant.
 
 Readiness is read from the master (`master.SystemState`): a node is ready when it is
 registered with the publications and subscriptions listed in its `ReadyCheck`.
@@ -154,12 +155,19 @@ def bag_topics(robots, particles=False, scans=False):
     return topics
 
 
+RECORDER_NODE = "/recorder"
+
+
 def bridge(config):
     gates = [f"/{r.name}/ground_truth" for r in config.robots]
+    # time starts once the recorder is connected to each of these: ground truth, and the
+    # bridge's tf, which the recorder can otherwise connect to seconds later
+    recorded = ["/tf", "/tf_static", *gates]
     argv = ["rosrun", "mrs_sim_bridge", "sim_bridge", "__name:=sim_bridge",
             param("scenario", os.path.abspath(config.scenario)),
             param("real_time_factor", float(config.real_time_factor)),
-            param("seed", config.seed), param("wait_for", gates)]
+            param("seed", config.seed), param("wait_for", recorded),
+            param("wait_for_node", RECORDER_NODE)]
     argv += [param(k, v) for k, v in config.bridge_params]
     spec = ProcessSpec("sim_bridge", tuple(argv), "bridge", node="/sim_bridge")
     return PlannedProcess(spec, ReadyCheck("/sim_bridge", publishes=("/clock", *gates)))
@@ -208,12 +216,13 @@ def executor(config, robot):
 
 def recorder(config):
     topics = bag_topics(config.robots, config.record_particles, config.record_scans)
-    argv = ["rosrun", "rosbag", "record", "__name:=recorder", "-O", os.path.abspath(config.bag)]
+    argv = ["rosrun", "rosbag", "record", f"__name:={RECORDER_NODE[1:]}", "-O",
+            os.path.abspath(config.bag)]
     argv += topics
-    spec = ProcessSpec("rosbag_record", tuple(argv), "recorder", node="/recorder",
+    spec = ProcessSpec("rosbag_record", tuple(argv), "recorder", node=RECORDER_NODE,
                        stop_timeout=20.0)
     gates = tuple(f"/{r.name}/ground_truth" for r in config.robots)
-    return PlannedProcess(spec, ReadyCheck("/recorder", subscribes=gates))
+    return PlannedProcess(spec, ReadyCheck(RECORDER_NODE, subscribes=gates))
 
 
 def plan_nodes(config):
