@@ -23,11 +23,11 @@ def test_values_reach_their_configs():
     assert unknown == ["colour"]
     assert config.map == "m.yaml" and config.real_time_factor == 2.0
     assert config.wait_for == ("/R1/odom",) and config.wait_for_node == ""
-    config, unknown = read_params({"scenario": "s", "wait_for": ["/tf"], "wait_for_node": "/rec"})
-    assert (config.wait_for, config.wait_for_node, unknown) == (("/tf",), "/rec", [])
     sim = config.sim
     assert (sim.laser.beams, sim.laser.noise, sim.odom_noise.sigma_trans) == (720, 0.0, 0.1)
     assert (sim.odom_rate, sim.gui, sim.seed) == (25.0, True, 4)
+    config, unknown = read_params({"scenario": "s", "wait_for": ["/tf"], "wait_for_node": "/rec"})
+    assert (config.wait_for, config.wait_for_node, unknown) == (("/tf",), "/rec", [])
 
 
 @pytest.mark.parametrize("params,message", [
