@@ -2,9 +2,10 @@
 
 A mission is the simulator bridge, and per robot a localizer, a navigator and an executor,
 each started with rosrun, then `rosbag record`. Simulated time starts only once the
-recorder listens: the bridge holds its clock at 0 until every `/R/ground_truth` has a
-subscriber (`~wait_for`), and only the recorder subscribes to ground truth, last in its
-topic list. So the bag holds the mission from its first simulated instant.
+recorder listens: the bridge holds its clock at 0 until the recorder (`~wait_for_node`)
+is connected to every `/R/ground_truth`, `/tf` and `/tf_static` (`~wait_for`); only the
+recorder subscribes to ground truth, last in its topic list. So the bag holds the mission,
+the bridge's tf included, from its first simulated instant.
 
 Readiness is read from the master (`master.SystemState`): a node is ready when it is
 registered with the publications and subscriptions listed in its `ReadyCheck`.
@@ -58,6 +59,7 @@ class MissionConfig:
     policy: str = "halt"         # the executors' ~policy
     max_vel_x: float = 0.4       # [m/s] the navigators' speed limit
     record_particles: bool = False
+    record_scans: bool = False
     executor_rate: float = 2.0   # [Hz] the executors' ~rate
     bridge_params: tuple = ()    # ((name, value), ...) more ~params of the bridge
 
@@ -134,26 +136,38 @@ def param(name, value):
     return f"_{name}:={text}"
 
 
-def bag_topics(robots, particles=False):
-    """The topics rosbag records; ground truth last (its subscription starts the clock)."""
-    topics = [INFO_TOPIC, "/clock", "/tf", "/tf_static", "/sim/events", "/map"]
+def bag_topics(robots, particles=False, scans=False):
+    """The topics rosbag records; ground truth last (its subscription starts the clock).
+    Not /clock: `rosbag play --clock` publishes the clock from the record times, and a
+    recorded /clock would be a second, interleaved one (time jumping back and forth).
+    Laser scans (`scans`) and particle clouds (`particles`) only when asked for."""
+    topics = [INFO_TOPIC, "/tf", "/tf_static", "/sim/events", "/map"]
     for r in robots:
         n = r.name
         topics += [f"/{n}/props", f"/{n}/status", f"/{n}/sensors", f"/{n}/odom",
                    f"/{n}/amcl_pose", f"/{n}/plan", f"/{n}/navigate/goal",
                    f"/{n}/navigate/result"]
+        if scans:
+            topics.append(f"/{n}/scan")
         if particles:
             topics.append(f"/{n}/particlecloud")
     topics += [f"/{r.name}/ground_truth" for r in robots]
     return topics
 
 
+RECORDER_NODE = "/recorder"
+
+
 def bridge(config):
     gates = [f"/{r.name}/ground_truth" for r in config.robots]
+    # time starts once the recorder is connected to each of these: ground truth, and the
+    # bridge's tf, which the recorder can otherwise connect to seconds later
+    recorded = ["/tf", "/tf_static", *gates]
     argv = ["rosrun", "mrs_sim_bridge", "sim_bridge", "__name:=sim_bridge",
             param("scenario", os.path.abspath(config.scenario)),
             param("real_time_factor", float(config.real_time_factor)),
-            param("seed", config.seed), param("wait_for", gates)]
+            param("seed", config.seed), param("wait_for", recorded),
+            param("wait_for_node", RECORDER_NODE)]
     argv += [param(k, v) for k, v in config.bridge_params]
     spec = ProcessSpec("sim_bridge", tuple(argv), "bridge", node="/sim_bridge")
     return PlannedProcess(spec, ReadyCheck("/sim_bridge", publishes=("/clock", *gates)))
@@ -201,13 +215,14 @@ def executor(config, robot):
 
 
 def recorder(config):
-    topics = bag_topics(config.robots, config.record_particles)
-    argv = ["rosrun", "rosbag", "record", "__name:=recorder", "-O", os.path.abspath(config.bag)]
+    topics = bag_topics(config.robots, config.record_particles, config.record_scans)
+    argv = ["rosrun", "rosbag", "record", f"__name:={RECORDER_NODE[1:]}", "-O",
+            os.path.abspath(config.bag)]
     argv += topics
-    spec = ProcessSpec("rosbag_record", tuple(argv), "recorder", node="/recorder",
+    spec = ProcessSpec("rosbag_record", tuple(argv), "recorder", node=RECORDER_NODE,
                        stop_timeout=20.0)
     gates = tuple(f"/{r.name}/ground_truth" for r in config.robots)
-    return PlannedProcess(spec, ReadyCheck("/recorder", subscribes=gates))
+    return PlannedProcess(spec, ReadyCheck(RECORDER_NODE, subscribes=gates))
 
 
 def plan_nodes(config):
