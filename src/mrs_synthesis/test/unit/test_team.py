@@ -46,7 +46,12 @@ def test_the_home_service_team_passes():
     assert kinds(report) == [], str(report)
     assert report.ok
     assert report.checked == 14, report.checked
-    assert [p.robots for p in report.products] == [["R1", "R2", "R3"]]
+    assert [(p.robots, p.free) for p in report.products] == [
+        (["R1"], ["R2", "R3"]), (["R2"], ["R1"]), (["R3"], ["R1"]),      # deadlocks
+        (["R1", "R2"], ["R3"]), (["R1", "R3"], ["R2"])], report.products  # assumptions
+    cones = check_team(os.path.join(ROOT, "specs", "home_service.mrs"), init="robotics",
+                       subteams=False)
+    assert cones.ok and [p.robots for p in cones.products] == [["R1", "R2", "R3"]]
     assert str(report).splitlines()[-1] == \
         "team check: OK (every assumption about other robots holds, no deadlock)"
 
@@ -142,16 +147,19 @@ def test_a_stale_automaton_deadlocks_the_team():
 def test_cones_of_influence_give_the_whole_products_verdicts():
     spec = load_mrs(OFFICE_YIELD)
     autos = {r.name: explicit_strategy(solve(r.game, init="robotics")) for r in spec.robots}
-    cones = check_team(spec, autos)
+    cones = check_team(spec, autos, subteams=False)
     whole = check_team(spec, autos, cones=False)
-    assert kinds(cones) == kinds(whole) == []
+    subteams = check_team(spec, autos)
+    assert kinds(cones) == kinds(whole) == kinds(subteams) == []
     assert sorted(p.robots for p in cones.products) == [
         ["Desk", "Courier"], ["Desk", "Courier", "Cleaner"], ["Desk", "Courier", "Runner"]]
     assert whole.products[0].states > max(p.states for p in cones.products)
     bad = loads_mrs(open(OFFICE_YIELD).read().replace(
         "G(X Courier.CorridorMid -> X !CorridorMid);", ""), OFFICE_YIELD)
-    assert kinds(check_team(bad, init="robotics")) == \
-        kinds(check_team(bad, init="robotics", cones=False))
+    got = check_team(bad, init="robotics")
+    assert kinds(got) == kinds(check_team(bad, init="robotics", cones=False)) == \
+        kinds(check_team(bad, init="robotics", subteams=False))
+    assert all(f.certain and not f.free for f in got.findings), str(got)
 
 
 def test_an_automaton_that_is_not_its_robots_is_refused(tmp_path):
@@ -231,7 +239,7 @@ def test_a_robot_whose_sensor_assumptions_allow_no_move_deadlocks():
 
 
 def test_a_product_cut_at_the_limit_is_not_ok():
-    report = check_team(CALL_HELP, limit=4)
+    report = check_team(CALL_HELP, limit=4, subteams=False)
     assert report.findings == [] and not report.ok
     assert [(p.robots, p.states, p.truncated) for p in report.products] == \
         [(["Caller", "Helper"], 4, True)]

@@ -19,23 +19,28 @@ import time
 
 from ..automaton import read_automaton
 from ..errors import MrsError
-from .fair import EdgeArrays, fair_cycle
+from .findings import findings_of
 from .members import Member
 from .product import explore
-from .report import ConeStats, Finding, TeamReport
+from .report import ConeStats, TeamReport
+from .subteam import check_subteams, cone
 
-DEFAULT_LIMIT = 2_000_000     # team states per product before the check gives up
+DEFAULT_LIMIT = 2_000_000     # team states per explicit product before BDDs take over
 
 
-def check_team(spec, automata=None, init="default", cones=True, limit=DEFAULT_LIMIT):
+def check_team(spec, automata=None, init="default", cones=True, limit=DEFAULT_LIMIT,
+               subteams=True, symbolic=True):
     """The `TeamReport` of the team of `spec` (a .mrs path, read under the synchronous
     semantics, or a loaded `MrsSpec` of either semantics).
 
     `automata` maps robot names to automaton files or loaded automaton dicts; robots
     missing from it (all, when None) are synthesized with initial semantics `init`.
-    `cones=False` explores the whole team's product instead of each cone of influence.
-    `limit` bounds the team states of one product. Raises `MrsError` for a robot that
-    is unrealizable or an automaton that does not fit its robot.
+    `subteams` (the default) checks each assumption on the smallest sub-team that can
+    affect it first (`subteam`); `subteams=False` explores each robot's whole cone of
+    influence, and `cones=False` the whole team's product. `limit` bounds the team states
+    of one explicit product; a product past it is checked with BDDs (`symbolic`) unless
+    `symbolic` is False. Raises `MrsError` for a robot that is unrealizable or an
+    automaton that does not fit its robot.
     """
     t0 = time.perf_counter()
     spec = _load(spec)
@@ -43,24 +48,36 @@ def check_team(spec, automata=None, init="default", cones=True, limit=DEFAULT_LI
     names = [m.name for m in members]
     report = TeamReport(spec=spec.path, robots=names, notes=_stale_notes(spec, members))
     report.checked = sum(a.mixed for m in members for a in m.assumptions)
-    by_cone = {}
-    for m in members:
-        cone = _cone(m.name, members) if cones else frozenset(names)
-        by_cone.setdefault(cone, []).append(m.name)
-    findings = []
-    for cone, owners in by_cone.items():
-        cone_members = [m for m in members if m.name in cone]
-        t1 = time.perf_counter()
-        product = explore(cone_members, limit=limit)
-        findings += _findings(product, owners)
-        report.products.append(ConeStats([m.name for m in cone_members], len(product.states),
-                                         len(product.src), time.perf_counter() - t1,
-                                         product.truncated))
+    if subteams and cones:
+        findings = check_subteams(members, report, limit, symbolic)
+    else:
+        findings = _check_cones(members, report, cones, limit)
     order = {n: i for i, n in enumerate(names)}
     findings.sort(key=lambda f: (order[f.robot], f.kind == "deadlock", _line_key(f.location)))
     report.findings = findings
     report.seconds = time.perf_counter() - t0
     return report
+
+
+def _check_cones(members, report, cones, limit):
+    """The findings of every robot on the product of its cone (of the team if not
+    `cones`), each product's statistics into `report.products`."""
+    names = [m.name for m in members]
+    by_cone = {}
+    for m in members:
+        group = cone(m.name, members) if cones else frozenset(names)
+        by_cone.setdefault(group, []).append(m.name)
+    findings = []
+    for group, owners in by_cone.items():
+        cone_members = [m for m in members if m.name in group]
+        t1 = time.perf_counter()
+        product = explore(cone_members, limit=limit)
+        wanted = {n: None for n in owners}
+        findings += findings_of(product, wanted)
+        report.products.append(ConeStats([m.name for m in cone_members], len(product.states),
+                                         len(product.src), time.perf_counter() - t1,
+                                         product.truncated))
+    return findings
 
 
 def _load(spec):
@@ -110,100 +127,6 @@ def _synthesize(game, init):
         raise MrsError(f"{game.name} is unrealizable (--init {init}); "
                        "the team check needs every robot's automaton")
     return explicit_strategy(solution)
-
-
-def _cone(name, members):
-    """The robots robot `name` depends on, transitively, itself included."""
-    reads = {m.name: m.reads for m in members}
-    cone, todo = {name}, [name]
-    while todo:
-        for r in reads[todo.pop()]:
-            if r not in cone:
-                cone.add(r)
-                todo.append(r)
-    return frozenset(cone)
-
-
-def _findings(product, owners):
-    """The findings about the robots `owners` (those whose cone `product` is)."""
-    members = product.members
-    out, seen = [], set()
-    for S, v in product.initial_violations:
-        if members[v.robot].name in owners:
-            out += _step_findings(product, v, S, seen)
-    for v in product.violations:
-        if members[v.robot].name in owners:
-            out += _step_findings(product, v, product.states[v.state], seen)
-    edges = EdgeArrays(product)
-    required = [_sensor_mask(mm) for mm in members]
-    reads = [[product.offset[r] + i for i in range(len(mm.remote))] for r, mm in enumerate(members)]
-    for k, m in enumerate(members):
-        if m.name not in owners:
-            continue
-        justice = [a for a in m.assumptions if a.kind == "justice"]
-        for bit, a in enumerate(justice):
-            if not a.mixed:
-                continue
-            got = fair_cycle(edges, len(members), k, bit, required, reads)
-            if got is not None:
-                out.append(_justice_finding(product, edges, m, a, got))
-    return out
-
-
-def _sensor_mask(member):
-    justice = [a for a in member.assumptions if a.kind == "justice"]
-    return sum(1 << j for j, a in enumerate(justice) if not a.mixed)
-
-
-def _step_findings(product, v, S, seen):
-    """The first-found violation of each assumption (and deadlock of each robot)."""
-    m = product.members[v.robot]
-    ins = ", ".join(f"{n}={int(v.inputs[n])}" for n in m.inputs if n in v.inputs)
-    if len(v.inputs) < len(m.inputs):
-        ins += " (its sensor assumptions allow no sensor values)"
-    prefix = _states(product, product.path_to(v.state)) if v.state >= 0 else \
-        [(None, _team(product, S, skip=v.robot))]
-    out = []
-    if not v.assumptions:
-        key = ("deadlock", m.name)
-        if key not in seen:
-            seen.add(key)
-            where = "initially" if v.state < 0 else f"in state {S[v.robot]}"
-            out.append(Finding("deadlock", m.name, m.name, "", prefix,
-                               step=f"{where} for inputs {ins}"))
-        return out
-    for a in v.assumptions:
-        key = (m.name, a.location, a.text)
-        if key in seen:
-            continue
-        seen.add(key)
-        kind = "initial" if v.state < 0 else "safety"
-        what = "starts reading" if v.state < 0 else f"steps from state {S[v.robot]} reading"
-        out.append(Finding(kind, m.name, a.location, a.text, prefix, step=f"{m.name} {what} {ins}"))
-    return out
-
-
-def _justice_finding(product, edges, member, assumption, got):
-    entry, cycle = got
-    prefix = _states(product, product.path_to(entry))
-    loop = [(product.members[int(edges.robot[e])].name, _team(product, product.states[int(edges.dst[e])]))
-            for e in cycle]
-    return Finding("justice", member.name, assumption.location, assumption.text, prefix, loop)
-
-
-def _states(product, path):
-    return [(product.members[k].name if k is not None else None, _team(product, product.states[i]))
-            for k, i in path]
-
-
-def _team(product, S, skip=None):
-    out = {}
-    for k, m in enumerate(product.members):
-        if k == skip:
-            continue
-        s = m.states[S[k]]
-        out[m.name] = (S[k], s["region"], [a for a in m.actions if s["outputs"][a]])
-    return out
 
 
 def _line_key(location):

@@ -55,12 +55,14 @@ def compile_formula(formula):
 
 class Assumption:
     """One environment conjunct of a robot: `kind` initial, safety or justice; `mixed` when
-    it mentions another robot; `test(now, nxt)` evaluates it on a step of the robot."""
+    it mentions another robot; `about` the robots it mentions (for a monitor conjunct, those
+    the formula it was made from mentions); `test(now, nxt)` evaluates it on a step."""
 
-    def __init__(self, kind, conjunct, mixed):
+    def __init__(self, kind, conjunct, mixed, about=frozenset()):
         self.kind = kind
         self.conjunct = conjunct
         self.mixed = mixed
+        self.about = frozenset(about)
         self.test = compile_formula(conjunct.formula)
 
     @property
@@ -81,7 +83,7 @@ class Member:
     sensor values the sensor safety assumptions allow after s.
     """
 
-    def __init__(self, game, automaton, team_names, origin="<automaton>"):
+    def __init__(self, game, automaton, team_names, origin="<automaton>", present=None):
         self.name = game.name
         self.game = game
         self.automaton = automaton
@@ -96,26 +98,35 @@ class Member:
         self.initial = list(automaton["initial"])
         self.sensed = game.sensed_var()           # fast/slow: the location is an input
         self.command = game.region_var() if self.sensed is not None else None
-        self.remote_inputs, self.remote, self.sensors = [], [], []
+        self.remote_inputs, self.remote, self.sensors, self.free = [], [], [], []
         for name in self.inputs:
             robot, _, prop = name.partition(".")
             if prop and robot in team_names and robot != self.name:
-                self.remote_inputs.append(name)
-                self.remote.append((robot, prop))
+                if present is None or robot in present:
+                    self.remote_inputs.append(name)
+                    self.remote.append((robot, prop))
+                else:
+                    self.free.append(name)
             else:
                 self.sensors.append(name)
         if self.sensed is not None:
             self.sensors += list(self.sensed.bits) + [INSIDE]
+        own = len(self.sensors)
+        self.sensors += self.free
         self.state_inputs = [self._inputs(s) for s in self.states]
         self.reads = sorted({r for r, _ in self.remote})
-        self.assumptions = _assumptions(game, set(self.remote_inputs))
+        self.freed = sorted({name.partition(".")[0] for name in self.free})
+        self.assumptions = _assumptions(game, set(self.remote_inputs) | set(self.free),
+                                        set(team_names) - {self.name})
         self.values = [self._valuation(s) for s in self.states]
         self.succ = [self._successors(s) for s in self.states]
         self.remote_of = [tuple(s[n] for n in self.remote_inputs) for s in self.state_inputs]
         self._sensor_safety = [a for a in self.assumptions if a.kind == "safety" and not a.mixed]
         self.sensor_choices = [tuple(v) for v in itertools.product((False, True),
                                                                    repeat=len(self.sensors))]
-        self.allowed = [self._allowed(i) for i in range(len(self.states))]
+        free_choices = [tuple(v) for v in itertools.product((False, True), repeat=len(self.free))]
+        self.allowed = [[v + f for v in self._allowed(i, own) for f in free_choices]
+                        for i in range(len(self.states))]
 
     def of(self, kind, mixed):
         """The assumptions of `kind` that mention another robot (`mixed`) or only sensors."""
@@ -193,11 +204,14 @@ class Member:
             out[key] = t
         return out
 
-    def _allowed(self, i):
+    def _allowed(self, i, own):
+        """The values of the robot's own sensors (the first `own` of `sensors`, freed
+        inputs of robots outside the product aside) its sensor safety assumptions allow
+        after state i; the freed inputs are unconstrained (they mention another robot)."""
         now = self.values[i]
         ok = []
-        for v in self.sensor_choices:
-            nxt = dict(zip(self.sensors, v))
+        for v in itertools.product((False, True), repeat=own):
+            nxt = dict(zip(self.sensors[:own], v))
             if self.sensed is not None:
                 nxt.update(_region_props(self.sensed, nxt))
             if all(a.test(now, nxt) for a in self._sensor_safety):
@@ -217,25 +231,28 @@ def _region_props(var, values):
     return {f"{r}@{var.name}": i == k for i, r in enumerate(var.values)}
 
 
-def _assumptions(game, remote):
-    """The environment conjuncts of `game` as `Assumption`s, each marked mixed or not."""
-    mixed_spans = set()
+def _assumptions(game, remote, others):
+    """The environment conjuncts of `game` as `Assumption`s, each marked mixed or not, with
+    the robots of `others` it mentions. `remote` are the inputs naming another robot."""
+    span_about = {}
     for _, part in game.parts():
         for c in part:
-            if c.span is not None and _mentions(game, c.formula, remote):
-                mixed_spans.add(c.span)
+            if c.span is not None:
+                span_about.setdefault(c.span, set()).update(_about(game, c.formula, remote))
     out = []
     for part, kind in _PARTS.items():
         for c in getattr(game, part):
-            mixed = _mentions(game, c.formula, remote) or (
-                c.origin.startswith("rewrite") and c.span in mixed_spans)
-            out.append(Assumption(kind, c, mixed))
+            about = _about(game, c.formula, remote)
+            if c.origin.startswith("rewrite") and c.span in span_about:
+                about |= span_about[c.span]
+            out.append(Assumption(kind, c, bool(about), about & set(others)))
     return out
 
 
-def _mentions(game, formula, remote):
+def _about(game, formula, remote):
+    """The robots whose propositions (among the inputs `remote`) `formula` reads."""
     now, nxt = variables(game.expand(formula))
-    return bool((now | nxt) & remote)
+    return {name.partition(".")[0] for name in (now | nxt) & remote}
 
 
 def _check_matches(game, automaton, origin):

@@ -18,6 +18,10 @@ class Finding:
     state)``, where `state` maps each robot of the product to ``(state id, region,
     [actions set])`` and `stepper` names the robot whose step led there (None at the
     start); `cycle` is empty for a finite run. `step` describes the last, bad step.
+    `robots` is the sub-team whose product the run is in (the robots the finding
+    involves); `free` the robots outside it whose outputs that product left unconstrained.
+    `certain` is False for a run found only on a sub-team with free outputs, whose larger
+    products were cut: the violation may be spurious (README, "Team checks").
     """
     kind: str
     robot: str
@@ -26,16 +30,24 @@ class Finding:
     prefix: list = field(default_factory=list)
     cycle: list = field(default_factory=list)
     step: str = ""
+    robots: list = field(default_factory=list)
+    free: list = field(default_factory=list)
+    certain: bool = True
 
     def headline(self):
         if self.kind == "deadlock":
             return f"{self.location}: deadlock: {self.robot} has no successor {self.step}"
         what = {"initial": "initially", "safety": "in a step",
                 "justice": "for ever (on a fair cycle)"}[self.kind]
-        return f"{self.location}: {self.robot}'s assumption {self.text} can be violated {what}"
+        can = "can be" if self.certain else "can possibly be"
+        return f"{self.location}: {self.robot}'s assumption {self.text} {can} violated {what}"
 
     def lines(self):
         out = [self.headline()]
+        if self.robots:
+            out.append(f"  robots: {', '.join(self.robots)}" + (
+                f" (with {', '.join(self.free)} unconstrained: possibly spurious, the larger "
+                "products were cut)" if self.free else ""))
         out += _run_lines("run", self.prefix)
         if self.cycle:
             out += _run_lines("loop", self.cycle)
@@ -68,12 +80,17 @@ def _robot_text(robot, value):
 
 @dataclass
 class ConeStats:
-    """One explored product: its robots, team states, steps and time [s]."""
+    """One explored product: its robots, team states, steps and time [s]; `free` the robots
+    outside it whose outputs it left unconstrained (a sub-team's product); `method`
+    ``explicit`` (`product`) or ``symbolic`` (`symbolic`, BDDs: `steps` is then the number
+    of image computations)."""
     robots: list
     states: int
     steps: int
     seconds: float
     truncated: bool = False
+    free: list = field(default_factory=list)
+    method: str = "explicit"
 
 
 @dataclass

@@ -1,0 +1,150 @@
+"""Each assumption checked on the smallest sub-team that can affect it, grown only as far
+as a violation needs.
+
+An assumption of robot k reads the propositions of the robots `Assumption.about`; its
+first sub-team is k and those robots. Every other input of the sub-team's robots (what
+robots outside it publish) is *free*: the product treats it as a sensor that no
+assumption constrains, with no compassion for it. That over-approximates the team: a run
+of the whole team, with the steps of the robots outside the sub-team taken as steps that
+change free values, is a run of the sub-team's product with the same fairness (each
+robot of the sub-team steps infinitely often, its sensor justice holds, it reads a change
+of an input from another robot of the sub-team infinitely often if offered one
+infinitely often). So an assumption that holds on the sub-team holds on the team (the
+cone-of-influence reduction of Clarke, Grumberg, Peled, "Model Checking", 1999, Sect.
+13.2, taken below the cone, as in localization reduction: Kurshan, "Computer-Aided
+Verification of Coordinating Processes", 1994). A violation found there may be spurious:
+the sub-team then grows by the robots it reads (one step of the read graph) and the
+assumption is checked again, until the violation goes away or the sub-team is the
+assumption's robot's cone, where the product is exact and the violation real. A product
+past the limit is checked with BDDs (`symbolic`); a violation only seen on a sub-team
+whose larger products are out of reach is reported as possible (`Finding.certain`).
+
+A robot's deadlocks start from the robot alone, every input free.
+"""
+
+import time
+
+from .findings import DEADLOCK, findings_of
+from .members import Member
+from .product import explore
+from .report import ConeStats
+
+SWITCH = 200_000   # team states an explicit product may have before BDDs take over
+
+
+def cone(name, members):
+    """The robots robot `name` depends on, transitively, itself included."""
+    reads = {m.name: m.reads for m in members}
+    out, todo = {name}, [name]
+    while todo:
+        for r in reads[todo.pop()]:
+            if r not in out:
+                out.add(r)
+                todo.append(r)
+    return frozenset(out)
+
+
+def first_team(member, assumption):
+    """The sub-team an assumption is checked on first: its robot and the robots it reads."""
+    return frozenset({member.name} | assumption.about)
+
+
+def grow(team, by_name):
+    """`team` and every robot one of its robots reads."""
+    return frozenset(team).union(*(by_name[n].reads for n in team))
+
+
+def check_subteams(members, report, limit, symbolic=True):
+    """The findings of every assumption about other robots and every deadlock of
+    `members` (`Member`s of the whole team), by sub-teams; each product explored goes
+    into `report.products`."""
+    by_name = {m.name: m for m in members}
+    names = [m.name for m in members]
+    asks = {}                   # sub-team -> {robot: {assumption index or DEADLOCK}}
+
+    def ask(team, robot, what):
+        asks.setdefault(team, {}).setdefault(robot, set()).add(what)
+
+    for m in members:
+        for i, a in enumerate(m.assumptions):
+            if a.mixed:
+                ask(first_team(m, a), m.name, i)
+        ask(frozenset({m.name}), m.name, DEADLOCK)
+    built, candidates, findings = {}, {}, []
+    while asks:
+        # smallest first: every ask for a sub-team comes from a smaller one
+        team = min(asks, key=lambda t: (len(t), sorted(t)))
+        wanted = asks.pop(team)
+        sub = [_member(by_name[n], names, team, built) for n in names if n in team]
+        free = sorted({r for mm in sub for r in mm.freed})
+        got, stats = _check(sub, wanted, limit, symbolic)
+        stats.free = free
+        report.products.append(stats)
+        found = set()
+        for f in got:
+            f.robots, f.free = [m.name for m in sub], free
+            for what in _whats(by_name[f.robot], f):
+                found.add((f.robot, what))
+                if not free:
+                    findings.append(f)
+                elif stats.truncated:
+                    f.certain = False
+                    findings.append(f)
+                else:
+                    candidates[(f.robot, what)] = f
+                    ask(grow(team, by_name), f.robot, what)
+        for robot, whats in wanted.items():
+            for what in whats:
+                f = candidates.pop((robot, what), None)
+                if f is not None and (robot, what) not in found and stats.truncated:
+                    f.certain = False              # seen on a smaller sub-team only
+                    findings.append(f)
+    return _unique(findings)
+
+
+def _check(sub, wanted, limit, symbolic):
+    """(findings, `ConeStats`) of the product of `sub` about `wanted`: explicit up to
+    `limit` team states (`SWITCH` with `symbolic`), with BDDs past it."""
+    t0 = time.perf_counter()
+    product = explore(sub, limit=min(limit, SWITCH) if symbolic else limit)
+    names = [m.name for m in sub]
+    if product.truncated and symbolic:
+        from .symbolic import check_symbolic
+        got, states, steps = check_symbolic(product, wanted)
+        return got, ConeStats(names, states, steps, time.perf_counter() - t0,
+                              method="symbolic")
+    got = findings_of(product, wanted)
+    stats = ConeStats(names, len(product.states), len(product.src),
+                      time.perf_counter() - t0, product.truncated)
+    return got, stats
+
+
+def _member(member, names, team, built):
+    """`member` with the inputs it reads from robots outside `team` free (memoized)."""
+    key = (member.name, frozenset(member.reads) & team)
+    got = built.get(key)
+    if got is None:
+        if key[1] == frozenset(member.reads):
+            got = member
+        else:
+            got = Member(member.game, member.automaton, names, member.origin, present=team)
+        built[key] = got
+    return got
+
+
+def _whats(member, finding):
+    """The indices of `member`'s assumptions a finding is about (DEADLOCK for a deadlock)."""
+    if finding.kind == "deadlock":
+        return [DEADLOCK]
+    return [i for i, a in enumerate(member.assumptions)
+            if a.location == finding.location and a.text == finding.text]
+
+
+def _unique(findings):
+    seen, out = set(), []
+    for f in findings:
+        key = (f.kind, f.robot, f.location, f.text)
+        if key not in seen:
+            seen.add(key)
+            out.append(f)
+    return out

@@ -1,0 +1,432 @@
+"""The team product with BDDs, for a (sub-)team whose explicit product is past the limit.
+
+The same product as `product` (interleaved steps, the same fairness), never enumerated:
+a team state is the binary codes of the robots' automaton states, each robot's step a
+relation over its own current and next code and the codes of the robots it reads, so the
+image of a set of team states is a disjunction over the robots of a relational product
+that quantifies one robot's bits (the partitioned transition relation of Burch, Clarke,
+Long, "Symbolic model checking with partitioned transition relations", VLSI 1991). On it:
+- reachable states, breadth first, keeping the layers to walk a shortest run back;
+- a safety assumption or a deadlock: a reachable state with a bad step;
+- a justice assumption J of robot k: the fair states of the product without the steps of
+  k on which J holds, by the fixpoint of Kesten, Pnueli, Raviv ("Algorithmic verification
+  of linear temporal logic specifications", ICALP 1998, algorithm FEASIBLE), with the
+  requirements on steps: every robot steps, each robot's sensor justice holds on one of
+  its steps, and for compassion (robot r, input x) a state in which r has x unread lies
+  after a step of r from such a state. The set left is non-empty iff a fair cycle exists.
+The runs shown are shortest prefixes; a justice violation's loop is found by walking the
+fair states greedily through one step meeting each requirement and back.
+
+`check_symbolic(product, wanted)` takes the truncated explicit product (its members,
+initial states and the violations already found in its explored part, which are real)
+and returns the findings about `wanted` (as `findings.findings_of`).
+"""
+
+import logging
+
+from ..bdd import import_dd
+from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor
+from .findings import DEADLOCK, findings_of, team_state
+from .report import Finding
+
+log = logging.getLogger(__name__)
+
+
+class SymbolicTeam:
+    """The BDDs of the product of `members` (`Member`s, in product order)."""
+
+    def __init__(self, members):
+        cudd = import_dd("cudd")
+        self.bdd = cudd.BDD()
+        self.bdd.configure(reordering=True)
+        self.members = members
+        self.pos = {m.name: k for k, m in enumerate(members)}
+        self.bits, self.nbits, self.sens = [], [], []
+        for k, m in enumerate(members):
+            width = max(1, (len(m.states) - 1).bit_length())
+            cur = [f"s{k}_{i}" for i in range(width)]
+            nxt = [f"s{k}_{i}'" for i in range(width)]
+            for a, b in zip(cur, nxt):
+                self.bdd.declare(a, b)
+            self.bits.append(cur)
+            self.nbits.append(nxt)
+        for k, m in enumerate(members):
+            self.sens.append([f"e{k}_{i}" for i in range(len(m.sensors))])
+            self.bdd.declare(*self.sens[-1])
+        self._codes = {}
+        self.values = [self._valuation_bdds(k, False) for k in range(len(members))]
+        self.nvalues = [self._valuation_bdds(k, True) for k in range(len(members))]
+        self.swap = [dict(zip(self.nbits[k], self.bits[k])) for k in range(len(members))]
+        self.step, self.allowed, self.inputs = [], [], []
+        for k in range(len(members)):
+            self._robot(k)
+
+    # --- encoding ---------------------------------------------------------------------
+
+    def code(self, k, i, primed=False):
+        """The BDD of robot k's code being state i."""
+        key = (k, i, primed)
+        got = self._codes.get(key)
+        if got is None:
+            names = self.nbits[k] if primed else self.bits[k]
+            got = self.bdd.cube({b: bool(i >> j & 1) for j, b in enumerate(names)})
+            self._codes[key] = got
+        return got
+
+    def states_bdd(self, k, indices, primed=False):
+        u = self.bdd.false
+        for i in indices:
+            u |= self.code(k, i, primed)
+        return u
+
+    def _valuation_bdds(self, k, primed):
+        m = self.members[k]
+        names = sorted(set().union(*(v.keys() for v in m.values))) if m.values else []
+        return {n: self.states_bdd(k, [i for i, v in enumerate(m.values) if v.get(n)], primed)
+                for n in names}
+
+    def published(self, robot, prop):
+        """The BDD of `robot`'s proposition `prop` as others read it (its current code)."""
+        k = self.pos[robot]
+        m = self.members[k]
+        return self.states_bdd(k, [i for i in range(len(m.states)) if m.prop(i, prop)])
+
+    def _next_inputs(self, k):
+        """name -> BDD of robot k's inputs in its step: sensors, remote values, and a
+        fast/slow robot's sensed region props."""
+        m = self.members[k]
+        env = {n: self.bdd.var(v) for n, v in zip(m.sensors, self.sens[k])}
+        for name, (robot, prop) in zip(m.remote_inputs, m.remote):
+            env[name] = self.published(robot, prop)
+        if m.sensed is not None:
+            bits = [env[b] for b in m.sensed.bits]
+            for i, r in enumerate(m.sensed.values):
+                u = self.bdd.true
+                for j, b in enumerate(bits):
+                    u &= b if i >> j & 1 else ~b
+                env[f"{r}@{m.sensed.name}"] = u
+        return env
+
+    def _robot(self, k):
+        m = self.members[k]
+        bdd = self.bdd
+        nxt = self._next_inputs(k)
+        self.inputs.append(nxt)
+        now = self.values[k]
+        allowed = bdd.true
+        for a in m.of("safety", False):
+            allowed &= self.formula(a.conjunct.formula, now, nxt)
+        self.allowed.append(allowed)
+        preds = {}
+        for i, s in enumerate(m.states):
+            for t in s["successors"]:
+                preds.setdefault(t, []).append(i)
+        trans = bdd.false
+        for t, pre in preds.items():
+            ins = m.state_inputs[t]
+            u = self.code(k, t, True) & self.states_bdd(k, pre)
+            for n in m.sensors:
+                u &= nxt[n] if ins[n] else ~nxt[n]
+            for n in m.remote_inputs:
+                u &= nxt[n] if ins[n] else ~nxt[n]
+            trans |= u
+        self.trans = getattr(self, "trans", []) + [trans]
+        self.step.append(bdd.exist(self.sens[k], allowed & trans))
+
+    def formula(self, f, now, nxt, step=0):
+        """The BDD of formula `f` with current names from `now`, X names from `nxt`."""
+        t = type(f)
+        if t is Var:
+            env = now if step == 0 else nxt
+            if f.name not in env:
+                return self.bdd.false        # a value no state has set
+            return env[f.name]
+        if t is Const:
+            return self.bdd.true if f.value else self.bdd.false
+        if t is Next:
+            return self.formula(f.arg, now, nxt, 1)
+        if t is Not:
+            return ~self.formula(f.arg, now, nxt, step)
+        if t in (And, Or):
+            u = self.bdd.true if t is And else self.bdd.false
+            for a in f.args:
+                v = self.formula(a, now, nxt, step)
+                u = u & v if t is And else u | v
+            return u
+        if t is Implies:
+            return ~self.formula(f.left, now, nxt, step) | self.formula(f.right, now, nxt, step)
+        left, right = self.formula(f.left, now, nxt, step), self.formula(f.right, now, nxt, step)
+        if t is Iff:
+            return self.bdd.apply("<=>", left, right)
+        if t is Xor:
+            return self.bdd.apply("xor", left, right)
+        raise TypeError(f"cannot encode {t.__name__} on a step")
+
+    # --- images -------------------------------------------------------------------------
+
+    def post(self, z, k, rel=None):
+        """The team states one step of robot k (by `rel`, default its step) leads to from z."""
+        u = self.bdd.exist(self.bits[k], z & (self.step[k] if rel is None else rel))
+        return self.bdd.let(self.swap[k], u)
+
+    def pre(self, z, k, rel=None):
+        """The team states from which a step of robot k (by `rel`) leads into z."""
+        primed = self.bdd.let({b: n for n, b in self.swap[k].items()}, z)
+        return self.bdd.exist(self.nbits[k], primed & (self.step[k] if rel is None else rel))
+
+    def image(self, z, rels=None):
+        u = self.bdd.false
+        for k in range(len(self.members)):
+            u |= self.post(z, k, None if rels is None else rels[k])
+        return u
+
+    def reachable(self, init):
+        """(every reachable team state, the breadth-first layers)."""
+        reach, layers, frontier = init, [init], init
+        while frontier != self.bdd.false:
+            frontier = self.image(frontier) & ~reach
+            reach |= frontier
+            if frontier != self.bdd.false:
+                layers.append(frontier)
+        return reach, layers
+
+    def tuple_of(self, assignment):
+        out = []
+        for k in range(len(self.members)):
+            out.append(sum(1 << j for j, b in enumerate(self.bits[k]) if assignment.get(b)))
+        return tuple(out)
+
+    def team(self, S):
+        return self.bdd.cube({b: bool(S[k] >> j & 1) for k in range(len(self.members))
+                              for j, b in enumerate(self.bits[k])})
+
+    def count(self, u):
+        return int(self.bdd.count(u, nvars=sum(len(b) for b in self.bits)))
+
+
+def check_symbolic(product, wanted):
+    """(findings about `wanted`, reachable team states, image steps) of the product of
+    `product.members` (a truncated explicit product: its initial states, and the
+    violations in its explored part, which are real and shortest, are used as they are)."""
+    got = findings_of(product, wanted, justice=False)
+    done = {(f.robot, f.location, f.text, f.kind) for f in got}
+    sym = SymbolicTeam(product.members)
+    init = sym.bdd.false
+    for i, S in enumerate(product.states):
+        if product.parent[i] < 0:
+            init |= sym.team(S)
+    reach, layers = sym.reachable(init)
+    log.info("symbolic product of %s: %d team states, depth %d",
+             ", ".join(m.name for m in product.members), sym.count(reach), len(layers))
+    steps = len(layers)
+    for k, m in enumerate(product.members):
+        asked = wanted.get(m.name, set())
+        if asked is None:
+            asked = set(range(len(m.assumptions))) | {DEADLOCK}
+        safe = [a for i, a in enumerate(m.assumptions) if i in asked and a.mixed
+                and a.kind == "safety"]
+        for a in safe:
+            if (m.name, a.location, a.text, "safety") in done:
+                continue
+            bad = reach & sym.bdd.exist(sym.sens[k], sym.allowed[k] & ~sym.formula(
+                a.conjunct.formula, sym.values[k], sym.inputs[k]))
+            if bad != sym.bdd.false:
+                got.append(_safety(sym, layers, k, a, bad))
+        if DEADLOCK in asked and not any(f.robot == m.name and f.kind == "deadlock" for f in got):
+            dead = reach & _deadlock(sym, k)
+            if dead != sym.bdd.false:
+                got.append(_deadlock_finding(sym, layers, k, dead))
+        justice = [a for a in m.assumptions if a.kind == "justice"]
+        for a in justice:
+            if a.mixed and m.assumptions.index(a) in asked:
+                f = _justice(sym, reach, layers, k, a)
+                steps += 1
+                if f is not None:
+                    got.append(f)
+    return got, sym.count(reach), steps
+
+
+def _deadlock(sym, k):
+    """Team states in which robot k has no successor for some inputs its sensor assumptions
+    allow and that break none of its mixed safety assumptions, or has no allowed inputs."""
+    m = sym.members[k]
+    bdd = sym.bdd
+    ok = bdd.true
+    for a in m.of("safety", True):
+        ok &= sym.formula(a.conjunct.formula, sym.values[k], sym.inputs[k])
+    has = bdd.exist(sym.nbits[k], sym.trans[k])
+    stuck = bdd.exist(sym.sens[k], sym.allowed[k] & ok & ~has)
+    return stuck | ~bdd.exist(sym.sens[k], sym.allowed[k])
+
+
+def _run_to(sym, layers, bad):
+    """A shortest run [(stepper, team tuple)] from an initial team state to one in `bad`."""
+    depth = next(i for i, layer in enumerate(layers) if layer & bad != sym.bdd.false)
+    here = sym.tuple_of(sym.bdd.pick(layers[depth] & bad))
+    run = [(None, here)]
+    for d in range(depth - 1, -1, -1):
+        z = sym.team(here)
+        for k in range(len(sym.members)):
+            back = sym.pre(z, k) & layers[d]
+            if back != sym.bdd.false:
+                here = sym.tuple_of(sym.bdd.pick(back))
+                run[0] = (sym.members[k].name, run[0][1])
+                run.insert(0, (None, here))
+                break
+        else:
+            raise AssertionError(f"no predecessor of team state {here} in layer {d}")
+    return run
+
+
+def _shown(sym, run):
+    return [(who, team_state(sym.members, S)) for who, S in run]
+
+
+def _inputs_text(sym, k, S, u):
+    """The inputs of robot k's bad step from team state S (one of those in `u`)."""
+    m = sym.members[k]
+    pick = sym.bdd.pick(u & sym.team(S)) or {}
+    out = []
+    for n, v in zip(m.sensors, sym.sens[k]):
+        out.append(f"{n}={int(bool(pick.get(v)))}")
+    for n, (robot, prop) in zip(m.remote_inputs, m.remote):
+        other = sym.members[sym.pos[robot]]
+        out.append(f"{n}={int(bool(other.prop(S[sym.pos[robot]], prop)))}")
+    return ", ".join(out)
+
+
+def _safety(sym, layers, k, a, bad):
+    m = sym.members[k]
+    run = _run_to(sym, layers, bad)
+    S = run[-1][1]
+    u = sym.allowed[k] & ~sym.formula(a.conjunct.formula, sym.values[k], sym.inputs[k])
+    step = f"{m.name} steps from state {S[k]} reading {_inputs_text(sym, k, S, u)}"
+    return Finding("safety", m.name, a.location, a.text, _shown(sym, run), step=step)
+
+
+def _deadlock_finding(sym, layers, k, dead):
+    m = sym.members[k]
+    run = _run_to(sym, layers, dead)
+    S = run[-1][1]
+    return Finding("deadlock", m.name, m.name, "", _shown(sym, run),
+                   step=f"in state {S[k]} (found with BDDs)")
+
+
+def _justice(sym, reach, layers, k, a):
+    """The finding of justice assumption `a` of robot k, or None when it holds."""
+    bdd = sym.bdd
+    m = sym.members[k]
+    holds = sym.formula(a.conjunct.formula, sym.values[k], sym.nvalues[k])
+    rels = list(sym.step)
+    rels[k] = sym.step[k] & ~holds
+    reqs = []                                  # (robot, edge relation, from-set or None)
+    for r, mm in enumerate(sym.members):
+        reqs.append((r, rels[r], None))
+        for b in mm.of("justice", False):
+            reqs.append((r, rels[r] & sym.formula(b.conjunct.formula, sym.values[r],
+                                                  sym.nvalues[r]), None))
+    comp = []                                  # (unread set, robot) per compassion
+    for r, mm in enumerate(sym.members):
+        for name, (robot, prop) in zip(mm.remote_inputs, mm.remote):
+            unread = bdd.apply("xor", sym.values[r][name], sym.published(robot, prop))
+            comp.append((unread, r))
+    z = reach
+    while True:
+        old = z
+        for r, rel, _ in reqs:
+            z &= _forward(sym, z, sym.post(z, r, rel), rels)
+        for unread, r in comp:
+            z = (z & ~unread) | _forward(sym, z, sym.post(z & unread, r, rels[r]) & z, rels)
+        while True:
+            pruned = z & sym.image(z, rels)
+            if pruned == z:
+                break
+            z = pruned
+        if z == old:
+            break
+    if z == bdd.false:
+        return None
+    run = _run_to(sym, layers, z)
+    return Finding("justice", m.name, a.location, a.text, _shown(sym, run),
+                   _loop(sym, z, run[-1][1], reqs, comp, rels))
+
+
+def _forward(sym, within, start, rels):
+    """The states of `within` reachable from `start` (inside `within`)."""
+    got = start & within
+    frontier = got
+    while frontier != sym.bdd.false:
+        frontier = sym.image(frontier, rels) & within & ~got
+        got |= frontier
+    return got
+
+
+def _loop(sym, fair, entry, reqs, comp, rels):
+    """A cycle inside `fair` from `entry` through a step meeting each requirement (and a
+    read of each input offered unread on it) and back, as [(stepper, state)]: greedy,
+    each piece breadth first, inside the states that `entry` reaches and that reach it
+    (its component: fair, since `entry` lies in a fair component of `fair`)."""
+    bdd = sym.bdd
+    start = sym.team(entry)
+    scc = _forward(sym, fair, start, rels) & _backward(sym, fair, start, rels)
+    goals = {("req", i): (r, rel, bdd.true) for i, (r, rel, _) in enumerate(reqs)}
+    goals.update({("read", i): (r, rels[r], unread) for i, (unread, r) in enumerate(comp)
+                  if scc & unread != bdd.false})
+    cycle, here = [], entry
+    while goals:
+        path, key = _walk(sym, scc, here, goals, rels)
+        cycle += path
+        here = path[-1][1]
+        del goals[key]
+    if here != entry or not cycle:
+        ends = {("back", k): (k, rels[k], bdd.true) for k in range(len(sym.members))}
+        path, _ = _walk(sym, scc, here, ends, rels, into=start)
+        cycle += path
+    return [(who, team_state(sym.members, S)) for who, S in cycle]
+
+
+def _backward(sym, within, start, rels):
+    """The states of `within` from which `start` is reachable (inside `within`)."""
+    got = start & within
+    frontier = got
+    while frontier != sym.bdd.false:
+        u = sym.bdd.false
+        for k in range(len(sym.members)):
+            u |= sym.pre(frontier, k, rels[k])
+        frontier = u & within & ~got
+        got |= frontier
+    return got
+
+
+def _walk(sym, within, start, goals, rels, into=None):
+    """A shortest path inside `within` from team state `start` whose last step is one of
+    `goals` (key -> (robot r, its step relation, the set the step leaves from)) and ends
+    in `into` (default `within`): ([(stepper, state)], the key of the goal met)."""
+    bdd = sym.bdd
+    into = within if into is None else into
+    layers = [sym.team(start)]
+    seen = layers[0]
+    while True:
+        z = layers[-1]
+        for key, (r, rel, src) in goals.items():
+            from_here = z & src & sym.pre(into, r, rel)
+            if from_here == bdd.false:
+                continue
+            here = sym.tuple_of(bdd.pick(from_here))
+            end = sym.tuple_of(bdd.pick(sym.post(sym.team(here), r, rel) & into))
+            path = [(sym.members[r].name, end)]
+            for d in range(len(layers) - 2, -1, -1):
+                for k in range(len(sym.members)):
+                    b = sym.pre(sym.team(here), k, rels[k]) & layers[d]
+                    if b != bdd.false:
+                        path.insert(0, (sym.members[k].name, here))
+                        here = sym.tuple_of(bdd.pick(b))
+                        break
+                else:
+                    raise AssertionError(f"no predecessor of team state {here} in layer {d}")
+            return path, key
+        frontier = sym.image(z, rels) & within & ~seen
+        if frontier == bdd.false:
+            raise AssertionError(f"no step of {sorted(goals)} reachable from team state {start}")
+        seen |= frontier
+        layers.append(frontier)
