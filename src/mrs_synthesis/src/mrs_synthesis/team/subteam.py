@@ -60,46 +60,85 @@ def check_subteams(members, report, limit, symbolic=True):
     into `report.products`."""
     by_name = {m.name: m for m in members}
     names = [m.name for m in members]
-    asks = {}                   # sub-team -> {robot: {assumption index or DEADLOCK}}
+    asks = {}                   # sub-team -> {(robot, assumption index or DEADLOCK)}
+    items = {}                  # (robot, what) -> _Item
 
-    def ask(team, robot, what):
-        asks.setdefault(team, {}).setdefault(robot, set()).add(what)
+    def ask(team, item):
+        asks.setdefault(team, set()).add(item)
 
     for m in members:
         for i, a in enumerate(m.assumptions):
             if a.mixed:
-                ask(first_team(m, a), m.name, i)
-        ask(frozenset({m.name}), m.name, DEADLOCK)
-    built, candidates, findings = {}, {}, []
+                items[(m.name, i)] = _Item(first_team(m, a))
+        items[(m.name, DEADLOCK)] = _Item(frozenset({m.name}))
+    for item, st in items.items():
+        ask(st.grown, item)
+    built, findings = {}, []
     while asks:
         # smallest first: every ask for a sub-team comes from a smaller one
         team = min(asks, key=lambda t: (len(t), sorted(t)))
-        wanted = asks.pop(team)
+        pending = {i for i in asks.pop(team) if not items[i].done}
+        if not pending:
+            continue
+        wanted = {}
+        for robot, what in pending:
+            wanted.setdefault(robot, set()).add(what)
         sub = [_member(by_name[n], names, team, built) for n in names if n in team]
         free = sorted({r for mm in sub for r in mm.freed})
         got, stats = _check(sub, wanted, limit, symbolic)
         stats.free = free
         report.products.append(stats)
-        found = set()
+        seen = {}
         for f in got:
             f.robots, f.free = [m.name for m in sub], free
             for what in _whats(by_name[f.robot], f):
-                found.add((f.robot, what))
-                if not free:
-                    findings.append(f)
-                elif stats.truncated:
-                    f.certain = False
-                    findings.append(f)
-                else:
-                    candidates[(f.robot, what)] = f
-                    ask(grow(team, by_name), f.robot, what)
-        for robot, whats in wanted.items():
-            for what in whats:
-                f = candidates.pop((robot, what), None)
-                if f is not None and (robot, what) not in found and stats.truncated:
-                    f.certain = False              # seen on a smaller sub-team only
-                    findings.append(f)
+                seen.setdefault((f.robot, what), f)
+        for item in sorted(pending, key=str):
+            st, f = items[item], seen.get(item)
+            if f is not None and (not free or stats.truncated):
+                f.certain = not free        # exact, or past the limit: say so
+                findings.append(f)
+                st.done = True
+            elif f is None and not stats.truncated:
+                st.done = True              # holds on an over-approximation
+            else:
+                st.finding = f or st.finding
+                for nxt in st.advance(team, by_name):
+                    ask(nxt, item)
+    for st in items.values():
+        if not st.done and st.finding is not None:
+            st.finding.certain = False      # seen on a sub-team, its larger ones cut
+            findings.append(st.finding)
     return _unique(findings)
+
+
+class _Item:
+    """Where the check of one assumption (or a robot's deadlocks) stands: `grown` is the
+    sub-team of the last growth step; `waiting` the one-robot extensions of it still to
+    be checked; `finding` the last violation seen (on an over-approximation)."""
+
+    def __init__(self, first):
+        self.grown = first
+        self.waiting = set()
+        self.finding = None
+        self.done = False
+
+    def advance(self, team, by_name):
+        """The sub-teams to check next after a violation (or a cut product) on `team`:
+        after a growth step, each extension of it by one robot it reads (a violation
+        that one more robot rules out needs no bigger product); when every extension
+        shows it too, the sub-team with every robot read (the next growth step)."""
+        self.waiting.discard(team)
+        if team == self.grown:
+            more = sorted(grow(team, by_name) - team)
+            if len(more) > 1:
+                self.waiting = {team | {r} for r in more}
+                return sorted(self.waiting, key=sorted)
+        elif self.waiting:
+            return []
+        self.grown = grow(self.grown, by_name)
+        self.waiting = set()
+        return [self.grown]
 
 
 def _check(sub, wanted, limit, symbolic):
@@ -113,7 +152,7 @@ def _check(sub, wanted, limit, symbolic):
         got, states, steps = check_symbolic(product, wanted)
         return got, ConeStats(names, states, steps, time.perf_counter() - t0,
                               method="symbolic")
-    got = findings_of(product, wanted)
+    got = findings_of(product, wanted, justice=not product.truncated)
     stats = ConeStats(names, len(product.states), len(product.src),
                       time.perf_counter() - t0, product.truncated)
     return got, stats

@@ -23,6 +23,7 @@ and returns the findings about `wanted` (as `findings.findings_of`).
 """
 
 import logging
+import time
 
 from ..bdd import import_dd
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor
@@ -53,7 +54,7 @@ class SymbolicTeam:
         for k, m in enumerate(members):
             self.sens.append([f"e{k}_{i}" for i in range(len(m.sensors))])
             self.bdd.declare(*self.sens[-1])
-        self._codes = {}
+        self._codes, self._published = {}, {}
         self.values = [self._valuation_bdds(k, False) for k in range(len(members))]
         self.nvalues = [self._valuation_bdds(k, True) for k in range(len(members))]
         self.swap = [dict(zip(self.nbits[k], self.bits[k])) for k in range(len(members))]
@@ -87,9 +88,13 @@ class SymbolicTeam:
 
     def published(self, robot, prop):
         """The BDD of `robot`'s proposition `prop` as others read it (its current code)."""
-        k = self.pos[robot]
-        m = self.members[k]
-        return self.states_bdd(k, [i for i in range(len(m.states)) if m.prop(i, prop)])
+        got = self._published.get((robot, prop))
+        if got is None:
+            k = self.pos[robot]
+            m = self.members[k]
+            got = self.states_bdd(k, [i for i in range(len(m.states)) if m.prop(i, prop)])
+            self._published[(robot, prop)] = got
+        return got
 
     def _next_inputs(self, k):
         """name -> BDD of robot k's inputs in its step: sensors, remote values, and a
@@ -180,15 +185,29 @@ class SymbolicTeam:
             u |= self.post(z, k, None if rels is None else rels[k])
         return u
 
-    def reachable(self, init):
-        """(every reachable team state, the breadth-first layers)."""
-        reach, layers, frontier = init, [init], init
-        while frontier != self.bdd.false:
-            frontier = self.image(frontier) & ~reach
-            reach |= frontier
-            if frontier != self.bdd.false:
-                layers.append(frontier)
-        return reach, layers
+    def reachable(self, init, within=None, rels=None):
+        """The team states reachable from `init` (inside `within`, by `rels`): chained,
+        each robot's image applied to what the previous ones reached (fewer iterations
+        than breadth first; `layers` gives the breadth-first layers for runs)."""
+        reach = init if within is None else init & within
+        while True:
+            old = reach
+            for k in range(len(self.members)):
+                u = self.post(reach, k, None if rels is None else rels[k])
+                reach |= u if within is None else u & within
+            if reach == old:
+                return reach
+
+    def layers(self, init, goal):
+        """The breadth-first layers from `init` up to the first that meets `goal`."""
+        seen, out, frontier = init, [init], init
+        while frontier & goal == self.bdd.false:
+            frontier = self.image(frontier) & ~seen
+            if frontier == self.bdd.false:
+                raise AssertionError("the goal of a run is not reachable")
+            seen |= frontier
+            out.append(frontier)
+        return out
 
     def tuple_of(self, assignment):
         out = []
@@ -210,15 +229,20 @@ def check_symbolic(product, wanted):
     violations in its explored part, which are real and shortest, are used as they are)."""
     got = findings_of(product, wanted, justice=False)
     done = {(f.robot, f.location, f.text, f.kind) for f in got}
+    t0 = time.perf_counter()
     sym = SymbolicTeam(product.members)
+    log.info("BDDs of %s built in %.1f s", ", ".join(m.name for m in product.members),
+             time.perf_counter() - t0)
     init = sym.bdd.false
     for i, S in enumerate(product.states):
         if product.parent[i] < 0:
             init |= sym.team(S)
-    reach, layers = sym.reachable(init)
-    log.info("symbolic product of %s: %d team states, depth %d",
-             ", ".join(m.name for m in product.members), sym.count(reach), len(layers))
-    steps = len(layers)
+    reach = sym.reachable(init)
+    log.info("symbolic product of %s: %d team states, %.1f s",
+             ", ".join(m.name for m in product.members), sym.count(reach),
+             time.perf_counter() - t0)
+    layers = _Layers(sym, init)
+    steps = 1
     for k, m in enumerate(product.members):
         asked = wanted.get(m.name, set())
         if asked is None:
@@ -240,6 +264,8 @@ def check_symbolic(product, wanted):
         for a in justice:
             if a.mixed and m.assumptions.index(a) in asked:
                 f = _justice(sym, reach, layers, k, a)
+                log.info("justice %s of %s: %s, %.1f s", a.text, m.name,
+                         "violable" if f else "holds", time.perf_counter() - t0)
                 steps += 1
                 if f is not None:
                     got.append(f)
@@ -259,8 +285,21 @@ def _deadlock(sym, k):
     return stuck | ~bdd.exist(sym.sens[k], sym.allowed[k])
 
 
+class _Layers:
+    """The breadth-first layers from the initial team states, computed on first use."""
+
+    def __init__(self, sym, init):
+        self.sym, self.init, self.layers = sym, init, None
+
+    def to(self, goal):
+        if self.layers is None or all(x & goal == self.sym.bdd.false for x in self.layers):
+            self.layers = self.sym.layers(self.init, goal)
+        return self.layers
+
+
 def _run_to(sym, layers, bad):
     """A shortest run [(stepper, team tuple)] from an initial team state to one in `bad`."""
+    layers = layers.to(bad)
     depth = next(i for i, layer in enumerate(layers) if layer & bad != sym.bdd.false)
     here = sym.tuple_of(sym.bdd.pick(layers[depth] & bad))
     run = [(None, here)]
@@ -346,19 +385,27 @@ def _justice(sym, reach, layers, k, a):
             break
     if z == bdd.false:
         return None
-    run = _run_to(sym, layers, z)
+    run = _run_to(sym, layers, _initial_component(sym, z, rels))
     return Finding("justice", m.name, a.location, a.text, _shown(sym, run),
                    _loop(sym, z, run[-1][1], reqs, comp, rels))
 
 
+def _initial_component(sym, z, rels):
+    """A component of `z` that no other state of `z` leads into. Every state of the
+    fixpoint `z` has a predecessor in it, so such a component has a cycle, and it meets
+    every requirement (each of its states lies after a step meeting it, taken inside)."""
+    v = sym.team(sym.tuple_of(sym.bdd.pick(z)))
+    while True:
+        ahead, back = _forward(sym, z, v, rels), _backward(sym, z, v, rels)
+        earlier = back & ~ahead
+        if earlier == sym.bdd.false:
+            return ahead & back
+        v = sym.team(sym.tuple_of(sym.bdd.pick(earlier)))
+
+
 def _forward(sym, within, start, rels):
     """The states of `within` reachable from `start` (inside `within`)."""
-    got = start & within
-    frontier = got
-    while frontier != sym.bdd.false:
-        frontier = sym.image(frontier, rels) & within & ~got
-        got |= frontier
-    return got
+    return sym.reachable(start, within, rels)
 
 
 def _loop(sym, fair, entry, reqs, comp, rels):
@@ -388,14 +435,12 @@ def _loop(sym, fair, entry, reqs, comp, rels):
 def _backward(sym, within, start, rels):
     """The states of `within` from which `start` is reachable (inside `within`)."""
     got = start & within
-    frontier = got
-    while frontier != sym.bdd.false:
-        u = sym.bdd.false
+    while True:
+        old = got
         for k in range(len(sym.members)):
-            u |= sym.pre(frontier, k, rels[k])
-        frontier = u & within & ~got
-        got |= frontier
-    return got
+            got |= sym.pre(got, k, rels[k]) & within
+        if got == old:
+            return got
 
 
 def _walk(sym, within, start, goals, rels, into=None):
