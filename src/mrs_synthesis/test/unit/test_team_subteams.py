@@ -131,8 +131,8 @@ def test_a_violation_seen_on_a_sub_team_only_grows_it_and_goes_away():
     spec = loads_mrs(CHAIN, "chain.mrs")
     report = check_team(spec)
     assert report.ok and report.findings == [], str(report)
-    assert [(p.robots, p.free) for p in report.products][-2:] == [
-        (["A", "B"], ["C"]), (["A", "B", "C"], [])], report.products
+    got = [(p.robots, p.free) for p in report.products]
+    assert (["A", "B"], ["C"]) in got and got[-1] == (["A", "B", "C"], []), got
     assert found(check_team(spec, cones=False)) == set()
 
 
@@ -146,7 +146,9 @@ def test_a_violation_whose_larger_products_are_cut_is_possible():
     assert (f.kind, f.robot, f.certain, f.robots, f.free) == \
         ("justice", "A", False, ["A", "B"], ["C"]), str(report)
     text = str(report).splitlines()
-    assert "chain.mrs:2:38: A's assumption GF B.b can possibly be violated for ever (on a fair " \
+    assert "chain.mrs:2:40: A's assumption GF B.b can possibly be violated for ever (on a fair " \
         "cycle)" in text, text
     assert "  robots: A, B (with C unconstrained: possibly spurious, the larger products were " \
         "cut)" in text, text
+    assert text[-1] == "team check: INCOMPLETE (1 possible violation(s), seen only on sub-teams " \
+        "whose larger products were cut)", text

@@ -124,15 +124,21 @@ class TeamReport:
             if p.truncated:
                 out.append(f"team check: the product of {', '.join(p.robots)} was cut at "
                            f"{p.states} team states; the check is incomplete")
-        n = {k: sum(f.kind == k for f in self.findings) for k in KINDS}
+        sure = [f for f in self.findings if f.certain]
+        n = {k: sum(f.kind == k for f in sure) for k in KINDS}
         violable = n["initial"] + n["safety"] + n["justice"]
+        possible = len(self.findings) - len(sure)
         if self.ok:
             out.append("team check: OK (every assumption about other robots holds, no deadlock)")
         elif not self.findings:
             out.append("team check: INCOMPLETE (nothing found in the team states explored)")
+        elif not sure:
+            out.append(f"team check: INCOMPLETE ({possible} possible violation(s), seen only on "
+                       "sub-teams whose larger products were cut)")
         else:
             out.append(f"team check: FAILED ({violable} violable assumption(s), "
-                       f"{n['deadlock']} deadlock(s))")
+                       f"{n['deadlock']} deadlock(s)" + (f", {possible} possible" if possible
+                                                         else "") + ")")
         return out
 
     def __str__(self):

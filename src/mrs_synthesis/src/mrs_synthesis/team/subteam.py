@@ -136,7 +136,10 @@ class _Item:
                 return sorted(self.waiting, key=sorted)
         elif self.waiting:
             return []
-        self.grown = grow(self.grown, by_name)
+        bigger = grow(self.grown, by_name)
+        if bigger == self.grown:
+            return []                       # the cone, cut: nothing left to try
+        self.grown = bigger
         self.waiting = set()
         return [self.grown]
 
