@@ -128,6 +128,9 @@ def main(argv=None):
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["synthesize"]:          # `python -m mrs_synthesis synthesize FILE`
         argv = argv[1:]
+    elif argv[:1] == ["new"]:               # `python -m mrs_synthesis new DIR`
+        from .scaffold import main as new_main
+        return new_main(argv[1:])
     args = build_parser().parse_args(argv)
     try:
         if args.check_team and not args.file.endswith(".mrs"):

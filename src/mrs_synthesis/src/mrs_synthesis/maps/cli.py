@@ -2,9 +2,12 @@
 
     python -m mrs_synthesis.maps draw maps/home.yaml -o home.png [--robot-radius 0.2]
     python -m mrs_synthesis.maps check maps/home.yaml
+    python -m mrs_synthesis.maps build workshop.layout.yaml [-o DIR]
 
 `draw` writes a PNG of the map, its regions and their adjacency; `check` loads and checks
-the map and its regions and prints the adjacency. Errors print one line, exit status 2.
+the map and its regions and prints the adjacency; `build` writes the map_server map and
+the regions file of a layout (walls and regions as text, `maps.layout`), then checks them.
+Errors print one line, exit status 2.
 """
 
 import argparse
@@ -25,9 +28,16 @@ def main(argv=None):
     check = sub.add_parser("check", help="check a map's regions and print their adjacency")
     check.add_argument("map")
     check.add_argument("--robot-radius", type=float)
+    build = sub.add_parser("build", help="write the map and regions file of a layout file")
+    build.add_argument("map", metavar="layout", help="a NAME.layout.yaml file")
+    build.add_argument("-o", "--output", help="the folder to write into (default: beside it)")
     args = parser.parse_args(argv)
     try:
-        occupancy, regions = load_world(args.map, robot_radius=args.robot_radius)
+        if args.command == "build":
+            from .layout import build as build_layout
+            args.map = build_layout(args.map, args.output)
+            print(args.map)
+        occupancy, regions = load_world(args.map, robot_radius=getattr(args, "robot_radius", None))
         if args.command == "draw":
             from .draw import draw_map
             draw_map(occupancy, regions, args.output)
