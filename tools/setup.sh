@@ -17,7 +17,7 @@ debs=(
   python3-tf2-ros python3-tf2-msgs libtf2-ros-dev
   python3-actionlib python3-actionlib-msgs libactionlib-dev
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs
-  python3-rosgraph-msgs python3-std-srvs libstd-srvs-dev
+  python3-rosgraph-msgs python3-std-srvs libstd-srvs-dev python3-move-base-msgs
 )
 missing=()
 for p in "${debs[@]}"; do

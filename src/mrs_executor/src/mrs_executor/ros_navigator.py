@@ -1,21 +1,38 @@
-"""Node `navigator`: the `navigate` action server of one robot, the stand-in for move_base
-(`rosrun mrs_executor navigator __ns:=R1 _regions:=maps/home.regions.yaml`).
+"""Node `navigator`: the `navigate` and `move_base` action servers of one robot, the
+stand-in for move_base (`rosrun mrs_executor navigator __ns:=R1 _regions:=maps/home.regions.yaml`).
+Every name is relative (resolved in the node's namespace), so `__ns:=` and remapping work.
 
-Action server:
+Action servers (one goal at a time between them: a goal on one preempts a goal on the
+other, and takes over from the robot's current velocity):
   navigate (mrs_msgs/NavigateAction)  goal: a region name, or a pose in the map frame;
       feedback: distance remaining along the plan and the current pose; result: success
       or the reason (NO_PATH, BLOCKED, LOCALIZATION_LOST, PREEMPTED, INVALID_GOAL). A cancel
       preempts the current goal and stops the robot; a new goal preempts it and takes
       over from the robot's current velocity (re-targeting without a stop).
+  move_base (move_base_msgs/MoveBaseAction)  goal: target_pose (a PoseStamped, in the map
+      frame or any frame tf relates to it); feedback: base_position; the same navigation
+      as a pose goal of `navigate`, its outcome as actionlib states: SUCCEEDED, PREEMPTED
+      (a cancel or a new goal), ABORTED with the reason as the status text ("no path:
+      ...", "invalid goal: ...").
 Subscribes:
   amcl_pose (geometry_msgs/PoseWithCovarianceStamped)  the localization's covariance
   scan (sensor_msgs/LaserScan)       end points the map does not explain are obstacles
+  move_base_simple/goal (geometry_msgs/PoseStamped)  rviz's "2D Nav Goal": re-sent as a
+                                     goal on move_base/goal, as move_base does it
   /map (nav_msgs/OccupancyGrid, latched)  when neither ~map nor ~regions names a map
 Publishes:
   cmd_vel (geometry_msgs/Twist)      only while a goal runs, then one stop; a stop is the
                                      last command at shutdown and in every exit path of a
                                      goal (`navigation.commands.CommandGate`)
   plan (nav_msgs/Path, latched)      every new plan, in the map frame
+  move_base/global_costmap/costmap (nav_msgs/OccupancyGrid, latched)  the costmap (static
+                                     map inflated, marked obstacles; not restricted to
+                                     regions) in costmap_2d's values, at start and when it
+                                     changed, at most ~costmap_publish_frequency
+Services:
+  make_plan (nav_msgs/GetPlan)       a plan on that costmap from start (the robot's pose
+                                     when start has no frame) to goal, within tolerance
+                                     [m] of a goal in collision; empty when there is none
 Pose: tf map -> <ns>/base_link (the localizer's map -> odom and the odometry tf).
 Params:
   ~regions (str, "")  regions file; its map is the navigator's map unless ~map is set
@@ -24,7 +41,8 @@ Params:
   ~controller_frequency (10.0 Hz), ~robot_radius (0.105 m), ~footprint_padding (0.03 m),
   ~inflation_radius (0.55 m), ~cost_scaling_factor (5.0), ~cost_factor (3.0),
   ~search ("dijkstra"|"astar"), ~obstacle_range (2.5 m),
-  ~obstacle_min_map_distance (0.2 m), ~obstacle_rate (5.0 Hz);
+  ~obstacle_min_map_distance (0.2 m), ~obstacle_rate (5.0 Hz),
+  ~costmap_publish_frequency (1.0 Hz; 0: the costmap topic only at start);
   the follower's ~max_vel_x, ~max_vel_theta, ~acc_lim_x, ~acc_lim_theta, ~lookahead,
   ~rotate_in_place_angle, ~turn_gain, ~xy_goal_tolerance, ~yaw_goal_tolerance
   (mrs_executor.navigation.follower.FollowerConfig) and the state machine's
@@ -45,7 +63,9 @@ import numpy as np
 import rospy
 import tf2_ros
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped, Twist
-from nav_msgs.msg import Path
+from move_base_msgs.msg import MoveBaseAction, MoveBaseActionGoal, MoveBaseFeedback, MoveBaseResult
+from nav_msgs.msg import OccupancyGrid, Path
+from nav_msgs.srv import GetPlan, GetPlanResponse
 from sensor_msgs.msg import LaserScan
 
 from mrs_msgs.msg import NavigateAction, NavigateFeedback, NavigateResult
@@ -53,12 +73,14 @@ from mrs_sim_bridge.param_names import parameter_warnings
 from mrs_synthesis.errors import MrsError
 from mrs_synthesis.maps.regions import load_regions
 
+from .navigation import NoPathError
 from .navigation import navigator as nav
 from .navigation.commands import CommandGate
-from .navigation.costmap import Costmap
+from .navigation.costmap import Costmap, occupancy_values
 from .navigation.follower import FollowerConfig
 from .navigation.navigator import Goal, Navigator, NavigatorConfig
-from .navigation.planner import SEARCHES
+from .navigation.planner import SEARCHES, GridPlanner
+from .navigation.pose2d import compose
 from .ros_nav_common import (
     ParamError,
     fill_pose,
@@ -91,6 +113,7 @@ class NodeConfig:
     obstacle_range: float = 2.5
     obstacle_min_map_distance: float = 0.2
     obstacle_rate: float = 5.0
+    costmap_publish_frequency: float = 1.0
 
 
 def known_parameters():
@@ -107,7 +130,22 @@ def read_configs():
         raise ParamError(f"~search must be one of {', '.join(SEARCHES)}, got {node.search!r}")
     if node.controller_frequency <= 0 or node.obstacle_rate <= 0:
         raise ParamError("~controller_frequency and ~obstacle_rate must be positive")
+    if not node.costmap_publish_frequency >= 0:
+        raise ParamError(f"~costmap_publish_frequency must be >= 0, got "
+                         f"{node.costmap_publish_frequency}")
     return node, read_config(FollowerConfig), read_config(NavigatorConfig)
+
+
+class Channel:
+    """One goal interface of the navigator (`navigate` or `move_base`): its action
+    server and the conversions between its messages and the core's goals and outcomes."""
+
+    def __init__(self, name, server, to_goal, feedback, result):
+        self.name = name
+        self.server = server
+        self.to_goal = to_goal        # request -> Goal, or Outcome (INVALID_GOAL)
+        self.feedback = feedback      # (Step, pose) -> feedback message
+        self.result = result          # (Outcome, pose) -> result message
 
 
 class NavigatorNode:
@@ -115,10 +153,16 @@ class NavigatorNode:
         self.node = node
         inscribed = node.robot_radius + node.footprint_padding
         layers = [Costmap(grid, inscribed, max(node.inflation_radius, inscribed),
-                          node.cost_scaling_factor) for _ in range(2)]
+                          node.cost_scaling_factor) for _ in range(3)]
         self.navigator = Navigator(layers[0], layers[1], regions, machine, follower,
                                    search=node.search, cost_factor=node.cost_factor)
+        # the third layer: the static map and the marked obstacles, never restricted to
+        # regions; `make_plan` plans on it and the costmap topic shows it
+        self.global_costmap = layers[2]
+        self.service_planner = GridPlanner(layers[2], cost_factor=node.cost_factor,
+                                           search=node.search)
         self.lock = threading.Lock()
+        self.owner = None         # the token of the goal that drives the robot, if any
         self.handover = False     # the next goal takes over from a preempted one, no stop
         self.position_std = None
         self.last_observed = None
@@ -128,12 +172,36 @@ class NavigatorNode:
         self.gate = CommandGate(self._publish_twist)
         self.rejected = 0
         self.plan_pub = rospy.Publisher("plan", Path, queue_size=1, latch=True)
+        self.costmap_pub = rospy.Publisher("move_base/global_costmap/costmap", OccupancyGrid,
+                                           queue_size=1, latch=True)
+        self.costmap_version = None
         rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, self.on_amcl_pose)
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=1, buff_size=2 ** 20)
-        self.server = actionlib.SimpleActionServer("navigate", NavigateAction,
-                                                   execute_cb=self.execute, auto_start=False)
-        self.server.start()
+        self.channels = [
+            self._channel("navigate", NavigateAction, self.navigate_goal,
+                          self.navigate_feedback, self.navigate_result),
+            self._channel("move_base", MoveBaseAction, self.move_base_goal,
+                          self.move_base_feedback, lambda outcome, pose: MoveBaseResult()),
+        ]
+        # rviz's "2D Nav Goal": wrapped into a move_base goal, as move_base does it
+        self.simple_goal_pub = rospy.Publisher("move_base/goal", MoveBaseActionGoal,
+                                               queue_size=5)
+        rospy.Subscriber("move_base_simple/goal", PoseStamped, self.on_simple_goal, queue_size=5)
+        rospy.Service("make_plan", GetPlan, self.on_make_plan)
+        self.publish_costmap()
+        if node.costmap_publish_frequency > 0:
+            rospy.Timer(rospy.Duration(1.0 / node.costmap_publish_frequency),
+                        lambda _event: self.publish_costmap())
+        for channel in self.channels:
+            channel.server.start()
         rospy.on_shutdown(self.gate.close)      # client hooks run first, while topics are open
+
+    def _channel(self, name, action, to_goal, feedback, result):
+        channel = Channel(name, None, to_goal, feedback, result)
+        channel.server = actionlib.SimpleActionServer(
+            name, action, execute_cb=lambda request: self.execute(channel, request),
+            auto_start=False)
+        return channel
 
     # -- inputs -------------------------------------------------------------------------
     def on_amcl_pose(self, msg):
@@ -171,6 +239,41 @@ class NavigatorNode:
             unexplained[inside] = costmap.static_distance[rows[inside], cols[inside]] > \
                 self.node.obstacle_min_map_distance
             self.navigator.observe(points[unexplained])
+            self.global_costmap.mark(points[unexplained])
+
+    def on_simple_goal(self, msg):
+        action_goal = MoveBaseActionGoal()
+        action_goal.header.stamp = rospy.Time.now()
+        action_goal.goal.target_pose = msg
+        self.simple_goal_pub.publish(action_goal)
+
+    def on_make_plan(self, request):
+        """nav_msgs/GetPlan as move_base serves it: from `start` (the robot's pose when its
+        frame is empty) to `goal` within `tolerance` [m]; an empty plan when there is none
+        (the reason is logged)."""
+        response = GetPlanResponse()
+        response.plan.header.stamp = rospy.Time.now()
+        response.plan.header.frame_id = self.node.global_frame_id
+        if request.start.header.frame_id:
+            start = self.to_global(request.start)
+        else:
+            start = self.lookup(self.node.base_frame_id)
+            start = start if start is not None else \
+                nav.Outcome(nav.INVALID_GOAL, "no robot pose for a start with no frame")
+        goal = self.to_global(request.goal)
+        for problem in (start, goal):
+            if isinstance(problem, nav.Outcome):
+                rospy.logwarn("navigator: make_plan: %s", problem.message)
+                return response
+        tolerance = request.tolerance if math.isfinite(request.tolerance) else 0.0
+        try:
+            with self.lock:
+                plan = self.service_planner.plan_near(start[:2], goal[:2], tolerance)
+        except NoPathError as exc:
+            rospy.logwarn("navigator: make_plan: %s", exc)
+            return response
+        self.fill_path(response.plan, plan.points)
+        return response
 
     def lookup(self, frame, stamp=None):
         """(x, y, yaw) of `frame` in the map frame (at `stamp`, else the latest), or None."""
@@ -185,54 +288,88 @@ class NavigatorNode:
         pose = pose_of(tf.transform)
         return pose if all(math.isfinite(v) for v in pose) else None     # as if no pose
 
-    # -- the action ---------------------------------------------------------------------
-    def execute(self, request):
-        try:
-            self._execute(request)
-        finally:
-            self.drive(0.0, 0.0)        # whatever ended the goal, the robot stops
+    def to_global(self, stamped):
+        """A geometry_msgs/PoseStamped as (x, y, yaw) in the map frame (through tf when it
+        is in another frame), or an Outcome (INVALID_GOAL) saying why not."""
+        q = stamped.pose.orientation
+        norm = math.sqrt(q.x * q.x + q.y * q.y + q.z * q.z + q.w * q.w)
+        pose = pose_of_msg(stamped.pose)
+        if not (all(math.isfinite(v) for v in pose) and math.isfinite(norm)):
+            return nav.Outcome(nav.INVALID_GOAL, "the goal pose is not finite")
+        if norm < 1e-6:
+            return nav.Outcome(nav.INVALID_GOAL, "the goal's orientation is a zero quaternion")
+        frame = stamped.header.frame_id.lstrip("/")
+        if frame and frame != self.node.global_frame_id:
+            parent = self.lookup(frame)
+            if parent is None:
+                return nav.Outcome(nav.INVALID_GOAL, f"no transform from the goal's frame "
+                                   f"'{frame}' to '{self.node.global_frame_id}'")
+            pose = compose(parent, pose)
+        return pose
 
-    def _execute(self, request):
-        goal = self.to_goal(request)
+    # -- the actions --------------------------------------------------------------------
+    def execute(self, channel, request):
+        token = object()
+        try:
+            self._execute(channel, request, token)
+        finally:
+            with self.lock:
+                mine = self.owner is token
+                if mine:
+                    self.owner = None
+                if mine and not self.handover:
+                    self.drive(0.0, 0.0)        # whatever ended the goal, the robot stops
+
+    def _execute(self, channel, request, token):
+        goal = channel.to_goal(request)
         now = rospy.Time.now().to_sec()
-        handover, self.handover = self.handover, False
         with self.lock:
+            # a goal that comes while another runs (on either interface) takes over from
+            # the robot's current velocity
+            handover = self.handover or self.owner is not None
+            self.handover = False
+            self.owner = token
             problem = goal if isinstance(goal, nav.Outcome) else \
                 self.navigator.start(goal, now, keep_velocity=handover)
         if problem is not None:
-            self.finish(problem, self.lookup(self.node.base_frame_id))
+            self.finish(channel, token, problem, self.lookup(self.node.base_frame_id))
             return
         rate = rospy.Rate(self.node.controller_frequency)
         while not rospy.is_shutdown():
-            if self.server.is_preempt_requested():
+            if channel.server.is_preempt_requested():
                 # a new goal takes over without stopping the robot (re-targeting while
                 # it drives); a cancel stops it
-                self.handover = self.server.is_new_goal_available()
                 with self.lock:
-                    self.finish(self.navigator.cancel(), self.lookup(self.node.base_frame_id),
-                                stop=not self.handover)
+                    self.handover = channel.server.is_new_goal_available()
+                    outcome = self.navigator.cancel() if self.owner is token else \
+                        nav.Outcome(nav.PREEMPTED, "cancelled")
+                self.finish(channel, token, outcome, self.lookup(self.node.base_frame_id),
+                            stop=not self.handover)
                 return
             pose = self.lookup(self.node.base_frame_id)
             std = 0.0 if self.position_std is None else self.position_std
             with self.lock:
-                step = self.navigator.step(rospy.Time.now().to_sec(), pose, std)
-                plan = self.navigator.plan.points.copy() if step.new_plan else None
-            self.drive(step.v, step.w)
+                taken = self.owner is not token
+                if not taken:
+                    step = self.navigator.step(rospy.Time.now().to_sec(), pose, std)
+                    plan = self.navigator.plan.points.copy() if step.new_plan else None
+                    self.drive(step.v, step.w)
+            if taken:
+                self.finish(channel, token, nav.Outcome(
+                    nav.PREEMPTED, "preempted by a goal on another interface"), pose, stop=False)
+                return
             if plan is not None:
                 self.publish_plan(plan)
             if step.outcome is not None:
-                self.finish(step.outcome, pose)
+                self.finish(channel, token, step.outcome, pose)
                 return
-            feedback = NavigateFeedback()
-            feedback.distance_remaining = step.distance_remaining
-            self.stamp_pose(feedback.current_pose, pose)
-            self.server.publish_feedback(feedback)
+            channel.server.publish_feedback(channel.feedback(step, pose))
             try:
                 rate.sleep()
             except rospy.ROSInterruptException:
                 break
 
-    def to_goal(self, request):
+    def navigate_goal(self, request):
         if request.region:
             return Goal(region=request.region)
         frame = request.pose.header.frame_id.lstrip("/")
@@ -244,20 +381,45 @@ class NavigatorNode:
             return nav.Outcome(nav.INVALID_GOAL, "the goal pose is not finite")
         return Goal(pose=pose)
 
-    def finish(self, outcome, pose, stop=True):
-        if stop:
-            self.drive(0.0, 0.0)
+    def move_base_goal(self, request):
+        pose = self.to_global(request.target_pose)
+        return pose if isinstance(pose, nav.Outcome) else Goal(pose=pose)
+
+    def navigate_feedback(self, step, pose):
+        feedback = NavigateFeedback()
+        feedback.distance_remaining = step.distance_remaining
+        self.stamp_pose(feedback.current_pose, pose)
+        return feedback
+
+    def move_base_feedback(self, step, pose):
+        feedback = MoveBaseFeedback()
+        self.stamp_pose(feedback.base_position, pose)
+        return feedback
+
+    def navigate_result(self, outcome, pose):
         result = NavigateResult()
         result.success = outcome.success
         result.reason = outcome.reason
         result.message = outcome.message
         self.stamp_pose(result.final_pose, pose)
+        return result
+
+    def finish(self, channel, token, outcome, pose, stop=True):
+        """End the channel's goal with `outcome`: SUCCEEDED, PREEMPTED or ABORTED (with
+        the reason as the status text); the robot stops unless another goal drives it."""
+        if stop:
+            with self.lock:
+                if self.owner is token:
+                    self.drive(0.0, 0.0)
+        result = channel.result(outcome, pose)
+        text = outcome.message if outcome.success else \
+            f"{nav.REASONS[outcome.reason]}: {outcome.message}"
         if outcome.success:
-            self.server.set_succeeded(result, outcome.message)
+            channel.server.set_succeeded(result, text)
         elif outcome.reason == nav.PREEMPTED:
-            self.server.set_preempted(result, outcome.message)
+            channel.server.set_preempted(result, text)
         else:
-            self.server.set_aborted(result, outcome.message)
+            channel.server.set_aborted(result, text)
 
     # -- outputs ------------------------------------------------------------------------
     def drive(self, v, w):
@@ -274,18 +436,40 @@ class NavigatorNode:
         if pose is not None:
             fill_pose(msg.pose, pose)
 
-    def publish_plan(self, points):
-        path = Path()
+    def fill_path(self, path, points):
+        """Fill nav_msgs/Path `path` with `points` (N x 2), each heading to the next."""
         path.header.stamp = rospy.Time.now()
         path.header.frame_id = self.node.global_frame_id
         for i, (x, y) in enumerate(points):
             a, b = (points[i], points[i + 1]) if i + 1 < len(points) else (points[i - 1], points[i])
-            heading = math.atan2(b[1] - a[1], b[0] - a[0])
+            heading = math.atan2(b[1] - a[1], b[0] - a[0]) if len(points) > 1 else 0.0
             stamped = PoseStamped()
             stamped.header = path.header
             fill_pose(stamped.pose, (x, y, heading))
             path.poses.append(stamped)
-        self.plan_pub.publish(path)
+        return path
+
+    def publish_plan(self, points):
+        self.plan_pub.publish(self.fill_path(Path(), points))
+
+    def publish_costmap(self):
+        """The unrestricted costmap (static map and marked obstacles) as an OccupancyGrid,
+        costmap_2d's values (`costmap.occupancy_values`), when it changed."""
+        with self.lock:
+            cm = self.global_costmap
+            if cm.version == self.costmap_version:
+                return
+            self.costmap_version = cm.version
+            data = occupancy_values(cm.cost)
+        msg = OccupancyGrid()
+        msg.header.stamp = rospy.Time.now()
+        msg.header.frame_id = self.node.global_frame_id
+        msg.info.map_load_time = msg.header.stamp
+        msg.info.resolution = cm.resolution
+        msg.info.height, msg.info.width = cm.shape
+        fill_pose(msg.info.origin, cm.origin)
+        msg.data = data.ravel().tolist()
+        self.costmap_pub.publish(msg)
 
 
 def main():

@@ -169,3 +169,17 @@ class Costmap:
         window = marked[r0:r1, c0:c1]
         local = ndimage.distance_transform_edt(~window, sampling=self.resolution)
         np.minimum(self.distance[r0:r1, c0:c1], local, out=self.distance[r0:r1, c0:c1])
+
+
+def occupancy_values(cost):
+    """The costs as nav_msgs/OccupancyGrid values, as costmap_2d publishes its costmap
+    (`Costmap2DPublisher`'s translation table): FREE -> 0, LETHAL -> 100, INSCRIBED -> 99,
+    the costs 1..252 in between -> 1..98, anything above LETHAL (unknown) -> -1.
+    Returns an int8 array of the shape of `cost`."""
+    c = np.asarray(cost, dtype=np.int64)
+    out = (1 + (97 * (c - 1)) // 251).astype(np.int8)
+    out[c == FREE] = 0
+    out[c == INSCRIBED] = 99
+    out[c == LETHAL] = 100
+    out[c > LETHAL] = -1
+    return out

@@ -9,12 +9,14 @@ cells, so "reachable" is exact) are candidates; the one nearest to the robot win
 robot entering a room stops soon after the door rather than crossing to the far wall.
 """
 
+import math
+
 import numpy as np
 from scipy import ndimage
 
 from mrs_synthesis.maps.regions import points_in_polygon
 
-from . import NoPathError
+from . import InvalidGoalError, NoPathError
 
 
 def boundary_distance(points, polygon):
@@ -89,6 +91,46 @@ def region_goal(costmap, region, start, margin=0.4):
     candidates = centres[deep]
     k = int(np.argmin(np.hypot(candidates[:, 0] - start[0], candidates[:, 1] - start[1])))
     return float(candidates[k, 0]), float(candidates[k, 1])
+
+
+def pose_goal(costmap, regions, name, pose, margin=0.4, keep_to_regions=True):
+    """The pose goal (x, y, yaw) that stands for region goal `name` of the RegionMap
+    `regions`, for a robot at `pose` (x, y, yaw): what a `move_base` server is sent when
+    the executor drives through that interface.
+
+    The point is the navigator's for the same region goal: `region_goal` on `costmap`,
+    restricted as the navigator restricts a region goal's path with `keep_to_regions`
+    (to the robot's region, the goal region and cells of no region, `corridor`), and
+    unrestricted when the region cannot be reached that way (the navigator then plans
+    across other regions too). The yaw faces from the robot to the point, so that the
+    server's final turn is short. `costmap.allowed` is restored before returning (the
+    costmap is modified only meanwhile). Raises `NoPathError` as `region_goal` does, and
+    `InvalidGoalError` for a name that is no region of `regions`.
+    """
+    if name not in regions.names:
+        raise InvalidGoalError(f"unknown region '{name}'; regions: {', '.join(regions.names)}")
+    allowed = None
+    if keep_to_regions:
+        names = {name}
+        here = regions.region_at(pose[0], pose[1])
+        if here is not None:
+            names.add(here)
+        allowed = corridor(costmap, regions, names)
+    before = costmap.allowed
+    try:
+        costmap.restrict(allowed)
+        try:
+            x, y = region_goal(costmap, regions[name], pose[:2], margin)
+        except NoPathError:
+            if allowed is None:
+                raise
+            costmap.restrict(None)
+            x, y = region_goal(costmap, regions[name], pose[:2], margin)
+    finally:
+        costmap.restrict(before)
+    dx, dy = x - pose[0], y - pose[1]
+    yaw = math.atan2(dy, dx) if math.hypot(dx, dy) > 1e-6 else float(pose[2])
+    return x, y, yaw
 
 
 def _start_label(costmap, labels, start):

@@ -14,7 +14,8 @@ replan, give up), for a goal that is a region or a pose.
   (the default) the path of a region goal keeps the robot's centre in the region it
   starts in, the goal region and cells of no region (`goals.corridor`), so a move
   between adjacent regions never crosses a third one, as the synthesized controllers
-  assume (the map's adjacency guarantees such a path).
+  assume (the map's adjacency guarantees such a path); so does the path of a pose goal
+  that lies in a region (a `move_base` goal standing for it, `goals.pose_goal`).
 - Replanning: at `planner_frequency`, when the robot is `off_path_distance` from the
   path, and when marked obstacles (laser points the map does not explain) block the path
   ahead.
@@ -173,11 +174,19 @@ class Navigator:
         return Outcome(PREEMPTED, "cancelled")
 
     def _restrict(self, pose):
-        """Keep a region goal's path to its start region, goal region and no region."""
-        if not (self.config.keep_to_regions and self.goal.region) or self.restricted \
+        """Keep a region goal's path to its start region, goal region and no region; and
+        a pose goal's that lies in a region (a move_base goal standing for that region,
+        `goals.pose_goal`) to its start region, that region and no region."""
+        if not self.config.keep_to_regions or self.regions is None or self.restricted \
                 or self.widened:
             return
-        names = {self.goal.region}
+        if self.goal.region:
+            names = {self.goal.region}
+        else:
+            inside = self.regions.region_at(self.goal.pose[0], self.goal.pose[1])
+            if inside is None:
+                return
+            names = {inside}
         here = self.regions.region_at(pose[0], pose[1])
         if here is not None:
             names.add(here)
@@ -330,9 +339,9 @@ class Navigator:
             self.static_planner.plan(pose[:2], self._target(self.static_planner.costmap, pose))
         except NoPathError as static_exc:
             if self.restricted:
+                where = self.goal.region or "({:.2f}, {:.2f})".format(*self.goal.pose[:2])
                 log.info("navigation: no path to %s through the start and goal regions "
-                         "only (%s); planning across other regions", self.goal.region,
-                         static_exc)
+                         "only (%s); planning across other regions", where, static_exc)
                 self._unrestrict()
                 self.widened = True
                 return self._replan(now, pose)

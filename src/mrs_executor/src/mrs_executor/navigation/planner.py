@@ -90,6 +90,18 @@ class GridPlanner:
         points[-1] = goal
         return Plan(points=points, cells=cells, cost=graph.path_cost(cells))
 
+    def plan_near(self, start, goal, tolerance=0.0):
+        """As `plan`, but a goal in collision is replaced by the passable cell nearest to
+        it within `tolerance` [m] (move_base's `make_plan` tolerance); 0: `plan` itself."""
+        try:
+            return self.plan(start, goal)
+        except NoPathError as exc:
+            if exc.reason != NoPathError.GOAL_BLOCKED or not tolerance > 0:
+                raise
+        row, col = self._nearest_passable(self._cell(goal, "goal"), goal, tolerance,
+                                          NoPathError.GOAL_BLOCKED)
+        return self.plan(start, self.costmap.cell_to_world(row, col))
+
     def _cell(self, xy, what):
         row, col = self.costmap.world_to_cell(*xy)
         if not self.costmap.contains(row, col):
@@ -98,16 +110,21 @@ class GridPlanner:
 
     def _escape(self, graph, cell, xy):
         """The passable cell nearest to `cell` within the escape radius."""
-        reach = int(math.ceil(self.escape_radius / self.costmap.resolution))
+        return self._nearest_passable(cell, xy, self.escape_radius, NoPathError.START_BLOCKED)
+
+    def _nearest_passable(self, cell, xy, radius, reason):
+        """The passable cell nearest to `cell` (the cell of point `xy`) within `radius`
+        [m]; NoPathError(`reason`) when there is none."""
+        reach = int(math.ceil(radius / self.costmap.resolution))
         r0, c0 = max(cell[0] - reach, 0), max(cell[1] - reach, 0)
         r1 = min(cell[0] + reach + 1, self.costmap.shape[0])
         c1 = min(cell[1] + reach + 1, self.costmap.shape[1])
         window = self.costmap.traversable()[r0:r1, c0:c1]
         rows, cols = np.nonzero(window)
         if len(rows) == 0:
-            raise NoPathError(NoPathError.START_BLOCKED, f"at ({xy[0]:.2f}, {xy[1]:.2f})")
+            raise NoPathError(reason, f"at ({xy[0]:.2f}, {xy[1]:.2f})")
         d2 = (rows + r0 - cell[0]) ** 2 + (cols + c0 - cell[1]) ** 2
         k = int(np.argmin(d2))
-        if d2[k] * self.costmap.resolution ** 2 > self.escape_radius ** 2:
-            raise NoPathError(NoPathError.START_BLOCKED, f"at ({xy[0]:.2f}, {xy[1]:.2f})")
+        if d2[k] * self.costmap.resolution ** 2 > radius ** 2:
+            raise NoPathError(reason, f"at ({xy[0]:.2f}, {xy[1]:.2f})")
         return int(rows[k] + r0), int(cols[k] + c0)
