@@ -1,34 +1,42 @@
 """Node `executor`: runs one robot's automaton (the paper's Algorithms 1 and 2).
 
-    rosrun mrs_executor executor _robot:=R1 _automaton:=out/R1.automaton.json
+    rosrun mrs_executor executor __ns:=R1 _automaton:=out/R1.automaton.json
 
 The core is `mrs_executor.runtime`; this binding feeds it the inputs and carries out its
-commands. Topic names are absolute, built from ~robot (R):
+commands. Its own names are relative, resolved in the node's namespace (/R1 above), so
+`__ns:=` and remapping (`props:=/x`) work; another robot Rk's props are its sibling's,
+`<parent namespace>/Rk/props` (/Rk/props for an executor in /R), remappable by that name.
 
 Subscribes:
-  /R/sensors   mrs_msgs/Propositions  R's own sensors (inputs without a dot)
-  /Rk/props    mrs_msgs/Propositions  for inputs `Rk.p`: p's value, or when p is not among
+  sensors      mrs_msgs/Propositions  R's own sensors (inputs without a dot)
+  ../Rk/props  mrs_msgs/Propositions  for inputs `Rk.p`: p's value, or when p is not among
                                       the names (an executor lists all its actions) and
                                       the message has a region, whether that region is p
                                       (for a mobile R: only when p is one of R's regions);
                                       under fast/slow semantics `Rk.p` is whether Rk may be
                                       in p (its region or its target_region is p) and
                                       `Rk.p@in` whether it certainly is (both are p)
-  /R/amcl_pose geometry_msgs/PoseWithCovarianceStamped  fast/slow: the position's standard
+  amcl_pose    geometry_msgs/PoseWithCovarianceStamped  fast/slow: the position's standard
                                       deviation, for the sensed region
 tf: fast/slow robots read map -> R/base_link at ~location_rate: the sensed region and
   whether R is inside it (`mrs_executor.location`, the regions of ~regions), inputs of
-  the automaton.
+  the automaton; with ~navigation:=move_base, the robot's pose when a goal is chosen.
 Publishes:
-  /R/props     mrs_msgs/Propositions  latched: R's actions (not the auxiliary outputs),
+  props        mrs_msgs/Propositions  latched: R's actions (not the auxiliary outputs),
                                       region and state id; all actions false and state -1
                                       before the initial state (nothing runs yet)
-  /R/status    mrs_msgs/ExecutorStatus latched, on every change and at ~rate
-  /R/cmd_vel   geometry_msgs/Twist    one zero twist whenever the robot is stopped
-Action client:
-  /R/navigate  mrs_msgs/NavigateAction  goal.region = the next state's region
+  status       mrs_msgs/ExecutorStatus latched, on every change and at ~rate
+  (no cmd_vel: the robot is stopped by cancelling its navigation goal, and the navigation
+  server stops it; one publisher per velocity topic, the server's)
+Action client (~navigation):
+  navigate     mrs_msgs/NavigateAction  goal.region = the next state's region (the default)
+  move_base    move_base_msgs/MoveBaseAction  with ~navigation:=move_base: a pose in the
+               region, the point our navigator would drive to for it (`navigation.goals.
+               pose_goal` on the map of ~regions, from the robot's pose on tf), facing
+               away from the robot; SUCCEEDED is arrival, any other end a failure
 Params:
-  ~robot (str, required)      ~automaton (str, required): path of R.automaton.json
+  ~robot (str, the namespace's last name; required in the root namespace)
+  ~automaton (str, required): path of R.automaton.json
   ~policy (str, "halt")       halt | wait | resync, on invalid input
   ~lookup (str, "indexed")    indexed | scan (the paper's scan, for comparison)
   ~rate (float, 2.0) [Hz]     steady stepping and re-publishing rate
@@ -48,6 +56,11 @@ Params:
                               fast/slow: inside a region means deeper than the margin plus
                               sigmas x the position std (`mrs_executor.location`)
   ~global_frame (str, "map"), ~base_frame (str, "R/base_link")
+  ~navigation (str, "navigate")  navigate | move_base: the action the robot is driven by
+  ~robot_radius (0.105 m), ~footprint_padding (0.03 m), ~region_margin (0.4 m),
+  ~keep_to_regions (true): move_base only, as the navigator's parameters of the same
+                              names; they choose the pose goal of a region (~regions
+                              is then required: its polygons and its map)
   Each other ~param given is warned about once at start-up, naming the nearest known one.
 Bad data never crashes the node: a malformed automaton or parameter leaves it HALTED with
 the error on /R/status; a malformed message (names and values of different lengths, a name
@@ -67,16 +80,22 @@ import numpy as np
 import rospy
 import tf2_ros
 from actionlib_msgs.msg import GoalStatus
-from geometry_msgs.msg import PoseWithCovarianceStamped, Twist
+from geometry_msgs.msg import PoseWithCovarianceStamped
+from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 
 from mrs_msgs.msg import ExecutorStatus, NavigateAction, NavigateGoal, NavigateResult, Propositions
 from mrs_sim_bridge.param_names import parameter_warnings
 from mrs_synthesis.errors import MrsError
+from mrs_synthesis.maps.occupancy import load_map
 from mrs_synthesis.maps.regions import load_regions
 
 from .automaton import CERTAIN, load_automaton
 from .handlers import BindingError, Dispatcher, parse_bindings
 from .location import RegionSensor, SensorConfig
+from .navigation import NavigationError
+from .navigation.costmap import Costmap
+from .navigation.goals import pose_goal
+from .navigation.pose2d import quaternion_from_yaw, yaw_from_quaternion
 from .ros_handlers import make_bindings
 from .runtime import LOOKUPS, POLICIES, Execute, Navigate, Phase, Runtime, Stop, message_problem
 
@@ -85,6 +104,7 @@ REASONS = {getattr(NavigateResult, k): k for k in
 GOAL_STATES = {getattr(GoalStatus, k): k for k in
                ("PENDING", "ACTIVE", "PREEMPTED", "SUCCEEDED", "ABORTED", "REJECTED",
                 "PREEMPTING", "RECALLING", "RECALLED", "LOST")}
+NAVIGATIONS = ("navigate", "move_base")
 
 
 class ConfigError(ValueError):
@@ -112,11 +132,29 @@ class Config:
     sigmas: float = 2.0
     global_frame: str = "map"
     base_frame: str = ""
+    navigation: str = "navigate"
+    robot_radius: float = 0.105
+    footprint_padding: float = 0.03
+    region_margin: float = 0.4
+    keep_to_regions: bool = True
+
+
+def default_robot():
+    """~robot's default: the last name of the node's namespace (R1 in /R1), "" in /."""
+    return rospy.get_namespace().strip("/").rsplit("/", 1)[-1]
+
+
+def peer_topic(owner):
+    """Robot `owner`'s props topic: its namespace is a sibling of this node's
+    (/R2/props for an executor in /R1; /team/R2/props for one in /team/R1)."""
+    ns = rospy.get_namespace().rstrip("/")
+    parent = ns.rsplit("/", 1)[0] if ns else ""
+    return f"{parent}/{owner}/props"
 
 
 def read_config():
     """Every ~param, read once and checked."""
-    robot = str(rospy.get_param("~robot", ""))
+    robot = str(rospy.get_param("~robot", default_robot()))
     path = str(rospy.get_param("~automaton", ""))
     config = Config(
         robot, path, rospy.get_param("~policy", "halt"), rospy.get_param("~lookup", "indexed"),
@@ -127,7 +165,14 @@ def read_config():
         str(rospy.get_param("~regions", "")), rospy.get_param("~location_rate", 20.0),
         rospy.get_param("~enter_margin", 0.05), rospy.get_param("~exit_margin", 0.02),
         rospy.get_param("~sigmas", 2.0), str(rospy.get_param("~global_frame", "map")),
-        str(rospy.get_param("~base_frame", f"{robot}/base_link")))
+        str(rospy.get_param("~base_frame", f"{robot}/base_link")),
+        rospy.get_param("~navigation", "navigate"), rospy.get_param("~robot_radius", 0.105),
+        rospy.get_param("~footprint_padding", 0.03), rospy.get_param("~region_margin", 0.4),
+        rospy.get_param("~keep_to_regions", True))
+    if config.navigation not in NAVIGATIONS:
+        raise ConfigError(f"~navigation {config.navigation!r}; valid: {', '.join(NAVIGATIONS)}")
+    if not isinstance(config.keep_to_regions, bool):
+        raise ConfigError(f"~keep_to_regions must be true or false, got {config.keep_to_regions!r}")
     if not path:
         raise ConfigError("~automaton is required (the path of the robot's automaton file)")
     if config.policy not in POLICIES:
@@ -135,7 +180,7 @@ def read_config():
     if config.lookup not in LOOKUPS:
         raise ConfigError(f"~lookup {config.lookup!r}; valid: {', '.join(LOOKUPS)}")
     for name in ("rate", "stale_timeout", "location_rate", "enter_margin", "exit_margin",
-                 "sigmas"):
+                 "sigmas", "robot_radius", "footprint_padding", "region_margin"):
         value = getattr(config, name)
         positive = name in ("rate", "location_rate")
         if isinstance(value, bool) or not isinstance(value, (int, float)) or not value >= 0 \
@@ -155,34 +200,41 @@ class ExecutorNode:
     def __init__(self, config, automaton):
         self.config = config
         self.automaton = automaton
-        robot = config.robot
         self.lock = threading.RLock()
         self.runtime = Runtime(automaton, config.policy, config.lookup,
                                config.stale_timeout or None, config.region or None,
                                config.nav_retries)
         self.dispatcher = Dispatcher(make_bindings(parse_bindings(config.actions, automaton.actions)))
-        self.props_pub = rospy.Publisher(f"/{robot}/props", Propositions, queue_size=20, latch=True)
-        self.status_pub = rospy.Publisher(f"/{robot}/status", ExecutorStatus, queue_size=20,
-                                          latch=True)
-        self.cmd_vel_pub = rospy.Publisher(f"/{robot}/cmd_vel", Twist, queue_size=1)
+        self.props_pub = rospy.Publisher("props", Propositions, queue_size=20, latch=True)
+        self.status_pub = rospy.Publisher("status", ExecutorStatus, queue_size=20, latch=True)
         self.nav = None
+        move_base = config.navigation == "move_base"
         if automaton.mobile:
-            self.nav = actionlib.SimpleActionClient(f"/{robot}/navigate", NavigateAction)
+            action = MoveBaseAction if move_base else NavigateAction
+            self.nav = actionlib.SimpleActionClient(config.navigation, action)
         self.sensor = None
-        if automaton.sensed:
+        self.region_map = None
+        self.costmap = None        # move_base: where a region's pose goal is chosen
+        if automaton.sensed or (move_base and automaton.mobile):
             if not config.regions:
-                raise ConfigError("~regions is required for a fast/slow automaton of a robot "
-                                  "that moves (the regions file, NAME.regions.yaml)")
-            region_map = load_regions(config.regions)
-            if region_map.names != list(automaton.regions):
+                why = "a fast/slow automaton of a robot that moves" if automaton.sensed else \
+                    "~navigation:=move_base (a region's pose goal is chosen on its map)"
+                raise ConfigError(f"~regions is required for {why} (the regions file, "
+                                  f"NAME.regions.yaml)")
+            self.region_map = load_regions(config.regions)
+            if self.region_map.names != list(automaton.regions):
                 raise ConfigError(f"~regions {config.regions} has the regions "
-                                  f"{', '.join(region_map.names)}, the automaton "
+                                  f"{', '.join(self.region_map.names)}, the automaton "
                                   f"{', '.join(automaton.regions)}")
-            self.sensor = RegionSensor(region_map.regions, SensorConfig(
-                config.enter_margin, config.exit_margin, config.sigmas))
-            self._std = 0.0
             self.tf_buffer = tf2_ros.Buffer()
             self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        if automaton.sensed:
+            self.sensor = RegionSensor(self.region_map.regions, SensorConfig(
+                config.enter_margin, config.exit_margin, config.sigmas))
+            self._std = 0.0
+        if move_base and automaton.mobile:
+            inscribed = config.robot_radius + config.footprint_padding
+            self.costmap = Costmap(load_map(self.region_map.map_path), inscribed, inscribed)
         self._nav_seq = 0
         self._started = False      # steps begin once start() has waited for what it must
         self._data_errors = {}     # topic -> problem with its last message
@@ -199,14 +251,13 @@ class ExecutorNode:
     def start(self):
         """Wait for the navigation server (mobile robots), then subscribe and run."""
         self.publish(force=True)
-        robot = self.config.robot
         if self._sensor_inputs:
-            rospy.Subscriber(f"/{robot}/sensors", Propositions, self._on_sensors, queue_size=50)
+            rospy.Subscriber("sensors", Propositions, self._on_sensors, queue_size=50)
         for owner in self._peer_inputs:
-            rospy.Subscriber(f"/{owner}/props", Propositions, self._on_peer, callback_args=owner,
-                             queue_size=50)
+            rospy.Subscriber(peer_topic(owner), Propositions, self._on_peer,
+                             callback_args=owner, queue_size=50)
         if self.sensor is not None:
-            rospy.Subscriber(f"/{robot}/amcl_pose", PoseWithCovarianceStamped, self._on_amcl_pose,
+            rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, self._on_amcl_pose,
                              queue_size=5)
             rospy.Timer(rospy.Duration(1.0 / self.config.location_rate), self._on_location)
         if self.nav is not None:
@@ -220,7 +271,7 @@ class ExecutorNode:
             self._guarded(lambda: self.runtime.step(rospy.get_time(), "start"))
 
     def _wait_for_navigation(self):
-        name = f"/{self.config.robot}/navigate"
+        name = rospy.resolve_name(self.config.navigation)
         while not rospy.is_shutdown() and not self.nav.wait_for_server(rospy.Duration(1.0)):
             with self.lock:
                 self._data_errors["navigate"] = f"waiting for the navigation action server {name}"
@@ -231,14 +282,15 @@ class ExecutorNode:
     # -- callbacks: convert and forward ---------------------------------------------------
 
     def _on_sensors(self, msg):
-        values = self._message_values(msg, f"/{self.config.robot}/sensors", self._sensor_inputs,
+        values = self._message_values(msg, rospy.resolve_name("sensors"), self._sensor_inputs,
                                       self.config.robot)
         if values is not None:
             self._observe({n: values[n] for n in self._sensor_inputs if n in values})
 
     def _on_peer(self, msg, owner):
         pairs = self._peer_inputs[owner]
-        values = self._message_values(msg, f"/{owner}/props", [n for n, _ in pairs], owner)
+        values = self._message_values(msg, rospy.resolve_name(peer_topic(owner)),
+                                      [n for n, _ in pairs], owner)
         if values is None:
             return
         seen = {}
@@ -281,7 +333,7 @@ class ExecutorNode:
                 self._guarded(lambda: self.runtime.step(now, "input " + ", ".join(changed)))
 
     def _on_amcl_pose(self, msg):
-        topic = f"/{self.config.robot}/amcl_pose"
+        topic = rospy.resolve_name("amcl_pose")
         cov = np.asarray(msg.pose.covariance, dtype=float)
         c = cov.reshape(6, 6)[:2, :2] if cov.size == 36 else np.full((2, 2), np.nan)
         std = float(np.sqrt(max(np.trace(c) / 2.0, 0.0))) if np.all(np.isfinite(c)) else np.nan
@@ -320,9 +372,11 @@ class ExecutorNode:
     def _on_nav_done(self, seq, state, result):
         # actionlib calls this holding its goal-list lock, which send_goal takes too: hand
         # over to another thread, or a goal sent under our lock meanwhile would deadlock.
-        threading.Thread(target=self._nav_done, args=(seq, state, result), daemon=True).start()
+        text = self.nav.get_goal_status_text()
+        threading.Thread(target=self._nav_done, args=(seq, state, result, text),
+                         daemon=True).start()
 
-    def _nav_done(self, seq, state, result):
+    def _nav_done(self, seq, state, result, text=""):
         # SimpleActionClient marks its goal DONE only after done_cb has returned; a goal
         # sent before that (here, for the next state) would be marked DONE with it and never
         # report its own end, leaving the robot NAVIGATING for good. Let actionlib finish.
@@ -333,10 +387,15 @@ class ExecutorNode:
         with self.lock:
             if seq != self._nav_seq:
                 return   # a goal we cancelled or replaced
-            ok = state == GoalStatus.SUCCEEDED and result is not None and result.success
-            if result is not None:
+            if self.config.navigation == "move_base":     # its result carries nothing
+                ok = state == GoalStatus.SUCCEEDED
+                why = f"move_base goal {GOAL_STATES.get(state, state)}" + \
+                    (f": {text}" if text else "")
+            elif result is not None:
+                ok = state == GoalStatus.SUCCEEDED and result.success
                 why = f"{REASONS.get(result.reason, result.reason)}: {result.message}"
             else:
+                ok = False
                 why = f"goal {GOAL_STATES.get(state, state)} without a result"
             self._guarded(lambda: self.runtime.navigation_done(ok, why, rospy.get_time()))
 
@@ -373,14 +432,45 @@ class ExecutorNode:
     def _navigate(self, region):
         self._nav_seq += 1
         seq = self._nav_seq
-        goal = NavigateGoal(region=region)
+        if self.costmap is None:
+            goal = NavigateGoal(region=region)
+        else:
+            try:
+                goal = self._move_base_goal(region)
+            except NavigationError as exc:       # no pose yet, region unreachable
+                threading.Thread(target=self._nav_done, daemon=True, args=(
+                    seq, GoalStatus.REJECTED, None, f"no goal in {region}: {exc}")).start()
+                return
         self.nav.send_goal(goal, done_cb=lambda state, result: self._on_nav_done(seq, state, result))
 
+    def _move_base_goal(self, region):
+        """A MoveBaseGoal in `region`: the navigator's point for it (`goals.pose_goal`)."""
+        c = self.config
+        try:
+            tf = self.tf_buffer.lookup_transform(c.global_frame, c.base_frame, rospy.Time(0))
+        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+                tf2_ros.ExtrapolationException) as exc:
+            raise NavigationError(f"no pose of the robot ({c.global_frame} -> {c.base_frame}: "
+                                  f"{exc})") from None
+        t, q = tf.transform.translation, tf.transform.rotation
+        here = (t.x, t.y, yaw_from_quaternion(q.x, q.y, q.z, q.w))
+        x, y, yaw = pose_goal(self.costmap, self.region_map, region, here, c.region_margin,
+                              c.keep_to_regions)
+        goal = MoveBaseGoal()
+        goal.target_pose.header.stamp = rospy.Time.now()
+        goal.target_pose.header.frame_id = c.global_frame
+        goal.target_pose.pose.position.x, goal.target_pose.pose.position.y = x, y
+        o = goal.target_pose.pose.orientation
+        o.x, o.y, o.z, o.w = quaternion_from_yaw(yaw)
+        rospy.loginfo("executor %s: %s -> move_base goal (%.2f, %.2f, %.2f)", c.robot, region,
+                      x, y, yaw)
+        return goal
+
     def _stop(self):
+        """Stop the robot through its navigation: cancel the goal, the server stops it."""
         self._nav_seq += 1
         if self.nav is not None:
             self.nav.cancel_all_goals()
-        self.cmd_vel_pub.publish(Twist())
 
     # -- output -------------------------------------------------------------------------
 
@@ -421,13 +511,12 @@ def status_msg(robot, status, data_errors=None):
 
 
 def halted_forever(robot, error):
-    """Publish a HALTED status with `error` and a zero twist, then spin (bad set-up)."""
+    """Publish a HALTED status with `error`, then spin (bad set-up: no goal was sent, so
+    there is nothing to cancel)."""
     rospy.logerr("executor %s: %s", robot, error)
-    status_pub = rospy.Publisher(f"/{robot}/status", ExecutorStatus, queue_size=1, latch=True)
-    cmd_vel = rospy.Publisher(f"/{robot}/cmd_vel", Twist, queue_size=1, latch=True)
+    status_pub = rospy.Publisher("status", ExecutorStatus, queue_size=1, latch=True)
     msg = ExecutorStatus(robot=robot, phase=ExecutorStatus.HALTED, state=-1, goal=-1,
                          from_state=-1, to_state=-1, error=error)
-    cmd_vel.publish(Twist())
     while not rospy.is_shutdown():
         msg.header.stamp = rospy.Time.now()
         status_pub.publish(msg)
@@ -458,10 +547,14 @@ def main():
     given = rospy.get_param("~", {})
     for line in parameter_warnings("executor", given, {f.name for f in fields(Config)}):
         rospy.logwarn(line)
-    robot = str(rospy.get_param("~robot", ""))
+    robot = str(rospy.get_param("~robot", default_robot()))
     if not robot:
-        rospy.logfatal("executor: ~robot is required (the robot's name, e.g. R1)")
+        rospy.logfatal("executor: ~robot is required in the root namespace (the robot's "
+                       "name, e.g. R1; or start it in the robot's namespace, __ns:=R1)")
         raise SystemExit(2)
+    if rospy.get_namespace() == "/":
+        rospy.logwarn("executor %s: running in the root namespace, so its topics are /props, "
+                      "/status, ...; start it in the robot's namespace (__ns:=%s)", robot, robot)
     try:
         config = read_config()
         automaton = load_automaton(config.automaton, robot=robot,

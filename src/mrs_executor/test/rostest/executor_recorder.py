@@ -3,13 +3,15 @@
 import threading
 
 import rospy
-from geometry_msgs.msg import Twist
+from actionlib_msgs.msg import GoalID
 
 from mrs_msgs.msg import ExecutorStatus, NavigateActionGoal, Propositions
 
 
 class Recorder:
-    """Every /R/props (consecutive duplicates dropped), /R/status, navigation goal, cmd_vel."""
+    """Every /R/props (consecutive duplicates dropped), /R/status, navigation goal, and the
+    cancels of navigation goals (how an executor stops its robot: the navigation server
+    stops it; the executor publishes no cmd_vel)."""
 
     def __init__(self, robot, gate_sensors=True):
         self.robot = robot
@@ -17,11 +19,11 @@ class Recorder:
         self.props = []       # (state, region, {action: value})
         self.statuses = []    # ExecutorStatus
         self.goals = []       # region names
-        self.stops = 0        # zero twists on cmd_vel
+        self.stops = 0        # cancels on /R/navigate/cancel
         rospy.Subscriber(f"/{robot}/props", Propositions, self._on_props, queue_size=100)
         rospy.Subscriber(f"/{robot}/status", ExecutorStatus, self._on_status, queue_size=100)
         rospy.Subscriber(f"/{robot}/navigate/goal", NavigateActionGoal, self._on_goal, queue_size=100)
-        rospy.Subscriber(f"/{robot}/cmd_vel", Twist, self._on_twist, queue_size=100)
+        rospy.Subscriber(f"/{robot}/navigate/cancel", GoalID, self._on_cancel, queue_size=100)
         if gate_sensors:
             # Scripted sensors wait for this subscriber too (wait_for_subscribers: 2), so the
             # script starts once the executor's first, latched messages are recorded.
@@ -42,11 +44,9 @@ class Recorder:
         with self.lock:
             self.goals.append(msg.goal.region)
 
-    def _on_twist(self, msg):
-        zero = not any((msg.linear.x, msg.linear.y, msg.linear.z,
-                        msg.angular.x, msg.angular.y, msg.angular.z))
+    def _on_cancel(self, msg):
         with self.lock:
-            self.stops += zero
+            self.stops += 1
 
     def wait_until(self, predicate, timeout):
         """Poll `predicate(self)` (under the lock) until true or `timeout` [s] wall time."""

@@ -9,7 +9,8 @@ Params (of this test node):
   ~expect_status         [{field: value}, ...]: status messages that must appear, in order
                          (error/trigger match as substrings)
   ~final_status          {field: value} the last status must match
-  ~expect_stop (bool)    a zero /R/cmd_vel must have been published
+  ~expect_stop (bool)    the executor must have stopped the robot: a cancel on
+                         /R/navigate/cancel (it has no cmd_vel publisher)
   ~spec_dir              where the paths of assumption locations are resolved; the line at
                          each reported path:line:col must begin there with the assumption
   ~cleanup               a directory to remove afterwards (synthesized automata)

@@ -2,7 +2,15 @@
 
     rosrun mrs_sim_bridge sim_bridge _scenario:=specs/home.scenario.yaml [_real_time_factor:=1]
 
-Per robot R of the scenario (namespace /R; frames R/odom, R/base_link, R/base_scan):
+Names. The bridge serves every robot of the scenario, so it cannot live in one robot's
+namespace: a robot R's topics are the relative names R/cmd_vel, R/odom, ..., resolved in
+the bridge's namespace (/R/cmd_vel when it runs in /, as below; /sim/R/cmd_vel with
+__ns:=/sim), each remappable on its own (`R1/cmd_vel:=/robot1/velocity`). The map's names
+are map_server's, relative too (map, map_metadata, static_map), and so is sim/events.
+/clock, /tf and /tf_static stay absolute (rospy's clock and tf2's listeners read those
+names; they remap by their full name, `/tf:=/sim_tf`).
+
+Per robot R of the scenario (frames R/odom, R/base_link, R/base_scan):
   subscribes  /R/cmd_vel       geometry_msgs/Twist (linear.x, angular.z; stale after 0.5 s);
                                a non-finite one is rejected with a warning (the robot then
                                stops once the last good command goes stale)
@@ -102,16 +110,16 @@ class Bridge:
         queue = config.queue_size or None
         with warnings.catch_warnings():       # rospy warns about queue_size=None
             warnings.simplefilter("ignore", SyntaxWarning)
-            self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=queue)
+            self.pub_clock = rospy.Publisher("/clock", Clock, queue_size=queue)   # absolute: see above
             self.pub_tf = rospy.Publisher("/tf", TFMessage, queue_size=queue)
             self.pub = {n: self._robot_publishers(n, queue) for n in self.names}
         self.pub_tf_static = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
-        self.pub_map = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
-        self.pub_map_metadata = rospy.Publisher("/map_metadata", MapMetaData, queue_size=1,
+        self.pub_map = rospy.Publisher("map", OccupancyGrid, queue_size=1, latch=True)
+        self.pub_map_metadata = rospy.Publisher("map_metadata", MapMetaData, queue_size=1,
                                                 latch=True)
         self.map_msg = rm.occupancy_grid(scenario.occupancy)
-        self.map_service = rospy.Service("/static_map", GetMap, self._on_static_map)
-        self.pub_events = rospy.Publisher("/sim/events", SimEvent, queue_size=100)
+        self.map_service = rospy.Service("static_map", GetMap, self._on_static_map)
+        self.pub_events = rospy.Publisher("sim/events", SimEvent, queue_size=100)
         self.msgs = [rm.RobotMessages(n, config.sim.laser, config.sim.scan_rate)
                      for n in self.names]
         self.tf_msg = TFMessage([m.tf for m in self.msgs])
@@ -119,15 +127,15 @@ class Bridge:
         self.sets_rostime = own_the_clock()
         self.rejected = collections.Counter()     # (topic kind, robot) -> messages rejected
         for n in self.names:
-            rospy.Subscriber(f"/{n}/cmd_vel", Twist, self._on_cmd_vel, n, queue_size=10)
-            rospy.Subscriber(f"/{n}/props", Propositions, self._on_props, n, queue_size=10)
+            rospy.Subscriber(f"{n}/cmd_vel", Twist, self._on_cmd_vel, n, queue_size=10)
+            rospy.Subscriber(f"{n}/props", Propositions, self._on_props, n, queue_size=10)
 
     def _robot_publishers(self, name, queue):
         return {
-            "odom": rospy.Publisher(f"/{name}/odom", Odometry, queue_size=queue),
-            "truth": rospy.Publisher(f"/{name}/ground_truth", Odometry, queue_size=queue),
-            "scan": rospy.Publisher(f"/{name}/scan", LaserScan, queue_size=queue),
-            "sensors": rospy.Publisher(f"/{name}/sensors", Propositions, queue_size=10,
+            "odom": rospy.Publisher(f"{name}/odom", Odometry, queue_size=queue),
+            "truth": rospy.Publisher(f"{name}/ground_truth", Odometry, queue_size=queue),
+            "scan": rospy.Publisher(f"{name}/scan", LaserScan, queue_size=queue),
+            "sensors": rospy.Publisher(f"{name}/sensors", Propositions, queue_size=10,
                                        latch=True),
         }
 
@@ -138,7 +146,8 @@ class Bridge:
         self.rejected[key] += 1
         count = self.rejected[key]
         if count & (count - 1) == 0:          # the 1st, 2nd, 4th, 8th, ... of each kind
-            LOG.warning("/%s/%s rejected (%d so far): %s", name, topic, count, why)
+            LOG.warning("%s rejected (%d so far): %s", rospy.resolve_name(f"{name}/{topic}"),
+                        count, why)
 
     def _on_cmd_vel(self, msg, name):
         v, w = msg.linear.x, msg.angular.z
