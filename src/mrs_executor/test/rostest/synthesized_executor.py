@@ -2,7 +2,7 @@
 """An executor on an automaton synthesized at test time (rostests only).
 
     <node pkg="mrs_executor" type="synthesized_executor.py" name="executor" ns="R1"
-          args="--spec SPEC.mrs --out DIR --robot R1"> <param name="robot" value="R1"/> ...
+          args="--spec SPEC.mrs --out DIR --robot R1 [--semantics fastslow]"> ...
 
 Runs `rosrun mrs_synthesis synthesize SPEC -o DIR`, then replaces itself (same process,
 same node name and params) with the executor node given `_automaton:=DIR/ROBOT.automaton.json`.
@@ -20,9 +20,11 @@ def main():
     parser.add_argument("--spec", required=True)
     parser.add_argument("--out", required=True)
     parser.add_argument("--robot", required=True)
+    parser.add_argument("--semantics", default="sync", choices=("sync", "fastslow"))
     args, rest = parser.parse_known_args()
     os.makedirs(args.out, exist_ok=True)
-    proc = subprocess.run(["rosrun", "mrs_synthesis", "synthesize", args.spec, "-o", args.out],
+    proc = subprocess.run(["rosrun", "mrs_synthesis", "synthesize", args.spec, "-o", args.out,
+                           "--semantics", args.semantics],
                           capture_output=True, text=True, timeout=300)
     if proc.returncode != 0:
         sys.stderr.write(f"synthesize {args.spec} failed ({proc.returncode}):\n"
