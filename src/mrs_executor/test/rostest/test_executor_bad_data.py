@@ -24,7 +24,9 @@ def sensors(names, values):
 class TestBadData(unittest.TestCase):
     def test_wrong_automaton_halts_with_the_file_named(self):
         r9 = Recorder("R9", gate_sensors=False)
-        ok = r9.wait_until(lambda r: r.statuses and r.stops, 20.0)
+        # (no stop to wait for: an executor that never started sent no goal to cancel,
+        # and it has no cmd_vel of its own)
+        ok = r9.wait_until(lambda r: r.statuses, 20.0)
         self.assertTrue(ok, [s.error for s in r9.statuses])
         msg = r9.statuses[-1]
         self.assertEqual(msg.phase, 4)
