@@ -29,7 +29,7 @@ DEPENDENCY_KEYS = {
     "tf2_ros": "tf2_ros", "actionlib": "actionlib", "std_msgs": "std_msgs",
     "std_srvs": "std_srvs", "geometry_msgs": "geometry_msgs", "nav_msgs": "nav_msgs",
     "sensor_msgs": "sensor_msgs", "rosgraph_msgs": "rosgraph_msgs", "tf2_msgs": "tf2_msgs",
-    "actionlib_msgs": "actionlib_msgs", "mrs_msgs": "mrs_msgs",
+    "actionlib_msgs": "actionlib_msgs", "move_base_msgs": "move_base_msgs", "mrs_msgs": "mrs_msgs",
     "mrs_synthesis": "mrs_synthesis", "mrs_executor": "mrs_executor",
     "mrs_sim_bridge": "mrs_sim_bridge",
     "numpy": "python3-numpy", "scipy": "python3-scipy", "yaml": "python3-yaml",
