@@ -2,7 +2,8 @@
 """rostest: the navigator as a move_base, seen by standard clients: an actionlib MoveBase
 client (feedback, SUCCEEDED at the pose on ground truth, ABORTED for a goal off the map,
 PREEMPTED by a cancel, which stops the robot), a navigate goal preempted by a move_base
-goal, rviz's move_base_simple/goal moving the robot, make_plan, and the costmap topic."""
+goal, rviz's move_base_simple/goal moving the robot (and bad ones ABORTED), make_plan, and
+the costmap topic."""
 
 import math
 import sys
@@ -173,6 +174,26 @@ class TestMoveBase(unittest.TestCase):
         self.assertGreater(math.hypot(x - start[0], y - start[1]), 1.0)
         self.assertLess(math.hypot(x - 5.0, y - 2.0), 0.15, (x, y))
 
+    def test_6_bad_simple_goals_are_aborted_not_a_crash(self):
+        start = self.where()
+        nan = stamped(float("nan"), 2.0, 0.0)
+        zero = stamped(3.0, 3.0, 0.0)
+        zero.pose.orientation.w = 0.0           # a zero quaternion, as move_base rejects
+        for goal, text in ((nan, "not finite"), (zero, "zero quaternion")):
+            with self.lock:
+                before = len(self.results)
+            self.simple.publish(goal)
+            deadline = rospy.get_time() + 20.0
+            got = []
+            while rospy.get_time() < deadline and not got:
+                rospy.sleep(0.1)
+                with self.lock:
+                    got = [r.status for r in self.results[before:]]
+            self.assertEqual([g.status for g in got], [GoalStatus.ABORTED], got)
+            self.assertIn(text, got[0].text)
+        x, y, _ = self.where()
+        self.assertLess(math.hypot(x - start[0], y - start[1]), 0.02)
+        self.assertTrue(self.client.wait_for_server(rospy.Duration(5.0)))   # still serving
 
 if __name__ == "__main__":
     rospy.init_node("test_move_base")
