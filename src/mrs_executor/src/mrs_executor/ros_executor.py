@@ -92,6 +92,7 @@ from mrs_synthesis.maps.regions import load_regions
 from .automaton import CERTAIN, load_automaton
 from .handlers import BindingError, Dispatcher, parse_bindings
 from .location import RegionSensor, SensorConfig
+from .names import robot_of_namespace, sibling_topic
 from .navigation import NavigationError
 from .navigation.costmap import Costmap
 from .navigation.goals import pose_goal
@@ -141,15 +142,13 @@ class Config:
 
 def default_robot():
     """~robot's default: the last name of the node's namespace (R1 in /R1), "" in /."""
-    return rospy.get_namespace().strip("/").rsplit("/", 1)[-1]
+    return robot_of_namespace(rospy.get_namespace())
 
 
 def peer_topic(owner):
     """Robot `owner`'s props topic: its namespace is a sibling of this node's
     (/R2/props for an executor in /R1; /team/R2/props for one in /team/R1)."""
-    ns = rospy.get_namespace().rstrip("/")
-    parent = ns.rsplit("/", 1)[0] if ns else ""
-    return f"{parent}/{owner}/props"
+    return sibling_topic(rospy.get_namespace(), owner, "props")
 
 
 def read_config():

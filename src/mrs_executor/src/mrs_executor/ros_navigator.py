@@ -314,11 +314,9 @@ class NavigatorNode:
             self._execute(channel, request, token)
         finally:
             with self.lock:
-                mine = self.owner is token
-                if mine:
-                    self.owner = None
-                if mine and not self.handover:
-                    self.drive(0.0, 0.0)        # whatever ended the goal, the robot stops
+                if self.owner is token:        # unless a goal on the other interface
+                    self.owner = None          # took over, the robot stops, whatever
+                    self.drive(0.0, 0.0)       # ended the goal
 
     def _execute(self, channel, request, token):
         goal = channel.to_goal(request)
