@@ -156,8 +156,9 @@ class NavigatorNode:
                           node.cost_scaling_factor) for _ in range(3)]
         self.navigator = Navigator(layers[0], layers[1], regions, machine, follower,
                                    search=node.search, cost_factor=node.cost_factor)
-        # the third layer: the static map and the marked obstacles, never restricted to
-        # regions; `make_plan` plans on it and the costmap topic shows it
+        # the third layer: the static map and the marked obstacles (marked when asked
+        # for), never restricted to regions; `make_plan` plans on it and the costmap
+        # topic shows it
         self.global_costmap = layers[2]
         self.service_planner = GridPlanner(layers[2], cost_factor=node.cost_factor,
                                            search=node.search)
@@ -175,6 +176,7 @@ class NavigatorNode:
         self.costmap_pub = rospy.Publisher("move_base/global_costmap/costmap", OccupancyGrid,
                                            queue_size=1, latch=True)
         self.costmap_version = None
+        self.unexplained = np.zeros((0, 2))     # the last marked points (map frame)
         rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, self.on_amcl_pose)
         rospy.Subscriber("scan", LaserScan, self.on_scan, queue_size=1, buff_size=2 ** 20)
         self.channels = [
@@ -188,7 +190,7 @@ class NavigatorNode:
                                                queue_size=5)
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self.on_simple_goal, queue_size=5)
         rospy.Service("make_plan", GetPlan, self.on_make_plan)
-        self.publish_costmap()
+        self.publish_costmap(force=True)
         if node.costmap_publish_frequency > 0:
             rospy.Timer(rospy.Duration(1.0 / node.costmap_publish_frequency),
                         lambda _event: self.publish_costmap())
@@ -239,7 +241,7 @@ class NavigatorNode:
             unexplained[inside] = costmap.static_distance[rows[inside], cols[inside]] > \
                 self.node.obstacle_min_map_distance
             self.navigator.observe(points[unexplained])
-            self.global_costmap.mark(points[unexplained])
+            self.unexplained = points[unexplained]  # for the global costmap, when asked
 
     def on_simple_goal(self, msg):
         action_goal = MoveBaseActionGoal()
@@ -268,6 +270,7 @@ class NavigatorNode:
         tolerance = request.tolerance if math.isfinite(request.tolerance) else 0.0
         try:
             with self.lock:
+                self.global_costmap.mark(self.unexplained)
                 plan = self.service_planner.plan_near(start[:2], goal[:2], tolerance)
         except NoPathError as exc:
             rospy.logwarn("navigator: make_plan: %s", exc)
@@ -450,11 +453,15 @@ class NavigatorNode:
     def publish_plan(self, points):
         self.plan_pub.publish(self.fill_path(Path(), points))
 
-    def publish_costmap(self):
+    def publish_costmap(self, force=False):
         """The unrestricted costmap (static map and marked obstacles) as an OccupancyGrid,
-        costmap_2d's values (`costmap.occupancy_values`), when it changed."""
+        costmap_2d's values (`costmap.occupancy_values`), when it changed and someone
+        listens (or `force`: the first, latched one)."""
+        if not force and self.costmap_pub.get_num_connections() == 0:
+            return          # marking and converting cost CPU; nobody would see it
         with self.lock:
             cm = self.global_costmap
+            cm.mark(self.unexplained)
             if cm.version == self.costmap_version:
                 return
             self.costmap_version = cm.version
