@@ -13,6 +13,8 @@ Params (of this test node):
   ~unused_goal_topic        a goal topic that must see no goal
   ~unused_names     names no node may publish or subscribe (the defaults that remapping
                     replaced; a node that kept one would show it)
+  ~publishers       {topic: [node, ...]}: the only publishers each topic may have (one
+                    publisher per topic: cmd_vel only the navigator's)
   ~timeout (200) [s of ROS time]
 """
 
@@ -102,14 +104,14 @@ class TestMissionRegions(unittest.TestCase):
         self.check_unused_names()
 
     def check_unused_names(self):
-        names = rospy.get_param("~unused_names", [])
-        if not names:
-            return
         master = rosgraph.Master(rospy.get_name())
         publishers, subscribers, _ = master.getSystemState()
         used = {topic: nodes for topic, nodes in publishers + subscribers if nodes}
-        for name in names:
+        for name in rospy.get_param("~unused_names", []):
             self.assertNotIn(name, used, f"{name} is still used by {used.get(name)}")
+        published = dict(publishers)
+        for topic, nodes in rospy.get_param("~publishers", {}).items():
+            self.assertEqual(sorted(published.get(topic, [])), sorted(nodes), topic)
 
 
 if __name__ == "__main__":
