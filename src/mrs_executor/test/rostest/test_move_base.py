@@ -13,6 +13,7 @@ import unittest
 import actionlib
 import rospy
 import rostest
+import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseActionResult, MoveBaseGoal
@@ -51,6 +52,8 @@ class TestMoveBase(unittest.TestCase):
         cls.navigate = actionlib.SimpleActionClient("/R1/navigate", NavigateAction)
         assert cls.navigate.wait_for_server(rospy.Duration(60.0)), "no /R1/navigate server"
         cls.simple = rospy.Publisher("/R1/move_base_simple/goal", PoseStamped, queue_size=1)
+        cls.tf = tf2_ros.Buffer()
+        cls.tf_listener = tf2_ros.TransformListener(cls.tf)
 
     @classmethod
     def on_truth(cls, msg):
@@ -158,8 +161,18 @@ class TestMoveBase(unittest.TestCase):
         with self.lock:
             before = len(self.results)
         start = self.where()
+        # as rviz sends it with R1/odom as its fixed frame: (5.0, 2.0, 0) of the map in
+        # R1/odom, which the navigator takes back to the map through tf
+        t = self.tf.lookup_transform("map", "R1/odom", rospy.Time(0), rospy.Duration(5.0))
+        ox, oy, oyaw = t.transform.translation.x, t.transform.translation.y, \
+            yaw_of(t.transform.rotation)
+        dx, dy = 5.0 - ox, 2.0 - oy
+        c, s = math.cos(oyaw), math.sin(oyaw)
+        goal = stamped(c * dx + s * dy, -s * dx + c * dy, -oyaw, "R1/odom")
+        rospy.loginfo("move_base_simple/goal in R1/odom: (%.3f, %.3f, %.3f)",
+                      goal.pose.position.x, goal.pose.position.y, -oyaw)
         deadline = rospy.get_time() + TIMEOUT
-        self.simple.publish(stamped(5.0, 2.0, 0.0))
+        self.simple.publish(goal)
         done = None
         while rospy.get_time() < deadline and done is None:
             rospy.sleep(0.2)
