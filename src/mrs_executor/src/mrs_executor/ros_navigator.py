@@ -30,7 +30,8 @@ Publishes:
                                      regions) in costmap_2d's values, at start and when it
                                      changed, at most ~costmap_publish_frequency
 Services:
-  make_plan (nav_msgs/GetPlan)       a plan on that costmap from start (the robot's pose
+  move_base/make_plan, make_plan (nav_msgs/GetPlan)  (the first is move_base's name)
+                                     a plan on that costmap from start (the robot's pose
                                      when start has no frame) to goal, within tolerance
                                      [m] of a goal in collision; empty when there is none
 Pose: tf map -> <ns>/base_link (the localizer's map -> odom and the odometry tf).
@@ -189,7 +190,10 @@ class NavigatorNode:
         self.simple_goal_pub = rospy.Publisher("move_base/goal", MoveBaseActionGoal,
                                                queue_size=5)
         rospy.Subscriber("move_base_simple/goal", PoseStamped, self.on_simple_goal, queue_size=5)
-        rospy.Service("make_plan", GetPlan, self.on_make_plan)
+        # move_base serves ~make_plan, which is move_base/make_plan for a node named
+        # move_base; both names here
+        for name in ("move_base/make_plan", "make_plan"):
+            rospy.Service(name, GetPlan, self.on_make_plan)
         self.publish_costmap(force=True)
         if node.costmap_publish_frequency > 0:
             rospy.Timer(rospy.Duration(1.0 / node.costmap_publish_frequency),

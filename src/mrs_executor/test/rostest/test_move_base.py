@@ -102,6 +102,8 @@ class TestMoveBase(unittest.TestCase):
         self.assertLess(math.hypot(first.x - here[0], first.y - here[1]), 0.3)
         self.assertAlmostEqual(last.x, 6.0, places=6)
         self.assertAlmostEqual(last.y, 7.0, places=6)
+        rospy.wait_for_service("/R1/move_base/make_plan", timeout=30.0)   # move_base's name
+        make_plan = rospy.ServiceProxy("/R1/move_base/make_plan", GetPlan)
         wall = GetPlanRequest(start=stamped(2.0, 2.0, 0.0), goal=stamped(0.02, 5.0, 0.0))
         self.assertEqual(len(make_plan(wall).plan.poses), 0)     # a goal in the outer wall
         wall.tolerance = 0.6
