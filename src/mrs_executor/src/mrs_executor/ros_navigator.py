@@ -417,8 +417,9 @@ class NavigatorNode:
                 if self.owner is token:
                     self.drive(0.0, 0.0)
         result = channel.result(outcome, pose)
-        text = outcome.message if outcome.success else \
-            f"{nav.REASONS[outcome.reason]}: {outcome.message}"
+        reason = nav.REASONS[outcome.reason]
+        text = outcome.message if outcome.success or outcome.message.startswith(reason) \
+            else f"{reason}: {outcome.message}"
         if outcome.success:
             channel.server.set_succeeded(result, text)
         elif outcome.reason == nav.PREEMPTED:
