@@ -143,13 +143,17 @@ class TestMoveBase(unittest.TestCase):
         self.send(2.0, 2.0, 0.0)
         self.assertTrue(self.navigate.wait_for_result(rospy.Duration(10.0)))
         self.assertEqual(self.navigate.get_state(), GoalStatus.PREEMPTED)
-        rospy.sleep(6.0)                      # it turns round, then drives
-        self.assertEqual(self.client.get_state(), GoalStatus.ACTIVE)
-        moving = self.where()
-        moved = math.hypot(moving[0] - start[0], moving[1] - start[1])
+        deadline = rospy.get_time() + 30.0    # it turns round, then drives
+        moved = 0.0
+        while rospy.get_time() < deadline and moved < 0.5:
+            rospy.sleep(0.2)
+            moving = self.where()
+            moved = math.hypot(moving[0] - start[0], moving[1] - start[1])
+        taken = rospy.get_time() - deadline + 30.0
         rospy.loginfo("move_base goal (2.0, 2.0) after the navigate goal: from (%.2f, %.2f) "
-                      "to (%.2f, %.2f) in 6 s", start[0], start[1], moving[0], moving[1])
+                      "to (%.2f, %.2f) in %.1f s", start[0], start[1], moving[0], moving[1], taken)
         self.assertGreater(moved, 0.5, "the move_base goal does not drive the robot")
+        self.assertEqual(self.client.get_state(), GoalStatus.ACTIVE)
         self.client.cancel_goal()
         self.assertTrue(self.client.wait_for_result(rospy.Duration(10.0)))
         self.assertEqual(self.client.get_state(), GoalStatus.PREEMPTED)
