@@ -18,6 +18,9 @@ debs=(
   python3-actionlib python3-actionlib-msgs libactionlib-dev
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs
   python3-rosgraph-msgs python3-std-srvs libstd-srvs-dev
+  # run_mission --rviz and its test: rviz, robot_state_publisher, a headless X server
+  # (72 packages with their dependencies, about 40 s to install)
+  python3-visualization-msgs ros-robot-state-publisher rviz xvfb
 )
 missing=()
 for p in "${debs[@]}"; do

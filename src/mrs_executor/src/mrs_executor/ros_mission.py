@@ -2,7 +2,7 @@
 
     rosrun mrs_executor run_mission SPEC --scenario FILE [--bag FILE] [--duration S]
         [--until-done] [--master URI] [--bind ADDRESS] [--strict] [--out DIR]
-        [--real-time-factor F] [--record-particles] [--record-scans]
+        [--real-time-factor F] [--record-particles] [--record-scans] [--rviz]
 
 1. Synthesizes every robot of SPEC into OUT/automata (`mission.synth`: automata whose
    robot's game did not change are reused); an unrealizable robot stops here (exit 1)
@@ -95,6 +95,8 @@ def build_parser():
     p.add_argument("--max-vel", type=float, default=0.4, help="navigators' speed [m/s]")
     p.add_argument("--record-particles", action="store_true", help="also record particle clouds")
     p.add_argument("--record-scans", action="store_true", help="also record the laser scans")
+    p.add_argument("--rviz", action="store_true",
+                   help="open rviz on $DISPLAY with the mission's markers (README, Visualization)")
     p.add_argument("--startup-timeout", type=float, default=120.0,
                    help="wall seconds for the nodes to come up (default 120)")
     p.add_argument("--wall-timeout", type=float, default=0.0,
@@ -217,6 +219,10 @@ class Runner:
         from mrs_sim_bridge.scenario import load_scenario
         from mrs_synthesis.spec import load_mrs
         args = self.args
+        if args.rviz and not os.environ.get("DISPLAY"):
+            print("run_mission: --rviz needs a display and DISPLAY is not set (run the mission "
+                  "under xvfb-run for a headless one)", file=sys.stderr)
+            return 2
         scenario = load_scenario(args.scenario)
         spec = load_mrs(args.spec, semantics=args.semantics)
         print(f"== synthesize {args.spec} ({args.semantics} semantics, {args.init} initial "
@@ -329,11 +335,23 @@ class Runner:
         planned = mplan.plan_nodes(config)
         for p in planned:
             self.group.start(p.spec)
+        if args.rviz:
+            self.start_viz(config, master)
         self.wait_ready(master, planned)
         rec = mplan.recorder(config)
         self.group.start(rec.spec)
         self.wait_ready(master, [rec])
         print(f"== recording {self.bag}", flush=True)
+
+    def start_viz(self, config, master):
+        """--rviz: the robots' URDFs, mission_viz, robot_state_publishers and rviz."""
+        from .mission.rviz import plan_viz
+        viz = plan_viz(config, self.scenario, self.out)
+        for name, value in viz.params:
+            master.set_param(name, value)
+        for spec in viz.processes:
+            self.group.start(spec)
+        print(f"== rviz with {viz.config_path}", flush=True)
 
     def start_roscore(self, logs, attempts=3):
         """roscore on a free port of 127.0.0.1; another port when one was taken meanwhile."""
@@ -365,6 +383,11 @@ class Runner:
 
     def check_children(self):
         for child in self.group.poll():
+            if child.spec.stage == "viz":     # rviz closed, say: the mission goes on
+                print(f"run_mission: note: {child.spec.name} exited (exit status "
+                      f"{child.returncode}); the mission goes on; its log: {child.log_path}",
+                      file=sys.stderr, flush=True)
+                continue
             what = f" while recording {self.bag}" if child.spec.stage == "recorder" else ""
             raise Failure(f"{child.spec.name} died{what} (exit status {child.returncode}); "
                           f"the end of {child.log_path}:\n{tail(child.log_path)}")

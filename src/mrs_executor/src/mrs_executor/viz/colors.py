@@ -1,0 +1,41 @@
+"""Colours of a mission's regions, robots and events, chosen so that a screenshot can be
+read back (`screen`): each region and robot has its own hue; regions are pale (low
+saturation, drawn translucent over the map) and robots saturated and opaque, so a pixel's
+hue and saturation tell which one it shows. Hues near the tf axes' red, green and blue
+(0, 120, 240 deg) and the events' yellow are avoided."""
+
+import colorsys
+
+REGION_HUES = (95, 200, 25, 160, 270, 140, 215, 340, 180, 80, 320, 295)   # [deg]
+ROBOT_HUES = (300, 35, 175, 275, 150, 205, 15, 320)                       # [deg]
+EVENT_HUE = 55                                                            # [deg]
+REGION_SATURATION = 0.6
+REGION_FILL_ALPHA = 0.35
+ROBOT_SATURATION = 1.0
+
+
+def rgb(hue, saturation, value=1.0):
+    """(r, g, b) in 0..1 of a hue [deg], saturation and value (HSV)."""
+    return colorsys.hsv_to_rgb((hue % 360) / 360.0, saturation, value)
+
+
+def region_hue(index):
+    """Hue [deg] of the region at `index` of the regions file (cycling past the table)."""
+    return REGION_HUES[index % len(REGION_HUES)]
+
+
+def robot_hue(index):
+    """Hue [deg] of the robot at `index` of the mission (cycling past the table)."""
+    return ROBOT_HUES[index % len(ROBOT_HUES)]
+
+
+def region_rgb(index):
+    return rgb(region_hue(index), REGION_SATURATION)
+
+
+def robot_rgb(index):
+    return rgb(robot_hue(index), ROBOT_SATURATION)
+
+
+def event_rgb():
+    return rgb(EVENT_HUE, 0.9)

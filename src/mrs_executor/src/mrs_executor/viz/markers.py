@@ -1,0 +1,290 @@
+"""The markers of a mission for rviz, without ROS: `Marker` mirrors
+visualization_msgs/Marker (the node `mission_viz` converts it), and `MissionScene` keeps
+what the markers show:
+
+- the regions of the map (namespace `regions`): each polygon as a closed line strip, a
+  translucent fill (a triangle list, by ear clipping) and its name as text;
+- each robot's executor (`robots`): a text above the robot, in its frame `R/base_link`,
+  with the automaton state, the phase and where it is going, the actions on, what it
+  waits for and its error (from `/R/status` and `/R/props`);
+- the scenario's events (`events`): a sphere where each happened and a line of text,
+  for `event_lifetime` seconds, then deleted.
+
+Messages are checked before they change anything (`props_problem`, `status_problem`,
+`event_problem`): a bad one is reported by the caller and ignored.
+"""
+
+import math
+from dataclasses import dataclass
+
+from . import colors
+
+LINE_STRIP, SPHERE, TEXT, TRIANGLE_LIST = "line_strip", "sphere", "text", "triangle_list"
+ADD, DELETE = "add", "delete"
+PHASES = ("IDLE", "NAVIGATING", "ACTING", "WAITING", "HALTED")   # mrs_msgs/ExecutorStatus
+MAP_FRAME = "map"
+LINE_WIDTH = 0.06        # [m] region outlines
+REGION_TEXT = 0.45       # [m] height of region names
+ROBOT_TEXT = 0.3         # [m] height of a robot's state text
+ROBOT_TEXT_Z = 0.9       # [m] above base_link
+EVENT_TEXT = 0.3         # [m]
+EVENT_SPHERE = 0.3       # [m] diameter
+MAX_TEXT = 60            # characters of an error shown
+
+
+@dataclass(frozen=True)
+class Marker:
+    """One marker (visualization_msgs/Marker): `kind` one of LINE_STRIP, SPHERE, TEXT,
+    TRIANGLE_LIST; `action` ADD or DELETE; `position` and `points` in `frame` [m];
+    `scale` as the message's (line width; text height in z; sphere diameters);
+    `color` (r, g, b, a) in 0..1."""
+    ns: str
+    id: int
+    kind: str
+    frame: str = MAP_FRAME
+    position: tuple = (0.0, 0.0, 0.0)
+    scale: tuple = (1.0, 1.0, 1.0)
+    color: tuple = (1.0, 1.0, 1.0, 1.0)
+    points: tuple = ()
+    text: str = ""
+    action: str = ADD
+
+
+# -- regions --------------------------------------------------------------------------------
+
+def triangulate(polygon):
+    """Triangles (index triples into `polygon`) covering a simple polygon, by ear
+    clipping (either orientation). Raises ValueError for fewer than 3 vertices or when no
+    ear is found (a self-intersecting polygon)."""
+    pts = [(float(x), float(y)) for x, y in polygon]
+    if len(pts) < 3:
+        raise ValueError(f"a polygon needs 3 vertices, got {len(pts)}")
+    area = _signed_area(pts)
+    if area == 0:
+        raise ValueError("the polygon has no area")
+    sign = 1.0 if area > 0 else -1.0
+    # vertices on a straight edge add no triangle
+    idx = [i for i in range(len(pts)) if _cross(pts[i - 1], pts[i], pts[(i + 1) % len(pts)]) != 0]
+    if len(idx) < 3:
+        raise ValueError("the polygon has no area")
+    out = []
+    while len(idx) > 3:
+        for k in range(len(idx)):
+            a, b, c = idx[k - 1], idx[k], idx[(k + 1) % len(idx)]
+            if sign * _cross(pts[a], pts[b], pts[c]) <= 0:
+                continue                           # reflex or flat: not an ear
+            if any(_in_triangle(pts[j], pts[a], pts[b], pts[c])
+                   for j in idx if j not in (a, b, c)):
+                continue
+            out.append((a, b, c))
+            del idx[k]
+            break
+        else:
+            raise ValueError("no ear found: the polygon is not simple")
+    out.append(tuple(idx))
+    covered = sum(abs(_signed_area([pts[i] for i in t])) for t in out)
+    if abs(covered - abs(area)) > 1e-9 * max(1.0, abs(area)):
+        raise ValueError("the triangles do not cover the polygon: it is not simple")
+    return out
+
+
+def _signed_area(pts):
+    return sum(x1 * y2 - x2 * y1 for (x1, y1), (x2, y2) in zip(pts, pts[1:] + pts[:1])) / 2
+
+
+def _cross(a, b, c):
+    return (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0])
+
+
+def _in_triangle(p, a, b, c):
+    d1, d2, d3 = _cross(a, b, p), _cross(b, c, p), _cross(c, a, p)
+    neg = d1 < 0 or d2 < 0 or d3 < 0
+    pos = d1 > 0 or d2 > 0 or d3 > 0
+    return not (neg and pos)
+
+
+def label_point(polygon, triangles):
+    """Where a region's name goes: the polygon's centroid when it lies inside, else the
+    centroid of its largest triangle."""
+    area = _signed_area(polygon)
+    cx = sum((x1 + x2) * (x1 * y2 - x2 * y1) for (x1, y1), (x2, y2)
+             in zip(polygon, polygon[1:] + polygon[:1])) / (6 * area)
+    cy = sum((y1 + y2) * (x1 * y2 - x2 * y1) for (x1, y1), (x2, y2)
+             in zip(polygon, polygon[1:] + polygon[:1])) / (6 * area)
+    if any(_in_triangle((cx, cy), *(polygon[i] for i in t)) for t in triangles):
+        return cx, cy
+    best = max(triangles, key=lambda t: abs(_signed_area([polygon[i] for i in t])))
+    return (sum(polygon[i][0] for i in best) / 3, sum(polygon[i][1] for i in best) / 3)
+
+
+def region_markers(regions):
+    """Markers of `regions` ((name, polygon) pairs, in the regions file's order): per
+    region `i` an outline (id 3i), a fill (3i+1) and its name (3i+2)."""
+    out = []
+    for i, (name, polygon) in enumerate(regions):
+        poly = [(float(x), float(y)) for x, y in polygon]
+        tris = triangulate(poly)
+        r, g, b = colors.region_rgb(i)
+        outline = tuple((x, y, 0.02) for x, y in poly + poly[:1])
+        out.append(Marker("regions", 3 * i, LINE_STRIP, scale=(LINE_WIDTH, 0.0, 0.0),
+                          color=(r, g, b, 1.0), points=outline))
+        fill = tuple((poly[k][0], poly[k][1], 0.01) for t in tris for k in t)
+        out.append(Marker("regions", 3 * i + 1, TRIANGLE_LIST, scale=(1.0, 1.0, 1.0),
+                          color=(r, g, b, colors.REGION_FILL_ALPHA), points=fill))
+        x, y = label_point(poly, tris)
+        out.append(Marker("regions", 3 * i + 2, TEXT, position=(x, y, 0.3),
+                          scale=(0.0, 0.0, REGION_TEXT), color=(1.0, 1.0, 1.0, 1.0), text=name))
+    return out
+
+
+# -- robots ---------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class RobotStatus:
+    """What the text of a robot shows from its `/R/status` (mrs_msgs/ExecutorStatus)."""
+    phase: int
+    state: int
+    region: str = ""
+    target_region: str = ""
+    waiting_for: tuple = ()
+    error: str = ""
+
+
+def phase_name(phase):
+    return PHASES[phase] if 0 <= phase < len(PHASES) else f"phase {phase}"
+
+
+def robot_text(robot, status, actions):
+    """The lines shown above `robot`: `status` a RobotStatus or None (nothing heard yet),
+    `actions` the names of its actions that are on (None: no `/R/props` yet)."""
+    if status is None:
+        head = f"{robot}: no status yet"
+    else:
+        state = "-" if status.state < 0 else str(status.state)
+        head = f"{robot}: state {state}, {phase_name(status.phase)}"
+        if status.region:
+            head += f" in {status.region}"
+        if status.target_region and status.target_region != status.region:
+            head += f" -> {status.target_region}"
+    lines = [head]
+    if actions is not None:
+        lines.append("on: " + (", ".join(actions) if actions else "-"))
+    if status is not None and status.waiting_for:
+        lines.append("waits for: " + ", ".join(status.waiting_for))
+    if status is not None and status.error:
+        error = status.error if len(status.error) <= MAX_TEXT else status.error[:MAX_TEXT] + "..."
+        lines.append("error: " + error)
+    return "\n".join(lines)
+
+
+def props_problem(robot, msg_robot, names, values):
+    """Why a `/R/props` message is bad ("" when it is good)."""
+    if msg_robot != robot:
+        return f"robot {msg_robot!r} on the topic of {robot}"
+    if len(names) != len(values):
+        return f"{len(names)} names but {len(values)} values"
+    return ""
+
+
+def status_problem(robot, msg_robot):
+    """Why a `/R/status` message is bad ("" when it is good)."""
+    if msg_robot != robot:
+        return f"robot {msg_robot!r} on the topic of {robot}"
+    return ""
+
+
+# -- events ---------------------------------------------------------------------------------
+
+@dataclass(frozen=True)
+class Event:
+    """A scenario event (mrs_msgs/SimEvent) as the markers show it."""
+    time: float              # [s] simulated
+    kind: str
+    object: str
+    object_type: str
+    robot: str
+    region: str
+    position: tuple          # (x, y) [m] map frame
+
+
+def event_problem(position):
+    """Why an event's position is bad ("" when it is good)."""
+    if not all(math.isfinite(v) for v in position):
+        return f"position {tuple(position)} is not finite"
+    return ""
+
+
+def event_text(event):
+    what = f"{event.object} ({event.object_type}) {event.kind}"
+    if event.robot:
+        what += f" by {event.robot}"
+    if event.region:
+        what += f" in {event.region}"
+    return what
+
+
+# -- the scene ------------------------------------------------------------------------------
+
+class MissionScene:
+    """The markers of one mission: `regions` ((name, polygon) pairs), `robots` (names, in
+    the mission's order). Feed it with `set_status`, `set_props`, `add_event`; `markers(now)`
+    gives every marker to publish (the regions, each robot's text, the live events and a
+    DELETE for each event that expired since the last call)."""
+
+    def __init__(self, regions, robots, event_lifetime=20.0, base_frame="{robot}/base_link"):
+        self.regions = region_markers(regions)
+        self.robots = list(robots)
+        self.event_lifetime = float(event_lifetime)
+        self.base_frame = base_frame
+        self.status = {r: None for r in self.robots}
+        self.actions = {r: None for r in self.robots}
+        self.events = []          # (id, Event)
+        self.expired = []         # ids to delete at the next markers()
+        self.next_event_id = 0
+
+    def set_status(self, robot, status):
+        self.status[robot] = status
+
+    def set_props(self, robot, names, values):
+        self.actions[robot] = tuple(n for n, v in zip(names, values) if v)
+
+    def add_event(self, event):
+        self.events.append((self.next_event_id, event))
+        self.next_event_id += 1
+
+    def robot_markers(self):
+        out = []
+        for i, robot in enumerate(self.robots):
+            text = robot_text(robot, self.status[robot], self.actions[robot])
+            r, g, b = colors.robot_rgb(i)
+            # the robot's colour, lightened so the text stays readable on the map
+            col = tuple(0.5 + 0.5 * c for c in (r, g, b)) + (1.0,)
+            out.append(Marker("robots", i, TEXT, frame=self.base_frame.format(robot=robot),
+                              position=(0.0, 0.0, ROBOT_TEXT_Z), scale=(0.0, 0.0, ROBOT_TEXT),
+                              color=col, text=text))
+        return out
+
+    def event_markers(self, now):
+        keep, out = [], []
+        for eid, ev in self.events:
+            if now - ev.time > self.event_lifetime:
+                self.expired.append(eid)
+                continue
+            keep.append((eid, ev))
+            x, y = ev.position
+            r, g, b = colors.event_rgb()
+            out.append(Marker("events", 2 * eid, SPHERE, position=(x, y, 0.15),
+                              scale=(EVENT_SPHERE,) * 3, color=(r, g, b, 0.9)))
+            out.append(Marker("events", 2 * eid + 1, TEXT, position=(x, y, 0.6),
+                              scale=(0.0, 0.0, EVENT_TEXT), color=(r, g, b, 1.0),
+                              text=event_text(ev)))
+        self.events = keep
+        for eid in self.expired:
+            out += [Marker("events", 2 * eid, SPHERE, action=DELETE),
+                    Marker("events", 2 * eid + 1, TEXT, action=DELETE)]
+        self.expired = []
+        return out
+
+    def markers(self, now):
+        """Every marker to publish at simulated time `now` [s]."""
+        return self.regions + self.robot_markers() + self.event_markers(now)
