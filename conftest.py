@@ -20,7 +20,8 @@ SRC = ROOT / "src"
 # Modules a ROS-free core must not import (rospy, message packages, tf2_ros, actionlib).
 ROS_MODULES = ("rospy", "rosgraph", "roslib", "rosbag", "rostest", "genpy", "tf2_ros",
                "actionlib", "std_msgs", "std_srvs", "geometry_msgs", "nav_msgs",
-               "sensor_msgs", "rosgraph_msgs", "actionlib_msgs", "tf2_msgs", "mrs_msgs")
+               "sensor_msgs", "rosgraph_msgs", "actionlib_msgs", "tf2_msgs", "mrs_msgs",
+               "visualization_msgs")
 
 # Top-level import name -> the package.xml key that provides it.
 DEPENDENCY_KEYS = {
@@ -30,10 +31,11 @@ DEPENDENCY_KEYS = {
     "std_srvs": "std_srvs", "geometry_msgs": "geometry_msgs", "nav_msgs": "nav_msgs",
     "sensor_msgs": "sensor_msgs", "rosgraph_msgs": "rosgraph_msgs", "tf2_msgs": "tf2_msgs",
     "actionlib_msgs": "actionlib_msgs", "mrs_msgs": "mrs_msgs",
+    "visualization_msgs": "visualization_msgs",
     "mrs_synthesis": "mrs_synthesis", "mrs_executor": "mrs_executor",
     "mrs_sim_bridge": "mrs_sim_bridge",
     "numpy": "python3-numpy", "scipy": "python3-scipy", "yaml": "python3-yaml",
-    "PIL": "python3-pil", "matplotlib": "python3-matplotlib", "lark": "python3-lark-pip",
+    "PIL": "python3-pil", "matplotlib": "python3-matplotlib", "lark": "python3-lark-parser",
     "dd": "python3-dd-pip", "omega": "python3-omega-pip", "pybullet": "python3-pybullet-pip",
     "psutil": "python3-psutil", "hypothesis": "python3-hypothesis", "pytest": "python3-pytest",
 }

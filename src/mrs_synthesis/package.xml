@@ -9,8 +9,9 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
-  <!-- Python packages; the ones with a -pip key come from requirements.txt into .venv. -->
-  <exec_depend>python3-lark-pip</exec_depend>
+  <!-- Python packages. requirements.txt pins them into .venv; python3-dd-pip and
+       python3-omega-pip are keys of rosdep/mrs.yaml (rosdistro has none for them). -->
+  <exec_depend>python3-lark-parser</exec_depend>
   <exec_depend>python3-dd-pip</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
