@@ -1,10 +1,9 @@
-# rosdep keys of this workspace that rosdistro's database does not have: the Python
-# packages from PyPI that requirements.txt pins (and `make setup` installs into .venv).
-# rosdistro has python3-lark-parser (Debian's python3-lark) and python3-pybullet-pip; these
-# two are ours. Use them with
-#   echo "yaml file://$PWD/rosdep/mrs.yaml" | sudo tee /etc/ros/rosdep/sources.list.d/50-mrs.list
+# rosdep keys of this workspace that rosdistro's database does not have (README,
+# "Packaging"): the Python packages from PyPI that requirements.txt pins (`make setup`
+# installs them into .venv). rosdistro has the others (python3-lark-parser, Debian's
+# python3-lark; python3-pybullet-pip). Add it to rosdep's sources with
+#   echo "yaml file://$PWD/rosdep/mrs.yaml" | sudo tee /etc/ros/rosdep/sources.list.d/10-mrs.list
 #   rosdep update
-# (README, "Packaging").
 python3-dd-pip:
   debian:
     pip:

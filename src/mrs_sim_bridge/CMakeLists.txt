@@ -5,12 +5,12 @@ find_package(catkin REQUIRED COMPONENTS mrs_msgs)
 catkin_python_setup()
 catkin_package(CATKIN_DEPENDS mrs_msgs)
 
-# Every file in nodes/ is a rosrun entry point (a few lines calling a module's main()).
-file(GLOB _nodes CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/nodes/*)
-if(_nodes)
-  catkin_install_python(PROGRAMS ${_nodes}
-    DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-endif()
+# The rosrun entry points (a few lines calling a module's main()), listed one by one so
+# that catkin_lint sees each installed.
+catkin_install_python(PROGRAMS
+  nodes/check_scenario
+  nodes/sim_bridge
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   set(_xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-unit.xml)
