@@ -141,23 +141,29 @@ def test_scene_robots_events_and_their_expiry():
     assert r1.text == "R1: no status yet"
     scene.set_status("R1", STATUS)
     scene.set_props("R1", ["Pick", "Patrol", "Drop"], [True, False, True])
-    scene.add_event(event(1.0))
-    scene.add_event(event(5.0, "w1", "picked", "R1"))
+    scene.add_event(event(1.0, "w1"))
+    scene.add_event(event(2.0, "m1"))
+    scene.add_event(event(5.0, "w1", "picked", "R1"))      # w1's latest event
     out = scene.markers(6.0)
     robots = [m for m in out if m.ns == "robots"]
     assert robots[0].text == "R1: state 12, NAVIGATING in Yard -> Dustbin\non: Pick, Drop"
     evs = [m for m in out if m.ns == "events"]
     assert [(m.id, m.kind) for m in evs] == [(0, mk.SPHERE), (1, mk.TEXT), (2, mk.SPHERE),
                                              (3, mk.TEXT)]
-    assert evs[1].text == "w1 (waste) appeared in Yard"
-    assert evs[3].text == "w1 (waste) picked by R1 in Yard"
+    assert evs[1].text == "w1 (waste) picked by R1 in Yard"
+    assert evs[3].text == "m1 (waste) appeared in Yard"
     assert evs[0].position == (1.0, 2.0, 0.15)
-    # at 12 s the first event (1 s) is older than 10 s: deleted once, then gone
-    out = [m for m in scene.markers(12.0) if m.ns == "events"]
-    assert [(m.id, m.action) for m in out] == [(2, mk.ADD), (3, mk.ADD), (0, mk.DELETE),
-                                               (1, mk.DELETE)]
+    # at 12.5 s m1's event (2 s) is older than 10 s: deleted once, then gone; w1 stays
     out = [m for m in scene.markers(12.5) if m.ns == "events"]
-    assert [(m.id, m.action) for m in out] == [(2, mk.ADD), (3, mk.ADD)]
+    assert [(m.id, m.action) for m in out] == [(0, mk.ADD), (1, mk.ADD), (2, mk.DELETE),
+                                               (3, mk.DELETE)]
+    out = [m for m in scene.markers(13.0) if m.ns == "events"]
+    assert [(m.id, m.action) for m in out] == [(0, mk.ADD), (1, mk.ADD)]
+    # a new event of m1 shows it again under its id
+    scene.add_event(event(14.0, "m1", "fetched", "R1"))
+    out = [m for m in scene.markers(14.0) if m.ns == "events"]
+    assert [(m.id, m.text) for m in out if m.kind == mk.TEXT] == [
+        (1, "w1 (waste) picked by R1 in Yard"), (3, "m1 (waste) fetched by R1 in Yard")]
 
 
 def test_colours_are_told_apart():

@@ -7,8 +7,8 @@ what the markers show:
 - each robot's executor (`robots`): a text above the robot, in its frame `R/base_link`,
   with the automaton state, the phase and where it is going, the actions on, what it
   waits for and its error (from `/R/status` and `/R/props`);
-- the scenario's events (`events`): a sphere where each happened and a line of text,
-  for `event_lifetime` seconds, then deleted.
+- the scenario's events (`events`): per object, a sphere where its latest event happened
+  and a line of text saying what it was, for `event_lifetime` seconds, then deleted.
 
 Messages are checked before they change anything (`props_problem`, `status_problem`,
 `event_problem`): a bad one is reported by the caller and ignored.
@@ -228,8 +228,9 @@ def event_text(event):
 class MissionScene:
     """The markers of one mission: `regions` ((name, polygon) pairs), `robots` (names, in
     the mission's order). Feed it with `set_status`, `set_props`, `add_event`; `markers(now)`
-    gives every marker to publish (the regions, each robot's text, the live events and a
-    DELETE for each event that expired since the last call)."""
+    gives every marker to publish (the regions, each robot's text, each object's latest
+    event while it is younger than `event_lifetime` [s], and a DELETE for each one that
+    expired since the last call)."""
 
     def __init__(self, regions, robots, event_lifetime=20.0, base_frame="{robot}/base_link"):
         self.regions = region_markers(regions)
@@ -238,9 +239,9 @@ class MissionScene:
         self.base_frame = base_frame
         self.status = {r: None for r in self.robots}
         self.actions = {r: None for r in self.robots}
-        self.events = []          # (id, Event)
-        self.expired = []         # ids to delete at the next markers()
-        self.next_event_id = 0
+        self.object_ids = {}      # object -> its marker id (in the order first seen)
+        self.latest = {}          # object -> its latest Event, while shown
+        self.expired = []         # marker ids to delete at the next markers()
 
     def set_status(self, robot, status):
         self.status[robot] = status
@@ -249,8 +250,8 @@ class MissionScene:
         self.actions[robot] = tuple(n for n, v in zip(names, values) if v)
 
     def add_event(self, event):
-        self.events.append((self.next_event_id, event))
-        self.next_event_id += 1
+        self.object_ids.setdefault(event.object, len(self.object_ids))
+        self.latest[event.object] = event
 
     def robot_markers(self):
         out = []
@@ -265,20 +266,20 @@ class MissionScene:
         return out
 
     def event_markers(self, now):
-        keep, out = [], []
-        for eid, ev in self.events:
+        out = []
+        r, g, b = colors.event_rgb()
+        for obj, ev in list(self.latest.items()):
+            eid = self.object_ids[obj]
             if now - ev.time > self.event_lifetime:
+                del self.latest[obj]
                 self.expired.append(eid)
                 continue
-            keep.append((eid, ev))
             x, y = ev.position
-            r, g, b = colors.event_rgb()
             out.append(Marker("events", 2 * eid, SPHERE, position=(x, y, 0.15),
                               scale=(EVENT_SPHERE,) * 3, color=(r, g, b, 0.9)))
             out.append(Marker("events", 2 * eid + 1, TEXT, position=(x, y, 0.6),
                               scale=(0.0, 0.0, EVENT_TEXT), color=(r, g, b, 1.0),
                               text=event_text(ev)))
-        self.events = keep
         for eid in self.expired:
             out += [Marker("events", 2 * eid, SPHERE, action=DELETE),
                     Marker("events", 2 * eid + 1, TEXT, action=DELETE)]
