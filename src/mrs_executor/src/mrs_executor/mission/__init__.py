@@ -2,6 +2,7 @@
 group, follow the mission as it goes, and analyse its recording.
 
 - `plan`: which processes (`rosrun` command lines) a mission runs and when each is ready;
+- `rviz`: what `--rviz` adds (URDF parameters, mission_viz, robot_state_publisher, rviz);
 - `procs`: a process group started in order and stopped in stages;
 - `master`: a free port, roscore on loopback, the master's XML-RPC API;
 - `synth`: synthesis with automata reused while a robot's game is unchanged;
