@@ -181,3 +181,15 @@ def test_colours_are_told_apart():
     for hue in colors.ROBOT_HUES + colors.REGION_HUES:
         for other in (0, 120, 240, colors.EVENT_HUE):
             assert dist(hue, other) > 2 * HUE_TOLERANCE, (hue, other)
+
+
+def test_robot_texts_do_not_count_as_robots():
+    # in a top-down view a robot's text lies over the robot: it must not pass for its body
+    import colorsys
+
+    from mrs_executor.viz.screen import ROBOT_SATURATION_MIN
+    for i in range(len(colors.ROBOT_HUES)):
+        _, s, _ = colorsys.rgb_to_hsv(*colors.robot_text_rgb(i))
+        assert s < ROBOT_SATURATION_MIN, (i, s)
+        _, s, _ = colorsys.rgb_to_hsv(*colors.robot_rgb(i))
+        assert s >= ROBOT_SATURATION_MIN, (i, s)

@@ -39,3 +39,14 @@ def robot_rgb(index):
 
 def event_rgb():
     return rgb(EVENT_HUE, 0.9)
+
+
+def robot_text_rgb(index):
+    """A robot's text: its hue, dark (readable on the pale regions) and half saturated, so
+    that the text, drawn over the robot in a top-down view, never counts as the robot's
+    body in a screenshot (`screen.ROBOT_SATURATION_MIN`)."""
+    return rgb(robot_hue(index), 0.5, 0.4)
+
+
+def event_text_rgb():
+    return rgb(EVENT_HUE, 0.9, 0.4)

@@ -257,9 +257,7 @@ class MissionScene:
         out = []
         for i, robot in enumerate(self.robots):
             text = robot_text(robot, self.status[robot], self.actions[robot])
-            r, g, b = colors.robot_rgb(i)
-            # the robot's colour, lightened so the text stays readable on the map
-            col = tuple(0.5 + 0.5 * c for c in (r, g, b)) + (1.0,)
+            col = colors.robot_text_rgb(i) + (1.0,)
             out.append(Marker("robots", i, TEXT, frame=self.base_frame.format(robot=robot),
                               position=(0.0, 0.0, ROBOT_TEXT_Z), scale=(0.0, 0.0, ROBOT_TEXT),
                               color=col, text=text))
@@ -278,7 +276,7 @@ class MissionScene:
             out.append(Marker("events", 2 * eid, SPHERE, position=(x, y, 0.15),
                               scale=(EVENT_SPHERE,) * 3, color=(r, g, b, 0.9)))
             out.append(Marker("events", 2 * eid + 1, TEXT, position=(x, y, 0.6),
-                              scale=(0.0, 0.0, EVENT_TEXT), color=(r, g, b, 1.0),
+                              scale=(0.0, 0.0, EVENT_TEXT), color=colors.event_text_rgb() + (1.0,),
                               text=event_text(ev)))
         for eid in self.expired:
             out += [Marker("events", 2 * eid, SPHERE, action=DELETE),
