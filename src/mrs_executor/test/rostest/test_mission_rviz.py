@@ -38,7 +38,8 @@ DATA = os.path.join(HERE, "..", "data", "mission")
 REGIONS = os.path.join(ROOT, "maps", "home.regions.yaml")
 ROBOTS = (("R1", 0, 0.2), ("R2", 1, 0.2))      # name, index in the mission, radius [m]
 STARTUP = 150.0      # [s] of wall time until the mission records
-SHOTS = 120.0        # [s] of wall time for a screenshot that shows everything
+SHOTS = 180.0        # [s] of wall time for a screenshot that shows everything (rviz
+                     # renders in software: 2 to 10 frames per second here)
 
 
 def start_xvfb():
