@@ -49,8 +49,12 @@ def dependencies(package_xml):
 
 
 def test_catkin_lint_finds_nothing():
+    # --package-path: Debian installs the ROS packages under /usr/share, outside
+    # ROS_PACKAGE_PATH; catkin_lint then checks that find_package(catkin COMPONENTS ...)
+    # names catkin packages
     proc = subprocess.run([sys.executable, "-m", "catkin_lint", "-W2", "--strict",
-                           str(SRC)], capture_output=True, text=True, timeout=300)
+                           "--package-path", "/usr/share", str(SRC)], capture_output=True,
+                          text=True, timeout=300)
     # (without rosdep's database it says that it cannot check the keys: test_rosdep_keys)
     assert proc.returncode == 0, proc.stdout + proc.stderr
     assert "found 0 problems" in proc.stderr + proc.stdout, proc.stdout + proc.stderr
