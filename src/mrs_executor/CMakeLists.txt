@@ -3,7 +3,7 @@ project(mrs_executor)
 
 find_package(catkin REQUIRED COMPONENTS mrs_msgs roscpp std_msgs std_srvs)
 catkin_python_setup()
-catkin_package(CATKIN_DEPENDS mrs_msgs)
+catkin_package(CATKIN_DEPENDS mrs_msgs roscpp std_msgs std_srvs)
 
 # The C++ action handler (robot side of a service-bound action), see cpp/action_switch.cpp.
 add_executable(action_switch cpp/action_switch.cpp)
