@@ -116,3 +116,18 @@ def test_plan_viz_of_the_home_mission(tmp_path):
                                       "__name:=rviz")
     assert yaml.safe_load(open(viz.config_path))["Visualization Manager"]["Displays"][3][
         "Robot Description"] == "R1/robot_description"
+
+
+def test_run_mission_rviz_without_a_display_starts_nothing(tmp_path):
+    data = os.path.join(ROOT, "src", "mrs_executor", "test", "data", "mission")
+    env = {k: v for k, v in os.environ.items() if k != "DISPLAY"}
+    code = "import sys; from mrs_executor.ros_mission import main; sys.exit(main())"
+    p = subprocess.run([sys.executable, "-c", code, os.path.join(data, "tiny.mrs"), "--scenario",
+                        os.path.join(data, "tiny.scenario.yaml"), "--rviz", "--out",
+                        str(tmp_path / "out")], capture_output=True, text=True, env=env,
+                       timeout=120)
+    assert p.returncode == 2, p.stdout + p.stderr
+    assert p.stderr.strip().splitlines() == [
+        "run_mission: --rviz needs a display and DISPLAY is not set (run the mission under "
+        "xvfb-run for a headless one)"], p.stderr
+    assert p.stdout == "" and not (tmp_path / "out").exists()
