@@ -15,7 +15,9 @@
    rosrun the simulator bridge and per robot a localizer, a navigator and an executor
    (`mission.plan`), waits until the master shows them ready, then `rosbag record`
    (simulated time starts once it listens). The bag has no /clock: replay it with
-   `rosbag play --clock`, which publishes the clock from the record times.
+   `rosbag play --clock`, which publishes the clock from the record times. With --rviz,
+   also mission_viz, a robot_state_publisher per robot and rviz on $DISPLAY
+   (`mission.rviz`); one of those that exits is noted, and the mission goes on.
 3. Prints one line per event (`mission.monitor`) until --duration simulated seconds have
    passed, or with --until-done every scenario object is handled, or a robot halts, or a
    node dies, or Ctrl-C.
