@@ -12,7 +12,6 @@ from pathlib import Path
 import pytest
 import yaml
 
-from mrs_sim_bridge.scenario import load_scenario
 from mrs_synthesis.spec import load_mrs
 
 ROOT = Path(__file__).resolve().parents[4]
@@ -130,8 +129,12 @@ def test_install_has_maps_and_specs(tmp_path):
     spec = load_mrs(str(share / "specs" / "home_service.mrs"))
     assert Path(spec.regions.path).resolve() == (share / "maps" / "home.regions.yaml"), \
         spec.regions.path
-    scenario = load_scenario(str(share / "specs" / "home.scenario.yaml"))
-    assert Path(scenario.map_path).resolve() == share / "maps" / "home.yaml"
+    # (the scenario's reader is mrs_sim_bridge's, above this package: its file names its
+    # regions relative to itself)
+    scenario = yaml.safe_load((share / "specs" / "home.scenario.yaml").read_text())
+    regions = (share / "specs" / scenario["regions"]).resolve()
+    assert regions == share / "maps" / "home.regions.yaml", regions
+    assert regions.is_file()
 
 
 @pytest.mark.parametrize("key", sorted(ROSDISTRO_KEYS))
