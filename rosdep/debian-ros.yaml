@@ -24,6 +24,9 @@ message_generation:
 message_runtime:
   debian:
     bookworm: [ros-message-runtime]
+move_base_msgs:
+  debian:
+    bookworm: [python3-move-base-msgs, libmove-base-msgs-dev]
 nav_msgs:
   debian:
     bookworm: [python3-nav-msgs]
@@ -36,6 +39,9 @@ rosbag:
 roscpp:
   debian:
     bookworm: [libroscpp-dev]
+rosgraph:
+  debian:
+    bookworm: [python3-rosgraph]
 rosgraph_msgs:
   debian:
     bookworm: [python3-rosgraph-msgs]

@@ -17,7 +17,7 @@ debs=(
   python3-tf2-ros python3-tf2-msgs libtf2-ros-dev
   python3-actionlib python3-actionlib-msgs libactionlib-dev
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs
-  python3-rosgraph-msgs python3-std-srvs libstd-srvs-dev python3-move-base-msgs
+  python3-rosgraph-msgs python3-std-srvs libstd-srvs-dev python3-move-base-msgs libmove-base-msgs-dev
   # run_mission --rviz and its test: rviz, robot_state_publisher, a headless X server
   # (72 packages with their dependencies, about 40 s to install)
   python3-visualization-msgs ros-robot-state-publisher rviz xvfb
