@@ -2,12 +2,12 @@
 
     SLUGS=/path/to/slugs bench/run synthesis [--only genbuf] [--timeout 120]
         [--peer-timeout 120] [--no-strategy] [--max-transitions 20000000] [--no-peer]
-        [--slugs PATH] [--slugs-timeout S] [--slugs-all] [--slugs-strategy] [--tlsf]
+        [--slugs PATH] [--slugs-timeout S] [--slugs-all] [--slugs-strategy] [--tlsf] [--decided]
 
 For each file (`case` = its path under ../shared/bench), in this order, one after the other:
 
 1. ours as a user runs it: ``python -m mrs_synthesis synthesize FILE --realizability
-   --json`` in a fresh process; `wall_s` is that process's wall time (interpreter, imports,
+   --json`` in a fresh process (its bytecode compiled first, as an install leaves it); `wall_s` is that process's wall time (interpreter, imports,
    parsing, encoding, solving), beside slugs' as `peer`/`peer_value` with their `ratio`;
    the phases `parse_s`, `encode_s`, `solve_s` come from its ``--json`` and `start_s` is
    the rest (interpreter, imports, output).
@@ -36,6 +36,7 @@ runs; compare ratios of one run.
 """
 
 import argparse
+import compileall
 import csv
 import json
 import multiprocessing
@@ -72,8 +73,11 @@ def bench_root():
     raise SystemExit("bench/synthesis: ../shared/bench not found (set MRS_BENCH_DIR)")
 
 
-def cases(root, only, tlsf):
-    """(case name, path, reference verdict, reference seconds or None) for each file."""
+def cases(root, only, tlsf, decided=False):
+    """(case name, path, reference verdict, reference seconds or None) for each file.
+
+    `decided`: only the files the manifest records a slugs verdict for.
+    """
     out = []
     with open(root / "gr1" / "manifest.csv", newline="") as f:
         for row in csv.DictReader(f):
@@ -85,7 +89,8 @@ def cases(root, only, tlsf):
                 ref = {"realizable": "REALIZABLE", "unrealizable": "UNREALIZABLE"}.get(
                     row["expected_realizability"], "unknown")
                 out.append((f"tlsf/{row['expanded_file']}", root / "tlsf" / row["expanded_file"], ref, None))
-    return [c for c in out if not only or any(o in c[0] for o in only)]
+    out = [c for c in out if not only or any(o in c[0] for o in only)]
+    return [c for c in out if not decided or c[2] != "TIMEOUT"]
 
 
 # --- processes timed from outside: our CLI and slugs ------------------------------------------
@@ -131,6 +136,17 @@ def ours_cli(path, timeout, src=None):
               "solve_s": robot["times"]["solve_s"]}
     return {"verdict": verdict, "wall_s": wall, "cpu_s": proc.cpu_s, "start_s": wall - sum(phases.values()),
             **phases}
+
+
+def compile_package(src):
+    """Write the bytecode of the `mrs_synthesis` package under `src` (a directory).
+
+    Python reads `__pycache__` even where ``PYTHONDONTWRITEBYTECODE`` (set on some
+    machines, this one included) stops it from writing there, so without this every timed
+    run would compile our modules from source again (15-20 ms, more under load): a cost an
+    install, or any earlier ordinary run, does not have.
+    """
+    compileall.compile_dir(str(src), quiet=1)
 
 
 def base_tree(rev):
@@ -350,12 +366,17 @@ def main(argv=None):
     p.add_argument("--base", metavar="REV",
                    help="also time the mrs_synthesis of git revision REV (e.g. main) in the same run")
     p.add_argument("--tlsf", action="store_true", help="also the expanded TLSF corpus")
+    p.add_argument("--decided", action="store_true",
+                   help="only the files slugs decides according to the manifest")
     opts = p.parse_args(argv)
     opts.base_src = base_tree(opts.base) if opts.base else None
+    compile_package(Path(solve.__code__.co_filename).resolve().parents[1])
+    if opts.base_src is not None:
+        compile_package(opts.base_src / "mrs_synthesis")
     if opts.slugs and not os.access(opts.slugs, os.X_OK):
         raise SystemExit(f"bench/synthesis: slugs binary {opts.slugs} is not executable")
     results = Results("synthesis")
-    summary = [run_case(*c, opts, results) for c in cases(bench_root(), opts.only, opts.tlsf)]
+    summary = [run_case(*c, opts, results) for c in cases(bench_root(), opts.only, opts.tlsf, opts.decided)]
     results.write()
     print("\ncase  ours_wall_s  slugs_wall_s  ratio" + ("  base_wall_s" if opts.base else ""))
     for case, mine, theirs, ratio, base in summary:
