@@ -16,12 +16,15 @@ Per robot R of the scenario (namespace /R; frames R/odom, R/base_link, R/base_sc
 Shared:       /clock (rosgraph_msgs/Clock, every 1 / ~clock_rate s of simulated time),
               /tf (R/odom -> R/base_link, every robot in one message, with odometry),
               /tf_static (R/base_link -> R/base_scan, latched), /map (latched),
+              /map_metadata (nav_msgs/MapMetaData, latched),
               /sim/events (mrs_msgs/SimEvent, every change of an object).
+  serves      /static_map (nav_msgs/GetMap): the map, as map_server serves it.
 It does not publish map -> R/odom (the localizer does).
 
 Params: ~scenario (required), ~map (override), ~real_time_factor (0 = as fast as the
 CPU allows), ~duration [s] (0 = forever), ~seed, ~gui, ~wait_for (topics that need a
-subscriber before time starts), ~queue_size (0 = synchronous publishing), the rates
+subscriber before time starts), ~wait_for_node (that subscriber must be this node),
+~queue_size (0 = synchronous publishing), the rates
 ~physics_rate ~clock_rate ~odom_rate ~ground_truth_rate ~scan_rate ~sensor_rate
 ~scenario_rate [Hz], the laser ~scan_beams ~scan_range_min ~scan_range_max ~scan_noise
 ~scan_height ~scan_angle_min ~scan_fov, and the odometry errors ~odom_scale_error
@@ -29,7 +32,8 @@ subscriber before time starts), ~queue_size (0 = synchronous publishing), the ra
 ~odom_sigma_rot_per_m (see README, "Simulator bridge").
 
 Simulated time is the bridge's own: it stamps every message with it and never reads
-rospy's clock. Exit status 2 on a bad scenario or parameter (the error on stderr, one line).
+rospy's clock. Exit status 2 on a bad scenario or parameter (the error on stderr, one line);
+an unknown parameter is warned about once at start-up, naming the nearest known one.
 """
 
 import collections
@@ -41,7 +45,8 @@ import warnings
 
 import rospy
 from geometry_msgs.msg import Twist
-from nav_msgs.msg import OccupancyGrid, Odometry
+from nav_msgs.msg import MapMetaData, OccupancyGrid, Odometry
+from nav_msgs.srv import GetMap, GetMapResponse
 from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from tf2_msgs.msg import TFMessage
@@ -50,7 +55,8 @@ from mrs_msgs.msg import Propositions, SimEvent
 from mrs_synthesis.errors import MrsError
 
 from . import ros_messages as rm
-from .params import read_params
+from .param_names import parameter_warnings
+from .params import KNOWN, read_params
 from .scenario import load_scenario
 from .simulation import Pacer, Simulation
 
@@ -101,6 +107,10 @@ class Bridge:
             self.pub = {n: self._robot_publishers(n, queue) for n in self.names}
         self.pub_tf_static = rospy.Publisher("/tf_static", TFMessage, queue_size=1, latch=True)
         self.pub_map = rospy.Publisher("/map", OccupancyGrid, queue_size=1, latch=True)
+        self.pub_map_metadata = rospy.Publisher("/map_metadata", MapMetaData, queue_size=1,
+                                                latch=True)
+        self.map_msg = rm.occupancy_grid(scenario.occupancy)
+        self.map_service = rospy.Service("/static_map", GetMap, self._on_static_map)
         self.pub_events = rospy.Publisher("/sim/events", SimEvent, queue_size=100)
         self.msgs = [rm.RobotMessages(n, config.sim.laser, config.sim.scan_rate)
                      for n in self.names]
@@ -146,6 +156,9 @@ class Bridge:
             return
         self.inbox.append(("props", name, dict(zip(msg.names, msg.values))))
 
+    def _on_static_map(self, request):
+        return GetMapResponse(self.map_msg)
+
     def _drain(self):
         sim = self.sim
         while self.inbox:
@@ -158,8 +171,8 @@ class Bridge:
     # -- publishing ----------------------------------------------------------------------
 
     def publish_latched(self):
-        occupancy = self.sim.scenario.occupancy
-        self.pub_map.publish(rm.occupancy_grid(occupancy))
+        self.pub_map.publish(self.map_msg)
+        self.pub_map_metadata.publish(self.map_msg.info)
         self.pub_tf_static.publish(rm.static_transforms(self.names, self.config.sim.laser.height))
 
     def publish(self, step):
@@ -192,26 +205,33 @@ class Bridge:
 
     def wait_for_subscribers(self):
         """Hold time at 0 (publishing /clock at 0) until each ~wait_for topic has a
-        subscriber."""
+        subscriber (with ~wait_for_node, a connection from that node: a recorder then has
+        every one of them from the first instant, not only the first to connect)."""
         if not self.config.wait_for:
             return
-        LOG.info("waiting for subscribers on %s", ", ".join(self.config.wait_for))
+        node = self.config.wait_for_node
+        LOG.info("waiting for %s on %s", node or "subscribers", ", ".join(self.config.wait_for))
+        publishers = [self._publisher(t) for t in self.config.wait_for]
         while not rospy.is_shutdown():
-            missing = [t for t in self.config.wait_for if self._subscribers(t) == 0]
+            if node:
+                missing = [p for p in publishers if not p.impl.has_connection(node)]
+            else:
+                missing = [p for p in publishers if p.get_num_connections() == 0]
             if not missing:
                 return
             self.pub_clock.publish(rm.clock(0))
             time.sleep(0.1)
 
-    def _subscribers(self, topic):
+    def _publisher(self, topic):
         topic = rospy.resolve_name(topic)
         for pubs in self.pub.values():
             for p in pubs.values():
                 if p.resolved_name == topic:
-                    return p.get_num_connections()
-        for p in (self.pub_clock, self.pub_tf, self.pub_events, self.pub_map, self.pub_tf_static):
+                    return p
+        for p in (self.pub_clock, self.pub_tf, self.pub_events, self.pub_map,
+                  self.pub_map_metadata, self.pub_tf_static):
             if p.resolved_name == topic:
-                return p.get_num_connections()
+                return p
         raise MrsError(f"sim_bridge: ~wait_for: {topic} is not a topic the bridge publishes")
 
     def run(self):
@@ -246,9 +266,10 @@ def main(argv=None):
     logging.getLogger("mrs_sim_bridge").addHandler(handler)
     logging.getLogger("mrs_sim_bridge").setLevel(logging.INFO)
     try:
-        config, unknown = read_params(rospy.get_param("~", {}))
-        for name in unknown:
-            rospy.logwarn("sim_bridge: unknown parameter ~%s (ignored)", name)
+        given = rospy.get_param("~", {})
+        for line in parameter_warnings("sim_bridge", given, KNOWN):
+            rospy.logwarn(line)
+        config, _ = read_params(given)
         scenario = load_scenario(config.scenario, config.map or None)
         bridge = Bridge(config, scenario)
     except MrsError as exc:
