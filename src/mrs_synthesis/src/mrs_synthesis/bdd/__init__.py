@@ -21,6 +21,26 @@ from ..errors import MrsError
 
 BACKENDS = ("cudd", "autoref")
 
+# CUDD settings (measured on ../shared/bench/gr1 beside slugs; README, Benchmarks):
+# - the memory estimate is 256 MiB instead of dd's 1 GiB: CUDD's set-up takes time in
+#   proportion to it (60-70 ms for 1 GiB, 15-20 ms for 256 MiB, on this machine); the
+#   unique table's "loose up to" bound, which 1 GiB would give, is set explicitly, so
+#   the table still grows as fast up to 6.7 million nodes;
+# - the computed table starts at 2^16 slots instead of dd's 2^18: allocating and clearing
+#   2^18 slots costs 16-20 ms of every run, more than a small game's whole synthesis, and
+#   CUDD grows the table by itself while it pays;
+# - MIN_HIT: the hit rate [%] above which CUDD grows that table, slugs' 1 instead of
+#   CUDD's 30, so mid-size games get the large table early;
+# - MAX_GROWTH: how much a BDD may grow while sifting moves one variable (group), 1.1
+#   instead of CUDD's 1.2: reordering was most of the time of mid-size games (genbuf_8,
+#   factory 5x3 and 7x3), and with the tighter bound it is about half as long and finds
+#   orders as good.
+CUDD_MEMORY = 2 ** 28
+CUDD_LOOSE_UP_TO = 6_710_886
+CUDD_INITIAL_CACHE = 2 ** 16
+CUDD_MIN_HIT = 1
+CUDD_MAX_GROWTH = 1.1
+
 
 def import_dd(name):
     """The module `dd.<name>` (``cudd``, ``autoref``), imported without loading networkx.
@@ -68,8 +88,9 @@ class Backend:
                 raise MrsError("the BDD backend `cudd` is not available (dd.cudd does not import); "
                                "use --backend autoref") from None
             self._mod = cudd
-            self.bdd = cudd.BDD()
-            self.bdd.configure(reordering=reordering)
+            self.bdd = cudd.BDD(memory_estimate=CUDD_MEMORY, initial_cache_size=CUDD_INITIAL_CACHE)
+            self.bdd.configure(reordering=reordering, loose_up_to=CUDD_LOOSE_UP_TO, min_hit=CUDD_MIN_HIT,
+                               max_growth=CUDD_MAX_GROWTH)
         else:
             autoref = import_dd("autoref")
             self._mod = autoref
