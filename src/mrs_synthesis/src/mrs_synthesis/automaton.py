@@ -23,6 +23,7 @@ import numpy as np
 
 from .errors import FileError
 from .files import load_json, shown
+from .game import INSIDE  # noqa: F401 (the input behind a fast/slow state's `inside`)
 
 FORMAT = "mrs-automaton/2"
 FORMAT_V1 = "mrs-automaton/1"      # without `semantics` (then sync) and fast/slow states
@@ -31,7 +32,6 @@ KEYS = ("format", "robot", "semantics", "spec", "inputs", "outputs", "auxiliary"
 SEMANTICS = ("sync", "fastslow")
 STATE_KEYS = ("id", "inputs", "outputs", "region", "goal", "successors")
 FASTSLOW_STATE_KEYS = ("inside", "goto")
-INSIDE = "loc@inside"               # the game's input behind a fast/slow state's `inside`
 OPTIONAL_KEYS = ("cooperative", "recovery")
 RECOVERY_KEYS = ("state", "inputs", "successor")
 

@@ -430,6 +430,9 @@ def run_all(games, args):
     if len(games) == 1 or jobs <= 1 or not hasattr(os, "fork"):
         return [_safe_run(g, args) for g in games]
     import multiprocessing
+    if not args.realizability:
+        from . import strategy  # noqa: F401 (numpy and the strategy code, imported once
+        #                         before the fork, not once in every child)
     ctx = multiprocessing.get_context("fork")
     queue = ctx.Queue()
     results = [None] * len(games)

@@ -22,6 +22,7 @@ from dataclasses import dataclass, field
 
 from .logic.formula import Var, conj, substitute, variables
 
+INSIDE = "loc@inside"   # the fast/slow input "the robot is inside its sensed region" (spec.motion)
 PARTS = ("env_init", "sys_init", "env_safety", "sys_safety", "env_justice", "sys_justice")
 
 

@@ -43,8 +43,7 @@ robot starts, which the robot does not choose: it becomes an initial assumption.
 
 import itertools
 
-from .. import automaton
-from ..game import Conjunct, IntVar
+from ..game import INSIDE, Conjunct, IntVar
 from ..gr1 import Item
 from ..logic.formula import (
     TEMPORAL,
@@ -66,7 +65,6 @@ from ..logic.formula import (
 
 SEMANTICS = ("sync", "fastslow")
 SENSED = "loc"
-INSIDE = automaton.INSIDE
 COMMAND = "goto"
 CERTAIN = "@in"        # suffix of another robot's "certainly in" reading
 

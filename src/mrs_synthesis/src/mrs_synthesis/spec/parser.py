@@ -6,10 +6,16 @@ nothing lark-specific leaves it. Formulas are the shared AST of `logic.formula`,
 carrying its `SourceSpan`. Names are not checked here (see `resolve`).
 """
 
+import hashlib
+import os
+import pickle
+import sys
+import tempfile
 from dataclasses import dataclass, field
 from functools import cache
 
 from lark import Lark, Token, Transformer_NonRecursive, v_args
+from lark import __version__ as LARK_VERSION
 from lark.exceptions import UnexpectedInput, VisitError
 
 from ..errors import ErrorCollector, Source, SourceSpan, SpecErrors
@@ -72,12 +78,66 @@ class SpecFile:
     maps: list = field(default_factory=list)
 
 
+GRAMMAR_OPTIONS = dict(parser="lalr", lexer="contextual", start=["start", "formula_only"],
+                       propagate_positions=True, maybe_placeholders=False)
+
+
 @cache
 def grammar():
-    """The LALR parser of mrs.lark (built once per process)."""
-    return Lark.open("mrs.lark", rel_to=__file__, parser="lalr", lexer="contextual",
-                     start=["start", "formula_only"], propagate_positions=True,
-                     maybe_placeholders=False)
+    """The LALR parser of mrs.lark, once per process, from the per-user parser cache.
+
+    Building the LALR tables takes 0.1-0.8 s (most of a small spec's start-up); loading
+    them takes 7 ms. The cache file (`Lark.save`, a pickle) lives in the user's cache
+    folder (`$MRS_CACHE_DIR`, else `$XDG_CACHE_HOME/mrs`, else `~/.cache/mrs`), named by
+    the sha256 of the grammar text, the options, lark's and Python's versions, so an edited
+    grammar never loads stale tables; it is written to a temporary file and renamed, so a
+    concurrent run never reads half a file. Without a usable cache folder the parser is
+    built each time. Nothing generated is committed (STYLE.md "Grammars").
+    """
+    path = os.path.join(os.path.dirname(os.path.abspath(__file__)), "mrs.lark")
+    with open(path, encoding="utf-8") as f:
+        text = f.read()
+    key = hashlib.sha256("\0".join([text, repr(sorted(GRAMMAR_OPTIONS.items())), LARK_VERSION,
+                                     sys.version]).encode()).hexdigest()[:24]
+    folder = _cache_folder()
+    cached = os.path.join(folder, f"mrs-lark-{key}.pickle") if folder else None
+    if cached and os.path.isfile(cached):
+        try:
+            with open(cached, "rb") as f:
+                return Lark.load(f)
+        except (OSError, EOFError, pickle.UnpicklingError, KeyError, TypeError, ValueError,
+                AttributeError):
+            pass                      # unreadable or from another version: build it again
+    parser = Lark(text, **GRAMMAR_OPTIONS)
+    if cached:
+        _save(parser, folder, cached)
+    return parser
+
+
+def _cache_folder():
+    folder = os.environ.get("MRS_CACHE_DIR") or os.path.join(
+        os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "mrs")
+    try:
+        os.makedirs(folder, exist_ok=True)
+    except OSError:
+        return None
+    return folder
+
+
+def _save(parser, folder, path):
+    try:
+        fd, tmp = tempfile.mkstemp(dir=folder, prefix=".mrs-lark-", suffix=".tmp")
+    except OSError:
+        return
+    try:
+        with os.fdopen(fd, "wb") as f:
+            parser.save(f)
+        os.replace(tmp, path)
+    except OSError:
+        try:
+            os.unlink(tmp)
+        except OSError:
+            pass
 
 
 def parse_spec(source):
