@@ -43,7 +43,7 @@ import sys
 import time
 import urllib.parse
 
-from mrs_synthesis.errors import MrsError, internal_error
+from mrs_synthesis.errors import MrsError, internal_error, report
 
 from . import ros_report as convert
 from .mission import plan as mplan
@@ -175,8 +175,7 @@ def main(argv=None):
     try:
         return Runner(args).run()
     except MrsError as exc:
-        text = str(exc)
-        print(text if "error:" in text else f"error: {text}", file=sys.stderr)
+        print(report(exc), file=sys.stderr)
         return 2
     except KeyboardInterrupt:            # before any process was started
         print("run_mission: interrupted", file=sys.stderr)

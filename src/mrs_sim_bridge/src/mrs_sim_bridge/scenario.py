@@ -4,7 +4,11 @@ effects of a simulated mission. The format is documented in the README ("Scenari
 `load_scenario(path, map_path=None)` reads and validates a file, loads the map (and the
 regions file) it names, and returns a `Scenario`. Every problem is one `YamlFileError`
 line naming the file, the line and column, and the key: `s.yaml:12:16: error:
-objects[1].appear_at: must be a number >= 0, got 'soon'`.
+objects[1].appear_at: must be a number >= 0, got 'soon'`. Every problem of a file is
+reported in one run (a `TextFileErrors`, one line each, in file order): each robot,
+object, sensor and effect is checked on its own, so a mistake in one hides none in
+another (only a map or regions file that cannot be read stops the checks). A misspelt
+robot, region, object type or id gets the closest valid name ("did you mean").
 """
 
 import math
@@ -14,8 +18,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from mrs_synthesis.errors import MrsError, internal_error
-from mrs_synthesis.files import shown
+from mrs_synthesis.errors import MrsError, did_you_mean, internal_error, report
+from mrs_synthesis.files import TextFileError, raise_all, shown
 from mrs_synthesis.limits import MAX_COORDINATE
 from mrs_synthesis.maps.occupancy import load_map
 from mrs_synthesis.maps.regions import load_regions
@@ -149,9 +153,26 @@ class _Reader:
         self.base = os.path.dirname(path)
         self.region_map = None
         self.occupancy = None
+        self.problems = []          # every TextFileError found so far
+        self.object_ids = []        # the ids the objects give (selectors may name them)
 
     def fail(self, keypath, problem, at_key=False):
         raise self.marks.error(keypath, problem, at_key)
+
+    def note(self, keypath, problem, at_key=False):
+        """Record a problem and go on (the value is still usable)."""
+        self.problems.append(self.marks.error(keypath, problem, at_key))
+
+    def each(self, items, check):
+        """`check(i, item)` for every item; a problem ends the check of that item only.
+        The results of the items that passed, in order."""
+        out = []
+        for i, item in items:
+            try:
+                out.append(check(i, item))
+            except TextFileError as exc:
+                self.problems.append(exc)
+        return out
 
     # -- generic checks ----------------------------------------------------------------
 
@@ -160,8 +181,8 @@ class _Reader:
             self.fail(keypath, f"must be a mapping with the keys {', '.join(keys)}")
         for key in value:
             if key not in keys:
-                self.fail(tuple(keypath) + (key,), f"unknown key; valid keys: {', '.join(keys)}",
-                          at_key=True)
+                self.note(tuple(keypath) + (key,), f"unknown key{did_you_mean(key, keys, quote=chr(39))}; "
+                          f"valid keys: {', '.join(keys)}", at_key=True)
         for key in required:
             if key not in value:
                 self.fail(keypath, f"missing key '{key}'")
@@ -204,25 +225,44 @@ class _Reader:
         if self.region_map is None:
             self.fail(keypath, "names a region, but the scenario has no 'regions' file")
         if not isinstance(value, str) or value not in self.region_map:
-            self.fail(keypath, f"unknown region {shown(value)}; regions: "
-                      f"{', '.join(self.region_map.names)}")
+            names = self.region_map.names
+            self.fail(keypath, f"unknown region {shown(value)}"
+                      f"{did_you_mean(value, names, quote=chr(39))}; regions: {', '.join(names)}")
         return value
 
     # -- the document ------------------------------------------------------------------
 
     def scenario(self):
+        """The `Scenario`; raises every problem found (`files.raise_all`)."""
+        try:
+            scenario = self._scenario()
+        except TextFileError as exc:         # a problem that stops the checks
+            self.problems.append(exc)
+            scenario = None
+        raise_all(self.problems)
+        if scenario is None:
+            raise AssertionError("a scenario check stopped without a problem")
+        return scenario
+
+    def _scenario(self):
         doc = self.mapping(self.doc, (), TOP_KEYS, required=("robots",))
         description = doc.get("description", "")
         if not isinstance(description, str):
-            self.fail(("description",), "must be text")
+            self.note(("description",), "must be text")
         seed = doc.get("seed", 0)
         if not isinstance(seed, int) or isinstance(seed, bool) or seed < 0:
-            self.fail(("seed",), f"must be an integer >= 0, got {shown(seed)}")
+            self.note(("seed",), f"must be an integer >= 0, got {shown(seed)}")
+            seed = 0
         regions_path, map_path = self.load_world(doc)
         robots = self.robots(doc["robots"])
-        names = [r.name for r in robots]
+        # the robots named, also those whose entry has a problem (not reported again)
+        names = [n for n in doc["robots"] if isinstance(n, str) and NAME_RE.match(n)]
         objects = self.objects(doc.get("objects", []), seed, names)
-        types = sorted({o.type for o in objects})
+        raw = doc.get("objects", [])
+        raw = raw if isinstance(raw, list) else []
+        types = sorted({o.type for o in objects} | {
+            o["type"] for o in raw if isinstance(o, dict) and isinstance(o.get("type"), str)})
+        self.object_ids = [o["id"] for o in raw if isinstance(o, dict) and isinstance(o.get("id"), str)]
         sensors = self.sensors(doc.get("sensors", []), names, types)
         effects = self.effects(doc.get("effects", []), names, types, seed)
         return Scenario(self.path, map_path, regions_path, seed, tuple(robots), tuple(objects),
@@ -256,7 +296,8 @@ class _Reader:
         if not isinstance(value, dict) or not value:
             self.fail(("robots",), "must map robot names to {pose: [x, y, yaw], ...}")
         robots = []
-        for name, item in value.items():
+
+        def check(name, item):
             kp = ("robots", name)
             if not isinstance(name, str) or not NAME_RE.match(name):
                 self.fail(kp, "must be a robot name (a letter, then letters, digits or _), "
@@ -270,6 +311,9 @@ class _Reader:
             spec = RobotSpec(name, pose, radius, height, DriveLimits(**lim))
             self.place_robot(spec, robots, kp + ("pose",))
             robots.append(spec)
+            return spec
+
+        self.each(value.items(), check)
         return robots
 
     def place_robot(self, spec, others, keypath):
@@ -288,8 +332,9 @@ class _Reader:
     def objects(self, value, seed, names):
         if not isinstance(value, list):
             self.fail(("objects",), "must be a list of objects")
-        out, seen = [], set()
-        for i, item in enumerate(value):
+        seen = set()
+
+        def check(i, item):
             kp = ("objects", i)
             item = self.mapping(item, kp, OBJECT_KEYS, required=("id", "type"))
             oid = item["id"]
@@ -299,8 +344,9 @@ class _Reader:
                 self.fail(kp + ("id",), f"object id {shown(oid)} is used twice")
             seen.add(oid)
             otype = self.name(item["type"], kp + ("type",), "an object type")
-            out.append(self.one_object(item, kp, oid, otype, seed, i, names))
-        return out
+            return self.one_object(item, kp, oid, otype, seed, i, names)
+
+        return self.each(enumerate(value), check)
 
     def one_object(self, item, kp, oid, otype, seed, index, names):
         appear = self.number(item.get("appear_at", 0.0), kp + ("appear_at",), minimum=0)
@@ -319,7 +365,8 @@ class _Reader:
         else:
             near = item["near"]
             if not isinstance(near, str) or near not in names:
-                self.fail(kp + ("near",), f"unknown robot {shown(near)}; robots: {', '.join(names)}")
+                self.fail(kp + ("near",), f"unknown robot {shown(near)}"
+                          f"{did_you_mean(near, names, quote=chr(39))}; robots: {', '.join(names)}")
             position = (0.0, 0.0)                  # set when it appears
         path = item.get("path", [])
         if not isinstance(path, list):
@@ -366,11 +413,12 @@ class _Reader:
                 vals = v if isinstance(v, list) else [v]
                 if not vals or not all(isinstance(x, str) and x for x in vals):
                     self.fail(keypath + (key,), f"must be a string or a list of strings, got {shown(v)}")
-                if key == "type":
-                    for x in vals:
-                        if x not in types:
-                            self.fail(keypath + (key,), f"no object has type {shown(x)}; types: "
-                                      f"{', '.join(types) or '(no objects)'}")
+                known = types if key == "type" else self.object_ids
+                for x in vals:
+                    if x not in known:
+                        self.fail(keypath + (key,), f"no object has {key} {shown(x)}"
+                                  f"{did_you_mean(x, known, quote=chr(39))}; {key}s: "
+                                  f"{', '.join(known) or '(no objects)'}")
                 out["types" if key == "type" else "ids"] = tuple(vals)
         if "tag" in sel:
             if not isinstance(sel["tag"], str):
@@ -391,14 +439,16 @@ class _Reader:
     def robot_ref(self, item, keypath, names):
         name = item["robot"]
         if not isinstance(name, str) or name not in names:
-            self.fail(keypath + ("robot",), f"unknown robot {shown(name)}; robots: {', '.join(names)}")
+            self.fail(keypath + ("robot",), f"unknown robot {shown(name)}"
+                      f"{did_you_mean(name, names, quote=chr(39))}; robots: {', '.join(names)}")
         return name
 
     def sensors(self, value, names, types):
         if not isinstance(value, list):
             self.fail(("sensors",), "must be a list of sensors")
-        out, seen = [], set()
-        for i, item in enumerate(value):
+        seen = set()
+
+        def check(i, item):
             kp = ("sensors", i)
             item = self.mapping(item, kp, SENSOR_KEYS, required=("robot", "name"))
             robot = self.robot_ref(item, kp, names)
@@ -410,14 +460,14 @@ class _Reader:
                 self.fail(kp, "give 'object' (what it senses), 'robot_in' (a region), or both")
             select = self.selector(item["object"], kp + ("object",), types) if "object" in item else None
             robot_in = self.region_name(item["robot_in"], kp + ("robot_in",)) if "robot_in" in item else None
-            out.append(SensorSpec(robot, name, select, robot_in, yaml_marks.key_text(kp)))
-        return out
+            return SensorSpec(robot, name, select, robot_in, yaml_marks.key_text(kp))
+
+        return self.each(enumerate(value), check)
 
     def effects(self, value, names, types, seed):
         if not isinstance(value, list):
             self.fail(("effects",), "must be a list of effects")
-        out = []
-        for i, item in enumerate(value):
+        def check(i, item):
             kp = ("effects", i)
             item = self.mapping(item, kp, EFFECT_KEYS, required=("robot", "action", "do"))
             robot = self.robot_ref(item, kp, names)
@@ -440,9 +490,10 @@ class _Reader:
             every = item.get("all", False)
             if not isinstance(every, bool):
                 self.fail(kp + ("all",), f"must be true or false, got {shown(every)}")
-            out.append(EffectSpec(robot, action, do, select, robot_in, to, set_tag, event, fires,
-                                  every, yaml_marks.key_text(kp)))
-        return out
+            return EffectSpec(robot, action, do, select, robot_in, to, set_tag, event, fires,
+                              every, yaml_marks.key_text(kp))
+
+        return self.each(enumerate(value), check)
 
     def target(self, item, kp, do, seed, index):
         if do != "place":
@@ -497,7 +548,7 @@ def check_main(argv=None):
         try:
             s = load_scenario(path)
         except MrsError as exc:
-            print(exc, file=sys.stderr)
+            print(report(exc), file=sys.stderr)
             status = 2
         except Exception as exc:        # a bug; still one line and exit 2
             print(internal_error(exc, f"reading {path}"), file=sys.stderr)

@@ -77,7 +77,8 @@ BAD = [
     (HEAD + "objects:\n  - {id: w, type: waste, position: [1, 1], distance: 2}\n",
      "objects[0].distance: only an object that appears 'near' a robot takes 'distance'", 5, 54),
     (HEAD + "objects:\n  - {id: w, type: waste, region: Gat}\n",
-     "objects[0].region: unknown region 'Gat'; regions: Dustbin, Mailbox, Gate, House, Yard", 5, 34),
+     "objects[0].region: unknown region 'Gat' (did you mean 'Gate'?); regions: Dustbin, Mailbox, "
+     "Gate, House, Yard", 5, 34),
     (HEAD + "objects:\n  - {id: w, type: waste, position: [1, 1]}\n"
      "  - {id: w, type: mail, position: [1, 1]}\n",
      "objects[1].id: object id 'w' is used twice", 6, 10),
@@ -91,7 +92,8 @@ BAD = [
      "sensors[0]: give 'object' (what it senses), 'robot_in' (a region), or both", 5, 5),
     (HEAD + "objects: [{id: w, type: waste, position: [1, 1]}]\n"
      "sensors:\n  - {robot: R1, name: Waste, object: {type: wast}}\n",
-     "sensors[0].object.type: no object has type 'wast'; types: waste", 6, 45),
+     "sensors[0].object.type: no object has type 'wast' (did you mean 'waste'?); types: waste",
+     6, 45),
     (HEAD + "objects: [{id: w, type: waste, position: [1, 1]}]\n"
      "sensors:\n  - {robot: R1, name: Waste, object: {held: maybe}}\n",
      "sensors[0].object.held: must be true, false, self or other, got 'maybe'", 6, 45),

@@ -39,7 +39,7 @@ import os
 import sys
 import time
 
-from .errors import MrsError, internal_error
+from .errors import MrsError, internal_error, report
 from .inputs import load_games, parse_params
 from .solver import INIT_SEMANTICS, solve
 
@@ -193,8 +193,8 @@ def check_team_lines(args, results):
 
 
 def _error_text(exc):
-    text = str(exc)
-    return text if ": error: " in text or text.startswith("error: ") else f"error: {text}"
+    """Every error of `exc`, and the count line after a specification's (`errors.report`)."""
+    return report(exc)
 
 
 def export_games(games, args):

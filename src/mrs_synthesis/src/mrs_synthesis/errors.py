@@ -193,6 +193,42 @@ def _error_order(error):
     return (span.path, span.line, span.col)
 
 
+def did_you_mean(name, candidates, quote="`", prefix=""):
+    """`` (did you mean `X`?)`` for the candidate closest to `name` (difflib, or the same
+    name in another case), else ''. `quote` is the quote mark of the message."""
+    import difflib
+    candidates = [c for c in candidates if isinstance(c, str)]
+    if not isinstance(name, str) or not candidates:
+        return ""
+    close = difflib.get_close_matches(name, candidates, n=1, cutoff=0.6)
+    if not close:
+        low = {c.lower(): c for c in candidates}
+        close = [low[name.lower()]] if name.lower() in low else []
+    return f" (did you mean {quote}{prefix}{close[0]}{quote}?)" if close else ""
+
+
+def error_count_line(exc):
+    """The line that follows several errors of one file on a terminal (as compilers end
+    their output): ``t.mrs: 4 errors``; None for an error that is not a list."""
+    errors = getattr(exc, "errors", None)
+    if not errors:
+        return None
+    first = errors[0]
+    path = first.span.path if getattr(first, "span", None) is not None else getattr(first, "path", None)
+    n = len(errors)
+    return f"{printable(path) if path else 'error'}: {n} error{'s' if n != 1 else ''}"
+
+
+def report(exc):
+    """The text a command prints for the `MrsError` `exc`: its errors, then the count line
+    when there are several or they are a specification's."""
+    text = str(exc)
+    if not (": error: " in text or text.startswith("error: ")):
+        text = f"error: {text}"
+    count = error_count_line(exc)
+    return text + ("\n" + count if count else "")
+
+
 def printable(text):
     """`text` (a path, a name) with every non-printable character escaped (``\\x1c``), so a
     message stays one line that shows what the file system holds."""

@@ -52,6 +52,31 @@ class TextFileError(FileError):
         return f"{self.problem}{at}" + (f": {self.detail}" if self.detail else "")
 
 
+class TextFileErrors(TextFileError):
+    """Every problem found in one text file (a scenario), one line each, sorted by line and
+    column. It is a `TextFileError` with the place and problem of the first one, so a
+    caller that handles one problem handles several; `errors` lists them all."""
+
+    def __init__(self, errors):
+        errors = sorted(errors, key=lambda e: (e.line or 0, e.col or 0))
+        first = errors[0]
+        super().__init__(first.path, first.problem, first.key, first.line, first.col, first.detail)
+        self.errors = errors
+        MrsError.__init__(self, "\n".join(str(e) for e in errors))
+
+    def __len__(self):
+        return len(self.errors)
+
+
+def raise_all(errors):
+    """Raise the `TextFileError`s `errors`: the one alone, or several as `TextFileErrors`;
+    nothing when there are none."""
+    if len(errors) == 1:
+        raise errors[0]
+    if errors:
+        raise TextFileErrors(errors)
+
+
 def read_bytes(path, limit=MAX_TEXT_BYTES):
     """The bytes of the file at `path` (at most `limit`; None: no limit); `TextFileError`
     naming the file when it is missing, unreadable or too large."""

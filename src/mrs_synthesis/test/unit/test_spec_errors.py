@@ -17,10 +17,11 @@ S = "\nmain S { sys { b; } }"   # a second robot S with an action b
 BAD_SPECS = [
     # syntax, with the friendly messages of the example table
     ("main R { env { a } }", "missing `;` after `a`", 1, 17),
-    ("main R {\n  env { a; }\n  gar { G(a -> X a) }\n}", "missing `;` after `)`", 3, 20),
-    ("main R { gar { G(a -> X a; } }", "missing `)`: the `(` at 1:17 is not closed", 1, 26),
+    ("main R {\n  sys { a; }\n  gar { G(a -> X a) }\n}", "missing `;` after `)`", 3, 20),
+    ("main R { sys { a; } gar { G(a -> X a; } }", "missing `)`: the `(` at 1:28 is not closed",
+     1, 37),
     ("main R { gar { a); } }", "unbalanced `)`", 1, 17),
-    ("main R { gar { a; }", "missing `}`: the `{` at 1:8 is not closed", 1, 20),
+    ("main R { sys { a; } gar { a; }", "missing `}`: the `{` at 1:8 is not closed", 1, 31),
     ("main R { } }", "unbalanced `}`", 1, 12),
     ("main R { gar { a => b; } }", "unknown operator `=>`; implication is `->`", 1, 18),
     ("main R { gar { a and b; } }", "unknown operator `and`; write `&&`", 1, 18),
@@ -33,7 +34,7 @@ BAD_SPECS = [
     ("main R { gaur { a; } }", "unknown section `gaur`; did you mean `gar`?", 1, 10),
     ("main R { guarantees { a; } }", "unknown section `guarantees`; did you mean `gar`?", 1, 10),
     ("main R { env a; }", "missing `{` after `env`", 1, 14),
-    ("main R { gar { a -> ; } }", "missing a formula after `->`", 1, 21),
+    ("main R { sys { a; } gar { a -> ; } }", "missing a formula after `->`", 1, 32),
     ("main R { gar { FG a; } }", "`FG` is read as a name; write the operators apart", 1, 16),
     ("main R { env { a;; } }", "stray `;`", 1, 18),
     ("main { }", "`main` needs the robot's name", 1, 6),
@@ -121,7 +122,7 @@ def test_bad_spec_reports_message_at_line_and_column(row):
 
 def test_errors_print_the_line_and_a_caret():
     with pytest.raises(SpecErrors) as info:
-        loads_mrs("main R {\n  gar { G(a -> X a) }\n}", path="t.mrs")
+        loads_mrs("main R { sys { a; }\n  gar { G(a -> X a) }\n}", path="t.mrs")
     assert str(info.value).splitlines() == [
         "t.mrs:2:20: error: missing `;` after `)`",
         "      gar { G(a -> X a) }",
@@ -188,7 +189,7 @@ def test_a_quoted_line_is_the_line_named_whatever_control_characters_it_holds(tm
         load_mrs(spec)
     lines = str(info.value).splitlines()
     assert lines[0].startswith(f"{spec}:1:9: error: unexpected character '\\x0b'"), lines
-    assert lines[1:] == ["    main R {? sys { a; }", "            ^"]
+    assert lines[1:3] == ["    main R {? sys { a; }", "            ^"], lines
 
 
 @pytest.mark.parametrize("files, fragment", [

@@ -1,13 +1,15 @@
 """Loading a .mrs file: parse, read its map, resolve names, build one game per robot."""
 
+import dataclasses
 import os
 
 from ..errors import FileError, MrsError, Source, SpecError, SpecErrors, printable
+from ..logic.formula import Var, walk
 from .games import build_game
 from .model import MrsSpec
 from .motion import SEMANTICS
 from .parser import parse_spec
-from .resolve import resolve
+from .resolve import Damage, resolve
 
 
 def load_mrs(path, map_path=None, semantics="sync"):
@@ -27,29 +29,58 @@ def loads_mrs(text, path="<string>", map_path=None, semantics="sync"):
         raise MrsError(f"unknown semantics `{semantics}`; the semantics are "
                        + ", ".join(SEMANTICS))
     source = text if isinstance(text, Source) else Source(text, path)
-    spec_file = parse_spec(source)
+    spec_file = parse_spec(source, recover=True)
+    damage = Damage(spec_file)
     map_file = _map_file(spec_file, source, map_path)
     occupancy = regions = None
     if map_file is not None:
-        from ..maps.world import load_world       # numpy and scipy: only for a spec with a map
+        from ..maps.world import load_world  # numpy and scipy: only for a spec with a map
         try:
             occupancy, regions = load_world(map_file)
         except FileError as exc:
-            if exc.path != map_file or exc.problem != "no such map file" or map_path is not None:
-                raise
-            decl = spec_file.maps[0]                  # the spec names a map that is not there
-            raise SpecErrors([SpecError.at(source, decl.span, f"no such map file {printable(map_file)} "
-                                           "(a relative path is relative to the spec's folder)")]) from None
-    robots, errors, failed = resolve(spec_file, regions.names if regions else ())
+            raise _map_error(exc, spec_file, source, map_file, map_path) from None
+    robots, errors, failed, bad = resolve(spec_file, regions.names if regions else (), damage)
+    errors.extend(spec_file.syntax_errors)
     for robot in robots:
-        if robot.name in failed:
-            continue
+        if robot.name in damage.declared:
+            continue             # its inputs and outputs may be incomplete: no ownership checks
+        sortable = _without(robot, bad.get(robot.name, ())) if robot.name in failed else robot
         try:
-            robot.game = build_game(robot, regions, source, semantics)
+            game = build_game(sortable, regions, source, semantics)
         except SpecErrors as exc:
             errors.extend(exc.errors)
+            continue
+        if robot.name not in failed:
+            robot.game = game
     errors.raise_if_any()
     return MrsSpec(source.path, source, robots, occupancy, regions, map_file, semantics)
+
+
+def _without(robot, bad_names):
+    """`robot` without the assumptions and guarantees that name one of `bad_names` (their
+    names are errors already), so that the others are still sorted and checked."""
+    def keep(items):
+        return [i for i in items if not any(isinstance(n, Var) and n.name in bad_names
+                                             for n in walk(i.formula))]
+    return dataclasses.replace(robot, assumptions=keep(robot.assumptions),
+                               guarantees=keep(robot.guarantees))
+
+
+def _map_error(exc, spec_file, source, map_file, map_path):
+    """The error to raise for the map's `FileError` `exc`: at the spec's `map` statement
+    when the spec names a map that is not there, or when syntax errors are to be reported
+    with it; else `exc` itself."""
+    if map_path is not None or not spec_file.maps:
+        return exc
+    decl = spec_file.maps[0]
+    if exc.path == map_file and exc.problem == "no such map file":
+        message = (f"no such map file {printable(map_file)} (a relative path is relative to "
+                   "the spec's folder)")
+    elif spec_file.syntax_errors:
+        message = f"the map cannot be read: {exc}"
+    else:
+        return exc
+    return SpecErrors([SpecError.at(source, decl.span, message)] + spec_file.syntax_errors)
 
 
 def load_mrs_games(path, map_path=None, semantics="sync"):

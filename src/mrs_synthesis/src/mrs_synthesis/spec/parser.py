@@ -37,6 +37,7 @@ from ..logic.formula import (
     WeakUntil,
 )
 from . import syntax_errors
+from .recovery import Recovery
 
 
 @dataclass
@@ -76,6 +77,8 @@ class SpecFile:
     source: Source
     blocks: list = field(default_factory=list)
     maps: list = field(default_factory=list)
+    syntax_errors: list = field(default_factory=list)   # with parse_spec(recover=True)
+    skipped: list = field(default_factory=list)         # (start, end) offsets left out
 
 
 GRAMMAR_OPTIONS = dict(parser="lalr", lexer="contextual", start=["start", "formula_only"],
@@ -140,9 +143,13 @@ def _save(parser, folder, path):
             pass
 
 
-def parse_spec(source):
-    """Parse a whole .mrs `Source` into a `SpecFile`; raises `SpecErrors`."""
-    return _parse(source, "start")
+def parse_spec(source, recover=False):
+    """Parse a whole .mrs `Source` into a `SpecFile`; raises `SpecErrors`.
+
+    With `recover`, syntax errors do not stop the parse (`recovery`): the `SpecFile` of
+    what could be read is returned with every syntax error in `syntax_errors` (raises only
+    when nothing could be read at all)."""
+    return _parse(source, "start", recover)
 
 
 def parse_formula(text, path="<string>"):
@@ -151,11 +158,15 @@ def parse_formula(text, path="<string>"):
     return _parse(source, "formula_only")
 
 
-def _parse(source, start):
+def _parse(source, start, recover=False):
+    rec = Recovery(source, start) if recover else None
     try:
-        tree = grammar().parse(source.text, start=start)
+        tree = grammar().parse(source.text, start=start,
+                               on_error=rec.on_error if rec is not None else None)
     except UnexpectedInput as exc:
-        raise SpecErrors([syntax_errors.describe(exc, source, start)]) from None
+        if rec is None:
+            raise SpecErrors([syntax_errors.describe(exc, source, start)]) from None
+        raise SpecErrors(rec.errors or [syntax_errors.describe(exc, source, start)]) from None
     builder = _Builder(source)
     try:
         result = builder.transform(tree)
@@ -168,7 +179,12 @@ def _parse(source, start):
         depth_span = _too_deep(f)
         if depth_span is not None:
             errors.add(depth_span, f"formula nested too deeply (more than {MAX_NESTING} levels)")
+    if rec is not None and errors:
+        errors.extend(rec.errors)       # a too deep formula stops before the name checks
     errors.raise_if_any()
+    if rec is not None:
+        result.syntax_errors = list(rec.errors)
+        result.skipped = list(rec.skipped)
     return result
 
 

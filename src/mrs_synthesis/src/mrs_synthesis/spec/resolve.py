@@ -8,6 +8,7 @@ of a robot that does not move. The games are then built by `games.build_game`.
 """
 
 import difflib
+import re
 
 from ..errors import ErrorCollector
 from ..gr1 import Item
@@ -26,15 +27,71 @@ SECTION_ALIASES = {
 SECTION_HELP = "sections: env (inputs), sys (outputs), asm (assumptions), gar (guarantees)"
 
 
-def resolve(spec_file, region_names=()):
-    """(robots, errors, failed): the `Robot`s of a parsed file (without games), the
-    `ErrorCollector` of problems, and the names of the robots that have problems.
+class Damage:
+    """What syntax errors removed from a file (parse_spec(recover=True) leaves broken
+    statements out of the tree), so that the name checks do not report its consequences.
 
-    `region_names` are the regions of the map (empty without one).
+    `declared`: per robot, the names in text skipped from its env or sys sections (or
+    from between them): a use of one of these may be a declaration the error swallowed;
+    `formulas`: robots with skipped text anywhere (a skipped formula may have mentioned a
+    region); `outside`: the names in text skipped outside every block (a whole block may
+    have been skipped: its robot's name is among them).
     """
-    r = _Resolver(spec_file, list(region_names))
+
+    def __init__(self, spec_file=None):
+        self.declared, self.formulas, self.outside = {}, set(), set()
+        if spec_file is None:
+            return
+        text = spec_file.source.text
+        for start, end in spec_file.skipped:
+            self._place(spec_file, _line_col(text, start), set(NAME_RE.findall(text[start:end])))
+
+    def _place(self, spec_file, where, names):
+        for block in spec_file.blocks:
+            if not _inside(block.span, where):
+                continue
+            self.formulas.add(block.name)
+            section = next((s for s in block.sections if _inside(s.span, where)), None)
+            if section is None or section.name not in ("asm", "gar"):
+                self.declared.setdefault(block.name, set()).update(names)
+            return
+        self.outside |= names
+
+    def may_declare(self, robot, name):
+        """Whether skipped text may have declared `name` in `robot`."""
+        return name in self.declared.get(robot, ())
+
+    def __bool__(self):
+        return bool(self.declared or self.formulas or self.outside)
+
+
+NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*(?:\.[A-Za-z][A-Za-z0-9_]*)?")
+
+
+def _line_col(text, offset):
+    line = text.count("\n", 0, offset) + 1
+    return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
+
+
+def _inside(span, where):
+    if span is None:
+        return False
+    end = (span.end_line, span.end_col) if span.end_line is not None else (span.line, span.col)
+    return (span.line, span.col) <= where <= end
+
+
+def resolve(spec_file, region_names=(), damage=None):
+    """(robots, errors, failed, bad): the `Robot`s of a parsed file (without games), the
+    `ErrorCollector` of problems, the names of the robots that have problems, and per
+    robot the names whose uses are errors (formulas naming them cannot be sorted).
+
+    `region_names` are the regions of the map (empty without one); `damage` (a `Damage`)
+    says what syntax errors may have removed: errors that may follow from it are not
+    reported (the names are still counted as bad).
+    """
+    r = _Resolver(spec_file, list(region_names), damage or Damage())
     r.run()
-    return r.robots, r.errors, r.failed
+    return r.robots, r.errors, r.failed, r.bad
 
 
 class _Declared:
@@ -50,7 +107,9 @@ class _Declared:
 
 
 class _Resolver:
-    def __init__(self, spec_file, region_names):
+    def __init__(self, spec_file, region_names, damage):
+        self.damage = damage
+        self.bad = {}          # robot -> names whose uses are errors
         self.file = spec_file
         self.source = spec_file.source
         self.regions = region_names
@@ -62,7 +121,7 @@ class _Resolver:
         self.failed = set()
 
     def run(self):
-        if not self.file.blocks:
+        if not self.file.blocks and not self.damage:
             self.errors.add(self.source.span(1, 1), "no robot: a .mrs file has one or more "
                             "`main NAME { env {...} sys {...} asm {...} gar {...} }` blocks")
         for extra in self.file.maps[1:]:
@@ -163,17 +222,22 @@ class _Resolver:
     # --- pass 2: remote declarations and names in formulas ---
     def _robot(self, name, block):
         d = self.decl[name]
+        bad = self.bad[name] = set()
         for remote, span in d.remote.items():
             message = self._remote_problem(name, remote)
             if message:
-                self.errors.add(span, message)
+                if not self._may_be_damage(name, remote):
+                    self.errors.add(span, message)
                 d.bad.add(remote)
         for used, span in self.mentions[name].items():
             if used in d.bad:
+                bad.add(used)
                 continue
             message = self._use_problem(name, d, used)
             if message:
-                self.errors.add(span, message)
+                bad.add(used)
+                if not self._may_be_damage(name, used):
+                    self.errors.add(span, message)
         robot = Robot(name, block.name_span, sensors=list(d.sensors), actions=list(d.actions),
                       mobile=name in self.mobile)
         robot.regions_used = [r for r in self.regions if r in self.mentions[name]]
@@ -183,6 +247,19 @@ class _Resolver:
         robot.remote_inputs = self._remote_inputs(name, d)
         robot.declared_inputs = list(d.order)
         return robot
+
+    def _may_be_damage(self, robot, name):
+        """Whether a problem with `name` in `robot` may follow from a syntax error (what
+        `self.damage` says was skipped) rather than be a mistake of its own."""
+        damage = self.damage
+        if damage.may_declare(robot, name):
+            return True
+        if "." not in name:
+            return False
+        owner, prop = name.split(".", 1)
+        if owner not in self.blocks:
+            return owner in damage.outside
+        return damage.may_declare(owner, prop) or (owner in damage.formulas and prop in self.regions)
 
     def _remote_inputs(self, name, d):
         """Declared remote inputs in order, then the other robots' locations mentioned."""

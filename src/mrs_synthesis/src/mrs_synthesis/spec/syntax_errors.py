@@ -149,6 +149,9 @@ SECTIONS = ("env", "sys", "asm", "gar")
 def describe(exc, source, start):
     """The `SpecError` for lark's `UnexpectedInput` `exc` raised while parsing `source`."""
     ctx = _Context(exc, source)
+    split = _name_read_as_operator(ctx)
+    if split is not None:
+        return split
     if isinstance(exc, UnexpectedCharacters):
         bad = _bad_character(ctx)
         if bad is not None:
@@ -226,15 +229,57 @@ def _error_pos(exc, source):
 
 
 def _tokens_before(text, pos):
-    """The tokens of `text[:pos]` (comments and spaces dropped)."""
+    """The tokens of `text[:pos]` (comments and spaces dropped; a character the lexer
+    refuses, an earlier mistake of the file, is read as a space)."""
     from .parser import grammar
-    tokens = []
-    try:
-        for t in grammar().lex(text[:pos]):
-            tokens.append(t)
-    except UnexpectedInput:
-        pass
+    text = text[:pos]
+    for _ in range(1000):
+        tokens = []
+        try:
+            for t in grammar().lex(text):
+                tokens.append(t)
+            return tokens
+        except UnexpectedCharacters as exc:
+            p = exc.pos_in_stream
+            text = text[:p] + " " + text[p + 1:]
+        except UnexpectedInput:
+            return tokens
     return tokens
+
+
+def unclosed_block(source, keyword):
+    """The error of a `main` (or `map`) token `keyword` met inside a block: the block (or
+    section) before it is not closed."""
+    ctx_tokens = _tokens_before(source.text, keyword.start_pos)
+    stack = []
+    for t in ctx_tokens:
+        if t == "{":
+            stack.append(t)
+        elif t == "}" and stack:
+            stack.pop()
+    where = f" at {stack[0].line}:{stack[0].column}" if stack else ""
+    span = SourceSpan(source.path, keyword.line, keyword.column, keyword.end_line,
+                      keyword.end_column)
+    return SpecError.at(source, span, f"missing `}}` before `{keyword}`: the `{{`{where} "
+                        "is not closed")
+
+
+def _name_read_as_operator(ctx):
+    """`a R2.Mail`: after a formula, the contextual lexer reads the `R` of `R2.Mail` as the
+    release operator, and fails at the `2`. Report the whole name instead."""
+    p = ctx.prev
+    text = ctx.source.text
+    if p is None or p.type not in ("R", "U", "W") or p.end_pos != ctx.pos:
+        return None
+    m = re.compile(r"[A-Za-z][A-Za-z0-9_]*(\.[A-Za-z][A-Za-z0-9_]*)?").match(text, p.start_pos)
+    if m is None or m.end() <= ctx.pos:
+        return None
+    word = m.group(0)
+    before = ctx.tokens[-2] if len(ctx.tokens) >= 2 else None
+    span = SourceSpan(ctx.source.path, p.line, p.column, p.line, p.column + len(word))
+    if before is not None and (before.type in ("NAME", "QNAME", "RPAR", "TRUE", "FALSE")):
+        return ctx.error(span, f"missing `;` (or an operator) between `{before}` and `{word}`")
+    return ctx.error(span, f"unexpected `{word}`")
 
 
 def _glued_operators(ctx):
