@@ -17,14 +17,18 @@ so that it can go on, in the order a yacc-style parser tries (Aho, Lam, Sethi, U
    at the top level, a whole `NAME { ... }`), and pop the parser's stacks back to a state
    where a statement, a section or a block may start.
 
-An error reported at the very token where a repair resumed is a consequence of that repair,
-not a mistake of its own, and is not recorded. Statements skipped in panic mode are absent
+An error reported at the very token where a repair stopped (the end of the file after
+closing it, a `}` where skipping stopped) is a consequence of that repair, not a mistake of
+its own, and is not recorded. Statements skipped in panic mode are absent
 from the tree; a repaired statement is kept (with its inserted tokens), so that its names
 are still checked. At most `MAX_SYNTAX_ERRORS` are recorded; then parsing stops.
 """
 
+from copy import copy
+
 from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark.parsers.lalr_analysis import Shift
 
 from . import syntax_errors
 
@@ -94,7 +98,7 @@ class Recovery:
             return True
         if token.type == "RBRACE":
             self._drop_statement(ip, token.start_pos, token.start_pos)
-            if "RBRACE" in ip.accepts():
+            if "RBRACE" in _accepts(ip):
                 ip.feed_token(token)
             self.quiet_at = None               # an unbalanced `}` is dropped
             return True
@@ -123,16 +127,18 @@ class Recovery:
 
     def _insertion_works(self, ip, token, kind, text):
         """Whether inserting `kind` before `token` lets the parser read `token` and the
-        LOOKAHEAD tokens after it (on copies: `ip` is unchanged)."""
+        LOOKAHEAD tokens after it (simulated on the parse table: `ip` is unchanged)."""
         choices = _choices(ip)
         if kind not in choices or (kind == "TRUE" and "RBRACE" in choices):
             return False               # `true` only as a missing operand, not as an item
-        trial = ip.copy(deepcopy_values=False)
+        trial = _Simulation(ip)
+        if not (trial.feed(kind) and trial.feed(token.type)):
+            return False
+        lexer = copy(ip.lexer_thread)
         try:
-            trial.feed_token(Token.new_borrow_pos(kind, text, token))
-            trial.feed_token(token)
-            for n, following in enumerate(trial.lexer_thread.lex(trial.parser_state)):
-                trial.feed_token(following)
+            for n, following in enumerate(lexer.lex(trial)):
+                if not trial.feed(following.type):
+                    return False
                 if n + 1 >= LOOKAHEAD:
                     break
         except UnexpectedInput:
@@ -143,7 +149,7 @@ class Recovery:
         """Feed closers (`CLOSERS`, borrowing `token`'s position) until the parser accepts
         a `wanted` token; False when it cannot."""
         for _ in range(4 * len(self.source.text) + 16):
-            accepted = ip.accepts()
+            accepted = _accepts(ip)
             if wanted in accepted:
                 self.quiet_at = _token_pos(token, self.source)
                 return True
@@ -164,7 +170,9 @@ class Recovery:
         if end > state.line_ctr.char_pos:
             state.line_ctr.feed(text[state.line_ctr.char_pos:end])
         self._drop_statement(ip, end, token.start_pos if token is not None else pos - 1)
-        self.quiet_at = resume
+        # an error at a `}`, `main` or `map` where skipping stopped follows from the skip;
+        # one at the statement after a `;` is a mistake of its own
+        self.quiet_at = resume if resume == end else None
         return True
 
     def _drop_statement(self, ip, end, first):
@@ -199,6 +207,67 @@ def _keyword_read_as_name(exc):
     if isinstance(exc, UnexpectedToken) and exc.token.type == "LBRACE":
         return None                    # `main { ... }`: a section called main, a name error
     return last
+
+
+class _Simulation:
+    """The LALR automaton of `ip` run on token types only (no tree is built, so nothing
+    of `ip` is shared or changed); `position` is its state, as the contextual lexer reads
+    it."""
+
+    def __init__(self, ip):
+        self.states = ip.parser_state.parse_conf.parse_table.states
+        self.stack = list(ip.parser_state.state_stack)
+
+    @property
+    def position(self):
+        return self.stack[-1]
+
+    def feed(self, kind):
+        """Shift `kind` (reducing first as the table says); False when it is an error."""
+        while True:
+            entry = self.states[self.stack[-1]].get(kind)
+            if entry is None:
+                return False
+            action, arg = entry
+            if action is Shift:
+                self.stack.append(arg)
+                return True
+            size = len(arg.expansion)
+            if size:
+                del self.stack[-size:]
+            goto = self.states[self.stack[-1]].get(arg.origin.name)
+            if goto is None:
+                return False
+            self.stack.append(goto[1])
+
+
+def _accepts(ip):
+    """The terminals `ip` can read next (`InteractiveParser.accepts` without its copies)."""
+    out = set()
+    for kind in _choices(ip):
+        if kind.isupper() and (kind == "$END" and _ends(ip) or _Simulation(ip).feed(kind)):
+            out.add(kind)
+    return out
+
+
+def _ends(ip):
+    """Whether the file may end here."""
+    sim = _Simulation(ip)
+    for _ in range(10000):
+        entry = sim.states[sim.stack[-1]].get("$END")
+        if entry is None:
+            return False
+        action, rule = entry
+        if action is Shift:
+            return True
+        size = len(rule.expansion)
+        if size:
+            del sim.stack[-size:]
+        goto = sim.states[sim.stack[-1]].get(rule.origin.name)
+        if goto is None:
+            return rule.origin.name.startswith("$") or len(sim.stack) == 1
+        sim.stack.append(goto[1])
+    return False
 
 
 def _choices(ip):

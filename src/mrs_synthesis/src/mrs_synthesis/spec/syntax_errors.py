@@ -397,6 +397,9 @@ def _from_expected(ctx, start):
         bracket = ctx.open_bracket("(", ")")
         where = f" at {bracket.line}:{bracket.column}" if bracket is not None else ""
         return ctx.error(ctx.token_span(), f"missing `)`: the `(`{where} is not closed")
+    if token == "}" and ctx.open_bracket("{", "}") is None:
+        message, _ = _template("extra-brace")
+        return ctx.error(ctx.token_span(), message.format())
     if "SEMICOLON" in expected and ctx.prev is not None and (
             token in ("}", "end of file") or ctx.line > ctx.prev.end_line):
         return ctx.error(ctx.after_previous_span(), f"missing `;` after `{ctx.prev}`")
