@@ -153,6 +153,8 @@ def main(argv=None):
             print(f"{r['robot']}: {'REALIZABLE' if r['realizable'] else 'UNREALIZABLE'}")
         for w in r.get("warnings", []):
             print(f"{r['robot']}: warning: {w}", file=sys.stderr)
+        for note in r.get("notes", []):
+            print(f"{r['robot']}: {note}", file=sys.stderr)
     sys.stdout.flush()
     for r in results:
         for key in ("diagnosis", "analysis"):
@@ -344,7 +346,12 @@ def _strategy_outputs(solution, args, result):
                                       f"{MAX_STATES})")
             return
         base = os.path.join(args.output or ".", solution.game.name)
-        result["files"] += write_dot(automaton or _as_dict(columns), base + ".dot", base + ".png")
+        written = write_dot(automaton or _as_dict(columns), base + ".dot", base + ".png")
+        result["files"] += written
+        if not args.output:         # the current folder was not asked for: say what is there
+            result["notes"] = result.get("notes", []) + [
+                f"--dot without -o wrote {' and '.join(written)} into the current folder "
+                f"({os.getcwd()})"]
 
 
 def _as_dict(columns):

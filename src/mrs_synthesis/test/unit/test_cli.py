@@ -121,6 +121,14 @@ def test_realizability_only_writes_nothing(tmp_path):
     assert (rc, out, os.listdir(tmp_path)) == (0, "follow: REALIZABLE\n", [])
 
 
+def test_dot_without_output_says_where_it_wrote(tmp_path):
+    rc, out, err = run(DATA / "toggle.slugsin", "--dot", cwd=tmp_path)
+    assert (rc, out) == (0, "toggle: REALIZABLE\n"), err
+    assert sorted(os.listdir(tmp_path)) == ["toggle.dot", "toggle.png"]
+    assert err == (f"toggle: --dot without -o wrote ./toggle.dot and ./toggle.png into the current "
+                   f"folder ({tmp_path})\n"), err
+
+
 def test_symbolic_dot_and_autoref(tmp_path):
     rc, out, err = run(DATA / "toggle.slugsin", "-o", tmp_path, "--symbolic", "--dot", "--backend", "autoref")
     assert (rc, out) == (0, "toggle: REALIZABLE\n"), err
