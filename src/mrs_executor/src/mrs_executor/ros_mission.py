@@ -47,6 +47,7 @@ from mrs_synthesis.errors import MrsError, internal_error, report
 
 from . import ros_report as convert
 from .mission import plan as mplan
+from .mission import preflight
 from .mission.master import (
     LOOPBACK,
     Master,
@@ -185,6 +186,30 @@ def main(argv=None):
         return 2
 
 
+def run_log_folder(out):
+    """A log folder of this run's own, `OUT/logs/<date>T<time>` (a suffix when two runs
+    start in the same second), and `OUT/logs/latest` pointing at it; earlier runs' logs
+    stay beside it."""
+    base = os.path.abspath(os.path.join(out, "logs"))
+    os.makedirs(base, exist_ok=True)
+    stamp = time.strftime("%Y%m%dT%H%M%S")
+    for n in range(1000):
+        folder = os.path.join(base, stamp if n == 0 else f"{stamp}-{n}")
+        try:
+            os.mkdir(folder)
+            break
+        except FileExistsError:
+            continue
+    latest = os.path.join(base, "latest")
+    tmp = f"{latest}.tmp{os.getpid()}"
+    try:
+        os.symlink(os.path.basename(folder), tmp)
+        os.replace(tmp, latest)
+    except OSError:
+        pass                      # a file system without symlinks: the folder is printed
+    return folder
+
+
 def catch_signals():
     """From now on SIGINT and SIGTERM only set a flag: the runner stops its processes in
     order itself. Returns the flag (a dict)."""
@@ -216,15 +241,31 @@ class Runner:
         from mrs_sim_bridge.scenario import load_scenario
         from mrs_synthesis.spec import load_mrs
         args = self.args
-        scenario = load_scenario(args.scenario)
-        spec = load_mrs(args.spec, semantics=args.semantics)
+        t0 = time.perf_counter()
+        scenario, spec = self.load_inputs(load_scenario, load_mrs)
+        problems, notes = preflight.check_mission(spec, scenario)
+        for note in notes:
+            print(f"run_mission: note: {note}", file=sys.stderr, flush=True)
+        if problems:
+            for problem in problems:
+                print(f"run_mission: error: {problem}", file=sys.stderr)
+            print(f"run_mission: {len(problems)} disagreement{'s' * (len(problems) != 1)} of "
+                  f"{args.spec} and {args.scenario}; nothing synthesized or started",
+                  file=sys.stderr)
+            return 2
+        t1 = time.perf_counter()
         print(f"== synthesize {args.spec} ({args.semantics} semantics, {args.init} initial "
               "semantics)", flush=True)
-        synth = synthesize(args.spec, os.path.join(self.out, "automata"), init=args.init,
+        automata_dir = os.path.join(self.out, "automata")
+        synth = synthesize(args.spec, automata_dir, init=args.init,
                            force=args.resynthesize, log=lambda s: print(s, flush=True),
                            spec=spec)
         for text in synth.lines():
             print(text, flush=True)
+        reused = [r.robot for r in synth.robots if r.reused]
+        if reused:
+            print(f"reused the cached automata of {', '.join(reused)} ({automata_dir}: their "
+                  "games are unchanged)", flush=True)
         if not synth.realizable:
             for r in synth.robots:
                 if not r.realizable:
@@ -232,8 +273,12 @@ class Runner:
             bad = ", ".join(r.robot for r in synth.robots if not r.realizable)
             print(f"run_mission: not starting: {bad} unrealizable", file=sys.stderr)
             return 1
-        ok, report = team_check(spec, synth.automata())
+        t2 = time.perf_counter()
+        ok, report = self.team(spec, synth, automata_dir)
         print(report, flush=True)
+        self.phases = {"check_s": t1 - t0, "synthesis_s": t2 - t1, "team_s": time.perf_counter() - t2}
+        print("== before the mission: inputs and checks %.2f s, synthesis %.2f s, team check %.2f s"
+              % tuple(self.phases.values()), flush=True)
         if not ok and args.strict:
             print("run_mission: not starting: the team check failed (--strict)", file=sys.stderr)
             return 1
@@ -247,6 +292,45 @@ class Runner:
             record_scans=args.record_scans)
         tables = {r.name: automaton_table(r.automaton) for r in robots}
         return config, tables
+
+    def load_inputs(self, load_scenario, load_mrs):
+        """(scenario, spec); the errors of both files when both have some."""
+        args = self.args
+        errors = []
+        scenario = spec = None
+        try:
+            scenario = load_scenario(args.scenario)
+        except MrsError as exc:
+            errors.append(exc)
+        try:
+            spec = load_mrs(args.spec, semantics=args.semantics)
+        except MrsError as exc:
+            errors.append(exc)
+        if len(errors) == 2:
+            print(report(errors[0]), file=sys.stderr)
+            raise errors[1]
+        if errors:
+            raise errors[0]
+        return scenario, spec
+
+    def team(self, spec, synth, automata_dir):
+        """The team check's (ok, report), reused from `automata_dir` when no automaton and no
+        game changed since it was made (`preflight.TeamCache`)."""
+        automata = synth.automata()
+        key = preflight.team_cache_key(spec, automata, self.args.init)
+        cache = preflight.TeamCache(automata_dir)
+        hit = cache.get(key)
+        if hit is not None:
+            print(f"team check: reused the verdict of the last run ({cache.path}): no automaton "
+                  "and no game changed since", flush=True)
+            return hit
+        ok, text = team_check(spec, automata)
+        try:
+            cache.put(key, ok, text)
+        except OSError as exc:
+            print(f"run_mission: warning: cannot keep the team check's verdict in {cache.path} "
+                  f"({exc.strerror or exc})", file=sys.stderr, flush=True)
+        return ok, text
 
     def info(self, config):
         return {"format": "mrs-mission/1", "spec": os.path.abspath(self.args.spec),
@@ -270,7 +354,7 @@ class Runner:
             return prepared
         config, tables = prepared
         os.makedirs(os.path.dirname(self.bag), exist_ok=True)
-        logs = os.path.abspath(os.path.join(self.out, "logs"))
+        logs = run_log_folder(self.out)
         self.stop_flag = catch_signals()
         self.group = ProcessGroup(logs)
         code = 0

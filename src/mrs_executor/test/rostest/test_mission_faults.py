@@ -108,7 +108,7 @@ class TestMissionFaults(unittest.TestCase):
             self.assertGreaterEqual(sum(1 for x in self.listeners if x[0] == name), 2, name)
 
     def test_a_nan_initial_pose_is_rejected_and_the_robot_keeps_going(self):
-        log = open(os.path.join(self.out, "logs", "R1_localizer.log"), errors="replace").read()
+        log = open(os.path.join(self.out, "logs", "latest", "R1_localizer.log"), errors="replace").read()
         self.assertIn("initialpose rejected (1 so far): the pose (nan, 3, 0) is not finite", log)
         self.assertIn("initialpose rejected (2 so far): the covariance is not finite", log)
         with rosbag.Bag(self.bag) as bag:

@@ -50,7 +50,7 @@ class TestRunnerKilled(unittest.TestCase):
             time.sleep(0.5)
         self.assertEqual(processes_of(out, port), [])
         self.assertEqual(alive(children), [])        # the watchdog too, once it is done
-        watchdog = open(os.path.join(out, "logs", "watchdog.log")).read()
+        watchdog = open(os.path.join(out, "logs", "latest", "watchdog.log")).read()
         self.assertIn("watchdog: the mission runner is gone; stopping", watchdog)
         bag = os.path.join(out, "mission.bag")
         self.assertFalse(os.path.exists(bag + ".active"))
