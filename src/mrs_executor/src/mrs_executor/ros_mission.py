@@ -457,8 +457,10 @@ class Runner:
         print(line(0.0, "robot", "what"), flush=True)
         while True:
             self.check_signal()
-            for kind, record in self.node.drain():
-                for text in monitor.feed(kind, record):
+            for text in monitor.feed_batch(self.node.drain()):
+                print(text, flush=True)
+            if monitor.halted or monitor.finished():
+                for text in monitor.flush():
                     print(text, flush=True)
             if monitor.halted:
                 robot, status = next(iter(monitor.halted.items()))

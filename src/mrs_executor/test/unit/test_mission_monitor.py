@@ -132,3 +132,31 @@ def test_automaton_table_lists_actions_without_auxiliary_outputs(tmp_path):
     path.write_text(json.dumps(data))
     assert automaton_table(str(path)) == {0: StateInfo(("Pick",), "Yard"),
                                           1: StateInfo(("Drop",), "")}
+
+
+def test_feed_batch_prints_lines_in_time_order_once_even_when_records_come_late():
+    tables = {"R1": {3: StateInfo(("Pick",), "Yard")}}
+    m = MissionMonitor(["R1"], tables)
+    appeared = Event(20.0, "appeared", "waste1", "waste", "", "Yard")
+    # the event arrives first, the status stamped before it later, the event again
+    assert m.feed_batch([("event", appeared), ("clock", 20.1)]) == []
+    got = m.feed_batch([("status", status(19.95, "R1", 3, 0, "input Waste=true")),
+                        ("event", appeared), ("clock", 21.0)])
+    assert [g.split()[0] for g in got] == ["19.95", "20.00"], got
+    assert "appeared" in got[1] and len(got) == 2, got
+    late = Event(20.9, "picked", "waste1", "waste", "R1", "Yard")
+    assert m.feed_batch([("event", late)]) == []          # within HOLD of the latest time
+    assert [g.split()[0] for g in m.flush()] == ["20.90"]
+    assert m.flush() == []
+
+
+def test_a_recording_keeps_its_events_in_time_order_without_repeats():
+    from mrs_executor.mission.records import Recording
+    rec = Recording()
+    a = Event(5.0, "appeared", "w", "waste")
+    b = Event(4.0, "appeared", "m", "mail")
+    for e in (a, b, a, Event(5.0, "picked", "w", "waste", "R1")):
+        rec.add("events", e)
+    rec.sort()
+    assert [(e.t, e.kind, e.object) for e in rec.events] == [
+        (4.0, "appeared", "m"), (5.0, "appeared", "w"), (5.0, "picked", "w")], rec.events

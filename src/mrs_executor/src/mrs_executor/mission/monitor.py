@@ -23,6 +23,9 @@ class StateInfo:
     region: str
 
 
+HOLD = 0.5                 # [s] of simulated time a line waits for earlier ones (feed_batch)
+
+
 def automaton_table(path):
     """state id -> `StateInfo` of an automaton file (actions: outputs minus auxiliary)."""
     data = load_json(path, limit=None)
@@ -71,6 +74,9 @@ class MissionMonitor:
         self._phase = {}
         self._waiting = {}
         self.done_at = None              # [s] when every object was handled
+        self._held = []                  # (t, seq, line) not yet printed (feed_batch)
+        self._seq = 0
+        self._events_seen = set()
 
     def feed(self, kind, record):
         """Take one record ("status", "event", "goal", "result", "clock"); return lines."""
@@ -115,6 +121,33 @@ class MissionMonitor:
                 if self.tracker.done() and self.done_at is None:
                     self.done_at = e.t
                     out.append(line(e.t, "mission", "every scenario object is handled"))
+        return out
+
+    def feed_batch(self, records):
+        """Feed `records` [(kind, record)] (one drain of the subscriptions); return the lines
+        whose time is at least HOLD [s] behind the latest time seen, in time order. Lines
+        wait that long because the topics arrive on their own connections: a status
+        stamped before an event already printed may come after it. An event delivered
+        twice gives its lines once. `flush()` returns the lines still held."""
+        for kind, record in sorted(records, key=lambda kr: kr[1] if kr[0] == "clock" else kr[1].t):
+            if kind == "event":
+                if record in self._events_seen:
+                    continue
+                self._events_seen.add(record)
+            t = self.time if kind == "clock" else record.t
+            for text in self.feed(kind, record):
+                self._held.append((t, self._seq, text))
+                self._seq += 1
+        return self._release(self.time - HOLD)
+
+    def flush(self):
+        """Every line still held, in time order."""
+        return self._release(float("inf"))
+
+    def _release(self, until):
+        self._held.sort()
+        out = [text for t, _, text in self._held if t <= until]
+        self._held = [h for h in self._held if h[0] > until]
         return out
 
     def phase(self, robot):

@@ -115,9 +115,21 @@ class Recording:
         return names
 
     def sort(self):
-        """Put every list in time order (a bag is ordered by receipt, stamps may differ)."""
-        self.events.sort(key=lambda r: r.t)
+        """Put every list in time order (a bag is ordered by receipt, stamps may differ);
+        an event recorded twice (the same time, kind, object, robot, region and place) is
+        kept once."""
+        self.events = unique_in_order(sorted(self.events, key=lambda r: r.t))
         for table in (self.props, self.sensors, self.status, self.truth, self.localized,
                       self.navigation):
             for records in table.values():
                 records.sort(key=lambda r: r.t)
+
+
+def unique_in_order(records):
+    """`records` (hashable, in time order) without the repeats of a record already kept."""
+    seen, out = set(), []
+    for r in records:
+        if r not in seen:
+            seen.add(r)
+            out.append(r)
+    return out
