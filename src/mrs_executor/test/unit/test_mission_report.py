@@ -185,3 +185,26 @@ def test_write_report_writes_pictures_json_and_markdown(rec, tmp_path):
     assert "Guarantee violations: **1**, 0.25 s in all." in text
     assert "| 10.05 | R1 | Waste=true | 0.25 | no |" in text
     assert "4 recorded steps, 0 gaps" in text
+
+
+def test_event_labels_never_overlap_each_other_or_a_marker():
+    from mrs_executor.mission.plots import _overlap, place_labels
+    anchors = [(100.0, 100.0)] * 6 + [(104.0, 101.0), (300.0, 50.0)]
+    labels = ["8", "26", "3", "14", "15", "1", "27", "2"]
+    offsets = place_labels(anchors, labels, size=8)
+    boxes = []
+    for (x, y), text, (dx, dy) in zip(anchors, labels, offsets):
+        w, h = 0.62 * 8 * len(text) + 2.0, 1.2 * 8
+        boxes.append((x + dx - w / 2, y + dy - h / 2, x + dx + w / 2, y + dy + h / 2))
+    markers = [(x - 5, y - 5, x + 5, y + 5) for x, y in anchors]
+    for i, a in enumerate(boxes):
+        assert not any(_overlap(a, m) for m in markers), (labels[i], a)
+        assert not any(_overlap(a, b) for b in boxes[i + 1:]), (labels[i], a)
+    assert offsets[-1] == pytest.approx((8 * 0.7071, 8 * 0.7071), abs=0.01)   # alone: close
+
+
+def test_events_are_numbered_without_gaps_as_the_table_shows_them():
+    from mrs_executor.mission.records import Event
+    events = [Event(1.0, "appeared", "w", "waste"), Event(2.0, "moved", "w", "waste"),
+              Event(3.0, "picked", "w", "waste", "R1")]
+    assert report.event_numbers(events) == [1, None, 2]

@@ -2,10 +2,14 @@
 
 - `draw_trajectories`: the map with its regions, each robot's ground-truth path (solid)
   and localized path (dotted), its start (circle) and end (square), and a numbered marker
-  where each simulator event happened (numbers as in the report's event table).
+  where each simulator event happened (numbers as in the report's event table). Labels
+  are placed greedily (`place_labels`): each at the first spot around its marker, on
+  rings of growing radius, that overlaps no label and no marker placed before it, with a
+  leader line when it stands off its marker.
 - `draw_timeline`: one band per robot: its region over time (ground truth) as coloured
   bars, and below it one row per proposition (its actions from /R/props, its sensors from
-  /R/sensors) drawn where true; event times as thin vertical lines.
+  /R/sensors) drawn where true; event times as thin vertical lines; a legend names the
+  colour of every region (so a stay too short to carry its name is still readable).
 """
 
 import numpy as np
@@ -54,13 +58,27 @@ def draw_trajectories(path, occupancy, regions, truth, localized, events, title=
         if loc:
             ax.plot([p.x for p in loc], [p.y for p in loc], ":", color=color, lw=1.2,
                     label=f"{robot} localized")
-    for number, e in events:
-        ax.plot(e.x, e.y, marker="*", color="black", ms=11, zorder=5)
-        ax.annotate(str(number), (e.x, e.y), textcoords="offset points", xytext=(5, 4),
-                    fontsize=8, zorder=6)
     ax.set_xlim(ox, ox + width)
     ax.set_ylim(oy, oy + height)
     ax.set_aspect("equal")
+    for _, e in events:
+        ax.plot(e.x, e.y, marker="*", color="black", ms=11, zorder=5)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    fig.tight_layout()
+    fig.canvas.draw()                     # the final layout, so data map to points
+    to_points = ax.transData.transform
+    scale = 72.0 / fig.dpi
+    anchors = [tuple(v * scale for v in to_points((e.x, e.y))) for _, e in events]
+    labels = [str(number) for number, _ in events]
+    for (number, e), (dx, dy) in zip(events, place_labels(anchors, labels, LABEL_SIZE)):
+        far = (dx * dx + dy * dy) ** 0.5 > 9.0
+        ax.annotate(str(number), (e.x, e.y), textcoords="offset points", xytext=(dx, dy),
+                    fontsize=LABEL_SIZE, ha="center", va="center", zorder=6,
+                    bbox={"boxstyle": "round,pad=0.15", "fc": "white", "ec": "none",
+                          "alpha": 0.8},
+                    arrowprops={"arrowstyle": "-", "color": "0.4", "lw": 0.6,
+                                "shrinkA": 0, "shrinkB": 4} if far else None)
     ax.set_xlabel("x [m]")
     ax.set_ylabel("y [m]")
     ax.set_title(title or "trajectories (solid: ground truth, dotted: localized; * events)",
@@ -69,6 +87,43 @@ def draw_trajectories(path, occupancy, regions, truth, localized, events, title=
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+LABEL_SIZE = 8          # [pt] event labels on the map
+
+
+def place_labels(anchors, labels, size=LABEL_SIZE, marker=5.0):
+    """Offsets [pt] (dx, dy) for each label of `labels` from its anchor (x, y) [pt], so
+    that no two labels' boxes overlap and no label covers a marker (a square of half side
+    `marker` [pt] at each anchor). Greedy, in the given order: the first free spot on rings
+    of radius 8, 14, 20, ... pt, twelve directions each, starting up and to the right.
+    The box of a label of n characters is about 0.62 n `size` wide and 1.2 `size` high."""
+    import math
+    placed = [(x - marker, y - marker, x + marker, y + marker) for x, y in anchors]
+    out = []
+    for (x, y), text in zip(anchors, labels):
+        w, h = 0.62 * size * len(text) + 2.0, 1.2 * size
+        choice = None
+        for ring in range(40):
+            radius = 8.0 + 6.0 * ring
+            for k in range(12):
+                angle = math.radians(45.0 + 30.0 * k)
+                dx, dy = radius * math.cos(angle), radius * math.sin(angle)
+                box = (x + dx - w / 2, y + dy - h / 2, x + dx + w / 2, y + dy + h / 2)
+                if not any(_overlap(box, other) for other in placed):
+                    choice = (dx, dy, box)
+                    break
+            if choice is not None:
+                break
+        if choice is None:                    # nowhere free within 240 pt: on top
+            choice = (8.0, 8.0, (x, y, x + w, y + h))
+        out.append(choice[:2])
+        placed.append(choice[2])
+    return out
+
+
+def _overlap(a, b):
+    return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
 
 
 def draw_timeline(path, robots, region_names, tracks, props, event_times, end_time):
@@ -108,6 +163,13 @@ def draw_timeline(path, robots, region_names, tracks, props, event_times, end_ti
     ax.set_xlabel("simulated time [s]")
     ax.set_title("regions (ground truth) and propositions (bars: true); red: events",
                  fontsize=10)
+    shown = [n for n in region_names if any(r == n for spans in tracks.values()
+                                            for _, _, r in spans)]
+    if shown:
+        from matplotlib.patches import Patch
+        ax.legend(handles=[Patch(color=colors[n], label=n) for n in shown], fontsize=7,
+                  title="regions", title_fontsize=7, loc="center left",
+                  bbox_to_anchor=(1.005, 0.5), frameon=False)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

@@ -89,8 +89,9 @@ def summarize(rec, world):
     all_calls = sorted(analysis.calls(rec, analysis.readers_of(world.automata), trans),
                        key=lambda c: c.t)
     events = []
+    numbers = event_numbers(rec.events)
     for k, e in enumerate(rec.events):
-        events.append({"number": k + 1, "t": _r(e.t), "kind": e.kind, "object": e.object,
+        events.append({"number": numbers[k], "t": _r(e.t), "kind": e.kind, "object": e.object,
                        "type": e.object_type, "robot": e.robot, "region": e.region,
                        "x": _r(e.x), "y": _r(e.y), "detail": e.detail,
                        "reactions": _event_reactions(e, sensed.get(k, []), all_calls)})
@@ -214,6 +215,20 @@ def _totals(robots, reacts):
 
 # -- files -----------------------------------------------------------------------------------
 
+def event_numbers(events):
+    """The number of each event as the report's table, map and timeline show it: 1, 2, ...
+    in time order over the events that are not `moved` (a move across a region border
+    is in report.json, unnumbered: None)."""
+    out, n = [], 0
+    for e in events:
+        if e.kind == "moved":
+            out.append(None)
+        else:
+            n += 1
+            out.append(n)
+    return out
+
+
 def write_report(rec, out_dir):
     """Write map.png, timeline.png, report.json and report.md to `out_dir`; their paths."""
     world = load_world(rec.info)
@@ -222,9 +237,9 @@ def write_report(rec, out_dir):
     paths = [os.path.join(out_dir, n) for n in ("map.png", "timeline.png", "report.json",
                                                  "report.md")]
     scenario = world.scenario
-    numbered = list(enumerate(rec.events, 1))
+    numbered = [(n, e) for n, e in zip(event_numbers(rec.events), rec.events) if n is not None]
     plots.draw_trajectories(paths[0], scenario.occupancy, scenario.regions, rec.truth,
-                            rec.localized, [(k, e) for k, e in numbered if e.kind != "moved"],
+                            rec.localized, numbered,
                             title=f"{os.path.basename(rec.info.get('spec', ''))}: trajectories")
     _timeline(paths[1], rec, world, numbered)
     with open(paths[2], "w", encoding="utf-8") as f:
@@ -251,4 +266,4 @@ def _timeline(path, rec, world, numbered):
         rows[r] = [(n, plots.true_spans(props, n, rec.end_time)) for n in acts] + \
                   [(f"{n} (sensor)", plots.true_spans(sensors, n, rec.end_time)) for n in sens]
     plots.draw_timeline(path, robots, names, tracks, rows,
-                        [(k, e.t) for k, e in numbered if e.kind != "moved"], rec.end_time)
+                        [(k, e.t) for k, e in numbered], rec.end_time)
