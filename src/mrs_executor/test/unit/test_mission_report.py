@@ -200,7 +200,8 @@ def test_event_labels_never_overlap_each_other_or_a_marker():
     for i, a in enumerate(boxes):
         assert not any(_overlap(a, m) for m in markers), (labels[i], a)
         assert not any(_overlap(a, b) for b in boxes[i + 1:]), (labels[i], a)
-    assert offsets[-1] == pytest.approx((8 * 0.7071, 8 * 0.7071), abs=0.01)   # alone: close
+    assert offsets[-1] == pytest.approx((14 * 0.7071, 14 * 0.7071), abs=0.01)  # alone: the
+    # first ring whose box clears its own marker, up and to the right
 
 
 def test_events_are_numbered_without_gaps_as_the_table_shows_them():
