@@ -248,7 +248,7 @@ class Runner:
             print(f"run_mission: note: {note}", file=sys.stderr, flush=True)
         if problems:
             for problem in problems:
-                print(f"run_mission: error: {problem}", file=sys.stderr)
+                print(f"{args.scenario}: error: {problem}", file=sys.stderr)
             print(f"run_mission: {len(problems)} disagreement{'s' * (len(problems) != 1)} of "
                   f"{args.spec} and {args.scenario}; nothing synthesized or started",
                   file=sys.stderr)

@@ -60,8 +60,12 @@ def test_a_robot_missing_from_the_scenario_is_refused(tmp_path):
     p = run("ros_mission", os.path.join(DATA, "tiny.mrs"), "--scenario", str(scenario),
             "--out", str(tmp_path / "out"))
     assert p.returncode == 2, p.stdout + p.stderr
-    assert p.stderr.strip() == (f"{scenario}: error: robot R2 of the specification has no "
-                                "entry under robots (robots: R1)")
+    assert p.stderr.strip().splitlines() == [
+        f"{scenario}: error: robot R2 of the specification has no entry under robots in the "
+        "scenario (the scenario's robots: R1)",
+        f"run_mission: 1 disagreement of {os.path.join(DATA, 'tiny.mrs')} and {scenario}; "
+        "nothing synthesized or started"], p.stderr
+    assert "synthesize" not in p.stdout, p.stdout      # found before synthesis
 
 
 def test_mission_report_of_a_missing_or_broken_bag(tmp_path):

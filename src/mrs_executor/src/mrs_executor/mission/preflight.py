@@ -42,13 +42,15 @@ def check_mission(spec, scenario):
             notes.append(f"robot {name} of the scenario is no robot of the specification"
                             f"{did_you_mean(name, spec_robots)} (the specification's robots: "
                             f"{', '.join(spec_robots)})")
-    problems += _map_problems(spec, scenario)
+    map_problems = _map_problems(spec, scenario)
+    problems += map_problems
     for robot in spec.robots:
         if robot.name in scen_robots:
             missing, extra = _sensor_problems(robot, scenario)
             problems += missing
             notes += extra
-            problems += _start_problems(spec, robot, scenario)
+            if not map_problems:        # start regions mean something on the same map only
+                problems += _start_problems(spec, robot, scenario)
     for effect in scenario.effects:
         robot = next((r for r in spec.robots if r.name == effect.robot), None)
         if robot is not None and effect.action not in robot.actions:
