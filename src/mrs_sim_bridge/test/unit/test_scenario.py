@@ -203,3 +203,38 @@ def test_hostile_scenarios_are_one_positioned_line(tmp_path, text, fragment, lin
         assert info.value.line == line and col in (None, info.value.col), message
     got = run_check(path)
     assert (got.returncode, got.stderr) == (2, message + "\n"), got
+
+
+def test_every_problem_of_a_scenario_at_once_in_file_order(tmp_path):
+    """Three mistakes in three entries, a fourth inside an entry with an unknown key: all
+    reported, one line each, sorted by position, with did-you-mean for misspelt names."""
+    from mrs_synthesis.files import TextFileErrors
+    path = write(tmp_path, HEAD + "  R2: {pose: [5, 2, 0], colour: red}\n"
+                 "objects:\n  - {id: w, type: waste, region: Yrad}\n"
+                 "  - {id: m, type: mail, near: R3}\n"
+                 "sensors:\n  - {robot: R1, name: Waste, object: {type: wast}}\n"
+                 "  - {robot: R2, name: Mail, object: {id: mm}}\n")
+    with pytest.raises(TextFileErrors) as info:
+        load_scenario(path)
+    got = [(e.line, e.col, str(e).split(": error: ", 1)[1]) for e in info.value.errors]
+    assert got == [
+        (4, 25, "robots.R2.colour: unknown key; valid keys: pose, radius, height, max_linear, "
+                "max_angular, max_linear_accel, max_angular_accel"),
+        (6, 34, "objects[0].region: unknown region 'Yrad' (did you mean 'Yard'?); regions: "
+                "Dustbin, Mailbox, Gate, House, Yard"),
+        (7, 31, "objects[1].near: unknown robot 'R3' (did you mean 'R1'?); robots: R1, R2"),
+        (9, 45, "sensors[0].object.type: no object has type 'wast' (did you mean 'waste'?); "
+                "types: mail, waste"),
+        (10, 42, "sensors[1].object.id: no object has id 'mm' (did you mean 'm'?); ids: w, m"),
+    ], got
+    assert str(info.value).splitlines() == [str(e) for e in info.value.errors]
+    assert isinstance(info.value, YamlFileError) and (info.value.line, info.value.col) == (4, 25)
+
+
+def test_check_scenario_ends_several_problems_with_a_count(tmp_path):
+    bad = write(tmp_path, HEAD + "objects:\n  - {id: w, type: waste}\n  - {id: v, type: waste}\n")
+    got = run_check(bad)
+    lines = got.stderr.splitlines()
+    assert got.returncode == 2 and len(lines) == 3, got.stderr
+    assert [line.split(": error: ")[0] for line in lines[:2]] == [f"{bad}:5:5", f"{bad}:6:5"]
+    assert lines[2] == f"{bad}: 2 errors", lines
