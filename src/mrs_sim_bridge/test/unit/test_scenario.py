@@ -211,7 +211,7 @@ def test_every_problem_of_a_scenario_at_once_in_file_order(tmp_path):
     from mrs_synthesis.files import TextFileErrors
     path = write(tmp_path, HEAD + "  R2: {pose: [5, 2, 0], colour: red}\n"
                  "objects:\n  - {id: w, type: waste, region: Yrad}\n"
-                 "  - {id: m, type: mail, near: R3}\n"
+                 "  - {id: m, type: mail, near: r2}\n"
                  "sensors:\n  - {robot: R1, name: Waste, object: {type: wast}}\n"
                  "  - {robot: R2, name: Mail, object: {id: mm}}\n")
     with pytest.raises(TextFileErrors) as info:
@@ -222,7 +222,7 @@ def test_every_problem_of_a_scenario_at_once_in_file_order(tmp_path):
                 "max_angular, max_linear_accel, max_angular_accel"),
         (6, 34, "objects[0].region: unknown region 'Yrad' (did you mean 'Yard'?); regions: "
                 "Dustbin, Mailbox, Gate, House, Yard"),
-        (7, 31, "objects[1].near: unknown robot 'R3' (did you mean 'R1'?); robots: R1, R2"),
+        (7, 31, "objects[1].near: unknown robot 'r2' (did you mean 'R2'?); robots: R1, R2"),
         (9, 45, "sensors[0].object.type: no object has type 'wast' (did you mean 'waste'?); "
                 "types: mail, waste"),
         (10, 42, "sensors[1].object.id: no object has id 'mm' (did you mean 'm'?); ids: w, m"),
