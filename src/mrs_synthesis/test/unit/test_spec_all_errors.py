@@ -153,3 +153,21 @@ def test_the_cli_prints_every_error_then_a_count_line(tmp_path):
         f"{spec}:2:15", f"{spec}:4:16", f"{spec}:7:24", f"{spec}:8:8", f"{spec}:14:23"], lines
     assert lines[-1] == f"{spec}: 5 errors", lines
     assert len(lines) == 5 * 3 + 1 and "Traceback" not in proc.stderr, lines
+
+
+def test_the_readme_error_example_is_what_synthesize_prints():
+    """README "Input limits and errors": its console block, run as written from the root."""
+    import re
+    import shlex
+    from pathlib import Path
+    root = Path(__file__).resolve().parents[4]
+    section = (root / "README.md").read_text().split("\n## Input limits and errors\n", 1)[1]
+    section = section.split("\n## ", 1)[0]
+    (block,) = re.findall(r"```console\n(.*?)```", section, re.S)
+    command, *want = block.splitlines()
+    argv = shlex.split(command[2:])
+    assert argv[:3] == ["python", "-m", "mrs_synthesis"], argv
+    proc = subprocess.run([sys.executable] + argv[1:], capture_output=True, text=True,
+                          timeout=120, cwd=root)
+    assert (proc.returncode, proc.stdout) == (2, ""), proc
+    assert proc.stderr.splitlines() == want, proc.stderr
