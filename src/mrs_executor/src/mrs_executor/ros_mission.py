@@ -472,6 +472,8 @@ class Runner:
                 print(line(monitor.time, "mission", f"end: {reason}"), flush=True)
                 return 0
             if wall_end is not None and time.monotonic() > wall_end:
+                for text in monitor.flush():
+                    print(text, flush=True)
                 print(line(monitor.time, "mission", f"end: wall-clock limit "
                            f"{self.args.wall_timeout:g} s"), flush=True)
                 return 0

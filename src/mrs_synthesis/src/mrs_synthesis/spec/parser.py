@@ -8,7 +8,6 @@ carrying its `SourceSpan`. Names are not checked here (see `resolve`).
 
 import hashlib
 import os
-import pickle
 import sys
 import tempfile
 from dataclasses import dataclass, field
@@ -108,9 +107,8 @@ def grammar():
         try:
             with open(cached, "rb") as f:
                 return Lark.load(f)
-        except (OSError, EOFError, pickle.UnpicklingError, KeyError, TypeError, ValueError,
-                AttributeError):
-            pass                      # unreadable or from another version: build it again
+        except Exception:   # noqa: BLE001  a damaged or foreign cache file is rebuilt, whatever
+            pass            # unpickling it raised; it never decides whether a spec parses
     parser = Lark(text, **GRAMMAR_OPTIONS)
     if cached:
         _save(parser, folder, cached)
