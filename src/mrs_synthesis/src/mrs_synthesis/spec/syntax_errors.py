@@ -14,11 +14,14 @@ Messages are templates: ``{token}`` is the unexpected text, ``{prev}`` the token
 a "did you mean" for misspelt keywords.
 """
 
+import bisect
 import difflib
 import re
-from functools import cache
+from functools import cache, lru_cache
 
+from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
+from lark.lexer import LexerThread
 
 from ..errors import Source, SourceSpan, SpecError
 
@@ -229,22 +232,89 @@ def _error_pos(exc, source):
 
 
 def _tokens_before(text, pos):
-    """The tokens of `text[:pos]` (comments and spaces dropped; a character the lexer
-    refuses, an earlier mistake of the file, is read as a space)."""
+    """The tokens of `text` that end at or before offset `pos` (comments and spaces
+    dropped; a character the lexer refuses, an earlier mistake of the file, is skipped)."""
+    lexed = _lexed(text)
+    lexed.extend(pos)
+    return lexed.tokens[:bisect.bisect_right(lexed.ends, pos)]
+
+
+@lru_cache(maxsize=2)
+def _lexed(text):
+    return _Lexed(text)
+
+
+class _Lexed:
+    """The tokens of one text, lexed once and only as far as asked (a file with a hundred
+    errors asks for the tokens before each of them, in order): linear in the text."""
+
+    def __init__(self, text):
+        self.text = text
+        self.tokens, self.ends = [], []
+        self.base, self.line, self.col = 0, 1, 1      # where lexing resumes
+        self.cut = None                               # the last token, if cut at the end
+
+    def _advance(self, to):
+        """Move the resume point to offset `to`, keeping its line and column."""
+        text = self.text
+        newlines = text.count("\n", self.base, to)
+        if newlines:
+            self.line += newlines
+            self.col = to - text.rfind("\n", self.base, to)
+        else:
+            self.col += to - self.base
+        self.base = to
+
+    def extend(self, pos):
+        """Lex `text[base:pos]`: the tokens of `text[:pos]` are then known (the last one
+        as `text[:pos]` cuts it: it is lexed again when more is asked for)."""
+        if self.cut is not None and pos > self.cut.end_pos:
+            t = self.tokens.pop()                   # lex the cut token again, whole
+            self.ends.pop()
+            self.base, self.line, self.col = t.start_pos, t.line, t.column
+        self.cut = None
+        while self.base < pos:
+            part = self.text[self.base:pos]
+            try:
+                for t in LexerThread.from_text(_basic_lexer(), part).lex(None):
+                    self._add(_shifted(t, self.base, self.line, self.col))
+            except UnexpectedCharacters as exc:
+                skip = self.base + exc.pos_in_stream + 1          # the refused character
+                if self.tokens and self.ends[-1] > self.base:
+                    self._advance(self.ends[-1])
+                self._advance(skip)
+                continue
+            except UnexpectedInput:
+                pass
+            if self.tokens and self.ends[-1] > self.base:
+                self._advance(self.ends[-1])
+            if self.tokens and self.ends[-1] == pos < len(self.text):
+                self.cut = self.tokens[-1]          # `text[pos]` may continue it
+            return
+
+    def _add(self, token):
+        if not self.tokens or token.start_pos >= self.ends[-1]:
+            self.tokens.append(token)
+            self.ends.append(token.end_pos)
+
+
+@cache
+def _basic_lexer():
+    """The grammar's plain (not contextual) lexer, built once: `Lark.lex` builds one per
+    call when the parser's lexer is contextual."""
     from .parser import grammar
-    text = text[:pos]
-    for _ in range(1000):
-        tokens = []
-        try:
-            for t in grammar().lex(text):
-                tokens.append(t)
-            return tokens
-        except UnexpectedCharacters as exc:
-            p = exc.pos_in_stream
-            text = text[:p] + " " + text[p + 1:]
-        except UnexpectedInput:
-            return tokens
-    return tokens
+    return grammar()._build_lexer()
+
+
+def _shifted(t, base, line0, col0):
+    """Token `t` lexed from `text[base:]`, placed in the whole text (which has line `line0`
+    and column `col0` at `base`)."""
+    if base == 0:
+        return t
+    def col(line, column):
+        return column + col0 - 1 if line == 1 else column
+    return Token(t.type, str(t), t.start_pos + base, t.line + line0 - 1, col(t.line, t.column),
+                 t.end_line + line0 - 1, col(t.end_line, t.end_column), t.end_pos + base)
 
 
 def unclosed_block(source, keyword):
