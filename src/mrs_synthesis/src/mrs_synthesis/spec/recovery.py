@@ -57,6 +57,9 @@ class Recovery:
         """Record `exc` (unless it follows from the previous repair) and repair the parser;
         True to go on, False to stop (lark then raises `exc`)."""
         self.calls += 1
+        if len(self.errors) >= MAX_SYNTAX_ERRORS or self.calls > MAX_REPAIRS:
+            self.gave_up = True
+            return False
         pos = _error_pos(exc, self.source)
         keyword = _keyword_read_as_name(exc)
         if keyword is not None:
