@@ -11,7 +11,8 @@ For each robot (game) of FILE (.mrs, .tlsf, .slugsin, .structuredslugs) the firs
 printed are ``R1: REALIZABLE`` or ``R1: UNREALIZABLE``, in the file's order. Exit status 0
 when every robot is realizable, 1 when one is not, 2 on an error (the error is printed,
 positioned ``path:line:col`` for specification mistakes, without a traceback). Robots are
-synthesized in parallel processes (fork; `--jobs`). On a terminal, runs longer than a
+synthesized in parallel processes (fork; `--jobs`), unless every game is small
+(`SMALL_GAME_VARIABLES`) and no `--jobs` is given: then in this process. On a terminal, runs longer than a
 second report their fixpoint iterations on stderr.
 
 `-o DIR` writes ``DIR/<robot>.automaton.json`` (`mrs_synthesis.automaton`), with
@@ -434,12 +435,18 @@ def _safe_run(game, args):
 def run_all(games, args):
     """Results of `run_game` for every game, in order; forked processes when several."""
     jobs = args.jobs or os.cpu_count() or 1
+    if args.jobs is None and all(_small(g) for g in games):
+        jobs = 1                    # solved in milliseconds: a process each costs more
     if len(games) == 1 or jobs <= 1 or not hasattr(os, "fork"):
         return [_safe_run(g, args) for g in games]
     import multiprocessing
+
+    # what every child needs is imported once here, before the fork, not once per child
+    from .bdd import BACKENDS, default_backend, import_dd
+    if (args.backend or default_backend()) in BACKENDS:
+        import_dd(args.backend or default_backend())
     if not args.realizability:
-        from . import strategy  # noqa: F401 (numpy and the strategy code, imported once
-        #                         before the fork, not once in every child)
+        from . import strategy  # noqa: F401 (numpy and the strategy code)
     ctx = multiprocessing.get_context("fork")
     queue = ctx.Queue()
     results = [None] * len(games)
@@ -455,6 +462,15 @@ def run_all(games, args):
         results[i] = result
         running.pop(i).join()
     return results
+
+
+SMALL_GAME_VARIABLES = 16    # inputs and outputs of a game solved in milliseconds
+
+
+def _small(game):
+    """Whether `game` is too small to be worth a process of its own (fig2's robots have 2
+    and 3 variables; the home-service robots 14 to 30)."""
+    return len(game.inputs) + len(game.outputs) <= SMALL_GAME_VARIABLES
 
 
 def _child(queue, i, game, args):

@@ -15,7 +15,6 @@ one line for it and exits 2 too, never a traceback (unless MRS_DEBUG is set).
 """
 
 import os
-import traceback
 
 
 class SourceSpan:
@@ -274,5 +273,6 @@ def internal_error(exc, context):
         text = text[:197] + "..."
     line = f"error: internal error while {context}: {type(exc).__name__}" + (f": {text}" if text else "")
     if os.environ.get("MRS_DEBUG"):
+        import traceback  # only then: it costs every command's start-up otherwise
         return line + "\n" + "".join(traceback.format_exception(exc)).rstrip()
     return line + " (set MRS_DEBUG=1 for the traceback)"
