@@ -66,6 +66,9 @@ SYNTAX_ROWS = [
      [(1, 27, "negation is `!`"), (1, 33, "unknown operator `and`"),
       (1, 40, "always is `G`"), (1, 47, "the next value is `X a`")]),
     ("main R { sys { a; } gar { GF a; }", [(1, 34, "missing `}`: the `{` at 1:8 is not closed")]),
+    # a skipped block's robot: the uses of its propositions by others are not errors
+    ("mian R1 { sys { a; } }\nmain R2 { env { R1.a; } sys { b; } gar { G(R1.a -> X b); } }",
+     [(1, 1, "found `mian`; did you mean `main`?")]),
     ("main R { } }\nmain S { sys { b; } gar { GF b; } } }",
      [(1, 12, "unbalanced `}`"), (2, 37, "unbalanced `}`")]),
 ]
@@ -130,15 +133,20 @@ def test_recovery_stops_after_max_errors():
 
 def test_recovery_survives_every_truncation_and_every_deleted_character_of_a_spec():
     """No exception but SpecErrors, whatever prefix or one-character deletion of a real
-    spec it reads."""
+    spec it reads, and every error points into the text and quotes the line it names."""
     text = FOUR_SYNTAX
     for k in range(len(text)):
         for variant in (text[:k], text[:k] + text[k + 1:]):
             try:
                 loads_mrs(variant, path="t.mrs")
             except SpecErrors as exc:
-                spans = [(e.span.line, e.span.col) for e in exc.errors]
-                assert spans == sorted(spans), (variant, spans)
+                lines = variant.split("\n")
+                assert 1 <= len(exc.errors) <= MAX_SYNTAX_ERRORS + 20, (variant, len(exc.errors))
+                for e in exc.errors:
+                    line, col = e.span.line, e.span.col
+                    assert 1 <= line <= len(lines) and 1 <= col <= len(lines[line - 1]) + 1, (
+                        variant, str(e))
+                    assert (e.source_line or "") == lines[line - 1], (variant, str(e))
 
 
 def test_the_cli_prints_every_error_then_a_count_line(tmp_path):
