@@ -45,10 +45,11 @@ import sys
 import time
 import urllib.parse
 
-from mrs_synthesis.errors import MrsError, internal_error
+from mrs_synthesis.errors import MrsError, internal_error, report
 
 from . import ros_report as convert
 from .mission import plan as mplan
+from .mission import preflight
 from .mission.master import (
     LOOPBACK,
     Master,
@@ -179,8 +180,7 @@ def main(argv=None):
     try:
         return Runner(args).run()
     except MrsError as exc:
-        text = str(exc)
-        print(text if "error:" in text else f"error: {text}", file=sys.stderr)
+        print(report(exc), file=sys.stderr)
         return 2
     except KeyboardInterrupt:            # before any process was started
         print("run_mission: interrupted", file=sys.stderr)
@@ -188,6 +188,30 @@ def main(argv=None):
     except Exception as exc:             # a bug: one line, exit 2 (the processes are stopped)
         print(internal_error(exc, "running the mission"), file=sys.stderr)
         return 2
+
+
+def run_log_folder(out):
+    """A log folder of this run's own, `OUT/logs/<date>T<time>` (a suffix when two runs
+    start in the same second), and `OUT/logs/latest` pointing at it; earlier runs' logs
+    stay beside it."""
+    base = os.path.abspath(os.path.join(out, "logs"))
+    os.makedirs(base, exist_ok=True)
+    stamp = time.strftime("%Y%m%dT%H%M%S")
+    for n in range(1000):
+        folder = os.path.join(base, stamp if n == 0 else f"{stamp}-{n}")
+        try:
+            os.mkdir(folder)
+            break
+        except FileExistsError:
+            continue
+    latest = os.path.join(base, "latest")
+    tmp = f"{latest}.tmp{os.getpid()}"
+    try:
+        os.symlink(os.path.basename(folder), tmp)
+        os.replace(tmp, latest)
+    except OSError:
+        pass                      # a file system without symlinks: the folder is printed
+    return folder
 
 
 def catch_signals():
@@ -225,15 +249,31 @@ class Runner:
             print("run_mission: --rviz needs a display and DISPLAY is not set (run the mission "
                   "under xvfb-run for a headless one)", file=sys.stderr)
             return 2
-        scenario = load_scenario(args.scenario)
-        spec = load_mrs(args.spec, semantics=args.semantics)
+        t0 = time.perf_counter()
+        scenario, spec = self.load_inputs(load_scenario, load_mrs)
+        problems, notes = preflight.check_mission(spec, scenario)
+        for note in notes:
+            print(f"run_mission: note: {note}", file=sys.stderr, flush=True)
+        if problems:
+            for problem in problems:
+                print(f"{args.scenario}: error: {problem}", file=sys.stderr)
+            print(f"run_mission: {len(problems)} disagreement{'s' * (len(problems) != 1)} of "
+                  f"{args.spec} and {args.scenario}; nothing synthesized or started",
+                  file=sys.stderr)
+            return 2
+        t1 = time.perf_counter()
         print(f"== synthesize {args.spec} ({args.semantics} semantics, {args.init} initial "
               "semantics)", flush=True)
-        synth = synthesize(args.spec, os.path.join(self.out, "automata"), init=args.init,
+        automata_dir = os.path.join(self.out, "automata")
+        synth = synthesize(args.spec, automata_dir, init=args.init,
                            force=args.resynthesize, log=lambda s: print(s, flush=True),
                            spec=spec)
         for text in synth.lines():
             print(text, flush=True)
+        reused = [r.robot for r in synth.robots if r.reused]
+        if reused:
+            print(f"reused the cached automata of {', '.join(reused)} ({automata_dir}: their "
+                  "games are unchanged)", flush=True)
         if not synth.realizable:
             for r in synth.robots:
                 if not r.realizable:
@@ -241,8 +281,12 @@ class Runner:
             bad = ", ".join(r.robot for r in synth.robots if not r.realizable)
             print(f"run_mission: not starting: {bad} unrealizable", file=sys.stderr)
             return 1
-        ok, report = team_check(spec, synth.automata())
+        t2 = time.perf_counter()
+        ok, report = self.team(spec, synth, automata_dir)
         print(report, flush=True)
+        self.phases = {"check_s": t1 - t0, "synthesis_s": t2 - t1, "team_s": time.perf_counter() - t2}
+        print("== before the mission: inputs and checks %.2f s, synthesis %.2f s, team check %.2f s"
+              % tuple(self.phases.values()), flush=True)
         if not ok and args.strict:
             print("run_mission: not starting: the team check failed (--strict)", file=sys.stderr)
             return 1
@@ -256,6 +300,45 @@ class Runner:
             record_scans=args.record_scans)
         tables = {r.name: automaton_table(r.automaton) for r in robots}
         return config, tables
+
+    def load_inputs(self, load_scenario, load_mrs):
+        """(scenario, spec); the errors of both files when both have some."""
+        args = self.args
+        errors = []
+        scenario = spec = None
+        try:
+            scenario = load_scenario(args.scenario)
+        except MrsError as exc:
+            errors.append(exc)
+        try:
+            spec = load_mrs(args.spec, semantics=args.semantics)
+        except MrsError as exc:
+            errors.append(exc)
+        if len(errors) == 2:
+            print(report(errors[0]), file=sys.stderr)
+            raise errors[1]
+        if errors:
+            raise errors[0]
+        return scenario, spec
+
+    def team(self, spec, synth, automata_dir):
+        """The team check's (ok, report), reused from `automata_dir` when no automaton and no
+        game changed since it was made (`preflight.TeamCache`)."""
+        automata = synth.automata()
+        key = preflight.team_cache_key(spec, automata, self.args.init)
+        cache = preflight.TeamCache(automata_dir)
+        hit = cache.get(key)
+        if hit is not None:
+            print(f"team check: reused the verdict of the last run ({cache.path}): no automaton "
+                  "and no game changed since", flush=True)
+            return hit
+        ok, text = team_check(spec, automata)
+        try:
+            cache.put(key, ok, text)
+        except OSError as exc:
+            print(f"run_mission: warning: cannot keep the team check's verdict in {cache.path} "
+                  f"({exc.strerror or exc})", file=sys.stderr, flush=True)
+        return ok, text
 
     def info(self, config):
         return {"format": "mrs-mission/1", "spec": os.path.abspath(self.args.spec),
@@ -279,7 +362,7 @@ class Runner:
             return prepared
         config, tables = prepared
         os.makedirs(os.path.dirname(self.bag), exist_ok=True)
-        logs = os.path.abspath(os.path.join(self.out, "logs"))
+        logs = run_log_folder(self.out)
         self.stop_flag = catch_signals()
         self.group = ProcessGroup(logs)
         code = 0
@@ -399,8 +482,10 @@ class Runner:
         print(line(0.0, "robot", "what"), flush=True)
         while True:
             self.check_signal()
-            for kind, record in self.node.drain():
-                for text in monitor.feed(kind, record):
+            for text in monitor.feed_batch(self.node.drain()):
+                print(text, flush=True)
+            if monitor.halted or monitor.finished():
+                for text in monitor.flush():
                     print(text, flush=True)
             if monitor.halted:
                 robot, status = next(iter(monitor.halted.items()))
@@ -412,6 +497,8 @@ class Runner:
                 print(line(monitor.time, "mission", f"end: {reason}"), flush=True)
                 return 0
             if wall_end is not None and time.monotonic() > wall_end:
+                for text in monitor.flush():
+                    print(text, flush=True)
                 print(line(monitor.time, "mission", f"end: wall-clock limit "
                            f"{self.args.wall_timeout:g} s"), flush=True)
                 return 0
