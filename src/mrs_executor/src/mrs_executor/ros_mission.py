@@ -1,16 +1,21 @@
 """`run_mission`: synthesize a spec, run the team in the simulator, record a bag.
 
     rosrun mrs_executor run_mission SPEC --scenario FILE [--bag FILE] [--duration S]
-        [--until-done] [--master URI] [--bind ADDRESS] [--strict] [--out DIR]
-        [--real-time-factor F] [--record-particles] [--record-scans]
+        [--until-done] [--master URI] [--bind ADDRESS] [--hosts FILE] [--strict]
+        [--out DIR] [--real-time-factor F] [--record-particles] [--record-scans]
 
 1. Synthesizes every robot of SPEC into OUT/automata (`mission.synth`: automata whose
    robot's game did not change are reused); an unrealizable robot stops here (exit 1)
    with its diagnosis. Runs the team check (`mrs_synthesis.team`: a warning; fatal
    with --strict).
 2. Starts roscore on a free port bound to 127.0.0.1 (unless --master); every process
-   binds 127.0.0.1 (roscpp's too, `mission.master`), or the address of --bind, with a
-   warning (ROS 1 has no authentication). Sets /use_sim_time, publishes /mission/info
+   binds 127.0.0.1 (roscpp's too, `mission.master`), or another loopback address given
+   with --bind. With --hosts FILE (`mission.hosts`) each robot's nodes run on its host
+   (through the host's command prefix, e.g. `ip netns exec NS` or `ssh HOST`) and every
+   process binds its host's address, with a warning (ROS 1 has no authentication); the
+   master, the bridge, the recorder and this runner run on the first host. Before the
+   stop, the TCPROS statistics of every node go to OUT/traffic.json (`mission.traffic`).
+   Sets /use_sim_time, publishes /mission/info
    (latched std_msgs/String, JSON: spec, scenario, automata, ...), then starts with
    rosrun the simulator bridge and per robot a localizer, a navigator and an executor
    (`mission.plan`), waits until the master shows them ready, then `rosbag record`
@@ -35,6 +40,7 @@ recorder's subscription to it starts the clock).
 
 import argparse
 import collections
+import dataclasses
 import ipaddress
 import json
 import os
@@ -43,10 +49,11 @@ import sys
 import time
 import urllib.parse
 
-from mrs_synthesis.errors import MrsError, internal_error
+from mrs_synthesis.errors import FileError, MrsError, internal_error
 
 from . import ros_report as convert
 from .mission import plan as mplan
+from .mission.hosts import load_hosts, place
 from .mission.master import (
     LOOPBACK,
     Master,
@@ -64,6 +71,8 @@ from .mission.progress import ObjectTracker
 from .mission.recovery import reindex
 from .mission.synth import synthesize
 from .mission.team import team_check
+from .mission.traffic import collect as collect_traffic
+from .mission.traffic import summarize as summarize_traffic
 
 
 def build_parser():
@@ -77,8 +86,11 @@ def build_parser():
                    help="stop when every scenario object is handled")
     p.add_argument("--master", help="use this ROS master instead of starting roscore")
     p.add_argument("--bind", default=LOOPBACK, metavar="ADDRESS",
-                   help="the IPv4 address every process listens on (default 127.0.0.1; another "
-                   "exposes the robots to anyone who can reach it: ROS 1 has no authentication)")
+                   help="the loopback address every process listens on (default 127.0.0.1; "
+                   "other addresses only through --hosts)")
+    p.add_argument("--hosts", metavar="FILE",
+                   help="a hosts file: which host runs each robot's nodes, how to start a "
+                   "process there (README, 'Several hosts')")
     p.add_argument("--strict", action="store_true", help="a failed team check is fatal")
     p.add_argument("--semantics", choices=("fastslow", "sync"), default="fastslow",
                    help="how motion is modelled: fastslow (the default: a commanded and a sensed "
@@ -172,6 +184,12 @@ def main(argv=None):
         ipaddress.IPv4Address(args.bind)
     except ValueError:
         parser.error(f"--bind {args.bind}: not an IPv4 address")
+    if not is_loopback(args.bind):
+        parser.error(f"--bind {args.bind}: not a loopback address; a mission listens on "
+                     "another address only through --hosts FILE (README, 'Several hosts')")
+    if args.hosts and (args.master or args.bind != LOOPBACK):
+        parser.error("--hosts: the hosts file says where the master runs and where every "
+                     "process listens; give neither --master nor --bind with it")
     try:
         return Runner(args).run()
     except MrsError as exc:
@@ -209,6 +227,10 @@ class Runner:
         self.group = None
         self.node = None
         self.bind, self.preload = args.bind, None
+        self.hosts = None
+        self.master = None
+        self.placed = {}             # node name -> host name, for the traffic figures
+        self.recording_since = None  # time.monotonic() when the recorder was ready
 
     # -- before any process --------------------------------------------------------------
 
@@ -217,8 +239,12 @@ class Runner:
         from mrs_sim_bridge.scenario import load_scenario
         from mrs_synthesis.spec import load_mrs
         args = self.args
+        if args.hosts:
+            self.hosts = load_hosts(args.hosts)
         scenario = load_scenario(args.scenario)
         spec = load_mrs(args.spec, semantics=args.semantics)
+        if self.hosts is not None:
+            self.hosts.check_robots([g.name for g in spec.games])
         print(f"== synthesize {args.spec} ({args.semantics} semantics, {args.init} initial "
               "semantics)", flush=True)
         synth = synthesize(args.spec, os.path.join(self.out, "automata"), init=args.init,
@@ -261,6 +287,8 @@ class Runner:
                 "bag": self.bag, "duration": self.args.duration,
                 "until_done": self.args.until_done,
                 "real_time_factor": self.args.real_time_factor,
+                "hosts": ({r: self.hosts.host_of(r).name for r in (x.name for x in config.robots)}
+                          if self.hosts else {}),
                 "started": time.strftime("%Y-%m-%dT%H:%M:%S%z"), "argv": sys.argv}
 
     # -- the run -------------------------------------------------------------------------
@@ -300,6 +328,16 @@ class Runner:
         """(address, libmrs_bind.so or None) for every process; warns about what it means."""
         args = self.args
         preload = bind_library()
+        if self.hosts is not None:
+            exposed = [a for a in self.hosts.addresses() if not is_loopback(a)]
+            if exposed:
+                print(f"run_mission: warning: --hosts {args.hosts}: the mission's processes "
+                      f"listen on {', '.join(exposed)}; ROS 1 has no authentication, so anyone "
+                      "who can reach those addresses can command the robots or stop the "
+                      "mission", file=sys.stderr, flush=True)
+            if preload is None:
+                print(f"run_mission: warning: {NO_BIND_LIBRARY}", file=sys.stderr, flush=True)
+            return self.hosts.first.address, preload
         if not is_loopback(args.bind):
             print(f"run_mission: warning: --bind {args.bind}: every process of the mission listens "
                   f"on {args.bind}; ROS 1 has no authentication, so anyone who can reach that "
@@ -318,29 +356,57 @@ class Runner:
         args = self.args
         self.bind, self.preload = self.binding()
         uri = args.master or self.start_roscore(logs)
-        env = dict(master_env(uri, logs, self.bind, self.preload))
+        env = dict(master_env(uri, self.log_dir(logs), self.bind, self.preload))
         self.group.env.update(env)
         os.environ.update({k: v for k, v in env.items() if k != "LD_PRELOAD"})
-        master = Master(uri)
+        master = self.master = Master(uri)
         master.wait_up(10.0)
         master.set_param("/use_sim_time", True)
         print(f"== master {uri}; logs in {logs}", flush=True)
         self.node = MonitorNode([r.name for r in config.robots], json.dumps(self.info(config)))
-        planned = mplan.plan_nodes(config)
+        planned = [self.on_host(p, uri, logs) for p in mplan.plan_nodes(config)]
         for p in planned:
             self.group.start(p.spec)
         self.wait_ready(master, planned)
         rec = mplan.recorder(config)
         self.group.start(rec.spec)
         self.wait_ready(master, [rec])
+        self.recording_since = time.monotonic()
         print(f"== recording {self.bag}", flush=True)
 
+    def log_dir(self, logs, host=None):
+        """ROS_LOG_DIR of a host's processes: OUT/logs, or OUT/logs/HOST with --hosts."""
+        if self.hosts is None:
+            return logs
+        return os.path.join(logs, (host or self.hosts.first).name)
+
+    def on_host(self, planned, uri, logs):
+        """`planned` with its command run on its robot's host (--hosts); as it is without."""
+        if self.hosts is None:
+            return planned
+        host = self.hosts.host_of(planned.spec.robot) if planned.spec.robot else self.hosts.first
+        self.placed[planned.spec.node] = host.name
+        if host == self.hosts.first:
+            return planned
+        env = master_env(uri, self.log_dir(logs, host), host.address, self.preload)
+        print(f"== {planned.spec.name} on {host.name} ({host.address})", flush=True)
+        return dataclasses.replace(planned, spec=place(planned.spec, host, env))
+
     def start_roscore(self, logs, attempts=3):
-        """roscore on a free port of 127.0.0.1; another port when one was taken meanwhile."""
+        """roscore on a free port of 127.0.0.1 (of the first host); another port when one
+        was taken meanwhile."""
         for attempt in range(attempts):
-            port = free_port(self.bind)
+            try:
+                port = free_port(self.bind)
+            except OSError as exc:
+                if self.hosts is None:
+                    raise
+                raise FileError(self.hosts.path, f"the first host's address {self.bind} is not "
+                                f"an address of this machine ({exc.strerror}): run_mission runs "
+                                "on the first host") from None
             uri = master_uri(port, self.bind)
-            core = self.group.start(roscore_spec(port, logs, self.bind, self.preload))
+            core = self.group.start(roscore_spec(port, self.log_dir(logs), self.bind,
+                                                 self.preload))
             try:
                 Master(uri).wait_up(30.0, alive=lambda c=core: c.popen.poll() is None)
                 return uri
@@ -394,16 +460,46 @@ class Runner:
 
     # -- the end -------------------------------------------------------------------------
 
+    def traffic(self):
+        """Before the stop: the TCPROS statistics of every node (--hosts) into
+        OUT/traffic.json, and one line on what crossed hosts."""
+        if self.hosts is None or self.master is None or self.recording_since is None:
+            return
+        sim = self.node.sim_time if self.node is not None else 0.0
+        wall = time.monotonic() - self.recording_since
+        try:
+            conns, problems = collect_traffic(self.master, self.placed, self.hosts.first.name)
+        except (MasterError, OSError) as exc:
+            print(f"run_mission: note: no traffic figures: {exc}", file=sys.stderr, flush=True)
+            return
+        summary = summarize_traffic(conns, sim or wall, self.hosts.robots)
+        summary.update({"sim_seconds": sim, "wall_seconds": wall, "problems": problems})
+        path = os.path.join(self.out, "traffic.json")
+        with open(path, "w") as f:
+            json.dump(summary, f, indent=1)
+        print(f"== traffic across hosts: {summary['crossing_bytes_per_s'] / 1000:.1f} kB per "
+              f"simulated second of TCPROS message data ({len(summary['topics'])} topics); "
+              f"{path}", flush=True)
+        for p in problems:
+            print(f"run_mission: note: no traffic figures from {p}", file=sys.stderr, flush=True)
+
     def shutdown(self):
         if self.group is None:
             return
-        stopped = self.group.stop(STOP_ORDER, keep=("master",))
+        try:
+            self.traffic()
+        finally:                      # whatever happened there, the processes stop
+            stopped = self.group.stop(STOP_ORDER, keep=("master",))
         if self.node is not None:
             self.node.close()
         stopped += self.group.stop()
         for s in stopped:
             if s.how not in ("exited", "SIGINT"):
                 print(f"run_mission: {s.name} needed {s.how} to stop", file=sys.stderr)
+        for child in self.group.children:
+            for problem in child.remote_problems:
+                print(f"run_mission: {child.spec.name} on host {child.spec.host}: {problem}; "
+                      "it may still run there", file=sys.stderr)
         self.group = None
 
     def recover_bag(self):

@@ -153,6 +153,10 @@ class Master:
     def get_param(self, name):
         return self._call("getParam", name)
 
+    def lookup_node(self, name):
+        """The XML-RPC URI of node `name`."""
+        return self._call("lookupNode", name)
+
     def system_state(self):
         pubs, subs, srvs = self._call("getSystemState")
         table = lambda rows: {name: frozenset(nodes) for name, nodes in rows}  # noqa: E731

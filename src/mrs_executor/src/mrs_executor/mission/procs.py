@@ -41,6 +41,8 @@ class ProcessSpec:
     env: tuple = ()                  # ((key, value), ...)
     stop_signal: int = signal.SIGINT
     stop_timeout: float = 10.0       # [s] of wall time before SIGTERM, then as long before SIGKILL
+    host: str = ""                   # the host it runs on ("" for the runner's machine)
+    remote_kill: tuple = ()          # a remote host's command prefix: signals go there
 
     def command_line(self):
         """The command as one shell-readable line (for logs and the report)."""
@@ -57,6 +59,7 @@ class Child:
     returncode: int = None
     stopped_by: str = ""             # "" (exited on its own), or the signal that ended it
     reported: bool = field(default=False)
+    remote_problems: list = field(default_factory=list)   # remote signals that failed
 
     @property
     def pid(self):
@@ -99,7 +102,8 @@ class ProcessGroup:
         self.children.append(child)
         rank = self.order.index(spec.stage) if spec.stage in self.order else len(self.order)
         if self.watchdog is not None:
-            self.watchdog.add(popen.pid, spec.stop_signal, spec.stop_timeout, rank)
+            self.watchdog.add(popen.pid, spec.stop_signal, spec.stop_timeout, rank,
+                              remote=(spec.remote_kill, log_path) if spec.remote_kill else None)
         log.debug("started %s (pid %d): %s", spec.name, popen.pid, spec.command_line())
         return child
 
@@ -182,7 +186,17 @@ class ProcessGroup:
 
 
 def _signal(child, sig):
-    """Send `sig` to the child's process group (rosrun execs the node, roscore forks)."""
+    """Send `sig` to the child's process group (rosrun execs the node, roscore forks). A
+    child on a remote host is the ssh client: the signal goes to the remote group
+    (`hosts.signal_remote`), and only SIGKILL (or a failed remote signal) ends the client."""
+    if child.spec.remote_kill and child.popen.poll() is None:
+        from .hosts import signal_remote
+        problem = signal_remote(child.spec.remote_kill, child.log_path, sig)
+        if not problem and sig != signal.SIGKILL:
+            return
+        if problem:
+            child.remote_problems.append(f"{signal.Signals(sig).name}: {problem}")
+            log.warning("%s on host %s: %s", child.spec.name, child.spec.host, problem)
     try:
         os.killpg(child.popen.pid, sig)
     except ProcessLookupError:
