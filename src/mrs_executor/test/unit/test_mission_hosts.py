@@ -331,3 +331,48 @@ def test_the_testbed_hosts_file_is_a_valid_hosts_file(tmp_path):
     plan = load_hosts(write(tmp_path, bed.hosts_file({"R1": "r1", "R2": "r2", "R3": "base"})))
     assert plan.host_of("R2").run == ("ip", "netns", "exec", "mrshu1_r2")
     assert not plan.host_of("R2").remote and plan.first.run == ()
+
+
+# -- the runner's command line (nothing starts: every error comes before any process) -----
+
+DATA = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "data", "mission"))
+
+
+def run_mission(*args):
+    code = "import sys; from mrs_executor.ros_mission import main; sys.exit(main())"
+    return subprocess.run([sys.executable, "-c", code, *args], capture_output=True, text=True,
+                          timeout=120)
+
+
+def test_a_bad_hosts_file_is_one_line_and_exit_2(tmp_path):
+    path = write(tmp_path, "hosts:\n  - {name: a, address: r1.local}\nrobots: {R1: a}\n")
+    p = run_mission(os.path.join(DATA, "tiny.mrs"), "--scenario", os.path.join(DATA, "tiny.scenario.yaml"),
+                    "--hosts", path, "--out", str(tmp_path / "out"))
+    assert p.returncode == 2, p.stderr
+    assert p.stderr.strip().splitlines() == [
+        f"{path}:2:24: error: hosts[0].address: must be an IPv4 address (the host's ROS_IP), "
+        "got 'r1.local'"], p.stderr
+    assert not (tmp_path / "out").exists()
+
+
+def test_a_hosts_file_must_place_the_specifications_robots(tmp_path):
+    path = write(tmp_path, "hosts:\n  - {name: a, address: 10.0.0.1}\nrobots: {R1: a, R7: a}\n")
+    p = run_mission(os.path.join(DATA, "tiny.mrs"), "--scenario", os.path.join(DATA, "tiny.scenario.yaml"),
+                    "--hosts", path, "--out", str(tmp_path / "out"))
+    assert p.returncode == 2, p.stderr
+    assert p.stderr.strip().splitlines() == [
+        f"{path}:3:17: error: robots.R7: robot R7 is not a robot of the specification (its "
+        "robots: R1, R2)"], p.stderr
+
+
+@pytest.mark.parametrize("args, fragment", [
+    (["--bind", "192.168.1.5"], "--bind 192.168.1.5: not a loopback address; a mission listens "
+     "on another address only through --hosts FILE"),
+    (["--hosts", "h.yaml", "--master", "http://127.0.0.1:11311/"], "give neither --master nor "
+     "--bind with it"),
+])
+def test_a_non_loopback_address_only_through_a_hosts_file(tmp_path, args, fragment):
+    p = run_mission(os.path.join(DATA, "tiny.mrs"), "--scenario", os.path.join(DATA, "tiny.scenario.yaml"),
+                    "--out", str(tmp_path / "out"), *args)
+    assert p.returncode == 2, p.stderr
+    assert fragment in p.stderr.strip().splitlines()[-1], p.stderr
