@@ -18,6 +18,9 @@ debs=(
   python3-actionlib python3-actionlib-msgs libactionlib-dev
   python3-std-msgs python3-geometry-msgs python3-nav-msgs python3-sensor-msgs
   python3-rosgraph-msgs python3-std-srvs libstd-srvs-dev
+  # the multi-host test and bench/run hosts: ip netns, veth, bridge, tc netem (iproute2);
+  # iptables for the lossy links on kernels without netem
+  iproute2 iptables
 )
 missing=()
 for p in "${debs[@]}"; do

@@ -338,16 +338,12 @@ class Runner:
             if preload is None:
                 print(f"run_mission: warning: {NO_BIND_LIBRARY}", file=sys.stderr, flush=True)
             return self.hosts.first.address, preload
-        if not is_loopback(args.bind):
-            print(f"run_mission: warning: --bind {args.bind}: every process of the mission listens "
-                  f"on {args.bind}; ROS 1 has no authentication, so anyone who can reach that "
-                  "address can command the robots or stop the mission", file=sys.stderr, flush=True)
         if args.master:
             host = urllib.parse.urlparse(args.master).hostname or ""
-            if not is_loopback(host) and is_loopback(args.bind):
+            if not is_loopback(host):
                 print(f"run_mission: note: the master {args.master} is not on this host; its other "
-                      f"nodes cannot reach this mission's, which listen on {args.bind} (give --bind "
-                      "ADDRESS to opt in)", file=sys.stderr, flush=True)
+                      f"nodes cannot reach this mission's, which listen on {args.bind} (a mission "
+                      "across hosts is run with --hosts FILE)", file=sys.stderr, flush=True)
         if preload is None:
             print(f"run_mission: warning: {NO_BIND_LIBRARY}", file=sys.stderr, flush=True)
         return args.bind, preload

@@ -22,6 +22,8 @@ Run as a script it removes every namespace of a prefix: `python -m
 mrs_executor.mission.testbed down [TAG]`.
 """
 
+import os
+import signal
 import subprocess
 import sys
 from dataclasses import dataclass
@@ -52,9 +54,16 @@ def namespaces():
 
 def remove_leftovers(prefix):
     """Delete every namespace whose name starts with `prefix` (the veth ends and the bridge
-    in them go with it); returns their names."""
+    in them go with it), after SIGKILL to each process still in one (`ip netns pids`: a
+    crashed run's, which would keep its namespace alive); returns their names."""
     gone = [n for n in namespaces() if n.startswith(prefix)]
     for name in gone:
+        pids = ip_command("ip", "netns", "pids", name, check=False).stdout.split()
+        for pid in pids:
+            try:
+                os.kill(int(pid), signal.SIGKILL)
+            except (ProcessLookupError, ValueError):
+                pass
         ip_command("ip", "netns", "delete", name, check=False)
     return gone
 
@@ -126,7 +135,7 @@ class Testbed:
     def routes(self, name):
         """The IPv4 routing table of host `name`'s namespace (lines of `ip route`)."""
         out = ip_command("ip", "-n", self.host(name).netns, "route", "show", "table", "all")
-        return [line for line in out.stdout.splitlines() if line.strip()]
+        return [line.strip() for line in out.stdout.splitlines() if line.strip()]
 
     def prefix_of(self, name):
         """The command prefix that runs a process in host `name`'s namespace."""
