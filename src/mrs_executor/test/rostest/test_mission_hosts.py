@@ -8,7 +8,8 @@ beyond that /24; writes a hosts file that puts R1, R2 and R3 each on its own hos
 netns exec`), runs `run_mission specs/home_service.mrs --scenario
 test/data/mission_home.scenario.yaml --until-done --hosts FILE` inside `base`, and checks
 the bag with every check of the home-service rostest (`test_mission_home.TestMissionHome`,
-inherited), then: each robot's nodes ran on its host and talked through its link (the
+inherited; the continuous check on ground truth allows short receipt-timed violations,
+see test_7), then: each robot's nodes ran on its host and talked through its link (the
 interface counters), the runner's traffic figures cross hosts, no process is left in any
 namespace, and no namespace had a route to anywhere else. The namespaces are removed in
 every case (`finally`), and those a crashed run left are removed first (by name prefix).
@@ -52,6 +53,10 @@ from test_mission_home import (  # noqa: E402  (the home-service rostest's check
 ROBOTS = {"R1": "r1", "R2": "r2", "R3": "r3"}
 HOSTS = ("base", "r1", "r2", "r3")
 IMPAIR = "--impair" in sys.argv
+# [s of simulated time] the longest ground-truth violation allowed across hosts (test_7):
+# 0.33 s of wall time at the runner's default cap of 3: TCP's least retransmission timeout
+# (200 ms), the netem delay both ways (40 ms) and an executor's step
+LAG_BOUND = 1.0
 
 
 def impair(bed):
@@ -131,6 +136,52 @@ class TestMissionHosts(TestMissionHome):
             json.dump({"impairment": cls.impairment, "wall_s": cls.wall,
                        "sim_end_s": float(sim[-1]) if sim else None,
                        "links": cls.link}, f, indent=1)
+
+    def test_7_the_report_finds_no_violated_guarantee(self):
+        """As mission_home.test's, but for the continuous check on ground truth: it times
+        every change by the recorder's receipt, and across hosts a robot's outputs reach the
+        recorder (on base), and one robot's propositions another robot, later than on one
+        machine (a lost segment waits for TCP's retransmission, 200 ms at least). So a
+        violation interval on ground truth is allowed when it is short (`LAG_BOUND`) and
+        starts at an input change; the step check (did each executor follow its automaton)
+        must still find nothing, as must every other check."""
+        out = os.path.join(self.dir, "report")
+        p = subprocess.run(["rosrun", "mrs_executor", "mission_report", self.bag_path, "-o", out],
+                           capture_output=True, text=True, timeout=120)
+        self.assertEqual(p.returncode, 0, p.stderr)
+        with open(os.path.join(out, "report.json")) as f:
+            summary = json.load(f)
+        self.assertEqual(summary["semantics"], "fastslow")
+        self.assertEqual(summary["halted"], [])
+        steps = [(r, f["location"]) for r, check in summary["checks"].items()
+                 for f in check["formulas"] if f["role"] == "guarantee" and f["violation_count"]]
+        self.assertEqual(steps, [])
+        late = []
+        for robot, formulas in summary["continuous"]["robots"].items():
+            for f in formulas:
+                if f["role"] != "guarantee":
+                    continue
+                for i in f["intervals"] or []:
+                    if i["kind"] != "violation":
+                        continue
+                    late.append((robot, f["text"], i["start_s"], i["duration_s"], i["cause"]))
+        print(f"ground-truth violations (receipt-timed, bound {LAG_BOUND} s): {late}",
+              file=sys.stderr)
+        with open(os.path.join(self.dir, "hosts_test.json")) as f:
+            record = json.load(f)
+        record["ground_truth_violations"] = late
+        with open(os.path.join(self.dir, "hosts_test.json"), "w") as f:
+            json.dump(record, f, indent=1)
+        for robot, text, start, duration, cause in late:
+            self.assertLessEqual(duration, LAG_BOUND, (robot, text, start))
+            self.assertIn("input", cause, (robot, text, start))
+        reacted = [x["robot"] for e in summary["events"] if e["object"] == "waste1"
+                   for x in e["reactions"]]
+        self.assertEqual(reacted, ["R1"])
+        handled = {o["id"]: o["handled_s"] for o in summary["objects"]}
+        self.assertTrue(all(t is not None for t in handled.values()), handled)
+        for name in ("map.png", "timeline.png", "report.md"):
+            self.assertTrue(os.path.getsize(os.path.join(out, name)) > 1000, name)
 
     def test_9_each_robot_ran_on_its_host_and_talked_through_its_link(self):
         for robot, host in ROBOTS.items():
