@@ -24,7 +24,8 @@ running in real time needs; the bridge publishes by simulated time):
   for per-robot topics: `/R*/scan`, and per robot `robot=R1,topic=/R1/scan`), and per
   `host=` `tcpros_sent_Bps`, `tcpros_received_Bps`.
 Also per case: `bag_bytes`, `bag_Bps`, `sim_s`, `wall_s`, `real_time_factor`, the
-1-minute load at the end (`load1`).
+1-minute load at the end (`load1`); per topic `recorded_Bps`, the message bytes the recorder
+received (on whatever host they were published): what each topic adds to the bag.
 
 The simulator runs on the first host, so the laser scans, odometry, tf and cmd_vel that a
 real robot keeps on board cross the network here; the `source` column says which topics
@@ -68,9 +69,9 @@ def source(topic):
     return "team"
 
 
-def generic(topic):
-    """/R1/scan -> /R*/scan."""
-    return re.sub(r"^/(R[0-9]+)/", "/R*/", topic)
+def generic(name):
+    """/R1/scan -> /R*/scan (topics and node names)."""
+    return re.sub(r"^/(R[0-9]+)/", "/R*/", name)
 
 
 def run_case(name, extra, scenario, rtf, workdir):
@@ -132,8 +133,24 @@ def add_case(results, name, r):
         if m:
             results.add(f"{case},robot={m.group(1)},topic={topic['topic']}", "tcpros_Bps",
                         round(topic["bytes_per_s"]), "B/s", source=source(topic["topic"]))
+    links, ends = {}, {}
+    for c in t["connections"]:
+        if c["publisher_host"] != c["subscriber_host"]:
+            g = generic(c["topic"])
+            links[g] = links.get(g, 0) + 1
+            ends.setdefault(g, set()).add(f"{generic(c['publisher'])}->{generic(c['subscriber'])}")
     for g, nbytes in sorted(by_generic.items(), key=lambda kv: -kv[1]):
         results.add(f"{case},topic={g}", "tcpros_Bps", round(nbytes / seconds), "B/s",
+                    source=source(g), crossing_connections=links[g],
+                    ends=" ".join(sorted(ends[g])))
+    # what the recorder receives per topic, on any host: the bag's growth, topic by topic
+    recorded = {}
+    for c in t["connections"]:
+        if c["subscriber"] == "/recorder":
+            g = generic(c["topic"])
+            recorded[g] = recorded.get(g, 0) + c["bytes"]
+    for g, nbytes in sorted(recorded.items(), key=lambda kv: -kv[1]):
+        results.add(f"{case},topic={g}", "recorded_Bps", round(nbytes / seconds), "B/s",
                     source=source(g))
 
 
