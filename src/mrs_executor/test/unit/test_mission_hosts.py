@@ -376,3 +376,20 @@ def test_a_non_loopback_address_only_through_a_hosts_file(tmp_path, args, fragme
                     "--out", str(tmp_path / "out"), *args)
     assert p.returncode == 2, p.stderr
     assert fragment in p.stderr.strip().splitlines()[-1], p.stderr
+
+
+def test_a_first_host_that_is_not_this_machine_is_refused_before_any_process(tmp_path):
+    # 192.0.2.1 (TEST-NET-1, RFC 5737) is no address of this machine: nothing can bind it
+    path = write(tmp_path, "hosts:\n  - {name: a, address: 192.0.2.1}\nrobots: {R1: a, R2: a}\n")
+    p = run_mission(os.path.join(DATA, "tiny.mrs"), "--scenario", os.path.join(DATA, "tiny.scenario.yaml"),
+                    "--hosts", path, "--out", str(tmp_path / "out"))
+    assert p.returncode == 2, p.stderr
+    lines = p.stderr.strip().splitlines()
+    assert lines[0].startswith(f"run_mission: warning: --hosts {path}: the mission's processes "
+                               "listen on 192.0.2.1; ROS 1 has no authentication"), lines
+    assert lines[-1].startswith(f"{path}: error: the first host's address 192.0.2.1 is not an "
+                                "address of this machine"), lines
+    assert lines[-1].endswith("run_mission runs on the first host"), lines
+    assert "Traceback" not in p.stderr
+    logs = tmp_path / "out" / "logs"
+    assert sorted(os.listdir(logs)) == ["watchdog.log"], os.listdir(logs)    # nothing started
