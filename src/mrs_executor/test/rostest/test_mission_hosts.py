@@ -15,8 +15,8 @@ namespace, and no namespace had a route to anywhere else. The namespaces are rem
 every case (`finally`), and those a crashed run left are removed first (by name prefix).
 
 With `--impair` the links first get `tc netem` (20 ms delay, 1 % loss on every host's
-egress); on a kernel without netem (CONFIG_NET_SCH_NETEM unset) the loss alone, with
-iptables' `statistic` match, and the test says so.
+egress); on a kernel without netem (CONFIG_NET_SCH_NETEM unset) the loss alone (on
+each host's ingress), with iptables' `statistic` match, and the test says so.
 
 Skipped only when not root (network namespaces need CAP_SYS_ADMIN and CAP_NET_ADMIN).
 """
@@ -104,6 +104,8 @@ class TestMissionHosts(TestMissionHome):
             cls.result = run_mission(cmd, WALL_LIMIT, ROOT)
             cls.wall = time.monotonic() - started
             after = {h: cls.bed.counters(h) for h in HOSTS}
+            cls.dropped = {h: cls.bed.dropped(h) for h in HOSTS}
+            cls.retransmits = {h: cls.bed.tcp_retransmits(h) for h in HOSTS}
             cls.link = {h: tuple(a - b for a, b in zip(after[h][INTERFACE], before[h][INTERFACE]))
                         for h in HOSTS}
             time.sleep(1.0)                        # the watchdog exits after the runner
@@ -130,12 +132,14 @@ class TestMissionHosts(TestMissionHome):
         for h in HOSTS:
             rx, tx, rxp, txp = cls.link[h]
             lines.append(f"{h}: {INTERFACE} received {rx} B ({rxp} packets), sent {tx} B "
-                         f"({txp} packets)")
+                         f"({txp} packets); {cls.dropped[h]} packets dropped by the "
+                         f"impairment, {cls.retransmits[h]} TCP segments sent again")
         print("\n".join(["== mission across hosts"] + lines), file=sys.stderr)
         with open(os.path.join(cls.dir, "hosts_test.json"), "w") as f:
             json.dump({"impairment": cls.impairment, "wall_s": cls.wall,
                        "sim_end_s": float(sim[-1]) if sim else None,
-                       "links": cls.link}, f, indent=1)
+                       "links": cls.link, "dropped": cls.dropped,
+                       "tcp_retransmits": cls.retransmits}, f, indent=1)
 
     def test_7_the_report_finds_no_violated_guarantee(self):
         """As mission_home.test's, but for the continuous check on ground truth: it times
@@ -209,6 +213,14 @@ class TestMissionHosts(TestMissionHome):
             # XML-RPC), never more
             self.assertLess(hosts[host]["received"], self.link[host][0])
             self.assertGreater(hosts[host]["received"], 0.3 * self.link[host][0])
+
+    def test_13_the_impairment_dropped_packets_on_every_link(self):
+        if not IMPAIR:
+            self.assertEqual(self.dropped, {h: 0 for h in HOSTS})
+            return
+        for h in HOSTS:
+            self.assertGreater(self.dropped[h], 0, h)           # 1 % of ~110,000 packets
+            self.assertGreater(self.retransmits[h], 0, h)       # and TCP sent them again
 
     def test_11_nothing_is_left_in_any_namespace(self):
         self.assertEqual(self.left, {h: [] for h in HOSTS})

@@ -26,7 +26,7 @@ from mrs_executor.mission.hosts import (
 )
 from mrs_executor.mission.procs import ProcessGroup, ProcessSpec
 from mrs_executor.mission.testbed import Testbed as Bed
-from mrs_executor.mission.testbed import parse_net_dev
+from mrs_executor.mission.testbed import parse_net_dev, parse_snmp
 from mrs_sim_bridge.yaml_marks import YamlFileError
 
 GOOD = """\
@@ -393,3 +393,10 @@ def test_a_first_host_that_is_not_this_machine_is_refused_before_any_process(tmp
     assert "Traceback" not in p.stderr
     logs = tmp_path / "out" / "logs"
     assert sorted(os.listdir(logs)) == ["watchdog.log"], os.listdir(logs)    # nothing started
+
+
+def test_tcp_counters_are_read_from_proc_net_snmp():
+    text = ("Ip: Forwarding DefaultTTL\nIp: 2 64\n"
+            "Tcp: RtoAlgorithm ActiveOpens RetransSegs\nTcp: 1 40 17\n")
+    assert parse_snmp(text) == {"Ip": {"Forwarding": 2, "DefaultTTL": 64},
+                                "Tcp": {"RtoAlgorithm": 1, "ActiveOpens": 40, "RetransSegs": 17}}

@@ -23,6 +23,7 @@ mrs_executor.mission.testbed down [TAG]`.
 """
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -77,6 +78,17 @@ def parse_net_dev(text):
         name, rest = line.split(":", 1)
         f = rest.split()
         out[name.strip()] = (int(f[0]), int(f[8]), int(f[1]), int(f[9]))
+    return out
+
+
+def parse_snmp(text):
+    """{"Tcp": {"RetransSegs": n, ...}, ...} from /proc/net/snmp (pairs of lines: the
+    field names, then the values)."""
+    out = {}
+    lines = [line.split() for line in text.splitlines() if line.strip()]
+    for names, values in zip(lines[::2], lines[1::2]):
+        proto = names[0].rstrip(":")
+        out[proto] = {k: int(v) for k, v in zip(names[1:], values[1:])}
     return out
 
 
@@ -149,6 +161,26 @@ class Testbed:
         proc = ip_command(*self.prefix_of(name), "cat", "/proc/net/dev")
         return parse_net_dev(proc.stdout)
 
+    def tcp_retransmits(self, name):
+        """TCP segments host `name`'s namespace sent again (`RetransSegs` of /proc/net/snmp)."""
+        text = ip_command(*self.prefix_of(name), "cat", "/proc/net/snmp").stdout
+        return parse_snmp(text)["Tcp"]["RetransSegs"]
+
+    def dropped(self, name):
+        """Packets the impairment dropped on host `name`'s link so far: the netem qdisc's
+        `dropped` (egress), or the iptables rule's packet counter (ingress); 0 without."""
+        netns = self.host(name).netns
+        if self.impaired.startswith("netem"):
+            out = ip_command("tc", "-n", netns, "-s", "qdisc", "show", "dev", INTERFACE).stdout
+            m = re.search(r"dropped (\d+)", out)
+            return int(m.group(1)) if m else 0
+        if self.impaired.startswith("iptables"):
+            out = ip_command("ip", "netns", "exec", netns, "iptables", "-L", "INPUT", "-v",
+                             "-n", "-x").stdout
+            return sum(int(line.split()[0]) for line in out.splitlines()
+                       if "DROP" in line and "statistic" in line)
+        return 0
+
     def impair(self, delay_ms=20, loss=0.01):
         """`tc netem` delay and loss on the egress of every host's eth0 (a packet between
         two hosts is delayed once). TestbedError when the kernel has no netem."""
@@ -159,9 +191,11 @@ class Testbed:
 
     def drop(self, loss=0.01):
         """Random loss without netem: iptables' `statistic` match drops `loss` of the packets
-        every host sends (`iptables` in each namespace). TestbedError when it cannot."""
+        each host receives on its link (INPUT: the sender does not learn of it, as on a
+        lossy wire; a drop in OUTPUT would be reported to the sending socket). TestbedError
+        when it cannot."""
         for h in self.hosts:
-            ip_command("ip", "netns", "exec", h.netns, "iptables", "-A", "OUTPUT", "-o",
+            ip_command("ip", "netns", "exec", h.netns, "iptables", "-A", "INPUT", "-i",
                        INTERFACE, "-m", "statistic", "--mode", "random", "--probability",
                        f"{loss:g}", "-j", "DROP")
         self.impaired = f"iptables loss {loss * 100:g} % (no delay)"
