@@ -95,21 +95,30 @@ def run_case(name, extra, scenario, rtf, workdir):
     finally:
         bed.down()
     ends = re.findall(r"^\s*([0-9.]+)\s+mission\s+end:", proc.stdout, re.M)
+    outcome = "completed"
     if proc.returncode != 0 or not ends:
+        # a mission that failed (a robot halted, a node died) still measured its traffic
+        # until then: kept, with what ended it in every row (`outcome`)
+        why = [line for line in proc.stderr.splitlines() if line.startswith("run_mission: ")
+               and "warning" not in line]
+        outcome = f"failed (exit status {proc.returncode}): " + (why[-1][13:] if why else "?")
+        print(f"bench/run hosts: case {name}: {outcome}", flush=True)
+    if not (out / "traffic.json").is_file():
         sys.stdout.write(proc.stdout[-4000:] + proc.stderr[-2000:])
-        raise SystemExit(f"run_mission failed in case {name} (exit status {proc.returncode})")
+        raise SystemExit(f"run_mission wrote no traffic figures in case {name}")
     with open(out / "traffic.json") as f:
         traffic = json.load(f)
     link = {h: [a - b for a, b in zip(after[h], before[h])] for h in HOSTS}
-    return {"wall": wall, "sim": float(ends[-1]), "link": link, "traffic": traffic,
-            "bag_bytes": os.path.getsize(bag)}
+    sim = float(ends[-1]) if ends else traffic["sim_seconds"]
+    return {"wall": wall, "sim": sim, "link": link, "traffic": traffic,
+            "bag_bytes": os.path.getsize(bag) if bag.is_file() else 0, "outcome": outcome}
 
 
 def add_case(results, name, r):
     load = round(os.getloadavg()[0], 2)
     case = f"record={name}"
     sim = r["sim"]
-    results.add(case, "sim_s", sim, "s", load1=load)
+    results.add(case, "sim_s", sim, "s", load1=load, outcome=r["outcome"])
     results.add(case, "wall_s", round(r["wall"], 1), "s", load1=load)
     results.add(case, "real_time_factor", round(sim / r["wall"], 2), "x", load1=load)
     results.add(case, "bag_bytes", r["bag_bytes"], "B", load1=load)
