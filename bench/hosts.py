@@ -95,7 +95,8 @@ def run_case(name, extra, scenario, rtf, workdir):
     finally:
         bed.down()
     ends = re.findall(r"^\s*([0-9.]+)\s+mission\s+end:", proc.stdout, re.M)
-    outcome = "completed"
+    reason = re.findall(r"^\s*[0-9.]+\s+mission\s+end: (.*)$", proc.stdout, re.M)
+    outcome = reason[-1] if reason else "?"      # "every scenario object is handled", ...
     if proc.returncode != 0 or not ends:
         # a mission that failed (a robot halted, a node died) still measured its traffic
         # until then: kept, with what ended it in every row (`outcome`)
