@@ -12,7 +12,7 @@ help:
 	@echo "make test    run every unit test and rostest, then print 'N passed, N failed'"
 	@echo "make unit    unit tests only (pytest, no roscore)"
 	@echo "make lint    ruff"
-	@echo "make bench NAME=synthesis|sim|navigation|executor|mission"
+	@echo "make bench NAME=synthesis|sim|navigation|executor|mission|hosts"
 	@echo "make setup   only the set-up step"
 
 setup:

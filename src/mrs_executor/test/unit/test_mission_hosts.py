@@ -400,3 +400,22 @@ def test_tcp_counters_are_read_from_proc_net_snmp():
             "Tcp: RtoAlgorithm ActiveOpens RetransSegs\nTcp: 1 40 17\n")
     assert parse_snmp(text) == {"Ip": {"Forwarding": 2, "DefaultTTL": 64},
                                 "Tcp": {"RtoAlgorithm": 1, "ActiveOpens": 40, "RetransSegs": 17}}
+
+
+README = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "README.md")
+
+
+def test_the_readme_example_is_a_valid_hosts_file_and_its_error_example_is_exact(tmp_path):
+    import re
+    text = open(README, encoding="utf-8").read()
+    section = text[text.index("\n### Several hosts\n"):]
+    block = re.search(r"```yaml\n(.*?)```", section, re.S).group(1)
+    plan = load_hosts(write(tmp_path, block))
+    assert [(r, plan.host_of(r).name) for r in ("R1", "R2", "R3")] == [
+        ("R1", "r1"), ("R2", "r2"), ("R3", "base")]
+    assert plan.host_of("R2").remote and not plan.host_of("R1").remote
+    bad = write(tmp_path, block.replace("10.213.0.2 ", "r1.local   "), "bad.yaml")
+    with pytest.raises(YamlFileError) as err:
+        load_hosts(bad)
+    shown_in_readme = re.search(r"`hosts\.yaml:(\d+:\d+: error: [^`]*)`", section.replace("\n", " "))
+    assert str(err.value) == f"{bad}:{shown_in_readme.group(1)}", (str(err.value), shown_in_readme)
