@@ -21,6 +21,9 @@ debs=(
   # run_mission --rviz and its test: rviz, robot_state_publisher, a headless X server
   # (72 packages with their dependencies, about 40 s to install)
   python3-visualization-msgs ros-robot-state-publisher rviz xvfb
+  # the multi-host test and bench/run hosts: ip netns, veth, bridge, tc netem (iproute2);
+  # iptables for the lossy links on kernels without netem
+  iproute2 iptables
 )
 missing=()
 for p in "${debs[@]}"; do
