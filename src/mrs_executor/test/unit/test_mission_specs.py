@@ -13,6 +13,8 @@ from mrs_synthesis.spec import load_mrs
 ROOT = os.path.abspath(os.path.join(os.path.dirname(__file__), "..", "..", "..", ".."))
 MISSIONS = [("home_service.mrs", "home.scenario.yaml", ["R1", "R2", "R3"]),
             ("office.mrs", "office.scenario.yaml", ["Desk", "Courier", "Runner", "Cleaner"]),
+            ("office6.mrs", "office6.scenario.yaml",
+             ["Desk", "Courier", "Runner", "Cleaner", "Stocker", "Barista"]),
             ("two_robots.mrs", "two_robots.scenario.yaml", ["R1", "R2"])]
 TEST_SCENARIO = os.path.join(ROOT, "src", "mrs_executor", "test", "data",
                              "mission_home.scenario.yaml")
