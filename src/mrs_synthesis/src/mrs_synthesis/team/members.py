@@ -125,8 +125,17 @@ class Member:
         self.sensor_choices = [tuple(v) for v in itertools.product((False, True),
                                                                    repeat=len(self.sensors))]
         free_choices = [tuple(v) for v in itertools.product((False, True), repeat=len(self.free))]
-        self.allowed = [[v + f for v in self._allowed(i, own) for f in free_choices]
-                        for i in range(len(self.states))]
+        # what the sensor safety assumptions read now: states that agree on it allow the
+        # same sensor values (a fast/slow robot's many states share few such valuations)
+        reads = sorted(set().union(set(), *(variables(a.conjunct.formula)[0]
+                                           for a in self._sensor_safety)))
+        memo = {}
+        self.allowed = []
+        for i in range(len(self.states)):
+            key = tuple(self.values[i].get(n) for n in reads)
+            if key not in memo:
+                memo[key] = [v + f for v in self._allowed(i, own) for f in free_choices]
+            self.allowed.append(memo[key])
 
     def of(self, kind, mixed):
         """The assumptions of `kind` that mention another robot (`mixed`) or only sensors."""
