@@ -63,8 +63,12 @@ def run_case(n, duration, workdir):
     try:
         procs.append(subprocess.Popen(["rosmaster", "--core", "-p", str(port)], env=env,
                                       stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL))
-        time.sleep(1.5)
-        subprocess.run(["rosparam", "set", "/use_sim_time", "true"], env=env, check=True)
+        deadline = time.monotonic() + 120.0      # rosmaster is slow to start on a loaded machine
+        while subprocess.run(["rosparam", "set", "/use_sim_time", "true"], env=env,
+                             stderr=subprocess.DEVNULL).returncode != 0:
+            if time.monotonic() > deadline:
+                raise SystemExit("bench/sim: rosmaster did not answer within 120 s")
+            time.sleep(1.0)
         out = Path(workdir) / f"listen{n}.json"
         listener = subprocess.Popen([sys.executable, __file__, "--listen", str(n), str(out)],
                                     env=env)

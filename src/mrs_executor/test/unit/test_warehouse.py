@@ -100,6 +100,18 @@ def test_every_robot_is_realizable_and_the_team_check_passes(n, tmp_path):
     assert all(p.method == "explicit" for p in report.products), report.products
 
 
+@pytest.mark.parametrize("layout", ["pairs", "chain"])
+def test_every_role_is_realizable_under_the_synchronous_semantics_too(layout, tmp_path):
+    """N = 3 has every role of both layouts (pairs: asker, owner, a robot alone; chain:
+    first, middle, last), under both initial semantics."""
+    solver = pytest.importorskip("mrs_synthesis.solver", reason="the GR(1) solver is not installed")
+    paths = warehouse.write(3, str(tmp_path), layout=layout)
+    games = load_mrs(paths["spec"], semantics="sync").games
+    got = {(g.name, init): solver.solve(g, init=init).realizable
+           for g in games for init in ("robotics", "default")}
+    assert all(got.values()), got
+
+
 @pytest.mark.parametrize("args, want", [
     (["0"], "N must be between 1 and"),
     (["-3"], "N must be between 1 and"),
