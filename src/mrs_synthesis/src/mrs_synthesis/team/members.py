@@ -15,6 +15,7 @@ fast/slow robot's region as the executors do: ``R1.P`` when R1 may be in P (sens
 or commanded to it), ``R1.P@in`` when it certainly is (both).
 """
 
+import functools
 import itertools
 
 from ..automaton import INSIDE
@@ -237,7 +238,18 @@ def _bits(var, value):
 def _region_props(var, values):
     """{``Yard@loc``: bool, ...} of the `IntVar` `var` from its bits in `values`."""
     k = sum(1 << i for i, bit in enumerate(var.bits) if values[bit])
-    return {f"{r}@{var.name}": i == k for i, r in enumerate(var.values)}
+    names = _prop_names(var.name, tuple(var.values))
+    out = dict.fromkeys(names, False)
+    if k < len(names):
+        out[names[k]] = True
+    return out
+
+
+@functools.lru_cache(maxsize=1024)
+def _prop_names(name, values):
+    """(``Yard@loc``, ...): formatted once per variable, not at every call (a robot's
+    set-up evaluates its sensed region for every region of the map, many times)."""
+    return tuple(f"{r}@{name}" for r in values)
 
 
 def _assumptions(game, remote, others):
