@@ -24,7 +24,9 @@ Rows, case `N=n` (and `N=n,kind=K` per process kind): `synthesis_s`, `synthesis_
 `team_states`, `team_products`, `team_largest` (robots), `team_symbolic` (products);
 `mission_wall_s`, `sim_s`, `real_time_factor`, `mission_cpu_s`, `mission_cores` (CPU
 seconds per wall second), `peak_rss_mb` (all the mission's processes at once), `wall_s`
-(the whole `run_mission`); per kind `cpu_s`, `cpu_share`, `processes`, `peak_rss_mb`.
+(the whole `run_mission`); per kind `cpu_s`, `cpu_share`, `processes` (each node's
+`rosrun` wrapper counted with it; `other`: the short-lived look-ups of `rosrun`),
+`peak_rss_mb`.
 Each row carries the 1-minute load average when it was measured. At the end: how each
 measure grows from the smallest N to the largest (the exponent a of N^a), fastest first.
 """
