@@ -15,6 +15,7 @@ fast/slow robot's region as the executors do: ``R1.P`` when R1 may be in P (sens
 or commanded to it), ``R1.P@in`` when it certainly is (both).
 """
 
+import functools
 import itertools
 
 from ..automaton import INSIDE
@@ -125,8 +126,17 @@ class Member:
         self.sensor_choices = [tuple(v) for v in itertools.product((False, True),
                                                                    repeat=len(self.sensors))]
         free_choices = [tuple(v) for v in itertools.product((False, True), repeat=len(self.free))]
-        self.allowed = [[v + f for v in self._allowed(i, own) for f in free_choices]
-                        for i in range(len(self.states))]
+        # what the sensor safety assumptions read now: states that agree on it allow the
+        # same sensor values (a fast/slow robot's many states share few such valuations)
+        reads = sorted(set().union(set(), *(variables(a.conjunct.formula)[0]
+                                           for a in self._sensor_safety)))
+        memo = {}
+        self.allowed = []
+        for i in range(len(self.states)):
+            key = tuple(self.values[i].get(n) for n in reads)
+            if key not in memo:
+                memo[key] = [v + f for v in self._allowed(i, own) for f in free_choices]
+            self.allowed.append(memo[key])
 
     def of(self, kind, mixed):
         """The assumptions of `kind` that mention another robot (`mixed`) or only sensors."""
@@ -228,7 +238,18 @@ def _bits(var, value):
 def _region_props(var, values):
     """{``Yard@loc``: bool, ...} of the `IntVar` `var` from its bits in `values`."""
     k = sum(1 << i for i, bit in enumerate(var.bits) if values[bit])
-    return {f"{r}@{var.name}": i == k for i, r in enumerate(var.values)}
+    names = _prop_names(var.name, tuple(var.values))
+    out = dict.fromkeys(names, False)
+    if k < len(names):
+        out[names[k]] = True
+    return out
+
+
+@functools.lru_cache(maxsize=1024)
+def _prop_names(name, values):
+    """(``Yard@loc``, ...): formatted once per variable, not at every call (a robot's
+    set-up evaluates its sensed region for every region of the map, many times)."""
+    return tuple(f"{r}@{name}" for r in values)
 
 
 def _assumptions(game, remote, others):
