@@ -78,6 +78,19 @@ from .mission.traffic import collect as collect_traffic
 from .mission.traffic import summarize as summarize_traffic
 
 
+def _seconds(text):
+    """An argparse type: a finite number of seconds >= 0."""
+    import math
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not (math.isfinite(value) and value >= 0):
+        import argparse
+        raise argparse.ArgumentTypeError(f"must be a number of seconds >= 0, got {text!r}")
+    return value
+
+
 def build_parser():
     p = argparse.ArgumentParser(prog="run_mission", description=__doc__.split("\n\n")[0])
     p.add_argument("spec", help="the .mrs specification")
@@ -95,6 +108,9 @@ def build_parser():
                    help="a hosts file: which host runs each robot's nodes, how to start a "
                    "process there (README, 'Several hosts')")
     p.add_argument("--strict", action="store_true", help="a failed team check is fatal")
+    p.add_argument("--team-check-timeout", type=_seconds, default=120.0, metavar="S",
+                   help="stop the team check after S s of wall time and report it unsettled "
+                        "(a failure: fatal with --strict); 0: no bound (default 120)")
     p.add_argument("--semantics", choices=("fastslow", "sync"), default="fastslow",
                    help="how motion is modelled: fastslow (the default: a commanded and a sensed "
                    "region, the robots react while they move) or sync (the paper's: a move is one "
@@ -358,7 +374,10 @@ class Runner:
             print(f"team check: reused the verdict of the last run ({cache.path}): no automaton "
                   "and no game changed since", flush=True)
             return hit
-        ok, text = team_check(spec, automata)
+        timeout = self.args.team_check_timeout or None
+        ok, text, settled = team_check(spec, automata, timeout)
+        if not settled:
+            return ok, text
         try:
             cache.put(key, ok, text)
         except OSError as exc:

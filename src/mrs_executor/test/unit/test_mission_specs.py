@@ -66,7 +66,8 @@ def test_the_team_check_adapter(tmp_path):
     for g in load_mrs(spec).games:
         files[g.name] = str(tmp_path / f"{g.name}.automaton.json")
         write_automaton(explicit_strategy(solve(g, init="robotics")), files[g.name])
-    ok, text = team_check(spec, files)
+    ok, text, settled = team_check(spec, files)
+    assert settled
     assert ok is False, text
     lines = text.splitlines()
     assert f"{spec}:9:9: R1's assumption GF(R2.act2) can be violated for ever (on a fair cycle)" \
