@@ -1,4 +1,4 @@
-"""Benchmark: the specification analyses (README "Analysing specifications") per robot, with
+"""Benchmark: the specification analyses (docs/verification.md "Analysing specifications") per robot, with
 the time of each, on every robot of specs/ (robotics semantics, as the missions run them)
 and on the corpus's robotics examples (../shared/bench/gr1: slugs' examples, and the
 moving-obstacle and factory games slugs solves in under LIMIT_SLUGS_S seconds; slugs'

@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """Benchmark `fleet`: what a fleet of N robots costs, on the generated warehouse of
-`maps/warehouse.py` (README "Fleets"), N = 3, 6, 10, 20 by default.
+`maps/warehouse.py` (docs/missions.md "Fleets"), N = 3, 6, 10, 20 by default.
 
 Per N, in one run: the generator writes map, regions, spec and scenario into a temporary
 folder; then, each in a process of its own (for its peak memory and a time limit):

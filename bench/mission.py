@@ -13,7 +13,7 @@ makes the report of the bag for the reaction latencies and the continuous check.
 
 Rows, per case `mission=M,semantics=S,rtf_cap=C` (C = 0: as fast as the machine allows):
 - `guarantee_violations`, `guarantee_violation_s`: the report's continuous check, on ground
-  truth at every instant (README "Missions");
+  truth at every instant (docs/missions.md "Missions");
 - `latency_median_s`, `latency_max_s` and `moving_latency_median_s`,
   `moving_latency_max_s`: from a change of an input to the step of the robot's executor
   that read it, over all changes and over those while the robot was moving [s of

@@ -7,8 +7,9 @@
 For each file (`case` = its path under ../shared/bench), in this order, one after the other:
 
 1. ours as a user runs it: ``python -m mrs_synthesis synthesize FILE --realizability
-   --json`` in a fresh process (its bytecode compiled first, as an install leaves it); `wall_s` is that process's wall time (interpreter, imports,
-   parsing, encoding, solving), beside slugs' as `peer`/`peer_value` with their `ratio`;
+   --json`` in a fresh process (its bytecode compiled first, as an install leaves it);
+   `wall_s` is that process's wall time (interpreter, imports, parsing, encoding,
+   solving), beside slugs' as `peer`/`peer_value` with their `ratio`;
    the phases `parse_s`, `encode_s`, `solve_s` come from its ``--json`` and `start_s` is
    the rest (interpreter, imports, output).
 2. slugs, when a binary is given (``--slugs PATH`` or ``$SLUGS``): ``slugs FILE`` (which

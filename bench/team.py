@@ -1,4 +1,4 @@
-"""Benchmark: the team check (README "Team checks") on the specs' teams.
+"""Benchmark: the team check (docs/team.md "Team checks") on the specs' teams.
 
 For each team (robotics initial semantics, automata synthesized first and not timed):
 the team states and steps explored and the check's time [s], once per cone of influence

@@ -1,5 +1,5 @@
 """GR(1) verdicts on the SYNTCOMP corpus against SYNTCOMP's recorded status: per family, the
-expanded instances, the games (rewrites to GR(1), README "Rewrites to GR(1)"), the
+expanded instances, the games (rewrites to GR(1), docs/language.md "Rewrites to GR(1)"), the
 instances with a known status, the verdicts that match it (after the recorded
 disagreements of test/data/tlsf/status_disagreements.csv), those that differ in the
 direction a game note allows, the mismatches, and the timeouts; plus each solved game's

@@ -5,13 +5,13 @@
 
 writes into DIR (default `out/fleet/NAME`) `NAME.yaml` + `NAME.pgm` (a map_server map:
 254 free, 0 wall, the first image row the top), `NAME.regions.yaml`, `NAME.mrs` and
-`NAME.scenario.yaml` (README "Maps and regions", "The specification language",
+`NAME.scenario.yaml` (docs/maps.md "Maps and regions", "The specification language",
 "Scenarios"), NAME being `warehouseN` (pairs) or `warehouseN_chain`; the same arguments
 always give the same bytes.
 
 Every robot Rk (k = 1..N) waits in its bay `Bayk`, fetches the pallets that arrive in its
 rack `Rackk` and brings them to its dock `Dockk`; the way to its rack crosses an aisle it
-shares with a neighbour. Robots share an aisle by the grant pattern of README "Motion
+shares with a neighbour. Robots share an aisle by the grant pattern of docs/language.md "Motion
 under fast/slow semantics": the aisle's owner grants it (`Grant`) only while it is out of
 it (and out of the rack or dock behind it), keeps the grant while it is needed and grants
 whenever asked; the other robot asks (`Need`) and enters only while granted.
@@ -25,7 +25,7 @@ whenever asked; the other robot asks (`Need`) and enters only while granted.
   its south end) and asks R(k+1) for Aislek+1 (its rack is the north end). Each robot
   reads both neighbours: every robot's cone of influence is the whole fleet, and since a
   robot's strategy may ignore its guarantees once a free neighbour breaks one of its
-  liveness assumptions, sub-teams grow to the whole chain (README "Fleets").
+  liveness assumptions, sub-teams grow to the whole chain (docs/missions.md "Fleets").
 """
 
 import argparse

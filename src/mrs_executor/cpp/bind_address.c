@@ -10,7 +10,7 @@
  * bind() to INADDR_ANY binds that address instead (and one to in6addr_any binds ::1 when
  * the address is a loopback one). Every other bind() is left alone, and without
  * MRS_BIND_ADDRESS the library changes nothing. The mission runner sets both variables
- * for every process it starts (README, "Missions": binding).
+ * for every process it starts (docs/missions.md, "Missions": binding).
  */
 #define _GNU_SOURCE
 #include <arpa/inet.h>

@@ -1,7 +1,7 @@
 """Environment assumptions of an automaton file, and which of them observed inputs break.
 
 An automaton file carries the environment's initial and safety conjuncts, each with an
-evaluable form `expr` (README, "The automaton file"): a string is a proposition's current
+evaluable form `expr` (docs/automaton.md, "The automaton file"): a string is a proposition's current
 value, JSON `true`/`false` are constants, ``["X", e]`` is e at the next step, and
 ``["!", e]``, ``["&&", e, ...]``, ``["||", e, ...]``, ``["->", a, b]``, ``["<->", a, b]``,
 ``["^", a, b]`` are the connectives.

@@ -1,6 +1,6 @@
 """Reading and checking a compact automaton file (``<robot>.automaton.npz``).
 
-The same automaton as ``<robot>.automaton.json`` (README, "The automaton file", its compact
+The same automaton as ``<robot>.automaton.json`` (docs/automaton.md, "The automaton file", its compact
 form): NumPy's ``.npz`` layout, a ``header`` array holding the top-level keys as UTF-8 JSON
 (with ``container`` ``"mrs-columns/1"``, ``state_count`` and ``columns``), ``initial``,
 one ``state.<field>`` array per per-state field and the successor lists as

@@ -1,6 +1,6 @@
 """Where a fast/slow robot is, conservatively: the sensed region and whether it is inside.
 
-Under fast/slow semantics (README "Motion under fast/slow semantics") the strategy reads
+Under fast/slow semantics (docs/language.md "Motion under fast/slow semantics") the strategy reads
 two location inputs: the region the robot was last sensed inside, and whether it is
 inside that region now. For what the strategy assumes to hold on the ground, "inside"
 must mean *certainly* inside: the localized position lies in the region's polygon by

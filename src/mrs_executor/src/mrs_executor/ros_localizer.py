@@ -25,7 +25,7 @@ Params (amcl's names and defaults, see mrs_executor.navigation.mcl.MclConfig):
   ~base_frame_id ("<ns>/base_link"), ~transform_tolerance (0.1 s), ~tf_broadcast (true),
   ~seed (int, -1: random). Each other ~param given is warned about once at start-up:
   unknown, naming the nearest known one, or amcl's but not implemented
-  (mrs_executor.navigation.mcl.AMCL_UNIMPLEMENTED; README, "Navigation").
+  (mrs_executor.navigation.mcl.AMCL_UNIMPLEMENTED; docs/navigation.md, "Navigation").
 Times are ROS time, so simulated time when /use_sim_time is set.
 """
 

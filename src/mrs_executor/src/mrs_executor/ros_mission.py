@@ -106,7 +106,7 @@ def build_parser():
                    "other addresses only through --hosts)")
     p.add_argument("--hosts", metavar="FILE",
                    help="a hosts file: which host runs each robot's nodes, how to start a "
-                   "process there (README, 'Several hosts')")
+                   "process there (docs/missions.md, 'Several hosts')")
     p.add_argument("--strict", action="store_true", help="a failed team check is fatal")
     p.add_argument("--team-check-timeout", type=_seconds, default=120.0, metavar="S",
                    help="stop the team check after S s of wall time and report it unsettled "
@@ -127,7 +127,8 @@ def build_parser():
     p.add_argument("--record-particles", action="store_true", help="also record particle clouds")
     p.add_argument("--record-scans", action="store_true", help="also record the laser scans")
     p.add_argument("--rviz", action="store_true",
-                   help="open rviz on $DISPLAY with the mission's markers (README, Visualization)")
+                   help="open rviz on $DISPLAY with the mission's markers "
+                        "(docs/missions.md, 'Visualization (rviz)')")
     p.add_argument("--startup-timeout", type=float, default=120.0,
                    help="wall seconds for the nodes to come up (default 120)")
     p.add_argument("--wall-timeout", type=float, default=0.0,
@@ -207,7 +208,7 @@ def main(argv=None):
         parser.error(f"--bind {args.bind}: not an IPv4 address")
     if not is_loopback(args.bind):
         parser.error(f"--bind {args.bind}: not a loopback address; a mission listens on "
-                     "another address only through --hosts FILE (README, 'Several hosts')")
+                     "another address only through --hosts FILE (docs/missions.md, 'Several hosts')")
     if args.hosts and (args.master or args.bind != LOOPBACK):
         parser.error("--hosts: the hosts file says where the master runs and where every "
                      "process listens; give neither --master nor --bind with it")

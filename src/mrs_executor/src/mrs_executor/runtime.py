@@ -27,7 +27,7 @@ carry out (`Navigate`, `Stop`, `Execute`). Where the paper is weak it goes furth
   matches again, then go on), ``resync`` (move to a state consistent with the current
   inputs, region and outputs).
 
-Under fast/slow semantics (an automaton with `semantics` "fastslow", README "Motion under
+Under fast/slow semantics (an automaton with `semantics` "fastslow", docs/language.md "Motion under
 fast/slow semantics") motion is not part of a transition: a state's inputs include the
 region the robot is sensed in and whether it is inside it, its outputs the region it is
 commanded to (`State.goto`). Every input change is a step at once, also while the robot

@@ -7,7 +7,7 @@ import yaml
 
 from mrs_executor.handlers import BindingSpec, parse_bindings
 
-README = Path(__file__).resolve().parents[4] / "README.md"
+README = Path(__file__).resolve().parents[4] / "docs" / "executor.md"
 
 
 def test_actions_example_parses():

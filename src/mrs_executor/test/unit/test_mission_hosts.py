@@ -391,7 +391,7 @@ def test_a_first_host_that_is_not_this_machine_is_refused_before_any_process(tmp
                                 "address of this machine"), lines
     assert lines[-1].endswith("run_mission runs on the first host"), lines
     assert "Traceback" not in p.stderr
-    logs = tmp_path / "out" / "logs"
+    logs = tmp_path / "out" / "logs" / "latest"         # this run's folder
     assert sorted(os.listdir(logs)) == ["watchdog.log"], os.listdir(logs)    # nothing started
 
 
@@ -402,13 +402,13 @@ def test_tcp_counters_are_read_from_proc_net_snmp():
                                 "Tcp": {"RtoAlgorithm": 1, "ActiveOpens": 40, "RetransSegs": 17}}
 
 
-README = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "README.md")
+README = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..", "docs", "missions.md")
 
 
 def test_the_readme_example_is_a_valid_hosts_file_and_its_error_example_is_exact(tmp_path):
     import re
     text = open(README, encoding="utf-8").read()
-    section = text[text.index("\n### Several hosts\n"):]
+    section = text[text.index("\n## Several hosts\n"):]
     block = re.search(r"```yaml\n(.*?)```", section, re.S).group(1)
     plan = load_hosts(write(tmp_path, block))
     assert [(r, plan.host_of(r).name) for r in ("R1", "R2", "R3")] == [

@@ -76,8 +76,7 @@ def test_the_team_check_adapter(tmp_path):
 
 
 def test_the_files_the_readme_missions_section_names_exist():
-    text = open(os.path.join(ROOT, "README.md")).read()
-    section = text[text.index("## Missions"):]
+    section = open(os.path.join(ROOT, "docs", "missions.md")).read()
     import re
     names = set(re.findall(r"`((?:specs|tools|bench)/[\w./-]+)`", section))
     names |= set(re.findall(r"(specs/[\w.-]+\.(?:mrs|yaml))", section))

@@ -56,7 +56,7 @@ def test_a_misspelt_navigator_parameter_names_the_nearest():
 
 
 def test_the_readme_table_lists_every_unimplemented_amcl_parameter():
-    text = open(os.path.join(ROOT, "README.md"), encoding="utf-8").read()
+    text = open(os.path.join(ROOT, "docs", "navigation.md"), encoding="utf-8").read()
     start = text.index("| amcl parameter | status |")
     rows = {}
     for row in text[start:].splitlines()[2:]:

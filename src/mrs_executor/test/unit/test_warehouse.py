@@ -1,4 +1,4 @@
-"""The fleet generator `maps/warehouse.py` (README "Fleets"): deterministic files that the
+"""The fleet generator `maps/warehouse.py` (docs/missions.md "Fleets"): deterministic files that the
 toolkit's own loaders read, a spec whose robots are realizable and whose team check
 passes, and one-line errors for a bad N."""
 

@@ -37,7 +37,7 @@ subscriber before time starts), ~wait_for_node (that subscriber must be this nod
 ~scenario_rate [Hz], the laser ~scan_beams ~scan_range_min ~scan_range_max ~scan_noise
 ~scan_height ~scan_angle_min ~scan_fov, and the odometry errors ~odom_scale_error
 ~odom_rot_scale_error ~odom_yaw_drift ~odom_sigma_trans ~odom_sigma_rot
-~odom_sigma_rot_per_m (see README, "Simulator bridge").
+~odom_sigma_rot_per_m (see docs/simulation.md, "Simulator bridge").
 
 Simulated time is the bridge's own: it stamps every message with it and never reads
 rospy's clock. Exit status 2 on a bad scenario or parameter (the error on stderr, one line);

@@ -1,5 +1,5 @@
 """Scenario files (`specs/NAME.scenario.yaml`): the robots, objects, sensors and action
-effects of a simulated mission. The format is documented in the README ("Scenarios").
+effects of a simulated mission. The format is documented in the docs/simulation.md ("Scenarios").
 
 `load_scenario(path, map_path=None)` reads and validates a file, loads the map (and the
 regions file) it names, and returns a `Scenario`. Every problem is one `YamlFileError`

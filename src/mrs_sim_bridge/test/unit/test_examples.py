@@ -93,7 +93,7 @@ def test_the_thief_comes_to_the_gate_and_is_caught(home):
 
 
 def readme_section(title):
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "simulation.md").read_text()
     start = text.index(f"\n## {title}\n")
     end = text.find("\n## ", start + 1)
     return text[start:end if end > 0 else None]

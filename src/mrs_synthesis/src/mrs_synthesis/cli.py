@@ -187,7 +187,7 @@ def main(argv=None):
 
 
 def check_team_lines(args, results):
-    """--check-team: print the team report (README "Team checks"); 0 when it passes, 1 not."""
+    """--check-team: print the team report (docs/team.md "Team checks"); 0 when it passes, 1 not."""
     from .team import check_team
     files = {r["robot"]: f for r in results for f in r.get("files", ())
              if f.endswith(".automaton.json")}

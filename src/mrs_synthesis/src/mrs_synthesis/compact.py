@@ -1,6 +1,6 @@
 """The compact automaton file (``<robot>.automaton.npz``): the automaton as columns.
 
-The same automaton as the JSON file (README, "The automaton file"), stored column by
+The same automaton as the JSON file (docs/automaton.md, "The automaton file"), stored column by
 column in NumPy's ``.npz`` layout (a zip archive of ``.npy`` arrays, deflated), so that
 ``numpy.load`` opens it and a reader never builds one Python object per state:
 
@@ -22,7 +22,7 @@ column in NumPy's ``.npz`` layout (a zip archive of ``.npy`` arrays, deflated), 
 `AutomatonColumns` is the in-memory form: the strategy builds it from its arrays
 (`strategy.explicit.automaton_columns`), `write_compact` writes it, `read_compact` reads
 and checks it, and ``to_dict()`` gives the JSON form's dict. genbuf_8's 236,012-state
-strategy: README, "The automaton file".
+strategy: docs/automaton.md, "The automaton file".
 """
 
 import json

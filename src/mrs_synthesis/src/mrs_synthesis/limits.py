@@ -1,6 +1,7 @@
-"""The bounds every reader keeps (README "Limits"), so that no input file exhausts the stack,
-the memory or the time of the tools: each is checked where the input is read and reported
-as the project's error at the offending position, never as a traceback or a hang.
+"""The bounds every reader keeps (docs/errors.md "Input limits and errors"), so that no
+input file exhausts the stack, the memory or the time of the tools: each is checked where
+the input is read and reported as the project's error at the offending position, never as
+a traceback or a hang.
 
 The bounds are far above what real inputs need (the SYNTCOMP and slugs corpora nest at most
 56 levels deep and take at most 26,000 evaluation steps per TLSF file).

@@ -4,7 +4,7 @@
     report.ok            # bool
     str(report)          # one line: what was checked, or the first violation in words
 
-`automaton` is the dict of the automaton file (README, "The automaton file"), as
+`automaton` is the dict of the automaton file (docs/automaton.md, "The automaton file"), as
 `automaton.read_automaton` returns it. The check shares no code with the fixpoints
 (`solver`) or the strategy extraction (`strategy`): the game's conjuncts are evaluated
 explicitly, with numpy over all states or transitions at once, and two counting questions

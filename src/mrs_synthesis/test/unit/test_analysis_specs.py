@@ -1,5 +1,5 @@
 """The analyses on the specifications of specs/ and of test/data, the command line flags,
-and the automaton file's `recovery` field with its checks (README "Analysing
+and the automaton file's `recovery` field with its checks (docs/verification.md "Analysing
 specifications", "The automaton file")."""
 
 import json
@@ -248,10 +248,10 @@ def test_cli_cooperative_writes_the_strategy(tmp_path):
 
 
 def test_readme_example():
-    """The console example of README "Analysing specifications" is what the command prints."""
+    """The console example of docs/verification.md "Analysing specifications" is what the command prints."""
     import re
     import shlex
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "verification.md").read_text()
     section = text.split("\n## Analysing specifications\n", 1)[1].split("\n## ", 1)[0]
     (console,) = re.findall(r"```console\n(.*?)```", section, re.S)
     command, *want = console.splitlines()

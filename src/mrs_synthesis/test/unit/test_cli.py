@@ -163,7 +163,7 @@ ROOT = Path(__file__).resolve().parents[4]
 
 
 def _readme_blocks(kind):
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "synthesis.md").read_text()
     section = text.split("\n## Synthesis\n", 1)[1].split("\n## ", 1)[0]
     return re.findall(rf"```{kind}\n(.*?)```", section, re.S)
 
@@ -189,7 +189,7 @@ def test_readme_examples_run(tmp_path, monkeypatch):
     (code,) = _readme_blocks("python")
     monkeypatch.chdir(tmp_path)
     namespace = {}
-    exec(compile(code, "README.md", "exec"), namespace)
+    exec(compile(code, "docs/synthesis.md", "exec"), namespace)
     assert namespace["solution"].realizable is True
     assert read_automaton(tmp_path / "out" / "R1.automaton.json") == namespace["automaton"]
 

@@ -137,7 +137,7 @@ def test_readme_example():
     import subprocess
     import sys
     root = Path(__file__).resolve().parents[4]
-    text = (root / "README.md").read_text()
+    text = (root / "docs" / "verification.md").read_text()
     section = text.split("\n## Diagnosing unrealizable specifications\n", 1)[1].split("\n## ", 1)[0]
     (console,) = re.findall(r"```console\n(.*?)```", section, re.S)
     command, *want = console.splitlines()
@@ -150,7 +150,7 @@ def test_readme_example():
 def test_readme_lasso_example():
     import re
     root = Path(__file__).resolve().parents[4]
-    text = (root / "README.md").read_text()
+    text = (root / "docs" / "verification.md").read_text()
     section = text.split("\n## Diagnosing unrealizable specifications\n", 1)[1].split("\n## ", 1)[0]
     (lasso,) = re.findall(r"```text\n(.*?)```", section, re.S)
     game = load_games(DIAG / "region.mrs")[0]

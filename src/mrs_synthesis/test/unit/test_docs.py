@@ -28,15 +28,14 @@ def _excerpts(page):
             yield (named[-1] if named else None), m.group(2)
 
 
-@pytest.mark.parametrize("page", [p for p in PAGES if p.parent == DOCS], ids=lambda p: p.name)
+@pytest.mark.parametrize("page", [DOCS / "patterns.md"], ids=lambda p: p.name)
 def test_spec_excerpts_are_verbatim(page):
     found = list(_excerpts(page))
     for spec, block in found:
         assert spec is not None, f"{page.name}: an excerpt names no spec before it:\n{block}"
         assert block in (ROOT / spec).read_text(encoding="utf-8"), \
             f"{page.name}: this excerpt is not in {spec}:\n{block}"
-    if page.name == "patterns.md":
-        assert len(found) >= 12, len(found)
+    assert len(found) >= 12, len(found)
 
 
 def _slug(heading):

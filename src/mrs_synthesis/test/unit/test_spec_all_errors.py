@@ -164,12 +164,12 @@ def test_the_cli_prints_every_error_then_a_count_line(tmp_path):
 
 
 def test_the_readme_error_example_is_what_synthesize_prints():
-    """README "Input limits and errors": its console block, run as written from the root."""
+    """docs/errors.md "Input limits and errors": its console block, run as written from the root."""
     import re
     import shlex
     from pathlib import Path
     root = Path(__file__).resolve().parents[4]
-    section = (root / "README.md").read_text().split("\n## Input limits and errors\n", 1)[1]
+    section = (root / "docs" / "errors.md").read_text().split("# Input limits and errors\n", 1)[1]
     section = section.split("\n## ", 1)[0]
     (block,) = re.findall(r"```console\n(.*?)```", section, re.S)
     command, *want = block.splitlines()

@@ -125,13 +125,13 @@ def test_the_peer_check_can_fail():
 
 
 def readme_blocks(language):
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "language.md").read_text()
     return re.findall(rf"```{language}\n(.*?)```", text, flags=re.S)
 
 
 def test_the_readme_example_loads_and_is_realizable():
     (block,) = readme_blocks("mrs")
-    spec = loads_mrs(block, path=str(ROOT / "README.md"))
+    spec = loads_mrs(block, path=str(ROOT / "example.mrs"))   # its paths: from the root
     assert [r.name for r in spec.robots] == ["R1", "R2"]
     assert all(realizable(g, robotics=True) for g in spec.games)
 

@@ -1,4 +1,4 @@
-"""Team checks (README "Team checks"): the robots' assumptions about each other, on the
+"""Team checks (docs/team.md "Team checks"): the robots' assumptions about each other, on the
 paper's Fig. 2, the home-service team, a pair that passes only because of the other's
 guarantee, and small teams breaking a safety, an initial assumption or deadlocking."""
 
@@ -203,8 +203,7 @@ def test_synthesize_check_team_needs_a_team():
 def test_readme_team_checks_examples_run(tmp_path, monkeypatch):
     """The README's "Team checks" console and Python examples, run as written."""
     import re
-    text = open(os.path.join(ROOT, "README.md")).read()
-    section = text.split("\n## Team checks\n", 1)[1].split("\n## ", 1)[0]
+    section = open(os.path.join(ROOT, "docs", "team.md")).read()
     (console,) = re.findall(r"```console\n(.*?)```", section, re.S)
     (code,) = re.findall(r"```python\n(.*?)```", section, re.S)
     for name in ("specs", "src", "maps"):
@@ -221,7 +220,7 @@ def test_readme_team_checks_examples_run(tmp_path, monkeypatch):
     assert got[-1] == want[-1], p.stdout
     monkeypatch.chdir(tmp_path)
     namespace = {}
-    exec(compile(code, "README.md", "exec"), namespace)
+    exec(compile(code, "docs/team.md", "exec"), namespace)
     assert namespace["report"].ok is True
     assert [f.location for f in namespace["fig2"].findings] == \
         ["specs/paper/fig2.mrs:4:9", "specs/paper/fig2.mrs:11:9"]

@@ -1,4 +1,4 @@
-"""The team check by sub-teams and with BDDs (README "Team checks", "Sub-teams" and "Past
+"""The team check by sub-teams and with BDDs (docs/team.md "Team checks", "Sub-teams" and "Past
 the limit") against the explicit product of the whole team, on random three-robot teams
 in a ring (A reads B, B reads C, C reads A) under both semantics: the same findings,
 every one certain, and with BDDs (every product past a limit of 0) the same reachable

@@ -141,7 +141,7 @@ def test_every_instance_yields_a_game_unless_the_manifest_flags_it(row):
 # --- the README's examples -------------------------------------------------------------------
 
 def _readme_block(section):
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "language.md").read_text() + (ROOT / "docs" / "synthesis.md").read_text()
     body = text.split(f"## {section}\n", 1)[1].split("\n## ", 1)[0]
     return body.split("```python\n", 1)[1].split("```", 1)[0]
 

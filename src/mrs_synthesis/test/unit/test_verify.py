@@ -245,7 +245,7 @@ def test_readme_verification_example(tmp_path):
     import re
     import shlex
     import subprocess
-    text = (ROOT / "README.md").read_text()
+    text = (ROOT / "docs" / "verification.md").read_text()
     section = text.split("\n## Verification\n", 1)[1].split("\n## ", 1)[0]
     (console,) = re.findall(r"```console\n(.*?)```", section, re.S)
     command, *want = console.splitlines()

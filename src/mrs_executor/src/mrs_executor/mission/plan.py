@@ -19,7 +19,7 @@ from mrs_synthesis.files import load_json
 
 from .procs import ProcessSpec
 
-# amcl-named localizer settings for the bridge's default noise (README, "Navigation"),
+# amcl-named localizer settings for the bridge's default noise (docs/navigation.md, "Navigation"),
 # with a known start pose.
 LOCALIZER_PARAMS = (
     ("laser_max_beams", 60), ("laser_sigma_hit", 0.1), ("update_min_d", 0.1),

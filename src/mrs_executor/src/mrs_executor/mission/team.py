@@ -1,6 +1,6 @@
 """The team check before a mission: do the robots' assumptions about each other hold?
 
-`team_check(spec, automata, timeout)` runs `mrs_synthesis.team.check_team` (README "Team
+`team_check(spec, automata, timeout)` runs `mrs_synthesis.team.check_team` (docs/team.md "Team
 checks") on the mission's automata ({robot: automaton file}) and returns ``(ok, text,
 settled)``: ok is False when some assumption of a robot about another robot can be
 violated by the team, or the team can deadlock; text is the checker's report. The runner

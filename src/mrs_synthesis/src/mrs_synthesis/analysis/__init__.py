@@ -1,4 +1,4 @@
-"""Specification analysis beyond the verdict, per robot (README "Analysing specifications").
+"""Specification analysis beyond the verdict, per robot (docs/verification.md "Analysing specifications").
 
     analysis = analyze(game, init="default")      # a realizable or an unrealizable game
     print(analysis)                               # what `synthesize --analyze` prints

@@ -15,7 +15,7 @@ environment keeps its assumptions for long enough (violations are sparse). State
 only a recovery transition reaches are added, with their ordinary moves. Where no move of
 the robot keeps its safety guarantees and lands in Z, there is no recovery transition.
 
-The automaton file lists them in the optional top-level field ``"recovery"`` (README, "The
+The automaton file lists them in the optional top-level field ``"recovery"`` (docs/automaton.md, "The
 automaton file"): ``{"state": k, "inputs": {...}, "successor": t}`` for each, the inputs
 being those of state t.
 """

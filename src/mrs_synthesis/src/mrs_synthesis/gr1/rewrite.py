@@ -5,7 +5,7 @@ standard way to bring a property that a deterministic Buechi automaton recognise
 GR(1) game (Bloem, Jobstmann, Piterman, Pnueli, Sa'ar, "Synthesis of Reactive(1) designs",
 JCSS 78(3), 2012, Sect. 5): the monitor's state is a fresh Boolean output whose next value
 is a function of the current step, so the system cannot choose it, only track it. The
-formulas produced (p, q propositional and without X; README "Rewrites to GR(1)"):
+formulas produced (p, q propositional and without X; docs/language.md "Rewrites to GR(1)"):
 
 =====================  =========================================================================
 written                produced (m, d, h, a fresh; `S` = the side the formula was written on)

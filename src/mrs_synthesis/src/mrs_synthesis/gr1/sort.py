@@ -180,7 +180,7 @@ class _Sorter:
 
     def _safety(self, body, at):
         """``G body``, body propositional; an assumption over current inputs only is
-        ``body`` and ``G X body`` (README "Rewrites to GR(1)")."""
+        ``body`` and ``G X body`` (docs/language.md "Rewrites to GR(1)")."""
         rest = shapes.split(body) if at.side == "env" else [body]
         if at.side == "env":
             now = [p for p in rest if not next_depth(p) and _names(p)]

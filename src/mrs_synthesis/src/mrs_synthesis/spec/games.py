@@ -1,4 +1,4 @@
-"""The GR(1) game of one robot of a .mrs file (README "The specification language").
+"""The GR(1) game of one robot of a .mrs file (docs/language.md "The specification language").
 
 Inputs: the robot's env declarations in order, then the other robots' locations it
 mentions (``R2.Yard``, Boolean inputs). Outputs: its actions, then the bits of its location

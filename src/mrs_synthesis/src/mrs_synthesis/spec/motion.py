@@ -1,4 +1,4 @@
-"""The fast/slow semantics of a robot that moves (README "Motion under fast/slow semantics").
+"""The fast/slow semantics of a robot that moves (docs/language.md "Motion under fast/slow semantics").
 
 After Raman, Finucane, Kress-Gazit, "Temporal logic robot mission planning for slow and
 fast actions", IROS 2012, and Raman, Piterman, Finucane, Kress-Gazit, "Timing semantics

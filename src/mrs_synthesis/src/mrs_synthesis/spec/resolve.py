@@ -1,4 +1,4 @@
-"""Name resolution and checks of a parsed .mrs file (README "The specification language").
+"""Name resolution and checks of a parsed .mrs file (docs/language.md "The specification language").
 
 Every mistake is collected (`ErrorCollector`) before anything is raised: robots named
 twice, unknown sections (with the closest valid one), declarations that are not names,

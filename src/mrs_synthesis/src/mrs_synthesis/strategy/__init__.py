@@ -5,7 +5,7 @@
     write_automaton(automaton, "out/R1.automaton.json")   # mrs_synthesis.automaton
 
 `symbolic.SymbolicStrategy` builds the move relations with a preference among winning
-moves (documented there and in the README, "Synthesis"); `explicit` enumerates the
+moves (documented there and in the docs/synthesis.md, "Synthesis"); `explicit` enumerates the
 reachable part; `minimize` merges states with the same label and equivalent futures;
 `dot` draws small automata.
 """

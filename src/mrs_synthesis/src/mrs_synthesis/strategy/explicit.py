@@ -8,7 +8,7 @@ with `numpy.searchsorted`; then ids are renumbered in breadth-first order from t
 states (one numpy step per BFS level), so state 0 is initial and ids grow with the distance
 from the start. Python loops run over states only, to build the file's dicts.
 
-The result is a dict in the automaton file format (README, "The automaton file").
+The result is a dict in the automaton file format (docs/automaton.md, "The automaton file").
 """
 
 import gc
@@ -159,7 +159,7 @@ def _first_occurrences(ids):
 
 def automaton_columns(graph, game):
     """The automaton of an `ExplicitGraph` as columns (`compact.AutomatonColumns`): the file's
-    top-level keys and one column per per-state field (README, "The automaton file")."""
+    top-level keys and one column per per-state field (docs/automaton.md, "The automaton file")."""
     inputs, in_cols = proposition_columns(game, graph, "inputs")
     outputs, out_cols = proposition_columns(game, graph, "outputs")
     fields = location_fields(game)
@@ -187,7 +187,7 @@ def automaton_columns(graph, game):
 
 
 def automaton_dict(graph, game):
-    """The automaton file's dict (README, "The automaton file") of an `ExplicitGraph`."""
+    """The automaton file's dict (docs/automaton.md, "The automaton file") of an `ExplicitGraph`."""
     return columns_dict(automaton_columns(graph, game))
 
 

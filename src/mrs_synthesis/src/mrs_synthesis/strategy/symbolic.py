@@ -45,7 +45,7 @@ def resolve_preference(prefer, game):
     it). Teammates rely on guarantees only (home_service's R3 guarantees to keep calling
     until R1 has come). Any other game (slugsin, structuredslugs, TLSF: no regions, no
     teammates) sets outputs FALSE where possible (``"low"``, slugs' choice), which gives
-    the fewest states on the benchmark corpus (README, "Synthesis").
+    the fewest states on the benchmark corpus (docs/synthesis.md, "Synthesis").
     """
     if prefer != "auto":
         return prefer

@@ -6,7 +6,7 @@
 
 `check` composes the automata and runs the checks, `members` indexes one robot,
 `product` is the interleaved composition, `fair` the fair-cycle analysis, `report` the
-result types. README, "Team checks".
+result types. docs/team.md, "Team checks".
 """
 
 from .check import check_team

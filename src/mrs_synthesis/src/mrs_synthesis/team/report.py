@@ -21,7 +21,7 @@ class Finding:
     `robots` is the sub-team whose product the run is in (the robots the finding
     involves); `free` the robots outside it whose outputs that product left unconstrained.
     `certain` is False for a run found only on a sub-team with free outputs, whose larger
-    products were cut: the violation may be spurious (README, "Team checks").
+    products were cut: the violation may be spurious (docs/team.md, "Team checks").
     """
     kind: str
     robot: str

@@ -103,7 +103,7 @@ class TlsfSpec:
         """(assumptions, guarantees): `TlsfItem` lists for the GR(1) sorter (module docstring).
 
         The sorter turns an environment safety ``G p`` over current inputs only into ``p``
-        and ``G X p`` (README "Rewrites to GR(1)"), as the AMBA specifications need.
+        and ``G X p`` (docs/language.md "Rewrites to GR(1)"), as the AMBA specifications need.
         """
         def items(section, wrap):
             return [TlsfItem(v.f_globally(it.formula) if wrap else it.formula, it.span, it.text,
