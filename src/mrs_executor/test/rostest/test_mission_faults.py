@@ -28,7 +28,7 @@ import rostest
 from test_mission_interrupt import ROOT, Runner
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "mission")
-TINY = [os.path.join(DATA, "tiny.mrs"), "--scenario", os.path.join(DATA, "tiny.scenario.yaml")]
+TINY = [os.path.join(DATA, "tiny.mrs"), "--scenario", os.path.join(DATA, "faults.scenario.yaml")]
 BAD_POSES = ["{header: {frame_id: map}, pose: {pose: {position: {x: .nan, y: 3.0}, "
              "orientation: {w: 1.0}}}}",
              "{header: {frame_id: map}, pose: {pose: {position: {x: 4.0, y: 3.0}, "
@@ -88,8 +88,8 @@ class TestMissionFaults(unittest.TestCase):
         cls.listeners = listening(run.proc.pid)
         cls.before_poses = len(run.text())
         publish(uri, "/R1/initialpose", BAD_POSES)
-        # R1 completes a navigation after the bad poses came: from the yard, with the waste
-        run.wait_for(r"R1\s+state \d+\s+Yard\s+Pick\s+navigation done", start=cls.before_poses,
+        # R1 completes its way to the gate after the bad poses came: it is sensed there
+        run.wait_for(r"R1\s+state \d+\s+Gate\s+\S+\s+sensed region Gate\n", start=cls.before_poses,
                      timeout=120)
         recorder = [p for p in psutil.Process(run.proc.pid).children(recursive=True)
                     if p.name() == "record"]
