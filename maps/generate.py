@@ -10,9 +10,9 @@ that the committed files are what this script writes.
 import os
 import sys
 
-import numpy as np
 import yaml
-from PIL import Image
+
+from mrs_synthesis.maps import layout
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 RESOLUTION = 0.05  # [m/cell]
@@ -83,35 +83,13 @@ OFFICE = {
 }
 
 
-def image(spec):
-    """The PGM pixels (top row first) of a map spec."""
-    width, height = spec["size"]
-    cols, rows = round(width / RESOLUTION), round(height / RESOLUTION)
-    grid = np.full((rows, cols), 254, dtype=np.uint8)   # row 0 = bottom here
-    for x0, y0, x1, y1 in spec["walls"]:
-        c0, c1 = round(x0 / RESOLUTION), round(x1 / RESOLUTION)
-        r0, r1 = round(y0 / RESOLUTION), round(y1 / RESOLUTION)
-        grid[r0:r1, c0:c1] = 0
-    return np.flipud(grid)
-
-
 def files(name, spec):
-    """{file name: bytes} of one map."""
-    from io import BytesIO
-    buf = BytesIO()
-    Image.fromarray(image(spec), mode="L").save(buf, format="PPM")
-    map_yaml = (f"image: {name}.pgm\nresolution: {RESOLUTION}\norigin: [0.0, 0.0, 0.0]\n"
-                "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
-    lines = [f"# Regions of {name}.yaml, written by maps/generate.py.", f"map: {name}.yaml"]
-    if spec["robot_radius"] is not None:
-        lines.append(f"robot_radius: {spec['robot_radius']}   # [m]")
-    lines.append("regions:")
-    for region, poly in spec["regions"]:
-        points = ", ".join(f"[{float(x)}, {float(y)}]" for x, y in poly)
-        lines += [f"  - name: {region}", f"    polygon: [{points}]"]
-    regions_yaml = "\n".join(lines) + "\n"
+    """{file name: bytes} of one map (written by `mrs_synthesis.maps.layout`, as a layout's)."""
+    header = f"# Regions of {name}.yaml, written by maps/generate.py."
+    regions_yaml = layout.regions_yaml(name, header, spec["regions"], spec["robot_radius"], float)
     yaml.safe_load(regions_yaml)     # it must stay valid YAML
-    return {f"{name}.pgm": buf.getvalue(), f"{name}.yaml": map_yaml.encode(),
+    return {f"{name}.pgm": layout.pgm(spec["size"], RESOLUTION, spec["walls"]),
+            f"{name}.yaml": layout.map_yaml(name, RESOLUTION).encode(),
             f"{name}.regions.yaml": regions_yaml.encode()}
 
 

@@ -33,10 +33,8 @@ import math
 import os
 import sys
 from dataclasses import dataclass, field
-from io import BytesIO
 
-import numpy as np
-from PIL import Image
+from mrs_synthesis.maps import layout as map_layout
 
 RESOLUTION = 0.05   # [m/cell]
 WALL = 0.1          # wall thickness [m]
@@ -209,36 +207,19 @@ def plan(n, layout="pairs"):
     return plan_pairs(n) if layout == "pairs" else plan_chain(n)
 
 
-def image(p):
-    """The PGM pixels (top row first) of a plan."""
-    width, height = p.size
-    cols, rows = round(width / RESOLUTION), round(height / RESOLUTION)
-    grid = np.full((rows, cols), 254, dtype=np.uint8)   # row 0 = bottom here
-    for x0, y0, x1, y1 in p.walls:
-        c0, c1 = round(x0 / RESOLUTION), round(x1 / RESOLUTION)
-        r0, r1 = round(y0 / RESOLUTION), round(y1 / RESOLUTION)
-        grid[r0:r1, c0:c1] = 0
-    return np.flipud(grid)
-
-
 def _num(x):
     return f"{round(float(x), 4):g}" if float(x) != int(x) else f"{float(x):.1f}"
 
 
 def map_files(p):
-    """{file name: bytes} of the map_server map and the regions file."""
-    buf = BytesIO()
-    Image.fromarray(image(p), mode="L").save(buf, format="PPM")
-    map_yaml = (f"image: {p.name}.pgm\nresolution: {RESOLUTION}\norigin: [0.0, 0.0, 0.0]\n"
-                "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
-    lines = [f"# Regions of {p.name}.yaml ({p.n} robots, {p.layout} layout), written by "
-             "maps/warehouse.py.", f"map: {p.name}.yaml", f"robot_radius: {ROBOT_RADIUS}   # [m]",
-             "regions:"]
-    for region, poly in p.regions:
-        points = ", ".join(f"[{_num(x)}, {_num(y)}]" for x, y in poly)
-        lines += [f"  - name: {region}", f"    polygon: [{points}]"]
-    return {f"{p.name}.pgm": buf.getvalue(), f"{p.name}.yaml": map_yaml.encode(),
-            f"{p.name}.regions.yaml": ("\n".join(lines) + "\n").encode()}
+    """{file name: bytes} of the map_server map and the regions file
+    (`mrs_synthesis.maps.layout` writes them, as it writes a layout's)."""
+    header = (f"# Regions of {p.name}.yaml ({p.n} robots, {p.layout} layout), written by "
+              "maps/warehouse.py.")
+    return {f"{p.name}.pgm": map_layout.pgm(p.size, RESOLUTION, p.walls),
+            f"{p.name}.yaml": map_layout.map_yaml(p.name, RESOLUTION).encode(),
+            f"{p.name}.regions.yaml": map_layout.regions_yaml(p.name, header, p.regions,
+                                                              ROBOT_RADIUS, _num).encode()}
 
 
 def _lines(items, width=44):

@@ -78,28 +78,46 @@ def load_layout(path):
 
 def layout_files(layout, name):
     """{file name: bytes} of the map_server map, image and regions file of `layout`."""
+    header = f"# Regions of {name}.yaml, written from {name}.layout.yaml."
+    return {f"{name}.pgm": pgm(layout.size, layout.resolution, layout.walls),
+            f"{name}.yaml": map_yaml(name, layout.resolution).encode(),
+            f"{name}.regions.yaml": regions_yaml(name, header, layout.regions,
+                                                 layout.robot_radius).encode()}
+
+
+def pgm(size, resolution, walls):
+    """The PGM image (254 free, 0 wall, the first row the top) of a map of `size` (width,
+    height) [m] at `resolution` [m/cell] with the rectangles `walls` [(x0, y0, x1, y1)]."""
     import numpy as np
     from PIL import Image
-    res = layout.resolution
-    cols, rows = round(layout.size[0] / res), round(layout.size[1] / res)
+    cols, rows = round(size[0] / resolution), round(size[1] / resolution)
     grid = np.full((rows, cols), 254, dtype=np.uint8)           # row 0 = bottom here
-    for x0, y0, x1, y1 in layout.walls:
-        c0, c1 = max(0, round(x0 / res)), min(cols, round(x1 / res))
-        r0, r1 = max(0, round(y0 / res)), min(rows, round(y1 / res))
+    for x0, y0, x1, y1 in walls:
+        c0, c1 = max(0, round(x0 / resolution)), min(cols, round(x1 / resolution))
+        r0, r1 = max(0, round(y0 / resolution)), min(rows, round(y1 / resolution))
         grid[r0:r1, c0:c1] = 0
     buf = io.BytesIO()
     Image.fromarray(np.flipud(grid), mode="L").save(buf, format="PPM")
-    map_yaml = (f"image: {name}.pgm\nresolution: {res}\norigin: [0.0, 0.0, 0.0]\n"
-                "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
-    lines = [f"# Regions of {name}.yaml, written from {name}.layout.yaml.", f"map: {name}.yaml"]
-    if layout.robot_radius is not None:
-        lines.append(f"robot_radius: {layout.robot_radius}   # [m]")
+    return buf.getvalue()
+
+
+def map_yaml(name, resolution):
+    """The map_server YAML file of the image `NAME.pgm` (origin at its lower-left corner)."""
+    return (f"image: {name}.pgm\nresolution: {resolution}\norigin: [0.0, 0.0, 0.0]\n"
+            "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
+
+
+def regions_yaml(name, header, regions, robot_radius=None, number=str):
+    """The regions file of `NAME.yaml`: the comment line `header`, then [(name, polygon)]
+    with each coordinate written by `number`."""
+    lines = [header, f"map: {name}.yaml"]
+    if robot_radius is not None:
+        lines.append(f"robot_radius: {robot_radius}   # [m]")
     lines.append("regions:")
-    for region, poly in layout.regions:
-        points = ", ".join(f"[{x}, {y}]" for x, y in poly)
+    for region, poly in regions:
+        points = ", ".join(f"[{number(x)}, {number(y)}]" for x, y in poly)
         lines += [f"  - name: {region}", f"    polygon: [{points}]"]
-    return {f"{name}.pgm": buf.getvalue(), f"{name}.yaml": map_yaml.encode(),
-            f"{name}.regions.yaml": ("\n".join(lines) + "\n").encode()}
+    return "\n".join(lines) + "\n"
 
 
 def build(path, out_dir=None):
