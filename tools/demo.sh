@@ -15,7 +15,7 @@ rosrun mrs_executor run_mission specs/home_service.mrs --scenario specs/home.sce
 echo "== the report"
 rosrun mrs_executor mission_report "$bag" -o "$out/report" >/dev/null
 sed -n '/^## Events/,/^## Robots/p' "$out/report/report.md" | sed '$d'
-echo "== on ground truth, at every instant (README \"Missions\": the continuous check)"
+echo "== on ground truth, at every instant (docs/missions.md: the continuous check)"
 grep '^Guarantee violations' "$out/report/report.md"
 echo "bag:    $bag"
 echo "report: $out/report/report.md (with map.png, timeline.png and report.json beside it)"
