@@ -340,8 +340,11 @@ def _invariant(fc, body, run, end, window):
 
 
 def _interval(first, until, window):
+    # A reaction: it starts at an input change and the robot's own output change ends it
+    # within the window. Inputs may change in that same instant too: the answer's effect
+    # (a Pick that takes the waste: the sensor falls 10 ms after) lands with it.
     reaction = (any(k == INPUT for k, _ in first.causes)
-                and all(k == OUTPUT for k, _ in until.causes)
+                and any(k == OUTPUT for k, _ in until.causes)
                 and until.t - first.t <= window + EPS)
     return Interval(first.t, until.t, "reaction" if reaction else "violation", _cause(first))
 
