@@ -4,9 +4,8 @@
 In a fresh folder: `python -m mrs_synthesis new`, `maps build` and `maps draw`,
 `synthesize --check-team`, `check_scenario`, then `run_mission` for 50 s of simulated time
 and `mission_report`. The report must show the first part brought by the Carrier and taken
-by the Maker at the Door, no robot halted, no step against its automaton, and on ground
-truth no violation other than a same-step answer received a few hundredths of a second
-late (see test_1).
+by the Maker at the Door, no guarantee violated on ground truth at any instant, and no
+robot halted.
 """
 
 import json
@@ -66,25 +65,9 @@ class TestMissionTutorial(unittest.TestCase):
         with open(os.path.join(out, "report.json")) as f:
             summary = json.load(f)
         self.assertEqual(summary["semantics"], "fastslow")
+        self.assertEqual(summary["violated_guarantees"], [])
         self.assertEqual(summary["halted"], [])
-        # On ground truth, timed by the recorder's receipt, an answer that the discrete game
-        # gives in the same step may show as a violation of a few hundredths of a second
-        # when the input it answers changes again before the answer is received (the
-        # Maker's Take rises and falls within 10 ms): such intervals start at an input
-        # change and end within the check's same-step window; anything else fails.
-        short = []
-        for robot, checks in summary["continuous"]["robots"].items():
-            for check in checks:
-                for v in check.get("intervals") or []:
-                    if v["kind"] != "violation":
-                        continue
-                    self.assertTrue(str(v.get("cause", "")).startswith("input")
-                                    and v["duration_s"] <= 0.1, (robot, check["text"], v))
-                    short.append(f"{robot}: {check['location']}")
-        print(f"short same-step violations on ground truth: {short}", file=sys.stderr)
-        step_violations = [v for v in summary["violated_guarantees"]
-                           if not v.endswith("(ground truth)")]
-        self.assertEqual(step_violations, [])
+        self.assertEqual(summary["continuous"]["totals"]["guarantee_violations"], 0)
         part1 = {o["id"]: o for o in summary["objects"]}["part1"]
         self.assertIsNotNone(part1["handled_s"], part1)
         self.assertEqual((part1["tag"], part1["holder"]), ("taken", "Maker"), part1)

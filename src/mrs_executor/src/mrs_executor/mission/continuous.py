@@ -270,8 +270,11 @@ def steps(points, window=WINDOW):
     within `window` after it (its answer, the same step of the discrete game)."""
     out = []
     for step in instants(points):
+        # an instant with the robot's answer joins the step, also when an input changes in
+        # it too (an answer that ends another robot's pulse): the step's check then tries
+        # the orders of its changes
         if out and step.t - out[-1].t <= window + EPS and \
-                all(k == OUTPUT for k, _ in step.causes):
+                any(k == OUTPUT for k, _ in step.causes):
             out[-1].points += step.points
             out[-1].last = step.last
         else:
