@@ -45,6 +45,7 @@ import collections
 import dataclasses
 import ipaddress
 import json
+import math
 import os
 import signal
 import sys
@@ -80,13 +81,11 @@ from .mission.traffic import summarize as summarize_traffic
 
 def _seconds(text):
     """An argparse type: a finite number of seconds >= 0."""
-    import math
     try:
         value = float(text)
     except ValueError:
         value = float("nan")
     if not (math.isfinite(value) and value >= 0):
-        import argparse
         raise argparse.ArgumentTypeError(f"must be a number of seconds >= 0, got {text!r}")
     return value
 
