@@ -11,7 +11,7 @@ help:
 	@echo "make demo    run the paper's multi-robot example (sets everything up first)"
 	@echo "make test    run every unit test and rostest, then print 'N passed, N failed'"
 	@echo "make unit    unit tests only (pytest, no roscore)"
-	@echo "make lint    ruff"
+	@echo "make lint    ruff, then mypy on the cores (pyproject.toml [tool.mypy])"
 	@echo "make bench NAME=synthesis|sim|navigation|executor|mission|hosts"
 	@echo "make setup   only the set-up step"
 
@@ -28,7 +28,7 @@ demo: setup
 	@$(IN_ENV) tools/demo.sh
 
 lint: setup
-	@$(IN_ENV) ruff check .
+	@$(IN_ENV) ruff check . && mypy
 
 bench: setup
 	@$(IN_ENV) bench/run $(NAME)
