@@ -4,4 +4,6 @@ Layers, each importing only from those before it: syntax (`logic`, the spec lang
 the GR(1) game (`game`), solving, strategies, exports, and the `cli`. No ROS anywhere.
 """
 
+from __future__ import annotations
+
 __version__ = "0.1.0"

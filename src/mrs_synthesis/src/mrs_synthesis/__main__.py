@@ -1,5 +1,7 @@
 """`python -m mrs_synthesis synthesize FILE ...`: the same CLI as `rosrun mrs_synthesis synthesize`."""
 
+from __future__ import annotations
+
 import sys
 
 from .cli import main

@@ -16,6 +16,8 @@ Both also handle the compact form of the same automaton, ``<robot>.automaton.npz
 (columns, `mrs_synthesis.compact`), chosen by the file's extension.
 """
 
+from __future__ import annotations
+
 import json
 import os
 
@@ -73,7 +75,7 @@ def location_bits(game, states):
 COMPACT_EXTENSION = ".npz"
 
 
-def automaton_path(directory, robot, compact=False):
+def automaton_path(directory, robot, compact: bool = False):
     """``DIR/<robot>.automaton.json`` (``.npz`` when `compact`)."""
     return os.path.join(directory, f"{robot}.automaton" + (COMPACT_EXTENSION if compact else ".json"))
 

@@ -35,6 +35,8 @@ vacuity; for an unrealizable robot a section of its diagnosis), ``--recovery``
 and a run of it) and ``--interesting-run`` (a run of the strategy that meets every goal).
 """
 
+from __future__ import annotations
+
 import argparse
 import os
 import sys
@@ -59,7 +61,7 @@ class _Formatter(argparse.HelpFormatter):
     """argparse's formatter with the terminal width found without importing shutil
     (argparse builds a formatter for every option it adds; shutil costs start-up)."""
 
-    def __init__(self, prog, **kw):
+    def __init__(self, prog, **kw) -> None:
         kw.setdefault("width", _columns() - 2)
         super().__init__(prog, **kw)
 
@@ -203,7 +205,7 @@ def _error_text(exc):
     return report(exc)
 
 
-def export_games(games, args):
+def export_games(games, args) -> None:
     """--export-tlsf / --export-slugsin: write every game with `mrs_synthesis.export.export_games`."""
     for directory, fmt in ((args.export_tlsf, "tlsf"), (args.export_slugsin, "slugsin")):
         if directory:
@@ -243,7 +245,7 @@ def run_game(game, args):
 
 # --- the analyses (mrs_synthesis.analysis) -----------------------------------------------------
 
-def _analysis_outputs(game, solution, args, result):
+def _analysis_outputs(game, solution, args, result) -> None:
     """--analyze for a realizable robot (an unrealizable one's is part of its diagnosis)."""
     from .analysis import analyze
     t0 = time.perf_counter()
@@ -253,7 +255,7 @@ def _analysis_outputs(game, solution, args, result):
     result["times"]["analyze_s"] = time.perf_counter() - t0
 
 
-def _cooperative_outputs(solution, args, result):
+def _cooperative_outputs(solution, args, result) -> None:
     """--cooperative (or --interesting-run) for an unrealizable robot: the cooperative
     strategy's run, and its automaton (written with -o and --cooperative)."""
     from .analysis.cooperative import cooperative_automaton
@@ -284,7 +286,7 @@ def _cooperative_outputs(solution, args, result):
     result["times"]["cooperative_s"] = time.perf_counter() - t0
 
 
-def _explicit_analyses(strategy, graph, automaton, args, result):
+def _explicit_analyses(strategy, graph, automaton, args, result) -> None:
     """--recovery (the automaton's `recovery` list) and --interesting-run of a strategy."""
     if getattr(args, "recovery", False):
         from .analysis.recovery import recovery_entries
@@ -307,7 +309,7 @@ def _interesting_lines(game, graph):
     return "\n".join(lines + ["  " + line for line in run.lines(game)])
 
 
-def _strategy_outputs(solution, args, result):
+def _strategy_outputs(solution, args, result) -> None:
     """The strategy of a realizable robot: symbolic file, explicit automaton, checks, drawing."""
     from .strategy import SymbolicStrategy
     t0 = time.perf_counter()
@@ -363,7 +365,7 @@ def _as_dict(columns):
     return columns_dict(columns)
 
 
-def _symbolic_file(strategy, args, result):
+def _symbolic_file(strategy, args, result) -> None:
     """--symbolic: the strategy as a BDD file, DIR/<robot>.strategy.json."""
     from .strategy.bddfile import write_bdd_file
     for flag, what in (("verify", "--verify checks"), ("recovery", "--recovery lists recovery "
@@ -399,7 +401,7 @@ def _explicit_columns(strategy, compact, minimal, result):
     return columns, graph
 
 
-def _verify(solution, automaton, path, result):
+def _verify(solution, automaton, path, result) -> None:
     """--verify: check the automaton (read back from `path` when written) independently."""
     from .automaton import read_automaton
     from .verify import verify_automaton
@@ -415,7 +417,7 @@ def _progress_printer(robot):
     start = time.perf_counter()
     last = [start]
 
-    def report(text):
+    def report(text) -> None:
         now = time.perf_counter()
         if now - start >= 1.0 and now - last[0] >= 1.0:
             last[0] = now
@@ -476,5 +478,5 @@ def _small(game):
     return len(game.inputs) + len(game.outputs) <= SMALL_GAME_VARIABLES
 
 
-def _child(queue, i, game, args):
+def _child(queue, i, game, args) -> None:
     queue.put((i, _safe_run(game, args)))

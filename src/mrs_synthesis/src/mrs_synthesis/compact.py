@@ -25,6 +25,8 @@ and checks it, and ``to_dict()`` gives the JSON form's dict. genbuf_8's 236,012-
 strategy: docs/automaton.md, "The automaton file".
 """
 
+from __future__ import annotations
+
 import json
 import os
 
@@ -45,7 +47,7 @@ class Column:
 
     __slots__ = ("encoding", "values", "names")
 
-    def __init__(self, encoding, values, names=None):
+    def __init__(self, encoding, values, names=None) -> None:
         if encoding not in ENCODINGS:
             raise ValueError(f"unknown column encoding `{encoding}`; the encodings are "
                              + ", ".join(ENCODINGS))
@@ -59,14 +61,14 @@ class AutomatonColumns:
     `initial` (ids), `columns` ({field: Column}, in the order of a state's keys),
     `succ_ptr`/`succ` (CSR successor lists, each sorted)."""
 
-    def __init__(self, header, initial, columns, succ_ptr, succ):
+    def __init__(self, header, initial, columns, succ_ptr, succ) -> None:
         self.header = header
         self.initial = np.asarray(initial, dtype=np.int64)
         self.columns = columns
         self.succ_ptr = np.asarray(succ_ptr, dtype=np.int64)
         self.succ = np.asarray(succ, dtype=np.int64)
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.succ_ptr) - 1
 
     def to_dict(self):

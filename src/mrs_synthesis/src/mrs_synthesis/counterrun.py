@@ -23,6 +23,8 @@ The fixpoints use the solver's encoding (`solution.symbolic`); the run is then p
 explicitly one state at a time, so it costs a few BDD operations per step.
 """
 
+from __future__ import annotations
+
 # A run is cut after this many steps (a screen).
 MAX_STEPS = 24
 
@@ -35,7 +37,7 @@ class CounterStrategy:
     final ``Y_j``. `winning` is W, the environment's winning region.
     """
 
-    def __init__(self, sg):
+    def __init__(self, sg) -> None:
         self.sg = sg
         self.ops = sg.backend
         self.not_rho_s = ~sg.sys_safety
@@ -110,7 +112,7 @@ class CounterRun:
     inputs only), ``"no-initial"`` (no initial outputs at all) or ``"cut"``; `goal`: the
     system justice condition the loop never meets (an index), or None."""
 
-    def __init__(self, steps, loop, end, goal=None):
+    def __init__(self, steps, loop, end, goal=None) -> None:
         self.steps, self.loop, self.end, self.goal = steps, loop, end, goal
 
 

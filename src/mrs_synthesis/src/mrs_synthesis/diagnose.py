@@ -33,6 +33,8 @@ the number of guarantees. With ``analyze=True`` the diagnosis ends with the sect
 assumption that would make the robot realizable, vacuity.
 """
 
+from __future__ import annotations
+
 import copy
 import dataclasses
 import time
@@ -61,7 +63,7 @@ class CoreMember:
     def parts(self):
         return sorted({part for part, _ in self.conjuncts}, key=SYS_PARTS.index)
 
-    def __str__(self):
+    def __str__(self) -> str:
         text = self.text if len(self.text) <= MAX_TEXT else self.text[:MAX_TEXT - 3] + "..."
         return f"{self.where}: {text}"
 
@@ -86,7 +88,7 @@ class Diagnosis:
     def realizable(self):
         return self.kind == "realizable"
 
-    def __str__(self):
+    def __str__(self) -> str:
         if self.realizable:
             return f"{self.robot}: REALIZABLE ({self.init} semantics): nothing to diagnose"
         lines = [f"{self.robot}: UNREALIZABLE ({self.init} semantics): {self.reason}"]
@@ -141,7 +143,7 @@ def restricted_game(game, members, kept):
     return dataclasses.replace(game, **parts, notes=list(game.notes))
 
 
-def minimal_core(game, init="default", stats=None):
+def minimal_core(game, init: str = "default", stats=None):
     """A minimal unrealizable core of unrealizable `game` (a list of `CoreMember`), by deletion."""
     members, kept = guarantee_groups(game)
     return _shrink(members, subgame_verdicts(game, kept, init), stats)
@@ -160,7 +162,7 @@ def _shrink(members, realizable, stats):
     return core
 
 
-def subgame_verdicts(game, kept, init="default"):
+def subgame_verdicts(game, kept, init: str = "default"):
     """A function telling whether `game` with only the guarantees of a list of `CoreMember`s
     (and the `kept` conjuncts) is realizable under `init` (`solver.is_realizable` of
     `restricted_game`). The game is encoded once and each system conjunct's BDD built
@@ -182,7 +184,7 @@ def subgame_verdicts(game, kept, init="default"):
     return realizable
 
 
-def diagnose(game, init="default", analyze=False):
+def diagnose(game, init: str = "default", analyze: bool = False):
     """Why `game` is unrealizable under semantics `init`: a `Diagnosis` (kind ``realizable``
     when it is not). `analyze`: add the section of `mrs_synthesis.analysis` (well-separation,
     weakened safety assumptions, vacuity) to an unrealizable game's diagnosis."""

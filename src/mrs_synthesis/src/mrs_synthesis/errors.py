@@ -14,7 +14,11 @@ Any other exception is a bug (or a bound a reader missed): a CLI prints `interna
 one line for it and exits 2 too, never a traceback (unless MRS_DEBUG is set).
 """
 
+from __future__ import annotations
+
 import os
+from collections.abc import Iterable, Iterator
+from typing import Self
 
 
 class SourceSpan:
@@ -26,28 +30,29 @@ class SourceSpan:
 
     __slots__ = ("path", "line", "col", "end_line", "end_col")
 
-    def __init__(self, path, line, col, end_line=None, end_col=None):
+    def __init__(self, path: object, line: int, col: int, end_line: int | None = None,
+                 end_col: int | None = None) -> None:
         self.path = str(path) if path is not None else "<string>"
         self.line = line
         self.col = col
         self.end_line = end_line
         self.end_col = end_col
 
-    def __str__(self):
+    def __str__(self) -> str:
         return f"{self.path}:{self.line}:{self.col}"
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"SourceSpan({self.path!r}, {self.line}, {self.col}, {self.end_line}, {self.end_col})"
 
-    def __eq__(self, other):
+    def __eq__(self, other: object) -> bool:
         return isinstance(other, SourceSpan) and (
             (self.path, self.line, self.col, self.end_line, self.end_col)
             == (other.path, other.line, other.col, other.end_line, other.end_col))
 
-    def __hash__(self):
+    def __hash__(self) -> int:
         return hash((self.path, self.line, self.col))
 
-    def to_json(self):
+    def to_json(self) -> str:
         """The ``path:line:col`` form used in automaton files and reports."""
         return str(self)
 
@@ -55,7 +60,7 @@ class SourceSpan:
 class Source:
     """The text of a source file, so errors can quote the offending line."""
 
-    def __init__(self, text, path="<string>"):
+    def __init__(self, text: str, path: str | os.PathLike[str] = "<string>") -> None:
         self.text = text
         self.path = str(path)
         # lines end at "\n" only, as the parsers count them (str.splitlines also ends a
@@ -65,7 +70,7 @@ class Source:
             self._lines.pop()
 
     @classmethod
-    def read(cls, path):
+    def read(cls, path: str | os.PathLike[str]) -> Self:
         """Read a source file (a regular file of at most `limits.MAX_TEXT_BYTES`); a missing,
         unreadable or too large file is a `FileError`."""
         from .limits import MAX_TEXT_BYTES
@@ -84,13 +89,13 @@ class Source:
         except OSError as exc:
             raise FileError(path, exc.strerror or str(exc)) from None
 
-    def line(self, number):
+    def line(self, number: int) -> str:
         """The text of 1-based line `number`, or '' when out of range."""
         if 1 <= number <= len(self._lines):
             return self._lines[number - 1]
         return ""
 
-    def text_at(self, span):
+    def text_at(self, span: SourceSpan | None) -> str:
         """The text `span` covers (lines joined with newlines); '' without an end."""
         if span is None or span.end_line is None or span.end_col is None:
             return ""
@@ -101,10 +106,11 @@ class Source:
         parts.append(self.line(span.end_line)[:span.end_col - 1])
         return "\n".join(parts)
 
-    def span(self, line, col, end_line=None, end_col=None):
+    def span(self, line: int, col: int, end_line: int | None = None,
+             end_col: int | None = None) -> SourceSpan:
         return SourceSpan(self.path, line, col, end_line, end_col)
 
-    def end_span(self):
+    def end_span(self) -> SourceSpan:
         """The position just after the last character (where an unexpected EOF is)."""
         if not self._lines:
             return SourceSpan(self.path, 1, 1)
@@ -129,19 +135,20 @@ class SpecError(MrsError):
     `Source` to `at()` to fill it in.
     """
 
-    def __init__(self, message, span=None, source_line=None):
+    def __init__(self, message: str, span: SourceSpan | None = None,
+                 source_line: str | None = None) -> None:
         super().__init__(message)
         self.message = message
         self.span = span
         self.source_line = source_line
 
     @classmethod
-    def at(cls, source, span, message):
+    def at(cls, source: Source, span: SourceSpan | None, message: str) -> Self:
         """An error at `span` of `source` (a `Source`), quoting its line."""
         line = source.line(span.line) if span is not None else None
         return cls(message, span, line)
 
-    def __str__(self):
+    def __str__(self) -> str:
         if self.span is None:
             return f"error: {self.message}"
         head = f"{self.span}: error: {self.message}"
@@ -167,32 +174,32 @@ class SpecErrors(MrsError):
     """Every error found in one specification, reported together, in source order; its text
     shows the first MAX_SHOWN of them (a mangled file can have thousands)."""
 
-    def __init__(self, errors):
+    def __init__(self, errors: Iterable[SpecError]) -> None:
         errors = sorted(errors, key=_error_order)
         self.errors = errors
         super().__init__(str(self))
 
-    def __str__(self):
+    def __str__(self) -> str:
         shown = [str(e) for e in self.errors[:MAX_SHOWN]]
         if len(self.errors) > MAX_SHOWN:
             shown.append(f"(and {len(self.errors) - MAX_SHOWN} more errors)")
         return "\n".join(shown)
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[SpecError]:
         return iter(self.errors)
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.errors)
 
 
-def _error_order(error):
+def _error_order(error: SpecError) -> tuple[str, int, int]:
     span = error.span
     if span is None:
         return ("", 0, 0)
     return (span.path, span.line, span.col)
 
 
-def did_you_mean(name, candidates, quote="`", prefix=""):
+def did_you_mean(name: object, candidates: Iterable[object], quote: str = "`", prefix: str = "") -> str:
     """`` (did you mean `X`?)`` for the candidate closest to `name` (difflib, or the same
     name in another case), else ''. `quote` is the quote mark of the message."""
     import difflib
@@ -206,7 +213,7 @@ def did_you_mean(name, candidates, quote="`", prefix=""):
     return f" (did you mean {quote}{prefix}{close[0]}{quote}?)" if close else ""
 
 
-def error_count_line(exc):
+def error_count_line(exc: BaseException) -> str | None:
     """The line that follows several errors of one file on a terminal (as compilers end
     their output): ``t.mrs: 4 errors``; None for an error that is not a list."""
     errors = getattr(exc, "errors", None)
@@ -218,7 +225,7 @@ def error_count_line(exc):
     return f"{printable(path) if path else 'error'}: {n} error{'s' if n != 1 else ''}"
 
 
-def report(exc):
+def report(exc: BaseException) -> str:
     """The text a command prints for the `MrsError` `exc`: its errors, then the count line
     when there are several or they are a specification's."""
     text = str(exc)
@@ -228,7 +235,7 @@ def report(exc):
     return text + ("\n" + count if count else "")
 
 
-def printable(text):
+def printable(text: object) -> str:
     """`text` (a path, a name) with every non-printable character escaped (``\\x1c``), so a
     message stays one line that shows what the file system holds."""
     return "".join(c if c.isprintable() else repr(c)[1:-1] for c in str(text))
@@ -237,7 +244,7 @@ def printable(text):
 class FileError(MrsError):
     """A file that is missing or malformed as a whole: one line, ``path: error: problem``."""
 
-    def __init__(self, path, problem):
+    def __init__(self, path: object, problem: str) -> None:
         super().__init__(f"{printable(path)}: error: {problem}")
         self.path = str(path)
         self.problem = problem
@@ -246,25 +253,25 @@ class FileError(MrsError):
 class ErrorCollector:
     """Collects `SpecError`s of one source; `raise_if_any()` raises them as `SpecErrors`."""
 
-    def __init__(self, source):
+    def __init__(self, source: Source) -> None:
         self.source = source
-        self.errors = []
+        self.errors: list[SpecError] = []
 
-    def add(self, span, message):
+    def add(self, span: SourceSpan | None, message: str) -> None:
         self.errors.append(SpecError.at(self.source, span, message))
 
-    def extend(self, errors):
+    def extend(self, errors: Iterable[SpecError]) -> None:
         self.errors.extend(errors)
 
-    def raise_if_any(self):
+    def raise_if_any(self) -> None:
         if self.errors:
             raise SpecErrors(self.errors)
 
-    def __bool__(self):
+    def __bool__(self) -> bool:
         return bool(self.errors)
 
 
-def internal_error(exc, context):
+def internal_error(exc: BaseException, context: str) -> str:
     """One line for an exception that is not an `MrsError`, for a CLI's top boundary:
     ``error: internal error while CONTEXT: Type: message``; with the environment variable
     MRS_DEBUG set, the traceback follows."""

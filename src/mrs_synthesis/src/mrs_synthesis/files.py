@@ -15,6 +15,8 @@ is one), never a traceback, and no file can exhaust the stack, the memory or the
   Infinity, and a nesting deeper than the JSON decoder can follow reported as such.
 """
 
+from __future__ import annotations
+
 import json
 import os
 import reprlib
@@ -32,7 +34,7 @@ class TextFileError(FileError):
     `line`/`col` 1-based (None when unknown), `key` the key path of the value at fault.
     """
 
-    def __init__(self, path, problem, key=None, line=None, col=None, detail=""):
+    def __init__(self, path, problem, key=None, line=None, col=None, detail: str = "") -> None:
         where = f"{path}:{line}:{col}" if line else str(path)
         text = f"{key}: {problem}" if key else problem
         if detail:
@@ -57,14 +59,14 @@ class TextFileErrors(TextFileError):
     column. It is a `TextFileError` with the place and problem of the first one, so a
     caller that handles one problem handles several; `errors` lists them all."""
 
-    def __init__(self, errors):
+    def __init__(self, errors) -> None:
         errors = sorted(errors, key=lambda e: (e.line or 0, e.col or 0))
         first = errors[0]
         super().__init__(first.path, first.problem, first.key, first.line, first.col, first.detail)
         self.errors = errors
         MrsError.__init__(self, "\n".join(str(e) for e in errors))
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.errors)
 
 
@@ -119,11 +121,11 @@ def read_text(path, limit=MAX_TEXT_BYTES):
 class _Refused(yaml.MarkedYAMLError):
     """What `_Loader` refuses (too deep, an alias bomb, a bad value), at a position."""
 
-    def __init__(self, problem, mark):
+    def __init__(self, problem, mark) -> None:
         super().__init__(problem=problem, problem_mark=mark)
 
 
-def _construct_object(self, node, deep=False):
+def _construct_object(self, node, deep: bool = False):
     """SafeConstructor.construct_object, with any failure of a constructor (`!!int x`,
     ...) and integers beyond MAX_INT reported at the node."""
     if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:int":
@@ -149,7 +151,7 @@ class _Loader(yaml.SafeLoader):
 
     construct_object = _construct_object
 
-    def __init__(self, stream):
+    def __init__(self, stream) -> None:
         super().__init__(stream)
         self._depth = 0
 
@@ -187,7 +189,7 @@ def _check_depth(text):
             depth -= 1
 
 
-def shown(value, width=60):
+def shown(value, width: int = 60):
     """`repr(value)` cut to `width` characters, for messages that quote a bad value."""
     text = _REPR.repr(value)
     return text if len(text) <= width else text[:width - 3] + "..."
@@ -203,7 +205,7 @@ def _tag(node):
     return node.tag.rsplit(":", 1)[-1] if node.tag else "YAML"
 
 
-def _short(text, n=80):
+def _short(text, n: int = 80):
     return text if len(text) <= n else text[:n - 3] + "..."
 
 

@@ -18,9 +18,16 @@ names. `defines` maps derived proposition names (``Yard`` = "the robot is in Yar
 formulas over variables; formulas may use those names like variables.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from .logic.formula import Var, conj, substitute, variables
+
+if TYPE_CHECKING:
+    from .errors import SourceSpan
+    from .logic.formula import Formula
 
 INSIDE = "loc@inside"   # the fast/slow input "the robot is inside its sensed region" (spec.motion)
 PARTS = ("env_init", "sys_init", "env_safety", "sys_safety", "env_justice", "sys_justice")
@@ -37,12 +44,12 @@ class Conjunct:
     other robots' region exclusivity, and so on.
     """
 
-    formula: object
-    span: object = None
+    formula: Formula
+    span: SourceSpan | None = None
     text: str = ""
     origin: str = "spec"
 
-    def where(self):
+    def where(self) -> str:
         """``path:line:col`` of the conjunct, or its origin when generated."""
         return str(self.span) if self.span is not None else f"<{self.origin}>"
 
@@ -57,16 +64,16 @@ class IntVar:
     """
 
     name: str
-    bits: list
-    values: list
+    bits: list[str]
+    values: list[str]
     owner: str
 
-    def value_formula(self, index, primed=False):
+    def value_formula(self, index: int, primed: bool = False) -> Formula:
         """The formula saying the variable has value number `index` (a conjunction of bits)."""
         from .logic.formula import Next, neg
-        lits = []
+        lits: list[Formula] = []
         for i, bit in enumerate(self.bits):
-            v = Var(bit)
+            v: Formula = Var(bit)
             if primed:
                 v = Next(v)
             lits.append(v if (index >> i) & 1 else neg(v))
@@ -93,35 +100,35 @@ class Game:
     """
 
     name: str
-    inputs: list = field(default_factory=list)
-    outputs: list = field(default_factory=list)
-    env_init: list = field(default_factory=list)
-    sys_init: list = field(default_factory=list)
-    env_safety: list = field(default_factory=list)
-    sys_safety: list = field(default_factory=list)
-    env_justice: list = field(default_factory=list)
-    sys_justice: list = field(default_factory=list)
-    int_vars: list = field(default_factory=list)
-    defines: dict = field(default_factory=dict)
-    visible_inputs: list = None
-    visible_outputs: list = None
-    auxiliary: list = field(default_factory=list)
-    source: str = None
-    notes: list = field(default_factory=list)
-    slow_outputs: list = field(default_factory=list)
+    inputs: list[str] = field(default_factory=list)
+    outputs: list[str] = field(default_factory=list)
+    env_init: list[Conjunct] = field(default_factory=list)
+    sys_init: list[Conjunct] = field(default_factory=list)
+    env_safety: list[Conjunct] = field(default_factory=list)
+    sys_safety: list[Conjunct] = field(default_factory=list)
+    env_justice: list[Conjunct] = field(default_factory=list)
+    sys_justice: list[Conjunct] = field(default_factory=list)
+    int_vars: list[IntVar] = field(default_factory=list)
+    defines: dict[str, Formula] = field(default_factory=dict)
+    visible_inputs: list[str] | None = None
+    visible_outputs: list[str] | None = None
+    auxiliary: list[str] = field(default_factory=list)
+    source: str | None = None
+    notes: list[str] = field(default_factory=list)
+    slow_outputs: list[str] = field(default_factory=list)
     semantics: str = "sync"
 
-    def parts(self):
+    def parts(self) -> list[tuple[str, list[Conjunct]]]:
         """(part name, list of conjuncts) for the six parts, in the order of `PARTS`."""
         return [(name, getattr(self, name)) for name in PARTS]
 
-    def expand(self, formula):
+    def expand(self, formula: Formula) -> Formula:
         """`formula` with every derived proposition of `defines` replaced by its definition."""
         if not self.defines:
             return formula
         return substitute(formula, self.defines)
 
-    def region_var(self):
+    def region_var(self) -> IntVar | None:
         """The system `IntVar` of the robot's region (under fast/slow semantics its motion
         command), or None for a robot that does not move."""
         for v in self.int_vars:
@@ -129,7 +136,7 @@ class Game:
                 return v
         return None
 
-    def sensed_var(self):
+    def sensed_var(self) -> IntVar | None:
         """The environment `IntVar` of the region the robot is sensed in (fast/slow
         semantics), or None."""
         for v in self.int_vars:
@@ -137,14 +144,14 @@ class Game:
                 return v
         return None
 
-    def check_scopes(self):
+    def check_scopes(self) -> list[tuple[Conjunct, str, str]]:
         """Who may mention what: a list of (conjunct, part, message) for each violation.
 
         The rules of the game (module docstring). Derived propositions count as the
         variables they are defined over. Undeclared names are reported too.
         """
         inputs, outputs = set(self.inputs), set(self.outputs)
-        problems = []
+        problems: list[tuple[Conjunct, str, str]] = []
         for part, conjuncts in self.parts():
             for c in conjuncts:
                 now, nxt = variables(self.expand(c.formula))
@@ -157,11 +164,12 @@ class Game:
                     problems.append((c, part, msg))
         return problems
 
-    def all_conjuncts(self):
+    def all_conjuncts(self) -> list[Conjunct]:
         return [c for _, cs in self.parts() for c in cs]
 
 
-def _scope_problem(part, now, nxt, inputs, outputs):
+def _scope_problem(part: str, now: set[str], nxt: set[str], inputs: set[str],
+                   outputs: set[str]) -> str | None:
     if part == "env_init":
         if nxt:
             return "an initial assumption cannot use X"

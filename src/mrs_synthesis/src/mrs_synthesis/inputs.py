@@ -9,14 +9,22 @@ Each reader is imported when needed (the CLI on slugs files does not load the .m
 TLSF front ends).
 """
 
+from __future__ import annotations
+
 import os
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from .errors import FileError, MrsError
+
+if TYPE_CHECKING:
+    from .game import Game
 
 EXTENSIONS = (".mrs", ".tlsf", ".slugsin", ".structuredslugs")
 
 
-def load_games(path, params=None, map_path=None, semantics=None):
+def load_games(path: str | os.PathLike[str], params: dict[str, int | str] | None = None,
+               map_path: str | None = None, semantics: str | None = None) -> list[Game]:
     """The list of `Game` of the specification at `path`.
 
     `params` (dict name -> value string) are TLSF parameters; `map_path` overrides the
@@ -50,9 +58,9 @@ def load_games(path, params=None, map_path=None, semantics=None):
     return [load_structuredslugs(path)]
 
 
-def parse_params(items):
+def parse_params(items: Iterable[str] | None) -> dict[str, int | str]:
     """``["n=5", "m=x"]`` -> ``{"n": 5, "m": "x"}`` (integers parsed); malformed: `MrsError`."""
-    params = {}
+    params: dict[str, int | str] = {}
     for item in items or []:
         name, sep, value = item.partition("=")
         if not sep or not name.strip():

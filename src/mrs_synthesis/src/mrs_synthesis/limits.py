@@ -7,7 +7,10 @@ The bounds are far above what real inputs need (the SYNTCOMP and slugs corpora n
 56 levels deep and take at most 26,000 evaluation steps per TLSF file).
 """
 
+from __future__ import annotations
+
 import sys
+from collections.abc import Iterator
 from contextlib import contextmanager
 
 # Formulas (.mrs, TLSF, slugsin, structuredslugs), TLSF expressions and the `expr` of
@@ -51,13 +54,13 @@ MAX_POLYGON_POINTS = 256
 MAX_OVERLAP_SAMPLES = 1 << 22
 
 
-def too_many_digits(text):
+def too_many_digits(text: str) -> bool:
     """Whether the numeral `text` (digits, perhaps a sign) is longer than MAX_DIGITS."""
     return len(text.lstrip("+-")) > MAX_DIGITS
 
 
 @contextmanager
-def recursion_limit(frames):
+def recursion_limit(frames: int) -> Iterator[None]:
     """Python's recursion limit at least `frames` inside the block (for evaluators whose
     depth is bounded by a counter of their own, such as the TLSF evaluator's)."""
     old = sys.getrecursionlimit()

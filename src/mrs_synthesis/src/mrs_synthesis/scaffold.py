@@ -9,6 +9,8 @@ with the commands. Nothing is overwritten: an existing file is an error before a
 is written.
 """
 
+from __future__ import annotations
+
 import os
 
 from .errors import FileError
@@ -143,7 +145,7 @@ def new_mission(folder):
     return written + [map_yaml, stem + ".pgm", stem + ".regions.yaml"]
 
 
-def main(argv):
+def main(argv) -> int:
     """`new DIR`: exit status 0, or 2 with one line on stderr."""
     import argparse
     import sys

@@ -25,6 +25,8 @@ read too: outputs declared in ``[OUTPUT_S]`` are slow, those in ``[OUTPUT_F]`` (
 is read by `mrs_synthesis.structuredslugs`, which compiles to this module's game.
 """
 
+from __future__ import annotations
+
 import re
 
 from .errors import ErrorCollector, Source
@@ -65,14 +67,14 @@ _NUMBER = re.compile(r"[0-9]+$")
 class Tok:
     __slots__ = ("text", "line", "col")
 
-    def __init__(self, text, line, col):
+    def __init__(self, text, line, col) -> None:
         self.text = text
         self.line = line
         self.col = col
 
 
 class ParseFailed(Exception):
-    def __init__(self, tok, message, end=False):
+    def __init__(self, tok, message, end: bool = False) -> None:
         super().__init__(message)
         self.tok = tok
         self.message = message
@@ -85,7 +87,7 @@ def load_slugsin(path):
     return parse_slugsin(source.text, str(path), source=source)
 
 
-def parse_slugsin(text, path="<string>", source=None, name=None):
+def parse_slugsin(text, path: str = "<string>", source=None, name=None):
     """The `Game` of slugsin `text` (`path` names it in errors and in `Game.source`)."""
     source = source or Source(text, path)
     errors = ErrorCollector(source)
@@ -209,7 +211,7 @@ def parse_line(toks, declared, source, errors):
     return formula
 
 
-def formula_size_problem(formula):
+def formula_size_problem(formula) -> str:
     """Why `formula` (chains flattened) is too deep or, written out, too large
     (`mrs_synthesis.limits`), or ""."""
     depth, size = depth_and_size(formula)
@@ -226,7 +228,7 @@ class _Frame:
 
     __slots__ = ("op", "need", "args", "tok")
 
-    def __init__(self, op, need, tok):
+    def __init__(self, op, need, tok) -> None:
         self.op = op
         self.need = need
         self.args = []
@@ -324,7 +326,7 @@ def _variable(tok, declared):
     return Next(v) if primed else v
 
 
-def _missing(stack):
+def _missing(stack) -> str:
     if not stack:
         return "empty formula"
     top = stack[-1]

@@ -23,6 +23,8 @@ compares the BDDs of every part on the benchmark corpus):
 Errors are `SpecErrors` positioned ``path:line:col`` with the line and a caret.
 """
 
+from __future__ import annotations
+
 import re
 
 from .errors import ErrorCollector, Source
@@ -51,7 +53,7 @@ _COMPARE = ("=", "!=", "<", "<=", ">", ">=")
 class IntDecl:
     """An integer variable: its range and bits (least significant first)."""
 
-    def __init__(self, name, low, high, owner):
+    def __init__(self, name, low, high, owner) -> None:
         self.name, self.low, self.high, self.owner = name, low, high, owner
         n = 0
         while 2 ** n <= high - low:
@@ -65,7 +67,7 @@ def load_structuredslugs(path):
     return parse_structuredslugs(source.text, str(path), source=source)
 
 
-def parse_structuredslugs(text, path="<string>", source=None):
+def parse_structuredslugs(text, path: str = "<string>", source=None):
     source = source or Source(text, path)
     errors = ErrorCollector(source)
     sections = split_sections(source, errors)
@@ -125,7 +127,7 @@ def _declare(game, sections, source, errors):
     return booleans, integers
 
 
-def _add_range(game, decl):
+def _add_range(game, decl) -> None:
     """slugs' range constraint `value - min <= max - min` when the bits allow more."""
     if 2 ** len(decl.bits) == decl.high - decl.low + 1:
         return
@@ -168,7 +170,7 @@ def _line_formula(source, line_no, toks, booleans, compiler, errors):
 
 
 class _InfixError(Exception):
-    def __init__(self, message, col, width=1):
+    def __init__(self, message, col, width: int = 1) -> None:
         super().__init__(message)
         self.message, self.col, self.width = message, col, width
 
@@ -176,7 +178,7 @@ class _InfixError(Exception):
 class _Parser:
     """Precedence climbing over one line: (kind, value) results, kind "bool" or "num"."""
 
-    def __init__(self, text, booleans, compiler):
+    def __init__(self, text, booleans, compiler) -> None:
         self.toks = []
         pos = 0
         while pos < len(text):
@@ -315,7 +317,7 @@ class _Parser:
 class _Compiler:
     """Bit-blasting of natural-number expressions: lists of formulas, least significant first."""
 
-    def __init__(self, booleans, integers):
+    def __init__(self, booleans, integers) -> None:
         self.booleans = booleans
         self.integers = integers
 

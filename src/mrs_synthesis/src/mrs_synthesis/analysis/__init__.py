@@ -20,6 +20,8 @@ solved by `solver.solve`):
 - `interesting`: a short run of a strategy that meets every goal.
 """
 
+from __future__ import annotations
+
 import time
 from dataclasses import dataclass, field
 
@@ -79,7 +81,7 @@ class Analysis:
         return out
 
 
-def analyze(game, init="default", solution=None, backend=None):
+def analyze(game, init: str = "default", solution=None, backend=None):
     """Every analysis of `game` under `init` (an `Analysis`); `solution`: the game's
     `solver.Solution`, when already solved (its encoding is then reused)."""
     t0 = time.perf_counter()
@@ -100,7 +102,7 @@ def analyze(game, init="default", solution=None, backend=None):
     return result
 
 
-def separation_of(game, init="default", backend=None):
+def separation_of(game, init: str = "default", backend=None):
     """The well-separation check alone (a `separation.Separation`; milliseconds for a
     robot), for callers that refuse a robot that wins by breaking an assumption (a
     mission runner, before it starts the executors)."""

@@ -10,6 +10,8 @@ variants of it, sets of states, and runs shown in the user's words.
 - `Run`: a run as valuations, printed one step a line, ``inputs | outputs``.
 """
 
+from __future__ import annotations
+
 import copy
 from dataclasses import dataclass, field
 
@@ -44,7 +46,7 @@ class Member:
     def short(self):
         return self.text if len(self.text) <= MAX_TEXT else self.text[:MAX_TEXT - 3] + "..."
 
-    def __str__(self):
+    def __str__(self) -> str:
         return f"{self.where}: {self.short()}"
 
 
@@ -89,7 +91,7 @@ class Encoded:
     `assumptions`, `guarantees`: the `Member`s of `assumption_groups`, `guarantee_groups`.
     """
 
-    def __init__(self, sg):
+    def __init__(self, sg) -> None:
         self.sg = sg
         self.game = game = sg.game
         self.assumptions, self.kept_env = assumption_groups(game)
@@ -284,7 +286,7 @@ class Run:
         return lines
 
 
-def conjunct_label(c):
+def conjunct_label(c) -> str:
     """``text (path:line:col)`` of a conjunct, cut like a member's text."""
     text = c.text if len(c.text) <= MAX_TEXT else c.text[:MAX_TEXT - 3] + "..."
     return f"{text} ({c.where()})"

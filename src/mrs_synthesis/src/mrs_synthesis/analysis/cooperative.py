@@ -26,6 +26,8 @@ goals followed by the environment's justice assumptions; it is not a winning str
 run of it on which the environment helps and every goal is met.
 """
 
+from __future__ import annotations
+
 from ..strategy import SymbolicStrategy, automaton_dict, explicit_graph
 from ..strategy.symbolic import determinize, resolve_preference
 from .common import fair_states, gr1_initial
@@ -36,7 +38,7 @@ class CooperativeStrategy(SymbolicStrategy):
     attributes of `SymbolicStrategy` (`moves`, `advance`, `initial`, `reachable`), goals
     being the system's justice conditions followed by the environment's; `region` is C."""
 
-    def __init__(self, sg, init="default", prefer="stay"):
+    def __init__(self, sg, init: str = "default", prefer: str = "stay") -> None:
         self.solution = None
         self.sg = sg
         self.prefer = resolve_preference(prefer, sg.game) if prefer else prefer
@@ -95,7 +97,7 @@ class CooperativeStrategy(SymbolicStrategy):
         return chosen
 
 
-def cooperative_automaton(sg, init="default", prefer="stay", stats=None):
+def cooperative_automaton(sg, init: str = "default", prefer: str = "stay", stats=None):
     """(the cooperative strategy's automaton dict, with ``"cooperative": true``, and its
     `ExplicitGraph`); `stats` (a dict) receives ``states``, ``transitions``,
     ``cooperative_states`` (initial states inside C)."""

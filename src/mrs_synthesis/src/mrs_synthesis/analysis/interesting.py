@@ -16,6 +16,8 @@ strategy on which no such component exists makes every run break an assumption (
 for a cooperative strategy, misses a goal), which the run's absence reports.
 """
 
+from __future__ import annotations
+
 from collections import deque
 
 import numpy as np

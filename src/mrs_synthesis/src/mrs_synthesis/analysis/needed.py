@@ -23,6 +23,8 @@ assumption needs no solve at all (the fixpoints do not read it: only the initial
 is checked again on the same winning states).
 """
 
+from __future__ import annotations
+
 import time
 from dataclasses import dataclass, field
 
@@ -66,7 +68,7 @@ class Needed:
         return lines
 
 
-def needed_assumptions(enc, init="default", solution=None):
+def needed_assumptions(enc, init: str = "default", solution=None):
     """The `Needed` of the game encoded in `enc` (a `common.Encoded`) under `init`;
     `solution`: its solution, when already solved (on `enc.sg`)."""
     t0 = time.perf_counter()
@@ -114,7 +116,7 @@ def _use(enc, member, ref, without, reach):
     return Use(member, "not needed", SAME)
 
 
-def _slower_text(game, j, before, after, farther, total):
+def _slower_text(game, j, before, after, farther, total) -> str:
     goal = conjunct_label(game.sys_justice[j])
     if after is None:
         return f"{farther} of the {total} reachable winning states lose or are farther from {goal}"

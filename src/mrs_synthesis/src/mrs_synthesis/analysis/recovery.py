@@ -20,6 +20,8 @@ automaton file"): ``{"state": k, "inputs": {...}, "successor": t}`` for each, th
 being those of state t.
 """
 
+from __future__ import annotations
+
 import numpy as np
 
 from ..bdd.minterms import keys_to_bits, minterm_keys
@@ -38,7 +40,7 @@ class RecoveringStrategy(SymbolicStrategy):
     the reachable states only; the reachable states include those that recovery moves
     reach (and their ordinary successors), found in rounds by `compute_reachable`."""
 
-    def __init__(self, solution, prefer="stay"):
+    def __init__(self, solution, prefer: str = "stay") -> None:
         super().__init__(solution, prefer=prefer)
         n = len(self.goals)
         self.forbidden = [self._goal_moves(j, legal=False, choose=False) for j in range(n)]
@@ -78,7 +80,7 @@ class RecoveringStrategy(SymbolicStrategy):
                        if r != sg.bdd.false))
 
 
-def recovery_automaton(solution, prefer="stay", stats=None):
+def recovery_automaton(solution, prefer: str = "stay", stats=None):
     """The automaton dict (file format) of the realizable `solution`'s strategy with its
     recovery transitions in ``"recovery"``; `stats` (a dict) receives ``states``,
     ``transitions`` and ``recovery`` (their number). More than `MAX_RECOVERY` recovery

@@ -22,6 +22,8 @@ to the environment's region E (the complement): a move may leave E only when no 
 stays in it. A robot realizable but not in that game wins only by breaking an assumption.
 """
 
+from __future__ import annotations
+
 import time
 from dataclasses import dataclass, field
 
@@ -102,7 +104,7 @@ def forcing_region(enc, members=None):
     return solve(forcing_game(enc, members), init="default")
 
 
-def well_separation(enc, init="default", realizable=None):
+def well_separation(enc, init: str = "default", realizable=None):
     """The `Separation` of the game encoded in `enc` (a `common.Encoded`) under `init`.
 
     `realizable`: the game's verdict, when known; the "only by breaking" check runs for a
@@ -218,7 +220,7 @@ def _closed(sg, steps, loop):
     return Run(steps, loop, "loop", closing=f"the environment never meets {names}")
 
 
-def _no_input(game, sg, values):
+def _no_input(game, sg, values) -> str:
     """The text of a step in which no input is allowed: a minimal set of safety
     assumptions that together forbid every input, by deletion."""
     bdd = sg.bdd
@@ -235,7 +237,7 @@ def _no_input(game, sg, values):
     return f"no inputs keep the assumptions {named}"
 
 
-def _prepend(run, prefix, robot):
+def _prepend(run, prefix, robot) -> None:
     """Put the path `prefix` (states) in front of `run` and mark where forcing starts."""
     if not prefix:
         run.notes = [f"{robot} forces from here"] + run.notes

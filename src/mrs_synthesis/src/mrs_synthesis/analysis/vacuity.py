@@ -22,6 +22,8 @@ are found here, on the game's BDDs:
   with such a goal is unrealizable, or realizable only by breaking an assumption.
 """
 
+from __future__ import annotations
+
 import time
 from dataclasses import dataclass, field
 

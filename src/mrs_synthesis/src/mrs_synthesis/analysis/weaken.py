@@ -34,6 +34,8 @@ well-separation (within `MAX_CHECKS` checks and `MAX_SECONDS` of them; a cut sea
 so). It need not be the unique weakest: there may be incomparable ones.
 """
 
+from __future__ import annotations
+
 import time
 from dataclasses import dataclass, field
 
@@ -92,7 +94,7 @@ class Weakening:
 class _Checker:
     """Realizable and well-separated at the start, for a candidate (safety, initial)."""
 
-    def __init__(self, enc, init):
+    def __init__(self, enc, init) -> None:
         from .separation import forcing_region
         self.enc, self.init = enc, init
         self.keepable = gr1_initial(enc.sg) & ~forcing_region(enc).winning
@@ -115,7 +117,7 @@ class _Checker:
         return self.keepable & initial & solve(forcing, init="default").winning == false
 
 
-def weakened_assumptions(enc, init="default"):
+def weakened_assumptions(enc, init: str = "default"):
     """The `Weakening` of the unrealizable game encoded in `enc` (a `common.Encoded`)."""
     t0 = time.perf_counter()
     sg = enc.sg

@@ -13,6 +13,8 @@ Justice: an empty list of justice conditions counts as one condition ``TRUE`` (s
 convention), so `env_justice` and `sys_justice` are never empty here.
 """
 
+from __future__ import annotations
+
 import operator
 import time
 
@@ -29,7 +31,7 @@ class SymbolicGame:
     x', y'; `env_justice`/`sys_justice` lists of BDDs that may use next values.
     """
 
-    def __init__(self, game, backend):
+    def __init__(self, game, backend) -> None:
         self.game = game
         self.backend = backend
         self.bdd = backend.bdd
@@ -191,7 +193,7 @@ def variable_order(game):
     return order
 
 
-def encode(game, backend=None, reordering=True):
+def encode(game, backend=None, reordering: bool = True):
     """The `SymbolicGame` of `game` on a new manager of `backend` (a name or a `Backend`).
 
     `reordering`: dynamic reordering (CUDD group sifting) while building the BDDs, one

@@ -25,6 +25,8 @@ In a reduced BDD every non-constant node has both a satisfying and a falsifying
 assignment, so only paths that reach the constant with the wrong parity die.
 """
 
+from __future__ import annotations
+
 import numpy as np
 
 _BIG = np.iinfo(np.int64).max
@@ -70,7 +72,7 @@ def node_table(u):
 class _Layout:
     """Where each care variable's bit goes: word and mask, fields word-aligned."""
 
-    def __init__(self, fields):
+    def __init__(self, fields) -> None:
         self.words = []
         self.bits = []
         self.field_words = []
@@ -85,7 +87,7 @@ class _Layout:
         self.width = w
 
 
-def minterm_keys(backend, u, fields, threshold=1024):
+def minterm_keys(backend, u, fields, threshold: int = 1024):
     """The minterms of `u` over the variables of `fields` (lists of names), packed.
 
     Returns one uint64 array (minterms, words) per field: bit i of a field's key (word
@@ -142,7 +144,7 @@ def _keys_by_pick(bdd, u, care, layout):
 class _Expansion:
     """One run of the meet-in-the-middle enumeration (see the module docstring)."""
 
-    def __init__(self, bdd, u, care, layout, threshold):
+    def __init__(self, bdd, u, care, layout, threshold) -> None:
         (level, self.low, self.low_neg, self.high, self.high_neg), self.root = node_table(u)
         self.layout = layout
         self.threshold = threshold

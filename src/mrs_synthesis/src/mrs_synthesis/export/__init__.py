@@ -8,6 +8,8 @@ conjunct's position. Names the target cannot spell are renamed, the mapping reco
 the file's header comment.
 """
 
+from __future__ import annotations
+
 import os
 
 from ..errors import FileError

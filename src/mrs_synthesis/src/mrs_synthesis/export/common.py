@@ -10,6 +10,8 @@ and a clash with another name gets a numeric suffix. `Renaming.comment_lines()` 
 the mapping for the file's header.
 """
 
+from __future__ import annotations
+
 import re
 
 from ..errors import FileError, Source, SpecError, SpecErrors
@@ -35,7 +37,7 @@ TARGETS = {
 class Renaming:
     """A consistent renaming of a game's variables for one target format."""
 
-    def __init__(self, names, target):
+    def __init__(self, names, target) -> None:
         valid, char_ok, reserved = TARGETS[target]
         self.mapping = {}
         taken = {n for n in names if valid.match(n) and n not in reserved}

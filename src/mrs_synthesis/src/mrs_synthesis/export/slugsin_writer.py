@@ -10,6 +10,8 @@ element ``f(n-1)``, and ``? i`` inside a later element refers to ``fi`` (as slug
 Comments start with ``#``.
 """
 
+from __future__ import annotations
+
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor
 from .common import game_parts, header_lines
 
@@ -31,7 +33,7 @@ def prefix(f):
     seen = set()
     shared_set = set(shared)
 
-    def visit(node, primed):
+    def visit(node, primed) -> None:
         key = (node, primed)
         if key in seen:
             return
@@ -57,7 +59,7 @@ def _children(node, primed):
     return [(c, primed) for c in node.children]
 
 
-def _count(node, primed, counts):
+def _count(node, primed, counts) -> None:
     key = (node, primed)
     counts[key] = counts.get(key, 0) + 1
     if counts[key] == 1:

@@ -7,6 +7,8 @@ REQUIRE = env_safety, ASSERT = sys_safety (both sections put the ``G`` around), 
 Reading the file back (`mrs_synthesis.tlsf.load_tlsf`) gives the same game.
 """
 
+from __future__ import annotations
+
 from ..errors import MrsError
 from ..logic.formula import Finally, Globally, to_text
 from .common import game_parts, header_lines

@@ -5,6 +5,8 @@
 by every front end (.mrs, TLSF); `Item` is one assumption or guarantee.
 """
 
+from __future__ import annotations
+
 from .sort import Item, sort_into_game
 
 __all__ = ["Item", "sort_into_game"]

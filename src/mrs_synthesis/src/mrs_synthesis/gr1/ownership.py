@@ -9,6 +9,8 @@ that ends at a step where it mentions inputs but no output (``G(Pick -> X R2.Mai
 an error: the robot cannot make another robot's proposition true.
 """
 
+from __future__ import annotations
+
 from ..logic.formula import Next, Var, variables
 
 
@@ -16,7 +18,7 @@ class Owners:
     """Classifies the names of a game's formulas as inputs or outputs (defines by the
     variables they expand to); names it does not know (fresh variables) are neither."""
 
-    def __init__(self, game):
+    def __init__(self, game) -> None:
         self.game = game
         self.inputs = set(game.inputs)
         self.outputs = set(game.outputs)
@@ -28,7 +30,7 @@ class Owners:
             elif used and used <= self.inputs:
                 self.inputs.add(name)
 
-    def describe(self, name):
+    def describe(self, name) -> str:
         if name in self.outputs:
             return f"`{name}`, an output of {self.game.name}"
         if "." in name:

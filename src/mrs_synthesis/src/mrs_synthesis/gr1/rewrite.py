@@ -32,6 +32,8 @@ justice or safety reads them. Every user formula gets its own variables, so drop
 formula (as a minimal-core search does) leaves the others' monitors intact.
 """
 
+from __future__ import annotations
+
 from ..logic.formula import (
     FALSE,
     TRUE,
@@ -58,7 +60,7 @@ class Rewriter:
     appended to `self.auxiliary`.
     """
 
-    def __init__(self, taken):
+    def __init__(self, taken) -> None:
         self.taken = set(taken)
         self.auxiliary = []
         self.count = 0
@@ -142,7 +144,7 @@ class Rewriter:
             parts.append((f"{side}_justice", neg(m)))
         return parts
 
-    def _open_obligation(self, before, q, r, weak, side, n, initial=False):
+    def _open_obligation(self, before, q, r, weak, side, n, initial: bool = False):
         """o: an obligation is open now; `before` is the trigger one step before a new one
         opens (None: only the obligation open at step 0, when `initial`)."""
         o = self._fresh(f"open@{n}")
@@ -176,7 +178,7 @@ class Rewriter:
                 ("sys_safety", Iff(Next(d), disj(d, _next(p)))),
                 (f"{side}_justice", d)]
 
-    def until(self, p, q, side, weak=False):
+    def until(self, p, q, side, weak: bool = False):
         """``p U q`` (or ``p W q`` when `weak`): d is "q has held"; p until then."""
         d = self._fresh(f"reached@{self._number()}")
         parts = [("sys_init", Iff(d, q)),

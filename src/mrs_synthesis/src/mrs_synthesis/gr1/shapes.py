@@ -13,6 +13,8 @@ shape and `rewrite` builds the monitors. The shapes (p, q, r propositional, X al
   whose consequent is ``false``).
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
 from ..logic.formula import (
@@ -188,7 +190,7 @@ def reason(f):
     return "not a GR(1) formula"
 
 
-def _reason_globally(body):
+def _reason_globally(body) -> str:
     if isinstance(body, Finally) and isinstance(normalize(body.arg), Globally):
         return "G F G p is not GR(1): only G F p with propositional p is a goal"
     if isinstance(body, Finally):

@@ -15,6 +15,8 @@ collapse, and ``G(a && b)`` that is not GR(1) as a whole is sorted as ``G a`` an
 Independent of the .mrs language: the TLSF front end calls `sort_into_game` too.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
 from ..errors import Source, SpecError, SpecErrors
@@ -51,7 +53,7 @@ class Item:
 
 def sort_into_game(name, inputs, outputs, assumptions, guarantees, *, source, defines=None,
                    int_vars=None, visible_inputs=None, visible_outputs=None,
-                   check_ownership=True):
+                   check_ownership: bool = True):
     """The GR(1) `Game` of robot (or module) `name`.
 
     `inputs`/`outputs` are the Boolean variables; `assumptions`/`guarantees` lists of
@@ -79,7 +81,7 @@ def sort_into_game(name, inputs, outputs, assumptions, guarantees, *, source, de
 class _Sorter:
     """Sorts items into `game`, collecting errors; `finish()` returns the game or raises."""
 
-    def __init__(self, game, source, check_ownership):
+    def __init__(self, game, source, check_ownership) -> None:
         self.game = game
         self.source = source
         self.check_ownership = check_ownership
@@ -90,11 +92,11 @@ class _Sorter:
         self.rewriter = Rewriter(names)
         self.implications = []
 
-    def error(self, span, message):
+    def error(self, span, message) -> None:
         line = self.source.line(span.line) if (self.source and span is not None) else None
         self.errors.append(SpecError(message, span, line))
 
-    def add(self, item, side):
+    def add(self, item, side) -> None:
         undeclared = _names(item.formula) - self.declared
         if undeclared:
             self.error(item.span, "undeclared proposition" + ("s " if len(undeclared) > 1 else " ")
@@ -135,7 +137,7 @@ class _Sorter:
             return None
         self.error(at.span, shapes.reason(f))
 
-    def _initial(self, f, at):
+    def _initial(self, f, at) -> None:
         if not self._owned(f, at, "init"):
             return
         depth = next_depth(f)
@@ -178,7 +180,7 @@ class _Sorter:
                     conj(ob.trigger, ob.hold, ob.goal), at, "liveness"):
                 self._rewritten(self.rewriter.obligation(ob, at.side), at)
 
-    def _safety(self, body, at):
+    def _safety(self, body, at) -> None:
         """``G body``, body propositional; an assumption over current inputs only is
         ``body`` and ``G X body`` (docs/language.md "Rewrites to GR(1)")."""
         rest = shapes.split(body) if at.side == "env" else [body]
@@ -208,14 +210,14 @@ class _Sorter:
         else:
             self._rewritten(self.rewriter.delayed_safety(body, depth, at.side), at)
 
-    def _always_until(self, ob, at):
+    def _always_until(self, ob, at) -> None:
         """``G X^j (q U r)`` is ``G X^j (q || r)`` and ``G F X^j r``; W without the F."""
         if ob.hold != TRUE:
             self._classify(Globally(_nexts(disj(ob.hold, ob.goal), ob.delay), span=at.span), at)
         if not ob.weak:
             self._classify(Globally(Finally(_nexts(ob.goal, ob.delay))), at)
 
-    def _finally(self, f, at):
+    def _finally(self, f, at) -> None:
         body = f.arg
         if is_temporal(body):
             self.error(at.span, shapes.reason(f))
@@ -228,7 +230,7 @@ class _Sorter:
             else:
                 self._rewritten(self.rewriter.eventually(body, at.side), at)
 
-    def _until(self, f, at):
+    def _until(self, f, at) -> None:
         p, q = f.left, f.right
         if isinstance(f, Release):          # p R q  ==  q W (p && q)
             p, q = q, conj(p, q)
@@ -247,7 +249,7 @@ class _Sorter:
                 self._rewritten(self.rewriter.until(p, q, at.side, weak=weak), at)
 
     # --- the guarantee (G F a && ..) -> c ---
-    def _implications(self):
+    def _implications(self) -> None:
         """Sort the guarantees ``(G F a && ..) -> c``: GR(1) when there is one and it is the
         only liveness of the guarantees (its goals a become environment justice)."""
         if not self.implications:
@@ -283,7 +285,7 @@ class _Sorter:
             self._rewritten(self.rewriter.violation(conj(initial), conj(safety), "sys"), sys)
 
     # --- output ---
-    def _owned(self, f, at, kind):
+    def _owned(self, f, at, kind) -> bool:
         """Check who may mention what in `f`; report and return False on a violation."""
         message = self.owner.problem(f, at.side, kind, self.check_ownership)
         if message:
@@ -291,10 +293,10 @@ class _Sorter:
             return False
         return True
 
-    def _put(self, part, formula, at, origin=None):
+    def _put(self, part, formula, at, origin=None) -> None:
         getattr(self.game, part).append(Conjunct(formula, at.span, at.text, origin or at.origin))
 
-    def _rewritten(self, parts, at):
+    def _rewritten(self, parts, at) -> None:
         origin = at.origin if at.origin != "spec" else at.derived().origin
         for part, formula in parts:
             if part == "env_safety":

@@ -1,1 +1,3 @@
 """Syntax shared by every specification language: the formula AST (`formula`)."""
+
+from __future__ import annotations

@@ -11,14 +11,24 @@ The printer uses TLSF's precedence as SyFCo reads it (reference/TLSF.md), looses
 ``&&`` < prefix ``! X G F``. So ``a -> b U c`` is ``(a -> b) U c``.
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterable, Iterator, Mapping
+from typing import TYPE_CHECKING, Any, Self
+
+if TYPE_CHECKING:
+    from ..errors import SourceSpan
+
 
 class Formula:
     """Base class of formula nodes. `_fields` names the attributes that make a node."""
 
     __slots__ = ("span", "_hash")
-    _fields = ()
+    _fields: tuple[str, ...] = ()
+    span: SourceSpan | None
+    _hash: int | None
 
-    def __init__(self, *values, span=None):
+    def __init__(self, *values: object, span: SourceSpan | None = None) -> None:
         if len(values) != len(self._fields):
             raise TypeError(f"{type(self).__name__} takes {len(self._fields)} values, "
                             f"got {len(values)}")
@@ -27,79 +37,85 @@ class Formula:
         object.__setattr__(self, "span", span)
         object.__setattr__(self, "_hash", None)
 
-    def __setattr__(self, name, value):
+    def __setattr__(self, name: str, value: object) -> None:
         raise AttributeError(f"{type(self).__name__} is immutable")
 
-    def _key(self):
+    def _key(self) -> tuple[Any, ...]:
         return tuple(getattr(self, name) for name in self._fields)
 
-    def __eq__(self, other):
+    def __eq__(self, other: object) -> bool:
         if self is other:
             return True
         return type(self) is type(other) and hash(self) == hash(other) and self._key() == other._key()
 
-    def __ne__(self, other):
+    def __ne__(self, other: object) -> bool:
         return not self == other
 
-    def __hash__(self):
+    def __hash__(self) -> int:
         h = self._hash
         if h is None:
             h = hash((type(self).__name__,) + self._key())
             object.__setattr__(self, "_hash", h)
         return h
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         inner = ", ".join(repr(getattr(self, name)) for name in self._fields)
         return f"{type(self).__name__}({inner})"
 
-    def __str__(self):
+    def __str__(self) -> str:
         return to_text(self)
 
     @property
-    def children(self):
+    def children(self) -> tuple[Formula, ...]:
         """The sub-formulas, in order."""
         return ()
 
-    def with_span(self, span):
+    def with_span(self, span: SourceSpan | None) -> Self:
         """The same node, carrying `span`."""
         return type(self)(*self._key(), span=span)
 
 
 class Const(Formula):
     __slots__ = ("value",)
-    _fields = ("value",)
+    _fields: tuple[str, ...] = ("value",)
+    value: bool
 
 
 class Var(Formula):
     """A proposition or Boolean variable, by name (``Waste``, ``R2.Mail``, ``loc@0``)."""
 
     __slots__ = ("name",)
-    _fields = ("name",)
+    _fields: tuple[str, ...] = ("name",)
+    name: str
 
 
 class _Unary(Formula):
     __slots__ = ("arg",)
-    _fields = ("arg",)
+    _fields: tuple[str, ...] = ("arg",)
+    arg: Formula
 
     @property
-    def children(self):
+    def children(self) -> tuple[Formula, ...]:
         return (self.arg,)
 
 
 class _Binary(Formula):
     __slots__ = ("left", "right")
-    _fields = ("left", "right")
+    _fields: tuple[str, ...] = ("left", "right")
+    left: Formula
+    right: Formula
 
     @property
-    def children(self):
+    def children(self) -> tuple[Formula, ...]:
         return (self.left, self.right)
 
 
 class _Nary(Formula):
     __slots__ = ("args",)
-    _fields = ("args",)
+    _fields: tuple[str, ...] = ("args",)
+    args: tuple[Formula, ...]
 
-    def __init__(self, args, span=None):
+    def __init__(self, args: Iterable[Formula], span: SourceSpan | None = None) -> None:
         args = tuple(args)
         if len(args) < 2:
             raise ValueError(f"{type(self).__name__} needs at least 2 arguments, got {len(args)}; "
@@ -107,7 +123,7 @@ class _Nary(Formula):
         super().__init__(args, span=span)
 
     @property
-    def children(self):
+    def children(self) -> tuple[Formula, ...]:
         return self.args
 
 
@@ -168,9 +184,9 @@ TEMPORAL = (Globally, Finally, Until, WeakUntil, Release)
 
 # --- building ---------------------------------------------------------------------------
 
-def conj(*args):
+def conj(*args: Formula | Iterable[Formula]) -> Formula:
     """The conjunction of `args` (formulas or iterables of them), flattened and simplified."""
-    flat = []
+    flat: list[Formula] = []
     for a in _flatten_args(args):
         if isinstance(a, And):
             flat.extend(a.args)
@@ -185,9 +201,9 @@ def conj(*args):
     return flat[0] if len(flat) == 1 else And(flat)
 
 
-def disj(*args):
+def disj(*args: Formula | Iterable[Formula]) -> Formula:
     """The disjunction of `args`, flattened and simplified."""
-    flat = []
+    flat: list[Formula] = []
     for a in _flatten_args(args):
         if isinstance(a, Or):
             flat.extend(a.args)
@@ -202,7 +218,7 @@ def disj(*args):
     return flat[0] if len(flat) == 1 else Or(flat)
 
 
-def neg(f):
+def neg(f: Formula) -> Formula:
     """The negation of `f`, without double negations or negated constants."""
     if isinstance(f, Not):
         return f.arg
@@ -211,7 +227,7 @@ def neg(f):
     return Not(f)
 
 
-def _flatten_args(args):
+def _flatten_args(args: Iterable[Formula | Iterable[Formula]]) -> Iterator[Formula]:
     for a in args:
         if isinstance(a, Formula):
             yield a
@@ -221,7 +237,7 @@ def _flatten_args(args):
 
 # --- inspecting -------------------------------------------------------------------------
 
-def walk(f):
+def walk(f: Formula) -> Iterator[Formula]:
     """Every node of `f` once (a DAG's shared nodes once), parents before children."""
     seen = set()
     stack = [f]
@@ -234,21 +250,21 @@ def walk(f):
         stack.extend(reversed(node.children))
 
 
-def nesting_depth(f):
+def nesting_depth(f: Formula) -> int:
     """How deep `f` nests: 1 for a proposition or a constant, else 1 + its deepest child
     (iterative, and each shared node of a DAG visited once)."""
     return depth_and_size(f)[0]
 
 
-def expanded_size(f):
+def expanded_size(f: Formula) -> int:
     """The number of nodes of `f` written out as a tree (a DAG's shared nodes counted at
     every use), computed without writing it out."""
     return depth_and_size(f)[1]
 
 
-def depth_and_size(f):
+def depth_and_size(f: Formula) -> tuple[int, int]:
     """(`nesting_depth(f)`, `expanded_size(f)`) in one iterative pass over the DAG."""
-    memo = {}
+    memo: dict[int, tuple[int, int]] = {}
     stack = [f]
     while stack:
         node = stack[-1]
@@ -270,14 +286,14 @@ def depth_and_size(f):
     return memo[id(f)]
 
 
-def flatten_chains(f):
+def flatten_chains(f: Formula) -> Formula:
     """`f` with every chain of `And` under `And` (of `Or` under `Or`) made one n-ary node, as
     `conj` builds them: ``And(a, And(b, c))`` becomes ``And(a, b, c)``. Iterative and linear
     in the size of the DAG `f`: a node shared by several parents stays one node (and is
     flattened once), so that memory-shared formulas (slugsin's `$`) keep their sharing. The
     long binary chains of prefix formats (``& a & b & c d``) so cost one level of nesting."""
     parents = _parent_counts(f)
-    memo = {}
+    memo: dict[int, Formula] = {}
     stack = [(f, False)]
     while stack:
         node, ready = stack.pop()
@@ -299,7 +315,7 @@ def flatten_chains(f):
     return memo[id(f)]
 
 
-def _parent_counts(f):
+def _parent_counts(f: Formula) -> dict[int, int]:
     """id -> how many parent edges point at the node, over the DAG `f` (iterative)."""
     count = {id(f): 0}
     stack = [f]
@@ -313,7 +329,7 @@ def _parent_counts(f):
     return count
 
 
-def _chain_operands(node, parents):
+def _chain_operands(node: And | Or, parents: Mapping[int, int]) -> list[Formula]:
     """The operands of the chain of `node`'s type (And or Or) rooted at `node`, in order; a
     node of the chain with other parents too is an operand, not inlined."""
     kind = type(node)
@@ -327,14 +343,15 @@ def _chain_operands(node, parents):
     return out
 
 
-def variables(f):
+def variables(f: Formula) -> tuple[set[str], set[str]]:
     """The pair (names used now, names used under X) of the propositions in `f`."""
-    now, nxt = set(), set()
+    now: set[str] = set()
+    nxt: set[str] = set()
     _collect_vars(f, 0, now, nxt)
     return now, nxt
 
 
-def _collect_vars(f, depth, now, nxt):
+def _collect_vars(f: Formula, depth: int, now: set[str], nxt: set[str]) -> None:
     stack = [(f, depth)]
     seen = set()
     while stack:
@@ -350,11 +367,11 @@ def _collect_vars(f, depth, now, nxt):
             stack.extend((c, d) for c in node.children)
 
 
-def next_depth(f):
+def next_depth(f: Formula) -> int:
     """The deepest nesting of X in `f` (0 for a formula without X)."""
     memo = {}
 
-    def depth(node):
+    def depth(node: Formula) -> int:
         key = id(node)
         if key not in memo:
             inner = max((depth(c) for c in node.children), default=0)
@@ -364,20 +381,20 @@ def next_depth(f):
     return depth(f)
 
 
-def is_temporal(f):
+def is_temporal(f: Formula) -> bool:
     """Whether `f` has a temporal operator other than X (G, F, U, W, R)."""
     return any(isinstance(n, TEMPORAL) for n in walk(f))
 
 
-def evaluate(f, now, nxt=None):
+def evaluate(f: Formula, now: Mapping[str, object], nxt: Mapping[str, object] | None = None) -> bool:
     """The truth value of `f` (Boolean connectives and X only) at a step.
 
     `now` and `nxt` map proposition names to bools for the current and the next step;
     a name missing from them is a `KeyError`. Raises `ValueError` on G, F, U, W or R.
     """
-    memo = {}
+    memo: dict[tuple[int, int], bool] = {}
 
-    def ev(node, step):
+    def ev(node: Formula, step: int) -> bool:
         key = (id(node), step)
         if key in memo:
             return memo[key]
@@ -412,11 +429,11 @@ def evaluate(f, now, nxt=None):
     return ev(f, 0)
 
 
-def substitute(f, mapping):
+def substitute(f: Formula, mapping: Mapping[str, Formula]) -> Formula:
     """`f` with every `Var` whose name is in `mapping` replaced by `mapping[name]`."""
-    memo = {}
+    memo: dict[int, Formula] = {}
 
-    def sub(node):
+    def sub(node: Any) -> Formula:
         key = id(node)
         if key in memo:
             return memo[key]
@@ -452,7 +469,7 @@ _PREFIX_LEVEL = 7
 _ATOM_LEVEL = 8
 
 
-def level(f):
+def level(f: Formula) -> int:
     """How tightly `f`'s top operator binds when printed (see the module docstring)."""
     t = type(f)
     if t in _BINARY:
@@ -464,17 +481,17 @@ def level(f):
     return _ATOM_LEVEL
 
 
-def to_text(f):
+def to_text(f: Formula) -> str:
     """`f` in the syntax of .mrs and TLSF basic format, with only the parentheses needed."""
     return _text(f)
 
 
-def _paren(f, min_level):
+def _paren(f: Formula, min_level: int) -> str:
     s = _text(f)
     return s if level(f) >= min_level else f"({s})"
 
 
-def _text(f):
+def _text(f: Any) -> str:
     t = type(f)
     if t is Const:
         return "true" if f.value else "false"

@@ -16,6 +16,8 @@ without entering a third region or an obstacle. On the occupancy grid:
    through unnamed free space, never through a third region).
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
 import numpy as np
@@ -94,7 +96,7 @@ def adjacency_from_raster(raster, names):
     lab = np.where(raster.cspace, raster.labels, BLOCKED)
     adjacent = {n: set() for n in names}
 
-    def link(i, j):
+    def link(i, j) -> None:
         if i != j:
             adjacent[names[i]].add(names[j])
             adjacent[names[j]].add(names[i])

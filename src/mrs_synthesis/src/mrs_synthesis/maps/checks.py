@@ -7,6 +7,8 @@
   more than one region) it is adjacent to no other region.
 """
 
+from __future__ import annotations
+
 import math
 
 import numpy as np

@@ -10,6 +10,8 @@ the regions file of a layout (walls and regions as text, `maps.layout`), then ch
 Errors print one line, exit status 2.
 """
 
+from __future__ import annotations
+
 import argparse
 import sys
 
@@ -17,7 +19,7 @@ from ..errors import MrsError, internal_error
 from .world import load_world
 
 
-def main(argv=None):
+def main(argv=None) -> int:
     parser = argparse.ArgumentParser(prog="python -m mrs_synthesis.maps",
                                      description="maps with regions")
     sub = parser.add_subparsers(dest="command", required=True)

@@ -1,5 +1,7 @@
 """Drawing a map with its regions and their adjacency to a PNG (matplotlib, no display)."""
 
+from __future__ import annotations
+
 import numpy as np
 
 from .adjacency import cell_centres, rasterize

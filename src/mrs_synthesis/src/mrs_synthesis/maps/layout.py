@@ -17,6 +17,8 @@ maps/) and `NAME.regions.yaml` beside it, then checks them as `maps check` does.
 layout is one line naming the file and the problem (`FileError`).
 """
 
+from __future__ import annotations
+
 import io
 import math
 import os
@@ -34,7 +36,7 @@ class Layout:
     """A validated layout: `size` (width, height) [m], `resolution` [m/cell], `walls`
     [(x0, y0, x1, y1)], `regions` [(name, polygon)], `robot_radius` (or None)."""
 
-    def __init__(self, size, resolution, walls, regions, robot_radius=None):
+    def __init__(self, size, resolution, walls, regions, robot_radius=None) -> None:
         self.size = size
         self.resolution = resolution
         self.walls = walls
@@ -101,7 +103,7 @@ def pgm(size, resolution, walls):
     return buf.getvalue()
 
 
-def map_yaml(name, resolution):
+def map_yaml(name, resolution) -> str:
     """The map_server YAML file of the image `NAME.pgm` (origin at its lower-left corner)."""
     return (f"image: {name}.pgm\nresolution: {resolution}\norigin: [0.0, 0.0, 0.0]\n"
             "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")

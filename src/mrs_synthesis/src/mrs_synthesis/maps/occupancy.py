@@ -11,6 +11,8 @@ Values: 0 free, 100 occupied, -1 unknown; `scale` mode gives 1..99 between the t
 `raw` gives the pixel value.
 """
 
+from __future__ import annotations
+
 import math
 import os
 
@@ -31,7 +33,7 @@ class OccupancyMap:
     `height` [cells], `path` (the YAML file), `image_path`.
     """
 
-    def __init__(self, data, resolution, origin, path=None, image_path=None):
+    def __init__(self, data, resolution, origin, path=None, image_path=None) -> None:
         self.data = np.asarray(data, dtype=np.int8)
         self.resolution = float(resolution)
         self.origin = tuple(float(v) for v in origin)

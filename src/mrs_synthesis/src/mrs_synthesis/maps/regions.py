@@ -11,6 +11,8 @@ contains a point). Which regions are adjacent is computed from the polygons and 
 free space elsewhere (`adjacency`); `world.load_world` fills in `RegionMap.adjacency`.
 """
 
+from __future__ import annotations
+
 import math
 import os
 import re
@@ -29,11 +31,11 @@ KEYS = ("map", "robot_radius", "regions")
 class Region:
     """A named simple polygon (vertices in order, metres, map frame)."""
 
-    def __init__(self, name, polygon):
+    def __init__(self, name, polygon) -> None:
         self.name = name
         self.polygon = [(float(x), float(y)) for x, y in polygon]
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Region({self.name!r}, {self.polygon!r})"
 
     @property
@@ -82,7 +84,7 @@ class RegionMap:
     `adjacency` (name -> set of adjacent names; None until computed from a map)."""
 
     def __init__(self, regions, map_path, path=None, robot_radius=DEFAULT_ROBOT_RADIUS,
-                 adjacency=None):
+                 adjacency=None) -> None:
         self.regions = list(regions)
         self.map_path = map_path
         self.path = path
@@ -119,7 +121,7 @@ class RegionMap:
     def __getitem__(self, name):
         return self.by_name[name]
 
-    def __contains__(self, name):
+    def __contains__(self, name) -> bool:
         return name in self.by_name
 
 

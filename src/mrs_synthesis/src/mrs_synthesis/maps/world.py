@@ -4,6 +4,8 @@ A map_server file ``NAME.yaml`` has its regions in ``NAME.regions.yaml`` beside 
 regions file names its map (`map:`). Either may be given.
 """
 
+from __future__ import annotations
+
 import os
 
 from ..errors import FileError

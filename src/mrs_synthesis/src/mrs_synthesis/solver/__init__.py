@@ -16,6 +16,8 @@ The fixpoints are in `gr1` (Bloem et al., JCSS 2012). The initial semantics are 
 Unrealizable is a result (``realizable`` False), not an exception.
 """
 
+from __future__ import annotations
+
 import time
 
 from ..bdd import Backend
@@ -41,7 +43,7 @@ class Solution:
     """
 
     def __init__(self, game, symbolic, init, realizable, winning, goals, complete, stats,
-                 restricted=True):
+                 restricted: bool = True) -> None:
         self.game = game
         self.symbolic = symbolic
         self.init = init
@@ -58,12 +60,12 @@ class Solution:
         both = sg.env_init & sg.sys_init
         return both & self.winning if self.init == "default" else both
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         verdict = "REALIZABLE" if self.realizable else "UNREALIZABLE"
         return f"<Solution {self.game.name}: {verdict}>"
 
 
-def initial_condition_holds(sg, z, init="default"):
+def initial_condition_holds(sg, z, init: str = "default"):
     """Whether the initial condition of semantics `init` holds for the winning set `z`."""
     ops = sg.backend
     if init == "default":
@@ -78,8 +80,8 @@ def _unknown_init(init):
     return MrsError(f"unknown initial semantics `{init}`; the semantics are " + ", ".join(INIT_SEMANTICS))
 
 
-def solve(game, init="default", backend=None, early=False, progress=None, restrict=True,
-          recycle=True, reordering=True):
+def solve(game, init: str = "default", backend=None, early: bool = False, progress=None,
+          restrict: bool = True, recycle: bool = True, reordering: bool = True):
     """Solve `game` (a `Game`, or a `SymbolicGame` already encoded) under semantics `init`.
 
     `backend`: ``"cudd"`` (default when available) or ``"autoref"`` (or a `Backend`).
@@ -113,6 +115,6 @@ def solve(game, init="default", backend=None, early=False, progress=None, restri
                     restricted=restrict)
 
 
-def is_realizable(game, init="default", backend=None):
+def is_realizable(game, init: str = "default", backend=None):
     """Whether `game` is realizable under semantics `init` (stops as early as it can)."""
     return solve(game, init=init, backend=backend, early=True).realizable

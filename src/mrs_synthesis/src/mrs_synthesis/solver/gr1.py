@@ -38,6 +38,8 @@ The last pass, in which Z no longer changes, leaves every goal's rings and X set
 against the final Z: exactly what strategy extraction needs (`GoalIterates`).
 """
 
+from __future__ import annotations
+
 import logging
 import time
 
@@ -54,7 +56,7 @@ class GoalIterates:
 
     __slots__ = ("goal", "rings", "attractor")
 
-    def __init__(self, goal, rings, attractor):
+    def __init__(self, goal, rings, attractor) -> None:
         self.goal = goal
         self.rings = rings
         self.attractor = attractor
@@ -67,7 +69,7 @@ class Fixpoints:
     `progress(text)` is called once per outer pass and goal.
     """
 
-    def __init__(self, sg, restrict=True, recycle=True, progress=None):
+    def __init__(self, sg, restrict: bool = True, recycle: bool = True, progress=None) -> None:
         self.sg = sg
         self.ops = sg.backend
         self.restrict = restrict

@@ -9,6 +9,8 @@ conditions are state predicates, so games whose justice uses next values are ref
 omega is a test and benchmark dependency, imported only here and only when called.
 """
 
+from __future__ import annotations
+
 import contextlib
 import io
 

@@ -6,6 +6,8 @@ does the same for a string; `parse_formula(text, path)` reads one formula. Error
 `SpecErrors` (all collected) or `FileError` (docs/language.md "The specification language").
 """
 
+from __future__ import annotations
+
 from .load import load_mrs, load_mrs_games, loads_mrs
 from .model import MrsSpec, Robot
 from .parser import parse_formula

@@ -19,6 +19,8 @@ commanded region (output) and a sensed one (inputs), with the assumptions of
 `spec.motion`, which also says how region names are read.
 """
 
+from __future__ import annotations
+
 from ..game import Conjunct, IntVar
 from ..gr1 import sort_into_game
 from ..logic.formula import Implies, Next, Var, conj, disj, neg
@@ -33,7 +35,7 @@ def location_var(region_names):
     return IntVar(LOCATION, [f"{LOCATION}@{i}" for i in range(nbits)], list(region_names), "sys")
 
 
-def build_game(robot, region_map, source, semantics="sync"):
+def build_game(robot, region_map, source, semantics: str = "sync"):
     """The `Game` of `robot` (a resolved `model.Robot`) under `semantics` (``sync`` or
     ``fastslow``); raises `SpecErrors`."""
     if semantics == "fastslow":
@@ -57,7 +59,7 @@ def build_game(robot, region_map, source, semantics="sync"):
     return game
 
 
-def _add_topology(game, loc, region_map):
+def _add_topology(game, loc, region_map) -> None:
     name, regions = game.name, loc.values
     n = len(regions)
     if n < 2 ** len(loc.bits):
@@ -85,7 +87,7 @@ def _valid_encoding(loc, n, primed):
     return disj(loc.value_formula(i, primed) for i in valid)
 
 
-def _add_mutex(game, region_names):
+def _add_mutex(game, region_names) -> None:
     regions = set(region_names)
     by_robot = {}
     for name in game.inputs:

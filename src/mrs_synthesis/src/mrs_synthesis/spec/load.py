@@ -1,5 +1,7 @@
 """Loading a .mrs file: parse, read its map, resolve names, build one game per robot."""
 
+from __future__ import annotations
+
 import dataclasses
 import os
 
@@ -12,7 +14,7 @@ from .parser import parse_spec
 from .resolve import Damage, resolve
 
 
-def load_mrs(path, map_path=None, semantics="sync"):
+def load_mrs(path, map_path=None, semantics: str = "sync"):
     """The `MrsSpec` of the .mrs file at `path`. `map_path` (a map_server YAML file, its
     regions beside it) overrides the file's `map` statement; `semantics` is ``sync`` (the
     paper's: a move is one step) or ``fastslow`` (`spec.motion`). Raises `SpecErrors`
@@ -22,7 +24,7 @@ def load_mrs(path, map_path=None, semantics="sync"):
     return loads_mrs(Source.read(path), map_path=map_path, semantics=semantics)
 
 
-def loads_mrs(text, path="<string>", map_path=None, semantics="sync"):
+def loads_mrs(text, path: str = "<string>", map_path=None, semantics: str = "sync"):
     """`load_mrs` of `text` (a str, or an `errors.Source`); a relative `map` statement is
     relative to the directory of `path`."""
     if semantics not in SEMANTICS:
@@ -83,7 +85,7 @@ def _map_error(exc, spec_file, source, map_file, map_path):
     return SpecErrors([SpecError.at(source, decl.span, message)] + spec_file.syntax_errors)
 
 
-def load_mrs_games(path, map_path=None, semantics="sync"):
+def load_mrs_games(path, map_path=None, semantics: str = "sync"):
     """The games of `load_mrs(path, map_path, semantics)`, one per robot in file order."""
     return load_mrs(path, map_path, semantics).games
 

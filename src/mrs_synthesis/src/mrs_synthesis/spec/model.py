@@ -1,6 +1,13 @@
 """What loading a .mrs file gives: the specification, its robots and their games."""
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from ..errors import Source, SourceSpan
+    from ..game import Game
 
 
 @dataclass
@@ -16,19 +23,19 @@ class Robot:
     """
 
     name: str
-    span: object
-    sensors: list = field(default_factory=list)
-    actions: list = field(default_factory=list)
-    remote_inputs: list = field(default_factory=list)
-    declared_inputs: list = field(default_factory=list)
+    span: SourceSpan | None
+    sensors: list[str] = field(default_factory=list)
+    actions: list[str] = field(default_factory=list)
+    remote_inputs: list[str] = field(default_factory=list)
+    declared_inputs: list[str] = field(default_factory=list)
     mobile: bool = False
-    regions_used: list = field(default_factory=list)
-    assumptions: list = field(default_factory=list)
-    guarantees: list = field(default_factory=list)
-    game: object = None
+    regions_used: list[str] = field(default_factory=list)
+    assumptions: list[Any] = field(default_factory=list)
+    guarantees: list[Any] = field(default_factory=list)
+    game: Game = None  # type: ignore[assignment]  # set by spec.resolve before a spec is returned
 
     @property
-    def inputs(self):
+    def inputs(self) -> list[str]:
         """The user-level inputs, in game order (sensors and remote inputs interleaved as
         declared, then other robots' locations)."""
         return list(self.game.inputs) if self.game is not None else []
@@ -42,19 +49,19 @@ class MrsSpec:
     ``fastslow``, how motion is modelled: `spec.motion`)."""
 
     path: str
-    source: object
-    robots: list
-    occupancy: object = None
-    regions: object = None
-    map_path: str = None
+    source: Source
+    robots: list[Robot]
+    occupancy: Any = None
+    regions: Any = None
+    map_path: str | None = None
     semantics: str = "sync"
 
     @property
-    def games(self):
+    def games(self) -> list[Game]:
         """One GR(1) game per robot, in file order."""
         return [r.game for r in self.robots]
 
-    def robot(self, name):
+    def robot(self, name: str) -> Robot:
         """The robot called `name`; KeyError listing the robots when there is none."""
         for r in self.robots:
             if r.name == name:

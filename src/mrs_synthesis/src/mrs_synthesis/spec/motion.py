@@ -41,6 +41,8 @@ An initial guarantee that names only the robot's own regions (``Yard;``) says wh
 robot starts, which the robot does not choose: it becomes an initial assumption.
 """
 
+from __future__ import annotations
+
 import itertools
 
 from ..game import INSIDE, Conjunct, IntVar
@@ -84,7 +86,7 @@ def _int_var(name, regions, owner):
     return IntVar(name, [f"{name}@{i}" for i in range(nbits)], list(regions), owner)
 
 
-def at(region, var):
+def at(region, var) -> str:
     """The derived proposition "`var` has value `region`" (``Yard@loc``, ``Yard@goto``)."""
     return f"{region}@{var.name}"
 
@@ -108,7 +110,7 @@ class Reader:
     formulas need (``R2.P``, ``R2.P@in``).
     """
 
-    def __init__(self, regions, remote_regions, sensed, command):
+    def __init__(self, regions, remote_regions, sensed, command) -> None:
         self.regions = set(regions)
         self.remote = set(remote_regions)
         self.sources = (sensed, command)
@@ -207,7 +209,7 @@ def _region_depths(f, regions):
     return out
 
 
-def _by_depth(f, regions, by_depth, depth=0):
+def _by_depth(f, regions, by_depth, depth: int = 0):
     """`f` with each region name at X-depth d replaced by its reading `by_depth[d]`."""
     t = type(f)
     if t is Var:
@@ -257,7 +259,7 @@ def _text(part, item, count):
 
 # --- the motion parts of the game ----------------------------------------------------------
 
-def add_motion(game, sensed, command, region_map):
+def add_motion(game, sensed, command, region_map) -> None:
     """Append the environment's and the system's motion conjuncts (module doc) to `game`."""
     name = game.name
     regions = sensed.values
@@ -266,11 +268,11 @@ def add_motion(game, sensed, command, region_map):
     adjacency = {r: sorted(region_map.adjacency[r], key=order.__getitem__) for r in regions}
     inside = Var(INSIDE)
 
-    def is_(var, region, primed=False):
+    def is_(var, region, primed: bool = False):
         v = Var(at(region, var))
         return Next(v) if primed else v
 
-    def add(part, formula, text, origin="motion"):
+    def add(part, formula, text, origin: str = "motion") -> None:
         getattr(game, part).append(Conjunct(formula, None, text, origin))
 
     if n < 2 ** len(sensed.bits):
@@ -304,7 +306,7 @@ def add_motion(game, sensed, command, region_map):
         f"{name} keeps its motion command while it is between regions")
 
 
-def add_remote_mutex(game, used, region_names):
+def add_remote_mutex(game, used, region_names) -> None:
     """What the environment knows of another robot's readings ``R2.P`` and ``R2.P@in``.
 
     Per other robot: it is certainly in at most one region, and then possibly in no other

@@ -6,6 +6,8 @@ nothing lark-specific leaves it. Formulas are the shared AST of `logic.formula`,
 carrying its `SourceSpan`. Names are not checked here (see `resolve`).
 """
 
+from __future__ import annotations
+
 import hashlib
 import os
 import sys
@@ -125,7 +127,7 @@ def _cache_folder():
     return folder
 
 
-def _save(parser, folder, path):
+def _save(parser, folder, path) -> None:
     try:
         fd, tmp = tempfile.mkstemp(dir=folder, prefix=".mrs-lark-", suffix=".tmp")
     except OSError:
@@ -141,7 +143,7 @@ def _save(parser, folder, path):
             pass
 
 
-def parse_spec(source, recover=False):
+def parse_spec(source, recover: bool = False):
     """Parse a whole .mrs `Source` into a `SpecFile`; raises `SpecErrors`.
 
     With `recover`, syntax errors do not stop the parse (`recovery`): the `SpecFile` of
@@ -150,13 +152,13 @@ def parse_spec(source, recover=False):
     return _parse(source, "start", recover)
 
 
-def parse_formula(text, path="<string>"):
+def parse_formula(text, path: str = "<string>"):
     """One formula in .mrs syntax -> `Formula` (nodes carry spans); raises `SpecErrors`."""
     source = text if isinstance(text, Source) else Source(text, path)
     return _parse(source, "formula_only")
 
 
-def _parse(source, start, recover=False):
+def _parse(source, start, recover: bool = False):
     rec = Recovery(source, start) if recover else None
     try:
         tree = grammar().parse(source.text, start=start,
@@ -211,7 +213,7 @@ def span_of(source, meta_or_token):
 class _Builder(Transformer_NonRecursive):
     """Turns lark's tree into `SpecFile` and `Formula` nodes (spans from `meta`)."""
 
-    def __init__(self, source):
+    def __init__(self, source) -> None:
         super().__init__()
         self.source = source
 

@@ -24,6 +24,8 @@ from the tree; a repaired statement is kept (with its inserted tokens), so that 
 are still checked. At most `MAX_SYNTAX_ERRORS` are recorded; then parsing stops.
 """
 
+from __future__ import annotations
+
 from copy import copy
 
 from lark import Token
@@ -43,7 +45,7 @@ LOOKAHEAD = 2                        # tokens after the unexpected one a repair 
 class Recovery:
     """The state of recovery during one parse of `source`; `errors` are the `SpecError`s."""
 
-    def __init__(self, source, start="start"):
+    def __init__(self, source, start: str = "start") -> None:
         self.source = source
         self.start = start
         self.errors = []
@@ -128,7 +130,7 @@ class Recovery:
             return self._repair(ip, exc.token)
         return True
 
-    def _insertion_works(self, ip, token, kind, text):
+    def _insertion_works(self, ip, token, kind, text) -> bool:
         """Whether inserting `kind` before `token` lets the parser read `token` and the
         LOOKAHEAD tokens after it (simulated on the parse table: `ip` is unchanged)."""
         choices = _choices(ip)
@@ -148,7 +150,7 @@ class Recovery:
             return False
         return True
 
-    def _close(self, ip, token, wanted):
+    def _close(self, ip, token, wanted) -> bool:
         """Feed closers (`CLOSERS`, borrowing `token`'s position) until the parser accepts
         a `wanted` token; False when it cannot."""
         for _ in range(4 * len(self.source.text) + 16):
@@ -164,7 +166,7 @@ class Recovery:
                 return False
         return False
 
-    def _panic(self, ip, pos, token):
+    def _panic(self, ip, pos, token) -> bool:
         """Skip from char offset `pos` to the end of the statement and pop the parser back
         to where a statement may start."""
         text = self.source.text
@@ -178,7 +180,7 @@ class Recovery:
         self.quiet_at = resume if resume == end else None
         return True
 
-    def _drop_statement(self, ip, end, first):
+    def _drop_statement(self, ip, end, first) -> None:
         """Pop the statement being read (`_pop_to_statement`) and record the text from its
         start (else from char offset `first`) to char offset `end` as skipped."""
         start = _statement_start(self.source.text, ip)
@@ -217,7 +219,7 @@ class _Simulation:
     of `ip` is shared or changed); `position` is its state, as the contextual lexer reads
     it."""
 
-    def __init__(self, ip):
+    def __init__(self, ip) -> None:
         self.states = ip.parser_state.parse_conf.parse_table.states
         self.stack = list(ip.parser_state.state_stack)
 
@@ -225,7 +227,7 @@ class _Simulation:
     def position(self):
         return self.stack[-1]
 
-    def feed(self, kind):
+    def feed(self, kind) -> bool:
         """Shift `kind` (reducing first as the table says); False when it is an error."""
         while True:
             entry = self.states[self.stack[-1]].get(kind)
@@ -299,7 +301,7 @@ def _statement_start(text, ip):
     return None
 
 
-def _pop_to_statement(ip):
+def _pop_to_statement(ip) -> None:
     """Pop the parser's stacks until its state may begin a statement or a section (it
     accepts `}`) or a block (the top level); modifies `ip`."""
     ps = ip.parser_state
@@ -349,7 +351,7 @@ def _statement_end(text, pos):
     return n, n
 
 
-def _keyword_at(text, i):
+def _keyword_at(text, i) -> bool:
     for word in ("main", "map"):
         if text.startswith(word, i) and (i == 0 or not _word_char(text[i - 1])) and (
                 i + len(word) >= len(text) or not _word_char(text[i + len(word)])):

@@ -7,6 +7,8 @@ through `R1.p`, undeclared names with the closest declared one, unknown regions,
 of a robot that does not move. The games are then built by `games.build_game`.
 """
 
+from __future__ import annotations
+
 import difflib
 import re
 
@@ -38,7 +40,7 @@ class Damage:
     have been skipped: its robot's name is among them).
     """
 
-    def __init__(self, spec_file=None):
+    def __init__(self, spec_file=None) -> None:
         self.declared, self.formulas, self.outside = {}, set(), set()
         if spec_file is None:
             return
@@ -46,7 +48,7 @@ class Damage:
         for start, end in spec_file.skipped:
             self._place(spec_file, _line_col(text, start), set(NAME_RE.findall(text[start:end])))
 
-    def _place(self, spec_file, where, names):
+    def _place(self, spec_file, where, names) -> None:
         for block in spec_file.blocks:
             if not _inside(block.span, where):
                 continue
@@ -57,11 +59,11 @@ class Damage:
             return
         self.outside |= names
 
-    def may_declare(self, robot, name):
+    def may_declare(self, robot, name) -> bool:
         """Whether skipped text may have declared `name` in `robot`."""
         return name in self.declared.get(robot, ())
 
-    def __bool__(self):
+    def __bool__(self) -> bool:
         return bool(self.declared or self.formulas or self.outside)
 
 
@@ -97,7 +99,7 @@ def resolve(spec_file, region_names=(), damage=None):
 class _Declared:
     """A robot's declarations as written: name -> span, and which are valid."""
 
-    def __init__(self):
+    def __init__(self) -> None:
         self.own = {}          # own sensors and actions: name -> span
         self.sensors = []
         self.actions = []
@@ -107,7 +109,7 @@ class _Declared:
 
 
 class _Resolver:
-    def __init__(self, spec_file, region_names, damage):
+    def __init__(self, spec_file, region_names, damage) -> None:
         self.damage = damage
         self.bad = {}          # robot -> names whose uses are errors
         self.file = spec_file
@@ -120,7 +122,7 @@ class _Resolver:
         self.mentions = {}     # robot -> {name: first span} of names in its formulas
         self.failed = set()
 
-    def run(self):
+    def run(self) -> None:
         if not self.file.blocks and not self.damage:
             self.errors.add(self.source.span(1, 1), "no robot: a .mrs file has one or more "
                             "`main NAME { env {...} sys {...} asm {...} gar {...} }` blocks")
@@ -143,7 +145,7 @@ class _Resolver:
                 self.failed.add(name)
 
     # --- pass 1: blocks, sections, declarations ---
-    def _declare(self, block):
+    def _declare(self, block) -> None:
         if block.name in self.blocks:
             first = self.blocks[block.name].name_span
             self.errors.add(block.name_span, f"robot `{block.name}` is declared twice (first "
@@ -172,7 +174,7 @@ class _Resolver:
         self.errors.add(section.name_span, f"unknown section `{name}`{hint} {SECTION_HELP}")
         return None
 
-    def _declaration(self, robot, d, kind, f):
+    def _declaration(self, robot, d, kind, f) -> None:
         if not isinstance(f, Var):
             self.errors.add(f.span, f"a declaration in `{kind}` is a proposition name "
                             "(`Waste`, `R2.Mail`), not a formula")
@@ -211,7 +213,7 @@ class _Resolver:
                     for f in st.formulas[:1]:
                         yield section.name, f
 
-    def _collect_mentions(self, robot):
+    def _collect_mentions(self, robot) -> None:
         mentions = {}
         for _, f in self._formulas(robot):
             for node in walk(f):
@@ -333,7 +335,7 @@ class _Resolver:
         return message
 
 
-def _did_you_mean(name, candidates, prefix=""):
+def _did_you_mean(name, candidates, prefix: str = ""):
     close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
     if not close:
         low = {c.lower(): c for c in candidates}

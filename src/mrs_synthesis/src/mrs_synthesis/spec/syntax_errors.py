@@ -14,6 +14,8 @@ Messages are templates: ``{token}`` is the unexpected text, ``{prev}`` the token
 a "did you mean" for misspelt keywords.
 """
 
+from __future__ import annotations
+
 import bisect
 import difflib
 import re
@@ -176,7 +178,7 @@ def describe(exc, source, start):
 class _Context:
     """What the messages need to know about one error: its tokens and brackets."""
 
-    def __init__(self, exc, source):
+    def __init__(self, exc, source) -> None:
         self.exc = exc
         self.source = source
         self.pos = _error_pos(exc, source)
@@ -248,13 +250,13 @@ class _Lexed:
     """The tokens of one text, lexed once and only as far as asked (a file with a hundred
     errors asks for the tokens before each of them, in order): linear in the text."""
 
-    def __init__(self, text):
+    def __init__(self, text) -> None:
         self.text = text
         self.tokens, self.ends = [], []
         self.base, self.line, self.col = 0, 1, 1      # where lexing resumes
         self.cut = None                               # the last token, if cut at the end
 
-    def _advance(self, to):
+    def _advance(self, to) -> None:
         """Move the resume point to offset `to`, keeping its line and column."""
         text = self.text
         newlines = text.count("\n", self.base, to)
@@ -265,7 +267,7 @@ class _Lexed:
             self.col += to - self.base
         self.base = to
 
-    def extend(self, pos):
+    def extend(self, pos) -> None:
         """Lex `text[base:pos]`: the tokens of `text[:pos]` are then known (the last one
         as `text[:pos]` cuts it: it is lexed again when more is asked for)."""
         if self.cut is not None and pos > self.cut.end_pos:
@@ -292,7 +294,7 @@ class _Lexed:
                 self.cut = self.tokens[-1]          # `text[pos]` may continue it
             return
 
-    def _add(self, token):
+    def _add(self, token) -> None:
         if not self.tokens or token.start_pos >= self.ends[-1]:
             self.tokens.append(token)
             self.ends.append(token.end_pos)
@@ -364,7 +366,7 @@ def _glued_operators(ctx):
     return ctx.error(span, f"`{p}` is read as a name; write the operators apart: `{spaced} ...`")
 
 
-def _expects_operator(ctx):
+def _expects_operator(ctx) -> bool:
     return "SEMICOLON" in ctx.expected and ("_AND" in ctx.expected or "U" in ctx.expected)
 
 

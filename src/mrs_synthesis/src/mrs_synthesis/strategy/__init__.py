@@ -10,6 +10,8 @@ reachable part; `minimize` merges states with the same label and equivalent futu
 `dot` draws small automata.
 """
 
+from __future__ import annotations
+
 import time
 
 from .explicit import automaton_columns, automaton_dict, explicit_graph
@@ -20,7 +22,7 @@ __all__ = ["DEFAULT_PREFERENCE", "PREFERENCES", "SymbolicStrategy", "automaton_c
            "explicit_graph", "explicit_strategy", "minimize", "resolve_preference"]
 
 
-def explicit_strategy(solution, prefer=DEFAULT_PREFERENCE, stats=None, minimal=True):
+def explicit_strategy(solution, prefer=DEFAULT_PREFERENCE, stats=None, minimal: bool = True):
     """The explicit automaton (a dict in the file format) of a realizable `solution`.
 
     `prefer`: ``"auto"`` (the default: ``"stay"`` for a robot of a .mrs team, ``"low"``

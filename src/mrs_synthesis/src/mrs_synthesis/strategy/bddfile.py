@@ -17,6 +17,8 @@ An edge ``e`` is a signed integer: ``abs(e)`` is a node id (1 is the constant TR
 ``if variable then high else low``. `read_bdd_file` rebuilds the roots in a `dd` manager.
 """
 
+from __future__ import annotations
+
 import json
 
 from ..errors import FileError

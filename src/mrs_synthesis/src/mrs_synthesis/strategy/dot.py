@@ -6,6 +6,8 @@ border. Automata with more than `MAX_STATES` states are refused (a drawing would
 readable).
 """
 
+from __future__ import annotations
+
 import shutil
 import subprocess
 

@@ -11,6 +11,8 @@ from the start. Python loops run over states only, to build the file's dicts.
 The result is a dict in the automaton file format (docs/automaton.md, "The automaton file").
 """
 
+from __future__ import annotations
+
 import gc
 import logging
 
@@ -28,7 +30,7 @@ class ExplicitGraph:
     """The automaton as arrays: `bits` (states x current variables `names`), `goal`,
     `initial` (ids), `succ_ptr`/`succ` (CSR successor lists, each sorted by id)."""
 
-    def __init__(self, names, bits, goal, initial, succ_ptr, succ):
+    def __init__(self, names, bits, goal, initial, succ_ptr, succ) -> None:
         self.names = names
         self.bits = bits
         self.goal = goal
@@ -36,7 +38,7 @@ class ExplicitGraph:
         self.succ_ptr = succ_ptr
         self.succ = succ
 
-    def __len__(self):
+    def __len__(self) -> int:
         return len(self.goal)
 
     def transitions(self):
@@ -49,7 +51,7 @@ class ExplicitGraph:
 class _StateIndex:
     """The reachable states of each goal, sorted by key: id = goal offset + rank."""
 
-    def __init__(self, strategy, cur):
+    def __init__(self, strategy, cur) -> None:
         backend = strategy.sg.backend
         self.blocks, self.offsets, self.total = [], [], 0
         for reach in strategy.reachable:
@@ -103,7 +105,7 @@ def explicit_graph(strategy):
                       rows_sorted=True)
 
 
-def renumbered(names, bits, goal, init_ids, ptr, dst, rows_sorted=False):
+def renumbered(names, bits, goal, init_ids, ptr, dst, rows_sorted: bool = False):
     """The `ExplicitGraph` of states `bits`/`goal` with successor lists ``dst[ptr[k]:ptr[k+1]]``
     (`rows_sorted`: already ascending), renumbered breadth-first from the initial states
     `init_ids`, successor lists sorted."""

@@ -23,6 +23,8 @@ The quotient keeps one representative per block (the lowest id, so the earliest 
 breadth-first numbering), whose goal index it keeps, and is renumbered breadth-first.
 """
 
+from __future__ import annotations
+
 import numpy as np
 
 from .explicit import renumbered
@@ -30,7 +32,7 @@ from .explicit import renumbered
 _ATTEMPTS = 4
 
 
-def minimize(graph, seed=0):
+def minimize(graph, seed: int = 0):
     """The smallest `ExplicitGraph` equivalent to `graph` (states merged as above)."""
     n = len(graph)
     if n == 0:

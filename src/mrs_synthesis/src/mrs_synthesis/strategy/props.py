@@ -7,6 +7,8 @@ and the environment's assumptions with their source positions and an evaluable f
 (``expr``). Columns are computed for all states at once with numpy.
 """
 
+from __future__ import annotations
+
 import hashlib
 import os
 
@@ -144,7 +146,7 @@ def assumption_entries(game):
     return out
 
 
-def _check_size(conjunct):
+def _check_size(conjunct) -> None:
     def size(node, vals):
         total = 1 + sum(vals)
         if total > MAX_EXPR_NODES:

@@ -26,6 +26,8 @@ JCSS 2012 (Sect. 5, the strategy of the nu Z. mu Y. nu X fixpoint) and slugs'
   state satisfying both initial conditions.
 """
 
+from __future__ import annotations
+
 from ..errors import MrsError
 
 # "stay": keep region and outputs; "low": each output FALSE where possible (slugs' choice, so
@@ -64,7 +66,7 @@ class SymbolicStrategy:
     then win from Z only (analyses play them from chosen states, `mrs_synthesis.analysis`).
     """
 
-    def __init__(self, solution, prefer=DEFAULT_PREFERENCE, partial=False):
+    def __init__(self, solution, prefer=DEFAULT_PREFERENCE, partial: bool = False) -> None:
         if solution.goals is None or not (solution.realizable or partial):
             raise MrsError(f"{solution.game.name}: no strategy, the specification is unrealizable")
         if prefer not in PREFERENCES:
@@ -85,7 +87,7 @@ class SymbolicStrategy:
 
     # --- per-goal moves -----------------------------------------------------------------
 
-    def _goal_moves(self, j, legal=True, choose=True):
+    def _goal_moves(self, j, legal: bool = True, choose: bool = True):
         """rho_1..rho_3 of goal j: the first entry answering each (state, next input); for
         the inputs the environment's safety allows, or (`legal` False) for those it forbids
         (recovery transitions, `analysis.recovery`); `choose` False: before `determinize`."""

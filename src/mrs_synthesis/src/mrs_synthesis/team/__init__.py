@@ -9,6 +9,8 @@
 result types. docs/team.md, "Team checks".
 """
 
+from __future__ import annotations
+
 from .check import check_team
 from .report import Finding, TeamReport
 

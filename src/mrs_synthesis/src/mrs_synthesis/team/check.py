@@ -14,6 +14,8 @@ that cone only (exact: the robots outside it neither influence the cone nor are 
 for its fairness). Robots with the same cone share one product.
 """
 
+from __future__ import annotations
+
 import os
 import time
 
@@ -28,8 +30,8 @@ from .subteam import check_subteams, cone
 DEFAULT_LIMIT = 2_000_000     # team states per explicit product before BDDs take over
 
 
-def check_team(spec, automata=None, init="default", cones=True, limit=DEFAULT_LIMIT,
-               subteams=True, symbolic=True):
+def check_team(spec, automata=None, init: str = "default", cones: bool = True, limit=DEFAULT_LIMIT,
+               subteams: bool = True, symbolic: bool = True):
     """The `TeamReport` of the team of `spec` (a .mrs path, read under the synchronous
     semantics, or a loaded `MrsSpec` of either semantics).
 

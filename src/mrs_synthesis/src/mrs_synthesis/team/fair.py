@@ -20,6 +20,8 @@ the violating run. The components come from scipy's iterative Pearce algorithm
 (`scipy.sparse.csgraph.connected_components`), so no Python recursion is involved.
 """
 
+from __future__ import annotations
+
 from collections import deque
 
 import numpy as np
@@ -30,7 +32,7 @@ from scipy.sparse.csgraph import connected_components
 class EdgeArrays:
     """The product's steps as numpy arrays, built once for every justice check."""
 
-    def __init__(self, product):
+    def __init__(self, product) -> None:
         self.n = len(product.states)
         self.src = _array(product.src, np.int64)
         self.dst = _array(product.dst, np.int64)

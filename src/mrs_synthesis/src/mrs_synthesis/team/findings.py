@@ -3,6 +3,8 @@ safety assumption with its first (breadth first: shortest) run, each deadlock, e
 justice assumption with a fair cycle violating it (`fair`), as `Finding`s with their lassos.
 """
 
+from __future__ import annotations
+
 from .fair import EdgeArrays, fair_cycle
 from .product import Violation
 from .report import Finding
@@ -10,13 +12,13 @@ from .report import Finding
 DEADLOCK = -1                 # "its deadlocks" among the wanted assumption indices
 
 
-def findings_of(product, wanted, justice=True):
+def findings_of(product, wanted, justice: bool = True):
     """The findings of `product` about `wanted`: robot name -> the indices of its
     assumptions to report (``DEADLOCK`` for its deadlocks), or None for all of them.
     Fair cycles are looked for only with `justice`."""
     members = product.members
 
-    def asked(name, what):
+    def asked(name, what) -> bool:
         return name in wanted and (wanted[name] is None or what in wanted[name])
 
     def keep(v):

@@ -15,6 +15,8 @@ fast/slow robot's region as the executors do: ``R1.P`` when R1 may be in P (sens
 or commanded to it), ``R1.P@in`` when it certainly is (both).
 """
 
+from __future__ import annotations
+
 import functools
 import itertools
 
@@ -59,7 +61,7 @@ class Assumption:
     it mentions another robot; `about` the robots it mentions (for a monitor conjunct, those
     the formula it was made from mentions); `test(now, nxt)` evaluates it on a step."""
 
-    def __init__(self, kind, conjunct, mixed, about=frozenset()):
+    def __init__(self, kind, conjunct, mixed, about=frozenset()) -> None:
         self.kind = kind
         self.conjunct = conjunct
         self.mixed = mixed
@@ -84,7 +86,7 @@ class Member:
     sensor values the sensor safety assumptions allow after s.
     """
 
-    def __init__(self, game, automaton, team_names, origin="<automaton>", present=None):
+    def __init__(self, game, automaton, team_names, origin: str = "<automaton>", present=None) -> None:
         self.name = game.name
         self.game = game
         self.automaton = automaton
@@ -172,7 +174,7 @@ class Member:
             d.update(_region_props(self.sensed, d))
         return d
 
-    def label(self, state):
+    def label(self, state) -> str:
         """``R1 3 Yard Pick,Patrol``: state id, region (if it moves; fast/slow: the sensed
         region, ``>`` and the commanded one when they differ), the actions set."""
         s = self.states[state]

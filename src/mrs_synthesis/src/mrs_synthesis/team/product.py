@@ -13,6 +13,8 @@ Initial team states are the combinations of the robots' initial states in which 
 robot's inputs agree with what the others publish.
 """
 
+from __future__ import annotations
+
 from array import array
 from dataclasses import dataclass, field
 
@@ -124,7 +126,7 @@ def explore(members, limit=None):
     return product
 
 
-def _violation(product, firsts, head, k, sensors, remote, broken, t):
+def _violation(product, firsts, head, k, sensors, remote, broken, t) -> None:
     """Record the first (so, breadth first, a shortest) violation of each assumption and
     the first deadlock of each robot."""
     keys = [(k, id(a)) for a in broken] or [(k, None)]
@@ -139,7 +141,7 @@ def _violation(product, firsts, head, k, sensors, remote, broken, t):
 class _Stepper:
     """The moves of one robot from a state for given remote values, memoized."""
 
-    def __init__(self, member, offset):
+    def __init__(self, member, offset) -> None:
         self.m = member
         self.offset = offset
         self.safety = member.of("safety", True)
@@ -213,7 +215,7 @@ def _links(members):
             for name, (robot, prop) in zip(m.remote_inputs, m.remote)]
 
 
-def _agree(members, links, i, j, si, sj):
+def _agree(members, links, i, j, si, sj) -> bool:
     """Do robot i in state si and robot j in state sj read each other right?"""
     for reader, name, read, prop in links:
         if (reader, read) == (i, j):
@@ -246,7 +248,7 @@ def _consistent(choices, members, links, skip=None):
     yield from extend()
 
 
-def _check_initial_assumptions(k, m, members, readers, links, product):
+def _check_initial_assumptions(k, m, members, readers, links, product) -> None:
     """Robot k's initial assumptions about the others, against every consistent
     combination of the others' initial states (their own readings of robot k aside)."""
     tests = m.of("initial", True)

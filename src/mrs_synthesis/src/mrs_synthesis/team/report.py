@@ -1,5 +1,7 @@
 """What a team check found, printable: `Finding`, `TeamReport`."""
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
 
 KINDS = ("initial", "safety", "justice", "deadlock")
@@ -34,7 +36,7 @@ class Finding:
     free: list = field(default_factory=list)
     certain: bool = True
 
-    def headline(self):
+    def headline(self) -> str:
         if self.kind == "deadlock":
             return f"{self.location}: deadlock: {self.robot} has no successor {self.step}"
         what = {"initial": "initially", "safety": "in a step",
@@ -55,7 +57,7 @@ class Finding:
             out.append(f"    then {self.step}")
         return out
 
-    def __str__(self):
+    def __str__(self) -> str:
         return "\n".join(self.lines())
 
 
@@ -72,7 +74,7 @@ def _run_lines(title, run):
     return out
 
 
-def _robot_text(robot, value):
+def _robot_text(robot, value) -> str:
     sid, region, actions = value
     where = f" {region}" if region is not None else ""
     return f"{robot} {sid}{where} {','.join(actions) or '-'}"
@@ -109,7 +111,7 @@ class TeamReport:
     notes: list = field(default_factory=list)
 
     @property
-    def ok(self):
+    def ok(self) -> bool:
         return not self.findings and not any(p.truncated for p in self.products)
 
     def lines(self):
@@ -141,5 +143,5 @@ class TeamReport:
                                                          else "") + ")")
         return out
 
-    def __str__(self):
+    def __str__(self) -> str:
         return "\n".join(self.lines())

@@ -22,6 +22,8 @@ whose larger products are out of reach is reported as possible (`Finding.certain
 A robot's deadlocks start from the robot alone, every input free.
 """
 
+from __future__ import annotations
+
 import time
 
 from .findings import DEADLOCK, findings_of
@@ -54,7 +56,7 @@ def grow(team, by_name):
     return frozenset(team).union(*(by_name[n].reads for n in team))
 
 
-def check_subteams(members, report, limit, symbolic=True):
+def check_subteams(members, report, limit, symbolic: bool = True):
     """The findings of every assumption about other robots and every deadlock of
     `members` (`Member`s of the whole team), by sub-teams; each product explored goes
     into `report.products`."""
@@ -63,7 +65,7 @@ def check_subteams(members, report, limit, symbolic=True):
     asks = {}                   # sub-team -> {(robot, assumption index or DEADLOCK)}
     items = {}                  # (robot, what) -> _Item
 
-    def ask(team, item):
+    def ask(team, item) -> None:
         asks.setdefault(team, set()).add(item)
 
     for m in members:
@@ -117,7 +119,7 @@ class _Item:
     sub-team of the last growth step; `waiting` the one-robot extensions of it still to
     be checked; `finding` the last violation seen (on an over-approximation)."""
 
-    def __init__(self, first):
+    def __init__(self, first) -> None:
         self.grown = first
         self.waiting = set()
         self.finding = None

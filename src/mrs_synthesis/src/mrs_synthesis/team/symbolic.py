@@ -22,6 +22,8 @@ initial states and the violations already found in its explored part, which are 
 and returns the findings about `wanted` (as `findings.findings_of`).
 """
 
+from __future__ import annotations
+
 import logging
 import time
 
@@ -36,7 +38,7 @@ log = logging.getLogger(__name__)
 class SymbolicTeam:
     """The BDDs of the product of `members` (`Member`s, in product order)."""
 
-    def __init__(self, members):
+    def __init__(self, members) -> None:
         cudd = import_dd("cudd")
         self.bdd = cudd.BDD()
         self.bdd.configure(reordering=True)
@@ -64,7 +66,7 @@ class SymbolicTeam:
 
     # --- encoding ---------------------------------------------------------------------
 
-    def code(self, k, i, primed=False):
+    def code(self, k, i, primed: bool = False):
         """The BDD of robot k's code being state i."""
         key = (k, i, primed)
         got = self._codes.get(key)
@@ -74,7 +76,7 @@ class SymbolicTeam:
             self._codes[key] = got
         return got
 
-    def states_bdd(self, k, indices, primed=False):
+    def states_bdd(self, k, indices, primed: bool = False):
         u = self.bdd.false
         for i in indices:
             u |= self.code(k, i, primed)
@@ -112,7 +114,7 @@ class SymbolicTeam:
                 env[f"{r}@{m.sensed.name}"] = u
         return env
 
-    def _robot(self, k):
+    def _robot(self, k) -> None:
         m = self.members[k]
         bdd = self.bdd
         nxt = self._next_inputs(k)
@@ -138,7 +140,7 @@ class SymbolicTeam:
         self.trans = getattr(self, "trans", []) + [trans]
         self.step.append(bdd.exist(self.sens[k], allowed & trans))
 
-    def formula(self, f, now, nxt, step=0):
+    def formula(self, f, now, nxt, step: int = 0):
         """The BDD of formula `f` with current names from `now`, X names from `nxt`."""
         t = type(f)
         if t is Var:
@@ -288,7 +290,7 @@ def _deadlock(sym, k):
 class _Layers:
     """The breadth-first layers from the initial team states, computed on first use."""
 
-    def __init__(self, sym, init):
+    def __init__(self, sym, init) -> None:
         self.sym, self.init, self.layers = sym, init, None
 
     def to(self, goal):

@@ -28,6 +28,8 @@ because SyFCo reads them as an intersection and a union (its parser maps them so
 Every error is collected with its position; `Evaluator.run()` raises them as `SpecErrors`.
 """
 
+from __future__ import annotations
+
 import difflib
 import itertools
 
@@ -67,7 +69,7 @@ class Entry:
 
     __slots__ = ("kind", "where", "binding", "value")
 
-    def __init__(self, kind, where, binding=None, value=None):
+    def __init__(self, kind, where, binding=None, value=None) -> None:
         self.kind = kind            # "param", "def", "enum", "signal", "bus", "typed"
         self.where = where
         self.binding = binding
@@ -79,7 +81,7 @@ class Item:
 
     __slots__ = ("formula", "node", "origin")
 
-    def __init__(self, formula, node, origin="spec"):
+    def __init__(self, formula, node, origin: str = "spec") -> None:
         self.formula = formula
         self.node = node
         self.origin = origin
@@ -100,7 +102,7 @@ class Evaluator:
     values of the parameters used.
     """
 
-    def __init__(self, source, spec, params=None, free_signals=False):
+    def __init__(self, source, spec, params=None, free_signals: bool = False) -> None:
         self.source = source
         self.free_signals = free_signals
         self.spec = spec
@@ -124,10 +126,10 @@ class Evaluator:
         line, col, end_line, end_col = _pos(where)
         return SourceSpan(self.source.path, line, col, end_line, end_col)
 
-    def error(self, where, message):
+    def error(self, where, message) -> None:
         self.errors.append(SpecError.at(self.source, self.span(where), message))
 
-    def where_text(self, where):
+    def where_text(self, where) -> str:
         line, col, _, _ = _pos(where)
         return f"{line}:{col}"
 
@@ -174,7 +176,7 @@ class Evaluator:
         for name, items in enum_items.items():      # SyFCo appends them after the items
             self.sections[name].extend(items)
 
-    def _declare(self):
+    def _declare(self) -> None:
         for b in self.spec.parameters:
             if b.params is not None:
                 self.error(b.name, f"parameter `{b.name}` cannot take arguments")
@@ -190,14 +192,14 @@ class Evaluator:
             for s in signals:
                 self._add(str(s.name), Entry({"single": "signal"}.get(s.kind, s.kind), s.name, s))
 
-    def _add(self, name, entry):
+    def _add(self, name, entry) -> None:
         old = self.names.get(name)
         if old is not None:
             self.error(entry.where, f"`{name}` is already defined at {self.where_text(old.where)}")
             return
         self.names[name] = entry
 
-    def _declare_enum(self, enum):
+    def _declare_enum(self, enum) -> None:
         size = None
         covered = {}        # full assignment -> the value that names it
         for name_tok, bits in enum.values:
@@ -224,7 +226,7 @@ class Evaluator:
             self._add(str(name_tok), Entry("enum", name_tok, value=value))
         self._enum_types[str(enum.name)] = (enum, size or 0, covered)
 
-    def _apply_overrides(self):
+    def _apply_overrides(self) -> None:
         for name, value in self.params.items():
             entry = self.names.get(name)
             if entry is None or entry.kind != "param":
@@ -301,14 +303,14 @@ class Evaluator:
             self._claim_bit(entry.value.bit(i), s.name)
             target.append(entry.value.bit(i))
 
-    def _claim_bit(self, bit, where):
+    def _claim_bit(self, bit, where) -> None:
         other = self._bits.get(bit)
         if other is not None:
             self.error(where, f"signal `{bit}` clashes with `{bit}` declared at {self.where_text(other)}"
                        " (bit i of a bus r is r_i)")
         self._bits[bit] = where
 
-    def _add_missing_values(self, s, bus, enum):
+    def _add_missing_values(self, s, bus, enum) -> None:
         _, size, covered = enum
         missing = [full for full in map("".join, itertools.product("01", repeat=size))
                    if full not in covered]

@@ -4,6 +4,8 @@ Each entry takes the evaluator, the operator's node and the local scope. Binary 
 (op, left, right, op_line, op_col), prefix nodes (op, params, operand, op_line, op_col).
 """
 
+from __future__ import annotations
+
 import math
 
 from ..limits import MAX_NESTING
@@ -34,7 +36,7 @@ from .values import BusValue, EnumValue, Problem, SignalValue, order_key
 class _At:
     """A position for errors about an operator itself rather than its operands."""
 
-    def __init__(self, node):
+    def __init__(self, node) -> None:
         _, _, _, self.line, self.col = node.args
         self.end_line, self.end_col = self.line, self.col + len(node.args[0])
 

@@ -19,6 +19,8 @@ safety until the environment first breaks its own), so a specification whose rea
 differs gets an explanation in `game.notes` (`semantic_notes`).
 """
 
+from __future__ import annotations
+
 import os
 from dataclasses import dataclass, field
 from functools import cached_property
@@ -62,7 +64,7 @@ class TlsfSpec:
     order; `parameters` the parameter values used.
     """
 
-    def __init__(self, name, source, info, inputs, outputs, sections, parameters):
+    def __init__(self, name, source, info, inputs, outputs, sections, parameters) -> None:
         self.name = name
         self.source = source
         self.info = info
@@ -249,7 +251,7 @@ def read_info(source, entries, errors):
     return info
 
 
-def _read_mode(source, info, k, key, value, errors):
+def _read_mode(source, info, k, key, value, errors) -> None:
     words = [str(w) for w in value] if isinstance(value, list) else []
     where = _tok_span(source, value[0] if words else key)
     if k == "TARGET":
@@ -314,7 +316,7 @@ def load_source(source, params=None):
     return spec
 
 
-def _convert_moore(spec):
+def _convert_moore(spec) -> None:
     flat = [(s, it) for s in SECTIONS for it in spec.sections[s]]
     converted, how = moore_to_mealy([it.formula for _, it in flat], spec.inputs, spec.outputs)
     for (_, it), f in zip(flat, converted):
@@ -337,7 +339,7 @@ def load_tlsf_games(path, params=None):
     return [load_tlsf(path, params).game]
 
 
-def parse_tlsf_formula(text, path="<formula>"):
+def parse_tlsf_formula(text, path: str = "<formula>"):
     """A lone TLSF expression as a formula; every unknown name is a signal (for tests)."""
     source = Source(text, path)
     node = parse_expression(text, path)

@@ -11,6 +11,8 @@ and generated conjunctions do not carry ``true`` around; everything else is buil
 written.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
 from ..logic.formula import (
@@ -36,7 +38,7 @@ from ..logic.formula import (
 class Problem(Exception):
     """An evaluation error at a node or token (`where`); the evaluator collects them."""
 
-    def __init__(self, where, message):
+    def __init__(self, where, message) -> None:
         super().__init__(message)
         self.where = where
         self.message = message
@@ -58,7 +60,7 @@ class BusValue:
     size: int
     io: str
 
-    def bit(self, i):
+    def bit(self, i) -> str:
         return f"{self.name}_{i}"
 
 
