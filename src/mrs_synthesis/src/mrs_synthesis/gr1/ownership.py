@@ -11,14 +11,21 @@ an error: the robot cannot make another robot's proposition true.
 
 from __future__ import annotations
 
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
+
 from ..logic.formula import Next, Var, variables
+
+if TYPE_CHECKING:
+    from ..game import Game
+    from ..logic.formula import Formula
 
 
 class Owners:
     """Classifies the names of a game's formulas as inputs or outputs (defines by the
     variables they expand to); names it does not know (fresh variables) are neither."""
 
-    def __init__(self, game) -> None:
+    def __init__(self, game: Game) -> None:
         self.game = game
         self.inputs = set(game.inputs)
         self.outputs = set(game.outputs)
@@ -30,7 +37,7 @@ class Owners:
             elif used and used <= self.inputs:
                 self.inputs.add(name)
 
-    def describe(self, name) -> str:
+    def describe(self, name: str) -> str:
         if name in self.outputs:
             return f"`{name}`, an output of {self.game.name}"
         if "." in name:
@@ -38,7 +45,7 @@ class Owners:
             return f"`{name}`, a proposition of robot {robot}"
         return f"`{name}`, an input of {self.game.name}"
 
-    def problem(self, f, side, kind, check_guarantees):
+    def problem(self, f: Formula, side: str, kind: str, check_guarantees: bool) -> str | None:
         """The message for a violation in `f` (a part-to-be of `side` of kind ``init``,
         ``safety``, ``delayed``, ``justice`` or ``liveness``), or None."""
         by_depth = names_by_depth(f)
@@ -58,8 +65,8 @@ class Owners:
             return None
         if not check_guarantees or not used:
             return None
-        ins, outs = used & self.inputs, used & self.outputs
-        if ins and not outs:
+        ins, owned = used & self.inputs, used & self.outputs
+        if ins and not owned:
             return (f"this guarantee constrains only {_list(self.describe(n) for n in sorted(ins))}, "
                     f"which {self.game.name} cannot control; a guarantee must constrain "
                     f"{self.game.name}'s own actions or location (is it an assumption?)")
@@ -73,9 +80,9 @@ class Owners:
         return None
 
 
-def names_by_depth(f):
+def names_by_depth(f: Formula) -> dict[int, set[str]]:
     """{X-depth: names used at that depth} of the propositions of `f`."""
-    out = {}
+    out: dict[int, set[str]] = {}
     stack = [(f, 0)]
     while stack:
         node, d = stack.pop()
@@ -88,6 +95,6 @@ def names_by_depth(f):
     return out
 
 
-def _list(items):
+def _list(items: Iterable[str]) -> str:
     items = list(items)
     return items[0] if len(items) == 1 else ", ".join(items[:-1]) + " and " + items[-1]

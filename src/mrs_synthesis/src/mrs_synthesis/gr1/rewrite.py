@@ -34,10 +34,14 @@ formula (as a minimal-core search does) leaves the others' monitors intact.
 
 from __future__ import annotations
 
+from collections.abc import Callable, Iterable
+from typing import TYPE_CHECKING
+
 from ..logic.formula import (
     FALSE,
     TRUE,
     And,
+    Formula,
     Iff,
     Implies,
     Next,
@@ -50,6 +54,12 @@ from ..logic.formula import (
     next_depth,
 )
 
+if TYPE_CHECKING:
+    from .shapes import Obligation
+
+Parts = list[tuple[str, Formula]]     # (part of the game, conjunct) of a rewrite
+History = Callable[[str, int], Formula]
+
 
 class Rewriter:
     """Makes fresh variables and the conjuncts of each rewrite.
@@ -60,17 +70,17 @@ class Rewriter:
     appended to `self.auxiliary`.
     """
 
-    def __init__(self, taken) -> None:
+    def __init__(self, taken: Iterable[str]) -> None:
         self.taken = set(taken)
-        self.auxiliary = []
+        self.auxiliary: list[str] = []
         self.count = 0
         # history variables ("p held j steps ago") and age bits ("step i has passed") mean the
         # same in every formula, so one of each serves them all; every formula that reads one
         # still carries its definition, so each rewritten formula stands alone (cores)
-        self.histories = {}     # (name, j) -> Var
-        self.age_bits = []      # a_1, a_2, ...
+        self.histories: dict[tuple[str, int], Var] = {}     # (name, j) -> Var
+        self.age_bits: list[Var] = []      # a_1, a_2, ...
 
-    def ordered_auxiliary(self):
+    def ordered_auxiliary(self) -> list[str]:
         """The fresh variables in the order the game should list them (the BDD order
         follows it): monitors as made, then the histories and age bits grouped by delay,
         ``v@prev1`` of every v and ``age@1``, then delay 2, ... A trigger ``p && X q``
@@ -83,11 +93,11 @@ class Rewriter:
         return monitors + sorted((n for n in self.auxiliary if n in rank), key=rank.__getitem__)
 
     # --- fresh names ---
-    def _number(self):
+    def _number(self) -> int:
         self.count += 1
         return self.count
 
-    def _fresh(self, name):
+    def _fresh(self, name: str) -> Var:
         """A new variable called `name`, or `name_2`, `name_3`... when that is taken."""
         candidate, k = name, 1
         while candidate in self.taken:
@@ -98,7 +108,7 @@ class Rewriter:
         return Var(candidate)
 
     # --- monitors (p, q without X or temporal operators) ---
-    def obligation(self, ob, side):
+    def obligation(self, ob: Obligation, side: str) -> Parts:
         """``G(p -> X^j (q U r))`` (W when `ob.weak`; `ob` a `shapes.Obligation`, or with
         trigger None the single obligation ``q U r`` at step 0), p, q, r propositional.
 
@@ -134,7 +144,7 @@ class Rewriter:
             trigger = d
         return parts + self._open_obligation(trigger, hold, goal, ob.weak, side, n)
 
-    def _pending(self, p, q, r, weak, side, n):
+    def _pending(self, p: Formula, q: Formula, r: Formula, weak: bool, side: str, n: int) -> Parts:
         """m: an obligation from an earlier step is pending (see `obligation`)."""
         m = self._fresh(f"pending@{n}")
         parts = [("sys_init", neg(m)), ("sys_safety", Iff(Next(m), conj(disj(m, p), neg(r))))]
@@ -144,7 +154,8 @@ class Rewriter:
             parts.append((f"{side}_justice", neg(m)))
         return parts
 
-    def _open_obligation(self, before, q, r, weak, side, n, initial: bool = False):
+    def _open_obligation(self, before: Formula | None, q: Formula, r: Formula, weak: bool, side: str,
+                         n: int, initial: bool = False) -> Parts:
         """o: an obligation is open now; `before` is the trigger one step before a new one
         opens (None: only the obligation open at step 0, when `initial`)."""
         o = self._fresh(f"open@{n}")
@@ -157,12 +168,12 @@ class Rewriter:
             parts.append((f"{side}_justice", disj(neg(o), r)))
         return parts
 
-    def _histories_of(self, shifts):
+    def _histories_of(self, shifts: list[tuple[Formula, int]]) -> tuple[Parts, list[Formula]]:
         """Each (formula, depth) of `shifts` shifted `depth - 1` steps later, the history
         variables shared, and their definitions."""
-        made = {}
+        made: dict[tuple[str, int], Var] = {}
 
-        def hist(name, j):
+        def hist(name: str, j: int) -> Var:
             if (name, j) not in self.histories:
                 self.histories[name, j] = self._fresh(f"{name}@prev{j}")
             made[name, j] = self.histories[name, j]
@@ -171,14 +182,14 @@ class Rewriter:
         shifted = [_shift(f, depth, 0, hist) for f, depth in shifts]
         return self._chains(made, hist), shifted
 
-    def eventually(self, p, side):
+    def eventually(self, p: Formula, side: str) -> Parts:
         """``F p``: d is "p has held"."""
         d = self._fresh(f"reached@{self._number()}")
         return [("sys_init", Iff(d, p)),
                 ("sys_safety", Iff(Next(d), disj(d, _next(p)))),
                 (f"{side}_justice", d)]
 
-    def until(self, p, q, side, weak: bool = False):
+    def until(self, p: Formula, q: Formula, side: str, weak: bool = False) -> Parts:
         """``p U q`` (or ``p W q`` when `weak`): d is "q has held"; p until then."""
         d = self._fresh(f"reached@{self._number()}")
         parts = [("sys_init", Iff(d, q)),
@@ -188,7 +199,7 @@ class Rewriter:
             parts.append((f"{side}_justice", d))
         return parts
 
-    def violation(self, initial, safety, side):
+    def violation(self, initial: Formula, safety: Formula, side: str) -> Parts:
         """v: "the initial condition `initial` or the safety `safety` (X-depth <= 1) has
         failed": sys_init ``v <-> !initial``; sys_safety ``X v <-> v || !safety``;
         S_justice ``!v``, which holds infinitely often iff ``initial && G safety`` (also
@@ -204,20 +215,20 @@ class Rewriter:
                 (f"{side}_justice", neg(v))]
 
     # --- delays (X nested k levels deep) ---
-    def delayed_safety(self, body, depth, side):
+    def delayed_safety(self, body: Formula, depth: int, side: str) -> Parts:
         """``G body`` with X-depth `depth` > 1."""
         self._number()  # every rewritten formula takes a number (later names follow)
         parts, shifted = self._histories(body, depth)
         ages, age_parts = self._ages(depth - 1)
         return parts + age_parts + [(f"{side}_safety", Implies(ages[-1], shifted))]
 
-    def delayed_justice(self, body, depth, side):
+    def delayed_justice(self, body: Formula, depth: int, side: str) -> Parts:
         """``G F body`` with X-depth `depth` > 1."""
         self._number()  # every rewritten formula takes a number (later names follow)
         parts, shifted = self._histories(body, depth)
         return parts + [(f"{side}_justice", shifted)]
 
-    def delayed_initial(self, formula, depth, side):
+    def delayed_initial(self, formula: Formula, depth: int, side: str) -> Parts:
         """A formula without G/F whose X-depth `depth` >= 1: it holds at step 0."""
         self._number()  # every rewritten formula takes a number (later names follow)
         parts, shifted = self._histories(formula, depth)
@@ -225,7 +236,7 @@ class Rewriter:
         at = neg(ages[0]) if depth == 1 else conj(ages[depth - 2], neg(ages[depth - 1]))
         return parts + age_parts + [(f"{side}_safety", Implies(at, shifted))]
 
-    def _ages(self, count):
+    def _ages(self, count: int) -> tuple[list[Var], Parts]:
         """Age bits a_1..a_count (a_i holds from step i on, shared by every formula) and
         their conjuncts."""
         while len(self.age_bits) < count:
@@ -236,15 +247,15 @@ class Rewriter:
         parts += [("sys_safety", Iff(Next(a), prev)) for prev, a in zip(ages, ages[1:])]
         return ages, parts
 
-    def _histories(self, formula, depth):
+    def _histories(self, formula: Formula, depth: int) -> tuple[Parts, Formula]:
         """`formula` shifted `depth - 1` steps later, and the conjuncts of the history
         variables it reads (every step of each chain, so each is defined)."""
         parts, (shifted,) = self._histories_of([(formula, depth)])
         return parts, shifted
 
-    def _chains(self, made, hist):
+    def _chains(self, made: dict[tuple[str, int], Var], hist: History) -> Parts:
         """The definitions of the history variables `made` ({(name, j): var})."""
-        parts = []
+        parts: Parts = []
         for name in sorted({name for name, _ in made}):
             longest = max(j for v, j in made if v == name)
             chain = [hist(name, j) for j in range(1, longest + 1)]
@@ -253,16 +264,16 @@ class Rewriter:
         return parts
 
 
-def _map_children(f, fn):
+def _map_children(f: Formula, fn: Callable[[Formula], Formula]) -> Formula:
     """A node like `f` with `fn` applied to its children (Boolean connectives only)."""
     if isinstance(f, (And, Or)):
         return type(f)([fn(c) for c in f.args])
     if isinstance(f, Not):
         return Not(fn(f.arg))
-    return type(f)(fn(f.left), fn(f.right))
+    return type(f)(fn(f.left), fn(f.right))  # type: ignore[attr-defined]  # a binary connective
 
 
-def _shift(f, depth, d, hist):
+def _shift(f: Formula, depth: int, d: int, hist: History) -> Formula:
     """`f` with each variable at X-depth d read `depth - 1` steps later (see module doc)."""
     if isinstance(f, Var):
         j = depth - 1 - d
@@ -276,7 +287,7 @@ def _shift(f, depth, d, hist):
     return _map_children(f, lambda c: _shift(c, depth, d, hist))
 
 
-def _next(f):
+def _next(f: Formula) -> Formula:
     """``X f`` with X pushed onto the variables (f has no X)."""
     if isinstance(f, Var):
         return Next(f)

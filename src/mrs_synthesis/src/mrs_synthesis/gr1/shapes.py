@@ -15,6 +15,7 @@ shape and `rewrite` builds the monitors. The shapes (p, q, r propositional, X al
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass
 
 from ..logic.formula import (
@@ -22,6 +23,7 @@ from ..logic.formula import (
     TRUE,
     And,
     Finally,
+    Formula,
     Globally,
     Iff,
     Implies,
@@ -44,21 +46,21 @@ from ..logic.formula import (
 class Obligation:
     """``G(trigger -> X^delay (hold U goal))``, or W when `weak`; all propositional."""
 
-    trigger: object
+    trigger: Formula | None
     delay: int
-    hold: object
-    goal: object
+    hold: Formula
+    goal: Formula
     weak: bool
 
 
-def split(f):
+def split(f: Formula) -> list[Formula]:
     """The top-level conjuncts of `f` (nested conjunctions flattened)."""
     if isinstance(f, And):
         return [c for a in f.args for c in split(a)]
     return [f]
 
 
-def normalize(f):
+def normalize(f: Formula) -> Formula:
     """Push negations through G/F and collapse G G / F F at the top of `f`."""
     while True:
         if isinstance(f, Not) and isinstance(f.arg, Not):
@@ -80,7 +82,7 @@ def normalize(f):
 
 # --- G(p -> X^j phi) ---------------------------------------------------------------------
 
-def obligations(body):
+def obligations(body: Formula) -> tuple[Formula, list[Obligation | tuple[int, Formula]]] | None:
     """``G body`` as (p, consequences): p the trigger (TRUE when there is none) and a list
     of `Obligation` and, for each propositional consequent ``G(p -> X^delay formula)``,
     a (delay, formula) pair; None when `body` has no such shape. `body` is temporal (a
@@ -89,7 +91,7 @@ def obligations(body):
     if implication is None:
         return None
     p, consequent = implication
-    out = []
+    out: list[Obligation | tuple[int, Formula]] = []
     for delay, phi in _consequents(consequent, 0):
         if phi is None:
             return None
@@ -97,7 +99,7 @@ def obligations(body):
     return p, out
 
 
-def _trigger(body):
+def _trigger(body: Formula) -> tuple[Formula, Formula] | None:
     """(p, consequent) of ``p -> consequent`` with propositional p, or None."""
     body = normalize(body)
     if isinstance(body, Implies):
@@ -112,7 +114,7 @@ def _trigger(body):
     return None
 
 
-def _consequents(f, delay):
+def _consequents(f: Formula, delay: int) -> Iterator[tuple[int, Formula | None]]:
     """(delay, phi) for each conjunct ``X^delay phi`` of `f`; phi None when one is of no
     supported shape."""
     f = normalize(f)
@@ -132,19 +134,19 @@ def _consequents(f, delay):
         yield delay, None
 
 
-def _obligation(p, delay, phi):
+def _obligation(p: Formula, delay: int, phi: Formula) -> Obligation:
     if isinstance(phi, Finally):
         return Obligation(p, delay, TRUE, phi.arg, False)
     if isinstance(phi, Globally):
         return Obligation(p, delay, phi.arg, FALSE, True)
     if isinstance(phi, Release):               # q R r  ==  r W (q && r)
         return Obligation(p, delay, phi.right, conj(phi.left, phi.right), True)
-    return Obligation(p, delay, phi.left, phi.right, isinstance(phi, WeakUntil))
+    return Obligation(p, delay, phi.left, phi.right, isinstance(phi, WeakUntil))  # type: ignore[attr-defined]  # U or W: _consequents' shapes
 
 
 # --- (G F a && ..) -> c --------------------------------------------------------------------
 
-def gf_implication(f):
+def gf_implication(f: Formula) -> tuple[list[Formula], Formula] | None:
     """(antecedents, consequent) when `f` is ``(G F a_1 && .. && G F a_n) -> c`` with each
     a_i propositional (``!(G F a_1 && ..)`` has consequent ``false``), else None."""
     if isinstance(f, Implies):
@@ -153,12 +155,12 @@ def gf_implication(f):
         left, right = f.arg, FALSE
     else:
         return None
-    goals = []
+    goals: list[Formula] = []
     for part in split(left):
         part = normalize(part)
         if not (isinstance(part, Globally) and isinstance(part.arg, Finally)):
             return None
-        goal = normalize(part.arg).arg
+        goal = normalize(part.arg).arg  # type: ignore[attr-defined]  # F p stays F p
         if is_temporal(goal):
             return None
         goals.append(goal)
@@ -167,7 +169,7 @@ def gf_implication(f):
 
 # --- why not ------------------------------------------------------------------------------
 
-def reason(f):
+def reason(f: Formula) -> str:
     """Why `f` (already normalised) is not GR(1) and no rewrite applies."""
     if isinstance(f, Globally):
         return _reason_globally(f.arg)
@@ -190,7 +192,7 @@ def reason(f):
     return "not a GR(1) formula"
 
 
-def _reason_globally(body) -> str:
+def _reason_globally(body: Formula) -> str:
     if isinstance(body, Finally) and isinstance(normalize(body.arg), Globally):
         return "G F G p is not GR(1): only G F p with propositional p is a goal"
     if isinstance(body, Finally):

@@ -17,7 +17,9 @@ Independent of the .mrs language: the TLSF front end calls `sort_into_game` too.
 
 from __future__ import annotations
 
+from collections.abc import Iterable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from ..errors import Source, SpecError, SpecErrors
 from ..game import Conjunct, Game
@@ -25,6 +27,7 @@ from ..logic.formula import (
     TRUE,
     And,
     Finally,
+    Formula,
     Globally,
     Implies,
     Next,
@@ -41,19 +44,26 @@ from ..logic.formula import (
 from . import ownership, shapes
 from .rewrite import Rewriter
 
+if TYPE_CHECKING:
+    from ..errors import SourceSpan
+    from ..game import IntVar
+    from .rewrite import Parts
+
 
 @dataclass
 class Item:
     """A user's assumption or guarantee: its formula, where it is, its source text."""
 
-    formula: object
-    span: object = None
+    formula: Formula
+    span: SourceSpan | None = None
     text: str = ""
 
 
-def sort_into_game(name, inputs, outputs, assumptions, guarantees, *, source, defines=None,
-                   int_vars=None, visible_inputs=None, visible_outputs=None,
-                   check_ownership: bool = True):
+def sort_into_game(name: str, inputs: Iterable[str], outputs: Iterable[str], assumptions: Iterable[Item],
+                   guarantees: Iterable[Item], *, source: Source | str | None,
+                   defines: Mapping[str, Formula] | None = None, int_vars: Iterable[IntVar] | None = None,
+                   visible_inputs: list[str] | None = None, visible_outputs: list[str] | None = None,
+                   check_ownership: bool = True) -> Game:
     """The GR(1) `Game` of robot (or module) `name`.
 
     `inputs`/`outputs` are the Boolean variables; `assumptions`/`guarantees` lists of
@@ -81,22 +91,22 @@ def sort_into_game(name, inputs, outputs, assumptions, guarantees, *, source, de
 class _Sorter:
     """Sorts items into `game`, collecting errors; `finish()` returns the game or raises."""
 
-    def __init__(self, game, source, check_ownership) -> None:
+    def __init__(self, game: Game, source: Source | None, check_ownership: bool) -> None:
         self.game = game
         self.source = source
         self.check_ownership = check_ownership
-        self.errors = []
+        self.errors: list[SpecError] = []
         names = set(game.inputs) | set(game.outputs) | set(game.defines)
         self.declared = names
         self.owner = ownership.Owners(game)
         self.rewriter = Rewriter(names)
-        self.implications = []
+        self.implications: list[tuple[tuple[list[Formula], Formula], _At]] = []
 
-    def error(self, span, message) -> None:
+    def error(self, span: SourceSpan | None, message: str) -> None:
         line = self.source.line(span.line) if (self.source and span is not None) else None
         self.errors.append(SpecError(message, span, line))
 
-    def add(self, item, side) -> None:
+    def add(self, item: Item, side: str) -> None:
         undeclared = _names(item.formula) - self.declared
         if undeclared:
             self.error(item.span, "undeclared proposition" + ("s " if len(undeclared) > 1 else " ")
@@ -111,7 +121,7 @@ class _Sorter:
             at = _At(side, span, text, origin)
             self._classify(f, at)
 
-    def _text(self, f, item):
+    def _text(self, f: Formula, item: Item) -> str:
         if f is item.formula:
             return item.text or to_text(f)
         if self.source is not None and f.span is not None:
@@ -121,7 +131,7 @@ class _Sorter:
         return to_text(f)
 
     # --- classification ---
-    def _classify(self, f, at):
+    def _classify(self, f: Formula, at: _At) -> None:
         f = shapes.normalize(f)
         if not is_temporal(f):
             return self._initial(f, at)
@@ -137,7 +147,7 @@ class _Sorter:
             return None
         self.error(at.span, shapes.reason(f))
 
-    def _initial(self, f, at) -> None:
+    def _initial(self, f: Formula, at: _At) -> None:
         if not self._owned(f, at, "init"):
             return
         depth = next_depth(f)
@@ -146,7 +156,7 @@ class _Sorter:
         else:
             self._rewritten(self.rewriter.delayed_initial(f, depth, at.side), at)
 
-    def _globally(self, f, at):
+    def _globally(self, f: Globally, at: _At) -> None:
         body = f.arg
         if not is_temporal(body):
             return self._safety(body, at)
@@ -177,10 +187,10 @@ class _Sorter:
             elif ob.trigger == TRUE:
                 self._always_until(ob, derived)
             elif not (ob.weak and ob.hold == TRUE) and self._owned(
-                    conj(ob.trigger, ob.hold, ob.goal), at, "liveness"):
+                    conj(ob.trigger, ob.hold, ob.goal), at, "liveness"):  # type: ignore[arg-type]  # obligations() sets the trigger
                 self._rewritten(self.rewriter.obligation(ob, at.side), at)
 
-    def _safety(self, body, at) -> None:
+    def _safety(self, body: Formula, at: _At) -> None:
         """``G body``, body propositional; an assumption over current inputs only is
         ``body`` and ``G X body`` (docs/language.md "Rewrites to GR(1)")."""
         rest = shapes.split(body) if at.side == "env" else [body]
@@ -210,14 +220,14 @@ class _Sorter:
         else:
             self._rewritten(self.rewriter.delayed_safety(body, depth, at.side), at)
 
-    def _always_until(self, ob, at) -> None:
+    def _always_until(self, ob: shapes.Obligation, at: _At) -> None:
         """``G X^j (q U r)`` is ``G X^j (q || r)`` and ``G F X^j r``; W without the F."""
         if ob.hold != TRUE:
             self._classify(Globally(_nexts(disj(ob.hold, ob.goal), ob.delay), span=at.span), at)
         if not ob.weak:
             self._classify(Globally(Finally(_nexts(ob.goal, ob.delay))), at)
 
-    def _finally(self, f, at) -> None:
+    def _finally(self, f: Finally, at: _At) -> None:
         body = f.arg
         if is_temporal(body):
             self.error(at.span, shapes.reason(f))
@@ -230,7 +240,7 @@ class _Sorter:
             else:
                 self._rewritten(self.rewriter.eventually(body, at.side), at)
 
-    def _until(self, f, at) -> None:
+    def _until(self, f: Until | WeakUntil | Release, at: _At) -> None:
         p, q = f.left, f.right
         if isinstance(f, Release):          # p R q  ==  q W (p && q)
             p, q = q, conj(p, q)
@@ -259,15 +269,16 @@ class _Sorter:
             self.error(other.span, "only one guarantee (G F a && ..) -> (..) is GR(1) (its "
                        f"antecedent becomes environment justice); another is at {_where(at)}")
         if self.game.sys_justice:
-            other = self.game.sys_justice[0]
+            first = self.game.sys_justice[0]
             self.error(at.span, "a guarantee (G F a && ..) -> (..) is GR(1) only when it is the "
-                       f"only liveness of the guarantees; `{other.text}` at {other.where()} "
+                       f"only liveness of the guarantees; `{first.text}` at {first.where()} "
                        "is another")
             return
         env = _At("env", at.span, at.text, "rewrite")
         for goal in goals:
             self._classify(Globally(Finally(goal)), env)
-        initial, safety = [], []
+        initial: list[Formula] = []
+        safety: list[Formula] = []
         sys = _At("sys", at.span, at.text, "rewrite")
         for c in shapes.split(shapes.normalize(consequent)):
             c = shapes.normalize(c)
@@ -285,7 +296,7 @@ class _Sorter:
             self._rewritten(self.rewriter.violation(conj(initial), conj(safety), "sys"), sys)
 
     # --- output ---
-    def _owned(self, f, at, kind) -> bool:
+    def _owned(self, f: Formula, at: _At, kind: str) -> bool:
         """Check who may mention what in `f`; report and return False on a violation."""
         message = self.owner.problem(f, at.side, kind, self.check_ownership)
         if message:
@@ -293,10 +304,10 @@ class _Sorter:
             return False
         return True
 
-    def _put(self, part, formula, at, origin=None) -> None:
+    def _put(self, part: str, formula: Formula, at: _At, origin: str | None = None) -> None:
         getattr(self.game, part).append(Conjunct(formula, at.span, at.text, origin or at.origin))
 
-    def _rewritten(self, parts, at) -> None:
+    def _rewritten(self, parts: Parts, at: _At) -> None:
         origin = at.origin if at.origin != "spec" else at.derived().origin
         for part, formula in parts:
             if part == "env_safety":
@@ -307,7 +318,7 @@ class _Sorter:
         for part, formula in parts:
             self._put(part, formula, at, origin)
 
-    def finish(self):
+    def finish(self) -> Game:
         self._implications()
         game = self.game
         for name in self.rewriter.ordered_auxiliary():
@@ -328,34 +339,34 @@ class _At:
     """Where a conjunct came from: the side (env/sys), span, text and origin."""
 
     side: str
-    span: object
+    span: SourceSpan | None
     text: str
     origin: str
 
-    def derived(self):
+    def derived(self) -> _At:
         """The same place, for the parts a rewrite derives from it."""
         return _At(self.side, self.span, self.text,
                    "rewrite" if self.side == "sys" else "rewrite-assumption")
 
 
-def _names(f):
+def _names(f: Formula) -> set[str]:
     now, nxt = variables(f)
     return now | nxt
 
 
-def _implies(p, q):
+def _implies(p: Formula, q: Formula) -> Formula:
     return q if p == TRUE else Implies(p, q)
 
 
-def _nexts(f, k):
+def _nexts(f: Formula, k: int) -> Formula:
     for _ in range(k):
         f = Next(f)
     return f
 
 
-def _where(at):
+def _where(at: _At) -> str:
     return f"line {at.span.line}" if at.span is not None else f"`{at.text}`"
 
 
-def _op(f):
+def _op(f: Until | WeakUntil | Release) -> str:
     return {Until: "p U q", WeakUntil: "p W q", Release: "p R q"}[type(f)]
