@@ -21,21 +21,32 @@ commanded region (output) and a sensed one (inputs), with the assumptions of
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
 from ..game import Conjunct, IntVar
 from ..gr1 import sort_into_game
 from ..logic.formula import Implies, Next, Var, conj, disj, neg
 from . import motion
 
+if TYPE_CHECKING:
+    from ..errors import Source
+    from ..game import Game
+    from ..logic.formula import Formula
+    from ..maps.regions import RegionMap
+    from .model import Robot
+
 LOCATION = "loc"
 
 
-def location_var(region_names):
+def location_var(region_names: Sequence[str]) -> IntVar:
     """The system `IntVar` of a robot's region over `region_names`."""
     nbits = max(1, (len(region_names) - 1).bit_length())
     return IntVar(LOCATION, [f"{LOCATION}@{i}" for i in range(nbits)], list(region_names), "sys")
 
 
-def build_game(robot, region_map, source, semantics: str = "sync"):
+def build_game(robot: Robot, region_map: RegionMap | None, source: Source,
+               semantics: str = "sync") -> Game:
     """The `Game` of `robot` (a resolved `model.Robot`) under `semantics` (``sync`` or
     ``fastslow``); raises `SpecErrors`."""
     if semantics == "fastslow":
@@ -43,9 +54,11 @@ def build_game(robot, region_map, source, semantics: str = "sync"):
     inputs = list(robot.declared_inputs)
     inputs += [q for q in robot.remote_inputs if q not in inputs]
     outputs = list(robot.actions)
-    int_vars, defines, loc = [], {}, None
+    int_vars: list[IntVar] = []
+    defines: dict[str, Formula] = {}
+    loc = None
     if robot.mobile:
-        loc = location_var(region_map.names)
+        loc = location_var(region_map.names)  # type: ignore[union-attr]  # a mobile robot has a map
         outputs += loc.bits
         int_vars.append(loc)
         defines = {name: loc.value_formula(i) for i, name in enumerate(loc.values)}
@@ -53,13 +66,13 @@ def build_game(robot, region_map, source, semantics: str = "sync"):
                           source=source, defines=defines, int_vars=int_vars,
                           visible_inputs=list(inputs), visible_outputs=list(robot.actions))
     if loc is not None:
-        _add_topology(game, loc, region_map)
+        _add_topology(game, loc, region_map)  # type: ignore[arg-type]  # as loc
     if region_map is not None:
         _add_mutex(game, region_map.names)
     return game
 
 
-def _add_topology(game, loc, region_map) -> None:
+def _add_topology(game: Game, loc: IntVar, region_map: RegionMap) -> None:
     name, regions = game.name, loc.values
     n = len(regions)
     if n < 2 ** len(loc.bits):
@@ -77,7 +90,7 @@ def _add_topology(game, loc, region_map) -> None:
         game.sys_safety.append(Conjunct(formula, None, text, "topology"))
 
 
-def _valid_encoding(loc, n, primed):
+def _valid_encoding(loc: IntVar, n: int, primed: bool) -> Formula:
     """"loc has one of the values 0..n-1", as the shorter of a disjunction of the valid
     values and the negation of a disjunction of the invalid ones."""
     valid = range(n)
@@ -87,9 +100,9 @@ def _valid_encoding(loc, n, primed):
     return disj(loc.value_formula(i, primed) for i in valid)
 
 
-def _add_mutex(game, region_names) -> None:
+def _add_mutex(game: Game, region_names: Sequence[str]) -> None:
     regions = set(region_names)
-    by_robot = {}
+    by_robot: dict[str, list[str]] = {}
     for name in game.inputs:
         owner, _, prop = name.partition(".")
         if prop in regions:
@@ -107,13 +120,13 @@ def _add_mutex(game, region_names) -> None:
         game.env_safety.append(Conjunct(Next(formula), None, text, "mutex"))
 
 
-def _fastslow_game(robot, region_map, source):
+def _fastslow_game(robot: Robot, region_map: RegionMap | None, source: Source) -> Game:
     """The fast/slow game of `robot` (`spec.motion`)."""
     region_names = list(region_map.names) if region_map is not None else []
     regions = set(region_names)
     remote = [q for q in robot.remote_inputs if q.split(".", 1)[1] in regions]
     sensed = command = None
-    own = []
+    own: list[str] = []
     if robot.mobile:
         sensed, command = motion.sensed_var(region_names), motion.command_var(region_names)
         own = region_names
@@ -128,7 +141,7 @@ def _fastslow_game(robot, region_map, source):
     int_vars = [sensed, command] if sensed else []
     defines = motion.region_defines(sensed, command) if sensed else {}
     game = sort_into_game(robot.name, inputs, outputs, assumptions, guarantees, source=source,
-                          defines=defines, int_vars=int_vars, visible_inputs=visible,
+                          defines=defines, int_vars=int_vars, visible_inputs=visible,  # type: ignore[arg-type]  # both or neither of sensed, command
                           visible_outputs=list(robot.actions))
     game.semantics = "fastslow"
     if sensed is not None:

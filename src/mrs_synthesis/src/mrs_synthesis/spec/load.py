@@ -4,6 +4,8 @@ from __future__ import annotations
 
 import dataclasses
 import os
+from collections.abc import Collection
+from typing import TYPE_CHECKING
 
 from ..errors import FileError, MrsError, Source, SpecError, SpecErrors, printable
 from ..logic.formula import Var, walk
@@ -13,8 +15,15 @@ from .motion import SEMANTICS
 from .parser import parse_spec
 from .resolve import Damage, resolve
 
+if TYPE_CHECKING:
+    from ..game import Game
+    from ..gr1 import Item
+    from .model import Robot
+    from .parser import SpecFile
 
-def load_mrs(path, map_path=None, semantics: str = "sync"):
+
+def load_mrs(path: str | os.PathLike[str], map_path: str | os.PathLike[str] | None = None,
+             semantics: str = "sync") -> MrsSpec:
     """The `MrsSpec` of the .mrs file at `path`. `map_path` (a map_server YAML file, its
     regions beside it) overrides the file's `map` statement; `semantics` is ``sync`` (the
     paper's: a move is one step) or ``fastslow`` (`spec.motion`). Raises `SpecErrors`
@@ -24,7 +33,8 @@ def load_mrs(path, map_path=None, semantics: str = "sync"):
     return loads_mrs(Source.read(path), map_path=map_path, semantics=semantics)
 
 
-def loads_mrs(text, path: str = "<string>", map_path=None, semantics: str = "sync"):
+def loads_mrs(text: str | Source, path: str = "<string>", map_path: str | os.PathLike[str] | None = None,
+              semantics: str = "sync") -> MrsSpec:
     """`load_mrs` of `text` (a str, or an `errors.Source`); a relative `map` statement is
     relative to the directory of `path`."""
     if semantics not in SEMANTICS:
@@ -58,17 +68,18 @@ def loads_mrs(text, path: str = "<string>", map_path=None, semantics: str = "syn
     return MrsSpec(source.path, source, robots, occupancy, regions, map_file, semantics)
 
 
-def _without(robot, bad_names):
+def _without(robot: Robot, bad_names: Collection[str]) -> Robot:
     """`robot` without the assumptions and guarantees that name one of `bad_names` (their
     names are errors already), so that the others are still sorted and checked."""
-    def keep(items):
+    def keep(items: list[Item]) -> list[Item]:
         return [i for i in items if not any(isinstance(n, Var) and n.name in bad_names
                                              for n in walk(i.formula))]
     return dataclasses.replace(robot, assumptions=keep(robot.assumptions),
                                guarantees=keep(robot.guarantees))
 
 
-def _map_error(exc, spec_file, source, map_file, map_path):
+def _map_error(exc: FileError, spec_file: SpecFile, source: Source, map_file: str,
+               map_path: str | os.PathLike[str] | None) -> FileError | SpecErrors:
     """The error to raise for the map's `FileError` `exc`: at the spec's `map` statement
     when the spec names a map that is not there, or when syntax errors are to be reported
     with it; else `exc` itself."""
@@ -85,12 +96,13 @@ def _map_error(exc, spec_file, source, map_file, map_path):
     return SpecErrors([SpecError.at(source, decl.span, message)] + spec_file.syntax_errors)
 
 
-def load_mrs_games(path, map_path=None, semantics: str = "sync"):
+def load_mrs_games(path: str | os.PathLike[str], map_path: str | os.PathLike[str] | None = None,
+                   semantics: str = "sync") -> list[Game]:
     """The games of `load_mrs(path, map_path, semantics)`, one per robot in file order."""
     return load_mrs(path, map_path, semantics).games
 
 
-def _map_file(spec_file, source, map_path):
+def _map_file(spec_file: SpecFile, source: Source, map_path: str | os.PathLike[str] | None) -> str | None:
     if map_path is not None:
         return str(map_path)
     if not spec_file.maps:

@@ -14,18 +14,21 @@ import sys
 import tempfile
 from dataclasses import dataclass, field
 from functools import cache
+from typing import Any, overload
 
 from lark import Lark, Token, Transformer_NonRecursive, v_args
 from lark import __version__ as LARK_VERSION
 from lark.exceptions import UnexpectedInput, VisitError
+from lark.tree import Meta
 
-from ..errors import ErrorCollector, Source, SourceSpan, SpecErrors
+from ..errors import ErrorCollector, Source, SourceSpan, SpecError, SpecErrors
 from ..limits import MAX_NESTING
 from ..logic.formula import (
     FALSE,
     TRUE,
     And,
     Finally,
+    Formula,
     Globally,
     Iff,
     Implies,
@@ -45,16 +48,16 @@ from .recovery import Recovery
 class Statement:
     """One `;`-terminated item of a section: one formula, or several separated by `,`."""
 
-    formulas: list
-    span: SourceSpan
+    formulas: list[Formula]
+    span: SourceSpan | None
 
 
 @dataclass
 class Section:
     name: str
     name_span: SourceSpan
-    statements: list
-    span: SourceSpan
+    statements: list[Statement]
+    span: SourceSpan | None
 
 
 @dataclass
@@ -63,23 +66,23 @@ class Block:
 
     name: str
     name_span: SourceSpan
-    sections: list
-    span: SourceSpan
+    sections: list[Section]
+    span: SourceSpan | None
 
 
 @dataclass
 class MapDecl:
     path: str
-    span: SourceSpan
+    span: SourceSpan | None
 
 
 @dataclass
 class SpecFile:
     source: Source
-    blocks: list = field(default_factory=list)
-    maps: list = field(default_factory=list)
-    syntax_errors: list = field(default_factory=list)   # with parse_spec(recover=True)
-    skipped: list = field(default_factory=list)         # (start, end) offsets left out
+    blocks: list[Block] = field(default_factory=list)
+    maps: list[MapDecl] = field(default_factory=list)
+    syntax_errors: list[SpecError] = field(default_factory=list)   # with parse_spec(recover=True)
+    skipped: list[tuple[int, int]] = field(default_factory=list)         # (start, end) offsets left out
 
 
 GRAMMAR_OPTIONS = dict(parser="lalr", lexer="contextual", start=["start", "formula_only"],
@@ -87,7 +90,7 @@ GRAMMAR_OPTIONS = dict(parser="lalr", lexer="contextual", start=["start", "formu
 
 
 @cache
-def grammar():
+def grammar() -> Lark:
     """The LALR parser of mrs.lark, once per process, from the per-user parser cache.
 
     Building the LALR tables takes 0.1-0.8 s (most of a small spec's start-up); loading
@@ -113,11 +116,11 @@ def grammar():
             pass            # unpickling it raised; it never decides whether a spec parses
     parser = Lark(text, **GRAMMAR_OPTIONS)
     if cached:
-        _save(parser, folder, cached)
+        _save(parser, folder, cached)  # type: ignore[arg-type]  # a cache file is in a folder
     return parser
 
 
-def _cache_folder():
+def _cache_folder() -> str | None:
     folder = os.environ.get("MRS_CACHE_DIR") or os.path.join(
         os.environ.get("XDG_CACHE_HOME") or os.path.join(os.path.expanduser("~"), ".cache"), "mrs")
     try:
@@ -127,7 +130,7 @@ def _cache_folder():
     return folder
 
 
-def _save(parser, folder, path) -> None:
+def _save(parser: Lark, folder: str, path: str) -> None:
     try:
         fd, tmp = tempfile.mkstemp(dir=folder, prefix=".mrs-lark-", suffix=".tmp")
     except OSError:
@@ -143,7 +146,7 @@ def _save(parser, folder, path) -> None:
             pass
 
 
-def parse_spec(source, recover: bool = False):
+def parse_spec(source: Source, recover: bool = False) -> SpecFile:
     """Parse a whole .mrs `Source` into a `SpecFile`; raises `SpecErrors`.
 
     With `recover`, syntax errors do not stop the parse (`recovery`): the `SpecFile` of
@@ -152,13 +155,13 @@ def parse_spec(source, recover: bool = False):
     return _parse(source, "start", recover)
 
 
-def parse_formula(text, path: str = "<string>"):
+def parse_formula(text: str | Source, path: str = "<string>") -> Formula:
     """One formula in .mrs syntax -> `Formula` (nodes carry spans); raises `SpecErrors`."""
     source = text if isinstance(text, Source) else Source(text, path)
     return _parse(source, "formula_only")
 
 
-def _parse(source, start, recover: bool = False):
+def _parse(source: Source, start: str, recover: bool = False) -> Any:
     rec = Recovery(source, start) if recover else None
     try:
         tree = grammar().parse(source.text, start=start,
@@ -188,7 +191,7 @@ def _parse(source, start, recover: bool = False):
     return result
 
 
-def _too_deep(formula):
+def _too_deep(formula: Formula) -> SourceSpan | None:
     """The span of the first node nested deeper than MAX_NESTING, or None (iterative)."""
     stack = [(formula, 1)]
     while stack:
@@ -199,11 +202,15 @@ def _too_deep(formula):
     return None
 
 
-def span_of(source, meta_or_token):
+@overload
+def span_of(source: Source, meta_or_token: Token) -> SourceSpan: ...
+@overload
+def span_of(source: Source, meta_or_token: Meta) -> SourceSpan | None: ...
+def span_of(source: Source, meta_or_token: Meta | Token) -> SourceSpan | None:
     """The `SourceSpan` of a lark token or rule meta."""
     m = meta_or_token
-    if isinstance(m, Token):
-        return SourceSpan(source.path, m.line, m.column, m.end_line, m.end_column)
+    if isinstance(m, Token):     # a token of the input has a position (lark types it Optional)
+        return SourceSpan(source.path, m.line, m.column, m.end_line, m.end_column)  # type: ignore[arg-type]
     if getattr(m, "empty", False):
         return None
     return SourceSpan(source.path, m.line, m.column, m.end_line, m.end_column)
@@ -213,80 +220,80 @@ def span_of(source, meta_or_token):
 class _Builder(Transformer_NonRecursive):
     """Turns lark's tree into `SpecFile` and `Formula` nodes (spans from `meta`)."""
 
-    def __init__(self, source) -> None:
+    def __init__(self, source: Source) -> None:
         super().__init__()
         self.source = source
 
-    def _span(self, meta):
+    def _span(self, meta: Meta) -> SourceSpan | None:
         return span_of(self.source, meta)
 
     # --- structure ---
-    def start(self, meta, items):
+    def start(self, meta: Meta, items: list[MapDecl | Block]) -> SpecFile:
         spec = SpecFile(self.source)
         for item in items:
-            (spec.maps if isinstance(item, MapDecl) else spec.blocks).append(item)
+            (spec.maps if isinstance(item, MapDecl) else spec.blocks).append(item)  # type: ignore[arg-type]
         return spec
 
-    def formula_only(self, meta, children):
+    def formula_only(self, meta: Meta, children: list[Formula]) -> Formula:
         return children[0]
 
-    def map_decl(self, meta, children):
+    def map_decl(self, meta: Meta, children: list[Token]) -> MapDecl:
         return MapDecl(str(children[0])[1:-1], self._span(meta))
 
-    def block(self, meta, children):
+    def block(self, meta: Meta, children: list[Any]) -> Block:
         name, *sections = children
         return Block(str(name), span_of(self.source, name), sections, self._span(meta))
 
-    def section(self, meta, children):
+    def section(self, meta: Meta, children: list[Any]) -> Section:
         name, *statements = children
         return Section(str(name), span_of(self.source, name), statements, self._span(meta))
 
-    def statement(self, meta, formulas):
+    def statement(self, meta: Meta, formulas: list[Formula]) -> Statement:
         return Statement(list(formulas), self._span(meta))
 
     # --- formulas ---
-    def var(self, meta, children):
+    def var(self, meta: Meta, children: list[Token]) -> Formula:
         return Var(str(children[0]), span=self._span(meta))
 
-    def true(self, meta, children):
+    def true(self, meta: Meta, children: list[Any]) -> Formula:
         return TRUE.with_span(self._span(meta))
 
-    def false(self, meta, children):
+    def false(self, meta: Meta, children: list[Any]) -> Formula:
         return FALSE.with_span(self._span(meta))
 
-    def not_(self, meta, children):
+    def not_(self, meta: Meta, children: list[Formula]) -> Formula:
         return Not(children[0], span=self._span(meta))
 
-    def next_(self, meta, children):
+    def next_(self, meta: Meta, children: list[Formula]) -> Formula:
         return Next(children[0], span=self._span(meta))
 
-    def globally(self, meta, children):
+    def globally(self, meta: Meta, children: list[Formula]) -> Formula:
         return Globally(children[0], span=self._span(meta))
 
-    def eventually(self, meta, children):
+    def eventually(self, meta: Meta, children: list[Formula]) -> Formula:
         return Finally(children[0], span=self._span(meta))
 
-    def globally_finally(self, meta, children):
+    def globally_finally(self, meta: Meta, children: list[Formula]) -> Formula:
         span = self._span(meta)
         return Globally(Finally(children[0], span=span), span=span)
 
-    def and_(self, meta, children):
+    def and_(self, meta: Meta, children: list[Formula]) -> Formula:
         return And(children, span=self._span(meta))
 
-    def or_(self, meta, children):
+    def or_(self, meta: Meta, children: list[Formula]) -> Formula:
         return Or(children, span=self._span(meta))
 
-    def implies(self, meta, children):
+    def implies(self, meta: Meta, children: list[Formula]) -> Formula:
         return Implies(*children, span=self._span(meta))
 
-    def iff(self, meta, children):
+    def iff(self, meta: Meta, children: list[Formula]) -> Formula:
         return Iff(*children, span=self._span(meta))
 
-    def until(self, meta, children):
+    def until(self, meta: Meta, children: list[Formula]) -> Formula:
         return Until(*children, span=self._span(meta))
 
-    def weak_until(self, meta, children):
+    def weak_until(self, meta: Meta, children: list[Formula]) -> Formula:
         return WeakUntil(*children, span=self._span(meta))
 
-    def release(self, meta, children):
+    def release(self, meta: Meta, children: list[Formula]) -> Formula:
         return Release(*children, span=self._span(meta))

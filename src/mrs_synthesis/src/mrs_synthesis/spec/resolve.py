@@ -11,11 +11,18 @@ from __future__ import annotations
 
 import difflib
 import re
+from collections.abc import Iterable, Iterator
+from typing import TYPE_CHECKING
 
 from ..errors import ErrorCollector
 from ..gr1 import Item
 from ..logic.formula import Var, walk
 from .model import Robot
+
+if TYPE_CHECKING:
+    from ..errors import SourceSpan
+    from ..logic.formula import Formula
+    from .parser import Block, Section, SpecFile
 
 SECTIONS = ("env", "sys", "asm", "gar")
 SECTION_ALIASES = {
@@ -40,15 +47,17 @@ class Damage:
     have been skipped: its robot's name is among them).
     """
 
-    def __init__(self, spec_file=None) -> None:
-        self.declared, self.formulas, self.outside = {}, set(), set()
+    def __init__(self, spec_file: SpecFile | None = None) -> None:
+        self.declared: dict[str, set[str]] = {}
+        self.formulas: set[str] = set()
+        self.outside: set[str] = set()
         if spec_file is None:
             return
         text = spec_file.source.text
         for start, end in spec_file.skipped:
             self._place(spec_file, _line_col(text, start), set(NAME_RE.findall(text[start:end])))
 
-    def _place(self, spec_file, where, names) -> None:
+    def _place(self, spec_file: SpecFile, where: tuple[int, int], names: set[str]) -> None:
         for block in spec_file.blocks:
             if not _inside(block.span, where):
                 continue
@@ -59,7 +68,7 @@ class Damage:
             return
         self.outside |= names
 
-    def may_declare(self, robot, name) -> bool:
+    def may_declare(self, robot: str, name: str) -> bool:
         """Whether skipped text may have declared `name` in `robot`."""
         return name in self.declared.get(robot, ())
 
@@ -70,19 +79,20 @@ class Damage:
 NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*(?:\.[A-Za-z][A-Za-z0-9_]*)?")
 
 
-def _line_col(text, offset):
+def _line_col(text: str, offset: int) -> tuple[int, int]:
     line = text.count("\n", 0, offset) + 1
     return line, offset - (text.rfind("\n", 0, offset) + 1) + 1
 
 
-def _inside(span, where):
+def _inside(span: SourceSpan | None, where: tuple[int, int]) -> bool:
     if span is None:
         return False
     end = (span.end_line, span.end_col) if span.end_line is not None else (span.line, span.col)
     return (span.line, span.col) <= where <= end
 
 
-def resolve(spec_file, region_names=(), damage=None):
+def resolve(spec_file: SpecFile, region_names: Iterable[str] = (), damage: Damage | None = None,
+            ) -> tuple[list[Robot], ErrorCollector, set[str], dict[str, set[str]]]:
     """(robots, errors, failed, bad): the `Robot`s of a parsed file (without games), the
     `ErrorCollector` of problems, the names of the robots that have problems, and per
     robot the names whose uses are errors (formulas naming them cannot be sorted).
@@ -100,27 +110,27 @@ class _Declared:
     """A robot's declarations as written: name -> span, and which are valid."""
 
     def __init__(self) -> None:
-        self.own = {}          # own sensors and actions: name -> span
-        self.sensors = []
-        self.actions = []
-        self.remote = {}       # "R2.Mail" -> span
-        self.order = []        # env names in declaration order
-        self.bad = set()       # declarations already reported (their uses are not)
+        self.own: dict[str, SourceSpan | None] = {}          # own sensors and actions: name -> span
+        self.sensors: list[str] = []
+        self.actions: list[str] = []
+        self.remote: dict[str, SourceSpan | None] = {}       # "R2.Mail" -> span
+        self.order: list[str] = []        # env names in declaration order
+        self.bad: set[str] = set()       # declarations already reported (their uses are not)
 
 
 class _Resolver:
-    def __init__(self, spec_file, region_names, damage) -> None:
+    def __init__(self, spec_file: SpecFile, region_names: list[str], damage: Damage) -> None:
         self.damage = damage
-        self.bad = {}          # robot -> names whose uses are errors
+        self.bad: dict[str, set[str]] = {}          # robot -> names whose uses are errors
         self.file = spec_file
         self.source = spec_file.source
         self.regions = region_names
         self.errors = ErrorCollector(self.source)
-        self.robots = []
-        self.blocks = {}
-        self.decl = {}
-        self.mentions = {}     # robot -> {name: first span} of names in its formulas
-        self.failed = set()
+        self.robots: list[Robot] = []
+        self.blocks: dict[str, Block] = {}
+        self.decl: dict[str, _Declared] = {}
+        self.mentions: dict[str, dict[str, SourceSpan | None]] = {}     # robot -> {name: first span} of names in its formulas
+        self.failed: set[str] = set()
 
     def run(self) -> None:
         if not self.file.blocks and not self.damage:
@@ -129,7 +139,7 @@ class _Resolver:
         for extra in self.file.maps[1:]:
             first = self.file.maps[0].span
             self.errors.add(extra.span, f"a file names one map; the first is at "
-                            f"{first.line}:{first.col}")
+                            f"{first.line}:{first.col}")  # type: ignore[union-attr]  # a map statement has a span
         for block in self.file.blocks:
             before = len(self.errors.errors)
             self._declare(block)
@@ -145,7 +155,7 @@ class _Resolver:
                 self.failed.add(name)
 
     # --- pass 1: blocks, sections, declarations ---
-    def _declare(self, block) -> None:
+    def _declare(self, block: Block) -> None:
         if block.name in self.blocks:
             first = self.blocks[block.name].name_span
             self.errors.add(block.name_span, f"robot `{block.name}` is declared twice (first "
@@ -164,7 +174,7 @@ class _Resolver:
                     for extra in st.formulas[1:]:
                         self.errors.add(extra.span, "separate formulas with `;`, not `,`")
 
-    def _section_kind(self, section):
+    def _section_kind(self, section: Section) -> str | None:
         name = section.name
         if name in SECTIONS:
             return name
@@ -174,7 +184,7 @@ class _Resolver:
         self.errors.add(section.name_span, f"unknown section `{name}`{hint} {SECTION_HELP}")
         return None
 
-    def _declaration(self, robot, d, kind, f) -> None:
+    def _declaration(self, robot: str, d: _Declared, kind: str, f: Formula) -> None:
         if not isinstance(f, Var):
             self.errors.add(f.span, f"a declaration in `{kind}` is a proposition name "
                             "(`Waste`, `R2.Mail`), not a formula")
@@ -205,7 +215,7 @@ class _Resolver:
         else:
             d.actions.append(name)
 
-    def _formulas(self, robot):
+    def _formulas(self, robot: str) -> Iterator[tuple[str, Formula]]:
         """(kind, formula) of the asm and gar sections of `robot`, in order."""
         for section in self.blocks[robot].sections:
             if section.name in ("asm", "gar"):
@@ -213,8 +223,8 @@ class _Resolver:
                     for f in st.formulas[:1]:
                         yield section.name, f
 
-    def _collect_mentions(self, robot) -> None:
-        mentions = {}
+    def _collect_mentions(self, robot: str) -> None:
+        mentions: dict[str, SourceSpan | None] = {}
         for _, f in self._formulas(robot):
             for node in walk(f):
                 if isinstance(node, Var) and node.name not in mentions:
@@ -222,9 +232,10 @@ class _Resolver:
         self.mentions[robot] = mentions
 
     # --- pass 2: remote declarations and names in formulas ---
-    def _robot(self, name, block):
+    def _robot(self, name: str, block: Block) -> Robot:
         d = self.decl[name]
-        bad = self.bad[name] = set()
+        bad: set[str] = set()
+        self.bad[name] = bad
         for remote, span in d.remote.items():
             message = self._remote_problem(name, remote)
             if message:
@@ -250,7 +261,7 @@ class _Resolver:
         robot.declared_inputs = list(d.order)
         return robot
 
-    def _may_be_damage(self, robot, name):
+    def _may_be_damage(self, robot: str, name: str) -> bool:
         """Whether a problem with `name` in `robot` may follow from a syntax error (what
         `self.damage` says was skipped) rather than be a mistake of its own."""
         damage = self.damage
@@ -263,7 +274,7 @@ class _Resolver:
             return owner in damage.outside
         return damage.may_declare(owner, prop) or (owner in damage.formulas and prop in self.regions)
 
-    def _remote_inputs(self, name, d):
+    def _remote_inputs(self, name: str, d: _Declared) -> list[str]:
         """Declared remote inputs in order, then the other robots' locations mentioned."""
         out = [n for n in d.order if "." in n]
         mentioned = set(self.mentions[name])
@@ -274,7 +285,7 @@ class _Resolver:
                     out.append(q)
         return out
 
-    def _remote_problem(self, robot, qname):
+    def _remote_problem(self, robot: str, qname: str) -> str | None:
         owner, prop = qname.split(".", 1)
         if owner == robot:
             return (f"robot {robot} names itself through `{qname}`; write `{prop}`")
@@ -296,7 +307,7 @@ class _Resolver:
         listing = ", ".join(declared) if declared else "nothing"
         return f"`{qname}` names no proposition of {owner}{hint}; {owner} declares: {listing}"
 
-    def _use_problem(self, robot, d, name):
+    def _use_problem(self, robot: str, d: _Declared, name: str) -> str | None:
         if "." in name:
             if name in d.remote:
                 return None
@@ -311,7 +322,7 @@ class _Resolver:
             return None
         return self._undeclared(robot, d, name)
 
-    def _undeclared(self, robot, d, name):
+    def _undeclared(self, robot: str, d: _Declared, name: str) -> str:
         declared = d.order + d.actions
         candidates = declared + self.regions
         glued = _glued_prefix(name, set(candidates))
@@ -335,7 +346,7 @@ class _Resolver:
         return message
 
 
-def _did_you_mean(name, candidates, prefix: str = ""):
+def _did_you_mean(name: str, candidates: Iterable[str], prefix: str = "") -> str:
     close = difflib.get_close_matches(name, list(candidates), n=1, cutoff=0.6)
     if not close:
         low = {c.lower(): c for c in candidates}
@@ -343,7 +354,7 @@ def _did_you_mean(name, candidates, prefix: str = ""):
     return f" (did you mean `{prefix}{close[0]}`?)" if close else ""
 
 
-def _glued_prefix(name, declared):
+def _glued_prefix(name: str, declared: set[str]) -> str | None:
     """`X a` when `name` is `Xa` and `a` is declared (also G, F, GF, XX...)."""
     ops = ""
     rest = name
