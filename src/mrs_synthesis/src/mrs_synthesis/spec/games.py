@@ -139,13 +139,13 @@ def _fastslow_game(robot: Robot, region_map: RegionMap | None, source: Source) -
     inputs = visible + (sensed.bits + [motion.INSIDE] if sensed else [])
     outputs = list(robot.actions) + (command.bits if command else [])
     int_vars = [sensed, command] if sensed else []
-    defines = motion.region_defines(sensed, command) if sensed else {}
+    defines = motion.region_defines(sensed, command) if sensed else {}  # type: ignore[arg-type]  # both or neither
     game = sort_into_game(robot.name, inputs, outputs, assumptions, guarantees, source=source,
                           defines=defines, int_vars=int_vars, visible_inputs=visible,  # type: ignore[arg-type]  # both or neither of sensed, command
                           visible_outputs=list(robot.actions))
     game.semantics = "fastslow"
     if sensed is not None:
-        motion.add_motion(game, sensed, command, region_map)
+        motion.add_motion(game, sensed, command, region_map)  # type: ignore[arg-type]  # a mobile robot has a map
     if region_map is not None:
         motion.add_remote_mutex(game, reader.used, region_names)
     return game

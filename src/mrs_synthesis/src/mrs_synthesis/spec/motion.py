@@ -44,6 +44,8 @@ robot starts, which the robot does not choose: it becomes an initial assumption.
 from __future__ import annotations
 
 import itertools
+from collections.abc import Callable, Collection, Iterable, Sequence
+from typing import TYPE_CHECKING, Any
 
 from ..game import INSIDE, Conjunct, IntVar
 from ..gr1 import Item
@@ -51,6 +53,7 @@ from ..logic.formula import (
     TEMPORAL,
     And,
     Const,
+    Formula,
     Iff,
     Implies,
     Next,
@@ -65,35 +68,39 @@ from ..logic.formula import (
     walk,
 )
 
+if TYPE_CHECKING:
+    from ..game import Game
+    from ..maps.regions import RegionMap
+
 SEMANTICS = ("sync", "fastslow")
 SENSED = "loc"
 COMMAND = "goto"
 CERTAIN = "@in"        # suffix of another robot's "certainly in" reading
 
 
-def sensed_var(regions):
+def sensed_var(regions: Sequence[str]) -> IntVar:
     """The environment `IntVar` of the region the robot was last sensed inside."""
     return _int_var(SENSED, regions, "env")
 
 
-def command_var(regions):
+def command_var(regions: Sequence[str]) -> IntVar:
     """The system `IntVar` of the region the robot is commanded to."""
     return _int_var(COMMAND, regions, "sys")
 
 
-def _int_var(name, regions, owner):
+def _int_var(name: str, regions: Sequence[str], owner: str) -> IntVar:
     nbits = max(1, (len(regions) - 1).bit_length())
     return IntVar(name, [f"{name}@{i}" for i in range(nbits)], list(regions), owner)
 
 
-def at(region, var) -> str:
+def at(region: str, var: IntVar) -> str:
     """The derived proposition "`var` has value `region`" (``Yard@loc``, ``Yard@goto``)."""
     return f"{region}@{var.name}"
 
 
-def region_defines(sensed, command):
+def region_defines(sensed: IntVar, command: IntVar) -> dict[str, Formula]:
     """``Yard@loc`` and ``Yard@goto`` for each region, as formulas over the bits."""
-    defines = {}
+    defines: dict[str, Formula] = {}
     for var in (sensed, command):
         for i, region in enumerate(var.values):
             defines[at(region, var)] = var.value_formula(i)
@@ -110,23 +117,24 @@ class Reader:
     formulas need (``R2.P``, ``R2.P@in``).
     """
 
-    def __init__(self, regions, remote_regions, sensed, command) -> None:
+    def __init__(self, regions: Iterable[str], remote_regions: Iterable[str], sensed: IntVar | None,
+                 command: IntVar | None) -> None:
         self.regions = set(regions)
         self.remote = set(remote_regions)
-        self.sources = (sensed, command)
-        self.used = set()
+        self.sources: tuple[IntVar, IntVar] = (sensed, command)  # type: ignore[assignment]  # None: no own regions to read
+        self.used: set[str] = set()
 
-    def guarantee(self, formula):
+    def guarantee(self, formula: Formula) -> Formula:
         return self._read(formula, True)
 
-    def assumption(self, formula):
+    def assumption(self, formula: Formula) -> Formula:
         return self._read(formula, True)
 
-    def placement(self, formula):
+    def placement(self, formula: Formula) -> Formula:
         """A formula that places the robot (`initial_placement`), over its sensed region."""
         return _by_depth(formula, self.regions, {0: self.sources[0]})
 
-    def initial_placement(self, formula):
+    def initial_placement(self, formula: Formula) -> bool:
         """Whether `formula` (a conjunct of a guarantee) only places the robot: no temporal
         operator, no X, and only the robot's own region names."""
         if is_temporal(formula) or any(isinstance(n, Next) for n in walk(formula)):
@@ -134,31 +142,31 @@ class Reader:
         names = {n.name for n in walk(formula) if isinstance(n, Var)}
         return bool(names) and names <= self.regions
 
-    def _read(self, f, positive):
+    def _read(self, f: Formula, positive: bool) -> Formula:
         """`f` with each maximal propositional part read for `positive` occurrence."""
         return _by_polarity(f, positive, lambda g: not is_temporal(g), self._propositional)
 
-    def _propositional(self, f, positive):
+    def _propositional(self, f: Formula, positive: bool) -> Formula:
         """A propositional part: every (positive) or some (negative) choice of the sensed
         or the commanded region at each X-depth where own regions occur."""
         f = self._polarize(f, positive)
         depths = sorted(_region_depths(f, self.regions))
         if not depths:
             return f
-        instances = []
+        instances: list[Formula] = []
         for choice in itertools.product(self.sources, repeat=len(depths)):
             by_depth = dict(zip(depths, choice))
             instances.append(_by_depth(f, self.regions, by_depth))
         return (conj if positive else disj)(instances).with_span(f.span)
 
-    def _polarize(self, f, positive):
+    def _polarize(self, f: Formula, positive: bool) -> Formula:
         """`f` with each occurrence of another robot's region read by its polarity."""
-        def leaf(g):
+        def leaf(g: Formula) -> bool:
             return isinstance(g, Var) or not any(isinstance(n, Var) and n.name in self.remote
                                                   for n in walk(g))
         return _by_polarity(f, positive, leaf, self._remote_reading)
 
-    def _remote_reading(self, f, positive):
+    def _remote_reading(self, f: Formula, positive: bool) -> Formula:
         if not isinstance(f, Var) or f.name not in self.remote:
             return f
         name = f.name + CERTAIN if positive else f.name
@@ -166,7 +174,8 @@ class Reader:
         return Var(name, span=f.span)
 
 
-def _by_polarity(f, positive, is_leaf, leaf):
+def _by_polarity(f: Any, positive: bool, is_leaf: Callable[[Formula], bool],
+                 leaf: Callable[[Formula, bool], Formula]) -> Formula:
     """`f` rebuilt with ``leaf(g, positive)`` in place of each maximal subformula g for
     which ``is_leaf(g)``, `positive` being the polarity of its occurrence (``<->`` and
     ``^`` are expanded so that each operand has one)."""
@@ -188,7 +197,7 @@ def _by_polarity(f, positive, is_leaf, leaf):
     raise TypeError(f"unexpected {t.__name__}")  # pragma: no cover - every node is above
 
 
-def _expand(f):
+def _expand(f: Iff | Xor) -> Formula:
     """``a <-> b`` as ``(a -> b) && (b -> a)``; ``a ^ b`` as ``(a || b) && !(a && b)``."""
     a, b = f.left, f.right
     if isinstance(f, Iff):
@@ -196,9 +205,10 @@ def _expand(f):
     return And((Or((a, b)), Not(And((a, b)))), span=f.span)
 
 
-def _region_depths(f, regions):
+def _region_depths(f: Formula, regions: Collection[str]) -> set[int]:
     """The X-depths at which names of `regions` occur in `f`."""
-    out, stack = set(), [(f, 0)]
+    out: set[int] = set()
+    stack = [(f, 0)]
     while stack:
         node, d = stack.pop()
         if isinstance(node, Var):
@@ -209,7 +219,7 @@ def _region_depths(f, regions):
     return out
 
 
-def _by_depth(f, regions, by_depth, depth: int = 0):
+def _by_depth(f: Any, regions: Collection[str], by_depth: dict[int, IntVar], depth: int = 0) -> Formula:
     """`f` with each region name at X-depth d replaced by its reading `by_depth[d]`."""
     t = type(f)
     if t is Var:
@@ -222,23 +232,25 @@ def _by_depth(f, regions, by_depth, depth: int = 0):
     return type(f)(*[_rebuild(c, regions, by_depth, inner) for c in _fields(f)], span=f.span)
 
 
-def _rebuild(value, regions, by_depth, depth):
+def _rebuild(value: Formula | tuple[Formula, ...], regions: Collection[str], by_depth: dict[int, IntVar],
+             depth: int) -> Formula | tuple[Formula, ...]:
     if isinstance(value, tuple):
         return tuple(_by_depth(c, regions, by_depth, depth) for c in value)
     return _by_depth(value, regions, by_depth, depth)
 
 
-def _fields(f):
+def _fields(f: Formula) -> list[Any]:
     return [getattr(f, name) for name in f._fields]
 
 
-def read_items(reader, assumptions, guarantees):
+def read_items(reader: Reader, assumptions: Iterable[Item], guarantees: Iterable[Item],
+               ) -> tuple[list[Item], list[Item]]:
     """(assumptions, guarantees) as `gr1.Item` lists over the game's propositions.
 
     A guarantee's top-level conjuncts that only place the robot become assumptions."""
     from ..gr1.shapes import split
     asm = [Item(reader.assumption(i.formula), i.span, i.text) for i in assumptions]
-    gar = []
+    gar: list[Item] = []
     for item in guarantees:
         parts = split(item.formula)
         placing = [p for p in parts if reader.initial_placement(p)]
@@ -253,13 +265,13 @@ def read_items(reader, assumptions, guarantees):
     return asm, gar
 
 
-def _text(part, item, count):
+def _text(part: Formula, item: Item, count: int) -> str:
     return item.text if count == 1 else str(part)
 
 
 # --- the motion parts of the game ----------------------------------------------------------
 
-def add_motion(game, sensed, command, region_map) -> None:
+def add_motion(game: Game, sensed: IntVar, command: IntVar, region_map: RegionMap) -> None:
     """Append the environment's and the system's motion conjuncts (module doc) to `game`."""
     name = game.name
     regions = sensed.values
@@ -268,11 +280,11 @@ def add_motion(game, sensed, command, region_map) -> None:
     adjacency = {r: sorted(region_map.adjacency[r], key=order.__getitem__) for r in regions}
     inside = Var(INSIDE)
 
-    def is_(var, region, primed: bool = False):
+    def is_(var: IntVar, region: str, primed: bool = False) -> Formula:
         v = Var(at(region, var))
         return Next(v) if primed else v
 
-    def add(part, formula, text, origin: str = "motion") -> None:
+    def add(part: str, formula: Formula, text: str, origin: str = "motion") -> None:
         getattr(game, part).append(Conjunct(formula, None, text, origin))
 
     if n < 2 ** len(sensed.bits):
@@ -306,7 +318,7 @@ def add_motion(game, sensed, command, region_map) -> None:
         f"{name} keeps its motion command while it is between regions")
 
 
-def add_remote_mutex(game, used, region_names) -> None:
+def add_remote_mutex(game: Game, used: Collection[str], region_names: Sequence[str]) -> None:
     """What the environment knows of another robot's readings ``R2.P`` and ``R2.P@in``.
 
     Per other robot: it is certainly in at most one region, and then possibly in no other
@@ -314,17 +326,17 @@ def add_remote_mutex(game, used, region_names) -> None:
     (its sensed and its commanded one); and in at least one when every region is read.
     """
     regions = set(region_names)
-    by_robot = {}
+    by_robot: dict[str, set[str]] = {}
     for name in sorted(used):
         base = name[:-len(CERTAIN)] if name.endswith(CERTAIN) else name
         owner, _, prop = base.partition(".")
         if prop in regions:
             by_robot.setdefault(owner, set()).add(prop)
     for owner, props in sorted(by_robot.items()):
-        props = [r for r in region_names if r in props]
-        maybe = {p: f"{owner}.{p}" for p in props if f"{owner}.{p}" in used}
-        sure = {p: f"{owner}.{p}{CERTAIN}" for p in props if f"{owner}.{p}{CERTAIN}" in used}
-        parts = []
+        ordered = [r for r in region_names if r in props]
+        maybe = {p: f"{owner}.{p}" for p in ordered if f"{owner}.{p}" in used}
+        sure = {p: f"{owner}.{p}{CERTAIN}" for p in ordered if f"{owner}.{p}{CERTAIN}" in used}
+        parts: list[Formula] = []
         names = list(sure.values())
         parts += [neg(conj(Var(a), Var(b))) for i, a in enumerate(names) for b in names[i + 1:]]
         for p, c in sure.items():

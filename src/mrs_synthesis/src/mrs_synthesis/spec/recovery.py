@@ -27,6 +27,7 @@ are still checked. At most `MAX_SYNTAX_ERRORS` are recorded; then parsing stops.
 from __future__ import annotations
 
 from copy import copy
+from typing import TYPE_CHECKING
 
 from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
@@ -34,28 +35,36 @@ from lark.parsers.lalr_analysis import Shift
 
 from . import syntax_errors
 
+if TYPE_CHECKING:
+    from lark.parsers.lalr_interactive_parser import InteractiveParser
+
+    from ..errors import Source, SpecError
+
 MAX_SYNTAX_ERRORS = 100
 MAX_REPAIRS = 1000                   # on_error calls of one parse (a bound, never reached)
 INSERTIONS = (("SEMICOLON", ";"), ("RPAR", ")"), ("TRUE", "true"))
 CLOSERS = (("RPAR", ")"), ("SEMICOLON", ";"), ("RBRACE", "}"), ("TRUE", "true"))
 KEYWORDS = ("MAIN", "MAP")
 LOOKAHEAD = 2                        # tokens after the unexpected one a repair must accept
+# (1) lark types the positions of tokens and errors, and the lexer's state, Optional; those
+# of the parse that called on_error are set. (2) lark calls on_error with an UnexpectedToken
+# or an UnexpectedCharacters.
 
 
 class Recovery:
     """The state of recovery during one parse of `source`; `errors` are the `SpecError`s."""
 
-    def __init__(self, source, start: str = "start") -> None:
+    def __init__(self, source: Source, start: str = "start") -> None:
         self.source = source
         self.start = start
-        self.errors = []
+        self.errors: list[SpecError] = []
         self.calls = 0
-        self.quiet_at = None            # char offset of the token where a repair resumed
+        self.quiet_at: int | None = None            # char offset of the token where a repair resumed
         self.gave_up = False
-        self.skipped = []               # (start, end) char offsets of text left out of the tree
+        self.skipped: list[tuple[int, int]] = []  # (start, end) char offsets of text left out of the tree
 
     # --- lark's hook ---------------------------------------------------------------------
-    def on_error(self, exc):
+    def on_error(self, exc: UnexpectedInput) -> bool:
         """Record `exc` (unless it follows from the previous repair) and repair the parser;
         True to go on, False to stop (lark then raises `exc`)."""
         self.calls += 1
@@ -74,14 +83,14 @@ class Recovery:
         ip = exc.interactive_parser
         try:
             if isinstance(exc, UnexpectedCharacters):
-                return self._panic(ip, exc.pos_in_stream + 1, None)
-            return self._repair(ip, exc.token)
+                return self._panic(ip, exc.pos_in_stream + 1, None)  # type: ignore[operator]  # (1)
+            return self._repair(ip, exc.token)  # type: ignore[attr-defined]  # (2)
         except UnexpectedInput:        # a repair the parser refused: stop here
             self.gave_up = True
             return False
 
     # --- the repairs ---------------------------------------------------------------------
-    def _repair(self, ip, token):
+    def _repair(self, ip: InteractiveParser, token: Token) -> bool:
         if token.type == "$END":
             return self._close(ip, token, "$END")
         if token.type not in KEYWORDS and not _glued_name_before(ip):
@@ -92,24 +101,24 @@ class Recovery:
                     self.quiet_at = None
                     return True
         if token.type in KEYWORDS:
-            self._drop_statement(ip, token.start_pos, token.start_pos)
+            self._drop_statement(ip, token.start_pos, token.start_pos)  # type: ignore[arg-type]  # (1)
             if self._close(ip, token, token.type):
                 ip.feed_token(token)
                 return True
             return False
         if token.type == "SEMICOLON":          # a stray or misplaced `;`: drop it
-            self._drop_statement(ip, token.end_pos, token.start_pos)
+            self._drop_statement(ip, token.end_pos, token.start_pos)  # type: ignore[arg-type]  # (1)
             self.quiet_at = None
             return True
         if token.type == "RBRACE":
-            self._drop_statement(ip, token.start_pos, token.start_pos)
+            self._drop_statement(ip, token.start_pos, token.start_pos)  # type: ignore[arg-type]  # (1)
             if "RBRACE" in _accepts(ip):
                 ip.feed_token(token)
             self.quiet_at = None               # an unbalanced `}` is dropped
             return True
-        return self._panic(ip, token.end_pos, token)
+        return self._panic(ip, token.end_pos, token)  # type: ignore[arg-type]  # (1)
 
-    def _unclosed_block(self, exc, keyword):
+    def _unclosed_block(self, exc: UnexpectedInput, keyword: Token) -> bool:
         """`main R2` where a section may start reads as a section `main` followed by an
         unexpected `R2`: the block before it is not closed. Report that at `keyword`,
         close the block, and go on with `keyword` read as the keyword it is."""
@@ -125,12 +134,12 @@ class Recovery:
         if isinstance(exc, UnexpectedCharacters):
             return True
         try:
-            ip.feed_token(exc.token)
+            ip.feed_token(exc.token)  # type: ignore[attr-defined]  # (2)
         except UnexpectedToken:
-            return self._repair(ip, exc.token)
+            return self._repair(ip, exc.token)  # type: ignore[attr-defined]  # (2)
         return True
 
-    def _insertion_works(self, ip, token, kind, text) -> bool:
+    def _insertion_works(self, ip: InteractiveParser, token: Token, kind: str, text: str) -> bool:
         """Whether inserting `kind` before `token` lets the parser read `token` and the
         LOOKAHEAD tokens after it (simulated on the parse table: `ip` is unchanged)."""
         choices = _choices(ip)
@@ -150,7 +159,7 @@ class Recovery:
             return False
         return True
 
-    def _close(self, ip, token, wanted) -> bool:
+    def _close(self, ip: InteractiveParser, token: Token, wanted: str) -> bool:
         """Feed closers (`CLOSERS`, borrowing `token`'s position) until the parser accepts
         a `wanted` token; False when it cannot."""
         for _ in range(4 * len(self.source.text) + 16):
@@ -166,21 +175,21 @@ class Recovery:
                 return False
         return False
 
-    def _panic(self, ip, pos, token) -> bool:
+    def _panic(self, ip: InteractiveParser, pos: int, token: Token | None) -> bool:
         """Skip from char offset `pos` to the end of the statement and pop the parser back
         to where a statement may start."""
         text = self.source.text
         end, resume = _statement_end(text, pos)
         state = ip.lexer_thread.state
-        if end > state.line_ctr.char_pos:
-            state.line_ctr.feed(text[state.line_ctr.char_pos:end])
-        self._drop_statement(ip, end, token.start_pos if token is not None else pos - 1)
+        if end > state.line_ctr.char_pos:  # type: ignore[union-attr]  # (1)
+            state.line_ctr.feed(text[state.line_ctr.char_pos:end])  # type: ignore[union-attr]  # (1)
+        self._drop_statement(ip, end, token.start_pos if token is not None else pos - 1)  # type: ignore[arg-type]  # (1)
         # an error at a `}`, `main` or `map` where skipping stopped follows from the skip;
         # one at the statement after a `;` is a mistake of its own
         self.quiet_at = resume if resume == end else None
         return True
 
-    def _drop_statement(self, ip, end, first) -> None:
+    def _drop_statement(self, ip: InteractiveParser, end: int, first: int) -> None:
         """Pop the statement being read (`_pop_to_statement`) and record the text from its
         start (else from char offset `first`) to char offset `end` as skipped."""
         start = _statement_start(self.source.text, ip)
@@ -190,7 +199,7 @@ class Recovery:
             self.skipped.append((start, end))
 
 
-def _glued_name_before(ip):
+def _glued_name_before(ip: InteractiveParser) -> bool:
     """Whether the token just read is a name like `FG` or `XX` (glued prefix operators,
     `syntax_errors`): then the statement is skipped rather than split at a `;`."""
     values = ip.parser_state.value_stack
@@ -199,7 +208,7 @@ def _glued_name_before(ip):
         len(str(last)) >= 2 and set(str(last)) <= set("XGF") and str(last) != "GF")
 
 
-def _keyword_read_as_name(exc):
+def _keyword_read_as_name(exc: UnexpectedInput) -> Token | None:
     """The NAME token `main` just shifted where a section name may stand, when
     the error follows it; else None."""
     ip = getattr(exc, "interactive_parser", None)
@@ -219,15 +228,15 @@ class _Simulation:
     of `ip` is shared or changed); `position` is its state, as the contextual lexer reads
     it."""
 
-    def __init__(self, ip) -> None:
+    def __init__(self, ip: InteractiveParser) -> None:
         self.states = ip.parser_state.parse_conf.parse_table.states
         self.stack = list(ip.parser_state.state_stack)
 
     @property
-    def position(self):
+    def position(self) -> int:
         return self.stack[-1]
 
-    def feed(self, kind) -> bool:
+    def feed(self, kind: str) -> bool:
         """Shift `kind` (reducing first as the table says); False when it is an error."""
         while True:
             entry = self.states[self.stack[-1]].get(kind)
@@ -246,16 +255,16 @@ class _Simulation:
             self.stack.append(goto[1])
 
 
-def _accepts(ip):
+def _accepts(ip: InteractiveParser) -> set[str]:
     """The terminals `ip` can read next (`InteractiveParser.accepts` without its copies)."""
-    out = set()
+    out: set[str] = set()
     for kind in _choices(ip):
         if kind.isupper() and (kind == "$END" and _ends(ip) or _Simulation(ip).feed(kind)):
             out.add(kind)
     return out
 
 
-def _ends(ip):
+def _ends(ip: InteractiveParser) -> bool:
     """Whether the file may end here."""
     sim = _Simulation(ip)
     for _ in range(10000):
@@ -275,11 +284,11 @@ def _ends(ip):
     return False
 
 
-def _choices(ip):
+def _choices(ip: InteractiveParser) -> dict[str, tuple[object, object]]:
     return ip.parser_state.parse_conf.parse_table.states[ip.parser_state.position]
 
 
-def _statement_start(text, ip):
+def _statement_start(text: str, ip: InteractiveParser) -> int | None:
     """The char offset where the statement being read begins: the first token on the
     parser's stack above the state `_pop_to_statement` returns to (None: none)."""
     ps = ip.parser_state
@@ -301,7 +310,7 @@ def _statement_start(text, ip):
     return None
 
 
-def _pop_to_statement(ip) -> None:
+def _pop_to_statement(ip: InteractiveParser) -> None:
     """Pop the parser's stacks until its state may begin a statement or a section (it
     accepts `}`) or a block (the top level); modifies `ip`."""
     ps = ip.parser_state
@@ -313,7 +322,7 @@ def _pop_to_statement(ip) -> None:
         ps.value_stack.pop()
 
 
-def _statement_end(text, pos):
+def _statement_end(text: str, pos: int) -> tuple[int, int]:
     """(where skipping stops, the offset of the token parsing resumes at) for a statement
     broken at char offset `pos`: after its `;`, or at a `}` that closes what is open, or
     at `main` or `map`, or after a whole `{ ... }` (the rest of a broken section or
@@ -351,7 +360,7 @@ def _statement_end(text, pos):
     return n, n
 
 
-def _keyword_at(text, i) -> bool:
+def _keyword_at(text: str, i: int) -> bool:
     for word in ("main", "map"):
         if text.startswith(word, i) and (i == 0 or not _word_char(text[i - 1])) and (
                 i + len(word) >= len(text) or not _word_char(text[i + len(word)])):
@@ -359,11 +368,11 @@ def _keyword_at(text, i) -> bool:
     return False
 
 
-def _word_char(c):
+def _word_char(c: str) -> bool:
     return c.isalnum() or c in "_."
 
 
-def _next_token_pos(text, i):
+def _next_token_pos(text: str, i: int) -> int:
     """The offset of the next token at or after `i` (spaces and comments skipped)."""
     n = len(text)
     while i < n:
@@ -380,11 +389,11 @@ def _next_token_pos(text, i):
     return n
 
 
-def _token_pos(token, source):
-    return len(source.text) if token.type == "$END" else token.start_pos
+def _token_pos(token: Token, source: Source) -> int:
+    return len(source.text) if token.type == "$END" else token.start_pos  # type: ignore[return-value]  # (1)
 
 
-def _error_pos(exc, source):
+def _error_pos(exc: UnexpectedInput, source: Source) -> int:
     if isinstance(exc, UnexpectedToken):
         return _token_pos(exc.token, source)
-    return exc.pos_in_stream
+    return exc.pos_in_stream  # type: ignore[return-value]  # (1)

@@ -129,7 +129,8 @@ class _Resolver:
         self.robots: list[Robot] = []
         self.blocks: dict[str, Block] = {}
         self.decl: dict[str, _Declared] = {}
-        self.mentions: dict[str, dict[str, SourceSpan | None]] = {}     # robot -> {name: first span} of names in its formulas
+        # robot -> {name: first span} of the names in its formulas
+        self.mentions: dict[str, dict[str, SourceSpan | None]] = {}
         self.failed: set[str] = set()
 
     def run(self) -> None:
