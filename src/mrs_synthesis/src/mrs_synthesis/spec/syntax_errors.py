@@ -19,13 +19,20 @@ from __future__ import annotations
 import bisect
 import difflib
 import re
+from collections.abc import Iterable
 from functools import cache, lru_cache
+from typing import Any
 
 from lark import Token
 from lark.exceptions import UnexpectedCharacters, UnexpectedInput, UnexpectedToken
-from lark.lexer import LexerThread
+from lark.lexer import Lexer, LexerThread
 
 from ..errors import Source, SourceSpan, SpecError
+
+# A token the lexer made: lark's `Token`, whose positions (line, column, start_pos, ...) lark
+# types Optional though a lexed token has them all; Any, so that their arithmetic checks.
+LexedToken = Any
+# (1) lark calls on_error with an UnexpectedToken or an UnexpectedCharacters.
 
 AFTER_PREVIOUS = "after-previous"   # the error is reported just after the previous token
 
@@ -151,7 +158,7 @@ KEYWORDS = ("main", "map")
 SECTIONS = ("env", "sys", "asm", "gar")
 
 
-def describe(exc, source, start):
+def describe(exc: UnexpectedInput, source: Source, start: str) -> SpecError:
     """The `SpecError` for lark's `UnexpectedInput` `exc` raised while parsing `source`."""
     ctx = _Context(exc, source)
     split = _name_read_as_operator(ctx)
@@ -162,7 +169,7 @@ def describe(exc, source, start):
         if bad is not None:
             return bad
     else:
-        token = exc.token
+        token = exc.token  # type: ignore[attr-defined]  # (1)
         if token.type == "NAME" and str(token) in WORD_OPERATORS and _expects_operator(ctx):
             op = WORD_OPERATORS[str(token)]
             return ctx.error(ctx.token_span(), f"unknown operator `{token}`; write `{op}`")
@@ -178,17 +185,17 @@ def describe(exc, source, start):
 class _Context:
     """What the messages need to know about one error: its tokens and brackets."""
 
-    def __init__(self, exc, source) -> None:
+    def __init__(self, exc: UnexpectedInput, source: Source) -> None:
         self.exc = exc
         self.source = source
         self.pos = _error_pos(exc, source)
         self.tokens = _tokens_before(source.text, self.pos)
         self.prev = self.tokens[-1] if self.tokens else None
-        self.expected = set(exc.expected if isinstance(exc, UnexpectedToken) else exc.allowed)
+        self.expected = set(exc.expected if isinstance(exc, UnexpectedToken) else exc.allowed)  # type: ignore[attr-defined]  # (1)
         self.at_end = isinstance(exc, UnexpectedToken) and exc.token.type == "$END"
         self.line = exc.token.line if isinstance(exc, UnexpectedToken) else exc.line
 
-    def token_text(self):
+    def token_text(self) -> str:
         exc = self.exc
         if isinstance(exc, UnexpectedToken):
             if exc.token.type == "$END":
@@ -196,7 +203,7 @@ class _Context:
             return str(exc.token)
         return self.source.text[self.pos:self.pos + 1]
 
-    def token_span(self):
+    def token_span(self) -> SourceSpan:
         exc = self.exc
         if isinstance(exc, UnexpectedToken) and exc.token.type == "$END":
             return self.source.end_span()
@@ -205,15 +212,15 @@ class _Context:
             return SourceSpan(self.source.path, t.line, t.column, t.end_line, t.end_column)
         return SourceSpan(self.source.path, exc.line, exc.column, exc.line, exc.column + 1)
 
-    def after_previous_span(self):
+    def after_previous_span(self) -> SourceSpan:
         p = self.prev
         if p is None:
             return self.token_span()
         return SourceSpan(self.source.path, p.end_line, p.end_column, p.end_line, p.end_column + 1)
 
-    def open_bracket(self, opening, closing):
+    def open_bracket(self, opening: str, closing: str) -> LexedToken | None:
         """The innermost bracket `opening` still open before the error, or None."""
-        stack = []
+        stack: list[LexedToken] = []
         for t in self.tokens:
             if t == opening:
                 stack.append(t)
@@ -221,19 +228,19 @@ class _Context:
                 stack.pop()
         return stack[-1] if stack else None
 
-    def error(self, span, message):
+    def error(self, span: SourceSpan | None, message: str) -> SpecError:
         return SpecError.at(self.source, span, message)
 
 
-def _error_pos(exc, source):
+def _error_pos(exc: UnexpectedInput, source: Source) -> int:
     if isinstance(exc, UnexpectedToken):
         if exc.token.type == "$END":
             return len(source.text)
         return exc.token.start_pos
-    return exc.pos_in_stream
+    return exc.pos_in_stream  # type: ignore[return-value]  # (1): it has a position
 
 
-def _tokens_before(text, pos):
+def _tokens_before(text: str, pos: int) -> list[LexedToken]:
     """The tokens of `text` that end at or before offset `pos` (comments and spaces
     dropped; a character the lexer refuses, an earlier mistake of the file, is skipped)."""
     lexed = _lexed(text)
@@ -242,7 +249,7 @@ def _tokens_before(text, pos):
 
 
 @lru_cache(maxsize=2)
-def _lexed(text):
+def _lexed(text: str) -> _Lexed:
     return _Lexed(text)
 
 
@@ -250,13 +257,14 @@ class _Lexed:
     """The tokens of one text, lexed once and only as far as asked (a file with a hundred
     errors asks for the tokens before each of them, in order): linear in the text."""
 
-    def __init__(self, text) -> None:
+    def __init__(self, text: str) -> None:
         self.text = text
-        self.tokens, self.ends = [], []
+        self.tokens: list[LexedToken] = []
+        self.ends: list[int] = []
         self.base, self.line, self.col = 0, 1, 1      # where lexing resumes
-        self.cut = None                               # the last token, if cut at the end
+        self.cut: LexedToken | None = None                 # the last token, if cut at the end
 
-    def _advance(self, to) -> None:
+    def _advance(self, to: int) -> None:
         """Move the resume point to offset `to`, keeping its line and column."""
         text = self.text
         newlines = text.count("\n", self.base, to)
@@ -267,7 +275,7 @@ class _Lexed:
             self.col += to - self.base
         self.base = to
 
-    def extend(self, pos) -> None:
+    def extend(self, pos: int) -> None:
         """Lex `text[base:pos]`: the tokens of `text[:pos]` are then known (the last one
         as `text[:pos]` cuts it: it is lexed again when more is asked for)."""
         if self.cut is not None and pos > self.cut.end_pos:
@@ -281,7 +289,7 @@ class _Lexed:
                 for t in LexerThread.from_text(_basic_lexer(), part).lex(None):
                     self._add(_shifted(t, self.base, self.line, self.col))
             except UnexpectedCharacters as exc:
-                skip = self.base + exc.pos_in_stream + 1          # the refused character
+                skip = self.base + exc.pos_in_stream + 1          # the refused character  # type: ignore[operator]  # as LexedToken's
                 if self.tokens and self.ends[-1] > self.base:
                     self._advance(self.ends[-1])
                 self._advance(skip)
@@ -294,36 +302,36 @@ class _Lexed:
                 self.cut = self.tokens[-1]          # `text[pos]` may continue it
             return
 
-    def _add(self, token) -> None:
+    def _add(self, token: LexedToken) -> None:
         if not self.tokens or token.start_pos >= self.ends[-1]:
             self.tokens.append(token)
             self.ends.append(token.end_pos)
 
 
 @cache
-def _basic_lexer():
+def _basic_lexer() -> Lexer:
     """The grammar's plain (not contextual) lexer, built once: `Lark.lex` builds one per
     call when the parser's lexer is contextual."""
     from .parser import grammar
     return grammar()._build_lexer()
 
 
-def _shifted(t, base, line0, col0):
+def _shifted(t: LexedToken, base: int, line0: int, col0: int) -> LexedToken:
     """Token `t` lexed from `text[base:]`, placed in the whole text (which has line `line0`
     and column `col0` at `base`)."""
     if base == 0:
         return t
-    def col(line, column):
+    def col(line: int, column: int) -> int:
         return column + col0 - 1 if line == 1 else column
     return Token(t.type, str(t), t.start_pos + base, t.line + line0 - 1, col(t.line, t.column),
                  t.end_line + line0 - 1, col(t.end_line, t.end_column), t.end_pos + base)
 
 
-def unclosed_block(source, keyword):
+def unclosed_block(source: Source, keyword: LexedToken) -> SpecError:
     """The error of a `main` (or `map`) token `keyword` met inside a block: the block (or
     section) before it is not closed."""
     ctx_tokens = _tokens_before(source.text, keyword.start_pos)
-    stack = []
+    stack: list[LexedToken] = []
     for t in ctx_tokens:
         if t == "{":
             stack.append(t)
@@ -336,7 +344,7 @@ def unclosed_block(source, keyword):
                         "is not closed")
 
 
-def _name_read_as_operator(ctx):
+def _name_read_as_operator(ctx: _Context) -> SpecError | None:
     """`a R2.Mail`: after a formula, the contextual lexer reads the `R` of `R2.Mail` as the
     release operator, and fails at the `2`. Report the whole name instead."""
     p = ctx.prev
@@ -354,7 +362,7 @@ def _name_read_as_operator(ctx):
     return ctx.error(span, f"unexpected `{word}`")
 
 
-def _glued_operators(ctx):
+def _glued_operators(ctx: _Context) -> SpecError | None:
     """`FG p`, `XX p`: prefix operators written without spaces lex as one name."""
     p = ctx.prev
     if p is None or p.type != "NAME" or not re.fullmatch(r"[XGF]{2,}", str(p)) or str(p) == "GF":
@@ -366,15 +374,15 @@ def _glued_operators(ctx):
     return ctx.error(span, f"`{p}` is read as a name; write the operators apart: `{spaced} ...`")
 
 
-def _expects_operator(ctx) -> bool:
+def _expects_operator(ctx: _Context) -> bool:
     return "SEMICOLON" in ctx.expected and ("_AND" in ctx.expected or "U" in ctx.expected)
 
 
 @cache
-def _example_signatures():
+def _example_signatures() -> tuple[tuple[str, int, str, str], ...]:
     """(key, parser state, unexpected text, previous token) of every example, parsed once."""
     from .parser import grammar
-    out = []
+    out: list[tuple[str, int, str, str]] = []
     for key, _, _, examples in EXAMPLES:
         for text in examples:
             try:
@@ -388,7 +396,7 @@ def _example_signatures():
     return tuple(out)
 
 
-def _match_example(ctx, start):
+def _match_example(ctx: _Context, start: str) -> str | None:
     """The key of the best example failing in the same parser state: one with the same
     unexpected text and previous token, else the same previous token, else the same
     unexpected text, else the first."""
@@ -406,26 +414,26 @@ def _match_example(ctx, start):
     return best
 
 
-def _template(key):
+def _template(key: str) -> tuple[str, str]:
     for k, message, where, _ in EXAMPLES:
         if k == key:
             return message, where
     raise AssertionError(f"no syntax example {key!r}")
 
 
-def _from_template(ctx, key, start):
+def _from_template(ctx: _Context, key: str, start: str) -> SpecError:
     if key == "section-without-brace" and not difflib.get_close_matches(
             str(ctx.prev), SECTIONS, n=1, cutoff=0.5):
         message, _ = _template("not-a-section")
         p = ctx.prev
-        span = SourceSpan(ctx.source.path, p.line, p.column, p.end_line, p.end_column)
+        span = SourceSpan(ctx.source.path, p.line, p.column, p.end_line, p.end_column)  # type: ignore[union-attr]  # the key needs a previous token
         return ctx.error(span, message.format(token=str(p)))
     message, where = _template(key)
     if key == "unclosed-paren":
         bracket = ctx.open_bracket("(", ")")
         if bracket is None:
             return _from_expected(ctx, start)
-        fields = {"open": f"{bracket.line}:{bracket.column}"}
+        fields: dict[str, str] = {"open": f"{bracket.line}:{bracket.column}"}
     elif key == "unclosed-brace":
         bracket = ctx.open_bracket("{", "}")
         if bracket is None:
@@ -444,7 +452,7 @@ def _from_template(ctx, key, start):
     return ctx.error(span, message.format(**fields))
 
 
-def _bad_character(ctx):
+def _bad_character(ctx: _Context) -> SpecError | None:
     text = ctx.source.text[ctx.pos:]
     span = ctx.token_span()
     if text.startswith('"'):
@@ -461,7 +469,7 @@ def _bad_character(ctx):
                      "`! && || -> <-> X G F U W R true false` and parentheses")
 
 
-def _from_expected(ctx, start):
+def _from_expected(ctx: _Context, start: str) -> SpecError:
     """A message from what lark expected, for errors no example matches."""
     expected = ctx.expected
     token = ctx.token_text()
@@ -486,7 +494,7 @@ def _from_expected(ctx, start):
                      f"unexpected `{token}`; expected " + _or_list(names))
 
 
-def _terminal_text(name):
+def _terminal_text(name: str) -> str:
     if name in TERMINAL_TEXT:
         return TERMINAL_TEXT[name]
     from .parser import grammar
@@ -496,7 +504,7 @@ def _terminal_text(name):
     return name
 
 
-def _or_list(items):
+def _or_list(items: Iterable[str]) -> str:
     items = list(items)
     if len(items) <= 1:
         return "".join(items)
