@@ -32,7 +32,7 @@ from ..errors import Source, SourceSpan, SpecError
 # A token the lexer made: lark's `Token`, whose positions (line, column, start_pos, ...) lark
 # types Optional though a lexed token has them all; Any, so that their arithmetic checks.
 LexedToken = Any
-# (1) lark calls on_error with an UnexpectedToken or an UnexpectedCharacters.
+# (1) what lark raises (and passes to on_error) is an UnexpectedToken or an UnexpectedCharacters.
 
 AFTER_PREVIOUS = "after-previous"   # the error is reported just after the previous token
 
