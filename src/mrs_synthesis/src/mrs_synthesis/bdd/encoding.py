@@ -17,9 +17,19 @@ from __future__ import annotations
 
 import operator
 import time
+from collections.abc import Callable, Iterable, Sequence
+from typing import TYPE_CHECKING, Any
 
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor
 from . import Backend
+
+if TYPE_CHECKING:
+    from ..game import Conjunct, Game
+    from ..logic.formula import Formula
+
+# A BDD node of a `Backend`'s manager (dd.cudd.Function or dd.autoref.Function): dd has no
+# type information, so a node is Any to mypy.
+Bdd = Any
 
 
 class SymbolicGame:
@@ -31,7 +41,7 @@ class SymbolicGame:
     x', y'; `env_justice`/`sys_justice` lists of BDDs that may use next values.
     """
 
-    def __init__(self, game, backend) -> None:
+    def __init__(self, game: Game, backend: Backend) -> None:
         self.game = game
         self.backend = backend
         self.bdd = backend.bdd
@@ -40,34 +50,36 @@ class SymbolicGame:
         self.xp = [primed(v) for v in self.x]
         self.yp = [primed(v) for v in self.y]
         self.to_next = dict(zip(self.x + self.y, self.xp + self.yp))
-        self.env_init = self.sys_init = None
-        self.env_safety = self.sys_safety = None
-        self.env_justice = []
-        self.sys_justice = []
-        self.stats = {}
+        self.env_init: Bdd = None
+        self.sys_init: Bdd = None
+        self.env_safety: Bdd = None
+        self.sys_safety: Bdd = None
+        self.env_justice: list[Bdd] = []
+        self.sys_justice: list[Bdd] = []
+        self.stats: dict[str, float] = {}
 
     # --- renaming --------------------------------------------------------------------
 
-    def prime(self, u):
+    def prime(self, u: Bdd) -> Bdd:
         """`u` over current variables, moved to the next copies."""
         return self.backend.swap(u, self.to_next)
 
-    def unprime(self, u):
+    def unprime(self, u: Bdd) -> Bdd:
         """`u` over next variables, moved to the current copies."""
         return self.backend.swap(u, self.to_next)
 
     # --- conversion ----------------------------------------------------------------------
 
-    def formula_bdd(self, formula):
+    def formula_bdd(self, formula: Formula) -> Bdd:
         """The BDD of a formula over the game's variables (X at most once deep).
 
         Iterative and memoised on the node, so formula DAGs (slugsin memories) cost their
         size, not their expansion. Derived propositions of `game.defines` are expanded.
         """
         bdd = self.bdd
-        memo = {}
+        memo: dict[tuple[int, bool], Bdd] = {}
         defines = self.game.defines
-        stack = [(formula, False, False)]
+        stack: list[tuple[Any, bool, bool]] = [(formula, False, False)]   # Any: by type(node)
         while stack:
             node, nxt, ready = stack.pop()
             key = (id(node), nxt)
@@ -106,11 +118,11 @@ class SymbolicGame:
             memo[key] = _combine(t, vals, bdd)
         return memo[(id(formula), False)]
 
-    def conjunction(self, conjuncts):
+    def conjunction(self, conjuncts: Iterable[Conjunct]) -> Bdd:
         """The BDD of the conjunction of a list of `Conjunct` (balanced)."""
         return balanced_and([self.formula_bdd(c.formula) for c in conjuncts], self.bdd.true)
 
-    def sizes(self):
+    def sizes(self) -> dict[str, int]:
         """Node counts of the parts (for statistics)."""
         count = self.backend.node_count
         return {"env_init": count([self.env_init]), "sys_init": count([self.sys_init]),
@@ -118,12 +130,12 @@ class SymbolicGame:
                 "env_justice": count(self.env_justice), "sys_justice": count(self.sys_justice)}
 
 
-def primed(name):
+def primed(name: str) -> str:
     """The BDD name of the next copy of variable `name`."""
     return name + "'"
 
 
-def _combine(t, vals, bdd):
+def _combine(t: type[Formula], vals: list[Bdd], bdd: Any) -> Bdd:
     if t is Not:
         return ~vals[0]
     if t is And:
@@ -139,7 +151,7 @@ def _combine(t, vals, bdd):
     raise ValueError(f"temporal operator {t.__name__} cannot be encoded as a BDD")
 
 
-def _balanced(vals, op, unit):
+def _balanced(vals: Iterable[Bdd], op: Callable[[Bdd, Bdd], Bdd], unit: Bdd) -> Bdd:
     """`vals` combined pairwise with `op` (smaller intermediates); `unit` when empty."""
     if not vals:
         return unit
@@ -149,17 +161,17 @@ def _balanced(vals, op, unit):
     return vals[0]
 
 
-def balanced_and(vals, true):
+def balanced_and(vals: Iterable[Bdd], true: Bdd) -> Bdd:
     """The conjunction of the BDDs `vals`, combined pairwise (smaller intermediates)."""
     return _balanced(vals, operator.and_, true)
 
 
-def balanced_or(vals, false):
+def balanced_or(vals: Iterable[Bdd], false: Bdd) -> Bdd:
     """The disjunction of the BDDs `vals`, combined pairwise."""
     return _balanced(vals, operator.or_, false)
 
 
-def fastslow_safety(sg, slow):
+def fastslow_safety(sg: SymbolicGame, slow: Sequence[str]) -> Bdd:
     """The intermediate-state condition of slugs' ``--IROSfastslow`` (IROS 2012 semantics).
 
     Fast outputs take their new values at once, slow ones (`slow`, names of outputs) only
@@ -178,13 +190,14 @@ def fastslow_safety(sg, slow):
     return backend.swap(safe_next, {primed(v): v for v in slow})            # slow: y, not y'
 
 
-def variable_order(game):
+def variable_order(game: Game) -> list[str]:
     """The game's Boolean variables in declaration order, each IntVar's bits together."""
-    bit_group = {}
+    bit_group: dict[str, list[str]] = {}
     for v in game.int_vars:
         for b in v.bits:
             bit_group[b] = v.bits
-    order, seen = [], set()
+    order: list[str] = []
+    seen: set[str] = set()
     for name in list(game.inputs) + list(game.outputs):
         for b in bit_group.get(name, [name]):
             if b not in seen:
@@ -193,7 +206,7 @@ def variable_order(game):
     return order
 
 
-def encode(game, backend=None, reordering: bool = True):
+def encode(game: Game, backend: str | Backend | None = None, reordering: bool = True) -> SymbolicGame:
     """The `SymbolicGame` of `game` on a new manager of `backend` (a name or a `Backend`).
 
     `reordering`: dynamic reordering (CUDD group sifting) while building the BDDs, one

@@ -27,19 +27,32 @@ assignment, so only paths that reach the constant with the wrong parity die.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+from numpy.typing import NDArray
+
+if TYPE_CHECKING:
+    from . import Backend
+    from .encoding import Bdd
+
+# (level, low, low_neg, high, high_neg) of `node_table`
+NodeTable = tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_], NDArray[np.int64],
+                  NDArray[np.bool_]]
+Keys = NDArray[np.uint64]     # packed minterm keys: (rows, words)
 
 _BIG = np.iinfo(np.int64).max
 
 
-def node_table(u):
+def node_table(u: Bdd) -> tuple[NodeTable, tuple[int, bool]]:
     """Arrays (level, low, low_neg, high, high_neg) and (root, root_neg) of the DAG of `u`.
 
     Node 0 is the constant TRUE (the only constant in CUDD; FALSE is its complement).
     `u` is a `dd.cudd.Function`; dynamic reordering must be off while the table is used.
     """
-    index = {}
-    order = []
+    index: dict[int, int] = {}
+    order: list[tuple[int, int, int]] = []
     stack = [u]
     while stack:
         f = stack.pop()
@@ -72,10 +85,10 @@ def node_table(u):
 class _Layout:
     """Where each care variable's bit goes: word and mask, fields word-aligned."""
 
-    def __init__(self, fields) -> None:
-        self.words = []
-        self.bits = []
-        self.field_words = []
+    def __init__(self, fields: Sequence[Sequence[str]]) -> None:
+        self.words: list[int] = []
+        self.bits: list[np.uint64] = []
+        self.field_words: list[tuple[int, int]] = []
         w = 0
         for field in fields:
             start = w
@@ -87,7 +100,8 @@ class _Layout:
         self.width = w
 
 
-def minterm_keys(backend, u, fields, threshold: int = 1024):
+def minterm_keys(backend: Backend, u: Bdd, fields: Sequence[Sequence[str]],
+                 threshold: int = 1024) -> list[Keys]:
     """The minterms of `u` over the variables of `fields` (lists of names), packed.
 
     Returns one uint64 array (minterms, words) per field: bit i of a field's key (word
@@ -114,7 +128,7 @@ def minterm_keys(backend, u, fields, threshold: int = 1024):
     return [keys[:, a:b] for a, b in layout.field_words]
 
 
-def keys_to_bits(keys, n):
+def keys_to_bits(keys: Keys, n: int) -> NDArray[np.bool_]:
     """The bool array (rows, n) of the first `n` bits of packed `keys` (rows, words)."""
     out = np.zeros((len(keys), n), dtype=bool)
     for i in range(n):
@@ -122,7 +136,7 @@ def keys_to_bits(keys, n):
     return out
 
 
-def row_keys(keys):
+def row_keys(keys: Keys) -> NDArray[Any]:
     """One sortable scalar per row of packed `keys` (uint64 when one word, else bytes)."""
     if keys.shape[1] == 1:
         return keys[:, 0].copy()
@@ -130,8 +144,8 @@ def row_keys(keys):
     return rows.view(np.dtype((np.void, rows.shape[1] * 8))).ravel()
 
 
-def _keys_by_pick(bdd, u, care, layout):
-    rows = []
+def _keys_by_pick(bdd: Any, u: Bdd, care: list[str], layout: _Layout) -> Keys:
+    rows: list[Keys] = []
     for m in bdd.pick_iter(u, care_vars=set(care)):
         key = np.zeros(layout.width, dtype=np.uint64)
         for k, v in enumerate(care):
@@ -144,7 +158,7 @@ def _keys_by_pick(bdd, u, care, layout):
 class _Expansion:
     """One run of the meet-in-the-middle enumeration (see the module docstring)."""
 
-    def __init__(self, bdd, u, care, layout, threshold) -> None:
+    def __init__(self, bdd: Any, u: Bdd, care: list[str], layout: _Layout, threshold: int) -> None:
         (level, self.low, self.low_neg, self.high, self.high_neg), self.root = node_table(u)
         self.layout = layout
         self.threshold = threshold
@@ -154,9 +168,9 @@ class _Expansion:
         level_pos = {bdd.level_of_var(care[s]): k for k, s in enumerate(by_level)}
         self.pos = np.array([level_pos.get(int(lv), self.K) for lv in level], dtype=np.int64)
         self.count = self._counts()
-        self.blocks = {}
+        self.blocks: dict[tuple[int, int, int], Keys] = {}
 
-    def _counts(self):
+    def _counts(self) -> NDArray[np.float64]:
         """count[n, p]: minterms of (node n, parity p) over the care variables from pos[n].
 
         Computed level by level from the bottom, all nodes of a level at once.
@@ -178,15 +192,15 @@ class _Expansion:
                 count[v, p] = count[lo, p ^ ln] * dlo + count[hi, p ^ hn] * dhi
         return count
 
-    def _bit(self, k):
+    def _bit(self, k: int) -> tuple[int, np.uint64]:
         s = self.slot[k]
         return self.layout.words[s], self.layout.bits[s]
 
-    def run(self):
+    def run(self) -> Keys:
         node = np.array([self.root[0]], dtype=np.int64)
         neg = np.array([self.root[1]], dtype=bool)
         keys = np.zeros((1, self.layout.width), dtype=np.uint64)
-        out = []
+        out: list[Keys] = []
         for k in range(self.K + 1):
             remaining = self.count[node, neg.astype(np.int64)] * 2.0 ** (self.pos[node] - k)
             stop = remaining <= self.threshold
@@ -202,7 +216,8 @@ class _Expansion:
             return np.zeros((0, self.layout.width), dtype=np.uint64)
         return np.concatenate(out, axis=0)
 
-    def _step(self, node, neg, keys, k):
+    def _step(self, node: NDArray[np.int64], neg: NDArray[np.bool_], keys: Keys, k: int,
+              ) -> tuple[NDArray[np.int64], NDArray[np.bool_], Keys]:
         """Advance every path past care variable k."""
         here = self.pos[node] == k
         n_lo = np.where(here, self.low[node], node)
@@ -218,14 +233,14 @@ class _Expansion:
                 np.concatenate([g_lo[alive_lo], g_hi[alive_hi]]),
                 np.concatenate([keys[alive_lo], hi_keys]))
 
-    def _join(self, node, neg, keys, k):
+    def _join(self, node: NDArray[np.int64], neg: NDArray[np.bool_], keys: Keys, k: int) -> list[Keys]:
         """Each stopped path's key combined with every minterm of its sub-BDD."""
         group = (node * 2 + neg) * (self.K + 1) + k
         order = np.argsort(group, kind="stable")
         group, node, neg, keys = group[order], node[order], neg[order], keys[order]
         starts = np.flatnonzero(np.r_[True, group[1:] != group[:-1]])
         ends = np.r_[starts[1:], len(group)]
-        out = []
+        out: list[Keys] = []
         for a, b in zip(starts.tolist(), ends.tolist()):
             block = self._block(int(node[a]), int(neg[a]), k)
             if len(block) == 0:
@@ -234,7 +249,7 @@ class _Expansion:
             out.append(np.repeat(prefix, len(block), axis=0) | np.tile(block, (b - a, 1)))
         return out
 
-    def _block(self, n, p, k):
+    def _block(self, n: int, p: int, k: int) -> Keys:
         """Minterm keys of (node n, parity p) over the care variables from index k."""
         memo = self.blocks
         stack = [(n, p, k)]
@@ -265,7 +280,7 @@ class _Expansion:
             stack.pop()
         return memo[(n, p, k)]
 
-    def _both(self, block, k):
+    def _both(self, block: Keys, k: int) -> Keys:
         word, bit = self._bit(k)
         high = block.copy()
         high[:, word] |= bit

@@ -13,7 +13,9 @@ written.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import TypeAlias
 
 from ..logic.formula import (
     FALSE,
@@ -34,11 +36,14 @@ from ..logic.formula import (
     to_text,
 )
 
+# A value of TLSF's GLOBAL language (bool: a guard's result; None: no case applied).
+Value: TypeAlias = "int | Formula | frozenset[Value] | SignalValue | BusValue | EnumValue"
+
 
 class Problem(Exception):
     """An evaluation error at a node or token (`where`); the evaluator collects them."""
 
-    def __init__(self, where, message) -> None:
+    def __init__(self, where: object, message: str) -> None:
         super().__init__(message)
         self.where = where
         self.message = message
@@ -60,7 +65,7 @@ class BusValue:
     size: int
     io: str
 
-    def bit(self, i) -> str:
+    def bit(self, i: int) -> str:
         return f"{self.name}_{i}"
 
 
@@ -70,14 +75,14 @@ class EnumValue:
 
     enum: str
     name: str
-    patterns: tuple
+    patterns: tuple[str, ...]
 
     @property
-    def size(self):
+    def size(self) -> int:
         return len(self.patterns[0]) if self.patterns else 0    # none valid: reported already
 
 
-def describe(value):
+def describe(value: object) -> str:
     """How an error names the kind of `value`."""
     if isinstance(value, bool) or value is None:
         return "nothing (no case applied)"
@@ -96,7 +101,7 @@ def describe(value):
     return type(value).__name__
 
 
-def order_key(value):
+def order_key(value: object) -> tuple[int, object]:
     """Sort key of set elements (SyFCo iterates a set in its Ord order)."""
     if isinstance(value, int):
         return (1, value)
@@ -113,19 +118,19 @@ def order_key(value):
 
 # --- formula builders -------------------------------------------------------------------
 
-def f_and(a, b):
+def f_and(a: Formula, b: Formula) -> Formula:
     return conj(a, b)
 
 
-def f_or(a, b):
+def f_or(a: Formula, b: Formula) -> Formula:
     return disj(a, b)
 
 
-def f_not(a):
+def f_not(a: Formula) -> Formula:
     return neg(a)
 
 
-def f_implies(a, b):
+def f_implies(a: Formula, b: Formula) -> Formula:
     if a == TRUE:
         return b
     if a == FALSE or b == TRUE:
@@ -135,7 +140,7 @@ def f_implies(a, b):
     return Implies(a, b)
 
 
-def f_iff(a, b):
+def f_iff(a: Formula, b: Formula) -> Formula:
     if isinstance(a, Const):
         return b if a.value else neg(b)
     if isinstance(b, Const):
@@ -143,19 +148,19 @@ def f_iff(a, b):
     return Iff(a, b)
 
 
-def f_next(a):
+def f_next(a: Formula) -> Formula:
     return a if isinstance(a, Const) else Next(a)
 
 
-def f_globally(a):
+def f_globally(a: Formula) -> Formula:
     return a if isinstance(a, Const) else Globally(a)
 
 
-def f_finally(a):
+def f_finally(a: Formula) -> Formula:
     return a if isinstance(a, Const) else Finally(a)
 
 
-def f_until(a, b):
+def f_until(a: Formula, b: Formula) -> Formula:
     if isinstance(b, Const) or a == FALSE:
         return b
     if a == TRUE:
@@ -163,7 +168,7 @@ def f_until(a, b):
     return Until(a, b)
 
 
-def f_weak(a, b):
+def f_weak(a: Formula, b: Formula) -> Formula:
     if b == TRUE or a == TRUE:
         return TRUE
     if a == FALSE:
@@ -173,7 +178,7 @@ def f_weak(a, b):
     return WeakUntil(a, b)
 
 
-def f_release(a, b):
+def f_release(a: Formula, b: Formula) -> Formula:
     if isinstance(b, Const) or a == TRUE:
         return b
     if a == FALSE:
@@ -181,13 +186,13 @@ def f_release(a, b):
     return Release(a, b)
 
 
-def f_next_n(a, n):
+def f_next_n(a: Formula, n: int) -> Formula:
     for _ in range(n):
         a = f_next(a)
     return a
 
 
-def f_bounded(a, first, last, combine):
+def f_bounded(a: Formula, first: int, last: int, combine: Callable[[Formula, Formula], Formula]) -> Formula:
     """``G[first:last] a`` (combine = f_and) or ``F[first:last] a`` (f_or), as SyFCo builds it."""
     if first > last:
         return TRUE
