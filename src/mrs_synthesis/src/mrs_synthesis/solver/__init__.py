@@ -19,11 +19,17 @@ Unrealizable is a result (``realizable`` False), not an exception.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
+from typing import TYPE_CHECKING, Any
 
 from ..bdd import Backend
 from ..bdd.encoding import SymbolicGame, encode
 from ..errors import MrsError
 from .gr1 import Fixpoints, GoalIterates
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd
+    from ..game import Game
 
 INIT_SEMANTICS = ("default", "robotics")
 
@@ -42,7 +48,8 @@ class Solution:
     restricted to Z (strategy extraction needs it).
     """
 
-    def __init__(self, game, symbolic, init, realizable, winning, goals, complete, stats,
+    def __init__(self, game: Game, symbolic: SymbolicGame, init: str, realizable: bool, winning: Bdd,
+                 goals: list[GoalIterates] | None, complete: bool, stats: dict[str, Any],
                  restricted: bool = True) -> None:
         self.game = game
         self.symbolic = symbolic
@@ -55,7 +62,7 @@ class Solution:
         self.restricted = restricted
 
     @property
-    def initial(self):
+    def initial(self) -> Bdd:
         sg = self.symbolic
         both = sg.env_init & sg.sys_init
         return both & self.winning if self.init == "default" else both
@@ -65,7 +72,7 @@ class Solution:
         return f"<Solution {self.game.name}: {verdict}>"
 
 
-def initial_condition_holds(sg, z, init: str = "default"):
+def initial_condition_holds(sg: SymbolicGame, z: Bdd, init: str = "default") -> bool:
     """Whether the initial condition of semantics `init` holds for the winning set `z`."""
     ops = sg.backend
     if init == "default":
@@ -76,12 +83,13 @@ def initial_condition_holds(sg, z, init: str = "default"):
     raise _unknown_init(init)
 
 
-def _unknown_init(init):
+def _unknown_init(init: str) -> MrsError:
     return MrsError(f"unknown initial semantics `{init}`; the semantics are " + ", ".join(INIT_SEMANTICS))
 
 
-def solve(game, init: str = "default", backend=None, early: bool = False, progress=None,
-          restrict: bool = True, recycle: bool = True, reordering: bool = True):
+def solve(game: Game | SymbolicGame, init: str = "default", backend: str | Backend | None = None,
+          early: bool = False, progress: Callable[[str], None] | None = None,
+          restrict: bool = True, recycle: bool = True, reordering: bool = True) -> Solution:
     """Solve `game` (a `Game`, or a `SymbolicGame` already encoded) under semantics `init`.
 
     `backend`: ``"cudd"`` (default when available) or ``"autoref"`` (or a `Backend`).
@@ -107,14 +115,15 @@ def solve(game, init: str = "default", backend=None, early: bool = False, progre
     z, complete = fp.winning_set(stop)
     realizable = complete and initial_condition_holds(sg, z, init)
     t2 = time.perf_counter()
-    stats = dict(fp.stats)
+    stats: dict[str, Any] = dict(fp.stats)
     stats.update({"encode_s": t1 - t0, "solve_s": t2 - t1, "backend": sg.backend.name,
                   "winning_nodes": sg.backend.node_count([z]), "bdd": sg.backend.statistics(),
                   "parts_nodes": sg.sizes()})
-    return Solution(game, sg, init, realizable, z, fp.goals if complete else None, complete, stats,
+    return Solution(game, sg, init, realizable, z, fp.goals if complete else None, complete, stats,  # type: ignore[arg-type]  # complete: all set
                     restricted=restrict)
 
 
-def is_realizable(game, init: str = "default", backend=None):
+def is_realizable(game: Game | SymbolicGame, init: str = "default",
+                  backend: str | Backend | None = None) -> bool:
     """Whether `game` is realizable under semantics `init` (stops as early as it can)."""
     return solve(game, init=init, backend=backend, early=True).realizable

@@ -42,6 +42,13 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Callable
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd, SymbolicGame
+
+Ring = tuple["Bdd", list["Bdd"]]     # (Y_r, [X_r0, X_r1, ...]) of `GoalIterates.rings`
 
 log = logging.getLogger(__name__)
 
@@ -56,7 +63,7 @@ class GoalIterates:
 
     __slots__ = ("goal", "rings", "attractor")
 
-    def __init__(self, goal, rings, attractor) -> None:
+    def __init__(self, goal: int, rings: list[Ring], attractor: Bdd) -> None:
         self.goal = goal
         self.rings = rings
         self.attractor = attractor
@@ -69,7 +76,8 @@ class Fixpoints:
     `progress(text)` is called once per outer pass and goal.
     """
 
-    def __init__(self, sg, restrict: bool = True, recycle: bool = True, progress=None) -> None:
+    def __init__(self, sg: SymbolicGame, restrict: bool = True, recycle: bool = True,
+                 progress: Callable[[str], None] | None = None) -> None:
         self.sg = sg
         self.ops = sg.backend
         self.restrict = restrict
@@ -86,18 +94,18 @@ class Fixpoints:
         self.goal_true = [js == self.true for js in sg.sys_justice]
         self.rho_unfair = [None if je == self.true else rho_s & ~je for je in sg.env_justice]
         self.stats = {"passes": 0, "cox": 0, "x_iterations": 0, "rings": 0}
-        self.goals = [None] * len(sg.sys_justice)
+        self.goals: list[GoalIterates | None] = [None] * len(sg.sys_justice)
 
-    def cox_moves(self, moves):
+    def cox_moves(self, moves: Bdd) -> Bdd:
         """``forall x'. ~rho_e | moves`` for `moves` over (x, y, x') already ``exists y'``."""
         self.stats["cox"] += 1
         return self.ops.or_forall(self.not_rho_e, moves, self.sg.xp)
 
-    def moves_into(self, rel, target):
+    def moves_into(self, rel: Bdd, target: Bdd) -> Bdd:
         """``exists y'. rel & target'`` for a state set `target`."""
         return self.ops.and_exists(rel, self.sg.prime(target), self.sg.yp)
 
-    def winning_set(self, stop=None):
+    def winning_set(self, stop: Callable[[Bdd], bool] | None = None) -> tuple[Bdd, bool]:
         """Z, the greatest fixpoint; `stop(Z)` True ends early (Z is then an upper bound).
 
         Returns (Z, complete): `complete` is False when `stop` ended the iteration.
@@ -112,22 +120,22 @@ class Fixpoints:
                 z = z & y
                 if self.progress:
                     self.progress(f"pass {self.stats['passes']}, goal {j + 1}/{len(self.rho_goal)}: "
-                                  f"{len(self.goals[j].rings)} rings, {time.perf_counter() - t0:.2f}s")
+                                  f"{len(self.goals[j].rings)} rings, {time.perf_counter() - t0:.2f}s")  # type: ignore[union-attr]  # set by attractor(j)
                 if stop is not None and stop(z):
                     return z, False
             log.debug("pass %d: %d controllable predecessors so far", self.stats["passes"], self.stats["cox"])
             if z == z_old:
                 return z, True
 
-    def attractor(self, j, z):
+    def attractor(self, j: int, z: Bdd) -> Bdd:
         """mu Y for goal j against Z = `z`; stores the iterates in ``self.goals[j]``."""
         restrict = z if self.restrict else self.true
-        old = self.goals[j].rings if (self.recycle and self.goals[j] is not None) else None
+        old = self.goals[j].rings if (self.recycle and self.goals[j] is not None) else None  # type: ignore[union-attr]
         live = self.moves_into(self.rho_goal[j], z)
         y = self.false
-        rings = []
+        rings: list[Ring] = []
         while True:
-            xs = []
+            xs: list[Bdd] = []
             grown = y
             for i, rho_unfair in enumerate(self.rho_unfair):
                 if rho_unfair is None:
@@ -161,7 +169,7 @@ class Fixpoints:
         self.goals[j] = GoalIterates(j, rings, y)
         return y
 
-    def inner(self, live, rho_unfair, x, restrict):
+    def inner(self, live: Bdd, rho_unfair: Bdd, x: Bdd, restrict: Bdd) -> Bdd:
         """nu X. cox(live | (rho_s & ~J_e & X')) from the upper bound `x`."""
         while True:
             self.stats["x_iterations"] += 1

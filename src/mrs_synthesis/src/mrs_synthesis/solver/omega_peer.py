@@ -13,11 +13,15 @@ from __future__ import annotations
 
 import contextlib
 import io
+from typing import TYPE_CHECKING
 
 from ..errors import MrsError
 
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd, SymbolicGame
 
-def omega_solve(sg):
+
+def omega_solve(sg: SymbolicGame) -> tuple[Bdd, bool]:
     """(Z, realizable) of `sg` (a `SymbolicGame`) computed by omega.
 
     Raises `MrsError` when omega is missing or a justice condition uses next values.
