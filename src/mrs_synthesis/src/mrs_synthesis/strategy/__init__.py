@@ -13,16 +13,21 @@ reachable part; `minimize` merges states with the same label and equivalent futu
 from __future__ import annotations
 
 import time
+from typing import TYPE_CHECKING, Any
 
 from .explicit import automaton_columns, automaton_dict, explicit_graph
 from .minimize import minimize
 from .symbolic import DEFAULT_PREFERENCE, PREFERENCES, SymbolicStrategy, resolve_preference
 
+if TYPE_CHECKING:
+    from ..solver import Solution
+
 __all__ = ["DEFAULT_PREFERENCE", "PREFERENCES", "SymbolicStrategy", "automaton_columns", "automaton_dict",
            "explicit_graph", "explicit_strategy", "minimize", "resolve_preference"]
 
 
-def explicit_strategy(solution, prefer=DEFAULT_PREFERENCE, stats=None, minimal: bool = True):
+def explicit_strategy(solution: Solution, prefer: str | None = DEFAULT_PREFERENCE,
+                      stats: dict[str, Any] | None = None, minimal: bool = True) -> dict[str, Any]:
     """The explicit automaton (a dict in the file format) of a realizable `solution`.
 
     `prefer`: ``"auto"`` (the default: ``"stay"`` for a robot of a .mrs team, ``"low"``

@@ -20,19 +20,24 @@ An edge ``e`` is a signed integer: ``abs(e)`` is a node id (1 is the constant TR
 from __future__ import annotations
 
 import json
+from typing import TYPE_CHECKING, Any
 
 from ..errors import FileError
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd
+    from .symbolic import SymbolicStrategy
 
 FORMAT = "mrs-symbolic-strategy/1"
 
 
-def goal_bits(count):
+def goal_bits(count: int) -> list[str]:
     """Names of the goal counter's bits for `count` goals (at least one bit)."""
     n = max(1, (max(count, 1) - 1).bit_length())
     return [f"_goal@{i}" for i in range(n)]
 
 
-def _goal_value(bdd, bits, value, primed):
+def _goal_value(bdd: Any, bits: list[str], value: int, primed: bool) -> Bdd:
     u = bdd.true
     for i, b in enumerate(bits):
         v = bdd.var(b + "'" if primed else b)
@@ -40,7 +45,7 @@ def _goal_value(bdd, bits, value, primed):
     return u
 
 
-def symbolic_roots(strategy):
+def symbolic_roots(strategy: SymbolicStrategy) -> tuple[list[str], dict[str, Bdd]]:
     """(goal bit names, {"transitions", "initial", "winning"} BDDs) of a `SymbolicStrategy`."""
     sg = strategy.sg
     bdd = sg.bdd
@@ -58,7 +63,7 @@ def symbolic_roots(strategy):
     return bits, {"transitions": trans, "initial": initial, "winning": strategy.solution.winning}
 
 
-def bdd_file_dict(strategy):
+def bdd_file_dict(strategy: SymbolicStrategy) -> dict[str, Any]:
     """The file's dict for a `SymbolicStrategy`."""
     sg = strategy.sg
     bits, roots = symbolic_roots(strategy)
@@ -67,7 +72,8 @@ def bdd_file_dict(strategy):
     try:
         names = sorted(bdd.vars, key=bdd.level_of_var)
         var_index = {v: i for i, v in enumerate(names)}
-        nodes, ids = [], {}
+        nodes: list[list[int]] = []
+        ids: dict[int, int] = {}
         edges = {k: _export(u, bdd, var_index, nodes, ids) for k, u in roots.items()}
     finally:
         sg.backend.reordering(old)
@@ -76,9 +82,10 @@ def bdd_file_dict(strategy):
             "nodes": nodes}
 
 
-def _export(root, bdd, var_index, nodes, ids):
+def _export(root: Bdd, bdd: Any, var_index: dict[str, int], nodes: list[list[int]],
+            ids: dict[int, int]) -> int:
     """The signed edge of `root`, appending the nodes below it (children first)."""
-    stack = [(root, None)]
+    stack: list[tuple[Bdd, tuple[Bdd, Bdd] | None]] = [(root, None)]
     while stack:
         u, kids = stack.pop()
         if u == bdd.true or u == bdd.false:
@@ -97,18 +104,18 @@ def _export(root, bdd, var_index, nodes, ids):
     return _signed(root, bdd, ids)
 
 
-def id_of(u):
+def id_of(u: Bdd) -> int:
     return int(u)
 
 
-def _regular(u):
+def _regular(u: Bdd) -> Bdd:
     """`u` or its complement, whichever is the non-complemented node."""
     if getattr(u, "negated", False):
         return ~u
     return u
 
 
-def _signed(u, bdd, ids):
+def _signed(u: Bdd, bdd: Any, ids: dict[int, int]) -> int:
     if u == bdd.true:
         return 1
     if u == bdd.false:
@@ -118,7 +125,7 @@ def _signed(u, bdd, ids):
     return -k if reg != u else k
 
 
-def write_bdd_file(strategy, path):
+def write_bdd_file(strategy: SymbolicStrategy, path: str) -> dict[str, Any]:
     """Write the symbolic strategy of `strategy` to `path`."""
     data = bdd_file_dict(strategy)
     try:
@@ -130,7 +137,7 @@ def write_bdd_file(strategy, path):
     return data
 
 
-def read_bdd_file(path, bdd):
+def read_bdd_file(path: str, bdd: Any) -> tuple[dict[str, Bdd], dict[str, Any]]:
     """The roots of a strategy BDD file, rebuilt in the `dd` manager `bdd` (vars declared)."""
     try:
         with open(path, encoding="utf-8") as f:
@@ -145,7 +152,7 @@ def read_bdd_file(path, bdd):
             bdd.declare(v)
     made = {1: bdd.true}
 
-    def get(e):
+    def get(e: int) -> Bdd:
         u = made[abs(e)]
         return ~u if e < 0 else u
 

@@ -10,13 +10,14 @@ from __future__ import annotations
 
 import shutil
 import subprocess
+from typing import Any
 
 from ..errors import MrsError
 
 MAX_STATES = 300
 
 
-def automaton_dot(automaton):
+def automaton_dot(automaton: dict[str, Any]) -> str:
     """The DOT text of an automaton dict (the file format)."""
     states = automaton["states"]
     if len(states) > MAX_STATES:
@@ -42,7 +43,7 @@ def automaton_dot(automaton):
     return "\n".join(lines) + "\n"
 
 
-def write_dot(automaton, dot_path, png_path=None):
+def write_dot(automaton: dict[str, Any], dot_path: str, png_path: str | None = None) -> list[str]:
     """Write the DOT file, and the PNG when `png_path` is given and `dot` is installed.
 
     Returns the list of files written.
@@ -63,5 +64,5 @@ def write_dot(automaton, dot_path, png_path=None):
     return written
 
 
-def _quote(text):
+def _quote(text: object) -> str:
     return '"' + str(text).replace("\\", "\\\\").replace('"', '\\"').replace("\n", "\\n") + '"'

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import gc
 import logging
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -23,6 +25,10 @@ from ..bdd.minterms import keys_to_bits, minterm_keys, row_keys
 from ..compact import AutomatonColumns, Column
 from .props import assumption_entries, location_columns, proposition_columns, spec_entry
 
+if TYPE_CHECKING:
+    from ..game import Game
+    from .symbolic import SymbolicStrategy
+
 log = logging.getLogger(__name__)
 
 
@@ -30,7 +36,8 @@ class ExplicitGraph:
     """The automaton as arrays: `bits` (states x current variables `names`), `goal`,
     `initial` (ids), `succ_ptr`/`succ` (CSR successor lists, each sorted by id)."""
 
-    def __init__(self, names, bits, goal, initial, succ_ptr, succ) -> None:
+    def __init__(self, names: list[str], bits: np.ndarray, goal: np.ndarray, initial: list[int],
+                 succ_ptr: np.ndarray, succ: np.ndarray) -> None:
         self.names = names
         self.bits = bits
         self.goal = goal
@@ -41,20 +48,22 @@ class ExplicitGraph:
     def __len__(self) -> int:
         return len(self.goal)
 
-    def transitions(self):
+    def transitions(self) -> int:
         return int(self.succ_ptr[-1])
 
-    def successors(self, k):
+    def successors(self, k: int) -> np.ndarray:
         return self.succ[self.succ_ptr[k]:self.succ_ptr[k + 1]]
 
 
 class _StateIndex:
     """The reachable states of each goal, sorted by key: id = goal offset + rank."""
 
-    def __init__(self, strategy, cur) -> None:
+    def __init__(self, strategy: SymbolicStrategy, cur: list[str]) -> None:
         backend = strategy.sg.backend
-        self.blocks, self.offsets, self.total = [], [], 0
-        for reach in strategy.reachable:
+        self.blocks: list[tuple[np.ndarray, np.ndarray]] = []
+        self.offsets: list[int] = []
+        self.total = 0
+        for reach in strategy.reachable:  # type: ignore[union-attr]  # explicit_graph computed it
             keys = minterm_keys(backend, reach, [cur])[0]
             rk = row_keys(keys)
             order = np.argsort(rk, kind="stable")
@@ -62,7 +71,7 @@ class _StateIndex:
             self.offsets.append(self.total)
             self.total += len(keys)
 
-    def ids(self, goal, keys):
+    def ids(self, goal: int, keys: np.ndarray) -> np.ndarray:
         sorted_rk = self.blocks[goal][1]
         rk = row_keys(keys)
         at = np.searchsorted(sorted_rk, rk)
@@ -70,14 +79,14 @@ class _StateIndex:
             raise AssertionError("explicit_graph: a move leads outside the reachable states")
         return self.offsets[goal] + at
 
-    def keys(self):
+    def keys(self) -> np.ndarray:
         return np.concatenate([b[0] for b in self.blocks], axis=0)
 
-    def goals(self):
+    def goals(self) -> np.ndarray:
         return np.concatenate([np.full(len(b[0]), j, np.int64) for j, b in enumerate(self.blocks)])
 
 
-def explicit_graph(strategy):
+def explicit_graph(strategy: SymbolicStrategy) -> ExplicitGraph:
     """The reachable part of `strategy` (a `SymbolicStrategy`) as an `ExplicitGraph`."""
     sg, backend = strategy.sg, strategy.sg.backend
     if strategy.reachable is None:
@@ -86,15 +95,15 @@ def explicit_graph(strategy):
     n = len(strategy.moves)
     index = _StateIndex(strategy, cur)
     init_ids = index.ids(0, minterm_keys(backend, strategy.initial, [cur])[0])
-    src, dst = [np.zeros(0, np.int64)], [np.zeros(0, np.int64)]
+    src_parts, dst_parts = [np.zeros(0, np.int64)], [np.zeros(0, np.int64)]
     for j in range(n):
-        if strategy.reachable[j] == sg.bdd.false:
+        if strategy.reachable[j] == sg.bdd.false:  # type: ignore[index]  # computed above
             continue
         for m, rel in strategy.advance[j]:
-            skeys, dkeys = minterm_keys(backend, strategy.reachable[j] & rel, [cur, nxt])
-            src.append(index.ids(j, skeys))
-            dst.append(index.ids((j + m) % n, dkeys))
-    src, dst = np.concatenate(src), np.concatenate(dst)
+            skeys, dkeys = minterm_keys(backend, strategy.reachable[j] & rel, [cur, nxt])  # type: ignore[index]
+            src_parts.append(index.ids(j, skeys))
+            dst_parts.append(index.ids((j + m) % n, dkeys))
+    src, dst = np.concatenate(src_parts), np.concatenate(dst_parts)
     total = index.total
     counts = np.bincount(src, minlength=total)
     ptr = np.zeros(total + 1, dtype=np.int64)
@@ -105,7 +114,8 @@ def explicit_graph(strategy):
                       rows_sorted=True)
 
 
-def renumbered(names, bits, goal, init_ids, ptr, dst, rows_sorted: bool = False):
+def renumbered(names: list[str], bits: np.ndarray, goal: np.ndarray, init_ids: Sequence[int] | np.ndarray,
+               ptr: np.ndarray, dst: np.ndarray, rows_sorted: bool = False) -> ExplicitGraph:
     """The `ExplicitGraph` of states `bits`/`goal` with successor lists ``dst[ptr[k]:ptr[k+1]]``
     (`rows_sorted`: already ascending), renumbered breadth-first from the initial states
     `init_ids`, successor lists sorted."""
@@ -126,14 +136,14 @@ def renumbered(names, bits, goal, init_ids, ptr, dst, rows_sorted: bool = False)
     return ExplicitGraph(names, bits[order], goal[order], initial, new_ptr, targets)
 
 
-def _gather(ptr, rows, counts):
+def _gather(ptr: np.ndarray, rows: np.ndarray, counts: np.ndarray) -> np.ndarray:
     """Indices into the CSR data of `ptr` of the rows `rows` (with `counts` entries each), in turn."""
     starts = np.zeros(len(rows) + 1, dtype=np.int64)
     np.cumsum(counts, out=starts[1:])
     return np.repeat(ptr[rows] - starts[:-1], counts) + np.arange(starts[-1], dtype=np.int64)
 
 
-def _bfs_order(n, init_ids, ptr, dst):
+def _bfs_order(n: int, init_ids: Sequence[int] | np.ndarray, ptr: np.ndarray, dst: np.ndarray) -> np.ndarray:
     """State ids in breadth-first order from the initial states (then any unreached).
 
     Level by level: a level's successors in the order of its states and of their successor
@@ -141,7 +151,7 @@ def _bfs_order(n, init_ids, ptr, dst):
     them.
     """
     seen = np.zeros(n, bool)
-    levels = []
+    levels: list[np.ndarray] = []
     frontier = np.sort(np.asarray(init_ids, dtype=np.int64))
     frontier = frontier[np.r_[True, frontier[1:] != frontier[:-1]]] if len(frontier) else frontier
     while len(frontier):
@@ -153,13 +163,13 @@ def _bfs_order(n, init_ids, ptr, dst):
     return np.concatenate(levels)
 
 
-def _first_occurrences(ids):
+def _first_occurrences(ids: np.ndarray) -> np.ndarray:
     """`ids` without repetitions, each at its first position."""
     _, first = np.unique(ids, return_index=True)
     return ids[np.sort(first)]
 
 
-def automaton_columns(graph, game):
+def automaton_columns(graph: ExplicitGraph, game: Game) -> AutomatonColumns:
     """The automaton of an `ExplicitGraph` as columns (`compact.AutomatonColumns`): the file's
     top-level keys and one column per per-state field (docs/automaton.md, "The automaton file")."""
     inputs, in_cols = proposition_columns(game, graph, "inputs")
@@ -188,12 +198,12 @@ def automaton_columns(graph, game):
     return AutomatonColumns(header, graph.initial, columns, graph.succ_ptr, graph.succ)
 
 
-def automaton_dict(graph, game):
+def automaton_dict(graph: ExplicitGraph, game: Game) -> dict[str, Any]:
     """The automaton file's dict (docs/automaton.md, "The automaton file") of an `ExplicitGraph`."""
     return columns_dict(automaton_columns(graph, game))
 
 
-def columns_dict(columns):
+def columns_dict(columns: AutomatonColumns) -> dict[str, Any]:
     """The automaton dict of an `AutomatonColumns`, top-level keys in the file's order."""
     gc_was = gc.isenabled()
     gc.disable()            # hundreds of thousands of small dicts: no collection while building

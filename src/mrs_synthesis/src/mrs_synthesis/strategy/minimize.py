@@ -25,14 +25,19 @@ breadth-first numbering), whose goal index it keeps, and is renumbered breadth-f
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .explicit import renumbered
 
+if TYPE_CHECKING:
+    from .explicit import ExplicitGraph
+
 _ATTEMPTS = 4
 
 
-def minimize(graph, seed: int = 0):
+def minimize(graph: ExplicitGraph, seed: int = 0) -> ExplicitGraph:
     """The smallest `ExplicitGraph` equivalent to `graph` (states merged as above)."""
     n = len(graph)
     if n == 0:
@@ -50,7 +55,7 @@ def minimize(graph, seed: int = 0):
     raise AssertionError("minimize: no exact partition after repeated hashing")
 
 
-def _label_blocks(bits):
+def _label_blocks(bits: np.ndarray) -> np.ndarray:
     """Block ids (0..k-1) of the distinct rows of the bool matrix `bits`."""
     if bits.shape[1] == 0:
         return np.zeros(len(bits), dtype=np.int64)
@@ -60,7 +65,7 @@ def _label_blocks(bits):
     return inverse.ravel().astype(np.int64)
 
 
-def _refine(block, src, dst, n, seed):
+def _refine(block: np.ndarray, src: np.ndarray, dst: np.ndarray, n: int, seed: int) -> np.ndarray:
     """Moore's refinement from `block` until stable (hashed signatures)."""
     count = int(block.max()) + 1
     rounds = 0
@@ -74,7 +79,7 @@ def _refine(block, src, dst, n, seed):
         block, count, rounds = new_block, new_count, rounds + 1
 
 
-def _splitmix64(x, stream):
+def _splitmix64(x: np.ndarray, stream: int) -> np.ndarray:
     """SplitMix64 (Steele, Lea, Flood 2014) of the uint64 array `x` in stream `stream`."""
     with np.errstate(over="ignore"):
         z = x * np.uint64(0x9E3779B97F4A7C15) + np.uint64(stream) * np.uint64(0xD1B54A32D192ED03)
@@ -83,7 +88,7 @@ def _splitmix64(x, stream):
         return z ^ (z >> np.uint64(31))
 
 
-def _group(*keys):
+def _group(*keys: np.ndarray) -> tuple[np.ndarray, int]:
     """Ids 0..k-1 of the distinct rows of the integer columns `keys`, and k."""
     order = np.lexsort(keys[::-1])
     change = np.zeros(len(order), dtype=bool)
@@ -96,7 +101,7 @@ def _group(*keys):
     return ids, int(ids.max()) + 1
 
 
-def _row_sums(values, src, n):
+def _row_sums(values: np.ndarray, src: np.ndarray, n: int) -> np.ndarray:
     """Per state, the sum (mod 2**64) of `values` over its transitions (`src` sorted)."""
     out = np.zeros(n, dtype=np.uint64)
     if len(values):
@@ -105,14 +110,14 @@ def _row_sums(values, src, n):
     return out
 
 
-def _successor_blocks(block, ptr, succ):
+def _successor_blocks(block: np.ndarray, ptr: np.ndarray, succ: np.ndarray) -> np.ndarray:
     """Each state's successor blocks, sorted within its row (CSR rows of `ptr`)."""
     rows = np.repeat(np.arange(len(block), dtype=np.int64), np.diff(ptr))
     values = block[succ]
     return values[np.argsort(rows * (int(block.max()) + 1) + values)]
 
 
-def _is_congruence(block, first, ptr, sorted_blocks):
+def _is_congruence(block: np.ndarray, first: np.ndarray, ptr: np.ndarray, sorted_blocks: np.ndarray) -> bool:
     """Whether every state has the same successor blocks (`sorted_blocks`) as its block's first state."""
     rep = first[block]
     counts = np.diff(ptr)
@@ -123,7 +128,7 @@ def _is_congruence(block, first, ptr, sorted_blocks):
     return bool(np.array_equal(sorted_blocks, sorted_blocks[ptr[rep[rows]] + offsets]))
 
 
-def _by_first_member(block):
+def _by_first_member(block: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """`block` renumbered in the order of each block's lowest state id, and those ids."""
     n = len(block)
     first = np.full(int(block.max()) + 1, n, dtype=np.int64)
@@ -134,7 +139,8 @@ def _by_first_member(block):
     return rank[block], first[order]
 
 
-def _quotient(graph, block, first, sorted_blocks):
+def _quotient(graph: ExplicitGraph, block: np.ndarray, first: np.ndarray,
+              sorted_blocks: np.ndarray) -> ExplicitGraph:
     """The automaton of the blocks: each block's first state with its successors' blocks."""
     count = len(first)
     counts = np.diff(graph.succ_ptr)[first]

@@ -11,6 +11,8 @@ from __future__ import annotations
 
 import hashlib
 import os
+from collections.abc import Callable, Mapping
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 
@@ -18,11 +20,18 @@ from ..automaton import location_fields
 from ..errors import MrsError
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor, to_text
 
+if TYPE_CHECKING:
+    from ..game import Conjunct, Game
+    from ..logic.formula import Formula
+    from .explicit import ExplicitGraph
+
+T = TypeVar("T")
+
 # Larger expansions of a shared formula DAG (slugsin memories) are refused, not written.
 MAX_EXPR_NODES = 200_000
 
 
-def visible(game, kind):
+def visible(game: Game, kind: str) -> list[str]:
     """The proposition names of `kind` (``"inputs"``/``"outputs"``) for the file."""
     names = game.visible_inputs if kind == "inputs" else game.visible_outputs
     if names is None:
@@ -37,7 +46,7 @@ def visible(game, kind):
     return names
 
 
-def proposition_columns(game, graph, kind):
+def proposition_columns(game: Game, graph: ExplicitGraph, kind: str) -> tuple[list[str], np.ndarray]:
     """(names, bool array states x names) of the visible propositions of `kind`."""
     names = visible(game, kind)
     column = {n: graph.bits[:, k] for k, n in enumerate(graph.names)}
@@ -46,12 +55,12 @@ def proposition_columns(game, graph, kind):
     return names, arr
 
 
-def location_columns(game, graph):
+def location_columns(game: Game, graph: ExplicitGraph) -> dict[str, tuple[str, np.ndarray]]:
     """{key: (encoding, array)} of `automaton.location_fields`, one row per state: a region
     field as ``("name", index into the region names, -1 for a code that names none)``, a
     Boolean one as ``("bool", bools)``. Empty for a robot that does not move."""
     col = {n: k for k, n in enumerate(graph.names)}
-    out = {}
+    out: dict[str, tuple[str, np.ndarray]] = {}
     for key, var in location_fields(game):
         if isinstance(var, str):
             out[key] = ("bool", graph.bits[:, col[var]].astype(bool))
@@ -64,12 +73,12 @@ def location_columns(game, graph):
     return out
 
 
-def fold(formula, fn):
+def fold(formula: Formula, fn: Callable[[Any, list[T]], T]) -> T:
     """Post-order fold of a formula DAG without recursion: ``fn(node, child values)``.
 
     Each shared node is visited once; leaves get ``fn(node, [])``.
     """
-    memo = {}
+    memo: dict[int, Any] = {}
     stack = [(formula, False)]
     while stack:
         node, ready = stack.pop()
@@ -85,15 +94,16 @@ def fold(formula, fn):
     return memo[id(formula)]
 
 
-def evaluate_rows(formula, column, defines):
+def evaluate_rows(formula: Formula, column: Mapping[str, np.ndarray],
+                  defines: Mapping[str, Formula]) -> np.ndarray:
     """The value of a current-step `formula` on every row (numpy bool vector).
 
     `column` maps variable names to bool vectors; names of `defines` are expanded.
     """
     n = len(next(iter(column.values()))) if column else 0
-    expanded = {}
+    expanded: dict[str, np.ndarray] = {}
 
-    def ev(node, vals):
+    def ev(node: Any, vals: list[np.ndarray]) -> np.ndarray:
         t = type(node)
         if t is Var:
             if node.name in column:
@@ -122,7 +132,7 @@ def evaluate_rows(formula, column, defines):
     return fold(formula, ev)
 
 
-def spec_entry(game):
+def spec_entry(game: Game) -> dict[str, str | None]:
     """``{"path", "sha256"}`` of the game's source file (sha256 None when unreadable)."""
     path = game.source
     digest = None
@@ -134,9 +144,9 @@ def spec_entry(game):
     return {"path": path, "sha256": digest}
 
 
-def assumption_entries(game):
+def assumption_entries(game: Game) -> list[dict[str, Any]]:
     """The environment's initial and safety conjuncts, as the file lists them."""
-    out = []
+    out: list[dict[str, Any]] = []
     for kind, part in (("initial", game.env_init), ("safety", game.env_safety)):
         for c in part:
             _check_size(c)
@@ -146,8 +156,8 @@ def assumption_entries(game):
     return out
 
 
-def _check_size(conjunct) -> None:
-    def size(node, vals):
+def _check_size(conjunct: Conjunct) -> None:
+    def size(node: Formula, vals: list[int]) -> int:
         total = 1 + sum(vals)
         if total > MAX_EXPR_NODES:
             raise MrsError(f"{conjunct.where()}: the assumption expands to more than "
@@ -157,12 +167,12 @@ def _check_size(conjunct) -> None:
     fold(conjunct.formula, size)
 
 
-def flatten(formula):
+def flatten(formula: Formula) -> Formula:
     """`formula` with nested chains of And (Or) made one n-ary node (shallower trees)."""
-    def fn(node, vals):
+    def fn(node: Any, vals: list[Any]) -> Formula:
         t = type(node)
         if t in (And, Or):
-            args = []
+            args: list[Formula] = []
             for v in vals:
                 args.extend(v.args if type(v) is t else (v,))
             return t(args, span=node.span)
@@ -178,9 +188,9 @@ def flatten(formula):
 _OPS = {Not: "!", Next: "X", And: "&&", Or: "||", Implies: "->", Iff: "<->", Xor: "^"}
 
 
-def to_expr(formula):
+def to_expr(formula: Formula) -> Any:
     """The JSON form of a formula (README: ``["->", a, b]``, ``["X", e]``, names, bools)."""
-    def fn(node, vals):
+    def fn(node: Any, vals: list[Any]) -> Any:
         t = type(node)
         if t is Var:
             return node.name

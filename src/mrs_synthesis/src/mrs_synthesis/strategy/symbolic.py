@@ -28,7 +28,14 @@ JCSS 2012 (Sect. 5, the strategy of the nu Z. mu Y. nu X fixpoint) and slugs'
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from ..errors import MrsError
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd, SymbolicGame
+    from ..game import Game
+    from ..solver import Solution
 
 # "stay": keep region and outputs; "low": each output FALSE where possible (slugs' choice, so
 # automata match slugs'); "rest": keep the region, each other output FALSE where possible;
@@ -38,7 +45,7 @@ PREFERENCES = ("auto", "stay", "low", "rest", None)
 DEFAULT_PREFERENCE = "auto"
 
 
-def resolve_preference(prefer, game):
+def resolve_preference(prefer: str | None, game: Game) -> str | None:
     """The preference ``"auto"`` stands for in `game`; other preferences unchanged.
 
     A robot of a .mrs team (its game names its actions, `Game.visible_outputs`) keeps its
@@ -66,7 +73,8 @@ class SymbolicStrategy:
     then win from Z only (analyses play them from chosen states, `mrs_synthesis.analysis`).
     """
 
-    def __init__(self, solution, prefer=DEFAULT_PREFERENCE, partial: bool = False) -> None:
+    def __init__(self, solution: Solution, prefer: str | None = DEFAULT_PREFERENCE,
+                 partial: bool = False) -> None:
         if solution.goals is None or not (solution.realizable or partial):
             raise MrsError(f"{solution.game.name}: no strategy, the specification is unrealizable")
         if prefer not in PREFERENCES:
@@ -83,11 +91,11 @@ class SymbolicStrategy:
         self.moves = [self._goal_moves(j) for j in range(n)]
         self.advance = [self._advance(j) for j in range(n)]
         self.initial = self._initial()
-        self.reachable = None
+        self.reachable: list[Bdd] | None = None
 
     # --- per-goal moves -----------------------------------------------------------------
 
-    def _goal_moves(self, j, legal: bool = True, choose: bool = True):
+    def _goal_moves(self, j: int, legal: bool = True, choose: bool = True) -> Bdd:
         """rho_1..rho_3 of goal j: the first entry answering each (state, next input); for
         the inputs the environment's safety allows, or (`legal` False) for those it forbids
         (recovery transitions, `analysis.recovery`); `choose` False: before `determinize`."""
@@ -97,7 +105,7 @@ class SymbolicStrategy:
         reach = rho_s & sg.sys_justice[j] & sg.prime(z)
         covered = sg.bdd.false
         moves = sg.bdd.false
-        rings = self.solution.goals[j].rings
+        rings = self.solution.goals[j].rings  # type: ignore[index]  # checked in __init__
         for y, xs in rings[:-1]:
             closer = reach | (rho_s & sg.prime(y))
             for i, x in enumerate(xs):
@@ -111,7 +119,7 @@ class SymbolicStrategy:
         moves = moves & z & (sg.env_safety if legal else ~sg.env_safety)
         return determinize(self.sg, moves, self._preferences()) if self.prefer and choose else moves
 
-    def _preferences(self):
+    def _preferences(self) -> list[Bdd]:
         """The preference as a list of BDDs over (y, y'), strongest first."""
         sg = self.sg
         bdd = sg.bdd
@@ -120,7 +128,7 @@ class SymbolicStrategy:
         game = sg.game
         region = game.region_var()
         region_bits = list(region.bits) if region else []
-        prefs = []
+        prefs: list[Bdd] = []
         if region_bits:
             prefs.append(_conj_same(bdd, region_bits))
         others = [v for v in sg.y if v not in region_bits]
@@ -131,14 +139,14 @@ class SymbolicStrategy:
         prefs += [_same(bdd, v) for v in region_bits]
         return prefs
 
-    def _advance(self, j, moves=None):
+    def _advance(self, j: int, moves: Bdd = None) -> list[tuple[int, Bdd]]:
         """[(m, moves that advance the goal index by m)] for goal j (of `moves`, a relation
         of goal j; default `self.moves[j]`)."""
         sg = self.sg
         goals = self.goals
         n = len(goals)
         moves = self.moves[j] if moves is None else moves
-        parts = []
+        parts: list[tuple[int, Bdd]] = []
         stay = moves & ~goals[j]
         if stay != sg.bdd.false:
             parts.append((0, stay))
@@ -155,7 +163,7 @@ class SymbolicStrategy:
             parts.append((m % n if n else 0, rest))
         return parts
 
-    def _initial(self):
+    def _initial(self) -> Bdd:
         sg = self.sg
         chosen = self.solution.initial
         if self.solution.init == "robotics" or not self.prefer:
@@ -168,7 +176,7 @@ class SymbolicStrategy:
 
     # --- reachability -------------------------------------------------------------------
 
-    def compute_reachable(self, start=None):
+    def compute_reachable(self, start: list[Bdd] | None = None) -> list[Bdd]:
         """`reachable[j]`: the states reachable from `initial` with goal j (BFS on BDDs), or
         from `start` (a list of state sets, one per goal)."""
         sg, ops = self.sg, self.sg.backend
@@ -192,14 +200,14 @@ class SymbolicStrategy:
         self.reachable = reach
         return reach
 
-    def state_count(self):
+    def state_count(self) -> int:
         """The number of reachable (state, goal) pairs."""
         if self.reachable is None:
             self.compute_reachable()
         nvars = len(self.sg.x) + len(self.sg.y)
-        return int(sum(self.sg.bdd.count(r, nvars) for r in self.reachable if r != self.sg.bdd.false))
+        return int(sum(self.sg.bdd.count(r, nvars) for r in self.reachable if r != self.sg.bdd.false))  # type: ignore[union-attr]  # computed above
 
-    def transition_count(self):
+    def transition_count(self) -> int:
         """The number of transitions of the reachable part (the explicit automaton's size).
 
         Each reachable state answers each input its environment allows exactly once, so
@@ -211,25 +219,25 @@ class SymbolicStrategy:
         sg = self.sg
         nvars = 2 * len(sg.x) + len(sg.y)
         total = 0
-        for reach in self.reachable:
+        for reach in self.reachable:  # type: ignore[union-attr]  # computed above
             u = reach & sg.env_safety
             if u != sg.bdd.false:
                 total += sg.bdd.count(u, nvars)
         return int(total)
 
 
-def _same(bdd, name):
+def _same(bdd: Any, name: str) -> Bdd:
     return bdd.apply("<=>", bdd.var(name), bdd.var(name + "'"))
 
 
-def _conj_same(bdd, names):
+def _conj_same(bdd: Any, names: list[str]) -> Bdd:
     u = bdd.true
     for name in names:
         u = u & _same(bdd, name)
     return u
 
 
-def determinize(sg, moves, preferences):
+def determinize(sg: SymbolicGame, moves: Bdd, preferences: list[Bdd]) -> Bdd:
     """`moves` narrowed by each preference in turn, where the preference can be met.
 
     For each preference p: where some move satisfies p (for that state and next input),
