@@ -20,12 +20,18 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from .errors import FileError
 from .files import load_json, shown
 from .game import INSIDE  # noqa: F401 (the input behind a fast/slow state's `inside`)
+
+if TYPE_CHECKING:
+    from .compact import AutomatonColumns
+    from .game import Game
 
 FORMAT = "mrs-automaton/2"
 FORMAT_V1 = "mrs-automaton/1"      # without `semantics` (then sync) and fast/slow states
@@ -38,7 +44,7 @@ OPTIONAL_KEYS = ("cooperative", "recovery")
 RECOVERY_KEYS = ("state", "inputs", "successor")
 
 
-def location_fields(game):
+def location_fields(game: Game) -> list[tuple[str, Any]]:
     """The state fields of the automaton file that hold the robot's location, as
     ``(key, variable)``: an `IntVar` (the field is a region name) or a Boolean variable.
 
@@ -56,11 +62,11 @@ def location_fields(game):
     return []
 
 
-def location_bits(game, states):
+def location_bits(game: Game, states: Sequence[dict[str, Any]]) -> dict[str, np.ndarray]:
     """{bit: bool array} of the location variables from file states (the inverse of
     `location_columns`); raises KeyError or ValueError on a malformed field."""
     n = len(states)
-    out = {}
+    out: dict[str, np.ndarray] = {}
     for key, var in location_fields(game):
         if isinstance(var, str):
             out[var] = np.fromiter((bool(s[key]) for s in states), bool, n)
@@ -75,17 +81,17 @@ def location_bits(game, states):
 COMPACT_EXTENSION = ".npz"
 
 
-def automaton_path(directory, robot, compact: bool = False):
+def automaton_path(directory: str, robot: str, compact: bool = False) -> str:
     """``DIR/<robot>.automaton.json`` (``.npz`` when `compact`)."""
     return os.path.join(directory, f"{robot}.automaton" + (COMPACT_EXTENSION if compact else ".json"))
 
 
-def is_compact(path):
+def is_compact(path: str | os.PathLike[str]) -> bool:
     """Whether `path` names a compact automaton file (``.npz``)."""
     return os.fspath(path).endswith(COMPACT_EXTENSION)
 
 
-def write_automaton(automaton, path):
+def write_automaton(automaton: dict[str, Any] | AutomatonColumns, path: str) -> None:
     """Write `automaton` (a dict in the file format) to `path`, atomically.
 
     A ``.npz`` path gets the compact form (`compact.write_compact`, which also takes an
@@ -119,7 +125,7 @@ def write_automaton(automaton, path):
         raise FileError(path, f"cannot write the automaton: {exc.strerror or exc}") from None
 
 
-def read_automaton(path):
+def read_automaton(path: str | os.PathLike[str]) -> dict[str, Any]:
     """The automaton dict of the file at `path`, checked; a `FileError` names what is wrong.
 
     A ``.npz`` file is read as the compact form and returned as the same dict.
@@ -138,7 +144,7 @@ def read_automaton(path):
     return data
 
 
-def check_automaton(data):
+def check_automaton(data: Any) -> str | None:
     """The first structural problem of an automaton dict, or None."""
     if not isinstance(data, dict):
         return "not an automaton (the top level is not an object)"
@@ -169,7 +175,7 @@ def check_automaton(data):
     return _check_recovery(data, n) if "recovery" in data else None
 
 
-def _check_recovery(data, n):
+def _check_recovery(data: dict[str, Any], n: int) -> str | None:
     """The first structural problem of the optional ``recovery`` list, or None."""
     if not isinstance(data["recovery"], list):
         return "`recovery` is not a list"
@@ -188,7 +194,7 @@ def _check_recovery(data, n):
     return None
 
 
-def _check_state(k, state, data, n):
+def _check_state(k: int, state: Any, data: dict[str, Any], n: int) -> str | None:
     if not isinstance(state, dict):
         return "not an object"
     sensed = data["semantics"] == "fastslow" and data["regions"]

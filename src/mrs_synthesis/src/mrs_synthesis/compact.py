@@ -29,10 +29,14 @@ from __future__ import annotations
 
 import json
 import os
+from collections.abc import Callable
+from typing import Any, NoReturn
 
 import numpy as np
 
 from .errors import FileError
+
+Fail = Callable[[str], NoReturn]
 
 CONTAINER = "mrs-columns/1"
 ENCODINGS = ("bits", "name", "int", "bool")
@@ -47,7 +51,7 @@ class Column:
 
     __slots__ = ("encoding", "values", "names")
 
-    def __init__(self, encoding, values, names=None) -> None:
+    def __init__(self, encoding: str, values: np.ndarray, names: str | None = None) -> None:
         if encoding not in ENCODINGS:
             raise ValueError(f"unknown column encoding `{encoding}`; the encodings are "
                              + ", ".join(ENCODINGS))
@@ -61,7 +65,8 @@ class AutomatonColumns:
     `initial` (ids), `columns` ({field: Column}, in the order of a state's keys),
     `succ_ptr`/`succ` (CSR successor lists, each sorted)."""
 
-    def __init__(self, header, initial, columns, succ_ptr, succ) -> None:
+    def __init__(self, header: dict[str, Any], initial: Any, columns: dict[str, Column], succ_ptr: Any,
+                 succ: Any) -> None:
         self.header = header
         self.initial = np.asarray(initial, dtype=np.int64)
         self.columns = columns
@@ -71,16 +76,16 @@ class AutomatonColumns:
     def __len__(self) -> int:
         return len(self.succ_ptr) - 1
 
-    def to_dict(self):
+    def to_dict(self) -> dict[str, Any]:
         """The automaton dict of the JSON form (one dict per state)."""
         n = len(self)
         fields = {name: _field_values(self.header, col, n) for name, col in self.columns.items()}
         ptr, succ = self.succ_ptr.tolist(), self.succ.tolist()
-        states = [None] * n
+        states: list[Any] = [None] * n
         shared = [(name, table, rows) for name, (table, rows) in fields.items() if rows is not None]
         plain = [(name, table) for name, (table, rows) in fields.items() if rows is None]
         for k in range(n):
-            state = {"id": k}
+            state: dict[str, Any] = {"id": k}
             for name, table, rows in shared:
                 value = table[rows[k]]
                 state[name] = value.copy() if isinstance(value, dict) else value
@@ -94,10 +99,10 @@ class AutomatonColumns:
         return out
 
 
-def _field_values(header, col, n):
+def _field_values(header: dict[str, Any], col: Column, n: int) -> tuple[list[Any], list[int] | None]:
     """(table, rows): state k's value is ``table[rows[k]]`` (or ``table[k]`` when rows is None)."""
     if col.encoding == "bits":
-        names = header[col.names]
+        names = header[col.names]  # type: ignore[index]  # a bits column names its list
         if not names:
             return [{}], [0] * n
         packed = np.ascontiguousarray(np.packbits(col.values, axis=1))
@@ -105,18 +110,18 @@ def _field_values(header, col, n):
         _, first, inverse = np.unique(keys, return_index=True, return_inverse=True)
         return [dict(zip(names, row)) for row in col.values[first].tolist()], inverse.ravel().tolist()
     if col.encoding == "name":
-        names = list(header[col.names]) + [None]          # -1 picks None
+        names = list(header[col.names]) + [None]  # type: ignore[index]  # -1 picks None
         return names, col.values.tolist()
     if col.encoding == "bool":
         return col.values.astype(bool).tolist(), None
     return col.values.astype(np.int64).tolist(), None
 
 
-def columns_from_dict(automaton):
+def columns_from_dict(automaton: dict[str, Any]) -> AutomatonColumns:
     """The `AutomatonColumns` of an automaton dict (every per-state field becomes a column)."""
     states = automaton["states"]
     header = {k: v for k, v in automaton.items() if k not in ("states", "initial")}
-    columns = {}
+    columns: dict[str, Column] = {}
     for field in [k for k in (states[0] if states else {}) if k not in ("id", "successors")]:
         values = [s[field] for s in states]
         columns[field] = _column_of(field, values, header)
@@ -127,7 +132,7 @@ def columns_from_dict(automaton):
     return AutomatonColumns(header, automaton["initial"], columns, ptr, succ)
 
 
-def _column_of(field, values, header):
+def _column_of(field: str, values: list[Any], header: dict[str, Any]) -> Column:
     if field in ("inputs", "outputs"):
         names = header[field]
         return Column("bits", np.array([[v[n] for n in names] for v in values], dtype=bool)
@@ -146,7 +151,7 @@ def _column_of(field, values, header):
 
 # --- writing --------------------------------------------------------------------------------------
 
-def write_compact(data, path):
+def write_compact(data: AutomatonColumns | dict[str, Any], path: str) -> None:
     """Write `data` (an `AutomatonColumns`, or an automaton dict) to `path`, atomically."""
     if not isinstance(data, AutomatonColumns):
         data = columns_from_dict(data)
@@ -178,14 +183,14 @@ def write_compact(data, path):
         raise FileError(path, f"cannot write the automaton: {exc.strerror or exc}") from None
 
 
-def _column_entry(field, col):
-    entry = {"field": field, "encoding": col.encoding}
+def _column_entry(field: str, col: Column) -> dict[str, Any]:
+    entry: dict[str, Any] = {"field": field, "encoding": col.encoding}
     if col.names is not None:
         entry["names"] = col.names
     return entry
 
 
-def _deltas(succ, ptr):
+def _deltas(succ: np.ndarray, ptr: np.ndarray) -> np.ndarray:
     """Each row's first id, then the differences to the previous id (rows sorted)."""
     out = np.diff(succ, prepend=0)
     starts = ptr[:-1][np.diff(ptr) > 0]
@@ -193,7 +198,7 @@ def _deltas(succ, ptr):
     return out
 
 
-def _undeltas(delta, ptr):
+def _undeltas(delta: np.ndarray, ptr: np.ndarray) -> np.ndarray:
     """The inverse of `_deltas`."""
     total = np.cumsum(delta, dtype=np.int64)
     counts = np.diff(ptr)
@@ -201,7 +206,7 @@ def _undeltas(delta, ptr):
     return total - np.repeat(before, counts)
 
 
-def _smallest(values):
+def _smallest(values: Any) -> np.ndarray:
     """`values` (integers) in the narrowest signed or unsigned dtype that holds them."""
     values = np.asarray(values)
     if values.size == 0:
@@ -216,12 +221,12 @@ def _smallest(values):
 
 # --- reading ---------------------------------------------------------------------------------------
 
-def read_compact(path):
+def read_compact(path: str | os.PathLike[str]) -> AutomatonColumns:
     """The `AutomatonColumns` of the compact file at `path`, checked (`FileError` otherwise)."""
     path = os.fspath(path)
     arrays = _load_arrays(path)
 
-    def fail(problem):
+    def fail(problem: str) -> NoReturn:
         raise FileError(path, problem)
 
     if "header" not in arrays:
@@ -236,7 +241,7 @@ def read_compact(path):
     if not isinstance(n, int) or n < 0:
         fail("`state_count` must be a non-negative integer")
     ptr, succ = _successors(arrays, n, fail)
-    columns = {}
+    columns: dict[str, Column] = {}
     for entry in header.get("columns", []):
         field, col = _read_column(arrays, entry, header, n, fail)
         columns[field] = col
@@ -248,7 +253,7 @@ def read_compact(path):
     return AutomatonColumns(header, initial.astype(np.int64), columns, ptr, succ)
 
 
-def _load_arrays(path):
+def _load_arrays(path: str) -> dict[str, np.ndarray]:
     import zipfile
     try:
         with np.load(path, allow_pickle=False) as npz:
@@ -263,7 +268,7 @@ def _load_arrays(path):
     return arrays
 
 
-def _successors(arrays, n, fail):
+def _successors(arrays: dict[str, np.ndarray], n: int, fail: Fail) -> tuple[np.ndarray, np.ndarray]:
     counts, delta = arrays.get("successors.count"), arrays.get("successors.delta")
     if counts is None or delta is None or counts.ndim != 1 or delta.ndim != 1 or len(counts) != n:
         fail("`successors.count` must have one entry per state, and `successors.delta` must exist")
@@ -279,14 +284,15 @@ def _successors(arrays, n, fail):
     return ptr, succ
 
 
-def _read_column(arrays, entry, header, n, fail):
+def _read_column(arrays: dict[str, np.ndarray], entry: dict[str, Any], header: dict[str, Any], n: int,
+                 fail: Fail) -> tuple[str, Column]:
     field, encoding = entry.get("field"), entry.get("encoding")
     if not isinstance(field, str) or encoding not in ENCODINGS:
         fail(f"column {entry!r}: needs a `field` and an `encoding` among {', '.join(ENCODINGS)}")
     values = arrays.get(f"state.{field}")
     if values is None or len(values) != n:
         fail(f"column `{field}` must have one row per state")
-    names = entry.get("names")
+    names: Any = entry.get("names")      # JSON: checked below
     if encoding in ("bits", "name") and not isinstance(header.get(names), list):
         fail(f"column `{field}` refers to `{names}`, which is not a top-level list")
     if encoding == "bits":
