@@ -20,6 +20,8 @@ from __future__ import annotations
 import json
 import os
 import reprlib
+from collections.abc import Sequence
+from typing import Any, NoReturn
 
 import yaml
 
@@ -34,7 +36,8 @@ class TextFileError(FileError):
     `line`/`col` 1-based (None when unknown), `key` the key path of the value at fault.
     """
 
-    def __init__(self, path, problem, key=None, line=None, col=None, detail: str = "") -> None:
+    def __init__(self, path: object, problem: str, key: str | None = None, line: int | None = None,
+                 col: int | None = None, detail: str = "") -> None:
         where = f"{path}:{line}:{col}" if line else str(path)
         text = f"{key}: {problem}" if key else problem
         if detail:
@@ -47,7 +50,7 @@ class TextFileError(FileError):
         self.line = line
         self.col = col
 
-    def sentence(self):
+    def sentence(self) -> str:
         """The problem with its place in words (``... at line 3, column 5: ...``), for
         callers that name the file themselves."""
         at = f" at line {self.line}, column {self.col}" if self.line else ""
@@ -59,7 +62,7 @@ class TextFileErrors(TextFileError):
     column. It is a `TextFileError` with the place and problem of the first one, so a
     caller that handles one problem handles several; `errors` lists them all."""
 
-    def __init__(self, errors) -> None:
+    def __init__(self, errors: Sequence[TextFileError]) -> None:
         errors = sorted(errors, key=lambda e: (e.line or 0, e.col or 0))
         first = errors[0]
         super().__init__(first.path, first.problem, first.key, first.line, first.col, first.detail)
@@ -70,7 +73,7 @@ class TextFileErrors(TextFileError):
         return len(self.errors)
 
 
-def raise_all(errors):
+def raise_all(errors: Sequence[TextFileError]) -> None:
     """Raise the `TextFileError`s `errors`: the one alone, or several as `TextFileErrors`;
     nothing when there are none."""
     if len(errors) == 1:
@@ -79,7 +82,7 @@ def raise_all(errors):
         raise TextFileErrors(errors)
 
 
-def read_bytes(path, limit=MAX_TEXT_BYTES):
+def read_bytes(path: str | os.PathLike[str], limit: int | None = MAX_TEXT_BYTES) -> bytes:
     """The bytes of the file at `path` (at most `limit`; None: no limit); `TextFileError`
     naming the file when it is missing, unreadable or too large."""
     path = str(path)
@@ -100,7 +103,7 @@ def read_bytes(path, limit=MAX_TEXT_BYTES):
     return data
 
 
-def decode(path, data):
+def decode(path: str | os.PathLike[str], data: bytes) -> str:
     """`data` as UTF-8 text; a bad byte is a `TextFileError` at its line and column."""
     try:
         return data.decode("utf-8")
@@ -111,7 +114,7 @@ def decode(path, data):
                             line=line, col=col) from None
 
 
-def read_text(path, limit=MAX_TEXT_BYTES):
+def read_text(path: str | os.PathLike[str], limit: int | None = MAX_TEXT_BYTES) -> str:
     """The UTF-8 text of the file at `path` (see `read_bytes` and `decode`)."""
     return decode(path, read_bytes(path, limit))
 
@@ -121,11 +124,11 @@ def read_text(path, limit=MAX_TEXT_BYTES):
 class _Refused(yaml.MarkedYAMLError):
     """What `_Loader` refuses (too deep, an alias bomb, a bad value), at a position."""
 
-    def __init__(self, problem, mark) -> None:
+    def __init__(self, problem: str, mark: Any) -> None:     # PyYAML's Mark or libyaml's
         super().__init__(problem=problem, problem_mark=mark)
 
 
-def _construct_object(self, node, deep: bool = False):
+def _construct_object(self: yaml.constructor.BaseConstructor, node: yaml.Node, deep: bool = False) -> Any:
     """SafeConstructor.construct_object, with any failure of a constructor (`!!int x`,
     ...) and integers beyond MAX_INT reported at the node."""
     if isinstance(node, yaml.ScalarNode) and node.tag == "tag:yaml.org,2002:int":
@@ -151,11 +154,11 @@ class _Loader(yaml.SafeLoader):
 
     construct_object = _construct_object
 
-    def __init__(self, stream) -> None:
+    def __init__(self, stream: str) -> None:
         super().__init__(stream)
         self._depth = 0
 
-    def compose_node(self, parent, index):
+    def compose_node(self, parent: yaml.Node | None, index: Any) -> yaml.Node | None:
         self._depth += 1
         try:
             if self._depth > MAX_YAML_DEPTH:
@@ -173,10 +176,10 @@ if yaml.__with_libyaml__:
 
         construct_object = _construct_object
 else:                                   # pragma: no cover (Debian's python3-yaml has it)
-    _CLoader = None
+    _CLoader = None  # type: ignore[misc, assignment]  # (then load_yaml uses _Loader)
 
 
-def _check_depth(text):
+def _check_depth(text: str) -> None:
     """`_Refused` at the first collection nested deeper than MAX_YAML_DEPTH (libyaml's
     events; iterative); syntax errors surface here as the YAMLError they are."""
     depth = 0
@@ -189,7 +192,7 @@ def _check_depth(text):
             depth -= 1
 
 
-def shown(value, width: int = 60):
+def shown(value: object, width: int = 60) -> str:
     """`repr(value)` cut to `width` characters, for messages that quote a bad value."""
     text = _REPR.repr(value)
     return text if len(text) <= width else text[:width - 3] + "..."
@@ -201,15 +204,15 @@ _REPR.maxlist = _REPR.maxtuple = _REPR.maxdict = _REPR.maxset = 6
 _REPR.maxlevel = 3
 
 
-def _tag(node):
+def _tag(node: yaml.Node) -> str:
     return node.tag.rsplit(":", 1)[-1] if node.tag else "YAML"
 
 
-def _short(text, n: int = 80):
+def _short(text: str, n: int = 80) -> str:
     return text if len(text) <= n else text[:n - 3] + "..."
 
 
-def load_yaml(path):
+def load_yaml(path: str | os.PathLike[str]) -> tuple[Any, yaml.Node | None]:
     """(document, root node or None) of the YAML file at `path`; every problem is a
     `TextFileError` naming the file, with the line and column where there is one."""
     path = str(path)
@@ -217,7 +220,7 @@ def load_yaml(path):
     try:
         if _CLoader is not None:
             _check_depth(text)
-        loader = (_CLoader or _Loader)(text)
+        loader = (_CLoader or _Loader)(text)  # type: ignore[truthy-function]  # None without libyaml
     except yaml.reader.ReaderError as exc:        # a character YAML does not allow
         raise _reader_error(path, text, exc) from None
     except yaml.YAMLError as exc:
@@ -238,7 +241,7 @@ def load_yaml(path):
         loader.dispose()
 
 
-def _reader_error(path, text, exc):
+def _reader_error(path: str, text: str, exc: yaml.reader.ReaderError) -> TextFileError:
     line = text.count("\n", 0, exc.position) + 1
     col = exc.position - (text.rfind("\n", 0, exc.position) + 1) + 1
     char = exc.character if isinstance(exc.character, str) else chr(exc.character or 0)
@@ -246,18 +249,18 @@ def _reader_error(path, text, exc):
                          detail=f"the character U+{ord(char):04X} is not allowed")
 
 
-def _yaml_error(path, exc):
+def _yaml_error(path: str, exc: yaml.YAMLError) -> TextFileError:
     mark = getattr(exc, "problem_mark", None) or getattr(exc, "context_mark", None)
     if isinstance(exc, _Refused):
         problem, detail = exc.problem, ""
     else:
         problem, detail = "not valid YAML", getattr(exc, "problem", None) or str(exc)
     if mark is None:
-        return TextFileError(path, problem, detail=detail)
-    return TextFileError(path, problem, line=mark.line + 1, col=mark.column + 1, detail=detail)
+        return TextFileError(path, problem, detail=detail)  # type: ignore[arg-type]  # a _Refused has its problem
+    return TextFileError(path, problem, line=mark.line + 1, col=mark.column + 1, detail=detail)  # type: ignore[arg-type]
 
 
-def _children(node):
+def _children(node: yaml.Node) -> list[yaml.Node]:
     if isinstance(node, yaml.MappingNode):
         return [n for pair in node.value for n in pair]
     if isinstance(node, yaml.SequenceNode):
@@ -265,11 +268,11 @@ def _children(node):
     return []
 
 
-def _check_aliases(root):
+def _check_aliases(root: yaml.Node) -> None:
     """`_Refused` when an alias refers to a node that contains it, or when the document
     with every alias expanded has more than MAX_YAML_NODES nodes (iterative)."""
-    size = {}
-    on_path = set()
+    size: dict[int, int] = {}
+    on_path: set[int] = set()
     stack = [(root, False)]
     while stack:
         node, done = stack.pop()
@@ -296,24 +299,24 @@ class _BadNumber(ValueError):
     pass
 
 
-def _int(text):
+def _int(text: str) -> int:
     if len(text.lstrip("-")) > MAX_DIGITS:
         raise _BadNumber(f"a number of {len(text.lstrip('-'))} digits; at most {MAX_DIGITS} are read")
     return int(text)
 
 
-def _constant(text):
+def _constant(text: str) -> NoReturn:
     raise _BadNumber(f"{text} is not a JSON number")
 
 
-def load_json(path, limit=MAX_TEXT_BYTES):
+def load_json(path: str | os.PathLike[str], limit: int | None = MAX_TEXT_BYTES) -> Any:
     """The JSON document in the file at `path` (at most `limit` bytes; None: any size);
     every problem is a `FileError` naming the file."""
     path = str(path)
     return loads_json(read_text(path, limit), path)
 
 
-def loads_json(text, path):
+def loads_json(text: str, path: str) -> Any:
     """The JSON document `text` read from `path` (see `load_json`)."""
     try:
         return json.loads(text, parse_int=_int, parse_constant=_constant)
