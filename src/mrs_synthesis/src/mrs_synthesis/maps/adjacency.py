@@ -18,12 +18,18 @@ without entering a third region or an obstacle. On the occupancy grid:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy import ndimage
 
 from .regions import points_in_polygon
+
+if TYPE_CHECKING:
+    from .occupancy import OccupancyMap
+    from .regions import Region, RegionMap
 
 NO_REGION = -1
 BLOCKED = -2
@@ -41,7 +47,7 @@ class Raster:
     robot_radius: float
 
 
-def cell_centres(occupancy):
+def cell_centres(occupancy: OccupancyMap) -> tuple[np.ndarray, np.ndarray]:
     """Map-frame (x, y) arrays [m] of the centres of all cells, shape (height, width)."""
     rows, cols = np.mgrid[0:occupancy.height, 0:occupancy.width]
     ox, oy, yaw = occupancy.origin
@@ -53,7 +59,7 @@ def cell_centres(occupancy):
     return ox + dx, oy + dy
 
 
-def region_mask(region, xs, ys):
+def region_mask(region: Region, xs: np.ndarray, ys: np.ndarray) -> np.ndarray:
     """Boolean grid: which cell centres (`xs`, `ys`) lie inside `region`."""
     xmin, ymin, xmax, ymax = region.bounds
     near = (xs >= xmin) & (xs <= xmax) & (ys >= ymin) & (ys <= ymax)
@@ -64,7 +70,7 @@ def region_mask(region, xs, ys):
     return mask
 
 
-def configuration_space(occupancy, robot_radius):
+def configuration_space(occupancy: OccupancyMap, robot_radius: float) -> np.ndarray:
     """Boolean grid: the free cells where a disc of `robot_radius` [m] fits."""
     free = occupancy.free
     padded = np.pad(free, 1, constant_values=False)     # outside the map is blocked
@@ -72,7 +78,7 @@ def configuration_space(occupancy, robot_radius):
     return free & (distance - occupancy.resolution / 2 >= robot_radius)
 
 
-def rasterize(occupancy, regions, robot_radius=None):
+def rasterize(occupancy: OccupancyMap, regions: RegionMap, robot_radius: float | None = None) -> Raster:
     """The `Raster` of `regions` (a RegionMap) on `occupancy`."""
     radius = regions.robot_radius if robot_radius is None else float(robot_radius)
     xs, ys = cell_centres(occupancy)
@@ -83,7 +89,7 @@ def rasterize(occupancy, regions, robot_radius=None):
     return Raster(labels, occupancy.free, configuration_space(occupancy, radius), radius)
 
 
-def _side_pairs(grid):
+def _side_pairs(grid: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """The (a, b) values of every pair of side-sharing cells of `grid`, both orders."""
     pairs = [(grid[:, :-1], grid[:, 1:]), (grid[:-1, :], grid[1:, :])]
     a = np.concatenate([p[0].ravel() for p in pairs])
@@ -91,12 +97,12 @@ def _side_pairs(grid):
     return np.concatenate([a, b]), np.concatenate([b, a])
 
 
-def adjacency_from_raster(raster, names):
+def adjacency_from_raster(raster: Raster, names: Sequence[str]) -> dict[str, set[str]]:
     """name -> set of adjacent names, for the regions `names` (in label order)."""
     lab = np.where(raster.cspace, raster.labels, BLOCKED)
-    adjacent = {n: set() for n in names}
+    adjacent: dict[str, set[str]] = {n: set() for n in names}
 
-    def link(i, j) -> None:
+    def link(i: int, j: int) -> None:
         if i != j:
             adjacent[names[i]].add(names[j])
             adjacent[names[j]].add(names[i])
@@ -110,18 +116,19 @@ def adjacency_from_raster(raster, names):
     comp_a, _ = _side_pairs(components)
     _, lab_b = _side_pairs(lab)
     touching = (comp_a > 0) & (lab_b >= 0)
-    by_component = {}
+    by_component: dict[int, set[int]] = {}
     for comp, region in set(zip(comp_a[touching].tolist(), lab_b[touching].tolist())):
         by_component.setdefault(comp, set()).add(region)
-    for members in by_component.values():
-        members = sorted(members)
+    for component in by_component.values():
+        members = sorted(component)
         for k, i in enumerate(members):
             for j in members[k + 1:]:
                 link(i, j)
     return adjacent
 
 
-def compute_adjacency(occupancy, regions, robot_radius=None):
+def compute_adjacency(occupancy: OccupancyMap, regions: RegionMap,
+                      robot_radius: float | None = None) -> dict[str, set[str]]:
     """name -> set of adjacent region names for `regions` (a RegionMap) on `occupancy` (an
     OccupancyMap); `robot_radius` [m] defaults to the regions file's (0.2)."""
     raster = rasterize(occupancy, regions, robot_radius)

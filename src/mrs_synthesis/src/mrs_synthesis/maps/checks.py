@@ -10,14 +10,23 @@
 from __future__ import annotations
 
 import math
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from ..limits import MAX_OVERLAP_SAMPLES
 from .regions import points_in_polygon
 
+if TYPE_CHECKING:
+    from .adjacency import Raster
+    from .occupancy import OccupancyMap
+    from .regions import Region, RegionMap
 
-def region_problems(occupancy, regions, raster, adjacency):
+Bounds = tuple[float, float, float, float]     # (xmin, ymin, xmax, ymax) [m]
+
+
+def region_problems(occupancy: OccupancyMap, regions: RegionMap, raster: Raster,
+                    adjacency: dict[str, set[str]]) -> list[str]:
     """The problems of `regions` (a RegionMap) on `occupancy`, as sentences."""
     problems = overlaps(regions, occupancy.resolution / 2, map_bounds(occupancy))
     for i, region in enumerate(regions.regions):
@@ -38,7 +47,7 @@ def region_problems(occupancy, regions, raster, adjacency):
     return problems
 
 
-def map_bounds(occupancy):
+def map_bounds(occupancy: OccupancyMap) -> Bounds:
     """(xmin, ymin, xmax, ymax) [m] of the map's area in the map frame."""
     w, h = occupancy.width * occupancy.resolution, occupancy.height * occupancy.resolution
     ox, oy, yaw = occupancy.origin
@@ -48,11 +57,11 @@ def map_bounds(occupancy):
     return min(xs), min(ys), max(xs), max(ys)
 
 
-def overlaps(regions, step, bounds=None):
+def overlaps(regions: RegionMap, step: float, bounds: Bounds | None = None) -> list[str]:
     """Sentences for each pair of overlapping regions, sampled every `step` [m] (within
     `bounds`, the map's, when given; coarser where a pair would need more than
     MAX_OVERLAP_SAMPLES samples)."""
-    out = []
+    out: list[str] = []
     rs = regions.regions
     for i, a in enumerate(rs):
         for b in rs[i + 1:]:
@@ -64,7 +73,8 @@ def overlaps(regions, step, bounds=None):
     return out
 
 
-def _overlap(a, b, step, bounds=None):
+def _overlap(a: Region, b: Region, step: float, bounds: Bounds | None = None,
+             ) -> tuple[float, tuple[float, float]] | None:
     """(area [m^2], a point) of the overlap of regions `a` and `b`, or None."""
     ax0, ay0, ax1, ay1 = a.bounds
     bx0, by0, bx1, by1 = b.bounds

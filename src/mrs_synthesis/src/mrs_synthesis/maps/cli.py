@@ -14,12 +14,13 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Sequence
 
 from ..errors import MrsError, internal_error
 from .world import load_world
 
 
-def main(argv=None) -> int:
+def main(argv: Sequence[str] | None = None) -> int:
     parser = argparse.ArgumentParser(prog="python -m mrs_synthesis.maps",
                                      description="maps with regions")
     sub = parser.add_subparsers(dest="command", required=True)

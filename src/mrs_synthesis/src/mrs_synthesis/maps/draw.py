@@ -2,17 +2,23 @@
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 import numpy as np
 
 from .adjacency import cell_centres, rasterize
 
+if TYPE_CHECKING:
+    from .occupancy import OccupancyMap
+    from .regions import RegionMap
 
-def anchor_points(occupancy, regions):
+
+def anchor_points(occupancy: OccupancyMap, regions: RegionMap) -> dict[str, tuple[float, float]]:
     """name -> (x, y) [m]: a point of each region where a robot fits (the cell of the
     region's configuration space nearest the mean of those cells), for labels and edges."""
     raster = rasterize(occupancy, regions)
     xs, ys = cell_centres(occupancy)
-    points = {}
+    points: dict[str, tuple[float, float]] = {}
     for i, region in enumerate(regions.regions):
         cells = (raster.labels == i) & raster.cspace
         if not cells.any():
@@ -27,7 +33,7 @@ def anchor_points(occupancy, regions):
     return points
 
 
-def draw_map(occupancy, regions, out_path, title=None):
+def draw_map(occupancy: OccupancyMap, regions: RegionMap, out_path: str, title: str | None = None) -> str:
     """Write a PNG of `occupancy` with the polygons, names and adjacency of `regions`."""
     import matplotlib
     matplotlib.use("Agg")

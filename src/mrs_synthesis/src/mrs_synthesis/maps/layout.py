@@ -22,10 +22,15 @@ from __future__ import annotations
 import io
 import math
 import os
+from collections.abc import Callable, Iterable, Sequence
+from typing import Any
 
 from ..errors import FileError
 from ..files import load_yaml
 from ..limits import MAX_MAP_CELLS
+
+Rect = tuple[float, float, float, float]      # (x0, y0, x1, y1) [m]
+Polygon = list[tuple[float, ...]]             # [(x, y), ...] [m]
 
 WALL = 0.1                 # thickness of the border wall [m]
 DEFAULT_RESOLUTION = 0.05  # [m/cell]
@@ -36,7 +41,8 @@ class Layout:
     """A validated layout: `size` (width, height) [m], `resolution` [m/cell], `walls`
     [(x0, y0, x1, y1)], `regions` [(name, polygon)], `robot_radius` (or None)."""
 
-    def __init__(self, size, resolution, walls, regions, robot_radius=None) -> None:
+    def __init__(self, size: tuple[float, ...], resolution: float, walls: list[Rect],
+                 regions: list[tuple[str, Polygon]], robot_radius: float | None = None) -> None:
         self.size = size
         self.resolution = resolution
         self.walls = walls
@@ -44,7 +50,7 @@ class Layout:
         self.robot_radius = robot_radius
 
 
-def load_layout(path):
+def load_layout(path: str) -> Layout:
     """Read and check a layout file; a problem raises `FileError` naming it."""
     data, _ = load_yaml(path)
     if not isinstance(data, dict):
@@ -78,7 +84,7 @@ def load_layout(path):
     return Layout(size, resolution, walls, regions, radius)
 
 
-def layout_files(layout, name):
+def layout_files(layout: Layout, name: str) -> dict[str, bytes]:
     """{file name: bytes} of the map_server map, image and regions file of `layout`."""
     header = f"# Regions of {name}.yaml, written from {name}.layout.yaml."
     return {f"{name}.pgm": pgm(layout.size, layout.resolution, layout.walls),
@@ -87,7 +93,7 @@ def layout_files(layout, name):
                                                  layout.robot_radius).encode()}
 
 
-def pgm(size, resolution, walls):
+def pgm(size: Sequence[float], resolution: float, walls: Iterable[Sequence[float]]) -> bytes:
     """The PGM image (254 free, 0 wall, the first row the top) of a map of `size` (width,
     height) [m] at `resolution` [m/cell] with the rectangles `walls` [(x0, y0, x1, y1)]."""
     import numpy as np
@@ -103,13 +109,14 @@ def pgm(size, resolution, walls):
     return buf.getvalue()
 
 
-def map_yaml(name, resolution) -> str:
+def map_yaml(name: str, resolution: float) -> str:
     """The map_server YAML file of the image `NAME.pgm` (origin at its lower-left corner)."""
     return (f"image: {name}.pgm\nresolution: {resolution}\norigin: [0.0, 0.0, 0.0]\n"
             "negate: 0\noccupied_thresh: 0.65\nfree_thresh: 0.196\nmode: trinary\n")
 
 
-def regions_yaml(name, header, regions, robot_radius=None, number=str):
+def regions_yaml(name: str, header: str, regions: Iterable[tuple[str, Iterable[Sequence[Any]]]],
+                 robot_radius: float | None = None, number: Callable[[Any], str] = str) -> str:
     """The regions file of `NAME.yaml`: the comment line `header`, then [(name, polygon)]
     with each coordinate written by `number`."""
     lines = [header, f"map: {name}.yaml"]
@@ -122,7 +129,7 @@ def regions_yaml(name, header, regions, robot_radius=None, number=str):
     return "\n".join(lines) + "\n"
 
 
-def build(path, out_dir=None):
+def build(path: str, out_dir: str | None = None) -> str:
     """Write the map of the layout file `path` into `out_dir` (default: beside it); returns
     the path of the map_server YAML file. Files are written whole or not at all."""
     layout = load_layout(path)
@@ -130,7 +137,7 @@ def build(path, out_dir=None):
     name = base[:-len(".layout.yaml")] if base.endswith(".layout.yaml") else os.path.splitext(base)[0]
     out_dir = out_dir or os.path.dirname(os.path.abspath(path))
     os.makedirs(out_dir, exist_ok=True)
-    written = []
+    written: list[str] = []
     try:
         for file_name, data in layout_files(layout, name).items():
             target = os.path.join(out_dir, file_name)
@@ -146,46 +153,46 @@ def build(path, out_dir=None):
     return os.path.join(out_dir, f"{name}.yaml")
 
 
-def _border(width, height):
+def _border(width: float, height: float) -> list[Rect]:
     t = WALL
     return [(0.0, 0.0, width, t), (0.0, height - t, width, height), (0.0, 0.0, t, height),
             (width - t, 0.0, width, height)]
 
 
-def _number(path, what, value):
+def _number(path: str, what: str, value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value) \
             or abs(value) > 1e6:
         raise FileError(path, f"{what} must be a finite number of metres, got {value!r}")
     return float(value)
 
 
-def _numbers(path, what, value, n):
+def _numbers(path: str, what: str, value: object, n: int) -> tuple[float, ...]:
     if not isinstance(value, list) or len(value) != n:
         raise FileError(path, f"{what} must be a list of {n} numbers, got {value!r}")
     return tuple(_number(path, what, v) for v in value)
 
 
-def _positive(path, what, value):
+def _positive(path: str, what: str, value: object) -> float:
     value = _number(path, what, value)
     if value <= 0:
         raise FileError(path, f"{what} must be positive, got {value}")
     return value
 
 
-def _wall(path, i, wall):
+def _wall(path: str, i: int, wall: Any) -> Rect:
     x0, y0, x1, y1 = _numbers(path, f"wall {i + 1}", wall, 4)
     if x1 <= x0 or y1 <= y0:
         raise FileError(path, f"wall {i + 1} {list(wall)} is not [x0, y0, x1, y1] with x0 < x1, y0 < y1")
     return (x0, y0, x1, y1)
 
 
-def _name(path, name):
+def _name(path: str, name: object) -> str:
     if not (isinstance(name, str) and name.isidentifier() and name.isascii()):
         raise FileError(path, f"region name {name!r} is not an identifier")
     return name
 
 
-def _polygon(path, name, poly):
+def _polygon(path: str, name: str, poly: object) -> Polygon:
     if not isinstance(poly, list) or len(poly) < 3:
         raise FileError(path, f"region {name}: a polygon is a list of at least 3 points [x, y]")
     return [_numbers(path, f"region {name}: a point", p, 2) for p in poly]

@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import math
 import os
+from collections.abc import Iterable
+from typing import Any
 
 import numpy as np
 
@@ -33,7 +35,8 @@ class OccupancyMap:
     `height` [cells], `path` (the YAML file), `image_path`.
     """
 
-    def __init__(self, data, resolution, origin, path=None, image_path=None) -> None:
+    def __init__(self, data: Any, resolution: float, origin: Iterable[float], path: str | None = None,
+                 image_path: str | None = None) -> None:
         self.data = np.asarray(data, dtype=np.int8)
         self.resolution = float(resolution)
         self.origin = tuple(float(v) for v in origin)
@@ -41,29 +44,29 @@ class OccupancyMap:
         self.image_path = image_path
 
     @property
-    def height(self):
+    def height(self) -> int:
         return self.data.shape[0]
 
     @property
-    def width(self):
+    def width(self) -> int:
         return self.data.shape[1]
 
     @property
-    def occupied(self):
+    def occupied(self) -> np.ndarray:
         """Boolean grid: True where a cell is occupied (value above 50, as costmaps read it)."""
         return self.data > 50
 
     @property
-    def free(self):
+    def free(self) -> np.ndarray:
         """Boolean grid: True where a cell is known free (value 0..50)."""
         return (self.data >= 0) & (self.data <= 50)
 
     @property
-    def size(self):
+    def size(self) -> tuple[float, float]:
         """(width, height) of the map [m]."""
         return self.width * self.resolution, self.height * self.resolution
 
-    def world_to_cell(self, x, y):
+    def world_to_cell(self, x: float, y: float) -> tuple[int, int]:
         """(row, col) of the cell containing map-frame point (x, y) [m] (may be outside)."""
         ox, oy, yaw = self.origin
         dx, dy = x - ox, y - oy
@@ -72,7 +75,7 @@ class OccupancyMap:
             dx, dy = c * dx - s * dy, s * dx + c * dy
         return int(math.floor(dy / self.resolution)), int(math.floor(dx / self.resolution))
 
-    def cell_to_world(self, row, col):
+    def cell_to_world(self, row: float, col: float) -> tuple[float, float]:
         """Map-frame (x, y) [m] of the centre of cell (row, col)."""
         ox, oy, yaw = self.origin
         dx, dy = (col + 0.5) * self.resolution, (row + 0.5) * self.resolution
@@ -81,16 +84,16 @@ class OccupancyMap:
             dx, dy = c * dx - s * dy, s * dx + c * dy
         return ox + dx, oy + dy
 
-    def contains(self, row, col):
+    def contains(self, row: int, col: int) -> bool:
         return 0 <= row < self.height and 0 <= col < self.width
 
-    def is_free_point(self, x, y):
+    def is_free_point(self, x: float, y: float) -> bool:
         """Whether map-frame point (x, y) lies in a known-free cell."""
         row, col = self.world_to_cell(x, y)
         return self.contains(row, col) and bool(self.free[row, col])
 
 
-def load_map(yaml_path):
+def load_map(yaml_path: str | os.PathLike[str]) -> OccupancyMap:
     """Read a map_server map; a missing or malformed file is a `FileError` naming it."""
     yaml_path = str(yaml_path)
     try:
@@ -102,7 +105,7 @@ def load_map(yaml_path):
         raise FileError(yaml_path, "a map file must be a YAML mapping with the keys "
                         "image, resolution, origin, negate, occupied_thresh, free_thresh")
 
-    def need(key):
+    def need(key: str) -> Any:
         if key not in doc:
             raise FileError(yaml_path, f"missing key '{key}'")
         return doc[key]
@@ -139,13 +142,13 @@ def load_map(yaml_path):
     return OccupancyMap(data, resolution, origin, path=yaml_path, image_path=image_path)
 
 
-def _number(path, key, value):
+def _number(path: str, key: str, value: object) -> float:
     if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
         raise FileError(path, f"'{key}' must be a finite number, got {shown(value)}")
     return float(value)
 
 
-def _read_image(yaml_path, image_path):
+def _read_image(yaml_path: str, image_path: str) -> tuple[np.ndarray, bool]:
     """The image as a (rows, cols, channels) uint8 array, top row first, and whether the
     last channel is alpha. At most MAX_MAP_CELLS pixels; whatever PIL refuses (a truncated
     or broken file, a decompression bomb) is a `FileError` naming both files."""
@@ -157,7 +160,7 @@ def _read_image(yaml_path, image_path):
     try:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore", Image.DecompressionBombWarning)   # checked below
-            img = Image.open(image_path)
+            img: Image.Image = Image.open(image_path)
         with img:
             width, height = img.size
             if width * height > MAX_MAP_CELLS or not width or not height:
@@ -187,12 +190,13 @@ def _read_image(yaml_path, image_path):
     return arr, mode in ("LA", "RGBA")
 
 
-def _one_line(exc):
+def _one_line(exc: BaseException) -> str:
     text = " ".join(str(exc).split()) or type(exc).__name__
     return text if len(text) <= 160 else text[:157] + "..."
 
 
-def pixels_to_occupancy(pixels, has_alpha, negate, occ_th, free_th, mode):
+def pixels_to_occupancy(pixels: Any, has_alpha: bool, negate: bool, occ_th: float, free_th: float,
+                        mode: str) -> np.ndarray:
     """map_server's conversion of image pixels (top row first) to occupancy values
     (bottom row first). Vectorised, same arithmetic as image_loader.cpp."""
     pixels = np.asarray(pixels, dtype=np.float64)

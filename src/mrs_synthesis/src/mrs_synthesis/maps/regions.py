@@ -16,6 +16,8 @@ from __future__ import annotations
 import math
 import os
 import re
+from collections.abc import Iterable, Sequence
+from typing import Any
 
 import numpy as np
 
@@ -31,7 +33,7 @@ KEYS = ("map", "robot_radius", "regions")
 class Region:
     """A named simple polygon (vertices in order, metres, map frame)."""
 
-    def __init__(self, name, polygon) -> None:
+    def __init__(self, name: str, polygon: Iterable[Sequence[float]]) -> None:
         self.name = name
         self.polygon = [(float(x), float(y)) for x, y in polygon]
 
@@ -39,30 +41,30 @@ class Region:
         return f"Region({self.name!r}, {self.polygon!r})"
 
     @property
-    def bounds(self):
+    def bounds(self) -> tuple[float, float, float, float]:
         """(xmin, ymin, xmax, ymax) [m]."""
         xs = [p[0] for p in self.polygon]
         ys = [p[1] for p in self.polygon]
         return min(xs), min(ys), max(xs), max(ys)
 
     @property
-    def area(self):
+    def area(self) -> float:
         """Area [m^2] by the shoelace formula."""
         return abs(_signed_area(self.polygon))
 
-    def contains(self, x, y):
+    def contains(self, x: float, y: float) -> bool:
         """Whether point (x, y) lies inside the polygon (even-odd rule)."""
         return bool(points_in_polygon(np.array([[x, y]], dtype=float), self.polygon)[0])
 
 
-def _signed_area(poly):
+def _signed_area(poly: list[tuple[float, float]]) -> float:
     s = 0.0
     for (x1, y1), (x2, y2) in zip(poly, poly[1:] + poly[:1]):
         s += x1 * y2 - x2 * y1
     return s / 2.0
 
 
-def points_in_polygon(points, polygon):
+def points_in_polygon(points: Any, polygon: Sequence[Sequence[float]]) -> np.ndarray:
     """Boolean array: which of `points` (N x 2, metres) lie inside `polygon` (even-odd)."""
     pts = np.asarray(points, dtype=float)
     x, y = pts[:, 0], pts[:, 1]
@@ -83,27 +85,28 @@ class RegionMap:
     to the current directory), `path` (the regions file), `robot_radius` [m], and
     `adjacency` (name -> set of adjacent names; None until computed from a map)."""
 
-    def __init__(self, regions, map_path, path=None, robot_radius=DEFAULT_ROBOT_RADIUS,
-                 adjacency=None) -> None:
+    def __init__(self, regions: Iterable[Region], map_path: str, path: str | None = None,
+                 robot_radius: float = DEFAULT_ROBOT_RADIUS,
+                 adjacency: dict[str, set[str]] | None = None) -> None:
         self.regions = list(regions)
         self.map_path = map_path
         self.path = path
         self.robot_radius = float(robot_radius)
-        self.adjacency = adjacency
+        self.adjacency: dict[str, set[str]] = adjacency  # type: ignore[assignment]  # None until load_world
         self.by_name = {r.name: r for r in self.regions}
 
     @property
-    def names(self):
+    def names(self) -> list[str]:
         return [r.name for r in self.regions]
 
-    def region_at(self, x, y):
+    def region_at(self, x: float, y: float) -> str | None:
         """The name of the first region containing (x, y), or None."""
         for r in self.regions:
             if r.contains(x, y):
                 return r.name
         return None
 
-    def regions_at(self, points):
+    def regions_at(self, points: Any) -> list[str | None]:
         """`region_at` of each of `points` (N x 2), as a list: one polygon test per region
         for all points at once."""
         pts = np.asarray(points, dtype=float).reshape(-1, 2)
@@ -118,19 +121,19 @@ class RegionMap:
         names = self.names
         return [names[k] if k >= 0 else None for k in found.tolist()]
 
-    def __getitem__(self, name):
+    def __getitem__(self, name: str) -> Region:
         return self.by_name[name]
 
-    def __contains__(self, name) -> bool:
+    def __contains__(self, name: object) -> bool:
         return name in self.by_name
 
 
-def _coordinate(v):
+def _coordinate(v: object) -> bool:
     return isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v) \
         and abs(v) <= MAX_COORDINATE
 
 
-def load_regions(path):
+def load_regions(path: str | os.PathLike[str]) -> RegionMap:
     """Read and validate a regions file; problems are a one-line `FileError` naming it."""
     path = str(path)
     try:
@@ -155,8 +158,8 @@ def load_regions(path):
         raise FileError(path, "'regions' must be a non-empty list of {name, polygon}")
     if len(items) > MAX_REGIONS:
         raise FileError(path, f"{len(items)} regions; at most {MAX_REGIONS} are supported")
-    regions = []
-    seen = set()
+    regions: list[Region] = []
+    seen: set[str] = set()
     for i, item in enumerate(items):
         where = f"region {i + 1}"
         if not isinstance(item, dict) or set(item) != {"name", "polygon"}:

@@ -7,6 +7,7 @@ regions file names its map (`map:`). Either may be given.
 from __future__ import annotations
 
 import os
+from typing import TYPE_CHECKING
 
 from ..errors import FileError
 from .adjacency import adjacency_from_raster, rasterize
@@ -14,16 +15,21 @@ from .checks import region_problems
 from .occupancy import load_map
 from .regions import load_regions
 
+if TYPE_CHECKING:
+    from .occupancy import OccupancyMap
+    from .regions import RegionMap
+
 REGIONS_SUFFIX = ".regions.yaml"
 
 
-def regions_path_for(map_path):
+def regions_path_for(map_path: str | os.PathLike[str]) -> str:
     """The regions file that belongs to map_server file `map_path`."""
     root, ext = os.path.splitext(str(map_path))
     return root + REGIONS_SUFFIX
 
 
-def load_world(path, robot_radius=None):
+def load_world(path: str | os.PathLike[str],
+               robot_radius: float | None = None) -> tuple[OccupancyMap, RegionMap]:
     """(OccupancyMap, RegionMap) from a map file or a regions file; `RegionMap.adjacency`
     is filled in. A missing or malformed file, or regions that fail the checks of
     `checks` (overlap, all wall, unreachable), raise a one-line `FileError`.
