@@ -11,15 +11,20 @@ the file's header comment.
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable
+from typing import TYPE_CHECKING
 
 from ..errors import FileError
 from .slugsin_writer import slugsin_text, write_slugsin
 from .tlsf_writer import tlsf_text, write_tlsf
 
+if TYPE_CHECKING:
+    from ..game import Game
+
 FORMATS = {"tlsf": (".tlsf", write_tlsf), "slugsin": (".slugsin", write_slugsin)}
 
 
-def export_games(games, directory, fmt):
+def export_games(games: Iterable[Game], directory: str | os.PathLike[str], fmt: str) -> list[str]:
     """Write every game of `games` into `directory` (created if missing) in format `fmt`."""
     if fmt not in FORMATS:
         raise ValueError(f"unknown export format {fmt!r}; formats: {', '.join(sorted(FORMATS))}")
@@ -28,7 +33,7 @@ def export_games(games, directory, fmt):
         os.makedirs(directory, exist_ok=True)
     except OSError as exc:
         raise FileError(directory, f"cannot create the export directory ({exc.strerror})") from None
-    paths = []
+    paths: list[str] = []
     for game in games:
         path = os.path.join(str(directory), _file_name(game.name) + suffix)
         try:
@@ -39,7 +44,7 @@ def export_games(games, directory, fmt):
     return paths
 
 
-def _file_name(name):
+def _file_name(name: object) -> str:
     return "".join(c if c.isalnum() or c in "._-@" else "_" for c in str(name)) or "game"
 
 

@@ -13,9 +13,17 @@ the mapping for the file's header.
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 from ..errors import FileError, Source, SpecError, SpecErrors
 from ..logic.formula import TEMPORAL, Var, next_depth, substitute, walk
+
+if TYPE_CHECKING:
+    from ..game import Conjunct, Game
+    from ..logic.formula import Formula
+
+Parts = list[tuple[str, list[tuple["Conjunct", "Formula"]]]]    # (part, [(conjunct, renamed)])
 
 # Words TLSF reserves in expressions (SyFCo's reserved names and operator words).
 TLSF_RESERVED = frozenset("""
@@ -37,9 +45,9 @@ TARGETS = {
 class Renaming:
     """A consistent renaming of a game's variables for one target format."""
 
-    def __init__(self, names, target) -> None:
+    def __init__(self, names: Sequence[str], target: str) -> None:
         valid, char_ok, reserved = TARGETS[target]
-        self.mapping = {}
+        self.mapping: dict[str, str] = {}
         taken = {n for n in names if valid.match(n) and n not in reserved}
         for name in names:
             if name in self.mapping:
@@ -56,31 +64,31 @@ class Renaming:
             taken.add(new)
             self.mapping[name] = new
 
-    def __call__(self, name):
+    def __call__(self, name: str) -> str:
         return self.mapping[name]
 
-    def changed(self):
+    def changed(self) -> list[tuple[str, str]]:
         return [(old, new) for old, new in self.mapping.items() if old != new]
 
-    def apply(self, formula):
+    def apply(self, formula: Formula) -> Formula:
         renamed = {old: Var(new) for old, new in self.changed()}
         return substitute(formula, renamed) if renamed else formula
 
-    def comment_lines(self):
+    def comment_lines(self) -> list[str]:
         return [f"renamed: {old} -> {new}" for old, new in self.changed()]
 
 
-def game_parts(game, target):
+def game_parts(game: Game, target: str) -> tuple[Parts, Renaming]:
     """The six parts of `game` as lists of (conjunct, formula over renamed variables).
 
     Derived propositions are expanded. Raises `SpecErrors` when a conjunct cannot be
     written (see the module docstring).
     """
-    problems = []
+    problems: list[SpecError] = []
     for conjunct, part, message in game.check_scopes():
         problems.append(_error(conjunct, f"{part}: {message}"))
     renaming = Renaming(list(game.inputs) + list(game.outputs), target)
-    parts = []
+    parts: Parts = []
     for part, conjuncts in game.parts():
         out = []
         for c in conjuncts:
@@ -104,7 +112,7 @@ def game_parts(game, target):
 _OPERATOR = {"Globally": "G", "Finally": "F", "Until": "U", "WeakUntil": "W", "Release": "R"}
 
 
-def _error(conjunct, message):
+def _error(conjunct: Conjunct, message: str) -> SpecError:
     """A `SpecError` at the conjunct's position, quoting its line when the file is readable."""
     span = conjunct.span
     if span is None:
@@ -116,7 +124,7 @@ def _error(conjunct, message):
     return SpecError.at(source, span, message)
 
 
-def header_lines(game, renaming, fmt):
+def header_lines(game: Game, renaming: Renaming, fmt: str) -> list[str]:
     """The comment lines every export starts with (without the comment marker)."""
     lines = [f"GR(1) game `{game.name}` exported by mrs_synthesis as {fmt}"
              + (f" from {game.source}" if game.source else "")]

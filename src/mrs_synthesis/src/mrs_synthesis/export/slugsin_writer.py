@@ -12,8 +12,16 @@ Comments start with ``#``.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor
 from .common import game_parts, header_lines
+
+if TYPE_CHECKING:
+    from ..game import Game
+    from ..logic.formula import Formula
+
+Key = tuple["Formula", bool]       # a subformula, and whether it is read at the next step
 
 SECTION_OF = {
     "env_init": "ENV_INIT", "sys_init": "SYS_INIT", "env_safety": "ENV_TRANS",
@@ -21,19 +29,19 @@ SECTION_OF = {
 }
 
 
-def prefix(f):
+def prefix(f: Formula) -> str:
     """`f` (Boolean connectives and X of depth <= 1) in slugs' prefix notation."""
-    counts = {}
+    counts: dict[Key, int] = {}
     _count(f, False, counts)
     shared = [key for key, n in counts.items() if n > 1 and _size(key[0]) > 1]
     if not shared:
         return " ".join(_tokens(f, False, {}))
     # Memory cells in an order where each refers only to earlier ones (children first).
-    order = []
-    seen = set()
+    order: list[Key] = []
+    seen: set[Key] = set()
     shared_set = set(shared)
 
-    def visit(node, primed) -> None:
+    def visit(node: Formula, primed: bool) -> None:
         key = (node, primed)
         if key in seen:
             return
@@ -44,8 +52,8 @@ def prefix(f):
             order.append(key)
 
     visit(f, False)
-    index = {}
-    cells = []
+    index: dict[Key, int] = {}
+    cells: list[str] = []
     for key in order:
         cells.append(" ".join(_tokens(key[0], key[1], index, top=key)))
         index[key] = len(index)
@@ -53,13 +61,13 @@ def prefix(f):
     return f"$ {len(cells)} " + " ".join(cells)
 
 
-def _children(node, primed):
+def _children(node: Formula, primed: bool) -> list[Key]:
     if isinstance(node, Next):
         return [(node.arg, True)]
     return [(c, primed) for c in node.children]
 
 
-def _count(node, primed, counts) -> None:
+def _count(node: Formula, primed: bool, counts: dict[Key, int]) -> None:
     key = (node, primed)
     counts[key] = counts.get(key, 0) + 1
     if counts[key] == 1:
@@ -67,13 +75,13 @@ def _count(node, primed, counts) -> None:
             _count(child, child_primed, counts)
 
 
-def _size(node):
+def _size(node: Formula) -> int:
     return 1 if isinstance(node, (Var, Const)) else 2
 
 
-def _tokens(node, primed, index, top=None):
+def _tokens(node: Formula, primed: bool, index: dict[Key, int], top: Key | None = None) -> list[str]:
     """The prefix tokens of `node`; shared subformulas in `index` become ``? i``."""
-    out = []
+    out: list[str] = []
     stack = [(node, primed)]
     while stack:
         n, p = stack.pop()
@@ -108,7 +116,7 @@ def _tokens(node, primed, index, top=None):
     return out
 
 
-def slugsin_text(game):
+def slugsin_text(game: Game) -> str:
     """The slugsin text of `game`; `SpecErrors` when a part cannot be written."""
     parts, renaming = game_parts(game, "slugsin")
     lines = ["# " + line.replace("\n", " ") for line in header_lines(game, renaming, "slugsin")]
@@ -128,7 +136,7 @@ def slugsin_text(game):
     return "\n".join(lines) + "\n"
 
 
-def write_slugsin(game, path):
+def write_slugsin(game: Game, path: str) -> str:
     """Write `game` to `path` in slugs' input format."""
     text = slugsin_text(game)
     with open(path, "w", encoding="utf-8") as f:

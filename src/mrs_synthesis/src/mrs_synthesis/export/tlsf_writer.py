@@ -9,9 +9,14 @@ Reading the file back (`mrs_synthesis.tlsf.load_tlsf`) gives the same game.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING
+
 from ..errors import MrsError
 from ..logic.formula import Finally, Globally, to_text
 from .common import game_parts, header_lines
+
+if TYPE_CHECKING:
+    from ..game import Game
 
 # Game part -> (TLSF section, wrap in G F)
 SECTION_OF = {
@@ -22,14 +27,14 @@ SECTION_OF = {
 ORDER = ("INITIALLY", "PRESET", "REQUIRE", "ASSUME", "ASSERT", "GUARANTEE")
 
 
-def tlsf_text(game):
+def tlsf_text(game: Game) -> str:
     """The TLSF text of `game`; `SpecErrors` when a part cannot be written."""
     if game.slow_outputs:
         raise MrsError(f"{game.source or game.name}: the game has slow outputs (slugs' "
                        "--IROSfastslow semantics: " + ", ".join(game.slow_outputs)
                        + "), which TLSF cannot express; export it as slugsin")
     parts, renaming = game_parts(game, "tlsf")
-    sections = {name: [] for name in ORDER}
+    sections: dict[str, list[tuple[str, str]]] = {name: [] for name in ORDER}
     for part, items in parts:
         section, liveness = SECTION_OF[part]
         for conjunct, f in items:
@@ -59,15 +64,15 @@ def tlsf_text(game):
     return "\n".join(lines) + "\n"
 
 
-def _signals(section, names):
+def _signals(section: str, names: list[str]) -> list[str]:
     return [f"  {section} {{"] + [f"    {n};" for n in names] + ["  }"]
 
 
-def _quote(text):
+def _quote(text: str) -> str:
     return text.replace("\\", "/").replace('"', "'")
 
 
-def write_tlsf(game, path):
+def write_tlsf(game: Game, path: str) -> str:
     """Write `game` to `path` as TLSF (basic format, Mealy,Strict)."""
     text = tlsf_text(game)
     with open(path, "w", encoding="utf-8") as f:
