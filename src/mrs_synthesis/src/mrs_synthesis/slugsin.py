@@ -28,6 +28,8 @@ is read by `mrs_synthesis.structuredslugs`, which compiles to this module's game
 from __future__ import annotations
 
 import re
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 from .errors import ErrorCollector, Source
 from .game import Conjunct, Game
@@ -44,6 +46,13 @@ from .logic.formula import (
     depth_and_size,
     flatten_chains,
 )
+
+if TYPE_CHECKING:
+    import os
+
+    from .logic.formula import Formula
+
+Sections = dict[str, list[tuple[int, list["Tok"]]]]    # part -> [(line number, tokens)]
 
 SECTIONS = {
     "INPUT": "inputs",
@@ -67,27 +76,28 @@ _NUMBER = re.compile(r"[0-9]+$")
 class Tok:
     __slots__ = ("text", "line", "col")
 
-    def __init__(self, text, line, col) -> None:
+    def __init__(self, text: str, line: int, col: int) -> None:
         self.text = text
         self.line = line
         self.col = col
 
 
 class ParseFailed(Exception):
-    def __init__(self, tok, message, end: bool = False) -> None:
+    def __init__(self, tok: Tok, message: str, end: bool = False) -> None:
         super().__init__(message)
         self.tok = tok
         self.message = message
         self.end = end
 
 
-def load_slugsin(path):
+def load_slugsin(path: str | os.PathLike[str]) -> Game:
     """The `Game` of the ``.slugsin`` file at `path`; raises `SpecErrors` or `FileError`."""
     source = Source.read(path)
     return parse_slugsin(source.text, str(path), source=source)
 
 
-def parse_slugsin(text, path: str = "<string>", source=None, name=None):
+def parse_slugsin(text: str, path: str = "<string>", source: Source | None = None,
+                  name: str | None = None) -> Game:
     """The `Game` of slugsin `text` (`path` names it in errors and in `Game.source`)."""
     source = source or Source(text, path)
     errors = ErrorCollector(source)
@@ -106,13 +116,13 @@ def parse_slugsin(text, path: str = "<string>", source=None, name=None):
     return game
 
 
-def line_conjunct(source, line_no, toks, formula):
+def line_conjunct(source: Source, line_no: int, toks: list[Tok], formula: Formula) -> Conjunct:
     """The `Conjunct` of `formula`, read from the tokens `toks` of line `line_no`."""
     span = source.span(line_no, toks[0].col, line_no, toks[-1].col + len(toks[-1].text))
     return Conjunct(formula, span, source.line(line_no).strip(), "spec")
 
 
-def game_name(path):
+def game_name(path: object) -> str:
     base = re.split(r"[/\\]", str(path))[-1]
     for ext in (".slugsin", ".structuredslugs"):
         if base.endswith(ext):
@@ -120,13 +130,13 @@ def game_name(path):
     return base
 
 
-def section_of(part):
+def section_of(part: str) -> str:
     return next(k for k, v in SECTIONS.items() if v == part)
 
 
-def split_sections(source, errors):
+def split_sections(source: Source, errors: ErrorCollector) -> Sections:
     """{part: [(line number, tokens)]} of the non-empty lines of each section."""
-    sections = {}
+    sections: Sections = {}
     current = None
     for number, raw in enumerate(source.text.splitlines(), start=1):
         line = raw.split("#", 1)[0]
@@ -155,9 +165,9 @@ def split_sections(source, errors):
     return sections
 
 
-def _declare(game, sections, source, errors):
+def _declare(game: Game, sections: Sections, source: Source, errors: ErrorCollector) -> dict[str, str]:
     """Fill `game.inputs`/`outputs`; the {name: owner} of the declared variables."""
-    declared = {}
+    declared: dict[str, str] = {}
     slow_lines = {number for number, _ in sections.get("slow_outputs", [])}
     outputs = sorted(sections.get("outputs", []) + sections.get("slow_outputs", []),
                      key=lambda line: line[0])        # in file order, fast and slow
@@ -185,7 +195,8 @@ def _declare(game, sections, source, errors):
     return declared
 
 
-def parse_line(toks, declared, source, errors):
+def parse_line(toks: list[Tok], declared: Mapping[str, object], source: Source,
+               errors: ErrorCollector) -> Formula | None:
     """The formula of one line, or None after reporting its error."""
     try:
         formula, used = parse_prefix(toks, declared)
@@ -211,7 +222,7 @@ def parse_line(toks, declared, source, errors):
     return formula
 
 
-def formula_size_problem(formula) -> str:
+def formula_size_problem(formula: Formula) -> str:
     """Why `formula` (chains flattened) is too deep or, written out, too large
     (`mrs_synthesis.limits`), or ""."""
     depth, size = depth_and_size(formula)
@@ -228,21 +239,21 @@ class _Frame:
 
     __slots__ = ("op", "need", "args", "tok")
 
-    def __init__(self, op, need, tok) -> None:
+    def __init__(self, op: str, need: int, tok: Tok) -> None:
         self.op = op
         self.need = need
-        self.args = []
+        self.args: list[Formula] = []
         self.tok = tok
 
 
-def parse_prefix(toks, declared):
+def parse_prefix(toks: list[Tok], declared: Mapping[str, object]) -> tuple[Formula, int]:
     """Parse one prefix formula from `toks`; returns (formula, number of tokens used).
 
     Iterative, so deeply nested formulas (long ``& a & b ...`` chains) need no recursion.
     `declared` maps the variable names that may appear to anything.
     """
-    stack = []
-    memories = []          # the element lists of the open `$`, innermost last
+    stack: list[_Frame] = []
+    memories: list[list[Formula]] = []          # the element lists of the open `$`, innermost last
     i = 0
     while True:
         if i >= len(toks):
@@ -250,7 +261,7 @@ def parse_prefix(toks, declared):
         tok = toks[i]
         i += 1
         t = tok.text
-        value = None
+        value: Formula | None = None
         if t == "!":
             stack.append(_Frame("not", 1, tok))
         elif t in _BINARY:
@@ -297,7 +308,7 @@ def parse_prefix(toks, declared):
             value = _build(top)
 
 
-def _build(frame):
+def _build(frame: _Frame) -> Formula:
     a = frame.args
     if frame.op == "not":
         return Not(a[0])
@@ -310,7 +321,7 @@ def _build(frame):
     return a[-1]        # memory: the last element
 
 
-def _variable(tok, declared):
+def _variable(tok: Tok, declared: Mapping[str, object]) -> Formula:
     name = tok.text
     primed = name.endswith("'")
     if primed:
@@ -326,7 +337,7 @@ def _variable(tok, declared):
     return Next(v) if primed else v
 
 
-def _missing(stack) -> str:
+def _missing(stack: list[_Frame]) -> str:
     if not stack:
         return "empty formula"
     top = stack[-1]
