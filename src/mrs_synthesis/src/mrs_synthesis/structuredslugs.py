@@ -26,6 +26,8 @@ Errors are `SpecErrors` positioned ``path:line:col`` with the line and a caret.
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
+from typing import TYPE_CHECKING, Any
 
 from .errors import ErrorCollector, Source
 from .game import Conjunct, Game
@@ -42,6 +44,17 @@ from .slugsin import (
     split_sections,
 )
 
+if TYPE_CHECKING:
+    import os
+
+    from .logic.formula import Formula
+    from .slugsin import Sections, Tok
+
+Bits = list["Formula"]              # a natural number, bit-blasted, least significant first
+# A parse result (kind, value, column): value a Formula for kind "bool", Bits for "num".
+Result = tuple[str, Any, int]
+Token = tuple[str, str, int]        # (kind, text, column)
+
 _DECL = re.compile(r"\s*([A-Za-z_][A-Za-z0-9_.]*)\s*(?::\s*(-?\d+)\s*\.\.\.\s*(-?\d+)\s*)?$")
 _TOKENS = re.compile(r"\s*(?:(?P<word>[A-Za-z_.'@][A-Za-z0-9_.'@]*)|(?P<num>\d+)|"
                      r"(?P<op><-->|<->|-->|->|&&|\|\||/\\|\\/|!=|<=|>=|[!~&|^()\[\]=<>+*-]))")
@@ -53,7 +66,7 @@ _COMPARE = ("=", "!=", "<", "<=", ">", ">=")
 class IntDecl:
     """An integer variable: its range and bits (least significant first)."""
 
-    def __init__(self, name, low, high, owner) -> None:
+    def __init__(self, name: str, low: int, high: int, owner: str) -> None:
         self.name, self.low, self.high, self.owner = name, low, high, owner
         n = 0
         while 2 ** n <= high - low:
@@ -61,13 +74,13 @@ class IntDecl:
         self.bits = [f"{name}@{i}" + (f".{low}.{high}" if i == 0 else "") for i in range(n)]
 
 
-def load_structuredslugs(path):
+def load_structuredslugs(path: str | os.PathLike[str]) -> Game:
     """The `Game` of the ``.structuredslugs`` file at `path` (`SpecErrors`/`FileError`)."""
     source = Source.read(path)
     return parse_structuredslugs(source.text, str(path), source=source)
 
 
-def parse_structuredslugs(text, path: str = "<string>", source=None):
+def parse_structuredslugs(text: str, path: str = "<string>", source: Source | None = None) -> Game:
     source = source or Source(text, path)
     errors = ErrorCollector(source)
     sections = split_sections(source, errors)
@@ -87,8 +100,10 @@ def parse_structuredslugs(text, path: str = "<string>", source=None):
     return game
 
 
-def _declare(game, sections, source, errors):
-    booleans, integers = {}, {}
+def _declare(game: Game, sections: Sections, source: Source, errors: ErrorCollector,
+             ) -> tuple[dict[str, str], dict[str, IntDecl]]:
+    booleans: dict[str, str] = {}
+    integers: dict[str, IntDecl] = {}
     for key, owner in (("inputs", "env"), ("outputs", "sys")):
         for number, toks in sections.get(key, []):
             raw = source.line(number).split("#", 1)[0]
@@ -127,15 +142,15 @@ def _declare(game, sections, source, errors):
     return booleans, integers
 
 
-def _add_range(game, decl) -> None:
+def _add_range(game: Game, decl: IntDecl) -> None:
     """slugs' range constraint `value - min <= max - min` when the bits allow more."""
     if 2 ** len(decl.bits) == decl.high - decl.low + 1:
         return
     size = decl.high - decl.low + 1
     for part, primed in (("init", False), ("safety", True)):
-        f = FALSE
+        f: Formula = FALSE
         for i, bit in enumerate(decl.bits):
-            v = Var(bit)
+            v: Formula = Var(bit)
             v = Next(v) if primed else v
             f = disj(neg(v), f) if (size >> i) & 1 else conj(neg(v), f)
         key = ("env_" if decl.owner == "env" else "sys_") + part
@@ -143,9 +158,10 @@ def _add_range(game, decl) -> None:
         getattr(game, key).append(Conjunct(f, None, f"range of {decl.name}: {text}", "range"))
 
 
-def _line_formula(source, line_no, toks, booleans, compiler, errors):
+def _line_formula(source: Source, line_no: int, toks: list[Tok], booleans: dict[str, str],
+                  compiler: _Compiler, errors: ErrorCollector) -> Formula | None:
     """A line's formula: prefix slugsin if it parses as such, else infix."""
-    formula = None
+    formula: Formula | None = None
     try:
         prefix, used = parse_prefix(toks, booleans)
         if used == len(toks):
@@ -170,7 +186,7 @@ def _line_formula(source, line_no, toks, booleans, compiler, errors):
 
 
 class _InfixError(Exception):
-    def __init__(self, message, col, width: int = 1) -> None:
+    def __init__(self, message: str, col: int, width: int = 1) -> None:
         super().__init__(message)
         self.message, self.col, self.width = message, col, width
 
@@ -178,8 +194,8 @@ class _InfixError(Exception):
 class _Parser:
     """Precedence climbing over one line: (kind, value) results, kind "bool" or "num"."""
 
-    def __init__(self, text, booleans, compiler) -> None:
-        self.toks = []
+    def __init__(self, text: str, booleans: dict[str, str], compiler: _Compiler) -> None:
+        self.toks: list[Token] = []
         pos = 0
         while pos < len(text):
             m = _TOKENS.match(text, pos)
@@ -189,7 +205,7 @@ class _Parser:
                 start = len(text) - len(text[pos:].lstrip())
                 raise _InfixError(f"unexpected character `{text[start]}`", start + 1)
             kind = m.lastgroup
-            self.toks.append((kind, m.group(kind), m.start(kind) + 1))
+            self.toks.append((kind, m.group(kind), m.start(kind) + 1))  # type: ignore[arg-type]  # a group matched
             pos = m.end()
         self.end_col = len(text.rstrip()) + 1
         self.i = 0
@@ -197,15 +213,15 @@ class _Parser:
         self.booleans = booleans
         self.c = compiler
 
-    def peek(self):
+    def peek(self) -> Token:
         return self.toks[self.i] if self.i < len(self.toks) else ("end", "", self.end_col)
 
-    def take(self):
+    def take(self) -> Token:
         tok = self.peek()
         self.i += 1
         return tok
 
-    def formula(self):
+    def formula(self) -> Formula:
         kind, value, col = self.expr(0)
         if self.i < len(self.toks):
             _, text, c = self.peek()
@@ -214,7 +230,7 @@ class _Parser:
             raise _InfixError("a number is not a formula (compare it: `x = 3`)", col)
         return value
 
-    def expr(self, level):
+    def expr(self, level: int) -> Result:
         if level == len(_BINARY):
             return self.comparison()
         left = self.expr(level + 1)
@@ -227,7 +243,7 @@ class _Parser:
             left = ("bool", self.c.boolean(name, left[1], right[1]), left[2])
         return left
 
-    def comparison(self):
+    def comparison(self) -> Result:
         left = self.sum()
         if self.peek()[0] == "op" and self.peek()[1] in _COMPARE:
             _, op, col = self.take()
@@ -238,7 +254,7 @@ class _Parser:
             return ("bool", self.c.compare(op, left[1], right[1]), left[2])
         return left
 
-    def sum(self):
+    def sum(self) -> Result:
         left = self.unary()
         terms = 1
         while self.peek()[0] == "op" and self.peek()[1] in "+-*":
@@ -255,14 +271,14 @@ class _Parser:
             left = ("num", self.c.add(left[1], right[1]), left[2])
         return left
 
-    def unary(self):
+    def unary(self) -> Result:
         self.depth += 1
         try:
             return self._unary()
         finally:
             self.depth -= 1
 
-    def _unary(self):
+    def _unary(self) -> Result:
         kind, text, col = self.take()
         if self.depth > MAX_NESTING:
             raise _InfixError(f"formula nested too deeply (more than {MAX_NESTING} levels)", col)
@@ -292,7 +308,7 @@ class _Parser:
             raise _InfixError("the formula ends early", col)
         raise _InfixError(f"unexpected `{text}`", col, len(text))
 
-    def atom(self, text, col):
+    def atom(self, text: str, col: int) -> Result:
         if text in ("TRUE", "FALSE"):
             return ("bool", TRUE if text == "TRUE" else FALSE, col)
         if text in ("F", "G", "U", "W"):
@@ -309,7 +325,7 @@ class _Parser:
         raise _InfixError(f"undeclared variable `{name}`; declared: {shown or 'none'}", col, len(text))
 
     @staticmethod
-    def _boolean(side, op, col):
+    def _boolean(side: Result, op: str, col: int) -> None:
         if side[0] != "bool":
             raise _InfixError(f"`{op}` needs formulas, not numbers (compare numbers: `x = 3`)", side[2])
 
@@ -317,27 +333,27 @@ class _Parser:
 class _Compiler:
     """Bit-blasting of natural-number expressions: lists of formulas, least significant first."""
 
-    def __init__(self, booleans, integers) -> None:
+    def __init__(self, booleans: dict[str, str], integers: dict[str, IntDecl]) -> None:
         self.booleans = booleans
         self.integers = integers
 
-    def integer(self, name, primed):
+    def integer(self, name: str, primed: bool) -> Bits:
         decl = self.integers[name]
-        bits = [Next(Var(b)) if primed else Var(b) for b in decl.bits]
+        bits: Bits = [Next(Var(b)) if primed else Var(b) for b in decl.bits]
         return self.add(bits, self.numeral(decl.low)) if decl.low else bits
 
     @staticmethod
-    def numeral(n):
+    def numeral(n: int) -> Bits:
         if n < 0:
             raise _InfixError("negative numbers are not supported", 1)
-        bits = []
+        bits: Bits = []
         while n:
             bits.append(TRUE if n & 1 else FALSE)
             n >>= 1
         return bits
 
     @staticmethod
-    def add(a, b):
+    def add(a: Sequence[Formula], b: Sequence[Formula]) -> Bits:
         """Ripple-carry sum with a final carry bit (unbounded, as slugs)."""
         if not a:
             return list(b)
@@ -345,7 +361,8 @@ class _Compiler:
             return list(a)
         if len(b) < len(a):
             a, b = b, a
-        out, carry = [], FALSE
+        out: Bits = []
+        carry: Formula = FALSE
         for i, bi in enumerate(b):
             ai = a[i] if i < len(a) else FALSE
             out.append(_xor(_xor(ai, bi), carry))
@@ -354,14 +371,15 @@ class _Compiler:
         return out
 
     @staticmethod
-    def compare(op, a, b):
+    def compare(op: str, a: Sequence[Formula], b: Sequence[Formula]) -> Formula:
         n = max(len(a), len(b))
         a = list(a) + [FALSE] * (n - len(a))
         b = list(b) + [FALSE] * (n - len(b))
         if op in ("=", "!="):
             eq = conj([neg(_xor(x, y)) for x, y in zip(a, b)])
             return eq if op == "=" else neg(eq)
-        lt_ab, lt_ba = FALSE, FALSE          # from the least significant bit up
+        lt_ab: Formula = FALSE          # from the least significant bit up
+        lt_ba: Formula = FALSE
         for x, y in zip(a, b):
             same = neg(_xor(x, y))
             lt_ab = disj(conj(neg(x), y), conj(same, lt_ab))
@@ -369,7 +387,7 @@ class _Compiler:
         return {"<": lt_ab, "<=": neg(lt_ba), ">": lt_ba, ">=": neg(lt_ab)}[op]
 
     @staticmethod
-    def boolean(name, a, b):
+    def boolean(name: str, a: Formula, b: Formula) -> Formula:
         if name == "&":
             return conj(a, b)
         if name == "|":
@@ -381,14 +399,14 @@ class _Compiler:
         return Iff(a, b)
 
     @staticmethod
-    def next(f, col):
+    def next(f: Formula, col: int) -> Formula:
         from .logic.formula import next_depth
         if next_depth(f) > 0:
             raise _InfixError("X of a formula that already uses next values", col)
         return Next(f)
 
 
-def _xor(a, b):
+def _xor(a: Formula, b: Formula) -> Formula:
     if a == FALSE:
         return b
     if b == FALSE:
