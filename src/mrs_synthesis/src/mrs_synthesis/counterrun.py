@@ -25,6 +25,16 @@ explicitly one state at a time, so it costs a few BDD operations per step.
 
 from __future__ import annotations
 
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .bdd.encoding import Bdd, SymbolicGame
+    from .solver import Solution
+
+Memory = tuple[int, int, int]     # (rank r, goal j, assumption i) of the counter-strategy
+Values = dict[str, bool]          # a valuation of (some of) the game's variables
+
 # A run is cut after this many steps (a screen).
 MAX_STEPS = 24
 
@@ -37,20 +47,20 @@ class CounterStrategy:
     final ``Y_j``. `winning` is W, the environment's winning region.
     """
 
-    def __init__(self, sg) -> None:
+    def __init__(self, sg: SymbolicGame) -> None:
         self.sg = sg
         self.ops = sg.backend
         self.not_rho_s = ~sg.sys_safety
-        self.ranks = []
+        self.ranks: list[tuple[Bdd, list[tuple[Bdd, list[list[Bdd]]]]]] = []
         self.winning = self._solve()
 
-    def cpre(self, target):
+    def cpre(self, target: Bdd) -> Bdd:
         """States from which the environment forces a transition in `target` (x, y, x', y')."""
         sg = self.sg
         safe = self.ops.or_forall(self.not_rho_s, target, sg.yp)
         return self.ops.and_exists(sg.env_safety, safe, sg.xp)
 
-    def _solve(self):
+    def _solve(self) -> Bdd:
         sg, bdd = self.sg, self.sg.bdd
         w = bdd.false
         while True:
@@ -63,14 +73,15 @@ class CounterStrategy:
                 return w
             w = new
 
-    def _goal(self, js, w):
+    def _goal(self, js: Bdd, w: Bdd) -> tuple[Bdd, list[list[Bdd]]]:
         """nu Y. /\\_i mu X. cpre_e((~js | w') & Y' & (je | X')): the final Y and its ladders."""
         sg, bdd = self.sg, self.sg.bdd
         avoid = ~js | sg.prime(w)
         y = bdd.true
         while True:
             stay = avoid & sg.prime(y)
-            ladders, new_y = [], bdd.true
+            ladders: list[list[Bdd]] = []
+            new_y = bdd.true
             for je in sg.env_justice:
                 ladder = [bdd.false]
                 while True:
@@ -84,7 +95,7 @@ class CounterStrategy:
                 return y, ladders
             y = new_y
 
-    def target(self, state, memory):
+    def target(self, state: Bdd, memory: Memory | None) -> tuple[Bdd, Memory]:
         """The transition target from `state` (a BDD cube) and the new memory (r, j, i),
         given the memory of the previous step (or None)."""
         rank = next(r for r in range(len(self.ranks) - 1) if self._in(state, self.ranks[r + 1][0]))
@@ -101,7 +112,7 @@ class CounterStrategy:
         stay = (~sg.sys_justice[j] | sg.prime(w)) & sg.prime(y)
         return stay & (sg.env_justice[i] | sg.prime(ladder[k - 1])), (rank, j, i)
 
-    def _in(self, state, u):
+    def _in(self, state: Bdd, u: Bdd) -> bool:
         return (state & u) != self.sg.bdd.false
 
 
@@ -112,11 +123,11 @@ class CounterRun:
     inputs only), ``"no-initial"`` (no initial outputs at all) or ``"cut"``; `goal`: the
     system justice condition the loop never meets (an index), or None."""
 
-    def __init__(self, steps, loop, end, goal=None) -> None:
+    def __init__(self, steps: list[Values], loop: int | None, end: str, goal: int | None = None) -> None:
         self.steps, self.loop, self.end, self.goal = steps, loop, end, goal
 
 
-def counter_run(solution, start):
+def counter_run(solution: Solution, start: Mapping[str, bool]) -> CounterRun:
     """A `CounterRun` of the environment's counter-strategy in the lost `solution` from
     `start` (a dict: the initial inputs, and the outputs unless the system chooses them)."""
     sg = solution.symbolic
@@ -131,11 +142,13 @@ def counter_run(solution, start):
         if outputs is None:
             return CounterRun([values], None, "no-initial")
         values.update(outputs)
-    steps, seen, memory = [], {}, None
+    steps: list[Values] = []
+    seen: dict[tuple[tuple[bool, ...], Memory | None], int] = {}
+    memory: Memory | None = None
     while len(steps) < MAX_STEPS:
         key = (tuple(values[v] for v in sg.x + sg.y), memory)
         if key in seen:
-            return CounterRun(steps, seen[key], "loop", memory[1])
+            return CounterRun(steps, seen[key], "loop", memory[1])  # type: ignore[index]  # set after step 0
         seen[key] = len(steps)
         steps.append(dict(values))
         target, memory = strategy.target(bdd.cube(values), memory)
@@ -157,7 +170,7 @@ def counter_run(solution, start):
     return CounterRun(steps, None, "cut")
 
 
-def safety_winning(sg):
+def safety_winning(sg: SymbolicGame) -> Bdd:
     """nu Z. cox(Z): the states from which the system keeps its safety forever (justice
     ignored); the run's system prefers to stay there, so that it loses for the reason
     the diagnosis names and not by a needless step into a trap."""
@@ -169,18 +182,19 @@ def safety_winning(sg):
         z = new
 
 
-def _prefer(bdd, legal, preferred):
+def _prefer(bdd: Any, legal: Bdd, preferred: Bdd) -> Bdd:
     """`legal & preferred` if that is not FALSE, else `legal`."""
     both = legal & preferred
     return both if both != bdd.false else legal
 
 
-def _let(bdd, values, u):
+def _let(bdd: Any, values: Mapping[str, bool], u: Bdd) -> Bdd:
     """`u` with the variables of `values` fixed (`values` may be empty)."""
     return bdd.let(values, u) if values else u
 
 
-def _stay_put(bdd, legal, values, names, chosen):
+def _stay_put(bdd: Any, legal: Bdd, values: Mapping[str, bool], names: Sequence[str],
+              chosen: Sequence[str]) -> Values | None:
     """An assignment of the variables `chosen` (the copies of `names`) satisfying `legal`,
     keeping each at its value in `values` when it can; None if `legal` is FALSE."""
     if legal == bdd.false:

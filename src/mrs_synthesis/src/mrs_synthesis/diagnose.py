@@ -38,12 +38,22 @@ from __future__ import annotations
 import copy
 import dataclasses
 import time
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from .automaton import INSIDE
 from .bdd.encoding import balanced_and, encode
 from .counterrun import counter_run
 from .solver import is_realizable, solve
+
+if TYPE_CHECKING:
+    from .counterrun import CounterRun
+    from .game import Conjunct, Game
+    from .solver import Solution
+
+Kept = list[tuple[str, "Conjunct"]]      # (part, conjunct) of no guarantee: in every game
+Verdicts = Callable[[Sequence["CoreMember"]], bool]
 
 # Guarantees are the conjuncts of these origins; every other conjunct stays in every game.
 GUARANTEE_ORIGINS = ("spec", "rewrite")
@@ -58,9 +68,9 @@ class CoreMember:
 
     where: str
     text: str
-    conjuncts: list
+    conjuncts: list[tuple[str, Conjunct]]
 
-    def parts(self):
+    def parts(self) -> list[str]:
         return sorted({part for part, _ in self.conjuncts}, key=SYS_PARTS.index)
 
     def __str__(self) -> str:
@@ -76,16 +86,16 @@ class Diagnosis:
     init: str
     kind: str
     reason: str
-    core: list = field(default_factory=list)
+    core: list[CoreMember] = field(default_factory=list)
     guarantees: int = 0
     assumptions: int = 0
     witness: str = ""
     counter_run: str = ""
-    analysis: list = field(default_factory=list)
-    stats: dict = field(default_factory=dict)
+    analysis: list[str] = field(default_factory=list)
+    stats: dict[str, Any] = field(default_factory=dict)
 
     @property
-    def realizable(self):
+    def realizable(self) -> bool:
         return self.kind == "realizable"
 
     def __str__(self) -> str:
@@ -113,10 +123,11 @@ class Diagnosis:
         return "\n".join(lines)
 
 
-def guarantee_groups(game):
+def guarantee_groups(game: Game) -> tuple[list[CoreMember], Kept]:
     """The user's guarantees of `game` as `CoreMember`s in source order, and the list of
     (part, Conjunct) that belong to none (kept in every game)."""
-    groups, kept = {}, []
+    groups: dict[tuple[str, object], CoreMember] = {}
+    kept: Kept = []
     for part in SYS_PARTS:
         for c in getattr(game, part):
             if c.origin not in GUARANTEE_ORIGINS:
@@ -127,29 +138,31 @@ def guarantee_groups(game):
                 groups[key] = CoreMember(c.where(), c.text, [])
             groups[key].conjuncts.append((part, c))
 
-    def position(member):
+    def position(member: CoreMember) -> tuple[int, str, int, int]:
         span = member.conjuncts[0][1].span
         return (0, span.path, span.line, span.col) if span is not None else (1, "", 0, 0)
 
     return sorted(groups.values(), key=position), kept
 
 
-def restricted_game(game, members, kept):
+def restricted_game(game: Game, members: Sequence[CoreMember], kept: Kept) -> Game:
     """`game` with only the guarantees `members` (and the `kept` conjuncts) on the system's side."""
-    parts = {p: [] for p in SYS_PARTS}
+    parts: dict[str, list[Conjunct]] = {p: [] for p in SYS_PARTS}
     chosen = {id(c) for m in members for _, c in m.conjuncts} | {id(c) for _, c in kept}
     for p in SYS_PARTS:
         parts[p] = [c for c in getattr(game, p) if id(c) in chosen]
-    return dataclasses.replace(game, **parts, notes=list(game.notes))
+    return dataclasses.replace(game, **parts, notes=list(game.notes))  # type: ignore[arg-type]  # the sys parts
 
 
-def minimal_core(game, init: str = "default", stats=None):
+def minimal_core(game: Game, init: str = "default",
+                 stats: dict[str, Any] | None = None) -> list[CoreMember]:
     """A minimal unrealizable core of unrealizable `game` (a list of `CoreMember`), by deletion."""
     members, kept = guarantee_groups(game)
     return _shrink(members, subgame_verdicts(game, kept, init), stats)
 
 
-def _shrink(members, realizable, stats):
+def _shrink(members: list[CoreMember], realizable: Verdicts,
+            stats: dict[str, Any] | None) -> list[CoreMember]:
     core = list(members)
     solves = 0
     for member in members:
@@ -162,7 +175,7 @@ def _shrink(members, realizable, stats):
     return core
 
 
-def subgame_verdicts(game, kept, init: str = "default"):
+def subgame_verdicts(game: Game, kept: Kept, init: str = "default") -> Verdicts:
     """A function telling whether `game` with only the guarantees of a list of `CoreMember`s
     (and the `kept` conjuncts) is realizable under `init` (`solver.is_realizable` of
     `restricted_game`). The game is encoded once and each system conjunct's BDD built
@@ -172,7 +185,7 @@ def subgame_verdicts(game, kept, init: str = "default"):
     own = {id(c): sg.formula_bdd(c.formula) for p in SYS_PARTS for c in getattr(game, p)}
     true = sg.bdd.true
 
-    def realizable(members):
+    def realizable(members: Sequence[CoreMember]) -> bool:
         chosen = {id(c) for m in members for _, c in m.conjuncts} | {id(c) for _, c in kept}
         parts = {p: [own[id(c)] for c in getattr(game, p) if id(c) in chosen] for p in SYS_PARTS}
         trial = copy.copy(sg)
@@ -184,7 +197,7 @@ def subgame_verdicts(game, kept, init: str = "default"):
     return realizable
 
 
-def diagnose(game, init: str = "default", analyze: bool = False):
+def diagnose(game: Game, init: str = "default", analyze: bool = False) -> Diagnosis:
     """Why `game` is unrealizable under semantics `init`: a `Diagnosis` (kind ``realizable``
     when it is not). `analyze`: add the section of `mrs_synthesis.analysis` (well-separation,
     weakened safety assumptions, vacuity) to an unrealizable game's diagnosis."""
@@ -214,7 +227,7 @@ def diagnose(game, init: str = "default", analyze: bool = False):
     return result
 
 
-def _reason(core_game, init, core):
+def _reason(core_game: Game, init: str, core: list[CoreMember]) -> tuple[str, str, Solution | None]:
     """(kind, reason, the lost solution of the game without justice guarantees when the
     kind is safety, else None)."""
     initial_only = dataclasses.replace(core_game, env_safety=[], sys_safety=[], env_justice=[],
@@ -234,7 +247,7 @@ def _reason(core_game, init, core):
                        "of the core"), None
 
 
-def losing_start(solution, init, kind):
+def losing_start(solution: Solution, init: str, kind: str) -> tuple[str, dict[str, bool] | None]:
     """A start from which the system loses: (text, values of the current variables, or of
     the inputs only when the system is to choose its outputs); ("", None) if none."""
     sg = solution.symbolic
@@ -259,7 +272,7 @@ def losing_start(solution, init, kind):
             "allow) loses; under robotics semantics every such state must win."), values
 
 
-def describe_run(game, run):
+def describe_run(game: Game, run: CounterRun) -> str:
     """The lines of a `counterrun.CounterRun`: one step a line, inputs | outputs."""
     lines = ["(a run of the environment's counter-strategy; the robot keeps its safety guarantees "
              "and its outputs where it can; any other answers lose too)"]
@@ -270,7 +283,7 @@ def describe_run(game, run):
         else:
             lines.append(f"{k}: {inputs} | {show(game, values, game.outputs)}")
     if run.end == "loop":
-        goal = game.sys_justice[run.goal] if game.sys_justice else None
+        goal = game.sys_justice[run.goal] if game.sys_justice else None  # type: ignore[index]  # a loop has one
         missed = f"{goal.text} ({goal.where()})" if goal is not None else "the justice guarantee"
         lines.append(f"then back to step {run.loop}, forever: every justice assumption holds on the "
                      f"loop and {missed} never does")
@@ -279,7 +292,7 @@ def describe_run(game, run):
     return "\n".join(lines)
 
 
-def show(game, values, names):
+def show(game: Game, values: dict[str, bool], names: Sequence[str]) -> str:
     """A valuation as the user wrote the propositions: ``Waste=1, Pick=0, region=Yard``
     (region bits by region name, monitor variables left out). Under fast/slow semantics
     the sensed location reads ``sensed=Yard, inside=1`` and the command ``goto=Gate``."""
