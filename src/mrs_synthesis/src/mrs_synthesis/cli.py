@@ -41,10 +41,23 @@ import argparse
 import os
 import sys
 import time
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 from .errors import MrsError, internal_error, report
 from .inputs import load_games, parse_params
 from .solver import INIT_SEMANTICS, solve
+
+if TYPE_CHECKING:
+    import multiprocessing.queues
+
+    from .compact import AutomatonColumns
+    from .game import Game
+    from .solver import Solution
+    from .strategy import SymbolicStrategy
+    from .strategy.explicit import ExplicitGraph
+
+Result = dict[str, Any]      # one robot's result: JSON-able (the --json output)
 
 # Start-up: a run imports what its input needs (json, traceback, the .mrs/TLSF front ends,
 # numpy for explicit strategies, diagnosis, team checks) when it needs it, nothing else.
@@ -61,23 +74,23 @@ class _Formatter(argparse.HelpFormatter):
     """argparse's formatter with the terminal width found without importing shutil
     (argparse builds a formatter for every option it adds; shutil costs start-up)."""
 
-    def __init__(self, prog, **kw) -> None:
+    def __init__(self, prog: str, **kw: Any) -> None:
         kw.setdefault("width", _columns() - 2)
         super().__init__(prog, **kw)
 
 
-def _columns():
+def _columns() -> int:
     try:
         return int(os.environ["COLUMNS"])
     except (KeyError, ValueError):
         pass
     try:
-        return os.get_terminal_size(sys.__stdout__.fileno()).columns
+        return os.get_terminal_size(sys.__stdout__.fileno()).columns  # type: ignore[union-attr]  # caught
     except (AttributeError, ValueError, OSError):
         return 80
 
 
-def build_parser():
+def build_parser() -> argparse.ArgumentParser:
     p = argparse.ArgumentParser(
         prog="synthesize", description="GR(1) synthesis of one controller per robot.",
         formatter_class=_Formatter)
@@ -127,7 +140,7 @@ def build_parser():
     return p
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     argv = list(sys.argv[1:] if argv is None else argv)
     if argv[:1] == ["synthesize"]:          # `python -m mrs_synthesis synthesize FILE`
         argv = argv[1:]
@@ -188,7 +201,7 @@ def main(argv=None):
     return 0 if all(r["realizable"] for r in results) else 1
 
 
-def check_team_lines(args, results):
+def check_team_lines(args: argparse.Namespace, results: list[Result]) -> int:
     """--check-team: print the team report (docs/team.md "Team checks"); 0 when it passes, 1 not."""
     from .team import check_team
     files = {r["robot"]: f for r in results for f in r.get("files", ())
@@ -200,12 +213,12 @@ def check_team_lines(args, results):
     return 0 if report.ok else 1
 
 
-def _error_text(exc):
+def _error_text(exc: BaseException) -> str:
     """Every error of `exc`, and the count line after a specification's (`errors.report`)."""
     return report(exc)
 
 
-def export_games(games, args) -> None:
+def export_games(games: list[Game], args: argparse.Namespace) -> None:
     """--export-tlsf / --export-slugsin: write every game with `mrs_synthesis.export.export_games`."""
     for directory, fmt in ((args.export_tlsf, "tlsf"), (args.export_slugsin, "slugsin")):
         if directory:
@@ -215,7 +228,7 @@ def export_games(games, args) -> None:
 
 # --- one robot ------------------------------------------------------------------------------
 
-def run_game(game, args):
+def run_game(game: Game, args: argparse.Namespace) -> Result:
     """Solve one game and write what was asked; returns a JSON-able result dict."""
     result = {"robot": game.name, "init": args.init, "warnings": []}
     progress = _progress_printer(game.name) if sys.stderr.isatty() else None
@@ -245,7 +258,7 @@ def run_game(game, args):
 
 # --- the analyses (mrs_synthesis.analysis) -----------------------------------------------------
 
-def _analysis_outputs(game, solution, args, result) -> None:
+def _analysis_outputs(game: Game, solution: Solution, args: argparse.Namespace, result: Result) -> None:
     """--analyze for a realizable robot (an unrealizable one's is part of its diagnosis)."""
     from .analysis import analyze
     t0 = time.perf_counter()
@@ -255,7 +268,7 @@ def _analysis_outputs(game, solution, args, result) -> None:
     result["times"]["analyze_s"] = time.perf_counter() - t0
 
 
-def _cooperative_outputs(solution, args, result) -> None:
+def _cooperative_outputs(solution: Solution, args: argparse.Namespace, result: Result) -> None:
     """--cooperative (or --interesting-run) for an unrealizable robot: the cooperative
     strategy's run, and its automaton (written with -o and --cooperative)."""
     from .analysis.cooperative import cooperative_automaton
@@ -263,7 +276,7 @@ def _cooperative_outputs(solution, args, result) -> None:
     from .automaton import write_automaton
     name = solution.game.name
     t0 = time.perf_counter()
-    stats = {}
+    stats: dict[str, Any] = {}
     automaton, graph = cooperative_automaton(solution.symbolic, init=args.init, prefer=args.prefer,
                                              stats=stats)
     where = ""
@@ -286,7 +299,8 @@ def _cooperative_outputs(solution, args, result) -> None:
     result["times"]["cooperative_s"] = time.perf_counter() - t0
 
 
-def _explicit_analyses(strategy, graph, automaton, args, result) -> None:
+def _explicit_analyses(strategy: SymbolicStrategy, graph: ExplicitGraph, automaton: dict[str, Any],
+                       args: argparse.Namespace, result: Result) -> None:
     """--recovery (the automaton's `recovery` list) and --interesting-run of a strategy."""
     if getattr(args, "recovery", False):
         from .analysis.recovery import recovery_entries
@@ -298,7 +312,7 @@ def _explicit_analyses(strategy, graph, automaton, args, result) -> None:
         result["times"]["interesting_run_s"] = time.perf_counter() - t0
 
 
-def _interesting_lines(game, graph):
+def _interesting_lines(game: Game, graph: ExplicitGraph) -> str:
     from .analysis.interesting import interesting_run
     run = interesting_run(game, graph)
     if run is None:
@@ -309,13 +323,13 @@ def _interesting_lines(game, graph):
     return "\n".join(lines + ["  " + line for line in run.lines(game)])
 
 
-def _strategy_outputs(solution, args, result) -> None:
+def _strategy_outputs(solution: Solution, args: argparse.Namespace, result: Result) -> None:
     """The strategy of a realizable robot: symbolic file, explicit automaton, checks, drawing."""
     from .strategy import SymbolicStrategy
     t0 = time.perf_counter()
     if getattr(args, "recovery", False):
         from .analysis.recovery import RecoveringStrategy
-        strategy = RecoveringStrategy(solution, prefer=args.prefer)
+        strategy: SymbolicStrategy = RecoveringStrategy(solution, prefer=args.prefer)
     else:
         strategy = SymbolicStrategy(solution, prefer=args.prefer)
     strategy.compute_reachable()
@@ -330,7 +344,8 @@ def _strategy_outputs(solution, args, result) -> None:
     minimal = not (getattr(args, "no_minimize", False) or recovery)
     columns, graph = _explicit_columns(strategy, compact, minimal, result)
     states = len(graph)
-    automaton, path = None, None
+    automaton: dict[str, Any] | None = None
+    path: str | None = None
     if recovery or getattr(args, "interesting_run", False):
         automaton = _as_dict(columns)
         _explicit_analyses(strategy, graph, automaton, args, result)
@@ -360,12 +375,12 @@ def _strategy_outputs(solution, args, result) -> None:
                 f"({os.getcwd()})"]
 
 
-def _as_dict(columns):
+def _as_dict(columns: AutomatonColumns) -> dict[str, Any]:
     from .strategy.explicit import columns_dict
     return columns_dict(columns)
 
 
-def _symbolic_file(strategy, args, result) -> None:
+def _symbolic_file(strategy: SymbolicStrategy, args: argparse.Namespace, result: Result) -> None:
     """--symbolic: the strategy as a BDD file, DIR/<robot>.strategy.json."""
     from .strategy.bddfile import write_bdd_file
     for flag, what in (("verify", "--verify checks"), ("recovery", "--recovery lists recovery "
@@ -379,7 +394,8 @@ def _symbolic_file(strategy, args, result) -> None:
         result["files"].append(path)
 
 
-def _explicit_columns(strategy, compact, minimal, result):
+def _explicit_columns(strategy: SymbolicStrategy, compact: bool, minimal: bool,
+                      result: Result) -> tuple[AutomatonColumns, ExplicitGraph]:
     """The explicit automaton (minimized when `minimal`) as columns, and its `ExplicitGraph`."""
     from .strategy import automaton_columns, explicit_graph, minimize
     name = strategy.sg.game.name
@@ -401,7 +417,7 @@ def _explicit_columns(strategy, compact, minimal, result):
     return columns, graph
 
 
-def _verify(solution, automaton, path, result) -> None:
+def _verify(solution: Solution, automaton: dict[str, Any], path: str | None, result: Result) -> None:
     """--verify: check the automaton (read back from `path` when written) independently."""
     from .automaton import read_automaton
     from .verify import verify_automaton
@@ -413,11 +429,11 @@ def _verify(solution, automaton, path, result) -> None:
     result["verify"] = {"ok": report.ok, "text": str(report)}
 
 
-def _progress_printer(robot):
+def _progress_printer(robot: str) -> Callable[[str], None]:
     start = time.perf_counter()
     last = [start]
 
-    def report(text) -> None:
+    def report(text: str) -> None:
         now = time.perf_counter()
         if now - start >= 1.0 and now - last[0] >= 1.0:
             last[0] = now
@@ -426,7 +442,7 @@ def _progress_printer(robot):
     return report
 
 
-def _safe_run(game, args):
+def _safe_run(game: Game, args: argparse.Namespace) -> Result:
     try:
         return run_game(game, args)
     except MrsError as exc:
@@ -437,7 +453,7 @@ def _safe_run(game, args):
 
 # --- all robots, in parallel processes --------------------------------------------------------
 
-def run_all(games, args):
+def run_all(games: list[Game], args: argparse.Namespace) -> list[Result]:
     """Results of `run_game` for every game, in order; forked processes when several."""
     jobs = args.jobs or os.cpu_count() or 1
     if args.jobs is None and all(_small(g) for g in games):
@@ -454,8 +470,8 @@ def run_all(games, args):
         from . import strategy  # noqa: F401 (numpy and the strategy code)
     ctx = multiprocessing.get_context("fork")
     queue = ctx.Queue()
-    results = [None] * len(games)
-    running = {}
+    results: list[Any] = [None] * len(games)     # each set below
+    running: dict[int, Any] = {}
     pending = list(range(len(games)))
     while pending or running:
         while pending and len(running) < jobs:
@@ -472,11 +488,12 @@ def run_all(games, args):
 SMALL_GAME_VARIABLES = 16    # inputs and outputs of a game solved in milliseconds
 
 
-def _small(game):
+def _small(game: Game) -> bool:
     """Whether `game` is too small to be worth a process of its own (fig2's robots have 2
     and 3 variables; the home-service robots 14 to 30)."""
     return len(game.inputs) + len(game.outputs) <= SMALL_GAME_VARIABLES
 
 
-def _child(queue, i, game, args) -> None:
+def _child(queue: multiprocessing.queues.Queue[tuple[int, Result]], i: int, game: Game,
+           args: argparse.Namespace) -> None:
     queue.put((i, _safe_run(game, args)))

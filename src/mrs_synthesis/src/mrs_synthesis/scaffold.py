@@ -12,6 +12,7 @@ is written.
 from __future__ import annotations
 
 import os
+from collections.abc import Sequence
 
 from .errors import FileError
 
@@ -125,7 +126,7 @@ FILES = {"workshop.layout.yaml": LAYOUT, "mission.mrs": SPEC,
          "mission.scenario.yaml": SCENARIO, "README.md": README}
 
 
-def new_mission(folder):
+def new_mission(folder: str) -> list[str]:
     """Write the mission folder `folder` (created if missing); returns the paths written.
     An existing file of the same name is a `FileError` before anything is written."""
     from .maps.layout import build
@@ -134,7 +135,7 @@ def new_mission(folder):
         if os.path.exists(target):
             raise FileError(target, "exists already; `new` writes a fresh folder and overwrites nothing")
     os.makedirs(folder, exist_ok=True)
-    written = []
+    written: list[str] = []
     for name, text in FILES.items():
         target = os.path.join(folder, name)
         with open(target, "x", encoding="utf-8") as f:
@@ -145,7 +146,7 @@ def new_mission(folder):
     return written + [map_yaml, stem + ".pgm", stem + ".regions.yaml"]
 
 
-def main(argv) -> int:
+def main(argv: Sequence[str] | None) -> int:
     """`new DIR`: exit status 0, or 2 with one line on stderr."""
     import argparse
     import sys
