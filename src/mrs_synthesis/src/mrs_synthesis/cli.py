@@ -304,7 +304,7 @@ def _explicit_analyses(strategy: SymbolicStrategy, graph: ExplicitGraph, automat
     """--recovery (the automaton's `recovery` list) and --interesting-run of a strategy."""
     if getattr(args, "recovery", False):
         from .analysis.recovery import recovery_entries
-        automaton["recovery"] = recovery_entries(strategy, graph, automaton)
+        automaton["recovery"] = recovery_entries(strategy, graph, automaton)  # type: ignore[arg-type]  # a RecoveringStrategy
         result["recovery"] = len(automaton["recovery"])
     if getattr(args, "interesting_run", False):
         t0 = time.perf_counter()

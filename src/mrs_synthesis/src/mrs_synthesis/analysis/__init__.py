@@ -23,7 +23,9 @@ solved by `solver.solve`):
 from __future__ import annotations
 
 import time
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, TypeVar
 
 from ..bdd.encoding import encode
 from ..solver import solve
@@ -32,6 +34,17 @@ from .needed import needed_assumptions
 from .separation import well_separation
 from .vacuity import vacuous_requirements
 from .weaken import weakened_assumptions
+
+if TYPE_CHECKING:
+    from ..bdd import Backend
+    from ..game import Game
+    from ..solver import Solution
+    from .needed import Needed
+    from .separation import Separation
+    from .vacuity import Vacuity
+    from .weaken import Weakening
+
+T = TypeVar("T")
 
 __all__ = ["Analysis", "analyze", "separation_of"]
 
@@ -44,19 +57,19 @@ class Analysis:
     robot: str
     init: str
     realizable: bool
-    separation: object = None
-    needed: object = None
-    weakening: object = None
-    vacuity: object = None
-    times: dict = field(default_factory=dict)
+    separation: Separation = None  # type: ignore[assignment]  # set by analyze
+    needed: Needed | None = None
+    weakening: Weakening | None = None
+    vacuity: Vacuity = None  # type: ignore[assignment]  # set by analyze
+    times: dict[str, float] = field(default_factory=dict)
 
-    def lines(self, game):
+    def lines(self, game: Game) -> list[str]:
         """The text: a header line, then each analysis indented."""
         verdict = "REALIZABLE" if self.realizable else "UNREALIZABLE"
         return [f"{self.robot}: analysis ({verdict}, {self.init} semantics):"] + \
             ["  " + line for line in self.section_lines(game)]
 
-    def section_lines(self, game):
+    def section_lines(self, game: Game) -> list[str]:
         """Each analysis's lines, without a header (the diagnosis's section)."""
         lines = self.separation.lines(game)
         if self.needed is not None:
@@ -65,7 +78,7 @@ class Analysis:
             lines += self.weakening.lines()
         return lines + self.vacuity.lines()
 
-    def summary(self):
+    def summary(self) -> dict[str, Any]:
         """A JSON-able summary (for ``--json`` and the benchmark)."""
         s = self.separation
         out = {"well_separated": s.well_separated, "forced_states": s.forced,
@@ -81,7 +94,8 @@ class Analysis:
         return out
 
 
-def analyze(game, init: str = "default", solution=None, backend=None):
+def analyze(game: Game, init: str = "default", solution: Solution | None = None,
+            backend: str | Backend | None = None) -> Analysis:
     """Every analysis of `game` under `init` (an `Analysis`); `solution`: the game's
     `solver.Solution`, when already solved (its encoding is then reused)."""
     t0 = time.perf_counter()
@@ -102,14 +116,14 @@ def analyze(game, init: str = "default", solution=None, backend=None):
     return result
 
 
-def separation_of(game, init: str = "default", backend=None):
+def separation_of(game: Game, init: str = "default", backend: str | Backend | None = None) -> Separation:
     """The well-separation check alone (a `separation.Separation`; milliseconds for a
     robot), for callers that refuse a robot that wins by breaking an assumption (a
     mission runner, before it starts the executors)."""
     return well_separation(Encoded(encode(game, backend)), init)
 
 
-def _timed(times, key, fn, *args):
+def _timed(times: dict[str, float], key: str, fn: Callable[..., T], *args: Any) -> T:
     t0 = time.perf_counter()
     out = fn(*args)
     times[key] = time.perf_counter() - t0

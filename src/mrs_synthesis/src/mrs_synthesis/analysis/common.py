@@ -13,11 +13,20 @@ variants of it, sets of states, and runs shown in the user's words.
 from __future__ import annotations
 
 import copy
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from ..bdd.encoding import balanced_and, fastslow_safety
 from ..diagnose import SYS_PARTS, show
 from ..game import PARTS
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd, SymbolicGame
+    from ..game import Conjunct, Game
+
+Kept = list[tuple[str, "Conjunct"]]     # (part, conjunct) of no user formula: in every variant
+State = dict[str, bool]                 # a valuation of the game's variables
 
 ENV_PARTS = ("env_init", "env_safety", "env_justice")
 # Conjuncts of these origins belong to no user formula and stay in every variant: the map's
@@ -38,23 +47,24 @@ class Member:
 
     where: str
     text: str
-    conjuncts: list
+    conjuncts: list[tuple[str, Conjunct]]
 
-    def parts(self):
+    def parts(self) -> list[str]:
         return sorted({part for part, _ in self.conjuncts}, key=PARTS.index)
 
-    def short(self):
+    def short(self) -> str:
         return self.text if len(self.text) <= MAX_TEXT else self.text[:MAX_TEXT - 3] + "..."
 
     def __str__(self) -> str:
         return f"{self.where}: {self.short()}"
 
 
-def groups(game, parts, kept_origins):
+def groups(game: Game, parts: Iterable[str], kept_origins: Sequence[str]) -> tuple[list[Member], Kept]:
     """The formulas of `parts` whose conjuncts have none of `kept_origins`, as `Member`s in
     source order, and the list of (part, Conjunct) that belong to none (kept in every
     variant)."""
-    found, kept = {}, []
+    found: dict[tuple[str, object], Member] = {}
+    kept: Kept = []
     for part in parts:
         for c in getattr(game, part):
             if c.origin in kept_origins:
@@ -65,20 +75,20 @@ def groups(game, parts, kept_origins):
                 found[key] = Member(c.where(), c.text, [])
             found[key].conjuncts.append((part, c))
 
-    def position(member):
+    def position(member: Member) -> tuple[int, str, int, int]:
         span = member.conjuncts[0][1].span
         return (0, span.path, span.line, span.col) if span is not None else (1, "", 0, 0)
 
     return sorted(found.values(), key=position), kept
 
 
-def assumption_groups(game):
+def assumption_groups(game: Game) -> tuple[list[Member], Kept]:
     """The user's assumptions of `game` (`Member`s) and the environment conjuncts of no
     assumption (other robots' region exclusivity and the like)."""
     return groups(game, ENV_PARTS, KEPT_ENV)
 
 
-def guarantee_groups(game):
+def guarantee_groups(game: Game) -> tuple[list[Member], Kept]:
     """The user's guarantees of `game` (`Member`s) and the system conjuncts of none (the
     map's topology, monitors of rewritten assumptions), as `diagnose` groups them (which
     counts only the origins ``spec`` and ``rewrite``: the same for every front end's games)."""
@@ -91,28 +101,28 @@ class Encoded:
     `assumptions`, `guarantees`: the `Member`s of `assumption_groups`, `guarantee_groups`.
     """
 
-    def __init__(self, sg) -> None:
+    def __init__(self, sg: SymbolicGame) -> None:
         self.sg = sg
         self.game = game = sg.game
         self.assumptions, self.kept_env = assumption_groups(game)
         self.guarantees, self.kept_sys = guarantee_groups(game)
-        self._bdds = {}
+        self._bdds: dict[int, Bdd] = {}
 
-    def bdd(self, conjunct):
+    def bdd(self, conjunct: Conjunct) -> Bdd:
         """The BDD of one conjunct (memoised)."""
         key = id(conjunct)
         if key not in self._bdds:
             self._bdds[key] = self.sg.formula_bdd(conjunct.formula)
         return self._bdds[key]
 
-    def env_parts(self, members=None):
+    def env_parts(self, members: Sequence[Member] | None = None) -> dict[str, list[Bdd]]:
         """{part: [BDD]} of the environment with only the assumption `members` (None: all)
         and the kept conjuncts."""
         chosen = self.assumptions if members is None else members
         ids = {id(c) for m in chosen for _, c in m.conjuncts} | {id(c) for _, c in self.kept_env}
         return {p: [self.bdd(c) for c in getattr(self.game, p) if id(c) in ids] for p in ENV_PARTS}
 
-    def sys_safety_without(self, members):
+    def sys_safety_without(self, members: Iterable[Member]) -> Bdd:
         """rho_s without the sys_safety conjuncts of the guarantee `members`."""
         drop = {id(c) for m in members for _, c in m.conjuncts}
         rho = balanced_and([self.bdd(c) for c in self.game.sys_safety if id(c) not in drop],
@@ -123,8 +133,9 @@ class Encoded:
             rho &= fastslow_safety(trial, self.game.slow_outputs)
         return rho
 
-    def variant(self, members=None, env_init=None, env_safety=None, sys_init=None,
-                sys_safety=None, sys_justice=None):
+    def variant(self, members: Sequence[Member] | None = None, env_init: Bdd = None, env_safety: Bdd = None,
+                sys_init: Bdd = None, sys_safety: Bdd = None,
+                sys_justice: Iterable[Bdd] | None = None) -> SymbolicGame:
         """A `SymbolicGame` on the same manager: the assumptions `members` only (None: all),
         `env_init`/`env_safety` BDDs conjoined to the environment's, `sys_init`,
         `sys_safety` (BDDs) and `sys_justice` (a list of BDDs) replacing the system's."""
@@ -150,28 +161,28 @@ class Encoded:
 
 # --- sets of states ---------------------------------------------------------------------------
 
-def state_vars(sg):
+def state_vars(sg: SymbolicGame) -> list[str]:
     return sg.x + sg.y
 
 
-def count(sg, u):
+def count(sg: SymbolicGame, u: Bdd) -> int:
     """The number of states (valuations of x and y) in `u`."""
     return 0 if u == sg.bdd.false else int(sg.bdd.count(u, nvars=len(sg.x) + len(sg.y)))
 
 
-def pick(sg, u):
+def pick(sg: SymbolicGame, u: Bdd) -> State | None:
     """One state of `u` (a dict over x and y), or None."""
     if u == sg.bdd.false:
         return None
     return sg.bdd.pick(u, care_vars=state_vars(sg))
 
 
-def image(sg, states, trans):
+def image(sg: SymbolicGame, states: Bdd, trans: Bdd) -> Bdd:
     """The successors of `states` under the transition relation `trans` (x, y, x', y')."""
     return sg.unprime(sg.backend.and_exists(states, trans, state_vars(sg)))
 
 
-def reachable(sg, start, trans=None):
+def reachable(sg: SymbolicGame, start: Bdd, trans: Bdd = None) -> tuple[Bdd, list[Bdd]]:
     """(all states reachable from `start` under `trans`, the breadth-first layers);
     `trans` defaults to both safeties, rho_e & rho_s."""
     if trans is None:
@@ -185,7 +196,7 @@ def reachable(sg, start, trans=None):
         reach = reach | new
 
 
-def path_to(sg, layers, target, trans=None):
+def path_to(sg: SymbolicGame, layers: list[Bdd], target: Bdd, trans: Bdd = None) -> list[State] | None:
     """States from the first layer to a state of `target` in the last layer that has one,
     each a successor of the one before (a shortest path); None if no layer meets it."""
     if trans is None:
@@ -200,10 +211,10 @@ def path_to(sg, layers, target, trans=None):
         before = sg.backend.and_exists(trans, after, sg.xp + sg.yp) & layers[k]
         state = pick(sg, before)
         path.append(state)
-    return path[::-1]
+    return path[::-1]  # type: ignore[return-value]  # a layer's state has a predecessor in the one before
 
 
-def fair_states(sg, trans, goals):
+def fair_states(sg: SymbolicGame, trans: Bdd, goals: Sequence[Bdd]) -> Bdd:
     """The states with an infinite path of `trans` (x, y, x', y') that meets every goal of
     `goals` (BDDs over transitions) infinitely often: the generalized Büchi fixpoint
     ``nu Z. /\\_k mu Y. EX((J_k & Z') | Y')`` (Emerson and Lei, LICS 1986), with goals on
@@ -226,17 +237,17 @@ def fair_states(sg, trans, goals):
             return z
 
 
-def gr1_initial(sg):
+def gr1_initial(sg: SymbolicGame) -> Bdd:
     """The initial states of a game: both initial conditions."""
     return sg.env_init & sg.sys_init
 
 
-def let(bdd, values, u):
+def let(bdd: Any, values: Mapping[str, bool], u: Bdd) -> Bdd:
     """`u` with the variables of `values` fixed (`values` may be empty)."""
     return bdd.let(values, u) if values else u
 
 
-def primed_values(sg, values):
+def primed_values(sg: SymbolicGame, values: Mapping[str, bool]) -> State:
     """The valuation of the next copies for a valuation of current variables."""
     return {sg.to_next[v]: b for v, b in values.items()}
 
@@ -253,18 +264,18 @@ class Run:
     move from the last step back to `loop`; `always`: conditions every move of the run
     meets (listed once instead of at every step)."""
 
-    steps: list
-    loop: int = None
+    steps: list[State]
+    loop: int | None = None
     end: str = "loop"
-    notes: list = field(default_factory=list)
-    ids: list = None
+    notes: list[str] = field(default_factory=list)
+    ids: list[int] | None = None
     closing: str = ""
     final: str = ""
-    always: list = field(default_factory=list)
+    always: list[str] = field(default_factory=list)
 
-    def lines(self, game):
+    def lines(self, game: Game) -> list[str]:
         """The run in words, one step a line: ``k: inputs | outputs``."""
-        lines = []
+        lines: list[str] = []
         for k, values in enumerate(self.steps):
             inputs = show(game, values, game.inputs)
             state = f"[state {self.ids[k]}] " if self.ids is not None else ""
@@ -286,7 +297,7 @@ class Run:
         return lines
 
 
-def conjunct_label(c) -> str:
+def conjunct_label(c: Conjunct) -> str:
     """``text (path:line:col)`` of a conjunct, cut like a member's text."""
     text = c.text if len(c.text) <= MAX_TEXT else c.text[:MAX_TEXT - 3] + "..."
     return f"{text} ({c.where()})"

@@ -27,9 +27,20 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from ..solver import initial_condition_holds, solve
 from .common import conjunct_label, count, reachable
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd
+    from ..game import Game
+    from ..solver import Solution
+    from ..solver.gr1 import Ring
+    from .common import Encoded, Member
+
+# (goal index, distance with, distance without (None: some state loses), states farther)
+Slower = tuple[int, "int | None", "int | None", int]
 
 SAME = "the same winning states and distances without it"
 
@@ -40,10 +51,10 @@ class Use:
     ``widens``, ``not needed``; `detail` in words; `slower` [(goal index, distance with,
     distance without (None: some state loses), states farther)]."""
 
-    member: object
+    member: Member
     kind: str
     detail: str
-    slower: list = field(default_factory=list)
+    slower: list[Slower] = field(default_factory=list)
 
 
 @dataclass
@@ -52,10 +63,10 @@ class Needed:
 
     robot: str
     realizable: bool
-    uses: list = field(default_factory=list)
-    stats: dict = field(default_factory=dict)
+    uses: list[Use] = field(default_factory=list)
+    stats: dict[str, Any] = field(default_factory=dict)
 
-    def lines(self):
+    def lines(self) -> list[str]:
         if not self.realizable:
             return [f"assumptions needed: {self.robot} is unrealizable, so every assumption can be "
                     "dropped with the verdict unchanged (see the weakened assumptions)"]
@@ -68,7 +79,7 @@ class Needed:
         return lines
 
 
-def needed_assumptions(enc, init: str = "default", solution=None):
+def needed_assumptions(enc: Encoded, init: str = "default", solution: Solution | None = None) -> Needed:
     """The `Needed` of the game encoded in `enc` (a `common.Encoded`) under `init`;
     `solution`: its solution, when already solved (on `enc.sg`)."""
     t0 = time.perf_counter()
@@ -93,16 +104,17 @@ def needed_assumptions(enc, init: str = "default", solution=None):
     return result
 
 
-def _use(enc, member, ref, without, reach):
+def _use(enc: Encoded, member: Member, ref: Solution, without: Solution, reach: Bdd) -> Use:
     sg, game = enc.sg, enc.game
     if not without.realizable:
         return Use(member, "needed", f"without it {game.name} is unrealizable")
-    slower = []
+    slower: list[Slower] = []
     states = reach
+    # (1) both solutions are realizable, so complete: their goals are set
     for j in range(len(game.sys_justice)):
-        before = worst_distance(ref.goals[j].rings, states)
-        after = worst_distance(without.goals[j].rings, states)
-        farther = count(sg, states & farther_states(ref.goals[j].rings, without.goals[j].rings))
+        before = worst_distance(ref.goals[j].rings, states)  # type: ignore[index]  # (1)
+        after = worst_distance(without.goals[j].rings, states)  # type: ignore[index]  # (1)
+        farther = count(sg, states & farther_states(ref.goals[j].rings, without.goals[j].rings))  # type: ignore[index]
         if farther:
             slower.append((j, before, after, farther))
     if slower:
@@ -116,7 +128,7 @@ def _use(enc, member, ref, without, reach):
     return Use(member, "not needed", SAME)
 
 
-def _slower_text(game, j, before, after, farther, total) -> str:
+def _slower_text(game: Game, j: int, before: int | None, after: int | None, farther: int, total: int) -> str:
     goal = conjunct_label(game.sys_justice[j])
     if after is None:
         return f"{farther} of the {total} reachable winning states lose or are farther from {goal}"
@@ -127,7 +139,7 @@ def _slower_text(game, j, before, after, farther, total) -> str:
             f"({farther} of {total} reachable winning states farther)")
 
 
-def worst_distance(rings, states):
+def worst_distance(rings: list[Ring], states: Bdd) -> int | None:
     """The largest reactive distance of `states` to the goal of `rings` (the
     `GoalIterates.rings` of a solution): the least r with `states` inside Y_r; None when
     some state is not in the last Y (it does not win)."""
@@ -137,7 +149,7 @@ def worst_distance(rings, states):
     return None
 
 
-def farther_states(rings, other):
+def farther_states(rings: list[Ring], other: list[Ring]) -> Bdd:
     """The states whose reactive distance in `other` rings is larger than in `rings`
     (or that win in `rings` only): the union over r of Y_r minus Y'_r."""
     far = rings[0][0].bdd.false

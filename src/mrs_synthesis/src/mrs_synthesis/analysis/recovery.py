@@ -22,12 +22,19 @@ being those of state t.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
 
 from ..bdd.minterms import keys_to_bits, minterm_keys
 from ..errors import MrsError
 from ..strategy import SymbolicStrategy, automaton_dict, explicit_graph
 from ..strategy.symbolic import determinize
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd
+    from ..solver import Solution
+    from ..strategy.explicit import ExplicitGraph
 
 # Recovery transitions beyond this many are refused (a list in the file: some 60 bytes
 # each); games with many inputs, most of them forbidden in most states, have millions.
@@ -40,13 +47,14 @@ class RecoveringStrategy(SymbolicStrategy):
     the reachable states only; the reachable states include those that recovery moves
     reach (and their ordinary successors), found in rounds by `compute_reachable`."""
 
-    def __init__(self, solution, prefer: str = "stay") -> None:
+    def __init__(self, solution: Solution, prefer: str | None = "stay") -> None:
         super().__init__(solution, prefer=prefer)
         n = len(self.goals)
         self.forbidden = [self._goal_moves(j, legal=False, choose=False) for j in range(n)]
-        self.recover = self.recover_advance = None
+        self.recover: list[Bdd] = None  # type: ignore[assignment]  # set by compute_reachable
+        self.recover_advance: list[list[tuple[int, Bdd]]] = None  # type: ignore[assignment]  # as recover
 
-    def compute_reachable(self, start=None):
+    def compute_reachable(self, start: list[Bdd] | None = None) -> list[Bdd]:
         """The reachable states (ordinary and recovery moves from `initial`); each round
         chooses the recovery moves of the states reached so far (determinized only there,
         which is what keeps it cheap) and adds the ordinary closure of their targets."""
@@ -72,7 +80,7 @@ class RecoveringStrategy(SymbolicStrategy):
         self.recover_advance = [self._advance(j, self.recover[j]) for j in range(n)]
         return reach
 
-    def recovery_count(self):
+    def recovery_count(self) -> int:
         """The number of recovery transitions (reachable state, forbidden input) so far."""
         sg = self.sg
         nvars = 2 * len(sg.x) + len(sg.y)
@@ -80,7 +88,8 @@ class RecoveringStrategy(SymbolicStrategy):
                        if r != sg.bdd.false))
 
 
-def recovery_automaton(solution, prefer: str = "stay", stats=None):
+def recovery_automaton(solution: Solution, prefer: str | None = "stay",
+                       stats: dict[str, Any] | None = None) -> dict[str, Any]:
     """The automaton dict (file format) of the realizable `solution`'s strategy with its
     recovery transitions in ``"recovery"``; `stats` (a dict) receives ``states``,
     ``transitions`` and ``recovery`` (their number). More than `MAX_RECOVERY` recovery
@@ -96,7 +105,7 @@ def recovery_automaton(solution, prefer: str = "stay", stats=None):
     return automaton
 
 
-def check_recovery_count(strategy):
+def check_recovery_count(strategy: RecoveringStrategy) -> int:
     """Raise an `MrsError` when the strategy has more than `MAX_RECOVERY` recovery moves."""
     count = strategy.recovery_count()
     if count > MAX_RECOVERY:
@@ -106,21 +115,22 @@ def check_recovery_count(strategy):
     return count
 
 
-def recovery_entries(strategy, graph, automaton):
+def recovery_entries(strategy: RecoveringStrategy, graph: ExplicitGraph,
+                     automaton: dict[str, Any]) -> list[dict[str, Any]]:
     """The ``"recovery"`` list of `automaton`, built from `graph` (its `ExplicitGraph`)."""
     sg = strategy.sg
     cur, nxt = sg.x + sg.y, sg.xp + sg.yp
     n = len(strategy.goals)
     packed = np.packbits(graph.bits, axis=1)
     index = {(int(g), row.tobytes()): k for k, (g, row) in enumerate(zip(graph.goal, packed))}
-    edges = set()
+    edges: set[tuple[int, int]] = set()
     for j in range(n):
-        if strategy.reachable[j] == sg.bdd.false:
+        if strategy.reachable[j] == sg.bdd.false:  # type: ignore[index]  # computed
             continue
         for m, rel in strategy.recover_advance[j]:
-            src, dst = minterm_keys(sg.backend, strategy.reachable[j] & rel, [cur, nxt])
-            src = np.packbits(keys_to_bits(src, len(cur)), axis=1)
-            dst = np.packbits(keys_to_bits(dst, len(nxt)), axis=1)
+            src_keys, dst_keys = minterm_keys(sg.backend, strategy.reachable[j] & rel, [cur, nxt])  # type: ignore[index]
+            src = np.packbits(keys_to_bits(src_keys, len(cur)), axis=1)
+            dst = np.packbits(keys_to_bits(dst_keys, len(nxt)), axis=1)
             t = (j + m) % n
             edges.update((index[(j, a.tobytes())], index[(t, b.tobytes())]) for a, b in zip(src, dst))
     states = automaton["states"]

@@ -26,9 +26,15 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from ..logic.formula import variables
 from .common import fair_states, gr1_initial, reachable
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd
+    from ..game import Conjunct, Game
+    from .common import Encoded, Member
 
 
 @dataclass
@@ -41,12 +47,12 @@ class Vacuity:
     robot: str
     goals: int = 0
     no_start: bool = False
-    trivial: list = field(default_factory=list)
-    unreachable: list = field(default_factory=list)
+    trivial: list[Member] = field(default_factory=list)
+    unreachable: list[Conjunct] = field(default_factory=list)
     together: bool = True
-    stats: dict = field(default_factory=dict)
+    stats: dict[str, Any] = field(default_factory=dict)
 
-    def lines(self):
+    def lines(self) -> list[str]:
         if self.no_start:
             return ["vacuity: no state satisfies both initial conditions, so every requirement "
                     "holds vacuously (see the diagnosis)"]
@@ -71,7 +77,7 @@ class Vacuity:
         return lines
 
 
-def vacuous_requirements(enc):
+def vacuous_requirements(enc: Encoded) -> Vacuity:
     """The `Vacuity` of the game encoded in `enc` (a `common.Encoded`)."""
     t0 = time.perf_counter()
     sg = enc.sg
@@ -97,7 +103,7 @@ def vacuous_requirements(enc):
     return result
 
 
-def defines_monitor(game, part, conjunct):
+def defines_monitor(game: Game, part: str, conjunct: Conjunct) -> bool:
     """Whether a conjunct of a rewrite only defines monitor variables: a safety conjunct
     with a monitor variable under X, an initial one over monitor variables only."""
     if conjunct.origin != "rewrite":
@@ -109,7 +115,7 @@ def defines_monitor(game, part, conjunct):
     return part == "sys_init" and bool(now) and now <= aux
 
 
-def _holds(enc, member, part, conjunct, reach):
+def _holds(enc: Encoded, member: Member, part: str, conjunct: Conjunct, reach: Bdd) -> bool:
     """Whether `conjunct` (of guarantee `member`) holds whatever the robot does."""
     sg, bdd = enc.sg, enc.sg.bdd
     c = enc.bdd(conjunct)
@@ -126,7 +132,7 @@ def _holds(enc, member, part, conjunct, reach):
     return fair_states(sg, avoid, sg.env_justice) & reach == bdd.false
 
 
-def _sys_init_without(enc, member):
+def _sys_init_without(enc: Encoded, member: Member) -> Bdd:
     own = {id(x) for _, x in member.conjuncts}
     u = enc.sg.bdd.true
     for x in enc.game.sys_init:
