@@ -81,11 +81,11 @@ class Analysis:
     def summary(self) -> dict[str, Any]:
         """A JSON-able summary (for ``--json`` and the benchmark)."""
         s = self.separation
-        out = {"well_separated": s.well_separated, "forced_states": s.forced,
-               "only_by_breaking": s.only_by_breaking, "core": [str(m) for m in s.core],
-               "vacuous": [str(m) for m in self.vacuity.trivial],
-               "unreachable_goals": [c.where() for c in self.vacuity.unreachable],
-               "times": {k: round(v, 4) for k, v in self.times.items()}}
+        out: dict[str, Any] = {"well_separated": s.well_separated, "forced_states": s.forced,
+                              "only_by_breaking": s.only_by_breaking, "core": [str(m) for m in s.core],
+                              "vacuous": [str(m) for m in self.vacuity.trivial],
+                              "unreachable_goals": [c.where() for c in self.vacuity.unreachable],
+                              "times": {k: round(v, 4) for k, v in self.times.items()}}
         if self.needed is not None and self.needed.realizable:
             out["assumptions"] = {str(u.member): u.kind for u in self.needed.uses}
         if self.weakening is not None:

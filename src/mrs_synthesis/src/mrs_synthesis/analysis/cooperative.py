@@ -28,9 +28,15 @@ run of it on which the environment helps and every goal is met.
 
 from __future__ import annotations
 
+from typing import TYPE_CHECKING, Any
+
 from ..strategy import SymbolicStrategy, automaton_dict, explicit_graph
 from ..strategy.symbolic import determinize, resolve_preference
 from .common import fair_states, gr1_initial
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd, SymbolicGame
+    from ..strategy.explicit import ExplicitGraph
 
 
 class CooperativeStrategy(SymbolicStrategy):
@@ -38,8 +44,8 @@ class CooperativeStrategy(SymbolicStrategy):
     attributes of `SymbolicStrategy` (`moves`, `advance`, `initial`, `reachable`), goals
     being the system's justice conditions followed by the environment's; `region` is C."""
 
-    def __init__(self, sg, init: str = "default", prefer: str = "stay") -> None:
-        self.solution = None
+    def __init__(self, sg: SymbolicGame, init: str = "default", prefer: str | None = "stay") -> None:
+        self.solution = None  # type: ignore[assignment]  # no Solution: the moves are built here
         self.sg = sg
         self.prefer = resolve_preference(prefer, sg.game) if prefer else prefer
         self.reachable = None
@@ -53,11 +59,12 @@ class CooperativeStrategy(SymbolicStrategy):
         self.advance = [self._advance(k) for k in range(len(goals))]
         self.initial = self._cooperative_initial(init)
 
-    def _rings(self, goal):
+    def _rings(self, goal: Bdd) -> list[Bdd]:
         """[D_1, D_2, ...]: states within r joint moves of meeting `goal` inside C."""
         sg, ops = self.sg, self.sg.backend
         target = goal & sg.prime(self.region)
-        rings, d = [], sg.bdd.false
+        rings: list[Bdd] = []
+        d = sg.bdd.false
         while True:
             new = ops.and_exists(self.joint, target | sg.prime(d), sg.xp + sg.yp) & self.region
             if new == d:
@@ -65,7 +72,7 @@ class CooperativeStrategy(SymbolicStrategy):
             rings.append(new)
             d = new
 
-    def _cooperative_moves(self, goal):
+    def _cooperative_moves(self, goal: Bdd) -> Bdd:
         sg, ops = self.sg, self.sg.backend
         rho = sg.sys_safety
         entries = [rho & goal & sg.prime(self.region)]
@@ -79,7 +86,7 @@ class CooperativeStrategy(SymbolicStrategy):
         moves &= sg.env_safety
         return determinize(sg, moves, self._preferences()) if self.prefer else moves
 
-    def _cooperative_initial(self, init):
+    def _cooperative_initial(self, init: str) -> Bdd:
         """Robotics: every initial state; default: per admissible initial input, outputs in
         C, else in the safe states, else any (then each output false where possible)."""
         sg, ops = self.sg, self.sg.backend
@@ -97,7 +104,8 @@ class CooperativeStrategy(SymbolicStrategy):
         return chosen
 
 
-def cooperative_automaton(sg, init: str = "default", prefer: str = "stay", stats=None):
+def cooperative_automaton(sg: SymbolicGame, init: str = "default", prefer: str | None = "stay",
+                          stats: dict[str, Any] | None = None) -> tuple[dict[str, Any], ExplicitGraph]:
     """(the cooperative strategy's automaton dict, with ``"cooperative": true``, and its
     `ExplicitGraph`); `stats` (a dict) receives ``states``, ``transitions``,
     ``cooperative_states`` (initial states inside C)."""

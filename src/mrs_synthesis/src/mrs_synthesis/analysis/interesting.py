@@ -19,6 +19,8 @@ for a cooperative strategy, misses a goal), which the run's absence reports.
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -27,8 +29,14 @@ from scipy.sparse.csgraph import connected_components
 from ..verify import evaluate_columns
 from .common import Run, conjunct_label
 
+if TYPE_CHECKING:
+    from ..game import Conjunct, Game
+    from ..strategy.explicit import ExplicitGraph
 
-def interesting_run(game, graph):
+Adjacency = list[list[int]]      # successors of each automaton state
+
+
+def interesting_run(game: Game, graph: ExplicitGraph) -> Run | None:
     """A `Run` (with automaton state ids) of the `ExplicitGraph` `graph` of a strategy of
     `game` that loops through every justice assumption and goal; None if there is none."""
     n = len(graph)
@@ -58,7 +66,8 @@ def interesting_run(game, graph):
     return _run(game, graph, prefix + cycle[1:-1], len(prefix) - 1, conditions, met, ptr, succ)
 
 
-def _achieved(comp, src, succ, inside, met):
+def _achieved(comp: np.ndarray, src: np.ndarray, succ: np.ndarray, inside: np.ndarray,
+              met: list[np.ndarray]) -> np.ndarray:
     """Per component, the number of conditions achieved inside it: a transition that misses
     the condition into a state with a transition that meets it."""
     counts = np.zeros(int(comp.max()) + 1, np.int64)
@@ -70,7 +79,7 @@ def _achieved(comp, src, succ, inside, met):
     return counts
 
 
-def _met(game, graph, src, conditions):
+def _met(game: Game, graph: ExplicitGraph, src: np.ndarray, conditions: list[Conjunct]) -> list[np.ndarray]:
     """Per condition, a bool per transition: whether the transition meets it."""
     column = {name: graph.bits[:, k] for k, name in enumerate(graph.names)}
     dst = graph.succ
@@ -79,12 +88,13 @@ def _met(game, graph, src, conditions):
             for c in conditions]
 
 
-def _bfs(adjacency, starts, allowed=None):
+def _bfs(adjacency: Adjacency, starts: Sequence[int],
+         allowed: np.ndarray | None = None) -> tuple[list[int], list[int]]:
     """(distance per node, -1 unreached; predecessor per node) of a breadth-first search
     from `starts` over `adjacency`, through nodes with ``allowed[k]`` only (if given)."""
     n = len(adjacency)
     dist, pred = [-1] * n, [-1] * n
-    queue = deque()
+    queue: deque[int] = deque()
     for s in starts:
         if dist[s] < 0:
             dist[s] = 0
@@ -99,14 +109,15 @@ def _bfs(adjacency, starts, allowed=None):
     return dist, pred
 
 
-def _walk_back(pred, node):
+def _walk_back(pred: list[int], node: int) -> list[int]:
     path = [node]
     while pred[path[-1]] >= 0:
         path.append(pred[path[-1]])
     return path[::-1]
 
 
-def _cycle(adjacency, comp, entry, src, succ, inside, met):
+def _cycle(adjacency: Adjacency, comp: np.ndarray, entry: int, src: np.ndarray, succ: np.ndarray,
+           inside: np.ndarray, met: list[np.ndarray]) -> list[int]:
     """Nodes from `entry` through each condition in turn and back to `entry`, inside the
     entry's component: for each condition, a transition that misses it followed by one that
     meets it (the run shows the condition being achieved), or where there is no such pair
@@ -143,19 +154,20 @@ def _cycle(adjacency, comp, entry, src, succ, inside, met):
     return path + _walk_back(pred, entry)[1:]
 
 
-def _edge(adjacency, a, b, src):
+def _edge(adjacency: Adjacency, a: int, b: int, src: np.ndarray) -> int:
     """The index of the transition a -> b (transitions are numbered source by source)."""
     first = int(np.searchsorted(src, a))
     return first + adjacency[a].index(b)
 
 
-def _run(game, graph, nodes, loop, conditions, met, ptr, succ):
+def _run(game: Game, graph: ExplicitGraph, nodes: list[int], loop: int, conditions: list[Conjunct],
+         met: list[np.ndarray], ptr: np.ndarray, succ: np.ndarray) -> Run:
     """The `Run` of the node list `nodes` (the last returns to `nodes[loop]`), each step
     noting the conditions its incoming transition meets."""
     names = graph.names
     steps = [dict(zip(names, map(bool, graph.bits[k].tolist()))) for k in nodes]
 
-    def edge(a, b):
+    def edge(a: int, b: int) -> int:
         return int(ptr[a]) + succ[ptr[a]:ptr[a + 1]].tolist().index(b)
 
     edges = [edge(a, b) for a, b in zip(nodes, nodes[1:])] + [edge(nodes[-1], nodes[loop])]
@@ -168,7 +180,7 @@ def _run(game, graph, nodes, loop, conditions, met, ptr, succ):
                closing=_achieved_text(conditions, met, before[-1], edges[-1]), always=always)
 
 
-def _achieved_text(conditions, met, before, e):
+def _achieved_text(conditions: list[Conjunct], met: list[np.ndarray], before: int | None, e: int) -> str:
     """``meets ...`` for the conditions transition `e` meets and transition `before` misses."""
     if before is None:
         return ""

@@ -26,6 +26,7 @@ from __future__ import annotations
 
 import time
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from ..solver import solve
 from ..strategy import SymbolicStrategy
@@ -41,6 +42,12 @@ from .common import (
     reachable,
     state_vars,
 )
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd, SymbolicGame
+    from ..game import Game
+    from ..solver import Solution
+    from .common import Encoded, Member, State
 
 
 @dataclass
@@ -60,14 +67,14 @@ class Separation:
     initial: int = 0
     forced: int = 0
     reachable: int = 0
-    core: list = field(default_factory=list)
-    run: Run = None
+    core: list[Member] = field(default_factory=list)
+    run: Run = None  # type: ignore[assignment]  # set when not well-separated
     prefix: int = 0
-    only_by_breaking: bool = None
-    contradiction: list = field(default_factory=list)
-    stats: dict = field(default_factory=dict)
+    only_by_breaking: bool | None = None
+    contradiction: list[Member] = field(default_factory=list)
+    stats: dict[str, Any] = field(default_factory=dict)
 
-    def lines(self, game):
+    def lines(self, game: Game) -> list[str]:
         r = self.robot
         if self.contradiction:
             return ["well-separation: NOT well-separated: the initial assumptions contradict each "
@@ -93,18 +100,18 @@ class Separation:
         return lines
 
 
-def forcing_game(enc, members=None):
+def forcing_game(enc: Encoded, members: list[Member] | None = None) -> SymbolicGame:
     """The variant of `enc` whose only goal is FALSE, with the assumptions `members`."""
     return enc.variant(members, sys_justice=[enc.sg.bdd.false])
 
 
-def forcing_region(enc, members=None):
+def forcing_region(enc: Encoded, members: list[Member] | None = None) -> Solution:
     """The solved forcing game: `winning` is the set of states from which the system forces
     the environment to break one of the assumptions `members` (None: all)."""
     return solve(forcing_game(enc, members), init="default")
 
 
-def well_separation(enc, init: str = "default", realizable=None):
+def well_separation(enc: Encoded, init: str = "default", realizable: bool | None = None) -> Separation:
     """The `Separation` of the game encoded in `enc` (a `common.Encoded`) under `init`.
 
     `realizable`: the game's verdict, when known; the "only by breaking" check runs for a
@@ -125,7 +132,7 @@ def well_separation(enc, init: str = "default", realizable=None):
     result.reachable, result.forced = count(sg, reach), count(sg, reach & z)
     result.well_separated = result.forced == 0
     if not result.well_separated:
-        prefix = path_to(sg, layers, z)
+        prefix: list[State] = path_to(sg, layers, z)  # type: ignore[assignment]  # z meets `reach`
         witness = prefix[-1]
         result.core = force_core(enc, bdd.cube(witness))
         run = forcing_run(forcing, witness)
@@ -139,7 +146,7 @@ def well_separation(enc, init: str = "default", realizable=None):
     return result
 
 
-def force_core(enc, state):
+def force_core(enc: Encoded, state: Bdd) -> list[Member]:
     """A minimal list of assumption `Member`s that the robot can still force to fail from
     `state` (a BDD cube), by deletion in source order."""
     core = list(enc.assumptions)
@@ -153,7 +160,7 @@ def force_core(enc, state):
     return core
 
 
-def honest_realizable(enc, z, init):
+def honest_realizable(enc: Encoded, z: Bdd, init: str) -> bool:
     """Whether the game is realizable with the system kept to E = ~z (the states from
     which the environment can keep every assumption): it may leave E, initially or by a
     move, only where no choice stays in E."""
@@ -167,7 +174,7 @@ def honest_realizable(enc, z, init):
     return solve(honest, init=init, early=True).realizable
 
 
-def forcing_run(forcing, start):
+def forcing_run(forcing: Solution, start: State) -> Run:
     """The `Run` of the forcing strategy of the solved forcing game from `start` (a state
     in its winning region): each step the environment picks an input its safety allows,
     one that meets its next justice assumption when it can, else one that keeps its
@@ -177,7 +184,9 @@ def forcing_run(forcing, start):
     bdd = sg.bdd
     moves = SymbolicStrategy(forcing, partial=True).moves[0]
     justice = sg.env_justice
-    values, k, seen, steps = dict(start), 0, {}, []
+    values, k = dict(start), 0
+    seen: dict[tuple[tuple[bool, ...], int], int] = {}
+    steps: list[State] = []
     names = state_vars(sg)
     while len(steps) < MAX_STEPS:
         key = (tuple(values[v] for v in names), k)
@@ -195,7 +204,7 @@ def forcing_run(forcing, start):
     return Run(steps, end="cut")
 
 
-def _env_choice(sg, here, meets, values):
+def _env_choice(sg: SymbolicGame, here: Bdd, meets: Bdd, values: State) -> State:
     """The next valuation (over x', y') of a step: meeting the justice `meets` if possible,
     then keeping each input as it is if possible."""
     bdd = sg.bdd
@@ -208,7 +217,7 @@ def _env_choice(sg, here, meets, values):
     return bdd.pick(legal, care_vars=sg.xp + sg.yp)
 
 
-def _closed(sg, steps, loop):
+def _closed(sg: SymbolicGame, steps: list[State], loop: int) -> Run:
     """A lasso back to step `loop`, naming the justice assumptions its loop never meets."""
     bdd = sg.bdd
     game = sg.game
@@ -220,7 +229,7 @@ def _closed(sg, steps, loop):
     return Run(steps, loop, "loop", closing=f"the environment never meets {names}")
 
 
-def _no_input(game, sg, values) -> str:
+def _no_input(game: Game, sg: SymbolicGame, values: State) -> str:
     """The text of a step in which no input is allowed: a minimal set of safety
     assumptions that together forbid every input, by deletion."""
     bdd = sg.bdd
@@ -237,7 +246,7 @@ def _no_input(game, sg, values) -> str:
     return f"no inputs keep the assumptions {named}"
 
 
-def _prepend(run, prefix, robot) -> None:
+def _prepend(run: Run, prefix: list[State], robot: str) -> None:
     """Put the path `prefix` (states) in front of `run` and mark where forcing starts."""
     if not prefix:
         run.notes = [f"{robot} forces from here"] + run.notes
@@ -248,7 +257,7 @@ def _prepend(run, prefix, robot) -> None:
     run.notes = [""] * len(prefix) + [f"{robot} forces from here"] + run.notes[1:]
 
 
-def _initial_contradiction(enc):
+def _initial_contradiction(enc: Encoded) -> list[Member]:
     """A minimal list of initial-assumption `Member`s whose conjunction is FALSE."""
     sg = enc.sg
     core = [m for m in enc.assumptions if "env_init" in m.parts()]
