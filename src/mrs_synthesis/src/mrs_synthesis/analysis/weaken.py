@@ -37,12 +37,23 @@ so). It need not be the unique weakest: there may be incomparable ones.
 from __future__ import annotations
 
 import time
+from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from ..counterrun import CounterStrategy
 from ..logic.formula import Globally, Implies, Next, Var, conj, disj, neg, to_text, variables
 from ..solver import solve
 from .common import fair_states, gr1_initial
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd, SymbolicGame
+    from ..game import Conjunct, Game
+    from ..logic.formula import Formula
+    from ..solver import Solution
+    from .common import Encoded
+
+Cube = dict[str, bool]       # a partial valuation of BDD variables
 
 # Each check solves the game and its forcing game once; the search stops after this many
 # checks or seconds (then the result says that it was cut).
@@ -62,17 +73,17 @@ class Weakening:
 
     robot: str
     found: bool = False
-    text: list = field(default_factory=list)
-    notes: list = field(default_factory=list)
+    text: list[str] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
     reason: str = ""
-    clauses: list = field(default_factory=list)
-    initial: list = field(default_factory=list)
+    clauses: list[Cube] = field(default_factory=list)
+    initial: list[Cube] = field(default_factory=list)
     checks: int = 0
     cut: bool = False
     too_large: bool = False
-    stats: dict = field(default_factory=dict)
+    stats: dict[str, Any] = field(default_factory=dict)
 
-    def lines(self):
+    def lines(self) -> list[str]:
         if not self.found:
             return [f"weakened safety assumptions: none found: {self.reason}"]
         if self.too_large:
@@ -94,7 +105,7 @@ class Weakening:
 class _Checker:
     """Realizable and well-separated at the start, for a candidate (safety, initial)."""
 
-    def __init__(self, enc, init) -> None:
+    def __init__(self, enc: Encoded, init: str) -> None:
         from .separation import forcing_region
         self.enc, self.init = enc, init
         self.keepable = gr1_initial(enc.sg) & ~forcing_region(enc).winning
@@ -102,7 +113,7 @@ class _Checker:
         self.cut = False
         self.deadline = time.perf_counter() + MAX_SECONDS
 
-    def ok(self, safety, initial):
+    def ok(self, safety: Bdd, initial: Bdd) -> bool:
         if self.checks >= MAX_CHECKS or time.perf_counter() > self.deadline:
             self.cut = True
             return False
@@ -117,7 +128,7 @@ class _Checker:
         return self.keepable & initial & solve(forcing, init="default").winning == false
 
 
-def weakened_assumptions(enc, init: str = "default"):
+def weakened_assumptions(enc: Encoded, init: str = "default") -> Weakening:
     """The `Weakening` of the unrealizable game encoded in `enc` (a `common.Encoded`)."""
     t0 = time.perf_counter()
     sg = enc.sg
@@ -145,7 +156,7 @@ def weakened_assumptions(enc, init: str = "default"):
     return result
 
 
-def _base(enc, init, checker):
+def _base(enc: Encoded, init: str, checker: _Checker) -> tuple[Bdd, Bdd] | str:
     """A sufficient (safety, initial) pair of BDDs, or the reason there is none."""
     sg, ops = enc.sg, enc.sg.backend
     true, false = sg.bdd.true, sg.bdd.false
@@ -173,14 +184,14 @@ def _base(enc, init, checker):
             "robot win: it loses even against an environment that lets it escape wherever it can")
 
 
-def _checked(checker, safety, initial):
+def _checked(checker: _Checker, safety: Bdd, initial: Bdd) -> tuple[Bdd, Bdd] | str:
     if checker.ok(safety, initial):
         return safety, initial
     return ("the only assumptions found would let the robot win by making the environment break "
             "them (the environment could not keep every assumption from the start)")
 
 
-def winning_inputs(solution, init):
+def winning_inputs(solution: Solution, init: str) -> Bdd:
     """The initial inputs (a BDD over x) from which the robot wins the solved game."""
     sg, ops = solution.symbolic, solution.symbolic.backend
     z = solution.winning
@@ -189,7 +200,7 @@ def winning_inputs(solution, init):
     return ops.forall(sg.y, ~sg.sys_init | z)
 
 
-def _blocking(enc, safety):
+def _blocking(enc: Encoded, safety: Bdd) -> Bdd:
     """The environment moves (x, y, x') to forbid: for each goal j, the moves from the
     states where the environment keeps the robot from j for ever (its counter-strategy's
     region Y_j of the first rank, where it needs no other goal's help) after which every
@@ -206,7 +217,7 @@ def _blocking(enc, safety):
     return blocking & legal & other
 
 
-def _abstract(enc, checker, safety, initial):
+def _abstract(enc: Encoded, checker: _Checker, safety: Bdd, initial: Bdd) -> Bdd:
     """`safety` over the robot's inputs where the checks pass (its strongest part that reads
     no output, ``forall y. safety``), then with variables quantified away (weaker) where
     the checks still pass."""
@@ -221,7 +232,7 @@ def _abstract(enc, checker, safety, initial):
     return safety
 
 
-def abstraction_order(game, sg, support):
+def abstraction_order(game: Game, sg: SymbolicGame, support: Collection[str]) -> list[list[str]]:
     """Groups of BDD variables to quantify away, in order: every output at once (an
     assumption over the robot's inputs), then the region's bits together, each action,
     each monitor variable, each current input, each next input."""
@@ -234,14 +245,15 @@ def abstraction_order(game, sg, support):
     return [g for g in groups if g]
 
 
-def prime_clauses(sg, u, limit=None):
+def prime_clauses(sg: SymbolicGame, u: Bdd, limit: int | None = None) -> list[Cube] | None:
     """A CNF of `u`: a list of falsifying cubes ({variable: value}); clause k is the
     negation of cube k, and the clauses' conjunction is `u`. Each cube is a prime implicant
     of ~u (no literal can be dropped), found by expanding a minterm of what is left. None
     when there would be more than `limit` clauses."""
     bdd = sg.bdd
     care = sorted(bdd.support(u), key=_var_order(sg))
-    cubes, rest = [], ~u
+    cubes: list[Cube] = []
+    rest = ~u
     while rest != bdd.false:
         if limit is not None and len(cubes) >= limit:
             return None
@@ -255,19 +267,19 @@ def prime_clauses(sg, u, limit=None):
     return cubes
 
 
-def _var_order(sg):
+def _var_order(sg: SymbolicGame) -> Callable[[str], int]:
     order = {v: k for k, v in enumerate(sg.x + sg.y + sg.xp + sg.yp)}
     return lambda v: order.get(v, len(order))
 
 
-def _cnf(sg, cubes):
+def _cnf(sg: SymbolicGame, cubes: list[Cube]) -> Bdd:
     u = sg.bdd.true
     for cube in cubes:
         u &= ~sg.bdd.cube(cube)
     return u
 
 
-def _generalize(enc, checker, cubes, initial):
+def _generalize(enc: Encoded, checker: _Checker, cubes: list[Cube], initial: Bdd) -> list[Cube]:
     """Drop clauses (longest first), then add literals to clauses (inputs first), each
     change kept when the checks pass; returns the cubes."""
     sg = enc.sg
@@ -290,11 +302,13 @@ def _generalize(enc, checker, cubes, initial):
 
 # --- .mrs text ---------------------------------------------------------------------------------
 
-def clauses_text(game, sg, cubes, initial):
+def clauses_text(game: Game, sg: SymbolicGame, cubes: list[Cube],
+                 initial: list[Cube]) -> tuple[list[str], list[str]]:
     """(the .mrs formulas of the clauses and the initial clauses, notes on the monitor
     variables they mention)."""
     nexts = {p: v for v, p in sg.to_next.items()}
-    texts, used = [], set()
+    texts: list[str] = []
+    used: set[str] = set()
     for cube in cubes:
         now = {v: b for v, b in cube.items() if v not in nexts}
         later = {nexts[v]: b for v, b in cube.items() if v in nexts}
@@ -317,27 +331,27 @@ def clauses_text(game, sg, cubes, initial):
     return texts, _monitor_notes(game, used | {nexts.get(v, v) for v in used})
 
 
-def _literals(game, values):
+def _literals(game: Game, values: Mapping[str, bool]) -> list[Formula] | None:
     """The literals of a partial valuation of current variables, the region's bits as the
     regions they allow; None when no region is allowed."""
     region = game.region_var()
     bits = set(region.bits) if region is not None else set()
-    lits = [Var(v) if b else neg(Var(v)) for v, b in values.items() if v not in bits]
+    lits: list[Formula] = [Var(v) if b else neg(Var(v)) for v, b in values.items() if v not in bits]
     fixed = {v: b for v, b in values.items() if v in bits}
-    if fixed:
-        allowed = [name for code, name in enumerate(region.values)
+    if fixed:                      # (then the game has a region)
+        allowed = [name for code, name in enumerate(region.values)  # type: ignore[union-attr]
                    if all(bool(code >> i & 1) == fixed.get(bit, bool(code >> i & 1))
-                          for i, bit in enumerate(region.bits))]
+                          for i, bit in enumerate(region.bits))]  # type: ignore[union-attr]
         if not allowed:
             return None
-        if len(allowed) < len(region.values):
+        if len(allowed) < len(region.values):  # type: ignore[union-attr]
             lits.append(disj([Var(name) for name in allowed]))
     return lits
 
 
-def _monitor_notes(game, names):
+def _monitor_notes(game: Game, names: Collection[str]) -> list[str]:
     """One note per monitor variable among `names`: the formula it belongs to."""
-    notes = []
+    notes: list[str] = []
     for aux in [a for a in game.auxiliary if a in names]:
         owner = next((c for c in game.all_conjuncts() if c.span is not None
                       and aux in _names(game, c)), None)
@@ -346,6 +360,6 @@ def _monitor_notes(game, names):
     return notes
 
 
-def _names(game, conjunct):
+def _names(game: Game, conjunct: Conjunct) -> set[str]:
     now, nxt = variables(conjunct.formula)
     return now | nxt
