@@ -18,6 +18,8 @@ from __future__ import annotations
 
 import os
 import time
+from collections.abc import Mapping
+from typing import TYPE_CHECKING, Any
 
 from ..automaton import read_automaton
 from ..errors import MrsError
@@ -27,11 +29,18 @@ from .product import explore
 from .report import ConeStats, TeamReport
 from .subteam import check_subteams, cone
 
+if TYPE_CHECKING:
+    from ..game import Game
+    from ..spec import MrsSpec
+    from .report import Finding
+
 DEFAULT_LIMIT = 2_000_000     # team states per explicit product before BDDs take over
 
 
-def check_team(spec, automata=None, init: str = "default", cones: bool = True, limit=DEFAULT_LIMIT,
-               subteams: bool = True, symbolic: bool = True):
+def check_team(spec: str | os.PathLike[str] | MrsSpec,
+               automata: Mapping[str, str | os.PathLike[str] | dict[str, Any]] | None = None,
+               init: str = "default", cones: bool = True, limit: int | None = DEFAULT_LIMIT,
+               subteams: bool = True, symbolic: bool = True) -> TeamReport:
     """The `TeamReport` of the team of `spec` (a .mrs path, read under the synchronous
     semantics, or a loaded `MrsSpec` of either semantics).
 
@@ -61,15 +70,15 @@ def check_team(spec, automata=None, init: str = "default", cones: bool = True, l
     return report
 
 
-def _check_cones(members, report, cones, limit):
+def _check_cones(members: list[Member], report: TeamReport, cones: bool, limit: int | None) -> list[Finding]:
     """The findings of every robot on the product of its cone (of the team if not
     `cones`), each product's statistics into `report.products`."""
     names = [m.name for m in members]
-    by_cone = {}
+    by_cone: dict[frozenset[str], list[str]] = {}
     for m in members:
         group = cone(m.name, members) if cones else frozenset(names)
         by_cone.setdefault(group, []).append(m.name)
-    findings = []
+    findings: list[Finding] = []
     for group, owners in by_cone.items():
         cone_members = [m for m in members if m.name in group]
         t1 = time.perf_counter()
@@ -82,20 +91,21 @@ def _check_cones(members, report, cones, limit):
     return findings
 
 
-def _load(spec):
+def _load(spec: str | os.PathLike[str] | MrsSpec) -> MrsSpec:
     if isinstance(spec, (str, os.PathLike)):
         from ..spec import load_mrs
         return load_mrs(os.fspath(spec))
     return spec
 
 
-def _members(spec, automata, init):
+def _members(spec: MrsSpec, automata: Mapping[str, str | os.PathLike[str] | dict[str, Any]],
+             init: str) -> list[Member]:
     names = {r.name for r in spec.robots}
     unknown = sorted(set(automata) - names)
     if unknown:
         raise MrsError(f"automata given for {', '.join(unknown)}, which the spec does not have; "
                        f"robots: {', '.join(r.name for r in spec.robots)}")
-    out = []
+    out: list[Member] = []
     for r in spec.robots:
         given = automata.get(r.name)
         if given is None:
@@ -108,11 +118,11 @@ def _members(spec, automata, init):
     return out
 
 
-def _stale_notes(spec, members):
+def _stale_notes(spec: MrsSpec, members: list[Member]) -> list[str]:
     """A note for each given automaton synthesized from another version of the spec file."""
     from ..strategy.props import spec_entry
     here = spec_entry(spec.robots[0].game)["sha256"] if spec.robots else None
-    notes = []
+    notes: list[str] = []
     for m in members:
         theirs = (m.automaton.get("spec") or {}).get("sha256")
         if here and theirs and theirs != here:
@@ -121,7 +131,7 @@ def _stale_notes(spec, members):
     return notes
 
 
-def _synthesize(game, init):
+def _synthesize(game: Game, init: str) -> dict[str, Any]:
     from ..solver import solve
     from ..strategy import explicit_strategy
     solution = solve(game, init=init)
@@ -131,7 +141,7 @@ def _synthesize(game, init):
     return explicit_strategy(solution)
 
 
-def _line_key(location):
+def _line_key(location: str) -> tuple[str, int, int]:
     parts = location.rsplit(":", 2)
     try:
         return (parts[0], int(parts[1]), int(parts[2]))

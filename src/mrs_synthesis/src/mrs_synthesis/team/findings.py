@@ -5,23 +5,34 @@ justice assumption with a fair cycle violating it (`fair`), as `Finding`s with t
 
 from __future__ import annotations
 
+from collections.abc import Collection, Mapping
+from typing import TYPE_CHECKING
+
 from .fair import EdgeArrays, fair_cycle
 from .product import Violation
 from .report import Finding
 
+if TYPE_CHECKING:
+    from .members import Assumption, Member
+    from .product import Product, TeamTuple
+    from .report import Lasso, TeamState
+
+# robot name -> the indices of its assumptions to report (DEADLOCK: its deadlocks), or None: all
+Wanted = Mapping[str, "Collection[int] | None"]
+
 DEADLOCK = -1                 # "its deadlocks" among the wanted assumption indices
 
 
-def findings_of(product, wanted, justice: bool = True):
+def findings_of(product: Product, wanted: Wanted, justice: bool = True) -> list[Finding]:
     """The findings of `product` about `wanted`: robot name -> the indices of its
     assumptions to report (``DEADLOCK`` for its deadlocks), or None for all of them.
     Fair cycles are looked for only with `justice`."""
     members = product.members
 
-    def asked(name, what) -> bool:
-        return name in wanted and (wanted[name] is None or what in wanted[name])
+    def asked(name: str, what: int) -> bool:
+        return name in wanted and (wanted[name] is None or what in wanted[name])  # type: ignore[operator]
 
-    def keep(v):
+    def keep(v: Violation) -> Violation | None:
         """`v` cut down to the wanted assumptions it breaks, or None."""
         m = members[v.robot]
         if not v.assumptions:
@@ -29,15 +40,16 @@ def findings_of(product, wanted, justice: bool = True):
         picked = [a for a in v.assumptions if asked(m.name, m.assumptions.index(a))]
         return Violation(v.state, v.robot, v.inputs, picked, v.successor) if picked else None
 
-    out, seen = [], set()
+    out: list[Finding] = []
+    seen: set[tuple[str, ...]] = set()
     for S, v in product.initial_violations:
-        v = keep(v)
-        if v is not None:
-            out += _step_findings(product, v, S, seen)
+        kept = keep(v)
+        if kept is not None:
+            out += _step_findings(product, kept, S, seen)
     for v in product.violations:
-        v = keep(v)
-        if v is not None:
-            out += _step_findings(product, v, product.states[v.state], seen)
+        kept = keep(v)
+        if kept is not None:
+            out += _step_findings(product, kept, product.states[kept.state], seen)
     edges = None
     required = [_sensor_mask(mm) for mm in members]
     reads = [[product.offset[r] + i for i in range(len(mm.remote))] for r, mm in enumerate(members)]
@@ -53,22 +65,23 @@ def findings_of(product, wanted, justice: bool = True):
     return out
 
 
-def _sensor_mask(member):
+def _sensor_mask(member: Member) -> int:
     justice = [a for a in member.assumptions if a.kind == "justice"]
     return sum(1 << j for j, a in enumerate(justice) if not a.mixed)
 
 
-def _step_findings(product, v, S, seen):
+def _step_findings(product: Product, v: Violation, S: TeamTuple,
+                   seen: set[tuple[str, ...]]) -> list[Finding]:
     """The first-found violation of each assumption (and deadlock of each robot)."""
     m = product.members[v.robot]
     ins = ", ".join(f"{n}={int(v.inputs[n])}" for n in m.inputs if n in v.inputs)
     if len(v.inputs) < len(m.inputs):
         ins += " (its sensor assumptions allow no sensor values)"
-    prefix = _states(product, product.path_to(v.state)) if v.state >= 0 else \
+    prefix: Lasso = _states(product, product.path_to(v.state)) if v.state >= 0 else \
         [(None, _team(product, S, skip=v.robot))]
-    out = []
+    out: list[Finding] = []
     if not v.assumptions:
-        key = ("deadlock", m.name)
+        key: tuple[str, ...] = ("deadlock", m.name)
         if key not in seen:
             seen.add(key)
             where = "initially" if v.state < 0 else f"in state {S[v.robot]}"
@@ -86,26 +99,27 @@ def _step_findings(product, v, S, seen):
     return out
 
 
-def _justice_finding(product, edges, member, assumption, got):
+def _justice_finding(product: Product, edges: EdgeArrays, member: Member, assumption: Assumption,
+                     got: tuple[int, list[int]]) -> Finding:
     entry, cycle = got
     prefix = _states(product, product.path_to(entry))
-    loop = [(product.members[int(edges.robot[e])].name, _team(product, product.states[int(edges.dst[e])]))
-            for e in cycle]
+    loop: Lasso = [(product.members[int(edges.robot[e])].name,
+                    _team(product, product.states[int(edges.dst[e])])) for e in cycle]
     return Finding("justice", member.name, assumption.location, assumption.text, prefix, loop)
 
 
-def _states(product, path):
+def _states(product: Product, path: list[tuple[int | None, int]]) -> Lasso:
     return [(product.members[k].name if k is not None else None, _team(product, product.states[i]))
             for k, i in path]
 
 
-def _team(product, S, skip=None):
+def _team(product: Product, S: TeamTuple, skip: int | None = None) -> TeamState:
     return team_state(product.members, S, skip)
 
 
-def team_state(members, S, skip=None):
+def team_state(members: list[Member], S: TeamTuple, skip: int | None = None) -> TeamState:
     """{robot: (state id, region, [actions set])} of team state S (robot index `skip` left out)."""
-    out = {}
+    out: TeamState = {}
     for k, m in enumerate(members):
         if k == skip:
             continue

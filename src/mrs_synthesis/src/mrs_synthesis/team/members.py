@@ -19,20 +19,30 @@ from __future__ import annotations
 
 import functools
 import itertools
+from collections.abc import Callable, Collection, Iterable, Mapping
+from typing import TYPE_CHECKING, Any
 
 from ..automaton import INSIDE
 from ..errors import FileError, MrsError
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor, variables
 from ..strategy.props import visible
 
+if TYPE_CHECKING:
+    from ..game import Conjunct, Game, IntVar
+    from ..logic.formula import Formula
+
+Valuation = dict[str, bool]
+# f(now, nxt) of a compiled formula (nxt None for an initial condition, without X)
+Test = Callable[[Mapping[str, bool], "Mapping[str, bool] | None"], bool]
+
 CERTAIN = "@in"
 
 _PARTS = {"env_init": "initial", "env_safety": "safety", "env_justice": "justice"}
 
 
-def compile_formula(formula):
+def compile_formula(formula: Formula) -> Test:
     """A function ``f(now, nxt) -> bool`` evaluating `formula` (Boolean connectives and X)."""
-    def expr(node, step):
+    def expr(node: Any, step: int) -> str:
         t = type(node)
         if t is Var:
             return f"{'now' if step == 0 else 'nxt'}[{node.name!r}]"
@@ -61,7 +71,8 @@ class Assumption:
     it mentions another robot; `about` the robots it mentions (for a monitor conjunct, those
     the formula it was made from mentions); `test(now, nxt)` evaluates it on a step."""
 
-    def __init__(self, kind, conjunct, mixed, about=frozenset()) -> None:
+    def __init__(self, kind: str, conjunct: Conjunct, mixed: bool,
+                 about: Iterable[str] = frozenset()) -> None:
         self.kind = kind
         self.conjunct = conjunct
         self.mixed = mixed
@@ -69,11 +80,11 @@ class Assumption:
         self.test = compile_formula(conjunct.formula)
 
     @property
-    def location(self):
+    def location(self) -> str:
         return self.conjunct.where()
 
     @property
-    def text(self):
+    def text(self) -> str:
         return self.conjunct.text
 
 
@@ -86,7 +97,8 @@ class Member:
     sensor values the sensor safety assumptions allow after s.
     """
 
-    def __init__(self, game, automaton, team_names, origin: str = "<automaton>", present=None) -> None:
+    def __init__(self, game: Game, automaton: dict[str, Any], team_names: Collection[str],
+                 origin: str = "<automaton>", present: Collection[str] | None = None) -> None:
         self.name = game.name
         self.game = game
         self.automaton = automaton
@@ -101,7 +113,10 @@ class Member:
         self.initial = list(automaton["initial"])
         self.sensed = game.sensed_var()           # fast/slow: the location is an input
         self.command = game.region_var() if self.sensed is not None else None
-        self.remote_inputs, self.remote, self.sensors, self.free = [], [], [], []
+        self.remote_inputs: list[str] = []
+        self.remote: list[tuple[str, str]] = []
+        self.sensors: list[str] = []
+        self.free: list[str] = []
         for name in self.inputs:
             robot, _, prop = name.partition(".")
             if prop and robot in team_names and robot != self.name:
@@ -132,19 +147,19 @@ class Member:
         # same sensor values (a fast/slow robot's many states share few such valuations)
         reads = sorted(set().union(set(), *(variables(a.conjunct.formula)[0]
                                            for a in self._sensor_safety)))
-        memo = {}
-        self.allowed = []
+        memo: dict[tuple[bool | None, ...], list[tuple[bool, ...]]] = {}
+        self.allowed: list[list[tuple[bool, ...]]] = []
         for i in range(len(self.states)):
             key = tuple(self.values[i].get(n) for n in reads)
             if key not in memo:
                 memo[key] = [v + f for v in self._allowed(i, own) for f in free_choices]
             self.allowed.append(memo[key])
 
-    def of(self, kind, mixed):
+    def of(self, kind: str, mixed: bool) -> list[Assumption]:
         """The assumptions of `kind` that mention another robot (`mixed`) or only sensors."""
         return [a for a in self.assumptions if a.kind == kind and a.mixed == mixed]
 
-    def prop(self, state, prop):
+    def prop(self, state: int, prop: str) -> bool:
         """The value robot's proposition `prop` has in state number `state` (as others read it)."""
         s = self.states[state]
         if prop in s["outputs"]:
@@ -160,13 +175,13 @@ class Member:
         raise MrsError(f"robot {self.name} has no proposition {prop!r}; it has "
                        + ", ".join(self.outputs + self.inputs + self.regions))
 
-    def stale(self, state, remote):
+    def stale(self, state: int, remote: tuple[bool, ...]) -> int:
         """A mask with bit i set when remote input i as the others publish it differs from
         the value `state` read."""
         mine = self.remote_of[state]
         return sum(1 << i for i, (a, b) in enumerate(zip(mine, remote)) if a != b)
 
-    def next_inputs(self, sensors, remote):
+    def next_inputs(self, sensors: Iterable[bool], remote: Iterable[bool]) -> Valuation:
         """The input valuation {name: bool} made of sensor values and remote values."""
         d = dict(zip(self.sensors, sensors))
         d.update(zip(self.remote_inputs, remote))
@@ -174,7 +189,7 @@ class Member:
             d.update(_region_props(self.sensed, d))
         return d
 
-    def label(self, state) -> str:
+    def label(self, state: int) -> str:
         """``R1 3 Yard Pick,Patrol``: state id, region (if it moves; fast/slow: the sensed
         region, ``>`` and the commanded one when they differ), the actions set."""
         s = self.states[state]
@@ -184,7 +199,7 @@ class Member:
             where += f">{s['goto']}"
         return f"{self.name} {state}{where} {acts}"
 
-    def _inputs(self, s):
+    def _inputs(self, s: dict[str, Any]) -> Valuation:
         """The state's input values, the bits of a fast/slow robot's location included."""
         if self.sensed is None:
             return s["inputs"]
@@ -193,13 +208,13 @@ class Member:
         v[INSIDE] = bool(s["inside"])
         return v
 
-    def _valuation(self, s):
+    def _valuation(self, s: dict[str, Any]) -> Valuation:
         v = dict(self._inputs(s))
         v.update(s["outputs"])
         if self.sensed is not None:
             v.update(_region_props(self.sensed, v))
-            v.update(_bits(self.command, s["goto"]))
-            v.update(_region_props(self.command, v))
+            v.update(_bits(self.command, s["goto"]))  # type: ignore[arg-type]  # set with sensed
+            v.update(_region_props(self.command, v))  # type: ignore[arg-type]
             return v
         var = self.game.region_var()
         if var is not None and s["region"] is not None:
@@ -208,20 +223,20 @@ class Member:
             v.update(_bits(var, s["region"]))
         return v
 
-    def _successors(self, s):
-        out = {}
+    def _successors(self, s: dict[str, Any]) -> dict[tuple[tuple[bool, ...], tuple[bool, ...]], int]:
+        out: dict[tuple[tuple[bool, ...], tuple[bool, ...]], int] = {}
         for t in s["successors"]:
             ins = self.state_inputs[t]
             key = (tuple(ins[n] for n in self.sensors), tuple(ins[n] for n in self.remote_inputs))
             out[key] = t
         return out
 
-    def _allowed(self, i, own):
+    def _allowed(self, i: int, own: int) -> list[tuple[bool, ...]]:
         """The values of the robot's own sensors (the first `own` of `sensors`, freed
         inputs of robots outside the product aside) its sensor safety assumptions allow
         after state i; the freed inputs are unconstrained (they mention another robot)."""
         now = self.values[i]
-        ok = []
+        ok: list[tuple[bool, ...]] = []
         for v in itertools.product((False, True), repeat=own):
             nxt = dict(zip(self.sensors[:own], v))
             if self.sensed is not None:
@@ -231,13 +246,13 @@ class Member:
         return ok
 
 
-def _bits(var, value):
+def _bits(var: IntVar, value: str) -> Valuation:
     """{bit: bool} of the `IntVar` `var` holding the value named `value`."""
     k = var.values.index(value)
     return {bit: bool(k >> i & 1) for i, bit in enumerate(var.bits)}
 
 
-def _region_props(var, values):
+def _region_props(var: IntVar, values: Mapping[str, bool]) -> Valuation:
     """{``Yard@loc``: bool, ...} of the `IntVar` `var` from its bits in `values`."""
     k = sum(1 << i for i, bit in enumerate(var.bits) if values[bit])
     names = _prop_names(var.name, tuple(var.values))
@@ -248,21 +263,21 @@ def _region_props(var, values):
 
 
 @functools.lru_cache(maxsize=1024)
-def _prop_names(name, values):
+def _prop_names(name: str, values: tuple[str, ...]) -> tuple[str, ...]:
     """(``Yard@loc``, ...): formatted once per variable, not at every call (a robot's
     set-up evaluates its sensed region for every region of the map, many times)."""
     return tuple(f"{r}@{name}" for r in values)
 
 
-def _assumptions(game, remote, others):
+def _assumptions(game: Game, remote: set[str], others: Collection[str]) -> list[Assumption]:
     """The environment conjuncts of `game` as `Assumption`s, each marked mixed or not, with
     the robots of `others` it mentions. `remote` are the inputs naming another robot."""
-    span_about = {}
-    for _, part in game.parts():
-        for c in part:
+    span_about: dict[object, set[str]] = {}
+    for _, conjuncts in game.parts():
+        for c in conjuncts:
             if c.span is not None:
                 span_about.setdefault(c.span, set()).update(_about(game, c.formula, remote))
-    out = []
+    out: list[Assumption] = []
     for part, kind in _PARTS.items():
         for c in getattr(game, part):
             about = _about(game, c.formula, remote)
@@ -272,13 +287,13 @@ def _assumptions(game, remote, others):
     return out
 
 
-def _about(game, formula, remote):
+def _about(game: Game, formula: Formula, remote: set[str]) -> set[str]:
     """The robots whose propositions (among the inputs `remote`) `formula` reads."""
     now, nxt = variables(game.expand(formula))
     return {name.partition(".")[0] for name in (now | nxt) & remote}
 
 
-def _check_matches(game, automaton, origin):
+def _check_matches(game: Game, automaton: dict[str, Any], origin: str) -> None:
     want_in, want_out = visible(game, "inputs"), visible(game, "outputs")
     if automaton.get("robot") != game.name:
         raise FileError(origin, f"this is the automaton of robot {automaton.get('robot')}, "

@@ -16,9 +16,20 @@ robot's inputs agree with what the others publish.
 from __future__ import annotations
 
 from array import array
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from ..errors import MrsError
+
+if TYPE_CHECKING:
+    from .members import Assumption, Member
+
+TeamTuple = tuple[int, ...]               # one automaton state id per robot
+Reader = Callable[[TeamTuple], tuple[bool, ...]]
+# (sensor values or None, successor or -1, broken mixed safety assumptions, justice mask)
+Move = tuple["tuple[bool, ...] | None", int, "list[Assumption]", int]
+Link = tuple[int, str, int, str]          # (reader index, input name, read robot index, prop)
 
 
 @dataclass
@@ -28,8 +39,8 @@ class Violation:
     `assumptions` empty, has no successor (a deadlock). `state` is -1 for the initial step."""
     state: int
     robot: int
-    inputs: dict
-    assumptions: list
+    inputs: dict[str, bool]
+    assumptions: list[Assumption]
     successor: int = -1
 
 
@@ -44,8 +55,8 @@ class Product:
     ``offset[k] + j`` set when robot k's j-th remote input in team state i differs from
     what the others publish (robot k has a change to read).
     """
-    members: list
-    states: list = field(default_factory=list)
+    members: list[Member]
+    states: list[TeamTuple] = field(default_factory=list)
     parent: array = field(default_factory=lambda: array("q"))
     by: array = field(default_factory=lambda: array("b"))
     depth: array = field(default_factory=lambda: array("q"))
@@ -54,22 +65,22 @@ class Product:
     robot: array = field(default_factory=lambda: array("b"))
     mask: array = field(default_factory=lambda: array("q"))
     stale: array = field(default_factory=lambda: array("q"))
-    offset: list = field(default_factory=list)
-    violations: list = field(default_factory=list)
-    initial_violations: list = field(default_factory=list)
+    offset: list[int] = field(default_factory=list)
+    violations: list[Violation] = field(default_factory=list)
+    initial_violations: list[tuple[TeamTuple, Violation]] = field(default_factory=list)
     truncated: bool = False
 
-    def path_to(self, i):
+    def path_to(self, i: int) -> list[tuple[int | None, int]]:
         """The team states from an initial one to i, each with the index of the robot that
         stepped into it (None for the initial one)."""
-        out = []
+        out: list[tuple[int | None, int]] = []
         while i >= 0:
             out.append((self.by[i] if self.parent[i] >= 0 else None, i))
             i = self.parent[i]
         return out[::-1]
 
 
-def explore(members, limit=None):
+def explore(members: list[Member], limit: int | None = None) -> Product:
     """The `Product` of `members` (`Member`s): every reachable team state and step.
 
     `limit` bounds the number of team states (a stop before memory runs out: the product
@@ -80,12 +91,12 @@ def explore(members, limit=None):
     readers = [_reader(m, members, pos) for m in members]
     product.offset = [sum(len(mm.remote) for mm in members[:k]) for k in range(len(members))]
     steppers = [_Stepper(m, product.offset[k]) for k, m in enumerate(members)]
-    firsts = set()
+    firsts: set[tuple[int, int | None]] = set()
     if sum(len(mm.remote) for mm in members) > 63:
         raise MrsError("the team check handles at most 63 remote inputs per product; "
                        f"{', '.join(m.name for m in members)} read "
                        f"{sum(len(mm.remote) for mm in members)}")
-    index = {}
+    index: dict[TeamTuple, int] = {}
     for tup in initial_states(members, readers, product):
         index[tup] = len(product.states)
         product.states.append(tup)
@@ -126,10 +137,12 @@ def explore(members, limit=None):
     return product
 
 
-def _violation(product, firsts, head, k, sensors, remote, broken, t) -> None:
+def _violation(product: Product, firsts: set[tuple[int, int | None]], head: int, k: int,
+               sensors: tuple[bool, ...] | None, remote: tuple[bool, ...], broken: list[Assumption],
+               t: int) -> None:
     """Record the first (so, breadth first, a shortest) violation of each assumption and
     the first deadlock of each robot."""
-    keys = [(k, id(a)) for a in broken] or [(k, None)]
+    keys: list[tuple[int, int | None]] = [(k, id(a)) for a in broken] or [(k, None)]
     if all(key in firsts for key in keys):
         return
     firsts.update(keys)
@@ -141,7 +154,7 @@ def _violation(product, firsts, head, k, sensors, remote, broken, t) -> None:
 class _Stepper:
     """The moves of one robot from a state for given remote values, memoized."""
 
-    def __init__(self, member, offset) -> None:
+    def __init__(self, member: Member, offset: int) -> None:
         self.m = member
         self.offset = offset
         self.safety = member.of("safety", True)
@@ -149,17 +162,17 @@ class _Stepper:
         if len(self.justice) > 62:
             raise MrsError(f"the team check handles at most 62 justice assumptions per robot; "
                            f"{member.name} has {len(self.justice)}")
-        self._moves = {}
-        self._masks = {}
+        self._moves: dict[tuple[int, tuple[bool, ...]], tuple[int, list[Move]]] = {}
+        self._masks: dict[tuple[int, int], int] = {}
 
-    def moves(self, s, remote):
+    def moves(self, s: int, remote: tuple[bool, ...]) -> tuple[int, list[Move]]:
         """(stale bits, [(sensor values, successor or -1, [broken mixed safety
         assumptions], justice mask of the step)])."""
         key = (s, remote)
         got = self._moves.get(key)
         if got is None:
             m = self.m
-            moves = []
+            moves: list[Move] = []
             now = m.values[s]
             if not m.allowed[s]:
                 moves.append((None, -1, [], 0))      # the environment has no move
@@ -171,7 +184,7 @@ class _Stepper:
             got = self._moves[key] = (m.stale(s, remote) << self.offset, moves)
         return got
 
-    def justice_mask(self, s, t):
+    def justice_mask(self, s: int, t: int) -> int:
         key = (s, t)
         got = self._masks.get(key)
         if got is None:
@@ -184,9 +197,9 @@ class _Stepper:
         return got
 
 
-def _reader(member, members, pos):
+def _reader(member: Member, members: list[Member], pos: dict[str, int]) -> Reader:
     """A function from a team state to the remote input values `member` reads in it."""
-    columns = []
+    columns: list[tuple[int, list[bool]]] = []
     for robot, prop in member.remote:
         if robot not in pos:
             raise KeyError(f"{member.name} reads {robot}, which is not in the product")
@@ -197,17 +210,17 @@ def _reader(member, members, pos):
     return lambda S: tuple(col[S[k]] for k, col in columns)
 
 
-def initial_states(members, readers, product):
+def initial_states(members: list[Member], readers: list[Reader], product: Product) -> list[TeamTuple]:
     """The consistent combinations of initial states (backtracking over the robots), and,
     into `product.initial_violations`, each robot's initial assumptions about the others
     that the others' initial states break."""
     links = _links(members)
     for k, m in enumerate(members):
         _check_initial_assumptions(k, m, members, readers, links, product)
-    return list(_consistent([m.initial for m in members], members, links))
+    return list(_consistent([m.initial for m in members], members, links))  # type: ignore[arg-type]  # no skip: no None
 
 
-def _links(members):
+def _links(members: list[Member]) -> list[Link]:
     """[(reader index, input name, read robot index, prop)] of the team."""
     pos = {m.name: k for k, m in enumerate(members)}
     return [(k, name, pos[robot], prop)
@@ -215,7 +228,7 @@ def _links(members):
             for name, (robot, prop) in zip(m.remote_inputs, m.remote)]
 
 
-def _agree(members, links, i, j, si, sj) -> bool:
+def _agree(members: list[Member], links: list[Link], i: int, j: int, si: int, sj: int) -> bool:
     """Do robot i in state si and robot j in state sj read each other right?"""
     for reader, name, read, prop in links:
         if (reader, read) == (i, j):
@@ -227,19 +240,20 @@ def _agree(members, links, i, j, si, sj) -> bool:
     return True
 
 
-def _consistent(choices, members, links, skip=None):
+def _consistent(choices: Sequence[Sequence[int]], members: list[Member], links: list[Link],
+                skip: int | None = None) -> Iterator[tuple[int | None, ...]]:
     """Tuples picking one state of each `choices[i]` (None where i == skip) such that
     every pair of robots reads each other right."""
     n = len(choices)
-    picked = []
+    picked: list[int | None] = []
 
-    def extend():
+    def extend() -> Iterator[tuple[int | None, ...]]:
         i = len(picked)
         if i == n:
             yield tuple(picked)
             return
         for s in ([None] if i == skip else choices[i]):
-            if s is None or all(picked[j] is None or _agree(members, links, j, i, picked[j], s)
+            if s is None or all(picked[j] is None or _agree(members, links, j, i, picked[j], s)  # type: ignore[arg-type]
                                 for j in range(i)):
                 picked.append(s)
                 yield from extend()
@@ -248,12 +262,13 @@ def _consistent(choices, members, links, skip=None):
     yield from extend()
 
 
-def _check_initial_assumptions(k, m, members, readers, links, product) -> None:
+def _check_initial_assumptions(k: int, m: Member, members: list[Member], readers: list[Reader],
+                               links: list[Link], product: Product) -> None:
     """Robot k's initial assumptions about the others, against every consistent
     combination of the others' initial states (their own readings of robot k aside)."""
     tests = m.of("initial", True)
     sensor_init = m.of("initial", False)
-    seen = set()
+    seen: set[tuple[tuple[bool, ...], tuple[int, ...]]] = set()
     for combo in _consistent([mm.initial for mm in members], members, links, skip=k):
         S = tuple(0 if s is None else s for s in combo)
         remote = readers[k](S)

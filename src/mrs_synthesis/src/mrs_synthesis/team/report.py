@@ -3,6 +3,12 @@
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import TypeAlias
+
+# {robot: (state id, region, [actions set])} of one team state
+TeamState: TypeAlias = "dict[str, tuple[int, str | None, list[str]]]"
+# [(the robot whose step led there, None at the start; the team state)]
+Lasso: TypeAlias = "list[tuple[str | None, TeamState]]"
 
 KINDS = ("initial", "safety", "justice", "deadlock")
 MAX_LINES = 12          # lasso lines printed per finding part (the rest is elided)
@@ -29,11 +35,11 @@ class Finding:
     robot: str
     location: str
     text: str
-    prefix: list = field(default_factory=list)
-    cycle: list = field(default_factory=list)
+    prefix: Lasso = field(default_factory=list)
+    cycle: Lasso = field(default_factory=list)
     step: str = ""
-    robots: list = field(default_factory=list)
-    free: list = field(default_factory=list)
+    robots: list[str] = field(default_factory=list)
+    free: list[str] = field(default_factory=list)
     certain: bool = True
 
     def headline(self) -> str:
@@ -44,7 +50,7 @@ class Finding:
         can = "can be" if self.certain else "can possibly be"
         return f"{self.location}: {self.robot}'s assumption {self.text} {can} violated {what}"
 
-    def lines(self):
+    def lines(self) -> list[str]:
         out = [self.headline()]
         if self.robots:
             out.append(f"  robots: {', '.join(self.robots)}" + (
@@ -61,7 +67,7 @@ class Finding:
         return "\n".join(self.lines())
 
 
-def _run_lines(title, run):
+def _run_lines(title: str, run: Lasso) -> list[str]:
     out = [f"  {title}:"]
     shown = run if len(run) <= MAX_LINES else run[:MAX_LINES // 2] + [None] + run[-MAX_LINES // 2:]
     for item in shown:
@@ -74,7 +80,7 @@ def _run_lines(title, run):
     return out
 
 
-def _robot_text(robot, value) -> str:
+def _robot_text(robot: str, value: tuple[int, str | None, list[str]]) -> str:
     sid, region, actions = value
     where = f" {region}" if region is not None else ""
     return f"{robot} {sid}{where} {','.join(actions) or '-'}"
@@ -86,12 +92,12 @@ class ConeStats:
     outside it whose outputs it left unconstrained (a sub-team's product); `method`
     ``explicit`` (`product`) or ``symbolic`` (`symbolic`, BDDs: `steps` is then the number
     of image computations)."""
-    robots: list
+    robots: list[str]
     states: int
     steps: int
     seconds: float
     truncated: bool = False
-    free: list = field(default_factory=list)
+    free: list[str] = field(default_factory=list)
     method: str = "explicit"
 
 
@@ -102,19 +108,19 @@ class TeamReport:
     of assumptions about other robots that were checked; `notes` facts worth knowing (an
     automaton synthesized from another version of the spec)."""
     spec: str
-    robots: list
-    findings: list = field(default_factory=list)
-    products: list = field(default_factory=list)
+    robots: list[str]
+    findings: list[Finding] = field(default_factory=list)
+    products: list[ConeStats] = field(default_factory=list)
     checked: int = 0
     seconds: float = 0.0
     semantics: str = "interleaved"
-    notes: list = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
 
     @property
     def ok(self) -> bool:
         return not self.findings and not any(p.truncated for p in self.products)
 
-    def lines(self):
+    def lines(self) -> list[str]:
         states = sum(p.states for p in self.products)
         out = [f"team check: {len(self.robots)} robots ({', '.join(self.robots)}), "
                f"{self.semantics} steps, {self.checked} assumptions about other robots, "
