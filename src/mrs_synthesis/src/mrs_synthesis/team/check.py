@@ -39,7 +39,7 @@ DEFAULT_LIMIT = 2_000_000     # team states per explicit product before BDDs tak
 
 def check_team(spec: str | os.PathLike[str] | MrsSpec,
                automata: Mapping[str, str | os.PathLike[str] | dict[str, Any]] | None = None,
-               init: str = "default", cones: bool = True, limit: int | None = DEFAULT_LIMIT,
+               init: str = "default", cones: bool = True, limit: int = DEFAULT_LIMIT,
                subteams: bool = True, symbolic: bool = True) -> TeamReport:
     """The `TeamReport` of the team of `spec` (a .mrs path, read under the synchronous
     semantics, or a loaded `MrsSpec` of either semantics).
@@ -70,7 +70,7 @@ def check_team(spec: str | os.PathLike[str] | MrsSpec,
     return report
 
 
-def _check_cones(members: list[Member], report: TeamReport, cones: bool, limit: int | None) -> list[Finding]:
+def _check_cones(members: list[Member], report: TeamReport, cones: bool, limit: int) -> list[Finding]:
     """The findings of every robot on the product of its cone (of the team if not
     `cones`), each product's statistics into `report.products`."""
     names = [m.name for m in members]

@@ -23,16 +23,25 @@ the violating run. The components come from scipy's iterative Pearce algorithm
 from __future__ import annotations
 
 from collections import deque
+from collections.abc import Callable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import connected_components
 
+if TYPE_CHECKING:
+    from array import array
+
+    from .product import Product
+
+Requirement = tuple[Any, ...]     # ("step", r), ("justice", r, bit) or ("read", r, x)
+
 
 class EdgeArrays:
     """The product's steps as numpy arrays, built once for every justice check."""
 
-    def __init__(self, product) -> None:
+    def __init__(self, product: Product) -> None:
         self.n = len(product.states)
         self.src = _array(product.src, np.int64)
         self.dst = _array(product.dst, np.int64)
@@ -42,12 +51,13 @@ class EdgeArrays:
         self.stale = _array(product.stale, np.int64)
 
 
-def _array(buffer, dtype):
+def _array(buffer: array[int], dtype: Any) -> np.ndarray:
     """A product's `array.array` as a numpy view (an empty array when it is empty)."""
     return np.frombuffer(buffer, dtype=dtype) if len(buffer) else np.zeros(0, dtype)
 
 
-def fair_cycle(edges, robots, robot, bit, required, reads):
+def fair_cycle(edges: EdgeArrays, robots: int, robot: int, bit: int, required: Sequence[int],
+               reads: Sequence[Sequence[int]]) -> tuple[int, list[int]] | None:
     """A lasso violating justice `bit` of robot index `robot`, or None.
 
     `robots` is the number of robots; `required[r]` the mask of robot r's sensor justice
@@ -80,7 +90,7 @@ def fair_cycle(edges, robots, robot, bit, required, reads):
             return None
 
 
-def _components(edges, use):
+def _components(edges: EdgeArrays, use: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
     """(component of every team state, indices of the used edges inside a component)."""
     src, dst = edges.src[use], edges.dst[use]
     graph = csr_matrix((np.ones(len(src), np.int8), (src, dst)), shape=(edges.n, edges.n))
@@ -89,13 +99,16 @@ def _components(edges, use):
     return comp, ids[comp[src] == comp[dst]]
 
 
-def _judge(edges, comp, e_in, robots, required, reads):
+def _judge(edges: EdgeArrays, comp: np.ndarray, e_in: np.ndarray, robots: int, required: Sequence[int],
+           reads: Sequence[Sequence[int]],
+           ) -> tuple[np.ndarray, np.ndarray, dict[int, np.ndarray], dict[int, np.ndarray]]:
     """Per component: fair; justice met; and per stale bit, compassion broken and a state
     with that input unread present."""
     size = int(comp.max()) + 1
     c_in = comp[edges.src[e_in]]
     buchi = _any(size, c_in)
-    broken, present = {}, {}
+    broken: dict[int, np.ndarray] = {}
+    present: dict[int, np.ndarray] = {}
     stale_src = edges.stale[edges.src[e_in]]
     for r in range(robots):
         mine = edges.robot[e_in] == r
@@ -111,37 +124,39 @@ def _judge(edges, comp, e_in, robots, required, reads):
             broken[x] = has & ~read
             present[x] = has
     fair = buchi.copy()
-    for b in broken.values():
-        fair &= ~b
+    for unfair in broken.values():
+        fair &= ~unfair
     return fair, buchi, broken, present
 
 
-def _any(size, where):
+def _any(size: int, where: Any) -> np.ndarray:
     out = np.zeros(size, bool)
     out[where] = True
     return out
 
 
-def _loop(edges, loop_edges, entry, robots, required, stale_in):
+def _loop(edges: EdgeArrays, loop_edges: np.ndarray, entry: int, robots: int, required: Sequence[int],
+          stale_in: list[tuple[int, int]]) -> list[int]:
     """A cycle from `entry` through steps covering every requirement (greedy, breadth
     first to the nearest step meeting one still unmet), back to `entry`."""
-    out = {}
+    out: dict[int, list[int]] = {}
     for e in loop_edges.tolist():
         out.setdefault(int(edges.src[e]), []).append(e)
-    todo = {("step", r) for r in range(robots)}
+    todo: set[Requirement] = {("step", r) for r in range(robots)}
     todo |= {("justice", r, b) for r in range(robots) for b in range(63) if required[r] >> b & 1}
     todo |= {("read", r, x) for r, x in stale_in}
 
-    def meets(e):
+    def meets(e: int) -> set[Requirement]:
         r = int(edges.robot[e])
-        got = {("step", r)}
+        got: set[Requirement] = {("step", r)}
         m = int(edges.mask[e])
         got |= {("justice", r, b) for b in range(63) if m >> b & 1}
         st = int(edges.stale[edges.src[e]])
         got |= {("read", r, x) for rr, x in stale_in if rr == r and st >> x & 1}
         return got & todo
 
-    cycle, here = [], entry
+    cycle: list[int] = []
+    here = entry
     while todo:
         path = _bfs(out, edges, here, lambda e: bool(meets(e)))
         todo -= meets(path[-1])
@@ -152,9 +167,9 @@ def _loop(edges, loop_edges, entry, robots, required, stale_in):
     return cycle
 
 
-def _bfs(out, edges, start, goal):
+def _bfs(out: dict[int, list[int]], edges: EdgeArrays, start: int, goal: Callable[[int], bool]) -> list[int]:
     """The shortest list of edges from `start` whose last edge satisfies `goal`."""
-    prev = {start: None}
+    prev: dict[int, int | None] = {start: None}
     queue = deque([start])
     while queue:
         u = queue.popleft()
@@ -163,7 +178,7 @@ def _bfs(out, edges, start, goal):
                 path = [e]
                 while prev[u] is not None:
                     e2 = prev[u]
-                    path.append(e2)
+                    path.append(e2)  # type: ignore[arg-type]  # not None: the loop's test
                     u = int(edges.src[e2])
                 return path[::-1]
             v = int(edges.dst[e])

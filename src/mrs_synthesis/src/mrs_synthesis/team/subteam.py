@@ -25,16 +25,26 @@ A robot's deadlocks start from the robot alone, every input free.
 from __future__ import annotations
 
 import time
+from collections.abc import Collection, Iterable, Mapping
+from typing import TYPE_CHECKING
 
 from .findings import DEADLOCK, findings_of
 from .members import Member
 from .product import explore
 from .report import ConeStats
 
+if TYPE_CHECKING:
+    from .findings import Wanted
+    from .members import Assumption
+    from .report import Finding, TeamReport
+
+Team = frozenset[str]
+What = tuple[str, int]     # (robot, assumption index or DEADLOCK)
+
 SWITCH = 200_000   # team states an explicit product may have before BDDs take over
 
 
-def cone(name, members):
+def cone(name: str, members: Iterable[Member]) -> Team:
     """The robots robot `name` depends on, transitively, itself included."""
     reads = {m.name: m.reads for m in members}
     out, todo = {name}, [name]
@@ -46,26 +56,27 @@ def cone(name, members):
     return frozenset(out)
 
 
-def first_team(member, assumption):
+def first_team(member: Member, assumption: Assumption) -> Team:
     """The sub-team an assumption is checked on first: its robot and the robots it reads."""
     return frozenset({member.name} | assumption.about)
 
 
-def grow(team, by_name):
+def grow(team: Iterable[str], by_name: Mapping[str, Member]) -> Team:
     """`team` and every robot one of its robots reads."""
     return frozenset(team).union(*(by_name[n].reads for n in team))
 
 
-def check_subteams(members, report, limit, symbolic: bool = True):
+def check_subteams(members: list[Member], report: TeamReport, limit: int,
+                   symbolic: bool = True) -> list[Finding]:
     """The findings of every assumption about other robots and every deadlock of
     `members` (`Member`s of the whole team), by sub-teams; each product explored goes
     into `report.products`."""
     by_name = {m.name: m for m in members}
     names = [m.name for m in members]
-    asks = {}                   # sub-team -> {(robot, assumption index or DEADLOCK)}
-    items = {}                  # (robot, what) -> _Item
+    asks: dict[Team, set[What]] = {}                   # sub-team -> {(robot, assumption index or DEADLOCK)}
+    items: dict[What, _Item] = {}                  # (robot, what) -> _Item
 
-    def ask(team, item) -> None:
+    def ask(team: Team, item: What) -> None:
         asks.setdefault(team, set()).add(item)
 
     for m in members:
@@ -75,14 +86,15 @@ def check_subteams(members, report, limit, symbolic: bool = True):
         items[(m.name, DEADLOCK)] = _Item(frozenset({m.name}))
     for item, st in items.items():
         ask(st.grown, item)
-    built, findings = {}, []
+    built: dict[tuple[str, Team], Member] = {}
+    findings: list[Finding] = []
     while asks:
         # smallest first: every ask for a sub-team comes from a smaller one
         team = min(asks, key=lambda t: (len(t), sorted(t)))
         pending = {i for i in asks.pop(team) if not items[i].done}
         if not pending:
             continue
-        wanted = {}
+        wanted: dict[str, set[int]] = {}
         for robot, what in pending:
             wanted.setdefault(robot, set()).add(what)
         sub = [_member(by_name[n], names, team, built) for n in names if n in team]
@@ -90,21 +102,21 @@ def check_subteams(members, report, limit, symbolic: bool = True):
         got, stats = _check(sub, wanted, limit, symbolic)
         stats.free = free
         report.products.append(stats)
-        seen = {}
+        seen: dict[What, Finding] = {}
         for f in got:
             f.robots, f.free = [m.name for m in sub], free
             for what in _whats(by_name[f.robot], f):
                 seen.setdefault((f.robot, what), f)
         for item in sorted(pending, key=str):
-            st, f = items[item], seen.get(item)
-            if f is not None and (not free or stats.truncated):
-                f.certain = not free        # exact, or past the limit: say so
-                findings.append(f)
+            st, found = items[item], seen.get(item)
+            if found is not None and (not free or stats.truncated):
+                found.certain = not free    # exact, or past the limit: say so
+                findings.append(found)
                 st.done = True
-            elif f is None and not stats.truncated:
+            elif found is None and not stats.truncated:
                 st.done = True              # holds on an over-approximation
             else:
-                st.finding = f or st.finding
+                st.finding = found or st.finding
                 for nxt in st.advance(team, by_name):
                     ask(nxt, item)
     for st in items.values():
@@ -119,13 +131,13 @@ class _Item:
     sub-team of the last growth step; `waiting` the one-robot extensions of it still to
     be checked; `finding` the last violation seen (on an over-approximation)."""
 
-    def __init__(self, first) -> None:
+    def __init__(self, first: Team) -> None:
         self.grown = first
-        self.waiting = set()
-        self.finding = None
+        self.waiting: set[Team] = set()
+        self.finding: Finding | None = None
         self.done = False
 
-    def advance(self, team, by_name):
+    def advance(self, team: Team, by_name: Mapping[str, Member]) -> list[Team]:
         """The sub-teams to check next after a violation (or a cut product) on `team`:
         after a growth step, each extension of it by one robot it reads (a violation
         that one more robot rules out needs no bigger product); when every extension
@@ -146,7 +158,8 @@ class _Item:
         return [self.grown]
 
 
-def _check(sub, wanted, limit, symbolic):
+def _check(sub: list[Member], wanted: Wanted, limit: int,
+           symbolic: bool) -> tuple[list[Finding], ConeStats]:
     """(findings, `ConeStats`) of the product of `sub` about `wanted`: explicit up to
     `limit` team states (`SWITCH` with `symbolic`), with BDDs past it."""
     t0 = time.perf_counter()
@@ -163,7 +176,8 @@ def _check(sub, wanted, limit, symbolic):
     return got, stats
 
 
-def _member(member, names, team, built):
+def _member(member: Member, names: Collection[str], team: Team,
+            built: dict[tuple[str, Team], Member]) -> Member:
     """`member` with the inputs it reads from robots outside `team` free (memoized)."""
     key = (member.name, frozenset(member.reads) & team)
     got = built.get(key)
@@ -176,7 +190,7 @@ def _member(member, names, team, built):
     return got
 
 
-def _whats(member, finding):
+def _whats(member: Member, finding: Finding) -> list[int]:
     """The indices of `member`'s assumptions a finding is about (DEADLOCK for a deadlock)."""
     if finding.kind == "deadlock":
         return [DEADLOCK]
@@ -184,8 +198,9 @@ def _whats(member, finding):
             if a.location == finding.location and a.text == finding.text]
 
 
-def _unique(findings):
-    seen, out = set(), []
+def _unique(findings: list[Finding]) -> list[Finding]:
+    seen: set[tuple[str, str, str, str]] = set()
+    out: list[Finding] = []
     for f in findings:
         key = (f.kind, f.robot, f.location, f.text)
         if key not in seen:
