@@ -26,11 +26,24 @@ from __future__ import annotations
 
 import logging
 import time
+from collections.abc import Mapping, Sequence
+from typing import TYPE_CHECKING, Any
 
 from ..bdd import import_dd
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor
 from .findings import DEADLOCK, findings_of, team_state
 from .report import Finding
+
+if TYPE_CHECKING:
+    from ..bdd.encoding import Bdd
+    from .findings import Wanted
+    from .members import Assumption, Member
+    from .product import Product, TeamTuple
+    from .report import Lasso
+
+Run = list[tuple["str | None", "TeamTuple"]]     # [(stepper, team tuple)]
+Requirement = tuple[int, "Bdd", "Bdd | None"]    # (robot, edge relation, from-set or None)
+Goal = tuple[int, "Bdd", "Bdd"]                  # (robot, its step relation, the set it leaves)
 
 log = logging.getLogger(__name__)
 
@@ -38,13 +51,15 @@ log = logging.getLogger(__name__)
 class SymbolicTeam:
     """The BDDs of the product of `members` (`Member`s, in product order)."""
 
-    def __init__(self, members) -> None:
+    def __init__(self, members: list[Member]) -> None:
         cudd = import_dd("cudd")
         self.bdd = cudd.BDD()
         self.bdd.configure(reordering=True)
         self.members = members
         self.pos = {m.name: k for k, m in enumerate(members)}
-        self.bits, self.nbits, self.sens = [], [], []
+        self.bits: list[list[str]] = []
+        self.nbits: list[list[str]] = []
+        self.sens: list[list[str]] = []
         for k, m in enumerate(members):
             width = max(1, (len(m.states) - 1).bit_length())
             cur = [f"s{k}_{i}" for i in range(width)]
@@ -56,17 +71,20 @@ class SymbolicTeam:
         for k, m in enumerate(members):
             self.sens.append([f"e{k}_{i}" for i in range(len(m.sensors))])
             self.bdd.declare(*self.sens[-1])
-        self._codes, self._published = {}, {}
+        self._codes: dict[tuple[int, int, bool], Bdd] = {}
+        self._published: dict[tuple[str, str], Bdd] = {}
         self.values = [self._valuation_bdds(k, False) for k in range(len(members))]
         self.nvalues = [self._valuation_bdds(k, True) for k in range(len(members))]
         self.swap = [dict(zip(self.nbits[k], self.bits[k])) for k in range(len(members))]
-        self.step, self.allowed, self.inputs = [], [], []
+        self.step: list[Bdd] = []
+        self.allowed: list[Bdd] = []
+        self.inputs: list[dict[str, Bdd]] = []
         for k in range(len(members)):
             self._robot(k)
 
     # --- encoding ---------------------------------------------------------------------
 
-    def code(self, k, i, primed: bool = False):
+    def code(self, k: int, i: int, primed: bool = False) -> Bdd:
         """The BDD of robot k's code being state i."""
         key = (k, i, primed)
         got = self._codes.get(key)
@@ -76,19 +94,19 @@ class SymbolicTeam:
             self._codes[key] = got
         return got
 
-    def states_bdd(self, k, indices, primed: bool = False):
+    def states_bdd(self, k: int, indices: Sequence[int], primed: bool = False) -> Bdd:
         u = self.bdd.false
         for i in indices:
             u |= self.code(k, i, primed)
         return u
 
-    def _valuation_bdds(self, k, primed):
+    def _valuation_bdds(self, k: int, primed: bool) -> dict[str, Bdd]:
         m = self.members[k]
         names = sorted(set().union(*(v.keys() for v in m.values))) if m.values else []
         return {n: self.states_bdd(k, [i for i, v in enumerate(m.values) if v.get(n)], primed)
                 for n in names}
 
-    def published(self, robot, prop):
+    def published(self, robot: str, prop: str) -> Bdd:
         """The BDD of `robot`'s proposition `prop` as others read it (its current code)."""
         got = self._published.get((robot, prop))
         if got is None:
@@ -98,7 +116,7 @@ class SymbolicTeam:
             self._published[(robot, prop)] = got
         return got
 
-    def _next_inputs(self, k):
+    def _next_inputs(self, k: int) -> dict[str, Bdd]:
         """name -> BDD of robot k's inputs in its step: sensors, remote values, and a
         fast/slow robot's sensed region props."""
         m = self.members[k]
@@ -114,7 +132,7 @@ class SymbolicTeam:
                 env[f"{r}@{m.sensed.name}"] = u
         return env
 
-    def _robot(self, k) -> None:
+    def _robot(self, k: int) -> None:
         m = self.members[k]
         bdd = self.bdd
         nxt = self._next_inputs(k)
@@ -124,7 +142,7 @@ class SymbolicTeam:
         for a in m.of("safety", False):
             allowed &= self.formula(a.conjunct.formula, now, nxt)
         self.allowed.append(allowed)
-        preds = {}
+        preds: dict[int, list[int]] = {}
         for i, s in enumerate(m.states):
             for t in s["successors"]:
                 preds.setdefault(t, []).append(i)
@@ -140,7 +158,7 @@ class SymbolicTeam:
         self.trans = getattr(self, "trans", []) + [trans]
         self.step.append(bdd.exist(self.sens[k], allowed & trans))
 
-    def formula(self, f, now, nxt, step: int = 0):
+    def formula(self, f: Any, now: Mapping[str, Bdd], nxt: Mapping[str, Bdd], step: int = 0) -> Bdd:
         """The BDD of formula `f` with current names from `now`, X names from `nxt`."""
         t = type(f)
         if t is Var:
@@ -171,23 +189,23 @@ class SymbolicTeam:
 
     # --- images -------------------------------------------------------------------------
 
-    def post(self, z, k, rel=None):
+    def post(self, z: Bdd, k: int, rel: Bdd = None) -> Bdd:
         """The team states one step of robot k (by `rel`, default its step) leads to from z."""
         u = self.bdd.exist(self.bits[k], z & (self.step[k] if rel is None else rel))
         return self.bdd.let(self.swap[k], u)
 
-    def pre(self, z, k, rel=None):
+    def pre(self, z: Bdd, k: int, rel: Bdd = None) -> Bdd:
         """The team states from which a step of robot k (by `rel`) leads into z."""
         primed = self.bdd.let({b: n for n, b in self.swap[k].items()}, z)
         return self.bdd.exist(self.nbits[k], primed & (self.step[k] if rel is None else rel))
 
-    def image(self, z, rels=None):
+    def image(self, z: Bdd, rels: Sequence[Bdd] | None = None) -> Bdd:
         u = self.bdd.false
         for k in range(len(self.members)):
             u |= self.post(z, k, None if rels is None else rels[k])
         return u
 
-    def reachable(self, init, within=None, rels=None):
+    def reachable(self, init: Bdd, within: Bdd = None, rels: Sequence[Bdd] | None = None) -> Bdd:
         """The team states reachable from `init` (inside `within`, by `rels`): chained,
         each robot's image applied to what the previous ones reached (fewer iterations
         than breadth first; `layers` gives the breadth-first layers for runs)."""
@@ -200,7 +218,7 @@ class SymbolicTeam:
             if reach == old:
                 return reach
 
-    def layers(self, init, goal):
+    def layers(self, init: Bdd, goal: Bdd) -> list[Bdd]:
         """The breadth-first layers from `init` up to the first that meets `goal`."""
         seen, out, frontier = init, [init], init
         while frontier & goal == self.bdd.false:
@@ -211,21 +229,21 @@ class SymbolicTeam:
             out.append(frontier)
         return out
 
-    def tuple_of(self, assignment):
-        out = []
+    def tuple_of(self, assignment: Mapping[str, bool]) -> TeamTuple:
+        out: list[int] = []
         for k in range(len(self.members)):
             out.append(sum(1 << j for j, b in enumerate(self.bits[k]) if assignment.get(b)))
         return tuple(out)
 
-    def team(self, S):
+    def team(self, S: TeamTuple) -> Bdd:
         return self.bdd.cube({b: bool(S[k] >> j & 1) for k in range(len(self.members))
                               for j, b in enumerate(self.bits[k])})
 
-    def count(self, u):
+    def count(self, u: Bdd) -> int:
         return int(self.bdd.count(u, nvars=sum(len(b) for b in self.bits)))
 
 
-def check_symbolic(product, wanted):
+def check_symbolic(product: Product, wanted: Wanted) -> tuple[list[Finding], int, int]:
     """(findings about `wanted`, reachable team states, image steps) of the product of
     `product.members` (a truncated explicit product: its initial states, and the
     violations in its explored part, which are real and shortest, are used as they are)."""
@@ -274,7 +292,7 @@ def check_symbolic(product, wanted):
     return got, sym.count(reach), steps
 
 
-def _deadlock(sym, k):
+def _deadlock(sym: SymbolicTeam, k: int) -> Bdd:
     """Team states in which robot k has no successor for some inputs its sensor assumptions
     allow and that break none of its mixed safety assumptions, or has no allowed inputs."""
     m = sym.members[k]
@@ -290,25 +308,26 @@ def _deadlock(sym, k):
 class _Layers:
     """The breadth-first layers from the initial team states, computed on first use."""
 
-    def __init__(self, sym, init) -> None:
-        self.sym, self.init, self.layers = sym, init, None
+    def __init__(self, sym: SymbolicTeam, init: Bdd) -> None:
+        self.sym, self.init = sym, init
+        self.layers: list[Bdd] | None = None
 
-    def to(self, goal):
+    def to(self, goal: Bdd) -> list[Bdd]:
         if self.layers is None or all(x & goal == self.sym.bdd.false for x in self.layers):
             self.layers = self.sym.layers(self.init, goal)
         return self.layers
 
 
-def _run_to(sym, layers, bad):
+def _run_to(sym: SymbolicTeam, layers: _Layers, bad: Bdd) -> Run:
     """A shortest run [(stepper, team tuple)] from an initial team state to one in `bad`."""
-    layers = layers.to(bad)
-    depth = next(i for i, layer in enumerate(layers) if layer & bad != sym.bdd.false)
-    here = sym.tuple_of(sym.bdd.pick(layers[depth] & bad))
-    run = [(None, here)]
+    found = layers.to(bad)
+    depth = next(i for i, layer in enumerate(found) if layer & bad != sym.bdd.false)
+    here = sym.tuple_of(sym.bdd.pick(found[depth] & bad))
+    run: Run = [(None, here)]
     for d in range(depth - 1, -1, -1):
         z = sym.team(here)
         for k in range(len(sym.members)):
-            back = sym.pre(z, k) & layers[d]
+            back = sym.pre(z, k) & found[d]
             if back != sym.bdd.false:
                 here = sym.tuple_of(sym.bdd.pick(back))
                 run[0] = (sym.members[k].name, run[0][1])
@@ -319,15 +338,15 @@ def _run_to(sym, layers, bad):
     return run
 
 
-def _shown(sym, run):
+def _shown(sym: SymbolicTeam, run: Run) -> Lasso:
     return [(who, team_state(sym.members, S)) for who, S in run]
 
 
-def _inputs_text(sym, k, S, u):
+def _inputs_text(sym: SymbolicTeam, k: int, S: TeamTuple, u: Bdd) -> str:
     """The inputs of robot k's bad step from team state S (one of those in `u`)."""
     m = sym.members[k]
     pick = sym.bdd.pick(u & sym.team(S)) or {}
-    out = []
+    out: list[str] = []
     for n, v in zip(m.sensors, sym.sens[k]):
         out.append(f"{n}={int(bool(pick.get(v)))}")
     for n, (robot, prop) in zip(m.remote_inputs, m.remote):
@@ -336,7 +355,7 @@ def _inputs_text(sym, k, S, u):
     return ", ".join(out)
 
 
-def _safety(sym, layers, k, a, bad):
+def _safety(sym: SymbolicTeam, layers: _Layers, k: int, a: Assumption, bad: Bdd) -> Finding:
     m = sym.members[k]
     run = _run_to(sym, layers, bad)
     S = run[-1][1]
@@ -345,7 +364,7 @@ def _safety(sym, layers, k, a, bad):
     return Finding("safety", m.name, a.location, a.text, _shown(sym, run), step=step)
 
 
-def _deadlock_finding(sym, layers, k, dead):
+def _deadlock_finding(sym: SymbolicTeam, layers: _Layers, k: int, dead: Bdd) -> Finding:
     m = sym.members[k]
     run = _run_to(sym, layers, dead)
     S = run[-1][1]
@@ -353,20 +372,20 @@ def _deadlock_finding(sym, layers, k, dead):
                    step=f"in state {S[k]} (found with BDDs)")
 
 
-def _justice(sym, reach, layers, k, a):
+def _justice(sym: SymbolicTeam, reach: Bdd, layers: _Layers, k: int, a: Assumption) -> Finding | None:
     """The finding of justice assumption `a` of robot k, or None when it holds."""
     bdd = sym.bdd
     m = sym.members[k]
     holds = sym.formula(a.conjunct.formula, sym.values[k], sym.nvalues[k])
     rels = list(sym.step)
     rels[k] = sym.step[k] & ~holds
-    reqs = []                                  # (robot, edge relation, from-set or None)
+    reqs: list[Requirement] = []               # (robot, edge relation, from-set or None)
     for r, mm in enumerate(sym.members):
         reqs.append((r, rels[r], None))
         for b in mm.of("justice", False):
             reqs.append((r, rels[r] & sym.formula(b.conjunct.formula, sym.values[r],
                                                   sym.nvalues[r]), None))
-    comp = []                                  # (unread set, robot) per compassion
+    comp: list[tuple[Bdd, int]] = []           # (unread set, robot) per compassion
     for r, mm in enumerate(sym.members):
         for name, (robot, prop) in zip(mm.remote_inputs, mm.remote):
             unread = bdd.apply("xor", sym.values[r][name], sym.published(robot, prop))
@@ -392,7 +411,7 @@ def _justice(sym, reach, layers, k, a):
                    _loop(sym, z, run[-1][1], reqs, comp, rels))
 
 
-def _initial_component(sym, z, rels):
+def _initial_component(sym: SymbolicTeam, z: Bdd, rels: Sequence[Bdd]) -> Bdd:
     """A component of `z` that no other state of `z` leads into. Every state of the
     fixpoint `z` has a predecessor in it, so such a component has a cycle, and it meets
     every requirement (each of its states lies after a step meeting it, taken inside)."""
@@ -405,12 +424,13 @@ def _initial_component(sym, z, rels):
         v = sym.team(sym.tuple_of(sym.bdd.pick(earlier)))
 
 
-def _forward(sym, within, start, rels):
+def _forward(sym: SymbolicTeam, within: Bdd, start: Bdd, rels: Sequence[Bdd]) -> Bdd:
     """The states of `within` reachable from `start` (inside `within`)."""
     return sym.reachable(start, within, rels)
 
 
-def _loop(sym, fair, entry, reqs, comp, rels):
+def _loop(sym: SymbolicTeam, fair: Bdd, entry: TeamTuple, reqs: list[Requirement],
+          comp: list[tuple[Bdd, int]], rels: Sequence[Bdd]) -> Lasso:
     """A cycle inside `fair` from `entry` through a step meeting each requirement (and a
     read of each input offered unread on it) and back, as [(stepper, state)]: greedy,
     each piece breadth first, inside the states that `entry` reaches and that reach it
@@ -418,10 +438,12 @@ def _loop(sym, fair, entry, reqs, comp, rels):
     bdd = sym.bdd
     start = sym.team(entry)
     scc = _forward(sym, fair, start, rels) & _backward(sym, fair, start, rels)
-    goals = {("req", i): (r, rel, bdd.true) for i, (r, rel, _) in enumerate(reqs)}
+    goals: dict[tuple[str, int], Goal] = {("req", i): (r, rel, bdd.true)
+                                          for i, (r, rel, _) in enumerate(reqs)}
     goals.update({("read", i): (r, rels[r], unread) for i, (unread, r) in enumerate(comp)
                   if scc & unread != bdd.false})
-    cycle, here = [], entry
+    cycle: Run = []
+    here = entry
     while goals:
         path, key = _walk(sym, scc, here, goals, rels)
         cycle += path
@@ -434,7 +456,7 @@ def _loop(sym, fair, entry, reqs, comp, rels):
     return [(who, team_state(sym.members, S)) for who, S in cycle]
 
 
-def _backward(sym, within, start, rels):
+def _backward(sym: SymbolicTeam, within: Bdd, start: Bdd, rels: Sequence[Bdd]) -> Bdd:
     """The states of `within` from which `start` is reachable (inside `within`)."""
     got = start & within
     while True:
@@ -445,7 +467,8 @@ def _backward(sym, within, start, rels):
             return got
 
 
-def _walk(sym, within, start, goals, rels, into=None):
+def _walk(sym: SymbolicTeam, within: Bdd, start: TeamTuple, goals: Mapping[Any, Goal], rels: Sequence[Bdd],
+          into: Bdd = None) -> tuple[Run, Any]:
     """A shortest path inside `within` from team state `start` whose last step is one of
     `goals` (key -> (robot r, its step relation, the set the step leaves from)) and ends
     in `into` (default `within`): ([(stepper, state)], the key of the goal met)."""
@@ -461,7 +484,7 @@ def _walk(sym, within, start, goals, rels, into=None):
                 continue
             here = sym.tuple_of(bdd.pick(from_here))
             end = sym.tuple_of(bdd.pick(sym.post(sym.team(here), r, rel) & into))
-            path = [(sym.members[r].name, end)]
+            path: Run = [(sym.members[r].name, end)]
             for d in range(len(layers) - 2, -1, -1):
                 for k in range(len(sym.members)):
                     b = sym.pre(sym.team(here), k, rels[k]) & layers[d]
