@@ -32,6 +32,8 @@ from __future__ import annotations
 
 import difflib
 import itertools
+from collections.abc import Callable, Collection, Mapping
+from typing import TYPE_CHECKING, Any
 
 from ..errors import SourceSpan, SpecError
 from ..limits import (
@@ -48,6 +50,13 @@ from ..logic.formula import FALSE, TRUE, And, Const, Formula, Or, Var, conj, dis
 from . import values as v
 from .operators import BINARY_EVAL, PATTERN_SHAPES, PREFIX_EVAL
 from .values import BusValue, EnumValue, Problem, SignalValue
+
+if TYPE_CHECKING:
+    from ..errors import Source
+    from .syntax import Binding, Node, Spec
+    from .values import Value
+
+Scope = Mapping[str, "Value"]      # the local names of an evaluation
 
 # The canonical section names and their aliases.
 SECTION_ALIASES = {
@@ -69,7 +78,7 @@ class Entry:
 
     __slots__ = ("kind", "where", "binding", "value")
 
-    def __init__(self, kind, where, binding=None, value=None) -> None:
+    def __init__(self, kind: str, where: Any, binding: Any = None, value: Value | None = None) -> None:
         self.kind = kind            # "param", "def", "enum", "signal", "bus", "typed"
         self.where = where
         self.binding = binding
@@ -81,13 +90,13 @@ class Item:
 
     __slots__ = ("formula", "node", "origin")
 
-    def __init__(self, formula, node, origin: str = "spec") -> None:
+    def __init__(self, formula: Formula, node: Any, origin: str = "spec") -> None:
         self.formula = formula
         self.node = node
         self.origin = origin
 
 
-def _pos(where):
+def _pos(where: Any) -> tuple[int, int, int, int]:
     """(line, col, end_line, end_col) of a Node or a lark Token."""
     if hasattr(where, "kind"):
         return where.line, where.col, where.end_line, where.end_col
@@ -102,40 +111,42 @@ class Evaluator:
     values of the parameters used.
     """
 
-    def __init__(self, source, spec, params=None, free_signals: bool = False) -> None:
+    def __init__(self, source: Source, spec: Spec | None, params: Mapping[str, int | str] | None = None,
+                 free_signals: bool = False) -> None:
         self.source = source
         self.free_signals = free_signals
-        self.spec = spec
+        self.spec: Spec = spec  # type: ignore[assignment]  # None: a lone expression, nothing to run
         self.params = dict(params or {})
-        self.names = {}
-        self.errors = []
-        self.inputs, self.outputs = [], []
-        self.sections = {name: [] for name in SECTIONS}
-        self.parameters = {}
-        self._evaluating = []
-        self._memo = {}
+        self.names: dict[str, Entry] = {}
+        self.errors: list[SpecError] = []
+        self.inputs: list[str] = []
+        self.outputs: list[str] = []
+        self.sections: dict[str, list[Item]] = {name: [] for name in SECTIONS}
+        self.parameters: dict[str, Value] = {}
+        self._evaluating: list[str] = []
+        self._memo: dict[Any, Value] = {}
         self.steps = 0              # evaluation steps so far (MAX_EVAL_STEPS)
         self.depth = 0              # nesting of `value` calls now (MAX_EVAL_DEPTH)
-        self._calls = []            # the function calls under way, innermost last
-        self._bits = {}
-        self._enum_types = {}
+        self._calls: list[Node] = []            # the function calls under way, innermost last
+        self._bits: dict[str, Any] = {}
+        self._enum_types: dict[str, tuple[Any, int, dict[str, str]]] = {}
 
     # --- errors -------------------------------------------------------------------------
 
-    def span(self, where):
+    def span(self, where: Any) -> SourceSpan:
         line, col, end_line, end_col = _pos(where)
         return SourceSpan(self.source.path, line, col, end_line, end_col)
 
-    def error(self, where, message) -> None:
+    def error(self, where: Any, message: str) -> None:
         self.errors.append(SpecError.at(self.source, self.span(where), message))
 
-    def where_text(self, where) -> str:
+    def where_text(self, where: Any) -> str:
         line, col, _, _ = _pos(where)
         return f"{line}:{col}"
 
     # --- the whole specification ------------------------------------------------------------
 
-    def run(self):
+    def run(self) -> list[SpecError]:
         """Evaluate everything; return the list of `SpecError` (empty when fine).
 
         The work is bounded (`mrs_synthesis.limits`): evaluation steps, the nesting of
@@ -148,7 +159,7 @@ class Evaluator:
             self.error(p.where, p.message)
         return self.errors
 
-    def _run(self):
+    def _run(self) -> None:
         self._declare()
         self._apply_overrides()
         self._evaluate_signals()
@@ -192,18 +203,18 @@ class Evaluator:
             for s in signals:
                 self._add(str(s.name), Entry({"single": "signal"}.get(s.kind, s.kind), s.name, s))
 
-    def _add(self, name, entry) -> None:
+    def _add(self, name: str, entry: Entry) -> None:
         old = self.names.get(name)
         if old is not None:
             self.error(entry.where, f"`{name}` is already defined at {self.where_text(old.where)}")
             return
         self.names[name] = entry
 
-    def _declare_enum(self, enum) -> None:
+    def _declare_enum(self, enum: Any) -> None:
         size = None
-        covered = {}        # full assignment -> the value that names it
+        covered: dict[str, str] = {}        # full assignment -> the value that names it
         for name_tok, bits in enum.values:
-            pats = []
+            pats: list[str] = []
             for b in bits:
                 if size is None:
                     size = len(b)
@@ -247,7 +258,7 @@ class Evaluator:
             entry.kind = "const"
             self.parameters[name] = value
 
-    def _evaluate_constants(self):
+    def _evaluate_constants(self) -> None:
         """Evaluate every parameter and argument-less definition (SyFCo does, used or not)."""
         for name, entry in list(self.names.items()):
             if entry.kind in ("param", "def") and not entry.binding.params:
@@ -260,7 +271,7 @@ class Evaluator:
 
     # --- signals ------------------------------------------------------------------------------
 
-    def _evaluate_signals(self):
+    def _evaluate_signals(self) -> None:
         for tok, signals in self.spec.sections:
             if tok.type != "SIGNAL_SECTION":
                 continue
@@ -273,7 +284,7 @@ class Evaluator:
                 except Problem as p:
                     self.error(p.where, p.message)
 
-    def _evaluate_signal(self, s, io):
+    def _evaluate_signal(self, s: Any, io: str) -> None:
         name = str(s.name)
         entry = self.names.get(name)
         if entry is None or entry.binding is not s:
@@ -303,14 +314,14 @@ class Evaluator:
             self._claim_bit(entry.value.bit(i), s.name)
             target.append(entry.value.bit(i))
 
-    def _claim_bit(self, bit, where) -> None:
+    def _claim_bit(self, bit: str, where: Any) -> None:
         other = self._bits.get(bit)
         if other is not None:
             self.error(where, f"signal `{bit}` clashes with `{bit}` declared at {self.where_text(other)}"
                        " (bit i of a bus r is r_i)")
         self._bits[bit] = where
 
-    def _add_missing_values(self, s, bus, enum) -> None:
+    def _add_missing_values(self, s: Any, bus: BusValue, enum: tuple[Any, int, dict[str, str]]) -> None:
         _, size, covered = enum
         missing = [full for full in map("".join, itertools.product("01", repeat=size))
                    if full not in covered]
@@ -324,7 +335,7 @@ class Evaluator:
 
     # --- names ------------------------------------------------------------------------------
 
-    def lookup(self, name, node, scope):
+    def lookup(self, name: str, node: Node, scope: Scope) -> Value:
         if name in scope:
             return scope[name]
         entry = self.names.get(name)
@@ -341,10 +352,10 @@ class Evaluator:
             raise Problem(node, f"`{name}` is used before its declaration could be evaluated")
         return entry.value
 
-    def constant(self, name, entry, node):
+    def constant(self, name: str, entry: Entry, node: Any) -> Value:
         """The value of a parameter or a definition without arguments (evaluated once)."""
         if entry.kind == "const":
-            return entry.value
+            return entry.value  # type: ignore[return-value]  # a const has its value
         if name in self._evaluating:
             cycle = self._evaluating[self._evaluating.index(name):] + [name]
             raise Problem(entry.where, "circular definition: " + " -> ".join(cycle))
@@ -358,7 +369,7 @@ class Evaluator:
             self.parameters[name] = value
         return value
 
-    def call(self, node, scope):
+    def call(self, node: Node, scope: Scope) -> Value:
         name, arg_nodes = node.args
         entry = self.names.get(name)
         if entry is None or entry.kind not in ("param", "def", "const"):
@@ -370,7 +381,7 @@ class Evaluator:
         if not params:
             return self.lookup(name, node, {})
         args = tuple(self.value(a, scope) for a in arg_nodes)
-        key = (name, args)
+        key: tuple[str, tuple[Value, ...]] | None = (name, args)
         try:
             return self._memo[key]
         except KeyError:
@@ -387,7 +398,7 @@ class Evaluator:
             self._memo[key] = result
         return result
 
-    def apply(self, binding, local, call_node):
+    def apply(self, binding: Binding, local: dict[str, Value], call_node: Any) -> Value:
         """The value of `binding`'s right-hand side(s) with `local` bound (cases by guard)."""
         bodies = binding.bodies
         guarded = any(_is_colon(b) for b in bodies)
@@ -397,7 +408,7 @@ class Evaluator:
                               "guards; write `condition : value` for each")
             return self.value(bodies[0], local)
         cases = [(b.args[1], b.args[2]) if _is_colon(b) else (None, b) for b in bodies]
-        results = []
+        results: list[tuple[bool, dict[str, Formula]] | None] = []
         for guard, _ in cases:
             if guard is not None and guard.kind == "otherwise":
                 results.append(None)
@@ -414,12 +425,12 @@ class Evaluator:
         args = ", ".join(f"{k}={_show(a)}" for k, a in local.items())
         raise Problem(call_node, f"no case of `{binding.name}` applies" + (f" to {args}" if args else ""))
 
-    def guard(self, node, scope):
+    def guard(self, node: Node | None, scope: Scope) -> tuple[bool, dict[str, Formula]]:
         """(holds, names bound by a pattern) of a guard; None guard = true."""
         if node is None:
             return True, {}
         if node.kind == "bin" and node.args[0] == "~":
-            bound = {}
+            bound: dict[str, Formula] = {}
             f = self.formula(node.args[1], scope)
             return self.match(f, node.args[2], scope, bound), bound
         value = self.value(node, scope)
@@ -430,7 +441,7 @@ class Evaluator:
 
     # --- evaluation -----------------------------------------------------------------------
 
-    def value(self, node, scope):
+    def value(self, node: Node, scope: Scope) -> Value:
         """The value of expression `node` with local names `scope` (one step of work)."""
         self.charge(1, node)
         self.depth += 1
@@ -443,42 +454,42 @@ class Evaluator:
         finally:
             self.depth -= 1
 
-    def charge(self, steps, node):
+    def charge(self, steps: int, node: Any) -> None:
         """Count `steps` of work at `node`; `Exhausted` past MAX_EVAL_STEPS."""
         self.steps += steps
         if self.steps > MAX_EVAL_STEPS:
             raise Exhausted(node, f"the evaluation takes more than {MAX_EVAL_STEPS} steps "
                             "(a parameter, a set or a range too large?)")
 
-    def int_result(self, x, node):
+    def int_result(self, x: int, node: Any) -> int:
         """`x` when within +-MAX_INT, else a Problem at `node`."""
         if abs(x) > MAX_INT:
             raise Problem(node, f"the result is out of range: numbers lie between -10^{MAX_DIGITS} "
                           f"and 10^{MAX_DIGITS}")
         return x
 
-    def formula(self, node, scope):
+    def formula(self, node: Node, scope: Scope) -> Formula:
         return self.as_formula(self.value(node, scope), node)
 
-    def number(self, node, scope):
+    def number(self, node: Node, scope: Scope) -> int:
         x = self.value(node, scope)
         if isinstance(x, bool) or not isinstance(x, int):
             raise Problem(node, f"expected a number, found {v.describe(x)}")
         return x
 
-    def set_value(self, node, scope):
+    def set_value(self, node: Node, scope: Scope) -> frozenset[Value]:
         x = self.value(node, scope)
         if not isinstance(x, frozenset):
             raise Problem(node, f"expected a set, found {v.describe(x)}")
         return x
 
-    def bus(self, node, scope):
+    def bus(self, node: Node, scope: Scope) -> BusValue:
         x = self.value(node, scope)
         if not isinstance(x, BusValue):
             raise Problem(node, f"expected a bus, found {v.describe(x)}")
         return x
 
-    def as_formula(self, x, node):
+    def as_formula(self, x: object, node: Any) -> Formula:
         if isinstance(x, Formula):
             return x
         if isinstance(x, SignalValue):
@@ -487,22 +498,22 @@ class Evaluator:
             raise Problem(node, f"the bus `{x.name}` is not a formula; index it, as in {x.name}[0]")
         raise Problem(node, f"expected a formula, found {v.describe(x)}")
 
-    def _num(self, node, scope):
+    def _num(self, node: Node, scope: Scope) -> int:
         return node.args[0]
 
-    def _const(self, node, scope):
+    def _const(self, node: Node, scope: Scope) -> Formula:
         return TRUE if node.args[0] else FALSE
 
-    def _ident(self, node, scope):
+    def _ident(self, node: Node, scope: Scope) -> Value:
         return self.lookup(node.args[0], node, scope)
 
-    def _otherwise(self, node, scope):
+    def _otherwise(self, node: Node, scope: Scope) -> Value:
         raise Problem(node, "`otherwise` is only a guard of a definition's case list")
 
-    def _wild(self, node, scope):
+    def _wild(self, node: Node, scope: Scope) -> Value:
         raise Problem(node, "`_` is only allowed in a pattern (`f ~ G _ : ...`)")
 
-    def _index(self, node, scope):
+    def _index(self, node: Node, scope: Scope) -> Formula:
         name, index = node.args
         bus = self.lookup(name, node, scope)
         if not isinstance(bus, BusValue):
@@ -513,10 +524,10 @@ class Evaluator:
                           + (f" (0..{bus.size - 1})" if bus.size else ""))
         return Var(bus.bit(i))
 
-    def _set(self, node, scope):
+    def _set(self, node: Node, scope: Scope) -> frozenset[Value]:
         return frozenset([self.value(e, scope) for e in node.args])
 
-    def _range(self, node, scope):
+    def _range(self, node: Node, scope: Scope) -> frozenset[Value]:
         first, second, last = (self.number(e, scope) for e in node.args)
         step = second - first
         if step == 0:
@@ -525,26 +536,26 @@ class Evaluator:
         self.set_size(len(values), node)
         return frozenset(values)
 
-    def set_size(self, size, node):
+    def set_size(self, size: int, node: Any) -> None:
         """Charge building a set of `size` elements; a Problem beyond MAX_SET_SIZE."""
         if size > MAX_SET_SIZE:
             raise Problem(node, f"a set of {size} elements; at most {MAX_SET_SIZE} are supported")
         self.charge(size, node)
 
-    def _size(self, node, scope):
+    def _size(self, node: Node, scope: Scope) -> int:
         return len(self.set_value(node.args[0], scope))
 
-    def _bin(self, node, scope):
+    def _bin(self, node: Node, scope: Scope) -> Value:
         op = node.args[0]
         return BINARY_EVAL[op](self, node, scope)
 
-    def _prefix(self, node, scope):
+    def _prefix(self, node: Node, scope: Scope) -> Value:
         op = node.args[0]
         return PREFIX_EVAL[op](self, node, scope)
 
     # --- pattern matching (``f ~ p`` in a guard) ----------------------------------------------
 
-    def match(self, f, p, scope, bound):
+    def match(self, f: Formula, p: Node, scope: Scope, bound: dict[str, Formula]) -> bool:
         """Whether formula `f` has the shape of pattern node `p`; binds names into `bound`."""
         if p.kind == "wild":
             return True
@@ -556,29 +567,29 @@ class Evaluator:
             return True
         if p.kind == "const":
             return isinstance(f, Const) and f.value == p.args[0]
-        cls = PATTERN_SHAPES.get((p.kind, p.args[0]) if p.kind in ("bin", "prefix") else None)
+        cls = PATTERN_SHAPES.get((p.kind, p.args[0]) if p.kind in ("bin", "prefix") else None)  # type: ignore[arg-type]
         if cls is None:
             raise Problem(p, "a pattern is built from ! X G F && || -> <-> U W R, names, "
                           "true, false and _")
         if p.kind == "prefix":
-            return isinstance(f, cls) and self.match(f.arg, p.args[2], scope, bound)
+            return isinstance(f, cls) and self.match(f.arg, p.args[2], scope, bound)  # type: ignore[attr-defined]
         if cls in (And, Or):
             if not isinstance(f, cls):
                 return False
             rest = f.args[1:]
             left, right = f.args[0], rest[0] if len(rest) == 1 else cls(rest)
         elif isinstance(f, cls):
-            left, right = f.left, f.right
+            left, right = f.left, f.right  # type: ignore[attr-defined]  # an instance of cls, binary
         else:
             return False
         return self.match(left, p.args[1], scope, bound) and self.match(right, p.args[2], scope, bound)
 
 
-def _is_colon(node):
+def _is_colon(node: Node) -> bool:
     return node.kind == "bin" and node.args[0] == ":"
 
 
-def _split(f):
+def _split(f: Formula) -> list[Formula]:
     """The top-level conjuncts of `f` (SyFCo splits items at top-level conjunctions)."""
     if f == TRUE:
         return []
@@ -587,18 +598,18 @@ def _split(f):
     return [f]
 
 
-def _expand(pattern):
+def _expand(pattern: str) -> list[str]:
     """Every full assignment (string of 0/1) a pattern with `*` matches."""
     choices = ["01" if c == "*" else c for c in pattern]
     return ["".join(p) for p in itertools.product(*choices)]
 
 
-def _suggest(name, candidates):
+def _suggest(name: str, candidates: Collection[str]) -> str:
     close = difflib.get_close_matches(name, list(candidates), n=3)
     return "; did you mean " + " or ".join(f"`{c}`" for c in close) + "?" if close else ""
 
 
-def _show(value):
+def _show(value: object) -> str:
     if isinstance(value, (SignalValue, BusValue, EnumValue)):
         return value.name
     if isinstance(value, frozenset):
@@ -606,7 +617,7 @@ def _show(value):
     return str(value)
 
 
-_DISPATCH = {
+_DISPATCH: dict[str, Callable[[Evaluator, Node, Scope], Value]] = {
     "num": Evaluator._num, "const": Evaluator._const, "ident": Evaluator._ident,
     "otherwise": Evaluator._otherwise, "wild": Evaluator._wild, "call": Evaluator.call,
     "index": Evaluator._index, "set": Evaluator._set, "range": Evaluator._range,

@@ -7,6 +7,8 @@ Each entry takes the evaluator, the operator's node and the local scope. Binary 
 from __future__ import annotations
 
 import math
+from collections.abc import Callable, Collection, Iterable, Sequence
+from typing import TYPE_CHECKING, Any
 
 from ..limits import MAX_NESTING
 from ..logic.formula import (
@@ -32,33 +34,44 @@ from . import values as v
 from .syntax import CHAIN_OPS
 from .values import BusValue, EnumValue, Problem, SignalValue, order_key
 
+if TYPE_CHECKING:
+    from .evaluate import Evaluator, Scope
+    from .syntax import Node
+    from .values import Value
+
+# What an entry of BINARY_EVAL or PREFIX_EVAL computes: (evaluator, node, scope) -> value.
+Operator = Callable[["Evaluator", "Node", "Scope"], Any]
+
 
 class _At:
     """A position for errors about an operator itself rather than its operands."""
 
-    def __init__(self, node) -> None:
+    kind: str           # "op", set by _op_where (evaluate._pos reads a position with a kind)
+
+    def __init__(self, node: Node) -> None:
         _, _, _, self.line, self.col = node.args
         self.end_line, self.end_col = self.line, self.col + len(node.args[0])
 
 
-def _op_where(node):
+def _op_where(node: Node) -> _At:
     at = _At(node)
     at.kind = "op"
     return at
 
 
-def _unsupported_past(ev, node, scope):
+def _unsupported_past(ev: Evaluator, node: Node, scope: Scope) -> Value:
     op = node.args[0].rstrip("[]")
     raise Problem(_op_where(node), f"past-time operator `{op}` is not supported: GR(1) games have no "
                   "past; rewrite it with a monitor output")
 
 
-def chain_operands(node):
+def chain_operands(node: Node) -> list[Node]:
     """The operands of the chain of `node`'s operator (in CHAIN_OPS) rooted at `node`, in
     order: ``(a && b) && c`` and ``a && (b && c)`` both give a, b, c. Iterative, so a chain
     of any length costs one level of the evaluator's recursion."""
     op = node.args[0]
-    out, stack = [], [node]
+    out: list[Node] = []
+    stack = [node]
     while stack:
         n = stack.pop()
         if n.kind == "bin" and n.args[0] == op:
@@ -68,21 +81,21 @@ def chain_operands(node):
     return out
 
 
-def _formula_bin(build):
-    def apply(ev, node, scope):
+def _formula_bin(build: Callable[[Formula, Formula], Formula]) -> Operator:
+    def apply(ev: Evaluator, node: Node, scope: Scope) -> Formula:
         _, left, right, _, _ = node.args
         if node.args[0] in CHAIN_OPS:
-            result = None
+            result: Formula | None = None
             for operand in chain_operands(node):
                 f = ev.formula(operand, scope)
                 result = f if result is None else build(result, f)
-            return result
+            return result  # type: ignore[return-value]  # a chain has operands
         return build(ev.formula(left, scope), ev.formula(right, scope))
     return apply
 
 
-def _number_bin(fn, op):
-    def apply(ev, node, scope):
+def _number_bin(fn: Callable[[int, int], int], op: str) -> Operator:
+    def apply(ev: Evaluator, node: Node, scope: Scope) -> int:
         _, left, right, _, _ = node.args
         if op in CHAIN_OPS:
             operands = chain_operands(node)
@@ -97,15 +110,15 @@ def _number_bin(fn, op):
     return apply
 
 
-def _compare(fn):
-    def apply(ev, node, scope):
+def _compare(fn: Callable[[int, int], bool]) -> Operator:
+    def apply(ev: Evaluator, node: Node, scope: Scope) -> Formula:
         _, left, right, _, _ = node.args
         return TRUE if fn(ev.number(left, scope), ev.number(right, scope)) else FALSE
     return apply
 
 
-def _set_bin(fn, op):
-    def apply(ev, node, scope):
+def _set_bin(fn: Callable[[frozenset[Value], frozenset[Value]], frozenset[Value]], op: str) -> Operator:
+    def apply(ev: Evaluator, node: Node, scope: Scope) -> frozenset[Value]:
         _, left, right, _, _ = node.args
         operands = chain_operands(node) if op in CHAIN_OPS else [left, right]
         result = ev.set_value(operands[0], scope)
@@ -116,21 +129,21 @@ def _set_bin(fn, op):
     return apply
 
 
-def _elem(ev, node, scope):
+def _elem(ev: Evaluator, node: Node, scope: Scope) -> Formula:
     _, left, right, _, _ = node.args
     x = ev.value(left, scope)
     return TRUE if x in ev.set_value(right, scope) else FALSE
 
 
-def _equal(negate):
-    def apply(ev, node, scope):
+def _equal(negate: bool) -> Operator:
+    def apply(ev: Evaluator, node: Node, scope: Scope) -> Formula:
         _, left, right, _, _ = node.args
         f = equality(ev.value(left, scope), ev.value(right, scope), node)
         return v.f_not(f) if negate else f
     return apply
 
 
-def equality(a, b, node):
+def equality(a: Value, b: Value, node: Node) -> Formula:
     """``a == b``: a Boolean for numbers and sets, a formula for buses and enum values."""
     if isinstance(a, EnumValue) and isinstance(b, BusValue) or \
             isinstance(a, SignalValue) and isinstance(b, (BusValue, EnumValue)):
@@ -158,13 +171,13 @@ def equality(a, b, node):
     return TRUE if a == b else FALSE
 
 
-def _same_size(name_a, size_a, name_b, size_b, node):
+def _same_size(name_a: str, size_a: int, name_b: str, size_b: int, node: Node) -> None:
     if size_a != size_b:
         raise Problem(_op_where(node), f"`{name_a}` has {size_a} bits but `{name_b}` has {size_b}")
 
 
-def _misplaced(message):
-    def apply(ev, node, scope):
+def _misplaced(message: str) -> Operator:
+    def apply(ev: Evaluator, node: Node, scope: Scope) -> Value:
         raise Problem(_op_where(node), message)
     return apply
 
@@ -188,13 +201,13 @@ BINARY_EVAL = {
 
 # --- prefix operators ---------------------------------------------------------------------
 
-def _formula_prefix(build):
-    def apply(ev, node, scope):
+def _formula_prefix(build: Callable[[Formula], Formula]) -> Operator:
+    def apply(ev: Evaluator, node: Node, scope: Scope) -> Formula:
         return build(ev.formula(node.args[2], scope))
     return apply
 
 
-def _one_param(node):
+def _one_param(node: Node) -> Node:
     params = node.args[1]
     if len(params) != 1:
         op = node.args[0][:-2]
@@ -202,7 +215,7 @@ def _one_param(node):
     return params[0]
 
 
-def _next_n(ev, node, scope):
+def _next_n(ev: Evaluator, node: Node, scope: Scope) -> Formula:
     n = ev.number(_one_param(node), scope)
     if n < 0:
         raise Problem(_one_param(node), f"X[{n}]: the number of steps is at least 0")
@@ -211,8 +224,8 @@ def _next_n(ev, node, scope):
     return v.f_next_n(ev.formula(node.args[2], scope), n)
 
 
-def _bounded(combine):
-    def apply(ev, node, scope):
+def _bounded(combine: Callable[[Formula, Formula], Formula]) -> Operator:
+    def apply(ev: Evaluator, node: Node, scope: Scope) -> Formula:
         rng = _one_param(node)
         if not (rng.kind == "bin" and rng.args[0] == ":"):
             raise Problem(rng, f"`{node.args[0][:-2]}[...]` takes a range `first : last`")
@@ -226,16 +239,16 @@ def _bounded(combine):
     return apply
 
 
-def _sizeof(ev, node, scope):
+def _sizeof(ev: Evaluator, node: Node, scope: Scope) -> int:
     return ev.bus(node.args[2], scope).size
 
 
-def _size(ev, node, scope):
+def _size(ev: Evaluator, node: Node, scope: Scope) -> int:
     return len(ev.set_value(node.args[2], scope))
 
 
-def _extreme(fn, name):
-    def apply(ev, node, scope):
+def _extreme(fn: Callable[[Iterable[Any]], Any], name: str) -> Operator:
+    def apply(ev: Evaluator, node: Node, scope: Scope) -> Value:
         s = ev.set_value(node.args[2], scope)
         if not s:
             raise Problem(node.args[2], f"{name} of an empty set")
@@ -245,17 +258,17 @@ def _extreme(fn, name):
     return apply
 
 
-def iterations(ev, params, scope):
+def iterations(ev: Evaluator, params: Sequence[Node], scope: Scope) -> list[Scope]:
     """Every scope of a big operator's bindings ``[i IN S, l <= j < u, ...]``, in order."""
-    scopes = [scope]
-    bound = set()
+    scopes: list[Scope] = [scope]
+    bound: set[str] = set()
     for p in params:
         name, where = _bound_name(p)
         if name in ev.names or name in scope or name in bound:
             raise Problem(where, f"`{name}` is already defined; a big operator's variable needs a "
                           "fresh name")
         bound.add(name)
-        extended = []
+        extended: list[Scope] = []
         for s in scopes:
             domain = _domain(ev, p, s)
             ev.charge(len(domain), p)
@@ -267,7 +280,7 @@ def iterations(ev, params, scope):
     return scopes
 
 
-def _bound_name(p):
+def _bound_name(p: Node) -> tuple[str, Node]:
     if p.kind == "bin" and p.args[0] == "IN" and p.args[1].kind == "ident":
         return p.args[1].args[0], p.args[1]
     if p.kind == "bin" and p.args[0] in ("<", "<="):
@@ -278,7 +291,7 @@ def _bound_name(p):
                   "(with < or <= on either side)")
 
 
-def _domain(ev, p, scope):
+def _domain(ev: Evaluator, p: Node, scope: Scope) -> Collection[Value]:
     if p.args[0] == "IN":
         return ev.set_value(p.args[2], scope)
     inner = p.args[1]
@@ -289,10 +302,10 @@ def _domain(ev, p, scope):
     return domain
 
 
-def _big(combine, kind):
-    def apply(ev, node, scope):
+def _big(combine: Callable[[list[Any]], Any], kind: str) -> Operator:
+    def apply(ev: Evaluator, node: Node, scope: Scope) -> Value:
         _, params, body, _, _ = node.args
-        results = []
+        results: list[Any] = []
         for s in iterations(ev, params, scope):
             if kind == "formula":
                 results.append(ev.formula(body, s))
@@ -311,7 +324,7 @@ def _big(combine, kind):
     return apply
 
 
-def _fold_numbers(ev, combine, numbers, node):
+def _fold_numbers(ev: Evaluator, combine: Callable[[list[int]], int], numbers: list[int], node: Node) -> int:
     """sum or product of `numbers`, each partial result within the evaluator's range."""
     result = combine([])
     for x in numbers:
@@ -319,11 +332,11 @@ def _fold_numbers(ev, combine, numbers, node):
     return result
 
 
-def _intersection(sets):
+def _intersection(sets: list[frozenset[Value]]) -> frozenset[Value]:
     return frozenset.intersection(*sets)
 
 
-def _union(sets):
+def _union(sets: list[frozenset[Value]]) -> frozenset[Value]:
     return frozenset().union(*sets)
 
 

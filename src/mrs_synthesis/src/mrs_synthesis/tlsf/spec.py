@@ -22,8 +22,10 @@ differs gets an explanation in `game.notes` (`semantic_notes`).
 from __future__ import annotations
 
 import os
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
 from functools import cached_property
+from typing import TYPE_CHECKING, Any
 
 from ..errors import Source, SpecError, SpecErrors
 from ..logic.formula import And, Globally, Next, Var, conj, is_temporal, substitute
@@ -31,6 +33,14 @@ from . import values as v
 from .evaluate import SECTIONS, Evaluator
 from .syntax import parse_expression, parse_tlsf
 from .values import Problem
+
+if TYPE_CHECKING:
+    from lark import Token
+
+    from ..errors import SourceSpan
+    from ..game import Game
+    from ..logic.formula import Formula
+    from .syntax import Node
 
 
 @dataclass
@@ -42,15 +52,15 @@ class TlsfInfo:
     semantics: str = "Mealy"
     strict: bool = False
     target: str = "Mealy"
-    tags: list = field(default_factory=list)
+    tags: list[str] = field(default_factory=list)
 
 
 @dataclass
 class TlsfItem:
     """One conjunct of a section after evaluation: formula, span, source text, origin."""
 
-    formula: object
-    span: object
+    formula: Formula
+    span: SourceSpan | None
     text: str
     origin: str = "spec"
 
@@ -64,7 +74,8 @@ class TlsfSpec:
     order; `parameters` the parameter values used.
     """
 
-    def __init__(self, name, source, info, inputs, outputs, sections, parameters) -> None:
+    def __init__(self, name: str, source: Source, info: TlsfInfo, inputs: list[str], outputs: list[str],
+                 sections: dict[str, list[TlsfItem]], parameters: dict[str, Any]) -> None:
         self.name = name
         self.source = source
         self.info = info
@@ -72,25 +83,25 @@ class TlsfSpec:
         self.outputs = outputs
         self.sections = sections
         self.parameters = parameters
-        self.moore_conversion = None
+        self.moore_conversion: str | None = None
 
     @property
-    def semantics(self):
+    def semantics(self) -> str:
         """``"Mealy"`` or ``"Moore"`` (the INFO SEMANTICS word without Strict)."""
         return self.info.semantics
 
     @property
-    def strict(self):
+    def strict(self) -> bool:
         return self.info.strict
 
     @property
-    def path(self):
+    def path(self) -> str:
         return self.source.path
 
-    def section_formula(self, section):
+    def section_formula(self, section: str) -> Formula:
         return conj(item.formula for item in self.sections[section])
 
-    def formula(self, strict=None):
+    def formula(self, strict: bool | None = None) -> Formula:
         """The whole specification as one LTL formula (strict when the flag says so)."""
         strict = self.strict if strict is None else strict
         es, ss, rs, as_, is_, gs = (self.section_formula(s) for s in SECTIONS)
@@ -101,13 +112,13 @@ class TlsfSpec:
             body = v.f_and(ss, v.f_implies(env, v.f_and(v.f_globally(is_), gs)))
         return v.f_implies(es, body)
 
-    def gr1_items(self):
+    def gr1_items(self) -> tuple[list[TlsfItem], list[TlsfItem]]:
         """(assumptions, guarantees): `TlsfItem` lists for the GR(1) sorter (module docstring).
 
         The sorter turns an environment safety ``G p`` over current inputs only into ``p``
         and ``G X p`` (docs/language.md "Rewrites to GR(1)"), as the AMBA specifications need.
         """
-        def items(section, wrap):
+        def items(section: str, wrap: bool) -> list[TlsfItem]:
             return [TlsfItem(v.f_globally(it.formula) if wrap else it.formula, it.span, it.text,
                              it.origin) for it in self.sections[section]]
         assumptions = items("INITIALLY", False) + items("REQUIRE", True) + items("ASSUME", False)
@@ -115,7 +126,7 @@ class TlsfSpec:
         return assumptions, guarantees
 
     @cached_property
-    def game(self):
+    def game(self) -> Game:
         """The GR(1) game (built on first use); `SpecErrors` explains a non-GR(1) spec."""
         from ..gr1 import Item, sort_into_game
         assumptions, guarantees = self.gr1_items()
@@ -131,7 +142,7 @@ class TlsfSpec:
 
 # --- semantics notes ------------------------------------------------------------------------
 
-def semantic_notes(spec, game=None):
+def semantic_notes(spec: TlsfSpec, game: Game | None = None) -> list[str]:
     """Why a GR(1) game's verdict may differ from the TLSF reading, one note per cause.
 
     The game reads every safety strictly: the system keeps it until the environment first
@@ -166,16 +177,16 @@ def semantic_notes(spec, game=None):
     return notes
 
 
-def environment_safety(spec):
+def environment_safety(spec: TlsfSpec) -> list[TlsfItem]:
     """The items that give the environment safety: REQUIRE, and ``G`` safety in ASSUME."""
     return spec.sections["REQUIRE"] + _safety_items(spec, "ASSUME")
 
 
-def _safety_items(spec, section):
+def _safety_items(spec: TlsfSpec, section: str) -> list[TlsfItem]:
     return [i for i in spec.sections[section] if _is_safety(i.formula)]
 
 
-def _is_safety(f):
+def _is_safety(f: Formula) -> bool:
     """Whether `f` is, or has as a conjunct under G, a safety formula (G of an X-only formula)."""
     if not isinstance(f, Globally):
         return False
@@ -185,7 +196,8 @@ def _is_safety(f):
 
 # --- Moore to Mealy -------------------------------------------------------------------------
 
-def moore_to_mealy(formulas, inputs, outputs):
+def moore_to_mealy(formulas: Sequence[Formula], inputs: Iterable[str],
+                   outputs: Iterable[str]) -> tuple[list[Formula], str]:
     """SyFCo's conversion of Moore semantics to Mealy: (new formulas, description)."""
     outs, ins = set(outputs), set(inputs)
     if all(_guarded(f, outs) for f in formulas):
@@ -194,7 +206,7 @@ def moore_to_mealy(formulas, inputs, outputs):
     return [substitute(f, mapping) for f in formulas], "every input put under X"
 
 
-def _guarded(f, names):
+def _guarded(f: Formula, names: set[str]) -> bool:
     """Whether every occurrence of `names` in `f` is directly under an X (SyFCo's test)."""
     if isinstance(f, Next) and isinstance(f.arg, Var) and f.arg.name in names:
         return True
@@ -203,7 +215,7 @@ def _guarded(f, names):
     return all(_guarded(c, names) for c in f.children)
 
 
-def _unguard(f, names):
+def _unguard(f: Any, names: set[str]) -> Formula:
     if isinstance(f, Next) and isinstance(f.arg, Var) and f.arg.name in names:
         return f.arg
     if not f.children:
@@ -216,7 +228,7 @@ def _unguard(f, names):
 
 # --- loading --------------------------------------------------------------------------------
 
-def spec_name(path):
+def spec_name(path: object) -> str:
     """The game name of a TLSF file: its name without ``.tlsf`` (and ``.basic``)."""
     base = os.path.basename(str(path))
     for suffix in (".tlsf", ".basic"):
@@ -225,10 +237,10 @@ def spec_name(path):
     return base or "tlsf"
 
 
-def read_info(source, entries, errors):
+def read_info(source: Source, entries: Iterable[tuple[Token, Any]], errors: list[SpecError]) -> TlsfInfo:
     """`TlsfInfo` from the INFO entries; missing or repeated entries are errors."""
     info = TlsfInfo()
-    seen = {}
+    seen: dict[str, Any] = {}
     for key, value in entries:
         k = str(key)
         if k in seen:
@@ -251,7 +263,8 @@ def read_info(source, entries, errors):
     return info
 
 
-def _read_mode(source, info, k, key, value, errors) -> None:
+def _read_mode(source: Source, info: TlsfInfo, k: str, key: Token, value: Any,
+               errors: list[SpecError]) -> None:
     words = [str(w) for w in value] if isinstance(value, list) else []
     where = _tok_span(source, value[0] if words else key)
     if k == "TARGET":
@@ -273,15 +286,15 @@ def _read_mode(source, info, k, key, value, errors) -> None:
         info.strict = "Strict" in words
 
 
-def _tok_span(source, tok):
-    return source.span(tok.line, tok.column, tok.end_line, tok.end_column)
+def _tok_span(source: Source, tok: Token) -> SourceSpan:
+    return source.span(tok.line, tok.column, tok.end_line, tok.end_column)  # type: ignore[arg-type]  # a lexed token has its position
 
 
-def _unquote(text):
+def _unquote(text: str) -> str:
     return text[1:-1].replace('\\"', '"')
 
 
-def node_text(source, node):
+def node_text(source: Source, node: Node) -> str:
     """The source text of `node` (joined to one line)."""
     if node.line == node.end_line:
         return source.line(node.line)[node.col - 1: node.end_col - 1]
@@ -291,18 +304,18 @@ def node_text(source, node):
     return " ".join(s.strip() for s in lines)
 
 
-def load_source(source, params=None):
+def load_source(source: Source, params: Mapping[str, int | str] | None = None) -> TlsfSpec:
     """The `TlsfSpec` of a `Source` (see `load_tlsf`)."""
     tree = parse_tlsf(source)
-    errors = []
+    errors: list[SpecError] = []
     info = read_info(source, tree.info, errors)
     ev = Evaluator(source, tree, params)
     errors.extend(ev.run())
     if errors:
         raise SpecErrors(errors)
-    sections = {}
+    sections: dict[str, list[TlsfItem]] = {}
     for section in SECTIONS:
-        items = []
+        items: list[TlsfItem] = []
         for it in ev.sections[section]:
             span = ev.span(it.node)
             text = node_text(source, it.node) if it.origin == "spec" else \
@@ -316,7 +329,7 @@ def load_source(source, params=None):
     return spec
 
 
-def _convert_moore(spec) -> None:
+def _convert_moore(spec: TlsfSpec) -> None:
     flat = [(s, it) for s in SECTIONS for it in spec.sections[s]]
     converted, how = moore_to_mealy([it.formula for _, it in flat], spec.inputs, spec.outputs)
     for (_, it), f in zip(flat, converted):
@@ -325,7 +338,7 @@ def _convert_moore(spec) -> None:
     spec.moore_conversion = f"{spec.path}: {why} read as a Mealy game: {how}"
 
 
-def load_tlsf(path, params=None):
+def load_tlsf(path: str | os.PathLike[str], params: Mapping[str, int | str] | None = None) -> TlsfSpec:
     """Read a TLSF file (full or basic format) into a `TlsfSpec`.
 
     `params` maps parameter names to ints and overrides the file's PARAMETERS (``-P n=5``).
@@ -334,12 +347,13 @@ def load_tlsf(path, params=None):
     return load_source(Source.read(path), params)
 
 
-def load_tlsf_games(path, params=None):
+def load_tlsf_games(path: str | os.PathLike[str],
+                    params: Mapping[str, int | str] | None = None) -> list[Game]:
     """The GR(1) games of a TLSF file: a list of one `Game`."""
     return [load_tlsf(path, params).game]
 
 
-def parse_tlsf_formula(text, path: str = "<formula>"):
+def parse_tlsf_formula(text: str, path: str = "<formula>") -> Formula:
     """A lone TLSF expression as a formula; every unknown name is a signal (for tests)."""
     source = Source(text, path)
     node = parse_expression(text, path)
