@@ -1,5 +1,9 @@
 """Test helpers shared by every package's unit tests (pytest finds this file at the root).
 
+Every package's `test/unit` directory is put on ``sys.path``, so that its test modules can
+import their helper modules (``solver_helpers``, ``fuzz_readers``, ``test_nav_navigator``):
+pytest runs with ``--import-mode=importlib`` (pyproject.toml), which does not.
+
 `ros_free_check(package)` imports every core module of a package in a fresh interpreter
 with ROS blocked, so the rule "cores are ROS-free" holds. `undeclared_imports(package)`
 compares what a package imports with the dependencies its package.xml declares.
@@ -16,6 +20,9 @@ import pytest
 
 ROOT = Path(__file__).resolve().parent
 SRC = ROOT / "src"
+for _unit in sorted(SRC.glob("*/test/unit")):
+    if str(_unit) not in sys.path:
+        sys.path.insert(0, str(_unit))
 
 # Modules a ROS-free core must not import (rospy, message packages, tf2_ros, actionlib).
 ROS_MODULES = ("rospy", "rosgraph", "roslib", "rosbag", "rostest", "genpy", "tf2_ros",
@@ -33,7 +40,7 @@ DEPENDENCY_KEYS = {
     "actionlib_msgs": "actionlib_msgs", "move_base_msgs": "move_base_msgs", "mrs_msgs": "mrs_msgs",
     "visualization_msgs": "visualization_msgs",
     "mrs_synthesis": "mrs_synthesis", "mrs_executor": "mrs_executor",
-    "mrs_sim_bridge": "mrs_sim_bridge",
+    "mrs_sim_bridge": "mrs_sim_bridge", "mrs_mission": "mrs_mission",
     "numpy": "python3-numpy", "scipy": "python3-scipy", "yaml": "python3-yaml",
     "PIL": "python3-pil", "matplotlib": "python3-matplotlib", "lark": "python3-lark-parser",
     "dd": "python3-dd-pip", "omega": "python3-omega-pip", "pybullet": "python3-pybullet-pip",

@@ -5,11 +5,11 @@
 Per N, in one run: the generator writes map, regions, spec and scenario into a temporary
 folder; then, each in a process of its own (for its peak memory and a time limit):
 - synthesis: every robot under fast/slow semantics and the robotics initial semantics,
-  as `run_mission` does (`mrs_executor.mission.synth.synthesize`, into the folder the
+  as `run_mission` does (`mrs_mission.synth.synthesize`, into the folder the
   runner reuses);
 - the team check: `check_team` on those automata (sub-teams, BDDs past the limit), cut
   off after `--team-timeout` seconds (then `team_finished` 0);
-- the mission: `rosrun mrs_executor run_mission SPEC --scenario S --real-time-factor 0
+- the mission: `rosrun mrs_mission run_mission SPEC --scenario S --real-time-factor 0
   --duration D` (uncapped, D simulated seconds), every process the runner starts sampled
   with psutil every 0.5 s: CPU seconds between the start of simulated time ("== recording")
   and the end of the mission, per process kind (bridge, executor, localizer, navigator,
@@ -55,7 +55,7 @@ KINDS = ("bridge", "executor", "localizer", "navigator", "recorder", "roscore", 
 
 SYNTH = """
 import json, resource, sys, time
-from mrs_executor.mission.synth import synthesize
+from mrs_mission.synth import synthesize
 t0, c0 = time.perf_counter(), time.process_time()
 s = synthesize(sys.argv[1], sys.argv[2], init="robotics", semantics="fastslow")
 print(json.dumps({"seconds": time.perf_counter() - t0, "cpu_s": time.process_time() - c0,
@@ -168,7 +168,7 @@ class Sampler:
 
 def run_mission(paths, out, duration, wall_timeout):
     """(whole wall [s], mission wall [s], simulated [s], Sampler) of one uncapped mission."""
-    cmd = ["rosrun", "mrs_executor", "run_mission", paths["spec"], "--scenario",
+    cmd = ["rosrun", "mrs_mission", "run_mission", paths["spec"], "--scenario",
            paths["scenario"], "--out", str(out), "--real-time-factor", "0", "--duration",
            str(duration), "--startup-timeout", "900", "--wall-timeout", str(wall_timeout)]
     marks, lines = {}, []

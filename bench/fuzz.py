@@ -1,5 +1,5 @@
 """Fuzzing every input reader: N mutated real input files across all readers, each read in
-a forked worker with a memory cap and a time limit (src/mrs_executor/test/unit/
+a forked worker with a memory cap and a time limit (src/mrs_mission/test/unit/
 fuzz_readers.py, which test_fuzz.py runs with a few hundred cases per reader). Per reader:
 cases, accepted, rejected (the project's error, naming the file), unnamed (an error that
 names no file), crashes (a traceback, or the worker dying), hangs, mean and slowest CPU
@@ -16,7 +16,7 @@ from pathlib import Path
 
 HERE = Path(__file__).resolve().parent
 sys.path.insert(0, str(HERE))
-sys.path.insert(0, str(HERE.parent / "src" / "mrs_executor" / "test" / "unit"))
+sys.path.insert(0, str(HERE.parent / "src" / "mrs_mission" / "test" / "unit"))
 
 from common import RESULTS, Results  # noqa: E402
 from fuzz_readers import fuzz, readers, table_lines  # noqa: E402

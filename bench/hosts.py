@@ -3,7 +3,7 @@
 topic, and what the --record-* options add.
 
 Runs (root only) the mission of `make demo` (specs/home_service.mrs, specs/home.scenario.yaml,
---until-done) across four hosts made of network namespaces (`mrs_executor.mission.testbed`:
+--until-done) across four hosts made of network namespaces (`mrs_mission.testbed`:
 the master, the simulator bridge, the recorder and the runner on `base`, R1, R2 and R3 each
 on a host of its own), once per case:
 
@@ -48,7 +48,7 @@ sys.path.insert(0, str(ROOT / "bench"))
 
 from common import Results  # noqa: E402
 
-from mrs_executor.mission.testbed import INTERFACE, Testbed  # noqa: E402
+from mrs_mission.testbed import INTERFACE, Testbed  # noqa: E402
 
 SPEC = ROOT / "specs" / "home_service.mrs"
 SCENARIO = ROOT / "specs" / "home.scenario.yaml"
@@ -84,7 +84,7 @@ def run_case(name, extra, scenario, rtf, workdir):
         hosts_file = out / "hosts.yaml"
         hosts_file.write_text(bed.hosts_file(ROBOTS))
         before = {h: bed.counters(h)[INTERFACE] for h in HOSTS}
-        cmd = [*bed.prefix_of("base"), "rosrun", "mrs_executor", "run_mission", str(SPEC),
+        cmd = [*bed.prefix_of("base"), "rosrun", "mrs_mission", "run_mission", str(SPEC),
                "--scenario", str(scenario), "--until-done", "--duration", "600", "--out",
                str(out), "--bag", str(bag), "--hosts", str(hosts_file),
                "--real-time-factor", str(rtf), *extra]

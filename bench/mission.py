@@ -2,7 +2,7 @@
 """Benchmark `mission`: the missions of specs/ end to end under both semantics, and where
 the CPU goes.
 
-Runs `rosrun mrs_executor run_mission SPEC --scenario S` (its own roscore, the simulator
+Runs `rosrun mrs_mission run_mission SPEC --scenario S` (its own roscore, the simulator
 bridge, per robot a localizer, a navigator and an executor, rosbag) for each mission and
 semantics asked, and for the home-service mission under fast/slow semantics once more per
 extra real-time-factor cap; samples every process the runner started with psutil, and
@@ -113,7 +113,7 @@ def run_case(mission, semantics, cap, duration, workdir):
     spec, scenario, ending = MISSIONS[mission]
     out = Path(workdir) / f"{mission}_{semantics}_cap{cap:g}"
     bag = out / "mission.bag"
-    cmd = ["rosrun", "mrs_executor", "run_mission", str(SPECS / spec), "--scenario",
+    cmd = ["rosrun", "mrs_mission", "run_mission", str(SPECS / spec), "--scenario",
            str(SPECS / scenario), *ending, "--out", str(out), "--bag", str(bag),
            "--real-time-factor", str(cap), "--semantics", semantics]
     if "--duration" not in ending:
@@ -144,7 +144,7 @@ def run_case(mission, semantics, cap, duration, workdir):
         sys.stdout.write("".join(lines[-40:]))
         raise SystemExit(f"run_mission failed (exit status {proc.returncode})")
     report_dir = out / "report"
-    subprocess.run(["rosrun", "mrs_executor", "mission_report", str(bag), "-o", str(report_dir)],
+    subprocess.run(["rosrun", "mrs_mission", "mission_report", str(bag), "-o", str(report_dir)],
                    check=True, capture_output=True, cwd=ROOT)
     with open(report_dir / "report.json") as f:
         summary = json.load(f)

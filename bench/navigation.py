@@ -2,7 +2,7 @@
 particles and beams, planning time against grid size.
 
 - `route`: the simulator core of mrs_sim_bridge (PyBullet, no ROS; the bridge's default
-  odometry and laser noise) runs R1 of src/mrs_executor/test/data/nav_home.scenario.yaml
+  odometry and laser noise) runs R1 of src/mrs_mission/test/data/nav_home.scenario.yaml
   through the regions of maps/home (Gate, Outside, Postbox, Dustbin, Yard), closed loop:
   the navigator steers on the localizer's pose. The error is |localized - true| position
   at every ground-truth step (50 Hz), over three seeds; `peer` is the same run's wheel
@@ -37,7 +37,7 @@ from mrs_executor.navigation.planner import GridPlanner  # noqa: E402
 from mrs_executor.navigation.pose2d import compose  # noqa: E402
 from mrs_synthesis.maps.occupancy import OccupancyMap  # noqa: E402
 
-SCENARIO = ROOT / "src/mrs_executor/test/data/nav_home.scenario.yaml"
+SCENARIO = ROOT / "src/mrs_mission/test/data/nav_home.scenario.yaml"
 ROUTE = ("Gate", "Outside", "Postbox", "Dustbin", "Yard")
 TUNED = dict(laser_max_beams=60, laser_sigma_hit=0.1, update_min_d=0.1, update_min_a=0.2,
              odom_alpha1=0.05, odom_alpha2=0.05, odom_alpha3=0.05, odom_alpha4=0.05,

@@ -303,7 +303,7 @@ def scenario_text(p):
     there and `Drop` leaves it in the robot's dock."""
     lines = [f"# The world of {p.name}.mrs, written by maps/warehouse.py {p.n} --layout "
              f"{p.layout}.",
-             f"# Run it: rosrun mrs_executor run_mission {p.name}.mrs --scenario "
+             f"# Run it: rosrun mrs_mission run_mission {p.name}.mrs --scenario "
              f"{p.name}.scenario.yaml --until-done",
              f"description: {p.n} robot(s) fetch pallets from their racks to their docks "
              f"({p.layout} layout)", f"regions: {p.name}.regions.yaml", "seed: 1", "robots:"]

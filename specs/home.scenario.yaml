@@ -6,7 +6,7 @@
 # north-east, R3 catches it from where it stands (within 3.5 m) and calls R1, who comes
 # to the gate.
 # Two waste items, two mail deliveries and a thief in about four minutes.
-# Run it: rosrun mrs_executor run_mission specs/home_service.mrs --scenario specs/home.scenario.yaml
+# Run it: rosrun mrs_mission run_mission specs/home_service.mrs --scenario specs/home.scenario.yaml
 description: home service (Zhao et al., Fig. 5) - waste, mail and a thief
 regions: ../maps/home.regions.yaml
 seed: 1

@@ -1,6 +1,6 @@
 # The world of specs/office.mrs on maps/office.yaml: parcels arrive at the reception
 # desk, printouts come out in the print room, and a spill appears in the lab.
-# Run it: rosrun mrs_executor run_mission specs/office.mrs --scenario specs/office.scenario.yaml --until-done
+# Run it: rosrun mrs_mission run_mission specs/office.mrs --scenario specs/office.scenario.yaml --until-done
 description: office team - parcels to the lab, printouts to the meeting, spills mopped
 regions: ../maps/office.regions.yaml
 seed: 2

@@ -2,7 +2,7 @@
 # (parcels at the reception desk, printouts in the print room, a spill in the lab), and
 # the print room's paper tray running empty (the Runner calls the Stocker, who refills it)
 # and coffee orders in the kitchen (the Barista brews and serves them at the reception).
-# Run it: rosrun mrs_executor run_mission specs/office6.mrs --scenario specs/office6.scenario.yaml --until-done
+# Run it: rosrun mrs_mission run_mission specs/office6.mrs --scenario specs/office6.scenario.yaml --until-done
 description: office team of six - parcels, printouts, a spill, an empty tray, coffee orders
 regions: ../maps/office.regions.yaml
 seed: 2

@@ -1,6 +1,6 @@
 # The world of specs/patrol.mrs: intruders show up in the middle corridor while the guard
 # patrols; its camera sees the whole corridor.
-# Run it: rosrun mrs_executor run_mission specs/patrol.mrs --scenario specs/patrol.scenario.yaml --duration 150
+# Run it: rosrun mrs_mission run_mission specs/patrol.mrs --scenario specs/patrol.scenario.yaml --duration 150
 description: a guard patrols the corridors; intruders come into the middle one
 regions: ../maps/office.regions.yaml
 seed: 3

@@ -10,10 +10,10 @@ bag=$out/home_service.bag
 rm -f "$bag"
 echo "== the paper's home-service mission: specs/home_service.mrs on maps/home,"
 echo "   world and events from specs/home.scenario.yaml"
-rosrun mrs_executor run_mission specs/home_service.mrs --scenario specs/home.scenario.yaml \
+rosrun mrs_mission run_mission specs/home_service.mrs --scenario specs/home.scenario.yaml \
   --until-done --duration 600 --out "$out" --bag "$bag"
 echo "== the report"
-rosrun mrs_executor mission_report "$bag" -o "$out/report" >/dev/null
+rosrun mrs_mission mission_report "$bag" -o "$out/report" >/dev/null
 sed -n '/^## Events/,/^## Robots/p' "$out/report/report.md" | sed '$d'
 echo "== on ground truth, at every instant (docs/missions.md: the continuous check)"
 grep '^Guarantee violations' "$out/report/report.md"

@@ -12,25 +12,14 @@ target_link_libraries(action_switch ${catkin_LIBRARIES})
 add_dependencies(action_switch ${catkin_EXPORTED_TARGETS})
 install(TARGETS action_switch RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
-# LD_PRELOAD library that makes roscpp's XML-RPC server bind MRS_BIND_ADDRESS instead of
-# every address (see cpp/bind_address.c); the mission runner preloads it.
-add_library(mrs_bind SHARED cpp/bind_address.c)
-target_link_libraries(mrs_bind ${CMAKE_DL_LIBS})
-install(TARGETS mrs_bind LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-
 # The rosrun entry points (a few lines calling a module's main()), listed one by one so
 # that catkin_lint sees each installed (test_catkin_lint.py: a node not listed fails it).
 catkin_install_python(PROGRAMS
   nodes/executor
   nodes/localizer
-  nodes/mission_report
-  nodes/mission_viz
   nodes/navigator
-  nodes/run_mission
   nodes/scripted_props
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
-# The .rviz configuration of the home-service mission (rviz -d $(rospack find ...)/rviz/...).
-install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   set(_xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-unit.xml)

@@ -3,8 +3,8 @@
   <name>mrs_executor</name>
   <version>0.1.0</version>
   <description>Runs synthesized automata on robots: the executor (the paper's Algorithms 1
-    and 2), navigation (grid planner, path follower, particle-filter localizer), their nodes,
-    the mission runner and the mission report.</description>
+    and 2), navigation (grid planner, path follower, particle-filter localizer), and their
+    nodes. It needs no simulator: mrs_mission runs it with one.</description>
   <maintainer email="dev@mrs.invalid">MRS developers</maintainer>
   <license>BSD-3-Clause</license>
 
@@ -23,17 +23,11 @@
   <exec_depend>actionlib</exec_depend>
   <exec_depend>actionlib_msgs</exec_depend>
   <exec_depend>move_base_msgs</exec_depend>
-  <exec_depend>rosbag</exec_depend>
-  <exec_depend>visualization_msgs</exec_depend>
-  <exec_depend>robot_state_publisher</exec_depend>
-  <exec_depend>rviz</exec_depend>
   <exec_depend>python3-numpy</exec_depend>
   <exec_depend>python3-scipy</exec_depend>
   <exec_depend>python3-yaml</exec_depend>
-  <exec_depend>python3-matplotlib</exec_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosgraph</test_depend>
-  <exec_depend>mrs_sim_bridge</exec_depend>
   <test_depend>python3-pytest</test_depend>
   <test_depend>python3-hypothesis</test_depend>
   <test_depend>python3-psutil</test_depend>

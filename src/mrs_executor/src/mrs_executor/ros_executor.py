@@ -84,10 +84,10 @@ from geometry_msgs.msg import PoseWithCovarianceStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
 
 from mrs_msgs.msg import ExecutorStatus, NavigateAction, NavigateGoal, NavigateResult, Propositions
-from mrs_sim_bridge.param_names import parameter_warnings
 from mrs_synthesis.errors import MrsError
 from mrs_synthesis.maps.occupancy import load_map
 from mrs_synthesis.maps.regions import load_regions
+from mrs_synthesis.param_names import parameter_warnings
 
 from .automaton import CERTAIN, load_automaton
 from .handlers import BindingError, Dispatcher, parse_bindings

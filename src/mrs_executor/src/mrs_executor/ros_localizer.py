@@ -44,8 +44,8 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty, EmptyResponse
 
-from mrs_sim_bridge.param_names import parameter_warnings
 from mrs_synthesis.errors import MrsError
+from mrs_synthesis.param_names import parameter_warnings
 
 from .navigation.mcl import AMCL_UNIMPLEMENTED, MclConfig, MonteCarloLocalizer, Scan, pose_problem
 from .navigation.pose2d import wrap

@@ -70,9 +70,9 @@ from nav_msgs.srv import GetPlan, GetPlanResponse
 from sensor_msgs.msg import LaserScan
 
 from mrs_msgs.msg import NavigateAction, NavigateFeedback, NavigateResult
-from mrs_sim_bridge.param_names import parameter_warnings
 from mrs_synthesis.errors import MrsError
 from mrs_synthesis.maps.regions import load_regions
+from mrs_synthesis.param_names import parameter_warnings
 
 from .navigation import NoPathError
 from .navigation import navigator as nav

@@ -61,9 +61,9 @@ from tf2_msgs.msg import TFMessage
 
 from mrs_msgs.msg import Propositions, SimEvent
 from mrs_synthesis.errors import MrsError
+from mrs_synthesis.param_names import parameter_warnings
 
 from . import ros_messages as rm
-from .param_names import parameter_warnings
 from .params import KNOWN, read_params
 from .scenario import load_scenario
 from .simulation import Pacer, Simulation

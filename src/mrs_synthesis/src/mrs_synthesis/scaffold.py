@@ -84,7 +84,7 @@ main Carrier {
 SCENARIO = """\
 # The world of mission.mrs: two parts arrive in the Store; the Carrier senses a waiting
 # part, Bring puts it down at the Door, and the Maker's Take picks it up there.
-# Run it: rosrun mrs_executor run_mission mission.mrs --scenario mission.scenario.yaml
+# Run it: rosrun mrs_mission run_mission mission.mrs --scenario mission.scenario.yaml
 description: a workshop - the Carrier brings parts, the Maker takes them at the Door
 regions: workshop.regions.yaml
 seed: 1
@@ -113,7 +113,7 @@ sourced:
     python -m mrs_synthesis.maps draw workshop.yaml -o workshop.png
     python -m mrs_synthesis synthesize mission.mrs -o out --check-team
     rosrun mrs_sim_bridge check_scenario mission.scenario.yaml
-    rosrun mrs_executor run_mission mission.mrs --scenario mission.scenario.yaml --duration 150
+    rosrun mrs_mission run_mission mission.mrs --scenario mission.scenario.yaml --duration 150
 
 The mission's bag and report land in `mission_out/` (run_mission prints where). The
 tutorial (docs/tutorial.md of the workspace) walks through every file.

@@ -2,6 +2,7 @@
 package.xml exist, and maps/ and specs/ come with mrs_synthesis, in the devel space (its
 symlinks) and in an install (CMake install rules, run here into a temporary DESTDIR)."""
 
+import ast
 import filecmp
 import os
 import subprocess
@@ -141,3 +142,39 @@ def test_install_has_maps_and_specs(tmp_path):
 def test_rosdistro_keys_are_used(key):
     # the table above lists only keys some package.xml uses (so it cannot go stale)
     assert any(key in dependencies(x) for x in SRC.glob("*/package.xml")), key
+
+
+# The packages' order (docs/packaging.md "Packages"): each imports only packages below it.
+LAYER = {"mrs_msgs": 0, "mrs_synthesis": 1, "mrs_executor": 2, "mrs_sim_bridge": 2,
+         "mrs_mission": 3}
+
+
+def imported_packages(path):
+    """The workspace packages `path` imports (top-level names), at any depth of the module."""
+    names = set()
+    for node in ast.walk(ast.parse(path.read_text(), str(path))):
+        if isinstance(node, ast.Import):
+            names |= {a.name.split(".")[0] for a in node.names}
+        elif isinstance(node, ast.ImportFrom) and node.level == 0 and node.module:
+            names.add(node.module.split(".")[0])
+    return names & set(LAYER)
+
+
+def test_no_package_imports_one_above_or_beside_it():
+    assert set(LAYER) == WORKSPACE, "a new package needs its place in LAYER and in the docs"
+    upward = []
+    for package in sorted(WORKSPACE):
+        for path in sorted((SRC / package).rglob("*.py")):
+            if "test" in path.relative_to(SRC / package).parts:
+                continue
+            for other in imported_packages(path):
+                if other != package and LAYER[other] >= LAYER[package]:
+                    upward.append(f"{path.relative_to(SRC)} imports {other}")
+    assert upward == []
+
+
+def test_no_package_xml_depends_on_one_above_or_beside_it():
+    upward = [f"{p}: {d}" for p in sorted(WORKSPACE)
+              for d in dependencies(SRC / p / "package.xml")
+              if d in LAYER and d != p and LAYER[d] >= LAYER[p]]
+    assert upward == []

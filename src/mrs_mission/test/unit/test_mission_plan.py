@@ -1,0 +1,140 @@
+"""Mission planning: which rosrun command lines, in which order, ready when."""
+
+import dataclasses
+import json
+import os
+
+import pytest
+
+from mrs_mission import plan
+from mrs_mission.master import SystemState
+from mrs_sim_bridge.scenario import load_scenario
+from mrs_synthesis.errors import FileError
+from mrs_synthesis.spec import load_mrs
+
+ROOT = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..")
+HOME_SPEC = os.path.join(ROOT, "specs", "home_service.mrs")
+HOME_SCENARIO = os.path.join(ROOT, "specs", "home.scenario.yaml")
+
+
+def fake_automata(tmp_path, regions):
+    out = {}
+    for robot, reg in regions.items():
+        path = tmp_path / f"{robot}.automaton.json"
+        path.write_text(json.dumps({"robot": robot, "regions": reg, "states": []}))
+        out[robot] = str(path)
+    return out
+
+
+@pytest.fixture(scope="module")
+def home():
+    return load_mrs(HOME_SPEC).games, load_scenario(HOME_SCENARIO)
+
+
+@pytest.fixture
+def config(home, tmp_path):
+    games, scenario = home
+    regions = ["Yard", "Gate", "Outside", "Postbox", "Dustbin"]
+    automata = fake_automata(tmp_path, {"R1": regions, "R2": regions, "R3": []})
+    robots = plan.robot_plans(games, scenario, automata)
+    return plan.MissionConfig(HOME_SCENARIO, scenario.regions_path, robots,
+                              str(tmp_path / "m.bag"), real_time_factor=2.5, seed=7)
+
+
+def test_robot_plans_come_from_the_scenario_and_the_spec(config):
+    got = [(r.name, r.pose[:2], r.region, r.mobile, r.sensors) for r in config.robots]
+    assert got == [("R1", (4.0, 3.0), "Yard", True, ("Waste",)),
+                   ("R2", (13.0, 8.5), "Outside", True, ("Mailbox",)),
+                   ("R3", (10.0, 2.5), "Outside", False, ("Thief",))]
+
+
+def test_a_robot_or_sensor_the_scenario_lacks_is_an_error_naming_the_scenario(home, tmp_path):
+    games, scenario = home
+    automata = fake_automata(tmp_path, {"R1": [], "R2": [], "R3": []})
+    from dataclasses import replace
+    no_r2 = replace(scenario, robots=tuple(r for r in scenario.robots if r.name != "R2"))
+    with pytest.raises(FileError, match="robot R2 of the specification has no entry under "
+                                        "robots \\(robots: R1, R3\\)"):
+        plan.robot_plans(games, no_r2, automata)
+    no_thief = replace(scenario, sensors=tuple(s for s in scenario.sensors if s.name != "Thief"))
+    with pytest.raises(FileError) as err:
+        plan.robot_plans(games, no_thief, automata)
+    assert str(err.value) == (f"{scenario.path}: error: no sensor Thief of robot R3 under "
+                              "sensors (its sensors: none)")
+
+
+def test_nodes_start_bridge_first_then_localizers_navigators_executors(config):
+    names = [p.spec.name for p in plan.plan_nodes(config)]
+    assert names == ["sim_bridge", "R1_localizer", "R2_localizer", "R3_localizer",
+                     "R1_navigator", "R2_navigator", "R3_navigator",
+                     "R1_executor", "R2_executor", "R3_executor"]
+    stages = {p.spec.name: p.spec.stage for p in plan.plan_nodes(config)}
+    assert stages["sim_bridge"] == "bridge" and stages["R2_navigator"] == "navigator"
+
+
+def test_command_lines(config):
+    nodes = {p.spec.name: p.spec for p in plan.plan_nodes(config)}
+    bridge = nodes["sim_bridge"].argv
+    assert bridge[:4] == ("rosrun", "mrs_sim_bridge", "sim_bridge", "__name:=sim_bridge")
+    assert f"_scenario:={os.path.abspath(HOME_SCENARIO)}" in bridge
+    assert "_real_time_factor:=2.5" in bridge and "_seed:=7" in bridge
+    assert ("_wait_for:=[/tf, /tf_static, /R1/ground_truth, /R2/ground_truth, "
+            "/R3/ground_truth]") in bridge
+    assert "_wait_for_node:=/recorder" in bridge
+    loc = nodes["R2_localizer"].argv
+    assert loc[:5] == ("rosrun", "mrs_executor", "localizer", "__ns:=/R2", "__name:=localizer")
+    assert {"_initial_pose_x:=13.0", "_initial_pose_y:=8.5", "_initial_pose_a:=3.1416",
+            "_seed:=8", "_laser_max_beams:=60"} <= set(loc)
+    nav = nodes["R1_navigator"].argv
+    assert "_robot_radius:=0.2" in nav and "_max_vel_x:=0.4" in nav
+    assert f"_regions:={os.path.abspath(config.regions)}" in nav
+    ex1, ex3 = nodes["R1_executor"].argv, nodes["R3_executor"].argv
+    assert ex1[:5] == ("rosrun", "mrs_executor", "executor", "__ns:=/R1", "__name:=executor")
+    assert {"_robot:=R1", "_policy:=halt", "_rate:=2.0", "_robots:=[R1, R2, R3]",
+            "_sensors:=[Waste]", "_region:=Yard"} <= set(ex1)
+    assert not any(a.startswith("_region:=") for a in ex3)     # R3 does not move
+    assert nodes["R1_executor"].node == "/R1/executor"
+
+
+def test_the_recorder_records_everything_the_report_needs_ground_truth_last(config):
+    rec = plan.recorder(config)
+    argv = rec.spec.argv
+    assert argv[:6] == ("rosrun", "rosbag", "record", "__name:=recorder", "-O", config.bag)
+    topics = list(argv[6:])
+    assert topics[:5] == ["/mission/info", "/tf", "/tf_static", "/sim/events", "/map"]
+    assert "/clock" not in topics        # rosbag play --clock publishes it
+    assert topics[-3:] == ["/R1/ground_truth", "/R2/ground_truth", "/R3/ground_truth"]
+    for robot in ("R1", "R2", "R3"):
+        for t in ("props", "status", "sensors", "odom", "amcl_pose", "plan", "navigate/goal",
+                  "navigate/result"):
+            assert f"/{robot}/{t}" in topics
+    assert not any("particlecloud" in t or t.endswith("/scan") for t in topics)
+    assert "/R2/particlecloud" in plan.bag_topics(config.robots, particles=True)
+    with_scans = plan.bag_topics(config.robots, scans=True)
+    assert [t for t in with_scans if t.endswith("/scan")] == ["/R1/scan", "/R2/scan", "/R3/scan"]
+    assert with_scans[-3:] == topics[-3:]                  # ground truth still last
+    scans_config = dataclasses.replace(config, record_scans=True)
+    assert "/R3/scan" in plan.recorder(scans_config).spec.argv
+    assert rec.spec.stage == "recorder" and rec.spec.stop_signal == 2   # SIGINT
+    assert rec.ready.subscribes == ("/R1/ground_truth", "/R2/ground_truth", "/R3/ground_truth")
+
+
+def test_ready_checks_name_what_is_missing():
+    check = plan.ReadyCheck("/R1/executor", publishes=("/R1/props", "/R1/status"),
+                            subscribes=("/R1/sensors",))
+    empty = SystemState({}, {}, {})
+    assert check.missing(empty) == ["/R1/executor is not registered"]
+    partial = SystemState({"/R1/props": frozenset({"/R1/executor"})}, {}, {})
+    assert check.missing(partial) == ["/R1/executor does not publish /R1/status",
+                                      "/R1/executor does not subscribe to /R1/sensors"]
+    full = SystemState({"/R1/props": frozenset({"/R1/executor"}),
+                        "/R1/status": frozenset({"/R1/executor"})},
+                       {"/R1/sensors": frozenset({"/R1/executor"})}, {})
+    assert check.missing(full) == []
+
+
+def test_param_syntax():
+    assert plan.param("a", True) == "_a:=true"
+    assert plan.param("a", [1, "x"]) == "_a:=[1, x]"
+    assert plan.param("a", 0.1) == "_a:=0.1"
+    assert plan.param("a", 3) == "_a:=3"
