@@ -54,9 +54,11 @@ class ObjectTracker:
     """The objects of a `mrs_sim_bridge.scenario.Scenario`, updated with `on_event`."""
 
     def __init__(self, scenario):
-        self.effects = tuple(scenario.effects)
+        """`scenario` None: a mission without the simulator, which has no objects."""
+        self.effects = tuple(scenario.effects) if scenario is not None else ()
         self.by_key = {e.key: e for e in self.effects if e.key}
-        self.objects = {o.id: Tracked(o.id, o.type, o.tag) for o in scenario.objects}
+        self.objects = ({o.id: Tracked(o.id, o.type, o.tag) for o in scenario.objects}
+                        if scenario is not None else {})
 
     def actionable(self, obj):
         """Whether some effect could still act on `obj` (see the module docstring)."""

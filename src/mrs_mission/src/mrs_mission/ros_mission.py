@@ -49,13 +49,16 @@ import math
 import os
 import signal
 import sys
+import threading
 import time
 import urllib.parse
 
 from mrs_synthesis.errors import FileError, MrsError, internal_error, report
+from mrs_synthesis.maps.world import regions_path_for
 
 from . import plan as mplan
 from . import preflight
+from . import robots as mission_robots
 from . import ros_report as convert
 from .hosts import load_hosts, place
 from .master import (
@@ -73,6 +76,7 @@ from .monitor import MissionMonitor, automaton_table, line
 from .procs import STOP_ORDER, ProcessGroup, tail
 from .progress import ObjectTracker
 from .recovery import reindex
+from .robots import load_robots
 from .synth import synthesize
 from .team import team_check
 from .traffic import collect as collect_traffic
@@ -93,7 +97,14 @@ def _seconds(text):
 def build_parser():
     p = argparse.ArgumentParser(prog="run_mission", description=__doc__.split("\n\n")[0])
     p.add_argument("spec", help="the .mrs specification")
-    p.add_argument("--scenario", required=True, help="the *.scenario.yaml file")
+    p.add_argument("--scenario", help="the *.scenario.yaml file (required unless --no-sim)")
+    p.add_argument("--no-sim", action="store_true",
+                   help="no simulator: run the executors (and, where --robots says, our "
+                   "localizers and navigators) against robots that already exist on the master "
+                   "(--master or ROS_MASTER_URI; docs/missions.md, 'Robots without the simulator')")
+    p.add_argument("--robots", metavar="FILE",
+                   help="with --no-sim: each robot's topics, frames, localization, navigation "
+                   "and action handlers")
     p.add_argument("--bag", help="rosbag to write (default OUT/mission.bag)")
     p.add_argument("--out", help="directory for automata, logs, bag (default out/missions/NAME)")
     p.add_argument("--duration", type=float, default=0.0, help="stop after S simulated seconds")
@@ -139,7 +150,7 @@ class MonitorNode:
     """This process as the rospy node /mission_runner: publishes /mission/info, queues the
     records the monitor reads (`drain`)."""
 
-    def __init__(self, robots, info_json):
+    def __init__(self, robots, info_json, simulated=True):
         import rospy
         from rosgraph_msgs.msg import Clock
         from std_msgs.msg import String
@@ -162,16 +173,39 @@ class MonitorNode:
                              queue_size=20)
         rospy.Subscriber("/sim/events", SimEvent, lambda m: put(("event", convert.event(m))),
                          queue_size=200)
-        rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=1)
+        self.simulated = simulated
+        self.start = None           # without the simulator: the ROS time the mission began
+        if simulated:
+            rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=1)
+        else:
+            self.tick = threading.Thread(target=self._ros_clock, daemon=True)
+            self.tick.start()
+
+    def _ros_clock(self):
+        """Without the simulator: the mission's time is ROS time (wall time, or the robots'
+        /clock when their master has /use_sim_time) since the mission started."""
+        while not self.rospy.is_shutdown():
+            now = self.rospy.get_time()
+            if now > 0:
+                if self.start is None:
+                    self.start = now
+                self.sim_time = now - self.start
+                self.queue.append(("clock", self.sim_time))
+            time.sleep(0.1)
 
     def _on_clock(self, msg):
         self.sim_time = msg.clock.to_sec()
         self.queue.append(("clock", self.sim_time))
 
     def drain(self):
+        if not self.simulated and self.start is None:    # no ROS time yet: hold the records
+            return []
         out = []
         while self.queue:
-            out.append(self.queue.popleft())
+            kind, record = self.queue.popleft()
+            if self.start is not None and kind != "clock":   # times since the mission began
+                record = dataclasses.replace(record, t=record.t - self.start)
+            out.append((kind, record))
         return out
 
     def sleep_sim(self, seconds, wall_limit=5.0):
@@ -198,9 +232,37 @@ class Failure(Exception):
     """The mission failed: a robot halted or a node died (the message names it)."""
 
 
+def without_ros_args(argv):
+    """`argv` without the special arguments roslaunch adds (`__name:=mission`,
+    `__log:=...`), so that run_mission can be a node of a launch file."""
+    return [a for a in argv if not (a.startswith("__") and ":=" in a)]
+
+
+def no_sim_problem(parser, args):
+    """The options that do not go with --no-sim, or that it needs (argparse's error, exit 2)."""
+    if not args.no_sim:
+        if args.robots:
+            parser.error("--robots FILE describes robots that already exist: it goes with --no-sim")
+        if not args.scenario:
+            parser.error("the following arguments are required: --scenario (or --no-sim "
+                         "--robots FILE for robots that already exist)")
+        return
+    if not args.robots:
+        parser.error("--no-sim needs --robots FILE: each robot's topics and frames")
+    clashes = [o for o, given in (("--scenario", args.scenario), ("--until-done", args.until_done),
+                                  ("--rviz", args.rviz), ("--hosts", args.hosts),
+                                  ("--record-particles", args.record_particles)) if given]
+    if clashes:
+        parser.error(f"--no-sim: {', '.join(clashes)} belong{'s' * (len(clashes) == 1)} to a "
+                     "simulated mission (a scenario's objects and the simulator's world); "
+                     "end a mission of existing robots with --duration or Ctrl-C")
+    if not (args.master or os.environ.get("ROS_MASTER_URI")):
+        parser.error("--no-sim: the robots' master is needed: --master URI or ROS_MASTER_URI")
+
+
 def main(argv=None):
     parser = build_parser()
-    args = parser.parse_args(sys.argv[1:] if argv is None else argv)
+    args = parser.parse_args(without_ros_args(sys.argv[1:] if argv is None else argv))
     try:
         ipaddress.IPv4Address(args.bind)
     except ValueError:
@@ -211,6 +273,7 @@ def main(argv=None):
     if args.hosts and (args.master or args.bind != LOOPBACK):
         parser.error("--hosts: the hosts file says where the master runs and where every "
                      "process listens; give neither --master nor --bind with it")
+    no_sim_problem(parser, args)
     try:
         return Runner(args).run()
     except MrsError as exc:
@@ -275,6 +338,7 @@ class Runner:
         self.master = None
         self.placed = {}             # node name -> host name, for the traffic figures
         self.recording_since = None  # time.monotonic() when the recorder was ready
+        self.existing = {}           # --no-sim: robot -> robots.ExistingRobot
 
     # -- before any process --------------------------------------------------------------
 
@@ -290,17 +354,13 @@ class Runner:
         if args.hosts:
             self.hosts = load_hosts(args.hosts)
         t0 = time.perf_counter()
-        scenario, spec = self.load_inputs(load_scenario, load_mrs)
-        problems, notes = preflight.check_mission(spec, scenario)
-        for note in notes:
-            print(f"run_mission: note: {note}", file=sys.stderr, flush=True)
-        if problems:
-            for problem in problems:
-                print(f"{args.scenario}: error: {problem}", file=sys.stderr)
-            print(f"run_mission: {len(problems)} disagreement{'s' * (len(problems) != 1)} of "
-                  f"{args.spec} and {args.scenario}; nothing synthesized or started",
-                  file=sys.stderr)
-            return 2
+        if args.no_sim:
+            scenario, spec = None, load_mrs(args.spec, semantics=args.semantics)
+            self.existing = load_robots(args.robots, [g.name for g in spec.games])
+        else:
+            scenario, spec = self.load_inputs(load_scenario, load_mrs)
+            if not self.preflight(spec, scenario):
+                return 2
         if self.hosts is not None:
             self.hosts.check_robots([g.name for g in spec.games])
         t1 = time.perf_counter()
@@ -332,16 +392,42 @@ class Runner:
         if not ok and args.strict:
             print("run_mission: not starting: the team check failed (--strict)", file=sys.stderr)
             return 1
-        robots = mplan.robot_plans(spec.games, scenario, synth.automata())
+        config = self.configure(spec, scenario, synth)
         self.scenario = scenario
+        self.spec = spec
         self.synthesis = synth
-        config = mplan.MissionConfig(
-            scenario=args.scenario, regions=scenario.regions_path, robots=robots, bag=self.bag,
+        tables = {r.name: automaton_table(r.automaton) for r in config.robots}
+        return config, tables
+
+    def preflight(self, spec, scenario):
+        """Whether the spec fits the scenario; prints the notes and the disagreements."""
+        args = self.args
+        problems, notes = preflight.check_mission(spec, scenario)
+        for note in notes:
+            print(f"run_mission: note: {note}", file=sys.stderr, flush=True)
+        for problem in problems:
+            print(f"{args.scenario}: error: {problem}", file=sys.stderr)
+        if problems:
+            print(f"run_mission: {len(problems)} disagreement{'s' * (len(problems) != 1)} of "
+                  f"{args.spec} and {args.scenario}; nothing synthesized or started",
+                  file=sys.stderr)
+        return not problems
+
+    def configure(self, spec, scenario, synth):
+        """The `MissionConfig`: robots from the scenario, or from --robots with --no-sim."""
+        args = self.args
+        if args.no_sim:
+            regions = regions_path_for(spec.map_path) if spec.map_path else ""
+            robots = mission_robots.robot_plans(spec.games, self.existing, synth.automata(),
+                                                spec.regions)
+        else:
+            regions = scenario.regions_path
+            robots = mplan.robot_plans(spec.games, scenario, synth.automata())
+        return mplan.MissionConfig(
+            scenario=args.scenario or "", regions=regions, robots=robots, bag=self.bag,
             real_time_factor=args.real_time_factor, seed=args.seed, policy=args.policy,
             max_vel_x=args.max_vel, record_particles=args.record_particles,
             record_scans=args.record_scans)
-        tables = {r.name: automaton_table(r.automaton) for r in robots}
-        return config, tables
 
     def load_inputs(self, load_scenario, load_mrs):
         """(scenario, spec); the errors of both files when both have some."""
@@ -387,9 +473,11 @@ class Runner:
 
     def info(self, config):
         return {"format": "mrs-mission/1", "spec": os.path.abspath(self.args.spec),
-                "scenario": os.path.abspath(self.args.scenario),
+                "scenario": os.path.abspath(self.args.scenario) if self.args.scenario else "",
                 "regions": os.path.abspath(config.regions) if config.regions else "",
-                "map": os.path.abspath(self.scenario.map_path),
+                "map": os.path.abspath(self.scenario.map_path if self.scenario is not None
+                                       else self.spec.map_path or ""),
+                "simulated": not self.args.no_sim,
                 "init": self.args.init, "semantics": self.args.semantics,
                 "robots": [r.name for r in config.robots],
                 "automata": {r.name: os.path.abspath(r.automaton) for r in config.robots},
@@ -461,22 +549,30 @@ class Runner:
     def start(self, config, logs):
         args = self.args
         self.bind, self.preload = self.binding()
-        uri = args.master or self.start_roscore(logs)
+        if args.no_sim:              # the robots' master; its /use_sim_time is theirs
+            uri = args.master or os.environ["ROS_MASTER_URI"]
+        else:
+            uri = args.master or self.start_roscore(logs)
         env = dict(master_env(uri, self.log_dir(logs), self.bind, self.preload))
         self.group.env.update(env)
         os.environ.update({k: v for k, v in env.items() if k != "LD_PRELOAD"})
         master = self.master = Master(uri)
         master.wait_up(10.0)
-        master.set_param("/use_sim_time", True)
+        if not args.no_sim:
+            master.set_param("/use_sim_time", True)
         print(f"== master {uri}; logs in {logs}", flush=True)
-        self.node = MonitorNode([r.name for r in config.robots], json.dumps(self.info(config)))
-        planned = [self.on_host(p, uri, logs) for p in mplan.plan_nodes(config)]
+        self.node = MonitorNode([r.name for r in config.robots], json.dumps(self.info(config)),
+                                simulated=not args.no_sim)
+        nodes = (mission_robots.plan_nodes(config, self.existing) if args.no_sim
+                 else mplan.plan_nodes(config))
+        planned = [self.on_host(p, uri, logs) for p in nodes]
         for p in planned:
             self.group.start(p.spec)
         if args.rviz:
             self.start_viz(config, master)
         self.wait_ready(master, planned)
-        rec = mplan.recorder(config)
+        rec = (mission_robots.recorder(config, self.existing) if args.no_sim
+               else mplan.recorder(config))
         self.group.start(rec.spec)
         self.wait_ready(master, [rec])
         self.recording_since = time.monotonic()

@@ -1,0 +1,308 @@
+"""Robots that already exist (`run_mission --no-sim --robots FILE`): each robot's topics and
+frames, and the nodes the runner starts for it (docs/missions.md "Robots without the simulator").
+
+Without the simulator the runner starts no bridge; per robot it starts the executor and,
+where the file asks, our localizer and navigator, in the robot's namespace `/R` as in a
+simulated mission, with every name they share with the robot remapped onto the robot's
+own (ROS remapping: `scan:=/hw/r1/laser`):
+
+    # robots.yaml
+    R1:
+      topics: {scan: /r1/scan, odom: /r1/odom, cmd_vel: /r1/cmd_vel, sensors: /r1/sensors}
+      frames: {map: map, odom: r1/odom, base: r1/base_link}
+      localization: ours        # ours: our localizer (from scan, odom and tf odom -> base);
+                                # own: the robot's (it publishes map -> odom and amcl_pose)
+      initial_pose: [2.0, 2.0, 0.0]
+      navigation: ours          # ours: our navigator (publishes cmd_vel);
+                                # move_base: the robot's own server at topics.move_base
+      radius: 0.2
+      region: Yard              # where it starts ("" when unknown)
+      actions: {Pick: {service: /r1/pick/set}}   # the executor's ~actions
+      localizer_params: {laser_max_beams: 60}    # more ~params of our localizer
+
+Every key but the robot's name is optional. A topic not given is the robot's default name
+in `/R` (`/R1/scan`); frames default to `map`, `R/odom`, `R/base_link`. An action
+server is remapped topic by topic (`move_base/goal:=/r1/move_base/goal`, and so on for
+cancel, status, feedback and result), as ROS remapping does not carry prefixes.
+Problems are one line naming the file, the key and its line (`yaml_marks`).
+"""
+
+import json
+import math
+import os
+import re
+from dataclasses import dataclass, field
+
+from mrs_sim_bridge import yaml_marks
+from mrs_synthesis.errors import did_you_mean
+from mrs_synthesis.files import shown
+
+from . import plan
+from .procs import ProcessSpec
+
+ROBOT_KEYS = ("topics", "frames", "localization", "initial_pose", "navigation", "radius",
+              "region", "actions", "localizer_params")
+TOPIC_KEYS = ("scan", "odom", "cmd_vel", "sensors", "amcl_pose", "move_base")
+FRAME_KEYS = ("map", "odom", "base")
+LOCALIZATION = ("ours", "own")
+NAVIGATION = ("ours", "move_base")
+ACTION_TOPICS = ("goal", "cancel", "status", "feedback", "result")
+NAME_RE = re.compile(r"/?[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*\Z")
+DEFAULT_RADIUS = 0.105      # [m] a TurtleBot3 Burger, as the scenarios' default
+Q = "'"                    # the quote mark of the did-you-mean hints
+
+
+@dataclass(frozen=True)
+class ExistingRobot:
+    """One robot of a `--robots` file: the robot's own names for what our nodes use."""
+    name: str
+    topics: dict                 # our relative name -> the robot's topic (TOPIC_KEYS)
+    frames: dict                 # map, odom, base -> tf frame
+    localization: str = "ours"   # LOCALIZATION
+    navigation: str = "ours"     # NAVIGATION
+    initial_pose: tuple = None   # (x, y, yaw) for our localizer, or None
+    radius: float = DEFAULT_RADIUS
+    region: str = ""
+    actions: dict = field(default_factory=dict)
+    localizer_params: dict = field(default_factory=dict)
+
+    def remaps(self, names):
+        """`from:=to` arguments for the `names` (of TOPIC_KEYS) that the robot calls
+        otherwise; an action name is remapped topic by topic."""
+        out = []
+        for name in names:
+            target = self.topics[name]
+            if target == self.default_topic(name):
+                continue
+            if name == "move_base":
+                out += [f"{name}/{t}:={target}/{t}" for t in ACTION_TOPICS]
+            else:
+                out.append(f"{name}:={target}")
+        return out
+
+    def default_topic(self, name):
+        return f"/{self.name}/{name}"
+
+
+def load_robots(path, names):
+    """{robot: ExistingRobot} for the robots `names` of the spec, from the robots file at
+    `path`; `YamlFileError` (one line naming the file and the key) when it is missing or
+    invalid, names a robot the spec does not have, or lacks one the spec has."""
+    doc, marks = yaml_marks.load(path)
+    return _Reader(marks).robots(doc, list(names))
+
+
+class _Reader:
+    def __init__(self, marks):
+        self.marks = marks
+
+    def fail(self, keypath, problem, at_key=False):
+        raise self.marks.error(keypath, problem, at_key)
+
+    def keys(self, value, keypath, keys, what):
+        if not isinstance(value, dict):
+            self.fail(keypath, f"must be a mapping ({what}: {', '.join(keys)})")
+        for key in value:
+            if key not in keys:
+                self.fail(tuple(keypath) + (key,), f"unknown key{did_you_mean(key, keys, Q)}; "
+                          f"{what}: {', '.join(keys)}", at_key=True)
+
+    def robots(self, doc, names):
+        if not isinstance(doc, dict) or not doc:
+            self.fail((), "must map each robot of the specification to its topics and frames "
+                      f"(robots: {', '.join(names)})")
+        for robot in doc:
+            if robot not in names:
+                self.fail((robot,), f"no robot {shown(robot)} in the specification"
+                          f"{did_you_mean(robot, names, Q)}; its robots: {', '.join(names)}",
+                          at_key=True)
+        missing = [n for n in names if n not in doc]
+        if missing:
+            self.fail((), f"no entry for robot{'s' * (len(missing) > 1)} {', '.join(missing)} "
+                      "of the specification (a robot without the simulator must say where "
+                      "its topics are)")
+        return {n: self.robot(n, doc[n] if doc[n] is not None else {}) for n in names}
+
+    def robot(self, name, item):
+        kp = (name,)
+        self.keys(item, kp, ROBOT_KEYS, "the keys of a robot")
+        topics = {k: f"/{name}/{k}" for k in TOPIC_KEYS}
+        given = item.get("topics", {})
+        self.keys(given, kp + ("topics",), TOPIC_KEYS, "its topics")
+        for key, value in given.items():
+            topics[key] = self.name(value, kp + ("topics", key), "a topic name")
+        frames = {"map": "map", "odom": f"{name}/odom", "base": f"{name}/base_link"}
+        given = item.get("frames", {})
+        self.keys(given, kp + ("frames",), FRAME_KEYS, "its frames")
+        for key, value in given.items():
+            frames[key] = self.name(value, kp + ("frames", key), "a tf frame").lstrip("/")
+        localization = self.choice(item, kp, "localization", LOCALIZATION)
+        navigation = self.choice(item, kp, "navigation", NAVIGATION)
+        pose = self.pose(item.get("initial_pose"), kp + ("initial_pose",))
+        if localization == "ours" and pose is None:
+            self.fail(kp, "our localizer (localization: ours, the default) needs "
+                      "initial_pose: [x, y, yaw]; a robot that localizes itself says "
+                      "localization: own")
+        radius = item.get("radius", DEFAULT_RADIUS)
+        if isinstance(radius, bool) or not isinstance(radius, (int, float)) \
+                or not 0 < radius < 10:
+            self.fail(kp + ("radius",), f"must be the robot's radius in metres, got {shown(radius)}")
+        region = item.get("region", "")
+        if not isinstance(region, str):
+            self.fail(kp + ("region",), f"must be a region name, got {shown(region)}")
+        actions = self.mapping_of(item, kp, "actions")
+        params = self.mapping_of(item, kp, "localizer_params")
+        return ExistingRobot(name, topics, frames, localization, navigation, pose,
+                             float(radius), region, actions, params)
+
+    def name(self, value, kp, what):
+        if not isinstance(value, str) or not NAME_RE.match(value):
+            self.fail(kp, f"must be {what} (letters, digits, _ and /), got {shown(value)}")
+        return value
+
+    def choice(self, item, kp, key, choices):
+        value = item.get(key, choices[0])
+        if value not in choices:
+            self.fail(kp + (key,), f"must be one of {', '.join(choices)}, got {shown(value)}"
+                      f"{did_you_mean(value, choices, Q)}")
+        return value
+
+    def pose(self, value, kp):
+        if value is None:
+            return None
+        ok = isinstance(value, list) and len(value) == 3 and all(
+            isinstance(v, (int, float)) and not isinstance(v, bool) and math.isfinite(v)
+            for v in value)
+        if not ok:
+            self.fail(kp, f"must be [x, y, yaw] in metres and radians, got {shown(value)}")
+        return tuple(float(v) for v in value)
+
+    def mapping_of(self, item, kp, key):
+        value = item.get(key, {})
+        if not isinstance(value, dict):
+            self.fail(kp + (key,), f"must be a mapping, got {shown(value)}")
+        return dict(value)
+
+
+def yaml_value(value):
+    """A rosrun `_name:=` value for a mapping (JSON is YAML)."""
+    return json.dumps(value, separators=(",", ":"))
+
+
+# -- the nodes of a mission without the simulator ------------------------------------------
+
+def robot_plans(games, existing, automata, regions):
+    """A `plan.RobotPlan` per game, from the robots file (`existing`) instead of a scenario:
+    the start region is the file's, else the region of the initial pose (when given)."""
+    plans = []
+    for game in games:
+        r = existing[game.name]
+        pose = r.initial_pose or (0.0, 0.0, 0.0)
+        region = r.region
+        if not region and r.initial_pose is not None and regions is not None:
+            region = regions.region_at(pose[0], pose[1]) or ""
+        inputs = game.visible_inputs if game.visible_inputs is not None else game.inputs
+        own = tuple(n for n in inputs if "." not in n and "@" not in n)   # not loc@k
+        path = automata[game.name]
+        mobile = bool(plan.read_automaton_json(path).get("regions", []))
+        plans.append(plan.RobotPlan(game.name, pose, region, r.radius, path, mobile, own))
+    return tuple(plans)
+
+
+def localizer(config, robot, r, index):
+    node = f"/{robot.name}/localizer"
+    x, y, yaw = r.initial_pose
+    argv = ["rosrun", "mrs_executor", "localizer", f"__ns:=/{robot.name}", "__name:=localizer",
+            *r.remaps(("scan", "odom", "amcl_pose")),
+            plan.param("initial_pose_x", x), plan.param("initial_pose_y", y),
+            plan.param("initial_pose_a", yaw), plan.param("seed", config.seed + index),
+            plan.param("global_frame_id", r.frames["map"]),
+            plan.param("odom_frame_id", r.frames["odom"]),
+            plan.param("base_frame_id", r.frames["base"])]
+    argv += [_param(k, v) for k, v in sorted(r.localizer_params.items())]
+    spec = ProcessSpec(f"{robot.name}_localizer", tuple(argv), "localizer", robot.name, node)
+    return plan.PlannedProcess(spec, plan.ReadyCheck(node, publishes=(r.topics["amcl_pose"],),
+                                                     subscribes=(r.topics["scan"],)))
+
+
+def navigator(config, robot, r):
+    node = f"/{robot.name}/navigator"
+    argv = ["rosrun", "mrs_executor", "navigator", f"__ns:=/{robot.name}", "__name:=navigator",
+            *r.remaps(("cmd_vel", "scan", "amcl_pose")),
+            plan.param("regions", os.path.abspath(config.regions)),
+            plan.param("robot_radius", r.radius), plan.param("max_vel_x", float(config.max_vel_x)),
+            plan.param("arrival_margin", plan.ARRIVAL_MARGIN),
+            plan.param("global_frame_id", r.frames["map"]),
+            plan.param("base_frame_id", r.frames["base"])]
+    spec = ProcessSpec(f"{robot.name}_navigator", tuple(argv), "navigator", robot.name, node)
+    return plan.PlannedProcess(spec, plan.ReadyCheck(
+        node, subscribes=(f"/{robot.name}/navigate/goal",)))
+
+
+def executor(config, robot, r):
+    node = f"/{robot.name}/executor"
+    names = ["sensors", "amcl_pose"] + (["move_base"] if r.navigation == "move_base" else [])
+    argv = ["rosrun", "mrs_executor", "executor", f"__ns:=/{robot.name}", "__name:=executor",
+            *r.remaps(names),
+            plan.param("robot", robot.name), plan.param("automaton", os.path.abspath(robot.automaton)),
+            plan.param("policy", config.policy), plan.param("rate", float(config.executor_rate)),
+            plan.param("robots", [x.name for x in config.robots]),
+            plan.param("global_frame", r.frames["map"]), plan.param("base_frame", r.frames["base"]),
+            plan.param("navigation", "move_base" if r.navigation == "move_base" else "navigate")]
+    if config.regions:
+        argv.append(plan.param("regions", os.path.abspath(config.regions)))
+    if r.navigation == "move_base":
+        argv.append(plan.param("robot_radius", r.radius))
+    if robot.sensors:
+        argv.append(plan.param("sensors", list(robot.sensors)))
+    if robot.mobile and robot.region:
+        argv.append(plan.param("region", robot.region))
+    if r.actions:
+        argv.append(_param("actions", r.actions))
+    spec = ProcessSpec(f"{robot.name}_executor", tuple(argv), "executor", robot.name, node)
+    sensors = (r.topics["sensors"],) if robot.sensors else ()
+    return plan.PlannedProcess(spec, plan.ReadyCheck(
+        node, publishes=(f"/{robot.name}/props", f"/{robot.name}/status"), subscribes=sensors))
+
+
+def plan_nodes(config, existing):
+    """Per robot that moves, our localizer and navigator where the file asks for them, then
+    the executors (the start order of `plan.plan_nodes`, without the bridge)."""
+    out = [localizer(config, robot, existing[robot.name], i)
+           for i, robot in enumerate(config.robots)
+           if robot.mobile and existing[robot.name].localization == "ours"]
+    out += [navigator(config, robot, existing[robot.name]) for robot in config.robots
+            if robot.mobile and existing[robot.name].navigation == "ours"]
+    out += [executor(config, robot, existing[robot.name]) for robot in config.robots]
+    return out
+
+
+def bag_topics(config, existing):
+    """What the recorder takes without the simulator: the mission's own topics and each
+    robot's odometry, localization and sensors under the robot's names (no ground truth)."""
+    topics = [plan.INFO_TOPIC, "/tf", "/tf_static"]
+    for robot in config.robots:
+        n, r = robot.name, existing[robot.name]
+        topics += [f"/{n}/props", f"/{n}/status", r.topics["sensors"], r.topics["odom"],
+                   r.topics["amcl_pose"], f"/{n}/plan", f"/{n}/navigate/goal",
+                   f"/{n}/navigate/result"]
+        if r.navigation == "move_base":
+            topics += [f"{r.topics['move_base']}/goal", f"{r.topics['move_base']}/result"]
+        if config.record_scans:
+            topics.append(r.topics["scan"])
+    return list(dict.fromkeys(topics))
+
+
+def recorder(config, existing):
+    argv = ["rosrun", "rosbag", "record", f"__name:={plan.RECORDER_NODE[1:]}", "-O",
+            os.path.abspath(config.bag), *bag_topics(config, existing)]
+    spec = ProcessSpec("rosbag_record", tuple(argv), "recorder", node=plan.RECORDER_NODE,
+                       stop_timeout=20.0)
+    gates = tuple(f"/{r.name}/props" for r in config.robots)
+    return plan.PlannedProcess(spec, plan.ReadyCheck(plan.RECORDER_NODE, subscribes=gates))
+
+
+def _param(name, value):
+    if isinstance(value, dict):
+        return f"_{name}:={yaml_value(value)}"
+    return plan.param(name, value)
