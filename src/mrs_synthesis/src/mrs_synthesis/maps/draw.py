@@ -2,6 +2,7 @@
 
 import numpy as np
 
+from ..errors import MrsError
 from .adjacency import cell_centres, rasterize
 
 
@@ -26,8 +27,15 @@ def anchor_points(occupancy, regions):
 
 
 def draw_map(occupancy, regions, out_path, title=None):
-    """Write a PNG of `occupancy` with the polygons, names and adjacency of `regions`."""
-    import matplotlib
+    """Write a PNG of `occupancy` with the polygons, names and adjacency of `regions`.
+
+    Raises `MrsError` when matplotlib is missing (an optional dependency: the extra `draw`).
+    """
+    try:
+        import matplotlib
+    except ImportError:
+        raise MrsError("drawing a map needs the `matplotlib` package "
+                       "(pip install 'mrs_synthesis[draw]')") from None
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
     from matplotlib.patches import Polygon
