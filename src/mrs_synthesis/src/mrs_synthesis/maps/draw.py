@@ -6,6 +6,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from ..errors import MrsError
 from .adjacency import cell_centres, rasterize
 
 if TYPE_CHECKING:
@@ -34,8 +35,15 @@ def anchor_points(occupancy: OccupancyMap, regions: RegionMap) -> dict[str, tupl
 
 
 def draw_map(occupancy: OccupancyMap, regions: RegionMap, out_path: str, title: str | None = None) -> str:
-    """Write a PNG of `occupancy` with the polygons, names and adjacency of `regions`."""
-    import matplotlib
+    """Write a PNG of `occupancy` with the polygons, names and adjacency of `regions`.
+
+    Raises `MrsError` when matplotlib is missing (an optional dependency: the extra `draw`).
+    """
+    try:
+        import matplotlib
+    except ImportError:
+        raise MrsError("drawing a map needs the `matplotlib` package "
+                       "(pip install 'mrs_synthesis[draw]')") from None
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
     from matplotlib.patches import Polygon
