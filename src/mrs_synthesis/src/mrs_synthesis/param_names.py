@@ -11,27 +11,31 @@ It lives in mrs_synthesis, the package every other one depends on, so that the n
 mrs_executor, mrs_sim_bridge and mrs_mission share it (docs/packaging.md "Packages").
 """
 
+from __future__ import annotations
+
 import difflib
+from collections.abc import Iterable, Mapping
 
 
-def nearest_name(name, known):
+def nearest_name(name: str, known: Iterable[str]) -> str | None:
     """The name of `known` most similar to `name` (None when `known` is empty)."""
     matches = difflib.get_close_matches(name, sorted(known), n=1, cutoff=0.0)
     return matches[0] if matches else None
 
 
-def unknown_parameters(given, known):
+def unknown_parameters(given: Iterable[str], known: Iterable[str]) -> list[tuple[str, str | None]]:
     """[(name, nearest known name)] for every name of `given` not in `known`, sorted."""
     known = set(known)
     return [(name, nearest_name(name, known)) for name in sorted(given) if name not in known]
 
 
-def parameter_warnings(node, given, known, unimplemented=None):
+def parameter_warnings(node: str, given: Iterable[str], known: Iterable[str],
+                       unimplemented: Mapping[str, str] | None = None) -> list[str]:
     """One line per name of `given` that the node `node` does not implement: an unknown
     one, naming the nearest known (or accepted) one, and one of `unimplemented` (name ->
     what the node does instead), which is accepted but has no effect."""
     unimplemented = dict(unimplemented or {})
-    lines = []
+    lines: list[str] = []
     for name, near in unknown_parameters(given, set(known) | set(unimplemented)):
         hint = f"; the nearest known one is ~{near}" if near else ""
         lines.append(f"{node}: unknown parameter ~{name} (ignored){hint}")
