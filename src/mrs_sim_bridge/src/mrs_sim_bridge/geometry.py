@@ -6,12 +6,23 @@ polygon as plain floats with its bounding box and runs the even-odd crossing tes
 Python (the same rule, so both agree on every point).
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.regions import RegionMap
+
+Box = tuple[float, float, float, float]      # (x_min, y_min, x_max, y_max)
+Polygon = Sequence[tuple[float, float]]
+
 
 class RegionIndex:
     """Region lookups over a `RegionMap` (or none: every point is in no region)."""
 
-    def __init__(self, region_map=None):
-        self.polygons = []
+    def __init__(self, region_map: RegionMap | None = None) -> None:
+        self.polygons: list[tuple[str, Box, list[tuple[float, float]]]] = []
         if region_map is not None:
             for r in region_map.regions:
                 xs = [p[0] for p in r.polygon]
@@ -20,19 +31,19 @@ class RegionIndex:
                                       list(r.polygon)))
         self.by_name = {name: (box, poly) for name, box, poly in self.polygons}
 
-    def region_at(self, x, y):
+    def region_at(self, x: float, y: float) -> str:
         """The first region (in file order) containing (x, y), or ""."""
         for name, box, poly in self.polygons:
             if box[0] <= x <= box[2] and box[1] <= y <= box[3] and inside(x, y, poly):
                 return name
         return ""
 
-    def contains(self, name, x, y):
+    def contains(self, name: str, x: float, y: float) -> bool:
         box, poly = self.by_name[name]
         return box[0] <= x <= box[2] and box[1] <= y <= box[3] and inside(x, y, poly)
 
 
-def inside(x, y, poly):
+def inside(x: float, y: float, poly: Polygon) -> bool:
     """Even-odd rule: whether (x, y) lies inside the polygon (list of (x, y))."""
     result = False
     x1, y1 = poly[-1]

@@ -10,10 +10,16 @@ nearer than range_min is -inf, a hit is true range + N(0, noise^2), kept within
 [range_min, range_max].
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
+
+Floats = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -26,7 +32,7 @@ class LaserConfig:
     angle_min: float = -math.pi      # [rad]
     fov: float = 2 * math.pi         # [rad] field of view; beams cover [min, min + fov)
 
-    def check(self):
+    def check(self) -> LaserConfig:
         """Raise ValueError naming the first setting that is out of range."""
         if not (isinstance(self.beams, int) and 1 <= self.beams <= 16384):
             raise ValueError(f"beams must be an integer in 1..16384, got {self.beams!r}")
@@ -40,25 +46,25 @@ class LaserConfig:
         return self
 
     @property
-    def angle_increment(self):
+    def angle_increment(self) -> float:
         return self.fov / self.beams
 
     @property
-    def angle_max(self):
+    def angle_max(self) -> float:
         return self.angle_min + (self.beams - 1) * self.angle_increment
 
 
 class Laser:
     """Ray geometry and range conversion for one scanner configuration (shared by robots)."""
 
-    def __init__(self, config, rng):
+    def __init__(self, config: LaserConfig, rng: np.random.Generator) -> None:
         self.config = config.check()
         self.rng = rng
         self.angles = config.angle_min + config.angle_increment * np.arange(config.beams)
         self._origins = np.empty((config.beams, 3))
         self._ends = np.empty((config.beams, 3))
 
-    def rays(self, x, y, yaw):
+    def rays(self, x: float, y: float, yaw: float) -> tuple[Floats, Floats]:
         """(origins, ends): N x 3 arrays of the rays of a scan from pose (x, y, yaw). The
         arrays are reused by the next call."""
         c = self.config
@@ -70,7 +76,8 @@ class Laser:
         e[:, 2] = c.height
         return o, e
 
-    def ranges(self, fractions, nearer=None):
+    def ranges(self, fractions: npt.ArrayLike,
+               nearer: npt.ArrayLike | None = None) -> npt.NDArray[np.float32]:
         """float32 ranges [m] from hit fractions along the rays (1.0 = no hit) and, when
         given, the distances [m] to other bodies (`circle_distances`), whichever is nearer."""
         c = self.config
@@ -87,7 +94,8 @@ class Laser:
         return out
 
 
-def circle_distances(x, y, angles, circles, limit):
+def circle_distances(x: float, y: float, angles: Floats,
+                     circles: Sequence[tuple[float, float, float]], limit: float) -> Floats:
     """Distance [m] along each beam from (x, y) at world angles `angles` [rad] to the first
     of `circles` [(cx, cy, r), ...] it enters; `limit` where it meets none within `limit`.
     A circle that contains (x, y) is not seen (as a ray does not see the body it starts in)."""

@@ -11,8 +11,15 @@ stops following its path. Every change is an `Event` (the `/sim/events` messages
 the kinds named by the action effects (`rules.py`).
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from .scenario import ObjectSpec
 
 HIDDEN, PRESENT, GONE = "hidden", "present", "gone"
 
@@ -33,7 +40,7 @@ class Event:
 class SimObject:
     """The run-time state of one scenario object."""
 
-    def __init__(self, spec):
+    def __init__(self, spec: ObjectSpec) -> None:
         self.spec = spec
         self.id = spec.id
         self.type = spec.type
@@ -42,15 +49,15 @@ class SimObject:
         self.x, self.y = spec.position
         self.holder = ""
         self.region = ""
-        self._waypoints = [spec.position, *spec.path]
+        self._waypoints: list[tuple[float, float]] = [spec.position, *spec.path]
         self._next = 1                   # index of the waypoint it walks to
         self.path_done = len(spec.path) == 0
 
     @property
-    def present(self):
+    def present(self) -> bool:
         return self.state == PRESENT
 
-    def advance(self, dt):
+    def advance(self, dt: float) -> bool:
         """Walk along the path for dt [s]; True when the end of the path was reached now."""
         if self.path_done or self.holder:
             return False
@@ -76,7 +83,8 @@ class SimObject:
 class ObjectSet:
     """All objects of a scenario; `update` moves time on and returns the events."""
 
-    def __init__(self, specs, region_of, is_clear=None):
+    def __init__(self, specs: Iterable[ObjectSpec], region_of: Callable[[float, float], str],
+                 is_clear: Callable[[float, float], bool] | None = None) -> None:
         """`region_of(x, y)` gives the name of the region at a point, or ""; `is_clear(x,
         y)` whether an object may appear there (default: anywhere)."""
         self.objects = [SimObject(s) for s in specs]
@@ -84,8 +92,10 @@ class ObjectSet:
         self.region_of = region_of
         self.is_clear = is_clear or (lambda x, y: True)
 
-    def place_near(self, obj, robot_xy):
+    def place_near(self, obj: SimObject, robot_xy: Mapping[str, tuple[float, float]]) -> None:
         """Put `obj` at its `distance` from its `near` robot, in the first clear direction."""
+        if obj.spec.near is None:
+            raise AssertionError(f"object {obj.id} does not appear near a robot")
         rx, ry = robot_xy[obj.spec.near]
         d = obj.spec.distance
         for k in (0, 2, 4, 6, 1, 3, 5, 7):
@@ -98,13 +108,15 @@ class ObjectSet:
         obj.x, obj.y = x, y
         obj._waypoints[0] = (x, y)
 
-    def event(self, t, kind, obj, robot="", detail=""):
+    def event(self, t: float, kind: str, obj: SimObject, robot: str = "",
+              detail: str = "") -> Event:
         return Event(t, kind, obj.id, obj.type, robot, obj.region, obj.x, obj.y, detail)
 
-    def update(self, t, dt, robot_xy):
+    def update(self, t: float, dt: float,
+               robot_xy: Mapping[str, tuple[float, float]]) -> list[Event]:
         """Advance to time t [s] (dt since the last update); `robot_xy` maps robot names to
         their (x, y). Returns the list of events, in object order."""
-        events = []
+        events: list[Event] = []
         for obj in self.objects:
             if obj.state == HIDDEN and t >= obj.spec.appear_at:
                 obj.state = PRESENT
@@ -139,5 +151,5 @@ class ObjectSet:
                 events.append(self.event(t, "moved", obj, obj.holder, detail))
         return events
 
-    def present(self):
+    def present(self) -> list[SimObject]:
         return [o for o in self.objects if o.state == PRESENT]

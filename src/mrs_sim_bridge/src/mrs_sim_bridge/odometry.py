@@ -22,7 +22,10 @@ reported for real small bases: after 20 m the pose is off by decimetres to a met
 robot needs a localizer.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
 
 import numpy as np
@@ -39,7 +42,7 @@ class OdometryNoise:
     sigma_rot: float = 0.03           # [rad/sqrt(rad)]
     sigma_rot_per_m: float = 0.01     # [rad/sqrt(m)]
 
-    def check(self):
+    def check(self) -> OdometryNoise:
         """Raise ValueError naming the first parameter that is not finite (the sigmas must
         also be >= 0)."""
         for name in ("scale_error", "rot_scale_error", "yaw_drift", "sigma_trans",
@@ -52,12 +55,12 @@ class OdometryNoise:
         return self
 
     @classmethod
-    def exact(cls):
+    def exact(cls) -> OdometryNoise:
         """No noise and no drift: odometry equals the true motion."""
         return cls(0.0, 0.0, 0.0, 0.0, 0.0, 0.0)
 
 
-def wrap(angle):
+def wrap(angle: float) -> float:
     """The angle in (-pi, pi]."""
     return math.atan2(math.sin(angle), math.cos(angle))
 
@@ -67,26 +70,28 @@ class Odometry:
     the last step, `travelled` [m] and `turned` [rad] (absolute sums), and the accumulated
     variances `var_trans` [m^2] and `var_rot` [rad^2] of the random errors."""
 
-    def __init__(self, start, noise, rng):
+    def __init__(self, start: Iterable[float], noise: OdometryNoise,
+                 rng: np.random.Generator) -> None:
         self.noise = noise
         self.rng = rng
-        self.last_true = tuple(float(v) for v in start)
+        x, y, yaw = (float(v) for v in start)
+        self.last_true = (x, y, yaw)
         self.pose = (0.0, 0.0, 0.0)
         self.twist = (0.0, 0.0)
         self.travelled = 0.0
         self.turned = 0.0
         self.var_trans = 0.0
         self.var_rot = 0.0
-        self._normals = []
+        self._normals: list[float] = []
 
-    def measure(self, x, y, yaw):
+    def measure(self, x: float, y: float, yaw: float) -> tuple[float, float]:
         """(ds, dth): what the encoders see of the motion from the last true pose to this
         one, before errors."""
         x0, y0, yaw0 = self.last_true
         ds = (x - x0) * math.cos(yaw0) + (y - y0) * math.sin(yaw0)
         return ds, wrap(yaw - yaw0)
 
-    def update(self, x, y, yaw, dt):
+    def update(self, x: float, y: float, yaw: float, dt: float) -> None:
         """Advance with the true pose at the end of a step of dt [s]; updates `pose`."""
         ds, dth = self.measure(x, y, yaw)
         self.last_true = (x, y, yaw)
@@ -108,17 +113,17 @@ class Odometry:
         self.var_trans += var_s
         self.var_rot += var_th
 
-    def _normal(self):
+    def _normal(self) -> float:
         """A standard normal number (drawn from the generator in blocks, for speed)."""
         if not self._normals:
             self._normals = self.rng.standard_normal(NORMAL_BLOCK).tolist()
         return self._normals.pop()
 
-    def reset(self, x, y, yaw):
+    def reset(self, x: float, y: float, yaw: float) -> None:
         """Restart the encoders' reference at true pose (x, y, yaw) (after a teleport)."""
         self.last_true = (float(x), float(y), float(yaw))
 
 
-def make_rng(seed, index):
+def make_rng(seed: int, index: int) -> np.random.Generator:
     """The random generator of robot number `index` for a run seeded with `seed`."""
     return np.random.default_rng([int(seed), int(index)])

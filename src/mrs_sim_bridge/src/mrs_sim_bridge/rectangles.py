@@ -14,28 +14,35 @@ partition exists in polynomial time (Ohtsuki 1982, via bipartite matching) but r
 is within a small factor of it on floor plans and takes time linear in the number of runs.
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
+
 import numpy as np
+import numpy.typing as npt
+
+Rect = tuple[int, int, int, int]         # (row, col, n_rows, n_cols)
 
 
-def row_runs(row):
+def row_runs(row: npt.ArrayLike) -> list[tuple[int, int]]:
     """[(start, end), ...]: maximal runs of True in a 1-D boolean array (end exclusive)."""
     padded = np.concatenate(([False], np.asarray(row, dtype=bool), [False]))
     edges = np.flatnonzero(padded[1:] != padded[:-1])
     return list(zip(edges[0::2].tolist(), edges[1::2].tolist()))
 
 
-def merge_runs(grid):
+def merge_runs(grid: npt.ArrayLike) -> list[Rect]:
     """Partition the True cells of `grid` (rows x cols) into rectangles by run merging.
 
     Returns a list of (row, col, n_rows, n_cols): the lowest row and column of each
     rectangle and its size in cells. Rectangles are disjoint and cover every True cell.
     """
     grid = np.asarray(grid, dtype=bool)
-    done = []
-    open_rects = {}                      # (col0, col1) -> [row0, n_rows] ending on the last row
+    done: list[Rect] = []
+    open_rects: dict[tuple[int, int], list[int]] = {}  # (col0, col1) -> [row0, n_rows] ending on the last row
     for r in range(grid.shape[0]):
         runs = row_runs(grid[r])
-        next_open = {}
+        next_open: dict[tuple[int, int], list[int]] = {}
         for span in runs:
             rect = open_rects.pop(span, None)
             if rect is None:
@@ -50,7 +57,7 @@ def merge_runs(grid):
     return sorted(done)
 
 
-def cover_rectangles(grid):
+def cover_rectangles(grid: npt.ArrayLike) -> list[Rect]:
     """The smaller of the row-wise and the column-wise run-merging partitions of `grid`,
     as sorted (row, col, n_rows, n_cols) tuples."""
     grid = np.asarray(grid, dtype=bool)
@@ -59,7 +66,7 @@ def cover_rectangles(grid):
     return by_rows if len(by_rows) <= len(by_cols) else sorted(by_cols)
 
 
-def rasterize(rects, shape):
+def rasterize(rects: Sequence[Rect], shape: tuple[int, int]) -> npt.NDArray[np.bool_]:
     """The boolean grid covered by `rects` (for checks); raises if two rectangles overlap."""
     out = np.zeros(shape, dtype=np.int32)
     for r, c, nr, nc in rects:

@@ -23,12 +23,22 @@ and then sets the object's tag to `set_tag` when given. Each application is an `
 kind `event` (default: picked, dropped, removed, placed, tagged).
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 from .objects import GONE, Event
 
+if TYPE_CHECKING:
+    from .geometry import RegionIndex
+    from .objects import ObjectSet, SimObject
+    from .scenario import EffectSpec, Scenario, Selector, SensorSpec
 
-def matches(sel, obj, robot, rx, ry, regions):
+
+def matches(sel: Selector, obj: SimObject, robot: str, rx: float, ry: float,
+            regions: RegionIndex) -> bool:
     """Whether present object `obj` meets selector `sel` for robot `robot` at (rx, ry)."""
     if sel.types is not None and obj.type not in sel.types:
         return False
@@ -57,22 +67,26 @@ class Rules:
     `robot_xy` (a dict kept up to date by the simulation) maps robot names to (x, y).
     """
 
-    def __init__(self, scenario, objects, regions, robot_xy):
+    def __init__(self, scenario: Scenario, objects: ObjectSet, regions: RegionIndex,
+                 robot_xy: Mapping[str, tuple[float, float]]) -> None:
         self.objects = objects
         self.regions = regions
         self.robot_xy = robot_xy
-        self.sensors = {name: scenario.sensors_of(name) for name in scenario.robot_names()}
-        self.effects = list(scenario.effects)
-        self.actions = {name: {} for name in scenario.robot_names()}   # name -> value
-        self.rose = {name: set() for name in scenario.robot_names()}    # since the last tick
+        self.sensors: dict[str, list[SensorSpec]] = {
+            name: scenario.sensors_of(name) for name in scenario.robot_names()}
+        self.effects: list[EffectSpec] = list(scenario.effects)
+        self.actions: dict[str, dict[str, bool]] = {
+            name: {} for name in scenario.robot_names()}   # name -> value
+        self.rose: dict[str, set[str]] = {
+            name: set() for name in scenario.robot_names()}    # since the last tick
 
     # -- sensors -----------------------------------------------------------------------
 
-    def sensor_values(self, robot):
+    def sensor_values(self, robot: str) -> dict[str, bool]:
         """{sensor name: bool} for every sensor of `robot`, in scenario order."""
         rx, ry = self.robot_xy[robot]
         present = self.objects.present()
-        out = {}
+        out: dict[str, bool] = {}
         for s in self.sensors[robot]:
             value = s.robot_in is None or self.regions.contains(s.robot_in, rx, ry)
             if value and s.select is not None:
@@ -82,7 +96,7 @@ class Rules:
 
     # -- effects -----------------------------------------------------------------------
 
-    def set_actions(self, robot, values):
+    def set_actions(self, robot: str, values: Mapping[str, object]) -> None:
         """Take the action values of `robot` (a dict name -> bool, e.g. from /R/props)."""
         current = self.actions[robot]
         for name, value in values.items():
@@ -90,9 +104,9 @@ class Rules:
                 self.rose[robot].add(name)
             current[name] = bool(value)
 
-    def apply(self, t):
+    def apply(self, t: float) -> list[Event]:
         """Apply the effects due at time t [s]; returns the events."""
-        events = []
+        events: list[Event] = []
         for e in self.effects:
             on = self.actions[e.robot].get(e.action, False)
             rose = e.action in self.rose[e.robot]
@@ -102,7 +116,7 @@ class Rules:
             names.clear()
         return events
 
-    def apply_one(self, e, t):
+    def apply_one(self, e: EffectSpec, t: float) -> list[Event]:
         rx, ry = self.robot_xy[e.robot]
         if e.robot_in is not None and not self.regions.contains(e.robot_in, rx, ry):
             return []
@@ -111,14 +125,14 @@ class Rules:
                  and (e.do != "drop" or o.holder == e.robot)
                  and (e.do != "pick" or o.holder != e.robot)]
         found.sort(key=lambda o: math.hypot(o.x - rx, o.y - ry))
-        events = []
+        events: list[Event] = []
         for obj in found if e.all else found[:1]:
             detail = self.operate(e, obj, rx, ry)
             events.append(Event(t, e.event, obj.id, obj.type, e.robot, obj.region, obj.x, obj.y,
                                 f"{e.robot}.{e.action} ({e.key}): {detail}"))
         return events
 
-    def operate(self, e, obj, rx, ry):
+    def operate(self, e: EffectSpec, obj: SimObject, rx: float, ry: float) -> str:
         """Change `obj` as effect `e` says; returns a short description."""
         was = obj.holder
         if e.do in ("pick", "drop", "place"):
@@ -133,6 +147,8 @@ class Rules:
             obj.state, obj.holder = GONE, ""
             text = "gone" + (f" (was held by {was})" if was else "")
         elif e.do == "place":
+            if e.to is None:
+                raise AssertionError(f"effect {e.key}: 'place' without 'to'")
             obj.holder = ""
             obj.x, obj.y = e.to
             text = f"placed at ({e.to[0]:.2f}, {e.to[1]:.2f})"

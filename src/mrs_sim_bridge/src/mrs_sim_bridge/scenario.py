@@ -11,21 +11,29 @@ another (only a map or regions file that cannot be read stops the checks). A mis
 robot, region, object type or id gets the closest valid name ("did you mean").
 """
 
+from __future__ import annotations
+
 import math
 import os
 import re
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Any, NoReturn, TypeVar
 
 import numpy as np
 
 from mrs_synthesis.errors import MrsError, did_you_mean, internal_error, report
 from mrs_synthesis.files import TextFileError, raise_all, shown
 from mrs_synthesis.limits import MAX_COORDINATE
-from mrs_synthesis.maps.occupancy import load_map
-from mrs_synthesis.maps.regions import load_regions
+from mrs_synthesis.maps.occupancy import OccupancyMap, load_map
+from mrs_synthesis.maps.regions import RegionMap, load_regions
 
 from . import yaml_marks
 from .drive import DriveLimits
+
+T = TypeVar("T")
+KeyPath = tuple[Any, ...]       # keys and list indices from the document's root
+Point = tuple[float, float]
 
 NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_]*\Z")
 OPS = {"pick": "picked", "drop": "dropped", "remove": "removed", "place": "placed",
@@ -49,7 +57,7 @@ EFFECT_KEYS = ("robot", "action", "do", "object", "robot_in", "to", "set_tag", "
 @dataclass(frozen=True)
 class RobotSpec:
     name: str
-    pose: tuple                 # (x, y, yaw) [m, m, rad], map frame
+    pose: tuple[float, float, float]   # (x, y, yaw) [m, m, rad], map frame
     radius: float = 0.2         # [m]
     height: float = 0.3         # [m]
     limits: DriveLimits = DriveLimits()
@@ -58,27 +66,27 @@ class RobotSpec:
 @dataclass(frozen=True)
 class Selector:
     """Which objects: all present objects that meet every condition given (None = any)."""
-    types: tuple = None
-    ids: tuple = None
-    tag: str = None
-    within: float = None        # [m] from the robot
-    region: str = None          # the object lies in this region
-    held: object = None         # True, False, "self" (by this robot), "other"
+    types: tuple[str, ...] | None = None
+    ids: tuple[str, ...] | None = None
+    tag: str | None = None
+    within: float | None = None        # [m] from the robot
+    region: str | None = None          # the object lies in this region
+    held: bool | str | None = None     # True, False, "self" (by this robot), "other"
 
 
 @dataclass(frozen=True)
 class ObjectSpec:
     id: str
     type: str
-    position: tuple             # (x, y) where it appears (drawn from `region` when given)
+    position: Point             # (x, y) where it appears (drawn from `region` when given)
     appear_at: float = 0.0      # [s]
-    region: str = None
-    path: tuple = ()            # ((x, y), ...) followed after appearing
+    region: str | None = None
+    path: tuple[Point, ...] = ()  # ((x, y), ...) followed after appearing
     speed: float = 0.5          # [m/s] along the path
     loop: bool = False
-    disappear_at: float = None  # [s]
+    disappear_at: float | None = None  # [s]
     tag: str = ""
-    near: str = None            # appears `distance` from this robot (position set then)
+    near: str | None = None     # appears `distance` from this robot (position set then)
     distance: float = 0.5       # [m]
 
 
@@ -86,8 +94,8 @@ class ObjectSpec:
 class SensorSpec:
     robot: str
     name: str
-    select: Selector = None     # true while some object matches (None: no object condition)
-    robot_in: str = None        # and while the robot is in this region
+    select: Selector | None = None  # true while some object matches (None: no object condition)
+    robot_in: str | None = None     # and while the robot is in this region
     key: str = ""               # where it is written, e.g. "sensors[0]"
 
 
@@ -97,9 +105,9 @@ class EffectSpec:
     action: str
     do: str
     select: Selector = Selector()
-    robot_in: str = None
-    to: tuple = None            # (x, y) for `place`
-    set_tag: str = None
+    robot_in: str | None = None
+    to: Point | None = None     # (x, y) for `place`
+    set_tag: str | None = None
     event: str = ""
     fires: str = "while"
     all: bool = False
@@ -110,34 +118,34 @@ class EffectSpec:
 class Scenario:
     path: str
     map_path: str
-    regions_path: str
+    regions_path: str | None
     seed: int
-    robots: tuple
-    objects: tuple
-    sensors: tuple
-    effects: tuple
+    robots: tuple[RobotSpec, ...]
+    objects: tuple[ObjectSpec, ...]
+    sensors: tuple[SensorSpec, ...]
+    effects: tuple[EffectSpec, ...]
     description: str = ""
-    occupancy: object = field(default=None, compare=False, repr=False)
-    regions: object = field(default=None, compare=False, repr=False)
+    occupancy: OccupancyMap | None = field(default=None, compare=False, repr=False)
+    regions: RegionMap | None = field(default=None, compare=False, repr=False)
 
-    def robot_names(self):
+    def robot_names(self) -> list[str]:
         return [r.name for r in self.robots]
 
-    def sensors_of(self, robot):
+    def sensors_of(self, robot: str) -> list[SensorSpec]:
         return [s for s in self.sensors if s.robot == robot]
 
 
-def load_scenario(path, map_path=None):
+def load_scenario(path: str | os.PathLike[str], map_path: str | os.PathLike[str] | None = None) -> Scenario:
     """Read, validate and resolve the scenario at `path`; `map_path` overrides its map."""
     doc, marks = yaml_marks.load(path)
     return _Reader(str(path), doc, marks, map_path).scenario()
 
 
-def _is_number(value):
+def _is_number(value: object) -> bool:
     return isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value)
 
 
-def _in_range(value):
+def _in_range(value: float) -> bool:
     """Within +-MAX_COORDINATE (metres, seconds, m/s: no scenario needs more)."""
     return abs(value) <= MAX_COORDINATE
 
@@ -145,28 +153,29 @@ def _in_range(value):
 class _Reader:
     """Validation of one document; `fail` raises at a key path."""
 
-    def __init__(self, path, doc, marks, map_override):
+    def __init__(self, path: str, doc: Any, marks: yaml_marks.Marks,
+                 map_override: str | os.PathLike[str] | None) -> None:
         self.path = path
         self.doc = doc
         self.marks = marks
         self.map_override = map_override
         self.base = os.path.dirname(path)
-        self.region_map = None
-        self.occupancy = None
-        self.problems = []          # every TextFileError found so far
-        self.object_ids = []        # the ids the objects give (selectors may name them)
+        self.region_map: RegionMap | None = None
+        self.occupancy: OccupancyMap | None = None
+        self.problems: list[TextFileError] = []  # every TextFileError found so far
+        self.object_ids: list[str] = []     # the ids the objects give (selectors may name them)
 
-    def fail(self, keypath, problem, at_key=False):
+    def fail(self, keypath: KeyPath, problem: str, at_key: bool = False) -> NoReturn:
         raise self.marks.error(keypath, problem, at_key)
 
-    def note(self, keypath, problem, at_key=False):
+    def note(self, keypath: KeyPath, problem: str, at_key: bool = False) -> None:
         """Record a problem and go on (the value is still usable)."""
         self.problems.append(self.marks.error(keypath, problem, at_key))
 
-    def each(self, items, check):
+    def each(self, items: Iterable[tuple[Any, Any]], check: Callable[[Any, Any], T]) -> list[T]:
         """`check(i, item)` for every item; a problem ends the check of that item only.
         The results of the items that passed, in order."""
-        out = []
+        out: list[T] = []
         for i, item in items:
             try:
                 out.append(check(i, item))
@@ -176,7 +185,8 @@ class _Reader:
 
     # -- generic checks ----------------------------------------------------------------
 
-    def mapping(self, value, keypath, keys, required=()):
+    def mapping(self, value: Any, keypath: KeyPath, keys: Sequence[str],
+                required: Sequence[str] = ()) -> dict[Any, Any]:
         if not isinstance(value, dict):
             self.fail(keypath, f"must be a mapping with the keys {', '.join(keys)}")
         for key in value:
@@ -188,7 +198,8 @@ class _Reader:
                 self.fail(keypath, f"missing key '{key}'")
         return value
 
-    def number(self, value, keypath, minimum=None, positive=False):
+    def number(self, value: Any, keypath: KeyPath, minimum: float | None = None,
+               positive: bool = False) -> float:
         if not _is_number(value):
             self.fail(keypath, f"must be a number, got {shown(value)}")
         if not _in_range(value):
@@ -199,13 +210,13 @@ class _Reader:
             self.fail(keypath, f"must be >= {minimum}, got {shown(value)}")
         return float(value)
 
-    def name(self, value, keypath, what="a name"):
+    def name(self, value: Any, keypath: KeyPath, what: str = "a name") -> str:
         if not isinstance(value, str) or not NAME_RE.match(value):
             self.fail(keypath, f"must be {what} (a letter, then letters, digits or _), "
                       f"got {shown(value)}")
         return value
 
-    def point(self, value, keypath, n=2):
+    def point(self, value: Any, keypath: KeyPath, n: int = 2) -> tuple[float, ...]:
         shape = "[x, y]" if n == 2 else "[x, y, yaw]"
         if not (isinstance(value, list) and len(value) == n and all(map(_is_number, value))
                 and all(map(_in_range, value))):
@@ -213,15 +224,22 @@ class _Reader:
                       f"got {shown(value)}")
         return tuple(float(v) for v in value)
 
-    def in_map(self, xy, keypath):
-        row, col = self.occupancy.world_to_cell(*xy)
-        if not self.occupancy.contains(row, col):
-            w, h = self.occupancy.size
-            ox, oy, _ = self.occupancy.origin
+    def in_map(self, xy: Sequence[float], keypath: KeyPath) -> None:
+        occupancy = self._grid()
+        row, col = occupancy.world_to_cell(*xy)
+        if not occupancy.contains(row, col):
+            w, h = occupancy.size
+            ox, oy, _ = occupancy.origin
             self.fail(keypath, f"({xy[0]:g}, {xy[1]:g}) is outside the map "
                       f"(x {ox:g}..{ox + w:g}, y {oy:g}..{oy + h:g})")
 
-    def region_name(self, value, keypath):
+    def _grid(self) -> OccupancyMap:
+        """The map (loaded by `load_world` before any point is checked)."""
+        if self.occupancy is None:
+            raise AssertionError("the map is read before any point is checked")
+        return self.occupancy
+
+    def region_name(self, value: Any, keypath: KeyPath) -> str:
         if self.region_map is None:
             self.fail(keypath, "names a region, but the scenario has no 'regions' file")
         if not isinstance(value, str) or value not in self.region_map:
@@ -232,7 +250,7 @@ class _Reader:
 
     # -- the document ------------------------------------------------------------------
 
-    def scenario(self):
+    def scenario(self) -> Scenario:
         """The `Scenario`; raises every problem found (`files.raise_all`)."""
         try:
             scenario = self._scenario()
@@ -244,7 +262,7 @@ class _Reader:
             raise AssertionError("a scenario check stopped without a problem")
         return scenario
 
-    def _scenario(self):
+    def _scenario(self) -> Scenario:
         doc = self.mapping(self.doc, (), TOP_KEYS, required=("robots",))
         description = doc.get("description", "")
         if not isinstance(description, str):
@@ -269,10 +287,10 @@ class _Reader:
                         tuple(sensors), tuple(effects), description, self.occupancy,
                         self.region_map)
 
-    def resolve(self, name):
+    def resolve(self, name: str) -> str:
         return name if os.path.isabs(name) else os.path.join(self.base, name)
 
-    def load_world(self, doc):
+    def load_world(self, doc: dict[Any, Any]) -> tuple[str | None, str]:
         regions_path = None
         if "regions" in doc:
             if not isinstance(doc["regions"], str) or not doc["regions"]:
@@ -292,18 +310,19 @@ class _Reader:
         self.occupancy = load_map(map_path)
         return regions_path, map_path
 
-    def robots(self, value):
+    def robots(self, value: Any) -> list[RobotSpec]:
         if not isinstance(value, dict) or not value:
             self.fail(("robots",), "must map robot names to {pose: [x, y, yaw], ...}")
-        robots = []
+        robots: list[RobotSpec] = []
 
-        def check(name, item):
+        def check(name: Any, item: Any) -> RobotSpec:
             kp = ("robots", name)
             if not isinstance(name, str) or not NAME_RE.match(name):
                 self.fail(kp, "must be a robot name (a letter, then letters, digits or _), "
                           f"got {shown(name)}", at_key=True)
             item = self.mapping(item, kp, ROBOT_KEYS, required=("pose",))
-            pose = self.point(item["pose"], kp + ("pose",), 3)
+            x, y, yaw = self.point(item["pose"], kp + ("pose",), 3)
+            pose = (x, y, yaw)
             radius = self.number(item.get("radius", 0.2), kp + ("radius",), positive=True)
             height = self.number(item.get("height", 0.3), kp + ("height",), positive=True)
             lim = {k: self.number(item[k], kp + (k,), positive=True)
@@ -316,10 +335,10 @@ class _Reader:
         self.each(value.items(), check)
         return robots
 
-    def place_robot(self, spec, others, keypath):
+    def place_robot(self, spec: RobotSpec, others: Sequence[RobotSpec], keypath: KeyPath) -> None:
         x, y, _ = spec.pose
         self.in_map((x, y), keypath)
-        clearance = wall_clearance(self.occupancy, x, y, spec.radius)
+        clearance = wall_clearance(self._grid(), x, y, spec.radius)
         if clearance is not None:
             self.fail(keypath, f"robot {spec.name} of radius {spec.radius:g} m overlaps a wall "
                       f"at ({x:g}, {y:g}) (wall {clearance:.3f} m from its centre)")
@@ -329,12 +348,12 @@ class _Reader:
                 self.fail(keypath, f"robot {spec.name} overlaps robot {other.name} "
                           f"({d:.3f} m apart, radii {spec.radius:g} and {other.radius:g})")
 
-    def objects(self, value, seed, names):
+    def objects(self, value: Any, seed: int, names: Sequence[str]) -> list[ObjectSpec]:
         if not isinstance(value, list):
             self.fail(("objects",), "must be a list of objects")
-        seen = set()
+        seen: set[str] = set()
 
-        def check(i, item):
+        def check(i: int, item: Any) -> ObjectSpec:
             kp = ("objects", i)
             item = self.mapping(item, kp, OBJECT_KEYS, required=("id", "type"))
             oid = item["id"]
@@ -348,7 +367,8 @@ class _Reader:
 
         return self.each(enumerate(value), check)
 
-    def one_object(self, item, kp, oid, otype, seed, index, names):
+    def one_object(self, item: dict[Any, Any], kp: KeyPath, oid: str, otype: str, seed: int,
+                   index: int, names: Sequence[str]) -> ObjectSpec:
         appear = self.number(item.get("appear_at", 0.0), kp + ("appear_at",), minimum=0)
         if sum(key in item for key in PLACES) != 1:
             self.fail(kp, "give exactly one of 'position', 'region' and 'near' (where it appears)")
@@ -356,8 +376,10 @@ class _Reader:
         if "distance" in item and "near" not in item:
             self.fail(kp + ("distance",), "only an object that appears 'near' a robot takes 'distance'")
         distance = self.number(item.get("distance", 0.5), kp + ("distance",), minimum=0)
+        position: Point
         if "position" in item:
-            position = self.point(item["position"], kp + ("position",))
+            px, py = self.point(item["position"], kp + ("position",))
+            position = (px, py)
             self.in_map(position, kp + ("position",))
         elif "region" in item:
             region = self.region_name(item["region"], kp + ("region",))
@@ -368,10 +390,10 @@ class _Reader:
                 self.fail(kp + ("near",), f"unknown robot {shown(near)}"
                           f"{did_you_mean(near, names, quote=chr(39))}; robots: {', '.join(names)}")
             position = (0.0, 0.0)                  # set when it appears
-        path = item.get("path", [])
-        if not isinstance(path, list):
+        raw_path = item.get("path", [])
+        if not isinstance(raw_path, list):
             self.fail(kp + ("path",), "must be a list of [x, y] points")
-        path = tuple(self.point(p, kp + ("path", j)) for j, p in enumerate(path))
+        path = tuple(self._point2(p, kp + ("path", j)) for j, p in enumerate(raw_path))
         for j, p in enumerate(path):
             self.in_map(p, kp + ("path", j))
         speed = self.number(item.get("speed", 0.5), kp + ("speed",), positive=True)
@@ -390,23 +412,30 @@ class _Reader:
         return ObjectSpec(oid, otype, position, appear, region, path, speed, loop, gone, tag,
                           near, distance)
 
-    def free_point(self, region, keypath, seed, index):
+    def _point2(self, value: Any, keypath: KeyPath) -> Point:
+        x, y = self.point(value, keypath)
+        return x, y
+
+    def free_point(self, region: str, keypath: KeyPath, seed: int, index: int) -> Point:
         """A point of `region` at least PLACE_CLEARANCE from any wall, drawn reproducibly
         from (seed, index)."""
+        if self.region_map is None:
+            raise AssertionError("region_name checked that there is a regions file")
+        occupancy = self._grid()
         poly = self.region_map[region]
         xmin, ymin, xmax, ymax = poly.bounds
         rng = np.random.default_rng([seed, index, 7])
         for _ in range(2000):
             x, y = rng.uniform(xmin, xmax), rng.uniform(ymin, ymax)
-            if (poly.contains(x, y) and self.occupancy.is_free_point(x, y)
-                    and wall_clearance(self.occupancy, x, y, PLACE_CLEARANCE) is None):
+            if (poly.contains(x, y) and occupancy.is_free_point(x, y)
+                    and wall_clearance(occupancy, x, y, PLACE_CLEARANCE) is None):
                 return (float(x), float(y))
         self.fail(keypath, f"region {shown(region)} has no free point {PLACE_CLEARANCE:g} m from "
                   "the walls to place it at")
 
-    def selector(self, value, keypath, types):
+    def selector(self, value: Any, keypath: KeyPath, types: Sequence[str]) -> Selector:
         sel = self.mapping(value, keypath, SELECT_KEYS)
-        out = {}
+        out: dict[str, Any] = {}
         for key in ("type", "id"):
             if key in sel:
                 v = sel[key]
@@ -436,19 +465,19 @@ class _Reader:
                 self.fail(keypath + ("held",), f"must be true, false, self or other, got {shown(held)}")
         return Selector(**out)
 
-    def robot_ref(self, item, keypath, names):
+    def robot_ref(self, item: dict[Any, Any], keypath: KeyPath, names: Sequence[str]) -> str:
         name = item["robot"]
         if not isinstance(name, str) or name not in names:
             self.fail(keypath + ("robot",), f"unknown robot {shown(name)}"
                       f"{did_you_mean(name, names, quote=chr(39))}; robots: {', '.join(names)}")
         return name
 
-    def sensors(self, value, names, types):
+    def sensors(self, value: Any, names: Sequence[str], types: Sequence[str]) -> list[SensorSpec]:
         if not isinstance(value, list):
             self.fail(("sensors",), "must be a list of sensors")
-        seen = set()
+        seen: set[tuple[str, str]] = set()
 
-        def check(i, item):
+        def check(i: int, item: Any) -> SensorSpec:
             kp = ("sensors", i)
             item = self.mapping(item, kp, SENSOR_KEYS, required=("robot", "name"))
             robot = self.robot_ref(item, kp, names)
@@ -464,10 +493,11 @@ class _Reader:
 
         return self.each(enumerate(value), check)
 
-    def effects(self, value, names, types, seed):
+    def effects(self, value: Any, names: Sequence[str], types: Sequence[str],
+                seed: int) -> list[EffectSpec]:
         if not isinstance(value, list):
             self.fail(("effects",), "must be a list of effects")
-        def check(i, item):
+        def check(i: int, item: Any) -> EffectSpec:
             kp = ("effects", i)
             item = self.mapping(item, kp, EFFECT_KEYS, required=("robot", "action", "do"))
             robot = self.robot_ref(item, kp, names)
@@ -495,7 +525,8 @@ class _Reader:
 
         return self.each(enumerate(value), check)
 
-    def target(self, item, kp, do, seed, index):
+    def target(self, item: dict[Any, Any], kp: KeyPath, do: str, seed: int,
+               index: int) -> Point | None:
         if do != "place":
             if "to" in item:
                 self.fail(kp + ("to",), f"only operation 'place' takes 'to', not {shown(do)}")
@@ -506,12 +537,12 @@ class _Reader:
         if isinstance(to, str):
             self.region_name(to, kp + ("to",))
             return self.free_point(to, kp + ("to",), seed, 1000 + index)
-        point = self.point(to, kp + ("to",))
+        point = self._point2(to, kp + ("to",))
         self.in_map(point, kp + ("to",))
         return point
 
 
-def wall_clearance(occupancy, x, y, radius):
+def wall_clearance(occupancy: OccupancyMap, x: float, y: float, radius: float) -> float | None:
     """The distance [m] from (x, y) to the nearest occupied cell when it is below `radius`,
     else None (the disc of `radius` around the point touches no wall)."""
     res = occupancy.resolution
@@ -535,7 +566,7 @@ def wall_clearance(occupancy, x, y, radius):
     return d if d < radius else None
 
 
-def check_main(argv=None):
+def check_main(argv: Sequence[str] | None = None) -> int:
     """`check_scenario FILE...`: validate scenario files; prints `FILE: ok` or the error,
     exits 0 when all are valid, 2 otherwise."""
     import sys

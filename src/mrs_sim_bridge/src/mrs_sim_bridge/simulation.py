@@ -13,17 +13,24 @@ sends (cmd_vel, props). The ROS node (`ros_bridge.py`) is a thin layer over this
 and so are the tests and the benchmark.
 """
 
+from __future__ import annotations
+
 import math
 import time
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
+from typing import ClassVar
+
+import numpy as np
+import numpy.typing as npt
 
 from .drive import DiffDrive, world_velocity
 from .geometry import RegionIndex
 from .laser import Laser, LaserConfig, circle_distances
-from .objects import ObjectSet
+from .objects import Event, ObjectSet
 from .odometry import Odometry, OdometryNoise, make_rng
 from .rules import Rules
-from .scenario import wall_clearance
+from .scenario import RobotSpec, Scenario, wall_clearance
 from .world import World
 
 NS = 1_000_000_000
@@ -44,10 +51,11 @@ class SimConfig:
     seed: int = 0
     gui: bool = False
 
-    RATES = ("clock_rate", "odom_rate", "ground_truth_rate", "scan_rate", "sensor_rate",
-             "scenario_rate")
+    RATES: ClassVar[tuple[str, ...]] = (
+        "clock_rate", "odom_rate", "ground_truth_rate", "scan_rate", "sensor_rate",
+        "scenario_rate")
 
-    def check(self):
+    def check(self) -> SimConfig:
         """Raise ValueError naming the first bad setting."""
         if not (math.isfinite(self.physics_rate) and 1 <= self.physics_rate <= 10000):
             raise ValueError(f"physics_rate must be in 1..10000 Hz, got {self.physics_rate}")
@@ -68,11 +76,11 @@ class Schedule:
     """Falls due every `period_ns` nanoseconds, first at `first_ns` (the first step at or
     after it)."""
 
-    def __init__(self, rate, first_ns=0):
+    def __init__(self, rate: float, first_ns: float = 0) -> None:
         self.period_ns = int(round(NS / rate))
         self.next_ns = int(first_ns)
 
-    def due(self, now_ns):
+    def due(self, now_ns: int) -> bool:
         if now_ns < self.next_ns:
             return False
         self.next_ns += self.period_ns
@@ -84,7 +92,7 @@ class Schedule:
 @dataclass
 class RobotState:
     """One robot: its scenario entry, drive, odometry and latest true state (map frame)."""
-    spec: object
+    spec: RobotSpec
     index: int
     drive: DiffDrive
     odometry: Odometry
@@ -97,10 +105,10 @@ class RobotState:
     wz: float = 0.0
 
     @property
-    def name(self):
+    def name(self) -> str:
         return self.spec.name
 
-    def body_twist(self):
+    def body_twist(self) -> tuple[float, float, float]:
         """(forward, lateral, turn) true velocity in the robot's frame [m/s, m/s, rad/s]."""
         c, s = math.cos(self.yaw), math.sin(self.yaw)
         return c * self.vx + s * self.vy, -s * self.vx + c * self.vy, self.wz
@@ -113,19 +121,21 @@ class Step:
     clock: bool = False
     odom: bool = False
     ground_truth: bool = False
-    scans: list = field(default_factory=list)     # [(robot index, float32 ranges)]
-    sensors: list = field(default_factory=list)   # [(robot index, {name: bool})]
-    events: list = field(default_factory=list)    # [objects.Event]
+    scans: list[tuple[int, npt.NDArray[np.float32]]] = field(
+        default_factory=list)                      # [(robot index, float32 ranges)]
+    sensors: list[tuple[int, dict[str, bool]]] = field(
+        default_factory=list)                      # [(robot index, {name: bool})]
+    events: list[Event] = field(default_factory=list)
 
     @property
-    def time(self):
+    def time(self) -> float:
         return self.time_ns / NS
 
 
 class Simulation:
     """The world of one scenario; see the module docstring."""
 
-    def __init__(self, scenario, config=SimConfig()):
+    def __init__(self, scenario: Scenario, config: SimConfig = SimConfig()) -> None:
         self.scenario = scenario
         self.config = config.check()
         self.dt_ns = int(round(NS / config.physics_rate))
@@ -137,7 +147,7 @@ class Simulation:
         self.laser = Laser(config.laser, make_rng(config.seed, 10_000))
         n = len(scenario.robots)
         scan_period = NS / config.scan_rate
-        self.robots = []
+        self.robots: list[RobotState] = []
         for i, spec in enumerate(scenario.robots):
             x, y, yaw = spec.pose
             # the body stays below the laser plane (see world.py)
@@ -153,13 +163,17 @@ class Simulation:
         self.by_name = {r.name: r for r in self.robots}
         self.robot_xy = {r.name: (r.x, r.y) for r in self.robots}
         occupancy = scenario.occupancy
-        self.objects = ObjectSet(scenario.objects, self.regions.region_at,
-                                 lambda x, y: occupancy.is_free_point(x, y)
-                                 and wall_clearance(occupancy, x, y, 0.1) is None)
+
+        def is_clear(x: float, y: float) -> bool:
+            if occupancy is None:
+                raise AssertionError("the scenario has no map to place an object in")
+            return occupancy.is_free_point(x, y) and wall_clearance(occupancy, x, y, 0.1) is None
+
+        self.objects = ObjectSet(scenario.objects, self.regions.region_at, is_clear)
         self.rules = Rules(scenario, self.objects, self.regions, self.robot_xy)
         self.markers = {o.id: self.world.add_marker(0.12, _object_color(o.type))
                         for o in self.objects.objects}
-        self.sensor_values = {r.name: None for r in self.robots}
+        self.sensor_values: dict[str, dict[str, bool]] = {}   # by robot, set by _tick
         c = config
         self.schedules = {name: Schedule(getattr(c, name), NS / getattr(c, name))
                           for name in SimConfig.RATES if name != "scan_rate"}
@@ -167,24 +181,24 @@ class Simulation:
         self._tick(self._pending, force_sensors=True)
 
     @property
-    def time(self):
+    def time(self) -> float:
         """Simulated time [s]."""
         return self.time_ns / NS
 
-    def robot(self, name):
+    def robot(self, name: str) -> RobotState:
         return self.by_name[name]
 
     # -- inputs ------------------------------------------------------------------------
 
-    def command(self, name, v, w):
+    def command(self, name: str, v: float, w: float) -> None:
         """A velocity command (forward [m/s], turn [rad/s]) for robot `name`, now."""
         self.by_name[name].drive.command(float(v), float(w), self.time)
 
-    def set_actions(self, name, values):
+    def set_actions(self, name: str, values: Mapping[str, object]) -> None:
         """The action values {proposition: bool} that robot `name` publishes."""
         self.rules.set_actions(name, values)
 
-    def teleport(self, name, x, y, yaw):
+    def teleport(self, name: str, x: float, y: float, yaw: float) -> None:
         """Put robot `name` at (x, y, yaw) at rest; its odometry does not see the jump
         (like a robot carried by hand, the kidnapped-robot case of localization)."""
         r = self.by_name[name]
@@ -196,7 +210,7 @@ class Simulation:
 
     # -- stepping ----------------------------------------------------------------------
 
-    def step(self):
+    def step(self) -> Step:
         """Advance one physics step; returns the `Step` of what fell due."""
         out, self._pending = self._pending, Step()
         t, dt = self.time, self.dt
@@ -227,7 +241,7 @@ class Simulation:
             out.sensors.extend((r.index, self.sensor_values[r.name]) for r in self.robots)
         return out
 
-    def scan(self, robot):
+    def scan(self, robot: RobotState) -> npt.NDArray[np.float32]:
         """The ranges of one scan of `robot` (a RobotState) from its current pose: walls by
         one ray batch, the other robots as circles (see world.py on why)."""
         laser = self.laser
@@ -238,14 +252,14 @@ class Simulation:
                                   laser.config.range_max)
         return laser.ranges(walls, others)
 
-    def _tick(self, out, force_sensors):
+    def _tick(self, out: Step, force_sensors: bool) -> None:
         """The scenario at the current time: objects, effects, then sensors."""
         t = self.time
         out.events.extend(self.objects.update(t, 1.0 / self.config.scenario_rate, self.robot_xy))
         out.events.extend(self.rules.apply(t))
         for r in self.robots:
             values = self.rules.sensor_values(r.name)
-            if force_sensors or values != self.sensor_values[r.name]:
+            if force_sensors or values != self.sensor_values.get(r.name):
                 out.sensors.append((r.index, values))
             self.sensor_values[r.name] = values
         if self.world.gui:
@@ -253,20 +267,21 @@ class Simulation:
                 z = 0.1 if obj.present else -10.0
                 self.world.move_marker(self.markers[obj.id], obj.x, obj.y, z + 0.3 * bool(obj.holder))
 
-    def close(self):
+    def close(self) -> None:
         self.world.close()
 
 
 class Pacer:
     """Holds simulated time to at most `real_time_factor` times wall time (0: no cap)."""
 
-    def __init__(self, real_time_factor, clock=time.monotonic, sleep=time.sleep):
+    def __init__(self, real_time_factor: float, clock: Callable[[], float] = time.monotonic,
+                 sleep: Callable[[float], object] = time.sleep) -> None:
         self.factor = float(real_time_factor)
         self.clock, self.sleep = clock, sleep
-        self.start_wall = None
+        self.start_wall: float | None = None
         self.start_sim = 0.0
 
-    def wait(self, sim_time):
+    def wait(self, sim_time: float) -> None:
         """Sleep until wall time has caught up with `sim_time` [s] at the factor."""
         if self.factor <= 0:
             return
@@ -278,12 +293,12 @@ class Pacer:
             self.sleep(ahead)
 
 
-def _color(i):
+def _color(i: int) -> tuple[float, float, float, float]:
     palette = [(0.2, 0.4, 0.9, 1), (0.9, 0.3, 0.2, 1), (0.2, 0.7, 0.3, 1),
                (0.8, 0.6, 0.1, 1), (0.6, 0.3, 0.8, 1)]
     return palette[i % len(palette)]
 
 
-def _object_color(kind):
+def _object_color(kind: str) -> tuple[float, float, float, float]:
     return {"waste": (0.45, 0.3, 0.1, 1), "mail": (1, 1, 1, 1),
             "thief": (0, 0, 0, 1)}.get(kind, (1, 0, 1, 1))

@@ -20,13 +20,21 @@ mesh (exact ray-triangle tests), robot bodies stay below the laser plane, and th
 simulation intersects beams with robots analytically (`laser.circle_distances`).
 """
 
+from __future__ import annotations
+
 import logging
 import math
 import os
+from collections.abc import Iterator, Sequence
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 
-from .rectangles import cover_rectangles
+from .rectangles import Rect, cover_rectangles
+
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.occupancy import OccupancyMap
 
 LOG = logging.getLogger(__name__)
 
@@ -46,7 +54,7 @@ BOX_TRIANGLES = (0, 2, 1, 0, 3, 2, 4, 5, 6, 4, 6, 7, 0, 1, 5, 0, 5, 4,
                  1, 2, 6, 1, 6, 5, 2, 3, 7, 2, 7, 6, 3, 0, 4, 3, 4, 7)
 
 
-def _pybullet():
+def _pybullet() -> Any:
     import pybullet
     return pybullet
 
@@ -58,7 +66,7 @@ class World:
     exists (else the world runs headless and says so in the log).
     """
 
-    def __init__(self, occupancy, dt, gui=False):
+    def __init__(self, occupancy: OccupancyMap | None, dt: float, gui: bool = False) -> None:
         self.p = p = _pybullet()
         self.dt = float(dt)
         self.gui = bool(gui) and bool(os.environ.get("DISPLAY"))
@@ -70,18 +78,19 @@ class World:
         p.setTimeStep(self.dt, **self._kw)
         if self.gui:
             p.configureDebugVisualizer(p.COV_ENABLE_GUI, 0, **self._kw)
-        self.robots = []          # body ids
-        self.radii = []
-        self.wall_ids = []
-        self.rectangles = cover_rectangles(occupancy.occupied) if occupancy is not None else []
-        self.mesh_id = None
+        self.robots: list[int] = []          # body ids
+        self.radii: list[float] = []
+        self.wall_ids: list[int] = []
+        self.rectangles: list[Rect] = (cover_rectangles(occupancy.occupied)
+                                       if occupancy is not None else [])
+        self.mesh_id: int | None = None
         if occupancy is not None and self.rectangles:
             self._build_walls(occupancy)
             self._build_mesh(occupancy)
 
     # -- construction ------------------------------------------------------------------
 
-    def _build_walls(self, occupancy):
+    def _build_walls(self, occupancy: OccupancyMap) -> None:
         """One static box per rectangle of occupied cells, in the map frame."""
         p = self.p
         res = occupancy.resolution
@@ -102,7 +111,7 @@ class World:
             p.setCollisionFilterGroupMask(body, -1, WALL_GROUP, ROBOT_GROUP, **self._kw)
             self.wall_ids.append(body)
 
-    def _rectangle_corners(self, occupancy):
+    def _rectangle_corners(self, occupancy: OccupancyMap) -> Iterator[list[tuple[float, float]]]:
         """The four map-frame corners of each wall rectangle, grown by SEAM_OVERLAP."""
         res = occupancy.resolution
         ox, oy, oyaw = occupancy.origin
@@ -114,13 +123,14 @@ class World:
             yield [(ox + c * x - s * y, oy + s * x + c * y)
                    for x, y in ((x0, y0), (x1, y0), (x1, y1), (x0, y1))]
 
-    def _build_mesh(self, occupancy):
+    def _build_mesh(self, occupancy: OccupancyMap) -> None:
         """The faces of all wall boxes as one static triangle mesh that only rays see:
         Bullet intersects a ray with triangles exactly, about 2.5 times as fast as with
         boxes (whose test is iterative). It takes part in no contact: a hollow mesh would
         let a pushing robot through."""
         p = self.p
-        vertices, indices = [], []
+        vertices: list[list[float]] = []
+        indices: list[int] = []
         for corners in self._rectangle_corners(occupancy):
             base = len(vertices)
             vertices += [[x, y, 0.0] for x, y in corners]
@@ -131,7 +141,9 @@ class World:
         self.mesh_id = p.createMultiBody(0, shape, -1, [0, 0, 0], **self._kw)
         p.setCollisionFilterGroupMask(self.mesh_id, -1, MESH_GROUP, RAY_GROUP, **self._kw)
 
-    def add_robot(self, x, y, yaw, radius, height, body_height=None, color=(0.2, 0.4, 0.9, 1)):
+    def add_robot(self, x: float, y: float, yaw: float, radius: float, height: float,
+                  body_height: float | None = None,
+                  color: Sequence[float] = (0.2, 0.4, 0.9, 1)) -> int:
         """Add a cylindrical robot at (x, y, yaw) [m, m, rad]; returns its index.
 
         Its collision cylinder is `body_height` tall (default `height`) from the floor; the
@@ -170,7 +182,7 @@ class World:
 
     # -- simulation --------------------------------------------------------------------
 
-    def set_velocity(self, index, vx, vy, wz):
+    def set_velocity(self, index: int, vx: float, vy: float, wz: float) -> None:
         """Command robot `index` to move at (vx, vy) [m/s] in the map frame, turning at wz
         [rad/s]; the motors hold this until the next command."""
         self.p.setJointMotorControlArray(
@@ -178,23 +190,24 @@ class World:
             targetVelocities=(vx, vy, wz), forces=(MOTOR_FORCE, MOTOR_FORCE, MOTOR_TORQUE),
             **self._kw)
 
-    def step(self):
+    def step(self) -> None:
         """Advance the physics by one step of `dt`."""
         self.p.stepSimulation(**self._kw)
 
-    def state(self, index):
+    def state(self, index: int) -> tuple[float, float, float, float, float, float]:
         """(x, y, yaw, vx, vy, wz) of robot `index`: pose in the map frame [m, m, rad] with
         yaw in (-pi, pi], velocity in the map frame [m/s, m/s, rad/s]."""
         (x, vx, *_), (y, vy, *_), (yaw, wz, *_) = self.p.getJointStates(
             self.robots[index], (0, 1, 2), **self._kw)
         return x, y, math.atan2(math.sin(yaw), math.cos(yaw)), vx, vy, wz
 
-    def teleport(self, index, x, y, yaw):
+    def teleport(self, index: int, x: float, y: float, yaw: float) -> None:
         """Put robot `index` at (x, y, yaw), at rest."""
         for j, value in enumerate((x, y, yaw)):
             self.p.resetJointState(self.robots[index], j, value, 0.0, **self._kw)
 
-    def cast_rays(self, origins, ends):
+    def cast_rays(self, origins: npt.NDArray[np.float64],
+                  ends: npt.NDArray[np.float64]) -> npt.NDArray[np.float64]:
         """Fractions in [0, 1] along each ray from `origins` to `ends` (N x 3 arrays, map
         frame) where it first hits a wall; 1.0 where it hits none. One `rayTestBatch` call
         against the walls' mesh (robots are not seen: see the module docstring)."""
@@ -209,7 +222,7 @@ class World:
 
     # -- markers (objects, drawn in the viewer only) ------------------------------------
 
-    def add_marker(self, radius, color):
+    def add_marker(self, radius: float, color: Sequence[float]) -> int | None:
         """A visual-only sphere for the viewer; returns an id (or None when headless)."""
         if not self.gui:
             return None
@@ -217,11 +230,11 @@ class World:
                                          rgbaColor=list(color), **self._kw)
         return self.p.createMultiBody(0, -1, shape, [0, 0, -10], **self._kw)
 
-    def move_marker(self, marker, x, y, z):
+    def move_marker(self, marker: int | None, x: float, y: float, z: float) -> None:
         if marker is not None:
             self.p.resetBasePositionAndOrientation(marker, [x, y, z], [0, 0, 0, 1], **self._kw)
 
-    def close(self):
+    def close(self) -> None:
         if self.client is not None:
             self.p.disconnect(**self._kw)
             self.client = None

@@ -7,6 +7,12 @@ the last one). The file is read with `mrs_synthesis.files.load_yaml`: bounded ne
 alias bombs, bad tags and values reported at their position.
 """
 
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from typing import Any
+
 import yaml
 
 from mrs_synthesis.files import TextFileError as YamlFileError
@@ -15,7 +21,7 @@ from mrs_synthesis.files import load_yaml
 __all__ = ["YamlFileError", "Marks", "key_text", "load"]
 
 
-def key_text(keypath):
+def key_text(keypath: Sequence[Any]) -> str:
     """`objects[2].appear_at` for ("objects", 2, "appear_at")."""
     out = ""
     for part in keypath:
@@ -29,24 +35,24 @@ def key_text(keypath):
 class Marks:
     """Positions of the values of one document, by key path."""
 
-    def __init__(self, path):
+    def __init__(self, path: str) -> None:
         self.path = path
-        self.values = {}
-        self.keys = {}
+        self.values: dict[tuple[Any, ...], tuple[int, int]] = {}
+        self.keys: dict[tuple[Any, ...], tuple[int, int]] = {}
 
-    def at(self, keypath):
+    def at(self, keypath: Sequence[Any]) -> tuple[int, int] | None:
         """(line, col) of the value at `keypath`, else of its nearest ancestor, else None."""
         keypath = tuple(keypath)
         while keypath not in self.values and keypath:
             keypath = keypath[:-1]
         return self.values.get(keypath)
 
-    def error(self, keypath, problem, at_key=False):
+    def error(self, keypath: Sequence[Any], problem: str, at_key: bool = False) -> YamlFileError:
         """A `YamlFileError` at the value of `keypath` (at its key with `at_key`)."""
         pos = (self.keys.get(tuple(keypath)) if at_key else None) or self.at(keypath) or (None, None)
         return YamlFileError(self.path, problem, key_text(keypath) or None, *pos)
 
-    def record(self, node, keypath=()):
+    def record(self, node: yaml.Node, keypath: tuple[Any, ...] = ()) -> None:
         self.values[keypath] = (node.start_mark.line + 1, node.start_mark.column + 1)
         if isinstance(node, yaml.MappingNode):
             seen = set()
@@ -65,7 +71,7 @@ class Marks:
                 self.record(item, keypath + (i,))
 
 
-def load(path):
+def load(path: str | os.PathLike[str]) -> tuple[Any, Marks]:
     """(document, Marks) of the YAML file at `path`; a missing file or bad YAML is a
     `YamlFileError` naming the file (and the line where the syntax breaks)."""
     path = str(path)
