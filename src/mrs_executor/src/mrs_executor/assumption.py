@@ -14,6 +14,9 @@ and the observed next inputs. The next outputs and region are not known at that 
 reported broken only when it is false whatever the unknown values are.
 """
 
+from __future__ import annotations
+
+from collections.abc import Collection, Iterable, Mapping
 from dataclasses import dataclass
 
 from mrs_synthesis.files import shown
@@ -24,6 +27,10 @@ BINARY = ("->", "<->", "^")
 NARY = ("&&", "||")
 OPERATORS = UNARY + BINARY + NARY
 KINDS = ("initial", "safety")
+
+# an `expr`: a proposition, a constant, or [operator, operand, ...]
+Expr = bool | str | list["Expr"]
+Valuation = Mapping[str, bool | None]    # a name it lacks is unknown
 
 
 class ExprError(ValueError):
@@ -36,17 +43,17 @@ class Assumption:
     text: str          # as written in the spec
     location: str      # path:line:col, or <origin> for generated conjuncts
     formula: str       # printed in .mrs syntax
-    expr: object       # the checked JSON form (nested lists, strings, bools)
+    expr: Expr         # the checked JSON form (nested lists, strings, bools)
 
 
-def check_expr(expr, names):
+def check_expr(expr: object, names: Collection[str]) -> int:
     """Validate `expr` against the proposition `names`; return its X depth.
 
     Raises ExprError naming the first problem (unknown operator, arity, unknown name, a
     nesting deeper than MAX_NESTING). Iterative.
     """
     deepest = 0
-    stack = [(expr, 0, 1)]              # (expression, X depth, nesting)
+    stack: list[tuple[object, int, int]] = [(expr, 0, 1)]   # (expression, X depth, nesting)
     while stack:
         e, depth, nesting = stack.pop()
         if nesting > MAX_NESTING:
@@ -74,7 +81,7 @@ def check_expr(expr, names):
     return deepest
 
 
-def evaluate(expr, current, nxt):
+def evaluate(expr: Expr, current: Valuation, nxt: Valuation) -> bool | None:
     """Three-valued value of `expr`: True, False or None (unknown).
 
     `current` and `nxt` map proposition names to True, False or None; a name they lack is
@@ -83,12 +90,12 @@ def evaluate(expr, current, nxt):
     return _eval(expr, current, nxt, False)
 
 
-def _eval(expr, cur, nxt, is_next):
+def _eval(expr: Expr, cur: Valuation, nxt: Valuation, is_next: bool) -> bool | None:
     if isinstance(expr, bool):
         return expr
     if isinstance(expr, str):
         return (nxt if is_next else cur).get(expr)
-    op, args = expr[0], expr[1:]
+    op, args = expr[0], expr[1:]     # check_expr made op a string
     if op == "X":
         return _eval(args[0], cur, nxt, True)
     vals = [_eval(a, cur, nxt, is_next) for a in args]
@@ -112,10 +119,11 @@ def _eval(expr, cur, nxt, is_next):
     return (a == b) if op == "<->" else (a != b)
 
 
-def broken(assumptions, kind, current, nxt):
+def broken(assumptions: Iterable[Assumption], kind: str, current: Valuation,
+           nxt: Valuation) -> list[Assumption]:
     """The assumptions of `kind` that are surely false over (current, nxt), in file order."""
     return [a for a in assumptions if a.kind == kind and evaluate(a.expr, current, nxt) is False]
 
 
-def _short(value):
+def _short(value: object) -> str:
     return shown(value, 40)

@@ -22,12 +22,18 @@ To write a handler of another kind, subclass `ActionBinding` (ROS-free; the ROS 
 `action_switch` (C++, src/mrs_executor/cpp/) is the robot side of a ``service`` binding.
 """
 
+from __future__ import annotations
+
 import abc
 import threading
+from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass
+from typing import Any
 
 KINDS = ("service", "topic")
 DEFAULT_TIMEOUT = 5.0   # [s]
+
+Done = Callable[[bool, str], object]     # done(ok, message)
 
 
 class BindingError(ValueError):
@@ -45,15 +51,15 @@ class BindingSpec:
 class ActionBinding(abc.ABC):
     """One action bound to something that performs it."""
 
-    def __init__(self, spec):
+    def __init__(self, spec: BindingSpec) -> None:
         self.spec = spec
 
     @abc.abstractmethod
-    def set(self, value, done):
+    def set(self, value: bool, done: Done) -> None:
         """Start setting the action to `value` (bool); call ``done(ok, message)`` once."""
 
 
-def parse_bindings(doc, actions):
+def parse_bindings(doc: Any, actions: Collection[str]) -> dict[str, BindingSpec]:
     """Check the `~actions` parameter (a dict, or None) against the robot's `actions`.
 
     Returns {action: BindingSpec}; raises BindingError naming the offender.
@@ -63,7 +69,7 @@ def parse_bindings(doc, actions):
     if not isinstance(doc, dict):
         raise BindingError(f"~actions must map action names to {{service: NAME}} or "
                            f"{{topic: NAME}}, got {doc!r}")
-    specs = {}
+    specs: dict[str, BindingSpec] = {}
     for action, item in doc.items():
         if action not in actions:
             raise BindingError(f"~actions: {action!r} is not an action of the robot; "
@@ -97,21 +103,21 @@ class Dispatcher:
     answered: ok when all succeeded, else the messages of those that failed.
     """
 
-    def __init__(self, bindings):
+    def __init__(self, bindings: Mapping[str, ActionBinding]) -> None:
         self.bindings = dict(bindings)   # {action: ActionBinding}
 
-    def execute(self, changed, done):
+    def execute(self, changed: Mapping[str, bool], done: Done) -> None:
         calls = [(self.bindings[n], v) for n, v in changed.items() if n in self.bindings]
         if not calls:
             done(True, "")
             return
         lock = threading.Lock()
         left = [len(calls)]
-        failures = []
+        failures: list[str] = []
 
-        answered = set()
+        answered: set[str] = set()
 
-        def one_done(name, ok, message):
+        def one_done(name: str, ok: bool, message: str) -> None:
             with lock:
                 if name in answered:    # a binding answering twice counts once
                     return
@@ -125,7 +131,7 @@ class Dispatcher:
 
         for binding, value in calls:
             name = binding.spec.action
-            try:
-                binding.set(value, lambda ok, message, name=name: one_done(name, ok, message))
+            try:   # (mypy cannot infer the type of a lambda with a default argument)
+                binding.set(value, lambda ok, message, name=name: one_done(name, ok, message))  # type: ignore[misc]
             except Exception as exc:   # a handler's bug must not take the executor down
                 one_done(name, False, f"{type(exc).__name__}: {exc}")

@@ -20,12 +20,19 @@ inside some region it returns ``(None, False)``. The first region needs only the
 depth, so that a robot placed near a border starts.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
 
 from mrs_synthesis.maps.regions import points_in_polygon
+
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.regions import Region
 
 
 @dataclass(frozen=True)
@@ -34,7 +41,7 @@ class SensorConfig:
     exit_margin: float = 0.02     # [m] depth below which the robot is no longer inside
     sigmas: float = 2.0           # localization standard deviations added to both margins
 
-    def __post_init__(self):
+    def __post_init__(self) -> None:
         for name in ("enter_margin", "exit_margin", "sigmas"):
             value = getattr(self, name)
             if not math.isfinite(value) or value < 0:
@@ -44,7 +51,7 @@ class SensorConfig:
                              f"({self.enter_margin})")
 
 
-def depth_in(polygon, x, y):
+def depth_in(polygon: list[tuple[float, float]], x: float, y: float) -> float:
     """How deep [m] point (x, y) lies inside `polygon`: the distance to its boundary,
     negative outside."""
     best = math.inf
@@ -60,17 +67,18 @@ def depth_in(polygon, x, y):
 class RegionSensor:
     """The sensed region and `inside` of one robot over a RegionMap's regions."""
 
-    def __init__(self, regions, config=SensorConfig()):
-        self.regions = [(r.name, list(r.polygon)) for r in regions]
+    def __init__(self, regions: Iterable[Region], config: SensorConfig = SensorConfig()) -> None:
+        self.regions: list[tuple[str, list[tuple[float, float]]]] = [
+            (r.name, list(r.polygon)) for r in regions]
         self.config = config
-        self.region = None
+        self.region: str | None = None
         self.inside = False
 
-    def depths(self, x, y):
+    def depths(self, x: float, y: float) -> dict[str, float]:
         """{region name: depth [m]} of point (x, y)."""
         return {name: depth_in(poly, x, y) for name, poly in self.regions}
 
-    def update(self, x, y, std):
+    def update(self, x: float, y: float, std: float) -> tuple[str | None, bool]:
         """Feed a localized position (x, y) [m] with position standard deviation `std` [m];
         return the new ``(region, inside)``. A non-finite input changes nothing."""
         if not all(math.isfinite(v) for v in (x, y, std)):

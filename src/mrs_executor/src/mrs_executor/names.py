@@ -8,12 +8,12 @@ where another robot's topics are (its namespace is a sibling of this node's).
 """
 
 
-def robot_of_namespace(namespace):
+def robot_of_namespace(namespace: str) -> str:
     """The last name of `namespace` (the robot a node in it serves); "" for the root."""
     return namespace.strip("/").rsplit("/", 1)[-1]
 
 
-def sibling_topic(namespace, robot, topic):
+def sibling_topic(namespace: str, robot: str, topic: str) -> str:
     """The absolute name of `topic` of `robot`, whose namespace is a sibling of
     `namespace` (the parent of `namespace` joined with `robot`)."""
     inner = namespace.strip("/")

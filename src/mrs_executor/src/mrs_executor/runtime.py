@@ -36,14 +36,21 @@ off is off before the robot moves), then sends the robot to the commanded region
 a navigation already heading there go on, or stops one heading elsewhere.
 """
 
+from __future__ import annotations
+
 import enum
 import logging
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
-from typing import NamedTuple
+from typing import TYPE_CHECKING, NamedTuple
 
 from mrs_synthesis.files import shown
 
 from . import assumption
+
+if TYPE_CHECKING:
+    from .assumption import Assumption
+    from .automaton import Automaton, State
 
 log = logging.getLogger(__name__)
 
@@ -80,14 +87,17 @@ class Execute:
     actions executed so far (all of them for the first state). Answer with `actions_done`.
     """
     state: int
-    actions: dict
-    changed: dict
+    actions: dict[str, bool]
+    changed: dict[str, bool]
+
+
+Command = Navigate | Stop | Execute    # what the binding is to carry out
 
 
 class Props(NamedTuple):
     """What /R/props says: the actions, the region (sensed, under fast/slow semantics),
     the state id, whether the robot is inside the region and the commanded region."""
-    actions: dict
+    actions: dict[str, bool]
     region: str
     state: int
     inside: bool = True
@@ -104,8 +114,8 @@ class Status:
     from_state: int
     to_state: int
     trigger: str
-    inputs: tuple = ()            # ((name, bool), ...) seen at the last step
-    waiting_for: tuple = ()
+    inputs: tuple[tuple[str, bool], ...] = ()   # ((name, bool), ...) seen at the last step
+    waiting_for: tuple[str, ...] = ()
     error: str = ""
     assumption: str = ""
     assumption_location: str = ""
@@ -115,23 +125,23 @@ class Status:
 @dataclass
 class _Violation:
     error: str
-    values: dict = None
+    values: dict[str, bool] | None = None
     assumption: str = ""
     location: str = ""
-    broken: list = field(default_factory=list)
+    broken: list[Assumption] = field(default_factory=list)
 
 
 class Inputs:
     """The latest value of each input and when it arrived [s]."""
 
-    def __init__(self, names, stale_timeout=None):
+    def __init__(self, names: Iterable[str], stale_timeout: float | None = None) -> None:
         self.names = tuple(names)
         self.stale_timeout = stale_timeout    # [s]; None or 0: never stale
-        self._values = {}
-        self._stamps = {}
+        self._values: dict[str, bool] = {}
+        self._stamps: dict[str, float] = {}
         self.version = 0      # counts value changes
 
-    def set(self, name, value, stamp):
+    def set(self, name: str, value: object, stamp: float) -> bool:
         """Record `name` = `value` at time `stamp` [s]; return whether the value changed."""
         changed = self._values.get(name) is not bool(value)
         self._values[name] = bool(value)
@@ -139,22 +149,22 @@ class Inputs:
         self.version += changed
         return changed
 
-    def forget(self, name):
+    def forget(self, name: str) -> None:
         """Drop what is known of `name` (it becomes missing)."""
         self._values.pop(name, None)
         self._stamps.pop(name, None)
 
-    def missing(self, now):
+    def missing(self, now: float) -> list[str]:
         """Inputs with no value yet or older than the stale timeout, in input order."""
         limit = self.stale_timeout
-        out = []
+        out: list[str] = []
         for name in self.names:
             stamp = self._stamps.get(name)
             if stamp is None or (limit and now - stamp > limit):
                 out.append(name)
         return out
 
-    def values(self):
+    def values(self) -> dict[str, bool]:
         return dict(self._values)
 
 
@@ -165,8 +175,9 @@ class Runtime:
     then lie in it). `nav_retries`: failed navigations retried before halting.
     """
 
-    def __init__(self, automaton, policy="halt", lookup="indexed", stale_timeout=None,
-                 region=None, nav_retries=1):
+    def __init__(self, automaton: Automaton, policy: str = "halt", lookup: str = "indexed",
+                 stale_timeout: float | None = None, region: str | None = None,
+                 nav_retries: int = 1) -> None:
         if policy not in POLICIES:
             raise ValueError(f"unknown policy {policy!r}; valid: {', '.join(POLICIES)}")
         if lookup not in LOOKUPS:
@@ -177,21 +188,22 @@ class Runtime:
         self.policy = policy
         self.lookup = lookup
         self.inputs = Inputs(automaton.inputs, stale_timeout)
-        self.region = region if automaton.mobile else None   # where the robot is
-        self.sensed = automaton.sensed   # fast/slow: the region is an input (observe_location)
+        self.region: str | None = region if automaton.mobile else None   # where the robot is
+        self.sensed: bool = automaton.sensed   # fast/slow: the region is an input (observe_location)
         self.inside = True
-        self._location_stamp = None      # when the sensed region was last observed
-        self._nav_goal = None            # fast/slow: the region the navigator drives to
-        self._arrived = None             # fast/slow: reached by the navigator, not yet sensed
+        self._location_stamp: float | None = None  # when the sensed region was last observed
+        self._nav_goal: str | None = None    # fast/slow: the region the navigator drives to
+        self._arrived: str | None = None     # fast/slow: reached by the navigator, not yet sensed
         self.nav_retries = nav_retries
-        self.current = None        # State entered last (None before the initial state)
-        self.pending = None        # State being entered (navigating to it or acting)
+        self.current: State | None = None  # State entered last (None before the initial state)
+        self.pending: State | None = None  # State being entered (navigating to it or acting)
         self.phase = Phase.WAITING if automaton.inputs or self.sensed else Phase.IDLE
-        self._outputs = None       # outputs executed so far (None: nothing yet)
-        self._seen = {}
-        self._waiting_for = tuple(automaton.inputs) + (("region",) if self.sensed else ())
-        self._violation = None     # the last invalid input, while it is unresolved
-        self._last = (-1, -1, "")  # from_state, to_state, trigger
+        self._outputs: tuple[bool, ...] | None = None  # outputs executed so far (None: nothing yet)
+        self._seen: dict[str, bool] = {}
+        self._waiting_for: tuple[str, ...] = tuple(automaton.inputs) + (
+            ("region",) if self.sensed else ())
+        self._violation: _Violation | None = None  # the last invalid input, while it is unresolved
+        self._last: tuple[int, int, str] = (-1, -1, "")  # from_state, to_state, trigger
         self._pending_trigger = ""
         self._nav_failures = 0
         self._navigated = False
@@ -200,15 +212,15 @@ class Runtime:
 
     # -- observations -------------------------------------------------------------------
 
-    def observe(self, name, value, stamp):
+    def observe(self, name: str, value: object, stamp: float) -> bool:
         """Record input `name` at time `stamp` [s]; return whether its value changed."""
         return self.inputs.set(name, value, stamp)
 
-    def forget(self, name):
+    def forget(self, name: str) -> None:
         """Input `name` is no longer known (its source sent bad data)."""
         self.inputs.forget(name)
 
-    def observe_location(self, region, inside, stamp):
+    def observe_location(self, region: str | None, inside: object, stamp: float) -> bool:
         """Record where a fast/slow robot is sensed: `region` (the region it was last
         sensed inside) and whether it is `inside` it now; return whether that changed."""
         changed = (region, bool(inside)) != (self.region, self.inside) or \
@@ -218,7 +230,7 @@ class Runtime:
         self.inputs.version += changed
         return changed
 
-    def _missing(self, now):
+    def _missing(self, now: float) -> list[str]:
         missing = self.inputs.missing(now)
         if self.sensed:
             limit = self.inputs.stale_timeout
@@ -229,7 +241,7 @@ class Runtime:
 
     # -- Algorithm 1 --------------------------------------------------------------------
 
-    def step(self, now, trigger):
+    def step(self, now: float, trigger: str) -> list[Command]:
         """One iteration of Algorithm 1's loop with the inputs observed so far."""
         if self.phase in (Phase.HALTED, Phase.ACTING):
             return []    # halted for good, or a state's actions still under way
@@ -244,7 +256,7 @@ class Runtime:
         if self._interrupted:
             self._interrupted = False
             self.phase = Phase.NAVIGATING
-            return [Navigate(self.pending.region)]
+            return [Navigate(_state(self.pending).region)]
         if self.current is None:
             return self._start(values, trigger)
         target = self._lookup(values)
@@ -256,7 +268,7 @@ class Runtime:
             self._violation = None
         return self._transition(target, trigger)
 
-    def tick(self, now):
+    def tick(self, now: float) -> list[Command]:
         """The steady-rate step; also stops a navigation whose inputs went stale."""
         self._arrived = None
         if self.phase is Phase.NAVIGATING and not self.sensed:
@@ -267,20 +279,21 @@ class Runtime:
             return []
         return self.step(now, "steady rate")
 
-    def _key(self, values):
+    def _key(self, values: Mapping[str, bool]) -> int:
         return self.automaton.input_key(values, self.region, self.inside)
 
-    def _lookup(self, values):
+    def _lookup(self, values: Mapping[str, bool]) -> State | None:
         a = self.automaton
+        current = _state(self.current)
         if self.lookup == "indexed":
-            return a.successor(self.current, self._key(values))
-        found = a.scan_successor(self.current, tuple(values[n] for n in a.inputs))
+            return a.successor(current, self._key(values))
+        found = a.scan_successor(current, tuple(values[n] for n in a.inputs))
         if found is not None and self.sensed and found.key != self._key(values):
-            found = next((a.states[i] for i in self.current.successors
+            found = next((a.states[i] for i in current.successors
                           if a.states[i].key == self._key(values)), None)
         return found
 
-    def _start(self, values, trigger):
+    def _start(self, values: Mapping[str, bool], trigger: str) -> list[Command]:
         a = self.automaton
         key = self._key(values)
         found = a.initial_states(key, self.region)
@@ -288,8 +301,8 @@ class Runtime:
             return self._transition(found[0], f"initial state ({trigger})")
         return self._invalid(values, trigger)
 
-    def _wait_for(self, missing):
-        cmds = []
+    def _wait_for(self, missing: Sequence[str]) -> list[Command]:
+        cmds: list[Command] = []
         if self.phase is not Phase.WAITING:
             cmds.append(Stop("waiting for inputs: " + ", ".join(missing)))
             self._nav_goal = None
@@ -299,12 +312,13 @@ class Runtime:
 
     # -- invalid input and the policies -------------------------------------------------
 
-    def _invalid(self, values, trigger):
+    def _invalid(self, values: Mapping[str, bool], trigger: str) -> list[Command]:
         repeated = (self.phase is Phase.WAITING and self._violation is not None
                     and self._violation.values == values)
-        if not repeated:
-            self._violation = self._diagnose(values)
-            log.warning("%s: %s", self.automaton.robot, self._violation.error)
+        violation = self._violation
+        if not repeated or violation is None:
+            violation = self._violation = self._diagnose(values)
+            log.warning("%s: %s", self.automaton.robot, violation.error)
         if self.policy == "resync":
             target = self._resync_target(values)
             if target is not None:
@@ -313,15 +327,16 @@ class Runtime:
             return []     # still stopped, already reported
         self.phase = Phase.HALTED if self.policy == "halt" else Phase.WAITING
         self._nav_goal = None
-        return [Stop(self._violation.error)]
+        return [Stop(violation.error)]
 
-    def _diagnose(self, values):
+    def _diagnose(self, values: Mapping[str, bool]) -> _Violation:
         """Which environment assumptions the observed `values` break, as a _Violation."""
         a = self.automaton
         shown = ", ".join(f"{n}={'true' if values[n] else 'false'}" for n in a.inputs)
         if self.sensed:
             shown = ", ".join(filter(None, [shown, f"region={self.region}",
                                             f"inside={'true' if self.inside else 'false'}"]))
+        cur: dict[str, bool | None]
         if self.current is None:
             cur = dict(values)
             if self.region is not None:
@@ -336,7 +351,7 @@ class Runtime:
             cur.update(zip(a.outputs, q.outputs))
             if q.region is not None:
                 cur.update(self._location_values(q.region, q.inside, q.goto))
-            nxt = dict(values)
+            nxt: dict[str, bool | None] = dict(values)
             if self.sensed:
                 nxt.update(self._location_values(self.region, self.inside, None))
             broken = assumption.broken(a.assumptions, "safety", cur, nxt)
@@ -351,7 +366,8 @@ class Runtime:
                           f"at {first.location}{more}", dict(values), first.text, first.location,
                           broken)
 
-    def _location_values(self, region, inside, goto):
+    def _location_values(self, region: str | None, inside: bool,
+                         goto: str | None) -> dict[str, bool]:
         """The propositions of the automaton's assumptions that name the robot's location:
         ``Yard`` (synchronous), or ``Yard@loc``, ``loc@inside`` and (when `goto` is known)
         ``Yard@goto`` (fast/slow)."""
@@ -364,7 +380,7 @@ class Runtime:
             out.update({f"{r}@goto": r == goto for r in regions})
         return out
 
-    def _resync_target(self, values):
+    def _resync_target(self, values: Mapping[str, bool]) -> State | None:
         """A state with the observed inputs: same region and outputs, else same region, else any."""
         a = self.automaton
         found = a.states_with_inputs(self._key(values))
@@ -372,9 +388,11 @@ class Runtime:
             return None
         region = self.region if not self.sensed else (self._nav_goal or self.region)
         outputs = self._outputs
-        for ok in (lambda s: s.goto == region and s.outputs == outputs,
+        tests: tuple[Callable[[State], bool], ...] = (
+                   lambda s: s.goto == region and s.outputs == outputs,
                    lambda s: s.goto == region,
-                   lambda s: True):
+                   lambda s: True)
+        for ok in tests:
             for state in found:
                 if ok(state):
                     return state
@@ -382,7 +400,7 @@ class Runtime:
 
     # -- Algorithm 2 --------------------------------------------------------------------
 
-    def _transition(self, target, trigger):
+    def _transition(self, target: State, trigger: str) -> list[Command]:
         self.pending = target
         self._pending_trigger = trigger
         self._version = self.inputs.version
@@ -397,7 +415,7 @@ class Runtime:
         self._navigated = False
         return [self._execute(target)]
 
-    def _execute(self, target):
+    def _execute(self, target: State) -> Execute:
         self.phase = Phase.ACTING
         a = self.automaton
         actions = a.action_values(target)
@@ -408,9 +426,9 @@ class Runtime:
             changed = {n: v for n, v in actions.items() if before[n] != v}
         return Execute(target.id, actions, changed)
 
-    def _motion(self):
+    def _motion(self) -> list[Command]:
         """Fast/slow: the navigation the current state asks for (its `goto`)."""
-        q = self.current
+        q = _state(self.current)
         if q.goto is None:
             return []
         if q.goto != q.region:
@@ -424,10 +442,10 @@ class Runtime:
             return [Stop(f"commanded to stay in {q.region}")]
         return []   # a navigation into the region it is in finishes; else the robot stands
 
-    def _sensed_phase(self):
+    def _sensed_phase(self) -> Phase:
         return Phase.NAVIGATING if self._nav_goal is not None else Phase.IDLE
 
-    def _navigation_done_sensed(self, success, message, now):
+    def _navigation_done_sensed(self, success: bool, message: str, now: float) -> list[Command]:
         region = self._nav_goal
         if region is None:
             return []
@@ -447,17 +465,17 @@ class Runtime:
             return [Navigate(region)]
         self.phase = Phase.HALTED
         self._nav_goal = None
-        q = self.current
+        q = _state(self.current)
         self._violation = _Violation(f"navigation to {region} for state {q.id} failed: {message}")
         return [Stop(self._violation.error)]
 
-    def navigation_done(self, success, message, now):
+    def navigation_done(self, success: bool, message: str, now: float) -> list[Command]:
         """The navigation to the pending state's region ended (`message` says why on failure)."""
         if self.sensed:
             return self._navigation_done_sensed(success, message, now)
         if self.phase is not Phase.NAVIGATING:
             return []
-        target = self.pending
+        target = _state(self.pending)
         if success:
             self.region = target.region
             return [self._execute(target)]
@@ -471,11 +489,11 @@ class Runtime:
                                      f"failed: {message}")
         return [Stop(self._violation.error)]
 
-    def actions_done(self, ok, message, now):
+    def actions_done(self, ok: bool, message: str, now: float) -> list[Command]:
         """The actions of the pending state are executed (or failed: `message` says why)."""
         if self.phase is not Phase.ACTING:
             return []
-        target = self.pending
+        target = _state(self.pending)
         if not ok:
             self.phase = Phase.HALTED
             self._violation = _Violation(f"actions of state {target.id} failed: {message}")
@@ -502,7 +520,7 @@ class Runtime:
 
     # -- what the binding publishes -----------------------------------------------------
 
-    def props(self):
+    def props(self) -> Props:
         """`Props` for /R/props: every action false and state -1 before the initial state."""
         a = self.automaton
         q = self.current
@@ -511,7 +529,7 @@ class Runtime:
             return Props({n: False for n in a.actions}, region, -1, self.inside, region)
         return Props(a.action_values(q), q.region or "", q.id, q.inside, q.goto or "")
 
-    def status(self):
+    def status(self) -> Status:
         q = self.current
         v = self._violation
         return Status(
@@ -528,7 +546,15 @@ class Runtime:
             target_region=(q.goto or "") if q is not None else "")
 
 
-def message_problem(names, values, robot, owner=None):
+def _state(state: State | None) -> State:
+    """The current or the pending state where the phase says there is one."""
+    if state is None:
+        raise AssertionError("no state where the phase implies one")
+    return state
+
+
+def message_problem(names: Sequence[str], values: Sequence[object], robot: str,
+                    owner: str | None = None) -> str | None:
     """What is wrong with a Propositions message (`names`, `values`, its `robot` field) on
     the topic of robot `owner`, or None: names and values of different lengths, a name
     twice, or another robot named (an empty `robot` field names none)."""

@@ -6,7 +6,11 @@ take the given values and keep them until a later step changes them. The first s
 give every proposition a value (times count from the start of the script).
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import Any
 
 
 class ScriptError(ValueError):
@@ -16,16 +20,16 @@ class ScriptError(ValueError):
 @dataclass(frozen=True)
 class Step:
     time: float      # [s] from the start of the script
-    values: tuple    # ((name, bool), ...) set at `time`
+    values: tuple[tuple[str, bool], ...]    # ((name, bool), ...) set at `time`
 
 
-def parse_script(doc):
+def parse_script(doc: Any) -> list[Step]:
     """Validate a script given as Python data (from YAML or a ROS param); return its steps."""
     if not isinstance(doc, list) or not doc:
         raise ScriptError("a script is a non-empty list of steps {t: seconds, values: {name: bool}}")
-    steps = []
+    steps: list[Step] = []
     last = -1.0
-    names = None
+    names: list[str] | None = None
     for i, item in enumerate(doc):
         where = f"step {i + 1}"
         if not isinstance(item, dict) or set(item) - {"t", "values"} or "values" not in item:
@@ -56,13 +60,13 @@ def parse_script(doc):
 class ScriptPlayer:
     """Plays a script: `advance(t)` returns the valuation at time t [s] since the start."""
 
-    def __init__(self, steps):
+    def __init__(self, steps: Iterable[Step]) -> None:
         self.steps = list(steps)
         self.names = [name for name, _ in self.steps[0].values]
         self._next = 0
-        self._values = {}
+        self._values: dict[str, bool] = {}
 
-    def advance(self, t):
+    def advance(self, t: float) -> tuple[dict[str, bool], bool]:
         """Apply every step due at or before `t`; return (values as a dict, changed?)."""
         changed = False
         while self._next < len(self.steps) and self.steps[self._next].time <= t:
@@ -74,5 +78,5 @@ class ScriptPlayer:
         return dict(self._values), changed
 
     @property
-    def finished(self):
+    def finished(self) -> bool:
         return self._next >= len(self.steps)
