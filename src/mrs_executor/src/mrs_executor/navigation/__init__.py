@@ -31,7 +31,7 @@ class NoPathError(NavigationError):
     OUTSIDE_MAP = "outside the map"
     UNREACHABLE = "goal unreachable"
 
-    def __init__(self, reason, detail=""):
+    def __init__(self, reason: str, detail: str = "") -> None:
         self.reason = reason
         self.detail = detail
         super().__init__(f"no path: {reason}" + (f" ({detail})" if detail else ""))

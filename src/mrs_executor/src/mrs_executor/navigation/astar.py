@@ -9,14 +9,16 @@ reference search (and the one to read); `dijkstra` finds the same costs in compi
 several times faster, and is the planner's default.
 """
 
+from __future__ import annotations
+
 import heapq
 import math
 
 from . import NoPathError
-from .gridgraph import SQRT2
+from .gridgraph import SQRT2, Cell, GridGraph
 
 
-def astar(graph, start, goal):
+def astar(graph: GridGraph, start: Cell, goal: Cell) -> list[Cell]:
     """The cheapest path from cell `start` to cell `goal` (both (row, col)) of `graph`.
 
     Returns the list of cells from start to goal. Raises `NoPathError` (UNREACHABLE) when
@@ -29,8 +31,8 @@ def astar(graph, start, goal):
     g_row, g_col = divmod(g, stride)
     inf = math.inf
     diag = SQRT2 - 2.0
-    best = {s: 0.0}
-    parent = {s: -1}
+    best: dict[int, float] = {s: 0.0}
+    parent: dict[int, int] = {s: -1}
     closed = bytearray(len(weight))
     heap = [(graph.octile(start, goal), 0.0, s)]
     pop, push = heapq.heappop, heapq.heappush
@@ -61,8 +63,8 @@ def astar(graph, start, goal):
     raise NoPathError(NoPathError.UNREACHABLE, f"from cell {start} to cell {goal}")
 
 
-def _cells(graph, parent, node):
-    cells = []
+def _cells(graph: GridGraph, parent: dict[int, int], node: int) -> list[Cell]:
+    cells: list[Cell] = []
     while node != -1:
         cells.append(graph.cell(node))
         node = parent[node]

@@ -8,17 +8,20 @@ gate, and nothing passes after it. Both hold one lock, so a `send` from the goal
 comes before the closing zero or not at all.
 """
 
+from __future__ import annotations
+
 import math
 import threading
+from collections.abc import Callable
 
 
 class CommandGate:
-    def __init__(self, publish):
+    def __init__(self, publish: Callable[[float, float], object]) -> None:
         self._publish = publish
         self._lock = threading.Lock()
         self.closed = False
 
-    def send(self, v, w):
+    def send(self, v: float, w: float) -> bool:
         """Publish (v, w) unless the gate is closed; returns whether it was published."""
         v, w = float(v), float(w)
         if not (math.isfinite(v) and math.isfinite(w)):
@@ -29,7 +32,7 @@ class CommandGate:
             self._publish(v, w)
             return True
 
-    def close(self, *_reason):
+    def close(self, *_reason: object) -> None:
         """Publish the last command, a stop, and let nothing pass any more."""
         with self._lock:
             if self.closed:

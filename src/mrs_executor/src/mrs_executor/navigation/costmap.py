@@ -16,10 +16,23 @@ inflating a whole map costs one pass. Obstacles marked from the laser (`mark`) a
 inflated in a window around them and combined with the static distances by a minimum.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 from scipy import ndimage
+
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.occupancy import OccupancyMap
+
+Floats = npt.NDArray[np.float64]
+Bools = npt.NDArray[np.bool_]
+Costs = npt.NDArray[np.uint8]
+Cells = tuple[npt.NDArray[np.int64], npt.NDArray[np.int64]]    # (rows, cols)
 
 FREE = 0
 INSCRIBED = 253
@@ -27,7 +40,8 @@ LETHAL = 254
 MAX_NON_OBSTACLE = INSCRIBED - 1  # 252
 
 
-def inflation_cost(distance, inscribed_radius, inflation_radius, cost_scaling_factor):
+def inflation_cost(distance: npt.ArrayLike, inscribed_radius: float, inflation_radius: float,
+                   cost_scaling_factor: float) -> Costs:
     """costmap_2d's cost of a cell at `distance` [m] from the nearest obstacle cell centre
     (array in, uint8 array out)."""
     d = np.asarray(distance, dtype=float)
@@ -47,8 +61,9 @@ class Costmap:
     `inflation_radius`, `cost_scaling_factor`.
     """
 
-    def __init__(self, grid, inscribed_radius=0.105, inflation_radius=0.5,
-                 cost_scaling_factor=5.0, unknown_is_lethal=True):
+    def __init__(self, grid: OccupancyMap, inscribed_radius: float = 0.105,
+                 inflation_radius: float = 0.5, cost_scaling_factor: float = 5.0,
+                 unknown_is_lethal: bool = True) -> None:
         if inscribed_radius < 0 or inflation_radius < inscribed_radius:
             raise ValueError(f"need 0 <= inscribed_radius <= inflation_radius, got "
                              f"{inscribed_radius} and {inflation_radius}")
@@ -58,30 +73,30 @@ class Costmap:
         self.inflation_radius = float(inflation_radius)
         self.cost_scaling_factor = float(cost_scaling_factor)
         data = np.asarray(grid.data)
-        self.static_obstacles = data > 50
+        self.static_obstacles: Bools = data > 50
         if unknown_is_lethal:
             self.static_obstacles = self.static_obstacles | (data < 0)
-        self.shape = data.shape
+        self.shape: tuple[int, int] = (data.shape[0], data.shape[1])
         self.static_distance = self._distance(self.static_obstacles)
         self.marked = np.zeros(self.shape, dtype=bool)
-        self.allowed = None   # cells the robot's centre may use (None: all), see `restrict`
+        self.allowed: Bools | None = None   # cells the robot's centre may use (None: all), see `restrict`
         self.distance = self.static_distance
         self.cost = self._costs(self.distance)
         self.version = 0  # bumped whenever the costs change
 
-    def _distance(self, obstacles):
+    def _distance(self, obstacles: Bools) -> Floats:
         if not obstacles.any():
             return np.full(obstacles.shape, np.inf)
         return ndimage.distance_transform_edt(~obstacles, sampling=self.resolution)
 
-    def _costs(self, distance):
+    def _costs(self, distance: Floats) -> Costs:
         cost = inflation_cost(distance, self.inscribed_radius, self.inflation_radius,
                               self.cost_scaling_factor)
         if self.allowed is not None:
             cost[~self.allowed] = LETHAL
         return cost
 
-    def restrict(self, allowed):
+    def restrict(self, allowed: npt.ArrayLike | None) -> None:
         """Keep the robot's centre to the cells of the bool grid `allowed` (None: lift the
         restriction): the others become LETHAL, without inflation (the body may reach
         over the border of the allowed cells, the centre may not). Modifies `allowed`,
@@ -93,7 +108,7 @@ class Costmap:
         self.version += 1
 
     # -- geometry -----------------------------------------------------------------------
-    def world_to_cells(self, xy):
+    def world_to_cells(self, xy: npt.ArrayLike) -> Cells:
         """(rows, cols) int arrays of the cells containing map-frame points `xy` (N x 2)."""
         xy = np.atleast_2d(np.asarray(xy, dtype=float))
         ox, oy, yaw = self.origin
@@ -104,7 +119,7 @@ class Costmap:
         return (np.floor(dy / self.resolution).astype(np.int64),
                 np.floor(dx / self.resolution).astype(np.int64))
 
-    def cells_to_world(self, rows, cols):
+    def cells_to_world(self, rows: npt.ArrayLike, cols: npt.ArrayLike) -> Floats:
         """N x 2 map-frame centres of cells (rows, cols)."""
         ox, oy, yaw = self.origin
         dx = (np.asarray(cols, dtype=float) + 0.5) * self.resolution
@@ -114,33 +129,33 @@ class Costmap:
             dx, dy = c * dx - s * dy, s * dx + c * dy
         return np.stack([ox + dx, oy + dy], axis=-1)
 
-    def world_to_cell(self, x, y):
+    def world_to_cell(self, x: float, y: float) -> tuple[int, int]:
         rows, cols = self.world_to_cells([[x, y]])
         return int(rows[0]), int(cols[0])
 
-    def cell_to_world(self, row, col):
+    def cell_to_world(self, row: int, col: int) -> tuple[float, float]:
         x, y = self.cells_to_world([row], [col])[0]
         return float(x), float(y)
 
-    def contains(self, row, col):
+    def contains(self, row: int, col: int) -> bool:
         return 0 <= row < self.shape[0] and 0 <= col < self.shape[1]
 
-    def traversable(self):
+    def traversable(self) -> Bools:
         """Boolean grid: cells the robot's centre may occupy (cost below INSCRIBED)."""
         return self.cost < INSCRIBED
 
-    def cost_at(self, x, y):
+    def cost_at(self, x: float, y: float) -> int:
         """The cost of the cell under map-frame point (x, y); LETHAL outside the map."""
         row, col = self.world_to_cell(x, y)
         return int(self.cost[row, col]) if self.contains(row, col) else LETHAL
 
-    def clearance_at(self, x, y):
+    def clearance_at(self, x: float, y: float) -> float:
         """Distance [m] from (x, y)'s cell to the nearest obstacle; 0 outside the map."""
         row, col = self.world_to_cell(x, y)
         return float(self.distance[row, col]) if self.contains(row, col) else 0.0
 
     # -- obstacles seen by the laser ----------------------------------------------------
-    def mark(self, xy):
+    def mark(self, xy: Floats | Sequence[Sequence[float]]) -> bool:
         """Replace the marked obstacles by the cells under points `xy` (N x 2, map frame)
         and re-inflate. Returns whether the costs changed. Modifies `marked`, `distance`,
         `cost`, `version`."""
@@ -160,7 +175,7 @@ class Costmap:
         self.version += 1
         return True
 
-    def _inflate_marked(self, marked):
+    def _inflate_marked(self, marked: Bools) -> None:
         """Lower `distance` near the marked cells (a window of the inflation radius)."""
         rows, cols = np.nonzero(marked)
         pad = int(math.ceil(self.inflation_radius / self.resolution)) + 1
@@ -171,7 +186,7 @@ class Costmap:
         np.minimum(self.distance[r0:r1, c0:c1], local, out=self.distance[r0:r1, c0:c1])
 
 
-def occupancy_values(cost):
+def occupancy_values(cost: npt.ArrayLike) -> npt.NDArray[np.int8]:
     """The costs as nav_msgs/OccupancyGrid values, as costmap_2d publishes its costmap
     (`Costmap2DPublisher`'s translation table): FREE -> 0, LETHAL -> 100, INSCRIBED -> 99,
     the costs 1..252 in between -> 1..98, anything above LETHAL (unknown) -> -1.

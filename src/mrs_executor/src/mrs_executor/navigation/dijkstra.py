@@ -10,11 +10,15 @@ returns the same optimal cost as `astar` (ties between equal paths may differ) a
 planner's default search.
 """
 
+from __future__ import annotations
+
 import numpy as np
+import numpy.typing as npt
 from scipy.sparse import csr_matrix
 from scipy.sparse.csgraph import dijkstra as csgraph_dijkstra
 
 from . import NoPathError
+from .gridgraph import Cell, GridGraph
 
 
 class CompiledGraph:
@@ -24,7 +28,7 @@ class CompiledGraph:
     Built from shifted views of the padded weight grid, one neighbour direction at a
     time, so no step gathers from random places of a large array."""
 
-    def __init__(self, graph):
+    def __init__(self, graph: GridGraph) -> None:
         rows, cols = graph.shape
         weight = graph.weight.reshape(rows + 2, cols + 2)
         inner = weight[1:-1, 1:-1]
@@ -50,13 +54,14 @@ class CompiledGraph:
         self.version = graph.version
 
 
-def _direction(offset, stride):
+def _direction(offset: int, stride: int) -> tuple[int, int]:
     """(drow, dcol) of a neighbour offset on the padded grid."""
     dr = (offset + 1) // stride if offset > 0 else -((-offset + 1) // stride)
     return dr, offset - dr * stride
 
 
-def dijkstra(graph, start, goal, compiled=None, bound_factor=3.0):
+def dijkstra(graph: GridGraph, start: Cell, goal: Cell, compiled: CompiledGraph | None = None,
+             bound_factor: float = 3.0) -> list[Cell]:
     """The cheapest path from cell `start` to cell `goal` (both (row, col), passable).
 
     `compiled` is a `CompiledGraph` of `graph` to reuse (built when None). Returns the list
@@ -77,8 +82,9 @@ def dijkstra(graph, start, goal, compiled=None, bound_factor=3.0):
     raise NoPathError(NoPathError.UNREACHABLE, f"from cell {start} to cell {goal}")
 
 
-def _cells(graph, compiled, pred, g):
-    ids = []
+def _cells(graph: GridGraph, compiled: CompiledGraph, pred: npt.NDArray[np.int32],
+           g: int) -> list[Cell]:
+    ids: list[int] = []
     node = g
     while node >= 0:
         ids.append(node)

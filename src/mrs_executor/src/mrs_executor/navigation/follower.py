@@ -12,12 +12,17 @@ within its limit; then both commands are limited in change per step by the accel
 At the goal position a pose goal's heading is reached by turning in place.
 """
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
-from .pose2d import wrap
+from .pose2d import PoseLike, wrap
+
+Floats = npt.NDArray[np.float64]
 
 
 @dataclass(frozen=True)
@@ -33,7 +38,7 @@ class FollowerConfig:
     yaw_goal_tolerance: float = 0.15    # [rad]
 
 
-def _limit(value, last, rate, dt, bound):
+def _limit(value: float, last: float, rate: float, dt: float, bound: float) -> float:
     value = min(max(value, -bound), bound)
     step = rate * dt
     return min(max(value, last - step), last + step)
@@ -46,16 +51,16 @@ class PurePursuit:
     `remaining` (path length left [m]), `done` (goal reached, robot told to stop).
     """
 
-    def __init__(self, config=FollowerConfig()):
+    def __init__(self, config: FollowerConfig = FollowerConfig()) -> None:
         self.config = config
-        self.points = None
-        self.goal_yaw = None
+        self.points: Floats | None = None
+        self.goal_yaw: float | None = None
         self.last = (0.0, 0.0)
         self.cross_track = 0.0
         self.remaining = 0.0
         self.done = False
 
-    def set_path(self, points, goal_yaw=None):
+    def set_path(self, points: npt.ArrayLike, goal_yaw: float | None = None) -> None:
         """Follow `points` (N x 2 map-frame waypoints, first near the robot); with
         `goal_yaw` [rad], finish facing it. Keeps the current velocities (a replanned path
         continues smoothly)."""
@@ -73,18 +78,23 @@ class PurePursuit:
         self.done = False
         self.remaining = float(self._cum[-1])
 
-    def stop(self):
+    def stop(self) -> None:
         """Forget the path and the velocities (the robot is told to stop)."""
         self.points = None
         self.last = (0.0, 0.0)
 
-    def _project(self, x, y):
+    def _path(self) -> Floats:
+        if self.points is None:
+            raise AssertionError("no path set (set_path)")
+        return self.points
+
+    def _project(self, x: float, y: float) -> tuple[float, float]:
         """Arc length [m] of the closest path point at or after the last projection (within
         a window ahead), and the distance to it."""
         window = self._s + 2.0 * self.config.lookahead + 1.0
         last = int(np.searchsorted(self._cum, window, side="right"))
         idx = np.arange(self._index, max(min(last, len(self._seg)), self._index + 1))
-        a = self.points[idx]
+        a = self._path()[idx]
         d = self._seg[idx]
         length2 = np.maximum(self._seg_len[idx] ** 2, 1e-12)
         t = np.clip(((x - a[:, 0]) * d[:, 0] + (y - a[:, 1]) * d[:, 1]) / length2, 0.0, 1.0)
@@ -95,24 +105,24 @@ class PurePursuit:
         self._s = float(self._cum[idx[k]] + t[k] * self._seg_len[idx[k]])
         return self._s, float(dist[k])
 
-    def _point_at(self, s):
+    def _point_at(self, s: float) -> Floats:
         """The path point at arc length s (clamped to the path)."""
         s = min(max(s, 0.0), self._cum[-1])
         i = min(int(np.searchsorted(self._cum, s, side="right")) - 1, len(self._seg) - 1)
         t = (s - self._cum[i]) / self._seg_len[i] if self._seg_len[i] > 0 else 0.0
-        return self.points[i] + t * self._seg[i]
+        return self._path()[i] + t * self._seg[i]
 
-    def ahead(self, distance, skip=0.0):
+    def ahead(self, distance: float, skip: float = 0.0) -> Floats:
         """The path polyline (M x 2) from `skip` [m] past the robot's projection to
         `distance` [m] past it."""
         end = float(self._cum[-1])
         s0, s1 = min(self._s + skip, end), min(self._s + distance, end)
         if s1 <= s0:
             return np.zeros((0, 2))
-        inner = self.points[(self._cum > s0) & (self._cum < s1)]
+        inner = self._path()[(self._cum > s0) & (self._cum < s1)]
         return np.vstack([self._point_at(s0), inner, self._point_at(s1)])
 
-    def command(self, pose, dt):
+    def command(self, pose: PoseLike, dt: float) -> tuple[float, float]:
         """The velocity command (v [m/s], w [rad/s]) for the robot at `pose` (x, y, yaw) in
         the map frame, `dt` [s] after the previous command. Updates `cross_track`,
         `remaining`, `done`."""
@@ -131,11 +141,12 @@ class PurePursuit:
             v, w = self._pursue(x, y, yaw, s, to_goal)
         return self._output(v, w, dt)
 
-    def _pursue(self, x, y, yaw, s, to_goal):
+    def _pursue(self, x: float, y: float, yaw: float, s: float,
+                to_goal: float) -> tuple[float, float]:
         c = self.config
         tx, ty = self._point_at(s + c.lookahead)
         if math.hypot(tx - x, ty - y) < 0.5 * c.lookahead:
-            tx, ty = self.points[-1]  # near the end: aim at the goal itself
+            tx, ty = self._path()[-1]  # near the end: aim at the goal itself
         dx, dy = tx - x, ty - y
         lx = math.cos(yaw) * dx + math.sin(yaw) * dy
         ly = -math.sin(yaw) * dx + math.cos(yaw) * dy
@@ -151,7 +162,7 @@ class PurePursuit:
             v = c.max_vel_theta / abs(curvature)
         return v, v * curvature
 
-    def _finish(self, yaw):
+    def _finish(self, yaw: float) -> tuple[float, float]:
         c = self.config
         if self.goal_yaw is None:
             self.done = True
@@ -162,7 +173,7 @@ class PurePursuit:
             return 0.0, 0.0
         return 0.0, math.copysign(min(c.max_vel_theta, max(c.turn_gain * abs(err), 0.3)), err)
 
-    def _output(self, v, w, dt):
+    def _output(self, v: float, w: float, dt: float) -> tuple[float, float]:
         c = self.config
         if self.done:
             self.last = (0.0, 0.0)

@@ -9,17 +9,29 @@ cells, so "reachable" is exact) are candidates; the one nearest to the robot win
 robot entering a room stops soon after the door rather than crossing to the far wall.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Collection
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
+import numpy.typing as npt
 from scipy import ndimage
 
 from mrs_synthesis.maps.regions import points_in_polygon
 
 from . import InvalidGoalError, NoPathError
+from .costmap import Bools, Costmap, Floats
+from .pose2d import PoseLike
+
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.regions import Region, RegionMap
+
+Index = npt.NDArray[np.int64]
 
 
-def boundary_distance(points, polygon):
+def boundary_distance(points: npt.ArrayLike, polygon: list[tuple[float, float]]) -> Floats:
     """Distance [m] from each of `points` (N x 2) to the nearest edge of `polygon`."""
     pts = np.asarray(points, dtype=float)
     best = np.full(len(pts), np.inf)
@@ -31,7 +43,7 @@ def boundary_distance(points, polygon):
     return best
 
 
-def region_cells(costmap, region):
+def region_cells(costmap: Costmap, region: Region) -> tuple[Index, Index, Floats]:
     """(rows, cols, centres) of the costmap cells whose centres lie inside `region`."""
     xmin, ymin, xmax, ymax = region.bounds
     corners = np.array([[xmin, ymin], [xmax, ymin], [xmin, ymax], [xmax, ymax]])
@@ -45,7 +57,7 @@ def region_cells(costmap, region):
     return rr[inside], cc[inside], centres[inside]
 
 
-def corridor(costmap, regions, names):
+def corridor(costmap: Costmap, regions: RegionMap, names: Collection[str]) -> Bools:
     """Bool grid of the cells whose centres lie in one of the regions `names` of the
     RegionMap `regions`, or in no region at all: where a move between adjacent regions
     may take the robot's centre without entering a third region (the adjacency of
@@ -60,12 +72,13 @@ def corridor(costmap, regions, names):
     return mask | ~anywhere
 
 
-def depth(costmap, region, rows, cols, centres):
+def depth(costmap: Costmap, region: Region, rows: Index, cols: Index, centres: Floats) -> Floats:
     """The depth [m] of region cells: min(clearance from obstacles, boundary distance)."""
     return np.minimum(costmap.distance[rows, cols], boundary_distance(centres, region.polygon))
 
 
-def region_goal(costmap, region, start, margin=0.4):
+def region_goal(costmap: Costmap, region: Region, start: PoseLike,
+                margin: float = 0.4) -> tuple[float, float]:
     """The point (x, y) to drive to for `region`, from the robot at `start` (x, y).
 
     Raises `NoPathError`: GOAL_BLOCKED when no cell of the region fits the robot,
@@ -93,7 +106,8 @@ def region_goal(costmap, region, start, margin=0.4):
     return float(candidates[k, 0]), float(candidates[k, 1])
 
 
-def pose_goal(costmap, regions, name, pose, margin=0.4, keep_to_regions=True):
+def pose_goal(costmap: Costmap, regions: RegionMap, name: str, pose: PoseLike,
+              margin: float = 0.4, keep_to_regions: bool = True) -> tuple[float, float, float]:
     """The pose goal (x, y, yaw) that stands for region goal `name` of the RegionMap
     `regions`, for a robot at `pose` (x, y, yaw): what a `move_base` server is sent when
     the executor drives through that interface.
@@ -133,7 +147,8 @@ def pose_goal(costmap, regions, name, pose, margin=0.4, keep_to_regions=True):
     return x, y, yaw
 
 
-def _start_label(costmap, labels, start):
+def _start_label(costmap: Costmap, labels: npt.NDArray[np.integer[Any]],
+                 start: PoseLike) -> np.integer[Any]:
     """The component label of the robot's cell, or of the nearest passable cell around
     it when the robot stands in the inflated zone (as the planner escapes)."""
     row, col = costmap.world_to_cell(*start)
@@ -149,7 +164,7 @@ def _start_label(costmap, labels, start):
     return window[rr[k], cc[k]]
 
 
-def arrived(region, xy, margin):
+def arrived(region: Region, xy: PoseLike, margin: float) -> bool:
     """Whether point `xy` lies inside `region` at least `margin` [m] from its boundary."""
     point = np.array([xy], dtype=float)
     if not points_in_polygon(point, region.polygon)[0]:

@@ -11,11 +11,16 @@ Cells are numbered on a grid padded by one blocked cell on every side, so a neig
 index never leaves the array: cell (row, col) is node `(row + 1) * (cols + 2) + col + 1`.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
-from .costmap import INSCRIBED, MAX_NON_OBSTACLE
+from .costmap import INSCRIBED, MAX_NON_OBSTACLE, Costmap
+
+Cell = tuple[int, int]       # (row, col)
 
 SQRT2 = math.sqrt(2.0)
 
@@ -28,7 +33,7 @@ class GridGraph:
     neighbour index offsets and their lengths [cells]), `resolution` [m/cell].
     """
 
-    def __init__(self, costmap, cost_factor=3.0):
+    def __init__(self, costmap: Costmap, cost_factor: float = 3.0) -> None:
         self.shape = costmap.shape
         self.resolution = costmap.resolution
         self.cost_factor = float(cost_factor)
@@ -46,28 +51,28 @@ class GridGraph:
         self.version = costmap.version
 
     @property
-    def size(self):
+    def size(self) -> int:
         """Number of nodes of the padded grid."""
         return len(self.weight)
 
-    def node(self, row, col):
+    def node(self, row: int, col: int) -> int:
         return (row + 1) * self.stride + col + 1
 
-    def cell(self, node):
+    def cell(self, node: int) -> Cell:
         r, c = divmod(int(node), self.stride)
         return r - 1, c - 1
 
-    def passable(self, row, col):
+    def passable(self, row: int, col: int) -> bool:
         return 0 <= row < self.shape[0] and 0 <= col < self.shape[1] and \
             math.isfinite(self.weight[self.node(row, col)])
 
-    def octile(self, a, b):
+    def octile(self, a: Cell, b: Cell) -> float:
         """Octile distance [cells] between cells a and b: the unit-weight path length,
         a lower bound on any path's cost since every weight is at least 1."""
         dr, dc = abs(a[0] - b[0]), abs(a[1] - b[1])
         return max(dr, dc) + (SQRT2 - 1.0) * min(dr, dc)
 
-    def path_cost(self, cells):
+    def path_cost(self, cells: Sequence[Cell]) -> float:
         """The weighted length [m] of a path of 8-adjacent cells (inf if one is blocked or
         two consecutive cells are not neighbours)."""
         total = 0.0

@@ -14,13 +14,23 @@ obstacles better than the product of the pz.
 Beams used: every `step`-th with `step = (count - 1) // (laser_max_beams - 1)`, as amcl.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 from scipy import ndimage
 
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.occupancy import OccupancyMap
 
-def select_beams(count, max_beams):
+Floats = npt.NDArray[np.float64]
+
+
+def select_beams(count: int, max_beams: int) -> npt.NDArray[np.int_]:
     """Indices of the beams amcl evaluates out of `count`."""
     if max_beams <= 1:
         return np.array([0])
@@ -35,7 +45,8 @@ class LikelihoodField:
     z_hit Gaussian term per cell, float32), `hit_outside` (its value off the map).
     """
 
-    def __init__(self, grid, z_hit=0.95, z_rand=0.05, sigma_hit=0.2, max_dist=2.0):
+    def __init__(self, grid: OccupancyMap, z_hit: float = 0.95, z_rand: float = 0.05,
+                 sigma_hit: float = 0.2, max_dist: float = 2.0) -> None:
         self.z_hit, self.z_rand, self.sigma_hit, self.max_dist = z_hit, z_rand, sigma_hit, max_dist
         self.resolution = grid.resolution
         self.origin = grid.origin
@@ -52,7 +63,7 @@ class LikelihoodField:
         # one padded flat table: index 0 is "off the map"
         self._table = np.concatenate([[self.hit_outside], self.hit.ravel()]).astype(np.float32)
 
-    def to_grid_frame(self, poses):
+    def to_grid_frame(self, poses: Floats) -> tuple[Floats, Floats, Floats]:
         """Poses (N x 3, map frame) in the grid's frame (origin at cell (0, 0)'s corner)."""
         ox, oy, yaw = self.origin
         x, y = poses[:, 0] - ox, poses[:, 1] - oy
@@ -61,7 +72,8 @@ class LikelihoodField:
         c, s = math.cos(-yaw), math.sin(-yaw)
         return c * x - s * y, s * x + c * y, poses[:, 2] - yaw
 
-    def weights(self, particles, ranges, angles, laser_pose, range_max):
+    def weights(self, particles: Floats, ranges: npt.ArrayLike, angles: npt.ArrayLike,
+                laser_pose: Sequence[float], range_max: float) -> Floats:
         """The factor `1 + sum(pz^3)` for every particle (N x 3, map frame).
 
         `ranges`, `angles`: the beams to use [m, rad in the laser frame]; beams with

@@ -9,12 +9,20 @@ planned path already did. The farthest cell is found by galloping (steps 1, 2, 4
 and then bisecting; every accepted segment is checked, so the result is always clear.
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
+
 import numpy as np
+import numpy.typing as npt
 
-from .costmap import INSCRIBED
+from .costmap import INSCRIBED, Costs
+from .gridgraph import Cell
+
+Index = npt.NDArray[np.int64]
 
 
-def segment_cells(a, b):
+def segment_cells(a: Cell, b: Cell) -> tuple[Index, Index]:
     """(rows, cols) of the cells a straight segment between cell centres a and b crosses,
     sampled at a quarter cell (a superset of the cells the centre line touches)."""
     (r0, c0), (r1, c1) = a, b
@@ -25,7 +33,7 @@ def segment_cells(a, b):
     return rows, cols
 
 
-def visible(cost, a, b, bound):
+def visible(cost: Costs, a: Cell, b: Cell, bound: int) -> bool:
     """Whether the segment from cell a to cell b crosses only cells with cost <= bound
     (and below INSCRIBED)."""
     rows, cols = segment_cells(a, b)
@@ -33,7 +41,7 @@ def visible(cost, a, b, bound):
     return bool(c.max() <= min(bound, INSCRIBED - 1))
 
 
-def shorten(cost, cells):
+def shorten(cost: Costs, cells: Sequence[Cell]) -> list[Cell]:
     """The waypoints (a sub-list of `cells`, first and last kept) of the shortened path.
 
     `cost` is the costmap's uint8 grid, `cells` an 8-connected path of (row, col).
@@ -50,11 +58,11 @@ def shorten(cost, cells):
     return [cells[k] for k in kept]
 
 
-def _farthest(cost, cells, path_cost, i, last):
+def _farthest(cost: Costs, cells: Sequence[Cell], path_cost: Costs, i: int, last: int) -> int:
     """The largest j in (i, last] found by galloping then bisection with cells[i] ->
     cells[j] visible under the cost bound of path cells i..j."""
 
-    def ok(j):
+    def ok(j: int) -> bool:
         return visible(cost, cells[i], cells[j], int(path_cost[i:j + 1].max()))
 
     good, step = i + 1, 1

@@ -20,16 +20,26 @@ size at every update. The map -> odom transform is the estimate composed with th
 of the odometry pose of the scan it came from (REP 105).
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 import numpy as np
+import numpy.typing as npt
 from scipy import ndimage
 
 from .likelihood_field import LikelihoodField, select_beams
 from .motion_model import sample_odometry
-from .pose2d import compose, inverse, wrap
+from .pose2d import Pose, compose, inverse, wrap
 from .resampling import BIN_SIZE, effective_sample_size, low_variance, resample
+
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.occupancy import OccupancyMap
+
+Floats = npt.NDArray[np.float64]
 
 # amcl's parameters (ROS wiki, amcl, "Parameters") that the localizer accepts but does not
 # implement: each is ignored, with a warning at start-up, and this is what happens instead.
@@ -88,7 +98,7 @@ class MclConfig:
     initial_cov_yy: float = 0.5 * 0.5
     initial_cov_aa: float = (math.pi / 12) ** 2
 
-    def check(self):
+    def check(self) -> MclConfig:
         """Raise ValueError naming the first inconsistent parameter."""
         if not 1 <= self.min_particles <= self.max_particles:
             raise ValueError(f"need 1 <= min_particles <= max_particles, got "
@@ -107,12 +117,12 @@ class Scan:
     laser frame, the sensor's `range_min`/`range_max` [m], and `laser_pose` (x, y, yaw) of
     the laser in the robot frame."""
 
-    ranges: np.ndarray
+    ranges: npt.ArrayLike
     angle_min: float
     angle_increment: float
     range_min: float
     range_max: float
-    laser_pose: tuple = (0.0, 0.0, 0.0)
+    laser_pose: Pose = (0.0, 0.0, 0.0)
 
 
 @dataclass(frozen=True)
@@ -120,8 +130,8 @@ class Estimate:
     """The filter's belief: `pose` (x, y, yaw) in the map frame, `covariance` 3 x 3 over
     (x, y, yaw), `particles` in the set, `clusters` found."""
 
-    pose: tuple
-    covariance: np.ndarray
+    pose: Pose
+    covariance: Floats
     particles: int
     clusters: int
 
@@ -129,7 +139,8 @@ class Estimate:
 class MonteCarloLocalizer:
     """The particle filter of one robot on one map (`grid`: an OccupancyMap)."""
 
-    def __init__(self, grid, config=MclConfig(), rng=None):
+    def __init__(self, grid: OccupancyMap, config: MclConfig = MclConfig(),
+                 rng: np.random.Generator | None = None) -> None:
         self.config = config.check()
         self.grid = grid
         self.rng = rng if rng is not None else np.random.default_rng()
@@ -138,14 +149,14 @@ class MonteCarloLocalizer:
                                      c.laser_likelihood_max_dist)
         self._free_cells = np.argwhere(np.asarray(grid.data) == 0)
         self.w_slow = self.w_fast = 0.0
-        self.estimate = None
-        self.odom_at_update = None  # odometry pose of the last filter update
+        self.estimate: Estimate                  # set by reset_gaussian below
+        self.odom_at_update: Pose | None = None  # odometry pose of the last filter update
         self.updates = 0
         self.reset_gaussian((c.initial_pose_x, c.initial_pose_y, c.initial_pose_a),
                             np.diag([c.initial_cov_xx, c.initial_cov_yy, c.initial_cov_aa]))
 
     # -- initialisation -----------------------------------------------------------------
-    def reset_gaussian(self, mean, covariance):
+    def reset_gaussian(self, mean: Sequence[float], covariance: npt.ArrayLike) -> None:
         """max_particles drawn around `mean` (x, y, yaw) with 3 x 3 `covariance`; the next
         scan updates the filter whatever the motion (amcl's handling of /initialpose).
         A mean or covariance that `pose_problem` refuses raises ValueError and changes
@@ -156,17 +167,17 @@ class MonteCarloLocalizer:
         cov = np.asarray(covariance, dtype=float)
         draws = self.rng.multivariate_normal(np.zeros(3), cov, self.config.max_particles,
                                              method="eigh")
-        self.particles = np.asarray(mean, dtype=float) + draws
+        self.particles: Floats = np.asarray(mean, dtype=float) + draws
         self.particles[:, 2] = wrap(self.particles[:, 2])
         self._reset_weights()
 
-    def reset_uniform(self):
+    def reset_uniform(self) -> None:
         """max_particles spread uniformly over the map's free cells with random headings
         (the `global_localization` service)."""
         self.particles = self._uniform(self.config.max_particles)
         self._reset_weights()
 
-    def _uniform(self, n):
+    def _uniform(self, n: int) -> Floats:
         if len(self._free_cells) == 0:
             raise ValueError("the map has no free cell to spread particles over")
         cells = self._free_cells[self.rng.integers(len(self._free_cells), size=n)]
@@ -178,20 +189,21 @@ class MonteCarloLocalizer:
         yaw = self.rng.uniform(-math.pi, math.pi, n)
         return np.stack([ox + c * dx - s * dy, oy + s * dx + c * dy, yaw], axis=1)
 
-    def _reset_weights(self):
+    def _reset_weights(self) -> None:
         n = len(self.particles)
-        self.weights = np.full(n, 1.0 / n)
+        self.weights: Floats = np.full(n, 1.0 / n)
         self.force_update = True
         self.resample_count = 0
         self.estimate = self._estimate()
 
     # -- the filter ---------------------------------------------------------------------
-    def update(self, odom_pose, scan):
+    def update(self, odom_pose: Sequence[float], scan: Scan) -> bool:
         """Feed one scan with the odometry pose (x, y, yaw in the odom frame) at its time.
         Returns whether the filter updated (enough motion, or a forced update); then
         `estimate` and `odom_at_update` are new. Modifies the particle set."""
         c = self.config
-        odom_pose = tuple(float(v) for v in odom_pose)
+        x, y, yaw = (float(v) for v in odom_pose)
+        odom_pose = (x, y, yaw)
         if self.odom_at_update is not None and not self.force_update:
             dx = odom_pose[0] - self.odom_at_update[0]
             dy = odom_pose[1] - self.odom_at_update[1]
@@ -212,7 +224,7 @@ class MonteCarloLocalizer:
         self.updates += 1
         return True
 
-    def _weigh(self, scan):
+    def _weigh(self, scan: Scan) -> None:
         c = self.config
         ranges = np.asarray(scan.ranges, dtype=float)
         beams = select_beams(len(ranges), c.laser_max_beams)
@@ -235,7 +247,7 @@ class MonteCarloLocalizer:
             self.w_fast += c.recovery_alpha_fast * (w_avg - self.w_fast)
         self.weights = weights / total
 
-    def _resample(self):
+    def _resample(self) -> None:
         c = self.config
         new = resample(self.particles, self.weights, self.rng, c.min_particles,
                        c.max_particles, c.kld_err, c.kld_z)
@@ -248,7 +260,7 @@ class MonteCarloLocalizer:
         self.particles = new
         self.weights = np.full(len(new), 1.0 / len(new))
 
-    def _estimate(self):
+    def _estimate(self) -> Estimate:
         labels, count = cluster(self.particles)
         w = self.weights
         mass = np.bincount(labels, weights=w, minlength=count)
@@ -256,29 +268,29 @@ class MonteCarloLocalizer:
         pose = weighted_pose(self.particles[best], w[best])
         return Estimate(pose, weighted_covariance(self.particles, w), len(w), count)
 
-    def map_to_odom(self):
+    def map_to_odom(self) -> Pose | None:
         """The map -> odom transform (x, y, yaw) implied by the last update, or None
         before the first one."""
         if self.odom_at_update is None:
             return None
         return compose(self.estimate.pose, inverse(self.odom_at_update))
 
-    def draw(self, n):
+    def draw(self, n: int) -> Floats:
         """n particles drawn by weight (for publishing a particle cloud)."""
         n = min(n, len(self.particles))
         return self.particles[low_variance(self.weights, n, self.rng)]
 
 
-def pose_problem(mean, covariance, tolerance=1e-9):
+def pose_problem(mean: npt.ArrayLike, covariance: npt.ArrayLike, tolerance: float = 1e-9) -> str:
     """Why (x, y, yaw) `mean` with 3 x 3 `covariance` cannot start a filter, or "": a value
     that is not finite, a covariance that is not symmetric or has a negative variance
     (beyond `tolerance`)."""
-    mean = np.asarray(mean, dtype=float)
+    m = np.asarray(mean, dtype=float)
     cov = np.asarray(covariance, dtype=float)
-    if mean.shape != (3,) or cov.shape != (3, 3):
-        return f"a pose is (x, y, yaw) with a 3 x 3 covariance, got shapes {mean.shape} and {cov.shape}"
-    if not np.isfinite(mean).all():
-        return f"the pose ({', '.join(f'{v:g}' for v in mean)}) is not finite"
+    if m.shape != (3,) or cov.shape != (3, 3):
+        return f"a pose is (x, y, yaw) with a 3 x 3 covariance, got shapes {m.shape} and {cov.shape}"
+    if not np.isfinite(m).all():
+        return f"the pose ({', '.join(f'{v:g}' for v in m)}) is not finite"
     if not np.isfinite(cov).all():
         return "the covariance is not finite"
     if not np.allclose(cov, cov.T, atol=tolerance):
@@ -288,7 +300,7 @@ def pose_problem(mean, covariance, tolerance=1e-9):
     return ""
 
 
-def cluster(particles):
+def cluster(particles: Floats) -> tuple[npt.NDArray[np.int32], int]:
     """(labels, count): particles grouped by connected occupied histogram bins (26-
     neighbourhood, no wrap of the heading, as amcl's kd-tree clustering)."""
     keys = np.floor(particles / np.asarray(BIN_SIZE)).astype(np.int64)
@@ -299,7 +311,7 @@ def cluster(particles):
     return labels[keys[:, 0], keys[:, 1], keys[:, 2]] - 1, count
 
 
-def weighted_pose(particles, weights):
+def weighted_pose(particles: Floats, weights: Floats) -> Pose:
     """Weighted mean (x, y) and circular mean heading."""
     total = float(weights.sum())
     x = float(weights @ particles[:, 0]) / total
@@ -309,7 +321,7 @@ def weighted_pose(particles, weights):
     return x, y, yaw
 
 
-def weighted_covariance(particles, weights):
+def weighted_covariance(particles: Floats, weights: Floats) -> Floats:
     """amcl's set covariance: x, y (co)variances and the circular heading variance
     -2 ln R (R the mean resultant length); cross terms with the heading are 0."""
     total = float(weights.sum())

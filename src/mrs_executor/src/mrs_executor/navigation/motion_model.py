@@ -14,17 +14,28 @@ at once (Thrun, Burgard and Fox, *Probabilistic Robotics*, 2005, Table 5.6
   translation, a4 translation from rotation).
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Sequence
+from typing import overload
 
 import numpy as np
+import numpy.typing as npt
+
+Floats = npt.NDArray[np.float64]
 
 
-def angle_diff(a, b):
+@overload
+def angle_diff(a: float, b: float) -> np.float64: ...
+@overload
+def angle_diff(a: Floats, b: float | Floats) -> Floats: ...
+def angle_diff(a: float | Floats, b: float | Floats) -> np.float64 | Floats:
     """a - b wrapped to [-pi, pi) (arrays or floats)."""
     return (np.asarray(a) - b + math.pi) % (2.0 * math.pi) - math.pi
 
 
-def decompose(old, new):
+def decompose(old: Sequence[float], new: Sequence[float]) -> tuple[float, float, float]:
     """(rot1, trans, rot2) of the odometry motion from pose `old` to pose `new`."""
     dx, dy = new[0] - old[0], new[1] - old[1]
     trans = math.hypot(dx, dy)
@@ -33,7 +44,8 @@ def decompose(old, new):
     return rot1, trans, rot2
 
 
-def sample_odometry(particles, old, new, alphas, rng):
+def sample_odometry(particles: Floats, old: Sequence[float], new: Sequence[float],
+                    alphas: Sequence[float], rng: np.random.Generator) -> None:
     """Move every particle (N x 3 array of x, y, yaw; modified in place) by the odometry
     motion from `old` to `new` (odometry-frame poses) with noise drawn from `rng`.
     `alphas` = (odom_alpha1, odom_alpha2, odom_alpha3, odom_alpha4)."""

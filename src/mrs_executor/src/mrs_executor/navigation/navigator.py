@@ -25,16 +25,24 @@ replan, give up), for a goal that is a region or a pose.
 Result codes equal mrs_msgs/Navigate's.
 """
 
+from __future__ import annotations
+
 import logging
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING
 
 from . import NoPathError
-from .costmap import INSCRIBED
+from .costmap import INSCRIBED, Costmap, Floats
 from .follower import FollowerConfig, PurePursuit
 from .goals import arrived, corridor, depth, region_cells, region_goal
 from .lineofsight import segment_cells
-from .planner import GridPlanner
+from .planner import GridPlanner, Plan
+from .pose2d import PoseLike
+
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.regions import Region, RegionMap
 
 log = logging.getLogger(__name__)
 
@@ -66,7 +74,7 @@ class Goal:
     """A region name, or a pose (x, y, yaw) in the map frame."""
 
     region: str = ""
-    pose: tuple = None
+    pose: tuple[float, float, float] | None = None
 
 
 @dataclass(frozen=True)
@@ -75,7 +83,7 @@ class Outcome:
     message: str
 
     @property
-    def success(self):
+    def success(self) -> bool:
         return self.reason == SUCCEEDED
 
 
@@ -87,7 +95,7 @@ class Step:
     v: float
     w: float
     distance_remaining: float
-    outcome: Outcome = None
+    outcome: Outcome | None = None
     new_plan: bool = False
 
 
@@ -99,8 +107,10 @@ class Navigator:
     `regions` is a RegionMap.
     """
 
-    def __init__(self, costmap, static_costmap, regions, config=NavigatorConfig(),
-                 follower_config=None, search="dijkstra", cost_factor=3.0):
+    def __init__(self, costmap: Costmap, static_costmap: Costmap, regions: RegionMap | None,
+                 config: NavigatorConfig = NavigatorConfig(),
+                 follower_config: FollowerConfig | None = None, search: str = "dijkstra",
+                 cost_factor: float = 3.0) -> None:
         self.costmap = costmap
         self.regions = regions
         self.config = config
@@ -108,13 +118,13 @@ class Navigator:
         self.static_planner = GridPlanner(static_costmap, cost_factor=cost_factor, search=search)
         self.follower = PurePursuit(follower_config or FollowerConfig())
         self.state = IDLE
-        self.goal = None
-        self.plan = None
+        self.goal: Goal | None = None
+        self.plan: Plan | None = None
         self.restricted = False
         self.widened = False     # the current region goal is planned across other regions
 
     # -- goals --------------------------------------------------------------------------
-    def start(self, goal, now, keep_velocity=False):
+    def start(self, goal: Goal, now: float, keep_velocity: bool = False) -> Outcome | None:
         """Accept `goal` (replacing any current one, which the caller reports PREEMPTED).
         With `keep_velocity` the robot is not stopped in between: the new goal starts from
         the velocity the last one left (a re-targeting while the robot drives). Returns an
@@ -132,20 +142,32 @@ class Navigator:
         if problem:
             return Outcome(INVALID_GOAL, problem)
         self.goal = goal
-        self.target = goal.pose[:2] if goal.pose is not None else None
+        self.target: Sequence[float] | None = goal.pose[:2] if goal.pose is not None else None
         self.state = ACTIVE
-        self.last_plan_time = None
-        self.last_check = None
-        self.last_step = None
-        self.blocked_since = None
-        self.lost_since = now
-        self.progress = (now, None)
-        self.plan_version = None
+        self.last_plan_time: float | None = None
+        self.last_check: float | None = None
+        self.last_step: float | None = None
+        self.blocked_since: float | None = None
+        self.lost_since: float | None = now
+        self.progress: tuple[float, tuple[float, ...] | None] = (now, None)
+        self.plan_version: int | None = None
         if goal.region:
-            self.arrival = self._arrival_margin(self.regions[goal.region])
+            self.arrival = self._arrival_margin(self._region(goal.region))
         return None
 
-    def _check(self, goal):
+    def _region(self, name: str) -> Region:
+        """Region `name` of the map (`_check` accepts region goals only with regions)."""
+        if self.regions is None:
+            raise AssertionError("a region goal without regions")
+        return self.regions[name]
+
+    def _active_goal(self) -> Goal:
+        """The goal being driven to (the private steps run only while there is one)."""
+        if self.goal is None:
+            raise AssertionError("no goal is active")
+        return self.goal
+
+    def _check(self, goal: Goal) -> str | None:
         if goal.region:
             if self.regions is None or goal.region not in self.regions:
                 names = ", ".join(self.regions.names) if self.regions is not None else "none"
@@ -161,29 +183,31 @@ class Navigator:
             return f"pose ({x:.2f}, {y:.2f}) is in a wall"
         return None
 
-    def _arrival_margin(self, region):
+    def _arrival_margin(self, region: Region) -> float:
         rows, cols, centres = region_cells(self.costmap, region)
         deepest = float(depth(self.costmap, region, rows, cols, centres).max()) if len(rows) else 0
         return min(self.config.arrival_margin, 0.5 * deepest)
 
-    def cancel(self):
+    def cancel(self) -> Outcome:
         """Stop the current goal (PREEMPTED) and the robot."""
         self.follower.stop()
         self.state, self.goal, self.plan = IDLE, None, None
         self._unrestrict()
         return Outcome(PREEMPTED, "cancelled")
 
-    def _restrict(self, pose):
+    def _restrict(self, pose: PoseLike) -> None:
         """Keep a region goal's path to its start region, goal region and no region; and
         a pose goal's that lies in a region (a move_base goal standing for that region,
         `goals.pose_goal`) to its start region, that region and no region."""
         if not self.config.keep_to_regions or self.regions is None or self.restricted \
                 or self.widened:
             return
-        if self.goal.region:
-            names = {self.goal.region}
+        goal = self._active_goal()
+        if goal.region:
+            names = {goal.region}
         else:
-            inside = self.regions.region_at(self.goal.pose[0], self.goal.pose[1])
+            x, y, _ = _pose_of(goal)
+            inside = self.regions.region_at(x, y)
             if inside is None:
                 return
             names = {inside}
@@ -194,20 +218,20 @@ class Navigator:
             cm.restrict(corridor(cm, self.regions, names))
         self.restricted = True
 
-    def _unrestrict(self):
+    def _unrestrict(self) -> None:
         if self.restricted:
             for cm in (self.costmap, self.static_planner.costmap):
                 cm.restrict(None)
         self.restricted = False
 
     # -- obstacles ----------------------------------------------------------------------
-    def observe(self, points):
+    def observe(self, points: Floats | Sequence[Sequence[float]]) -> None:
         """Laser end points (N x 2, map frame) the map does not explain become the marked
         obstacles of the costmap (replacing the previous ones)."""
         self.costmap.mark(points)
 
     # -- control ------------------------------------------------------------------------
-    def step(self, now, pose, position_std):
+    def step(self, now: float, pose: PoseLike | None, position_std: float) -> Step:
         """One control step at time `now` [s] with the localized `pose` (x, y, yaw), or None
         when there is none, and its position standard deviation [m]."""
         if self.state == IDLE:
@@ -217,6 +241,8 @@ class Navigator:
         lost = self._localization(now, pose, position_std)
         if lost is not None:
             return lost
+        if pose is None:
+            raise AssertionError("_localization ends a step without a pose")
         if self._arrived(pose):
             return self._finish(Outcome(SUCCEEDED, self._arrival_text(pose)))
         new_plan = False
@@ -232,11 +258,11 @@ class Navigator:
         if stuck is not None:
             return stuck
         if self.follower.done:  # a pose goal reached, or a region's point (a small region)
-            text = self._arrival_text(pose) if self.goal.region else "reached the pose"
+            text = self._arrival_text(pose) if self._active_goal().region else "reached the pose"
             return self._finish(Outcome(SUCCEEDED, text))
         return Step(v, w, self.follower.remaining, new_plan=new_plan)
 
-    def _finish(self, outcome):
+    def _finish(self, outcome: Outcome) -> Step:
         self.follower.stop()
         remaining = 0.0 if outcome.success else self.follower.remaining
         self.state, self.goal = IDLE, None
@@ -245,7 +271,7 @@ class Navigator:
         log.log(level, "navigation %s: %s", REASONS[outcome.reason], outcome.message)
         return Step(0.0, 0.0, remaining, outcome)
 
-    def _localization(self, now, pose, position_std):
+    def _localization(self, now: float, pose: PoseLike | None, position_std: float) -> Step | None:
         c = self.config
         if pose is not None and position_std <= c.localization_max_std:
             self.lost_since = None
@@ -259,16 +285,18 @@ class Navigator:
         self.follower.last = (0.0, 0.0)
         return Step(0.0, 0.0, self.follower.remaining)
 
-    def _arrived(self, pose):
-        if self.goal.region:
-            return arrived(self.regions[self.goal.region], pose[:2], self.arrival)
+    def _arrived(self, pose: PoseLike) -> bool:
+        goal = self._active_goal()
+        if goal.region:
+            return arrived(self._region(goal.region), pose[:2], self.arrival)
         return False  # a pose goal ends when the follower has reached the pose and heading
 
-    def _arrival_text(self, pose):
-        return f"inside {self.goal.region} at ({pose[0]:.2f}, {pose[1]:.2f})"
+    def _arrival_text(self, pose: PoseLike) -> str:
+        goal = self._active_goal()
+        return f"inside {goal.region} at ({pose[0]:.2f}, {pose[1]:.2f})"
 
     # -- planning -----------------------------------------------------------------------
-    def _needs_plan(self, now, pose):
+    def _needs_plan(self, now: float, pose: PoseLike) -> bool:
         c = self.config
         if self.plan is None and self.state == ACTIVE:
             return True
@@ -288,7 +316,7 @@ class Navigator:
             return self._path_blocked()
         return False
 
-    def _path_blocked(self):
+    def _path_blocked(self) -> bool:
         """Whether the path within `blocked_check_distance` ahead crosses a cell the robot
         cannot occupy (the first robot radius is skipped: the robot is there already)."""
         ahead = self.follower.ahead(self.config.blocked_check_distance,
@@ -303,18 +331,20 @@ class Navigator:
                 return True
         return False
 
-    def _target(self, costmap, pose):
+    def _target(self, costmap: Costmap, pose: PoseLike) -> Sequence[float]:
         """The point to plan to: the pose goal's, or a region's (kept while passable)."""
-        if not self.goal.region:
-            return self.goal.pose[:2]
+        goal = self._active_goal()
+        if not goal.region:
+            return _pose_of(goal)[:2]
         if costmap is self.costmap and self.target is not None and \
                 costmap.cost_at(*self.target) < INSCRIBED:
             return self.target
-        return region_goal(costmap, self.regions[self.goal.region], pose[:2],
+        return region_goal(costmap, self._region(goal.region), pose[:2],
                            self.config.region_margin)
 
-    def _replan(self, now, pose):
+    def _replan(self, now: float, pose: PoseLike) -> Step | None:
         """Plan from `pose`; returns a finished Step when the goal ends (NO_PATH)."""
+        goal = self._active_goal()
         self._restrict(pose)
         self.last_plan_time = now
         self.plan_version = self.costmap.version
@@ -324,22 +354,23 @@ class Navigator:
         except NoPathError as exc:
             return self._no_path(now, pose, exc)
         self.plan = plan
-        yaw = self.goal.pose[2] if self.goal.pose is not None and not self.goal.region else None
+        yaw = goal.pose[2] if goal.pose is not None and not goal.region else None
         self.follower.set_path(plan.points, goal_yaw=yaw)
-        if self.state == WAITING:
+        if self.state == WAITING and self.blocked_since is not None:
             log.info("navigation: path free again after %.1f s", now - self.blocked_since)
         self.state, self.blocked_since = ACTIVE, None
         return None
 
-    def _no_path(self, now, pose, exc):
+    def _no_path(self, now: float, pose: PoseLike, exc: NoPathError) -> Step | None:
         """No path with the marked obstacles: wait if the static map has one. A region goal
         that is not adjacent to the start region has no path within the two: it is planned
         across the others (a synthesized controller never asks for one)."""
+        goal = self._active_goal()
         try:
             self.static_planner.plan(pose[:2], self._target(self.static_planner.costmap, pose))
         except NoPathError as static_exc:
             if self.restricted:
-                where = self.goal.region or "({:.2f}, {:.2f})".format(*self.goal.pose[:2])
+                where = goal.region or "({:.2f}, {:.2f})".format(*_pose_of(goal)[:2])
                 log.info("navigation: no path to %s through the start and goal regions "
                          "only (%s); planning across other regions", where, static_exc)
                 self._unrestrict()
@@ -353,12 +384,15 @@ class Navigator:
         self.follower.last = (0.0, 0.0)
         return None
 
-    def _wait(self, now):
-        if now - self.blocked_since >= self.config.blocked_timeout:
-            return self._finish(Outcome(BLOCKED, f"path blocked for {now - self.blocked_since:.1f} s"))
+    def _wait(self, now: float) -> Step:
+        since = self.blocked_since
+        if since is None:
+            raise AssertionError("waiting without blocked_since")
+        if now - since >= self.config.blocked_timeout:
+            return self._finish(Outcome(BLOCKED, f"path blocked for {now - since:.1f} s"))
         return Step(0.0, 0.0, self.follower.remaining)
 
-    def _progress(self, now, pose):
+    def _progress(self, now: float, pose: PoseLike) -> Step | None:
         """BLOCKED when the robot has not moved `progress_distance` in `progress_timeout`."""
         t, where = self.progress
         if where is None or math.dist(where, pose[:2]) >= self.config.progress_distance:
@@ -367,3 +401,10 @@ class Navigator:
         if now - t >= self.config.progress_timeout:
             return self._finish(Outcome(BLOCKED, f"no progress for {now - t:.1f} s"))
         return None
+
+
+def _pose_of(goal: Goal) -> tuple[float, float, float]:
+    """The pose of a pose goal (`_check` accepts a goal without a region only with one)."""
+    if goal.pose is None:
+        raise AssertionError("a pose goal without a pose")
+    return goal.pose

@@ -7,16 +7,21 @@ clears the robot's footprint from the costmap before planning for the same reaso
 in the inflated zone is a `NoPathError` (GOAL_BLOCKED).
 """
 
+from __future__ import annotations
+
 import math
 from dataclasses import dataclass, field
 
 import numpy as np
+import numpy.typing as npt
 
 from . import NoPathError
 from .astar import astar
+from .costmap import Costmap
 from .dijkstra import CompiledGraph, dijkstra
-from .gridgraph import GridGraph
+from .gridgraph import Cell, GridGraph
 from .lineofsight import shorten
+from .pose2d import PoseLike
 
 SEARCHES = ("dijkstra", "astar")
 
@@ -26,12 +31,12 @@ class Plan:
     """A planned path: `points` (N x 2 map-frame waypoints [m], first the start, last the
     goal), `cells` (the 8-connected grid path), `cost` (its weighted length [m])."""
 
-    points: np.ndarray
-    cells: list = field(repr=False)
+    points: npt.NDArray[np.float64]
+    cells: list[Cell] = field(repr=False)
     cost: float
 
     @property
-    def length(self):
+    def length(self) -> float:
         """Geometric length of the waypoint polyline [m]."""
         return float(np.linalg.norm(np.diff(self.points, axis=0), axis=1).sum())
 
@@ -45,7 +50,8 @@ class GridPlanner:
     faster at every grid size from 100 x 100 cells up, hence the default.
     """
 
-    def __init__(self, costmap, cost_factor=3.0, search="dijkstra", escape_radius=None):
+    def __init__(self, costmap: Costmap, cost_factor: float = 3.0, search: str = "dijkstra",
+                 escape_radius: float | None = None) -> None:
         if search not in SEARCHES:
             raise ValueError(f"unknown search {search!r}; valid: {', '.join(SEARCHES)}")
         self.costmap = costmap
@@ -53,24 +59,24 @@ class GridPlanner:
         self.search = search
         self.escape_radius = (costmap.inscribed_radius + 2 * costmap.resolution
                               if escape_radius is None else escape_radius)
-        self._graph = None
-        self._compiled = None
+        self._graph: GridGraph | None = None
+        self._compiled: CompiledGraph | None = None
 
-    def graph(self):
+    def graph(self) -> GridGraph:
         """The grid graph of the current costs (cached per costmap version)."""
         if self._graph is None or self._graph.version != self.costmap.version:
             self._graph = GridGraph(self.costmap, self.cost_factor)
             self._compiled = None
         return self._graph
 
-    def _search(self, graph, start, goal):
+    def _search(self, graph: GridGraph, start: Cell, goal: Cell) -> list[Cell]:
         if self.search == "astar":
             return astar(graph, start, goal)
         if self._compiled is None or self._compiled.version != graph.version:
             self._compiled = CompiledGraph(graph)
         return dijkstra(graph, start, goal, self._compiled)
 
-    def plan(self, start, goal):
+    def plan(self, start: PoseLike, goal: PoseLike) -> Plan:
         """A `Plan` from map-frame point `start` (x, y) to `goal` (x, y) [m].
 
         Raises `NoPathError` with reason OUTSIDE_MAP, START_BLOCKED, GOAL_BLOCKED or
@@ -90,7 +96,8 @@ class GridPlanner:
         points[-1] = goal
         return Plan(points=points, cells=cells, cost=graph.path_cost(cells))
 
-    def plan_near(self, start, goal, tolerance=0.0):
+    def plan_near(self, start: PoseLike, goal: PoseLike,
+                  tolerance: float = 0.0) -> Plan:
         """As `plan`, but a goal in collision is replaced by the passable cell nearest to
         it within `tolerance` [m] (move_base's `make_plan` tolerance); 0: `plan` itself."""
         try:
@@ -102,17 +109,18 @@ class GridPlanner:
                                           NoPathError.GOAL_BLOCKED)
         return self.plan(start, self.costmap.cell_to_world(row, col))
 
-    def _cell(self, xy, what):
+    def _cell(self, xy: PoseLike, what: str) -> Cell:
         row, col = self.costmap.world_to_cell(*xy)
         if not self.costmap.contains(row, col):
             raise NoPathError(NoPathError.OUTSIDE_MAP, f"{what} ({xy[0]:.2f}, {xy[1]:.2f})")
         return row, col
 
-    def _escape(self, graph, cell, xy):
+    def _escape(self, graph: GridGraph, cell: Cell, xy: PoseLike) -> Cell:
         """The passable cell nearest to `cell` within the escape radius."""
         return self._nearest_passable(cell, xy, self.escape_radius, NoPathError.START_BLOCKED)
 
-    def _nearest_passable(self, cell, xy, radius, reason):
+    def _nearest_passable(self, cell: Cell, xy: PoseLike, radius: float,
+                          reason: str) -> Cell:
         """The passable cell nearest to `cell` (the cell of point `xy`) within `radius`
         [m]; NoPathError(`reason`) when there is none."""
         reach = int(math.ceil(radius / self.costmap.resolution))
