@@ -109,13 +109,13 @@ class HostsPlan:
         marks = dict(self.robot_marks)
         extra = [r for r in placed if r not in names]
         if extra:
-            line, col = marks.get(extra[0], (None, None))
+            line, col = marks.get(extra[0]) or (None, None)
             raise yaml_marks.YamlFileError(
                 self.path, f"robot {extra[0]} is not a robot of the specification "
                 f"(its robots: {', '.join(names)})", f"robots.{extra[0]}", line, col)
         missing = [r for r in names if r not in placed]
         if missing:
-            line, col = marks.get("", (None, None))
+            line, col = marks.get("") or (None, None)
             raise yaml_marks.YamlFileError(
                 self.path, f"robot{'s' * (len(missing) > 1)} {', '.join(missing)} of the "
                 f"specification {'have' if len(missing) > 1 else 'has'} no host (each robot "
