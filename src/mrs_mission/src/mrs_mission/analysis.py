@@ -15,8 +15,18 @@ whose observed inputs carry the new value; the reaction latency is the simulated
 the event (or the call) to that transition [s].
 """
 
+from __future__ import annotations
+
 import bisect
+from collections.abc import Collection, Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from mrs_sim_bridge.scenario import Scenario, SensorSpec
+    from mrs_synthesis.maps.regions import RegionMap
+
+    from .records import Event, Pose, Props, Recording, Status
 
 EPS = 1e-6
 
@@ -28,7 +38,7 @@ class Transition:
     from_state: int
     to_state: int
     trigger: str
-    inputs: dict
+    inputs: dict[str, bool]
     region: str
 
 
@@ -47,14 +57,15 @@ class Reaction:
     input: str              # the input as the reacting robot names it (Waste, R3.InformR1_Thief)
     value: bool
     changed: float          # [s] when the input changed
-    reacted: float          # [s] the reacting transition (None: no reaction recorded)
-    latency: float          # [s] from the event or call to the reaction (None: none)
+    reacted: float | None   # [s] the reacting transition (None: no reaction recorded)
+    latency: float | None   # [s] from the event or call to the reaction (None: none)
     state: int = -1
 
 
-def transitions(statuses):
+def transitions(statuses: Iterable[Status]) -> list[Transition]:
     """The transitions in a robot's status records (each once, in time order)."""
-    out, last = [], None
+    out: list[Transition] = []
+    last: tuple[int, int, str] | None = None
     for s in statuses:
         key = (s.from_state, s.to_state, s.trigger)
         if s.to_state >= 0 and key != last:
@@ -64,9 +75,10 @@ def transitions(statuses):
     return out
 
 
-def edges(records, names=None):
+def edges(records: Iterable[Props], names: Collection[str] | None = None) -> list[Edge]:
     """Value changes of each proposition over a robot's Props records (first value included)."""
-    out, last = [], {}
+    out: list[Edge] = []
+    last: dict[str, bool] = {}
     for p in records:
         for name, value in p.values.items():
             if names is not None and name not in names:
@@ -77,9 +89,10 @@ def edges(records, names=None):
     return out
 
 
-def region_edges(records, regions):
+def region_edges(records: Iterable[Props], regions: Iterable[str]) -> list[Edge]:
     """Edges of the location propositions (`Region`: the record's region is Region)."""
-    out, last = [], None
+    out: list[Edge] = []
+    last: str | None = None
     for p in records:
         if p.region == last or p.state < 0:
             continue
@@ -91,7 +104,8 @@ def region_edges(records, regions):
     return out
 
 
-def first_reaction(trans, t, name, value):
+def first_reaction(trans: Sequence[Transition], t: float, name: str,
+                   value: bool) -> Transition | None:
     """The first transition at or after `t` whose inputs show `name` = `value`."""
     times = [x.t for x in trans]
     for x in trans[bisect.bisect_left(times, t - EPS):]:
@@ -103,11 +117,11 @@ def first_reaction(trans, t, name, value):
 class Timeline:
     """Positions over time of one robot, for "where was it at t" (ground truth)."""
 
-    def __init__(self, poses):
+    def __init__(self, poses: Iterable[Pose]) -> None:
         self.poses = list(poses)
         self.times = [p.t for p in self.poses]
 
-    def at(self, t):
+    def at(self, t: float) -> Pose | None:
         """The last pose at or before `t` (the first one before the recording starts)."""
         if not self.poses:
             return None
@@ -115,9 +129,9 @@ class Timeline:
         return self.poses[max(i, 0)]
 
 
-def region_track(poses, regions):
+def region_track(poses: Sequence[Pose], regions: RegionMap) -> list[tuple[float, float, str]]:
     """[(t_start, t_end, region or "")] of a robot's ground truth."""
-    out = []
+    out: list[list[Any]] = []     # [t_start, t_end, region]
     names = regions.regions_at([(p.x, p.y) for p in poses]) if poses else []
     for p, name in zip(poses, names):
         name = name or ""
@@ -125,10 +139,10 @@ def region_track(poses, regions):
             out[-1][1] = p.t
         else:
             out.append([p.t, p.t, name])
-    return [tuple(x) for x in out]
+    return [(x[0], x[1], x[2]) for x in out]
 
 
-def _selects(sensor, event):
+def _selects(sensor: SensorSpec, event: Event) -> bool:
     sel = sensor.select
     if sel is None:
         return False
@@ -137,9 +151,10 @@ def _selects(sensor, event):
     return sel.ids is None or event.object in sel.ids
 
 
-def sensed_reactions(rec, scenario, trans_by_robot):
+def sensed_reactions(rec: Recording, scenario: Scenario,
+                     trans_by_robot: Mapping[str, Sequence[Transition]]) -> dict[int, list[Reaction]]:
     """{index of a scenario event in rec.events: [Reaction]} (see the module docstring)."""
-    out = {}
+    out: dict[int, list[Reaction]] = {}
     for sensor in scenario.sensors:
         robot_edges = edges(rec.sensors.get(sensor.robot, []), {sensor.name})
         for edge in robot_edges[1:]:            # the first is the initial value
@@ -155,7 +170,7 @@ def sensed_reactions(rec, scenario, trans_by_robot):
     return out
 
 
-def _cause(events, sensor, t):
+def _cause(events: Sequence[Event], sensor: SensorSpec, t: float) -> int | None:
     """Index of the latest scenario event selected by `sensor` at or before `t`, unless an
     effect on an object the sensor selects lies between them."""
     for k in range(bisect.bisect_right([e.t for e in events], t + EPS) - 1, -1, -1):
@@ -174,25 +189,29 @@ class Call:
     prop: str               # as the caller names it (InformR1_mail, or a region)
     value: bool
     t: float
-    reactions: tuple        # Reaction per robot that reads it
+    reactions: tuple[Reaction, ...]   # Reaction per robot that reads it
 
 
-def calls(rec, readers, trans_by_robot):
+Readers = dict[str, dict[str, list[str]]]   # caller -> {prop: [reading robot, ...]}
+
+
+def calls(rec: Recording, readers: Readers,
+          trans_by_robot: Mapping[str, Sequence[Transition]]) -> list[Call]:
     """Every change of a proposition other robots read, with their reactions.
 
     `readers`: caller -> {prop: [reading robot, ...]} (from the automata's inputs)."""
-    out = []
+    out: list[Call] = []
     for caller, props in readers.items():
         records = rec.props.get(caller, [])
         regions = [p for p in props if not any(p in r.values for r in records[:1])]
         found = edges([r for r in records if r.state >= 0], set(props)) + \
             region_edges(records, regions)
-        initial = {}
+        initial: dict[str, bool] = {}
         for edge in sorted(found, key=lambda e: e.t):
             if edge.name not in initial:          # a proposition's first value is no call
                 initial[edge.name] = edge.value
                 continue
-            reactions = []
+            reactions: list[Reaction] = []
             for reader in props.get(edge.name, []):
                 name = f"{caller}.{edge.name}"
                 x = first_reaction(trans_by_robot.get(reader, []), edge.t, name, edge.value)
@@ -203,9 +222,9 @@ def calls(rec, readers, trans_by_robot):
     return out
 
 
-def readers_of(automata):
+def readers_of(automata: Mapping[str, Mapping[str, Any]]) -> Readers:
     """caller -> {prop: [robots reading `caller.prop`]} from robot -> automaton dict."""
-    out = {}
+    out: Readers = {}
     for robot, data in automata.items():
         for name in data.get("inputs", []):
             if "." in name:
@@ -214,7 +233,7 @@ def readers_of(automata):
     return out
 
 
-def distance(poses):
+def distance(poses: Sequence[Pose]) -> float:
     """Path length [m] of a list of poses."""
     d = 0.0
     for a, b in zip(poses, poses[1:]):
@@ -222,10 +241,10 @@ def distance(poses):
     return d
 
 
-def localization_errors(truth, localized):
+def localization_errors(truth: Iterable[Pose], localized: Iterable[Pose]) -> list[float]:
     """[m] distance of each localized pose to the ground truth at its time."""
     line = Timeline(truth)
-    out = []
+    out: list[float] = []
     for p in localized:
         q = line.at(p.t)
         if q is not None:

@@ -35,13 +35,18 @@ ground:
 gives, for every change of an input of a robot, how long its executor took to read it.
 """
 
+from __future__ import annotations
+
 import bisect
 import itertools
+from collections.abc import Callable, Collection, Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
 
 from mrs_synthesis.gr1 import shapes
 from mrs_synthesis.logic.formula import (
     Finally,
+    Formula,
     Globally,
     Implies,
     Var,
@@ -52,6 +57,16 @@ from mrs_synthesis.logic.formula import (
 )
 
 from .analysis import EPS
+
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.regions import RegionMap
+    from mrs_synthesis.spec.model import MrsSpec, Robot
+
+    from .records import Pose, Props, Recording
+
+When = tuple[float, int]        # (time the recorder received it [s], its place in the bag)
+Track = Callable[[str], "list[tuple[When, str | None]]"]   # robot -> its region changes
+Valuation = dict[str, bool]
 
 WINDOW = 0.1           # [s] an output change this soon after a change is the same step
 CLOCK_SLACK = 0.02     # [s] nodes stamp with /clock, which ticks every 10 ms
@@ -66,7 +81,7 @@ class Interval:
     cause: str = ""       # what changed at `start`: input, output or region (and its name)
 
     @property
-    def duration(self):
+    def duration(self) -> float:
         return self.end - self.start
 
 
@@ -80,22 +95,22 @@ class FormulaCheck:
     shape: str                # invariant, step, justice, response, initial, unchecked
     checked: int = 0          # instants or steps evaluated
     held: int = 0             # of them, where it held (justice: satisfying steps)
-    intervals: list = field(default_factory=list)
+    intervals: list[Interval] = field(default_factory=list)
     triggered: int = 0        # response: times the trigger started a wait
     answered: int = 0
     pending: int = 0          # response: still waiting at the end
     longest_wait: float = 0.0
 
     @property
-    def violations(self):
+    def violations(self) -> list[Interval]:
         return [i for i in self.intervals if i.kind == "violation"]
 
     @property
-    def violation_time(self):
+    def violation_time(self) -> float:
         return sum(i.duration for i in self.violations)
 
     @property
-    def verdict(self):
+    def verdict(self) -> str:
         if self.violations:
             return "violated"
         if self.shape == "justice" and self.checked and not self.held:
@@ -110,19 +125,20 @@ class FormulaCheck:
 @dataclass(frozen=True)
 class Point:
     t: float
-    values: dict              # every named proposition -> bool (a shared dict per change)
-    causes: tuple             # ((source, name), ...) of what changed at t
+    values: Valuation         # every named proposition -> bool (a shared dict per change)
+    causes: tuple[tuple[str, str], ...]   # ((source, name), ...) of what changed at t
 
 
-def names_of(robot):
+def names_of(robot: Robot) -> set[str]:
     """The proposition names a robot's formulas mention."""
-    out = set()
+    out: set[str] = set()
     for item in robot.assumptions + robot.guarantees:
         out |= {n.name for n in walk(item.formula) if isinstance(n, Var)}
     return out
 
 
-def _source_edges(rec, robot, name, own_regions, track):
+def _source_edges(rec: Recording, robot: str, name: str, own_regions: Collection[str],
+                  track: Track) -> tuple[str, list[tuple[When, bool]]]:
     """[(t, value)] of proposition `name` as `robot` reads it, and its source kind.
 
     `track(owner)` gives [(when, region or None)] of a robot's ground truth."""
@@ -132,22 +148,23 @@ def _source_edges(rec, robot, name, own_regions, track):
     if prop in own_regions:
         kind = REGION if owner == robot else INPUT
         return kind, _changes((t, region == prop) for t, region in track(owner))
-    for table, kind in ((rec.props, OUTPUT), (rec.sensors, INPUT)):
+    for table, source in ((rec.props, OUTPUT), (rec.sensors, INPUT)):
         records = [p for p in table.get(owner, []) if prop in p.values]
         if records:
-            kind = kind if owner == robot else INPUT
+            kind = source if owner == robot else INPUT
             return kind, _changes((_when(p), bool(p.values[prop])) for p in records)
     return INPUT, []
 
 
-def region_tracks(rec, regions):
+def region_tracks(rec: Recording, regions: RegionMap | None) -> Track:
     """A function owner -> [(when, region or None)] of its ground truth (computed once per
     robot, and only where its region changes)."""
-    cache = {}
+    cache: dict[str, list[tuple[When, str | None]]] = {}
 
-    def track(owner):
+    def track(owner: str) -> list[tuple[When, str | None]]:
         if owner not in cache:
-            out, last = [], object()
+            out: list[tuple[When, str | None]] = []
+            last: object = object()
             poses = rec.truth.get(owner, [])
             names = regions.regions_at([(p.x, p.y) for p in poses]) if regions is not None \
                 and poses else [None] * len(poses)
@@ -161,15 +178,16 @@ def region_tracks(rec, regions):
     return track
 
 
-def _when(record):
+def _when(record: Props | Pose) -> When:
     """(time, order) of `record`: when the recorder received it and its place in the bag
     (its stamp when unknown)."""
     t = record.recv if record.recv is not None else record.t
     return (t, record.seq)
 
 
-def _changes(samples):
-    out, last = [], None
+def _changes(samples: Iterable[tuple[Any, bool]]) -> list[tuple[Any, bool]]:
+    out: list[tuple[Any, bool]] = []
+    last: bool | None = None
     for t, v in samples:
         if v is not last:
             out.append((t, v))
@@ -177,12 +195,13 @@ def _changes(samples):
     return out
 
 
-def trace(rec, robot, names, regions, track=None):
+def trace(rec: Recording, robot: str, names: Collection[str], regions: RegionMap | None,
+          track: Track | None = None) -> list[Point]:
     """The `Point`s of `robot` from the instant every name has a value and its executor
     has entered its initial state (`track`: `region_tracks` of the recording, if made)."""
     own = set(regions.names) if regions is not None else set()
     track = track or region_tracks(rec, regions)
-    edges = []
+    edges: list[tuple[When, str, bool, str]] = []
     for name in sorted(names):
         kind, changes = _source_edges(rec, robot, name, own, track)
         edges += [(t, name, v, kind) for t, v in changes]
@@ -190,7 +209,10 @@ def trace(rec, robot, names, regions, track=None):
     if started is None:
         return []
     edges.sort(key=lambda e: e[0])       # by receipt; messages of one instant in bag order
-    values, points, pending, last = {}, [], [], None
+    values: Valuation = {}
+    points: list[Point] = []
+    pending: list[tuple[str, str]] = []
+    last: When | None = None
     for when, name, v, kind in edges:
         t = when[0]
         if not points and when > started and len(values) == len(names):
@@ -210,10 +232,11 @@ def trace(rec, robot, names, regions, track=None):
     return points
 
 
-def instants(points):
+def instants(points: Iterable[Point]) -> list[Step]:
     """The points grouped into instants: changes less than `CLOCK_SLACK` apart (their order
     is beyond what the stamps can tell). Each is a `Step` from the valuation before it."""
-    out, before = [], None
+    out: list[Step] = []
+    before: Valuation | None = None
     for p in points:
         if out and p.t - out[-1].last <= CLOCK_SLACK + EPS:
             out[-1].points.append(p)
@@ -228,33 +251,34 @@ class Step:
     """Changes of one instant (or a step: an instant and the robot's answer, the output
     changes within `window` after it): from `before`, through `points`, in the bag's order."""
 
-    def __init__(self, t, last, before, points):
+    def __init__(self, t: float, last: float, before: Valuation, points: list[Point]) -> None:
         self.t, self.last, self.before, self.points = t, last, before, points
 
     @property
-    def after(self):
+    def after(self) -> Valuation:
         return self.points[-1].values
 
     @property
-    def causes(self):
+    def causes(self) -> tuple[tuple[str, str], ...]:
         return tuple(c for p in self.points for c in p.causes)
 
-    def orders(self, limit=5):
+    def orders(self, limit: int = 5) -> list[list[Valuation]]:
         """The sequences of valuations the instant may have passed through, one valuation
         per step of the game: its changes in the bag's order and, for a few changes, in
         every other order, each cut into consecutive steps in every way (a change and the
         answer to it may be one step); `after` is always last."""
-        diffs = []
+        diffs: list[Valuation] = []
         prev = self.before
         for p in self.points:
             diffs.append({k: v for k, v in p.values.items() if prev.get(k) != v})
             prev = p.values
         if len(diffs) > limit:
             return [[p.values for p in self.points]]
-        out = []
+        out: list[list[Valuation]] = []
         for perm in itertools.permutations(diffs):
             for cuts in itertools.product((False, True), repeat=len(perm) - 1):
-                v, seq = dict(self.before), []
+                v = dict(self.before)
+                seq: list[Valuation] = []
                 for d, cut in zip(perm, cuts + (True,)):
                     v = dict(v)
                     v.update(d)
@@ -265,10 +289,10 @@ class Step:
         return out
 
 
-def steps(points, window=WINDOW):
+def steps(points: Iterable[Point], window: float = WINDOW) -> list[Step]:
     """The instants grouped into steps: an instant and the robot's own output changes
     within `window` after it (its answer, the same step of the discrete game)."""
-    out = []
+    out: list[Step] = []
     for step in instants(points):
         # an instant with the robot's answer joins the step, also when an input changes in
         # it too (an answer that ends another robot's pulse): the step's check then tries
@@ -284,7 +308,7 @@ def steps(points, window=WINDOW):
 
 # -- the checks -----------------------------------------------------------------------------
 
-def classify(formula):
+def classify(formula: Formula) -> tuple[str, Any]:
     """(shape, parts) of a user formula: see the module docstring."""
     f = shapes.normalize(formula)
     if not is_temporal(f):
@@ -302,7 +326,8 @@ def classify(formula):
     return "unchecked", f
 
 
-def check_formula(fc, shape, parts, points, end, window=WINDOW):
+def check_formula(fc: FormulaCheck, shape: str, parts: Any, points: Sequence[Point], end: float,
+                  window: float = WINDOW) -> FormulaCheck:
     """Fill the `FormulaCheck` `fc` from the trace `points` (up to time `end`)."""
     if not points:
         return fc
@@ -326,7 +351,8 @@ def check_formula(fc, shape, parts, points, end, window=WINDOW):
     return fc
 
 
-def _invariant(fc, body, run, end, window):
+def _invariant(fc: FormulaCheck, body: Formula, run: Sequence[Step], end: float,
+               window: float) -> None:
     """At every instant (the valuation it ends in: what lasts)."""
     start = None
     for k, step in enumerate(run):
@@ -342,7 +368,7 @@ def _invariant(fc, body, run, end, window):
         fc.intervals.append(Interval(run[start].t, end, "violation", _cause(run[start])))
 
 
-def _interval(first, until, window):
+def _interval(first: Step, until: Step, window: float) -> Interval:
     # A reaction: it starts at an input change and the robot's own output change ends it
     # within the window. Inputs may change in that same instant too: the answer's effect
     # (a Pick that takes the waste: the sensor falls 10 ms after) lands with it.
@@ -352,11 +378,11 @@ def _interval(first, until, window):
     return Interval(first.t, until.t, "reaction" if reaction else "violation", _cause(first))
 
 
-def _cause(step):
+def _cause(step: Step) -> str:
     return ", ".join(dict.fromkeys(f"{k} {n}" for k, n in step.causes))
 
 
-def _step_holds(body, step):
+def _step_holds(body: Formula, step: Step) -> bool:
     """Whether the step satisfies `body`: as one step of the game, or as a sequence of
     steps through some order of its changes (`Step.orders`)."""
     if evaluate(body, step.before, step.after):
@@ -373,8 +399,8 @@ def _step_holds(body, step):
     return False
 
 
-def _steps(fc, body, run, end):
-    open_at = None
+def _steps(fc: FormulaCheck, body: Formula, run: Sequence[Step], end: float) -> None:
+    open_at: tuple[float, str] | None = None
     for step in run[1:]:
         fc.checked += 1
         ok = _step_holds(body, step)
@@ -388,7 +414,7 @@ def _steps(fc, body, run, end):
         fc.intervals.append(Interval(open_at[0], end, "violation", open_at[1]))
 
 
-def _response(fc, parts, points):
+def _response(fc: FormulaCheck, parts: tuple[Formula, Formula], points: Iterable[Point]) -> None:
     trigger, goal = parts
     waiting = None
     for p in points:
@@ -404,12 +430,13 @@ def _response(fc, parts, points):
     fc.held = fc.answered
 
 
-def check_robot(rec, robot, regions, window=WINDOW, track=None):
+def check_robot(rec: Recording, robot: Robot, regions: RegionMap | None, window: float = WINDOW,
+                track: Track | None = None) -> list[FormulaCheck]:
     """[FormulaCheck] of every assumption and guarantee of `robot` (a spec `Robot`)."""
     names = names_of(robot)
     points = trace(rec, robot.name, names, regions, track)
     end = rec.end_time
-    out = []
+    out: list[FormulaCheck] = []
     for role, items in (("guarantee", robot.guarantees), ("assumption", robot.assumptions)):
         for item in items:
             for part in shapes.split(item.formula):
@@ -420,7 +447,8 @@ def check_robot(rec, robot, regions, window=WINDOW, track=None):
     return out
 
 
-def check_recording(rec, spec, regions, window=WINDOW):
+def check_recording(rec: Recording, spec: MrsSpec, regions: RegionMap | None,
+                    window: float = WINDOW) -> dict[str, list[FormulaCheck]]:
     """{robot name: [FormulaCheck]} for every robot of `spec` (an `MrsSpec`)."""
     track = region_tracks(rec, regions)
     return {r.name: check_robot(rec, r, regions, window, track) for r in spec.robots}
@@ -434,15 +462,15 @@ class InputReaction:
     input: str
     value: bool
     t: float                  # [s] when the input changed
-    latency: float            # [s] until a step of the executor read it (None: never)
+    latency: float | None     # [s] until a step of the executor read it (None: never)
     moving: bool              # whether the robot was navigating when it changed
 
 
-def reactions(rec, spec):
+def reactions(rec: Recording, spec: MrsSpec) -> list[InputReaction]:
     """[InputReaction] for each change of a sensor or another robot's action that a robot
     reads, after its executor started: the time until its status shows the new value
     among the inputs of a step."""
-    out = []
+    out: list[InputReaction] = []
     regions = set(spec.regions.names) if spec.regions is not None else set()
     for robot in spec.robots:
         statuses = [s for s in rec.status.get(robot.name, []) if s.state >= 0]
@@ -468,7 +496,7 @@ def reactions(rec, spec):
     return sorted(out, key=lambda r: r.t)
 
 
-def _input_names(robot, regions):
+def _input_names(robot: Robot, regions: Collection[str]) -> list[str]:
     """A robot's sensors and the other robots' actions and sensors it reads."""
     out = list(robot.sensors)
     out += [q for q in robot.remote_inputs if q not in out and q.split(".", 1)[1] not in regions]

@@ -12,21 +12,37 @@
   colour of every region (so a stay too short to carry its name is still readable).
 """
 
+from __future__ import annotations
+
+from collections.abc import Iterable, Mapping, Sequence
+from typing import TYPE_CHECKING, Any
+
 import numpy as np
+
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.occupancy import OccupancyMap
+    from mrs_synthesis.maps.regions import RegionMap
+
+    from .records import Event, Pose, Props
+
+Spans = list[tuple[float, float]]     # [(t0, t1)] [s]
 
 ROBOT_COLORS = ("tab:red", "tab:blue", "tab:green", "tab:purple", "tab:orange",
                 "tab:brown", "tab:pink", "tab:olive", "tab:cyan", "tab:gray")
 REGION_CMAP = "Pastel1"
 
 
-def _pyplot():
+def _pyplot() -> Any:
+    """matplotlib.pyplot with the Agg backend (imported when a picture is drawn)."""
     import matplotlib
     matplotlib.use("Agg")
     from matplotlib import pyplot as plt
     return plt
 
 
-def draw_trajectories(path, occupancy, regions, truth, localized, events, title=""):
+def draw_trajectories(path: str, occupancy: OccupancyMap, regions: RegionMap | None,
+                      truth: Mapping[str, Sequence[Pose]], localized: Mapping[str, Sequence[Pose]],
+                      events: Sequence[tuple[int, Event]], title: str = "") -> None:
     """Write the map PNG to `path`. `truth`/`localized`: robot -> [Pose]; `events`:
     [(number, Event)]."""
     plt = _pyplot()
@@ -69,9 +85,9 @@ def draw_trajectories(path, occupancy, regions, truth, localized, events, title=
     fig.canvas.draw()                     # the final layout, so data map to points
     to_points = ax.transData.transform
     scale = 72.0 / fig.dpi
-    anchors = [tuple(v * scale for v in to_points((e.x, e.y))) for _, e in events]
+    label_anchors = [tuple(v * scale for v in to_points((e.x, e.y))) for _, e in events]
     labels = [str(number) for number, _ in events]
-    for (number, e), (dx, dy) in zip(events, place_labels(anchors, labels, LABEL_SIZE)):
+    for (number, e), (dx, dy) in zip(events, place_labels(label_anchors, labels, LABEL_SIZE)):
         far = (dx * dx + dy * dy) ** 0.5 > 9.0
         ax.annotate(str(number), (e.x, e.y), textcoords="offset points", xytext=(dx, dy),
                     fontsize=LABEL_SIZE, ha="center", va="center", zorder=6,
@@ -92,7 +108,8 @@ def draw_trajectories(path, occupancy, regions, truth, localized, events, title=
 LABEL_SIZE = 8          # [pt] event labels on the map
 
 
-def place_labels(anchors, labels, size=LABEL_SIZE, marker=5.0):
+def place_labels(anchors: Sequence[Sequence[float]], labels: Sequence[str], size: float = LABEL_SIZE,
+                 marker: float = 5.0) -> list[tuple[float, float]]:
     """Offsets [pt] (dx, dy) for each label of `labels` from its anchor (x, y) [pt], so
     that no two labels' boxes overlap and no label covers a marker (a square of half side
     `marker` [pt] at each anchor). Greedy, in the given order: the first free spot on rings
@@ -100,10 +117,10 @@ def place_labels(anchors, labels, size=LABEL_SIZE, marker=5.0):
     The box of a label of n characters is about 0.62 n `size` wide and 1.2 `size` high."""
     import math
     placed = [(x - marker, y - marker, x + marker, y + marker) for x, y in anchors]
-    out = []
+    out: list[tuple[float, float]] = []
     for (x, y), text in zip(anchors, labels):
         w, h = 0.62 * size * len(text) + 2.0, 1.2 * size
-        choice = None
+        choice: tuple[float, float, tuple[float, float, float, float]] | None = None
         for ring in range(40):
             radius = 8.0 + 6.0 * ring
             for k in range(12):
@@ -117,16 +134,19 @@ def place_labels(anchors, labels, size=LABEL_SIZE, marker=5.0):
                 break
         if choice is None:                    # nowhere free within 240 pt: on top
             choice = (8.0, 8.0, (x, y, x + w, y + h))
-        out.append(choice[:2])
+        out.append((choice[0], choice[1]))
         placed.append(choice[2])
     return out
 
 
-def _overlap(a, b):
+def _overlap(a: Sequence[float], b: Sequence[float]) -> bool:
     return a[0] < b[2] and b[0] < a[2] and a[1] < b[3] and b[1] < a[3]
 
 
-def draw_timeline(path, robots, region_names, tracks, props, event_times, end_time):
+def draw_timeline(path: str, robots: Iterable[str], region_names: Sequence[str],
+                  tracks: Mapping[str, Sequence[tuple[float, float, str]]],
+                  props: Mapping[str, Sequence[tuple[str, Spans]]],
+                  event_times: Iterable[tuple[int, float]], end_time: float) -> None:
     """Write the timeline PNG to `path`.
 
     `tracks`: robot -> [(t0, t1, region)]; `props`: robot -> [(name, [(t0, t1)])] rows
@@ -135,7 +155,7 @@ def draw_timeline(path, robots, region_names, tracks, props, event_times, end_ti
     plt = _pyplot()
     cmap = plt.get_cmap(REGION_CMAP)
     colors = {name: cmap(i % 9) for i, name in enumerate(region_names)}
-    rows = []                    # (label, kind, data)
+    rows: list[tuple[str, str, Any]] = []    # (label, kind, data: a track or spans)
     for robot in robots:
         rows.append((f"{robot} region", "region", tracks.get(robot, [])))
         for name, spans in props.get(robot, []):
@@ -175,9 +195,10 @@ def draw_timeline(path, robots, region_names, tracks, props, event_times, end_ti
     plt.close(fig)
 
 
-def true_spans(records, name, end_time):
+def true_spans(records: Iterable[Props], name: str, end_time: float) -> Spans:
     """[(t0, t1)] where proposition `name` is true in a robot's Props records."""
-    out, start = [], None
+    out: Spans = []
+    start: float | None = None
     for p in records:
         value = bool(p.values.get(name, False))
         if value and start is None:

@@ -17,19 +17,29 @@ game and the sha256 of each automaton file), so that a re-run with nothing chang
 reuses it.
 """
 
+from __future__ import annotations
+
 import hashlib
 import json
 import os
+from collections.abc import Mapping
+from typing import TYPE_CHECKING
 
 from mrs_synthesis.errors import did_you_mean
+
+if TYPE_CHECKING:
+    from mrs_sim_bridge.scenario import Scenario
+    from mrs_synthesis.game import Game
+    from mrs_synthesis.spec.model import MrsSpec, Robot
 
 TEAM_CACHE = "team_check.json"
 TEAM_FORMAT = "mrs-mission-team-check/1"
 
 
-def check_mission(spec, scenario):
+def check_mission(spec: MrsSpec, scenario: Scenario) -> tuple[list[str], list[str]]:
     """(problems, notes) of `spec` against `scenario`, as sentences (module docstring)."""
-    problems, notes = [], []
+    problems: list[str] = []
+    notes: list[str] = []
     spec_robots = [r.name for r in spec.robots]
     scen_robots = [r.name for r in scenario.robots]
     for name in spec_robots:
@@ -52,23 +62,23 @@ def check_mission(spec, scenario):
             if not map_problems:        # start regions mean something on the same map only
                 problems += _start_problems(spec, robot, scenario)
     for effect in scenario.effects:
-        robot = next((r for r in spec.robots if r.name == effect.robot), None)
-        if robot is not None and effect.action not in robot.actions:
+        actor = next((r for r in spec.robots if r.name == effect.robot), None)
+        if actor is not None and effect.action not in actor.actions:
             problems.append(f"effects ({effect.key}): {effect.robot} has no action "
                             f"`{effect.action}` in the specification"
-                            f"{did_you_mean(effect.action, robot.actions)} (its actions: "
-                            f"{', '.join(robot.actions) or 'none'})")
+                            f"{did_you_mean(effect.action, actor.actions)} (its actions: "
+                            f"{', '.join(actor.actions) or 'none'})")
     return problems, notes
 
 
-def _same_file(a, b):
+def _same_file(a: str, b: str) -> bool:
     try:
         return os.path.samefile(a, b)
     except OSError:
         return os.path.abspath(a) == os.path.abspath(b)
 
 
-def _map_problems(spec, scenario):
+def _map_problems(spec: MrsSpec, scenario: Scenario) -> list[str]:
     if spec.map_path is None:
         if any(r.mobile for r in spec.robots):
             return ["the specification names no map, but its robots move"]
@@ -83,8 +93,9 @@ def _map_problems(spec, scenario):
     return []
 
 
-def _sensor_problems(robot, scenario):
-    out, extra = [], []
+def _sensor_problems(robot: Robot, scenario: Scenario) -> tuple[list[str], list[str]]:
+    out: list[str] = []
+    extra: list[str] = []
     provided = [s.name for s in scenario.sensors_of(robot.name)]
     for name in robot.sensors:
         if name not in provided:
@@ -99,7 +110,7 @@ def _sensor_problems(robot, scenario):
     return out, extra
 
 
-def _start_problems(spec, robot, scenario):
+def _start_problems(spec: MrsSpec, robot: Robot, scenario: Scenario) -> list[str]:
     pose = next(r.pose for r in scenario.robots if r.name == robot.name)
     if scenario.regions is None or not robot.mobile:
         return []
@@ -115,7 +126,7 @@ def _start_problems(spec, robot, scenario):
     return []
 
 
-def allowed_start_regions(game):
+def allowed_start_regions(game: Game) -> list[str] | None:
     """The regions in which `game`'s robot may start: those where some state satisfies
     both initial conditions (the robotics initial semantics starts a robot where it
     stands). None for a robot without regions."""
@@ -137,7 +148,7 @@ def allowed_start_regions(game):
 
 # --- the team check's cache ---------------------------------------------------------------
 
-def team_cache_key(spec, automata, init):
+def team_cache_key(spec: MrsSpec, automata: Mapping[str, str], init: str) -> str:
     """The fingerprint of what a team check depends on: each robot's game (its
     `synth.fingerprint`) and the bytes of its automaton file."""
     from .synth import file_sha256, fingerprint
@@ -154,10 +165,10 @@ def team_cache_key(spec, automata, init):
 class TeamCache:
     """The last team check's verdict in `folder/team_check.json`: {key, ok, report}."""
 
-    def __init__(self, folder):
+    def __init__(self, folder: str) -> None:
         self.path = os.path.join(folder, TEAM_CACHE)
 
-    def get(self, key):
+    def get(self, key: str) -> tuple[bool, str] | None:
         """(ok, report) recorded for `key`, else None (no file, another key, unreadable)."""
         try:
             with open(self.path, encoding="utf-8") as f:
@@ -170,7 +181,7 @@ class TeamCache:
             return None
         return data["ok"], data["report"]
 
-    def put(self, key, ok, report):
+    def put(self, key: str, ok: bool, report: str) -> None:
         """Record the verdict (written to a temporary file, then renamed)."""
         tmp = f"{self.path}.tmp{os.getpid()}"
         with open(tmp, "w", encoding="utf-8") as f:

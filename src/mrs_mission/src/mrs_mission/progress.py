@@ -12,8 +12,16 @@ Events are applied as the simulator applied them (`mrs_sim_bridge.rules`): the e
 an event is found from the `(effects[i])` key in its detail, else from its robot and kind.
 """
 
+from __future__ import annotations
+
 import re
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
+
+if TYPE_CHECKING:
+    from mrs_sim_bridge.scenario import EffectSpec, Scenario, Selector
+
+    from .records import Event
 
 KEY_RE = re.compile(r"\((effects\[\d+\])\)")
 
@@ -24,13 +32,13 @@ class Tracked:
     type: str
     tag: str = ""
     holder: str = ""
-    appeared: float = None       # [s] simulated time, None before
-    gone: float = None           # [s]
-    handled: float = None        # [s]
-    history: list = field(default_factory=list)   # [(t, kind, robot)]
+    appeared: float | None = None  # [s] simulated time, None before
+    gone: float | None = None      # [s]
+    handled: float | None = None   # [s]
+    history: list[tuple[float, str, str]] = field(default_factory=list)   # [(t, kind, robot)]
 
 
-def _static_match(sel, obj, robot):
+def _static_match(sel: Selector | None, obj: Tracked, robot: str) -> bool:
     """Selector `sel` on the conditions that do not depend on positions."""
     if sel is None:
         return True
@@ -53,12 +61,12 @@ def _static_match(sel, obj, robot):
 class ObjectTracker:
     """The objects of a `mrs_sim_bridge.scenario.Scenario`, updated with `on_event`."""
 
-    def __init__(self, scenario):
+    def __init__(self, scenario: Scenario) -> None:
         self.effects = tuple(scenario.effects)
         self.by_key = {e.key: e for e in self.effects if e.key}
         self.objects = {o.id: Tracked(o.id, o.type, o.tag) for o in scenario.objects}
 
-    def actionable(self, obj):
+    def actionable(self, obj: Tracked) -> bool:
         """Whether some effect could still act on `obj` (see the module docstring)."""
         for e in self.effects:
             if e.do == "drop" and obj.holder != e.robot:
@@ -69,7 +77,7 @@ class ObjectTracker:
                 return True
         return False
 
-    def _effect_of(self, event):
+    def _effect_of(self, event: Event) -> EffectSpec | None:
         m = KEY_RE.search(event.detail or "")
         if m and m.group(1) in self.by_key:
             return self.by_key[m.group(1)]
@@ -78,7 +86,7 @@ class ObjectTracker:
                 return e
         return None
 
-    def on_event(self, event):
+    def on_event(self, event: Event) -> Tracked | None:
         """Apply one `records.Event`; returns the object's `Tracked` when it just became
         handled, else None."""
         obj = self.objects.get(event.object)
@@ -100,7 +108,7 @@ class ObjectTracker:
         return None
 
     @staticmethod
-    def _apply(effect, obj, t):
+    def _apply(effect: EffectSpec, obj: Tracked, t: float) -> None:
         if effect.do == "pick":
             obj.holder = effect.robot
         elif effect.do in ("drop", "place"):
@@ -110,9 +118,9 @@ class ObjectTracker:
         if effect.set_tag is not None:
             obj.tag = effect.set_tag
 
-    def pending(self):
+    def pending(self) -> list[Tracked]:
         """Objects not handled yet (not appeared yet included), in scenario order."""
         return [o for o in self.objects.values() if o.handled is None]
 
-    def done(self):
+    def done(self) -> bool:
         return not self.pending()

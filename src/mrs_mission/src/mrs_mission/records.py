@@ -5,7 +5,13 @@ stamped with simulated time [s]; the monitor, the report and the runtime check r
 these, so unit tests build them by hand.
 """
 
+from __future__ import annotations
+
+from collections.abc import Hashable, Iterable
 from dataclasses import dataclass, field
+from typing import Any, TypeVar, cast
+
+H = TypeVar("H", bound=Hashable)
 
 PHASES = ("IDLE", "NAVIGATING", "ACTING", "WAITING", "HALTED")   # mrs_msgs/ExecutorStatus
 HALTED = 4
@@ -16,10 +22,10 @@ class Props:
     """/R/props (the executor's outputs) or /R/sensors (the robot's sensors)."""
     t: float
     robot: str
-    values: dict                 # name -> bool
+    values: dict[str, bool]      # name -> bool
     region: str = ""
     state: int = -1
-    recv: float = None           # [s] when the recorder received it (None: unknown)
+    recv: float | None = None    # [s] when the recorder received it (None: unknown)
     seq: int = -1                # its place among the bag's messages (-1: unknown)
 
 
@@ -35,18 +41,18 @@ class Status:
     from_state: int = -1
     to_state: int = -1
     trigger: str = ""
-    inputs: dict = field(default_factory=dict)
-    waiting_for: tuple = ()
+    inputs: dict[str, bool] = field(default_factory=dict)
+    waiting_for: tuple[str, ...] = ()
     error: str = ""
     assumption: str = ""
     assumption_location: str = ""
 
     @property
-    def phase_name(self):
+    def phase_name(self) -> str:
         return PHASES[self.phase] if 0 <= self.phase < len(PHASES) else str(self.phase)
 
     @property
-    def halted(self):
+    def halted(self) -> bool:
         return self.phase == HALTED
 
 
@@ -72,7 +78,7 @@ class Pose:
     x: float
     y: float
     yaw: float = 0.0
-    recv: float = None           # [s] when the recorder received it (None: unknown)
+    recv: float | None = None    # [s] when the recorder received it (None: unknown)
     seq: int = -1                # its place among the bag's messages (-1: unknown)
 
 
@@ -89,45 +95,50 @@ class NavGoal:
 @dataclass
 class Recording:
     """Everything of one mission, per kind and robot, in time order."""
-    info: dict = field(default_factory=dict)
-    props: dict = field(default_factory=dict)        # robot -> [Props]
-    sensors: dict = field(default_factory=dict)      # robot -> [Props]
-    status: dict = field(default_factory=dict)       # robot -> [Status]
-    truth: dict = field(default_factory=dict)        # robot -> [Pose]
-    localized: dict = field(default_factory=dict)    # robot -> [Pose]
-    navigation: dict = field(default_factory=dict)   # robot -> [NavGoal]
-    events: list = field(default_factory=list)       # [Event]
-    topics: dict = field(default_factory=dict)       # topic -> message count
+    info: dict[str, Any] = field(default_factory=dict)         # the bag's mission info (JSON)
+    props: dict[str, list[Props]] = field(default_factory=dict)
+    sensors: dict[str, list[Props]] = field(default_factory=dict)
+    status: dict[str, list[Status]] = field(default_factory=dict)
+    truth: dict[str, list[Pose]] = field(default_factory=dict)
+    localized: dict[str, list[Pose]] = field(default_factory=dict)
+    navigation: dict[str, list[NavGoal]] = field(default_factory=dict)
+    events: list[Event] = field(default_factory=list)
+    topics: dict[str, int] = field(default_factory=dict)       # topic -> message count
     end_time: float = 0.0                            # [s] the last simulated time seen
 
-    def add(self, kind, record):
+    def add(self, kind: str, record: Record) -> None:
         """Append `record` to the list of `kind` ("events" or a per-robot kind)."""
         if kind == "events":
-            self.events.append(record)
+            self.events.append(cast(Event, record))    # the "events" kind holds Events
         else:
             getattr(self, kind).setdefault(record.robot, []).append(record)
         self.end_time = max(self.end_time, record.t)
 
-    def robots(self):
+    def robots(self) -> list[str]:
         names = list(self.info.get("robots", []))
         for table in (self.props, self.status, self.truth):
             names += [r for r in table if r not in names]
         return names
 
-    def sort(self):
+    def sort(self) -> None:
         """Put every list in time order (a bag is ordered by receipt, stamps may differ);
         an event recorded twice (the same time, kind, object, robot, region and place) is
         kept once."""
         self.events = unique_in_order(sorted(self.events, key=lambda r: r.t))
-        for table in (self.props, self.sensors, self.status, self.truth, self.localized,
-                      self.navigation):
+        tables: tuple[dict[str, list[Any]], ...] = (
+            self.props, self.sensors, self.status, self.truth, self.localized, self.navigation)
+        for table in tables:
             for records in table.values():
                 records.sort(key=lambda r: r.t)
 
 
-def unique_in_order(records):
+Record = Props | Status | Event | Pose | NavGoal     # one record of a Recording
+
+
+def unique_in_order(records: Iterable[H]) -> list[H]:
     """`records` (hashable, in time order) without the repeats of a record already kept."""
-    seen, out = set(), []
+    seen: set[H] = set()
+    out: list[H] = []
     for r in records:
         if r not in seen:
             seen.add(r)

@@ -1,18 +1,25 @@
 """The report's summary (`report.summarize`) as Markdown: what a reader looks at first."""
 
+from __future__ import annotations
 
-def _cell(x):
+from collections.abc import Iterable, Mapping, Sequence
+from typing import Any
+
+Json = Mapping[str, Any]      # a part of the summary (JSON: its values are arbitrary)
+
+
+def _cell(x: object) -> str:
     return "-" if x is None or x == "" else str(x).replace("|", "\\|")
 
 
-def _table(header, rows):
+def _table(header: Sequence[str], rows: Iterable[Sequence[object]]) -> list[str]:
     out = ["| " + " | ".join(header) + " |", "|" + "---|" * len(header)]
     out += ["| " + " | ".join(_cell(c) for c in row) + " |" for row in rows]
     return out
 
 
-def _reactions(rs):
-    parts = []
+def _reactions(rs: Iterable[Json]) -> str:
+    parts: list[str] = []
     for x in rs:
         via = f", called by {x['via'].split('.')[0]}" if x.get("via") else ""
         if x["reacted_s"] is None:
@@ -22,7 +29,7 @@ def _reactions(rs):
     return "; ".join(parts)
 
 
-def _continuous(c):
+def _continuous(c: Json) -> list[str]:
     """The continuous check and the reaction table."""
     if not c.get("robots"):
         return []
@@ -40,7 +47,7 @@ def _continuous(c):
              f"{_cell(t['moving_latency_median_s'])} s, max {_cell(t['moving_latency_max_s'])} s "
              f"({t['moving_reactions']} changes).", ""]
     for robot, checks in c["robots"].items():
-        rows = []
+        rows: list[tuple[object, ...]] = []
         for f in checks:
             if f["shape"] == "response":
                 detail = (f"{f['answered']} of {f['triggered']} answered, longest wait "
@@ -66,7 +73,8 @@ def _continuous(c):
     return lines
 
 
-def markdown(s):
+def markdown(s: Json) -> str:
+    """The summary `s` as a Markdown document."""
     lines = [f"# Mission report: {_cell(s['spec'])}", "",
              f"- scenario: `{s['scenario']}`", f"- bag: `{s['bag']}`",
              f"- simulated time: {s['duration_s']} s; robots: {', '.join(s['robots'])}",

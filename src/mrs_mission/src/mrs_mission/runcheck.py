@@ -30,11 +30,21 @@ safety verdict "violated" is definite, since no continuation repairs a bad prefi
 run can show but never refute.
 """
 
-from dataclasses import dataclass, field
+from __future__ import annotations
 
-from mrs_synthesis.logic.formula import evaluate, variables
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any
+
+from mrs_synthesis.logic.formula import Formula, evaluate, variables
 
 from .analysis import EPS, Timeline
+
+if TYPE_CHECKING:
+    from mrs_synthesis.game import Conjunct, Game, IntVar
+    from mrs_synthesis.maps.regions import RegionMap
+
+    from .records import Pose, Props
 
 GUARANTEE_PARTS = ("sys_init", "sys_safety", "sys_justice")
 ASSUMPTION_PARTS = ("env_init", "env_safety", "env_justice")
@@ -46,7 +56,7 @@ KIND = {"sys_init": "initial", "env_init": "initial", "sys_safety": "safety",
 class Step:
     t: float
     state: int
-    values: dict            # every proposition of the game's formulas -> bool
+    values: dict[str, bool]  # every proposition of the game's formulas -> bool
     region: str             # where the robot was (ground truth, else the state's)
     state_region: str
     follows: bool = True    # a transition of the automaton from the step before
@@ -59,13 +69,13 @@ class Verdict:
     location: str
     text: str
     role: str               # "guarantee" or "assumption"
-    kinds: list = field(default_factory=list)     # initial / safety / justice of its conjuncts
+    kinds: list[str] = field(default_factory=list)  # initial / safety / justice of its conjuncts
     checked: int = 0        # evaluations made
-    violations: list = field(default_factory=list)   # [(t, conjunct formula text)]
-    justice_held: int = None     # steps on which its justice part held (None: no justice)
+    violations: list[tuple[float, str]] = field(default_factory=list)  # [(t, conjunct text)]
+    justice_held: int | None = None   # steps on which its justice part held (None: no justice)
 
     @property
-    def verdict(self):
+    def verdict(self) -> str:
         if self.violations:
             return "violated"
         if self.justice_held == 0:
@@ -75,13 +85,15 @@ class Verdict:
         return "held"
 
 
-def steps(props, automaton, game, truth=(), regions=None):
+def steps(props: Iterable[Props], automaton: Mapping[str, Any], game: Game,
+          truth: Iterable[Pose] = (), regions: RegionMap | None = None) -> list[Step]:
     """The recorded `Step`s of one robot (see the module docstring)."""
     by_id = {s["id"]: s for s in automaton["states"]}
     line = Timeline(truth)
     var = game.region_var()
     sensed = game.sensed_var()
-    out, last = [], None
+    out: list[Step] = []
+    last: int | None = None
     for p in props:
         if p.state < 0 or p.state == last or p.state not in by_id:
             continue
@@ -96,6 +108,8 @@ def steps(props, automaton, game, truth=(), regions=None):
         if pose is not None and regions is not None:
             region = regions.region_at(pose.x, pose.y) or state_region
         if sensed is not None:
+            if var is None:
+                raise AssertionError("a game with a sensed region has a commanded one")
             region = state_region
             _put_location(values, sensed, state_region)
             _put_location(values, var, q.get("goto", state_region))
@@ -107,12 +121,12 @@ def steps(props, automaton, game, truth=(), regions=None):
     return out
 
 
-def gaps(run):
+def gaps(run: Sequence[Step]) -> int:
     """How many recorded steps do not follow their predecessor in the automaton."""
     return sum(1 for s in run[1:] if not s.follows)
 
 
-def _put_region(values, var, region):
+def _put_region(values: dict[str, bool], var: IntVar, region: str) -> None:
     """The region propositions and the bits of the robot's location variable."""
     for name in var.values:
         values[name] = name == region
@@ -122,7 +136,7 @@ def _put_region(values, var, region):
             values[bit] = bool(k >> i & 1)
 
 
-def _put_location(values, var, region):
+def _put_location(values: dict[str, bool], var: IntVar, region: str) -> None:
     """Fast/slow: ``Yard@loc`` (``Yard@goto``) and the bits of `var` holding `region`."""
     for name in var.values:
         values[f"{name}@{var.name}"] = name == region
@@ -131,9 +145,9 @@ def _put_location(values, var, region):
         values[bit] = bool(k >> i & 1)
 
 
-def check(robot, game, run):
+def check(robot: str, game: Game, run: Sequence[Step]) -> list[Verdict]:
     """[Verdict] for every source formula of `game` on the steps `run`, guarantees first."""
-    verdicts = {}
+    verdicts: dict[tuple[str, str], Verdict] = {}
     for part, conjuncts in game.parts():
         role = "guarantee" if part in GUARANTEE_PARTS else "assumption"
         for c in conjuncts:
@@ -147,7 +161,7 @@ def check(robot, game, run):
     return sorted(verdicts.values(), key=lambda v: v.role != "guarantee")
 
 
-def _check_conjunct(v, part, c, run):
+def _check_conjunct(v: Verdict, part: str, c: Conjunct, run: Sequence[Step]) -> None:
     f = c.formula
     if not run:
         return
@@ -169,24 +183,24 @@ def _check_conjunct(v, part, c, run):
                 v.violations.append((b.t, _text(c)))
     else:
         nxt = bool(variables(f)[1])
-        pairs = [(a, b if b is not None and b.follows else None)
-                 for a, b in zip(run, run[1:] + [None])]
+        later: list[Step | None] = [*run[1:], None]
+        pairs = [(a, b if b is not None and b.follows else None) for a, b in zip(run, later)]
         held = sum(1 for a, b in pairs if (b is not None or not nxt) and _holds(f, a, b))
         v.justice_held = held if v.justice_held is None else min(v.justice_held, held)
 
 
-def _holds(f, a, b):
+def _holds(f: Formula, a: Step, b: Step | None) -> bool:
     return evaluate(f, a.values, b.values if b is not None else None)
 
 
-def _text(c):
+def _text(c: Conjunct) -> str:
     from mrs_synthesis.logic.formula import to_text
     return to_text(c.formula)
 
 
-def first_violation(verdicts):
+def first_violation(verdicts: Iterable[Verdict]) -> tuple[float, Verdict] | None:
     """The earliest violation among `verdicts` as (t, Verdict), or None."""
-    best = None
+    best: tuple[float, Verdict] | None = None
     for v in verdicts:
         for t, _ in v.violations:
             if best is None or t < best[0] - EPS:

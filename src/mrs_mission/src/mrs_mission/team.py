@@ -12,12 +12,19 @@ this machine) must not hold a mission back without a word. A check stopped so is
 settled: ok is False and the text says so and how to run it in full.
 """
 
+from __future__ import annotations
+
 import multiprocessing
+from collections.abc import Mapping
+from multiprocessing.connection import Connection
+from typing import Any
 
 from mrs_synthesis.team import check_team
 
+Automata = Mapping[str, str | dict[str, Any]]   # robot -> automaton file or loaded JSON
 
-def _check(spec, automata, pipe):
+
+def _check(spec: str, automata: Automata | None, pipe: Connection) -> None:
     try:
         result = check_team(spec, automata)
         pipe.send((bool(result.ok), str(result)))
@@ -27,7 +34,8 @@ def _check(spec, automata, pipe):
         pipe.close()
 
 
-def team_check(spec, automata, timeout=None):
+def team_check(spec: str, automata: Automata | None,
+               timeout: float | None = None) -> tuple[bool, str, bool]:
     """(ok, text, settled) of the team check, bounded by `timeout` [s] (None: unbounded)."""
     if timeout is None:
         result = check_team(spec, automata)
