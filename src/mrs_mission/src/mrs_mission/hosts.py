@@ -37,14 +37,24 @@ must be an IPv4 address, got 'r1.local'`). `HostsPlan.check_robots(names)` check
 robots against a spec's.
 """
 
+from __future__ import annotations
+
 import ipaddress
 import os
 import re
 import shlex
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any, NoReturn
 
 from mrs_sim_bridge import yaml_marks
 from mrs_synthesis.files import shown
+
+if TYPE_CHECKING:
+    from .procs import ProcessSpec
+
+KeyPath = tuple[Any, ...]
+Mark = tuple[int, int] | None          # (line, col) in the file, when known
 
 HOST_NAME_RE = re.compile(r"[A-Za-z][A-Za-z0-9_-]*\Z")
 TOP_KEYS = ("hosts", "robots")
@@ -60,12 +70,12 @@ class Host:
     children) and the `setup` file a remote host sources before each command."""
     name: str
     address: str
-    run: tuple = ()
+    run: tuple[str, ...] = ()
     remote: bool = False
     setup: str = ""
 
     @property
-    def local(self):
+    def local(self) -> bool:
         return not self.remote
 
 
@@ -74,35 +84,35 @@ class HostsPlan:
     """A validated hosts file: `hosts` in file order (the first runs the master, the bridge,
     the recorder and the runner), `robots` robot -> host name, `path` the file."""
     path: str
-    hosts: tuple
-    robots: tuple                      # ((robot, host name), ...) in file order
-    robot_marks: tuple = ()            # ((robot, (line, col)), ...) for errors
+    hosts: tuple[Host, ...]
+    robots: tuple[tuple[str, str], ...]          # ((robot, host name), ...) in file order
+    robot_marks: tuple[tuple[str, Mark], ...] = ()  # ((robot, (line, col)), ...) for errors
 
     @property
-    def first(self):
+    def first(self) -> Host:
         return self.hosts[0]
 
-    def host(self, name):
+    def host(self, name: str) -> Host:
         for h in self.hosts:
             if h.name == name:
                 return h
         raise KeyError(name)
 
-    def host_of(self, robot):
+    def host_of(self, robot: str) -> Host:
         """The `Host` that runs `robot`'s nodes."""
         return self.host(dict(self.robots)[robot])
 
-    def addresses(self):
+    def addresses(self) -> list[str]:
         """Every address a process of the mission listens on, first host first, once each."""
         used = [self.first.name] + [h for _, h in self.robots]
-        out = []
+        out: list[str] = []
         for name in used:
             address = self.host(name).address
             if address not in out:
                 out.append(address)
         return out
 
-    def check_robots(self, names):
+    def check_robots(self, names: Sequence[str]) -> None:
         """Raise `YamlFileError` unless the file places exactly the robots `names` (a
         specification's, in its order)."""
         placed = dict(self.robots)
@@ -123,7 +133,7 @@ class HostsPlan:
                 line, col)
 
 
-def load_hosts(path):
+def load_hosts(path: str | os.PathLike[str]) -> HostsPlan:
     """The `HostsPlan` of the hosts file at `path`; `YamlFileError` (one line) when it is
     missing or invalid."""
     doc, marks = yaml_marks.load(path)
@@ -131,14 +141,15 @@ def load_hosts(path):
 
 
 class _Reader:
-    def __init__(self, path, marks):
+    def __init__(self, path: str, marks: yaml_marks.Marks) -> None:
         self.path = path
         self.marks = marks
 
-    def fail(self, keypath, problem, at_key=False):
+    def fail(self, keypath: KeyPath, problem: str, at_key: bool = False) -> NoReturn:
         raise self.marks.error(keypath, problem, at_key)
 
-    def mapping(self, value, keypath, keys, required):
+    def mapping(self, value: Any, keypath: KeyPath, keys: Sequence[str],
+                required: Sequence[str]) -> None:
         if not isinstance(value, dict):
             self.fail(keypath, f"must be a mapping with the keys {', '.join(keys)}")
         for key in value:
@@ -149,13 +160,13 @@ class _Reader:
             if key not in value:
                 self.fail(keypath, f"missing key '{key}'")
 
-    def plan(self, doc):
+    def plan(self, doc: Any) -> HostsPlan:
         self.mapping(doc, (), TOP_KEYS, TOP_KEYS)
         items = doc["hosts"]
         if not isinstance(items, list) or not items:
             self.fail(("hosts",), "must be a list of hosts (name, address, run), the first "
                       "being the machine run_mission runs on")
-        hosts = []
+        hosts: list[Host] = []
         for i, item in enumerate(items):
             hosts.append(self.host(item, ("hosts", i), hosts))
         if hosts[0].run:
@@ -166,7 +177,7 @@ class _Reader:
         self.reachable(hosts, robots)
         return HostsPlan(self.path, tuple(hosts), robots, robot_marks)
 
-    def host(self, item, kp, earlier):
+    def host(self, item: Any, kp: KeyPath, earlier: Sequence[Host]) -> Host:
         self.mapping(item, kp, HOST_KEYS, ("name", "address"))
         name = item["name"]
         if not isinstance(name, str) or not HOST_NAME_RE.match(name):
@@ -193,7 +204,7 @@ class _Reader:
                       "processes inherit the runner's environment)", at_key=True)
         return Host(name, address, run, remote, setup)
 
-    def address(self, value, kp):
+    def address(self, value: Any, kp: KeyPath) -> str:
         try:
             address = ipaddress.IPv4Address(value) if isinstance(value, str) else None
         except ValueError:
@@ -204,7 +215,7 @@ class _Reader:
             self.fail(kp, f"{address} is not the address of one host")
         return str(address)
 
-    def command(self, value, kp):
+    def command(self, value: Any, kp: KeyPath) -> tuple[str, ...]:
         if value is None:
             return ()
         if isinstance(value, str):
@@ -221,12 +232,14 @@ class _Reader:
                       f"'ip netns exec ns1', or a list of words), got {shown(value)}")
         return tuple(words)
 
-    def robots(self, value, hosts):
+    def robots(self, value: Any, hosts: Sequence[Host]) -> tuple[tuple[tuple[str, str], ...],
+                                                                  tuple[tuple[str, Mark], ...]]:
         names = [h.name for h in hosts]
         if not isinstance(value, dict) or not value:
             self.fail(("robots",), "must map each robot to the name of its host (hosts: "
                       f"{', '.join(names)})")
-        out, marks = [], [("", self.marks.at(("robots",)))]
+        out: list[tuple[str, str]] = []
+        marks: list[tuple[str, Mark]] = [("", self.marks.at(("robots",)))]
         for robot, host in value.items():
             kp = ("robots", robot)
             if not isinstance(robot, str) or not re.match(r"[A-Za-z][A-Za-z0-9_]*\Z", robot):
@@ -237,7 +250,7 @@ class _Reader:
             marks.append((robot, self.marks.keys.get(kp)))
         return tuple(out), tuple(marks)
 
-    def reachable(self, hosts, robots):
+    def reachable(self, hosts: Sequence[Host], robots: Iterable[tuple[str, str]]) -> None:
         """With hosts of their own, a loopback address cannot be reached by the others."""
         used = [hosts[0]] + [h for h in hosts if h.name in {n for _, n in robots}]
         if len({h.name for h in used}) < 2:
@@ -250,7 +263,7 @@ class _Reader:
 
 # -- starting and stopping a process on a host -------------------------------------------
 
-def remote_command(host, argv, env):
+def remote_command(host: Host, argv: Iterable[str], env: Iterable[tuple[str, str]]) -> str:
     """The one shell line a remote host runs for `argv` with the environment entries `env`
     ((key, value), ...): source the setup file, then a new session that prints its id
     (`REMOTE_PGID`) and execs the command."""
@@ -263,7 +276,8 @@ def remote_command(host, argv, env):
     return line
 
 
-def launch_argv(host, argv, env=()):
+def launch_argv(host: Host, argv: Iterable[str],
+                env: Iterable[tuple[str, str]] = ()) -> tuple[str, ...]:
     """The local command that runs `argv` on `host`: `argv` itself on the runner's machine,
     `RUN argv` on a local host with a prefix (the environment comes from the runner), and
     `RUN 'shell line'` on a remote host (the environment `env` in that line)."""
@@ -274,7 +288,7 @@ def launch_argv(host, argv, env=()):
     return tuple(host.run) + (remote_command(host, argv, env),)
 
 
-def kill_command(run, pgid, signum):
+def kill_command(run: Iterable[str], pgid: int, signum: int) -> tuple[str, ...]:
     """The local command that sends signal `signum` to process group `pgid` on the remote
     host started with the prefix `run`."""
     import signal
@@ -283,7 +297,7 @@ def kill_command(run, pgid, signum):
     return tuple(run) + (f"kill -{name} -{int(pgid)}",)
 
 
-def remote_pgid(log_path):
+def remote_pgid(log_path: str) -> int | None:
     """The remote process group a remote process printed first into its log, or None
     when it has not printed it (yet)."""
     try:
@@ -298,7 +312,8 @@ def remote_pgid(log_path):
     return None
 
 
-def signal_remote(run, log_path, signum, timeout=REMOTE_KILL_TIMEOUT):
+def signal_remote(run: Iterable[str], log_path: str, signum: int,
+                  timeout: float = REMOTE_KILL_TIMEOUT) -> str:
     """Send `signum` to the remote process group whose id the process logging to
     `log_path` printed, through the host's prefix `run`. Returns "" when sent, else why
     not (the group id not printed yet, the kill command failed)."""
@@ -321,7 +336,7 @@ def signal_remote(run, log_path, signum, timeout=REMOTE_KILL_TIMEOUT):
     return ""
 
 
-def place(spec, host, env):
+def place(spec: ProcessSpec, host: Host, env: Iterable[tuple[str, str]]) -> ProcessSpec:
     """`spec` (a `procs.ProcessSpec`) run on `host` with the mission's environment entries
     `env` for that host ((key, value), ...; `master.master_env`): its command through the
     host's prefix, its environment, and for a remote host the prefix its signals take."""

@@ -12,12 +12,16 @@ A `watchdog.Watchdog` knows every child's group: if the runner dies without stop
 them (SIGKILL), it stops them in the same order, so nothing is left behind.
 """
 
+from __future__ import annotations
+
 import logging
 import os
 import signal
 import subprocess
 import time
+from collections.abc import Collection, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import cast
 
 log = logging.getLogger(__name__)
 
@@ -34,17 +38,17 @@ class ProcessSpec:
     """
 
     name: str
-    argv: tuple
+    argv: tuple[str, ...]
     stage: str
     robot: str = ""
     node: str = ""
-    env: tuple = ()                  # ((key, value), ...)
+    env: tuple[tuple[str, str], ...] = ()    # ((key, value), ...)
     stop_signal: int = signal.SIGINT
     stop_timeout: float = 10.0       # [s] of wall time before SIGTERM, then as long before SIGKILL
     host: str = ""                   # the host it runs on ("" for the runner's machine)
-    remote_kill: tuple = ()          # a remote host's command prefix: signals go there
+    remote_kill: tuple[str, ...] = ()  # a remote host's command prefix: signals go there
 
-    def command_line(self):
+    def command_line(self) -> str:
         """The command as one shell-readable line (for logs and the report)."""
         import shlex
         return " ".join(shlex.quote(a) for a in self.argv)
@@ -53,16 +57,16 @@ class ProcessSpec:
 @dataclass
 class Child:
     spec: ProcessSpec
-    popen: object
+    popen: subprocess.Popen[bytes]
     log_path: str
     started: float                   # time.monotonic() at start
-    returncode: int = None
+    returncode: int | None = None
     stopped_by: str = ""             # "" (exited on its own), or the signal that ended it
     reported: bool = field(default=False)
-    remote_problems: list = field(default_factory=list)   # remote signals that failed
+    remote_problems: list[str] = field(default_factory=list)   # remote signals that failed
 
     @property
-    def pid(self):
+    def pid(self) -> int:
         return self.popen.pid
 
 
@@ -79,16 +83,17 @@ class ProcessGroup:
     """Children started with `start`, watched with `poll`, stopped with `stop`; `close()`
     once every child is stopped (`stop()` without `keep` does it)."""
 
-    def __init__(self, log_dir, env=None, order=STOP_ORDER):
+    def __init__(self, log_dir: str, env: Mapping[str, str] | None = None,
+                 order: Sequence[str] = STOP_ORDER) -> None:
         from .watchdog import Watchdog
         self.log_dir = log_dir
         self.env = dict(os.environ if env is None else env)
-        self.children = []
+        self.children: list[Child] = []
         self.order = order
         os.makedirs(log_dir, exist_ok=True)
-        self.watchdog = Watchdog(os.path.join(log_dir, "watchdog.log"))
+        self.watchdog: Watchdog | None = Watchdog(os.path.join(log_dir, "watchdog.log"))
 
-    def start(self, spec):
+    def start(self, spec: ProcessSpec) -> Child:
         """Start `spec` now; returns its `Child`. Raises OSError when it cannot be run."""
         env = dict(self.env)
         env.update(dict(spec.env))
@@ -107,15 +112,15 @@ class ProcessGroup:
         log.debug("started %s (pid %d): %s", spec.name, popen.pid, spec.command_line())
         return child
 
-    def get(self, name):
+    def get(self, name: str) -> Child:
         for child in self.children:
             if child.spec.name == name:
                 return child
         raise KeyError(f"no process {name!r}; processes: {', '.join(c.spec.name for c in self.children)}")
 
-    def poll(self):
+    def poll(self) -> list[Child]:
         """Children that exited since the last call (each reported once), in start order."""
-        out = []
+        out: list[Child] = []
         for child in self.children:
             if child.returncode is None:
                 child.returncode = child.popen.poll()
@@ -124,21 +129,22 @@ class ProcessGroup:
                 out.append(child)
         return out
 
-    def running(self):
+    def running(self) -> list[Child]:
         return [c for c in self.children if c.popen.poll() is None]
 
-    def stop(self, order=None, keep=()):
+    def stop(self, order: Sequence[str] | None = None,
+             keep: Collection[str] = ()) -> list[Stopped]:
         """Stop every child still running, stage by stage, except the stages in `keep`;
         returns a `Stopped` per child stopped (or found exited), in start order."""
         order = self.order if order is None else order
         ranks = {stage: i for i, stage in enumerate(order)}
-        stages = []
+        stages: list[str] = []
         for child in self.children:
             stage = child.spec.stage
             if stage not in stages and stage not in keep:
                 stages.append(stage)
         stages.sort(key=lambda s: ranks.get(s, len(order)))
-        results = {}
+        results: dict[str, Stopped | None] = {}
         for stage in stages:
             members = [c for c in self.children if c.spec.stage == stage]
             for child in members:
@@ -146,15 +152,17 @@ class ProcessGroup:
             self._wait_stage(members, results)
         if not keep:
             self.close()
-        return [results[c.spec.name] for c in self.children if c.spec.name in results]
+        # _wait_stage replaced every None (a child signalled) by how it stopped
+        return cast("list[Stopped]",
+                    [results[c.spec.name] for c in self.children if c.spec.name in results])
 
-    def close(self):
+    def close(self) -> None:
         """Tell the watchdog that every child is stopped (it then exits, acting on nothing)."""
         if self.watchdog is not None:
             self.watchdog.done()
             self.watchdog = None
 
-    def _stop_stage_member(self, child):
+    def _stop_stage_member(self, child: Child) -> Stopped | None:
         if child.popen.poll() is not None:
             child.returncode = child.popen.returncode
             return Stopped(child.spec.name, child.spec.stage, child.returncode, "exited")
@@ -162,7 +170,7 @@ class ProcessGroup:
         child.stopped_by = signal.Signals(child.spec.stop_signal).name
         return None
 
-    def _wait_stage(self, members, results):
+    def _wait_stage(self, members: Sequence[Child], results: dict[str, Stopped | None]) -> None:
         """Wait for the signalled members of a stage, escalating to SIGTERM and SIGKILL."""
         pending = [c for c in members if results[c.spec.name] is None]
         for escalation in (None, signal.SIGTERM, signal.SIGKILL):
@@ -185,7 +193,7 @@ class ProcessGroup:
                                                    child.returncode, child.stopped_by)
 
 
-def _signal(child, sig):
+def _signal(child: Child, sig: int) -> None:
     """Send `sig` to the child's process group (rosrun execs the node, roscore forks). A
     child on a remote host is the ssh client: the signal goes to the remote group
     (`hosts.signal_remote`), and only SIGKILL (or a failed remote signal) ends the client."""
@@ -203,7 +211,7 @@ def _signal(child, sig):
         pass
 
 
-def tail(path, lines=15):
+def tail(path: str, lines: int = 15) -> str:
     """The last `lines` lines of a log file ("" when it cannot be read)."""
     try:
         with open(path, "rb") as f:

@@ -8,10 +8,13 @@ scratch directory beside the bag and, when it succeeds, moves the result to `bag
 removes `active`.
 """
 
+from __future__ import annotations
+
 import os
 import shutil
 import subprocess
 import tempfile
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 REINDEX_TIMEOUT = 300.0      # [s] of wall time for `rosbag reindex`
@@ -24,7 +27,8 @@ class Reindexed:
     message: str     # what happened, for the user
 
 
-def reindex(active, bag, timeout=REINDEX_TIMEOUT, command=("rosbag", "reindex")):
+def reindex(active: str, bag: str, timeout: float = REINDEX_TIMEOUT,
+            command: Sequence[str] = ("rosbag", "reindex")) -> Reindexed:
     """Rebuild the index of `active` into `bag` with `rosbag reindex` (see the module
     docstring). Never raises for a failed reindex: the result says what happened."""
     if not os.path.isfile(active):

@@ -4,35 +4,45 @@
 configuration (OUT/mission.rviz, `viz.rviz_config`). rviz opens on $DISPLAY; under a
 headless machine run the mission inside `xvfb-run`, or give it an Xvfb display."""
 
+from __future__ import annotations
+
 import os
+from collections.abc import Iterable
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 from .procs import ProcessSpec
 from .viz.rviz_config import map_bounds, rviz_config
 from .viz.urdf import robot_urdf
+
+if TYPE_CHECKING:
+    from mrs_sim_bridge.scenario import Scenario
+
+    from .plan import MissionConfig
 
 STAGE = "viz"
 
 
 @dataclass(frozen=True)
 class VizPlan:
-    params: tuple        # ((name, value), ...) to set on the master before the processes
-    processes: tuple     # ProcessSpec, in start order
+    params: tuple[tuple[str, str], ...]   # ((name, value), ...) to set on the master first
+    processes: tuple[ProcessSpec, ...]    # in start order
     config_path: str     # the .rviz file written
 
 
-def scan_height(bridge_params):
+def scan_height(bridge_params: Iterable[tuple[str, Any]]) -> float:
     """The laser height [m] the bridge uses (its ~scan_height, or the default)."""
     from mrs_sim_bridge.laser import LaserConfig
     return float(dict(bridge_params).get("scan_height", LaserConfig().height))
 
 
-def plan_viz(config, scenario, out_dir):
+def plan_viz(config: MissionConfig, scenario: Scenario, out_dir: str) -> VizPlan:
     """The `VizPlan` of a mission (`plan.MissionConfig`, its loaded scenario); writes
     OUT/mission.rviz."""
     specs = {r.name: r for r in scenario.robots}
     height = scan_height(config.bridge_params)
-    params, procs = [], []
+    params: list[tuple[str, str]] = []
+    procs: list[ProcessSpec] = []
     names = [r.name for r in config.robots]
     procs.append(ProcessSpec(
         "mission_viz", ("rosrun", "mrs_mission", "mission_viz", "__name:=mission_viz",
@@ -50,6 +60,8 @@ def plan_viz(config, scenario, out_dir):
             STAGE, robot.name, f"/{robot.name}/robot_state_publisher"))
     path = os.path.abspath(os.path.join(out_dir, "mission.rviz"))
     os.makedirs(os.path.dirname(path), exist_ok=True)
+    if scenario.occupancy is None:
+        raise AssertionError("a mission's scenario has a map (load_scenario loads it)")
     with open(path, "w") as f:
         f.write(rviz_config(names, map_bounds(scenario.occupancy)))
     procs.append(ProcessSpec("rviz", ("rosrun", "rviz", "rviz", "-d", path, "__name:=rviz"),

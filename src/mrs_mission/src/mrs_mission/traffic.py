@@ -15,9 +15,16 @@ them (the interface counters of `bench/hosts.py` have it).
 seconds, hosts_of_robots)` turns the connections into per-topic and per-host rates.
 """
 
+from __future__ import annotations
+
 import socket
 import xmlrpc.client
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import asdict, dataclass
+from typing import TYPE_CHECKING, Any
+
+if TYPE_CHECKING:
+    from .master import Master
 
 CALLER = "/mission_runner"
 
@@ -34,11 +41,11 @@ class Connection:
     subscriber_host: str
 
     @property
-    def crosses(self):
+    def crosses(self) -> bool:
         return self.publisher_host != self.subscriber_host
 
 
-def _call(uri, method, timeout):
+def _call(uri: str, method: str, timeout: float) -> Any:
     old = socket.getdefaulttimeout()
     socket.setdefaulttimeout(timeout)
     try:
@@ -54,16 +61,16 @@ def _call(uri, method, timeout):
     return reply[2]
 
 
-def publications(uri, timeout=5.0):
+def publications(uri: str, timeout: float = 5.0) -> list[tuple[str, str, int, int]]:
     """[(topic, subscriber node, bytes, messages)] of the node at XML-RPC `uri`."""
     info = _call(uri, "getBusInfo", timeout)
     stats = _call(uri, "getBusStats", timeout)
-    destination = {}
+    destination: dict[tuple[str, int], str] = {}
     for row in info:
         conn_id, dest, direction, _transport, topic = row[:5]
         if direction == "o":
             destination[(topic, conn_id)] = dest
-    out = []
+    out: list[tuple[str, str, int, int]] = []
     for entry in stats[0]:           # rospy: [topic, bytes, conns]; roscpp: [topic, conns]
         topic, conns = entry[0], entry[-1]
         for row in conns:
@@ -74,12 +81,14 @@ def publications(uri, timeout=5.0):
     return out
 
 
-def collect(master, node_hosts, default_host, timeout=5.0):
+def collect(master: Master, node_hosts: Mapping[str, str], default_host: str,
+            timeout: float = 5.0) -> tuple[list[Connection], list[str]]:
     """Every publication connection of every node `master` (a `master.Master`) knows, as
     `Connection`s; `node_hosts` maps node name -> host (others: `default_host`). Returns
     (connections, problems): a node that does not answer is a problem, not an exception."""
     state = master.system_state()
-    connections, problems = [], []
+    connections: list[Connection] = []
+    problems: list[str] = []
     for node in sorted(state.nodes()):
         try:
             uri = master.lookup_node(node)
@@ -94,14 +103,16 @@ def collect(master, node_hosts, default_host, timeout=5.0):
     return connections, problems
 
 
-def summarize(connections, seconds, robot_hosts=()):
+def summarize(connections: Sequence[Connection], seconds: float,
+              robot_hosts: Iterable[tuple[str, str]] = ()) -> dict[str, Any]:
     """The traffic as plain values: per topic the bytes per second that cross hosts (summed
     over its connections), per host the bytes per second it sends and receives across
     hosts, and per robot those of its host; `seconds` is the time the counters ran
     (simulated seconds: the rate a real-time team needs). `robot_hosts` ((robot, host),
     ...)."""
     seconds = max(float(seconds), 1e-9)
-    per_topic, per_host = {}, {}
+    per_topic: dict[str, dict[str, Any]] = {}
+    per_host: dict[str, dict[str, Any]] = {}
     for c in connections:
         if not c.crosses:
             continue

@@ -16,35 +16,48 @@ them. A recorder stopped so closes its bag (SIGINT).
     python -m mrs_mission.watchdog      # reads the lines on stdin
 """
 
+from __future__ import annotations
+
 import json
 import os
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterable, Sequence
+from typing import IO, Any
+
+# a watched group: (pgid, signal, timeout [s], rank[, remote {"run": prefix, "log": path}])
+Group = tuple[int, int, float, int] | tuple[int, int, float, int, dict[str, Any] | None]
 
 
 class Watchdog:
     """The runner's end: `add(child)` for each child started, `done()` when all stopped."""
 
-    def __init__(self, log_path=None):
-        out = open(log_path, "ab") if log_path else subprocess.DEVNULL
+    def __init__(self, log_path: str | None = None) -> None:
+        out: IO[bytes] | int = open(log_path, "ab") if log_path else subprocess.DEVNULL
         try:
             self.proc = subprocess.Popen([sys.executable, "-m", __name__], stdin=subprocess.PIPE,
                                          stdout=out, stderr=subprocess.STDOUT,
                                          start_new_session=True, env=dict(os.environ))
         finally:
-            if log_path:
+            if log_path and not isinstance(out, int):
                 out.close()
 
-    def _send(self, line):
+    def _send(self, line: str) -> None:
         try:
-            self.proc.stdin.write(f"{line}\n".encode())
-            self.proc.stdin.flush()
+            self._stdin().write(f"{line}\n".encode())
+            self._stdin().flush()
         except (BrokenPipeError, ValueError, OSError):
             pass
 
-    def add(self, pgid, stop_signal, timeout, rank, remote=None):
+    def _stdin(self) -> IO[bytes]:
+        if self.proc.stdin is None:
+            raise AssertionError("the watchdog is started with stdin=PIPE")
+        return self.proc.stdin
+
+    def add(self, pgid: int, stop_signal: int, timeout: float, rank: int,
+            remote: tuple[Sequence[str], str] | None = None) -> None:
         """Watch group `pgid`; `remote` = (command prefix, log path) for a child on a
         remote host."""
         line = f"add {pgid} {int(stop_signal)} {float(timeout)} {int(rank)}"
@@ -52,11 +65,11 @@ class Watchdog:
             line += " " + json.dumps({"run": list(remote[0]), "log": remote[1]})
         self._send(line)
 
-    def done(self):
+    def done(self) -> None:
         """Every child was stopped by the runner: the watchdog exits without acting."""
         self._send("done")
         try:
-            self.proc.stdin.close()
+            self._stdin().close()
         except OSError:
             pass
         try:
@@ -65,7 +78,7 @@ class Watchdog:
             self.proc.kill()
 
 
-def alive(pgid):
+def alive(pgid: int) -> bool:
     """Whether process group `pgid` still has a member."""
     try:
         os.killpg(pgid, 0)
@@ -76,7 +89,7 @@ def alive(pgid):
     return True
 
 
-def send(group, sig):
+def send(group: Group, sig: int) -> None:
     """Signal one watched group (pgid, signal, timeout, rank[, remote]); a remote one on
     its host (the local ssh client too on SIGKILL, or when the remote signal failed)."""
     pgid, remote = group[0], (group[4] if len(group) > 4 else None)
@@ -93,7 +106,7 @@ def send(group, sig):
         pass
 
 
-def stop_groups(groups, poll=0.05):
+def stop_groups(groups: Sequence[Group], poll: float = 0.05) -> None:
     """Stop `groups` ((pgid, signal, timeout, rank[, remote]), ...) rank by rank: the
     signal, then SIGTERM after the timeout, then SIGKILL after as long again."""
     for rank in sorted({g[3] for g in groups}):
@@ -109,10 +122,10 @@ def stop_groups(groups, poll=0.05):
                 time.sleep(poll)
 
 
-def main(stream=None):
+def main(stream: Iterable[str] | None = None) -> int:
     stream = stream or sys.stdin
     signal.signal(signal.SIGINT, signal.SIG_IGN)      # only the pipe tells it to act
-    groups = []
+    groups: list[Group] = []
     for line in stream:
         parts = line.split(None, 5)
         if parts[:1] == ["done"]:

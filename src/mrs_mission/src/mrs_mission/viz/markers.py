@@ -14,10 +14,17 @@ Messages are checked before they change anything (`props_problem`, `status_probl
 `event_problem`): a bad one is reported by the caller and ignored.
 """
 
+from __future__ import annotations
+
 import math
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 from . import colors
+
+Point2 = tuple[float, float]
+Point3 = tuple[float, float, float]
+Triangle = tuple[int, int, int]
 
 LINE_STRIP, SPHERE, TEXT, TRIANGLE_LIST = "line_strip", "sphere", "text", "triangle_list"
 ADD, DELETE = "add", "delete"
@@ -42,17 +49,17 @@ class Marker:
     id: int
     kind: str
     frame: str = MAP_FRAME
-    position: tuple = (0.0, 0.0, 0.0)
-    scale: tuple = (1.0, 1.0, 1.0)
-    color: tuple = (1.0, 1.0, 1.0, 1.0)
-    points: tuple = ()
+    position: Point3 = (0.0, 0.0, 0.0)
+    scale: Point3 = (1.0, 1.0, 1.0)
+    color: tuple[float, float, float, float] = (1.0, 1.0, 1.0, 1.0)
+    points: tuple[Point3, ...] = ()
     text: str = ""
     action: str = ADD
 
 
 # -- regions --------------------------------------------------------------------------------
 
-def triangulate(polygon):
+def triangulate(polygon: Iterable[Sequence[float]]) -> list[Triangle]:
     """Triangles (index triples into `polygon`) covering a simple polygon, by ear
     clipping (either orientation). Raises ValueError for fewer than 3 vertices or when no
     ear is found (a self-intersecting polygon)."""
@@ -67,7 +74,7 @@ def triangulate(polygon):
     idx = [i for i in range(len(pts)) if _cross(pts[i - 1], pts[i], pts[(i + 1) % len(pts)]) != 0]
     if len(idx) < 3:
         raise ValueError("the polygon has no area")
-    out = []
+    out: list[Triangle] = []
     while len(idx) > 3:
         for k in range(len(idx)):
             a, b, c = idx[k - 1], idx[k], idx[(k + 1) % len(idx)]
@@ -81,29 +88,29 @@ def triangulate(polygon):
             break
         else:
             raise ValueError("no ear found: the polygon is not simple")
-    out.append(tuple(idx))
+    out.append((idx[0], idx[1], idx[2]))
     covered = sum(abs(_signed_area([pts[i] for i in t])) for t in out)
     if abs(covered - abs(area)) > 1e-9 * max(1.0, abs(area)):
         raise ValueError("the triangles do not cover the polygon: it is not simple")
     return out
 
 
-def _signed_area(pts):
+def _signed_area(pts: list[Point2]) -> float:
     return sum(x1 * y2 - x2 * y1 for (x1, y1), (x2, y2) in zip(pts, pts[1:] + pts[:1])) / 2
 
 
-def _cross(a, b, c):
+def _cross(a: Point2, b: Point2, c: Point2) -> float:
     return (b[0] - a[0]) * (c[1] - b[1]) - (b[1] - a[1]) * (c[0] - b[0])
 
 
-def _in_triangle(p, a, b, c):
+def _in_triangle(p: Point2, a: Point2, b: Point2, c: Point2) -> bool:
     d1, d2, d3 = _cross(a, b, p), _cross(b, c, p), _cross(c, a, p)
     neg = d1 < 0 or d2 < 0 or d3 < 0
     pos = d1 > 0 or d2 > 0 or d3 > 0
     return not (neg and pos)
 
 
-def label_point(polygon, triangles):
+def label_point(polygon: list[Point2], triangles: Sequence[Triangle]) -> Point2:
     """Where a region's name goes: the polygon's centroid when it lies inside, else the
     centroid of its largest triangle."""
     area = _signed_area(polygon)
@@ -117,10 +124,10 @@ def label_point(polygon, triangles):
     return (sum(polygon[i][0] for i in best) / 3, sum(polygon[i][1] for i in best) / 3)
 
 
-def region_markers(regions):
+def region_markers(regions: Iterable[tuple[str, Iterable[Sequence[float]]]]) -> list[Marker]:
     """Markers of `regions` ((name, polygon) pairs, in the regions file's order): per
     region `i` an outline (id 3i), a fill (3i+1) and its name (3i+2)."""
-    out = []
+    out: list[Marker] = []
     for i, (name, polygon) in enumerate(regions):
         poly = [(float(x), float(y)) for x, y in polygon]
         tris = triangulate(poly)
@@ -146,15 +153,15 @@ class RobotStatus:
     state: int
     region: str = ""
     target_region: str = ""
-    waiting_for: tuple = ()
+    waiting_for: tuple[str, ...] = ()
     error: str = ""
 
 
-def phase_name(phase):
+def phase_name(phase: int) -> str:
     return PHASES[phase] if 0 <= phase < len(PHASES) else f"phase {phase}"
 
 
-def robot_text(robot, status, actions):
+def robot_text(robot: str, status: RobotStatus | None, actions: Sequence[str] | None) -> str:
     """The lines shown above `robot`: `status` a RobotStatus or None (nothing heard yet),
     `actions` the names of its actions that are on (None: no `/R/props` yet)."""
     if status is None:
@@ -177,7 +184,7 @@ def robot_text(robot, status, actions):
     return "\n".join(lines)
 
 
-def props_problem(robot, msg_robot, names, values):
+def props_problem(robot: str, msg_robot: str, names: Sequence[str], values: Sequence[object]) -> str:
     """Why a `/R/props` message is bad ("" when it is good)."""
     if msg_robot != robot:
         return f"robot {msg_robot!r} on the topic of {robot}"
@@ -186,7 +193,7 @@ def props_problem(robot, msg_robot, names, values):
     return ""
 
 
-def status_problem(robot, msg_robot):
+def status_problem(robot: str, msg_robot: str) -> str:
     """Why a `/R/status` message is bad ("" when it is good)."""
     if msg_robot != robot:
         return f"robot {msg_robot!r} on the topic of {robot}"
@@ -204,17 +211,17 @@ class Event:
     object_type: str
     robot: str
     region: str
-    position: tuple          # (x, y) [m] map frame
+    position: Point2         # (x, y) [m] map frame
 
 
-def event_problem(position):
+def event_problem(position: Iterable[float]) -> str:
     """Why an event's position is bad ("" when it is good)."""
     if not all(math.isfinite(v) for v in position):
         return f"position {tuple(position)} is not finite"
     return ""
 
 
-def event_text(event):
+def event_text(event: Event) -> str:
     what = f"{event.object} ({event.object_type}) {event.kind}"
     if event.robot:
         what += f" by {event.robot}"
@@ -232,29 +239,31 @@ class MissionScene:
     event while it is younger than `event_lifetime` [s], and a DELETE for each one that
     expired since the last call)."""
 
-    def __init__(self, regions, robots, event_lifetime=20.0, base_frame="{robot}/base_link"):
+    def __init__(self, regions: Iterable[tuple[str, Iterable[Sequence[float]]]],
+                 robots: Iterable[str], event_lifetime: float = 20.0,
+                 base_frame: str = "{robot}/base_link") -> None:
         self.regions = region_markers(regions)
         self.robots = list(robots)
         self.event_lifetime = float(event_lifetime)
         self.base_frame = base_frame
-        self.status = {r: None for r in self.robots}
-        self.actions = {r: None for r in self.robots}
-        self.object_ids = {}      # object -> its marker id (in the order first seen)
-        self.latest = {}          # object -> its latest Event, while shown
-        self.expired = []         # marker ids to delete at the next markers()
+        self.status: dict[str, RobotStatus | None] = {r: None for r in self.robots}
+        self.actions: dict[str, tuple[str, ...] | None] = {r: None for r in self.robots}
+        self.object_ids: dict[str, int] = {}   # object -> its marker id (in the order first seen)
+        self.latest: dict[str, Event] = {}     # object -> its latest Event, while shown
+        self.expired: list[int] = []           # marker ids to delete at the next markers()
 
-    def set_status(self, robot, status):
+    def set_status(self, robot: str, status: RobotStatus) -> None:
         self.status[robot] = status
 
-    def set_props(self, robot, names, values):
+    def set_props(self, robot: str, names: Iterable[str], values: Iterable[object]) -> None:
         self.actions[robot] = tuple(n for n, v in zip(names, values) if v)
 
-    def add_event(self, event):
+    def add_event(self, event: Event) -> None:
         self.object_ids.setdefault(event.object, len(self.object_ids))
         self.latest[event.object] = event
 
-    def robot_markers(self):
-        out = []
+    def robot_markers(self) -> list[Marker]:
+        out: list[Marker] = []
         for i, robot in enumerate(self.robots):
             text = robot_text(robot, self.status[robot], self.actions[robot])
             col = colors.robot_text_rgb(i) + (1.0,)
@@ -263,8 +272,8 @@ class MissionScene:
                               color=col, text=text))
         return out
 
-    def event_markers(self, now):
-        out = []
+    def event_markers(self, now: float) -> list[Marker]:
+        out: list[Marker] = []
         r, g, b = colors.event_rgb()
         for obj, ev in list(self.latest.items()):
             eid = self.object_ids[obj]
@@ -284,6 +293,6 @@ class MissionScene:
         self.expired = []
         return out
 
-    def markers(self, now):
+    def markers(self, now: float) -> list[Marker]:
         """Every marker to publish at simulated time `now` [s]."""
         return self.regions + self.robot_markers() + self.event_markers(now)

@@ -10,12 +10,21 @@ writes the configuration of a scenario's robots and map (`run_mission --rviz` wr
 OUT/mission.rviz the same way).
 """
 
+from __future__ import annotations
+
 import argparse
 import sys
+from collections.abc import Iterable, Sequence
+from typing import TYPE_CHECKING, Any
 
 import yaml
 
 from . import colors
+
+if TYPE_CHECKING:
+    from mrs_synthesis.maps.occupancy import OccupancyMap
+
+Bounds = tuple[float, float, float, float]    # (xmin, ymin, xmax, ymax) [m]
 
 MARKER_TOPIC = "/mission/markers"
 WIDTH, HEIGHT = 1024, 720          # [px] rviz's window
@@ -24,11 +33,11 @@ CHROME = (32, 100)                 # [px] what the window's frame takes of its w
 FRAME_RATE = 10                    # [Hz] rviz's rendering (software OpenGL under Xvfb)
 
 
-def _rgb255(rgb):
+def _rgb255(rgb: Iterable[float]) -> str:
     return "; ".join(str(int(round(255 * c))) for c in rgb)
 
 
-def view_of(bounds, width=WIDTH, height=HEIGHT):
+def view_of(bounds: Bounds, width: int = WIDTH, height: int = HEIGHT) -> tuple[float, float, float]:
     """(x, y, scale): the centre [m] and pixels per metre of a top-down view showing
     `bounds` (xmin, ymin, xmax, ymax) [m] with a margin."""
     xmin, ymin, xmax, ymax = bounds
@@ -38,7 +47,7 @@ def view_of(bounds, width=WIDTH, height=HEIGHT):
     return (xmin + xmax) / 2, (ymin + ymax) / 2, scale
 
 
-def robot_displays(robot, index):
+def robot_displays(robot: str, index: int) -> list[dict[str, Any]]:
     col = _rgb255(colors.robot_rgb(index))
     return [
         {"Class": "rviz/RobotModel", "Name": f"{robot} model", "Enabled": True, "Value": True,
@@ -56,11 +65,12 @@ def robot_displays(robot, index):
     ]
 
 
-def rviz_config(robots, bounds, width=WIDTH, height=HEIGHT, marker_topic=MARKER_TOPIC):
+def rviz_config(robots: Iterable[str], bounds: Bounds, width: int = WIDTH, height: int = HEIGHT,
+                marker_topic: str = MARKER_TOPIC) -> str:
     """The configuration (YAML text) for `robots` (names, in the mission's order: their
     colours) on a map of `bounds` (xmin, ymin, xmax, ymax) [m]."""
     x, y, scale = view_of(bounds, width, height)
-    displays = [
+    displays: list[dict[str, Any]] = [
         {"Class": "rviz/Map", "Name": "Map", "Enabled": True, "Value": True, "Topic": "/map",
          "Alpha": 0.7, "Color Scheme": "map", "Draw Behind": True, "Unreliable": False,
          "Use Timestamp": False},
@@ -97,14 +107,14 @@ def rviz_config(robots, bounds, width=WIDTH, height=HEIGHT, marker_topic=MARKER_
         config, sort_keys=False, default_flow_style=False)
 
 
-def map_bounds(occupancy):
+def map_bounds(occupancy: OccupancyMap) -> Bounds:
     """(xmin, ymin, xmax, ymax) [m] of an `OccupancyMap` (its origin's yaw taken as 0)."""
     x0, y0 = occupancy.origin[0], occupancy.origin[1]
     res = occupancy.resolution
     return x0, y0, x0 + occupancy.width * res, y0 + occupancy.height * res
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     from mrs_sim_bridge.scenario import load_scenario
     from mrs_synthesis.errors import MrsError
     p = argparse.ArgumentParser(prog="python -m mrs_mission.viz.rviz_config",
@@ -117,6 +127,8 @@ def main(argv=None):
     except MrsError as exc:
         print(exc, file=sys.stderr)
         return 2
+    if scenario.occupancy is None:
+        raise AssertionError("load_scenario loads the scenario's map")
     text = rviz_config(scenario.robot_names(), map_bounds(scenario.occupancy))
     if args.output:
         with open(args.output, "w") as f:

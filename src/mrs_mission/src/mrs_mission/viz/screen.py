@@ -11,13 +11,21 @@ view (pixels per metre and where the map's origin is: px = u0 + s x, py = v0 - s
 colour, and for every robot, that enough pixels of its colour lie around where it is.
 """
 
+from __future__ import annotations
+
+from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
+import numpy.typing as npt
 
 from mrs_synthesis.maps.regions import points_in_polygon
 
 from . import colors
+
+Floats = npt.NDArray[np.float64]
+Mask = npt.NDArray[np.bool_]
+Polygon = Sequence[Sequence[float]]      # [(x, y), ...]
 
 HUE_TOLERANCE = 7.0          # [deg]
 REGION_SATURATION = (0.08, 0.75)
@@ -28,7 +36,7 @@ MIN_ROBOT_FRACTION = 0.3     # of a robot's disc area (in pixels) showing its co
 MAX_RESIDUAL = 1.0           # [m] of a region's centroid from where the fitted view puts it
 
 
-def hsv(image):
+def hsv(image: npt.ArrayLike) -> tuple[Floats, Floats, Floats]:
     """Hue [deg], saturation and value (each H x W) of an RGB image (H x W x 3, 0..255)."""
     rgb = np.asarray(image, dtype=float)[..., :3] / 255.0
     mx, mn = rgb.max(axis=-1), rgb.min(axis=-1)
@@ -42,7 +50,8 @@ def hsv(image):
     return hue, sat, mx
 
 
-def hue_mask(h, s, v, hue, saturation, tolerance=HUE_TOLERANCE):
+def hue_mask(h: Floats, s: Floats, v: Floats, hue: float, saturation: tuple[float, float],
+             tolerance: float = HUE_TOLERANCE) -> Mask:
     """Pixels of hue `hue` [deg] (within `tolerance`) with saturation in `saturation`
     (lo, hi) and value at least VALUE_MIN."""
     d = np.abs((h - hue + 180.0) % 360.0 - 180.0)
@@ -50,11 +59,11 @@ def hue_mask(h, s, v, hue, saturation, tolerance=HUE_TOLERANCE):
     return (d <= tolerance) & (s >= lo) & (s <= hi) & (v >= VALUE_MIN)
 
 
-def region_mask(h, s, v, index):
+def region_mask(h: Floats, s: Floats, v: Floats, index: int) -> Mask:
     return hue_mask(h, s, v, colors.region_hue(index), REGION_SATURATION)
 
 
-def robot_mask(h, s, v, index):
+def robot_mask(h: Floats, s: Floats, v: Floats, index: int) -> Mask:
     return hue_mask(h, s, v, colors.robot_hue(index), (ROBOT_SATURATION_MIN, 1.0))
 
 
@@ -66,11 +75,11 @@ class View:
     v0: float        # [px]
     residual: float  # [px] the largest distance of a fitted centroid from its region's
 
-    def pixel(self, x, y):
+    def pixel(self, x: float, y: float) -> tuple[float, float]:
         return self.u0 + self.scale * x, self.v0 - self.scale * y
 
 
-def polygon_centroid(polygon):
+def polygon_centroid(polygon: Polygon) -> tuple[float, float]:
     pts = np.asarray(polygon, dtype=float)
     x, y = pts[:, 0], pts[:, 1]
     xn, yn = np.roll(x, -1), np.roll(y, -1)
@@ -80,7 +89,7 @@ def polygon_centroid(polygon):
             float(((y + yn) * cross).sum() / (6 * area)))
 
 
-def fit_view(world, pixels):
+def fit_view(world: Sequence[Sequence[float]], pixels: Sequence[Sequence[float]]) -> View:
     """The `View` that maps the points `world` [(x, y)] nearest to `pixels` [(u, v)] in
     the least-squares sense (one scale, y pointing up the screen). ValueError for fewer
     than 2 points."""
@@ -89,7 +98,8 @@ def fit_view(world, pixels):
     w = np.asarray(world, dtype=float)
     p = np.asarray(pixels, dtype=float)
     # unknowns (s, u0, v0): u = u0 + s x, v = v0 - s y
-    rows, rhs = [], []
+    rows: list[list[float]] = []
+    rhs: list[float] = []
     for (x, y), (u, v) in zip(w, p):
         rows += [[x, 1.0, 0.0], [-y, 0.0, 1.0]]
         rhs += [u, v]
@@ -104,13 +114,14 @@ class Finding:
     """What a screenshot shows: per region (name -> fraction of its polygon's pixels in
     its colour), per robot (name -> pixels of its colour near it, and how many were
     asked for), the view, and the problems ([] when it shows everything)."""
-    view: object
-    regions: dict
-    robots: dict
-    problems: list
+    view: View | None
+    regions: dict[str, float]
+    robots: dict[str, tuple[int, int]]
+    problems: list[str]
 
 
-def polygon_pixels(view, polygon, shape):
+def polygon_pixels(view: View, polygon: Polygon,
+                   shape: tuple[int, ...]) -> tuple[npt.NDArray[np.int_], npt.NDArray[np.int_]]:
     """Pixel coordinates (rows, cols) inside `polygon` [m] under `view`, on the image."""
     uv = [view.pixel(x, y) for x, y in polygon]
     us, vs = [p[0] for p in uv], [p[1] for p in uv]
@@ -123,12 +134,17 @@ def polygon_pixels(view, polygon, shape):
     return vv.ravel()[inside], uu.ravel()[inside]
 
 
-def check_screenshot(image, regions, robots, min_region_pixels=200):
+def check_screenshot(image: npt.ArrayLike, regions: Sequence[tuple[str, Polygon]],
+                     robots: Sequence[tuple[str, int, float, Sequence[tuple[float, float]]]],
+                     min_region_pixels: int = 200) -> Finding:
     """Read `image` (H x W x 3) against `regions` [(name, polygon)] in the regions file's
     order and `robots` [(name, index, radius, path)] where `path` is the robot's positions
     [(x, y)] over the time the screenshot may show (its ground truth before and after)."""
     h, s, v = hsv(image)
-    problems, world, pixels, seen = [], [], [], []
+    problems: list[str] = []
+    world: list[tuple[float, float]] = []
+    pixels: list[tuple[float, float]] = []
+    seen: list[int] = []
     for i, (name, polygon) in enumerate(regions):
         rows, cols = np.nonzero(region_mask(h, s, v, i))
         if len(rows) < min_region_pixels:
@@ -147,7 +163,7 @@ def check_screenshot(image, regions, robots, min_region_pixels=200):
     if view.residual > MAX_RESIDUAL * view.scale:
         problems.append(f"the regions' centroids fit a top-down view only to "
                         f"{view.residual / view.scale:.2f} m (at most {MAX_RESIDUAL:g} m)")
-    region_found = {}
+    region_found: dict[str, float] = {}
     for i, (name, polygon) in enumerate(regions):
         rows, cols = polygon_pixels(view, polygon, h.shape)
         if len(rows) == 0:
@@ -158,7 +174,7 @@ def check_screenshot(image, regions, robots, min_region_pixels=200):
         if frac < MIN_REGION_FRACTION:
             problems.append(f"region {name}: {frac:.0%} of its pixels show its colour, fewer "
                             f"than {MIN_REGION_FRACTION:.0%}")
-    robot_found = {}
+    robot_found: dict[str, tuple[int, int]] = {}
     for name, index, radius, path in robots:
         reach = (radius + 0.15) * view.scale
         pts = [view.pixel(x, y) for x, y in path]
@@ -184,7 +200,8 @@ def check_screenshot(image, regions, robots, min_region_pixels=200):
     return Finding(view, region_found, robot_found, problems)
 
 
-def _segment_distance(u, v, ua, va, ub, vb):
+def _segment_distance(u: Floats, v: Floats, ua: float, va: float, ub: float,
+                      vb: float) -> Floats:
     du, dv = ub - ua, vb - va
     length2 = du * du + dv * dv
     if length2 == 0:

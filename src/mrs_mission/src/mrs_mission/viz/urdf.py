@@ -5,6 +5,8 @@ with a dark box at its front) and the laser link `R/base_scan`, joined by a fixe
 /tf_static). Link names carry the robot's prefix, so robot_state_publisher and rviz's
 RobotModel need no tf prefix."""
 
+from __future__ import annotations
+
 from xml.sax.saxutils import quoteattr
 
 from . import colors
@@ -14,12 +16,12 @@ LASER_RADIUS = 0.04     # [m]
 LASER_LENGTH = 0.04     # [m]
 
 
-def body_height(height, scan_height):
+def body_height(height: float, scan_height: float) -> float:
     """The bridge's body height: the robot's, at most `BODY_CLEARANCE` below the laser."""
     return min(float(height), float(scan_height) - BODY_CLEARANCE)
 
 
-def robot_urdf(robot, index, radius, height, scan_height):
+def robot_urdf(robot: str, index: int, radius: float, height: float, scan_height: float) -> str:
     """The URDF (text) of robot `robot`, the `index`-th of the mission (its colour):
     `radius`, `height` [m] of its body, laser `scan_height` [m] above base_link."""
     if not (radius > 0 and height > 0 and scan_height > BODY_CLEARANCE):
