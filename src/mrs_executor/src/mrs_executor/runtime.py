@@ -389,9 +389,9 @@ class Runtime:
         region = self.region if not self.sensed else (self._nav_goal or self.region)
         outputs = self._outputs
         tests: tuple[Callable[[State], bool], ...] = (
-                   lambda s: s.goto == region and s.outputs == outputs,
-                   lambda s: s.goto == region,
-                   lambda s: True)
+            lambda s: s.goto == region and s.outputs == outputs,
+            lambda s: s.goto == region,
+            lambda s: True)
         for ok in tests:
             for state in found:
                 if ok(state):
