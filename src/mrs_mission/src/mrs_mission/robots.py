@@ -27,15 +27,20 @@ cancel, status, feedback and result), as ROS remapping does not carry prefixes.
 Problems are one line naming the file, the key and its line (`yaml_marks`).
 """
 
+from __future__ import annotations
+
 import json
 import math
 import os
 import re
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
+from typing import Any, NoReturn
 
 from mrs_sim_bridge import yaml_marks
 from mrs_synthesis.errors import did_you_mean
 from mrs_synthesis.files import shown
+from mrs_synthesis.maps.regions import RegionMap
 
 from . import plan
 from .procs import ProcessSpec
@@ -48,6 +53,7 @@ LOCALIZATION = ("ours", "own")
 NAVIGATION = ("ours", "move_base")
 ACTION_TOPICS = ("goal", "cancel", "status", "feedback", "result")
 NAME_RE = re.compile(r"/?[A-Za-z][A-Za-z0-9_]*(/[A-Za-z][A-Za-z0-9_]*)*\Z")
+KeyPath = tuple[Any, ...]    # a key path of the file, as yaml_marks takes it
 DEFAULT_RADIUS = 0.105      # [m] a TurtleBot3 Burger, as the scenarios' default
 Q = "'"                    # the quote mark of the did-you-mean hints
 
@@ -56,17 +62,17 @@ Q = "'"                    # the quote mark of the did-you-mean hints
 class ExistingRobot:
     """One robot of a `--robots` file: the robot's own names for what our nodes use."""
     name: str
-    topics: dict                 # our relative name -> the robot's topic (TOPIC_KEYS)
-    frames: dict                 # map, odom, base -> tf frame
+    topics: dict[str, str]       # our relative name -> the robot's topic (TOPIC_KEYS)
+    frames: dict[str, str]       # map, odom, base -> tf frame
     localization: str = "ours"   # LOCALIZATION
     navigation: str = "ours"     # NAVIGATION
-    initial_pose: tuple = None   # (x, y, yaw) for our localizer, or None
+    initial_pose: tuple[float, float, float] | None = None   # for our localizer
     radius: float = DEFAULT_RADIUS
     region: str = ""
-    actions: dict = field(default_factory=dict)
-    localizer_params: dict = field(default_factory=dict)
+    actions: dict[str, Any] = field(default_factory=dict)
+    localizer_params: dict[str, Any] = field(default_factory=dict)
 
-    def remaps(self, names):
+    def remaps(self, names: Iterable[str]) -> list[str]:
         """`from:=to` arguments for the `names` (of TOPIC_KEYS) that the robot calls
         otherwise; an action name is remapped topic by topic."""
         out = []
@@ -80,11 +86,11 @@ class ExistingRobot:
                 out.append(f"{name}:={target}")
         return out
 
-    def default_topic(self, name):
+    def default_topic(self, name: str) -> str:
         return f"/{self.name}/{name}"
 
 
-def load_robots(path, names):
+def load_robots(path: str, names: Iterable[str]) -> dict[str, ExistingRobot]:
     """{robot: ExistingRobot} for the robots `names` of the spec, from the robots file at
     `path`; `YamlFileError` (one line naming the file and the key) when it is missing or
     invalid, names a robot the spec does not have, or lacks one the spec has."""
@@ -93,13 +99,13 @@ def load_robots(path, names):
 
 
 class _Reader:
-    def __init__(self, marks):
+    def __init__(self, marks: yaml_marks.Marks) -> None:
         self.marks = marks
 
-    def fail(self, keypath, problem, at_key=False):
+    def fail(self, keypath: KeyPath, problem: str, at_key: bool = False) -> NoReturn:
         raise self.marks.error(keypath, problem, at_key)
 
-    def keys(self, value, keypath, keys, what):
+    def keys(self, value: Any, keypath: KeyPath, keys: Sequence[str], what: str) -> None:
         if not isinstance(value, dict):
             self.fail(keypath, f"must be a mapping ({what}: {', '.join(keys)})")
         for key in value:
@@ -107,7 +113,7 @@ class _Reader:
                 self.fail(tuple(keypath) + (key,), f"unknown key{did_you_mean(key, keys, Q)}; "
                           f"{what}: {', '.join(keys)}", at_key=True)
 
-    def robots(self, doc, names):
+    def robots(self, doc: Any, names: list[str]) -> dict[str, ExistingRobot]:
         if not isinstance(doc, dict) or not doc:
             self.fail((), "must map each robot of the specification to its topics and frames "
                       f"(robots: {', '.join(names)})")
@@ -123,7 +129,7 @@ class _Reader:
                       "its topics are)")
         return {n: self.robot(n, doc[n] if doc[n] is not None else {}) for n in names}
 
-    def robot(self, name, item):
+    def robot(self, name: str, item: Any) -> ExistingRobot:
         kp = (name,)
         self.keys(item, kp, ROBOT_KEYS, "the keys of a robot")
         topics = {k: f"/{name}/{k}" for k in TOPIC_KEYS}
@@ -155,19 +161,19 @@ class _Reader:
         return ExistingRobot(name, topics, frames, localization, navigation, pose,
                              float(radius), region, actions, params)
 
-    def name(self, value, kp, what):
+    def name(self, value: Any, kp: KeyPath, what: str) -> str:
         if not isinstance(value, str) or not NAME_RE.match(value):
             self.fail(kp, f"must be {what} (letters, digits, _ and /), got {shown(value)}")
         return value
 
-    def choice(self, item, kp, key, choices):
+    def choice(self, item: dict[str, Any], kp: KeyPath, key: str, choices: Sequence[str]) -> str:
         value = item.get(key, choices[0])
         if value not in choices:
             self.fail(kp + (key,), f"must be one of {', '.join(choices)}, got {shown(value)}"
                       f"{did_you_mean(value, choices, Q)}")
         return value
 
-    def pose(self, value, kp):
+    def pose(self, value: Any, kp: KeyPath) -> tuple[float, float, float] | None:
         if value is None:
             return None
         ok = isinstance(value, list) and len(value) == 3 and all(
@@ -175,23 +181,25 @@ class _Reader:
             for v in value)
         if not ok:
             self.fail(kp, f"must be [x, y, yaw] in metres and radians, got {shown(value)}")
-        return tuple(float(v) for v in value)
+        x, y, yaw = (float(v) for v in value)
+        return x, y, yaw
 
-    def mapping_of(self, item, kp, key):
+    def mapping_of(self, item: dict[str, Any], kp: KeyPath, key: str) -> dict[str, Any]:
         value = item.get(key, {})
         if not isinstance(value, dict):
             self.fail(kp + (key,), f"must be a mapping, got {shown(value)}")
         return dict(value)
 
 
-def yaml_value(value):
+def yaml_value(value: Any) -> str:
     """A rosrun `_name:=` value for a mapping (JSON is YAML)."""
     return json.dumps(value, separators=(",", ":"))
 
 
 # -- the nodes of a mission without the simulator ------------------------------------------
 
-def robot_plans(games, existing, automata, regions):
+def robot_plans(games: Sequence[Any], existing: dict[str, ExistingRobot],
+                automata: dict[str, str], regions: RegionMap | None) -> tuple[plan.RobotPlan, ...]:
     """A `plan.RobotPlan` per game, from the robots file (`existing`) instead of a scenario:
     the start region is the file's, else the region of the initial pose (when given)."""
     plans = []
@@ -209,8 +217,10 @@ def robot_plans(games, existing, automata, regions):
     return tuple(plans)
 
 
-def localizer(config, robot, r, index):
+def localizer(config: plan.MissionConfig, robot: plan.RobotPlan, r: ExistingRobot,
+              index: int) -> plan.PlannedProcess:
     node = f"/{robot.name}/localizer"
+    assert r.initial_pose is not None          # the reader requires it for our localizer
     x, y, yaw = r.initial_pose
     argv = ["rosrun", "mrs_executor", "localizer", f"__ns:=/{robot.name}", "__name:=localizer",
             *r.remaps(("scan", "odom", "amcl_pose")),
@@ -225,7 +235,8 @@ def localizer(config, robot, r, index):
                                                      subscribes=(r.topics["scan"],)))
 
 
-def navigator(config, robot, r):
+def navigator(config: plan.MissionConfig, robot: plan.RobotPlan,
+              r: ExistingRobot) -> plan.PlannedProcess:
     node = f"/{robot.name}/navigator"
     argv = ["rosrun", "mrs_executor", "navigator", f"__ns:=/{robot.name}", "__name:=navigator",
             *r.remaps(("cmd_vel", "scan", "amcl_pose")),
@@ -239,7 +250,8 @@ def navigator(config, robot, r):
         node, subscribes=(f"/{robot.name}/navigate/goal",)))
 
 
-def executor(config, robot, r):
+def executor(config: plan.MissionConfig, robot: plan.RobotPlan,
+             r: ExistingRobot) -> plan.PlannedProcess:
     node = f"/{robot.name}/executor"
     names = ["sensors", "amcl_pose"] + (["move_base"] if r.navigation == "move_base" else [])
     argv = ["rosrun", "mrs_executor", "executor", f"__ns:=/{robot.name}", "__name:=executor",
@@ -265,7 +277,8 @@ def executor(config, robot, r):
         node, publishes=(f"/{robot.name}/props", f"/{robot.name}/status"), subscribes=sensors))
 
 
-def plan_nodes(config, existing):
+def plan_nodes(config: plan.MissionConfig,
+               existing: dict[str, ExistingRobot]) -> list[plan.PlannedProcess]:
     """Per robot that moves, our localizer and navigator where the file asks for them, then
     the executors (the start order of `plan.plan_nodes`, without the bridge)."""
     out = [localizer(config, robot, existing[robot.name], i)
@@ -277,7 +290,7 @@ def plan_nodes(config, existing):
     return out
 
 
-def bag_topics(config, existing):
+def bag_topics(config: plan.MissionConfig, existing: dict[str, ExistingRobot]) -> list[str]:
     """What the recorder takes without the simulator: the mission's own topics and each
     robot's odometry, localization and sensors under the robot's names (no ground truth)."""
     topics = [plan.INFO_TOPIC, "/tf", "/tf_static"]
@@ -293,7 +306,8 @@ def bag_topics(config, existing):
     return list(dict.fromkeys(topics))
 
 
-def recorder(config, existing):
+def recorder(config: plan.MissionConfig,
+             existing: dict[str, ExistingRobot]) -> plan.PlannedProcess:
     argv = ["rosrun", "rosbag", "record", f"__name:={plan.RECORDER_NODE[1:]}", "-O",
             os.path.abspath(config.bag), *bag_topics(config, existing)]
     spec = ProcessSpec("rosbag_record", tuple(argv), "recorder", node=plan.RECORDER_NODE,
@@ -302,7 +316,7 @@ def recorder(config, existing):
     return plan.PlannedProcess(spec, plan.ReadyCheck(plan.RECORDER_NODE, subscribes=gates))
 
 
-def _param(name, value):
+def _param(name: str, value: Any) -> str:
     if isinstance(value, dict):
         return f"_{name}:={yaml_value(value)}"
     return plan.param(name, value)

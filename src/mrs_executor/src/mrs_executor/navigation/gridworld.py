@@ -61,7 +61,7 @@ def house(resolution: float = 0.05) -> tuple[OccupancyMap, RegionMap]:
         Region("Left", [(0.05, 1.05), (2.5, 1.05), (2.5, 3.95), (0.05, 3.95)]),
         Region("Right", [(2.55, 0.05), (5.95, 0.05), (5.95, 3.95), (2.55, 3.95)]),
         Region("Nook", [(0.05, 0.05), (0.75, 0.05), (0.75, 1.0), (0.05, 1.0)]),
-    ], map_path=None)
+    ], map_path="")          # no map file: the grid above is the map
     return grid, regions
 
 
