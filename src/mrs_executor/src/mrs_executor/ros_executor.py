@@ -62,18 +62,23 @@ Params:
                               names; they choose the pose goal of a region (~regions
                               is then required: its polygons and its map)
   Each other ~param given is warned about once at start-up, naming the nearest known one.
-Bad data never crashes the node: a malformed automaton or parameter leaves it HALTED with
-the error on /R/status; a malformed message (names and values of different lengths, a name
-twice, another robot's name in its `robot` field) or a non-finite covariance is rejected
-and counted, the count and the problem on /R/status until a good one comes, and the robot
-goes on with the last good data (which goes stale after ~stale_timeout, if set).
+A bad parameter is one line on rosout (`executor: ~rate: must be > 0, got 0`) and exit
+status 2 at start-up. Bad data never crashes the node: a malformed automaton leaves it
+HALTED with the error on /R/status; a malformed message (names and values of different
+lengths, a name twice, another robot's name in its `robot` field) or a non-finite
+covariance is rejected and counted, the count and the problem on /R/status until a good one
+comes, and the robot goes on with the last good data (which goes stale after
+~stale_timeout, if set).
 """
 
+from __future__ import annotations
+
 import collections
-import logging
 import threading
 import time
-from dataclasses import dataclass, fields
+from collections.abc import Iterable, Mapping
+from dataclasses import dataclass, replace
+from typing import Any
 
 import actionlib
 import numpy as np
@@ -87,9 +92,18 @@ from mrs_msgs.msg import ExecutorStatus, NavigateAction, NavigateGoal, NavigateR
 from mrs_synthesis.errors import MrsError
 from mrs_synthesis.maps.occupancy import load_map
 from mrs_synthesis.maps.regions import load_regions
-from mrs_synthesis.param_names import parameter_warnings
+from mrs_synthesis.node_edge import (
+    ParamError,
+    error_line,
+    mentioned,
+    param,
+    param_names,
+    parameter_warnings,
+    read_params,
+    route_to_rosout,
+)
 
-from .automaton import CERTAIN, load_automaton
+from .automaton import CERTAIN, Automaton, load_automaton
 from .handlers import BindingError, Dispatcher, parse_bindings
 from .location import RegionSensor, SensorConfig
 from .names import robot_of_namespace, sibling_topic
@@ -108,101 +122,79 @@ GOAL_STATES = {getattr(GoalStatus, k): k for k in
 NAVIGATIONS = ("navigate", "move_base")
 
 
-class ConfigError(ValueError):
-    """A bad ~param; the message names it."""
+NODE = "executor"
 
 
 @dataclass(frozen=True)
 class Config:
-    robot: str
-    automaton: str
-    policy: str
-    lookup: str
-    rate: float
-    stale_timeout: float
-    region: str
-    nav_retries: int
-    actions: object
-    robots: tuple
-    sensors: tuple
-    wait_for_subscribers: int
+    robot: str = ""                   # default: the namespace's last name (`read_config`)
+    automaton: str = param("", required="the path of the robot's automaton file")
+    policy: str = param("halt", choices=POLICIES)
+    lookup: str = param("indexed", choices=LOOKUPS)
+    rate: float = param(2.0, above=0)                       # [Hz]
+    stale_timeout: float = param(0.0, at_least=0)           # [s]; 0: never
+    region: str = ""
+    nav_retries: int = param(1, at_least=0)
+    actions: Any = None               # checked by `handlers.parse_bindings`
+    robots: tuple[str, ...] = ()
+    sensors: tuple[str, ...] = ()
+    wait_for_subscribers: int = param(0, at_least=0)
     regions: str = ""
-    location_rate: float = 20.0
-    enter_margin: float = 0.05
-    exit_margin: float = 0.02
-    sigmas: float = 2.0
+    location_rate: float = param(20.0, above=0)             # [Hz]
+    enter_margin: float = param(0.05, at_least=0)           # [m]
+    exit_margin: float = param(0.02, at_least=0)            # [m]
+    sigmas: float = param(2.0, at_least=0)
     global_frame: str = "map"
-    base_frame: str = ""
-    navigation: str = "navigate"
-    robot_radius: float = 0.105
-    footprint_padding: float = 0.03
-    region_margin: float = 0.4
+    base_frame: str = ""              # default: "<robot>/base_link"
+    navigation: str = param("navigate", choices=NAVIGATIONS)
+    robot_radius: float = param(0.105, at_least=0)          # [m]
+    footprint_padding: float = param(0.03, at_least=0)      # [m]
+    region_margin: float = param(0.4, at_least=0)           # [m]
     keep_to_regions: bool = True
 
 
-def default_robot():
+def default_robot() -> str:
     """~robot's default: the last name of the node's namespace (R1 in /R1), "" in /."""
     return robot_of_namespace(rospy.get_namespace())
 
 
-def peer_topic(owner):
+def peer_topic(owner: str) -> str:
     """Robot `owner`'s props topic: its namespace is a sibling of this node's
     (/R2/props for an executor in /R1; /team/R2/props for one in /team/R1)."""
     return sibling_topic(rospy.get_namespace(), owner, "props")
 
 
-def read_config():
-    """Every ~param, read once and checked."""
-    robot = str(rospy.get_param("~robot", default_robot()))
-    path = str(rospy.get_param("~automaton", ""))
-    config = Config(
-        robot, path, rospy.get_param("~policy", "halt"), rospy.get_param("~lookup", "indexed"),
-        rospy.get_param("~rate", 2.0), rospy.get_param("~stale_timeout", 0.0),
-        str(rospy.get_param("~region", "")), rospy.get_param("~nav_retries", 1),
-        rospy.get_param("~actions", {}), tuple(rospy.get_param("~robots", [])),
-        tuple(rospy.get_param("~sensors", [])), rospy.get_param("~wait_for_subscribers", 0),
-        str(rospy.get_param("~regions", "")), rospy.get_param("~location_rate", 20.0),
-        rospy.get_param("~enter_margin", 0.05), rospy.get_param("~exit_margin", 0.02),
-        rospy.get_param("~sigmas", 2.0), str(rospy.get_param("~global_frame", "map")),
-        str(rospy.get_param("~base_frame", f"{robot}/base_link")),
-        rospy.get_param("~navigation", "navigate"), rospy.get_param("~robot_radius", 0.105),
-        rospy.get_param("~footprint_padding", 0.03), rospy.get_param("~region_margin", 0.4),
-        rospy.get_param("~keep_to_regions", True))
-    if config.navigation not in NAVIGATIONS:
-        raise ConfigError(f"~navigation {config.navigation!r}; valid: {', '.join(NAVIGATIONS)}")
-    if not isinstance(config.keep_to_regions, bool):
-        raise ConfigError(f"~keep_to_regions must be true or false, got {config.keep_to_regions!r}")
-    if not path:
-        raise ConfigError("~automaton is required (the path of the robot's automaton file)")
-    if config.policy not in POLICIES:
-        raise ConfigError(f"~policy {config.policy!r}; valid: {', '.join(POLICIES)}")
-    if config.lookup not in LOOKUPS:
-        raise ConfigError(f"~lookup {config.lookup!r}; valid: {', '.join(LOOKUPS)}")
-    for name in ("rate", "stale_timeout", "location_rate", "enter_margin", "exit_margin",
-                 "sigmas", "robot_radius", "footprint_padding", "region_margin"):
-        value = getattr(config, name)
-        positive = name in ("rate", "location_rate")
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value >= 0 \
-                or value == float("inf") or (positive and value == 0):
-            raise ConfigError(f"~{name} must be a number {'> 0' if positive else '>= 0'}, "
-                              f"got {value!r}")
-    for name in ("nav_retries", "wait_for_subscribers"):
-        value = getattr(config, name)
-        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-            raise ConfigError(f"~{name} must be an integer >= 0, got {value!r}")
+def read_config(given: Mapping[str, Any], robot: str) -> Config:
+    """Every ~param (`given`: the node's private parameters), read once and checked;
+    `robot` is ~robot's default. ParamError naming the first bad one."""
+    config = read_params(Config, given, NODE, defaults={"robot": robot})
+    if not config.robot:
+        raise ParamError("robot", "required in the root namespace (the robot's name, e.g. R1; "
+                         "or start it in the robot's namespace, __ns:=R1)", NODE)
+    if not config.base_frame:
+        config = replace(config, base_frame=f"{config.robot}/base_link")
     return config
+
+
+def as_param_error(exc: ValueError, names: Iterable[str]) -> ParamError:
+    """A core's ValueError about parameters (`names`) as the ParamError naming the one its
+    message mentions first."""
+    return ParamError(mentioned(str(exc), {n: n for n in names}), str(exc), NODE)
 
 
 class ExecutorNode:
     """Wires one Runtime to ROS. Every call into the runtime holds `lock`."""
 
-    def __init__(self, config, automaton):
+    def __init__(self, config: Config, automaton: Automaton) -> None:
         self.config = config
         self.automaton = automaton
         self.lock = threading.RLock()
-        self.runtime = Runtime(automaton, config.policy, config.lookup,
-                               config.stale_timeout or None, config.region or None,
-                               config.nav_retries)
+        try:
+            self.runtime = Runtime(automaton, config.policy, config.lookup,
+                                   config.stale_timeout or None, config.region or None,
+                                   config.nav_retries)
+        except ValueError as exc:      # a start region that is not one of the automaton's
+            raise as_param_error(exc, ("region", "policy", "lookup")) from None
         self.dispatcher = Dispatcher(make_bindings(parse_bindings(config.actions, automaton.actions)))
         self.props_pub = rospy.Publisher("props", Propositions, queue_size=20, latch=True)
         self.status_pub = rospy.Publisher("status", ExecutorStatus, queue_size=20, latch=True)
@@ -218,18 +210,21 @@ class ExecutorNode:
             if not config.regions:
                 why = "a fast/slow automaton of a robot that moves" if automaton.sensed else \
                     "~navigation:=move_base (a region's pose goal is chosen on its map)"
-                raise ConfigError(f"~regions is required for {why} (the regions file, "
-                                  f"NAME.regions.yaml)")
+                raise ParamError("regions", f"required for {why} (the regions file, "
+                                 f"NAME.regions.yaml)", NODE)
             self.region_map = load_regions(config.regions)
             if self.region_map.names != list(automaton.regions):
-                raise ConfigError(f"~regions {config.regions} has the regions "
-                                  f"{', '.join(self.region_map.names)}, the automaton "
-                                  f"{', '.join(automaton.regions)}")
+                raise ParamError("regions", f"{config.regions} has the regions "
+                                 f"{', '.join(self.region_map.names)}, the automaton "
+                                 f"{', '.join(automaton.regions)}", NODE)
             self.tf_buffer = tf2_ros.Buffer()
             self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         if automaton.sensed:
-            self.sensor = RegionSensor(self.region_map.regions, SensorConfig(
-                config.enter_margin, config.exit_margin, config.sigmas))
+            try:
+                margins = SensorConfig(config.enter_margin, config.exit_margin, config.sigmas)
+            except ValueError as exc:  # exit_margin above enter_margin
+                raise as_param_error(exc, ("enter_margin", "exit_margin", "sigmas")) from None
+            self.sensor = RegionSensor(self.region_map.regions, margins)
             self._std = 0.0
         if move_base and automaton.mobile:
             inscribed = config.robot_radius + config.footprint_padding
@@ -525,41 +520,29 @@ def halted_forever(robot, error):
             return
 
 
-class _RosoutHandler(logging.Handler):
-    """Routes the core's `logging` records to rosout."""
-
-    def emit(self, record):
-        text = self.format(record)
-        if record.levelno >= logging.ERROR:
-            rospy.logerr(text)
-        elif record.levelno >= logging.WARNING:
-            rospy.logwarn(text)
-        else:
-            rospy.logdebug(text)
-
-
-def main():
-    rospy.init_node("executor")
-    core = logging.getLogger("mrs_executor")
-    core.addHandler(_RosoutHandler())
-    core.setLevel(logging.INFO)
+def main() -> None:
+    rospy.init_node(NODE)
+    route_to_rosout(rospy, "mrs_executor")
     given = rospy.get_param("~", {})
-    for line in parameter_warnings("executor", given, {f.name for f in fields(Config)}):
+    for line in parameter_warnings(NODE, given, param_names(Config)):
         rospy.logwarn(line)
-    robot = str(rospy.get_param("~robot", default_robot()))
-    if not robot:
-        rospy.logfatal("executor: ~robot is required in the root namespace (the robot's "
-                       "name, e.g. R1; or start it in the robot's namespace, __ns:=R1)")
-        raise SystemExit(2)
+    try:
+        config = read_config(given, default_robot())
+    except ParamError as exc:
+        rospy.logfatal(error_line(NODE, exc))
+        raise SystemExit(2) from None
+    robot = config.robot
     if rospy.get_namespace() == "/":
         rospy.logwarn("executor %s: running in the root namespace, so its topics are /props, "
                       "/status, ...; start it in the robot's namespace (__ns:=%s)", robot, robot)
     try:
-        config = read_config()
         automaton = load_automaton(config.automaton, robot=robot,
                                    robots=config.robots or None, sensors=config.sensors or None)
         node = ExecutorNode(config, automaton)
-    except (ConfigError, BindingError, MrsError, ValueError) as exc:
+    except (ParamError, BindingError) as exc:   # ~actions, ~regions, ~region
+        rospy.logfatal(error_line(NODE, exc))
+        raise SystemExit(2) from None
+    except (MrsError, ValueError) as exc:   # bad data (the automaton, the regions file)
         halted_forever(robot, str(exc))
         return
     rospy.loginfo("executor %s: %d states, inputs %s, policy %s", robot, len(automaton.states),

@@ -29,11 +29,15 @@ Params (amcl's names and defaults, see mrs_executor.navigation.mcl.MclConfig):
 Times are ROS time, so simulated time when /use_sim_time is set.
 """
 
+from __future__ import annotations
+
 import bisect
 import math
 import threading
 from collections import deque
-from dataclasses import dataclass, fields
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 import rospy
@@ -45,22 +49,13 @@ from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty, EmptyResponse
 
 from mrs_synthesis.errors import MrsError
-from mrs_synthesis.param_names import parameter_warnings
+from mrs_synthesis.node_edge import error_line, param_names, parameter_warnings, read_params, route_to_rosout
 
 from .navigation.mcl import AMCL_UNIMPLEMENTED, MclConfig, MonteCarloLocalizer, Scan, pose_problem
 from .navigation.pose2d import wrap
-from .ros_nav_common import (
-    ParamError,
-    convert,
-    fill_pose,
-    get_map,
-    pose_of,
-    pose_of_msg,
-    read_config,
-    robot_frames,
-    route_logging,
-    transform_msg,
-)
+from .ros_nav_common import fill_pose, get_map, pose_of, pose_of_msg, robot_frames, transform_msg
+
+NODE = "localizer"
 
 ODOM_HISTORY = 4.0  # seconds of odometry kept to look poses up at scan times
 ODOM_WAIT = 0.2     # wall seconds a scan waits for the odometry of its time
@@ -68,47 +63,31 @@ ODOM_WAIT = 0.2     # wall seconds a scan waits for the odometry of its time
 
 @dataclass(frozen=True)
 class NodeConfig:
-    map: str
-    global_frame_id: str
-    odom_frame_id: str
-    base_frame_id: str
-    transform_tolerance: float
-    tf_broadcast: bool
-    seed: int
+    map: str = ""
+    global_frame_id: str = "map"
+    odom_frame_id: str = ""                 # "<ns>/odom" (`read_node_config`)
+    base_frame_id: str = ""                 # "<ns>/base_link"
+    transform_tolerance: float = 0.1        # [s]
+    tf_broadcast: bool = True
+    seed: int = -1                          # -1: random
 
 
-def read_node_config():
-    prefix = robot_frames()
+def read_node_config(given: Mapping[str, Any], prefix: str) -> NodeConfig:
+    """The node's own parameters from the private parameters `given`, for a robot whose
+    frames begin with `prefix` (its namespace, `robot_frames`)."""
     frame = (prefix + "/") if prefix else ""
-
-    def get(name, default):
-        return convert(name, rospy.get_param("~" + name, default), type(default))
-
-    return NodeConfig(get("map", ""), get("global_frame_id", "map"),
-                      get("odom_frame_id", frame + "odom"),
-                      get("base_frame_id", frame + "base_link"),
-                      get("transform_tolerance", 0.1), get("tf_broadcast", True),
-                      get("seed", -1))
+    return read_params(NodeConfig, given, NODE, defaults={
+        "odom_frame_id": frame + "odom", "base_frame_id": frame + "base_link"})
 
 
-def known_parameters():
+def known_parameters() -> set[str]:
     """Every ~param the localizer reads."""
-    return {f.name for f in fields(NodeConfig)} | {f.name for f in fields(MclConfig)}
+    return param_names(NodeConfig) | param_names(MclConfig)
 
 
-def warn_parameters():
-    """Warn once about each ~param given that the localizer does not read: unknown (with
-    the nearest known name) or amcl's but not implemented (`AMCL_UNIMPLEMENTED`)."""
-    for line in parameter_warnings("localizer", rospy.get_param("~", {}), known_parameters(),
-                                   AMCL_UNIMPLEMENTED):
-        rospy.logwarn(line)
-
-
-def read_mcl_config():
-    try:
-        return read_config(MclConfig).check()
-    except ValueError as exc:
-        raise ParamError(str(exc)) from None
+def read_mcl_config(given: Mapping[str, Any]) -> MclConfig:
+    """The filter's parameters (amcl's), checked together (`MclConfig.check`)."""
+    return read_params(MclConfig, given, NODE)
 
 
 class OdometryHistory:
@@ -294,16 +273,18 @@ class LocalizerNode:
         self.cloud_pub.publish(array)
 
 
-def main():
-    rospy.init_node("localizer")
-    route_logging()
-    warn_parameters()
+def main() -> None:
+    rospy.init_node(NODE)
+    route_to_rosout(rospy, "mrs_executor.navigation")
+    given = rospy.get_param("~", {})
+    for line in parameter_warnings(NODE, given, known_parameters(), AMCL_UNIMPLEMENTED):
+        rospy.logwarn(line)     # unknown (the nearest known name) or amcl's, not implemented
     try:
-        node = read_node_config()
-        mcl = read_mcl_config()
+        node = read_node_config(given, robot_frames())
+        mcl = read_mcl_config(given)
         grid = get_map(node.map)
-    except (MrsError, ParamError) as exc:
-        rospy.logfatal("localizer: %s", exc)
+    except MrsError as exc:
+        rospy.logfatal(error_line(NODE, exc))
         raise SystemExit(2) from None
     LocalizerNode(node, mcl, grid)
     rospy.loginfo("localizer: %d x %d map, %d particles at (%.2f, %.2f, %.2f)",

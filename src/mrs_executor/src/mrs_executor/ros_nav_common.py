@@ -1,9 +1,8 @@
-"""What the localizer and navigator nodes share: reading `~params` into frozen configs,
-maps from nav_msgs/OccupancyGrid, poses from and to tf messages, and routing the core's
-`logging` to rosout."""
+"""What the localizer and navigator nodes share: maps from nav_msgs/OccupancyGrid and
+poses from and to tf messages (their `~params`, `ParamError` and logging to rosout are every
+node's: `mrs_synthesis.node_edge`)."""
 
-import dataclasses
-import logging
+from __future__ import annotations
 
 import numpy as np
 import rospy
@@ -11,47 +10,9 @@ from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import OccupancyGrid
 
 from mrs_synthesis.maps.occupancy import OccupancyMap, load_map
+from mrs_synthesis.node_edge import ParamError
 
 from .navigation.pose2d import quaternion_from_yaw, yaw_from_quaternion
-
-KINDS = {bool: "true or false", int: "an integer", float: "a number", str: "a string"}
-
-
-class ParamError(ValueError):
-    """A `~param` of the wrong type or value (the node prints it and exits 2)."""
-
-
-def read_config(cls, overrides=None):
-    """An instance of dataclass `cls` whose fields are read from `~field` params (the
-    field's default when unset), each converted to the default's type."""
-    values = {}
-    for f in dataclasses.fields(cls):
-        default = (overrides or {}).get(f.name, f.default)
-        raw = rospy.get_param("~" + f.name, default)
-        values[f.name] = convert(f.name, raw, type(default))
-    return cls(**values)
-
-
-def convert(name, raw, kind):
-    """`raw` as `kind` (bool, int, float or str); ParamError naming `~name` otherwise."""
-    try:
-        if kind is bool:
-            if isinstance(raw, str) and raw.lower() in ("true", "false"):
-                return raw.lower() == "true"
-            if not isinstance(raw, (bool, int)):
-                raise TypeError
-            return bool(raw)
-        if kind is int:
-            if isinstance(raw, bool) or float(raw) != int(float(raw)):
-                raise TypeError
-            return int(float(raw))
-        if kind is float:
-            if isinstance(raw, bool):
-                raise TypeError
-            return float(raw)
-        return kind(raw)
-    except (TypeError, ValueError):
-        raise ParamError(f"~{name} must be {KINDS.get(kind, kind.__name__)}, got {raw!r}") from None
 
 
 def occupancy_from_msg(msg):
@@ -74,7 +35,7 @@ def get_map(path, topic="/map", timeout=30.0):
     try:
         msg = rospy.wait_for_message(topic, OccupancyGrid, timeout=timeout)
     except rospy.ROSException:
-        raise ParamError(f"no ~map given and no map on {topic} within {timeout:.0f} s") from None
+        raise ParamError("map", f"not given, and no map on {topic} within {timeout:.0f} s") from None
     return occupancy_from_msg(msg)
 
 
@@ -119,26 +80,3 @@ def robot_frames(default_prefix=None):
         return default_prefix
     return rospy.get_namespace().strip("/")
 
-
-class RosoutHandler(logging.Handler):
-    """Forwards `logging` records of the ROS-free core to rosout."""
-
-    def emit(self, record):
-        text = self.format(record)
-        if record.levelno >= logging.ERROR:
-            rospy.logerr(text)
-        elif record.levelno >= logging.WARNING:
-            rospy.logwarn(text)
-        elif record.levelno >= logging.INFO:
-            rospy.loginfo(text)
-        else:
-            rospy.logdebug(text)
-
-
-def route_logging(name="mrs_executor.navigation"):
-    """Send the named core logger's records (INFO and up) to rosout."""
-    logger = logging.getLogger(name)
-    if not any(isinstance(h, RosoutHandler) for h in logger.handlers):
-        logger.addHandler(RosoutHandler())
-    logger.setLevel(logging.INFO)
-    logger.propagate = False

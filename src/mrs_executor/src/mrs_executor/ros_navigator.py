@@ -55,9 +55,13 @@ Params:
   warned about once at start-up, naming the nearest known one.
 """
 
+from __future__ import annotations
+
 import math
 import threading
-from dataclasses import dataclass, fields
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import actionlib
 import numpy as np
@@ -72,7 +76,14 @@ from sensor_msgs.msg import LaserScan
 from mrs_msgs.msg import NavigateAction, NavigateFeedback, NavigateResult
 from mrs_synthesis.errors import MrsError
 from mrs_synthesis.maps.regions import load_regions
-from mrs_synthesis.param_names import parameter_warnings
+from mrs_synthesis.node_edge import (
+    error_line,
+    param,
+    param_names,
+    parameter_warnings,
+    read_params,
+    route_to_rosout,
+)
 
 from .navigation import NoPathError
 from .navigation import navigator as nav
@@ -82,16 +93,9 @@ from .navigation.follower import FollowerConfig
 from .navigation.navigator import Goal, Navigator, NavigatorConfig
 from .navigation.planner import SEARCHES, GridPlanner
 from .navigation.pose2d import compose
-from .ros_nav_common import (
-    ParamError,
-    fill_pose,
-    get_map,
-    pose_of,
-    pose_of_msg,
-    read_config,
-    robot_frames,
-    route_logging,
-)
+from .ros_nav_common import fill_pose, get_map, pose_of, pose_of_msg, robot_frames
+
+NODE = "navigator"
 
 for _name in ("SUCCEEDED", "NO_PATH", "BLOCKED", "LOCALIZATION_LOST", "PREEMPTED", "INVALID_GOAL"):
     if getattr(nav, _name) != getattr(NavigateResult, _name):
@@ -103,38 +107,33 @@ class NodeConfig:
     regions: str = ""
     map: str = ""
     global_frame_id: str = "map"
-    base_frame_id: str = ""
-    controller_frequency: float = 10.0
-    robot_radius: float = 0.105
-    footprint_padding: float = 0.03
-    inflation_radius: float = 0.55
+    base_frame_id: str = ""                       # "<ns>/base_link" (`read_configs`)
+    controller_frequency: float = param(10.0, above=0)     # [Hz]
+    robot_radius: float = param(0.105, at_least=0)         # [m]
+    footprint_padding: float = param(0.03, at_least=0)     # [m]
+    inflation_radius: float = param(0.55, at_least=0)      # [m]
     cost_scaling_factor: float = 5.0
     cost_factor: float = 3.0
-    search: str = "dijkstra"
-    obstacle_range: float = 2.5
-    obstacle_min_map_distance: float = 0.2
-    obstacle_rate: float = 5.0
-    costmap_publish_frequency: float = 1.0
+    search: str = param("dijkstra", choices=SEARCHES)
+    obstacle_range: float = 2.5                   # [m]
+    obstacle_min_map_distance: float = 0.2        # [m]
+    obstacle_rate: float = param(5.0, above=0)    # [Hz]
+    costmap_publish_frequency: float = param(1.0, at_least=0)   # [Hz]; 0: at start only
 
 
-def known_parameters():
+def known_parameters() -> set[str]:
     """Every ~param the navigator reads."""
-    return {f.name for cls in (NodeConfig, FollowerConfig, NavigatorConfig)
-            for f in fields(cls)}
+    return param_names(NodeConfig) | param_names(FollowerConfig) | param_names(NavigatorConfig)
 
 
-def read_configs():
-    prefix = robot_frames()
+def read_configs(given: Mapping[str, Any], prefix: str
+                 ) -> tuple[NodeConfig, FollowerConfig, NavigatorConfig]:
+    """The node's, the follower's and the navigator's configs from the private parameters
+    `given`, for a robot whose frames begin with `prefix` (its namespace, `robot_frames`)."""
     base = (prefix + "/" if prefix else "") + "base_link"
-    node = read_config(NodeConfig, {"base_frame_id": base})
-    if node.search not in SEARCHES:
-        raise ParamError(f"~search must be one of {', '.join(SEARCHES)}, got {node.search!r}")
-    if node.controller_frequency <= 0 or node.obstacle_rate <= 0:
-        raise ParamError("~controller_frequency and ~obstacle_rate must be positive")
-    if not node.costmap_publish_frequency >= 0:
-        raise ParamError(f"~costmap_publish_frequency must be >= 0, got "
-                         f"{node.costmap_publish_frequency}")
-    return node, read_config(FollowerConfig), read_config(NavigatorConfig)
+    node = read_params(NodeConfig, given, NODE, defaults={"base_frame_id": base})
+    return (node, read_params(FollowerConfig, given, NODE),
+            read_params(NavigatorConfig, given, NODE))
 
 
 class Channel:
@@ -482,17 +481,18 @@ class NavigatorNode:
         self.costmap_pub.publish(msg)
 
 
-def main():
-    rospy.init_node("navigator")
-    route_logging()
-    for line in parameter_warnings("navigator", rospy.get_param("~", {}), known_parameters()):
+def main() -> None:
+    rospy.init_node(NODE)
+    route_to_rosout(rospy, "mrs_executor.navigation")
+    given = rospy.get_param("~", {})
+    for line in parameter_warnings(NODE, given, known_parameters()):
         rospy.logwarn(line)
     try:
-        node, follower, machine = read_configs()
+        node, follower, machine = read_configs(given, robot_frames())
         regions = load_regions(node.regions) if node.regions else None
         grid = get_map(node.map or (regions.map_path if regions is not None else ""))
-    except (MrsError, ParamError) as exc:
-        rospy.logfatal("navigator: %s", exc)
+    except MrsError as exc:
+        rospy.logfatal(error_line(NODE, exc))
         raise SystemExit(2) from None
     NavigatorNode(node, follower, machine, grid, regions)
     rospy.loginfo("navigator: %d x %d map, regions: %s", grid.width, grid.height,

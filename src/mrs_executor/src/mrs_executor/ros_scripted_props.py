@@ -12,37 +12,47 @@ Params:
 Times are ROS time, so simulated time when /use_sim_time is set.
 """
 
+from __future__ import annotations
+
+from collections.abc import Mapping
 from dataclasses import dataclass
+from typing import Any
 
 import rospy
 
 from mrs_msgs.msg import Propositions
+from mrs_synthesis.errors import MrsError
+from mrs_synthesis.node_edge import (
+    error_line,
+    param,
+    param_names,
+    parameter_warnings,
+    read_params,
+    route_to_rosout,
+)
 
-from .scripted import ScriptError, ScriptPlayer, parse_script
+from .scripted import ScriptPlayer, Step, parse_script
+
+NODE = "scripted_props"
 
 
 @dataclass(frozen=True)
 class Config:
-    robot: str
-    steps: tuple
-    topic: str
-    rate: float
-    wait_for_subscribers: int
+    robot: str = param("", required="the robot the propositions belong to")
+    script: Any = param(None, required="[{t: seconds, values: {name: bool}}, ...]")
+    topic: str = "sensors"
+    rate: float = param(2.0, above=0)                  # [Hz]
+    wait_for_subscribers: int = param(0, at_least=0)
 
 
-def read_config():
-    robot = rospy.get_param("~robot", "")
-    if not robot:
-        raise ScriptError("~robot is required")
-    steps = parse_script(rospy.get_param("~script", None))
-    rate = float(rospy.get_param("~rate", 2.0))
-    if rate <= 0:
-        raise ScriptError(f"~rate must be positive, got {rate}")
-    return Config(robot, tuple(steps), rospy.get_param("~topic", "sensors"), rate,
-                  int(rospy.get_param("~wait_for_subscribers", 0)))
+def read_config(given: Mapping[str, Any]) -> tuple[Config, list[Step]]:
+    """The node's parameters from the private parameters `given`, and the script's steps
+    (`ScriptError` for a malformed script)."""
+    config = read_params(Config, given, NODE)
+    return config, parse_script(config.script)
 
 
-def to_msg(robot, values):
+def to_msg(robot: str, values: Mapping[str, bool]) -> Propositions:
     msg = Propositions()
     msg.header.stamp = rospy.Time.now()
     msg.robot = robot
@@ -52,17 +62,21 @@ def to_msg(robot, values):
     return msg
 
 
-def main():
-    rospy.init_node("scripted_props")
+def main() -> None:
+    rospy.init_node(NODE)
+    route_to_rosout(rospy, "mrs_executor")
+    given = rospy.get_param("~", {})
+    for line in parameter_warnings(NODE, given, param_names(Config)):
+        rospy.logwarn(line)
     try:
-        config = read_config()
-    except ScriptError as exc:
-        rospy.logfatal("scripted_props: %s", exc)
+        config, steps = read_config(given)
+    except MrsError as exc:
+        rospy.logfatal(error_line(NODE, exc))
         raise SystemExit(2) from None
     pub = rospy.Publisher(config.topic, Propositions, queue_size=10, latch=True)
     while pub.get_num_connections() < config.wait_for_subscribers and not rospy.is_shutdown():
         rospy.sleep(0.05)
-    player = ScriptPlayer(config.steps)
+    player = ScriptPlayer(steps)
     start = rospy.Time.now()
     last_pub = None
     rate = rospy.Rate(max(config.rate, 20.0))

@@ -8,8 +8,10 @@ give every proposition a value (times count from the start of the script).
 
 from dataclasses import dataclass
 
+from mrs_synthesis.errors import MrsError
 
-class ScriptError(ValueError):
+
+class ScriptError(MrsError):
     """A malformed script; the message names the step and the problem."""
 
 

@@ -1,5 +1,5 @@
-"""The parts of the localizer and navigator nodes that need no ROS master: parameter
-conversion, maps from OccupancyGrid messages, odometry lookup at scan times."""
+"""The parts of the localizer and navigator nodes that need no ROS master: their
+parameters, maps from OccupancyGrid messages, odometry lookup at scan times."""
 
 import math
 
@@ -7,9 +7,12 @@ import numpy as np
 import pytest
 from nav_msgs.msg import OccupancyGrid
 
+from mrs_executor import ros_localizer, ros_navigator
 from mrs_executor.navigation.pose2d import compose, inverse, quaternion_from_yaw
 from mrs_executor.ros_localizer import OdometryHistory
-from mrs_executor.ros_nav_common import ParamError, convert, occupancy_from_msg
+from mrs_executor.ros_nav_common import occupancy_from_msg
+from mrs_synthesis.errors import MrsError
+from mrs_synthesis.node_edge import ParamError, convert
 
 
 @pytest.mark.parametrize("raw, kind, want", [
@@ -21,14 +24,43 @@ def test_convert_accepts(raw, kind, want):
 
 
 @pytest.mark.parametrize("raw, kind, message", [
-    ("fast", float, "~max_vel_x must be a number, got 'fast'"),
-    (2.5, int, "~max_vel_x must be an integer, got 2.5"),
-    (True, float, "~max_vel_x must be a number, got True"),
-    ("maybe", bool, "~max_vel_x must be true or false, got 'maybe'")])
+    ("fast", float, "~max_vel_x: must be a number, got 'fast'"),
+    (2.5, int, "~max_vel_x: must be an integer, got 2.5"),
+    (True, float, "~max_vel_x: must be a number, got True"),
+    (float("nan"), float, "~max_vel_x: must be a number, got nan"),
+    ("maybe", bool, "~max_vel_x: must be true or false, got 'maybe'")])
 def test_convert_rejects_with_the_param_name(raw, kind, message):
     with pytest.raises(ParamError) as err:
         convert("max_vel_x", raw, kind)
     assert str(err.value) == message, str(err.value)
+    assert isinstance(err.value, MrsError)
+
+
+def test_the_navigator_reads_its_configs_with_the_namespace_frames():
+    node, follower, machine = ros_navigator.read_configs(
+        {"max_vel_x": 0.4, "search": "astar", "keep_to_regions": "false"}, "R1")
+    assert (node.base_frame_id, node.search, node.controller_frequency) == \
+        ("R1/base_link", "astar", 10.0)
+    assert (follower.max_vel_x, machine.keep_to_regions) == (0.4, False)
+
+
+@pytest.mark.parametrize("given, message", [
+    ({"search": "bfs"}, "navigator: ~search: must be one of dijkstra, astar, got 'bfs'"),
+    ({"controller_frequency": 0}, "navigator: ~controller_frequency: must be > 0, got 0"),
+    ({"lookahead": "far"}, "navigator: ~lookahead: must be a number, got 'far'")])
+def test_a_bad_navigator_parameter_is_one_line_naming_it(given, message):
+    with pytest.raises(ParamError) as err:
+        ros_navigator.read_configs(given, "R1")
+    assert str(err.value) == message, str(err.value)
+
+
+def test_the_localizer_checks_the_filter_parameters_together():
+    node = ros_localizer.read_node_config({"seed": 3}, "R2")
+    assert (node.odom_frame_id, node.base_frame_id, node.seed) == ("R2/odom", "R2/base_link", 3)
+    with pytest.raises(ParamError) as err:
+        ros_localizer.read_mcl_config({"min_particles": 10, "max_particles": 5})
+    assert str(err.value).startswith("localizer: ~min_particles: need 1 <= min_particles"), \
+        str(err.value)
 
 
 def test_occupancy_grid_message_becomes_the_same_map():

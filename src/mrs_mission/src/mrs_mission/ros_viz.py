@@ -21,11 +21,13 @@ A message with another robot's name, names and values of different lengths, or a
 at a non-finite position is ignored with a warning that counts them (at most every 5 s).
 """
 
+from __future__ import annotations
+
 import collections
-import logging
-import math
 import threading
-from dataclasses import dataclass, fields
+from collections.abc import Mapping
+from dataclasses import dataclass
+from typing import Any
 
 import rospy
 from geometry_msgs.msg import Point
@@ -34,9 +36,16 @@ from visualization_msgs.msg import Marker as MarkerMsg
 from visualization_msgs.msg import MarkerArray
 
 from mrs_msgs.msg import ExecutorStatus, Propositions, SimEvent
-from mrs_synthesis.errors import MrsError
+from mrs_synthesis.errors import FileError, MrsError
 from mrs_synthesis.maps.regions import load_regions
-from mrs_synthesis.param_names import parameter_warnings
+from mrs_synthesis.node_edge import (
+    error_line,
+    param,
+    param_names,
+    parameter_warnings,
+    read_params,
+    route_to_rosout,
+)
 
 from .viz import markers as mk
 
@@ -44,29 +53,21 @@ KINDS = {mk.LINE_STRIP: MarkerMsg.LINE_STRIP, mk.SPHERE: MarkerMsg.SPHERE,
          mk.TEXT: MarkerMsg.TEXT_VIEW_FACING, mk.TRIANGLE_LIST: MarkerMsg.TRIANGLE_LIST}
 
 
+NODE = "mission_viz"
+
+
 @dataclass(frozen=True)
 class Config:
-    regions: str
-    robots: tuple
-    rate: float
-    event_lifetime: float
+    regions: str = param("", required="the regions file")
+    robots: tuple[str, ...] = param((), kind="a list of robot names")
+    rate: float = param(1.0, above=0)                  # [Hz]
+    event_lifetime: float = param(20.0, above=0)       # [s] of simulated time
 
 
-def read_config():
-    """The node's ~params, checked; ValueError naming the first bad one."""
-    regions = str(rospy.get_param("~regions", ""))
-    if not regions:
-        raise ValueError("~regions is required (the regions file)")
-    robots = rospy.get_param("~robots", [])
-    if not isinstance(robots, list) or not all(isinstance(r, str) and r for r in robots):
-        raise ValueError(f"~robots must be a list of robot names, got {robots!r}")
-    rate = float(rospy.get_param("~rate", 1.0))
-    lifetime = float(rospy.get_param("~event_lifetime", 20.0))
-    if not (math.isfinite(rate) and rate > 0):
-        raise ValueError(f"~rate must be positive, got {rate}")
-    if not (math.isfinite(lifetime) and lifetime > 0):
-        raise ValueError(f"~event_lifetime must be positive, got {lifetime}")
-    return Config(regions, tuple(robots), rate, lifetime)
+def read_config(given: Mapping[str, Any]) -> Config:
+    """The node's ~params (`given`: its private parameters), checked; ParamError naming
+    the first bad one."""
+    return read_params(Config, given, NODE)
 
 
 def to_msg(marker, stamp):
@@ -165,18 +166,21 @@ class MissionViz:
                 last = now
 
 
-def main():
-    rospy.init_node("mission_viz")
-    logging.getLogger("mrs_mission").setLevel(logging.INFO)
+def main() -> None:
+    rospy.init_node(NODE)
+    route_to_rosout(rospy, "mrs_mission")
     given = rospy.get_param("~", {})
-    for line in parameter_warnings("mission_viz", given, {f.name for f in fields(Config)}):
+    for line in parameter_warnings(NODE, given, param_names(Config)):
         rospy.logwarn(line)
     try:
-        config = read_config()
+        config = read_config(given)
         regions = load_regions(config.regions)
-        scene = mk.MissionScene([(r.name, r.polygon) for r in regions.regions], config.robots,
-                                config.event_lifetime)
-    except (ValueError, MrsError) as exc:
-        rospy.logfatal(f"mission_viz: {exc}")
+        try:
+            scene = mk.MissionScene([(r.name, r.polygon) for r in regions.regions],
+                                    config.robots, config.event_lifetime)
+        except ValueError as exc:      # a polygon the markers cannot triangulate
+            raise FileError(config.regions, f"cannot draw its regions: {exc}") from None
+    except MrsError as exc:
+        rospy.logfatal(error_line(NODE, exc))
         raise SystemExit(2) from None
     MissionViz(config, scene).spin()

@@ -2,7 +2,6 @@
 amcl parameters that are accepted but not implemented are the README's table (no roscore:
 the node modules are imported, never run)."""
 
-import dataclasses
 import os
 import re
 
@@ -12,7 +11,7 @@ from mrs_executor import ros_executor, ros_localizer, ros_navigator
 from mrs_executor.navigation.mcl import AMCL_UNIMPLEMENTED
 from mrs_mission import plan
 from mrs_sim_bridge.params import KNOWN as BRIDGE_KNOWN
-from mrs_synthesis.param_names import parameter_warnings
+from mrs_synthesis.node_edge import param_names, parameter_warnings
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..")
 ROBOT = plan.RobotPlan("R1", (4.0, 3.0, 0.0), "Yard", 0.2, "/tmp/R1.automaton.json", True,
@@ -23,7 +22,7 @@ KNOWN = {
     "bridge": BRIDGE_KNOWN,
     "localizer": ros_localizer.known_parameters(),
     "navigator": ros_navigator.known_parameters(),
-    "executor": {f.name for f in dataclasses.fields(ros_executor.Config)},
+    "executor": param_names(ros_executor.Config),
 }
 
 

@@ -1,116 +1,60 @@
 """The `sim_bridge` node's parameters, read once into frozen, validated configs (ROS-free).
 
 `read_params(params)` takes the node's private parameters as a dict (what
-`rospy.get_param("~")` returns) and returns a `BridgeConfig` holding a `SimConfig`. A bad
-value is a `ParamError` naming the parameter; an unknown one is listed in `unknown`.
+`rospy.get_param("~", {})` returns) and returns a `BridgeConfig` holding a `SimConfig`,
+read by the reader every node shares (`mrs_synthesis.node_edge.read_params`): the laser's
+settings are `~scan_<field>` of `LaserConfig`, the odometry errors `~odom_<field>` of
+`OdometryNoise`. A bad value is a `ParamError` naming the parameter
+(``sim_bridge: ~scan_beams: must be an integer, got 36.5``); unknown names are listed.
 """
 
-import math
-from dataclasses import dataclass, fields
+from __future__ import annotations
 
-from mrs_synthesis.errors import MrsError
+from collections.abc import Mapping
+from dataclasses import dataclass, fields
+from typing import Any
+
+from mrs_synthesis.node_edge import ParamError, checked, param, param_names
+from mrs_synthesis.node_edge import read_params as read_fields
 
 from .laser import LaserConfig
 from .odometry import OdometryNoise
 from .simulation import SimConfig
 
+__all__ = ["BridgeConfig", "KNOWN", "NODE", "ParamError", "read_params"]
 
-class ParamError(MrsError):
-    """A bad node parameter: `sim_bridge: ~name: problem`."""
-
-    def __init__(self, name, problem):
-        super().__init__(f"sim_bridge: ~{name}: {problem}")
-        self.name = name
+NODE = "sim_bridge"
 
 
 @dataclass(frozen=True)
 class BridgeConfig:
-    scenario: str
+    scenario: str = param("", required="the path of a *.scenario.yaml file")
     map: str = ""                 # overrides the scenario's map
-    real_time_factor: float = 0.0  # 0: as fast as possible
-    duration: float = 0.0         # [s] of simulated time, then exit; 0: run until shut down
-    queue_size: int = 0           # 0: publish synchronously (fastest)
-    wait_for: tuple = ()          # topics that need a subscriber before time starts
+    real_time_factor: float = param(0.0, at_least=0)   # 0: as fast as possible
+    duration: float = param(0.0, at_least=0)  # [s] of simulated time, then exit; 0: run until shut down
+    queue_size: int = param(0, at_least=0)    # 0: publish synchronously (fastest)
+    wait_for: tuple[str, ...] = param((), kind="a list of topic names")  # subscribed before time starts
     wait_for_node: str = ""       # when set, the subscriber must be this node
     sim: SimConfig = SimConfig()
 
 
-# ~name -> (config part, field)
-SIM_FIELDS = {name: ("sim", name) for name in
-              ("physics_rate", "clock_rate", "odom_rate", "ground_truth_rate", "scan_rate",
-               "sensor_rate", "scenario_rate", "seed", "gui")}
-LASER_FIELDS = {f"scan_{f.name}": ("laser", f.name) for f in fields(LaserConfig)}
-NOISE_FIELDS = {f"odom_{f.name}": ("odom_noise", f.name) for f in fields(OdometryNoise)}
-BRIDGE_FIELDS = ("scenario", "map", "real_time_factor", "duration", "queue_size", "wait_for",
-                 "wait_for_node")
-KNOWN = set(SIM_FIELDS) | set(LASER_FIELDS) | set(NOISE_FIELDS) | set(BRIDGE_FIELDS)
+LASER_PREFIX, NOISE_PREFIX = "scan_", "odom_"
+PARTS = ("laser", "odom_noise")          # SimConfig's fields that are configs of their own
+KNOWN = (param_names(BridgeConfig, skip=("sim",)) | param_names(SimConfig, skip=PARTS)
+         | param_names(LaserConfig, LASER_PREFIX) | param_names(OdometryNoise, NOISE_PREFIX))
 
 
-def _convert(name, value, default):
-    """`value` as the type of `default`, or ParamError."""
-    if isinstance(default, bool):
-        if isinstance(value, bool):
-            return value
-        raise ParamError(name, f"must be true or false, got {value!r}")
-    if isinstance(default, int):
-        if isinstance(value, int) and not isinstance(value, bool):
-            return value
-        raise ParamError(name, f"must be an integer, got {value!r}")
-    if isinstance(default, float):
-        if isinstance(value, (int, float)) and not isinstance(value, bool) and math.isfinite(value):
-            return float(value)
-        raise ParamError(name, f"must be a number, got {value!r}")
-    if isinstance(default, str):
-        if isinstance(value, str):
-            return value
-        raise ParamError(name, f"must be a string, got {value!r}")
-    raise AssertionError(f"no conversion for ~{name}")
-
-
-def read_params(params):
+def read_params(params: Mapping[str, Any] | None) -> tuple[BridgeConfig, list[str]]:
     """(BridgeConfig, unknown parameter names) from the private parameters `params`."""
     params = dict(params or {})
     unknown = sorted(k for k in params if k not in KNOWN)
-    scenario = params.get("scenario", "")
-    if not isinstance(scenario, str) or not scenario:
-        raise ParamError("scenario", "required: the path of a *.scenario.yaml file")
-    parts = {"sim": {}, "laser": {}, "odom_noise": {}}
-    defaults = {"sim": SimConfig(), "laser": LaserConfig(), "odom_noise": OdometryNoise()}
-    for table in (SIM_FIELDS, LASER_FIELDS, NOISE_FIELDS):
-        for name, (part, field) in table.items():
-            if name in params:
-                default = getattr(defaults[part], field)
-                parts[part][field] = _convert(name, params[name], default)
-    bridge = {}
-    for name in BRIDGE_FIELDS[1:5]:
-        if name in params:
-            bridge[name] = _convert(name, params[name], getattr(BridgeConfig, name))
-    wait_for = params.get("wait_for", [])
-    if isinstance(wait_for, str):
-        wait_for = [wait_for] if wait_for else []
-    if not (isinstance(wait_for, list) and all(isinstance(t, str) and t for t in wait_for)):
-        raise ParamError("wait_for", f"must be a list of topic names, got {wait_for!r}")
-    if "wait_for_node" in params:
-        bridge["wait_for_node"] = _convert("wait_for_node", params["wait_for_node"], "")
-    for name in ("real_time_factor", "duration"):
-        if bridge.get(name, 0.0) < 0:
-            raise ParamError(name, f"must be >= 0, got {bridge[name]}")
-    if bridge.get("queue_size", 0) < 0:
-        raise ParamError("queue_size", f"must be >= 0, got {bridge['queue_size']}")
-    sim = SimConfig(**parts["sim"], laser=LaserConfig(**parts["laser"]),
-                    odom_noise=OdometryNoise(**parts["odom_noise"]))
-    try:
-        sim.check()
-    except ValueError as exc:
-        raise ParamError(_param_of(str(exc)), str(exc)) from None
-    return BridgeConfig(scenario, sim=sim, wait_for=tuple(wait_for), **bridge), unknown
-
-
-def _param_of(message):
-    """The ~name a config check message is about (its first word)."""
-    word = message.split()[0]
-    for table in (LASER_FIELDS, NOISE_FIELDS):
-        for name, (_, field) in table.items():
-            if field == word:
-                return name
-    return word
+    laser = read_fields(LaserConfig, params, NODE, prefix=LASER_PREFIX)
+    noise = read_fields(OdometryNoise, params, NODE, prefix=NOISE_PREFIX)
+    sim = read_fields(SimConfig, params, NODE, fixed={"laser": laser, "odom_noise": noise},
+                      check=False)
+    names = {f.name: f.name for f in fields(SimConfig) if f.name not in PARTS}
+    names |= {f.name: LASER_PREFIX + f.name for f in fields(LaserConfig)}
+    names |= {f.name: NOISE_PREFIX + f.name for f in fields(OdometryNoise)}
+    checked(sim, NODE, names)           # the rates against physics_rate, the laser's height
+    config = read_fields(BridgeConfig, params, NODE, fixed={"sim": sim})
+    return config, unknown

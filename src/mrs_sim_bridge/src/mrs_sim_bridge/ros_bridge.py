@@ -61,28 +61,15 @@ from tf2_msgs.msg import TFMessage
 
 from mrs_msgs.msg import Propositions, SimEvent
 from mrs_synthesis.errors import MrsError
-from mrs_synthesis.param_names import parameter_warnings
+from mrs_synthesis.node_edge import bug_text, parameter_warnings, route_to_rosout
 
 from . import ros_messages as rm
-from .params import KNOWN, read_params
+from .params import KNOWN, NODE, read_params
 from .scenario import load_scenario
 from .simulation import Pacer, Simulation
 
 LOG = logging.getLogger("mrs_sim_bridge")
 REPORT_PERIOD = 10.0     # [s] of wall time between progress lines in the log
-
-
-class RosLogHandler(logging.Handler):
-    """Routes the core's `logging` records to rosout."""
-
-    def emit(self, record):
-        text = self.format(record)
-        if record.levelno >= logging.ERROR:
-            rospy.logerr(text)
-        elif record.levelno >= logging.WARNING:
-            rospy.logwarn(text)
-        else:
-            rospy.loginfo(text)
 
 
 def own_the_clock():
@@ -269,14 +256,12 @@ class Bridge:
         return simulated / wall if wall > 0 else 0.0, simulated / cpu if cpu > 0 else 0.0
 
 
-def main(argv=None):
-    rospy.init_node("sim_bridge", argv=argv)
-    handler = RosLogHandler()
-    logging.getLogger("mrs_sim_bridge").addHandler(handler)
-    logging.getLogger("mrs_sim_bridge").setLevel(logging.INFO)
+def main(argv: list[str] | None = None) -> None:
+    rospy.init_node(NODE, argv=argv)
+    route_to_rosout(rospy, "mrs_sim_bridge")
     try:
         given = rospy.get_param("~", {})
-        for line in parameter_warnings("sim_bridge", given, KNOWN):
+        for line in parameter_warnings(NODE, given, KNOWN):
             rospy.logwarn(line)
         config, _ = read_params(given)
         scenario = load_scenario(config.scenario, config.map or None)
@@ -296,5 +281,8 @@ def main(argv=None):
     except MrsError as exc:
         print(exc, file=sys.stderr, flush=True)
         raise SystemExit(2) from None
+    except Exception as exc:   # a bug: its traceback on rosout, exit 1 (time stops)
+        rospy.logfatal(bug_text(NODE, exc))
+        raise SystemExit(1) from None
     finally:
         bridge.sim.close()

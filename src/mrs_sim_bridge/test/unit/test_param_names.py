@@ -1,7 +1,7 @@
 """Unknown private parameters and the nearest known name (no ROS)."""
 
 from mrs_sim_bridge.params import KNOWN
-from mrs_synthesis.param_names import nearest_name, parameter_warnings, unknown_parameters
+from mrs_synthesis.node_edge import nearest_name, parameter_warnings, unknown_parameters
 
 LOCALIZER = {"laser_sigma_hit", "laser_z_hit", "laser_z_rand", "odom_alpha1", "odom_alpha2",
              "update_min_d", "update_min_a", "initial_pose_x"}
@@ -59,6 +59,6 @@ def test_the_module_needs_no_ros(monkeypatch):
     import importlib
     import sys
     monkeypatch.setitem(sys.modules, "rospy", None)
-    monkeypatch.delitem(sys.modules, "mrs_synthesis.param_names")
-    module = importlib.import_module("mrs_synthesis.param_names")
+    monkeypatch.delitem(sys.modules, "mrs_synthesis.node_edge")
+    module = importlib.import_module("mrs_synthesis.node_edge")
     assert module.nearest_name("a", {"a"}) == "a"

@@ -1,0 +1,145 @@
+"""The ROS edge every node shares (mrs_synthesis.node_edge), without ROS: the `~param`
+reader, its errors, and the rosout handler's levels."""
+
+import importlib
+import logging
+import sys
+from dataclasses import FrozenInstanceError, dataclass
+
+import pytest
+
+from mrs_synthesis.errors import MrsError
+from mrs_synthesis.node_edge import (
+    ParamError,
+    RosoutHandler,
+    bug_text,
+    error_line,
+    param,
+    param_names,
+    read_params,
+    rosout_function,
+    route_to_rosout,
+)
+
+
+@dataclass(frozen=True)
+class Config:
+    path: str = param("", required="the input file")
+    mode: str = param("halt", choices=("halt", "wait"))
+    rate: float = param(2.0, above=0)
+    retries: int = param(1, at_least=0, at_most=5)
+    verbose: bool = False
+    names: tuple[str, ...] = ()
+    frame: str = ""
+
+
+def test_defaults_given_values_and_computed_defaults():
+    got = read_params(Config, {"path": "a.json"}, "node", defaults={"frame": "R1/base_link"})
+    assert got == Config("a.json", "halt", 2.0, 1, False, (), "R1/base_link"), got
+    got = read_params(Config, {"path": "a", "mode": "wait", "rate": 5, "retries": 3.0,
+                               "verbose": "true", "names": ["R1", "R2"], "frame": "f"}, "node")
+    assert got == Config("a", "wait", 5.0, 3, True, ("R1", "R2"), "f"), got
+    assert type(got.rate) is float and type(got.retries) is int
+    assert read_params(Config, {"path": "a", "names": "R1", "rate": "0.5"}, "n").names == ("R1",)
+    with pytest.raises(FrozenInstanceError):
+        got.rate = 1.0
+
+
+@pytest.mark.parametrize("given, message", [
+    ({}, "node: ~path: required: the input file"),
+    ({"path": ""}, "node: ~path: required: the input file"),
+    ({"path": 3}, "node: ~path: must be a string, got 3"),
+    ({"path": "a", "mode": "stop"}, "node: ~mode: must be one of halt, wait, got 'stop'"),
+    ({"path": "a", "rate": 0}, "node: ~rate: must be > 0, got 0"),
+    ({"path": "a", "rate": "fast"}, "node: ~rate: must be a number, got 'fast'"),
+    ({"path": "a", "rate": float("inf")}, "node: ~rate: must be a number, got inf"),
+    ({"path": "a", "rate": True}, "node: ~rate: must be a number, got True"),
+    ({"path": "a", "retries": -1}, "node: ~retries: must be >= 0, got -1"),
+    ({"path": "a", "retries": 9}, "node: ~retries: must be <= 5, got 9"),
+    ({"path": "a", "retries": 1.5}, "node: ~retries: must be an integer, got 1.5"),
+    ({"path": "a", "verbose": "yes"}, "node: ~verbose: must be true or false, got 'yes'"),
+    ({"path": "a", "names": [1]}, "node: ~names: must be a list of names, got [1]"),
+])
+def test_a_bad_value_is_one_line_naming_the_parameter_the_value_and_what_is_expected(given, message):
+    with pytest.raises(ParamError) as err:
+        read_params(Config, given, "node")
+    assert str(err.value) == message, str(err.value)
+    assert isinstance(err.value, MrsError) and "\n" not in str(err.value)
+
+
+@dataclass(frozen=True)
+class Checked:
+    low: int = 1
+    high: int = 10
+
+    def check(self):
+        if self.low > self.high:
+            raise ValueError(f"need low <= high, got {self.low} and {self.high}")
+        return self
+
+
+def test_a_check_of_the_whole_config_names_the_parameter_it_mentions_first():
+    with pytest.raises(ParamError) as err:
+        read_params(Checked, {"p_low": 5, "p_high": 2}, "node", prefix="p_")
+    assert str(err.value) == "node: ~p_low: need low <= high, got 5 and 2", str(err.value)
+    assert err.value.name == "p_low"
+    assert param_names(Checked, "p_") == {"p_low", "p_high"}
+    assert param_names(Config, skip=("frame",)) == {"path", "mode", "rate", "retries",
+                                                     "verbose", "names"}
+
+
+def test_error_line_names_the_node_once():
+    assert error_line("nav", ParamError("x", "must be > 0, got 0", "nav")) == \
+        "nav: ~x: must be > 0, got 0"
+    assert error_line("nav", MrsError("m.yaml: error: no such file")) == \
+        "nav: m.yaml: error: no such file"
+
+
+class FakeRospy:
+    def __init__(self):
+        self.lines = []
+
+    def __getattr__(self, name):
+        if not name.startswith("log"):
+            raise AttributeError(name)
+        return lambda text: self.lines.append((name, text))
+
+
+def test_each_logging_level_goes_to_its_rosout_function():
+    assert [rosout_function(level) for level in (5, logging.DEBUG, logging.INFO, logging.WARNING,
+                                                 logging.ERROR, logging.CRITICAL)] == \
+        ["logdebug", "logdebug", "loginfo", "logwarn", "logerr", "logfatal"]
+    ros = FakeRospy()
+    (logger,) = route_to_rosout(ros, "test_node_edge.core", level=logging.DEBUG)
+    route_to_rosout(ros, "test_node_edge.core", level=logging.DEBUG)   # once only
+    logger.debug("d %d", 1)
+    logger.info("i")
+    logger.warning("w")
+    logger.error("e")
+    logger.critical("c")
+    assert ros.lines == [("logdebug", "d 1"), ("loginfo", "i"), ("logwarn", "w"),
+                         ("logerr", "e"), ("logfatal", "c")], ros.lines
+    assert sum(isinstance(h, RosoutHandler) for h in logger.handlers) == 1
+    assert not logger.propagate
+
+
+def test_a_record_with_an_exception_carries_its_traceback_and_so_does_bug_text():
+    ros = FakeRospy()
+    (logger,) = route_to_rosout(ros, "test_node_edge.trace")
+    try:
+        {}["missing"]
+    except KeyError as exc:
+        logger.exception("failed")
+        text = bug_text("executor R1", exc)
+    ((level, logged),) = ros.lines
+    assert level == "logerr" and "Traceback" in logged and "KeyError: 'missing'" in logged
+    first, rest = text.split("\n", 1)
+    assert first == "executor R1: internal error: KeyError: 'missing'", first
+    assert rest.startswith("Traceback (most recent call last):") and "{}[\"missing\"]" in rest
+
+
+def test_the_module_needs_no_ros(monkeypatch):
+    monkeypatch.setitem(sys.modules, "rospy", None)
+    monkeypatch.delitem(sys.modules, "mrs_synthesis.node_edge")
+    module = importlib.import_module("mrs_synthesis.node_edge")
+    assert module.read_params(Config, {"path": "p"}, "n").path == "p"
