@@ -16,6 +16,7 @@ reported broken only when it is false whatever the unknown values are.
 
 from dataclasses import dataclass
 
+from mrs_synthesis.errors import MrsError
 from mrs_synthesis.files import shown
 from mrs_synthesis.limits import MAX_NESTING
 
@@ -26,7 +27,7 @@ OPERATORS = UNARY + BINARY + NARY
 KINDS = ("initial", "safety")
 
 
-class ExprError(ValueError):
+class ExprError(MrsError):
     """A malformed `expr`; the message says where in the expression."""
 
 

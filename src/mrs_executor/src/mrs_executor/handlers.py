@@ -26,11 +26,13 @@ import abc
 import threading
 from dataclasses import dataclass
 
+from mrs_synthesis.errors import MrsError
+
 KINDS = ("service", "topic")
 DEFAULT_TIMEOUT = 5.0   # [s]
 
 
-class BindingError(ValueError):
+class BindingError(MrsError):
     """A malformed `~actions` parameter; the message names the action and the problem."""
 
 

@@ -68,15 +68,18 @@ HALTED with the error on /R/status; a malformed message (names and values of dif
 lengths, a name twice, another robot's name in its `robot` field) or a non-finite
 covariance is rejected and counted, the count and the problem on /R/status until a good one
 comes, and the robot goes on with the last good data (which goes stale after
-~stale_timeout, if set).
+~stale_timeout, if set). Any other exception is a bug: it is logged with its traceback
+(logfatal), the robot is stopped as on a halt (its navigation goal cancelled) and the node
+stays HALTED with `internal error: Type: message` on /R/status.
 """
 
 from __future__ import annotations
 
 import collections
+import functools
 import threading
 import time
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from dataclasses import dataclass, replace
 from typing import Any
 
@@ -94,6 +97,7 @@ from mrs_synthesis.maps.occupancy import load_map
 from mrs_synthesis.maps.regions import load_regions
 from mrs_synthesis.node_edge import (
     ParamError,
+    bug_text,
     error_line,
     mentioned,
     param,
@@ -180,6 +184,20 @@ def as_param_error(exc: ValueError, names: Iterable[str]) -> ParamError:
     """A core's ValueError about parameters (`names`) as the ParamError naming the one its
     message mentions first."""
     return ParamError(mentioned(str(exc), {n: n for n in names}), str(exc), NODE)
+
+
+def boundary(method: Callable[..., None]) -> Callable[..., None]:
+    """A callback's error boundary: an exception that is not the project's is a bug
+    (`ExecutorNode.bug`), logged with its traceback; the robot is stopped."""
+    @functools.wraps(method)
+    def guarded(self: ExecutorNode, *args: Any) -> None:
+        try:
+            method(self, *args)
+        except MrsError as exc:
+            self.fail("error", str(exc))
+        except Exception as exc:   # noqa: BLE001 (the boundary: a bug, logged and reported)
+            self.bug(exc)
+    return guarded
 
 
 class ExecutorNode:
@@ -275,12 +293,14 @@ class ExecutorNode:
 
     # -- callbacks: convert and forward ---------------------------------------------------
 
+    @boundary
     def _on_sensors(self, msg):
         values = self._message_values(msg, rospy.resolve_name("sensors"), self._sensor_inputs,
                                       self.config.robot)
         if values is not None:
             self._observe({n: values[n] for n in self._sensor_inputs if n in values})
 
+    @boundary
     def _on_peer(self, msg, owner):
         pairs = self._peer_inputs[owner]
         values = self._message_values(msg, rospy.resolve_name(peer_topic(owner)),
@@ -326,6 +346,7 @@ class ExecutorNode:
             if changed and self._started:
                 self._guarded(lambda: self.runtime.step(now, "input " + ", ".join(changed)))
 
+    @boundary
     def _on_amcl_pose(self, msg):
         topic = rospy.resolve_name("amcl_pose")
         cov = np.asarray(msg.pose.covariance, dtype=float)
@@ -341,6 +362,7 @@ class ExecutorNode:
                                         "the last: a non-finite covariance")
             self.publish(force=True)
 
+    @boundary
     def _on_location(self, _event):
         try:
             tf = self.tf_buffer.lookup_transform(self.config.global_frame, self.config.base_frame,
@@ -358,6 +380,7 @@ class ExecutorNode:
                 what = f"region {region}" + ("" if inside else " (leaving)")
                 self._guarded(lambda: self.runtime.step(now, "sensed " + what))
 
+    @boundary
     def _on_tick(self, _event):
         with self.lock:
             self._guarded(lambda: self.runtime.tick(rospy.get_time()))
@@ -370,6 +393,7 @@ class ExecutorNode:
         threading.Thread(target=self._nav_done, args=(seq, state, result, text),
                          daemon=True).start()
 
+    @boundary
     def _nav_done(self, seq, state, result, text=""):
         # SimpleActionClient marks its goal DONE only after done_cb has returned; a goal
         # sent before that (here, for the next state) would be marked DONE with it and never
@@ -393,22 +417,43 @@ class ExecutorNode:
                 why = f"goal {GOAL_STATES.get(state, state)} without a result"
             self._guarded(lambda: self.runtime.navigation_done(ok, why, rospy.get_time()))
 
+    @boundary
     def _on_actions_done(self, ok, message):
         with self.lock:
             self._guarded(lambda: self.runtime.actions_done(ok, message, rospy.get_time()))
 
     # -- commands -------------------------------------------------------------------------
 
-    def _guarded(self, call):
-        """Run a runtime call and its commands; a bug halts the robot instead of the node."""
+    def _guarded(self, call: Callable[[], list]) -> None:
+        """Run a runtime call and its commands: the runtime's error boundary. A project
+        error halts the robot with the message; anything else is a bug (`bug`)."""
         try:
             self._run(call())
-        except Exception as exc:   # the node's error boundary: report, stop, keep running
-            rospy.logerr("executor %s: internal error: %s", self.config.robot, exc, exc_info=True)
-            self.runtime.phase = Phase.HALTED
-            self._data_errors["internal"] = f"internal error: {type(exc).__name__}: {exc}"
-            self._stop()
+        except MrsError as exc:
+            self.fail("error", str(exc))
+        except Exception as exc:   # a bug: logged with its traceback, the robot stopped
+            self.bug(exc)
         self.publish()
+
+    def fail(self, key: str, error: str) -> None:
+        """A project error met while running: log it, then `halt`."""
+        rospy.logerr("executor %s: %s", self.config.robot, error)
+        self.halt(key, error)
+
+    def bug(self, exc: Exception) -> None:
+        """An exception that is not the project's: log it with its traceback (logfatal),
+        then `halt` with `internal error: Type: message`."""
+        rospy.logfatal(bug_text(f"executor {self.config.robot}", exc))
+        self.halt("internal", f"internal error: {type(exc).__name__}: {exc}")
+
+    def halt(self, key: str, error: str) -> None:
+        """HALTED for good with `error` on the status (under `key` of the node's errors),
+        the robot stopped as a halt of the runtime stops it (its navigation cancelled)."""
+        with self.lock:
+            self.runtime.phase = Phase.HALTED
+            self._data_errors[key] = error
+            self._stop()
+            self.publish(force=True)
 
     def _run(self, commands):
         for cmd in commands:
@@ -542,8 +587,12 @@ def main() -> None:
     except (ParamError, BindingError) as exc:   # ~actions, ~regions, ~region
         rospy.logfatal(error_line(NODE, exc))
         raise SystemExit(2) from None
-    except (MrsError, ValueError) as exc:   # bad data (the automaton, the regions file)
+    except MrsError as exc:         # bad data (the automaton, the regions file): on the status
         halted_forever(robot, str(exc))
+        return
+    except Exception as exc:        # a bug: logged with its traceback, and on the status
+        rospy.logfatal(bug_text(f"executor {robot}", exc))
+        halted_forever(robot, f"internal error: {type(exc).__name__}: {exc}")
         return
     rospy.loginfo("executor %s: %d states, inputs %s, policy %s", robot, len(automaton.states),
                   ", ".join(automaton.inputs) or "none", config.policy)

@@ -1,11 +1,19 @@
 """The ROS action bindings of `handlers`: an action as a std_srvs/SetBool service or a
-std_msgs/Bool topic (see `mrs_executor.handlers` for the `~actions` parameter)."""
+std_msgs/Bool topic (see `mrs_executor.handlers` for the `~actions` parameter). A service
+call that fails for a reason other than ROS's (a bug) is logged with its traceback and
+answers `done(False, ...)`, so the executor halts with it instead of waiting for the
+timeout."""
+
+from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 
 import rospy
 from std_msgs.msg import Bool
 from std_srvs.srv import SetBool
+
+from mrs_synthesis.node_edge import bug_text
 
 from .handlers import ActionBinding
 
@@ -26,12 +34,16 @@ class ServiceBinding(ActionBinding):
         timer.start()
         threading.Thread(target=self._call, args=(value, once, timer), daemon=True).start()
 
-    def _call(self, value, once, timer):
+    def _call(self, value: bool, once: Callable[[bool, str], None],
+              timer: threading.Timer) -> None:
         try:
             self.proxy.wait_for_service(timeout=self.spec.timeout)
             response = self.proxy(data=bool(value))
         except (rospy.ROSException, rospy.ServiceException) as exc:
             once(False, f"{self.spec.target}: {exc}")
+        except Exception as exc:   # a bug: its traceback on rosout, the action failed
+            rospy.logfatal(bug_text(f"action binding {self.spec.action}", exc))
+            once(False, f"{self.spec.target}: internal error: {type(exc).__name__}: {exc}")
         else:
             once(bool(response.success),
                  "" if response.success else f"{self.spec.target}: {response.message}")

@@ -20,13 +20,15 @@ import time
 import xmlrpc.client
 from dataclasses import dataclass
 
+from mrs_synthesis.errors import MrsError
+
 from .procs import ProcessSpec
 
 LOOPBACK = "127.0.0.1"
 CALLER = "/mission_runner"
 
 
-class MasterError(RuntimeError):
+class MasterError(MrsError):
     """The master did not answer, or answered with an error."""
 
 

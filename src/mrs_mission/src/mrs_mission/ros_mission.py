@@ -194,7 +194,7 @@ class Interrupted(Exception):
     pass
 
 
-class Failure(Exception):
+class Failure(MrsError):
     """The mission failed: a robot halted or a node died (the message names it)."""
 
 

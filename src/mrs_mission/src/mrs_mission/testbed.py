@@ -29,12 +29,14 @@ import subprocess
 import sys
 from dataclasses import dataclass
 
+from mrs_synthesis.errors import MrsError
+
 NAME_PREFIX = "mrsh"
 SUBNET = "10.213.0"         # /24, used only inside the namespaces
 INTERFACE = "eth0"
 
 
-class TestbedError(RuntimeError):
+class TestbedError(MrsError):
     """An `ip` or `tc` command failed (the message has the command and its error)."""
 
 

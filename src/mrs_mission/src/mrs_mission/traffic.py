@@ -19,6 +19,8 @@ import socket
 import xmlrpc.client
 from dataclasses import asdict, dataclass
 
+from .master import MasterError
+
 CALLER = "/mission_runner"
 
 
@@ -84,7 +86,7 @@ def collect(master, node_hosts, default_host, timeout=5.0):
         try:
             uri = master.lookup_node(node)
             rows = publications(uri, timeout)
-        except (OSError, xmlrpc.client.Error, RuntimeError) as exc:
+        except (OSError, xmlrpc.client.Error, MasterError) as exc:
             problems.append(f"{node}: {exc}")
             continue
         for topic, dest, nbytes, messages in rows:
