@@ -32,6 +32,7 @@ from common import Results  # bench/ is on the path: bench/run runs python bench
 
 from mrs_executor.automaton import load_automaton
 from mrs_executor.runtime import Runtime
+from mrs_synthesis.automaton import FORMAT
 
 SIZES = [(10, 2, 4), (100, 4, 16), (1000, 6, 32), (10000, 8, 64), (100000, 10, 64)]
 OUTPUTS = ["a0", "a1", "a2", "a3"]
@@ -54,7 +55,7 @@ def random_automaton(n, k, s, rng):
             "inputs": {name: bool(key >> i & 1) for i, name in enumerate(inputs)},
             "outputs": {name: rng.random() < 0.5 for name in OUTPUTS},
             "region": None, "goal": rng.randrange(2), "successors": succ})
-    return {"format": "mrs-automaton/1", "robot": "R1",
+    return {"format": FORMAT, "robot": "R1", "semantics": "sync",
             "spec": {"path": "random", "sha256": ""}, "inputs": inputs, "outputs": OUTPUTS,
             "auxiliary": [], "regions": [], "initial": [states[0]["id"]], "states": states,
             "assumptions": []}

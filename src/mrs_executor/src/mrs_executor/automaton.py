@@ -7,7 +7,10 @@ and successors (delta). The format is the contract of README.md, "The automaton 
 reader is independent of the writer in mrs_synthesis, so it checks everything: an unknown
 format, missing or mistyped fields, duplicate ids, unknown successor ids, successors with
 equal inputs and inputs the robot cannot observe are each one line naming the file
-(`FileError`).
+(`FileError`). It shares only the format's constants (`FORMAT`, `KEYS`, ...) with
+mrs_synthesis.automaton, and is the one reader of automaton files above mrs_synthesis: the
+executor, the mission runner (its cache, plan and monitor) and `mission_report` read them
+through `load_automaton`.
 
 Besides the paper's successor lists, every state gets an index from the input valuation
 (an int, bit i = input i) to its successor, so a step of the executor is one dict lookup
@@ -19,15 +22,15 @@ it is inside it are inputs too: they follow the propositions in the key (`input_
 import collections
 import re
 
-from mrs_synthesis.automaton import FASTSLOW_STATE_KEYS, FORMAT, FORMAT_V1, SEMANTICS
+from mrs_synthesis.automaton import FASTSLOW_STATE_KEYS, FORMAT, FORMAT_V1, KEYS, SEMANTICS
+from mrs_synthesis.automaton import STATE_KEYS as STATE_KEY_ORDER
 from mrs_synthesis.errors import FileError
 from mrs_synthesis.files import load_json, shown
 
 from .assumption import KINDS, Assumption, ExprError, check_expr
 
-TOP_KEYS = ("format", "robot", "semantics", "spec", "inputs", "outputs", "auxiliary", "regions",
-            "initial", "states", "assumptions")
-STATE_KEYS = frozenset(("id", "inputs", "outputs", "region", "goal", "successors"))
+TOP_KEYS = KEYS                  # the format's keys and constants are mrs_synthesis.automaton's
+STATE_KEYS = frozenset(STATE_KEY_ORDER)
 ASSUMPTION_KEYS = ("kind", "text", "location", "formula", "expr")
 IDENT = r"[A-Za-z_][A-Za-z0-9_]*"
 INPUT_RE = re.compile(rf"(?:({IDENT})\.)?({IDENT})(@in)?\Z")

@@ -23,6 +23,7 @@ from collections.abc import Mapping
 
 import numpy as np
 
+from mrs_synthesis.compact import CONTAINER
 from mrs_synthesis.errors import FileError
 
 from . import automaton as _json_reader
@@ -38,7 +39,6 @@ from .automaton import (
     State,
 )
 
-CONTAINER = "mrs-columns/1"
 REQUIRED_COLUMNS = ("inputs", "outputs", "region", "goal")
 ENCODINGS = {"inputs": "bits", "outputs": "bits", "region": "name", "goal": "int",
              "inside": "bool", "goto": "name"}

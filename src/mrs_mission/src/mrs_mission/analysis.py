@@ -203,11 +203,12 @@ def calls(rec, readers, trans_by_robot):
     return out
 
 
-def readers_of(automata):
-    """caller -> {prop: [robots reading `caller.prop`]} from robot -> automaton dict."""
+def readers_of(automata: dict) -> dict[str, dict[str, list[str]]]:
+    """caller -> {prop: [robots reading `caller.prop`]} from robot -> `Automaton`
+    (`mrs_executor.automaton`)."""
     out = {}
-    for robot, data in automata.items():
-        for name in data.get("inputs", []):
+    for robot, automaton in automata.items():
+        for name in automaton.inputs:
             if "." in name:
                 caller, prop = name.split(".", 1)
                 out.setdefault(caller, {}).setdefault(prop, []).append(robot)

@@ -8,9 +8,11 @@ mission is over: the simulated `duration` has passed, or (`until_done`) every sc
 object is handled (`progress.ObjectTracker`), and which robots halted.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass
 
-from mrs_synthesis.files import load_json
+from mrs_executor.automaton import load_automaton
 
 from .records import HALTED, PHASES
 
@@ -26,15 +28,14 @@ class StateInfo:
 HOLD = 0.5                 # [s] of simulated time a line waits for earlier ones (feed_batch)
 
 
-def automaton_table(path):
-    """state id -> `StateInfo` of an automaton file (actions: outputs minus auxiliary)."""
-    data = load_json(path, limit=None)
-    aux = set(data.get("auxiliary", []))
-    out = {}
-    for s in data["states"]:
-        acts = tuple(n for n in data["outputs"] if n not in aux and s["outputs"].get(n))
-        out[s["id"]] = StateInfo(acts, s.get("region") or "")
-    return out
+def automaton_table(path: str) -> dict[int, StateInfo]:
+    """state id -> `StateInfo` of the automaton file at `path`, read by the executor's
+    checked reader (`FileError` naming the file); actions are the outputs but the
+    auxiliary ones."""
+    automaton = load_automaton(path)
+    return {sid: StateInfo(tuple(n for n, v in automaton.action_values(q).items() if v),
+                           q.region or "")
+            for sid, q in automaton.states.items()}
 
 
 def line(t, who, text):

@@ -14,8 +14,8 @@ registered with the publications and subscriptions listed in its `ReadyCheck`.
 import os
 from dataclasses import dataclass, field
 
+from mrs_executor.automaton import load_automaton
 from mrs_synthesis.errors import FileError
-from mrs_synthesis.files import load_json
 
 from .procs import ProcessSpec
 
@@ -111,16 +111,12 @@ def robot_plans(games, scenario, automata):
         if scenario.regions is not None:
             region = scenario.regions.region_at(x, y) or ""
         path = automata[game.name]
-        plans.append(RobotPlan(game.name, (x, y, yaw), region, robot.radius, path,
-                               bool(read_automaton_json(path).get("regions", [])), tuple(own)))
+        mobile = load_automaton(path, robot=game.name).mobile     # checked: FileError
+        plans.append(RobotPlan(game.name, (x, y, yaw), region, robot.radius, path, mobile,
+                               tuple(own)))
     if problems:
         raise FileError(scenario.path, "; ".join(problems))
     return tuple(plans)
-
-
-def read_automaton_json(path):
-    """The parsed automaton file at `path` (unchecked); `FileError` when unreadable."""
-    return load_json(path, limit=None)
 
 
 def param(name, value):

@@ -19,7 +19,6 @@ import statistics
 from dataclasses import dataclass
 
 from . import analysis, continuous, plots, runcheck
-from .plan import read_automaton_json
 from .progress import ObjectTracker
 
 MAX_VIOLATIONS = 5       # violations listed per formula (all are counted)
@@ -30,13 +29,14 @@ class World:
     """What the recording refers to: scenario, the robots' games and automata, the spec."""
     scenario: object
     games: dict             # robot -> Game
-    automata: dict          # robot -> automaton dict
+    automata: dict          # robot -> mrs_executor.automaton.Automaton
     spec: object = None     # the MrsSpec (its robots' formulas as written)
 
 
 def load_world(info):
     """The `World` of a recording's /mission/info (the semantics it ran under; an older
     bag without one ran synchronous automata)."""
+    from mrs_executor.automaton import load_automaton
     from mrs_sim_bridge.scenario import load_scenario
     from mrs_synthesis.spec import load_mrs
     scenario = load_scenario(info["scenario"])
@@ -45,7 +45,7 @@ def load_world(info):
     automata = {}
     for robot, path in info.get("automata", {}).items():
         if os.path.isfile(path):
-            automata[robot] = read_automaton_json(path)
+            automata[robot] = load_automaton(path, robot=robot)   # checked: FileError
     return World(scenario, games, automata, spec)
 
 

@@ -30,11 +30,19 @@ safety verdict "violated" is definite, since no continuation repairs a bad prefi
 run can show but never refute.
 """
 
+from __future__ import annotations
+
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from mrs_synthesis.logic.formula import evaluate, variables
 
 from .analysis import EPS, Timeline
+
+if TYPE_CHECKING:
+    from mrs_executor.automaton import Automaton
+    from mrs_synthesis.game import Game
+    from mrs_synthesis.maps.regions import RegionMap
 
 GUARANTEE_PARTS = ("sys_init", "sys_safety", "sys_justice")
 ASSUMPTION_PARTS = ("env_init", "env_safety", "env_justice")
@@ -75,9 +83,11 @@ class Verdict:
         return "held"
 
 
-def steps(props, automaton, game, truth=(), regions=None):
-    """The recorded `Step`s of one robot (see the module docstring)."""
-    by_id = {s["id"]: s for s in automaton["states"]}
+def steps(props: list, automaton: Automaton, game: Game, truth: tuple | list = (),
+          regions: RegionMap | None = None) -> list[Step]:
+    """The recorded `Step`s of one robot (see the module docstring); `automaton` is the
+    checked `mrs_executor.automaton.Automaton` of the robot."""
+    by_id = automaton.states
     line = Timeline(truth)
     var = game.region_var()
     sensed = game.sensed_var()
@@ -87,10 +97,10 @@ def steps(props, automaton, game, truth=(), regions=None):
             continue
         last = p.state
         q = by_id[p.state]
-        values = dict(q["inputs"])
-        values.update(q["outputs"])
+        values = dict(zip(automaton.inputs, q.inputs))
+        values.update(zip(automaton.outputs, q.outputs))
         values.update({k: bool(v) for k, v in p.values.items()})
-        state_region = q.get("region") or ""
+        state_region = q.region or ""
         region = state_region
         pose = line.at(p.t)
         if pose is not None and regions is not None:
@@ -98,11 +108,11 @@ def steps(props, automaton, game, truth=(), regions=None):
         if sensed is not None:
             region = state_region
             _put_location(values, sensed, state_region)
-            _put_location(values, var, q.get("goto", state_region))
-            values["loc@inside"] = bool(q.get("inside", True))
+            _put_location(values, var, q.goto or state_region)
+            values["loc@inside"] = bool(q.inside)
         elif var is not None:
             _put_region(values, var, region)
-        follows = not out or p.state in by_id[out[-1].state]["successors"]
+        follows = not out or p.state in by_id[out[-1].state].successors
         out.append(Step(p.t, p.state, values, region, state_region, follows))
     return out
 

@@ -4,11 +4,13 @@ import json
 import os
 
 import pytest
+from mission_automata import write_automaton
 
 from mrs_mission.monitor import MissionMonitor, StateInfo, automaton_table, line
 from mrs_mission.progress import ObjectTracker
 from mrs_mission.records import Event, NavGoal, Status
 from mrs_sim_bridge.scenario import load_scenario
+from mrs_synthesis.errors import FileError
 
 ROOT = os.path.join(os.path.dirname(__file__), "..", "..", "..", "..")
 DATA = os.path.join(os.path.dirname(__file__), "..", "data", "mission")
@@ -123,15 +125,24 @@ def test_monitor_ends_after_the_duration_or_when_everything_is_handled(home):
 
 
 def test_automaton_table_lists_actions_without_auxiliary_outputs(tmp_path):
-    data = {"outputs": ["Pick", "Drop", "pending@1"], "auxiliary": ["pending@1"],
-            "states": [{"id": 0, "outputs": {"Pick": True, "Drop": False, "pending@1": True},
+    data = {"robot": "R1", "outputs": ["Pick", "Drop", "pending@1"], "auxiliary": ["pending@1"],
+            "regions": ["Yard", "Gate"], "initial": [0],
+            "states": [{"id": 0, "inputs": {}, "goal": 0, "successors": [1],
+                        "outputs": {"Pick": True, "Drop": False, "pending@1": True},
                         "region": "Yard"},
-                       {"id": 1, "outputs": {"Pick": False, "Drop": True, "pending@1": False},
-                        "region": None}]}
+                       {"id": 1, "inputs": {}, "goal": 0, "successors": [0],
+                        "outputs": {"Pick": False, "Drop": True, "pending@1": False},
+                        "region": "Gate"}]}
+    path = write_automaton(tmp_path / "R1.automaton.json", data)
+    assert automaton_table(path) == {0: StateInfo(("Pick",), "Yard"),
+                                     1: StateInfo(("Drop",), "Gate")}
+
+
+def test_automaton_table_reads_through_the_checked_reader(tmp_path):
     path = tmp_path / "R1.automaton.json"
-    path.write_text(json.dumps(data))
-    assert automaton_table(str(path)) == {0: StateInfo(("Pick",), "Yard"),
-                                          1: StateInfo(("Drop",), "")}
+    path.write_text(json.dumps({"robot": "R1", "states": []}))
+    with pytest.raises(FileError, match=r"R1.automaton.json: error: no 'format' key"):
+        automaton_table(str(path))
 
 
 def test_feed_batch_prints_lines_in_time_order_once_even_when_records_come_late():

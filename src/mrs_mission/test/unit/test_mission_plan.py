@@ -1,10 +1,10 @@
 """Mission planning: which rosrun command lines, in which order, ready when."""
 
 import dataclasses
-import json
 import os
 
 import pytest
+from mission_automata import write_automaton
 
 from mrs_mission import plan
 from mrs_mission.master import SystemState
@@ -20,9 +20,8 @@ HOME_SCENARIO = os.path.join(ROOT, "specs", "home.scenario.yaml")
 def fake_automata(tmp_path, regions):
     out = {}
     for robot, reg in regions.items():
-        path = tmp_path / f"{robot}.automaton.json"
-        path.write_text(json.dumps({"robot": robot, "regions": reg, "states": []}))
-        out[robot] = str(path)
+        out[robot] = write_automaton(tmp_path / f"{robot}.automaton.json",
+                                     {"robot": robot, "regions": reg})
     return out
 
 

@@ -6,6 +6,7 @@ import json
 import os
 
 import pytest
+from mission_automata import write_automaton
 
 from mrs_mission import analysis, report
 from mrs_mission.records import Event, NavGoal, Pose, Props, Recording, Status
@@ -40,9 +41,7 @@ def st(t, robot, frm, to, trigger, inputs):
 def rec(tmp_path):
     paths = {}
     for name, data in (("R1", R1), ("R2", R2)):
-        paths[name] = str(tmp_path / f"{name}.automaton.json")
-        with open(paths[name], "w") as f:
-            json.dump(data, f)
+        paths[name] = write_automaton(tmp_path / f"{name}.automaton.json", data)
     r = Recording(info={"spec": os.path.join(DATA, "tiny.mrs"),
                         "scenario": os.path.join(DATA, "tiny.scenario.yaml"),
                         "automata": paths, "robots": ["R1", "R2"], "bag": "x.bag"})

@@ -3,6 +3,7 @@
 import os
 
 import pytest
+from mission_automata import parsed
 
 from mrs_mission import runcheck
 from mrs_mission.records import Pose, Props
@@ -20,13 +21,14 @@ def state(i, region, waste, ready, pick, succ):
 
 # A hand-made automaton for R1 of tiny.mrs; state 3 picks in the Gate, which the spec's
 # G(Pick -> Yard) forbids; 4 is no successor of 0.
-AUTOMATON = {"robot": "R1", "inputs": ["Waste", "R2.Ready"], "outputs": ["Pick"],
+DOC = {"robot": "R1", "inputs": ["Waste", "R2.Ready"], "outputs": ["Pick"],
              "auxiliary": [], "regions": REGIONS, "initial": [0], "states": [
                  state(0, "Yard", False, False, False, [0, 1, 2]),
                  state(1, "Yard", True, False, True, [0, 1]),
                  state(2, "Gate", False, True, False, [0, 3]),
                  state(3, "Gate", True, False, True, [0]),
                  state(4, "Gate", False, False, False, [0])]}
+AUTOMATON = parsed(DOC)
 
 
 @pytest.fixture(scope="module")
@@ -43,7 +45,7 @@ def regions():
 
 def props(*entries):
     """Props records (t, state) as an executor publishes them, with state -1 first."""
-    by = {s["id"]: s for s in AUTOMATON["states"]}
+    by = {s["id"]: s for s in DOC["states"]}
     out = [Props(-0.5, "R1", {"Pick": False}, "", -1)]
     for t, q in entries:
         out.append(Props(t, "R1", dict(by[q]["outputs"]), by[q]["region"], q))

@@ -5,6 +5,7 @@ under the robotics initial semantics the runner uses."""
 import os
 
 import pytest
+from mission_automata import write_automaton
 
 from mrs_mission import plan
 from mrs_sim_bridge.scenario import load_scenario
@@ -27,9 +28,7 @@ def test_each_mission_spec_fits_its_scenario(spec, scenario, robots, tmp_path):
     assert [g.name for g in games] == robots
     fake = {}
     for g in games:
-        path = tmp_path / f"{g.name}.automaton.json"
-        path.write_text('{"regions": []}')
-        fake[g.name] = str(path)
+        fake[g.name] = write_automaton(tmp_path / f"{g.name}.automaton.json", {"robot": g.name})
     plans = plan.robot_plans(games, world, fake)
     assert [p.name for p in plans] == robots
     assert all(p.region for p in plans), [(p.name, p.region) for p in plans]
