@@ -19,6 +19,7 @@ from __future__ import annotations
 from collections.abc import Collection, Iterable, Mapping
 from dataclasses import dataclass
 
+from mrs_synthesis.errors import MrsError
 from mrs_synthesis.files import shown
 from mrs_synthesis.limits import MAX_NESTING
 
@@ -33,7 +34,7 @@ Expr = bool | str | list["Expr"]
 Valuation = Mapping[str, bool | None]    # a name it lacks is unknown
 
 
-class ExprError(ValueError):
+class ExprError(MrsError):
     """A malformed `expr`; the message says where in the expression."""
 
 

@@ -30,13 +30,15 @@ from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass
 from typing import Any
 
+from mrs_synthesis.errors import MrsError
+
 KINDS = ("service", "topic")
 DEFAULT_TIMEOUT = 5.0   # [s]
 
 Done = Callable[[bool, str], object]     # done(ok, message)
 
 
-class BindingError(ValueError):
+class BindingError(MrsError):
     """A malformed `~actions` parameter; the message names the action and the problem."""
 
 

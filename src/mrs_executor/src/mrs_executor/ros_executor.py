@@ -62,18 +62,26 @@ Params:
                               names; they choose the pose goal of a region (~regions
                               is then required: its polygons and its map)
   Each other ~param given is warned about once at start-up, naming the nearest known one.
-Bad data never crashes the node: a malformed automaton or parameter leaves it HALTED with
-the error on /R/status; a malformed message (names and values of different lengths, a name
-twice, another robot's name in its `robot` field) or a non-finite covariance is rejected
-and counted, the count and the problem on /R/status until a good one comes, and the robot
-goes on with the last good data (which goes stale after ~stale_timeout, if set).
+A bad parameter is one line on rosout (`executor: ~rate: must be > 0, got 0`) and exit
+status 2 at start-up. Bad data never crashes the node: a malformed automaton leaves it
+HALTED with the error on /R/status; a malformed message (names and values of different
+lengths, a name twice, another robot's name in its `robot` field) or a non-finite
+covariance is rejected and counted, the count and the problem on /R/status until a good one
+comes, and the robot goes on with the last good data (which goes stale after
+~stale_timeout, if set). Any other exception is a bug: it is logged with its traceback
+(logfatal), the robot is stopped as on a halt (its navigation goal cancelled) and the node
+stays HALTED with `internal error: Type: message` on /R/status.
 """
 
+from __future__ import annotations
+
 import collections
-import logging
+import functools
 import threading
 import time
-from dataclasses import dataclass, fields
+from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass, replace
+from typing import Any
 
 import actionlib
 import numpy as np
@@ -87,9 +95,19 @@ from mrs_msgs.msg import ExecutorStatus, NavigateAction, NavigateGoal, NavigateR
 from mrs_synthesis.errors import MrsError
 from mrs_synthesis.maps.occupancy import load_map
 from mrs_synthesis.maps.regions import load_regions
-from mrs_synthesis.param_names import parameter_warnings
+from mrs_synthesis.node_edge import (
+    ParamError,
+    bug_text,
+    error_line,
+    mentioned,
+    param,
+    param_names,
+    parameter_warnings,
+    read_params,
+    route_to_rosout,
+)
 
-from .automaton import CERTAIN, load_automaton
+from .automaton import CERTAIN, Automaton, load_automaton
 from .handlers import BindingError, Dispatcher, parse_bindings
 from .location import RegionSensor, SensorConfig
 from .names import robot_of_namespace, sibling_topic
@@ -108,101 +126,93 @@ GOAL_STATES = {getattr(GoalStatus, k): k for k in
 NAVIGATIONS = ("navigate", "move_base")
 
 
-class ConfigError(ValueError):
-    """A bad ~param; the message names it."""
+NODE = "executor"
 
 
 @dataclass(frozen=True)
 class Config:
-    robot: str
-    automaton: str
-    policy: str
-    lookup: str
-    rate: float
-    stale_timeout: float
-    region: str
-    nav_retries: int
-    actions: object
-    robots: tuple
-    sensors: tuple
-    wait_for_subscribers: int
+    robot: str = ""                   # default: the namespace's last name (`read_config`)
+    automaton: str = param("", required="the path of the robot's automaton file")
+    policy: str = param("halt", choices=POLICIES)
+    lookup: str = param("indexed", choices=LOOKUPS)
+    rate: float = param(2.0, above=0)                       # [Hz]
+    stale_timeout: float = param(0.0, at_least=0)           # [s]; 0: never
+    region: str = ""
+    nav_retries: int = param(1, at_least=0)
+    actions: Any = None               # checked by `handlers.parse_bindings`
+    robots: tuple[str, ...] = ()
+    sensors: tuple[str, ...] = ()
+    wait_for_subscribers: int = param(0, at_least=0)
     regions: str = ""
-    location_rate: float = 20.0
-    enter_margin: float = 0.05
-    exit_margin: float = 0.02
-    sigmas: float = 2.0
+    location_rate: float = param(20.0, above=0)             # [Hz]
+    enter_margin: float = param(0.05, at_least=0)           # [m]
+    exit_margin: float = param(0.02, at_least=0)            # [m]
+    sigmas: float = param(2.0, at_least=0)
     global_frame: str = "map"
-    base_frame: str = ""
-    navigation: str = "navigate"
-    robot_radius: float = 0.105
-    footprint_padding: float = 0.03
-    region_margin: float = 0.4
+    base_frame: str = ""              # default: "<robot>/base_link"
+    navigation: str = param("navigate", choices=NAVIGATIONS)
+    robot_radius: float = param(0.105, at_least=0)          # [m]
+    footprint_padding: float = param(0.03, at_least=0)      # [m]
+    region_margin: float = param(0.4, at_least=0)           # [m]
     keep_to_regions: bool = True
 
 
-def default_robot():
+def default_robot() -> str:
     """~robot's default: the last name of the node's namespace (R1 in /R1), "" in /."""
     return robot_of_namespace(rospy.get_namespace())
 
 
-def peer_topic(owner):
+def peer_topic(owner: str) -> str:
     """Robot `owner`'s props topic: its namespace is a sibling of this node's
     (/R2/props for an executor in /R1; /team/R2/props for one in /team/R1)."""
     return sibling_topic(rospy.get_namespace(), owner, "props")
 
 
-def read_config():
-    """Every ~param, read once and checked."""
-    robot = str(rospy.get_param("~robot", default_robot()))
-    path = str(rospy.get_param("~automaton", ""))
-    config = Config(
-        robot, path, rospy.get_param("~policy", "halt"), rospy.get_param("~lookup", "indexed"),
-        rospy.get_param("~rate", 2.0), rospy.get_param("~stale_timeout", 0.0),
-        str(rospy.get_param("~region", "")), rospy.get_param("~nav_retries", 1),
-        rospy.get_param("~actions", {}), tuple(rospy.get_param("~robots", [])),
-        tuple(rospy.get_param("~sensors", [])), rospy.get_param("~wait_for_subscribers", 0),
-        str(rospy.get_param("~regions", "")), rospy.get_param("~location_rate", 20.0),
-        rospy.get_param("~enter_margin", 0.05), rospy.get_param("~exit_margin", 0.02),
-        rospy.get_param("~sigmas", 2.0), str(rospy.get_param("~global_frame", "map")),
-        str(rospy.get_param("~base_frame", f"{robot}/base_link")),
-        rospy.get_param("~navigation", "navigate"), rospy.get_param("~robot_radius", 0.105),
-        rospy.get_param("~footprint_padding", 0.03), rospy.get_param("~region_margin", 0.4),
-        rospy.get_param("~keep_to_regions", True))
-    if config.navigation not in NAVIGATIONS:
-        raise ConfigError(f"~navigation {config.navigation!r}; valid: {', '.join(NAVIGATIONS)}")
-    if not isinstance(config.keep_to_regions, bool):
-        raise ConfigError(f"~keep_to_regions must be true or false, got {config.keep_to_regions!r}")
-    if not path:
-        raise ConfigError("~automaton is required (the path of the robot's automaton file)")
-    if config.policy not in POLICIES:
-        raise ConfigError(f"~policy {config.policy!r}; valid: {', '.join(POLICIES)}")
-    if config.lookup not in LOOKUPS:
-        raise ConfigError(f"~lookup {config.lookup!r}; valid: {', '.join(LOOKUPS)}")
-    for name in ("rate", "stale_timeout", "location_rate", "enter_margin", "exit_margin",
-                 "sigmas", "robot_radius", "footprint_padding", "region_margin"):
-        value = getattr(config, name)
-        positive = name in ("rate", "location_rate")
-        if isinstance(value, bool) or not isinstance(value, (int, float)) or not value >= 0 \
-                or value == float("inf") or (positive and value == 0):
-            raise ConfigError(f"~{name} must be a number {'> 0' if positive else '>= 0'}, "
-                              f"got {value!r}")
-    for name in ("nav_retries", "wait_for_subscribers"):
-        value = getattr(config, name)
-        if isinstance(value, bool) or not isinstance(value, int) or value < 0:
-            raise ConfigError(f"~{name} must be an integer >= 0, got {value!r}")
+def read_config(given: Mapping[str, Any], robot: str) -> Config:
+    """Every ~param (`given`: the node's private parameters), read once and checked;
+    `robot` is ~robot's default. ParamError naming the first bad one."""
+    config = read_params(Config, given, NODE, defaults={"robot": robot})
+    if not config.robot:
+        raise ParamError("robot", "required in the root namespace (the robot's name, e.g. R1; "
+                         "or start it in the robot's namespace, __ns:=R1)", NODE)
+    if not config.base_frame:
+        config = replace(config, base_frame=f"{config.robot}/base_link")
     return config
+
+
+def as_param_error(exc: ValueError, names: Iterable[str]) -> ParamError:
+    """A core's ValueError about parameters (`names`) as the ParamError naming the one its
+    message mentions first."""
+    return ParamError(mentioned(str(exc), {n: n for n in names}), str(exc), NODE)
+
+
+def boundary(method: Callable[..., None]) -> Callable[..., None]:
+    """A callback's error boundary: an exception that is not the project's is a bug
+    (`ExecutorNode.bug`), logged with its traceback; the robot is stopped."""
+    @functools.wraps(method)
+    def guarded(self: ExecutorNode, *args: Any) -> None:
+        try:
+            method(self, *args)
+        except MrsError as exc:
+            self.fail("error", str(exc))
+        except Exception as exc:   # noqa: BLE001 (the boundary: a bug, logged and reported)
+            self.bug(exc)
+    return guarded
 
 
 class ExecutorNode:
     """Wires one Runtime to ROS. Every call into the runtime holds `lock`."""
 
-    def __init__(self, config, automaton):
+    def __init__(self, config: Config, automaton: Automaton) -> None:
         self.config = config
         self.automaton = automaton
         self.lock = threading.RLock()
-        self.runtime = Runtime(automaton, config.policy, config.lookup,
-                               config.stale_timeout or None, config.region or None,
-                               config.nav_retries)
+        try:
+            self.runtime = Runtime(automaton, config.policy, config.lookup,
+                                   config.stale_timeout or None, config.region or None,
+                                   config.nav_retries)
+        except ValueError as exc:      # a start region that is not one of the automaton's
+            raise as_param_error(exc, ("region", "policy", "lookup")) from None
         self.dispatcher = Dispatcher(make_bindings(parse_bindings(config.actions, automaton.actions)))
         self.props_pub = rospy.Publisher("props", Propositions, queue_size=20, latch=True)
         self.status_pub = rospy.Publisher("status", ExecutorStatus, queue_size=20, latch=True)
@@ -218,18 +228,21 @@ class ExecutorNode:
             if not config.regions:
                 why = "a fast/slow automaton of a robot that moves" if automaton.sensed else \
                     "~navigation:=move_base (a region's pose goal is chosen on its map)"
-                raise ConfigError(f"~regions is required for {why} (the regions file, "
-                                  f"NAME.regions.yaml)")
+                raise ParamError("regions", f"required for {why} (the regions file, "
+                                 f"NAME.regions.yaml)", NODE)
             self.region_map = load_regions(config.regions)
             if self.region_map.names != list(automaton.regions):
-                raise ConfigError(f"~regions {config.regions} has the regions "
-                                  f"{', '.join(self.region_map.names)}, the automaton "
-                                  f"{', '.join(automaton.regions)}")
+                raise ParamError("regions", f"{config.regions} has the regions "
+                                 f"{', '.join(self.region_map.names)}, the automaton "
+                                 f"{', '.join(automaton.regions)}", NODE)
             self.tf_buffer = tf2_ros.Buffer()
             self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         if automaton.sensed:
-            self.sensor = RegionSensor(self.region_map.regions, SensorConfig(
-                config.enter_margin, config.exit_margin, config.sigmas))
+            try:
+                margins = SensorConfig(config.enter_margin, config.exit_margin, config.sigmas)
+            except ValueError as exc:  # exit_margin above enter_margin
+                raise as_param_error(exc, ("enter_margin", "exit_margin", "sigmas")) from None
+            self.sensor = RegionSensor(self.region_map.regions, margins)
             self._std = 0.0
         if move_base and automaton.mobile:
             inscribed = config.robot_radius + config.footprint_padding
@@ -280,12 +293,14 @@ class ExecutorNode:
 
     # -- callbacks: convert and forward ---------------------------------------------------
 
+    @boundary
     def _on_sensors(self, msg):
         values = self._message_values(msg, rospy.resolve_name("sensors"), self._sensor_inputs,
                                       self.config.robot)
         if values is not None:
             self._observe({n: values[n] for n in self._sensor_inputs if n in values})
 
+    @boundary
     def _on_peer(self, msg, owner):
         pairs = self._peer_inputs[owner]
         values = self._message_values(msg, rospy.resolve_name(peer_topic(owner)),
@@ -331,6 +346,7 @@ class ExecutorNode:
             if changed and self._started:
                 self._guarded(lambda: self.runtime.step(now, "input " + ", ".join(changed)))
 
+    @boundary
     def _on_amcl_pose(self, msg):
         topic = rospy.resolve_name("amcl_pose")
         cov = np.asarray(msg.pose.covariance, dtype=float)
@@ -346,6 +362,7 @@ class ExecutorNode:
                                         "the last: a non-finite covariance")
             self.publish(force=True)
 
+    @boundary
     def _on_location(self, _event):
         try:
             tf = self.tf_buffer.lookup_transform(self.config.global_frame, self.config.base_frame,
@@ -363,6 +380,7 @@ class ExecutorNode:
                 what = f"region {region}" + ("" if inside else " (leaving)")
                 self._guarded(lambda: self.runtime.step(now, "sensed " + what))
 
+    @boundary
     def _on_tick(self, _event):
         with self.lock:
             self._guarded(lambda: self.runtime.tick(rospy.get_time()))
@@ -375,6 +393,7 @@ class ExecutorNode:
         threading.Thread(target=self._nav_done, args=(seq, state, result, text),
                          daemon=True).start()
 
+    @boundary
     def _nav_done(self, seq, state, result, text=""):
         # SimpleActionClient marks its goal DONE only after done_cb has returned; a goal
         # sent before that (here, for the next state) would be marked DONE with it and never
@@ -398,22 +417,43 @@ class ExecutorNode:
                 why = f"goal {GOAL_STATES.get(state, state)} without a result"
             self._guarded(lambda: self.runtime.navigation_done(ok, why, rospy.get_time()))
 
+    @boundary
     def _on_actions_done(self, ok, message):
         with self.lock:
             self._guarded(lambda: self.runtime.actions_done(ok, message, rospy.get_time()))
 
     # -- commands -------------------------------------------------------------------------
 
-    def _guarded(self, call):
-        """Run a runtime call and its commands; a bug halts the robot instead of the node."""
+    def _guarded(self, call: Callable[[], list]) -> None:
+        """Run a runtime call and its commands: the runtime's error boundary. A project
+        error halts the robot with the message; anything else is a bug (`bug`)."""
         try:
             self._run(call())
-        except Exception as exc:   # the node's error boundary: report, stop, keep running
-            rospy.logerr("executor %s: internal error: %s", self.config.robot, exc, exc_info=True)
-            self.runtime.phase = Phase.HALTED
-            self._data_errors["internal"] = f"internal error: {type(exc).__name__}: {exc}"
-            self._stop()
+        except MrsError as exc:
+            self.fail("error", str(exc))
+        except Exception as exc:   # a bug: logged with its traceback, the robot stopped
+            self.bug(exc)
         self.publish()
+
+    def fail(self, key: str, error: str) -> None:
+        """A project error met while running: log it, then `halt`."""
+        rospy.logerr("executor %s: %s", self.config.robot, error)
+        self.halt(key, error)
+
+    def bug(self, exc: Exception) -> None:
+        """An exception that is not the project's: log it with its traceback (logfatal),
+        then `halt` with `internal error: Type: message`."""
+        rospy.logfatal(bug_text(f"executor {self.config.robot}", exc))
+        self.halt("internal", f"internal error: {type(exc).__name__}: {exc}")
+
+    def halt(self, key: str, error: str) -> None:
+        """HALTED for good with `error` on the status (under `key` of the node's errors),
+        the robot stopped as a halt of the runtime stops it (its navigation cancelled)."""
+        with self.lock:
+            self.runtime.phase = Phase.HALTED
+            self._data_errors[key] = error
+            self._stop()
+            self.publish(force=True)
 
     def _run(self, commands):
         for cmd in commands:
@@ -525,42 +565,34 @@ def halted_forever(robot, error):
             return
 
 
-class _RosoutHandler(logging.Handler):
-    """Routes the core's `logging` records to rosout."""
-
-    def emit(self, record):
-        text = self.format(record)
-        if record.levelno >= logging.ERROR:
-            rospy.logerr(text)
-        elif record.levelno >= logging.WARNING:
-            rospy.logwarn(text)
-        else:
-            rospy.logdebug(text)
-
-
-def main():
-    rospy.init_node("executor")
-    core = logging.getLogger("mrs_executor")
-    core.addHandler(_RosoutHandler())
-    core.setLevel(logging.INFO)
+def main() -> None:
+    rospy.init_node(NODE)
+    route_to_rosout(rospy, "mrs_executor")
     given = rospy.get_param("~", {})
-    for line in parameter_warnings("executor", given, {f.name for f in fields(Config)}):
+    for line in parameter_warnings(NODE, given, param_names(Config)):
         rospy.logwarn(line)
-    robot = str(rospy.get_param("~robot", default_robot()))
-    if not robot:
-        rospy.logfatal("executor: ~robot is required in the root namespace (the robot's "
-                       "name, e.g. R1; or start it in the robot's namespace, __ns:=R1)")
-        raise SystemExit(2)
+    try:
+        config = read_config(given, default_robot())
+    except ParamError as exc:
+        rospy.logfatal(error_line(NODE, exc))
+        raise SystemExit(2) from None
+    robot = config.robot
     if rospy.get_namespace() == "/":
         rospy.logwarn("executor %s: running in the root namespace, so its topics are /props, "
                       "/status, ...; start it in the robot's namespace (__ns:=%s)", robot, robot)
     try:
-        config = read_config()
         automaton = load_automaton(config.automaton, robot=robot,
                                    robots=config.robots or None, sensors=config.sensors or None)
         node = ExecutorNode(config, automaton)
-    except (ConfigError, BindingError, MrsError, ValueError) as exc:
+    except (ParamError, BindingError) as exc:   # ~actions, ~regions, ~region
+        rospy.logfatal(error_line(NODE, exc))
+        raise SystemExit(2) from None
+    except MrsError as exc:         # bad data (the automaton, the regions file): on the status
         halted_forever(robot, str(exc))
+        return
+    except Exception as exc:        # a bug: logged with its traceback, and on the status
+        rospy.logfatal(bug_text(f"executor {robot}", exc))
+        halted_forever(robot, f"internal error: {type(exc).__name__}: {exc}")
         return
     rospy.loginfo("executor %s: %d states, inputs %s, policy %s", robot, len(automaton.states),
                   ", ".join(automaton.inputs) or "none", config.policy)

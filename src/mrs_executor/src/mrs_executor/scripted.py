@@ -12,8 +12,10 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import Any
 
+from mrs_synthesis.errors import MrsError
 
-class ScriptError(ValueError):
+
+class ScriptError(MrsError):
     """A malformed script; the message names the step and the problem."""
 
 

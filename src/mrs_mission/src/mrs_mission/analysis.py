@@ -23,6 +23,7 @@ from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
 
 if TYPE_CHECKING:
+    from mrs_executor.automaton import Automaton
     from mrs_sim_bridge.scenario import Scenario, SensorSpec
     from mrs_synthesis.maps.regions import RegionMap
 
@@ -222,11 +223,12 @@ def calls(rec: Recording, readers: Readers,
     return out
 
 
-def readers_of(automata: Mapping[str, Mapping[str, Any]]) -> Readers:
-    """caller -> {prop: [robots reading `caller.prop`]} from robot -> automaton dict."""
+def readers_of(automata: Mapping[str, Automaton]) -> Readers:
+    """caller -> {prop: [robots reading `caller.prop`]} from robot -> `Automaton`
+    (`mrs_executor.automaton`)."""
     out: Readers = {}
-    for robot, data in automata.items():
-        for name in data.get("inputs", []):
+    for robot, automaton in automata.items():
+        for name in automaton.inputs:
             if "." in name:
                 caller, prop = name.split(".", 1)
                 out.setdefault(caller, {}).setdefault(prop, []).append(robot)

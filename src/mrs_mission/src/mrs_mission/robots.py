@@ -37,6 +37,7 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
 from typing import Any, NoReturn
 
+from mrs_executor.automaton import load_automaton
 from mrs_sim_bridge import yaml_marks
 from mrs_synthesis.errors import did_you_mean
 from mrs_synthesis.files import shown
@@ -212,7 +213,7 @@ def robot_plans(games: Sequence[Any], existing: dict[str, ExistingRobot],
         inputs = game.visible_inputs if game.visible_inputs is not None else game.inputs
         own = tuple(n for n in inputs if "." not in n and "@" not in n)   # not loc@k
         path = automata[game.name]
-        mobile = bool(plan.read_automaton_json(path).get("regions", []))
+        mobile = load_automaton(path, robot=game.name).mobile     # checked: FileError
         plans.append(plan.RobotPlan(game.name, pose, region, r.radius, path, mobile, own))
     return tuple(plans)
 

@@ -32,15 +32,16 @@ run can show but never refute.
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Mapping, Sequence
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
-from typing import TYPE_CHECKING, Any
+from typing import TYPE_CHECKING
 
 from mrs_synthesis.logic.formula import Formula, evaluate, variables
 
 from .analysis import EPS, Timeline
 
 if TYPE_CHECKING:
+    from mrs_executor.automaton import Automaton
     from mrs_synthesis.game import Conjunct, Game, IntVar
     from mrs_synthesis.maps.regions import RegionMap
 
@@ -85,10 +86,11 @@ class Verdict:
         return "held"
 
 
-def steps(props: Iterable[Props], automaton: Mapping[str, Any], game: Game,
+def steps(props: Iterable[Props], automaton: Automaton, game: Game,
           truth: Iterable[Pose] = (), regions: RegionMap | None = None) -> list[Step]:
-    """The recorded `Step`s of one robot (see the module docstring)."""
-    by_id = {s["id"]: s for s in automaton["states"]}
+    """The recorded `Step`s of one robot (see the module docstring); `automaton` is the
+    checked `mrs_executor.automaton.Automaton` of the robot."""
+    by_id = automaton.states
     line = Timeline(truth)
     var = game.region_var()
     sensed = game.sensed_var()
@@ -99,10 +101,10 @@ def steps(props: Iterable[Props], automaton: Mapping[str, Any], game: Game,
             continue
         last = p.state
         q = by_id[p.state]
-        values = dict(q["inputs"])
-        values.update(q["outputs"])
+        values = dict(zip(automaton.inputs, q.inputs))
+        values.update(zip(automaton.outputs, q.outputs))
         values.update({k: bool(v) for k, v in p.values.items()})
-        state_region = q.get("region") or ""
+        state_region = q.region or ""
         region = state_region
         pose = line.at(p.t)
         if pose is not None and regions is not None:
@@ -112,11 +114,11 @@ def steps(props: Iterable[Props], automaton: Mapping[str, Any], game: Game,
                 raise AssertionError("a game with a sensed region has a commanded one")
             region = state_region
             _put_location(values, sensed, state_region)
-            _put_location(values, var, q.get("goto", state_region))
-            values["loc@inside"] = bool(q.get("inside", True))
+            _put_location(values, var, q.goto or state_region)
+            values["loc@inside"] = bool(q.inside)
         elif var is not None:
             _put_region(values, var, region)
-        follows = not out or p.state in by_id[out[-1].state]["successors"]
+        follows = not out or p.state in by_id[out[-1].state].successors
         out.append(Step(p.t, p.state, values, region, state_region, follows))
     return out
 

@@ -26,6 +26,8 @@ from typing import TYPE_CHECKING, Any
 if TYPE_CHECKING:
     from .master import Master
 
+from .master import MasterError
+
 CALLER = "/mission_runner"
 
 
@@ -93,7 +95,7 @@ def collect(master: Master, node_hosts: Mapping[str, str], default_host: str,
         try:
             uri = master.lookup_node(node)
             rows = publications(uri, timeout)
-        except (OSError, xmlrpc.client.Error, RuntimeError) as exc:
+        except (OSError, xmlrpc.client.Error, MasterError) as exc:
             problems.append(f"{node}: {exc}")
             continue
         for topic, dest, nbytes, messages in rows:
