@@ -27,10 +27,6 @@ from collections.abc import Iterable
 from dataclasses import dataclass
 from typing import TYPE_CHECKING
 
-import numpy as np
-
-from mrs_synthesis.maps.regions import points_in_polygon
-
 if TYPE_CHECKING:
     from mrs_synthesis.maps.regions import Region
 
@@ -60,8 +56,18 @@ def depth_in(polygon: list[tuple[float, float]], x: float, y: float) -> float:
         length2 = dx * dx + dy * dy
         t = 0.0 if length2 == 0 else min(max(((x - x1) * dx + (y - y1) * dy) / length2, 0.0), 1.0)
         best = min(best, math.hypot(x - x1 - t * dx, y - y1 - t * dy))
-    inside = points_in_polygon(np.array([[x, y]], dtype=float), polygon)[0]
-    return best if inside else -best
+    return best if point_in_polygon(polygon, x, y) else -best
+
+
+def point_in_polygon(polygon: list[tuple[float, float]], x: float, y: float) -> bool:
+    """Whether (x, y) lies inside `polygon`, by the even-odd rule of
+    `mrs_synthesis.maps.regions.points_in_polygon` (the same edges count), for one point
+    without numpy's per-call cost: the sensor asks it for every region at ~location_rate."""
+    inside = False
+    for (x1, y1), (x2, y2) in zip(polygon, polygon[1:] + polygon[:1]):
+        if (y1 > y) != (y2 > y) and x < x1 + (y - y1) * (x2 - x1) / (y2 - y1):
+            inside = not inside
+    return inside
 
 
 class RegionSensor:

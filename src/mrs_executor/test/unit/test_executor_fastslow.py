@@ -165,3 +165,20 @@ def test_a_move_to_a_region_not_commanded_breaks_the_motion_assumption(automaton
     st = rt.status()
     assert st.phase == Phase.HALTED and "leaves Yard only for the region it is commanded to" \
         in st.assumption, st
+
+
+def test_the_sensors_point_test_is_the_maps_even_odd_rule():
+    """location.point_in_polygon (one point, no numpy) answers as maps.regions'
+    points_in_polygon on every region of the home map, at random points and on vertices."""
+    import numpy as np
+
+    from mrs_executor.location import point_in_polygon
+    from mrs_synthesis.maps.regions import load_regions, points_in_polygon
+    regions = load_regions(os.path.join(ROOT, "maps", "home.regions.yaml"))
+    rng = np.random.default_rng(3)
+    for r in regions.regions:
+        poly = list(r.polygon)
+        pts = np.vstack([rng.uniform(-1, 17, (300, 2)), np.array(poly, dtype=float)])
+        want = points_in_polygon(pts, poly)
+        got = [point_in_polygon(poly, float(x), float(y)) for x, y in pts]
+        assert got == list(want), r.name
