@@ -18,6 +18,7 @@ catkin_install_python(PROGRAMS
   nodes/executor
   nodes/localizer
   nodes/navigator
+  nodes/robot
   nodes/scripted_props
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 

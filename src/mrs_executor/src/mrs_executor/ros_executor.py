@@ -565,17 +565,15 @@ def halted_forever(robot, error):
             return
 
 
-def main() -> None:
-    rospy.init_node(NODE)
-    route_to_rosout(rospy, "mrs_executor")
-    given = rospy.get_param("~", {})
+def build(given: dict[str, Any]) -> ExecutorNode | None:
+    """The executor of the private parameters `given` (rospy.get_param("~")), started;
+    `ParamError` or `BindingError` for a bad parameter (fatal at start-up). A bad file
+    (the automaton, the regions) or a bug leaves it HALTED with the reason on its status
+    (published from a thread of its own) and gives None. `main` and the one-process
+    `robot` node call it."""
     for line in parameter_warnings(NODE, given, param_names(Config)):
         rospy.logwarn(line)
-    try:
-        config = read_config(given, default_robot())
-    except ParamError as exc:
-        rospy.logfatal(error_line(NODE, exc))
-        raise SystemExit(2) from None
+    config = read_config(given, default_robot())
     robot = config.robot
     if rospy.get_namespace() == "/":
         rospy.logwarn("executor %s: running in the root namespace, so its topics are /props, "
@@ -584,17 +582,35 @@ def main() -> None:
         automaton = load_automaton(config.automaton, robot=robot,
                                    robots=config.robots or None, sensors=config.sensors or None)
         node = ExecutorNode(config, automaton)
-    except (ParamError, BindingError) as exc:   # ~actions, ~regions, ~region
-        rospy.logfatal(error_line(NODE, exc))
-        raise SystemExit(2) from None
+    except (ParamError, BindingError):   # ~actions, ~regions, ~region
+        raise
     except MrsError as exc:         # bad data (the automaton, the regions file): on the status
-        halted_forever(robot, str(exc))
-        return
+        start_halted(robot, str(exc))
+        return None
     except Exception as exc:        # a bug: logged with its traceback, and on the status
         rospy.logfatal(bug_text(f"executor {robot}", exc))
-        halted_forever(robot, f"internal error: {type(exc).__name__}: {exc}")
-        return
+        start_halted(robot, f"internal error: {type(exc).__name__}: {exc}")
+        return None
     rospy.loginfo("executor %s: %d states, inputs %s, policy %s", robot, len(automaton.states),
                   ", ".join(automaton.inputs) or "none", config.policy)
     node.start()
+    return node
+
+
+def start_halted(robot: str, error: str) -> None:
+    """`halted_forever` in a thread of its own (the node goes on spinning)."""
+    threading.Thread(target=halted_forever, args=(robot, error), daemon=True).start()
+
+
+def main() -> None:
+    rospy.init_node(NODE)
+    route_to_rosout(rospy, "mrs_executor")
+    try:
+        build(rospy.get_param("~", {}))
+    except ParamError as exc:
+        rospy.logfatal(error_line(NODE, exc))
+        raise SystemExit(2) from None
+    except BindingError as exc:
+        rospy.logfatal(error_line(NODE, exc))
+        raise SystemExit(2) from None
     rospy.spin()

@@ -273,21 +273,27 @@ class LocalizerNode:
         self.cloud_pub.publish(array)
 
 
-def main() -> None:
-    rospy.init_node(NODE)
-    route_to_rosout(rospy, "mrs_executor.navigation")
-    given = rospy.get_param("~", {})
+def build(given: dict[str, Any]) -> LocalizerNode:
+    """The localizer of the private parameters `given` (rospy.get_param("~")), started;
+    `MrsError` for a bad parameter or map. `main` and the one-process `robot` node call it."""
     for line in parameter_warnings(NODE, given, known_parameters(), AMCL_UNIMPLEMENTED):
         rospy.logwarn(line)     # unknown (the nearest known name) or amcl's, not implemented
-    try:
-        node = read_node_config(given, robot_frames())
-        mcl = read_mcl_config(given)
-        grid = get_map(node.map)
-    except MrsError as exc:
-        rospy.logfatal(error_line(NODE, exc))
-        raise SystemExit(2) from None
-    LocalizerNode(node, mcl, grid)
+    node = read_node_config(given, robot_frames())
+    mcl = read_mcl_config(given)
+    grid = get_map(node.map)
+    localizer = LocalizerNode(node, mcl, grid)
     rospy.loginfo("localizer: %d x %d map, %d particles at (%.2f, %.2f, %.2f)",
                   grid.width, grid.height, mcl.max_particles, mcl.initial_pose_x,
                   mcl.initial_pose_y, mcl.initial_pose_a)
+    return localizer
+
+
+def main() -> None:
+    rospy.init_node(NODE)
+    route_to_rosout(rospy, "mrs_executor.navigation")
+    try:
+        build(rospy.get_param("~", {}))
+    except MrsError as exc:
+        rospy.logfatal(error_line(NODE, exc))
+        raise SystemExit(2) from None
     rospy.spin()

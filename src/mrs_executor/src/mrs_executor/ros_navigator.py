@@ -481,20 +481,27 @@ class NavigatorNode:
         self.costmap_pub.publish(msg)
 
 
+def build(given: dict[str, Any]) -> NavigatorNode:
+    """The navigator of the private parameters `given` (rospy.get_param("~")), started;
+    `MrsError` for a bad parameter, map or regions file. `main` and the one-process
+    `robot` node call it."""
+    for line in parameter_warnings(NODE, given, known_parameters()):
+        rospy.logwarn(line)
+    node, follower, machine = read_configs(given, robot_frames())
+    regions = load_regions(node.regions) if node.regions else None
+    grid = get_map(node.map or (regions.map_path if regions is not None else ""))
+    navigator = NavigatorNode(node, follower, machine, grid, regions)
+    rospy.loginfo("navigator: %d x %d map, regions: %s", grid.width, grid.height,
+                  ", ".join(regions.names) if regions is not None else "none")
+    return navigator
+
+
 def main() -> None:
     rospy.init_node(NODE)
     route_to_rosout(rospy, "mrs_executor.navigation")
-    given = rospy.get_param("~", {})
-    for line in parameter_warnings(NODE, given, known_parameters()):
-        rospy.logwarn(line)
     try:
-        node, follower, machine = read_configs(given, robot_frames())
-        regions = load_regions(node.regions) if node.regions else None
-        grid = get_map(node.map or (regions.map_path if regions is not None else ""))
+        build(rospy.get_param("~", {}))
     except MrsError as exc:
         rospy.logfatal(error_line(NODE, exc))
         raise SystemExit(2) from None
-    NavigatorNode(node, follower, machine, grid, regions)
-    rospy.loginfo("navigator: %d x %d map, regions: %s", grid.width, grid.height,
-                  ", ".join(regions.names) if regions is not None else "none")
     rospy.spin()

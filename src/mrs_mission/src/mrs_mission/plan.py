@@ -11,8 +11,12 @@ Readiness is read from the master (`master.SystemState`): a node is ready when i
 registered with the publications and subscriptions listed in its `ReadyCheck`.
 """
 
+import json
 import os
 from dataclasses import dataclass, field
+from typing import Any
+
+import yaml
 
 from mrs_executor.automaton import load_automaton
 from mrs_synthesis.errors import FileError
@@ -100,7 +104,8 @@ def robot_plans(games, scenario, automata):
             problems.append(f"robot {game.name} of the specification has no entry under "
                             f"robots (robots: {', '.join(poses) or 'none'})")
             continue
-        own = [n for n in (game.visible_inputs or game.inputs) if "." not in n]
+        inputs = game.visible_inputs if game.visible_inputs is not None else game.inputs
+        own = [n for n in inputs if "." not in n and "@" not in n]    # not loc@k
         provided = {s.name for s in scenario.sensors_of(game.name)}
         missing = [n for n in own if n not in provided]
         if missing:
@@ -229,3 +234,53 @@ def plan_nodes(config):
     out += [navigator(config, r) for r in config.robots]
     out += [executor(config, r) for r in config.robots]
     return out
+
+
+ROBOT_PARTS = ("localizer", "navigator", "executor")
+
+
+def one_process_per_robot(planned: list[PlannedProcess]) -> list[PlannedProcess]:
+    """`planned` with each robot's localizer, navigator and executor merged into one
+    `mrs_executor robot` process (`run_mission --one-process-per-robot`): the same
+    parameters, as a sub-dictionary per part, and the same remappings, which are the
+    process's (so the parts of one robot must not remap one name two ways); the other
+    processes unchanged. The robot's process takes the place of its localizer."""
+    parts: dict[str, dict[str, PlannedProcess]] = {}
+    for p in planned:
+        if p.spec.stage in ROBOT_PARTS:
+            parts.setdefault(p.spec.robot, {})[p.spec.stage] = p
+    out = []
+    for p in planned:
+        if p.spec.stage not in ROBOT_PARTS:
+            out.append(p)
+        elif p is next(iter(parts[p.spec.robot].values())):
+            out.append(_robot_process(p.spec.robot, parts[p.spec.robot]))
+    return out
+
+
+def _robot_process(robot: str, parts: dict[str, PlannedProcess]) -> PlannedProcess:
+    params: dict[str, dict[str, Any]] = {}
+    remaps: dict[str, str] = {}
+    publishes: list[str] = []
+    subscribes: list[str] = []
+    for stage, p in parts.items():
+        params[stage] = {}
+        for arg in p.spec.argv[3:]:            # after rosrun PKG NODE
+            name, _, value = arg.partition(":=")
+            if name.startswith("__"):
+                continue
+            if name.startswith("_"):
+                params[stage][name[1:]] = yaml.safe_load(value)
+            elif remaps.setdefault(name, value) != value:
+                raise ValueError(f"{robot}: {name} is remapped to {remaps[name]} and to {value}")
+        if p.ready is not None:
+            publishes += p.ready.publishes
+            subscribes += p.ready.subscribes
+    node = f"/{robot}/robot"
+    argv = ["rosrun", "mrs_executor", "robot", f"__ns:=/{robot}", "__name:=robot",
+            *(f"{k}:={v}" for k, v in remaps.items()),
+            *(f"_{stage}:={json.dumps(values, separators=(',', ':'))}"
+              for stage, values in params.items())]
+    spec = ProcessSpec(f"{robot}_robot", tuple(argv), "navigator", robot, node)
+    return PlannedProcess(spec, ReadyCheck(node, tuple(dict.fromkeys(publishes)),
+                                           tuple(dict.fromkeys(subscribes))))

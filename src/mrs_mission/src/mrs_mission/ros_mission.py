@@ -136,6 +136,10 @@ def build_parser():
     p.add_argument("--max-vel", type=float, default=0.4, help="navigators' speed [m/s]")
     p.add_argument("--record-particles", action="store_true", help="also record particle clouds")
     p.add_argument("--record-scans", action="store_true", help="also record the laser scans")
+    p.add_argument("--one-process-per-robot", action="store_true",
+                   help="run each robot's localizer, navigator and executor in one process "
+                   "(mrs_executor robot): faster, one core per robot (docs/missions.md, "
+                   "'Mission speed')")
     p.add_argument("--rviz", action="store_true",
                    help="open rviz on $DISPLAY with the mission's markers "
                         "(docs/missions.md, 'Visualization (rviz)')")
@@ -274,6 +278,10 @@ def main(argv=None):
         parser.error("--hosts: the hosts file says where the master runs and where every "
                      "process listens; give neither --master nor --bind with it")
     no_sim_problem(parser, args)
+    if args.one_process_per_robot and not args.no_sim and args.real_time_factor <= 0:
+        parser.error("--one-process-per-robot needs a capped --real-time-factor: uncapped, a "
+                     "robot's one process falls behind the simulated clock (its localization "
+                     "was lost in the home mission; docs/missions.md, 'Mission speed')")
     try:
         return Runner(args).run()
     except MrsError as exc:
@@ -565,6 +573,8 @@ class Runner:
                                 simulated=not args.no_sim)
         nodes = (mission_robots.plan_nodes(config, self.existing) if args.no_sim
                  else mplan.plan_nodes(config))
+        if args.one_process_per_robot:
+            nodes = mplan.one_process_per_robot(nodes)
         planned = [self.on_host(p, uri, logs) for p in nodes]
         for p in planned:
             self.group.start(p.spec)

@@ -137,3 +137,51 @@ def test_param_syntax():
     assert plan.param("a", [1, "x"]) == "_a:=[1, x]"
     assert plan.param("a", 0.1) == "_a:=0.1"
     assert plan.param("a", 3) == "_a:=3"
+
+
+def test_one_process_per_robot_merges_each_robots_three_nodes(tmp_path):
+    """--one-process-per-robot: one `mrs_executor robot` process per robot with each part's
+    parameters as its sub-dictionary and the parts' remappings, in the localizer's place."""
+    import yaml as _yaml
+
+    from mrs_mission import plan as mplan
+    from mrs_mission.procs import ProcessSpec
+    loc = mplan.PlannedProcess(ProcessSpec("R1_localizer", (
+        "rosrun", "mrs_executor", "localizer", "__ns:=/R1", "__name:=localizer", "scan:=/hw/scan",
+        "_initial_pose_x:=2.0", "_seed:=1"), "localizer", "R1", "/R1/localizer"),
+        mplan.ReadyCheck("/R1/localizer", ("/R1/amcl_pose",), ("/hw/scan",)))
+    nav = mplan.PlannedProcess(ProcessSpec("R1_navigator", (
+        "rosrun", "mrs_executor", "navigator", "__ns:=/R1", "__name:=navigator", "scan:=/hw/scan",
+        "_regions:=/m/home.regions.yaml"), "navigator", "R1", "/R1/navigator"),
+        mplan.ReadyCheck("/R1/navigator", (), ("/R1/navigate/goal",)))
+    exe = mplan.PlannedProcess(ProcessSpec("R1_executor", (
+        "rosrun", "mrs_executor", "executor", "__ns:=/R1", "__name:=executor",
+        "_robots:=[R1, R2]", "_region:=Yard"), "executor", "R1", "/R1/executor"),
+        mplan.ReadyCheck("/R1/executor", ("/R1/props", "/R1/status"), ()))
+    bridge = mplan.PlannedProcess(ProcessSpec("sim_bridge", ("rosrun", "x", "y"), "bridge"))
+    out = mplan.one_process_per_robot([bridge, loc, nav, exe])
+    assert [p.spec.name for p in out] == ["sim_bridge", "R1_robot"]
+    robot = out[1]
+    argv = robot.spec.argv
+    assert argv[:5] == ("rosrun", "mrs_executor", "robot", "__ns:=/R1", "__name:=robot")
+    assert "scan:=/hw/scan" in argv
+    parts = {a.split(":=", 1)[0][1:]: _yaml.safe_load(a.split(":=", 1)[1])
+             for a in argv if a.startswith("_") and not a.startswith("__")}
+    assert parts == {"localizer": {"initial_pose_x": 2.0, "seed": 1},
+                     "navigator": {"regions": "/m/home.regions.yaml"},
+                     "executor": {"robots": ["R1", "R2"], "region": "Yard"}}
+    assert robot.ready.node == "/R1/robot"
+    assert robot.ready.publishes == ("/R1/amcl_pose", "/R1/props", "/R1/status")
+    assert robot.ready.subscribes == ("/hw/scan", "/R1/navigate/goal")
+    assert robot.spec.stage == "navigator"       # stopped first: its last word is a zero command
+
+
+def test_one_process_per_robot_refuses_two_remappings_of_one_name():
+    from mrs_mission import plan as mplan
+    from mrs_mission.procs import ProcessSpec
+    a = mplan.PlannedProcess(ProcessSpec("R1_localizer", (
+        "rosrun", "p", "localizer", "scan:=/a"), "localizer", "R1"))
+    b = mplan.PlannedProcess(ProcessSpec("R1_navigator", (
+        "rosrun", "p", "navigator", "scan:=/b"), "navigator", "R1"))
+    with pytest.raises(ValueError, match="scan is remapped to /a and to /b"):
+        mplan.one_process_per_robot([a, b])

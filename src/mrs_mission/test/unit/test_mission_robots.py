@@ -166,3 +166,9 @@ def test_roslaunch_arguments_are_dropped():
     from mrs_mission.ros_mission import without_ros_args
     assert without_ros_args(["a.mrs", "__name:=mission", "__log:=/x.log", "--no-sim"]) == [
         "a.mrs", "--no-sim"]
+
+
+def test_one_process_per_robot_needs_a_capped_clock():
+    p = run_mission(os.path.join(DATA, "gate_patrol.mrs"), "--scenario", "s.yaml",
+                    "--real-time-factor", "0", "--one-process-per-robot")
+    assert p.returncode == 2 and "--one-process-per-robot needs a capped" in p.stderr, p.stderr
