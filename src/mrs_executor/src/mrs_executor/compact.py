@@ -242,7 +242,7 @@ def _columns(header, arrays, n, sensed, fail):
 
 def _decode(field, encoding, entry, values, header, fail):
     if encoding == "bits":
-        names = header.get(entry.get("names"))
+        names = _named_list(header, entry)
         if entry.get("names") != field or not isinstance(names, list):
             fail(f"column '{field}' must give the values of the top-level '{field}'")
         if values.dtype != np.uint8 or values.ndim != 2 or values.shape[1] != (len(names) + 7) // 8:
@@ -252,7 +252,7 @@ def _decode(field, encoding, entry, values, header, fail):
         fail(f"column '{field}' must be one integer per state")
     values = values.astype(np.int64)
     if encoding == "name":
-        names = header.get(entry.get("names"))
+        names = _named_list(header, entry)
         if not isinstance(names, list) or (len(values) and (values.min() < -1 or values.max() >= len(names))):
             fail(f"column '{field}' holds an index that is not one of '{entry.get('names')}'")
     elif encoding == "bool" and len(values) and (values.min() < 0 or values.max() > 1):
@@ -260,6 +260,13 @@ def _decode(field, encoding, entry, values, header, fail):
     elif encoding not in ("int", "bool", "name"):
         fail(f"column '{field}': unknown encoding {encoding!r}")
     return values
+
+
+def _named_list(header, entry):
+    """The value of the top-level key that a column's "names" names; None when it names
+    none (a "names" that is not a string, such as a list, is no key: not a TypeError)."""
+    key = entry.get("names")
+    return header.get(key) if isinstance(key, str) else None
 
 
 def _successors(arrays, n, fail):
