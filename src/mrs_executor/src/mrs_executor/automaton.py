@@ -19,8 +19,13 @@ fast/slow semantics (`semantics` "fastslow") the region a robot is sensed in and
 it is inside it are inputs too: they follow the propositions in the key (`input_key`).
 """
 
+from __future__ import annotations
+
 import collections
+import os
 import re
+from collections.abc import Callable, Collection, Mapping, Sequence
+from typing import Any, NoReturn
 
 from mrs_synthesis.automaton import FASTSLOW_STATE_KEYS, FORMAT, FORMAT_V1, KEYS, SEMANTICS
 from mrs_synthesis.automaton import STATE_KEYS as STATE_KEY_ORDER
@@ -35,6 +40,7 @@ ASSUMPTION_KEYS = ("kind", "text", "location", "formula", "expr")
 IDENT = r"[A-Za-z_][A-Za-z0-9_]*"
 INPUT_RE = re.compile(rf"(?:({IDENT})\.)?({IDENT})(@in)?\Z")
 CERTAIN = "@in"      # suffix of a fast/slow reading "Rk is certainly in region p"
+Fail = Callable[[str], NoReturn]    # a reader's `fail(problem)`: raises FileError naming the file
 
 
 class State:
@@ -43,8 +49,9 @@ class State:
     __slots__ = ("id", "inputs", "outputs", "region", "goal", "successors", "key", "next",
                  "inside", "goto")
 
-    def __init__(self, sid, inputs, outputs, region, goal, successors, key, inside=True,
-                 goto=None):
+    def __init__(self, sid: int, inputs: tuple[bool, ...], outputs: tuple[bool, ...],
+                 region: str | None, goal: int, successors: tuple[int, ...], key: int,
+                 inside: bool = True, goto: str | None = None) -> None:
         self.id = sid
         self.inputs = inputs          # tuple of bool, in Automaton.inputs order
         self.outputs = outputs        # tuple of bool, in Automaton.outputs order
@@ -52,23 +59,25 @@ class State:
         self.goal = goal              # index of the system justice condition pursued
         self.successors = successors  # tuple of state ids, as in the file
         self.key = key                # the input valuation as an int (`Automaton.input_key`)
-        self.next = None              # {input key: successor State}, set by the loader
+        self.next: dict[int, State] | None = None   # {input key: successor State}, set by the loader
         self.inside = inside          # fast/slow: sensed inside `region` (else True)
         self.goto = goto if goto is not None else region   # fast/slow: the commanded region
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"State({self.id}, region={self.region!r}, goal={self.goal})"
 
 
 class Automaton:
     """A checked automaton file. States are looked up by id in `states`."""
 
-    def __init__(self, path, robot, spec, inputs, outputs, auxiliary, regions, initial,
-                 states, assumptions, semantics="sync"):
+    def __init__(self, path: str, robot: str, spec: dict[str, Any], inputs: tuple[str, ...],
+                 outputs: tuple[str, ...], auxiliary: frozenset[str], regions: tuple[str, ...],
+                 initial: tuple[int, ...], states: Mapping[int, State],
+                 assumptions: tuple[Assumption, ...], semantics: str = "sync") -> None:
         self.path = path
         self.robot = robot
         self.semantics = semantics          # "sync" or "fastslow"
-        self.spec = spec                    # {"path": ..., "sha256": ...}
+        self.spec = spec                    # {"path": str, "sha256": str}, as in the file
         self.inputs = inputs                # tuple of names
         self.outputs = outputs              # tuple of names: actions, then auxiliary
         self.auxiliary = auxiliary          # frozenset of names
@@ -77,18 +86,19 @@ class Automaton:
         self.initial = initial              # tuple of state ids
         self.states = states                # {id: State}
         self.assumptions = assumptions      # tuple of Assumption
-        self._by_key = None
+        self._by_key: dict[int, list[State]] | None = None
 
     @property
-    def mobile(self):
+    def mobile(self) -> bool:
         return bool(self.regions)
 
     @property
-    def sensed(self):
+    def sensed(self) -> bool:
         """Whether the robot's region and `inside` are inputs (fast/slow and mobile)."""
         return self.semantics == "fastslow" and self.mobile
 
-    def input_key(self, values, region=None, inside=True):
+    def input_key(self, values: Mapping[str, bool], region: str | None = None,
+                  inside: bool = True) -> int:
         """The int key of an input valuation given as {name: bool} (every input present),
         with the sensed `region` and `inside` of a fast/slow robot (ignored otherwise)."""
         key = 0
@@ -101,15 +111,16 @@ class Automaton:
             key |= (self.regions.index(region) << 1 | bool(inside)) * bit
         return key
 
-    def valuation(self, key):
+    def valuation(self, key: int) -> dict[str, bool]:
         """The {name: bool} of an input key (its propositions; not a sensed region)."""
         return {name: bool(key >> i & 1) for i, name in enumerate(self.inputs)}
 
-    def successor(self, state, key):
+    def successor(self, state: State, key: int) -> State | None:
         """The successor of `state` whose inputs have `key`, or None: one dict lookup."""
-        return state.next.get(key)
+        # the loader (`_index`) sets every state's `next`
+        return state.next.get(key)  # type: ignore[union-attr]
 
-    def scan_successor(self, state, values):
+    def scan_successor(self, state: State, values: tuple[bool, ...]) -> State | None:
         """The paper's Algorithm 1 lookup: scan the successors for inputs equal to `values`.
 
         `values` is the tuple of input values in `inputs` order. O(successors).
@@ -121,28 +132,30 @@ class Automaton:
                 return candidate
         return None
 
-    def initial_states(self, key, region=None):
+    def initial_states(self, key: int, region: str | None = None) -> list[State]:
         """Initial states with input key `key` (and `region`, unless None), by id."""
         found = [self.states[i] for i in self.initial if self.states[i].key == key]
         if region is not None and not self.sensed:
             found = [s for s in found if s.region == region]
         return sorted(found, key=lambda s: s.id)
 
-    def states_with_inputs(self, key):
+    def states_with_inputs(self, key: int) -> list[State]:
         """Every state whose inputs have `key`, by id (index built on first use)."""
         if self._by_key is None:
-            by_key = {}
+            by_key: dict[int, list[State]] = {}
             for sid in sorted(self.states):
                 by_key.setdefault(self.states[sid].key, []).append(self.states[sid])
             self._by_key = by_key
         return list(self._by_key.get(key, ()))
 
-    def action_values(self, state):
+    def action_values(self, state: State) -> dict[str, bool]:
         """{action: bool} of `state`, auxiliary outputs left out."""
         return {n: v for n, v in zip(self.outputs, state.outputs) if n not in self.auxiliary}
 
 
-def load_automaton(path, robot=None, robots=None, sensors=None):
+def load_automaton(path: str | os.PathLike[str], robot: str | None = None,
+                   robots: Collection[str] | None = None,
+                   sensors: Collection[str] | None = None) -> Automaton:
     """Read and check the automaton file at `path`.
 
     `robot`: the robot the file must be for. `robots`: the team (robot names), if known, so
@@ -157,9 +170,11 @@ def load_automaton(path, robot=None, robots=None, sensors=None):
     return parse_automaton(doc, path, robot=robot, robots=robots, sensors=sensors)
 
 
-def parse_automaton(doc, path="<automaton>", robot=None, robots=None, sensors=None):
+def parse_automaton(doc: Any, path: str = "<automaton>", robot: str | None = None,
+                    robots: Collection[str] | None = None,
+                    sensors: Collection[str] | None = None) -> Automaton:
     """Check an automaton given as parsed JSON; see `load_automaton`."""
-    def fail(problem):
+    def fail(problem: str) -> NoReturn:
         raise FileError(path, problem)
 
     if not isinstance(doc, dict):
@@ -201,7 +216,7 @@ def parse_automaton(doc, path="<automaton>", robot=None, robots=None, sensors=No
                      initial, states, assumptions, semantics)
 
 
-def _names(doc, key, fail):
+def _names(doc: Mapping[str, Any], key: str, fail: Fail) -> tuple[str, ...]:
     value = doc[key]
     if not isinstance(value, list) or not all(isinstance(n, str) and n for n in value):
         fail(f"'{key}' must be a list of names, got {_short(value)}")
@@ -211,7 +226,10 @@ def _names(doc, key, fail):
     return tuple(value)
 
 
-def _check_names(robot, inputs, outputs, auxiliary, regions, robots, sensors, fail):
+def _check_names(robot: str, inputs: Sequence[str], outputs: Sequence[str],
+                 auxiliary: Sequence[str], regions: Sequence[str],
+                 robots: Collection[str] | None, sensors: Collection[str] | None,
+                 fail: Fail) -> None:
     """Inputs must be observable by `robot`: own sensors or another robot's propositions."""
     both = sorted(set(inputs) & set(outputs))
     if both:
@@ -240,12 +258,13 @@ def _check_names(robot, inputs, outputs, auxiliary, regions, robots, sensors, fa
         fail(f"{', '.join(clash)} listed as both output and region")
 
 
-def _states(items, inputs, outputs, regions, sensed, fail):
+def _states(items: Any, inputs: tuple[str, ...], outputs: tuple[str, ...],
+            regions: tuple[str, ...], sensed: bool, fail: Fail) -> dict[int, State]:
     if not isinstance(items, list) or not items:
         fail("'states' must be a non-empty list")
     input_set, output_set, region_set = set(inputs), set(outputs), set(regions)
     keys = STATE_KEYS | set(FASTSLOW_STATE_KEYS) if sensed else STATE_KEYS
-    states = {}
+    states: dict[int, State] = {}
     for pos, st in enumerate(items):
         where = f"states[{pos}]"
         if not isinstance(st, dict):
@@ -289,7 +308,8 @@ def _states(items, inputs, outputs, regions, sensed, fail):
     return states
 
 
-def _valuation(value, names, name_set, where, fail):
+def _valuation(value: Any, names: Sequence[str], name_set: set[str], where: str,
+               fail: Fail) -> tuple[bool, ...]:
     if not isinstance(value, dict):
         fail(f"{where} must be an object {{name: bool}}")
     if value.keys() != name_set:
@@ -305,7 +325,7 @@ def _valuation(value, names, name_set, where, fail):
     return out
 
 
-def _initial(value, states, fail):
+def _initial(value: Any, states: Mapping[int, State], fail: Fail) -> tuple[int, ...]:
     if not isinstance(value, list) or not all(_is_int(i) for i in value):
         fail("'initial' must be a list of state ids")
     if not value:
@@ -316,7 +336,7 @@ def _initial(value, states, fail):
     return tuple(dict.fromkeys(value))
 
 
-def _index(states, fail):
+def _index(states: Mapping[int, State], fail: Fail) -> None:
     """Set each state's {input key: successor}; successors must have distinct inputs."""
     for state in states.values():
         try:
@@ -324,7 +344,7 @@ def _index(states, fail):
         except KeyError as exc:
             fail(f"state {state.id}: successor {exc.args[0]} is not a state")
         if len(nxt) != len(state.successors) and len(nxt) != len(set(state.successors)):
-            seen = {}
+            seen: dict[int, int] = {}       # input key -> the first successor with it
             for sid in state.successors:
                 other = seen.setdefault(states[sid].key, sid)
                 if other != sid:
@@ -332,10 +352,10 @@ def _index(states, fail):
         state.next = nxt
 
 
-def _assumptions(items, names, fail):
+def _assumptions(items: Any, names: Collection[str], fail: Fail) -> tuple[Assumption, ...]:
     if not isinstance(items, list):
         fail("'assumptions' must be a list")
-    out = []
+    out: list[Assumption] = []
     for pos, item in enumerate(items):
         where = f"assumptions[{pos}]"
         if not isinstance(item, dict):
@@ -361,9 +381,9 @@ def _assumptions(items, names, fail):
     return tuple(out)
 
 
-def _is_int(value):
+def _is_int(value: object) -> bool:
     return isinstance(value, int) and not isinstance(value, bool)
 
 
-def _short(value):
+def _short(value: object) -> str:
     return shown(value, 40)

@@ -16,12 +16,17 @@ the arrays, so the executor's calls (`successor`, `scan_successor`, `initial_sta
 `states_with_inputs`, `action_values`) behave as on the JSON form.
 """
 
+from __future__ import annotations
+
 import json
+import os
 import re
 import zipfile
-from collections.abc import Mapping
+from collections.abc import Collection, Iterator, Mapping
+from typing import Any, NoReturn
 
 import numpy as np
+import numpy.typing as npt
 
 from mrs_synthesis.compact import CONTAINER
 from mrs_synthesis.errors import FileError
@@ -36,22 +41,26 @@ from .automaton import (
     STATE_KEYS,
     TOP_KEYS,
     Automaton,
+    Fail,
     State,
 )
 
 REQUIRED_COLUMNS = ("inputs", "outputs", "region", "goal")
 ENCODINGS = {"inputs": "bits", "outputs": "bits", "region": "name", "goal": "int",
              "inside": "bool", "goto": "name"}
+Array = npt.NDArray[Any]    # a column of any dtype (the input keys: int64, or object past 62 inputs)
+Index = npt.NDArray[np.int64]     # row starts (`ptr`) and successor ids (`succ`)
+Arrays = dict[str, Array]   # {name: array}
 
 
-class LazyStates(Mapping):
+class LazyStates(Mapping[int, State]):
     """{id: State} over the columns of a compact file; a State is built on first access."""
 
-    def __init__(self, owner):
+    def __init__(self, owner: CompactAutomaton) -> None:
         self._owner = owner
-        self._built = {}
+        self._built: dict[int, State] = {}
 
-    def __getitem__(self, sid):
+    def __getitem__(self, sid: int) -> State:
         state = self._built.get(sid)
         if state is None:
             if type(sid) is not int or not 0 <= sid < len(self):
@@ -59,20 +68,21 @@ class LazyStates(Mapping):
             state = self._built[sid] = self._owner._make_state(sid)
         return state
 
-    def __len__(self):
+    def __len__(self) -> int:
         return self._owner.state_count
 
-    def __iter__(self):
+    def __iter__(self) -> Iterator[int]:
         return iter(range(len(self)))
 
-    def __contains__(self, sid):
+    def __contains__(self, sid: object) -> bool:
         return type(sid) is int and 0 <= sid < len(self)
 
 
 class CompactAutomaton(Automaton):
     """An `Automaton` read from a compact file: the per-state data stay in arrays."""
 
-    def __init__(self, path, header, initial, arrays):
+    def __init__(self, path: str, header: dict[str, Any], initial: tuple[int, ...],
+                 arrays: Arrays) -> None:
         self.state_count = len(arrays["goal"])
         # inputs, outputs (bool matrices), region, goal, keys, ptr, succ, extra (other columns)
         self._arrays = arrays
@@ -82,7 +92,7 @@ class CompactAutomaton(Automaton):
                          header["semantics"])
         self.header = {k: v for k, v in header.items() if not k.startswith("_")}
 
-    def _make_state(self, sid):
+    def _make_state(self, sid: int) -> State:
         a = self._arrays
         region = int(a["region"][sid])
         succ = tuple(a["succ"][a["ptr"][sid]:a["ptr"][sid + 1]].tolist())
@@ -93,23 +103,25 @@ class CompactAutomaton(Automaton):
                      self.regions[region] if region >= 0 else None, int(a["goal"][sid]), succ,
                      int(a["keys"][sid]), inside, goto)
 
-    def successor(self, state, key):
+    def successor(self, state: State, key: int) -> State | None:
         """The successor of `state` whose inputs have `key`, or None (search of its ids)."""
         a = self._arrays
         row = a["succ"][a["ptr"][state.id]:a["ptr"][state.id + 1]]
         hit = np.flatnonzero(a["keys"][row] == key)
         return self.states[int(row[hit[0]])] if len(hit) else None
 
-    def states_with_inputs(self, key):
+    def states_with_inputs(self, key: int) -> list[State]:
         """Every state whose inputs have `key`, by id."""
         return [self.states[int(k)] for k in np.flatnonzero(self._arrays["keys"] == key)]
 
 
-def load_compact_automaton(path, robot=None, robots=None, sensors=None):
+def load_compact_automaton(path: str | os.PathLike[str], robot: str | None = None,
+                           robots: Collection[str] | None = None,
+                           sensors: Collection[str] | None = None) -> CompactAutomaton:
     """Read and check the compact automaton file at `path` (see `automaton.load_automaton`)."""
     path = str(path)
 
-    def fail(problem):
+    def fail(problem: str) -> NoReturn:
         raise FileError(path, problem)
 
     arrays = _load(path, fail)
@@ -139,7 +151,7 @@ def load_compact_automaton(path, robot=None, robots=None, sensors=None):
     return CompactAutomaton(path, header, tuple(dict.fromkeys(initial.tolist())), data)
 
 
-def _load(path, fail):
+def _load(path: str, fail: Fail) -> Arrays:
     try:
         with np.load(path, allow_pickle=False) as npz:
             arrays = {name: npz[name] for name in npz.files}
@@ -153,7 +165,7 @@ def _load(path, fail):
     return arrays
 
 
-def _header(arrays, fail):
+def _header(arrays: Arrays, fail: Fail) -> dict[str, Any]:
     raw = arrays.get("header")
     if raw is None or raw.dtype != np.uint8 or raw.ndim != 1:
         fail("not a compact automaton: no 'header' array")
@@ -180,7 +192,8 @@ def _header(arrays, fail):
     return header
 
 
-def _top_level(header, robot, robots, sensors, fail):
+def _top_level(header: dict[str, Any], robot: str | None, robots: Collection[str] | None,
+               sensors: Collection[str] | None, fail: Fail) -> str:
     """The checks of the JSON reader on names, robot, spec and assumptions; the robot name."""
     name = header["robot"]
     if not isinstance(name, str) or not re.fullmatch(IDENT, name):
@@ -204,7 +217,7 @@ def _top_level(header, robot, robots, sensors, fail):
     return name
 
 
-def _columns(header, arrays, n, sensed, fail):
+def _columns(header: dict[str, Any], arrays: Arrays, n: int, sensed: bool, fail: Fail) -> Arrays:
     """{field: array}: inputs/outputs as bool matrices, region (index, -1 null), goal, extras."""
     entries = header.get("columns")
     if not isinstance(entries, list) or not all(isinstance(e, dict) for e in entries):
@@ -216,7 +229,7 @@ def _columns(header, arrays, n, sensed, fail):
     if lacking or unknown:
         fail("states: " + "; ".join(([f"missing {', '.join(lacking)}"] if lacking else [])
                                     + ([f"unknown key(s) {', '.join(unknown)}"] if unknown else [])))
-    out = {}
+    out: Arrays = {}
     for entry in entries:
         field, encoding = entry["field"], entry.get("encoding")
         if field in ENCODINGS and encoding != ENCODINGS[field]:
@@ -240,7 +253,8 @@ def _columns(header, arrays, n, sensed, fail):
     return out
 
 
-def _decode(field, encoding, entry, values, header, fail):
+def _decode(field: str, encoding: object, entry: dict[str, Any], values: Array,
+            header: dict[str, Any], fail: Fail) -> Array:
     if encoding == "bits":
         names = _named_list(header, entry)
         if entry.get("names") != field or not isinstance(names, list):
@@ -262,14 +276,14 @@ def _decode(field, encoding, entry, values, header, fail):
     return values
 
 
-def _named_list(header, entry):
+def _named_list(header: dict[str, Any], entry: dict[str, Any]) -> Any:
     """The value of the top-level key that a column's "names" names; None when it names
     none (a "names" that is not a string, such as a list, is no key: not a TypeError)."""
     key = entry.get("names")
     return header.get(key) if isinstance(key, str) else None
 
 
-def _successors(arrays, n, fail):
+def _successors(arrays: Arrays, n: int, fail: Fail) -> tuple[Index, Index]:
     counts, delta = arrays.get("successors.count"), arrays.get("successors.delta")
     if counts is None or delta is None or counts.ndim != 1 or delta.ndim != 1 or len(counts) != n \
             or counts.dtype.kind not in "iu" or delta.dtype.kind not in "iu":
@@ -289,7 +303,7 @@ def _successors(arrays, n, fail):
     return ptr, succ
 
 
-def _input_keys(bits):
+def _input_keys(bits: npt.NDArray[np.bool_]) -> Array:
     """Each state's input valuation as an int (bit i = input i), as `Automaton.input_key`."""
     n, k = bits.shape
     if k <= 62:
@@ -298,7 +312,7 @@ def _input_keys(bits):
     return np.array([sum(1 << i for i in np.flatnonzero(row).tolist()) for row in bits], dtype=object)
 
 
-def _check_distinct_inputs(keys, ptr, succ, fail):
+def _check_distinct_inputs(keys: Array, ptr: Index, succ: Index, fail: Fail) -> None:
     """Successors of a state must have pairwise different inputs (a repeated id is allowed)."""
     if not len(succ):
         return

@@ -256,7 +256,8 @@ class Runtime:
         if self._interrupted:
             self._interrupted = False
             self.phase = Phase.NAVIGATING
-            return [Navigate(_state(self.pending).region)]
+            # NAVIGATING (sync) only follows a target with a region (`_transition`)
+            return [Navigate(_state(self.pending).region)]  # type: ignore[arg-type]
         if self.current is None:
             return self._start(values, trigger)
         target = self._lookup(values)
@@ -483,7 +484,8 @@ class Runtime:
         if self._nav_failures <= self.nav_retries:
             log.warning("%s: navigation to %s failed (%s); retrying", self.automaton.robot,
                         target.region, message)
-            return [Navigate(target.region)]
+            # NAVIGATING (sync) only follows a target with a region (`_transition`)
+            return [Navigate(target.region)]  # type: ignore[arg-type]
         self.phase = Phase.HALTED
         self._violation = _Violation(f"navigation to {target.region} for state {target.id} "
                                      f"failed: {message}")

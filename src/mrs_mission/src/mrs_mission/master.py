@@ -13,12 +13,16 @@ LD_PRELOAD of `libmrs_bind.so` (cpp/bind_address.c), which makes it bind that ad
 The address is loopback unless the user asks for another (`run_mission --bind`).
 """
 
+from __future__ import annotations
+
 import ipaddress
 import os
 import socket
 import time
 import xmlrpc.client
+from collections.abc import Callable
 from dataclasses import dataclass
+from typing import Any
 
 from mrs_synthesis.errors import MrsError
 
@@ -26,27 +30,28 @@ from .procs import ProcessSpec
 
 LOOPBACK = "127.0.0.1"
 CALLER = "/mission_runner"
+Env = tuple[tuple[str, str], ...]      # ((key, value), ...), as `ProcessSpec.env`
 
 
 class MasterError(MrsError):
     """The master did not answer, or answered with an error."""
 
 
-def free_port(host=LOOPBACK):
+def free_port(host: str = LOOPBACK) -> int:
     """A TCP port that nothing listens on at `host` right now."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as s:
         s.bind((host, 0))
         return s.getsockname()[1]
 
 
-def master_uri(port, host=LOOPBACK):
+def master_uri(port: int, host: str = LOOPBACK) -> str:
     return f"http://{host}:{port}/"
 
 
 BIND_LIBRARY = "libmrs_bind.so"
 
 
-def is_loopback(address):
+def is_loopback(address: str) -> bool:
     """Whether `address` (an IP address or a host name) is a loopback address."""
     if address == "localhost":
         return True
@@ -56,7 +61,7 @@ def is_loopback(address):
         return False
 
 
-def bind_library(search=None):
+def bind_library(search: str | None = None) -> str | None:
     """The path of libmrs_bind.so on LD_LIBRARY_PATH (catkin's devel or install `lib`),
     or None when it is not built."""
     path = os.environ.get("LD_LIBRARY_PATH", "") if search is None else search
@@ -67,7 +72,8 @@ def bind_library(search=None):
     return None
 
 
-def master_env(uri, log_dir=None, bind=LOOPBACK, preload=None):
+def master_env(uri: str, log_dir: str | None = None, bind: str = LOOPBACK,
+               preload: str | None = None) -> Env:
     """The environment entries every process of a mission gets (a tuple of pairs): the
     master, and the address every process binds to and advertises (`bind`; with
     `preload`, the path of libmrs_bind.so, roscpp's XML-RPC servers bind it too)."""
@@ -81,7 +87,8 @@ def master_env(uri, log_dir=None, bind=LOOPBACK, preload=None):
     return tuple(env)
 
 
-def roscore_spec(port, log_dir=None, bind=LOOPBACK, preload=None):
+def roscore_spec(port: int, log_dir: str | None = None, bind: str = LOOPBACK,
+                 preload: str | None = None) -> ProcessSpec:
     """roscore on `port` of `bind` (loopback), stopped last (with SIGINT, then SIGTERM)."""
     uri = master_uri(port, bind)
     return ProcessSpec("roscore", ("roscore", "-p", str(port)), "master",
@@ -91,18 +98,18 @@ def roscore_spec(port, log_dir=None, bind=LOOPBACK, preload=None):
 @dataclass(frozen=True)
 class SystemState:
     """Who publishes and subscribes what: topic -> frozenset of node names."""
-    publishers: dict
-    subscribers: dict
-    services: dict
+    publishers: dict[str, frozenset[str]]
+    subscribers: dict[str, frozenset[str]]
+    services: dict[str, frozenset[str]]      # service -> the nodes that provide it
 
-    def publishes(self, node, topic):
+    def publishes(self, node: str, topic: str) -> bool:
         return node in self.publishers.get(topic, ())
 
-    def subscribes(self, node, topic):
+    def subscribes(self, node: str, topic: str) -> bool:
         return node in self.subscribers.get(topic, ())
 
-    def nodes(self):
-        out = set()
+    def nodes(self) -> set[str]:
+        out: set[str] = set()
         for table in (self.publishers, self.subscribers, self.services):
             for names in table.values():
                 out.update(names)
@@ -112,11 +119,12 @@ class SystemState:
 class Master:
     """A client of the master at `uri`."""
 
-    def __init__(self, uri, timeout=5.0):
+    def __init__(self, uri: str, timeout: float = 5.0) -> None:
         self.uri = uri
         self.timeout = timeout
 
-    def _call(self, method, *args):
+    def _call(self, method: str, *args: object) -> Any:
+        """The value of the master's answer to `method` (XML-RPC: any type)."""
         proxy = xmlrpc.client.ServerProxy(self.uri)
         old = socket.getdefaulttimeout()
         socket.setdefaulttimeout(self.timeout)
@@ -130,14 +138,14 @@ class Master:
             raise MasterError(f"master {self.uri}: {method}: {message}")
         return value
 
-    def is_up(self):
+    def is_up(self) -> bool:
         try:
             self._call("getUri")
         except MasterError:
             return False
         return True
 
-    def wait_up(self, timeout=30.0, alive=lambda: True):
+    def wait_up(self, timeout: float = 30.0, alive: Callable[[], bool] = lambda: True) -> None:
         """Wait until the master answers; MasterError after `timeout` [s] or when `alive()`
         (e.g. "roscore is still running") turns false."""
         deadline = time.monotonic() + timeout
@@ -149,17 +157,17 @@ class Master:
             time.sleep(0.1)
         raise MasterError(f"master {self.uri} did not answer within {timeout:g} s")
 
-    def set_param(self, name, value):
+    def set_param(self, name: str, value: object) -> None:
         self._call("setParam", name, value)
 
-    def get_param(self, name):
+    def get_param(self, name: str) -> Any:
         return self._call("getParam", name)
 
-    def lookup_node(self, name):
+    def lookup_node(self, name: str) -> str:
         """The XML-RPC URI of node `name`."""
         return self._call("lookupNode", name)
 
-    def system_state(self):
+    def system_state(self) -> SystemState:
         pubs, subs, srvs = self._call("getSystemState")
         table = lambda rows: {name: frozenset(nodes) for name, nodes in rows}  # noqa: E731
         return SystemState(table(pubs), table(subs), table(srvs))

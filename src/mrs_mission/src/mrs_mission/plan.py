@@ -11,13 +11,23 @@ Readiness is read from the master (`master.SystemState`): a node is ready when i
 registered with the publications and subscriptions listed in its `ReadyCheck`.
 """
 
+from __future__ import annotations
+
 import os
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 from mrs_executor.automaton import load_automaton
 from mrs_synthesis.errors import FileError
 
 from .procs import ProcessSpec
+
+if TYPE_CHECKING:
+    from mrs_sim_bridge.scenario import Scenario
+    from mrs_synthesis.game import Game
+
+    from .master import SystemState
 
 # amcl-named localizer settings for the bridge's default noise (docs/navigation.md, "Navigation"),
 # with a known start pose.
@@ -39,12 +49,12 @@ ARRIVAL_MARGIN = 0.35
 class RobotPlan:
     """One robot of the mission: where it starts and what runs it."""
     name: str
-    pose: tuple                  # (x, y, yaw) [m, m, rad]
+    pose: tuple[float, float, float]   # (x, y, yaw) [m, m, rad]
     region: str                  # its start region ("" when in none)
     radius: float                # [m]
     automaton: str               # path of R.automaton.json
     mobile: bool                 # whether its automaton has regions
-    sensors: tuple = ()          # its own sensor propositions
+    sensors: tuple[str, ...] = ()      # its own sensor propositions
 
 
 @dataclass(frozen=True)
@@ -52,7 +62,7 @@ class MissionConfig:
     """Everything the processes of a mission are planned from."""
     scenario: str                # path of the scenario file
     regions: str                 # path of the regions file (the navigators' ~regions)
-    robots: tuple                # RobotPlan, in the spec's order
+    robots: tuple[RobotPlan, ...]      # in the spec's order
     bag: str                     # where rosbag writes
     real_time_factor: float = 3.0
     seed: int = 1
@@ -61,16 +71,16 @@ class MissionConfig:
     record_particles: bool = False
     record_scans: bool = False
     executor_rate: float = 2.0   # [Hz] the executors' ~rate
-    bridge_params: tuple = ()    # ((name, value), ...) more ~params of the bridge
+    bridge_params: tuple[tuple[str, object], ...] = ()   # ((name, value), ...) more ~params of the bridge
 
 
 @dataclass(frozen=True)
 class ReadyCheck:
     node: str
-    publishes: tuple = ()
-    subscribes: tuple = ()
+    publishes: tuple[str, ...] = ()
+    subscribes: tuple[str, ...] = ()
 
-    def missing(self, state):
+    def missing(self, state: SystemState) -> list[str]:
         """What the master does not show yet (a list of short phrases)."""
         if self.node not in state.nodes():
             return [f"{self.node} is not registered"]
@@ -84,16 +94,17 @@ class ReadyCheck:
 @dataclass(frozen=True)
 class PlannedProcess:
     spec: ProcessSpec
-    ready: ReadyCheck = field(default=None)
+    ready: ReadyCheck | None = field(default=None)
 
 
-def robot_plans(games, scenario, automata):
+def robot_plans(games: Sequence[Game], scenario: Scenario,
+                automata: Mapping[str, str]) -> tuple[RobotPlan, ...]:
     """A `RobotPlan` per game (robot of the spec), from the scenario's robots and the
     automata (robot -> path). Raises `FileError` naming the scenario when a robot of the
     spec has no start pose there, or a sensor of the spec is not a sensor of the scenario."""
     poses = {r.name: r for r in scenario.robots}
-    problems = []
-    plans = []
+    problems: list[str] = []
+    plans: list[RobotPlan] = []
     for game in games:
         robot = poses.get(game.name)
         if robot is None:
@@ -119,7 +130,7 @@ def robot_plans(games, scenario, automata):
     return tuple(plans)
 
 
-def param(name, value):
+def param(name: str, value: object) -> str:
     """A rosrun private parameter argument, `_name:=value` (YAML for lists and bools)."""
     if isinstance(value, bool):
         text = "true" if value else "false"
@@ -132,7 +143,8 @@ def param(name, value):
     return f"_{name}:={text}"
 
 
-def bag_topics(robots, particles=False, scans=False):
+def bag_topics(robots: Sequence[RobotPlan], particles: bool = False,
+               scans: bool = False) -> list[str]:
     """The topics rosbag records; ground truth last (its subscription starts the clock).
     Not /clock: `rosbag play --clock` publishes the clock from the record times, and a
     recorded /clock would be a second, interleaved one (time jumping back and forth).
@@ -154,7 +166,7 @@ def bag_topics(robots, particles=False, scans=False):
 RECORDER_NODE = "/recorder"
 
 
-def bridge(config):
+def bridge(config: MissionConfig) -> PlannedProcess:
     gates = [f"/{r.name}/ground_truth" for r in config.robots]
     # time starts once the recorder is connected to each of these: ground truth, and the
     # bridge's tf, which the recorder can otherwise connect to seconds later
@@ -169,7 +181,7 @@ def bridge(config):
     return PlannedProcess(spec, ReadyCheck("/sim_bridge", publishes=("/clock", *gates)))
 
 
-def localizer(config, robot, index):
+def localizer(config: MissionConfig, robot: RobotPlan, index: int) -> PlannedProcess:
     x, y, yaw = robot.pose
     node = f"/{robot.name}/localizer"
     argv = ["rosrun", "mrs_executor", "localizer", f"__ns:=/{robot.name}", "__name:=localizer",
@@ -181,7 +193,7 @@ def localizer(config, robot, index):
                                            subscribes=(f"/{robot.name}/scan",)))
 
 
-def navigator(config, robot):
+def navigator(config: MissionConfig, robot: RobotPlan) -> PlannedProcess:
     node = f"/{robot.name}/navigator"
     argv = ["rosrun", "mrs_executor", "navigator", f"__ns:=/{robot.name}", "__name:=navigator",
             param("regions", os.path.abspath(config.regions)),
@@ -192,7 +204,7 @@ def navigator(config, robot):
     return PlannedProcess(spec, ReadyCheck(node, subscribes=(f"/{robot.name}/navigate/goal",)))
 
 
-def executor(config, robot):
+def executor(config: MissionConfig, robot: RobotPlan) -> PlannedProcess:
     node = f"/{robot.name}/executor"
     argv = ["rosrun", "mrs_executor", "executor", f"__ns:=/{robot.name}", "__name:=executor",
             param("robot", robot.name), param("automaton", os.path.abspath(robot.automaton)),
@@ -210,7 +222,7 @@ def executor(config, robot):
                                            subscribes=sensors))
 
 
-def recorder(config):
+def recorder(config: MissionConfig) -> PlannedProcess:
     topics = bag_topics(config.robots, config.record_particles, config.record_scans)
     argv = ["rosrun", "rosbag", "record", f"__name:={RECORDER_NODE[1:]}", "-O",
             os.path.abspath(config.bag)]
@@ -221,7 +233,7 @@ def recorder(config):
     return PlannedProcess(spec, ReadyCheck(RECORDER_NODE, subscribes=gates))
 
 
-def plan_nodes(config):
+def plan_nodes(config: MissionConfig) -> list[PlannedProcess]:
     """The bridge, then per robot a localizer, a navigator and an executor (start order)."""
     out = [bridge(config)]
     for i, robot in enumerate(config.robots):

@@ -13,27 +13,40 @@ recording names (spec, scenario, automata), writes map.png, timeline.png, report
 and report.md, and returns their paths.
 """
 
+from __future__ import annotations
+
 import json
 import os
 import statistics
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 from . import analysis, continuous, plots, runcheck
 from .progress import ObjectTracker
 
+if TYPE_CHECKING:
+    from mrs_executor.automaton import Automaton
+    from mrs_sim_bridge.scenario import Scenario
+    from mrs_synthesis.game import Game
+    from mrs_synthesis.spec import MrsSpec
+
+    from .records import Event, Recording
+
 MAX_VIOLATIONS = 5       # violations listed per formula (all are counted)
+Json = dict[str, Any]    # a part of the summary (JSON-able: its values are of any JSON type)
 
 
 @dataclass
 class World:
     """What the recording refers to: scenario, the robots' games and automata, the spec."""
-    scenario: object
-    games: dict             # robot -> Game
-    automata: dict          # robot -> mrs_executor.automaton.Automaton
-    spec: object = None     # the MrsSpec (its robots' formulas as written)
+    scenario: Scenario
+    games: dict[str, Game]              # robot -> its game
+    automata: dict[str, Automaton]      # robot -> its checked automaton
+    spec: MrsSpec | None = None         # its robots' formulas as written
 
 
-def load_world(info):
+def load_world(info: Mapping[str, Any]) -> World:
     """The `World` of a recording's /mission/info (the semantics it ran under; an older
     bag without one ran synchronous automata)."""
     from mrs_executor.automaton import load_automaton
@@ -42,14 +55,14 @@ def load_world(info):
     scenario = load_scenario(info["scenario"])
     spec = load_mrs(info["spec"], semantics=info.get("semantics", "sync"))
     games = {g.name: g for g in spec.games}
-    automata = {}
+    automata: dict[str, Automaton] = {}
     for robot, path in info.get("automata", {}).items():
         if os.path.isfile(path):
             automata[robot] = load_automaton(path, robot=robot)   # checked: FileError
     return World(scenario, games, automata, spec)
 
 
-def _short(location):
+def _short(location: str) -> str:
     """`path:line:col` with the path relative to the working directory when inside it."""
     path, sep, rest = location.partition(":")
     if not sep or not os.path.isabs(path):
@@ -58,20 +71,21 @@ def _short(location):
     return f"{rel}:{rest}" if not rel.startswith("..") else location
 
 
-def _r(x, nd=2):
+def _r(x: float | None, nd: int = 2) -> float | None:
     return None if x is None else round(x, nd)
 
 
 CALL_WINDOW = 1.0        # [s] a call made this soon after a reaction is part of it
 
 
-def _reaction(x, since=None, via=""):
+def _reaction(x: analysis.Reaction, since: float | None = None, via: str = "") -> Json:
     latency = x.latency if since is None or x.reacted is None else x.reacted - since
     return {"robot": x.robot, "input": x.input, "value": x.value, "changed_s": _r(x.changed),
             "reacted_s": _r(x.reacted), "latency_s": _r(latency), "state": x.state, "via": via}
 
 
-def _event_reactions(event, sensed, all_calls):
+def _event_reactions(event: Event, sensed: Sequence[analysis.Reaction],
+                     all_calls: Sequence[analysis.Call]) -> list[Json]:
     """The robots that sensed `event`, then those their reactions called (one hop)."""
     out = [_reaction(x) for x in sensed]
     for x in sensed:
@@ -83,12 +97,12 @@ def _event_reactions(event, sensed, all_calls):
     return out
 
 
-def summarize(rec, world):
+def summarize(rec: Recording, world: World) -> Json:
     trans = {r: analysis.transitions(rec.status.get(r, [])) for r in rec.robots()}
     sensed = analysis.sensed_reactions(rec, world.scenario, trans)
     all_calls = sorted(analysis.calls(rec, analysis.readers_of(world.automata), trans),
                        key=lambda c: c.t)
-    events = []
+    events: list[Json] = []
     numbers = event_numbers(rec.events)
     for k, e in enumerate(rec.events):
         events.append({"number": numbers[k], "t": _r(e.t), "kind": e.kind, "object": e.object,
@@ -105,7 +119,8 @@ def summarize(rec, world):
     calls = [{"caller": c.caller, "prop": c.prop, "value": c.value, "t": _r(c.t),
               "reactions": [_reaction(x) for x in c.reactions]}
              for c in all_calls]
-    robots, checks = {}, {}
+    robots: dict[str, Json] = {}
+    checks: dict[str, Json] = {}
     for robot in rec.robots():
         robots[robot] = _robot_summary(rec, robot, trans.get(robot, []), world)
         checks[robot] = _robot_checks(rec, robot, world)
@@ -126,13 +141,14 @@ def summarize(rec, world):
             "ok": not halted and not violated}
 
 
-def _robot_summary(rec, robot, trans, world):
+def _robot_summary(rec: Recording, robot: str, trans: Sequence[analysis.Transition],
+                   world: World) -> Json:
     statuses = rec.status.get(robot, [])
     last = statuses[-1] if statuses else None
     halt = next((s for s in statuses if s.halted), None)
     truth = rec.truth.get(robot, [])
     regions = world.scenario.regions
-    visited = []
+    visited: list[str] = []
     if regions is not None:
         for _, _, name in analysis.region_track(truth, regions):
             if name and name not in visited:
@@ -154,14 +170,14 @@ def _robot_summary(rec, robot, trans, world):
                                      "max": _r(max(errors), 3) if errors else None}}
 
 
-def _robot_checks(rec, robot, world):
+def _robot_checks(rec: Recording, robot: str, world: World) -> Json:
     game = world.games.get(robot)
     automaton = world.automata.get(robot)
     if game is None or automaton is None:
         return {"steps": 0, "gaps": 0, "formulas": []}
     run = runcheck.steps(rec.props.get(robot, []), automaton, game, rec.truth.get(robot, []),
                          world.scenario.regions)
-    out = []
+    out: list[Json] = []
     for v in runcheck.check(robot, game, run):
         out.append({"location": _short(v.location), "text": v.text, "role": v.role, "kinds": v.kinds,
                     "verdict": v.verdict, "steps": len(run), "checked": v.checked,
@@ -171,12 +187,12 @@ def _robot_checks(rec, robot, world):
     return {"steps": len(run), "gaps": runcheck.gaps(run), "formulas": out}
 
 
-def _continuous(rec, world):
+def _continuous(rec: Recording, world: World) -> Json:
     """The continuous check (`continuous`) and the input reactions, as JSON."""
     if world.spec is None:
         return {"robots": {}, "reactions": [], "totals": {}}
     regions = world.scenario.regions
-    robots = {}
+    robots: dict[str, list[Json]] = {}
     for robot, checks in continuous.check_recording(rec, world.spec, regions).items():
         robots[robot] = [_formula_json(c) for c in checks]
     reacts = continuous.reactions(rec, world.spec)
@@ -187,7 +203,7 @@ def _continuous(rec, world):
             "totals": _totals(robots, reacts)}
 
 
-def _formula_json(c):
+def _formula_json(c: continuous.FormulaCheck) -> Json:
     return {"location": _short(c.location), "text": c.text, "role": c.role, "shape": c.shape,
             "verdict": c.verdict, "checked": c.checked, "held": c.held,
             "violation_count": len(c.violations), "violation_s": _r(c.violation_time, 3),
@@ -198,7 +214,8 @@ def _formula_json(c):
             "longest_wait_s": _r(c.longest_wait)}
 
 
-def _totals(robots, reacts):
+def _totals(robots: Mapping[str, Sequence[Json]],
+            reacts: Sequence[continuous.InputReaction]) -> Json:
     """Violation time of the guarantees and reaction latencies (all and while moving)."""
     guarantees = [f for checks in robots.values() for f in checks if f["role"] == "guarantee"]
     lat = [x.latency for x in reacts if x.latency is not None]
@@ -215,11 +232,12 @@ def _totals(robots, reacts):
 
 # -- files -----------------------------------------------------------------------------------
 
-def event_numbers(events):
+def event_numbers(events: Iterable[Event]) -> list[int | None]:
     """The number of each event as the report's table, map and timeline show it: 1, 2, ...
     in time order over the events that are not `moved` (a move across a region border
     is in report.json, unnumbered: None)."""
-    out, n = [], 0
+    out: list[int | None] = []
+    n = 0
     for e in events:
         if e.kind == "moved":
             out.append(None)
@@ -229,7 +247,7 @@ def event_numbers(events):
     return out
 
 
-def write_report(rec, out_dir):
+def write_report(rec: Recording, out_dir: str) -> list[str]:
     """Write map.png, timeline.png, report.json and report.md to `out_dir`; their paths."""
     world = load_world(rec.info)
     summary = summarize(rec, world)
@@ -238,7 +256,8 @@ def write_report(rec, out_dir):
                                                  "report.md")]
     scenario = world.scenario
     numbered = [(n, e) for n, e in zip(event_numbers(rec.events), rec.events) if n is not None]
-    plots.draw_trajectories(paths[0], scenario.occupancy, scenario.regions, rec.truth,
+    # a loaded scenario (`load_world`, `load_scenario`) always has its map
+    plots.draw_trajectories(paths[0], scenario.occupancy, scenario.regions, rec.truth,  # type: ignore[arg-type]
                             rec.localized, numbered,
                             title=f"{os.path.basename(rec.info.get('spec', ''))}: trajectories")
     _timeline(paths[1], rec, world, numbered)
@@ -251,13 +270,14 @@ def write_report(rec, out_dir):
     return paths
 
 
-def _timeline(path, rec, world, numbered):
+def _timeline(path: str, rec: Recording, world: World,
+              numbered: Sequence[tuple[int, Event]]) -> None:
     regions = world.scenario.regions
     names = regions.names if regions is not None else []
     robots = rec.robots()
     tracks = {r: analysis.region_track(rec.truth.get(r, []), regions) if regions else []
               for r in robots}
-    rows = {}
+    rows: dict[str, list[tuple[str, plots.Spans]]] = {}
     for r in robots:
         props = rec.props.get(r, [])
         sensors = rec.sensors.get(r, [])

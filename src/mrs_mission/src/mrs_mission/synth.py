@@ -16,16 +16,26 @@ recorded in `synthesis.json`) and the executor's reader accepts it for its robot
 the log says why. A `synthesis.json` that cannot be read counts as no cache.
 """
 
+from __future__ import annotations
+
 import hashlib
 import os
+from collections.abc import Callable, Mapping
 from dataclasses import dataclass
+from typing import TYPE_CHECKING, Any
 
 from mrs_executor.automaton import load_automaton
 from mrs_synthesis.errors import FileError, MrsError
 from mrs_synthesis.files import load_json
 from mrs_synthesis.logic.formula import to_text
 
+if TYPE_CHECKING:
+    from mrs_executor.automaton import Automaton
+    from mrs_synthesis.game import Game
+    from mrs_synthesis.spec import MrsSpec
+
 STAMP = "synthesis.json"
+Entry = dict[str, Any]      # a robot's entry of synthesis.json (parsed JSON when read)
 
 
 @dataclass(frozen=True)
@@ -43,16 +53,16 @@ class RobotSynthesis:
 class Synthesis:
     spec: str
     init: str
-    robots: tuple           # RobotSynthesis per robot, in the spec's order
+    robots: tuple[RobotSynthesis, ...]   # per robot, in the spec's order
 
     @property
-    def realizable(self):
+    def realizable(self) -> bool:
         return all(r.realizable for r in self.robots)
 
-    def automata(self):
+    def automata(self) -> dict[str, str]:
         return {r.robot: r.automaton for r in self.robots if r.realizable}
 
-    def lines(self):
+    def lines(self) -> list[str]:
         """One line per robot, ltlsynt style: ``R1: REALIZABLE (reused, 762 states)``."""
         out = []
         for r in self.robots:
@@ -63,11 +73,11 @@ class Synthesis:
         return out
 
 
-def fingerprint(game, init):
+def fingerprint(game: Game, init: str) -> str:
     """A hash of what the robot's automaton depends on (see the module docstring)."""
     h = hashlib.sha256()
 
-    def put(*items):
+    def put(*items: object) -> None:
         for item in items:
             h.update(str(item).encode())
             h.update(b"\0")
@@ -87,7 +97,7 @@ def fingerprint(game, init):
     return h.hexdigest()
 
 
-def _read_stamp(path):
+def _read_stamp(path: str) -> dict[str, Entry]:
     """robot -> its entry of `synthesis.json` ({} when missing or unreadable)."""
     if not os.path.exists(path):
         return {}
@@ -101,7 +111,7 @@ def _read_stamp(path):
     return {name: entry for name, entry in robots.items() if isinstance(entry, dict)}
 
 
-def _write_stamp(path, spec, init, entries):
+def _write_stamp(path: str, spec: str, init: str, entries: Mapping[str, Entry]) -> None:
     import json
     tmp = f"{path}.tmp{os.getpid()}"
     with open(tmp, "w", encoding="utf-8") as f:
@@ -110,7 +120,7 @@ def _write_stamp(path, spec, init, entries):
     os.replace(tmp, path)
 
 
-def file_sha256(path):
+def file_sha256(path: str) -> str:
     h = hashlib.sha256()
     with open(path, "rb") as f:
         for block in iter(lambda: f.read(1 << 20), b""):
@@ -118,7 +128,8 @@ def file_sha256(path):
     return h.hexdigest()
 
 
-def cached(entry, fingerprint_now, path, robot):
+def cached(entry: Mapping[str, Any], fingerprint_now: str, path: str,
+           robot: str) -> tuple[Automaton | None, str]:
     """(the checked `Automaton`, "") when the automaton at `path` may be reused for `robot`,
     else (None, why not) ("" when it simply is not cached for this game)."""
     if entry.get("fingerprint") != fingerprint_now or entry.get("realizable") is not True:
@@ -135,8 +146,9 @@ def cached(entry, fingerprint_now, path, robot):
         return None, f"the cached automaton is bad ({exc})"
 
 
-def synthesize(spec_path, out_dir, init="robotics", force=False, map_path=None, log=None,
-               spec=None, semantics="fastslow"):
+def synthesize(spec_path: str, out_dir: str, init: str = "robotics", force: bool = False,
+               map_path: str | None = None, log: Callable[[str], None] | None = None,
+               spec: MrsSpec | None = None, semantics: str = "fastslow") -> Synthesis:
     """A `Synthesis` of every robot of `spec_path`, automata in `out_dir`.
 
     `force` solves every robot again; `log(text)` receives progress lines; `spec`: the
@@ -150,7 +162,8 @@ def synthesize(spec_path, out_dir, init="robotics", force=False, map_path=None, 
     os.makedirs(out_dir, exist_ok=True)
     stamp_path = os.path.join(out_dir, STAMP)
     old = {} if force else _read_stamp(stamp_path)
-    results, entries = [], {}
+    results: list[RobotSynthesis] = []
+    entries: dict[str, Entry] = {}
     for game in spec.games:
         fp = fingerprint(game, init)
         path = os.path.join(out_dir, f"{game.name}.automaton.json")
@@ -174,7 +187,7 @@ def synthesize(spec_path, out_dir, init="robotics", force=False, map_path=None, 
     return Synthesis(os.path.abspath(spec_path), init, tuple(results))
 
 
-def _solve(game, init, path):
+def _solve(game: Game, init: str, path: str) -> RobotSynthesis:
     import time
 
     try:
@@ -199,7 +212,7 @@ def _solve(game, init, path):
                           time.perf_counter() - t0)
 
 
-def diagnosis(game, init):
+def diagnosis(game: Game, init: str) -> str:
     """Why `game` is unrealizable, as text for the user (`mrs_synthesis.diagnose`: the
     reason, a minimal unrealizable core, a counter-run)."""
     from mrs_synthesis import diagnose

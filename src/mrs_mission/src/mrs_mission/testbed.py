@@ -22,25 +22,30 @@ Run as a script it removes every namespace of a prefix: `python -m
 mrs_mission.testbed down [TAG]`.
 """
 
+from __future__ import annotations
+
 import os
 import re
 import signal
 import subprocess
 import sys
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
+from typing import Any
 
 from mrs_synthesis.errors import MrsError
 
 NAME_PREFIX = "mrsh"
 SUBNET = "10.213.0"         # /24, used only inside the namespaces
 INTERFACE = "eth0"
+NetDev = dict[str, tuple[int, int, int, int]]   # interface -> (rx_bytes, tx_bytes, rx_packets, tx_packets)
 
 
 class TestbedError(MrsError):
     """An `ip` or `tc` command failed (the message has the command and its error)."""
 
 
-def ip_command(*args, check=True):
+def ip_command(*args: str, check: bool = True) -> subprocess.CompletedProcess[str]:
     """Run a command (`ip ...`, `tc ...`); TestbedError with its stderr when it fails."""
     proc = subprocess.run(list(args), capture_output=True, text=True, stdin=subprocess.DEVNULL,
                           timeout=30)
@@ -49,13 +54,13 @@ def ip_command(*args, check=True):
     return proc
 
 
-def namespaces():
+def namespaces() -> list[str]:
     """The names of every network namespace `ip netns` knows."""
     out = ip_command("ip", "netns", "list").stdout
     return [line.split()[0] for line in out.splitlines() if line.strip()]
 
 
-def remove_leftovers(prefix):
+def remove_leftovers(prefix: str) -> list[str]:
     """Delete every namespace whose name starts with `prefix` (the veth ends and the bridge
     in them go with it), after SIGKILL to each process still in one (`ip netns pids`: a
     crashed run's, which would keep its namespace alive); returns their names."""
@@ -71,9 +76,9 @@ def remove_leftovers(prefix):
     return gone
 
 
-def parse_net_dev(text):
+def parse_net_dev(text: str) -> NetDev:
     """{interface: (rx_bytes, tx_bytes, rx_packets, tx_packets)} from /proc/net/dev."""
-    out = {}
+    out: NetDev = {}
     for line in text.splitlines()[2:]:
         if ":" not in line:
             continue
@@ -83,10 +88,10 @@ def parse_net_dev(text):
     return out
 
 
-def parse_snmp(text):
+def parse_snmp(text: str) -> dict[str, dict[str, int]]:
     """{"Tcp": {"RetransSegs": n, ...}, ...} from /proc/net/snmp (pairs of lines: the
     field names, then the values)."""
-    out = {}
+    out: dict[str, dict[str, int]] = {}
     lines = [line.split() for line in text.splitlines() if line.strip()]
     for names, values in zip(lines[::2], lines[1::2]):
         proto = names[0].rstrip(":")
@@ -104,7 +109,7 @@ class NetHost:
 class Testbed:
     """Namespaces `hosts` (names; the first runs the master) on a bridge (module docstring)."""
 
-    def __init__(self, tag, hosts, subnet=SUBNET):
+    def __init__(self, tag: str, hosts: Iterable[str], subnet: str = SUBNET) -> None:
         self.prefix = f"{NAME_PREFIX}{tag}_"
         self.bridge_ns = self.prefix + "br"
         self.hosts = tuple(NetHost(h, self.prefix + h, f"{subnet}.{i + 1}")
@@ -112,13 +117,13 @@ class Testbed:
         self.subnet = subnet
         self.impaired = ""
 
-    def host(self, name):
+    def host(self, name: str) -> NetHost:
         for h in self.hosts:
             if h.name == name:
                 return h
         raise KeyError(name)
 
-    def up(self):
+    def up(self) -> None:
         """Create the namespaces, the bridge and the links (after removing leftovers)."""
         remove_leftovers(self.prefix)
         br = self.bridge_ns
@@ -142,33 +147,34 @@ class Testbed:
             ip_command("ip", "-n", h.netns, "addr", "add", f"{h.address}/24", "dev", INTERFACE)
             ip_command("ip", "-n", h.netns, "link", "set", INTERFACE, "up")
 
-    def down(self):
+    def down(self) -> list[str]:
         """Remove every namespace of this testbed (and of a crashed run of the same tag)."""
         return remove_leftovers(self.prefix)
 
-    def routes(self, name):
+    def routes(self, name: str) -> list[str]:
         """The IPv4 routing table of host `name`'s namespace (lines of `ip route`)."""
         out = ip_command("ip", "-n", self.host(name).netns, "route", "show", "table", "all")
         return [line.strip() for line in out.stdout.splitlines() if line.strip()]
 
-    def prefix_of(self, name):
+    def prefix_of(self, name: str) -> tuple[str, ...]:
         """The command prefix that runs a process in host `name`'s namespace."""
         return ("ip", "netns", "exec", self.host(name).netns)
 
-    def run(self, name, argv, **kwargs):
+    def run(self, name: str, argv: Sequence[str], **kwargs: Any) -> subprocess.CompletedProcess[Any]:
+        """`subprocess.run` of `argv` in host `name`'s namespace (`kwargs` as there)."""
         return subprocess.run([*self.prefix_of(name), *argv], **kwargs)
 
-    def counters(self, name):
+    def counters(self, name: str) -> NetDev:
         """/proc/net/dev of host `name`'s namespace, parsed (`parse_net_dev`)."""
         proc = ip_command(*self.prefix_of(name), "cat", "/proc/net/dev")
         return parse_net_dev(proc.stdout)
 
-    def tcp_retransmits(self, name):
+    def tcp_retransmits(self, name: str) -> int:
         """TCP segments host `name`'s namespace sent again (`RetransSegs` of /proc/net/snmp)."""
         text = ip_command(*self.prefix_of(name), "cat", "/proc/net/snmp").stdout
         return parse_snmp(text)["Tcp"]["RetransSegs"]
 
-    def dropped(self, name):
+    def dropped(self, name: str) -> int:
         """Packets the impairment dropped on host `name`'s link so far: the netem qdisc's
         `dropped` (egress), or the iptables rule's packet counter (ingress); 0 without."""
         netns = self.host(name).netns
@@ -183,7 +189,7 @@ class Testbed:
                        if "DROP" in line and "statistic" in line)
         return 0
 
-    def impair(self, delay_ms=20, loss=0.01):
+    def impair(self, delay_ms: float = 20, loss: float = 0.01) -> None:
         """`tc netem` delay and loss on the egress of every host's eth0 (a packet between
         two hosts is delayed once). TestbedError when the kernel has no netem."""
         for h in self.hosts:
@@ -191,7 +197,7 @@ class Testbed:
                        "delay", f"{delay_ms:g}ms", "loss", f"{loss * 100:g}%")
         self.impaired = f"netem delay {delay_ms:g} ms, loss {loss * 100:g} %"
 
-    def drop(self, loss=0.01):
+    def drop(self, loss: float = 0.01) -> None:
         """Random loss without netem: iptables' `statistic` match drops `loss` of the packets
         each host receives on its link (INPUT: the sender does not learn of it, as on a
         lossy wire; a drop in OUTPUT would be reported to the sending socket). TestbedError
@@ -202,7 +208,7 @@ class Testbed:
                        f"{loss:g}", "-j", "DROP")
         self.impaired = f"iptables loss {loss * 100:g} % (no delay)"
 
-    def hosts_file(self, robots):
+    def hosts_file(self, robots: Mapping[str, str]) -> str:
         """The text of a `run_mission --hosts` file: the first host without a prefix (the
         runner runs in its namespace), the others through `ip netns exec`; `robots`
         maps robot -> host name."""
@@ -217,7 +223,7 @@ class Testbed:
         return "\n".join(lines) + "\n"
 
 
-def netem_available():
+def netem_available() -> tuple[bool, str]:
     """Whether the kernel has the netem qdisc (CONFIG_NET_SCH_NETEM), tried in a scratch
     namespace; (bool, why not)."""
     name = f"{NAME_PREFIX}probe_netem"
@@ -231,7 +237,7 @@ def netem_available():
         remove_leftovers(name)
 
 
-def main(argv=None):
+def main(argv: Sequence[str] | None = None) -> int:
     argv = sys.argv[1:] if argv is None else argv
     if len(argv) not in (1, 2) or argv[0] != "down":
         print("usage: python -m mrs_mission.testbed down [TAG]", file=sys.stderr)
