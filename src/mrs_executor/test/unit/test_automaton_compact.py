@@ -75,6 +75,8 @@ def _set_column(name, encoding):
     (None, {"initial": np.array([], dtype=np.int64)}, "'initial' is empty"),
     (_set_column("inside", "bool"), {"state__inside": np.zeros(4, dtype=np.uint8)},
      "states: unknown key(s) inside"),
+    (lambda h: [c.__setitem__("names", ["a"]) for c in h["columns"] if c["field"] == "inputs"],
+     {}, "column 'inputs' must give the values of the top-level 'inputs'"),
 ])
 def test_malformed_compact_file_is_one_line_naming_it(yard_npz, header, members, fragment):
     _rewrite(yard_npz, header, **members)
