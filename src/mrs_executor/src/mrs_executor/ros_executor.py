@@ -98,13 +98,12 @@ from mrs_synthesis.maps.regions import load_regions
 from mrs_synthesis.node_edge import (
     ParamError,
     bug_text,
-    error_line,
     mentioned,
     param,
     param_names,
     parameter_warnings,
     read_params,
-    route_to_rosout,
+    run_node,
 )
 
 from .automaton import CERTAIN, Automaton, load_automaton
@@ -603,14 +602,4 @@ def start_halted(robot: str, error: str) -> None:
 
 
 def main() -> None:
-    rospy.init_node(NODE)
-    route_to_rosout(rospy, "mrs_executor")
-    try:
-        build(rospy.get_param("~", {}))
-    except ParamError as exc:
-        rospy.logfatal(error_line(NODE, exc))
-        raise SystemExit(2) from None
-    except BindingError as exc:
-        rospy.logfatal(error_line(NODE, exc))
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node(rospy, NODE, "mrs_executor", build, fatal=(ParamError, BindingError))

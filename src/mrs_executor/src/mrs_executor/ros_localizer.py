@@ -48,8 +48,7 @@ from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty, EmptyResponse
 
-from mrs_synthesis.errors import MrsError
-from mrs_synthesis.node_edge import error_line, param_names, parameter_warnings, read_params, route_to_rosout
+from mrs_synthesis.node_edge import param_names, parameter_warnings, read_params, run_node
 
 from .navigation.mcl import AMCL_UNIMPLEMENTED, MclConfig, MonteCarloLocalizer, Scan, pose_problem
 from .navigation.pose2d import wrap
@@ -289,11 +288,4 @@ def build(given: dict[str, Any]) -> LocalizerNode:
 
 
 def main() -> None:
-    rospy.init_node(NODE)
-    route_to_rosout(rospy, "mrs_executor.navigation")
-    try:
-        build(rospy.get_param("~", {}))
-    except MrsError as exc:
-        rospy.logfatal(error_line(NODE, exc))
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node(rospy, NODE, "mrs_executor.navigation", build)

@@ -74,15 +74,13 @@ from nav_msgs.srv import GetPlan, GetPlanResponse
 from sensor_msgs.msg import LaserScan
 
 from mrs_msgs.msg import NavigateAction, NavigateFeedback, NavigateResult
-from mrs_synthesis.errors import MrsError
 from mrs_synthesis.maps.regions import load_regions
 from mrs_synthesis.node_edge import (
-    error_line,
     param,
     param_names,
     parameter_warnings,
     read_params,
-    route_to_rosout,
+    run_node,
 )
 
 from .navigation import NoPathError
@@ -497,11 +495,4 @@ def build(given: dict[str, Any]) -> NavigatorNode:
 
 
 def main() -> None:
-    rospy.init_node(NODE)
-    route_to_rosout(rospy, "mrs_executor.navigation")
-    try:
-        build(rospy.get_param("~", {}))
-    except MrsError as exc:
-        rospy.logfatal(error_line(NODE, exc))
-        raise SystemExit(2) from None
-    rospy.spin()
+    run_node(rospy, NODE, "mrs_executor.navigation", build)

@@ -31,7 +31,7 @@ import math
 import re
 import traceback
 import typing
-from collections.abc import Iterable, Mapping
+from collections.abc import Callable, Iterable, Mapping
 from typing import Any, TypeVar
 
 from .errors import MrsError
@@ -296,3 +296,18 @@ def error_line(node: str, exc: MrsError) -> str:
     if isinstance(exc, ParamError) and exc.node:
         return str(exc)
     return f"{node}: {exc}"
+
+
+def run_node(ros: Any, node: str, logger: str, build: Callable[[dict[str, Any]], object],
+             fatal: tuple[type[MrsError], ...] = (MrsError,)) -> None:
+    """The `main` of a node through `ros` (rospy): `init_node(node)`, the records of
+    `logger` to rosout, `build(its private parameters)`, then spin; a `fatal` error of
+    `build` is one line (`error_line`) and exit status 2."""
+    ros.init_node(node)
+    route_to_rosout(ros, logger)
+    try:
+        build(ros.get_param("~", {}))
+    except fatal as exc:
+        ros.logfatal(error_line(node, exc))
+        raise SystemExit(2) from None
+    ros.spin()

@@ -19,6 +19,7 @@ from mrs_synthesis.node_edge import (
     read_params,
     rosout_function,
     route_to_rosout,
+    run_node,
 )
 
 
@@ -121,6 +122,49 @@ def test_each_logging_level_goes_to_its_rosout_function():
                          ("logerr", "e"), ("logfatal", "c")], ros.lines
     assert sum(isinstance(h, RosoutHandler) for h in logger.handlers) == 1
     assert not logger.propagate
+
+
+class FakeNode(FakeRospy):
+    """rospy as `run_node` uses it: init_node, get_param("~"), spin, the log functions."""
+
+    def __init__(self, params):
+        super().__init__()
+        self.params = params
+        self.calls = []
+
+    def init_node(self, name):
+        self.calls.append(("init_node", name))
+
+    def get_param(self, name, default):
+        assert name == "~"
+        return self.params
+
+    def spin(self):
+        self.calls.append(("spin",))
+
+
+def test_run_node_builds_from_the_private_parameters_then_spins():
+    ros, built = FakeNode({"rate": 3.0}), []
+    run_node(ros, "nav", "test_node_edge.run", built.append)
+    assert built == [{"rate": 3.0}] and ros.calls == [("init_node", "nav"), ("spin",)]
+
+
+def test_run_node_exits_2_with_one_line_on_a_fatal_error_and_lets_a_bug_through():
+    ros = FakeNode({"rate": -1})
+
+    def bad(given):
+        read_params(Config, {"path": "p", **given}, "nav")
+
+    with pytest.raises(SystemExit) as info:
+        run_node(ros, "nav", "test_node_edge.run", bad)
+    assert info.value.code == 2 and ros.calls == [("init_node", "nav")]
+    assert ros.lines == [("logfatal", "nav: ~rate: must be > 0, got -1")], ros.lines
+
+    def bug(given):
+        raise KeyError("x")
+
+    with pytest.raises(KeyError):          # not the project's error: the node's boundary
+        run_node(FakeNode({}), "nav", "test_node_edge.run", bug, fatal=(ParamError,))
 
 
 def test_a_record_with_an_exception_carries_its_traceback_and_so_does_bug_text():
