@@ -33,8 +33,8 @@ The checks, in order; the first that fails is reported, at its lowest state id:
    satisfies the system's safety; the states they reach count as reachable below, so
    that after a violation the automaton is winning again;
 7. no reachable cycle meets every environment justice condition while missing a system
-   one: for each system justice condition j, the strongly connected components (Tarjan,
-   iterative) of the reachable graph without the transitions that meet j; a component
+   one: for each system justice condition j, the strongly connected components (scipy's
+   `connected_components`, iterative) of the reachable graph without the transitions that meet j; a component
    whose own transitions meet every environment justice condition is a losing cycle.
    Justice conditions are evaluated on transitions (they may use next values), as the
    solver does (recovery transitions are not on cycles a run keeping the assumptions
@@ -48,6 +48,8 @@ import time
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.sparse import csr_matrix
+from scipy.sparse.csgraph import connected_components
 
 from .automaton import check_automaton, location_bits, location_fields
 from .logic.formula import TRUE, And, Const, Iff, Implies, Next, Not, Or, Var, Xor
@@ -424,57 +426,23 @@ def _check_justice(model, reach):
 
 def strongly_connected(n, src, dst):
     """Component label per node (-1 for nodes without edges) of the graph with edges
-    ``src[e] -> dst[e]``: Tarjan's algorithm (SIAM J. Comput. 1(2), 1972), iterative."""
+    ``src[e] -> dst[e]``: scipy's `connected_components` (``connection="strong"``, Pearce's
+    iterative algorithm, "A space-efficient algorithm for finding strongly connected
+    components", IPL 116(1), 2016). A node with a self-loop is a component whose own
+    edges include the loop; a node on no cycle is a component without edges."""
+    src = np.asarray(src, dtype=np.int64)
+    dst = np.asarray(dst, dtype=np.int64)
     order = np.argsort(src, kind="stable")
-    targets = dst[order].tolist()
-    ptr = np.concatenate([[0], np.cumsum(np.bincount(src, minlength=n))]).tolist()
-    index = [-1] * n
-    low = [0] * n
-    on_stack = [False] * n
-    comp = [-1] * n
-    stack, counter, count = [], 0, 0
-    for root in np.unique(src).tolist():
-        if index[root] >= 0:
-            continue
-        index[root] = low[root] = counter
-        counter += 1
-        stack.append(root)
-        on_stack[root] = True
-        work = [(root, ptr[root])]
-        while work:
-            v, e = work[-1]
-            end = ptr[v + 1]
-            descended = False
-            while e < end:
-                w = targets[e]
-                e += 1
-                if index[w] < 0:
-                    work[-1] = (v, e)
-                    index[w] = low[w] = counter
-                    counter += 1
-                    stack.append(w)
-                    on_stack[w] = True
-                    work.append((w, ptr[w]))
-                    descended = True
-                    break
-                if on_stack[w] and index[w] < low[v]:
-                    low[v] = index[w]
-            if descended:
-                continue
-            work.pop()
-            if low[v] == index[v]:
-                while True:
-                    w = stack.pop()
-                    on_stack[w] = False
-                    comp[w] = count
-                    if w == v:
-                        break
-                count += 1
-            if work:
-                u = work[-1][0]
-                if low[v] < low[u]:
-                    low[u] = low[v]
-    return np.asarray(comp, dtype=np.int64)
+    indptr = np.concatenate([[0], np.cumsum(np.bincount(src, minlength=n))])
+    # built from (data, indices, indptr): parallel edges stay apart instead of being summed
+    graph = csr_matrix((np.ones(len(src), np.int8), dst[order], indptr), shape=(n, n))
+    _, comp = connected_components(graph, directed=True, connection="strong")
+    comp = comp.astype(np.int64)
+    touched = np.zeros(n, bool)
+    touched[src] = True
+    touched[dst] = True
+    comp[~touched] = -1
+    return comp
 
 
 # --- explicit evaluation and this module's own BDDs -----------------------------------------

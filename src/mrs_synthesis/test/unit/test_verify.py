@@ -201,18 +201,55 @@ def test_mobile_robot_regions_are_read_by_name():
         " violates the guarantee <topology>: Courier moves from " in report.violation.message, str(report)
 
 
-def test_tarjan_components():
+def test_strongly_connected_components():
     import numpy as np
     src = np.array([0, 1, 2, 2, 3, 4, 5])
     dst = np.array([1, 2, 0, 3, 4, 3, 5])
     comp = strongly_connected(7, src, dst).tolist()
-    assert comp[0] == comp[1] == comp[2] and comp[3] == comp[4]
-    assert len({comp[0], comp[3], comp[5]}) == 3 and comp[6] == -1
+    assert comp[0] == comp[1] == comp[2] and comp[3] == comp[4], comp
+    assert len({comp[0], comp[3], comp[5]}) == 3 and comp[6] == -1, comp
     # a long path: no recursion limit
     n = 3 * sys.getrecursionlimit()
     src = np.arange(n)
     comp = strongly_connected(n + 1, src, (src + 1) % (n + 1))
     assert len(set(comp.tolist())) == n + 1
+
+
+def test_singleton_components_with_and_without_a_self_loop():
+    """A node on no cycle and a node with only a self-loop are both components of their own;
+    only the self-loop is an edge inside its component (what the justice check looks at).
+    A node that is only a target is labelled, a node on no edge is -1."""
+    import numpy as np
+    src = np.array([0, 1, 1, 3])
+    dst = np.array([1, 1, 2, 0])
+    comp = strongly_connected(5, src, dst)
+    assert len(set(comp[:4].tolist())) == 4 and comp[4] == -1, comp.tolist()
+    inside = (comp[src] == comp[dst]).tolist()
+    assert inside == [False, True, False, False], inside
+    # parallel edges are edges too (not summed into one entry that could wrap around)
+    src = np.zeros(300, np.int64)
+    comp = strongly_connected(2, np.append(src, 1), np.append(src + 1, 0))
+    assert comp[0] == comp[1] != -1, comp.tolist()
+
+
+def test_components_equal_mutual_reachability():
+    """On random graphs, two nodes share a component iff each reaches the other."""
+    import numpy as np
+    rng = np.random.default_rng(18)
+    for n, m in [(1, 1), (6, 4), (12, 20), (30, 45), (40, 120)]:
+        src, dst = rng.integers(0, n, m), rng.integers(0, n, m)
+        reach = np.eye(n, dtype=bool)
+        reach[src, dst] = True
+        for k in range(n):                          # Warshall's transitive closure
+            reach |= reach[:, [k]] & reach[[k], :]
+        comp = strongly_connected(n, src, dst)
+        has_edge = np.zeros(n, bool)
+        has_edge[src] = has_edge[dst] = True
+        assert ((comp == -1) == ~has_edge).all(), (n, m)
+        same = comp[:, None] == comp[None, :]
+        mutual = reach & reach.T
+        on_edges = has_edge[:, None] & has_edge[None, :]
+        assert (same[on_edges] == mutual[on_edges]).all(), (n, m)
 
 
 def test_cli_verify_flag(tmp_path, capsys):
