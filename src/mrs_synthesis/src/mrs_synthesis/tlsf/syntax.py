@@ -28,7 +28,6 @@ like the .mrs language's.
 
 import re
 from functools import lru_cache
-from re import _parser as _re_parser
 
 from lark import Lark, Token
 from lark.exceptions import UnexpectedInput, UnexpectedToken
@@ -415,44 +414,117 @@ _TRACKED = _CONTEXT_WORDS | {"LBRACE", "RBRACE", "SEMICOLON"}
 _new_token = getattr(Token, "_future_new", None) or Token
 
 
-def _first_chars(pattern):
-    """The characters a parsed regex can start with, or None when any (or unknown)."""
-    chars = set()
-    for op, av in pattern:
-        name = str(op)
-        if name == "LITERAL":
-            return {chr(av)}
-        if name == "IN":
-            for iop, iav in av:
-                iname = str(iop)
-                if iname == "LITERAL":
-                    chars.add(chr(iav))
-                elif iname == "RANGE":
-                    chars.update(chr(c) for c in range(iav[0], min(iav[1], 127) + 1))
-                else:
-                    return None
-            return chars
-        if name == "SUBPATTERN":
-            return _first_chars(av[-1])
-        if name == "BRANCH":
-            for branch in av[1]:
-                sub = _first_chars(branch)
-                if sub is None:
-                    return None
-                chars |= sub
-            return chars
-        if name in ("MAX_REPEAT", "MIN_REPEAT") and av[0] >= 1:
-            return _first_chars(av[2])
-        return None
-    return None
+# `_start_chars` reads a documented subset of `re`'s syntax itself (Python's own regex
+# parser, `re._parser`, is internal API): a top-level alternation, possibly inside one
+# non-capturing group ``(?:...)``, whose branches each start with a literal character, an
+# escaped non-alphanumeric character (``\(``) or a positive character class of such
+# characters and ranges (``[A-Za-z_@]``), not followed by ``?``, ``*`` or ``{``. That is
+# what lark writes for this grammar's terminals. Anything else (``\s``, ``(?i:``, ``[^``,
+# a group with a quantifier, an empty branch, ...) gives None: the terminal is then tried
+# at every character, which is always correct, only slower.
+_REGEX_SPECIAL = frozenset("()[]{}?*+|^$.\\")
 
 
 def _start_chars(regex):
-    """`_first_chars` of a regex string; None (any) when Python's regex parser changes."""
-    try:
-        return _first_chars(_re_parser.parse(regex))
-    except Exception:       # re._parser is internal API: fall back to "any character"
+    """The characters a match of `regex` can start with, or None when any (or unknown)."""
+    branches = _top_branches(regex)
+    if branches is None:
         return None
+    chars = set()
+    for branch in branches:
+        sub = _branch_start(branch)
+        if sub is None:
+            return None
+        chars |= sub
+    return chars
+
+
+def _top_branches(regex):
+    """The branches of `regex`'s top-level ``|``, or None when its brackets do not close."""
+    branches, start, depth, i = [], 0, 0, 0
+    while i < len(regex):
+        ch = regex[i]
+        if ch == "[":
+            i = _class_end(regex, i)
+            if i is None:
+                return None
+            continue
+        if ch == "(":
+            depth += 1
+        elif ch == ")":
+            depth -= 1
+            if depth < 0:
+                return None
+        elif ch == "|" and depth == 0:
+            branches.append(regex[start:i])
+            start = i + 1
+        i += 2 if ch == "\\" else 1
+    return None if depth else branches + [regex[start:]]
+
+
+def _class_end(regex, i):
+    """The index after the character class that opens at `i` (a first ``]`` is literal)."""
+    j = i + 1
+    j += regex[j:j + 1] == "^"
+    j += regex[j:j + 1] == "]"
+    while j < len(regex):
+        if regex[j] == "]":
+            return j + 1
+        j += 2 if regex[j] == "\\" else 1
+    return None
+
+
+def _branch_start(branch):
+    """The start characters of one branch of an alternation (see `_start_chars`), or None."""
+    if branch.startswith("(?:"):
+        # the group must span the whole branch: the branch balances, and so does its inside
+        # (else the group closes before the last `)`)
+        spans = _top_branches(branch) is not None and _top_branches(branch[3:-1]) is not None
+        return _start_chars(branch[3:-1]) if spans else None
+    if branch.startswith("["):
+        chars, end = _class_chars(branch)
+    else:
+        chars, end = _literal(branch, 0)
+        chars = None if chars is None else {chars}
+    if chars is None or branch[end:end + 1] in ("?", "*", "{"):
+        return None
+    return chars
+
+
+def _literal(text, i, special=_REGEX_SPECIAL):
+    """(character, index after) of the literal at `i`: a character not in `special` or an
+    escaped non-alphanumeric one; (None, i) for anything else."""
+    ch = text[i:i + 1]
+    if ch == "\\":
+        nxt = text[i + 1:i + 2]
+        if nxt and not (nxt.isascii() and nxt.isalnum()):
+            return nxt, i + 2
+        return None, i
+    if ch and ch not in special:
+        return ch, i + 1
+    return None, i
+
+
+def _class_chars(branch):
+    """(set of characters, index after) of the class that opens `branch`, or (None, 0)."""
+    end = _class_end(branch, 0)
+    if end is None or branch[1:2] == "^":
+        return None, 0
+    chars, i = set(), 1
+    while i < end - 1:
+        if branch[i] == "[" or (branch[i] in "&~|-" and branch[i + 1:i + 2] == branch[i]):
+            return None, 0          # a nested set or a set operation (FutureWarning in re)
+        lo, i = (branch[i], i + 1) if i == 1 and branch[i] == "]" else _literal(branch, i, "\\]")
+        if lo is None:
+            return None, 0
+        if branch[i] == "-" and i + 1 < end - 1:
+            hi, i = _literal(branch, i + 1, "\\]")
+            if hi is None or hi < lo:
+                return None, 0
+            chars.update(chr(c) for c in range(ord(lo), min(ord(hi), 127) + 1))
+        else:
+            chars.add(lo)
+    return chars, end
 
 
 class TlsfLexer(Lexer):
