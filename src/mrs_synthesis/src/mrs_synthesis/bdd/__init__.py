@@ -2,9 +2,11 @@
 
 Two backends of `dd` (tulip-control/dd): ``cudd`` (`dd.cudd`, CUDD in C, the default) and
 ``autoref`` (`dd.autoref`, pure Python, the fallback when the compiled module is missing).
-`Backend` wraps a manager with the operations the fixpoints use, so that the solver does
-not care which one runs: the relational product `and_exists`, its dual `or_forall`, and
-renaming between current and next copies of variables (CUDD's `SwapVariables`).
+`Backend` is the one interface to them: ``Backend(name)`` builds the subclass of that
+backend (`CuddBackend`, `AutorefBackend`), which wraps a manager with the operations the
+fixpoints use, so that the solver does not care which one runs: the relational product
+`and_exists`, its dual `or_forall`, renaming between current and next copies of variables
+(`swap`), and the variable order (`couple`, `reordering`, `reorder`).
 
 `encoding.encode(game)` turns a `Game` into BDDs over such a manager.
 
@@ -70,47 +72,52 @@ def default_backend():
 
 
 class Backend:
-    """A `dd` manager of backend `name` with the solver's operations.
+    """A `dd` manager with the solver's operations: the interface every backend implements.
 
-    `reordering` enables dynamic variable reordering (group sifting, CUDD only) from the
-    start; the encoder turns it on and off as it pays (see `encoding`).
+    ``Backend(name, reordering)`` returns an instance of the subclass for `name`
+    (`CuddBackend`, `AutorefBackend`; None picks `default_backend`), so the choice is made
+    once, here, and no operation asks which backend it runs on. `reordering` enables
+    dynamic variable reordering (group sifting, CUDD only) from the start; the encoder
+    turns it on and off as it pays (see `encoding`). Everything goes through `dd`'s public
+    API: the methods of `dd._abc.BDD` and `Function`, and `dd.cudd`'s module functions.
+
+    The defaults below are the generic formulations over `dd._abc.BDD`; a subclass
+    overrides what its library does better.
     """
 
+    name = None
+    # True when `minterms.node_table` can walk this backend's DAG: `int(u)` carries the
+    # complement bit of the edge in bit 0 (dd.cudd's node ids are CUDD's tagged pointers);
+    # otherwise minterms are enumerated with `pick_iter`
+    tagged_dag = False
+
+    def __new__(cls, name=None, reordering=True):
+        if cls is Backend:
+            name = name or default_backend()
+            if name not in _CLASSES:
+                raise MrsError(f"unknown BDD backend `{name}`; the backends are {', '.join(BACKENDS)}")
+            cls = _CLASSES[name]
+        return super().__new__(cls)
+
     def __init__(self, name=None, reordering=True):
-        name = name or default_backend()
-        if name not in BACKENDS:
-            raise MrsError(f"unknown BDD backend `{name}`; the backends are {', '.join(BACKENDS)}")
-        self.name = name
-        if name == "cudd":
-            try:
-                cudd = import_dd("cudd")
-            except ImportError:
-                raise MrsError("the BDD backend `cudd` is not available (dd.cudd does not import); "
-                               "use --backend autoref") from None
-            self._mod = cudd
-            self.bdd = cudd.BDD(memory_estimate=CUDD_MEMORY, initial_cache_size=CUDD_INITIAL_CACHE)
-            self.bdd.configure(reordering=reordering, loose_up_to=CUDD_LOOSE_UP_TO, min_hit=CUDD_MIN_HIT,
-                               max_growth=CUDD_MAX_GROWTH)
-        else:
-            autoref = import_dd("autoref")
-            self._mod = autoref
-            self.bdd = autoref.BDD()
-            self.bdd.configure(reordering=False)
+        if name is not None and name != self.name:
+            raise AssertionError(f"{type(self).__name__} built for backend `{name}`")
+        self.bdd = self._manager(reordering)
         self.true = self.bdd.true
         self.false = self.bdd.false
+
+    def _manager(self, reordering):
+        """A new `dd` BDD manager of this backend, configured."""
+        raise NotImplementedError
 
     # --- the operations the fixpoints use ------------------------------------------------
 
     def and_exists(self, u, v, qvars):
         """``exists qvars. u & v`` (the relational product)."""
-        if self.name == "cudd":
-            return self._mod.and_exists(u, v, qvars)
         return self.bdd.exist(qvars, u & v)
 
     def or_forall(self, u, v, qvars):
         """``forall qvars. u | v``."""
-        if self.name == "cudd":
-            return self._mod.or_forall(u, v, qvars)
         return self.bdd.forall(qvars, u | v)
 
     def exist(self, qvars, u):
@@ -120,9 +127,16 @@ class Backend:
         return self.bdd.forall(qvars, u)
 
     def swap(self, u, pairs):
-        """`u` with each pair of variables of the dict `pairs` (a -> b) exchanged."""
-        if self.name == "cudd":
-            return self.bdd._swap(u, pairs)
+        """`u` with each pair of variables of the dict `pairs` (a -> b) exchanged.
+
+        A simultaneous renaming by `let` (CUDD: `Cudd_bddVectorCompose`). dd's private
+        `_swap` (`Cudd_bddSwapVariables`) was measured against it on genbuf_8, genbuf_16
+        and AMBA synt15_10 (2026-12-23): the runs do the same work (same node counts,
+        reorderings and strategy files), the renamings take 0.05-0.3 s of CPU time per run
+        either way, and renaming every iterate of a solved game 5-35 ms either way.
+        """
+        if not pairs:
+            return u
         both = dict(pairs)
         both.update({b: a for a, b in pairs.items()})
         return self.bdd.let(both, u)
@@ -131,35 +145,101 @@ class Backend:
         """`u` with the variables of `values` (name -> bool) fixed."""
         return self.bdd.let(values, u)
 
-    # --- housekeeping -------------------------------------------------------------------
+    # --- variable order -----------------------------------------------------------------
+
+    def couple(self, names):
+        """Keep each variable of `names` next to the one declared after it (``v``, ``v'``)
+        while reordering; no-op where the backend does not reorder."""
 
     def reordering(self, on):
-        """Turn dynamic reordering on or off (no-op for autoref); returns the old setting."""
-        if self.name != "cudd":
-            return False
-        old = self.bdd.configure(reordering=on)["reordering"]
-        return old
+        """Turn dynamic reordering on or off; returns the old setting (False where the
+        backend does not reorder)."""
+        return False
 
     def reorder(self):
-        """One round of group sifting now (CUDD only)."""
-        if self.name == "cudd":
-            self._mod.reorder(self.bdd)
+        """One round of group sifting now (no-op where the backend does not reorder)."""
+
+    # --- housekeeping -------------------------------------------------------------------
 
     def node_count(self, nodes):
-        """The number of BDD nodes shared by `nodes` (a list of functions)."""
-        nodes = [u for u in nodes if u is not None]
-        if not nodes:
-            return 0
-        if self.name == "cudd":
-            return self._mod.count_nodes(nodes)
-        return len(self.bdd._bdd.descendants([u.node for u in nodes]))
+        """The number of BDD nodes shared by `nodes` (a list of functions; None skipped),
+        the constant included."""
+        seen = set()
+        stack = [u for u in nodes if u is not None]
+        while stack:
+            u = stack.pop()
+            if u.negated:
+                u = ~u
+            key = int(u)
+            if key in seen:
+                continue
+            seen.add(key)
+            if u.var is not None:
+                stack.append(u.low)
+                stack.append(u.high)
+        return len(seen)
 
     def statistics(self):
-        if self.name == "cudd":
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore")     # dd's note that `mem` is now in bytes
-                s = self.bdd.statistics()
-            return {"nodes": s.get("n_nodes"), "peak_nodes": s.get("peak_live_nodes"),
-                    "reorderings": s.get("n_reorderings"), "reordering_s": s.get("reordering_time"),
-                    "memory_bytes": s.get("mem")}
         return {"nodes": len(self.bdd)}
+
+
+class CuddBackend(Backend):
+    """CUDD through `dd.cudd`: relational products, group sifting, shared node counts in C."""
+
+    name = "cudd"
+    tagged_dag = True
+
+    def _manager(self, reordering):
+        try:
+            self._cudd = import_dd("cudd")
+        except ImportError:
+            raise MrsError("the BDD backend `cudd` is not available (dd.cudd does not import); "
+                           "use --backend autoref") from None
+        bdd = self._cudd.BDD(memory_estimate=CUDD_MEMORY, initial_cache_size=CUDD_INITIAL_CACHE)
+        bdd.configure(reordering=reordering, loose_up_to=CUDD_LOOSE_UP_TO, min_hit=CUDD_MIN_HIT,
+                      max_growth=CUDD_MAX_GROWTH)
+        return bdd
+
+    def and_exists(self, u, v, qvars):
+        return self._cudd.and_exists(u, v, qvars)
+
+    def or_forall(self, u, v, qvars):
+        return self._cudd.or_forall(u, v, qvars)
+
+    def couple(self, names):
+        if len(self.bdd.vars) > 0:
+            for name in names:
+                self.bdd.group({name: 2})
+
+    def reordering(self, on):
+        return self.bdd.configure(reordering=on)["reordering"]
+
+    def reorder(self):
+        self._cudd.reorder(self.bdd)
+
+    def node_count(self, nodes):
+        nodes = [u for u in nodes if u is not None]
+        return self._cudd.count_nodes(nodes) if nodes else 0
+
+    def statistics(self):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")     # dd's note that `mem` is now in bytes
+            s = self.bdd.statistics()
+        return {"nodes": s.get("n_nodes"), "peak_nodes": s.get("peak_live_nodes"),
+                "reorderings": s.get("n_reorderings"), "reordering_s": s.get("reordering_time"),
+                "memory_bytes": s.get("mem")}
+
+
+class AutorefBackend(Backend):
+    """dd's pure-Python BDDs (`dd.autoref`), without dynamic reordering; every operation
+    is the generic one of `Backend`."""
+
+    name = "autoref"
+
+    def _manager(self, reordering):
+        bdd = import_dd("autoref").BDD()
+        bdd.configure(reordering=False)
+        return bdd
+
+
+_CLASSES = {cls.name: cls for cls in (CuddBackend, AutorefBackend)}

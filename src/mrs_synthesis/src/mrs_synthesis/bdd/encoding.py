@@ -2,10 +2,11 @@
 
 Variable order: every Boolean variable ``v`` of the game gets two BDD variables, ``v`` (its
 current value) and ``v'`` (its next value), declared next to each other and coupled into a
-group so that dynamic reordering moves them together (renaming between the copies is then
-CUDD's cheap `SwapVariables`). The game's variables are declared in the order inputs, then
-outputs, except that the bits of each `IntVar` (a robot's region) are declared together, so
-the bits of a finite-domain variable stay adjacent. Dynamic reordering (group sifting) is on
+group (`Backend.couple`) so that dynamic reordering moves them together and renaming
+between the copies (`Backend.swap`) exchanges neighbouring levels. The game's variables are
+declared in the order inputs, then outputs, except that the bits of each `IntVar` (a
+robot's region) are declared together, so the bits of a finite-domain variable stay
+adjacent. Dynamic reordering (group sifting) is on
 while the formulas are built and during solving, and the finished parts get one explicit
 sifting pass (see `encode`).
 
@@ -222,9 +223,7 @@ def encode(game: Game, backend: str | Backend | None = None, reordering: bool = 
     order = variable_order(game)
     for name in order:
         bdd.declare(name, primed(name))
-    if backend.name == "cudd" and len(bdd.vars) > 0:
-        for name in order:
-            bdd.group({name: 2})
+    backend.couple(order)
     sg.env_init = sg.conjunction(game.env_init)
     sg.sys_init = sg.conjunction(game.sys_init)
     sg.env_safety = sg.conjunction(game.env_safety)

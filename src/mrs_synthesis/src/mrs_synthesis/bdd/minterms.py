@@ -117,7 +117,7 @@ def minterm_keys(backend: Backend, u: Bdd, fields: Sequence[Sequence[str]],
         missing = set(bdd.support(u)) - set(care)
         if missing:
             raise ValueError(f"minterms: support outside the care variables: {sorted(missing)}")
-        if backend.name != "cudd":
+        if not backend.tagged_dag:
             keys = _keys_by_pick(bdd, u, care, layout)
         else:
             old = backend.reordering(False)
