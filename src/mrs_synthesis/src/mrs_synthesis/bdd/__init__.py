@@ -15,11 +15,21 @@ it is installed (only `dd.bdd.to_nx` uses it), which costs 0.1-0.2 s of every ru
 start-up, more than the rest of a small game's synthesis.
 """
 
+from __future__ import annotations
+
 import importlib
 import sys
 import warnings
+from collections.abc import Iterable, Mapping, Sequence
+from types import ModuleType
+from typing import Any
 
 from ..errors import MrsError
+
+# A BDD node of a backend's manager (dd.cudd.Function, dd.autoref.Function) and a manager:
+# dd has no type information, so both are Any to mypy.
+Bdd = Any
+Manager = Any
 
 BACKENDS = ("cudd", "autoref")
 
@@ -44,7 +54,7 @@ CUDD_MIN_HIT = 1
 CUDD_MAX_GROWTH = 1.1
 
 
-def import_dd(name):
+def import_dd(name: str) -> ModuleType:
     """The module `dd.<name>` (``cudd``, ``autoref``), imported without loading networkx.
 
     While `dd` is first imported, ``sys.modules["networkx"]`` is None, so `dd._utils`'s
@@ -54,7 +64,9 @@ def import_dd(name):
     """
     if "dd._utils" in sys.modules or "networkx" in sys.modules:
         return importlib.import_module(f"dd.{name}")
-    sys.modules["networkx"] = None
+    # None in sys.modules makes the import fail (documented: the import system, "The module
+    # cache"), which typeshed's dict[str, ModuleType] does not express
+    sys.modules["networkx"] = None  # type: ignore[assignment]
     try:
         return importlib.import_module(f"dd.{name}")
     finally:
@@ -62,7 +74,7 @@ def import_dd(name):
             del sys.modules["networkx"]
 
 
-def default_backend():
+def default_backend() -> str:
     """``cudd`` when `dd.cudd` imports, else ``autoref``."""
     try:
         import_dd("cudd")
@@ -85,48 +97,49 @@ class Backend:
     overrides what its library does better.
     """
 
-    name = None
+    name: str = ""
     # True when `minterms.node_table` can walk this backend's DAG: `int(u)` carries the
     # complement bit of the edge in bit 0 (dd.cudd's node ids are CUDD's tagged pointers);
     # otherwise minterms are enumerated with `pick_iter`
     tagged_dag = False
 
-    def __new__(cls, name=None, reordering=True):
+    def __new__(cls, name: str | None = None, reordering: bool = True) -> Backend:
+        chosen: type[Backend] = cls
         if cls is Backend:
             name = name or default_backend()
             if name not in _CLASSES:
                 raise MrsError(f"unknown BDD backend `{name}`; the backends are {', '.join(BACKENDS)}")
-            cls = _CLASSES[name]
-        return super().__new__(cls)
+            chosen = _CLASSES[name]
+        return super().__new__(chosen)
 
-    def __init__(self, name=None, reordering=True):
+    def __init__(self, name: str | None = None, reordering: bool = True) -> None:
         if name is not None and name != self.name:
             raise AssertionError(f"{type(self).__name__} built for backend `{name}`")
         self.bdd = self._manager(reordering)
         self.true = self.bdd.true
         self.false = self.bdd.false
 
-    def _manager(self, reordering):
+    def _manager(self, reordering: bool) -> Manager:
         """A new `dd` BDD manager of this backend, configured."""
         raise NotImplementedError
 
     # --- the operations the fixpoints use ------------------------------------------------
 
-    def and_exists(self, u, v, qvars):
+    def and_exists(self, u: Bdd, v: Bdd, qvars: Iterable[str]) -> Bdd:
         """``exists qvars. u & v`` (the relational product)."""
         return self.bdd.exist(qvars, u & v)
 
-    def or_forall(self, u, v, qvars):
+    def or_forall(self, u: Bdd, v: Bdd, qvars: Iterable[str]) -> Bdd:
         """``forall qvars. u | v``."""
         return self.bdd.forall(qvars, u | v)
 
-    def exist(self, qvars, u):
+    def exist(self, qvars: Iterable[str], u: Bdd) -> Bdd:
         return self.bdd.exist(qvars, u)
 
-    def forall(self, qvars, u):
+    def forall(self, qvars: Iterable[str], u: Bdd) -> Bdd:
         return self.bdd.forall(qvars, u)
 
-    def swap(self, u, pairs):
+    def swap(self, u: Bdd, pairs: Mapping[str, str]) -> Bdd:
         """`u` with each pair of variables of the dict `pairs` (a -> b) exchanged.
 
         A simultaneous renaming by `let` (CUDD: `Cudd_bddVectorCompose`). dd's private
@@ -141,30 +154,30 @@ class Backend:
         both.update({b: a for a, b in pairs.items()})
         return self.bdd.let(both, u)
 
-    def cofactor(self, u, values):
+    def cofactor(self, u: Bdd, values: Mapping[str, bool]) -> Bdd:
         """`u` with the variables of `values` (name -> bool) fixed."""
         return self.bdd.let(values, u)
 
     # --- variable order -----------------------------------------------------------------
 
-    def couple(self, names):
+    def couple(self, names: Sequence[str]) -> None:
         """Keep each variable of `names` next to the one declared after it (``v``, ``v'``)
         while reordering; no-op where the backend does not reorder."""
 
-    def reordering(self, on):
+    def reordering(self, on: bool) -> bool:
         """Turn dynamic reordering on or off; returns the old setting (False where the
         backend does not reorder)."""
         return False
 
-    def reorder(self):
+    def reorder(self) -> None:
         """One round of group sifting now (no-op where the backend does not reorder)."""
 
     # --- housekeeping -------------------------------------------------------------------
 
-    def node_count(self, nodes):
+    def node_count(self, nodes: Iterable[Bdd | None]) -> int:
         """The number of BDD nodes shared by `nodes` (a list of functions; None skipped),
         the constant included."""
-        seen = set()
+        seen: set[int] = set()
         stack = [u for u in nodes if u is not None]
         while stack:
             u = stack.pop()
@@ -179,7 +192,7 @@ class Backend:
                 stack.append(u.high)
         return len(seen)
 
-    def statistics(self):
+    def statistics(self) -> dict[str, Any]:
         return {"nodes": len(self.bdd)}
 
 
@@ -189,7 +202,7 @@ class CuddBackend(Backend):
     name = "cudd"
     tagged_dag = True
 
-    def _manager(self, reordering):
+    def _manager(self, reordering: bool) -> Manager:
         try:
             self._cudd = import_dd("cudd")
         except ImportError:
@@ -200,28 +213,28 @@ class CuddBackend(Backend):
                       max_growth=CUDD_MAX_GROWTH)
         return bdd
 
-    def and_exists(self, u, v, qvars):
+    def and_exists(self, u: Bdd, v: Bdd, qvars: Iterable[str]) -> Bdd:
         return self._cudd.and_exists(u, v, qvars)
 
-    def or_forall(self, u, v, qvars):
+    def or_forall(self, u: Bdd, v: Bdd, qvars: Iterable[str]) -> Bdd:
         return self._cudd.or_forall(u, v, qvars)
 
-    def couple(self, names):
+    def couple(self, names: Sequence[str]) -> None:
         if len(self.bdd.vars) > 0:
             for name in names:
                 self.bdd.group({name: 2})
 
-    def reordering(self, on):
+    def reordering(self, on: bool) -> bool:
         return self.bdd.configure(reordering=on)["reordering"]
 
-    def reorder(self):
+    def reorder(self) -> None:
         self._cudd.reorder(self.bdd)
 
-    def node_count(self, nodes):
-        nodes = [u for u in nodes if u is not None]
-        return self._cudd.count_nodes(nodes) if nodes else 0
+    def node_count(self, nodes: Iterable[Bdd | None]) -> int:
+        roots = [u for u in nodes if u is not None]
+        return self._cudd.count_nodes(roots) if roots else 0
 
-    def statistics(self):
+    def statistics(self) -> dict[str, Any]:
         with warnings.catch_warnings():
             warnings.simplefilter("ignore")     # dd's note that `mem` is now in bytes
             s = self.bdd.statistics()
@@ -236,10 +249,10 @@ class AutorefBackend(Backend):
 
     name = "autoref"
 
-    def _manager(self, reordering):
+    def _manager(self, reordering: bool) -> Manager:
         bdd = import_dd("autoref").BDD()
         bdd.configure(reordering=False)
         return bdd
 
 
-_CLASSES = {cls.name: cls for cls in (CuddBackend, AutorefBackend)}
+_CLASSES: dict[str, type[Backend]] = {cls.name: cls for cls in (CuddBackend, AutorefBackend)}
