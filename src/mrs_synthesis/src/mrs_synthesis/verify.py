@@ -43,9 +43,13 @@ The checks, in order; the first that fails is reported, at its lowest state id:
 The goal index of the states is the strategy's bookkeeping; the check does not trust it.
 """
 
+from __future__ import annotations
+
 import itertools
 import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING, Any, TypeVar
 
 import numpy as np
 from scipy.sparse import csr_matrix
@@ -53,6 +57,13 @@ from scipy.sparse.csgraph import connected_components
 
 from .automaton import check_automaton, location_bits, location_fields
 from .logic.formula import TRUE, And, Const, Iff, Implies, Next, Not, Or, Var, Xor
+
+if TYPE_CHECKING:
+    from .bdd.encoding import Bdd
+    from .game import Conjunct, Game
+    from .logic.formula import Formula
+
+T = TypeVar("T")
 
 # Listed in a message about a cycle, at most.
 MAX_LISTED = 12
@@ -66,7 +77,7 @@ class Violation:
 
     check: str
     message: str
-    states: tuple = ()
+    states: tuple[int, ...] = ()
 
 
 @dataclass
@@ -75,14 +86,14 @@ class VerifyReport:
     `stats` (states, reachable, transitions, seconds)."""
 
     robot: str
-    violation: Violation = None
-    stats: dict = field(default_factory=dict)
+    violation: Violation | None = None
+    stats: dict[str, Any] = field(default_factory=dict)
 
     @property
-    def ok(self):
+    def ok(self) -> bool:
         return self.violation is None
 
-    def __str__(self):
+    def __str__(self) -> str:
         if self.violation is not None:
             return f"{self.robot}: verification failed: {self.violation.message}"
         s = self.stats
@@ -94,12 +105,12 @@ class VerifyReport:
 
 
 class _Failed(Exception):
-    def __init__(self, violation):
+    def __init__(self, violation: Violation) -> None:
         super().__init__(violation.message)
         self.violation = violation
 
 
-def verify_automaton(game, automaton, init="default"):
+def verify_automaton(game: Game, automaton: Mapping[str, Any], init: str = "default") -> VerifyReport:
     """Check `automaton` (a dict of the file format) against `game` under semantics `init`
     (``"default"`` or ``"robotics"``); returns a `VerifyReport`."""
     if init not in ("default", "robotics"):
@@ -130,12 +141,12 @@ class _Model:
     """The states of the file as bool columns per game variable; the transitions as arrays
     `src`, `dst` (sorted by source, in the file's successor order)."""
 
-    def __init__(self, game, automaton):
+    def __init__(self, game: Game, automaton: Mapping[str, Any]) -> None:
         self.game = game
-        self.states = automaton["states"]
+        self.states: Sequence[dict[str, Any]] = automaton["states"]
         self.n = len(self.states)
-        self.initial = list(automaton["initial"])
-        self.cols = {}
+        self.initial: list[int] = list(automaton["initial"])
+        self.cols: dict[str, np.ndarray] = {}
         self._read_inputs(automaton)
         self._read_outputs(automaton)
         missing = [v for v in game.inputs + game.outputs if v not in self.cols]
@@ -147,9 +158,9 @@ class _Model:
         self.src = np.repeat(np.arange(self.n, dtype=np.int64), lens)
         self.dst = np.fromiter(itertools.chain.from_iterable(s["successors"] for s in self.states),
                                np.int64, int(self.ptr[-1]))
-        self.expanded = {}
+        self.expanded: dict[int, Formula] = {}
 
-    def _read_inputs(self, automaton):
+    def _read_inputs(self, automaton: Mapping[str, Any]) -> None:
         game = self.game
         for name in automaton["inputs"]:
             if name not in game.inputs:
@@ -157,7 +168,7 @@ class _Model:
                                         f"{game.name}; its inputs are " + ", ".join(game.inputs)))
             self.cols[name] = self._column("inputs", name)
 
-    def _read_outputs(self, automaton):
+    def _read_outputs(self, automaton: Mapping[str, Any]) -> None:
         game = self.game
         for name in automaton["outputs"]:
             if name not in game.outputs:
@@ -179,32 +190,33 @@ class _Model:
                     raise _Failed(Violation("file", f"state {k} has no {key}", (k,)))
         self.cols.update(location_bits(game, self.states))
 
-    def _column(self, kind, name):
+    def _column(self, kind: str, name: str) -> np.ndarray:
         return np.fromiter((s[kind][name] for s in self.states), bool, self.n)
 
-    def formula(self, conjunct):
+    def formula(self, conjunct: Conjunct) -> Formula:
         """The conjunct's formula with the derived propositions expanded (memoised)."""
         key = id(conjunct)
         if key not in self.expanded:
             self.expanded[key] = self.game.expand(conjunct.formula)
         return self.expanded[key]
 
-    def on_states(self, conjunct, rows):
+    def on_states(self, conjunct: Conjunct, rows: np.ndarray) -> np.ndarray:
         """The conjunct's value in each state of `rows` (no next values)."""
         return evaluate_columns(self.formula(conjunct), lambda v, step: self.cols[v][rows], len(rows))
 
-    def on_edges(self, conjunct, edges=None):
+    def on_edges(self, conjunct: Conjunct, edges: np.ndarray | None = None) -> np.ndarray:
         """The conjunct's value on each transition (source now, target next)."""
         src = self.src if edges is None else self.src[edges]
         dst = self.dst if edges is None else self.dst[edges]
         return self.on_pairs(conjunct, src, dst)
 
-    def on_pairs(self, conjunct, src, dst):
+    def on_pairs(self, conjunct: Conjunct, src: np.ndarray, dst: np.ndarray) -> np.ndarray:
         """The conjunct's value on each pair (src[k] now, dst[k] next) of state ids."""
         return evaluate_columns(self.formula(conjunct),
                                 lambda v, step: self.cols[v][src if step == 0 else dst], len(src))
 
-    def reachable(self, start=None, seen=None):
+    def reachable(self, start: Sequence[int] | np.ndarray | None = None,
+                  seen: np.ndarray | None = None) -> np.ndarray:
         """Bool per state: reachable from an initial state (or from the ids `start`, adding
         to the bool array `seen`)."""
         seen = np.zeros(self.n, bool) if seen is None else seen
@@ -220,18 +232,18 @@ class _Model:
             seen[frontier] = True
         return seen
 
-    def valuation(self, k, names):
+    def valuation(self, k: int, names: Sequence[str]) -> str:
         return ", ".join(f"{v}={int(self.cols[v][k])}" for v in names) or "(none)"
 
 
-def _describe(conjunct, side):
+def _describe(conjunct: Conjunct, side: str) -> str:
     kind = "assumption" if side == "env" else "guarantee"
     return f"the {kind} {conjunct.where()}: {conjunct.text}"
 
 
 # --- checks 2 and 3: initial states ---------------------------------------------------------
 
-def _check_initial(model, init):
+def _check_initial(model: _Model, init: str) -> None:
     game = model.game
     rows = np.asarray(model.initial, dtype=np.int64)
     for part, side in (("env_init", "env"), ("sys_init", "sys")):
@@ -259,7 +271,7 @@ def _check_initial(model, init):
                                 f"{shown} ({init} semantics)"))
 
 
-def _check_distinct(model, rows, names, init):
+def _check_distinct(model: _Model, rows: np.ndarray, names: Sequence[str], init: str) -> None:
     if len(rows) < 2:
         return
     keys = _row_keys(model, names, rows)
@@ -272,7 +284,7 @@ def _check_distinct(model, rows, names, init):
                                 f"({init} semantics wants one initial state for each)", (a, b)))
 
 
-def _row_keys(model, names, rows):
+def _row_keys(model: _Model, names: Sequence[str], rows: np.ndarray) -> np.ndarray:
     """One integer per row of `rows` naming its valuation of `names` (equal iff equal)."""
     if not names:
         return np.zeros(len(rows), np.int64)
@@ -283,10 +295,10 @@ def _row_keys(model, names, rows):
     return inverse.ravel().astype(np.int64)
 
 
-def _first_false(arrays):
+def _first_false(arrays: Iterable[np.ndarray]) -> tuple[int, int] | None:
     """(row, array index) of the first False over a sequence of bool arrays (lowest row,
     then lowest index), or None."""
-    best = None
+    best: tuple[int, int] | None = None
     for c, values in enumerate(arrays):
         bad = np.flatnonzero(~values)
         if len(bad) and (best is None or bad[0] < best[0]):
@@ -296,7 +308,7 @@ def _first_false(arrays):
 
 # --- check 4: transitions -----------------------------------------------------------------
 
-def _check_transitions(model):
+def _check_transitions(model: _Model) -> None:
     game = model.game
     first = _first_false(model.on_edges(c) for c in game.env_safety)
     if first is not None:
@@ -325,15 +337,15 @@ def _check_transitions(model):
 
 # --- check 5: every allowed input answered ----------------------------------------------------
 
-def _check_answers(model):
+def _check_answers(model: _Model) -> None:
     game = model.game
     bdds = _Bdds(game)
     rho_e = bdds.conjunction(game.env_safety)
     now = [v for v in game.inputs + game.outputs if bdds.current(v) in bdds.support(rho_e)]
     keys = _row_keys(model, now, np.arange(model.n))
     degree = np.diff(model.ptr)
-    allowed_count = {}
-    first_state = {}
+    allowed_count: dict[int, int] = {}
+    first_state: dict[int, int] = {}
     for k, key in enumerate(keys.tolist()):
         first_state.setdefault(key, k)
     for key, k in first_state.items():
@@ -356,7 +368,7 @@ def _check_answers(model):
 
 # --- check 6: recovery transitions ------------------------------------------------------------
 
-def _check_recovery(model, entries, stats):
+def _check_recovery(model: _Model, entries: Sequence[Mapping[str, Any]], stats: dict[str, Any]) -> np.ndarray:
     """Check the recovery transitions; returns the reachable states (bool per state), those
     they reach included."""
     reach = model.reachable()
@@ -366,8 +378,8 @@ def _check_recovery(model, entries, stats):
     src = np.fromiter((e["state"] for e in entries), np.int64, len(entries))
     dst = np.fromiter((e["successor"] for e in entries), np.int64, len(entries))
     allowed = np.ones(len(entries), bool)
-    for c in game.env_safety:
-        allowed &= model.on_pairs(c, src, dst)
+    for conjunct in game.env_safety:
+        allowed &= model.on_pairs(conjunct, src, dst)
     if allowed.any():
         k = int(np.flatnonzero(allowed)[0])
         s, t = int(src[k]), int(dst[k])
@@ -399,11 +411,11 @@ def _check_recovery(model, entries, stats):
 
 # --- check 7: justice on every reachable cycle ------------------------------------------------
 
-def _check_justice(model, reach):
+def _check_justice(model: _Model, reach: np.ndarray) -> None:
     game = model.game
     edges = np.flatnonzero(reach[model.src])
     env = [model.on_edges(c, edges) for c in game.env_justice] or [np.ones(len(edges), bool)]
-    sys_parts = game.sys_justice or [None]
+    sys_parts: Sequence[Conjunct | None] = game.sys_justice or [None]
     for goal in sys_parts:
         met = model.on_edges(goal, edges) if goal is not None else np.ones(len(edges), bool)
         keep = edges[~met]
@@ -424,7 +436,8 @@ def _check_justice(model, reach):
                                     f"justice assumption but never {goal_text}", tuple(states)))
 
 
-def strongly_connected(n, src, dst):
+def strongly_connected(n: int, src: Sequence[int] | np.ndarray,
+                       dst: Sequence[int] | np.ndarray) -> np.ndarray:
     """Component label per node (-1 for nodes without edges) of the graph with edges
     ``src[e] -> dst[e]``: scipy's `connected_components` (``connection="strong"``, Pearce's
     iterative algorithm, "A space-efficient algorithm for finding strongly connected
@@ -447,11 +460,11 @@ def strongly_connected(n, src, dst):
 
 # --- explicit evaluation and this module's own BDDs -----------------------------------------
 
-def _fold(formula, leaf, combine):
+def _fold(formula: Formula, leaf: Callable[[str, int], T], combine: Callable[[Any, Sequence[T]], T]) -> T:
     """Post-order evaluation of a formula DAG over two steps, without recursion:
     ``leaf(name, step)`` for variables, ``combine(node, values)`` for connectives."""
-    memo = {}
-    stack = [(formula, 0, False)]
+    memo: dict[tuple[int, int], T] = {}
+    stack: list[tuple[Any, int, bool]] = [(formula, 0, False)]   # Any: by type(node)
     while stack:
         node, step, ready = stack.pop()
         key = (id(node), step)
@@ -482,9 +495,9 @@ def _fold(formula, leaf, combine):
 _CONNECTIVES = (Not, And, Or, Implies, Iff, Xor)
 
 
-def evaluate_columns(formula, column, n):
+def evaluate_columns(formula: Formula, column: Callable[[str, int], np.ndarray], n: int) -> np.ndarray:
     """`formula` on n rows at once: ``column(name, step)`` is a bool array (step 0 now, 1 next)."""
-    def combine(node, vals):
+    def combine(node: Any, vals: Sequence[np.ndarray]) -> np.ndarray:    # Any: by type(node)
         t = type(node)
         if t is Const:
             return np.full(n, bool(node.value))
@@ -506,7 +519,7 @@ class _Bdds:
     """A fresh `dd` manager (CUDD when present) over the game's variables, current
     (``c<k>``) and next (``n<k>``), with this module's translation of formulas."""
 
-    def __init__(self, game):
+    def __init__(self, game: Game) -> None:
         try:
             from dd import cudd as backend
         except ImportError:
@@ -516,18 +529,18 @@ class _Bdds:
         names = game.inputs + game.outputs
         self.index = {v: k for k, v in enumerate(names)}
         self.bdd.declare(*itertools.chain.from_iterable((f"c{k}", f"n{k}") for k in range(len(names))))
-        self.false = self.bdd.false
+        self.false: Bdd = self.bdd.false
 
-    def current(self, v):
+    def current(self, v: str) -> str:
         return f"c{self.index[v]}"
 
-    def following(self, v):
+    def following(self, v: str) -> str:
         return f"n{self.index[v]}"
 
-    def formula(self, f):
+    def formula(self, f: Formula) -> Bdd:
         bdd = self.bdd
 
-        def combine(node, vals):
+        def combine(node: Any, vals: Sequence[Bdd]) -> Bdd:    # Any: by type(node)
             t = type(node)
             if t is Const:
                 return bdd.true if node.value else bdd.false
@@ -545,30 +558,30 @@ class _Bdds:
         return _fold(self.game.expand(f), lambda v, step: bdd.var(
             self.current(v) if step == 0 else self.following(v)), combine)
 
-    def conjunction(self, conjuncts):
+    def conjunction(self, conjuncts: Iterable[Conjunct]) -> Bdd:
         return _reduce([self.formula(c.formula) for c in conjuncts] or [self.formula(TRUE)],
                        lambda a, b: a & b, self.bdd.true)
 
-    def cube(self, values, primed=False):
+    def cube(self, values: Mapping[str, bool], primed: bool = False) -> Bdd:
         name = self.following if primed else self.current
         return self.bdd.cube({name(v): b for v, b in values.items()})
 
-    def let(self, values, u):
+    def let(self, values: Mapping[str, bool], u: Bdd) -> Bdd:
         return self.bdd.let(values, u) if values else u
 
-    def support(self, u):
+    def support(self, u: Bdd) -> set[str]:
         return self.bdd.support(u)
 
-    def count(self, u, nvars):
+    def count(self, u: Bdd, nvars: int) -> int:
         return 0 if u == self.bdd.false else int(self.bdd.count(u, nvars=nvars)) if nvars else 1
 
-    def pick(self, u, names, primed=False):
+    def pick(self, u: Bdd, names: Sequence[str], primed: bool = False) -> dict[str, bool]:
         name = self.following if primed else self.current
         got = self.bdd.pick(u, care_vars=[name(v) for v in names])
         return {v: bool(got[name(v)]) for v in names}
 
 
-def _reduce(vals, op, unit):
+def _reduce(vals: Iterable[T], op: Callable[[T, T], T], unit: T) -> T:
     """Balanced reduction (keeps intermediate BDDs small)."""
     vals = list(vals)
     if not vals:
