@@ -26,8 +26,12 @@ the 150 kB basic-format files SyFCo writes:
 like the .mrs language's.
 """
 
+from __future__ import annotations
+
 import re
+from collections.abc import Container, Iterable, Iterator, Sequence
 from functools import lru_cache
+from typing import TYPE_CHECKING, Any, Literal, overload
 
 from lark import Lark, Token
 from lark.exceptions import UnexpectedInput, UnexpectedToken
@@ -36,7 +40,20 @@ from lark.lexer import Lexer
 from ..errors import Source, SourceSpan, SpecError, SpecErrors
 from ..limits import MAX_DIGITS, MAX_NESTING, too_many_digits
 
+if TYPE_CHECKING:
+    from lark.common import LexerConf
+
 # --- syntax tree ------------------------------------------------------------------------
+
+# An INFO entry: (key token, STRING token or list of IDENT tokens).
+InfoEntry = tuple[Token, Token | list[Token]]
+# A MAIN section: (SIGNAL_SECTION token, [Signal]) or (FORMULA_SECTION token, [Node]); Any:
+# by the token's type.
+Section = tuple[Token, list[Any]]
+# A flat expression chain before `_group`: [prefix* operand (binop prefix* operand)*], the
+# prefixes `_Prefix`, the operands `Node`, the binary operators BINOP or COLON tokens; Any:
+# by position.
+Chain = list[Any]
 
 
 class Node:
@@ -51,15 +68,16 @@ class Node:
 
     __slots__ = ("kind", "args", "line", "col", "end_line", "end_col")
 
-    def __init__(self, kind, args, line, col, end_line, end_col):
+    def __init__(self, kind: str, args: Sequence[Any], line: int, col: int, end_line: int,
+                 end_col: int) -> None:
         self.kind = kind
-        self.args = args
+        self.args = args            # Any: by kind (above)
         self.line = line
         self.col = col
         self.end_line = end_line
         self.end_col = end_col
 
-    def __repr__(self):
+    def __repr__(self) -> str:
         return f"Node({self.kind!r}, {self.args!r})"
 
 
@@ -71,7 +89,8 @@ class Spec:
     `sections`: list of (section token, [Signal] or [Node]).
     """
 
-    def __init__(self, info, parameters, definitions, sections):
+    def __init__(self, info: list[InfoEntry], parameters: list[Binding],
+                 definitions: list[Binding | Enum], sections: list[Section]) -> None:
         self.info = info
         self.parameters = parameters
         self.definitions = definitions
@@ -81,7 +100,7 @@ class Spec:
 class Binding:
     """``name(params) = body body ...``: a parameter, a constant or a function."""
 
-    def __init__(self, name, params, bodies):
+    def __init__(self, name: Token, params: list[Token] | None, bodies: list[Node]) -> None:
         self.name = name            # IDENT token
         self.params = params        # list of IDENT tokens, or None without parentheses
         self.bodies = bodies        # list of Node
@@ -90,7 +109,7 @@ class Binding:
 class Enum:
     """``enum Name = V1: 01 V2: 1*, 00 ...``: `values` are (IDENT token, [BITS tokens])."""
 
-    def __init__(self, name, values):
+    def __init__(self, name: Token, values: list[tuple[Token, list[Token]]]) -> None:
         self.name = name
         self.values = values
 
@@ -98,7 +117,8 @@ class Enum:
 class Signal:
     """A declared signal: ``a`` (kind single), ``r[n]`` (bus, size node), ``Color c`` (typed)."""
 
-    def __init__(self, kind, name, size=None, type_name=None):
+    def __init__(self, kind: str, name: Token, size: Node | None = None,
+                 type_name: Token | None = None) -> None:
         self.kind = kind
         self.name = name            # IDENT token
         self.size = size            # Node for a bus
@@ -110,7 +130,7 @@ class _Prefix:
 
     __slots__ = ("op", "params", "line", "col")
 
-    def __init__(self, op, params, line, col):
+    def __init__(self, op: str, params: tuple[Node, ...], line: int, col: int) -> None:
         self.op = op
         self.params = params
         self.line = line
@@ -120,7 +140,8 @@ class _Prefix:
 class SyntaxProblem(Exception):
     """Raised inside the parse with a position; `parse_tlsf` turns it into a `SpecError`."""
 
-    def __init__(self, line, col, message, end_line=None, end_col=None):
+    def __init__(self, line: int, col: int, message: str, end_line: int | None = None,
+                 end_col: int | None = None) -> None:
         super().__init__(message)
         self.line, self.col, self.end_line, self.end_col = line, col, end_line, end_col
         self.message = message
@@ -165,18 +186,18 @@ PREFIX_LEVEL = {"SIZEOF": 1, "SIZE": 1, "MIN": 1, "MAX": 1, "+[]": 1, "*[]": 1,
 LTL_PREFIX_LEVEL = 11
 
 
-def prefix_level(op):
+def prefix_level(op: str) -> int:
     return PREFIX_LEVEL.get(op, LTL_PREFIX_LEVEL)
 
 
-def _group(chain):
+def _group(chain: Chain) -> Node:
     """Group a flat chain [prefix* operand (binop prefix* operand)*] by precedence.
 
     Recursive in the nesting of the result, which is bounded by MAX_NESTING."""
     pos = 0
     depth = 0
 
-    def operand(max_level):
+    def operand(max_level: int) -> Node:
         nonlocal pos, depth
         item = chain[pos]
         if isinstance(item, Node):
@@ -202,7 +223,7 @@ def _group(chain):
                         p.line, p.col, node.end_line, node.end_col)
         return node
 
-    def expression(max_level):
+    def expression(max_level: int) -> Node:
         nonlocal pos, depth
         left = operand(max_level)
         while pos < len(chain):
@@ -229,7 +250,7 @@ _TOO_DEEP = f"expression nested too deeply (more than {MAX_NESTING} levels)"
 CHAIN_OPS = frozenset(("&&", "||", "+", "*", "(+)", "(*)"))
 
 
-def too_deep(node):
+def too_deep(node: Node) -> Node | None:
     """The first node of expression `node` nested deeper than MAX_NESTING, or None
     (iterative; a chain of one operator of CHAIN_OPS counts as one level)."""
     stack = [(node, 1)]
@@ -244,7 +265,7 @@ def too_deep(node):
     return None
 
 
-def _subnodes(n):
+def _subnodes(n: Node) -> Iterator[Node]:
     for a in n.args:
         if isinstance(a, Node):
             yield a
@@ -252,86 +273,87 @@ def _subnodes(n):
             yield from (b for b in a if isinstance(b, Node))
 
 
-def _show_prefix(op):
+def _show_prefix(op: str) -> str:
     return op[:-2] + "[...]" if op.endswith("[]") else op
 
 
 # --- the tree builder (lark calls it during the LALR parse) -------------------------------
 
-def _tok_node(kind, args, tok):
-    return Node(kind, args, tok.line, tok.column, tok.end_line, tok.end_column)
+def _tok_node(kind: str, args: tuple[Any, ...], tok: Token) -> Node:
+    return Node(kind, args, tok.line, tok.column, tok.end_line, tok.end_column)  # type: ignore[arg-type]  # a lexed token has its position
 
 
-def _nodes(children):
+def _nodes(children: Iterable[object]) -> list[Node]:
     return [c for c in children if isinstance(c, Node)]
 
 
 class _Builder:
     """Callbacks named after the grammar's rules; each gets the rule's children."""
 
-    def start(self, children):
+    def start(self, children: list[Any]) -> Spec:
         info = children[0]
         glob = children[1] if len(children) == 3 else None
         main = children[-1]
-        params, defs = [], []
+        params: list[Binding] = []
+        defs: list[Binding | Enum] = []
         for kind, items in glob or ():
             (params if kind == "parameters" else defs).extend(items)
         return Spec(info, params, defs, main)
 
-    def info(self, children):
+    def info(self, children: list[Any]) -> list[InfoEntry]:
         return [c for c in children if isinstance(c, tuple)]
 
-    def info_string(self, children):
+    def info_string(self, children: list[Token]) -> InfoEntry:
         return (children[0], children[2])
 
-    def info_words(self, children):
+    def info_words(self, children: list[Any]) -> InfoEntry:
         return (children[0], [c for c in children[2:] if isinstance(c, Token) and c.type == "IDENT"])
 
-    def global_block(self, children):
+    def global_block(self, children: list[Any]) -> list[tuple[str, list[Binding | Enum]]]:
         return [c for c in children if isinstance(c, tuple)]
 
-    def parameters(self, children):
+    def parameters(self, children: list[Any]) -> tuple[str, list[Binding]]:
         return ("parameters", [c for c in children if isinstance(c, Binding)])
 
-    def definitions(self, children):
+    def definitions(self, children: list[Any]) -> tuple[str, list[Binding | Enum]]:
         return ("definitions", [c for c in children if isinstance(c, (Binding, Enum))])
 
-    def binding(self, children):
+    def binding(self, children: list[Any]) -> Binding:
         params = children[1]
         return Binding(children[0], params, _nodes(children[3:]))
 
-    def params(self, children):
+    def params(self, children: list[Token | None]) -> list[Token]:
         return [c for c in children if isinstance(c, Token) and c.type == "IDENT"]
 
-    def enum(self, children):
+    def enum(self, children: list[Any]) -> Enum:
         return Enum(children[1], [c for c in children[3:] if isinstance(c, tuple)])
 
-    def enum_value(self, children):
+    def enum_value(self, children: list[Token]) -> tuple[Token, list[Token]]:
         return (children[0], [c for c in children[2:] if c.type == "BITS"])
 
-    def main(self, children):
+    def main(self, children: list[Any]) -> list[Section]:
         return [c for c in children if isinstance(c, tuple)]
 
-    def signal_section(self, children):
+    def signal_section(self, children: list[Any]) -> Section:
         return (children[0], [c for c in children[2:] if isinstance(c, Signal)])
 
-    def formula_section(self, children):
+    def formula_section(self, children: list[Any]) -> Section:
         return (children[0], _nodes(children[2:]))
 
-    def single(self, children):
+    def single(self, children: list[Token]) -> Signal:
         return Signal("single", children[0])
 
-    def bus(self, children):
+    def bus(self, children: list[Any]) -> Signal:
         return Signal("bus", children[0], size=children[2])
 
-    def typed(self, children):
+    def typed(self, children: list[Token]) -> Signal:
         return Signal("typed", children[1], type_name=children[0])
 
-    def expr(self, children):
+    def expr(self, children: list[Chain]) -> Node:
         chain = children[0]
         return chain[0] if len(chain) == 1 else _group(chain)
 
-    def chain(self, children):
+    def chain(self, children: list[Any]) -> Chain:
         if len(children) == 1:
             return children[0]
         chain = children[0]
@@ -339,7 +361,7 @@ class _Builder:
         chain.extend(children[2])
         return chain
 
-    def operand(self, children):
+    def operand(self, children: list[Any]) -> Chain:
         if len(children) == 1:
             return children
         first, rest = children
@@ -348,52 +370,53 @@ class _Builder:
         rest.insert(0, first)
         return rest
 
-    def indexed(self, children):
+    def indexed(self, children: list[Any]) -> _Prefix:
         tok = children[0]
         return _Prefix(PREFIX_OP[tok.type], tuple(_nodes(children[1:])), tok.line, tok.column)
 
-    def paren(self, children):
+    def paren(self, children: list[Any]) -> Node:
         inner, lpar, rpar = children[1], children[0], children[2]
         return Node(inner.kind, inner.args, lpar.line, lpar.column, rpar.end_line, rpar.end_column)
 
-    def set_explicit(self, children):
+    def set_explicit(self, children: list[Any]) -> Node:
         first, last = children[0], children[-1]
         return Node("set", _nodes(children), first.line, first.column, last.end_line, last.end_column)
 
-    def set_range(self, children):
+    def set_range(self, children: list[Any]) -> Node:
         first, last = children[0], children[-1]
         return Node("range", tuple(_nodes(children)), first.line, first.column,
                     last.end_line, last.end_column)
 
-    def set_size(self, children):
+    def set_size(self, children: list[Any]) -> Node:
         first, last = children[0], children[-1]
         return Node("size", (children[1],), first.line, first.column, last.end_line, last.end_column)
 
-    def const(self, children):
+    def const(self, children: list[Token]) -> Node:
         return _tok_node("const", (children[0] == "true",), children[0])
 
-    def otherwise(self, children):
+    def otherwise(self, children: list[Token]) -> Node:
         return _tok_node("otherwise", (), children[0])
 
-    def wild(self, children):
+    def wild(self, children: list[Token]) -> Node:
         return _tok_node("wild", (), children[0])
 
-    def number(self, children):
+    def number(self, children: list[Token]) -> Node:
         tok = children[0]
         if too_many_digits(tok):
-            raise SyntaxProblem(tok.line, tok.column, f"a number of {len(tok)} digits; numbers "
-                                f"have at most {MAX_DIGITS}", tok.end_line, tok.end_column)
+            raise SyntaxProblem(tok.line, tok.column,  # type: ignore[arg-type]  # a lexed token has its position
+                                f"a number of {len(tok)} digits; numbers have at most {MAX_DIGITS}",
+                                tok.end_line, tok.end_column)
         return _tok_node("num", (int(tok),), tok)
 
-    def ident(self, children):
+    def ident(self, children: list[Token]) -> Node:
         return _tok_node("ident", (str(children[0]),), children[0])
 
-    def call(self, children):
+    def call(self, children: list[Any]) -> Node:
         name, last = children[0], children[-1]
         return Node("call", (str(name), _nodes(children[2:])), name.line, name.column,
                     last.end_line, last.end_column)
 
-    def index(self, children):
+    def index(self, children: list[Any]) -> Node:
         name, last = children[0], children[-1]
         return Node("index", (str(name), children[2]), name.line, name.column,
                     last.end_line, last.end_column)
@@ -403,8 +426,10 @@ class _Builder:
 
 # Keyword terminals allowed only at one nesting level (depth of braces) and block.
 _TOP_WORDS = {"KW_INFO", "KW_GLOBAL", "KW_MAIN"}
-_LEVEL1_WORDS = {"KW_INFO": {"INFO_KEY"}, "KW_GLOBAL": {"KW_PARAMETERS", "KW_DEFINITIONS"},
-                 "KW_MAIN": {"SIGNAL_SECTION", "FORMULA_SECTION"}}
+# By the keyword that opened the brace (None: a brace after no keyword).
+_LEVEL1_WORDS: dict[str | None, set[str]] = {
+    "KW_INFO": {"INFO_KEY"}, "KW_GLOBAL": {"KW_PARAMETERS", "KW_DEFINITIONS"},
+    "KW_MAIN": {"SIGNAL_SECTION", "FORMULA_SECTION"}}
 _CONTEXT_WORDS = _TOP_WORDS | {"INFO_KEY", "KW_PARAMETERS", "KW_DEFINITIONS",
                                "SIGNAL_SECTION", "FORMULA_SECTION", "KW_ENUM"}
 _NOT_WORDS = {"IDENT", "NUMBER", "BITS", "STRING"}
@@ -425,12 +450,12 @@ _new_token = getattr(Token, "_future_new", None) or Token
 _REGEX_SPECIAL = frozenset("()[]{}?*+|^$.\\")
 
 
-def _start_chars(regex):
+def _start_chars(regex: str) -> set[str] | None:
     """The characters a match of `regex` can start with, or None when any (or unknown)."""
     branches = _top_branches(regex)
     if branches is None:
         return None
-    chars = set()
+    chars: set[str] = set()
     for branch in branches:
         sub = _branch_start(branch)
         if sub is None:
@@ -439,15 +464,17 @@ def _start_chars(regex):
     return chars
 
 
-def _top_branches(regex):
+def _top_branches(regex: str) -> list[str] | None:
     """The branches of `regex`'s top-level ``|``, or None when its brackets do not close."""
-    branches, start, depth, i = [], 0, 0, 0
+    branches: list[str] = []
+    start, depth, i = 0, 0, 0
     while i < len(regex):
         ch = regex[i]
         if ch == "[":
-            i = _class_end(regex, i)
-            if i is None:
+            end = _class_end(regex, i)
+            if end is None:
                 return None
+            i = end
             continue
         if ch == "(":
             depth += 1
@@ -462,7 +489,7 @@ def _top_branches(regex):
     return None if depth else branches + [regex[start:]]
 
 
-def _class_end(regex, i):
+def _class_end(regex: str, i: int) -> int | None:
     """The index after the character class that opens at `i` (a first ``]`` is literal)."""
     j = i + 1
     j += regex[j:j + 1] == "^"
@@ -474,7 +501,7 @@ def _class_end(regex, i):
     return None
 
 
-def _branch_start(branch):
+def _branch_start(branch: str) -> set[str] | None:
     """The start characters of one branch of an alternation (see `_start_chars`), or None."""
     if branch.startswith("(?:"):
         # the group must span the whole branch: the branch balances, and so does its inside
@@ -484,14 +511,14 @@ def _branch_start(branch):
     if branch.startswith("["):
         chars, end = _class_chars(branch)
     else:
-        chars, end = _literal(branch, 0)
-        chars = None if chars is None else {chars}
+        char, end = _literal(branch, 0)
+        chars = None if char is None else {char}
     if chars is None or branch[end:end + 1] in ("?", "*", "{"):
         return None
     return chars
 
 
-def _literal(text, i, special=_REGEX_SPECIAL):
+def _literal(text: str, i: int, special: Container[str] = _REGEX_SPECIAL) -> tuple[str | None, int]:
     """(character, index after) of the literal at `i`: a character not in `special` or an
     escaped non-alphanumeric one; (None, i) for anything else."""
     ch = text[i:i + 1]
@@ -505,12 +532,13 @@ def _literal(text, i, special=_REGEX_SPECIAL):
     return None, i
 
 
-def _class_chars(branch):
+def _class_chars(branch: str) -> tuple[set[str] | None, int]:
     """(set of characters, index after) of the class that opens `branch`, or (None, 0)."""
     end = _class_end(branch, 0)
     if end is None or branch[1:2] == "^":
         return None, 0
-    chars, i = set(), 1
+    chars: set[str] = set()
+    i = 1
     while i < end - 1:
         if branch[i] == "[" or (branch[i] in "&~|-" and branch[i + 1:i + 2] == branch[i]):
             return None, 0          # a nested set or a set operation (FutureWarning in re)
@@ -530,12 +558,12 @@ def _class_chars(branch):
 class TlsfLexer(Lexer):
     """The grammar's terminals plus nested comments and context-dependent keywords."""
 
-    def __init__(self, lexer_conf):
+    def __init__(self, lexer_conf: LexerConf) -> None:
         terminals = sorted(lexer_conf.terminals,
                            key=lambda t: (-t.priority, -t.pattern.max_width,
                                           -len(t.pattern.value), t.name))
-        self._word_terminals = []
-        ordered = []
+        self._word_terminals: list[tuple[str, re.Pattern[str]]] = []
+        ordered: list[tuple[str, str]] = []
         for t in terminals:
             if t.name == "BITS":
                 self._bits = re.compile(t.pattern.to_regexp())
@@ -547,7 +575,7 @@ class TlsfLexer(Lexer):
         # tried from the start for every token is several times slower).
         space = [("_SPACE", r"\s+|//[^\n]*"), ("_COMMENT", r"/\*")] + ordered
         firsts = [(name, rx, _start_chars(rx)) for name, rx in space]
-        self._by_char = {}
+        self._by_char: dict[str, re.Pattern[str]] = {}
         for code in range(128):
             c = chr(code)
             alts = [f"(?P<{name}>{rx})" for name, rx, first in firsts
@@ -555,24 +583,26 @@ class TlsfLexer(Lexer):
             if alts:
                 self._by_char[c] = re.compile("|".join(alts))
         self._master = re.compile("|".join(f"(?P<{name}>{rx})" for name, rx in space))
-        self._keyword_of = {}
+        self._keyword_of: dict[str, str | None] = {}
 
-    def keyword(self, word):
+    def keyword(self, word: str) -> str | None:
         """The keyword terminal `word` would be, or None (cached)."""
-        kw = self._keyword_of.get(word, 0)
-        if kw == 0:
+        kw = self._keyword_of.get(word, "")     # "" (no terminal's name): not looked up yet
+        if kw == "":
             kw = next((name for name, rx in self._word_terminals if rx.fullmatch(word)), None)
             self._keyword_of[word] = kw
         return kw
 
-    def lex(self, text):
+    # lark wraps a Lexer without `__future_interface__` (its interface 0) and calls it with
+    # the whole text, not with the (lexer_state, parser_state) of the base class
+    def lex(self, text: str) -> Iterator[Token]:  # type: ignore[override]
         return _LexRun(self, text).tokens()
 
 
 class TlsfExpressionLexer(TlsfLexer):
     """`TlsfLexer` for a lone expression: operator words are keywords from the start."""
 
-    def lex(self, text):
+    def lex(self, text: str) -> Iterator[Token]:  # type: ignore[override]  # interface 0, as above
         run = _LexRun(self, text)
         run.openers = ["KW_MAIN", "FORMULA_SECTION"]
         return run.tokens()
@@ -581,18 +611,18 @@ class TlsfExpressionLexer(TlsfLexer):
 class _LexRun:
     """One pass of `TlsfLexer` over a text, with the keyword context."""
 
-    def __init__(self, lexer, text):
+    def __init__(self, lexer: TlsfLexer, text: str) -> None:
         self.lexer = lexer
         self.text = text
         self.line = 1
         self.line_start = 0
-        self.openers = []           # for each open brace, the keyword before it
-        self.last_kw = None
+        self.openers: list[str | None] = []     # for each open brace, the keyword before it
+        self.last_kw: str | None = None
         self.enum_mode = False
         self.want_bits = False
         self.item_start = False
 
-    def _kind_of_word(self, word):
+    def _kind_of_word(self, word: str) -> str:
         kw = self.lexer.keyword(word)
         if kw is None:
             return "IDENT"
@@ -608,13 +638,13 @@ class _LexRun:
             return "IDENT"
         return kw if depth >= 2 else "IDENT"
 
-    def _advance_lines(self, start, value):
+    def _advance_lines(self, start: int, value: str) -> None:
         n = value.count("\n")
         if n:
             self.line += n
             self.line_start = start + value.rfind("\n") + 1
 
-    def _skip_comment(self, start):
+    def _skip_comment(self, start: int) -> int:
         depth, pos, text = 0, start, self.text
         while True:
             opening = text.find("/*", pos)
@@ -630,7 +660,7 @@ class _LexRun:
                 if depth == 0:
                     return pos
 
-    def _make(self, kind, value, start):
+    def _make(self, kind: str, value: str, start: int) -> Token:
         col = start - self.line_start + 1
         line = self.line
         if kind == "STRING":
@@ -638,14 +668,14 @@ class _LexRun:
         end = start + len(value)
         return _new_token(kind, value, start, line, col, self.line, end - self.line_start + 1, end)
 
-    def tokens(self):
+    def tokens(self) -> Iterator[Token]:
         text, by_char, pos, n = self.text, self.lexer._by_char, 0, len(self.text)
         master, track, make = self.lexer._master, self._track, self._make
         while pos < n:
             if self.want_bits:
                 m = _SPACES.match(text, pos)
-                self._advance_lines(pos, m.group())
-                pos = m.end()
+                self._advance_lines(pos, m.group())  # type: ignore[union-attr]  # \s* always matches
+                pos = m.end()  # type: ignore[union-attr]  # as above
                 b = self.lexer._bits.match(text, pos)
                 self.want_bits = False
                 if pos >= n:                # the text ends where bits were due
@@ -658,7 +688,7 @@ class _LexRun:
             if m is None:
                 col = pos - self.line_start + 1
                 raise SyntaxProblem(self.line, col, f"unexpected character `{text[pos]}`")
-            kind = m.lastgroup
+            kind: str = m.lastgroup  # type: ignore[assignment]  # every alternative is a named group
             if kind == "_SPACE":
                 value = m.group()
                 if "\n" in value:
@@ -680,7 +710,7 @@ class _LexRun:
                 self.item_start = False
             pos = m.end()
 
-    def _track(self, kind):
+    def _track(self, kind: str) -> None:
         """Update the keyword context after a token of type `kind`."""
         depth = len(self.openers)
         if kind in _CONTEXT_WORDS:
@@ -706,7 +736,7 @@ class _LexRun:
 # --- the parse boundary -------------------------------------------------------------------
 
 @lru_cache(maxsize=2)
-def grammar(start="start"):
+def grammar(start: str = "start") -> Lark:
     """The TLSF LALR parser for the rule `start` (built once per process).
 
     ``cache=True``: lark keeps the analysed grammar in a per-user file of the temporary
@@ -732,7 +762,7 @@ _SHOW = {
 _EXPRESSION_START = {"IDENT", "NUMBER", "LPAR", "LBRACE", "BAR", "TRUE", "FALSE", "PREFIX"}
 
 
-def _expected_text(expected):
+def _expected_text(expected: Iterable[str]) -> str:
     names = set(expected)
     parts = []
     if _EXPRESSION_START <= names:
@@ -747,16 +777,21 @@ def _expected_text(expected):
     return parts[0] if parts else "something else"
 
 
-def _show_token(tok):
+def _show_token(tok: Token) -> str:
     if tok.type == "$END":
         return "end of file"
     return f"`{tok}`"
 
 
-def parse_tlsf(source, start="start"):
+@overload
+def parse_tlsf(source: Source, start: Literal["start"] = "start") -> Spec: ...
+@overload
+def parse_tlsf(source: Source, start: Literal["expr"]) -> Node: ...
+def parse_tlsf(source: Source, start: str = "start") -> Spec | Node:
     """The `Spec` of a `Source` (or the `Node` with start="expr"); errors are `SpecErrors`."""
     try:
-        tree = grammar(start).parse(source.text)
+        # the tree builder runs inside the parse: its result, not lark's Tree
+        tree: Spec | Node = grammar(start).parse(source.text)  # type: ignore[assignment]
         _check_depth(tree)
         return tree
     except SyntaxProblem as p:
@@ -775,7 +810,7 @@ def parse_tlsf(source, start="start"):
         raise SpecErrors([SpecError.at(source, span, "syntax error")]) from None
 
 
-def _check_depth(tree):
+def _check_depth(tree: Spec | Node) -> None:
     """SyntaxProblem at the first expression node nested deeper than MAX_NESTING."""
     if isinstance(tree, Node):
         roots = [tree]
@@ -790,6 +825,6 @@ def _check_depth(tree):
             raise SyntaxProblem(deep.line, deep.col, _TOO_DEEP)
 
 
-def parse_expression(text, path="<string>"):
+def parse_expression(text: str, path: str = "<string>") -> Node:
     """One TLSF expression, grouped (for tests and tools); errors are `SpecErrors`."""
     return parse_tlsf(Source(text, path), start="expr")
