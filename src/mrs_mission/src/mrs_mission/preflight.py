@@ -12,7 +12,7 @@ The runner prints them all and exits 2 on a problem, before it synthesizes anyth
 synthesis and a team check take seconds to minutes; these checks take milliseconds).
 
 `team_cache_key(spec, automata, init)` and `TeamCache` keep the team check's verdict with
-the fingerprint of the automata it was computed on (`mission.synth.fingerprint` of each
+the fingerprint of the automata it was computed on (`mrs_mission.synth.fingerprint` of each
 game and the sha256 of each automaton file), so that a re-run with nothing changed
 reuses it.
 """

@@ -3,32 +3,39 @@
     rosrun mrs_mission run_mission SPEC --scenario FILE [--bag FILE] [--duration S]
         [--until-done] [--master URI] [--bind ADDRESS] [--hosts FILE] [--strict]
         [--out DIR] [--real-time-factor F] [--record-particles] [--record-scans] [--rviz]
+        [--one-process-per-robot]
+    rosrun mrs_mission run_mission SPEC --no-sim --robots FILE [--master URI] [--duration S]
 
-1. Synthesizes every robot of SPEC into OUT/automata (`mission.synth`: automata whose
+With --no-sim the robots already exist (`mrs_mission.robots`): no roscore, no bridge, the
+nodes of each robot remapped onto its topics (docs/missions.md "Robots without the
+simulator"). With --one-process-per-robot each robot's three nodes are one process
+(`plan.one_process_per_robot`, docs/missions.md "Mission speed").
+
+1. Synthesizes every robot of SPEC into OUT/automata (`mrs_mission.synth`: automata whose
    robot's game did not change are reused); an unrealizable robot stops here (exit 1)
    with its diagnosis. Runs the team check (`mrs_synthesis.team`: a warning; fatal
    with --strict).
 2. Starts roscore on a free port bound to 127.0.0.1 (unless --master); every process
-   binds 127.0.0.1 (roscpp's too, `mission.master`), or another loopback address given
-   with --bind. With --hosts FILE (`mission.hosts`) each robot's nodes run on its host
+   binds 127.0.0.1 (roscpp's too, `mrs_mission.master`), or another loopback address given
+   with --bind. With --hosts FILE (`mrs_mission.hosts`) each robot's nodes run on its host
    (through the host's command prefix, e.g. `ip netns exec NS` or `ssh HOST`) and every
    process binds its host's address, with a warning (ROS 1 has no authentication); the
    master, the bridge, the recorder and this runner run on the first host. Before the
-   stop, the TCPROS statistics of every node go to OUT/traffic.json (`mission.traffic`).
+   stop, the TCPROS statistics of every node go to OUT/traffic.json (`mrs_mission.traffic`).
    Sets /use_sim_time, publishes /mission/info
    (latched std_msgs/String, JSON: spec, scenario, automata, ...), then starts with
    rosrun the simulator bridge and per robot a localizer, a navigator and an executor
-   (`mission.plan`), waits until the master shows them ready, then `rosbag record`
+   (`mrs_mission.plan`), waits until the master shows them ready, then `rosbag record`
    (simulated time starts once it listens). The bag has no /clock: replay it with
    `rosbag play --clock`, which publishes the clock from the record times. With --rviz,
    also mission_viz, a robot_state_publisher per robot and rviz on $DISPLAY
-   (`mission.rviz`); one of those that exits is noted, and the mission goes on.
-3. Prints one line per event (`mission.monitor`) until --duration simulated seconds have
+   (`mrs_mission.rviz`); one of those that exits is noted, and the mission goes on.
+3. Prints one line per event (`mrs_mission.monitor`) until --duration simulated seconds have
    passed, or with --until-done every scenario object is handled, or a robot halts, or a
    node dies, or Ctrl-C.
 4. Stops every process in order (navigators, executors, localizers, bridge, rosbag with
    SIGINT so the bag is closed and indexed, roscore) and prints where the bag is. A bag
-   the recorder left unclosed (it died) is reindexed (`mission.recovery`). A watchdog
+   the recorder left unclosed (it died) is reindexed (`mrs_mission.recovery`). A watchdog
    process stops everything in the same order if the runner itself is killed.
 
 Exit status: 0; 1 when a robot is unrealizable, halted or a node died (named), or the

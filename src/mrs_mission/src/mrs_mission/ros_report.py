@@ -3,8 +3,8 @@
     rosrun mrs_mission mission_report BAG -o DIR
 
 Reads the bag with the rosbag API (no master needed), converts each message into the
-ROS-free records of `mission.records` (`to_record`, also used by the runner's monitor),
-and hands them to `mission.report.write_report`, which writes DIR/map.png,
+ROS-free records of `mrs_mission.records` (`to_record`, also used by the runner's monitor),
+and hands them to `mrs_mission.report.write_report`, which writes DIR/map.png,
 DIR/timeline.png, DIR/report.md and DIR/report.json. The spec and scenario come from the
 bag's /mission/info (run_mission writes it); `--spec` and `--scenario` override them.
 Exit status 0, or 2 with one error line (a missing or unreadable bag, a bag without

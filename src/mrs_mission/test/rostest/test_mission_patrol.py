@@ -30,7 +30,7 @@ from missionrun import run_mission  # noqa: E402  (test/missionrun.py)
 SPEC = os.path.join(ROOT, "specs", "patrol.mrs")
 SCENARIO = os.path.join(ROOT, "specs", "patrol.scenario.yaml")
 REGIONS = os.path.join(ROOT, "maps", "office.regions.yaml")
-TICK = 0.5          # [s] the executors' ~rate is 2 Hz (mission.plan.MissionConfig)
+TICK = 0.5          # [s] the executors' ~rate is 2 Hz (mrs_mission.plan.MissionConfig)
 WALL_LIMIT = 150.0  # [s] for the runner; the rostest time-limit is 180 s
 HAVE_SOLVER = importlib.util.find_spec("mrs_synthesis.solver") is not None
 

@@ -1,4 +1,4 @@
-"""Runtime check of recorded steps against a robot's game (mission.runcheck)."""
+"""Runtime check of recorded steps against a robot's game (mrs_mission.runcheck)."""
 
 import os
 

@@ -1,4 +1,4 @@
-"""The runner's team check (`mission.team.team_check`): the checker's verdict and report, and
+"""The runner's team check (`mrs_mission.team.team_check`): the checker's verdict and report, and
 a check that takes longer than its bound is stopped and reported unsettled, not waited for."""
 
 import os

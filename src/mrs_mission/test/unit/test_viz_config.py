@@ -1,5 +1,5 @@
 """The robots' URDF (mrs_mission.viz.urdf), the .rviz configuration (viz.rviz_config) and
-what `run_mission --rviz` adds to a mission (mission.rviz)."""
+what `run_mission --rviz` adds to a mission (mrs_mission.rviz)."""
 
 import os
 import subprocess
