@@ -1,6 +1,8 @@
 """An independent reading of a mission bag, for the tests of the continuous check: only
 rosbag, the message fields and the regions file's polygons, none of the report's code."""
 
+import math
+
 import rosbag
 
 from mrs_synthesis.maps.regions import load_regions, points_in_polygon
@@ -54,12 +56,16 @@ def first_published(path, robot, action, value, after):
     return None
 
 
-def navigating_at(path, robot, t):
-    """Whether /robot/status said NAVIGATING (phase 1) at time t (its last message before)."""
-    phase = None
+def moving_at(path, robot, t, speed=0.02):
+    """Whether the robot was moving at time t on ground truth: the speed of its last
+    /robot/ground_truth message before t above `speed` [m/s]. (Not the executor's status
+    phase: under fast/slow semantics each step of a robot on its way publishes ACTING,
+    then NAVIGATING, at one instant, so which came last before t is the order of two
+    messages of equal stamps.)"""
+    v = 0.0
     with rosbag.Bag(path) as bag:
-        for _, msg, _ in bag.read_messages(topics=[f"/{robot}/status"]):
+        for _, msg, _ in bag.read_messages(topics=[f"/{robot}/ground_truth"]):
             if msg.header.stamp.to_sec() > t:
                 break
-            phase = msg.phase
-    return phase == 1
+            v = math.hypot(msg.twist.twist.linear.x, msg.twist.twist.linear.y)
+    return v > speed

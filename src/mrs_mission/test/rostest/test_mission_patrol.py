@@ -58,7 +58,7 @@ class TestMissionPatrol(unittest.TestCase):
     def test_1_a_sensor_change_while_moving_is_answered_within_a_tick(self):
         changes = independent.sensor_changes(self.bag, "Guard", "Intruder")
         self.assertEqual([round(t) for t, _ in changes], [12, 32, 70, 90])
-        moving = [(t, v) for t, v in changes if independent.navigating_at(self.bag, "Guard", t)]
+        moving = [(t, v) for t, v in changes if independent.moving_at(self.bag, "Guard", t)]
         self.assertTrue(moving, "no intruder change while the guard was moving")
         for t, v in moving:
             alarm = independent.first_published(self.bag, "Guard", "Alarm", v, t)
