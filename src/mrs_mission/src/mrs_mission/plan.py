@@ -100,6 +100,13 @@ class PlannedProcess:
     ready: ReadyCheck | None = field(default=None)
 
 
+def own_sensors(game: Game) -> list[str]:
+    """The inputs of `game` that its robot's own sensors give: not another robot's
+    (`R2.p`), not its location bits (`loc@k`)."""
+    inputs = game.visible_inputs if game.visible_inputs is not None else game.inputs
+    return [n for n in inputs if "." not in n and "@" not in n]
+
+
 def robot_plans(games: Sequence[Game], scenario: Scenario,
                 automata: Mapping[str, str]) -> tuple[RobotPlan, ...]:
     """A `RobotPlan` per game (robot of the spec), from the scenario's robots and the
@@ -114,8 +121,7 @@ def robot_plans(games: Sequence[Game], scenario: Scenario,
             problems.append(f"robot {game.name} of the specification has no entry under "
                             f"robots (robots: {', '.join(poses) or 'none'})")
             continue
-        inputs = game.visible_inputs if game.visible_inputs is not None else game.inputs
-        own = [n for n in inputs if "." not in n and "@" not in n]    # not loc@k
+        own = own_sensors(game)
         provided = {s.name for s in scenario.sensors_of(game.name)}
         missing = [n for n in own if n not in provided]
         if missing:
@@ -185,13 +191,16 @@ def bridge(config: MissionConfig) -> PlannedProcess:
     return PlannedProcess(spec, ReadyCheck("/sim_bridge", publishes=("/clock", *gates)))
 
 
-def localizer(config: MissionConfig, robot: RobotPlan, index: int) -> PlannedProcess:
+def localizer(config: MissionConfig, robot: RobotPlan, index: int,
+              params: Sequence[tuple[str, Any]] = LOCALIZER_PARAMS) -> PlannedProcess:
+    """The localizer of `robot`, starting at its pose; `params`: its other ~params (by
+    default the settings for the bridge's noise)."""
     x, y, yaw = robot.pose
     node = f"/{robot.name}/localizer"
     argv = ["rosrun", "mrs_executor", "localizer", f"__ns:=/{robot.name}", "__name:=localizer",
             param("initial_pose_x", float(x)), param("initial_pose_y", float(y)),
             param("initial_pose_a", float(yaw)), param("seed", config.seed + index)]
-    argv += [param(k, v) for k, v in LOCALIZER_PARAMS]
+    argv += [param(k, v) for k, v in params]
     spec = ProcessSpec(f"{robot.name}_localizer", tuple(argv), "localizer", robot.name, node)
     return PlannedProcess(spec, ReadyCheck(node, publishes=(f"/{robot.name}/amcl_pose",),
                                            subscribes=(f"/{robot.name}/scan",)))
@@ -213,8 +222,9 @@ def executor(config: MissionConfig, robot: RobotPlan) -> PlannedProcess:
     argv = ["rosrun", "mrs_executor", "executor", f"__ns:=/{robot.name}", "__name:=executor",
             param("robot", robot.name), param("automaton", os.path.abspath(robot.automaton)),
             param("policy", config.policy), param("rate", float(config.executor_rate)),
-            param("robots", [r.name for r in config.robots]),
-            param("regions", os.path.abspath(config.regions))]
+            param("robots", [r.name for r in config.robots])]
+    if config.regions:
+        argv.append(param("regions", os.path.abspath(config.regions)))
     if robot.sensors:
         argv.append(param("sensors", list(robot.sensors)))
     if robot.mobile and robot.region:

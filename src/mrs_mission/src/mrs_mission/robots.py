@@ -29,6 +29,7 @@ Problems are one line naming the file, the key and its line (`yaml_marks`).
 
 from __future__ import annotations
 
+import dataclasses
 import json
 import math
 import os
@@ -210,8 +211,7 @@ def robot_plans(games: Sequence[Any], existing: dict[str, ExistingRobot],
         region = r.region
         if not region and r.initial_pose is not None and regions is not None:
             region = regions.region_at(pose[0], pose[1]) or ""
-        inputs = game.visible_inputs if game.visible_inputs is not None else game.inputs
-        own = tuple(n for n in inputs if "." not in n and "@" not in n)   # not loc@k
+        own = tuple(plan.own_sensors(game))
         path = automata[game.name]
         mobile = load_automaton(path, robot=game.name).mobile     # checked: FileError
         plans.append(plan.RobotPlan(game.name, pose, region, r.radius, path, mobile, own))
@@ -220,62 +220,51 @@ def robot_plans(games: Sequence[Any], existing: dict[str, ExistingRobot],
 
 def localizer(config: plan.MissionConfig, robot: plan.RobotPlan, r: ExistingRobot,
               index: int) -> plan.PlannedProcess:
-    node = f"/{robot.name}/localizer"
-    assert r.initial_pose is not None          # the reader requires it for our localizer
-    x, y, yaw = r.initial_pose
-    argv = ["rosrun", "mrs_executor", "localizer", f"__ns:=/{robot.name}", "__name:=localizer",
-            *r.remaps(("scan", "odom", "amcl_pose")),
-            plan.param("initial_pose_x", x), plan.param("initial_pose_y", y),
-            plan.param("initial_pose_a", yaw), plan.param("seed", config.seed + index),
-            plan.param("global_frame_id", r.frames["map"]),
-            plan.param("odom_frame_id", r.frames["odom"]),
-            plan.param("base_frame_id", r.frames["base"])]
-    argv += [_param(k, v) for k, v in sorted(r.localizer_params.items())]
-    spec = ProcessSpec(f"{robot.name}_localizer", tuple(argv), "localizer", robot.name, node)
-    return plan.PlannedProcess(spec, plan.ReadyCheck(node, publishes=(r.topics["amcl_pose"],),
-                                                     subscribes=(r.topics["scan"],)))
+    """`plan.localizer` (the pose is the file's initial pose) with the file's ~params,
+    remapped onto the robot's topics and frames."""
+    params = [(k, v) for k, v in sorted(r.localizer_params.items())]
+    return _onto_robot(plan.localizer(config, robot, index, params), r,
+                       ("scan", "odom", "amcl_pose"),
+                       {"global_frame_id": r.frames["map"], "odom_frame_id": r.frames["odom"],
+                        "base_frame_id": r.frames["base"]},
+                       publishes=(r.topics["amcl_pose"],), subscribes=(r.topics["scan"],))
 
 
 def navigator(config: plan.MissionConfig, robot: plan.RobotPlan,
               r: ExistingRobot) -> plan.PlannedProcess:
-    node = f"/{robot.name}/navigator"
-    argv = ["rosrun", "mrs_executor", "navigator", f"__ns:=/{robot.name}", "__name:=navigator",
-            *r.remaps(("cmd_vel", "scan", "amcl_pose")),
-            plan.param("regions", os.path.abspath(config.regions)),
-            plan.param("robot_radius", r.radius), plan.param("max_vel_x", float(config.max_vel_x)),
-            plan.param("arrival_margin", plan.ARRIVAL_MARGIN),
-            plan.param("global_frame_id", r.frames["map"]),
-            plan.param("base_frame_id", r.frames["base"])]
-    spec = ProcessSpec(f"{robot.name}_navigator", tuple(argv), "navigator", robot.name, node)
-    return plan.PlannedProcess(spec, plan.ReadyCheck(
-        node, subscribes=(f"/{robot.name}/navigate/goal",)))
+    """`plan.navigator` remapped onto the robot's topics and frames."""
+    return _onto_robot(plan.navigator(config, robot), r, ("cmd_vel", "scan", "amcl_pose"),
+                       {"global_frame_id": r.frames["map"], "base_frame_id": r.frames["base"]})
 
 
 def executor(config: plan.MissionConfig, robot: plan.RobotPlan,
              r: ExistingRobot) -> plan.PlannedProcess:
-    node = f"/{robot.name}/executor"
-    names = ["sensors", "amcl_pose"] + (["move_base"] if r.navigation == "move_base" else [])
-    argv = ["rosrun", "mrs_executor", "executor", f"__ns:=/{robot.name}", "__name:=executor",
-            *r.remaps(names),
-            plan.param("robot", robot.name), plan.param("automaton", os.path.abspath(robot.automaton)),
-            plan.param("policy", config.policy), plan.param("rate", float(config.executor_rate)),
-            plan.param("robots", [x.name for x in config.robots]),
-            plan.param("global_frame", r.frames["map"]), plan.param("base_frame", r.frames["base"]),
-            plan.param("navigation", "move_base" if r.navigation == "move_base" else "navigate")]
-    if config.regions:
-        argv.append(plan.param("regions", os.path.abspath(config.regions)))
-    if r.navigation == "move_base":
-        argv.append(plan.param("robot_radius", r.radius))
-    if robot.sensors:
-        argv.append(plan.param("sensors", list(robot.sensors)))
-    if robot.mobile and robot.region:
-        argv.append(plan.param("region", robot.region))
+    """`plan.executor` remapped onto the robot's topics and frames, driving our navigator
+    or the robot's move_base, with the file's action handlers."""
+    move_base = r.navigation == "move_base"
+    params: dict[str, Any] = {"global_frame": r.frames["map"], "base_frame": r.frames["base"],
+                              "navigation": "move_base" if move_base else "navigate"}
+    if move_base:
+        params["robot_radius"] = r.radius
     if r.actions:
-        argv.append(_param("actions", r.actions))
-    spec = ProcessSpec(f"{robot.name}_executor", tuple(argv), "executor", robot.name, node)
-    sensors = (r.topics["sensors"],) if robot.sensors else ()
-    return plan.PlannedProcess(spec, plan.ReadyCheck(
-        node, publishes=(f"/{robot.name}/props", f"/{robot.name}/status"), subscribes=sensors))
+        params["actions"] = r.actions
+    base = plan.executor(config, robot)
+    return _onto_robot(base, r, ["sensors", "amcl_pose"] + (["move_base"] if move_base else []),
+                       params, publishes=base.ready.publishes if base.ready else (),
+                       subscribes=(r.topics["sensors"],) if robot.sensors else ())
+
+
+def _onto_robot(p: plan.PlannedProcess, r: ExistingRobot, names: Sequence[str],
+                params: dict[str, Any], publishes: tuple[str, ...] | None = None,
+                subscribes: tuple[str, ...] | None = None) -> plan.PlannedProcess:
+    """`p` with `names` remapped onto the robot's topics (`ExistingRobot.remaps`), more
+    ~params, and the topics its readiness is seen on (None: as `p`'s)."""
+    argv = (*p.spec.argv, *r.remaps(names), *(_param(k, v) for k, v in params.items()))
+    ready = p.ready or plan.ReadyCheck(p.spec.node)
+    ready = plan.ReadyCheck(ready.node,
+                            ready.publishes if publishes is None else publishes,
+                            ready.subscribes if subscribes is None else subscribes)
+    return plan.PlannedProcess(dataclasses.replace(p.spec, argv=argv), ready)
 
 
 def plan_nodes(config: plan.MissionConfig,

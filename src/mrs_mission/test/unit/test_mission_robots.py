@@ -80,7 +80,8 @@ def test_each_problem_is_one_line_at_its_place(tmp_path, text, expected):
 
 
 def config(tmp_path, existing, mobile=True, sensors=()):
-    robots = tuple(plan.RobotPlan(n, (0.0, 0.0, 0.0), "Yard", existing[n].radius,
+    robots = tuple(plan.RobotPlan(n, existing[n].initial_pose or (0.0, 0.0, 0.0), "Yard",
+                                  existing[n].radius,
                                   str(tmp_path / f"{n}.automaton.json"), mobile, sensors)
                    for n in existing)
     return plan.MissionConfig(scenario="", regions="/maps/home.regions.yaml", robots=robots,
