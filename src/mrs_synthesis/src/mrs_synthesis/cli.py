@@ -1,7 +1,8 @@
 """The `synthesize` command line, with ltlsynt's contract.
 
     synthesize FILE [-o DIR] [--realizability] [--init default|robotics]
-               [--backend cudd|autoref] [--json] [--symbolic] [--dot] [-P name=value ...]
+               [--backend cudd|autoref] [--variable-order first_use|declared]
+               [--json] [--symbolic] [--dot] [-P name=value ...]
                [--prefer auto|stay|low|rest] [--compact] [--no-minimize] [--map MAP]
                [--export-tlsf DIR] [--export-slugsin DIR]
                [--jobs N] [--verify] [--check-team] [--semantics sync|fastslow]
@@ -104,6 +105,9 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--init", choices=INIT_SEMANTICS, default="default",
                    help="initial semantics (default: slugs' default; robotics: every initial state wins)")
     p.add_argument("--backend", choices=("cudd", "autoref"), default=None, help="BDD package (default cudd)")
+    p.add_argument("--variable-order", choices=("first_use", "declared"), default="first_use",
+                   help="initial BDD variable order: as the formulas first use the variables "
+                   "(default) or as the file declares them")
     p.add_argument("--json", action="store_true", help="print statistics as JSON after the verdicts")
     p.add_argument("--symbolic", action="store_true", help="write the strategy as a BDD (.strategy.json)")
     p.add_argument("--dot", action="store_true", help="also draw small automata (.dot, .png)")
@@ -233,7 +237,7 @@ def run_game(game: Game, args: argparse.Namespace) -> Result:
     result = {"robot": game.name, "init": args.init, "warnings": []}
     progress = _progress_printer(game.name) if sys.stderr.isatty() else None
     solution = solve(game, init=args.init, backend=args.backend, early=args.realizability,
-                     progress=progress)
+                     progress=progress, order=args.variable_order)
     st = solution.stats
     result.update({"realizable": solution.realizable, "backend": st["backend"],
                    "times": {"encode_s": st["encode_s"], "solve_s": st["solve_s"]},

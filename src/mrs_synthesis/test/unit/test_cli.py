@@ -152,7 +152,7 @@ def test_several_games_in_parallel_processes(tmp_path):
     from mrs_synthesis.slugsin import load_slugsin
     games = [load_slugsin(DATA / n) for n in ("toggle.slugsin", "sys_deadlock.slugsin", "follow.slugsin")]
     args = Namespace(init="default", backend=None, realizability=False, output=str(tmp_path),
-                     symbolic=False, dot=False, prefer="stay", jobs=2)
+                     symbolic=False, dot=False, prefer="stay", jobs=2, variable_order="first_use")
     results = run_all(games, args)
     assert [(r["robot"], r["realizable"]) for r in results] == [
         ("toggle", True), ("sys_deadlock", False), ("follow", True)], results

@@ -4,11 +4,15 @@ Variable order: every Boolean variable ``v`` of the game gets two BDD variables,
 current value) and ``v'`` (its next value), declared next to each other and coupled into a
 group (`Backend.couple`) so that dynamic reordering moves them together and renaming
 between the copies (`Backend.swap`) exchanges neighbouring levels. The game's variables are
-declared in the order inputs, then outputs, except that the bits of each `IntVar` (a
-robot's region) are declared together, so the bits of a finite-domain variable stay
-adjacent. Dynamic reordering (group sifting) is on
-while the formulas are built and during solving, and the finished parts get one explicit
-sifting pass (see `encode`).
+declared in the order of their first use (`variable_order`): a depth-first, left-to-right
+walk of the safety formulas, then justice, then initial conditions, the way circuit
+tools order the inputs of a netlist (Malik, Wang, Brayton, Sangiovanni-Vincentelli,
+"Logic verification using binary decision diagrams in a logic synthesis environment",
+ICCAD 1988), so that variables one constraint relates are declared near each other;
+the bits of each `IntVar` (a robot's region) are declared together. ``order="declared"``
+declares them as the game lists them (inputs, then outputs), the order of earlier
+versions. Dynamic reordering (group sifting) is on while the formulas are built and
+during solving, and the finished parts get one explicit sifting pass (see `encode`).
 
 Justice: an empty list of justice conditions counts as one condition ``TRUE`` (slugs'
 convention), so `env_justice` and `sys_justice` are never empty here.
@@ -191,39 +195,79 @@ def fastslow_safety(sg: SymbolicGame, slow: Sequence[str]) -> Bdd:
     return backend.swap(safe_next, {primed(v): v for v in slow})            # slow: y, not y'
 
 
-def variable_order(game: Game) -> list[str]:
-    """The game's Boolean variables in declaration order, each IntVar's bits together."""
+ORDERS = ("first_use", "declared")      # the `variable_order` heuristics; the first is the default
+_ORDER_PARTS = ("env_safety", "sys_safety", "env_justice", "sys_justice", "env_init", "sys_init")
+
+
+def variable_order(game: Game, order: str = "first_use") -> list[str]:
+    """The game's Boolean variables in the order to declare them, each IntVar's bits together.
+
+    ``"first_use"``: as a depth-first, left-to-right walk of the parts (safety first, then
+    justice, then initial conditions; derived propositions expanded where used) meets them,
+    then the unused ones in declaration order. ``"declared"``: inputs, then outputs, as the
+    game lists them. Measured on the 46 games of ../shared/bench/gr1 that slugs decides in
+    over 0.2 s (docs/synthesis.md, "Variable order"), first use takes 0.71 of the declared
+    order's time to encode and solve (geometric mean), the factory games 2-4x less, and is
+    slower by more than 10 % on 7 games (jcss12_3 2.2x).
+    """
+    if order not in ORDERS:
+        raise ValueError(f"unknown variable order {order!r}; one of {', '.join(ORDERS)}")
     bit_group: dict[str, list[str]] = {}
     for v in game.int_vars:
         for b in v.bits:
             bit_group[b] = v.bits
-    order: list[str] = []
+    result: list[str] = []
     seen: set[str] = set()
-    for name in list(game.inputs) + list(game.outputs):
+
+    def add(name: str) -> None:
         for b in bit_group.get(name, [name]):
             if b not in seen:
                 seen.add(b)
-                order.append(b)
-    return order
+                result.append(b)
+
+    if order == "first_use":
+        names = set(game.inputs) | set(game.outputs)
+        defines = game.defines
+        visited: set[int] = set()
+        for part in _ORDER_PARTS:
+            for conjunct in getattr(game, part):
+                stack: list[Formula] = [conjunct.formula]
+                while stack:
+                    f = stack.pop()
+                    if id(f) in visited:
+                        continue
+                    visited.add(id(f))
+                    if type(f) is Var:
+                        if f.name in defines:
+                            stack.append(defines[f.name])
+                        elif f.name in names:
+                            add(f.name)
+                        continue
+                    stack.extend(reversed(f.children))
+    for name in list(game.inputs) + list(game.outputs):
+        add(name)
+    return result
 
 
-def encode(game: Game, backend: str | Backend | None = None, reordering: bool = True) -> SymbolicGame:
+def encode(game: Game, backend: str | Backend | None = None, reordering: bool = True,
+           order: str = "first_use") -> SymbolicGame:
     """The `SymbolicGame` of `game` on a new manager of `backend` (a name or a `Backend`).
 
     `reordering`: dynamic reordering (CUDD group sifting) while building the BDDs, one
     explicit sifting of the finished parts, and automatic reordering left on for the
     solver. Measured on ../shared/bench/gr1: off, the moving-obstacle, JCSS AMBA and
     Cinderella games run 10x slower; the explicit pass makes the factory games 3-10x faster.
+    `order`: the initial variable order, one of `ORDERS` (see `variable_order`).
     """
     t0 = time.perf_counter()
     if not isinstance(backend, Backend):
         backend = Backend(backend, reordering=reordering)
     sg = SymbolicGame(game, backend)
     bdd = backend.bdd
-    order = variable_order(game)
-    for name in order:
+    names = variable_order(game, order)
+    for name in names:
         bdd.declare(name, primed(name))
-    backend.couple(order)
+    backend.couple(names)
     sg.env_init = sg.conjunction(game.env_init)
     sg.sys_init = sg.conjunction(game.sys_init)
     sg.env_safety = sg.conjunction(game.env_safety)

@@ -89,7 +89,8 @@ def _unknown_init(init: str) -> MrsError:
 
 def solve(game: Game | SymbolicGame, init: str = "default", backend: str | Backend | None = None,
           early: bool = False, progress: Callable[[str], None] | None = None,
-          restrict: bool = True, recycle: bool = True, reordering: bool = True) -> Solution:
+          restrict: bool = True, recycle: bool = True, reordering: bool = True,
+          order: str = "first_use") -> Solution:
     """Solve `game` (a `Game`, or a `SymbolicGame` already encoded) under semantics `init`.
 
     `backend`: ``"cudd"`` (default when available) or ``"autoref"`` (or a `Backend`).
@@ -97,7 +98,8 @@ def solve(game: Game | SymbolicGame, init: str = "default", backend: str | Backe
     `winning` is only an upper bound of Z and `goals` is None; diagnosis wants False).
     `progress(text)` is called during long runs. `restrict`, `recycle`: the heuristics of
     `gr1` (on by default; off gives the plain algorithm, for cross-checks). `reordering`:
-    dynamic variable reordering (CUDD).
+    dynamic variable reordering (CUDD). `order`: the initial variable order
+    (`bdd.encoding.variable_order`; ignored for a `SymbolicGame`).
     """
     if init not in INIT_SEMANTICS:
         raise _unknown_init(init)
@@ -108,7 +110,7 @@ def solve(game: Game | SymbolicGame, init: str = "default", backend: str | Backe
     else:
         if backend is not None and not isinstance(backend, Backend):
             backend = Backend(backend, reordering=reordering)
-        sg = encode(game, backend, reordering=reordering)
+        sg = encode(game, backend, reordering=reordering, order=order)
     t1 = time.perf_counter()
     fp = Fixpoints(sg, restrict=restrict, recycle=recycle, progress=progress)
     stop = (lambda z: not initial_condition_holds(sg, z, init)) if early else None
