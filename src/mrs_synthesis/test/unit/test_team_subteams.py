@@ -95,9 +95,13 @@ def test_the_random_teams_cover_every_kind_of_verdict():
         assert kinds >= {"ok", "justice", "safety"}, (semantics, kinds)
 
 
-def test_the_bdd_product_has_the_explicit_products_team_states():
+@pytest.mark.parametrize("case", range(len(CASES)), ids=lambda i: f"{CASES[i][0]}-{i}")
+def test_the_bdd_product_has_the_explicit_products_team_states(case):
+    """Reachable states (robot by robot, each to a fixpoint of its own steps) and the
+    states that lead back to a state (`_backward`, likewise) as the explicit product's."""
     from mrs_synthesis.team.product import explore
-    _, text, spec, automata = CASES[0]
+    from mrs_synthesis.team.symbolic import _backward
+    _, text, spec, automata = CASES[case]
     report = check_team(spec, automata, cones=False)
     members = [m for m in _members(spec, automata)]
     sym = SymbolicTeam(members)
@@ -108,8 +112,21 @@ def test_the_bdd_product_has_the_explicit_products_team_states():
             init |= sym.team(S)
     reach = sym.reachable(init)
     assert sym.count(reach) == len(product.states) == report.products[0].states
-    got = {sym.tuple_of(a) for a in sym.bdd.pick_iter(reach, care_vars=sum(sym.bits, []))}
+    care = sum(sym.bits, [])
+    got = {sym.tuple_of(a) for a in sym.bdd.pick_iter(reach, care_vars=care)}
     assert got == set(product.states)
+    if not product.states:
+        return                                        # no consistent initial states
+    target = len(product.states) - 1                  # the last state found
+    into = {target}
+    while True:
+        more = {product.src[e] for e in range(len(product.src)) if product.dst[e] in into} - into
+        if not more:
+            break
+        into |= more
+    back = _backward(sym, reach, sym.team(product.states[target]), sym.step)
+    assert {sym.tuple_of(a) for a in sym.bdd.pick_iter(back, care_vars=care)} == \
+        {product.states[i] for i in into}, text
 
 
 def _members(spec, automata):

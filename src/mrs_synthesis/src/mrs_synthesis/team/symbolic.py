@@ -26,10 +26,10 @@ from __future__ import annotations
 
 import logging
 import time
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
-from ..bdd import import_dd
+from ..bdd import Backend
 from ..logic.formula import And, Const, Iff, Implies, Next, Not, Or, Var, Xor
 from .findings import DEADLOCK, findings_of, team_state
 from .report import Finding
@@ -52,9 +52,12 @@ class SymbolicTeam:
     """The BDDs of the product of `members` (`Member`s, in product order)."""
 
     def __init__(self, members: list[Member]) -> None:
-        cudd = import_dd("cudd")
-        self.bdd = cudd.BDD()
-        self.bdd.configure(reordering=True)
+        # the solver's CUDD manager (`bdd.CuddBackend`: its memory and cache settings,
+        # sifting with max_growth 1.1) and its relational product `and_exists`; each
+        # robot's current and next bits declared side by side and kept so (a group)
+        # while reordering
+        self.backend = Backend("cudd")
+        self.bdd = self.backend.bdd
         self.members = members
         self.pos = {m.name: k for k, m in enumerate(members)}
         self.bits: list[list[str]] = []
@@ -66,6 +69,7 @@ class SymbolicTeam:
             nxt = [f"s{k}_{i}'" for i in range(width)]
             for a, b in zip(cur, nxt):
                 self.bdd.declare(a, b)
+            self.backend.couple(cur)
             self.bits.append(cur)
             self.nbits.append(nxt)
         for k, m in enumerate(members):
@@ -76,6 +80,7 @@ class SymbolicTeam:
         self.values = [self._valuation_bdds(k, False) for k in range(len(members))]
         self.nvalues = [self._valuation_bdds(k, True) for k in range(len(members))]
         self.swap = [dict(zip(self.nbits[k], self.bits[k])) for k in range(len(members))]
+        self.unswap = [dict(zip(self.bits[k], self.nbits[k])) for k in range(len(members))]
         self.step: list[Bdd] = []
         self.allowed: list[Bdd] = []
         self.inputs: list[dict[str, Bdd]] = []
@@ -191,13 +196,13 @@ class SymbolicTeam:
 
     def post(self, z: Bdd, k: int, rel: Bdd = None) -> Bdd:
         """The team states one step of robot k (by `rel`, default its step) leads to from z."""
-        u = self.bdd.exist(self.bits[k], z & (self.step[k] if rel is None else rel))
+        u = self.backend.and_exists(z, self.step[k] if rel is None else rel, self.bits[k])
         return self.bdd.let(self.swap[k], u)
 
     def pre(self, z: Bdd, k: int, rel: Bdd = None) -> Bdd:
         """The team states from which a step of robot k (by `rel`) leads into z."""
-        primed = self.bdd.let({b: n for n, b in self.swap[k].items()}, z)
-        return self.bdd.exist(self.nbits[k], primed & (self.step[k] if rel is None else rel))
+        primed = self.bdd.let(self.unswap[k], z)
+        return self.backend.and_exists(primed, self.step[k] if rel is None else rel, self.nbits[k])
 
     def image(self, z: Bdd, rels: Sequence[Bdd] | None = None) -> Bdd:
         u = self.bdd.false
@@ -206,17 +211,28 @@ class SymbolicTeam:
         return u
 
     def reachable(self, init: Bdd, within: Bdd = None, rels: Sequence[Bdd] | None = None) -> Bdd:
-        """The team states reachable from `init` (inside `within`, by `rels`): chained,
-        each robot's image applied to what the previous ones reached (fewer iterations
-        than breadth first; `layers` gives the breadth-first layers for runs)."""
+        """The team states reachable from `init` (inside `within`, by `rels`): robot by
+        robot, each robot's steps to a fixpoint of their own (images of the new states
+        only) before the next robot's, until no robot adds a state (far fewer images than
+        breadth first, or than one image of each robot in turn, in an interleaved
+        product; `layers` gives the breadth-first layers for runs)."""
         reach = init if within is None else init & within
-        while True:
-            old = reach
-            for k in range(len(self.members)):
-                u = self.post(reach, k, None if rels is None else rels[k])
-                reach |= u if within is None else u & within
-            if reach == old:
-                return reach
+        n = len(self.members)
+        stable, k = 0, 0                # robots in a row that added nothing; the robot
+        while stable < n:
+            rel = None if rels is None else rels[k]
+            new, grew = reach, False
+            while True:
+                u = self.post(new, k, rel) & ~reach
+                if within is not None:
+                    u &= within
+                if u == self.bdd.false:
+                    break
+                reach |= u
+                new, grew = u, True
+            stable = 1 if grew else stable + 1
+            k = (k + 1) % n
+        return reach
 
     def layers(self, init: Bdd, goal: Bdd) -> list[Bdd]:
         """The breadth-first layers from `init` up to the first that meets `goal`."""
@@ -390,25 +406,59 @@ def _justice(sym: SymbolicTeam, reach: Bdd, layers: _Layers, k: int, a: Assumpti
         for name, (robot, prop) in zip(mm.remote_inputs, mm.remote):
             unread = bdd.apply("xor", sym.values[r][name], sym.published(robot, prop))
             comp.append((unread, r))
-    z = reach
-    while True:
-        old = z
-        for r, rel, _ in reqs:
-            z &= _forward(sym, z, sym.post(z, r, rel), rels)
-        for unread, r in comp:
-            z = (z & ~unread) | _forward(sym, z, sym.post(z & unread, r, rels[r]) & z, rels)
-        while True:
-            pruned = z & sym.image(z, rels)
-            if pruned == z:
-                break
-            z = pruned
-        if z == old:
-            break
+    z = _fair(sym, reach, reqs, comp, rels, k)
     if z == bdd.false:
         return None
     run = _run_to(sym, layers, _initial_component(sym, z, rels))
     return Finding("justice", m.name, a.location, a.text, _shown(sym, run),
                    _loop(sym, z, run[-1][1], reqs, comp, rels))
+
+
+def _fair(sym: SymbolicTeam, reach: Bdd, reqs: list[Requirement],
+          comp: list[tuple[Bdd, int]], rels: Sequence[Bdd], first: int) -> Bdd:
+    """The fair states inside `reach`: the greatest fixpoint of the requirements `reqs`
+    (each state lies after a step meeting it), the compassion requirements `comp` and
+    the pruning of states without a predecessor. Each is applied in turn until none
+    changes the set; one found stable on the set, unchanged since, is skipped. Robot
+    `first`'s requirements go first: its steps are the ones restricted (those on which
+    the assumption fails), so they shrink the set most, and the others then work on a
+    smaller one. A robot's plain step requirement is left out when it has a sensor
+    justice requirement, which implies it. The fixpoint is the same in any order and
+    without the implied requirements (`_loop` still takes a step of each)."""
+    bdd = sym.bdd
+
+    def after(r: int, rel: Bdd) -> Callable[[Bdd], Bdd]:
+        return lambda z: z & _forward(sym, z, sym.post(z, r, rel), rels)
+
+    def read(r: int, unread: Bdd) -> Callable[[Bdd], Bdd]:
+        return lambda z: (z & ~unread) | _forward(sym, z, sym.post(z & unread, r, rels[r]) & z, rels)
+
+    keyed: list[tuple[bool, Callable[[Bdd], Bdd]]] = []     # (not robot first's, op)
+    for i, (r, rel, _) in enumerate(reqs):
+        if rel is rels[r] and any(rr == r and i != j for j, (rr, _, _) in enumerate(reqs)):
+            continue
+        keyed.append((r != first, after(r, rel)))
+    keyed += [(r != first, read(r, unread)) for unread, r in comp]
+    ops = [op for _, op in sorted(keyed, key=lambda x: x[0])]
+
+    def prune(z: Bdd) -> Bdd:
+        while True:
+            pruned = z & sym.image(z, rels)
+            if pruned == z:
+                return z
+            z = pruned
+
+    ops.append(prune)
+    z = reach
+    stable: list[Bdd | None] = [None] * len(ops)     # the set each op last left unchanged
+    i = 0
+    while z != bdd.false and any(x is None or x != z for x in stable):
+        if stable[i] is None or stable[i] != z:
+            got = ops[i](z)
+            stable[i] = z if got == z else None
+            z = got
+        i = (i + 1) % len(ops)
+    return z
 
 
 def _initial_component(sym: SymbolicTeam, z: Bdd, rels: Sequence[Bdd]) -> Bdd:
@@ -457,14 +507,22 @@ def _loop(sym: SymbolicTeam, fair: Bdd, entry: TeamTuple, reqs: list[Requirement
 
 
 def _backward(sym: SymbolicTeam, within: Bdd, start: Bdd, rels: Sequence[Bdd]) -> Bdd:
-    """The states of `within` from which `start` is reachable (inside `within`)."""
+    """The states of `within` from which `start` is reachable (inside `within`): robot by
+    robot to a fixpoint of each, as `SymbolicTeam.reachable`."""
     got = start & within
-    while True:
-        old = got
-        for k in range(len(sym.members)):
-            got |= sym.pre(got, k, rels[k]) & within
-        if got == old:
-            return got
+    n = len(sym.members)
+    stable, k = 0, 0
+    while stable < n:
+        new, grew = got, False
+        while True:
+            u = sym.pre(new, k, rels[k]) & within & ~got
+            if u == sym.bdd.false:
+                break
+            got |= u
+            new, grew = u, True
+        stable = 1 if grew else stable + 1
+        k = (k + 1) % n
+    return got
 
 
 def _walk(sym: SymbolicTeam, within: Bdd, start: TeamTuple, goals: Mapping[Any, Goal], rels: Sequence[Bdd],
