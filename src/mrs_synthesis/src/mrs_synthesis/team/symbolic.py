@@ -6,7 +6,11 @@ relation over its own current and next code and the codes of the robots it reads
 image of a set of team states is a disjunction over the robots of a relational product
 that quantifies one robot's bits (the partitioned transition relation of Burch, Clarke,
 Long, "Symbolic model checking with partitioned transition relations", VLSI 1991). On it:
-- reachable states, breadth first, keeping the layers to walk a shortest run back;
+- reachable states, robot by robot: each robot's steps to a fixpoint of their own, on
+  the new states only, before the next robot's, until none adds a state (a step
+  changes one robot's code, so this takes far fewer and smaller images than breadth
+  first, as saturation does for asynchronous systems); breadth-first layers only to
+  walk a shortest run back;
 - a safety assumption or a deadlock: a reachable state with a bad step;
 - a justice assumption J of robot k: the fair states of the product without the steps of
   k on which J holds, by the fixpoint of Kesten, Pnueli, Raviv ("Algorithmic verification
