@@ -222,7 +222,7 @@ class SymbolicTeam:
         product; `layers` gives the breadth-first layers for runs)."""
         reach = init if within is None else init & within
         n = len(self.members)
-        stable, k = 0, 0                # robots in a row that added nothing; the robot
+        stable, k = 0, 0        # robots in a row at the fixpoint of their own steps; who steps
         while stable < n:
             rel = None if rels is None else rels[k]
             new, grew = reach, False
