@@ -220,23 +220,30 @@ class SymbolicTeam:
         only) before the next robot's, until no robot adds a state (far fewer images than
         breadth first, or than one image of each robot in turn, in an interleaved
         product; `layers` gives the breadth-first layers for runs)."""
-        reach = init if within is None else init & within
+        return self.chained(self.post, init, within, rels)
+
+    def chained(self, step: Callable[[Bdd, int, Bdd], Bdd], start: Bdd, within: Bdd = None,
+                rels: Sequence[Bdd] | None = None) -> Bdd:
+        """The least fixpoint of `start` under `step(z, k, rel)` (`post` or `pre`) inside
+        `within`: robot by robot, each robot's steps to a fixpoint of their own on the new
+        states only, until no robot adds a state."""
+        got = start if within is None else start & within
         n = len(self.members)
         stable, k = 0, 0        # robots in a row at the fixpoint of their own steps; who steps
         while stable < n:
             rel = None if rels is None else rels[k]
-            new, grew = reach, False
+            new, grew = got, False
             while True:
-                u = self.post(new, k, rel) & ~reach
+                u = step(new, k, rel) & ~got
                 if within is not None:
                     u &= within
                 if u == self.bdd.false:
                     break
-                reach |= u
+                got |= u
                 new, grew = u, True
             stable = 1 if grew else stable + 1
             k = (k + 1) % n
-        return reach
+        return got
 
     def layers(self, init: Bdd, goal: Bdd) -> list[Bdd]:
         """The breadth-first layers from `init` up to the first that meets `goal`."""
@@ -513,20 +520,7 @@ def _loop(sym: SymbolicTeam, fair: Bdd, entry: TeamTuple, reqs: list[Requirement
 def _backward(sym: SymbolicTeam, within: Bdd, start: Bdd, rels: Sequence[Bdd]) -> Bdd:
     """The states of `within` from which `start` is reachable (inside `within`): robot by
     robot to a fixpoint of each, as `SymbolicTeam.reachable`."""
-    got = start & within
-    n = len(sym.members)
-    stable, k = 0, 0
-    while stable < n:
-        new, grew = got, False
-        while True:
-            u = sym.pre(new, k, rels[k]) & within & ~got
-            if u == sym.bdd.false:
-                break
-            got |= u
-            new, grew = u, True
-        stable = 1 if grew else stable + 1
-        k = (k + 1) % n
-    return got
+    return sym.chained(sym.pre, start, within, rels)
 
 
 def _walk(sym: SymbolicTeam, within: Bdd, start: TeamTuple, goals: Mapping[Any, Goal], rels: Sequence[Bdd],
