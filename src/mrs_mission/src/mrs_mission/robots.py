@@ -248,10 +248,9 @@ def executor(config: plan.MissionConfig, robot: plan.RobotPlan,
         params["robot_radius"] = r.radius
     if r.actions:
         params["actions"] = r.actions
-    base = plan.executor(config, robot)
-    return _onto_robot(base, r, ["sensors", "amcl_pose"] + (["move_base"] if move_base else []),
-                       params, publishes=base.ready.publishes if base.ready else (),
-                       subscribes=(r.topics["sensors"],) if robot.sensors else ())
+    return _onto_robot(plan.executor(config, robot), r,
+                       ["sensors", "amcl_pose"] + (["move_base"] if move_base else []),
+                       params, subscribes=(r.topics["sensors"],) if robot.sensors else ())
 
 
 def _onto_robot(p: plan.PlannedProcess, r: ExistingRobot, names: Sequence[str],

@@ -45,6 +45,7 @@ import time
 from collections.abc import Callable, Sequence
 from typing import TYPE_CHECKING, Any
 
+from .bdd.encoding import ORDERS
 from .errors import MrsError, internal_error, report
 from .inputs import load_games, parse_params
 from .solver import INIT_SEMANTICS, solve
@@ -105,7 +106,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--init", choices=INIT_SEMANTICS, default="default",
                    help="initial semantics (default: slugs' default; robotics: every initial state wins)")
     p.add_argument("--backend", choices=("cudd", "autoref"), default=None, help="BDD package (default cudd)")
-    p.add_argument("--variable-order", choices=("first_use", "declared"), default="first_use",
+    p.add_argument("--variable-order", choices=ORDERS, default=ORDERS[0],
                    help="initial BDD variable order: as the formulas first use the variables "
                    "(default) or as the file declares them")
     p.add_argument("--json", action="store_true", help="print statistics as JSON after the verdicts")
