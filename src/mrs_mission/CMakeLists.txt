@@ -23,9 +23,10 @@ install(DIRECTORY rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 
 if(CATKIN_ENABLE_TESTING)
   set(_xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-unit.xml)
-  # Unit tests: pytest, no roscore (catkin has no pytest macro; this is what it would do).
+  # Unit tests: pytest, no roscore (catkin has no pytest macro; this is what it would do),
+  # on two workers (pytest-xdist): nothing else runs while they do, and they assert no times.
   catkin_run_tests_target(pytest unit pytest-unit.xml
-    COMMAND "${PYTHON_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/test/unit --junitxml=${_xml}"
+    COMMAND "${PYTHON_EXECUTABLE} -m pytest -q -n 2 ${PROJECT_SOURCE_DIR}/test/unit --junitxml=${_xml}"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
   # Integration tests: every test/rostest/*.test (rostest starts a master on a free port).
   find_package(rostest REQUIRED)

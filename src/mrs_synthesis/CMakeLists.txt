@@ -18,9 +18,10 @@ install(DIRECTORY maps/. DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/maps
 install(DIRECTORY specs/. DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION}/specs)
 
 if(CATKIN_ENABLE_TESTING)
-  # Unit tests: pytest, no roscore (catkin has no pytest macro; this is what it would do).
+  # Unit tests: pytest, no roscore (catkin has no pytest macro; this is what it would do),
+  # on two workers (pytest-xdist): nothing else runs while they do, and they assert no times.
   set(_xml ${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-unit.xml)
   catkin_run_tests_target(pytest unit pytest-unit.xml
-    COMMAND "${PYTHON_EXECUTABLE} -m pytest -q ${PROJECT_SOURCE_DIR}/test/unit --junitxml=${_xml}"
+    COMMAND "${PYTHON_EXECUTABLE} -m pytest -q -n 2 ${PROJECT_SOURCE_DIR}/test/unit --junitxml=${_xml}"
     WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
 endif()
