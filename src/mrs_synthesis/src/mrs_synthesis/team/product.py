@@ -21,9 +21,10 @@ from dataclasses import dataclass, field
 from typing import TYPE_CHECKING
 
 from ..errors import MrsError
+from ..logic.formula import variables
 
 if TYPE_CHECKING:
-    from .members import Assumption, Member
+    from .members import Assumption, Member, Valuation
 
 TeamTuple = tuple[int, ...]               # one automaton state id per robot
 Reader = Callable[[TeamTuple], tuple[bool, ...]]
@@ -110,10 +111,12 @@ def explore(members: list[Member], limit: int | None = None) -> Product:
         for k in range(len(members)):
             s = S[k]
             remote = readers[k](S)
-            unread, moves = steppers[k].moves(s, remote)
-            stale |= unread
-            for sensors, t, broken, mask in moves:
-                if broken or t < 0:
+            got = steppers[k].moves(s, remote)
+            stale |= got[0]
+            fresh = got[2]       # after its first use a list's violations are all recorded
+            got[2] = False
+            for sensors, t, broken, mask in got[1]:
+                if fresh and (broken or t < 0):
                     _violation(product, firsts, head, k, sensors, remote, broken, t)
                 if t < 0:
                     continue
@@ -162,26 +165,46 @@ class _Stepper:
         if len(self.justice) > 62:
             raise MrsError(f"the team check handles at most 62 justice assumptions per robot; "
                            f"{member.name} has {len(self.justice)}")
-        self._moves: dict[tuple[int, tuple[bool, ...]], tuple[int, list[Move]]] = {}
+        self._moves: dict[tuple[int, tuple[bool, ...]], list] = {}
         self._masks: dict[tuple[int, int], int] = {}
+        # the input valuation of (sensor values, remote values): the same in every state
+        self._inputs: dict[tuple[tuple[bool, ...], tuple[bool, ...]], Valuation] = {}
+        # the broken assumptions of a step depend on the state only through the values
+        # the assumptions read now: memoized on those (`_now_keys`), the sensor and remote values
+        self._now_vars = sorted(set().union(*(variables(a.conjunct.formula)[0]
+                                               for a in self.safety)))
+        self._now_keys: dict[int, tuple[bool | None, ...]] = {}
+        self._broken: dict[tuple[tuple[bool | None, ...], tuple[bool, ...], tuple[bool, ...]],
+                           list[Assumption]] = {}
 
-    def moves(self, s: int, remote: tuple[bool, ...]) -> tuple[int, list[Move]]:
-        """(stale bits, [(sensor values, successor or -1, [broken mixed safety
-        assumptions], justice mask of the step)])."""
+    def moves(self, s: int, remote: tuple[bool, ...]) -> list:
+        """[stale bits, [(sensor values, successor or -1, [broken mixed safety
+        assumptions], justice mask of the step)], whether any move breaks an assumption or
+        has no successor] (a list: `explore` clears the last item once it has recorded
+        them, since `_violation` keeps only the first of each)."""
         key = (s, remote)
         got = self._moves.get(key)
         if got is None:
             m = self.m
             moves: list[Move] = []
             now = m.values[s]
+            now_key = self._now_keys.get(s)
+            if now_key is None:
+                now_key = self._now_keys[s] = tuple(now.get(v) for v in self._now_vars)
             if not m.allowed[s]:
                 moves.append((None, -1, [], 0))      # the environment has no move
             for sensors in m.allowed[s]:
                 t = m.succ[s].get((sensors, remote), -1)
-                nxt = m.next_inputs(sensors, remote)
-                broken = [a for a in self.safety if not a.test(now, nxt)]
+                broken = self._broken.get((now_key, sensors, remote))
+                if broken is None:
+                    nxt = self._inputs.get((sensors, remote))
+                    if nxt is None:
+                        nxt = self._inputs[sensors, remote] = m.next_inputs(sensors, remote)
+                    broken = [a for a in self.safety if not a.test(now, nxt)]
+                    self._broken[now_key, sensors, remote] = broken
                 moves.append((sensors, t, broken, self.justice_mask(s, t) if t >= 0 else 0))
-            got = self._moves[key] = (m.stale(s, remote) << self.offset, moves)
+            bad = any(broken or t < 0 for _, t, broken, _ in moves)
+            got = self._moves[key] = [m.stale(s, remote) << self.offset, moves, bad]
         return got
 
     def justice_mask(self, s: int, t: int) -> int:

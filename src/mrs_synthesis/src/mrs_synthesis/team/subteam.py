@@ -41,7 +41,7 @@ if TYPE_CHECKING:
 Team = frozenset[str]
 What = tuple[str, int]     # (robot, assumption index or DEADLOCK)
 
-SWITCH = 200_000   # team states an explicit product may have before BDDs take over
+SWITCH = 50_000    # team states an explicit product may have before BDDs take over
 
 
 def cone(name: str, members: Iterable[Member]) -> Team:
