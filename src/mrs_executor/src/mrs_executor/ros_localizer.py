@@ -6,6 +6,8 @@ Subscribes:
   scan (sensor_msgs/LaserScan, frame R/base_scan)    one filter step per scan
   initialpose (geometry_msgs/PoseWithCovarianceStamped, map frame)  resets the filter
   /map (nav_msgs/OccupancyGrid, latched)             unless ~map names a file
+  /tf, /tf_static                                    only until the laser's pose in
+                                                     R/base_link is known (static)
 A message with a pose, covariance or scan geometry that is not finite (or a covariance
 that is not symmetric positive semi-definite) is rejected with a warning on rosout that
 counts the rejections; the filter keeps its last good estimate.
@@ -238,8 +240,15 @@ class LocalizerNode:
                               self.filter.particles.copy())
 
     def laser_pose(self, frame):
-        """The laser's (x, y, yaw) in the robot frame (static; looked up once)."""
+        """The laser's (x, y, yaw) in the robot frame (static; looked up once per frame).
+
+        Nothing else here reads tf, so the listener is dropped once the pose is known and
+        made again only for a scan of a new frame: `/tf` carries every robot's odometry at
+        the bridge's odometry rate and every localizer's map -> odom, about 0.2 ms of CPU
+        per message in a rospy process (docs/missions.md, "Mission speed")."""
         if frame not in self.laser_poses:
+            if self.tf_listener is None:
+                self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
             try:
                 tf = self.tf_buffer.lookup_transform(self.node.base_frame_id, frame,
                                                      rospy.Time(0), rospy.Duration(1.0))
@@ -249,6 +258,8 @@ class LocalizerNode:
                                        self.node.base_frame_id, frame, exc)
                 return None
             self.laser_poses[frame] = pose_of(tf.transform)
+            self.tf_listener.unregister()
+            self.tf_listener = None
         return self.laser_poses[frame]
 
     def publish_estimate(self, stamp, pose, covariance, cloud):
