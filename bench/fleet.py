@@ -39,19 +39,13 @@ import os
 import subprocess
 import sys
 import tempfile
-import threading
-import time
 from pathlib import Path
-
-import psutil
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "bench"))
 
 from common import Results  # noqa: E402
-from mission import label  # noqa: E402
-
-KINDS = ("bridge", "executor", "localizer", "navigator", "recorder", "roscore", "runner")
+from sampling import KINDS, kind, run_sampled  # noqa: E402
 
 SYNTH = """
 import json, resource, sys, time
@@ -105,100 +99,16 @@ def run_json(code, args, timeout):
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def kind(lab):
-    """The process kind of a label of bench/mission.py (`R1/localizer`, `sim_bridge`, ...)."""
-    lab = lab or ""
-    for k in ("executor", "localizer", "navigator"):
-        if lab.endswith("/" + k) or lab == k:
-            return k
-    if "bridge" in lab:
-        return "bridge"
-    if "record" in lab:
-        return "recorder"
-    if lab.startswith("roscore"):
-        return "roscore"
-    if lab == "run_mission":
-        return "runner"
-    return "other"
-
-
-class Sampler:
-    """CPU seconds and resident memory of the runner and every descendant, sampled until
-    they are gone; `mark(name)` keeps the CPU seconds of every process at that moment."""
-
-    def __init__(self, root_pid):
-        self.root = psutil.Process(root_pid)
-        self.cpu, self.kinds, self.marks = {}, {}, {}
-        self.peak_rss, self.peak_by_kind = 0, {}
-
-    def sample(self):
-        try:
-            procs = [self.root] + self.root.children(recursive=True)
-        except psutil.NoSuchProcess:
-            return
-        rss, by_kind = 0, {}
-        for p in procs:
-            try:
-                t, mem = p.cpu_times(), p.memory_info().rss
-                if p.pid not in self.kinds:
-                    self.kinds[p.pid] = kind(label(p))
-            except (psutil.NoSuchProcess, psutil.AccessDenied):
-                continue
-            self.cpu[p.pid] = t.user + t.system
-            rss += mem
-            by_kind[self.kinds[p.pid]] = by_kind.get(self.kinds[p.pid], 0) + mem
-        self.peak_rss = max(self.peak_rss, rss)
-        for k, v in by_kind.items():
-            self.peak_by_kind[k] = max(self.peak_by_kind.get(k, 0), v)
-
-    def mark(self, name):
-        self.sample()
-        self.marks[name] = dict(self.cpu)
-
-    def window(self, start, end):
-        """{kind: (CPU seconds between two marks, processes)}."""
-        a, b = self.marks.get(start, {}), self.marks.get(end, self.cpu)
-        out = {}
-        for pid, cpu in b.items():
-            k = self.kinds.get(pid, "other")
-            sec, count = out.get(k, (0.0, 0))
-            out[k] = (sec + cpu - a.get(pid, 0.0), count + 1)
-        return out
-
-
 def run_mission(paths, out, duration, wall_timeout):
     """(whole wall [s], mission wall [s], simulated [s], Sampler) of one uncapped mission."""
     cmd = ["rosrun", "mrs_mission", "run_mission", paths["spec"], "--scenario",
            paths["scenario"], "--out", str(out), "--real-time-factor", "0", "--duration",
            str(duration), "--startup-timeout", "900", "--wall-timeout", str(wall_timeout)]
-    marks, lines = {}, []
-    t0 = time.monotonic()
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            cwd=ROOT)
-    sampler = Sampler(proc.pid)
-
-    def reader():
-        for text in proc.stdout:
-            lines.append(text)
-            if text.startswith("== recording"):
-                marks["start"] = time.monotonic()
-                sampler.mark("start")
-            elif " end: " in text and "end" not in marks:
-                marks["end"] = time.monotonic()
-                marks["sim_end"] = float(text.split()[0])
-                sampler.mark("end")
-
-    thread = threading.Thread(target=reader, daemon=True)
-    thread.start()
-    while proc.poll() is None:
-        sampler.sample()
-        time.sleep(0.5)
-    thread.join(10)
-    wall = time.monotonic() - t0
-    if proc.returncode != 0 or "end" not in marks:
-        sys.stdout.write("".join(lines[-40:]))
-        raise SystemExit(f"run_mission failed (exit status {proc.returncode})")
-    return wall, marks["end"] - marks["start"], marks["sim_end"], sampler
+    run = run_sampled(cmd, ROOT)
+    if run.returncode != 0 or "end" not in run.marks:
+        sys.stdout.write("".join(run.lines[-40:]))
+        raise SystemExit(f"run_mission failed (exit status {run.returncode})")
+    return run.wall, run.marks["end"] - run.marks["start"], run.marks["sim_end"], run.sampler
 
 
 def measure(results, n, layout, args, workdir):
@@ -233,7 +143,7 @@ def measure(results, n, layout, args, workdir):
 def mission(results, case, paths, out, args):
     wall, mwall, sim, sampler = run_mission(paths, out, args.duration, args.wall_timeout)
     load = load1()
-    windows = sampler.window("start", "end")
+    windows = sampler.cpu(kind, "start", "end")
     total = sum(sec for sec, _ in windows.values())
     results.add(case, "wall_s", round(wall, 1), "s", load1=load)
     results.add(case, "mission_wall_s", round(mwall, 1), "s", load1=load)

@@ -34,16 +34,13 @@ import os
 import subprocess
 import sys
 import tempfile
-import threading
-import time
 from pathlib import Path
-
-import psutil
 
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT / "bench"))
 
 from common import Results  # noqa: E402
+from sampling import run_sampled  # noqa: E402
 
 SPECS = ROOT / "specs"
 # mission name: (spec, scenario, run_mission arguments to end it)
@@ -55,60 +52,6 @@ MISSIONS = {
 }
 
 
-def label(proc):
-    """A node name for a process of the mission (R1/localizer, roscore/rosmaster, ...)."""
-    try:
-        cmd = proc.cmdline()
-    except (psutil.NoSuchProcess, psutil.AccessDenied):
-        return None
-    text = " ".join(cmd)
-    if "catkin_find" in text or "rospack" in text or (cmd and cmd[0] == "find"):
-        return "rosrun (finding executables)"
-    name = ns = None
-    for arg in cmd:
-        if arg.startswith("__name:="):
-            name = arg.split(":=", 1)[1]
-        elif arg.startswith("__ns:="):
-            ns = arg.split(":=", 1)[1].strip("/")
-    if name:
-        return f"{ns}/{name}" if ns else name
-    for key in ("rosmaster", "rosout", "roscore"):
-        if key in text:
-            return f"roscore/{key}" if key != "roscore" else "roscore"
-    if "run_mission" in text:
-        return "run_mission"
-    return os.path.basename(cmd[0]) if cmd else None
-
-
-class Sampler:
-    """CPU seconds of the runner and every descendant, sampled until they are gone (the
-    last sample of a process is what it used)."""
-
-    def __init__(self, root_pid):
-        self.root = psutil.Process(root_pid)
-        self.cpu = {}          # pid -> (label, user + system [s])
-
-    def sample(self):
-        try:
-            procs = [self.root] + self.root.children(recursive=True)
-        except psutil.NoSuchProcess:
-            return
-        for p in procs:
-            try:
-                t = p.cpu_times()
-                lab = self.cpu.get(p.pid, (None, 0))[0] or label(p)
-                self.cpu[p.pid] = (lab, t.user + t.system)   # children's are their own rows
-            except (psutil.NoSuchProcess, psutil.AccessDenied):
-                continue
-
-    def by_node(self):
-        out = {}
-        for lab, cpu in self.cpu.values():
-            key = lab or "(short-lived processes)"
-            out[key] = out.get(key, 0.0) + cpu
-        return out
-
-
 def run_case(mission, semantics, cap, duration, workdir):
     spec, scenario, ending = MISSIONS[mission]
     out = Path(workdir) / f"{mission}_{semantics}_cap{cap:g}"
@@ -118,37 +61,18 @@ def run_case(mission, semantics, cap, duration, workdir):
            "--real-time-factor", str(cap), "--semantics", semantics]
     if "--duration" not in ending:
         cmd += ["--duration", str(duration)]
-    marks, lines = {}, []
-    t0 = time.monotonic()
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.STDOUT, text=True,
-                            cwd=ROOT)
-
-    def reader():
-        for text in proc.stdout:
-            lines.append(text)
-            if text.startswith("== recording"):
-                marks["start"] = time.monotonic()
-            elif " end: " in text:
-                marks["end"] = time.monotonic()
-                marks["sim_end"] = float(text.split()[0])
-
-    thread = threading.Thread(target=reader, daemon=True)
-    thread.start()
-    sampler = Sampler(proc.pid)
-    while proc.poll() is None:
-        sampler.sample()
-        time.sleep(0.5)
-    thread.join(10)
-    wall = time.monotonic() - t0
-    if proc.returncode != 0 or "end" not in marks:
-        sys.stdout.write("".join(lines[-40:]))
-        raise SystemExit(f"run_mission failed (exit status {proc.returncode})")
+    run = run_sampled(cmd, ROOT)
+    if run.returncode != 0 or "end" not in run.marks:
+        sys.stdout.write("".join(run.lines[-40:]))
+        raise SystemExit(f"run_mission failed (exit status {run.returncode})")
     report_dir = out / "report"
     subprocess.run(["rosrun", "mrs_mission", "mission_report", str(bag), "-o", str(report_dir)],
                    check=True, capture_output=True, cwd=ROOT)
     with open(report_dir / "report.json") as f:
         summary = json.load(f)
-    return wall, marks, sampler.by_node(), summary
+    cpu = {lab: sec for lab, (sec, _) in run.sampler.cpu(
+        lambda lab: lab or "(short-lived processes)").items()}
+    return run.wall, run.marks, cpu, summary
 
 
 def add_case(results, case, wall, marks, cpu, summary, nodes=True):
