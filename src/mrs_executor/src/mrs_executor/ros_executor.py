@@ -21,6 +21,7 @@ Subscribes:
 tf: fast/slow robots read map -> R/base_link at ~location_rate: the sensed region and
   whether R is inside it (`mrs_executor.location`, the regions of ~regions), inputs of
   the automaton; with ~navigation:=move_base, the robot's pose when a goal is chosen.
+  From /tf, or from ~tf_topic (run_mission gives `tf`: the robot's own) and /tf_static.
 Publishes:
   props        mrs_msgs/Propositions  latched: R's actions (not the auxiliary outputs),
                                       region and state id; all actions false and state -1
@@ -55,7 +56,7 @@ Params:
   ~enter_margin (float, 0.05), ~exit_margin (float, 0.02) [m], ~sigmas (float, 2.0):
                               fast/slow: inside a region means deeper than the margin plus
                               sigmas x the position std (`mrs_executor.location`)
-  ~global_frame (str, "map"), ~base_frame (str, "R/base_link")
+  ~global_frame (str, "map"), ~base_frame (str, "R/base_link"), ~tf_topic (str, "/tf")
   ~navigation (str, "navigate")  navigate | move_base: the action the robot is driven by
   ~robot_radius (0.105 m), ~footprint_padding (0.03 m), ~region_margin (0.4 m),
   ~keep_to_regions (true): move_base only, as the navigator's parameters of the same
@@ -115,6 +116,7 @@ from .navigation.costmap import Costmap
 from .navigation.goals import pose_goal
 from .navigation.pose2d import quaternion_from_yaw, yaw_from_quaternion
 from .ros_handlers import make_bindings
+from .ros_nav_common import listen_tf
 from .runtime import LOOKUPS, POLICIES, Execute, Navigate, Phase, Runtime, Stop, message_problem
 
 REASONS = {getattr(NavigateResult, k): k for k in
@@ -149,6 +151,7 @@ class Config:
     sigmas: float = param(2.0, at_least=0)
     global_frame: str = "map"
     base_frame: str = ""              # default: "<robot>/base_link"
+    tf_topic: str = "/tf"             # where the robot's transforms come from
     navigation: str = param("navigate", choices=NAVIGATIONS)
     robot_radius: float = param(0.105, at_least=0)          # [m]
     footprint_padding: float = param(0.03, at_least=0)      # [m]
@@ -235,7 +238,7 @@ class ExecutorNode:
                                  f"{', '.join(self.region_map.names)}, the automaton "
                                  f"{', '.join(automaton.regions)}", NODE)
             self.tf_buffer = tf2_ros.Buffer()
-            self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+            self.tf_listener = listen_tf(self.tf_buffer, config.tf_topic)
         if automaton.sensed:
             try:
                 margins = SensorConfig(config.enter_margin, config.exit_margin, config.sigmas)

@@ -14,7 +14,8 @@ counts the rejections; the filter keeps its last good estimate.
 Publishes:
   amcl_pose (geometry_msgs/PoseWithCovarianceStamped)  after every filter update and reset
   particlecloud (geometry_msgs/PoseArray)              after every filter update
-  tf map -> R/odom, on every scan, stamped scan time + ~transform_tolerance (REP 105)
+  tf map -> R/odom, on every scan, stamped scan time + ~transform_tolerance (REP 105);
+     with ~robot_tf_topic:=tf also on R/tf, the robot's own tf topic
 Services:
   global_localization (std_srvs/Empty)   spread the particles over the free space
 Params (amcl's names and defaults, see mrs_executor.navigation.mcl.MclConfig):
@@ -25,6 +26,7 @@ Params (amcl's names and defaults, see mrs_executor.navigation.mcl.MclConfig):
   ~initial_pose_y, ~initial_pose_a, ~initial_cov_xx, ~initial_cov_yy, ~initial_cov_aa;
   ~map (str, "": use /map), ~global_frame_id ("map"), ~odom_frame_id ("<ns>/odom"),
   ~base_frame_id ("<ns>/base_link"), ~transform_tolerance (0.1 s), ~tf_broadcast (true),
+  ~robot_tf_topic ("": only /tf),
   ~seed (int, -1: random). Each other ~param given is warned about once at start-up:
   unknown, naming the nearest known one, or amcl's but not implemented
   (mrs_executor.navigation.mcl.AMCL_UNIMPLEMENTED; docs/navigation.md, "Navigation").
@@ -49,6 +51,7 @@ from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty, EmptyResponse
+from tf2_msgs.msg import TFMessage
 
 from mrs_synthesis.node_edge import param_names, parameter_warnings, read_params, run_node
 
@@ -70,6 +73,7 @@ class NodeConfig:
     base_frame_id: str = ""                 # "<ns>/base_link"
     transform_tolerance: float = 0.1        # [s]
     tf_broadcast: bool = True
+    robot_tf_topic: str = ""                # also there ("tf": the robot's own), "": not
     seed: int = -1                          # -1: random
 
 
@@ -143,6 +147,8 @@ class LocalizerNode:
         self.tf_buffer = tf2_ros.Buffer()
         self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
         self.tf_broadcaster = tf2_ros.TransformBroadcaster()
+        self.robot_tf_pub = (rospy.Publisher(node.robot_tf_topic, TFMessage, queue_size=100)
+                             if node.robot_tf_topic else None)
         self.rejected = {"initialpose": 0, "odom": 0, "scan": 0}
         self.pose_pub = rospy.Publisher("amcl_pose", PoseWithCovarianceStamped, queue_size=2,
                                         latch=True)
@@ -228,8 +234,11 @@ class LocalizerNode:
                 self.publish_estimate(msg.header.stamp, estimate.pose, estimate.covariance, cloud)
         if self.node.tf_broadcast and map_to_odom is not None:
             stamp = msg.header.stamp + rospy.Duration(self.node.transform_tolerance)
-            self.tf_broadcaster.sendTransform(transform_msg(
-                self.node.global_frame_id, self.node.odom_frame_id, map_to_odom, stamp))
+            tf = transform_msg(self.node.global_frame_id, self.node.odom_frame_id,
+                               map_to_odom, stamp)
+            self.tf_broadcaster.sendTransform(tf)
+            if self.robot_tf_pub is not None:
+                self.robot_tf_pub.publish(TFMessage([tf]))
 
     # -- helpers ------------------------------------------------------------------------
     def publish_reset(self):

@@ -1,13 +1,17 @@
-"""What the localizer and navigator nodes share: maps from nav_msgs/OccupancyGrid and
-poses from and to tf messages (their `~params`, `ParamError` and logging to rosout are every
-node's: `mrs_synthesis.node_edge`)."""
+"""What the localizer and navigator nodes share: maps from nav_msgs/OccupancyGrid,
+poses from and to tf messages, and a tf listener on a robot's own tf topic (their
+`~params`, `ParamError` and logging to rosout are every node's: `mrs_synthesis.node_edge`)."""
 
 from __future__ import annotations
 
+import threading
+
 import numpy as np
 import rospy
+import tf2_ros
 from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import OccupancyGrid
+from tf2_msgs.msg import TFMessage
 
 from mrs_synthesis.maps.occupancy import OccupancyMap, load_map
 from mrs_synthesis.node_edge import ParamError
@@ -23,6 +27,44 @@ def occupancy_from_msg(msg):
     origin = (info.origin.position.x, info.origin.position.y,
               yaw_from_quaternion(q.x, q.y, q.z, q.w))
     return OccupancyMap(data, info.resolution, origin)
+
+
+def listen_tf(buffer, topic="/tf"):
+    """A tf listener filling `buffer` from `topic` and `/tf_static`: tf2_ros's own
+    listener for `/tf`; for another topic (a robot's own, `tf` in its namespace, where
+    the simulator bridge and its localizer publish only that robot's transforms when
+    run_mission asks them to) one that does what tf2_ros's does, on that topic."""
+    if rospy.resolve_name(topic) == "/tf":
+        return tf2_ros.TransformListener(buffer)
+    return _TopicListener(buffer, topic)
+
+
+class _TopicListener:
+    """tf2_ros.TransformListener with its dynamic transforms read from `topic`."""
+
+    def __init__(self, buffer, topic):
+        self.buffer = buffer
+        self.last_update = rospy.Time.now()
+        self.lock = threading.Lock()
+        self.subs = [rospy.Subscriber(topic, TFMessage, self.on_tf, False),
+                     rospy.Subscriber("/tf_static", TFMessage, self.on_tf, True)]
+
+    def unregister(self):
+        for sub in self.subs:
+            sub.unregister()
+
+    def on_tf(self, msg, static):
+        with self.lock:              # simulated time restarted: forget, as tf2_ros does
+            now = rospy.Time.now()
+            if now < self.last_update:
+                rospy.logwarn("Detected jump back in time of %fs. Clearing TF buffer.",
+                              (self.last_update - now).to_sec())
+                self.buffer.clear()
+            self.last_update = now
+        who = msg._connection_header.get("callerid", "default_authority")
+        store = self.buffer.set_transform_static if static else self.buffer.set_transform
+        for transform in msg.transforms:
+            store(transform, who)
 
 
 def get_map(path, topic="/map", timeout=30.0):

@@ -34,7 +34,8 @@ Services:
                                      a plan on that costmap from start (the robot's pose
                                      when start has no frame) to goal, within tolerance
                                      [m] of a goal in collision; empty when there is none
-Pose: tf map -> <ns>/base_link (the localizer's map -> odom and the odometry tf).
+Pose: tf map -> <ns>/base_link (the localizer's map -> odom and the odometry tf), read
+from /tf, or from ~tf_topic (run_mission gives `tf`: the robot's own, /R1/tf) and /tf_static.
 Params:
   ~regions (str, "")  regions file; its map is the navigator's map unless ~map is set
   ~map (str, "")      map_server YAML file
@@ -43,7 +44,8 @@ Params:
   ~inflation_radius (0.55 m), ~cost_scaling_factor (5.0), ~cost_factor (3.0),
   ~search ("dijkstra"|"astar"), ~obstacle_range (2.5 m),
   ~obstacle_min_map_distance (0.2 m), ~obstacle_rate (5.0 Hz),
-  ~costmap_publish_frequency (1.0 Hz; 0: the costmap topic only at start);
+  ~costmap_publish_frequency (1.0 Hz; 0: the costmap topic only at start),
+  ~tf_topic ("/tf");
   the follower's ~max_vel_x, ~max_vel_theta, ~acc_lim_x, ~acc_lim_theta, ~lookahead,
   ~rotate_in_place_angle, ~turn_gain, ~xy_goal_tolerance, ~yaw_goal_tolerance
   (mrs_executor.navigation.follower.FollowerConfig) and the state machine's
@@ -91,7 +93,7 @@ from .navigation.follower import FollowerConfig
 from .navigation.navigator import Goal, Navigator, NavigatorConfig
 from .navigation.planner import SEARCHES, GridPlanner
 from .navigation.pose2d import compose
-from .ros_nav_common import fill_pose, get_map, pose_of, pose_of_msg, robot_frames
+from .ros_nav_common import fill_pose, get_map, listen_tf, pose_of, pose_of_msg, robot_frames
 
 NODE = "navigator"
 
@@ -117,6 +119,7 @@ class NodeConfig:
     obstacle_min_map_distance: float = 0.2        # [m]
     obstacle_rate: float = param(5.0, above=0)    # [Hz]
     costmap_publish_frequency: float = param(1.0, at_least=0)   # [Hz]; 0: at start only
+    tf_topic: str = "/tf"                         # where the robot's transforms come from
 
 
 def known_parameters() -> set[str]:
@@ -166,7 +169,7 @@ class NavigatorNode:
         self.position_std = None
         self.last_observed = None
         self.tf_buffer = tf2_ros.Buffer()
-        self.tf_listener = tf2_ros.TransformListener(self.tf_buffer)
+        self.tf_listener = listen_tf(self.tf_buffer, node.tf_topic)
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.gate = CommandGate(self._publish_twist)
         self.rejected = 0

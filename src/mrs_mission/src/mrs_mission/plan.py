@@ -42,6 +42,11 @@ LOCALIZER_PARAMS = (
 )
 
 INFO_TOPIC = "/mission/info"
+# Each robot's own tf topic (/R1/tf) in a simulated mission: the bridge publishes R1's
+# odometry transform there too, and R1's localizer its map -> odom, so R1's navigator and
+# executor listen to R1's transforms only instead of the whole team's /tf (a rospy node
+# pays about 0.2 ms per /tf message: docs/missions.md, "Mission speed"). /tf keeps them all.
+ROBOT_TF = "tf"
 # [m] the navigators' arrival depth: deeper than an executor needs to sense a robot inside
 # a region (mrs_executor.location: 0.05 m + 2 standard deviations of the localization,
 # 4-7 cm on the missions), so a navigation ends after the sensed region has changed
@@ -185,39 +190,47 @@ def bridge(config: MissionConfig) -> PlannedProcess:
             param("scenario", os.path.abspath(config.scenario)),
             param("real_time_factor", float(config.real_time_factor)),
             param("seed", config.seed), param("wait_for", recorded),
-            param("wait_for_node", RECORDER_NODE)]
+            param("wait_for_node", RECORDER_NODE), param("robot_tf_topic", ROBOT_TF)]
     argv += [param(k, v) for k, v in config.bridge_params]
     spec = ProcessSpec("sim_bridge", tuple(argv), "bridge", node="/sim_bridge")
     return PlannedProcess(spec, ReadyCheck("/sim_bridge", publishes=("/clock", *gates)))
 
 
 def localizer(config: MissionConfig, robot: RobotPlan, index: int,
-              params: Sequence[tuple[str, Any]] = LOCALIZER_PARAMS) -> PlannedProcess:
+              params: Sequence[tuple[str, Any]] = LOCALIZER_PARAMS,
+              robot_tf: bool = False) -> PlannedProcess:
     """The localizer of `robot`, starting at its pose; `params`: its other ~params (by
-    default the settings for the bridge's noise)."""
+    default the settings for the bridge's noise); `robot_tf`: it also publishes its
+    map -> odom on the robot's own tf topic (`ROBOT_TF`)."""
     x, y, yaw = robot.pose
     node = f"/{robot.name}/localizer"
     argv = ["rosrun", "mrs_executor", "localizer", f"__ns:=/{robot.name}", "__name:=localizer",
             param("initial_pose_x", float(x)), param("initial_pose_y", float(y)),
             param("initial_pose_a", float(yaw)), param("seed", config.seed + index)]
     argv += [param(k, v) for k, v in params]
+    if robot_tf:
+        argv.append(param("robot_tf_topic", ROBOT_TF))
     spec = ProcessSpec(f"{robot.name}_localizer", tuple(argv), "localizer", robot.name, node)
     return PlannedProcess(spec, ReadyCheck(node, publishes=(f"/{robot.name}/amcl_pose",),
                                            subscribes=(f"/{robot.name}/scan",)))
 
 
-def navigator(config: MissionConfig, robot: RobotPlan) -> PlannedProcess:
+def navigator(config: MissionConfig, robot: RobotPlan, robot_tf: bool = False) -> PlannedProcess:
+    """The navigator of `robot`; `robot_tf`: it reads tf from the robot's own topic."""
     node = f"/{robot.name}/navigator"
     argv = ["rosrun", "mrs_executor", "navigator", f"__ns:=/{robot.name}", "__name:=navigator",
             param("regions", os.path.abspath(config.regions)),
             param("robot_radius", float(robot.radius)),
             param("max_vel_x", float(config.max_vel_x)),
             param("arrival_margin", ARRIVAL_MARGIN)]
+    if robot_tf:
+        argv.append(param("tf_topic", ROBOT_TF))
     spec = ProcessSpec(f"{robot.name}_navigator", tuple(argv), "navigator", robot.name, node)
     return PlannedProcess(spec, ReadyCheck(node, subscribes=(f"/{robot.name}/navigate/goal",)))
 
 
-def executor(config: MissionConfig, robot: RobotPlan) -> PlannedProcess:
+def executor(config: MissionConfig, robot: RobotPlan, robot_tf: bool = False) -> PlannedProcess:
+    """The executor of `robot`; `robot_tf`: it reads tf from the robot's own topic."""
     node = f"/{robot.name}/executor"
     argv = ["rosrun", "mrs_executor", "executor", f"__ns:=/{robot.name}", "__name:=executor",
             param("robot", robot.name), param("automaton", os.path.abspath(robot.automaton)),
@@ -229,6 +242,8 @@ def executor(config: MissionConfig, robot: RobotPlan) -> PlannedProcess:
         argv.append(param("sensors", list(robot.sensors)))
     if robot.mobile and robot.region:
         argv.append(param("region", robot.region))
+    if robot_tf:
+        argv.append(param("tf_topic", ROBOT_TF))
     spec = ProcessSpec(f"{robot.name}_executor", tuple(argv), "executor", robot.name, node)
     sensors = (f"/{robot.name}/sensors",) if robot.sensors else ()
     return PlannedProcess(spec, ReadyCheck(node, publishes=(f"/{robot.name}/props",
@@ -248,12 +263,13 @@ def recorder(config: MissionConfig) -> PlannedProcess:
 
 
 def plan_nodes(config: MissionConfig) -> list[PlannedProcess]:
-    """The bridge, then per robot a localizer, a navigator and an executor (start order)."""
+    """The bridge, then per robot a localizer, a navigator and an executor (start order),
+    each robot's on its own tf topic (`ROBOT_TF`)."""
     out = [bridge(config)]
     for i, robot in enumerate(config.robots):
-        out.append(localizer(config, robot, i))
-    out += [navigator(config, r) for r in config.robots]
-    out += [executor(config, r) for r in config.robots]
+        out.append(localizer(config, robot, i, robot_tf=True))
+    out += [navigator(config, r, robot_tf=True) for r in config.robots]
+    out += [executor(config, r, robot_tf=True) for r in config.robots]
     return out
 
 

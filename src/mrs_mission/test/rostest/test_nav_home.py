@@ -1,9 +1,9 @@
 #!/usr/bin/env python3
 """rostest: R1 reaches every region of maps/home through /R1/navigate, and the localizer's
 map -> R1/base_link stays within 0.15 m of /R1/ground_truth the whole way; an unknown
-region is INVALID_GOAL; a cancel stops the robot; the tf tree is REP 105's, and the
-localizer subscribes to no tf once it has the laser's pose; the global_localization
-service and /R1/initialpose reset the filter."""
+region is INVALID_GOAL; a cancel stops the robot; the tf tree is REP 105's, the
+localizer subscribes to no tf once it has the laser's pose and the navigator reads R1's
+own /R1/tf; the global_localization service and /R1/initialpose reset the filter."""
 
 import math
 import sys
@@ -113,16 +113,21 @@ class TestNavigationOnHome(unittest.TestCase):
         self.assertEqual(frames["R1/odom"]["parent"], "map")
         self.assertEqual(frames["R1/base_link"]["parent"], "R1/odom")
 
-    def test_4b_the_localizer_reads_tf_only_for_the_laser_pose(self):
+    def test_4b_tf_topics_the_localizer_and_navigator_use(self):
         # after the first scan (the route of test_1 ran on it) the localizer is no
-        # subscriber of /tf or /tf_static, and it still publishes map -> R1/odom
+        # subscriber of /tf or /tf_static, and it publishes map -> R1/odom on /tf and on
+        # R1's own /R1/tf, where the bridge puts R1's odometry too and which the navigator
+        # (~tf_topic:=tf) reads instead of /tf: the route of test_1 was driven on it
         state = rosgraph.masterapi.Master("/test_nav_home").getSystemState()
-        subscribers = {topic: nodes for topic, nodes in state[1]}
+        publishers = {topic: set(nodes) for topic, nodes in state[0]}
+        subscribers = {topic: set(nodes) for topic, nodes in state[1]}
         for topic in ("/tf", "/tf_static"):
-            self.assertNotIn("/R1/localizer", subscribers.get(topic, []), topic)
-        self.assertIn("/R1/navigator", subscribers["/tf"])
-        publishers = {topic: nodes for topic, nodes in state[0]}
-        self.assertIn("/R1/localizer", publishers["/tf"])
+            self.assertNotIn("/R1/localizer", subscribers.get(topic, set()), topic)
+        self.assertNotIn("/R1/navigator", subscribers["/tf"])
+        self.assertIn("/R1/navigator", subscribers["/R1/tf"])
+        self.assertIn("/R1/navigator", subscribers["/tf_static"])
+        self.assertLessEqual({"/R1/localizer", "/sim_bridge"}, publishers["/R1/tf"])
+        self.assertLessEqual({"/R1/localizer", "/sim_bridge"}, publishers["/tf"])
 
     def test_5_global_localization_and_initial_pose(self):
         poses = []

@@ -93,6 +93,17 @@ def test_command_lines(config):
             "_sensors:=[Waste]", "_region:=Yard"} <= set(ex1)
     assert not any(a.startswith("_region:=") for a in ex3)     # R3 does not move
     assert nodes["R1_executor"].node == "/R1/executor"
+    # each robot's transforms also on its own tf topic, which its navigator and executor read
+    assert "_robot_tf_topic:=tf" in bridge and "_robot_tf_topic:=tf" in loc
+    assert "_tf_topic:=tf" in nav and "_tf_topic:=tf" in ex1 and "_tf_topic:=tf" in ex3
+
+
+def test_without_the_simulator_the_nodes_keep_to_tf(config):
+    # plan.localizer, navigator and executor as robots.py starts them for a robot of its own
+    robot = config.robots[0]
+    for spec in (plan.localizer(config, robot, 0).spec, plan.navigator(config, robot).spec,
+                 plan.executor(config, robot).spec):
+        assert not any("tf_topic:=" in a for a in spec.argv), spec.argv
 
 
 def test_the_recorder_records_everything_the_report_needs_ground_truth_last(config):

@@ -35,6 +35,7 @@ class BridgeConfig:
     queue_size: int = param(0, at_least=0)    # 0: publish synchronously (fastest)
     wait_for: tuple[str, ...] = param((), kind="a list of topic names")  # subscribed before time starts
     wait_for_node: str = ""       # when set, the subscriber must be this node
+    robot_tf_topic: str = ""      # also each robot's odom tf on R/<this> ("tf"); "": not
     sim: SimConfig = SimConfig()
 
 

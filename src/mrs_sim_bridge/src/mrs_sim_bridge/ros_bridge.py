@@ -21,6 +21,9 @@ Per robot R of the scenario (frames R/odom, R/base_link, R/base_scan):
               /R/scan          sensor_msgs/LaserScan at ~scan_rate (miss: +inf)
               /R/ground_truth  nav_msgs/Odometry in `map`, at ~ground_truth_rate
               /R/sensors       mrs_msgs/Propositions, on change and at ~sensor_rate
+              /R/tf            with ~robot_tf_topic:=tf, tf2_msgs/TFMessage: R's
+                               odom -> base_link alone, with odometry (each robot's
+                               nodes can then listen to their own transforms only)
 Shared:       /clock (rosgraph_msgs/Clock, every 1 / ~clock_rate s of simulated time),
               /tf (R/odom -> R/base_link, every robot in one message, with odometry),
               /tf_static (R/base_link -> R/base_scan, latched), /map (latched),
@@ -32,7 +35,7 @@ It does not publish map -> R/odom (the localizer does).
 Params: ~scenario (required), ~map (override), ~real_time_factor (0 = as fast as the
 CPU allows), ~duration [s] (0 = forever), ~seed, ~gui, ~wait_for (topics that need a
 subscriber before time starts), ~wait_for_node (that subscriber must be this node),
-~queue_size (0 = synchronous publishing), the rates
+~queue_size (0 = synchronous publishing), ~robot_tf_topic ("" = none), the rates
 ~physics_rate ~clock_rate ~odom_rate ~ground_truth_rate ~scan_rate ~sensor_rate
 ~scenario_rate [Hz], the laser ~scan_beams ~scan_range_min ~scan_range_max ~scan_noise
 ~scan_height ~scan_angle_min ~scan_fov, and the odometry errors ~odom_scale_error
@@ -110,6 +113,13 @@ class Bridge:
         self.msgs = [rm.RobotMessages(n, config.sim.laser, config.sim.scan_rate)
                      for n in self.names]
         self.tf_msg = TFMessage([m.tf for m in self.msgs])
+        self.robot_tf = []           # (publisher, TFMessage of that robot's transform)
+        if config.robot_tf_topic:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", SyntaxWarning)
+                self.robot_tf = [(rospy.Publisher(f"{n}/{config.robot_tf_topic}", TFMessage,
+                                                  queue_size=queue), TFMessage([m.tf]))
+                                 for n, m in zip(self.names, self.msgs)]
         self.clock_msg = Clock()
         self.sets_rostime = own_the_clock()
         self.rejected = collections.Counter()     # (topic kind, robot) -> messages rejected
@@ -183,6 +193,8 @@ class Bridge:
             for r, m in zip(sim.robots, self.msgs):
                 self.pub[r.name]["odom"].publish(m.fill_odom(t, r.odometry, sim.dt))
             self.pub_tf.publish(self.tf_msg)
+            for pub, msg in self.robot_tf:
+                pub.publish(msg)
         if step.ground_truth:
             for r, m in zip(sim.robots, self.msgs):
                 self.pub[r.name]["truth"].publish(m.fill_truth(t, r))
