@@ -39,32 +39,17 @@ def listen_tf(buffer, topic="/tf"):
     return _TopicListener(buffer, topic)
 
 
-class _TopicListener:
-    """tf2_ros.TransformListener with its dynamic transforms read from `topic`."""
+class _TopicListener(tf2_ros.TransformListener):
+    """tf2_ros's listener with its dynamic transforms read from `topic` instead of /tf:
+    its callbacks (the authority, the reset when time jumps back) and `unregister` are
+    tf2_ros's; only the subscriptions, which its constructor makes to /tf, are made here."""
 
-    def __init__(self, buffer, topic):
+    def __init__(self, buffer, topic):     # not super().__init__: it subscribes to /tf
         self.buffer = buffer
         self.last_update = rospy.Time.now()
-        self.lock = threading.Lock()
-        self.subs = [rospy.Subscriber(topic, TFMessage, self.on_tf, False),
-                     rospy.Subscriber("/tf_static", TFMessage, self.on_tf, True)]
-
-    def unregister(self):
-        for sub in self.subs:
-            sub.unregister()
-
-    def on_tf(self, msg, static):
-        with self.lock:              # simulated time restarted: forget, as tf2_ros does
-            now = rospy.Time.now()
-            if now < self.last_update:
-                rospy.logwarn("Detected jump back in time of %fs. Clearing TF buffer.",
-                              (self.last_update - now).to_sec())
-                self.buffer.clear()
-            self.last_update = now
-        who = msg._connection_header.get("callerid", "default_authority")
-        store = self.buffer.set_transform_static if static else self.buffer.set_transform
-        for transform in msg.transforms:
-            store(transform, who)
+        self.last_update_lock = threading.Lock()
+        self.tf_sub = rospy.Subscriber(topic, TFMessage, self.callback)
+        self.tf_static_sub = rospy.Subscriber("/tf_static", TFMessage, self.static_callback)
 
 
 def get_map(path, topic="/map", timeout=30.0):
