@@ -68,7 +68,8 @@ class Sampler:
 
     def __init__(self, root_pid):
         self.root = psutil.Process(root_pid)
-        self.labels, self.cpu_s, self.marks = {}, {}, {}   # per pid; marks: name -> cpu_s
+        self.labels, self.kinds, self.cpu_s = {}, {}, {}   # per pid
+        self.marks = {}                                     # name -> cpu_s at that moment
         self.peak_rss, self.peak_by_kind = 0, {}
         self.lock = threading.Lock()          # `mark` runs in the output reader's thread
 
@@ -83,12 +84,13 @@ class Sampler:
                 try:
                     t, mem = p.cpu_times(), p.memory_info().rss
                     if self.labels.get(p.pid) is None:
-                        self.labels[p.pid] = label(p)
+                        self.labels[p.pid] = lab = label(p)
+                        self.kinds[p.pid] = kind(lab)
                 except (psutil.NoSuchProcess, psutil.AccessDenied):
                     continue
                 self.cpu_s[p.pid] = t.user + t.system        # children's are their own rows
                 rss += mem
-                k = kind(self.labels[p.pid])
+                k = self.kinds[p.pid]
                 by_kind[k] = by_kind.get(k, 0) + mem
             self.peak_rss = max(self.peak_rss, rss)
             for k, v in by_kind.items():
