@@ -54,6 +54,11 @@ class TestMoveBase(unittest.TestCase):
         cls.simple = rospy.Publisher("/R1/move_base_simple/goal", PoseStamped, queue_size=1)
         cls.tf = tf2_ros.Buffer()
         cls.tf_listener = tf2_ros.TransformListener(cls.tf)
+        # make_plan with no start frame plans from the robot's pose on tf: wait until the
+        # localizer's first map -> R1/odom (and the first ground truth) are out
+        assert cls.tf.can_transform("map", "R1/base_link", rospy.Time(0),
+                                    rospy.Duration(60.0)), "no tf map -> R1/base_link"
+        assert rospy.wait_for_message("/R1/ground_truth", Odometry, timeout=60.0)
 
     @classmethod
     def on_truth(cls, msg):
