@@ -107,6 +107,7 @@ from mrs_synthesis.node_edge import (
     run_node,
 )
 
+from . import ros_clock
 from .automaton import CERTAIN, Automaton, load_automaton
 from .handlers import BindingError, Dispatcher, parse_bindings
 from .location import RegionSensor, SensorConfig
@@ -273,13 +274,13 @@ class ExecutorNode:
         if self.sensor is not None:
             rospy.Subscriber("amcl_pose", PoseWithCovarianceStamped, self._on_amcl_pose,
                              queue_size=5)
-            rospy.Timer(rospy.Duration(1.0 / self.config.location_rate), self._on_location)
+            ros_clock.timer(1.0 / self.config.location_rate, self._on_location)
         if self.nav is not None:
             self._wait_for_navigation()
         while not rospy.is_shutdown() and \
                 self.props_pub.get_num_connections() < self.config.wait_for_subscribers:
             rospy.sleep(0.05)
-        rospy.Timer(rospy.Duration(1.0 / self.config.rate), self._on_tick)
+        ros_clock.timer(1.0 / self.config.rate, self._on_tick)
         with self.lock:
             self._started = True     # inputs were recorded meanwhile; now they are stepped on
             self._guarded(lambda: self.runtime.step(rospy.get_time(), "start"))

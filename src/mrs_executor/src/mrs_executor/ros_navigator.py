@@ -85,6 +85,7 @@ from mrs_synthesis.node_edge import (
     run_node,
 )
 
+from . import ros_clock
 from .navigation import NoPathError
 from .navigation import navigator as nav
 from .navigation.commands import CommandGate
@@ -196,10 +197,11 @@ class NavigatorNode:
             rospy.Service(name, GetPlan, self.on_make_plan)
         self.publish_costmap(force=True)
         if node.costmap_publish_frequency > 0:
-            rospy.Timer(rospy.Duration(1.0 / node.costmap_publish_frequency),
-                        lambda _event: self.publish_costmap())
+            ros_clock.timer(1.0 / node.costmap_publish_frequency,
+                            lambda _event: self.publish_costmap())
         for channel in self.channels:
             channel.server.start()
+            ros_clock.status_on_clock(channel.server)
         rospy.on_shutdown(self.gate.close)      # client hooks run first, while topics are open
 
     def _channel(self, name, action, to_goal, feedback, result):
@@ -339,7 +341,7 @@ class NavigatorNode:
         if problem is not None:
             self.finish(channel, token, problem, self.lookup(self.node.base_frame_id))
             return
-        rate = rospy.Rate(self.node.controller_frequency)
+        rate = ros_clock.Rate(self.node.controller_frequency)
         while not rospy.is_shutdown():
             if channel.server.is_preempt_requested():
                 # a new goal takes over without stopping the robot (re-targeting while

@@ -31,6 +31,7 @@ from mrs_synthesis.node_edge import (
     route_to_rosout,
 )
 
+from . import ros_clock
 from .scripted import ScriptPlayer, Step, parse_script
 
 NODE = "scripted_props"
@@ -79,7 +80,7 @@ def main() -> None:
     player = ScriptPlayer(steps)
     start = rospy.Time.now()
     last_pub = None
-    rate = rospy.Rate(max(config.rate, 20.0))
+    rate = ros_clock.Rate(max(config.rate, 20.0))
     while not rospy.is_shutdown():
         now = rospy.Time.now()
         values, changed = player.advance((now - start).to_sec())

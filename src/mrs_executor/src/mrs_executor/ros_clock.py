@@ -1,0 +1,181 @@
+"""Timers and rates that sleep on the simulated clock without waking at every tick.
+
+    from mrs_executor import ros_clock
+    ros_clock.timer(0.1, callback)          # like rospy.Timer(rospy.Duration(0.1), callback)
+    rate = ros_clock.Rate(10.0)             # like rospy.Rate(10.0)
+    rate.sleep()
+    ros_clock.status_on_clock(server)       # an actionlib server's status timer, the same
+
+Under `/use_sim_time`, rospy wakes every thread sleeping on ROS time at every `/clock`
+message, about 50 us of CPU per sleeper per tick: the navigator had four such threads
+(its control loop, its costmap timer and the status timers of its two action servers)
+and the executor two, each woken 100 times a simulated second (docs/missions.md,
+"Mission speed"). Here the process's sleepers share one callback on rospy's own
+`/clock` subscription (one connection, each message deserialized once), which wakes a
+sleeper only when its deadline has come (`wakeups.Wakeups`); a clock that moves
+backwards wakes them all and they start over from the new time (rospy's `Timer` would
+raise in its thread). On the wall clock these are rospy's own `Timer` and `Rate`.
+
+Callbacks get a `rospy.timer.TimerEvent` and run on the timer's own thread, as with
+rospy. The process has one clock (`/clock` is one per process), made at the first use
+after `rospy.init_node`.
+"""
+
+from __future__ import annotations
+
+import threading
+import time
+from collections.abc import Callable
+from typing import Any
+
+import rospy
+from rosgraph_msgs.msg import Clock
+
+from .wakeups import Wakeups
+
+_POLL = 0.5         # [s of wall time] how often a sleeper looks for a shutdown
+
+
+class SimClock:
+    """The process's sleepers on `/clock`, woken by deadline (`Wakeups`)."""
+
+    def __init__(self) -> None:
+        self.wakeups = Wakeups()
+        # the same topic as rospy's time subscription, so the same connection; rospy's
+        # callback (registered at init_node) has set ROS time when this one runs
+        self._sub = rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=1)
+        rospy.on_shutdown(self.wakeups.wake_all)
+
+    def _on_clock(self, msg: Clock) -> None:
+        self.wakeups.tick(msg.clock.to_nsec())
+
+    def sleep_until(self, deadline: int) -> int | None:
+        """Block until ROS time reaches `deadline` [ns]. Returns ROS time then [ns]
+        (below `deadline` when the clock went back meanwhile), None at shutdown."""
+        done = threading.Event()
+        self.wakeups.add(deadline, done.set)
+        while not done.wait(_POLL):
+            if rospy.is_shutdown():
+                return None
+        return None if rospy.is_shutdown() else rospy.Time.now().to_nsec()
+
+
+_lock = threading.Lock()
+_clock: SimClock | None = None
+
+
+def sim_clock() -> SimClock | None:
+    """The process's `SimClock` under `/use_sim_time`, None on the wall clock."""
+    global _clock
+    if rospy.rostime.is_wallclock():
+        return None
+    with _lock:
+        if _clock is None:
+            _clock = SimClock()
+        return _clock
+
+
+def _stamp(t: int | None) -> rospy.Time | None:
+    return None if t is None else rospy.Time(nsecs=t)
+
+
+def _nsec(seconds: float) -> int:
+    return round(seconds * 1e9)
+
+
+class Timer(threading.Thread):
+    """`rospy.Timer` on a `SimClock`: `callback(TimerEvent)` every `period` [s] of ROS
+    time, on this thread, until `shutdown()` or ROS shuts down. A callback that ends more
+    than a period late skips the missed calls; a clock that went back starts the timer
+    over from the new time."""
+
+    def __init__(self, clock: SimClock, period: float,
+                 callback: Callable[[rospy.timer.TimerEvent], Any]) -> None:
+        super().__init__(daemon=True, name=f"ros_clock.Timer({period:g} s)")
+        if not period > 0:
+            raise ValueError(f"timer period must be positive, got {period!r}")
+        self._clock = clock
+        self._period = _nsec(period)      # [ns], as rospy.Duration counts
+        self._callback = callback
+        self._shutdown = False
+        self.start()
+
+    def shutdown(self) -> None:
+        """Stop calling back (the thread ends at its next deadline)."""
+        self._shutdown = True
+
+    def run(self) -> None:
+        expected = rospy.Time.now().to_nsec() + self._period
+        last_expected = last_real = last_duration = None
+        while not self._shutdown:
+            now = self._clock.sleep_until(expected)
+            if now is None or self._shutdown:
+                return
+            if now < expected:              # the clock went back: start over
+                expected = now + self._period
+                last_expected = last_real = last_duration = None
+                continue
+            started = time.time()
+            self._callback(rospy.timer.TimerEvent(
+                _stamp(last_expected), _stamp(last_real), _stamp(expected), _stamp(now),
+                last_duration))
+            last_duration = time.time() - started
+            last_expected, last_real = expected, now
+            expected += self._period
+            if expected <= now:             # more than a period late: skip to the next
+                expected = now + self._period
+
+
+def timer(period: float, callback: Callable[[rospy.timer.TimerEvent], Any]
+          ) -> Timer | rospy.Timer:
+    """A timer calling `callback` every `period` [s] of ROS time: a `Timer` on the
+    simulated clock, `rospy.Timer` on the wall clock. Both have `shutdown()`."""
+    clock = sim_clock()
+    if clock is None:
+        return rospy.Timer(rospy.Duration(period), callback)
+    return Timer(clock, period, callback)
+
+
+class Rate:
+    """`rospy.Rate(hz)`: `sleep()` until a period [ROS time] after the last wake-up,
+    raising `rospy.ROSInterruptException` at shutdown. A loop more than two periods late
+    starts over from now, as rospy's does; so does one whose clock went back."""
+
+    def __init__(self, hz: float) -> None:
+        if not hz > 0:
+            raise ValueError(f"rate must be positive, got {hz!r}")
+        self._clock = sim_clock()
+        self._rospy = rospy.Rate(hz)       # used on the wall clock
+        self._period = _nsec(1.0 / hz)      # [ns]
+        self._last = rospy.Time.now().to_nsec()
+
+    def sleep(self) -> None:
+        if self._clock is None:
+            self._rospy.sleep()
+            return
+        deadline = self._last + self._period
+        now = rospy.Time.now().to_nsec()
+        if now < deadline and now >= self._last:
+            got = self._clock.sleep_until(deadline)
+            if got is None:
+                raise rospy.ROSInterruptException("ROS shutdown request")
+            now = got
+        if now < self._last or now - deadline > 2 * self._period:
+            self._last = now                # went back, or far behind: start over
+        else:
+            self._last = deadline
+
+
+def status_on_clock(server: Any) -> None:
+    """Move an actionlib server's status timer (a `rospy.Timer` made at `start()`) onto
+    the simulated clock: the same status at the same frequency, without a wake-up at
+    every tick. `server` is a started `SimpleActionServer` or `ActionServer`; nothing
+    changes on the wall clock or when it has no status timer."""
+    inner = getattr(server, "action_server", server)
+    old = getattr(inner, "status_timer", None)
+    clock = sim_clock()
+    if clock is None or old is None or not isinstance(old, rospy.Timer):
+        return
+    old.shutdown()
+    inner.status_timer = Timer(clock, 1.0 / inner.status_frequency,
+                               inner.publish_status_async)
