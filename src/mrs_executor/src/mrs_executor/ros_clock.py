@@ -44,7 +44,14 @@ class SimClock:
         # the same topic as rospy's time subscription, so the same connection; rospy's
         # callback (registered at init_node) has set ROS time when this one runs
         self._sub = rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=1)
-        rospy.on_shutdown(self.wakeups.wake_all)
+        self._closing = False
+        rospy.on_shutdown(self._close)
+
+    def _close(self, _reason: str = "") -> None:
+        # rospy runs this hook before is_shutdown() turns true and before it closes the
+        # topics: the sleepers woken here must see the shutdown, not call back
+        self._closing = True
+        self.wakeups.wake_all()
 
     def _on_clock(self, msg: Clock) -> None:
         self.wakeups.tick(msg.clock.to_nsec())
@@ -55,9 +62,11 @@ class SimClock:
         done = threading.Event()
         self.wakeups.add(deadline, done.set)
         while not done.wait(_POLL):
-            if rospy.is_shutdown():
+            if self._closing or rospy.is_shutdown():
                 return None
-        return None if rospy.is_shutdown() else rospy.Time.now().to_nsec()
+        if self._closing or rospy.is_shutdown():
+            return None
+        return rospy.Time.now().to_nsec()
 
 
 _lock = threading.Lock()
