@@ -94,9 +94,10 @@ def _nsec(seconds: float) -> int:
 
 class Timer(threading.Thread):
     """`rospy.Timer` on a `SimClock`: `callback(TimerEvent)` every `period` [s] of ROS
-    time, on this thread, until `shutdown()` or ROS shuts down. A callback that ends more
-    than a period late skips the missed calls; a clock that went back starts the timer
-    over from the new time."""
+    time, on this thread, until `shutdown()` or ROS shuts down. A callback that runs
+    longer than a period is followed at once by the next, as with rospy; a wake-up more
+    than a period late (the clock jumped ahead) skips the calls missed; a clock that went
+    back starts the timer over from the new time."""
 
     def __init__(self, clock: SimClock, period: float,
                  callback: Callable[[rospy.timer.TimerEvent], Any]) -> None:
@@ -131,7 +132,7 @@ class Timer(threading.Thread):
             last_duration = time.time() - started
             last_expected, last_real = expected, now
             expected += self._period
-            if expected <= now:             # more than a period late: skip to the next
+            if expected <= now:             # woken a period late or more: skip to the next
                 expected = now + self._period
 
 
@@ -168,6 +169,9 @@ class Rate:
             got = self._clock.sleep_until(deadline)
             if got is None:
                 raise rospy.ROSInterruptException("ROS shutdown request")
+            if got < deadline:              # the clock went back meanwhile: start over
+                self._last = got
+                return
             now = got
         if now < self._last or now - deadline > 2 * self._period:
             self._last = now                # went back, or far behind: start over

@@ -100,18 +100,39 @@ class TestRosClock(unittest.TestCase):
         # 10 timer and 20 rate wake-ups in 100 ticks (rospy would wake both at each)
         self.assertTrue(28 <= woken[0] <= 34, woken[0])
 
-    def test_2_a_clock_going_back_restarts_a_timer(self):
-        fired = []
+    def test_2_a_clock_going_back_restarts_a_timer_and_a_rate(self):
+        fired, looped = [], []
         timer = ros_clock.timer(0.1, lambda event: fired.append(rospy.get_time()))
+        stop = threading.Event()
+
+        def loop():
+            rate = ros_clock.Rate(20.0)
+            while not stop.is_set():
+                rate.sleep()
+                looped.append(rospy.get_time())
+        thread = threading.Thread(target=loop, daemon=True)
+        thread.start()
+        time.sleep(0.05)
         self.advance(0.35)
         self.assertEqual(len(fired), 3, fired)
+        before = len(looped)
         self.set_clock(0.5)                 # a restarted simulator
         self.advance(0.25)
         timer.shutdown()
+        stop.set()
+        self.advance(0.1)
+        thread.join(2.0)
         after = [t for t in fired[3:]]
         self.assertEqual(len(after), 2, fired)
         self.assertAlmostEqual(after[0], 0.6, places=5)
         self.assertAlmostEqual(after[1], 0.7, places=5)
+        # the loop goes on from the new time at its period: 0.55, 0.60, ... (a wake-up
+        # at the jump itself, 0.5, starts it over)
+        again = [t for t in looped[before:] if t < 0.76]
+        self.assertTrue(again and 0.5 - 1e-6 <= again[0] < 0.58, looped[before:])
+        self.assertGreaterEqual(len(again), 5, looped[before:])
+        gaps = [b - a for a, b in zip(again[1:], again[2:])]
+        self.assertTrue(all(0.03 < g < 0.07 for g in gaps), again)
 
     def test_3_an_action_servers_status_moves_onto_the_clock(self):
         statuses = []
