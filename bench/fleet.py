@@ -10,13 +10,15 @@ folder; then, each in a process of its own (for its peak memory and a time limit
 - the team check: `check_team` on those automata (sub-teams, BDDs past the limit), cut
   off after `--team-timeout` seconds (then `team_finished` 0);
 - the mission: `rosrun mrs_mission run_mission SPEC --scenario S --real-time-factor 0
-  --duration D` (uncapped, D simulated seconds), every process the runner starts sampled
-  with psutil every 0.5 s: CPU seconds between the start of simulated time ("== recording")
-  and the end of the mission, per process kind (bridge, executor, localizer, navigator,
-  recorder, roscore, runner, other), and the resident memory of all of them together.
+  --duration D --processes-per-robot P` (uncapped, D simulated seconds), every process the
+  runner starts sampled with psutil every 0.5 s: CPU seconds between the start of
+  simulated time ("== recording") and the end of the mission, per process kind (bridge,
+  executor, localizer, navigator, robot: a navigator and executor in one process with
+  P = 2, recorder, roscore, runner, other), and the resident memory of all of them
+  together.
 
     bench/run fleet [--sizes 3,6,10,20] [--layout pairs|chain] [--duration S]
-                    [--team-timeout S] [--no-mission]
+                    [--team-timeout S] [--no-mission] [--processes-per-robot 2|3]
 
 Rows, case `N=n` (and `N=n,kind=K` per process kind): `synthesis_s`, `synthesis_cpu_s`,
 `synthesis_peak_mb`, `automaton_states` (all robots); `team_check_s`, `team_cpu_s`,
@@ -99,11 +101,12 @@ def run_json(code, args, timeout):
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def run_mission(paths, out, duration, wall_timeout):
+def run_mission(paths, out, duration, wall_timeout, processes=3):
     """(whole wall [s], mission wall [s], simulated [s], Sampler) of one uncapped mission."""
     cmd = ["rosrun", "mrs_mission", "run_mission", paths["spec"], "--scenario",
            paths["scenario"], "--out", str(out), "--real-time-factor", "0", "--duration",
-           str(duration), "--startup-timeout", "900", "--wall-timeout", str(wall_timeout)]
+           str(duration), "--startup-timeout", "900", "--wall-timeout", str(wall_timeout),
+           "--processes-per-robot", str(processes)]
     run = run_sampled(cmd, ROOT)
     if run.returncode != 0 or "end" not in run.marks:
         sys.stdout.write("".join(run.lines[-40:]))
@@ -141,7 +144,8 @@ def measure(results, n, layout, args, workdir):
 
 
 def mission(results, case, paths, out, args):
-    wall, mwall, sim, sampler = run_mission(paths, out, args.duration, args.wall_timeout)
+    wall, mwall, sim, sampler = run_mission(paths, out, args.duration, args.wall_timeout,
+                                            args.processes_per_robot)
     load = load1()
     windows = sampler.cpu(kind, "start", "end")
     total = sum(sec for sec, _ in windows.values())
@@ -197,6 +201,8 @@ def main(argv=None):
     p.add_argument("--team-timeout", type=float, default=600.0, help="[s] for one team check")
     p.add_argument("--wall-timeout", type=float, default=1800.0, help="[s] for one mission")
     p.add_argument("--no-mission", action="store_true", help="synthesis and team check only")
+    p.add_argument("--processes-per-robot", type=int, choices=(2, 3), default=3,
+                   help="run_mission's --processes-per-robot (default 3)")
     args = p.parse_args(argv)
     sizes = [int(x) for x in args.sizes.split(",")]
     results = Results("fleet")

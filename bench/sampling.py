@@ -16,7 +16,8 @@ from dataclasses import dataclass
 
 import psutil
 
-KINDS = ("bridge", "executor", "localizer", "navigator", "recorder", "roscore", "runner")
+KINDS = ("bridge", "executor", "localizer", "navigator", "robot", "recorder", "roscore",
+         "runner")
 
 
 def label(proc):
@@ -47,7 +48,7 @@ def label(proc):
 def kind(lab):
     """The process kind of a `label` (`R1/localizer` -> localizer, `sim_bridge` -> bridge)."""
     lab = lab or ""
-    for k in ("executor", "localizer", "navigator"):
+    for k in ("executor", "localizer", "navigator", "robot"):     # robot: parts in one process
         if lab.endswith("/" + k) or lab == k:
             return k
     if "bridge" in lab:

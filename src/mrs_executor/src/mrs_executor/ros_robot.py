@@ -12,7 +12,9 @@ threads on every /clock tick, so three nodes of one robot paid for the clock and
 transforms of the whole team three times (docs/missions.md "Mission speed"). What it
 costs: the parts share one interpreter (one core) and one node name (`/R1/robot`), and a
 part that dies takes the others with it. `run_mission --one-process-per-robot` starts
-robots this way.
+robots this way, and `run_mission --processes-per-robot 2` with the navigator and the
+executor only (the localizer, which needs its own share of the CPU for the scans when
+the clock runs uncapped, stays a process of its own).
 """
 
 from __future__ import annotations

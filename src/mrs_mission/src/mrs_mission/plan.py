@@ -274,21 +274,35 @@ def plan_nodes(config: MissionConfig) -> list[PlannedProcess]:
 
 
 ROBOT_PARTS = ("localizer", "navigator", "executor")
+# run_mission --processes-per-robot N: the parts that share one process
+MERGED_PARTS = {3: (), 2: ("navigator", "executor"), 1: ROBOT_PARTS}
 
 
-def one_process_per_robot(planned: list[PlannedProcess]) -> list[PlannedProcess]:
-    """`planned` with each robot's localizer, navigator and executor merged into one
-    `mrs_executor robot` process (`run_mission --one-process-per-robot`): the same
-    parameters, as a sub-dictionary per part, and the same remappings, which are the
-    process's (so the parts of one robot must not remap one name two ways); the other
-    processes unchanged. The robot's process takes the place of its localizer."""
+def processes_per_robot(planned: list[PlannedProcess], n: int) -> list[PlannedProcess]:
+    """`planned` with each robot's nodes in `n` processes (`run_mission
+    --processes-per-robot N`): 3, a process per node, as planned; 2, the navigator and
+    the executor in one and the localizer on its own; 1, all three in one."""
+    if n not in MERGED_PARTS:
+        raise ValueError(f"processes per robot: {n}; choose from 1, 2, 3")
+    if not MERGED_PARTS[n]:
+        return list(planned)
+    return one_process_per_robot(planned, MERGED_PARTS[n])
+
+
+def one_process_per_robot(planned: list[PlannedProcess],
+                          merged: tuple[str, ...] = ROBOT_PARTS) -> list[PlannedProcess]:
+    """`planned` with the `merged` nodes of each robot (its localizer, navigator and
+    executor by default) in one `mrs_executor robot` process: the same parameters, as a
+    sub-dictionary per part, and the same remappings, which are the process's (so the
+    parts of one robot must not remap one name two ways); the other processes unchanged.
+    The robot's process takes the place of the first of its parts."""
     parts: dict[str, dict[str, PlannedProcess]] = {}
     for p in planned:
-        if p.spec.stage in ROBOT_PARTS:
+        if p.spec.stage in merged:
             parts.setdefault(p.spec.robot, {})[p.spec.stage] = p
     out = []
     for p in planned:
-        if p.spec.stage not in ROBOT_PARTS:
+        if p.spec.stage not in merged:
             out.append(p)
         elif p is next(iter(parts[p.spec.robot].values())):
             out.append(_robot_process(p.spec.robot, parts[p.spec.robot]))

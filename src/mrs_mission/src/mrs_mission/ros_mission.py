@@ -3,13 +3,14 @@
     rosrun mrs_mission run_mission SPEC --scenario FILE [--bag FILE] [--duration S]
         [--until-done] [--master URI] [--bind ADDRESS] [--hosts FILE] [--strict]
         [--out DIR] [--real-time-factor F] [--record-particles] [--record-scans] [--rviz]
-        [--one-process-per-robot]
+        [--processes-per-robot N | --one-process-per-robot]
     rosrun mrs_mission run_mission SPEC --no-sim --robots FILE [--master URI] [--duration S]
 
 With --no-sim the robots already exist (`mrs_mission.robots`): no roscore, no bridge, the
 nodes of each robot remapped onto its topics (docs/missions.md "Robots without the
-simulator"). With --one-process-per-robot each robot's three nodes are one process
-(`plan.one_process_per_robot`, docs/missions.md "Mission speed").
+simulator"). With --processes-per-robot 2 each robot's navigator and executor are one
+process, with 1 (--one-process-per-robot) all three of its nodes
+(`plan.processes_per_robot`, docs/missions.md "Mission speed").
 
 1. Synthesizes every robot of SPEC into OUT/automata (`mrs_mission.synth`: automata whose
    robot's game did not change are reused); an unrealizable robot stops here (exit 1)
@@ -143,10 +144,14 @@ def build_parser():
     p.add_argument("--max-vel", type=float, default=0.4, help="navigators' speed [m/s]")
     p.add_argument("--record-particles", action="store_true", help="also record particle clouds")
     p.add_argument("--record-scans", action="store_true", help="also record the laser scans")
-    p.add_argument("--one-process-per-robot", action="store_true",
-                   help="run each robot's localizer, navigator and executor in one process "
-                   "(mrs_executor robot): faster, one core per robot (docs/missions.md, "
+    p.add_argument("--processes-per-robot", type=int, choices=(1, 2, 3), default=None,
+                   metavar="N",
+                   help="3 (default): a process per node; 2: each robot's navigator and "
+                   "executor in one process (mrs_executor robot), its localizer apart; 1: "
+                   "all three in one, which needs a capped clock (docs/missions.md, "
                    "'Mission speed')")
+    p.add_argument("--one-process-per-robot", action="store_true",
+                   help="the same as --processes-per-robot 1")
     p.add_argument("--rviz", action="store_true",
                    help="open rviz on $DISPLAY with the mission's markers "
                         "(docs/missions.md, 'Visualization (rviz)')")
@@ -285,10 +290,18 @@ def main(argv=None):
         parser.error("--hosts: the hosts file says where the master runs and where every "
                      "process listens; give neither --master nor --bind with it")
     no_sim_problem(parser, args)
-    if args.one_process_per_robot and not args.no_sim and args.real_time_factor <= 0:
-        parser.error("--one-process-per-robot needs a capped --real-time-factor: uncapped, a "
+    if args.one_process_per_robot:
+        if args.processes_per_robot not in (None, 1):
+            parser.error(f"--one-process-per-robot and --processes-per-robot "
+                         f"{args.processes_per_robot}: choose one")
+        args.processes_per_robot = 1
+    if args.processes_per_robot is None:
+        args.processes_per_robot = 3
+    if args.processes_per_robot == 1 and not args.no_sim and args.real_time_factor <= 0:
+        parser.error("one process per robot needs a capped --real-time-factor: uncapped, a "
                      "robot's one process falls behind the simulated clock (its localization "
-                     "was lost in the home mission; docs/missions.md, 'Mission speed')")
+                     "was lost in the home mission; docs/missions.md, 'Mission speed'); "
+                     "--processes-per-robot 2 keeps the localizer apart")
     try:
         return Runner(args).run()
     except MrsError as exc:
@@ -580,8 +593,7 @@ class Runner:
                                 simulated=not args.no_sim)
         nodes = (mission_robots.plan_nodes(config, self.existing) if args.no_sim
                  else mplan.plan_nodes(config))
-        if args.one_process_per_robot:
-            nodes = mplan.one_process_per_robot(nodes)
+        nodes = mplan.processes_per_robot(nodes, args.processes_per_robot)
         planned = [self.on_host(p, uri, logs) for p in nodes]
         for p in planned:
             self.group.start(p.spec)

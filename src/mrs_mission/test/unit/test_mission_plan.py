@@ -187,6 +187,31 @@ def test_one_process_per_robot_merges_each_robots_three_nodes(tmp_path):
     assert robot.spec.stage == "navigator"       # stopped first: its last word is a zero command
 
 
+def test_two_processes_per_robot_keep_the_localizer_apart():
+    """--processes-per-robot 2: the navigator and executor in one process in the
+    navigator's place, the localizer as planned; 3 changes nothing."""
+    from mrs_mission import plan as mplan
+    from mrs_mission.procs import ProcessSpec
+
+    def planned(stage):
+        return mplan.PlannedProcess(ProcessSpec(f"R1_{stage}", (
+            "rosrun", "mrs_executor", stage, "__ns:=/R1", f"__name:={stage}", f"_{stage}_x:=1"),
+            stage, "R1", f"/R1/{stage}"), mplan.ReadyCheck(f"/R1/{stage}", (f"/R1/{stage}_out",), ()))
+    bridge = mplan.PlannedProcess(ProcessSpec("sim_bridge", ("rosrun", "x", "y"), "bridge"))
+    nodes = [bridge, planned("localizer"), planned("navigator"), planned("executor")]
+    out = mplan.processes_per_robot(nodes, 2)
+    assert [p.spec.name for p in out] == ["sim_bridge", "R1_localizer", "R1_robot"]
+    assert out[1] is nodes[1]
+    robot = out[2]
+    assert [a for a in robot.spec.argv if a.startswith("_") and not a.startswith("__")] == [
+        '_navigator:={"navigator_x":1}', '_executor:={"executor_x":1}']
+    assert robot.ready.publishes == ("/R1/navigator_out", "/R1/executor_out")
+    assert mplan.processes_per_robot(nodes, 3) == nodes
+    assert [p.spec.name for p in mplan.processes_per_robot(nodes, 1)] == ["sim_bridge", "R1_robot"]
+    with pytest.raises(ValueError, match="processes per robot: 4; choose from 1, 2, 3"):
+        mplan.processes_per_robot(nodes, 4)
+
+
 def test_one_process_per_robot_refuses_two_remappings_of_one_name():
     from mrs_mission import plan as mplan
     from mrs_mission.procs import ProcessSpec

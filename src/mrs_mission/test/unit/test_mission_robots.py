@@ -169,7 +169,18 @@ def test_roslaunch_arguments_are_dropped():
         "a.mrs", "--no-sim"]
 
 
-def test_one_process_per_robot_needs_a_capped_clock():
+@pytest.mark.parametrize("flags", [("--one-process-per-robot",), ("--processes-per-robot", "1")])
+def test_one_process_per_robot_needs_a_capped_clock(flags):
     p = run_mission(os.path.join(DATA, "gate_patrol.mrs"), "--scenario", "s.yaml",
-                    "--real-time-factor", "0", "--one-process-per-robot")
-    assert p.returncode == 2 and "--one-process-per-robot needs a capped" in p.stderr, p.stderr
+                    "--real-time-factor", "0", *flags)
+    assert p.returncode == 2 and "one process per robot needs a capped" in p.stderr, p.stderr
+    assert "--processes-per-robot 2 keeps the localizer apart" in p.stderr, p.stderr
+
+
+@pytest.mark.parametrize("flags, message", [
+    (("--one-process-per-robot", "--processes-per-robot", "2"),
+     "--one-process-per-robot and --processes-per-robot 2: choose one"),
+    (("--processes-per-robot", "4"), "argument --processes-per-robot: invalid choice: 4")])
+def test_processes_per_robot_refuses_what_does_not_fit(flags, message):
+    p = run_mission(os.path.join(DATA, "gate_patrol.mrs"), "--scenario", "s.yaml", *flags)
+    assert p.returncode == 2 and message in p.stderr, p.stderr
