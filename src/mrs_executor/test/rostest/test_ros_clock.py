@@ -62,6 +62,26 @@ class TestRosClock(unittest.TestCase):
         self.clock.wakeups.tick = counting
         return woken
 
+    def rate_loop(self, hz, looped):
+        """A thread sleeping on `ros_clock.Rate(hz)` that appends ROS time to `looped`
+        at each wake-up; returns the function that stops it (a last tick wakes it)."""
+        done = threading.Event()
+
+        def loop():
+            rate = ros_clock.Rate(hz)
+            while not done.is_set():
+                rate.sleep()
+                looped.append(rospy.get_time())
+        thread = threading.Thread(target=loop, daemon=True)
+        thread.start()
+        time.sleep(0.05)
+
+        def stop():
+            done.set()
+            self.advance(0.1)
+            thread.join(2.0)
+        return stop
+
     def tearDown(self):
         self.clock.wakeups.__dict__.pop("tick", None)
 
@@ -71,22 +91,11 @@ class TestRosClock(unittest.TestCase):
         start = rospy.get_time()
         timer = ros_clock.timer(0.1, lambda event: fired.append(
             (rospy.get_time(), event.current_expected.to_sec())))
-        stop = threading.Event()
-
-        def loop():
-            rate = ros_clock.Rate(20.0)
-            while not stop.is_set():
-                rate.sleep()
-                looped.append(rospy.get_time())
-        thread = threading.Thread(target=loop, daemon=True)
-        thread.start()
-        time.sleep(0.05)
+        stop = self.rate_loop(20.0, looped)
         woken = self.count_wakeups()
         self.advance(1.0)
         timer.shutdown()
-        stop.set()
-        self.advance(0.1)
-        thread.join(2.0)
+        stop()
         # each call at its period, woken at the tick that reaches it (the test's clock
         # runs on meanwhile, so the callback may read a tick or two later)
         self.assertIn(len(fired), (10, 11), fired)
@@ -103,26 +112,15 @@ class TestRosClock(unittest.TestCase):
     def test_2_a_clock_going_back_restarts_a_timer_and_a_rate(self):
         fired, looped = [], []
         timer = ros_clock.timer(0.1, lambda event: fired.append(rospy.get_time()))
-        stop = threading.Event()
-
-        def loop():
-            rate = ros_clock.Rate(20.0)
-            while not stop.is_set():
-                rate.sleep()
-                looped.append(rospy.get_time())
-        thread = threading.Thread(target=loop, daemon=True)
-        thread.start()
-        time.sleep(0.05)
+        stop = self.rate_loop(20.0, looped)
         self.advance(0.35)
         self.assertEqual(len(fired), 3, fired)
         before = len(looped)
         self.set_clock(0.5)                 # a restarted simulator
         self.advance(0.25)
         timer.shutdown()
-        stop.set()
-        self.advance(0.1)
-        thread.join(2.0)
-        after = [t for t in fired[3:]]
+        stop()
+        after = fired[3:]
         self.assertEqual(len(after), 2, fired)
         self.assertAlmostEqual(after[0], 0.6, places=5)
         self.assertAlmostEqual(after[1], 0.7, places=5)
