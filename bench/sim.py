@@ -54,9 +54,12 @@ def scenario_text(n):
             "sensors:\n  - {robot: R1, name: Waste, object: {type: waste, within: 1.0}}\n")
 
 
-def run_case(n, duration, workdir):
-    path = Path(workdir) / f"bench{n}.scenario.yaml"
-    path.write_text(scenario_text(n))
+def run_case(n, duration, workdir, scenario=None):
+    """The listener's figures for n robots: on `scenario` (a path; its robots must be
+    R1..Rn) or on the generated one."""
+    path = Path(scenario) if scenario else Path(workdir) / f"bench{n}.scenario.yaml"
+    if not scenario:
+        path.write_text(scenario_text(n))
     port = free_port()
     env = dict(os.environ, ROS_MASTER_URI=f"http://127.0.0.1:{port}")
     procs = []
@@ -69,7 +72,7 @@ def run_case(n, duration, workdir):
             if time.monotonic() > deadline:
                 raise SystemExit("bench/sim: rosmaster did not answer within 120 s")
             time.sleep(1.0)
-        out = Path(workdir) / f"listen{n}.json"
+        out = Path(workdir) / f"listen{n}.{port}.json"
         listener = subprocess.Popen([sys.executable, __file__, "--listen", str(n), str(out)],
                                     env=env)
         procs.append(listener)
