@@ -117,7 +117,7 @@ from .navigation.costmap import Costmap
 from .navigation.goals import pose_goal
 from .navigation.pose2d import quaternion_from_yaw, yaw_from_quaternion
 from .ros_handlers import make_bindings
-from .ros_nav_common import listen_tf
+from .ros_nav_common import shared_tf_buffer
 from .runtime import LOOKUPS, POLICIES, Execute, Navigate, Phase, Runtime, Stop, message_problem
 
 REASONS = {getattr(NavigateResult, k): k for k in
@@ -238,8 +238,7 @@ class ExecutorNode:
                 raise ParamError("regions", f"{config.regions} has the regions "
                                  f"{', '.join(self.region_map.names)}, the automaton "
                                  f"{', '.join(automaton.regions)}", NODE)
-            self.tf_buffer = tf2_ros.Buffer()
-            self.tf_listener = listen_tf(self.tf_buffer, config.tf_topic)
+            self.tf_buffer = shared_tf_buffer(config.tf_topic)
         if automaton.sensed:
             try:
                 margins = SensorConfig(config.enter_margin, config.exit_margin, config.sigmas)

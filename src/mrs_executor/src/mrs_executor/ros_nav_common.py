@@ -29,6 +29,23 @@ def occupancy_from_msg(msg):
     return OccupancyMap(data, info.resolution, origin)
 
 
+_SHARED_BUFFERS: dict[str, tuple[tf2_ros.Buffer, tf2_ros.TransformListener]] = {}
+_SHARED_LOCK = threading.Lock()
+
+
+def shared_tf_buffer(topic="/tf"):
+    """The process's tf buffer for `topic` (resolved in the node's namespace) and
+    `/tf_static`, filled by one listener (`listen_tf`) made at the first call: a robot's
+    navigator and executor in one process (`mrs_executor robot`) share it, so each
+    transform is converted and stored once, not once per part."""
+    name = rospy.resolve_name(topic)
+    with _SHARED_LOCK:
+        if name not in _SHARED_BUFFERS:
+            buffer = tf2_ros.Buffer()
+            _SHARED_BUFFERS[name] = (buffer, listen_tf(buffer, topic))
+        return _SHARED_BUFFERS[name][0]
+
+
 def listen_tf(buffer, topic="/tf"):
     """A tf listener filling `buffer` from `topic` and `/tf_static`: tf2_ros's own
     listener for `/tf`; for another topic (a robot's own, `tf` in its namespace, where

@@ -94,7 +94,7 @@ from .navigation.follower import FollowerConfig
 from .navigation.navigator import Goal, Navigator, NavigatorConfig
 from .navigation.planner import SEARCHES, GridPlanner
 from .navigation.pose2d import compose
-from .ros_nav_common import fill_pose, get_map, listen_tf, pose_of, pose_of_msg, robot_frames
+from .ros_nav_common import fill_pose, get_map, pose_of, pose_of_msg, robot_frames, shared_tf_buffer
 
 NODE = "navigator"
 
@@ -169,8 +169,7 @@ class NavigatorNode:
         self.handover = False     # the next goal takes over from a preempted one, no stop
         self.position_std = None
         self.last_observed = None
-        self.tf_buffer = tf2_ros.Buffer()
-        self.tf_listener = listen_tf(self.tf_buffer, node.tf_topic)
+        self.tf_buffer = shared_tf_buffer(node.tf_topic)
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.gate = CommandGate(self._publish_twist)
         self.rejected = 0

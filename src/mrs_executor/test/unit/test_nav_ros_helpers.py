@@ -92,3 +92,19 @@ def test_map_to_odom_composes_back_to_the_estimate():
     estimate, odom = (2.0, 1.0, 0.5), (0.7, -0.3, -1.2)
     map_to_odom = compose(estimate, inverse(odom))
     assert np.allclose(compose(map_to_odom, odom), estimate), compose(map_to_odom, odom)
+
+
+def test_one_tf_buffer_per_topic_is_shared_within_a_process(monkeypatch):
+    """The navigator and the executor of one robot process read tf through one buffer
+    and one listener per topic (each transform converted and stored once)."""
+    from mrs_executor import ros_nav_common
+    made = []
+    monkeypatch.setattr(ros_nav_common, "_SHARED_BUFFERS", {})
+    monkeypatch.setattr(ros_nav_common.tf2_ros, "Buffer", object)   # its debug service needs a master
+    monkeypatch.setattr(ros_nav_common, "listen_tf",
+                        lambda buffer, topic: made.append((buffer, topic)) or object())
+    first = ros_nav_common.shared_tf_buffer("/R1/tf")
+    assert ros_nav_common.shared_tf_buffer("/R1/tf") is first
+    other = ros_nav_common.shared_tf_buffer("/R2/tf")
+    assert other is not first
+    assert [(b is first, t) for b, t in made] == [(True, "/R1/tf"), (False, "/R2/tf")]
