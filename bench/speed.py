@@ -56,12 +56,11 @@ def mission(spec, scenario, duration, processes, out):
            "--out", str(out), "--real-time-factor", "0", "--duration", str(duration),
            "--processes-per-robot", str(processes), "--startup-timeout", "900"]
     run = run_sampled(cmd, ROOT)
-    halted = any("HALTED" in line for line in run.lines)
-    if run.returncode != 0 and not halted:
+    if any("HALTED" in line for line in run.lines):
+        return None, None, True
+    if run.returncode != 0 or "end" not in run.marks:
         sys.stdout.write("".join(run.lines[-30:]))
         raise SystemExit(f"bench/speed: run_mission failed (exit status {run.returncode})")
-    if halted or "end" not in run.marks:
-        return None, None, True
     sim_s = run.marks["sim_end"]
     cpu = sum(sec for sec, _ in run.sampler.cpu(group=str, start="start", end="end").values())
     return sim_s / (run.marks["end"] - run.marks["start"]), cpu / sim_s, False
