@@ -11,6 +11,7 @@ on a host of its own), once per case:
 - `record=scans+particles`: with --record-scans and --record-particles.
 
     bench/run hosts [--cases default,scans+particles] [--scenario FILE] [--rtf 3]
+                    [--keep DIR]
 
 Two measurements, both divided by the simulated seconds of the mission (the rate a team
 running in real time needs; the bridge publishes by simulated time):
@@ -170,12 +171,20 @@ def main(argv=None):
     p.add_argument("--scenario", default=str(SCENARIO), help="the scenario (default that of "
                    "make demo)")
     p.add_argument("--rtf", type=float, default=3.0, help="--real-time-factor (default 3)")
+    p.add_argument("--keep", metavar="DIR", help="write each case's mission folder (logs, "
+                   "bag, report, traffic.json) into DIR/CASE and keep it (default: a "
+                   "scratch folder, removed)")
     args = p.parse_args(argv)
     if os.geteuid() != 0:
         print("bench/run hosts: needs root (network namespaces)", file=sys.stderr)
         return 2
     results = Results("hosts")
-    with tempfile.TemporaryDirectory(prefix="bench_hosts_") as workdir:
+    if args.keep and any((Path(args.keep) / name).exists() for name in args.cases.split(",")):
+        print(f"bench/run hosts: {args.keep} already holds a case folder; give an empty "
+              "--keep", file=sys.stderr)
+        return 2
+    with tempfile.TemporaryDirectory(prefix="bench_hosts_") as scratch:
+        workdir = args.keep or scratch
         for name in args.cases.split(","):
             print(f"== record={name}", flush=True)
             add_case(results, name, run_case(name, CASES[name], args.scenario, args.rtf, workdir))
