@@ -46,7 +46,6 @@ from typing import Any
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import Pose as PoseMsg
 from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from sensor_msgs.msg import LaserScan
@@ -57,7 +56,15 @@ from mrs_synthesis.node_edge import param_names, parameter_warnings, read_params
 
 from .navigation.mcl import AMCL_UNIMPLEMENTED, MclConfig, MonteCarloLocalizer, Scan, pose_problem
 from .navigation.pose2d import wrap
-from .ros_nav_common import fill_pose, get_map, pose_of, pose_of_msg, robot_frames, transform_msg
+from .ros_nav_common import (
+    PlanarPoseArray,
+    fill_pose,
+    get_map,
+    pose_of,
+    pose_of_msg,
+    robot_frames,
+    transform_msg,
+)
 
 NODE = "localizer"
 
@@ -283,13 +290,7 @@ class LocalizerNode:
         self.pose_pub.publish(msg)
         if self.cloud_pub.get_num_connections() == 0:
             return
-        array = PoseArray()
-        array.header = msg.header
-        for x, y, yaw in cloud:
-            p = PoseMsg()
-            fill_pose(p, (x, y, yaw))
-            array.poses.append(p)
-        self.cloud_pub.publish(array)
+        self.cloud_pub.publish(PlanarPoseArray(msg.header, cloud))
 
 
 def build(given: dict[str, Any]) -> LocalizerNode:

@@ -4,12 +4,13 @@ poses from and to tf messages, and a tf listener on a robot's own tf topic (thei
 
 from __future__ import annotations
 
+import struct
 import threading
 
 import numpy as np
 import rospy
 import tf2_ros
-from geometry_msgs.msg import TransformStamped
+from geometry_msgs.msg import PoseArray, TransformStamped
 from nav_msgs.msg import OccupancyGrid
 from tf2_msgs.msg import TFMessage
 
@@ -102,6 +103,30 @@ def fill_pose(msg_pose, pose):
     q = quaternion_from_yaw(float(pose[2]))
     o = msg_pose.orientation
     o.x, o.y, o.z, o.w = q
+
+
+class PlanarPoseArray(PoseArray):
+    """A geometry_msgs/PoseArray of planar poses, the rows (x, y, yaw) of an array,
+    serialized at once: the bytes of the PoseArray with one Pose per row (z 0, the
+    rotation about z), without making a Python Pose for each: a localizer's cloud of
+    2,000 particles takes 0.1 ms, where Pose by Pose took 7.7 ms on a quiet machine (and
+    about 50 under load), under the filter's lock. Only for publishing: `poses` stays
+    empty. (No `__slots__` of its own: genpy reads the fields from PoseArray's.)"""
+
+    def __init__(self, header, planar):
+        super().__init__(header=header, poses=[])
+        self.planar = np.asarray(planar, dtype=float).reshape(-1, 3)
+
+    def serialize(self, buff):
+        h = self.header
+        frame = h.frame_id.encode()
+        buff.write(struct.pack(f"<3II{len(frame)}sI", h.seq, h.stamp.secs, h.stamp.nsecs,
+                               len(frame), frame, len(self.planar)))
+        rows = np.zeros((len(self.planar), 7), dtype="<f8")   # x y z, qx qy qz qw
+        rows[:, 0:2] = self.planar[:, 0:2]
+        half = self.planar[:, 2] / 2.0
+        rows[:, 5], rows[:, 6] = np.sin(half), np.cos(half)
+        buff.write(rows.tobytes())
 
 
 def transform_msg(parent, child, pose, stamp):

@@ -108,3 +108,39 @@ def test_one_tf_buffer_per_topic_is_shared_within_a_process(monkeypatch):
     other = ros_nav_common.shared_tf_buffer("/R2/tf")
     assert other is not first
     assert [(b is first, t) for b, t in made] == [(True, "/R1/tf"), (False, "/R2/tf")]
+
+
+def test_a_planar_pose_array_serializes_as_the_pose_array_of_its_rows():
+    """The localizer's particle cloud, packed at once, is the PoseArray of one Pose per
+    particle, and reads back as those poses."""
+    import io
+
+    import rospy
+    from geometry_msgs.msg import Pose, PoseArray
+    from std_msgs.msg import Header
+
+    from mrs_executor.ros_nav_common import PlanarPoseArray, fill_pose
+    rows = np.array([[1.5, -2.0, 0.0], [0.25, 3.0, math.pi / 3], [-4.0, 0.5, -2.9]])
+    header = Header(seq=7, stamp=rospy.Time(12, 340000000), frame_id="map")
+    slow = PoseArray(header=header)
+    for row in rows:
+        pose = Pose()
+        fill_pose(pose, row)
+        slow.poses.append(pose)
+    want, got = io.BytesIO(), io.BytesIO()
+    slow.serialize(want)
+    PlanarPoseArray(header, rows).serialize(got)
+    # the header and the count byte for byte; the 7 doubles of each pose to the last bit
+    # or so (numpy's sin and cos may round otherwise than math's)
+    head = len(got.getvalue()) - 7 * 8 * len(rows)
+    assert got.getvalue()[:head] == want.getvalue()[:head]
+    assert np.allclose(np.frombuffer(got.getvalue()[head:], "<f8"),
+                       np.frombuffer(want.getvalue()[head:], "<f8"), rtol=1e-15, atol=1e-15)
+    back = PoseArray().deserialize(got.getvalue())
+    assert back.header.frame_id == "map" and back.header.stamp == rospy.Time(12, 340000000)
+    read = [(p.position.x, p.position.y, 2 * math.atan2(p.orientation.z, p.orientation.w))
+            for p in back.poses]
+    assert np.allclose(read, rows)
+    empty = io.BytesIO()
+    PlanarPoseArray(header, np.zeros((0, 3))).serialize(empty)
+    assert PoseArray().deserialize(empty.getvalue()).poses == []
