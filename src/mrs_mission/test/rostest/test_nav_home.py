@@ -3,7 +3,9 @@
 map -> R1/base_link stays within 0.15 m of /R1/ground_truth the whole way; an unknown
 region is INVALID_GOAL; a cancel stops the robot; the tf tree is REP 105's, the
 localizer subscribes to no tf once it has the laser's pose and the navigator reads R1's
-own /R1/tf; the global_localization service and /R1/initialpose reset the filter."""
+own /R1/tf; the global_localization service and /R1/initialpose reset the filter, and
+the particle clouds after each are planar poses in map, over the map and then around the
+given pose."""
 
 import math
 import sys
@@ -16,7 +18,7 @@ import rospy
 import rostest
 import tf2_ros
 import yaml
-from geometry_msgs.msg import PoseWithCovarianceStamped
+from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
 from std_srvs.srv import Empty
 
@@ -130,8 +132,9 @@ class TestNavigationOnHome(unittest.TestCase):
         self.assertLessEqual({"/R1/localizer", "/sim_bridge"}, publishers["/tf"])
 
     def test_5_global_localization_and_initial_pose(self):
-        poses = []
+        poses, clouds = [], []
         rospy.Subscriber("/R1/amcl_pose", PoseWithCovarianceStamped, poses.append)
+        rospy.Subscriber("/R1/particlecloud", PoseArray, clouds.append)
         rospy.wait_for_service("/R1/global_localization", 10.0)
         del poses[:]
         # each node has its own view of /clock: the localizer's may lag this one a little
@@ -139,6 +142,9 @@ class TestNavigationOnHome(unittest.TestCase):
         rospy.ServiceProxy("/R1/global_localization", Empty)()
         spreads = [spread for spread, _ in self.poses_after(poses, called)]
         self.assertGreater(max(spreads), 1.0, spreads)  # particles all over the map [m^2]
+        spread_clouds = [c for c in self.clouds_after(clouds, called)
+                         if self.cloud_spread(c)[0] > 1.0]
+        self.assertTrue(spread_clouds, "no particle cloud over the map after the reset")
         truth = self.tracker.truth.pose.pose
         initial = PoseWithCovarianceStamped()
         initial.header.frame_id = "map"
@@ -154,6 +160,33 @@ class TestNavigationOnHome(unittest.TestCase):
         near = [(spread, math.hypot(p.x - q.x, p.y - q.y))
                 for spread, p in self.poses_after(poses, initial.header.stamp - rospy.Duration(1.0))]
         self.assertTrue(any(s < 0.02 and d < 0.15 for s, d in near), near)
+        # the particle cloud of the reset: planar poses around the given pose
+        near_clouds = [(spread, math.hypot(x - q.x, y - q.y))
+                       for spread, x, y in map(self.cloud_spread, self.clouds_after(
+                           clouds, initial.header.stamp - rospy.Duration(1.0)))]
+        self.assertTrue(any(s < 0.02 and d < 0.15 for s, d in near_clouds), near_clouds)
+
+    def clouds_after(self, clouds, after):
+        """The particle clouds stamped at or after `after` (the poses' are waited for
+        first), each checked to be planar poses in the map frame."""
+        fresh = [c for c in list(clouds) if c.header.stamp >= after]
+        for cloud in fresh:
+            self.assertEqual(cloud.header.frame_id, "map")
+            self.assertTrue(cloud.poses)
+            for pose in cloud.poses:
+                o = pose.orientation
+                self.assertEqual((pose.position.z, o.x, o.y), (0.0, 0.0, 0.0))
+                self.assertAlmostEqual(o.z ** 2 + o.w ** 2, 1.0, places=9)
+        return fresh
+
+    @staticmethod
+    def cloud_spread(cloud):
+        """(x + y variance [m^2], mean x, mean y) of a cloud's positions."""
+        xs = [p.position.x for p in cloud.poses]
+        ys = [p.position.y for p in cloud.poses]
+        mx, my = sum(xs) / len(xs), sum(ys) / len(ys)
+        var = sum((x - mx) ** 2 for x in xs) / len(xs) + sum((y - my) ** 2 for y in ys) / len(ys)
+        return var, mx, my
 
     def poses_after(self, poses, after):
         """(x + y variance [m^2], position) of every amcl_pose stamped at or after `after`,
