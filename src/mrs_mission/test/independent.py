@@ -59,9 +59,7 @@ def first_published(path, robot, action, value, after):
 def moving_at(path, robot, t, speed=0.02):
     """Whether the robot was moving at time t on ground truth: the speed of its last
     /robot/ground_truth message before t above `speed` [m/s]. (Not the executor's status
-    phase: under fast/slow semantics each step of a robot on its way publishes ACTING,
-    then NAVIGATING, at one instant, so which came last before t is the order of two
-    messages of equal stamps.)"""
+    phase: ground truth is what the robot did, the phase what its executor meant.)"""
     v = 0.0
     with rosbag.Bag(path) as bag:
         for _, msg, _ in bag.read_messages(topics=[f"/{robot}/ground_truth"]):

@@ -4,7 +4,7 @@ string robot
 
 uint8 IDLE=0         # in a state, nothing to do until an input changes
 uint8 NAVIGATING=1   # moving to the region of the next state (Algorithm 2)
-uint8 ACTING=2       # executing the actions of the next state
+uint8 ACTING=2       # executing the actions of the next state: a bound action has to answer
 uint8 WAITING=3      # inputs missing, stale, or invalid under the `wait` policy
 uint8 HALTED=4       # stopped for good: invalid input under the `halt` policy, or an error
 uint8 phase

@@ -108,6 +108,11 @@ class Dispatcher:
     def __init__(self, bindings: Mapping[str, ActionBinding]) -> None:
         self.bindings = dict(bindings)   # {action: ActionBinding}
 
+    def waits_for(self, changed: Mapping[str, bool]) -> bool:
+        """Whether `execute(changed, ...)` calls a binding, which answers later; without
+        one it calls `done` at once."""
+        return any(n in self.bindings for n in changed)
+
     def execute(self, changed: Mapping[str, bool], done: Done) -> None:
         calls = [(self.bindings[n], v) for n, v in changed.items() if n in self.bindings]
         if not calls:

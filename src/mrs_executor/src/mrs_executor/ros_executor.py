@@ -465,7 +465,10 @@ class ExecutorNode:
                 rospy.loginfo("executor %s: stop: %s", self.config.robot, cmd.reason)
                 self._stop()
             elif isinstance(cmd, Execute):
-                self.publish()
+                # the new state's actions go out before any bound handler is called; the
+                # status says ACTING only while a bound action has still to answer (else
+                # the transition ends at once, and the status after it is the next one)
+                self.publish(status=self.dispatcher.waits_for(cmd.changed))
                 self.dispatcher.execute(cmd.changed, self._on_actions_done)
             else:
                 raise TypeError(f"unknown command {cmd!r}")
@@ -515,8 +518,8 @@ class ExecutorNode:
 
     # -- output -------------------------------------------------------------------------
 
-    def publish(self, force=False):
-        """Publish /R/props and /R/status when they changed (or `force`)."""
+    def publish(self, force=False, status=True):
+        """Publish /R/props and, with `status`, /R/status when they changed (or `force`)."""
         p = self.runtime.props()
         props = (tuple(p.actions.items()), p.region, p.state, p.inside, p.goto)
         if force or props != self._last_props:
@@ -526,10 +529,12 @@ class ExecutorNode:
             msg.header.stamp = rospy.Time.now()
             self.props_pub.publish(msg)
             self._last_props = props
-        status = self.runtime.status()
-        key = (status, tuple(sorted(self._data_errors.items())))
+        if not status:
+            return
+        now = self.runtime.status()
+        key = (now, tuple(sorted(self._data_errors.items())))
         if force or key != self._last_status:
-            self.status_pub.publish(status_msg(self.config.robot, status, self._data_errors))
+            self.status_pub.publish(status_msg(self.config.robot, now, self._data_errors))
             self._last_status = key
 
 

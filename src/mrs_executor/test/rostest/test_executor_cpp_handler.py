@@ -44,6 +44,10 @@ class TestCppHandler(unittest.TestCase):
         self.assertEqual(calls[-1], 3)          # initial state (off), on, off
         status = rec.statuses[-1]
         self.assertEqual((status.phase, status.state, status.error), (0, 2, ""))
+        # ACTING (2) while the switch takes its 0.2 s: at each of the three calls
+        phases = [m.phase for m in rec.statuses]
+        acting = sum(1 for a, b in zip([None] + phases, phases) if b == 2 and a != 2)
+        self.assertEqual(acting, 3, phases)
 
 
 if __name__ == "__main__":

@@ -9,6 +9,7 @@ Params (of this test node):
   ~expect_status         [{field: value}, ...]: status messages that must appear, in order
                          (error/trigger match as substrings)
   ~final_status          {field: value} the last status must match
+  ~forbid_phases         [phase, ...]: no status message may have one of these phases
   ~expect_stop (bool)    the executor must have stopped the robot: a cancel on
                          /R/navigate/cancel (it has no cmd_vel publisher)
   ~spec_dir              where the paths of assumption locations are resolved; the line at
@@ -65,6 +66,8 @@ class TestExecutorRun(unittest.TestCase):
                          f"not seen; statuses: {[self.brief(m) for m in statuses]}")
         if final:
             self.assertTrue(status_matches(statuses[-1], final), self.brief(statuses[-1]))
+        forbidden = rospy.get_param("~forbid_phases", [])
+        self.assertEqual([self.brief(m) for m in statuses if m.phase in forbidden], [])
         if rospy.get_param("~expect_stop", False):
             self.assertGreater(stops, 0)
         self.check_locations(statuses)
