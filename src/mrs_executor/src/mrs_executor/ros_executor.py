@@ -531,10 +531,10 @@ class ExecutorNode:
             self._last_props = props
         if not status:
             return
-        now = self.runtime.status()
-        key = (now, tuple(sorted(self._data_errors.items())))
+        current = self.runtime.status()
+        key = (current, tuple(sorted(self._data_errors.items())))
         if force or key != self._last_status:
-            self.status_pub.publish(status_msg(self.config.robot, now, self._data_errors))
+            self.status_pub.publish(status_msg(self.config.robot, current, self._data_errors))
             self._last_status = key
 
 
