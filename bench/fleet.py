@@ -19,6 +19,7 @@ folder; then, each in a process of its own (for its peak memory and a time limit
 
     bench/run fleet [--sizes 3,6,10,20] [--layout pairs|chain] [--duration S]
                     [--team-timeout S] [--no-mission] [--processes-per-robot 2|3]
+                    [--localizer python|cpp]
 
 Rows, case `N=n` (and `N=n,kind=K` per process kind): `synthesis_s`, `synthesis_cpu_s`,
 `synthesis_peak_mb`, `automaton_states` (all robots); `team_check_s`, `team_cpu_s`,
@@ -101,12 +102,12 @@ def run_json(code, args, timeout):
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def run_mission(paths, out, duration, wall_timeout, processes=3):
+def run_mission(paths, out, duration, wall_timeout, processes=3, localizer="python"):
     """(whole wall [s], mission wall [s], simulated [s], Sampler) of one uncapped mission."""
     cmd = ["rosrun", "mrs_mission", "run_mission", paths["spec"], "--scenario",
            paths["scenario"], "--out", str(out), "--real-time-factor", "0", "--duration",
            str(duration), "--startup-timeout", "900", "--wall-timeout", str(wall_timeout),
-           "--processes-per-robot", str(processes)]
+           "--processes-per-robot", str(processes), "--localizer", localizer]
     run = run_sampled(cmd, ROOT)
     if run.returncode != 0 or "end" not in run.marks:
         sys.stdout.write("".join(run.lines[-40:]))
@@ -145,7 +146,7 @@ def measure(results, n, layout, args, workdir):
 
 def mission(results, case, paths, out, args):
     wall, mwall, sim, sampler = run_mission(paths, out, args.duration, args.wall_timeout,
-                                            args.processes_per_robot)
+                                            args.processes_per_robot, args.localizer)
     load = load1()
     windows = sampler.cpu(kind, "start", "end")
     total = sum(sec for sec, _ in windows.values())
@@ -203,6 +204,8 @@ def main(argv=None):
     p.add_argument("--no-mission", action="store_true", help="synthesis and team check only")
     p.add_argument("--processes-per-robot", type=int, choices=(2, 3), default=3,
                    help="run_mission's --processes-per-robot (default 3)")
+    p.add_argument("--localizer", choices=("python", "cpp"), default="python",
+                   help="run_mission's --localizer (default python)")
     args = p.parse_args(argv)
     sizes = [int(x) for x in args.sizes.split(",")]
     results = Results("fleet")

@@ -7,8 +7,9 @@ column alike):
 - the bare simulator: the bridge on the mission's own scenario with `bench/sim`'s listener
   (one rospy process that subscribes to every topic and drives every robot), its
   real-time factor on the wall clock over `--duration` simulated seconds;
-- the mission, once per `--processes` setting: `rosrun mrs_mission run_mission SPEC
-  --scenario S --real-time-factor 0 --duration D --processes-per-robot P`, its real-time
+- the mission, once per `--processes` setting, `P` or `P/cpp`: `rosrun mrs_mission
+  run_mission SPEC --scenario S --real-time-factor 0 --duration D --processes-per-robot P
+  [--localizer cpp]` (`P/cpp`: the C++ localizers), its real-time
   factor from the start of simulated time ("== recording") to the end, the CPU of every
   process it started (psutil), and whether a robot halted.
 
@@ -17,10 +18,11 @@ Cases: `home`, the home-service mission (specs/home_service.mrs, three robots, t
 for ten).
 
     bench/run speed [--cases home,fleet] [--repeats 3] [--duration 90]
-                    [--fleet-duration 30] [--fleet 10] [--processes 3,2]
+                    [--fleet-duration 30] [--fleet 10] [--processes 3,2,2/cpp]
 
-Rows, case `mission=M,robots=N` with `run=k` per round: `bare_rtf`, and per P
-`mission_rtf` (a halted run has none, and a `halted` row), `mission_cpu_per_sim_s`,
+Rows, case `mission=M,robots=N` with `run=k` per round: `bare_rtf`, and per setting
+(`processes=P`, with `,localizer=cpp` for `P/cpp`) `mission_rtf` (a halted run has none,
+and a `halted` row), `mission_cpu_per_sim_s`,
 `ratio` (the mission's real-time factor over the bare simulator's of the same round);
 and without `run`, the medians of those, the number of `halted` runs, and for the sizes
 the issue names `target` and `met` (1 when the median real-time factor of a setting
@@ -50,11 +52,26 @@ def load1():
     return round(os.getloadavg()[0], 2)
 
 
-def mission(spec, scenario, duration, processes, out):
+def parse_setting(text):
+    """(processes per robot, localizer) of a `--processes` item: `P` or `P/cpp`."""
+    processes, _, localizer = text.partition("/")
+    if processes not in ("1", "2", "3") or localizer not in ("", "python", "cpp"):
+        raise SystemExit(f"bench/speed: --processes {text!r}: give P or P/cpp, P in 1, 2, 3")
+    return int(processes), localizer or "python"
+
+
+def setting_label(setting):
+    processes, localizer = parse_setting(setting)
+    return f"processes={processes}" + ("" if localizer == "python" else f",localizer={localizer}")
+
+
+def mission(spec, scenario, duration, setting, out):
     """(real-time factor or None, CPU s per simulated s or None, halted) of one run."""
+    processes, localizer = parse_setting(setting)
     cmd = ["rosrun", "mrs_mission", "run_mission", str(spec), "--scenario", str(scenario),
            "--out", str(out), "--real-time-factor", "0", "--duration", str(duration),
-           "--processes-per-robot", str(processes), "--startup-timeout", "900"]
+           "--processes-per-robot", str(processes), "--localizer", localizer,
+           "--startup-timeout", "900"]
     run = run_sampled(cmd, ROOT)
     if any("HALTED" in line for line in run.lines):
         return None, None, True
@@ -85,7 +102,9 @@ def cases(args, workdir):
 def measure(results, case, args, workdir):
     name, n, spec, scenario, duration = case
     label = f"mission={name},robots={n}"
-    settings = [int(p) for p in args.processes.split(",")]
+    settings = args.processes.split(",")
+    for setting in settings:
+        parse_setting(setting)
     bare, rtf = [], {p: [] for p in settings}
     ratio, cpu, halted = {p: [] for p in settings}, {p: [] for p in settings}, dict.fromkeys(settings, 0)
     for k in range(1, args.repeats + 1):
@@ -96,8 +115,8 @@ def measure(results, case, args, workdir):
         print(f"{row}: bare simulator {bare[-1]:.2f}x (load {load1()})", flush=True)
         for p in settings:
             f, c, stopped = mission(spec, scenario, duration, p,
-                                    Path(workdir) / f"{name}_p{p}_{k}")
-            where = f"{row},processes={p}"
+                                    Path(workdir) / f"{name}_p{p.replace('/', '_')}_{k}")
+            where = f"{row},{setting_label(p)}"
             if stopped:
                 halted[p] += 1
                 results.add(where, "halted", 1, "bool", load1=load1())
@@ -115,7 +134,7 @@ def measure(results, case, args, workdir):
     results.add(label, "bare_rtf", round(statistics.median(bare), 2), "x", load1=load1())
     summary = [f"{label}: bare simulator {statistics.median(bare):.2f}x"]
     for p in settings:
-        where = f"{label},processes={p}"
+        where = f"{label},{setting_label(p)}"
         results.add(where, "halted", halted[p], "runs", load1=load1())
         if rtf[p]:
             med = statistics.median(rtf[p])
@@ -141,8 +160,9 @@ def main():
     parser.add_argument("--fleet-duration", type=float, default=30.0,
                         help="simulated seconds of the fleet case")
     parser.add_argument("--fleet", type=int, default=10, help="robots of the fleet case")
-    parser.add_argument("--processes", default="3,2",
-                        help="--processes-per-robot settings of the missions")
+    parser.add_argument("--processes", default="3,2,2/cpp",
+                        help="the missions' settings: --processes-per-robot P, and P/cpp "
+                        "for P with --localizer cpp")
     args = parser.parse_args()
     results = Results("speed")
     lines = []

@@ -80,6 +80,7 @@ class MissionConfig:
     record_scans: bool = False
     executor_rate: float = 2.0   # [Hz] the executors' ~rate
     bridge_params: tuple[tuple[str, object], ...] = ()   # ((name, value), ...) more ~params of the bridge
+    localizer: str = "python"    # the localizers' implementation, a key of LOCALIZERS
 
 
 @dataclass(frozen=True)
@@ -204,7 +205,8 @@ def localizer(config: MissionConfig, robot: RobotPlan, index: int,
     map -> odom on the robot's own tf topic (`ROBOT_TF`)."""
     x, y, yaw = robot.pose
     node = f"/{robot.name}/localizer"
-    argv = ["rosrun", "mrs_executor", "localizer", f"__ns:=/{robot.name}", "__name:=localizer",
+    argv = ["rosrun", "mrs_executor", LOCALIZERS[config.localizer], f"__ns:=/{robot.name}",
+            "__name:=localizer",
             param("initial_pose_x", float(x)), param("initial_pose_y", float(y)),
             param("initial_pose_a", float(yaw)), param("seed", config.seed + index)]
     argv += [param(k, v) for k, v in params]
@@ -272,6 +274,10 @@ def plan_nodes(config: MissionConfig) -> list[PlannedProcess]:
     out += [executor(config, r, robot_tf=True) for r in config.robots]
     return out
 
+
+# run_mission --localizer: the mrs_executor node of each implementation (the same topics,
+# parameters and answers to bad data; docs/navigation.md, "The C++ localizer")
+LOCALIZERS = {"python": "localizer", "cpp": "localizer_cpp"}
 
 ROBOT_PARTS = ("localizer", "navigator", "executor")
 # run_mission --processes-per-robot N: the parts that share one process

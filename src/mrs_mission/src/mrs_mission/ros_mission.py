@@ -3,14 +3,15 @@
     rosrun mrs_mission run_mission SPEC --scenario FILE [--bag FILE] [--duration S]
         [--until-done] [--master URI] [--bind ADDRESS] [--hosts FILE] [--strict]
         [--out DIR] [--real-time-factor F] [--record-particles] [--record-scans] [--rviz]
-        [--processes-per-robot N | --one-process-per-robot]
+        [--processes-per-robot N | --one-process-per-robot] [--localizer python|cpp]
     rosrun mrs_mission run_mission SPEC --no-sim --robots FILE [--master URI] [--duration S]
 
 With --no-sim the robots already exist (`mrs_mission.robots`): no roscore, no bridge, the
 nodes of each robot remapped onto its topics (docs/missions.md "Robots without the
 simulator"). With --processes-per-robot 2 each robot's navigator and executor are one
 process, with 1 (--one-process-per-robot) all three of its nodes
-(`plan.processes_per_robot`, docs/missions.md "Mission speed").
+(`plan.processes_per_robot`, docs/missions.md "Mission speed"). With --localizer cpp each
+robot's localizer is the C++ node `localizer_cpp` (docs/navigation.md, "The C++ localizer").
 
 1. Synthesizes every robot of SPEC into OUT/automata (`mrs_mission.synth`: automata whose
    robot's game did not change are reused); an unrealizable robot stops here (exit 1)
@@ -152,6 +153,10 @@ def build_parser():
                    "'Mission speed')")
     p.add_argument("--one-process-per-robot", action="store_true",
                    help="the same as --processes-per-robot 1")
+    p.add_argument("--localizer", choices=tuple(mplan.LOCALIZERS), default="python",
+                   help="python (default): the localizer node; cpp: localizer_cpp, the same "
+                   "filter in C++, for fleets and speed (docs/navigation.md, 'The C++ "
+                   "localizer')")
     p.add_argument("--rviz", action="store_true",
                    help="open rviz on $DISPLAY with the mission's markers "
                         "(docs/missions.md, 'Visualization (rviz)')")
@@ -297,6 +302,10 @@ def main(argv=None):
         args.processes_per_robot = 1
     if args.processes_per_robot is None:
         args.processes_per_robot = 3
+    if args.processes_per_robot == 1 and args.localizer != "python":
+        parser.error(f"--processes-per-robot 1 and --localizer {args.localizer}: one process "
+                     "per robot is a Python process with the Python localizer in it; "
+                     "--processes-per-robot 2 keeps the localizer apart")
     if args.processes_per_robot == 1 and not args.no_sim and args.real_time_factor <= 0:
         parser.error("one process per robot needs a capped --real-time-factor: uncapped, a "
                      "robot's one process falls behind the simulated clock (its localization "
@@ -455,7 +464,7 @@ class Runner:
             scenario=args.scenario or "", regions=regions, robots=robots, bag=self.bag,
             real_time_factor=args.real_time_factor, seed=args.seed, policy=args.policy,
             max_vel_x=args.max_vel, record_particles=args.record_particles,
-            record_scans=args.record_scans)
+            record_scans=args.record_scans, localizer=args.localizer)
 
     def load_inputs(self, load_scenario, load_mrs):
         """(scenario, spec); the errors of both files when both have some."""

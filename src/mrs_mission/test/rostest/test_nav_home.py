@@ -5,7 +5,9 @@ region is INVALID_GOAL; a cancel stops the robot; the tf tree is REP 105's, the
 localizer subscribes to no tf once it has the laser's pose and the navigator reads R1's
 own /R1/tf; the global_localization service and /R1/initialpose reset the filter, and
 the particle clouds after each are planar poses in map, over the map and then around the
-given pose."""
+given pose; a NaN initial pose and one with an infinite covariance are refused with a
+warning on rosout, and every estimate stays finite. nav_home.test runs it with the Python
+localizer, nav_home_cpp.test with the C++ one."""
 
 import math
 import sys
@@ -20,6 +22,7 @@ import tf2_ros
 import yaml
 from geometry_msgs.msg import PoseArray, PoseWithCovarianceStamped
 from nav_msgs.msg import Odometry
+from rosgraph_msgs.msg import Log
 from std_srvs.srv import Empty
 
 from mrs_msgs.msg import NavigateAction, NavigateGoal, NavigateResult
@@ -165,6 +168,48 @@ class TestNavigationOnHome(unittest.TestCase):
                        for spread, x, y in map(self.cloud_spread, self.clouds_after(
                            clouds, initial.header.stamp - rospy.Duration(1.0)))]
         self.assertTrue(any(s < 0.02 and d < 0.15 for s, d in near_clouds), near_clouds)
+
+    def test_6_a_bad_initial_pose_is_refused_and_the_estimate_kept(self):
+        warnings, poses = [], []
+        rosout = rospy.Subscriber("/rosout", Log,
+                                  lambda m: m.name == "/R1/localizer" and warnings.append(m.msg))
+        rospy.Subscriber("/R1/amcl_pose", PoseWithCovarianceStamped, poses.append)
+        publisher = rospy.Publisher("/R1/initialpose", PoseWithCovarianceStamped, queue_size=10)
+        # connected to the localizer's initialpose and to every /rosout publisher (its too)
+        master = rosgraph.masterapi.Master("/test_nav_home")
+        loggers = len(dict(master.getSystemState()[0]).get("/rosout", []))
+        deadline = time.monotonic() + 10.0
+        while (publisher.get_num_connections() == 0 or rosout.get_num_connections() < loggers) \
+                and time.monotonic() < deadline:
+            time.sleep(0.05)
+        nan_pose = PoseWithCovarianceStamped()
+        nan_pose.header.frame_id = "map"
+        nan_pose.pose.pose.position.x, nan_pose.pose.pose.position.y = float("nan"), 3.0
+        nan_pose.pose.pose.orientation.w = 1.0
+        inf_cov = PoseWithCovarianceStamped()
+        inf_cov.header.frame_id = "map"
+        inf_cov.pose.pose.position.x, inf_cov.pose.pose.position.y = 4.0, 3.0
+        inf_cov.pose.pose.orientation.w = 1.0
+        inf_cov.pose.covariance = [float("inf") if i == 0 else 0.0 for i in range(36)]
+        for msg in (nan_pose, inf_cov):
+            publisher.publish(msg)
+            time.sleep(0.3)
+        want = ["initialpose rejected (1 so far): the pose (nan, 3, 0) is not finite",
+                "initialpose rejected (2 so far): the covariance is not finite"]
+        deadline = time.monotonic() + 10.0
+        while time.monotonic() < deadline and not all(any(w in m for m in warnings) for w in want):
+            time.sleep(0.1)
+        for w in want:
+            self.assertTrue(any(w in m for m in warnings), (w, warnings))
+        self.navigate("Yard")                   # it drives on, localized
+        self.tracker.evaluate()
+        self.assertTrue(poses)
+        for m in poses:
+            self.assertTrue(all(math.isfinite(v) for v in (m.pose.pose.position.x,
+                                                           m.pose.pose.position.y,
+                                                           *m.pose.covariance)), m)
+        p, q = poses[-1].pose.pose.position, self.tracker.truth.pose.pose.position
+        self.assertLess(math.hypot(p.x - q.x, p.y - q.y), MAX_ERROR, (p, q))
 
     def clouds_after(self, clouds, after):
         """The particle clouds stamped at or after `after` (the poses' are waited for

@@ -98,6 +98,20 @@ def test_command_lines(config):
     assert "_tf_topic:=tf" in nav and "_tf_topic:=tf" in ex1 and "_tf_topic:=tf" in ex3
 
 
+def test_the_cpp_localizer_is_the_same_node_with_the_same_parameters(config):
+    python = {p.spec.name: p for p in plan.plan_nodes(config)}
+    cpp = {p.spec.name: p for p in plan.plan_nodes(dataclasses.replace(config, localizer="cpp"))}
+    assert python.keys() == cpp.keys()
+    for name, p in python.items():
+        q = cpp[name]
+        if p.spec.stage != "localizer":
+            assert q == p, name
+            continue
+        assert q.spec.argv[2] == "localizer_cpp" and p.spec.argv[2] == "localizer"
+        assert q.spec.argv[3:] == p.spec.argv[3:] and q.spec.node == p.spec.node
+        assert q.ready == p.ready
+
+
 def test_without_the_simulator_the_nodes_keep_to_tf(config):
     # plan.localizer, navigator and executor as robots.py starts them for a robot of its own
     robot = config.robots[0]

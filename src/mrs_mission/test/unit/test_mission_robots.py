@@ -180,7 +180,10 @@ def test_one_process_per_robot_needs_a_capped_clock(flags):
 @pytest.mark.parametrize("flags, message", [
     (("--one-process-per-robot", "--processes-per-robot", "2"),
      "--one-process-per-robot and --processes-per-robot 2: choose one"),
-    (("--processes-per-robot", "4"), "argument --processes-per-robot: invalid choice: 4")])
+    (("--processes-per-robot", "4"), "argument --processes-per-robot: invalid choice: 4"),
+    (("--processes-per-robot", "1", "--real-time-factor", "2", "--localizer", "cpp"),
+     "--processes-per-robot 1 and --localizer cpp: one process per robot is a Python process"),
+    (("--localizer", "rust"), "argument --localizer: invalid choice: 'rust'")])
 def test_processes_per_robot_refuses_what_does_not_fit(flags, message):
     p = run_mission(os.path.join(DATA, "gate_patrol.mrs"), "--scenario", "s.yaml", *flags)
     assert p.returncode == 2 and message in p.stderr, p.stderr

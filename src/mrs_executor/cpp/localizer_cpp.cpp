@@ -1,0 +1,532 @@
+// Node `localizer_cpp`: the localizer (mrs_executor.ros_localizer) in C++, for fleets.
+//
+//   rosrun mrs_executor localizer_cpp __ns:=/R1 __name:=localizer _initial_pose_x:=2.0 ...
+//   run_mission ... --localizer cpp
+//
+// The same topics, service, parameters, frames and answers to bad data as the Python
+// node (docs/navigation.md, "The C++ localizer"); the filter is mcl.h's, the C++ form of
+// mrs_executor.navigation.mcl. What differs: the random draws; the map comes from the
+// latched /map only (~map, a map file, is refused: run map_server, or the Python node);
+// the note about an amcl parameter that is accepted but not implemented is one line
+// naming it, where the Python node says what happens instead. What it saves: a rospy
+// node pays about 50-70 us of CPU per /clock message and more per odometry message, at
+// 100 and 50 a simulated second (docs/missions.md, "Mission speed").
+//
+// Subscribes: odom, scan, initialpose, /map (latched), /tf and /tf_static until the
+//             laser's pose in the robot frame is known
+// Publishes:  amcl_pose (latched), particlecloud (while someone listens), tf map -> odom
+//             on every scan (and on ~robot_tf_topic)
+// Services:   global_localization (std_srvs/Empty)
+#include <geometry_msgs/PoseArray.h>
+#include <geometry_msgs/PoseWithCovarianceStamped.h>
+#include <nav_msgs/OccupancyGrid.h>
+#include <nav_msgs/Odometry.h>
+#include <ros/callback_queue.h>
+#include <ros/ros.h>
+#include <sensor_msgs/LaserScan.h>
+#include <std_srvs/Empty.h>
+#include <tf2_msgs/TFMessage.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_broadcaster.h>
+#include <tf2_ros/transform_listener.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <condition_variable>
+#include <deque>
+#include <map>
+#include <memory>
+#include <mutex>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "mcl/mcl.h"
+
+namespace {
+
+const char* const kNode = "localizer";
+const double kOdomHistory = 4.0;  // [s] of odometry kept to look poses up at scan times
+const double kOdomWait = 0.2;     // wall seconds a scan waits for the odometry of its time
+
+// A bad ~param: the node logs `localizer: ~name: problem` and exits 2.
+struct ParamError {
+  std::string text;
+};
+
+double yaw_of(const geometry_msgs::Quaternion& q) {
+  return std::atan2(2.0 * (q.w * q.z + q.x * q.y), 1.0 - 2.0 * (q.y * q.y + q.z * q.z));
+}
+
+void fill(geometry_msgs::Pose& out, const mrs_mcl::Pose& p) {
+  out.position.x = p.x;
+  out.position.y = p.y;
+  out.position.z = 0.0;
+  out.orientation.x = out.orientation.y = 0.0;
+  out.orientation.z = std::sin(p.yaw / 2.0);
+  out.orientation.w = std::cos(p.yaw / 2.0);
+}
+
+// -- parameters: node_edge.read_params' rules (numbers may be text, booleans
+//    true/false or 0/1, integers integral, numbers finite) ------------------------------
+
+std::string shown(const XmlRpc::XmlRpcValue& v) {
+  XmlRpc::XmlRpcValue copy = v;
+  switch (copy.getType()) {
+    case XmlRpc::XmlRpcValue::TypeString: return "'" + std::string(copy) + "'";
+    case XmlRpc::XmlRpcValue::TypeBoolean: return bool(copy) ? "True" : "False";
+    case XmlRpc::XmlRpcValue::TypeInt: return std::to_string(int(copy));
+    case XmlRpc::XmlRpcValue::TypeDouble: {
+      char buf[64];
+      std::snprintf(buf, sizeof buf, "%g", double(copy));
+      return buf;
+    }
+    default: return copy.toXml();
+  }
+}
+
+bool number_of(XmlRpc::XmlRpcValue v, double& out) {
+  switch (v.getType()) {
+    case XmlRpc::XmlRpcValue::TypeInt: out = int(v); break;
+    case XmlRpc::XmlRpcValue::TypeDouble: out = double(v); break;
+    case XmlRpc::XmlRpcValue::TypeString: {
+      const std::string text = v;
+      char* end = nullptr;
+      out = std::strtod(text.c_str(), &end);
+      if (text.empty() || end == nullptr || *end != '\0') return false;
+      break;
+    }
+    default: return false;
+  }
+  return std::isfinite(out);
+}
+
+double convert(const std::string& name, const XmlRpc::XmlRpcValue& raw, mrs_mcl::Kind kind) {
+  XmlRpc::XmlRpcValue v = raw;
+  double number = 0.0;
+  const char* what = "a number";
+  if (kind == mrs_mcl::Kind::Bool) {
+    what = "true or false";
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeBoolean) return bool(v) ? 1.0 : 0.0;
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeString) {
+      std::string text = v;
+      std::transform(text.begin(), text.end(), text.begin(), ::tolower);
+      if (text == "true" || text == "false") return text == "true" ? 1.0 : 0.0;
+    }
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeInt && (int(v) == 0 || int(v) == 1))
+      return int(v);
+  } else if (number_of(v, number)) {
+    if (kind == mrs_mcl::Kind::Float) return number;
+    what = "an integer";
+    if (number == std::floor(number) && std::fabs(number) < 2e9) return number;
+  } else if (kind == mrs_mcl::Kind::Int) {
+    what = "an integer";
+  }
+  throw ParamError{std::string(kNode) + ": ~" + name + ": must be " + what + ", got " +
+                   shown(raw)};
+}
+
+// The node's own parameters (ros_localizer.NodeConfig).
+struct NodeConfig {
+  std::string map;
+  std::string global_frame_id = "map";
+  std::string odom_frame_id, base_frame_id;  // "<ns>/odom", "<ns>/base_link"
+  double transform_tolerance = 0.1;
+  bool tf_broadcast = true;
+  std::string robot_tf_topic;
+  int seed = -1;
+};
+
+// The nearest known name (Levenshtein distance), for the warning about an unknown one.
+std::string nearest(const std::string& name, const std::set<std::string>& known) {
+  std::string best;
+  size_t best_d = std::string::npos;
+  for (const auto& k : known) {
+    std::vector<size_t> row(k.size() + 1);
+    for (size_t j = 0; j <= k.size(); ++j) row[j] = j;
+    for (size_t i = 1; i <= name.size(); ++i) {
+      size_t diag = row[0];
+      row[0] = i;
+      for (size_t j = 1; j <= k.size(); ++j) {
+        size_t up = row[j];
+        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (name[i - 1] != k[j - 1])});
+        diag = up;
+      }
+    }
+    if (row[k.size()] < best_d) {
+      best_d = row[k.size()];
+      best = k;
+    }
+  }
+  return best;
+}
+
+void read_params(const ros::NodeHandle& pnh, NodeConfig& node, mrs_mcl::Config& mcl) {
+  std::map<std::string, XmlRpc::XmlRpcValue> given;
+  std::vector<std::string> all;
+  ros::param::getParamNames(all);
+  const std::string prefix = pnh.getNamespace() + "/";
+  for (const auto& full : all) {
+    if (full.compare(0, prefix.size(), prefix) != 0) continue;
+    std::string name = full.substr(prefix.size());
+    if (name.find('/') != std::string::npos) name = name.substr(0, name.find('/'));
+    if (given.count(name)) continue;
+    pnh.getParam(name, given[name]);
+  }
+  std::set<std::string> known = {"map", "global_frame_id", "odom_frame_id", "base_frame_id",
+                                 "transform_tolerance", "tf_broadcast", "robot_tf_topic",
+                                 "seed"};
+  for (const auto& p : mrs_mcl::config_params()) known.insert(p.name);
+  const auto& unimplemented = mrs_mcl::amcl_unimplemented();
+  std::set<std::string> accepted(known);
+  accepted.insert(unimplemented.begin(), unimplemented.end());
+  for (const auto& entry : given) {
+    const std::string& name = entry.first;
+    if (!accepted.count(name))
+      ROS_WARN("%s: unknown parameter ~%s (ignored); the nearest known one is ~%s", kNode,
+               name.c_str(), nearest(name, accepted).c_str());
+    else if (!known.count(name))
+      ROS_WARN("%s: ~%s is accepted but not implemented (ignored): amcl's, see "
+               "docs/navigation.md", kNode, name.c_str());
+  }
+  for (const auto& p : mrs_mcl::config_params())
+    if (given.count(p.name)) mrs_mcl::set(mcl, p.name, convert(p.name, given[p.name], p.kind));
+  auto text = [&](const char* name, std::string& out) {
+    if (!given.count(name)) return;
+    if (given[name].getType() != XmlRpc::XmlRpcValue::TypeString)
+      throw ParamError{std::string(kNode) + ": ~" + name + ": must be a string, got " +
+                       shown(given[name])};
+    out = std::string(given[name]);
+  };
+  text("map", node.map);
+  text("global_frame_id", node.global_frame_id);
+  text("odom_frame_id", node.odom_frame_id);
+  text("base_frame_id", node.base_frame_id);
+  text("robot_tf_topic", node.robot_tf_topic);
+  if (given.count("transform_tolerance"))
+    node.transform_tolerance =
+        convert("transform_tolerance", given["transform_tolerance"], mrs_mcl::Kind::Float);
+  if (given.count("tf_broadcast"))
+    node.tf_broadcast = convert("tf_broadcast", given["tf_broadcast"], mrs_mcl::Kind::Bool);
+  if (given.count("seed")) node.seed = int(convert("seed", given["seed"], mrs_mcl::Kind::Int));
+  std::string problem = mcl.problem();
+  if (!problem.empty()) {  // named by the parameter the message mentions first
+    std::string first;
+    size_t at = std::string::npos;
+    for (const auto& p : mrs_mcl::config_params()) {
+      size_t pos = problem.find(p.name);
+      if (pos < at) {
+        at = pos;
+        first = p.name;
+      }
+    }
+    throw ParamError{std::string(kNode) + ": ~" + first + ": " + problem};
+  }
+  if (!node.map.empty())
+    throw ParamError{std::string(kNode) + ": ~map: the C++ localizer reads the map from the "
+                     "latched /map only; publish it there (map_server) or run the Python "
+                     "localizer for a map file"};
+  std::string ns = ros::this_node::getNamespace();
+  ns.erase(0, ns.find_first_not_of('/'));
+  ns.erase(ns.find_last_not_of('/') + 1);
+  const std::string frame = ns.empty() ? "" : ns + "/";
+  if (node.odom_frame_id.empty()) node.odom_frame_id = frame + "odom";
+  if (node.base_frame_id.empty()) node.base_frame_id = frame + "base_link";
+}
+
+// Recent odometry poses, looked up at a time by linear interpolation (ros_localizer's).
+class OdometryHistory {
+ public:
+  void add(double t, const mrs_mcl::Pose& pose) {
+    if (!times_.empty() && t < times_.back()) {  // time jumped back
+      times_.clear();
+      poses_.clear();
+    }
+    times_.push_back(t);
+    poses_.push_back(pose);
+    while (!times_.empty() && times_.front() < t - kOdomHistory) {
+      times_.pop_front();
+      poses_.pop_front();
+    }
+  }
+  bool reached(double t) const { return !times_.empty() && times_.back() >= t; }
+  double last() const { return times_.empty() ? NAN : times_.back(); }
+  bool at(double t, mrs_mcl::Pose& out, double tolerance = 0.05) const {
+    if (times_.empty() || t < times_.front() || t > times_.back() + tolerance) return false;
+    size_t i = std::lower_bound(times_.begin(), times_.end(), t) - times_.begin();
+    if (i >= times_.size()) {
+      out = poses_.back();
+    } else if (i == 0 || times_[i] == t) {
+      out = poses_[i];
+    } else {
+      const mrs_mcl::Pose &a = poses_[i - 1], &b = poses_[i];
+      double u = (t - times_[i - 1]) / (times_[i] - times_[i - 1]);
+      out = {a.x + u * (b.x - a.x), a.y + u * (b.y - a.y),
+             mrs_mcl::wrap(a.yaw + u * mrs_mcl::wrap(b.yaw - a.yaw))};
+    }
+    return true;
+  }
+
+ private:
+  std::deque<double> times_;
+  std::deque<mrs_mcl::Pose> poses_;
+};
+
+class Localizer {
+ public:
+  Localizer(ros::NodeHandle& nh, const NodeConfig& node, const mrs_mcl::Config& mcl,
+            const mrs_mcl::Grid& grid)
+      : nh_(nh), node_(node),
+        filter_(grid, mcl, node.seed < 0 ? std::random_device{}() : uint64_t(node.seed)) {
+    tf_listener_.reset(new tf2_ros::TransformListener(tf_buffer_));
+    if (!node_.robot_tf_topic.empty())
+      robot_tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>(node_.robot_tf_topic, 100);
+    pose_pub_ = nh_.advertise<geometry_msgs::PoseWithCovarianceStamped>("amcl_pose", 2, true);
+    cloud_pub_ = nh_.advertise<geometry_msgs::PoseArray>("particlecloud", 2);
+    // the odometry on a queue and a thread of its own: a scan waits for the odometry of
+    // its time in its callback (on the node's queue, one thread), while odometry arrives
+    ros::NodeHandle odom_nh(nh_);
+    odom_nh.setCallbackQueue(&odom_queue_);
+    odom_sub_ = odom_nh.subscribe("odom", 50, &Localizer::onOdom, this);
+    odom_spinner_.reset(new ros::AsyncSpinner(1, &odom_queue_));
+    odom_spinner_->start();
+    scan_sub_ = nh_.subscribe("scan", 1, &Localizer::onScan, this);
+    initial_sub_ = nh_.subscribe("initialpose", 10, &Localizer::onInitialPose, this);
+    service_ = nh_.advertiseService("global_localization", &Localizer::onGlobal, this);
+  }
+
+ private:
+  void reject(const std::string& topic, const std::string& why) {
+    int n = ++rejected_[topic];
+    if (topic == "initialpose")
+      ROS_WARN("localizer: %s rejected (%d so far): %s; the estimate is kept", topic.c_str(),
+               n, why.c_str());
+    else
+      ROS_WARN_THROTTLE(2.0, "localizer: %s rejected (%d so far): %s; the estimate is kept",
+                        topic.c_str(), n, why.c_str());
+  }
+
+  void onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
+    const auto& p = msg->pose.pose;
+    mrs_mcl::Pose pose{p.position.x, p.position.y, yaw_of(p.orientation)};
+    if (!(std::isfinite(pose.x) && std::isfinite(pose.y) && std::isfinite(pose.yaw))) {
+      reject("odom", "the pose is not finite");
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      odometry_.add(msg->header.stamp.toSec(), pose);
+    }
+    odom_arrived_.notify_all();
+  }
+
+  void onInitialPose(const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& msg) {
+    std::string frame = msg->header.frame_id;
+    frame.erase(0, frame.find_first_not_of('/'));
+    if (!frame.empty() && frame != node_.global_frame_id) {
+      ROS_WARN("initialpose in frame %s ignored: expected %s", frame.c_str(),
+               node_.global_frame_id.c_str());
+      return;
+    }
+    const auto& c = msg->pose.covariance;
+    const double cov[9] = {c[0], c[1], 0.0, c[6], c[7], 0.0, 0.0, 0.0, c[35]};
+    const auto& p = msg->pose.pose;
+    mrs_mcl::Pose pose{p.position.x, p.position.y, yaw_of(p.orientation)};
+    std::string problem = mrs_mcl::pose_problem(pose, cov);
+    if (!problem.empty()) {
+      reject("initialpose", problem);
+      return;
+    }
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      filter_.reset_gaussian(pose, cov);
+      publishReset();
+    }
+    ROS_INFO("initial pose (%.2f, %.2f, %.2f)", pose.x, pose.y, pose.yaw);
+  }
+
+  bool onGlobal(std_srvs::Empty::Request&, std_srvs::Empty::Response&) {
+    size_t n;
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      filter_.reset_uniform();
+      publishReset();
+      n = filter_.particles().size();
+    }
+    ROS_INFO("global localization: %zu particles over the free space", n);
+    return true;
+  }
+
+  void onScan(const sensor_msgs::LaserScan::ConstPtr& msg) {
+    if (!(std::isfinite(msg->angle_min) && std::isfinite(msg->angle_increment) &&
+          std::isfinite(msg->range_min) && std::isfinite(msg->range_max))) {
+      reject("scan", "its angles or range limits are not finite");
+      return;
+    }
+    mrs_mcl::Pose laser;
+    if (!laserPose(msg->header.frame_id, laser)) return;
+    const double t = msg->header.stamp.toSec();
+    mrs_mcl::Pose map_to_odom;
+    bool have_transform;
+    {
+      std::unique_lock<std::mutex> lock(mutex_);
+      // odometry of the scan's time may still be on its way: up to kOdomWait of wall time
+      odom_arrived_.wait_for(lock, std::chrono::duration<double>(kOdomWait),
+                             [&] { return odometry_.reached(t); });
+      mrs_mcl::Pose odom;
+      if (!odometry_.at(t, odom)) {
+        ROS_WARN_THROTTLE(5.0, "scan at %.2f s skipped: odometry ends at %.2f s", t,
+                          odometry_.last());
+        return;
+      }
+      mrs_mcl::Scan scan;
+      scan.ranges.assign(msg->ranges.begin(), msg->ranges.end());
+      scan.angle_min = msg->angle_min;
+      scan.angle_increment = msg->angle_increment;
+      scan.range_min = msg->range_min;
+      scan.range_max = msg->range_max;
+      scan.laser = laser;
+      // under the lock: a reset's pose is never followed by the pose of an older belief
+      if (filter_.update(odom, scan)) publishEstimate(msg->header.stamp);
+      have_transform = filter_.map_to_odom(map_to_odom);
+    }
+    if (node_.tf_broadcast && have_transform) {
+      geometry_msgs::TransformStamped tf;
+      tf.header.stamp = msg->header.stamp + ros::Duration(node_.transform_tolerance);
+      tf.header.frame_id = node_.global_frame_id;
+      tf.child_frame_id = node_.odom_frame_id;
+      tf.transform.translation.x = map_to_odom.x;
+      tf.transform.translation.y = map_to_odom.y;
+      tf.transform.rotation.z = std::sin(map_to_odom.yaw / 2.0);
+      tf.transform.rotation.w = std::cos(map_to_odom.yaw / 2.0);
+      tf_broadcaster_.sendTransform(tf);
+      if (robot_tf_pub_) {
+        tf2_msgs::TFMessage out;
+        out.transforms.push_back(tf);
+        robot_tf_pub_.publish(out);
+      }
+    }
+  }
+
+  // The laser's pose in the robot frame, looked up once per frame; the tf listener is
+  // dropped once it is known (nothing else here reads tf) and made again for a new frame.
+  bool laserPose(const std::string& frame, mrs_mcl::Pose& out) {
+    auto it = laser_poses_.find(frame);
+    if (it != laser_poses_.end()) {
+      out = it->second;
+      return true;
+    }
+    if (!tf_listener_) tf_listener_.reset(new tf2_ros::TransformListener(tf_buffer_));
+    geometry_msgs::TransformStamped tf;
+    try {
+      tf = tf_buffer_.lookupTransform(node_.base_frame_id, frame, ros::Time(0),
+                                      ros::Duration(1.0));
+    } catch (const tf2::TransformException& exc) {
+      ROS_WARN_THROTTLE(5.0, "no transform %s -> %s: %s", node_.base_frame_id.c_str(),
+                        frame.c_str(), exc.what());
+      return false;
+    }
+    out = {tf.transform.translation.x, tf.transform.translation.y, yaw_of(tf.transform.rotation)};
+    laser_poses_[frame] = out;
+    tf_listener_.reset();
+    return true;
+  }
+
+  // The belief right after a reset, so listeners see it at once (amcl waits for a scan).
+  void publishReset() { publishEstimate(ros::Time::now()); }
+
+  void publishEstimate(const ros::Time& stamp) {
+    const mrs_mcl::Estimate& e = filter_.current();
+    geometry_msgs::PoseWithCovarianceStamped msg;
+    msg.header.stamp = stamp;
+    msg.header.frame_id = node_.global_frame_id;
+    fill(msg.pose.pose, e.pose);
+    msg.pose.covariance[0] = e.covariance[0];
+    msg.pose.covariance[1] = e.covariance[1];
+    msg.pose.covariance[6] = e.covariance[3];
+    msg.pose.covariance[7] = e.covariance[4];
+    msg.pose.covariance[35] = e.covariance[8];
+    pose_pub_.publish(msg);
+    if (cloud_pub_.getNumSubscribers() == 0) return;
+    geometry_msgs::PoseArray cloud;
+    cloud.header = msg.header;
+    cloud.poses.resize(filter_.particles().size());
+    for (size_t i = 0; i < cloud.poses.size(); ++i) fill(cloud.poses[i], filter_.particles()[i]);
+    cloud_pub_.publish(cloud);
+  }
+
+  ros::NodeHandle& nh_;
+  ros::CallbackQueue odom_queue_;
+  std::unique_ptr<ros::AsyncSpinner> odom_spinner_;
+  NodeConfig node_;
+  std::mutex mutex_;  // guards the filter and the odometry
+  std::condition_variable odom_arrived_;
+  mrs_mcl::Filter filter_;
+  OdometryHistory odometry_;
+  std::map<std::string, mrs_mcl::Pose> laser_poses_;
+  std::map<std::string, int> rejected_;
+  tf2_ros::Buffer tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  tf2_ros::TransformBroadcaster tf_broadcaster_;
+  ros::Publisher robot_tf_pub_, pose_pub_, cloud_pub_;
+  ros::Subscriber odom_sub_, scan_sub_, initial_sub_;
+  ros::ServiceServer service_;
+};
+
+// The first map on the latched /map, waiting up to 30 s of wall time.
+bool wait_for_map(ros::NodeHandle& nh, mrs_mcl::Grid& grid) {
+  ROS_INFO("waiting for a map on /map");
+  nav_msgs::OccupancyGrid::ConstPtr map;
+  ros::Subscriber sub = nh.subscribe<nav_msgs::OccupancyGrid>(
+      "/map", 1, [&](const nav_msgs::OccupancyGrid::ConstPtr& m) { if (!map) map = m; });
+  const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(30.0);
+  while (!map && ros::ok() && ros::WallTime::now() < until) {
+    ros::spinOnce();
+    ros::WallDuration(0.05).sleep();
+  }
+  if (!map) return false;
+  grid.width = int(map->info.width);
+  grid.height = int(map->info.height);
+  grid.resolution = map->info.resolution;
+  grid.origin = {map->info.origin.position.x, map->info.origin.position.y,
+                 yaw_of(map->info.origin.orientation)};
+  grid.data.assign(map->data.begin(), map->data.end());
+  return true;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  ros::init(argc, argv, kNode);
+  ros::NodeHandle nh, pnh("~");
+  NodeConfig node;
+  mrs_mcl::Config mcl;
+  try {
+    read_params(pnh, node, mcl);
+  } catch (const ParamError& exc) {
+    ROS_FATAL("%s", exc.text.c_str());
+    return 2;
+  }
+  mrs_mcl::Grid grid;
+  if (!wait_for_map(nh, grid)) {
+    if (!ros::ok()) return 0;
+    ROS_FATAL("%s: ~map: not given, and no map on /map within 30 s", kNode);
+    return 2;
+  }
+  std::unique_ptr<Localizer> localizer;
+  try {
+    localizer.reset(new Localizer(nh, node, mcl, grid));
+  } catch (const std::invalid_argument& exc) {
+    ROS_FATAL("%s: %s", kNode, exc.what());
+    return 2;
+  }
+  ROS_INFO("localizer: %d x %d map, %d particles at (%.2f, %.2f, %.2f)", grid.width,
+           grid.height, mcl.max_particles, mcl.initial_pose_x, mcl.initial_pose_y,
+           mcl.initial_pose_a);
+  // one thread for the scans, the initial poses and the service: a second one would spin
+  // on the scan callback while it waits for its odometry (roscpp retries a busy one)
+  ros::spin();
+  return 0;
+}
