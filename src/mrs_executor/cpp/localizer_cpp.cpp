@@ -139,24 +139,36 @@ struct NodeConfig {
   int seed = -1;
 };
 
-// The nearest known name (Levenshtein distance), for the warning about an unknown one.
-std::string nearest(const std::string& name, const std::set<std::string>& known) {
-  std::string best;
-  size_t best_d = std::string::npos;
-  for (const auto& k : known) {
-    std::vector<size_t> row(k.size() + 1);
-    for (size_t j = 0; j <= k.size(); ++j) row[j] = j;
-    for (size_t i = 1; i <= name.size(); ++i) {
-      size_t diag = row[0];
-      row[0] = i;
-      for (size_t j = 1; j <= k.size(); ++j) {
-        size_t up = row[j];
-        row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (name[i - 1] != k[j - 1])});
-        diag = up;
+// difflib's SequenceMatcher(None, a, b).ratio() (no junk: the names are short): 2 M / T,
+// M the characters of the longest common block, found again left and right of it.
+size_t matching(const std::string& a, size_t alo, size_t ahi, const std::string& b, size_t blo,
+                size_t bhi) {
+  size_t best_i = alo, best_j = blo, best = 0;
+  for (size_t i = alo; i < ahi; ++i)       // the longest block, the first in a, then in b
+    for (size_t j = blo; j < bhi; ++j) {
+      size_t k = 0;
+      while (i + k < ahi && j + k < bhi && a[i + k] == b[j + k]) ++k;
+      if (k > best) {
+        best = k;
+        best_i = i;
+        best_j = j;
       }
     }
-    if (row[k.size()] < best_d) {
-      best_d = row[k.size()];
+  if (best == 0) return 0;
+  return best + matching(a, alo, best_i, b, blo, best_j) +
+         matching(a, best_i + best, ahi, b, best_j + best, bhi);
+}
+
+// The known name nearest to `name`, as node_edge.nearest_name picks it (difflib's
+// get_close_matches: the highest ratio, the greater name on a tie).
+std::string nearest(const std::string& name, const std::set<std::string>& known) {
+  std::string best;
+  double best_ratio = -1.0;
+  for (const auto& k : known) {
+    double ratio = 2.0 * matching(k, 0, k.size(), name, 0, name.size()) /
+                   double(k.size() + name.size());
+    if (ratio > best_ratio || (ratio == best_ratio && k > best)) {
+      best_ratio = ratio;
       best = k;
     }
   }
@@ -319,6 +331,8 @@ class Localizer {
       std::lock_guard<std::mutex> lock(mutex_);
       odometry_.add(msg->header.stamp.toSec(), pose);
     }
+    // the node's simulated time is its odometry's (it does not read /clock: see main)
+    if (ros::Time::isSimTime() && !msg->header.stamp.isZero()) ros::Time::setNow(msg->header.stamp);
     odom_arrived_.notify_all();
   }
 
@@ -420,9 +434,13 @@ class Localizer {
     }
     if (!tf_listener_) tf_listener_.reset(new tf2_ros::TransformListener(tf_buffer_));
     geometry_msgs::TransformStamped tf;
+    // up to 1 s of wall time for the static transform to arrive
+    const ros::WallTime until = ros::WallTime::now() + ros::WallDuration(1.0);
+    while (!tf_buffer_.canTransform(node_.base_frame_id, frame, ros::Time(0)) &&
+           ros::WallTime::now() < until && ros::ok())
+      ros::WallDuration(0.01).sleep();
     try {
-      tf = tf_buffer_.lookupTransform(node_.base_frame_id, frame, ros::Time(0),
-                                      ros::Duration(1.0));
+      tf = tf_buffer_.lookupTransform(node_.base_frame_id, frame, ros::Time(0));
     } catch (const tf2::TransformException& exc) {
       ROS_WARN_THROTTLE(5.0, "no transform %s -> %s: %s", node_.base_frame_id.c_str(),
                         frame.c_str(), exc.what());
@@ -499,7 +517,16 @@ bool wait_for_map(ros::NodeHandle& nh, mrs_mcl::Grid& grid) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  ros::init(argc, argv, kNode);
+  // Under /use_sim_time the node keeps its time from its odometry's stamps (`onOdom`)
+  // instead of /clock: every stamp it publishes comes from a scan or an odometry message
+  // anyway, and /clock was 100 of its 170 messages a simulated second, each a wake-up of
+  // the process (docs/navigation.md, "The C++ localizer"). So roscpp's /clock
+  // subscription is remapped to a topic nothing publishes.
+  std::vector<char*> args(argv, argv + argc);
+  std::string no_clock = "/clock:=/clock_unused_by_localizer_cpp";
+  args.push_back(&no_clock[0]);
+  int count = int(args.size());
+  ros::init(count, args.data(), kNode);
   ros::NodeHandle nh, pnh("~");
   NodeConfig node;
   mrs_mcl::Config mcl;
