@@ -291,7 +291,8 @@ class Localizer {
   Localizer(ros::NodeHandle& nh, const NodeConfig& node, const mrs_mcl::Config& mcl,
             const mrs_mcl::Grid& grid)
       : nh_(nh), node_(node),
-        filter_(grid, mcl, node.seed < 0 ? std::random_device{}() : uint64_t(node.seed)) {
+        filter_(grid, mcl, node.seed < 0 ? std::random_device{}() : uint64_t(node.seed)),
+        rejected_{{"initialpose", 0}, {"odom", 0}, {"scan", 0}} {  // counted by two threads
     tf_listener_.reset(new tf2_ros::TransformListener(tf_buffer_));
     if (!node_.robot_tf_topic.empty())
       robot_tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>(node_.robot_tf_topic, 100);
@@ -365,7 +366,13 @@ class Localizer {
     size_t n;
     {
       std::lock_guard<std::mutex> lock(mutex_);
-      filter_.reset_uniform();
+      try {
+        filter_.reset_uniform();
+      } catch (const std::invalid_argument& exc) {  // a map without free cells
+        ROS_ERROR("localizer: global_localization refused: %s; the estimate is kept",
+                  exc.what());
+        return false;
+      }
       publishReset();
       n = filter_.particles().size();
     }
@@ -403,7 +410,11 @@ class Localizer {
       scan.range_max = msg->range_max;
       scan.laser = laser;
       // under the lock: a reset's pose is never followed by the pose of an older belief
-      if (filter_.update(odom, scan)) publishEstimate(msg->header.stamp);
+      try {
+        if (filter_.update(odom, scan)) publishEstimate(msg->header.stamp);
+      } catch (const std::invalid_argument& exc) {  // recovery particles, no free cell
+        ROS_ERROR_THROTTLE(5.0, "localizer: scan at %.2f s not used: %s", t, exc.what());
+      }
       have_transform = filter_.map_to_odom(map_to_odom);
     }
     if (node_.tf_broadcast && have_transform) {
@@ -511,6 +522,17 @@ bool wait_for_map(ros::NodeHandle& nh, mrs_mcl::Grid& grid) {
   grid.origin = {map->info.origin.position.x, map->info.origin.position.y,
                  yaw_of(map->info.origin.orientation)};
   grid.data.assign(map->data.begin(), map->data.end());
+  char why[200] = "";
+  if (grid.data.size() != size_t(grid.width) * grid.height)
+    std::snprintf(why, sizeof why, "%zu cells for a %d x %d grid", grid.data.size(),
+                  grid.width, grid.height);
+  else if (!(grid.resolution > 0) || !std::isfinite(grid.resolution))
+    std::snprintf(why, sizeof why, "the resolution %g is not a positive number",
+                  grid.resolution);
+  else if (!std::isfinite(grid.origin.x) || !std::isfinite(grid.origin.y) ||
+           !std::isfinite(grid.origin.yaw))
+    std::snprintf(why, sizeof why, "the origin is not finite");
+  if (why[0]) throw ParamError{std::string(kNode) + ": /map: " + why};
   return true;
 }
 
@@ -537,7 +559,14 @@ int main(int argc, char** argv) {
     return 2;
   }
   mrs_mcl::Grid grid;
-  if (!wait_for_map(nh, grid)) {
+  bool have_map;
+  try {
+    have_map = wait_for_map(nh, grid);
+  } catch (const ParamError& exc) {
+    ROS_FATAL("%s", exc.text.c_str());
+    return 2;
+  }
+  if (!have_map) {
     if (!ros::ok()) return 0;
     ROS_FATAL("%s: ~map: not given, and no map on /map within 30 s", kNode);
     return 2;

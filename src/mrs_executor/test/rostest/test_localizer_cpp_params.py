@@ -2,7 +2,8 @@
 """rostest: the C++ localizer's answers to its parameters, as the Python localizer's
 (docs/navigation.md, "The C++ localizer"): exit status 2 and one line for a bad value, a
 warning naming the nearest known name for an unknown one, a note for one of amcl's that it
-accepts but does not implement, the refusal of ~map (a file); and with good ones it starts
+accepts but does not implement, the refusal of ~map (a file) and of a map whose cells do
+not fill its grid; and with good ones it starts
 on the latched /map, and its global_localization service and initialpose reset it."""
 
 import re
@@ -60,6 +61,15 @@ class TestLocalizerCppParams(unittest.TestCase):
                          "localizer: ~map: the C++ localizer reads the map from the latched "
                          "/map only; publish it there (map_server) or run the Python localizer "
                          "for a map file")
+
+    def test_a_malformed_map_stops_it_with_one_line(self):
+        grid = OccupancyGrid()
+        grid.info.resolution, grid.info.width, grid.info.height = 0.1, 40, 30
+        grid.data = [0] * 10
+        pub = rospy.Publisher("/bad_map", OccupancyGrid, queue_size=1, latch=True)
+        pub.publish(grid)
+        self.check_fatal(run("bad_map", "/map:=/bad_map"),
+                         "localizer: /map: 10 cells for a 40 x 30 grid")
 
     def test_unknown_and_unimplemented_parameters_are_named_and_it_runs(self):
         grid = OccupancyGrid()
