@@ -102,12 +102,14 @@ def run_json(code, args, timeout):
     return json.loads(proc.stdout.strip().splitlines()[-1])
 
 
-def run_mission(paths, out, duration, wall_timeout, processes=3, localizer="python"):
+def run_mission(paths, out, duration, wall_timeout, processes=3, localizer=None):
     """(whole wall [s], mission wall [s], simulated [s], Sampler) of one uncapped mission."""
     cmd = ["rosrun", "mrs_mission", "run_mission", paths["spec"], "--scenario",
            paths["scenario"], "--out", str(out), "--real-time-factor", "0", "--duration",
            str(duration), "--startup-timeout", "900", "--wall-timeout", str(wall_timeout),
-           "--processes-per-robot", str(processes), "--localizer", localizer]
+           "--processes-per-robot", str(processes)]
+    if localizer:
+        cmd += ["--localizer", localizer]
     run = run_sampled(cmd, ROOT)
     if run.returncode != 0 or "end" not in run.marks:
         sys.stdout.write("".join(run.lines[-40:]))
@@ -204,8 +206,8 @@ def main(argv=None):
     p.add_argument("--no-mission", action="store_true", help="synthesis and team check only")
     p.add_argument("--processes-per-robot", type=int, choices=(2, 3), default=3,
                    help="run_mission's --processes-per-robot (default 3)")
-    p.add_argument("--localizer", choices=("python", "cpp"), default="python",
-                   help="run_mission's --localizer (default python)")
+    p.add_argument("--localizer", choices=("python", "cpp"), default=None,
+                   help="run_mission's --localizer (default: run_mission's, cpp)")
     args = p.parse_args(argv)
     sizes = [int(x) for x in args.sizes.split(",")]
     results = Results("fleet")

@@ -7,9 +7,9 @@ column alike):
 - the bare simulator: the bridge on the mission's own scenario with `bench/sim`'s listener
   (one rospy process that subscribes to every topic and drives every robot), its
   real-time factor on the wall clock over `--duration` simulated seconds;
-- the mission, once per `--processes` setting, `P` or `P/cpp`: `rosrun mrs_mission
-  run_mission SPEC --scenario S --real-time-factor 0 --duration D --processes-per-robot P
-  [--localizer cpp]` (`P/cpp`: the C++ localizers), its real-time
+- the mission, once per `--processes` setting, `P/L` (or `P`: run_mission's localizer for
+  P, `plan.default_localizer`): `rosrun mrs_mission run_mission SPEC --scenario S
+  --real-time-factor 0 --duration D --processes-per-robot P --localizer L`, its real-time
   factor from the start of simulated time ("== recording") to the end, the CPU of every
   process it started (psutil), and whether a robot halted.
 
@@ -18,10 +18,11 @@ Cases: `home`, the home-service mission (specs/home_service.mrs, three robots, t
 for ten).
 
     bench/run speed [--cases home,fleet] [--repeats 3] [--duration 90]
-                    [--fleet-duration 30] [--fleet 10] [--processes 3,2,2/cpp]
+                    [--fleet-duration 30] [--fleet 10]
+                    [--processes 2/python,2/cpp,3/cpp]
 
 Rows, case `mission=M,robots=N` with `run=k` per round: `bare_rtf`, and per setting
-(`processes=P`, with `,localizer=cpp` for `P/cpp`) `mission_rtf` (a halted run has none,
+(`processes=P,localizer=L`) `mission_rtf` (a halted run has none,
 and a `halted` row), `mission_cpu_per_sim_s`,
 `ratio` (the mission's real-time factor over the bare simulator's of the same round);
 and without `run`, the medians of those, the number of `halted` runs, and for the sizes
@@ -44,6 +45,8 @@ from common import Results  # noqa: E402
 from fleet import warehouse  # noqa: E402  (maps/warehouse.py, loaded from its file)
 from sampling import run_sampled  # noqa: E402
 
+from mrs_mission.plan import LOCALIZERS, default_localizer  # noqa: E402
+
 # issue 16's targets: (case, robots) -> real-time factor uncapped
 TARGETS = {("home", 3): 15.0, ("fleet", 10): 3.0}
 
@@ -53,16 +56,17 @@ def load1():
 
 
 def parse_setting(text):
-    """(processes per robot, localizer) of a `--processes` item: `P` or `P/cpp`."""
+    """(processes per robot, localizer) of a `--processes` item: `P/L` or `P`."""
     processes, _, localizer = text.partition("/")
-    if processes not in ("1", "2", "3") or localizer not in ("", "python", "cpp"):
-        raise SystemExit(f"bench/speed: --processes {text!r}: give P or P/cpp, P in 1, 2, 3")
-    return int(processes), localizer or "python"
+    if processes not in ("1", "2", "3") or localizer not in ("", *LOCALIZERS):
+        raise SystemExit(f"bench/speed: --processes {text!r}: give P or P/L, P in 1, 2, 3 "
+                         f"and L in {', '.join(LOCALIZERS)}")
+    return int(processes), localizer or default_localizer(int(processes))
 
 
 def setting_label(setting):
     processes, localizer = parse_setting(setting)
-    return f"processes={processes}" + ("" if localizer == "python" else f",localizer={localizer}")
+    return f"processes={processes},localizer={localizer}"
 
 
 def mission(spec, scenario, duration, setting, out):
@@ -160,9 +164,9 @@ def main():
     parser.add_argument("--fleet-duration", type=float, default=30.0,
                         help="simulated seconds of the fleet case")
     parser.add_argument("--fleet", type=int, default=10, help="robots of the fleet case")
-    parser.add_argument("--processes", default="3,2,2/cpp",
-                        help="the missions' settings: --processes-per-robot P, and P/cpp "
-                        "for P with --localizer cpp")
+    parser.add_argument("--processes", default="2/python,2/cpp,3/cpp",
+                        help="the missions' settings: P/L for --processes-per-robot P "
+                        "--localizer L, P for run_mission's localizer")
     args = parser.parse_args()
     results = Results("speed")
     lines = []

@@ -80,7 +80,7 @@ class MissionConfig:
     record_scans: bool = False
     executor_rate: float = 2.0   # [Hz] the executors' ~rate
     bridge_params: tuple[tuple[str, object], ...] = ()   # ((name, value), ...) more ~params of the bridge
-    localizer: str = "python"    # the localizers' implementation, a key of LOCALIZERS
+    localizer: str = "cpp"       # the localizers' implementation, a key of LOCALIZERS
 
 
 @dataclass(frozen=True)
@@ -279,6 +279,12 @@ def plan_nodes(config: MissionConfig) -> list[PlannedProcess]:
 # parameters and answers to bad data; docs/navigation.md, "The C++ localizer")
 LOCALIZERS = {"python": "localizer", "cpp": "localizer_cpp"}
 
+
+def default_localizer(processes_per_robot: int) -> str:
+    """run_mission's localizer without --localizer: the C++ one, but the Python one in a
+    robot's one process (`--processes-per-robot 1` runs all three parts in Python)."""
+    return "python" if processes_per_robot == 1 else "cpp"
+
 ROBOT_PARTS = ("localizer", "navigator", "executor")
 # run_mission --processes-per-robot N: the parts that share one process
 MERGED_PARTS = {3: (), 2: ("navigator", "executor"), 1: ROBOT_PARTS}
@@ -321,6 +327,9 @@ def _robot_process(robot: str, parts: dict[str, PlannedProcess]) -> PlannedProce
     publishes: list[str] = []
     subscribes: list[str] = []
     for stage, p in parts.items():
+        if p.spec.argv[2] != stage:      # e.g. localizer_cpp: not a part of the robot node
+            raise ValueError(f"{robot}: {p.spec.argv[2]} cannot run in the robot's one "
+                             f"process, only mrs_executor's {stage}")
         params[stage] = {}
         for arg in p.spec.argv[3:]:            # after rosrun PKG NODE
             name, _, value = arg.partition(":=")

@@ -10,8 +10,9 @@ With --no-sim the robots already exist (`mrs_mission.robots`): no roscore, no br
 nodes of each robot remapped onto its topics (docs/missions.md "Robots without the
 simulator"). With --processes-per-robot 2 each robot's navigator and executor are one
 process, with 1 (--one-process-per-robot) all three of its nodes
-(`plan.processes_per_robot`, docs/missions.md "Mission speed"). With --localizer cpp each
-robot's localizer is the C++ node `localizer_cpp` (docs/navigation.md, "The C++ localizer").
+(`plan.processes_per_robot`, docs/missions.md "Mission speed"). Each robot's localizer is
+the C++ node `localizer_cpp` (docs/navigation.md, "The C++ localizer"), or with --localizer
+python, and by default with one process per robot, the Python node `localizer`.
 
 1. Synthesizes every robot of SPEC into OUT/automata (`mrs_mission.synth`: automata whose
    robot's game did not change are reused); an unrealizable robot stops here (exit 1)
@@ -153,10 +154,10 @@ def build_parser():
                    "'Mission speed')")
     p.add_argument("--one-process-per-robot", action="store_true",
                    help="the same as --processes-per-robot 1")
-    p.add_argument("--localizer", choices=tuple(mplan.LOCALIZERS), default="python",
-                   help="python (default): the localizer node; cpp: localizer_cpp, the same "
-                   "filter in C++, for fleets and speed (docs/navigation.md, 'The C++ "
-                   "localizer')")
+    p.add_argument("--localizer", choices=tuple(mplan.LOCALIZERS), default=None,
+                   help="cpp (the default): localizer_cpp, the localizer in C++; python: "
+                   "the localizer node, the default with --processes-per-robot 1 "
+                   "(docs/navigation.md, 'The C++ localizer')")
     p.add_argument("--rviz", action="store_true",
                    help="open rviz on $DISPLAY with the mission's markers "
                         "(docs/missions.md, 'Visualization (rviz)')")
@@ -302,6 +303,8 @@ def main(argv=None):
         args.processes_per_robot = 1
     if args.processes_per_robot is None:
         args.processes_per_robot = 3
+    if args.localizer is None:
+        args.localizer = mplan.default_localizer(args.processes_per_robot)
     if args.processes_per_robot == 1 and args.localizer != "python":
         parser.error(f"--processes-per-robot 1 and --localizer {args.localizer}: one process "
                      "per robot is a Python process with the Python localizer in it; "

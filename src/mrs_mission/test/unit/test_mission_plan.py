@@ -81,7 +81,7 @@ def test_command_lines(config):
             "/R3/ground_truth]") in bridge
     assert "_wait_for_node:=/recorder" in bridge
     loc = nodes["R2_localizer"].argv
-    assert loc[:5] == ("rosrun", "mrs_executor", "localizer", "__ns:=/R2", "__name:=localizer")
+    assert loc[:5] == ("rosrun", "mrs_executor", "localizer_cpp", "__ns:=/R2", "__name:=localizer")
     assert {"_initial_pose_x:=13.0", "_initial_pose_y:=8.5", "_initial_pose_a:=3.1416",
             "_seed:=8", "_laser_max_beams:=60"} <= set(loc)
     nav = nodes["R1_navigator"].argv
@@ -99,8 +99,8 @@ def test_command_lines(config):
 
 
 def test_the_cpp_localizer_is_the_same_node_with_the_same_parameters(config):
-    python = {p.spec.name: p for p in plan.plan_nodes(config)}
-    cpp = {p.spec.name: p for p in plan.plan_nodes(dataclasses.replace(config, localizer="cpp"))}
+    python = {p.spec.name: p for p in plan.plan_nodes(dataclasses.replace(config, localizer="python"))}
+    cpp = {p.spec.name: p for p in plan.plan_nodes(config)}          # the default
     assert python.keys() == cpp.keys()
     for name, p in python.items():
         q = cpp[name]
@@ -110,6 +110,18 @@ def test_the_cpp_localizer_is_the_same_node_with_the_same_parameters(config):
         assert q.spec.argv[2] == "localizer_cpp" and p.spec.argv[2] == "localizer"
         assert q.spec.argv[3:] == p.spec.argv[3:] and q.spec.node == p.spec.node
         assert q.ready == p.ready
+
+
+def test_only_the_python_localizer_joins_a_robots_one_process(config):
+    assert plan.default_localizer(1) == "python"
+    assert plan.default_localizer(2) == plan.default_localizer(3) == "cpp"
+    with pytest.raises(ValueError, match="^R1: localizer_cpp cannot run in the robot's one "
+                                         "process, only mrs_executor's localizer$"):
+        plan.processes_per_robot(plan.plan_nodes(config), 1)
+    two = plan.processes_per_robot(plan.plan_nodes(config), 2)      # it stays apart
+    assert [p.spec.argv[2] for p in two if p.spec.stage == "localizer"] == ["localizer_cpp"] * 3
+    one = plan.processes_per_robot(plan.plan_nodes(dataclasses.replace(config, localizer="python")), 1)
+    assert not any(p.spec.stage == "localizer" for p in one)
 
 
 def test_without_the_simulator_the_nodes_keep_to_tf(config):
