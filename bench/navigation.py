@@ -8,8 +8,10 @@ particles and beams, planning time against grid size.
   at every ground-truth step (50 Hz), over three seeds; `peer` is the same run's wheel
   odometry alone. Localizer settings: those of the rostest (see README, Navigation);
   `route,amcl_defaults` repeats it with amcl's defaults.
-- `particles=P,beams=B`: one forced filter update (motion, likelihood field, resampling
-  to exactly P, clustering) on the home map, median of repeats.
+- `particles=P,beams=B`: one filter update (motion of 0.25 m, past `update_min_d`,
+  likelihood field, resampling to exactly P, clustering) on the home map, median of
+  repeats; `peer` is the same update of the C++ filter of `localizer_cpp`
+  (`mcl_cpp.CppLocalizer`, called through ctypes, whose few microseconds are in it).
 - `grid=N`: a plan corner to corner across an N x N map of rooms and doors (0.05 m
   cells), the costmap and graph built beforehand (`plan_s`, the navigator's replanning
   case) and from a fresh planner (`first_plan_s`, the graph built in the call); `peer`
@@ -32,6 +34,7 @@ from common import Results  # noqa: E402
 from mrs_executor.navigation.costmap import Costmap  # noqa: E402
 from mrs_executor.navigation.follower import FollowerConfig  # noqa: E402
 from mrs_executor.navigation.mcl import MclConfig, MonteCarloLocalizer, Scan  # noqa: E402
+from mrs_executor.navigation.mcl_cpp import CppLocalizer  # noqa: E402
 from mrs_executor.navigation.navigator import Goal, Navigator, NavigatorConfig  # noqa: E402
 from mrs_executor.navigation.planner import GridPlanner  # noqa: E402
 from mrs_executor.navigation.pose2d import compose  # noqa: E402
@@ -119,17 +122,24 @@ def bench_update(results):
                                laser_max_beams=beams, initial_pose_x=x0, initial_pose_y=y0,
                                initial_cov_xx=0.01, initial_cov_yy=0.01,
                                selective_resampling=False)
-            mcl = MonteCarloLocalizer(scenario.occupancy, config, np.random.default_rng(0))
-            mcl.update((0.0, 0.0, 0.0), scan)
-            times = []
-            for k in range(30):
-                mcl.force_update = True
-                mcl.odom_at_update = (0.0, 0.0, 0.0)
-                t = time.perf_counter()
-                mcl.update((0.05 * (k % 2), 0.0, 0.0), scan)
-                times.append(time.perf_counter() - t)
-            results.add(f"particles={particles},beams={beams}", "update_ms",
-                        1000 * statistics.median(times), "ms")
+            python = update_ms(MonteCarloLocalizer(scenario.occupancy, config,
+                                                   np.random.default_rng(0)), scan)
+            cpp = update_ms(CppLocalizer(scenario.occupancy, config, seed=0), scan)
+            results.add(f"particles={particles},beams={beams}", "update_ms", python, "ms",
+                        peer="localizer_cpp", peer_value=cpp)
+
+
+def update_ms(mcl, scan, repeats=30):
+    """The median time [ms] of a filter update, the odometry 0.25 m away each time."""
+    mcl.update((0.0, 0.0, 0.0), scan)
+    times = []
+    for k in range(1, repeats + 1):
+        t = time.perf_counter()
+        updated = mcl.update((0.25 * (k % 2), 0.0, 0.0), scan)
+        times.append(time.perf_counter() - t)
+        if not updated:
+            raise AssertionError("the filter did not update after 0.25 m")
+    return 1000 * statistics.median(times)
 
 
 def rooms(n, resolution=0.05):

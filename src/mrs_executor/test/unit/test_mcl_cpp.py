@@ -3,13 +3,12 @@ Python one (mrs_executor.navigation.mcl): the same parameters and defaults, the 
 likelihood field and weights, clusters, estimate and KLD bound to rounding, the same
 refusals of bad initial poses; and the whole C++ filter passing the Python filter's own
 tests on the synthetic house (converging, tracking, global localization, the kidnapped
-robot). catkin_make builds the library; without it these tests fail, they do not skip."""
+robot). The library is loaded through `mrs_executor.navigation.mcl_cpp`; catkin_make
+builds it, and without it these tests fail, they do not skip."""
 
 import ctypes
 import dataclasses
 import math
-import os
-from types import SimpleNamespace
 
 import numpy as np
 import pytest
@@ -26,108 +25,12 @@ from mrs_executor.navigation.mcl import (
     weighted_covariance,
     weighted_pose,
 )
+from mrs_executor.navigation.mcl_cpp import CppLocalizer, doubles, grid_args, library
 from mrs_executor.navigation.resampling import kld_limit
 from mrs_synthesis.maps.occupancy import OccupancyMap
 
-LIBRARY = "libmrs_mcl.so"
-D = ctypes.POINTER(ctypes.c_double)
-
-
-def load():
-    for directory in filter(None, os.environ.get("LD_LIBRARY_PATH", "").split(os.pathsep)):
-        path = os.path.join(directory, LIBRARY)
-        if os.path.isfile(path):
-            lib = ctypes.CDLL(path)
-            lib.mrs_mcl_param.restype = ctypes.c_char_p
-            lib.mrs_mcl_unimplemented.restype = ctypes.c_char_p
-            lib.mrs_mcl_filter_new.restype = ctypes.c_void_p
-            lib.mrs_mcl_filter_free.argtypes = [ctypes.c_void_p]
-            return lib
-    raise AssertionError(f"{LIBRARY} is not on LD_LIBRARY_PATH: run catkin_make (make setup)")
-
-
-LIB = load()
-
-
-def arr(values):
-    a = np.ascontiguousarray(values, dtype=np.float64)
-    return a, a.ctypes.data_as(D)
-
-
-def grid_args(grid):
-    data = np.ascontiguousarray(grid.data, dtype=np.int8)
-    origin, origin_p = arr(grid.origin)
-    return (grid.width, grid.height, ctypes.c_double(grid.resolution), origin_p,
-            data.ctypes.data_as(ctypes.c_void_p)), (data, origin)
-
-
-class CppFilter:
-    """The C++ filter with the interface of MonteCarloLocalizer that drive_route and the
-    tests use."""
-
-    def __init__(self, grid, config, seed=0):
-        given = {f.name: getattr(config, f.name) for f in dataclasses.fields(MclConfig)}
-        names = (ctypes.c_char_p * len(given))(*[n.encode() for n in given])
-        values, values_p = arr([float(v) for v in given.values()])
-        args, self._keep = grid_args(grid)
-        error = ctypes.create_string_buffer(256)
-        self.handle = LIB.mrs_mcl_filter_new(*args, len(given), names, values_p,
-                                             ctypes.c_ulonglong(seed), error, 256)
-        if not self.handle:
-            raise ValueError(error.value.decode())
-        self.updates = 0
-
-    def __del__(self):
-        if getattr(self, "handle", None):
-            LIB.mrs_mcl_filter_free(ctypes.c_void_p(self.handle))
-
-    def update(self, odom, scan):
-        odom_a, odom_p = arr(odom)
-        ranges, ranges_p = arr(scan.ranges)
-        laser, laser_p = arr(scan.laser_pose)
-        updated = bool(LIB.mrs_mcl_filter_update(
-            ctypes.c_void_p(self.handle), odom_p, len(ranges), ranges_p,
-            ctypes.c_double(scan.angle_min), ctypes.c_double(scan.angle_increment),
-            ctypes.c_double(scan.range_min), ctypes.c_double(scan.range_max), laser_p))
-        self.updates += updated
-        return updated
-
-    def _reset(self, mean, cov):
-        error = ctypes.create_string_buffer(256)
-        keep = [arr(mean), arr(cov)] if mean is not None else []
-        rc = LIB.mrs_mcl_filter_reset(ctypes.c_void_p(self.handle),
-                                      keep[0][1] if keep else None,
-                                      keep[1][1] if keep else None, error, 256)
-        if rc != 0:
-            raise ValueError(error.value.decode())
-
-    def reset_gaussian(self, mean, cov):
-        self._reset(mean, np.asarray(cov, dtype=float).reshape(9))
-
-    def reset_uniform(self):
-        self._reset(None, None)
-
-    def _state(self):
-        pose, pose_p = arr(np.zeros(3))
-        cov, cov_p = arr(np.zeros(9))
-        room = 20000
-        particles, particles_p = arr(np.zeros(room * 3))
-        n = LIB.mrs_mcl_filter_state(ctypes.c_void_p(self.handle), pose_p, cov_p, particles_p,
-                                     room)
-        return tuple(pose), cov.reshape(3, 3), particles.reshape(room, 3)[:n].copy()
-
-    @property
-    def estimate(self):
-        pose, cov, particles = self._state()
-        return SimpleNamespace(pose=pose, covariance=cov, particles=len(particles))
-
-    @property
-    def particles(self):
-        return self._state()[2]
-
-    def map_to_odom(self):
-        out, out_p = arr(np.zeros(3))
-        return tuple(out) if LIB.mrs_mcl_filter_map_to_odom(ctypes.c_void_p(self.handle), out_p) else None
+LIB = library()     # FileNotFoundError without catkin_make: these tests fail, never skip
+arr = doubles
 
 
 # -- the same parameters -------------------------------------------------------------------
@@ -254,14 +157,14 @@ def scan_at(grid, pose, rng):
 def test_a_bad_config_is_refused_with_the_python_filters_words():
     grid, _ = house()
     with pytest.raises(ValueError, match=r"^need 1 <= min_particles <= max_particles, got 500 and 200$"):
-        CppFilter(grid, MclConfig(min_particles=500, max_particles=200))
+        CppLocalizer(grid, MclConfig(min_particles=500, max_particles=200))
     with pytest.raises(ValueError, match="^laser_sigma_hit must be positive, got 0$"):
-        CppFilter(grid, MclConfig(laser_sigma_hit=0.0))
+        CppLocalizer(grid, MclConfig(laser_sigma_hit=0.0))
 
 
 def test_updates_only_after_enough_motion():
     grid, _ = house()
-    mcl = CppFilter(grid, MclConfig(initial_pose_x=1.0, initial_pose_y=2.0), seed=5)
+    mcl = CppLocalizer(grid, MclConfig(initial_pose_x=1.0, initial_pose_y=2.0), seed=5)
     rng = np.random.default_rng(6)
     assert mcl.update((0.0, 0.0, 0.0), scan_at(grid, (1.0, 2.0, 0.0), rng))
     assert not mcl.update((0.15, 0.0, 0.0), scan_at(grid, (1.15, 2.0, 0.0), rng))
@@ -275,7 +178,7 @@ def test_converges_from_a_wrong_initial_guess():
     grid, _ = house()
     start = (1.2, 2.2, 0.4)
     config = MclConfig(initial_pose_x=1.55, initial_pose_y=1.9, initial_pose_a=0.65, **TUNED)
-    mcl = CppFilter(grid, config, seed=7)
+    mcl = CppLocalizer(grid, config, seed=7)
     assert math.dist(mcl.estimate.pose[:2], start[:2]) > 0.4
     assert mcl.estimate.particles == 5000
     rng = np.random.default_rng(8)
@@ -290,7 +193,7 @@ def test_tracks_a_noisy_route():
     grid, _ = house()
     rng = np.random.default_rng(9)
     config = MclConfig(initial_pose_x=1.2, initial_pose_y=1.8, initial_pose_a=0.15, **TUNED)
-    mcl = CppFilter(grid, config, seed=10)
+    mcl = CppLocalizer(grid, config, seed=10)
     odometry = NoisyOdometry((0.0, 0.0, 0.0), rng, trans_sigma=0.05, rot_sigma=0.05, drift=0.02)
     route = [(5.0, 1.0), (5.0, 3.4), (1.5, 3.3), (0.4, 0.4)]
     errors, poses = drive_route(grid, (1.0, 2.0, 0.0), route, mcl, rng, laser=Laser(n_beams=120),
@@ -302,7 +205,7 @@ def test_tracks_a_noisy_route():
 
 def test_global_localization_finds_the_robot():
     grid, _ = house()
-    mcl = CppFilter(grid, MclConfig(**TUNED), seed=11)
+    mcl = CppLocalizer(grid, MclConfig(**TUNED), seed=11)
     mcl.reset_uniform()
     assert np.trace(mcl.estimate.covariance[:2, :2]) > 1.0, mcl.estimate.covariance
     particles = mcl.particles
@@ -321,7 +224,7 @@ def test_kidnapped_robot_needs_amcls_random_particles(recovery, recovers):
     rng = np.random.default_rng(3)
     config = MclConfig(initial_pose_x=1.0, initial_pose_y=2.0, initial_cov_xx=0.01,
                        initial_cov_yy=0.01, **TUNED, **recovery)
-    mcl = CppFilter(grid, config, seed=4)
+    mcl = CppLocalizer(grid, config, seed=4)
     odometry = NoisyOdometry((0.0, 0.0, 0.0), rng)
     before, _ = drive_route(grid, (1.0, 2.0, 0.0), [(2.0, 3.0)], mcl, rng,
                             laser=Laser(n_beams=120), odometry=odometry)
@@ -335,7 +238,7 @@ def test_kidnapped_robot_needs_amcls_random_particles(recovery, recovers):
 
 def test_the_gaussian_reset_has_the_given_covariance_and_a_bad_one_changes_nothing():
     grid, _ = house()
-    mcl = CppFilter(grid, MclConfig(max_particles=20000, **TUNED), seed=13)
+    mcl = CppLocalizer(grid, MclConfig(max_particles=20000, **TUNED), seed=13)
     cov = np.array([[0.04, 0.015, 0.0], [0.015, 0.02, 0.0], [0.0, 0.0, 0.01]])
     mcl.reset_gaussian((2.0, 2.0, 3.1), cov)
     p = mcl.particles
