@@ -1,10 +1,11 @@
 """The C++ particle filter of `localizer_cpp` (cpp/mcl, loaded as libmrs_mcl.so) beside the
 Python one (mrs_executor.navigation.mcl): the same parameters and defaults, the same
 likelihood field and weights, clusters, estimate and KLD bound to rounding, the same
-refusals of bad initial poses; and the whole C++ filter passing the Python filter's own
-tests on the synthetic house (converging, tracking, global localization, the kidnapped
-robot). The library is loaded through `mrs_executor.navigation.mcl_cpp`; catkin_make
-builds it, and without it these tests fail, they do not skip."""
+refusals of bad initial poses and of bad configs; the spread of a Gaussian reset. The
+Python filter's own tests on the synthetic house (converging, tracking, global
+localization, the kidnapped robot) run on the C++ filter too, in test_nav_mcl.py. The
+library is loaded through `mrs_executor.navigation.mcl_cpp`; catkin_make builds it, and
+without it these tests fail, they do not skip."""
 
 import ctypes
 import dataclasses
@@ -14,12 +15,11 @@ import numpy as np
 import pytest
 from test_nav_mcl import TUNED
 
-from mrs_executor.navigation.gridworld import Laser, NoisyOdometry, drive_route, house
+from mrs_executor.navigation.gridworld import house
 from mrs_executor.navigation.likelihood_field import LikelihoodField
 from mrs_executor.navigation.mcl import (
     AMCL_UNIMPLEMENTED,
     MclConfig,
-    Scan,
     cluster,
     pose_problem,
     weighted_covariance,
@@ -147,93 +147,13 @@ def test_a_pose_is_refused_for_the_python_filters_reason(mean, cov):
     assert out.value.decode() == pose_problem(mean, cov)
 
 
-# -- the whole filter: the Python filter's tests (test_nav_mcl) on the C++ one ---------------
-def scan_at(grid, pose, rng):
-    laser = Laser()
-    return Scan(laser.scan(grid, pose, rng), laser.angle_min, laser.angle_increment,
-                laser.range_min, laser.range_max)
-
-
+# -- the whole filter (the Python filter's own tests run on both: test_nav_mcl.py) ----------
 def test_a_bad_config_is_refused_with_the_python_filters_words():
     grid, _ = house()
     with pytest.raises(ValueError, match=r"^need 1 <= min_particles <= max_particles, got 500 and 200$"):
         CppLocalizer(grid, MclConfig(min_particles=500, max_particles=200))
     with pytest.raises(ValueError, match="^laser_sigma_hit must be positive, got 0$"):
         CppLocalizer(grid, MclConfig(laser_sigma_hit=0.0))
-
-
-def test_updates_only_after_enough_motion():
-    grid, _ = house()
-    mcl = CppLocalizer(grid, MclConfig(initial_pose_x=1.0, initial_pose_y=2.0), seed=5)
-    rng = np.random.default_rng(6)
-    assert mcl.update((0.0, 0.0, 0.0), scan_at(grid, (1.0, 2.0, 0.0), rng))
-    assert not mcl.update((0.15, 0.0, 0.0), scan_at(grid, (1.15, 2.0, 0.0), rng))
-    assert not mcl.update((0.15, 0.0, 0.5), scan_at(grid, (1.15, 2.0, 0.5), rng))
-    assert mcl.update((0.21, 0.0, 0.0), scan_at(grid, (1.21, 2.0, 0.0), rng))
-    assert mcl.update((0.21, 0.0, 0.6), scan_at(grid, (1.21, 2.0, 0.6), rng))
-    assert mcl.updates == 3
-
-
-def test_converges_from_a_wrong_initial_guess():
-    grid, _ = house()
-    start = (1.2, 2.2, 0.4)
-    config = MclConfig(initial_pose_x=1.55, initial_pose_y=1.9, initial_pose_a=0.65, **TUNED)
-    mcl = CppLocalizer(grid, config, seed=7)
-    assert math.dist(mcl.estimate.pose[:2], start[:2]) > 0.4
-    assert mcl.estimate.particles == 5000
-    rng = np.random.default_rng(8)
-    errors, _ = drive_route(grid, start, [(2.0, 3.2)], mcl, rng, laser=Laser(n_beams=120))
-    assert errors[0] > 0.2, errors[:5]
-    assert errors[-10:].max() < 0.05, errors[-10:]
-    assert np.trace(mcl.estimate.covariance[:2, :2]) < 0.01, mcl.estimate.covariance
-    assert mcl.estimate.particles < 1000, mcl.estimate.particles
-
-
-def test_tracks_a_noisy_route():
-    grid, _ = house()
-    rng = np.random.default_rng(9)
-    config = MclConfig(initial_pose_x=1.2, initial_pose_y=1.8, initial_pose_a=0.15, **TUNED)
-    mcl = CppLocalizer(grid, config, seed=10)
-    odometry = NoisyOdometry((0.0, 0.0, 0.0), rng, trans_sigma=0.05, rot_sigma=0.05, drift=0.02)
-    route = [(5.0, 1.0), (5.0, 3.4), (1.5, 3.3), (0.4, 0.4)]
-    errors, poses = drive_route(grid, (1.0, 2.0, 0.0), route, mcl, rng, laser=Laser(n_beams=120),
-                                odometry=odometry)
-    assert math.dist(poses[-1][:2], route[-1]) < 0.1, poses[-1]
-    settled = errors[20:]
-    assert settled.mean() < 0.05 and settled.max() < 0.15, (settled.mean(), settled.max())
-
-
-def test_global_localization_finds_the_robot():
-    grid, _ = house()
-    mcl = CppLocalizer(grid, MclConfig(**TUNED), seed=11)
-    mcl.reset_uniform()
-    assert np.trace(mcl.estimate.covariance[:2, :2]) > 1.0, mcl.estimate.covariance
-    particles = mcl.particles
-    cells = np.floor((particles[:, :2] - grid.origin[:2]) / grid.resolution).astype(int)
-    assert (grid.data[cells[:, 1], cells[:, 0]] == 0).all()   # on free cells only
-    rng = np.random.default_rng(12)
-    errors, _ = drive_route(grid, (4.5, 1.2, 2.0), [(4.8, 3.3), (2.0, 3.0)], mcl, rng,
-                            laser=Laser(n_beams=120))
-    assert errors[-20:].max() < 0.1, errors[-20:]
-
-
-@pytest.mark.parametrize("recovery, recovers", [
-    ({}, False), ({"recovery_alpha_slow": 0.001, "recovery_alpha_fast": 0.1}, True)])
-def test_kidnapped_robot_needs_amcls_random_particles(recovery, recovers):
-    grid, _ = house()
-    rng = np.random.default_rng(3)
-    config = MclConfig(initial_pose_x=1.0, initial_pose_y=2.0, initial_cov_xx=0.01,
-                       initial_cov_yy=0.01, **TUNED, **recovery)
-    mcl = CppLocalizer(grid, config, seed=4)
-    odometry = NoisyOdometry((0.0, 0.0, 0.0), rng)
-    before, _ = drive_route(grid, (1.0, 2.0, 0.0), [(2.0, 3.0)], mcl, rng,
-                            laser=Laser(n_beams=120), odometry=odometry)
-    assert before[-1] < 0.05, before[-1]
-    after, _ = drive_route(grid, (4.8, 1.0, 1.5), [(5.0, 3.3), (3.2, 3.3), (3.2, 0.6), (5.0, 1.0)],
-                           mcl, rng, laser=Laser(n_beams=120), odometry=odometry)
-    assert after[0] > 3.0, after[0]
-    final = after[-20:].max()
-    assert (final < 0.1) if recovers else (final > 1.0), final
 
 
 def test_the_gaussian_reset_has_the_given_covariance_and_a_bad_one_changes_nothing():

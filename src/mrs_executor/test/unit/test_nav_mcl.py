@@ -1,5 +1,6 @@
 """Monte Carlo localization: the motion and laser models against their formulas, the
-resampler, and the whole filter converging and tracking on a synthetic house."""
+resampler, and the whole filter converging and tracking on a synthetic house, the
+filter's tests run on the Python filter and on the C++ one of localizer_cpp alike."""
 
 import math
 
@@ -9,6 +10,7 @@ import pytest
 from mrs_executor.navigation.gridworld import Laser, NoisyOdometry, drive_route, house
 from mrs_executor.navigation.likelihood_field import LikelihoodField, select_beams
 from mrs_executor.navigation.mcl import MclConfig, MonteCarloLocalizer, Scan, cluster
+from mrs_executor.navigation.mcl_cpp import CppLocalizer
 from mrs_executor.navigation.motion_model import decompose, sample_odometry
 from mrs_executor.navigation.pose2d import compose
 from mrs_executor.navigation.resampling import kld_count, kld_limit, low_variance
@@ -112,17 +114,27 @@ def test_cluster_separates_two_groups():
     assert count == 2 and len(set(labels[:10])) == 1 and labels[0] != labels[-1], labels
 
 
-# -- the filter ---------------------------------------------------------------------------
+# -- the filter: the Python one and the C++ one of localizer_cpp (test_mcl_cpp.py) ---------
+@pytest.fixture(params=["python", "cpp"])
+def localizer(request):
+    """`make(grid, config, seed)`: a MonteCarloLocalizer, or the C++ filter (CppLocalizer,
+    the same interface) with its own generator seeded alike."""
+    def make(grid, config, seed):
+        if request.param == "python":
+            return MonteCarloLocalizer(grid, config, np.random.default_rng(seed))
+        return CppLocalizer(grid, config, seed=seed)
+    return make
+
+
 def scan_at(grid, pose, rng):
     laser = Laser()
     return Scan(laser.scan(grid, pose, rng), laser.angle_min, laser.angle_increment,
                 laser.range_min, laser.range_max)
 
 
-def test_updates_only_after_enough_motion():
+def test_updates_only_after_enough_motion(localizer):
     grid, _ = house()
-    mcl = MonteCarloLocalizer(grid, MclConfig(initial_pose_x=1.0, initial_pose_y=2.0),
-                              np.random.default_rng(5))
+    mcl = localizer(grid, MclConfig(initial_pose_x=1.0, initial_pose_y=2.0), 5)
     rng = np.random.default_rng(6)
     assert mcl.update((0.0, 0.0, 0.0), scan_at(grid, (1.0, 2.0, 0.0), rng))  # first scan
     assert not mcl.update((0.15, 0.0, 0.0), scan_at(grid, (1.15, 2.0, 0.0), rng))
@@ -132,11 +144,11 @@ def test_updates_only_after_enough_motion():
     assert mcl.updates == 3, mcl.updates
 
 
-def test_converges_from_a_wrong_initial_guess():
+def test_converges_from_a_wrong_initial_guess(localizer):
     grid, _ = house()
     start = (1.2, 2.2, 0.4)
     config = MclConfig(initial_pose_x=1.55, initial_pose_y=1.9, initial_pose_a=0.65, **TUNED)
-    mcl = MonteCarloLocalizer(grid, config, np.random.default_rng(7))
+    mcl = localizer(grid, config, 7)
     assert math.dist(mcl.estimate.pose[:2], start[:2]) > 0.4
     assert mcl.estimate.particles == 5000
     rng = np.random.default_rng(8)
@@ -147,12 +159,12 @@ def test_converges_from_a_wrong_initial_guess():
     assert mcl.estimate.particles < 1000, mcl.estimate.particles  # KLD shrank the set
 
 
-def test_tracks_a_noisy_route():
+def test_tracks_a_noisy_route(localizer):
     grid, _ = house()
     rng = np.random.default_rng(9)
     start = (1.0, 2.0, 0.0)
     config = MclConfig(initial_pose_x=1.2, initial_pose_y=1.8, initial_pose_a=0.15, **TUNED)
-    mcl = MonteCarloLocalizer(grid, config, np.random.default_rng(10))
+    mcl = localizer(grid, config, 10)
     odometry = NoisyOdometry((0.0, 0.0, 0.0), rng, trans_sigma=0.05, rot_sigma=0.05,
                              drift=0.02)
     route = [(5.0, 1.0), (5.0, 3.4), (1.5, 3.3), (0.4, 0.4)]  # both rooms and the nook
@@ -164,12 +176,14 @@ def test_tracks_a_noisy_route():
     assert settled.mean() < 0.05 and settled.max() < 0.15, (settled.mean(), settled.max())
 
 
-def test_global_localization_finds_the_robot():
+def test_global_localization_finds_the_robot(localizer):
     grid, _ = house()
-    mcl = MonteCarloLocalizer(grid, MclConfig(**TUNED), np.random.default_rng(11))
+    mcl = localizer(grid, MclConfig(**TUNED), 11)
     mcl.reset_uniform()
     spread = np.trace(mcl.estimate.covariance[:2, :2])
     assert spread > 1.0, mcl.estimate.covariance  # the whole house
+    cells = np.floor((mcl.particles[:, :2] - grid.origin[:2]) / grid.resolution).astype(int)
+    assert (grid.data[cells[:, 1], cells[:, 0]] == 0).all()   # on free cells only
     rng = np.random.default_rng(12)
     errors, _ = drive_route(grid, (4.5, 1.2, 2.0), [(4.8, 3.3), (2.0, 3.0)], mcl, rng,
                             laser=Laser(n_beams=120))
@@ -178,12 +192,12 @@ def test_global_localization_finds_the_robot():
 
 @pytest.mark.parametrize("recovery, recovers", [
     ({}, False), ({"recovery_alpha_slow": 0.001, "recovery_alpha_fast": 0.1}, True)])
-def test_kidnapped_robot_needs_amcls_random_particles(recovery, recovers):
+def test_kidnapped_robot_needs_amcls_random_particles(recovery, recovers, localizer):
     grid, _ = house()
     rng = np.random.default_rng(3)
     config = MclConfig(initial_pose_x=1.0, initial_pose_y=2.0, initial_cov_xx=0.01,
                        initial_cov_yy=0.01, **TUNED, **recovery)
-    mcl = MonteCarloLocalizer(grid, config, np.random.default_rng(4))
+    mcl = localizer(grid, config, 4)
     odometry = NoisyOdometry((0.0, 0.0, 0.0), rng)
     before, _ = drive_route(grid, (1.0, 2.0, 0.0), [(2.0, 3.0)], mcl, rng,
                             laser=Laser(n_beams=120), odometry=odometry)
@@ -208,10 +222,10 @@ NAN, INF = float("nan"), float("inf")
     ((1.0, 1.0, 0.0), [[0.01, 0.5, 0], [0, 0.01, 0], [0, 0, 0.01]], "the covariance is not symmetric"),
     ((1.0, 1.0), np.eye(3), "a pose is (x, y, yaw) with a 3 x 3 covariance"),
 ])
-def test_a_bad_initial_pose_is_refused_and_the_belief_kept(mean, cov, problem):
+def test_a_bad_initial_pose_is_refused_and_the_belief_kept(mean, cov, problem, localizer):
     grid, _ = house()
-    mcl = MonteCarloLocalizer(grid, MclConfig(initial_pose_x=2.0, initial_pose_y=2.0,
-                                              max_particles=300, **TUNED), np.random.default_rng(3))
+    mcl = localizer(grid, MclConfig(initial_pose_x=2.0, initial_pose_y=2.0, max_particles=300,
+                                    **TUNED), 3)
     before = mcl.particles.copy(), mcl.estimate.pose
     with pytest.raises(ValueError) as info:
         mcl.reset_gaussian(mean, cov)

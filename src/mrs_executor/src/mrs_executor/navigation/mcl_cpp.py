@@ -18,7 +18,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
-from .mcl import MclConfig, Scan
+from .mcl import MclConfig, Scan, pose_problem
 
 if TYPE_CHECKING:
     from mrs_synthesis.maps.occupancy import OccupancyMap
@@ -120,6 +120,8 @@ class CppLocalizer:
     def reset_gaussian(self, mean: Sequence[float], covariance: npt.ArrayLike) -> None:
         """As MonteCarloLocalizer.reset_gaussian: ValueError (pose_problem's words) and no
         change for a pose or covariance it refuses."""
+        if np.shape(mean) != (3,) or np.shape(covariance) != (3, 3):
+            raise ValueError(pose_problem(mean, covariance))     # the shapes, in its words
         m, mean_p = doubles(mean)
         c, cov_p = doubles(np.asarray(covariance, dtype=float).reshape(9))
         self._reset(mean_p, cov_p)
