@@ -137,12 +137,19 @@ Pose inverse(const Pose& a) {
   return {-c * a.x - s * a.y, s * a.x - c * a.y, wrap(-a.yaw)};
 }
 
+namespace {
+
+// A number as Python's f"{v:g}" writes it: "nan" whatever the sign bit, which printf shows.
+std::string num(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%g", v);
+  return buf;
+}
+
+}  // namespace
+
 std::string Config::problem() const {
-  auto num = [](double v) {
-    char buf[64];
-    std::snprintf(buf, sizeof buf, "%g", v);
-    return std::string(buf);
-  };
   if (!(1 <= min_particles && min_particles <= max_particles))
     return "need 1 <= min_particles <= max_particles, got " + std::to_string(min_particles) +
            " and " + std::to_string(max_particles);
@@ -232,12 +239,9 @@ const std::vector<std::string>& amcl_unimplemented() {
 }
 
 std::string pose_problem(const Pose& mean, const double cov[9], double tolerance) {
-  if (!(std::isfinite(mean.x) && std::isfinite(mean.y) && std::isfinite(mean.yaw))) {
-    char buf[160];
-    std::snprintf(buf, sizeof buf, "the pose (%g, %g, %g) is not finite", mean.x, mean.y,
-                  mean.yaw);
-    return buf;
-  }
+  if (!(std::isfinite(mean.x) && std::isfinite(mean.y) && std::isfinite(mean.yaw)))
+    return "the pose (" + num(mean.x) + ", " + num(mean.y) + ", " + num(mean.yaw) +
+           ") is not finite";
   for (int i = 0; i < 9; ++i)
     if (!std::isfinite(cov[i])) return "the covariance is not finite";
   for (int i = 0; i < 3; ++i)

@@ -134,6 +134,7 @@ NAN, INF = float("nan"), float("inf")
 
 @pytest.mark.parametrize("mean, cov", [
     ((NAN, 1.0, 0.0), np.eye(3) * 0.01), ((1.0, 1.0, INF), np.eye(3) * 0.01),
+    ((-NAN, 3.0, -INF), np.eye(3) * 0.01),         # printf writes "-nan": Python "nan"
     ((1.0, 1.0, 0.0), np.diag([0.01, NAN, 0.01])), ((1.0, 1.0, 0.0), np.diag([0.01, -0.5, 0.01])),
     ((1.0, 1.0, 0.0), [[0.01, 0.5, 0], [0, 0.01, 0], [0, 0, 0.01]]),
     ((1.0, 1.0, 0.0), [[0.01, 0.02, 0], [0.02, 0.01, 0], [0, 0, 0.01]]),  # indefinite
