@@ -292,7 +292,8 @@ class Localizer {
             const mrs_mcl::Grid& grid)
       : nh_(nh), node_(node),
         filter_(grid, mcl, node.seed < 0 ? std::random_device{}() : uint64_t(node.seed)),
-        rejected_{{"initialpose", 0}, {"odom", 0}, {"scan", 0}} {  // counted by two threads
+        rejected_{{"initialpose", 0}, {"odom", 0}, {"scan", 0}},  // counted by two threads
+        warned_{{"initialpose", 0.0}, {"odom", 0.0}, {"scan", 0.0}} {
     tf_listener_.reset(new tf2_ros::TransformListener(tf_buffer_));
     if (!node_.robot_tf_topic.empty())
       robot_tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>(node_.robot_tf_topic, 100);
@@ -311,14 +312,16 @@ class Localizer {
   }
 
  private:
+  // Count and warn about a message that was not used: each initial pose, the streams (odom,
+  // scan) at most every 2 s of wall time each (one throttle per stream, not per call site).
   void reject(const std::string& topic, const std::string& why) {
     int n = ++rejected_[topic];
-    if (topic == "initialpose")
-      ROS_WARN("localizer: %s rejected (%d so far): %s; the estimate is kept", topic.c_str(),
-               n, why.c_str());
-    else
-      ROS_WARN_THROTTLE(2.0, "localizer: %s rejected (%d so far): %s; the estimate is kept",
-                        topic.c_str(), n, why.c_str());
+    double now = ros::WallTime::now().toSec();
+    double& last = warned_[topic];
+    if (topic != "initialpose" && last > 0 && now - last < 2.0) return;
+    last = now;
+    ROS_WARN("localizer: %s rejected (%d so far): %s; the estimate is kept", topic.c_str(), n,
+             why.c_str());
   }
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -496,6 +499,7 @@ class Localizer {
   OdometryHistory odometry_;
   std::map<std::string, mrs_mcl::Pose> laser_poses_;
   std::map<std::string, int> rejected_;
+  std::map<std::string, double> warned_;  // wall time of each stream's last warning
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;

@@ -38,6 +38,7 @@ from __future__ import annotations
 import bisect
 import math
 import threading
+import time
 from collections import deque
 from collections.abc import Mapping
 from dataclasses import dataclass
@@ -157,6 +158,7 @@ class LocalizerNode:
         self.robot_tf_pub = (rospy.Publisher(node.robot_tf_topic, TFMessage, queue_size=100)
                              if node.robot_tf_topic else None)
         self.rejected = {"initialpose": 0, "odom": 0, "scan": 0}
+        self.warned = {}        # topic -> time.monotonic() of its last warning
         self.pose_pub = rospy.Publisher("amcl_pose", PoseWithCovarianceStamped, queue_size=2,
                                         latch=True)
         self.cloud_pub = rospy.Publisher("particlecloud", PoseArray, queue_size=2)
@@ -168,13 +170,17 @@ class LocalizerNode:
     # -- callbacks: convert and forward -------------------------------------------------
     def reject(self, topic, why):
         """Count and warn about a message that was not used (the estimate stays as it is):
-        each initial pose, at most every 2 s for the streams (odom, scan)."""
+        each initial pose, the streams (odom, scan) at most every 2 s of wall time each
+        (rospy's logwarn_throttle keys on the call site, so one stream's warnings hid the
+        other's)."""
         self.rejected[topic] += 1
-        text = "localizer: %s rejected (%d so far): %s; the estimate is kept"
-        if topic == "initialpose":
-            rospy.logwarn(text, topic, self.rejected[topic], why)
-        else:
-            rospy.logwarn_throttle(2.0, text, topic, self.rejected[topic], why)
+        now = time.monotonic()
+        last = self.warned.get(topic)
+        if topic != "initialpose" and last is not None and now - last < 2.0:
+            return
+        self.warned[topic] = now
+        rospy.logwarn("localizer: %s rejected (%d so far): %s; the estimate is kept",
+                      topic, self.rejected[topic], why)
 
     def on_odom(self, msg):
         pose = pose_of_msg(msg.pose.pose)

@@ -4,7 +4,9 @@
 warning naming the nearest known name for an unknown one, a note for one of amcl's that it
 accepts but does not implement, the refusal of ~map (a file) and of a map whose cells do
 not fill its grid; and with good ones it starts
-on the latched /map, and its global_localization service and initialpose reset it."""
+on the latched /map, its global_localization service and initialpose reset it, and
+odometry with an infinite pose and a scan with a NaN angle are rejected with a warning
+while it serves on."""
 
 import re
 import signal
@@ -16,7 +18,8 @@ import unittest
 import rospy
 import rostest
 from geometry_msgs.msg import PoseWithCovarianceStamped
-from nav_msgs.msg import OccupancyGrid
+from nav_msgs.msg import OccupancyGrid, Odometry
+from sensor_msgs.msg import LaserScan
 from std_srvs.srv import Empty
 
 ANSI = re.compile(r"\x1b\[[0-9;]*m")
@@ -104,6 +107,24 @@ class TestLocalizerCppParams(unittest.TestCase):
             reset.publish(initial)
             while len(poses) < 2 and time.monotonic() < deadline + 10:
                 time.sleep(0.1)
+            # bad odometry and a bad scan are rejected, and it serves on
+            odom = rospy.Publisher("/cpp/odom", Odometry, queue_size=1)
+            scan = rospy.Publisher("/cpp/scan", LaserScan, queue_size=1)
+            until = time.monotonic() + 10
+            while (odom.get_num_connections() == 0 or scan.get_num_connections() == 0) \
+                    and time.monotonic() < until:
+                time.sleep(0.05)
+            bad_odom = Odometry()
+            bad_odom.pose.pose.position.x = float("inf")
+            bad_odom.pose.pose.orientation.w = 1.0
+            odom.publish(bad_odom)
+            bad_scan = LaserScan()
+            bad_scan.header.frame_id = "cpp/base_scan"
+            bad_scan.angle_min, bad_scan.angle_increment = float("nan"), 0.01
+            bad_scan.range_max, bad_scan.ranges = 3.5, [1.0] * 10
+            scan.publish(bad_scan)
+            time.sleep(0.5)
+            rospy.ServiceProxy("/cpp/global_localization", Empty)()   # still serving
         finally:
             proc.send_signal(signal.SIGINT)       # roscpp shuts down and flushes stdout
             out = proc.communicate(timeout=20)[0]
@@ -113,9 +134,14 @@ class TestLocalizerCppParams(unittest.TestCase):
         self.assertIn(("WARN", "localizer: ~laser_model_type is accepted but not implemented "
                        "(ignored): amcl's, see docs/navigation.md"), got)
         self.assertIn(("INFO", "localizer: 40 x 30 map, 500 particles at (2.00, 1.50, 0.00)"), got)
+        self.assertIn(("WARN", "localizer: odom rejected (1 so far): the pose is not finite; the "
+                       "estimate is kept"), got)
+        self.assertIn(("WARN", "localizer: scan rejected (1 so far): its angles or range limits "
+                       "are not finite; the estimate is kept"), got)
+        self.assertEqual(proc.returncode, 0, out)    # it ran until the SIGINT
         # the global reset spreads the particles over the free space (3.8 m x 2.8 m inside
         # the walls: a variance of about 1.2 and 0.65 m^2), the initial pose gathers them
-        self.assertEqual(len(poses), 2, out)
+        self.assertEqual(len(poses), 3, out)     # the last from the reset after the bad data
         self.assertGreater(spread[0], 0.8)
         self.assertGreater(spread[7], 0.4)
         p = poses[1].pose.pose.position
