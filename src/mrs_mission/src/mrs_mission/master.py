@@ -72,13 +72,20 @@ def bind_library(search: str | None = None) -> str | None:
     return None
 
 
+# The C++ nodes' (roscpp's) console output as the log files of a mission want it: no
+# colour codes (rosconsole honours NO_COLOR) and each line written at once, as rospy's
+# are, where stdout to a file was block-buffered (and lost on a kill)
+LOG_ENV = (("NO_COLOR", "1"), ("ROSCONSOLE_STDOUT_LINE_BUFFERED", "1"))
+
+
 def master_env(uri: str, log_dir: str | None = None, bind: str = LOOPBACK,
                preload: str | None = None) -> Env:
     """The environment entries every process of a mission gets (a tuple of pairs): the
     master, and the address every process binds to and advertises (`bind`; with
-    `preload`, the path of libmrs_bind.so, roscpp's XML-RPC servers bind it too)."""
+    `preload`, the path of libmrs_bind.so, roscpp's XML-RPC servers bind it too); and
+    `LOG_ENV`."""
     env = [("ROS_MASTER_URI", uri), ("ROS_IP", bind), ("ROS_HOSTNAME", bind),
-           ("MRS_BIND_ADDRESS", bind)]
+           ("MRS_BIND_ADDRESS", bind), *LOG_ENV]
     if preload:
         others = [p for p in os.environ.get("LD_PRELOAD", "").split(":") if p and p != preload]
         env.append(("LD_PRELOAD", ":".join([preload] + others)))

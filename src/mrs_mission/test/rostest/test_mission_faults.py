@@ -111,6 +111,7 @@ class TestMissionFaults(unittest.TestCase):
         log = open(os.path.join(self.out, "logs", "latest", "R1_localizer.log"), errors="replace").read()
         self.assertIn("initialpose rejected (1 so far): the pose (nan, 3, 0) is not finite", log)
         self.assertIn("initialpose rejected (2 so far): the covariance is not finite", log)
+        self.assertNotIn("\x1b[", log)       # roscpp's colours are off (master.LOG_ENV)
         with rosbag.Bag(self.bag) as bag:
             poses = [m for _, m, _ in bag.read_messages(["/R1/amcl_pose"])]
             truth = [m for _, m, _ in bag.read_messages(["/R1/ground_truth"])]

@@ -122,6 +122,10 @@ def test_children_get_the_group_environment_and_their_own(tmp_path):
     assert tail(child.log_path).splitlines()[-1] == "1 2"
 
 
+# roscpp's console in the log files: no colour codes, line by line
+LOGS = {"NO_COLOR": "1", "ROSCONSOLE_STDOUT_LINE_BUFFERED": "1"}
+
+
 def test_free_port_is_free_and_roscore_binds_to_loopback():
     port = free_port()
     with socket.socket() as s:
@@ -131,10 +135,10 @@ def test_free_port_is_free_and_roscore_binds_to_loopback():
     assert core.stage == "master"
     assert dict(core.env) == {"ROS_MASTER_URI": f"http://127.0.0.1:{port}/", "ROS_IP": "127.0.0.1",
                               "ROS_HOSTNAME": "127.0.0.1", "MRS_BIND_ADDRESS": "127.0.0.1",
-                              "ROS_LOG_DIR": "/tmp/logs"}
+                              "ROS_LOG_DIR": "/tmp/logs", **LOGS}
     assert dict(master_env("http://127.0.0.1:1/")) == {
         "ROS_MASTER_URI": "http://127.0.0.1:1/", "ROS_IP": "127.0.0.1",
-        "ROS_HOSTNAME": "127.0.0.1", "MRS_BIND_ADDRESS": "127.0.0.1"}
+        "ROS_HOSTNAME": "127.0.0.1", "MRS_BIND_ADDRESS": "127.0.0.1", **LOGS}
 
 
 def test_every_process_binds_the_address_asked_for_and_roscpp_gets_the_library(monkeypatch):
@@ -143,7 +147,7 @@ def test_every_process_binds_the_address_asked_for_and_roscpp_gets_the_library(m
     assert dict(master_env("http://robot:11311/", preload="/x/libmrs_bind.so")) == {
         "ROS_MASTER_URI": "http://robot:11311/", "ROS_IP": "127.0.0.1",
         "ROS_HOSTNAME": "127.0.0.1", "MRS_BIND_ADDRESS": "127.0.0.1",
-        "LD_PRELOAD": "/x/libmrs_bind.so"}
+        "LD_PRELOAD": "/x/libmrs_bind.so", **LOGS}
     monkeypatch.setenv("LD_PRELOAD", "/y/other.so")
     env = dict(master_env("http://10.0.0.5:11311/", bind="10.0.0.7", preload="/x/libmrs_bind.so"))
     assert (env["ROS_IP"], env["MRS_BIND_ADDRESS"], env["LD_PRELOAD"]) == \
