@@ -78,11 +78,7 @@ std::string shown(const XmlRpc::XmlRpcValue& v) {
     case XmlRpc::XmlRpcValue::TypeString: return "'" + std::string(copy) + "'";
     case XmlRpc::XmlRpcValue::TypeBoolean: return bool(copy) ? "True" : "False";
     case XmlRpc::XmlRpcValue::TypeInt: return std::to_string(int(copy));
-    case XmlRpc::XmlRpcValue::TypeDouble: {
-      char buf[64];
-      std::snprintf(buf, sizeof buf, "%g", double(copy));
-      return buf;
-    }
+    case XmlRpc::XmlRpcValue::TypeDouble: return mrs_mcl::python_repr(double(copy));
     default: return copy.toXml();
   }
 }
@@ -91,11 +87,14 @@ bool number_of(XmlRpc::XmlRpcValue v, double& out) {
   switch (v.getType()) {
     case XmlRpc::XmlRpcValue::TypeInt: out = int(v); break;
     case XmlRpc::XmlRpcValue::TypeDouble: out = double(v); break;
-    case XmlRpc::XmlRpcValue::TypeString: {
-      const std::string text = v;
+    case XmlRpc::XmlRpcValue::TypeString: {  // as Python's float(): spaces around, no hex
+      std::string text = v;
+      text.erase(0, text.find_first_not_of(" \t\n"));
+      text.erase(text.find_last_not_of(" \t\n") + 1);
+      if (text.empty() || text.find_first_of("xXpP") != std::string::npos) return false;
       char* end = nullptr;
       out = std::strtod(text.c_str(), &end);
-      if (text.empty() || end == nullptr || *end != '\0') return false;
+      if (end == nullptr || *end != '\0') return false;
       break;
     }
     default: return false;
@@ -194,35 +193,38 @@ void read_params(const ros::NodeHandle& pnh, NodeConfig& node, mrs_mcl::Config& 
   const auto& unimplemented = mrs_mcl::amcl_unimplemented();
   std::set<std::string> accepted(known);
   accepted.insert(unimplemented.begin(), unimplemented.end());
-  for (const auto& entry : given) {
-    const std::string& name = entry.first;
-    if (!accepted.count(name))
+  // as node_edge.parameter_warnings: the unknown names, then amcl's unimplemented ones
+  for (const auto& entry : given)
+    if (!accepted.count(entry.first))
       ROS_WARN("%s: unknown parameter ~%s (ignored); the nearest known one is ~%s", kNode,
-               name.c_str(), nearest(name, accepted).c_str());
-    else if (!known.count(name))
+               entry.first.c_str(), nearest(entry.first, accepted).c_str());
+  for (const auto& entry : given)
+    if (accepted.count(entry.first) && !known.count(entry.first))
       ROS_WARN("%s: ~%s is accepted but not implemented (ignored): amcl's, see "
-               "docs/navigation.md", kNode, name.c_str());
-  }
-  for (const auto& p : mrs_mcl::config_params())
-    if (given.count(p.name)) mrs_mcl::set(mcl, p.name, convert(p.name, given[p.name], p.kind));
-  auto text = [&](const char* name, std::string& out) {
+               "docs/navigation.md", kNode, entry.first.c_str());
+  // in ros_localizer's order: the node's own parameters, then the filter's, then its check
+  bool odom_given = false, base_given = false;
+  auto text = [&](const char* name, std::string& out, bool* was_given = nullptr) {
     if (!given.count(name)) return;
     if (given[name].getType() != XmlRpc::XmlRpcValue::TypeString)
       throw ParamError{std::string(kNode) + ": ~" + name + ": must be a string, got " +
                        shown(given[name])};
     out = std::string(given[name]);
+    if (was_given) *was_given = true;
   };
   text("map", node.map);
   text("global_frame_id", node.global_frame_id);
-  text("odom_frame_id", node.odom_frame_id);
-  text("base_frame_id", node.base_frame_id);
-  text("robot_tf_topic", node.robot_tf_topic);
+  text("odom_frame_id", node.odom_frame_id, &odom_given);
+  text("base_frame_id", node.base_frame_id, &base_given);
   if (given.count("transform_tolerance"))
     node.transform_tolerance =
         convert("transform_tolerance", given["transform_tolerance"], mrs_mcl::Kind::Float);
   if (given.count("tf_broadcast"))
     node.tf_broadcast = convert("tf_broadcast", given["tf_broadcast"], mrs_mcl::Kind::Bool);
+  text("robot_tf_topic", node.robot_tf_topic);
   if (given.count("seed")) node.seed = int(convert("seed", given["seed"], mrs_mcl::Kind::Int));
+  for (const auto& p : mrs_mcl::config_params())
+    if (given.count(p.name)) mrs_mcl::set(mcl, p.name, convert(p.name, given[p.name], p.kind));
   std::string problem = mcl.problem();
   if (!problem.empty()) {  // named by the parameter the message mentions first
     std::string first;
@@ -244,8 +246,8 @@ void read_params(const ros::NodeHandle& pnh, NodeConfig& node, mrs_mcl::Config& 
   ns.erase(0, ns.find_first_not_of('/'));
   ns.erase(ns.find_last_not_of('/') + 1);
   const std::string frame = ns.empty() ? "" : ns + "/";
-  if (node.odom_frame_id.empty()) node.odom_frame_id = frame + "odom";
-  if (node.base_frame_id.empty()) node.base_frame_id = frame + "base_link";
+  if (!odom_given) node.odom_frame_id = frame + "odom";  // a given one, even "", is kept
+  if (!base_given) node.base_frame_id = frame + "base_link";
 }
 
 // Recent odometry poses, looked up at a time by linear interpolation (ros_localizer's).
@@ -292,8 +294,7 @@ class Localizer {
             const mrs_mcl::Grid& grid)
       : nh_(nh), node_(node),
         filter_(grid, mcl, node.seed < 0 ? std::random_device{}() : uint64_t(node.seed)),
-        rejected_{{"initialpose", 0}, {"odom", 0}, {"scan", 0}},  // counted by two threads
-        warned_{{"initialpose", 0.0}, {"odom", 0.0}, {"scan", 0.0}} {
+        rejected_{{"initialpose", 0}, {"odom", 0}, {"scan", 0}} {  // counted by two threads
     tf_listener_.reset(new tf2_ros::TransformListener(tf_buffer_));
     if (!node_.robot_tf_topic.empty())
       robot_tf_pub_ = nh_.advertise<tf2_msgs::TFMessage>(node_.robot_tf_topic, 100);
@@ -303,25 +304,60 @@ class Localizer {
     // its time in its callback (on the node's queue, one thread), while odometry arrives
     ros::NodeHandle odom_nh(nh_);
     odom_nh.setCallbackQueue(&odom_queue_);
-    odom_sub_ = odom_nh.subscribe("odom", 50, &Localizer::onOdom, this);
+    odom_sub_ = odom_nh.subscribe<nav_msgs::Odometry>(
+        "odom", 50, [this](const nav_msgs::Odometry::ConstPtr& m) {
+          guarded("odom", [&] { onOdom(m); });
+        });
     odom_spinner_.reset(new ros::AsyncSpinner(1, &odom_queue_));
     odom_spinner_->start();
-    scan_sub_ = nh_.subscribe("scan", 1, &Localizer::onScan, this);
-    initial_sub_ = nh_.subscribe("initialpose", 10, &Localizer::onInitialPose, this);
-    service_ = nh_.advertiseService("global_localization", &Localizer::onGlobal, this);
+    scan_sub_ = nh_.subscribe<sensor_msgs::LaserScan>(
+        "scan", 1, [this](const sensor_msgs::LaserScan::ConstPtr& m) {
+          guarded("scan", [&] { onScan(m); });
+        });
+    initial_sub_ = nh_.subscribe<geometry_msgs::PoseWithCovarianceStamped>(
+        "initialpose", 10, [this](const geometry_msgs::PoseWithCovarianceStamped::ConstPtr& m) {
+          guarded("initialpose", [&] { onInitialPose(m); });
+        });
+    service_ = nh_.advertiseService<std_srvs::Empty::Request, std_srvs::Empty::Response>(
+        "global_localization", [this](std_srvs::Empty::Request& q, std_srvs::Empty::Response& r) {
+          bool ok = false;
+          guarded("global_localization", [&] { ok = onGlobal(q, r); });
+          return ok;
+        });
   }
 
  private:
+  // A callback's error that is not the data's (a bug, or an exception of roscpp such as a
+  // time out of range): logged, and the node serves on, as rospy does; roscpp would end
+  // the process.
+  template <typename F>
+  void guarded(const char* what, F&& body) {
+    try {
+      body();
+    } catch (const std::exception& exc) {
+      if (due(std::string("error ") + what, 5.0))
+        ROS_ERROR("localizer: %s: %s (the estimate is kept)", what, exc.what());
+    }
+  }
+
   // Count and warn about a message that was not used: each initial pose, the streams (odom,
   // scan) at most every 2 s of wall time each (one throttle per stream, not per call site).
   void reject(const std::string& topic, const std::string& why) {
-    int n = ++rejected_[topic];
-    double now = ros::WallTime::now().toSec();
-    double& last = warned_[topic];
-    if (topic != "initialpose" && last > 0 && now - last < 2.0) return;
-    last = now;
+    int n = ++rejected_.find(topic)->second;   // the keys exist: no insertion, two threads
+    if (topic != "initialpose" && !due(topic, 2.0)) return;
     ROS_WARN("localizer: %s rejected (%d so far): %s; the estimate is kept", topic.c_str(), n,
              why.c_str());
+  }
+
+  // Whether a warning of `key` is due, at most every `period` s of wall time: rosconsole's
+  // *_THROTTLE read ROS time, which here moves only with odometry (none: never again).
+  bool due(const std::string& key, double period) {
+    std::lock_guard<std::mutex> lock(warned_mutex_);
+    double now = ros::WallTime::now().toSec();
+    auto it = warned_.find(key);
+    if (it != warned_.end() && now - it->second < period) return false;
+    warned_[key] = now;
+    return true;
   }
 
   void onOdom(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -401,8 +437,8 @@ class Localizer {
                              [&] { return odometry_.reached(t); });
       mrs_mcl::Pose odom;
       if (!odometry_.at(t, odom)) {
-        ROS_WARN_THROTTLE(5.0, "scan at %.2f s skipped: odometry ends at %.2f s", t,
-                          odometry_.last());
+        if (due("skipped", 5.0))
+          ROS_WARN("scan at %.2f s skipped: odometry ends at %.2f s", t, odometry_.last());
         return;
       }
       mrs_mcl::Scan scan;
@@ -416,7 +452,9 @@ class Localizer {
       try {
         if (filter_.update(odom, scan)) publishEstimate(msg->header.stamp);
       } catch (const std::invalid_argument& exc) {  // recovery particles, no free cell
-        ROS_ERROR_THROTTLE(5.0, "localizer: scan at %.2f s not used: %s", t, exc.what());
+        if (due("not used", 5.0))
+          ROS_ERROR("localizer: scan at %.2f s not used: %s", t, exc.what());
+        return;                                     // and no transform from it
       }
       have_transform = filter_.map_to_odom(map_to_odom);
     }
@@ -456,8 +494,9 @@ class Localizer {
     try {
       tf = tf_buffer_.lookupTransform(node_.base_frame_id, frame, ros::Time(0));
     } catch (const tf2::TransformException& exc) {
-      ROS_WARN_THROTTLE(5.0, "no transform %s -> %s: %s", node_.base_frame_id.c_str(),
-                        frame.c_str(), exc.what());
+      if (due("no transform", 5.0))
+        ROS_WARN("no transform %s -> %s: %s", node_.base_frame_id.c_str(), frame.c_str(),
+                 exc.what());
       return false;
     }
     out = {tf.transform.translation.x, tf.transform.translation.y, yaw_of(tf.transform.rotation)};
@@ -466,13 +505,15 @@ class Localizer {
     return true;
   }
 
-  // The belief right after a reset, so listeners see it at once (amcl waits for a scan).
-  void publishReset() { publishEstimate(ros::Time::now()); }
+  // The belief right after a reset, so listeners see it at once (amcl waits for a scan),
+  // stamped now (the latest odometry's time), never before the last estimate's stamp.
+  void publishReset() { publishEstimate(std::max(ros::Time::now(), last_stamp_)); }
 
   void publishEstimate(const ros::Time& stamp) {
     const mrs_mcl::Estimate& e = filter_.current();
     geometry_msgs::PoseWithCovarianceStamped msg;
     msg.header.stamp = stamp;
+    last_stamp_ = std::max(last_stamp_, stamp);
     msg.header.frame_id = node_.global_frame_id;
     fill(msg.pose.pose, e.pose);
     msg.pose.covariance[0] = e.covariance[0];
@@ -498,8 +539,10 @@ class Localizer {
   mrs_mcl::Filter filter_;
   OdometryHistory odometry_;
   std::map<std::string, mrs_mcl::Pose> laser_poses_;
+  ros::Time last_stamp_;                  // of the last amcl_pose (under mutex_)
   std::map<std::string, int> rejected_;
-  std::map<std::string, double> warned_;  // wall time of each stream's last warning
+  std::mutex warned_mutex_;
+  std::map<std::string, double> warned_;  // wall time of each kind's last warning
   tf2_ros::Buffer tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
   tf2_ros::TransformBroadcaster tf_broadcaster_;
@@ -578,7 +621,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<Localizer> localizer;
   try {
     localizer.reset(new Localizer(nh, node, mcl, grid));
-  } catch (const std::invalid_argument& exc) {
+  } catch (const std::exception& exc) {  // a config or map the filter refuses, no memory
     ROS_FATAL("%s: %s", kNode, exc.what());
     return 2;
   }

@@ -4,6 +4,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <limits>
 #include <numeric>
 #include <stdexcept>
@@ -69,9 +72,12 @@ struct KeyHash {
   }
 };
 
+int64_t bin_index(double v) {  // clamped: a cast of a double out of int64's range is UB
+  return int64_t(std::max(-1e15, std::min(1e15, std::floor(v))));
+}
+
 Key bin_of(const Pose& p) {
-  return {int64_t(std::floor(p.x / kBin[0])), int64_t(std::floor(p.y / kBin[1])),
-          int64_t(std::floor(p.yaw / kBin[2]))};
+  return {bin_index(p.x / kBin[0]), bin_index(p.y / kBin[1]), bin_index(p.yaw / kBin[2])};
 }
 
 int find(std::vector<int>& parent, int i) {
@@ -121,6 +127,44 @@ bool symmetric_eigen(const double a_in[9], double values[3], double vectors[9]) 
 
 }  // namespace
 
+std::string python_repr(double v) {
+  if (std::isnan(v)) return "nan";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  if (v == 0.0) return std::signbit(v) ? "-0.0" : "0.0";
+  char buf[64];
+  int precision = 1;
+  for (; precision < 17; ++precision) {  // the fewest significant digits that read back
+    std::snprintf(buf, sizeof buf, "%.*e", precision - 1, v);
+    if (std::strtod(buf, nullptr) == v) break;
+  }
+  std::snprintf(buf, sizeof buf, "%.*e", precision - 1, v);
+  std::string text(buf);
+  const bool negative = text[0] == '-';
+  if (negative) text.erase(0, 1);
+  const size_t e = text.find('e');
+  const int exponent = std::atoi(text.c_str() + e + 1);
+  std::string digits = text.substr(0, e);
+  digits.erase(std::remove(digits.begin(), digits.end(), '.'), digits.end());
+  while (digits.size() > 1 && digits.back() == '0') digits.pop_back();
+  std::string out;
+  if (exponent >= -4 && exponent < 16) {  // positional, as repr writes it
+    if (exponent >= 0) {
+      std::string whole = digits.substr(0, std::min<size_t>(digits.size(), exponent + 1));
+      whole.append(exponent + 1 - whole.size(), '0');
+      std::string fraction = digits.size() > size_t(exponent + 1) ? digits.substr(exponent + 1) : "0";
+      out = whole + "." + fraction;
+    } else {
+      out = "0." + std::string(-exponent - 1, '0') + digits;
+    }
+  } else {
+    out = digits.substr(0, 1) + (digits.size() > 1 ? "." + digits.substr(1) : "");
+    char exp[16];
+    std::snprintf(exp, sizeof exp, "e%c%02d", exponent < 0 ? '-' : '+', std::abs(exponent));
+    out += exp;
+  }
+  return (negative ? "-" : "") + out;
+}
+
 double wrap(double angle) {
   double r = std::fmod(angle + kPi, 2.0 * kPi);
   if (r < 0) r += 2.0 * kPi;
@@ -157,8 +201,9 @@ std::string Config::problem() const {
       {"laser_sigma_hit", laser_sigma_hit},
       {"laser_likelihood_max_dist", laser_likelihood_max_dist},
       {"kld_err", kld_err}};
-  for (const auto& p : positive)
-    if (!(p.second > 0)) return std::string(p.first) + " must be positive, got " + num(p.second);
+  for (const auto& p : positive)  // MclConfig.check writes the float as str() does
+    if (!(p.second > 0))
+      return std::string(p.first) + " must be positive, got " + python_repr(p.second);
   if (laser_max_beams < 2 || resample_interval < 1)
     return "laser_max_beams must be >= 2 and resample_interval >= 1";
   return "";

@@ -22,6 +22,10 @@ struct Pose {
 
 // The angle in [-pi, pi).
 double wrap(double angle);
+// `v` as Python's repr(float) writes it (the shortest text that reads back as `v`;
+// "0.0", "1e-05", "1e+16", "nan", "inf"), for messages that must read as the Python
+// node's.
+std::string python_repr(double v);
 // The pose b (given in frame a) in a's parent frame; the transform undoing a.
 Pose compose(const Pose& a, const Pose& b);
 Pose inverse(const Pose& a);

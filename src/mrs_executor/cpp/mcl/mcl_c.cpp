@@ -89,6 +89,11 @@ const char* mrs_mcl_unimplemented(int i) {
   return i >= 0 && i < int(all.size()) ? all[i].c_str() : nullptr;
 }
 
+// python_repr(v) into `out`.
+void mrs_mcl_python_repr(double v, char* out, int size) {
+  copy_text(mrs_mcl::python_repr(v), out, size);
+}
+
 int mrs_mcl_kld_limit(int k, int min_particles, int max_particles, double err, double z) {
   return mrs_mcl::kld_limit(k, min_particles, max_particles, err, z);
 }

@@ -56,8 +56,15 @@ class TestLocalizerCppParams(unittest.TestCase):
         self.check_fatal(run("bad_pair", "_min_particles:=10", "_max_particles:=5"),
                          "localizer: ~min_particles: need 1 <= min_particles <= max_particles, "
                          "got 10 and 5")
-        self.check_fatal(run("bad_sigma", "_laser_sigma_hit:=0"),
-                         "localizer: ~laser_sigma_hit: laser_sigma_hit must be positive, got 0")
+        self.check_fatal(run("bad_sigma", "_laser_sigma_hit:=0"),     # the Python words
+                         "localizer: ~laser_sigma_hit: laser_sigma_hit must be positive, got 0.0")
+        self.check_fatal(run("bad_bool_float", "_tf_broadcast:=2.0"),
+                         "localizer: ~tf_broadcast: must be true or false, got 2.0")
+        # the node's own parameters come first, as in the Python node
+        self.check_fatal(run("first", "_seed:=x", "_max_particles:=y"),
+                         "localizer: ~seed: must be an integer, got 'x'")
+        self.check_fatal(run("hex", "_laser_sigma_hit:=0x10"),
+                         "localizer: ~laser_sigma_hit: must be a number, got '0x10'")
 
     def test_a_map_file_is_refused(self):
         self.check_fatal(run("map_file", "_map:=/tmp/x.yaml"),

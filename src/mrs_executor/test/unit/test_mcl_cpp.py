@@ -149,12 +149,26 @@ def test_a_pose_is_refused_for_the_python_filters_reason(mean, cov):
 
 
 # -- the whole filter (the Python filter's own tests run on both: test_nav_mcl.py) ----------
-def test_a_bad_config_is_refused_with_the_python_filters_words():
+@pytest.mark.parametrize("bad", [dict(min_particles=500, max_particles=200),
+                                 dict(laser_sigma_hit=0.0), dict(kld_err=-1e-07),
+                                 dict(laser_likelihood_max_dist=-2.5), dict(laser_max_beams=1)])
+def test_a_bad_config_is_refused_with_the_python_filters_words(bad):
     grid, _ = house()
-    with pytest.raises(ValueError, match=r"^need 1 <= min_particles <= max_particles, got 500 and 200$"):
-        CppLocalizer(grid, MclConfig(min_particles=500, max_particles=200))
-    with pytest.raises(ValueError, match="^laser_sigma_hit must be positive, got 0$"):
-        CppLocalizer(grid, MclConfig(laser_sigma_hit=0.0))
+    with pytest.raises(ValueError) as python:
+        MclConfig(**bad).check()
+    with pytest.raises(ValueError) as cpp:
+        CppLocalizer(grid, MclConfig(**bad))
+    assert str(cpp.value) == str(python.value)
+
+
+@pytest.mark.parametrize("v", [0.0, -0.0, 1.0, 0.1, 2.5, -3.75, 1e-4, 1e-5, 1.5e-05, 123456.0,
+                               1234567.5, 1e15, 1e16, 1.2345e16, 1 / 3, 2 / 3, 5e-324, 1.7976931348623157e308,
+                               0.30000000000000004, 100.0, 1e22, float("inf"), -float("inf"),
+                               float("nan")])
+def test_numbers_are_written_as_python_writes_them(v):
+    out = ctypes.create_string_buffer(64)
+    LIB.mrs_mcl_python_repr(ctypes.c_double(v), out, 64)
+    assert out.value.decode() == repr(v)
 
 
 def test_the_gaussian_reset_has_the_given_covariance_and_a_bad_one_changes_nothing():

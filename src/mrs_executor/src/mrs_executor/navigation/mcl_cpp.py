@@ -107,6 +107,8 @@ class CppLocalizer:
 
     def update(self, odom_pose: Sequence[float], scan: Scan) -> bool:
         """One scan with the odometry pose of its time; whether the filter updated."""
+        if len(odom_pose) != 3 or len(scan.laser_pose) != 3:
+            raise ValueError("a pose is (x, y, yaw)")
         odom, odom_p = doubles(odom_pose)
         ranges, ranges_p = doubles(scan.ranges)
         laser, laser_p = doubles(scan.laser_pose)
