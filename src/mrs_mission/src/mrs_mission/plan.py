@@ -285,6 +285,7 @@ def default_localizer(processes_per_robot: int) -> str:
     robot's one process (`--processes-per-robot 1` runs all three parts in Python)."""
     return "python" if processes_per_robot == 1 else "cpp"
 
+
 ROBOT_PARTS = ("localizer", "navigator", "executor")
 # run_mission --processes-per-robot N: the parts that share one process
 MERGED_PARTS = {3: (), 2: ("navigator", "executor"), 1: ROBOT_PARTS}

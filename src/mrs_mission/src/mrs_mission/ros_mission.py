@@ -3,7 +3,7 @@
     rosrun mrs_mission run_mission SPEC --scenario FILE [--bag FILE] [--duration S]
         [--until-done] [--master URI] [--bind ADDRESS] [--hosts FILE] [--strict]
         [--out DIR] [--real-time-factor F] [--record-particles] [--record-scans] [--rviz]
-        [--processes-per-robot N | --one-process-per-robot] [--localizer python|cpp]
+        [--processes-per-robot N | --one-process-per-robot] [--localizer cpp|python]
     rosrun mrs_mission run_mission SPEC --no-sim --robots FILE [--master URI] [--duration S]
 
 With --no-sim the robots already exist (`mrs_mission.robots`): no roscore, no bridge, the
