@@ -10,7 +10,6 @@ from __future__ import annotations
 
 import ctypes
 import dataclasses
-import os
 from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import TYPE_CHECKING, Any
@@ -29,31 +28,19 @@ _DOUBLES = ctypes.POINTER(ctypes.c_double)
 _LIB: Any = None
 
 
-def library_path(search: str | None = None) -> str | None:
-    """The path of libmrs_mcl.so on LD_LIBRARY_PATH (or `search`), None when not built."""
-    path = os.environ.get("LD_LIBRARY_PATH", "") if search is None else search
-    for directory in filter(None, path.split(os.pathsep)):
-        candidate = os.path.join(directory, LIBRARY)
-        if os.path.isfile(candidate):
-            return candidate
-    return None
-
-
 def library() -> Any:
-    """The loaded library (once per process); FileNotFoundError when it is not built."""
+    """The loaded library (once per process; the dynamic loader looks it up on
+    LD_LIBRARY_PATH); FileNotFoundError when it is not built."""
     global _LIB
     if _LIB is None:
-        path = library_path()
-        if path is None:
+        try:
+            lib = ctypes.CDLL(LIBRARY)
+        except OSError:
             raise FileNotFoundError(f"{LIBRARY} is not on LD_LIBRARY_PATH: build the "
-                                    "workspace (catkin_make, or make setup)")
-        lib = ctypes.CDLL(path)
+                                    "workspace (catkin_make, or make setup)") from None
         lib.mrs_mcl_param.restype = ctypes.c_char_p
         lib.mrs_mcl_unimplemented.restype = ctypes.c_char_p
         lib.mrs_mcl_filter_new.restype = ctypes.c_void_p
-        for name in ("mrs_mcl_filter_free", "mrs_mcl_filter_update", "mrs_mcl_filter_reset",
-                     "mrs_mcl_filter_state", "mrs_mcl_filter_map_to_odom"):
-            getattr(lib, name).argtypes = None
         _LIB = lib
     return _LIB
 
