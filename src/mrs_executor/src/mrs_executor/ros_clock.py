@@ -5,6 +5,7 @@
     rate = ros_clock.Rate(10.0)             # like rospy.Rate(10.0)
     rate.sleep()
     ros_clock.status_on_clock(server)       # an actionlib server's status timer, the same
+    ros_clock.follow_tf("tf", "R1/base_link")   # the process's time from odometry, not /clock
 
 Under `/use_sim_time`, rospy wakes every thread sleeping on ROS time at every `/clock`
 message, about 50 us of CPU per sleeper per tick: the navigator had four such threads
@@ -19,6 +20,15 @@ raise in its thread). On the wall clock these are rospy's own `Timer` and `Rate`
 Callbacks get a `rospy.timer.TimerEvent` and run on the timer's own thread, as with
 rospy. The process has one clock (`/clock` is one per process), made at the first use
 after `rospy.init_node`.
+
+`follow_tf` makes the process take its simulated time from the stamps of the robot's
+odometry transform (`R1/odom -> R1/base_link`, which the simulator bridge publishes at
+its `~odom_rate` with the simulated time of the step) on a tf topic the process reads
+anyway, instead of `/clock`: rospy's `/clock` subscription is dropped, and each such
+transform sets ROS time (as rospy's `/clock` callback does) and wakes the sleepers that
+are due. A robot's navigator and executor then get no `/clock` message at all, 100 a
+simulated second, for time in steps of the odometry's period (20 ms at 50 Hz) instead of
+the clock's (10 ms); the C++ localizer does the same (docs/missions.md, "Mission speed").
 """
 
 from __future__ import annotations
@@ -30,6 +40,7 @@ from typing import Any
 
 import rospy
 from rosgraph_msgs.msg import Clock
+from tf2_msgs.msg import TFMessage
 
 from .wakeups import Wakeups
 
@@ -37,13 +48,17 @@ _POLL = 0.5         # [s of wall time] how often a sleeper looks for a shutdown
 
 
 class SimClock:
-    """The process's sleepers on `/clock`, woken by deadline (`Wakeups`)."""
+    """The process's sleepers on `/clock`, woken by deadline (`Wakeups`); or, after
+    `follow_tf`, on the stamps of one frame's transforms on a tf topic."""
 
     def __init__(self) -> None:
         self.wakeups = Wakeups()
         # the same topic as rospy's time subscription, so the same connection; rospy's
         # callback (registered at init_node) has set ROS time when this one runs
-        self._sub = rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=1)
+        self._sub: rospy.Subscriber | None = rospy.Subscriber(
+            "/clock", Clock, self._on_clock, queue_size=1)
+        self.source: tuple[str, str] | None = None     # follow_tf's (topic, frame)
+        self._frame = ""
         self._closing = False
         rospy.on_shutdown(self._close)
 
@@ -55,6 +70,34 @@ class SimClock:
 
     def _on_clock(self, msg: Clock) -> None:
         self.wakeups.tick(msg.clock.to_nsec())
+
+    def follow(self, topic: str, frame: str) -> None:
+        """From now on take ROS time from the stamps of the transforms to `frame` on
+        `topic` (a resolved name), not from `/clock` (`follow_tf`)."""
+        from rospy.impl import simtime  # rospy 1.15 keeps its /clock subscriber there
+        rospy_sub = getattr(simtime, "_clock_sub", None)
+        if rospy_sub is not None:
+            rospy_sub.unregister()
+            simtime._clock_sub = None
+        if self._sub is not None:
+            self._sub.unregister()
+            self._sub = None
+        self.source = (topic, frame)
+        self._frame = frame
+        # on the topic's one connection in this process, after the tf listener that the
+        # caller made first: a transform is in the buffer before time reaches its stamp
+        rospy.Subscriber(topic, TFMessage, self._on_tf)
+
+    def _on_tf(self, msg: TFMessage) -> None:
+        latest = None
+        for transform in msg.transforms:
+            if transform.child_frame_id.lstrip("/") == self._frame:
+                stamp = transform.header.stamp.to_nsec()
+                latest = stamp if latest is None else max(latest, stamp)
+        if latest is None or latest == self.wakeups.now:
+            return
+        rospy.rostime._set_rostime(rospy.Time(nsecs=latest))   # what rospy's /clock callback does
+        self.wakeups.tick(latest)
 
     def sleep_until(self, deadline: int) -> int | None:
         """Block until ROS time reaches `deadline` [ns]. Returns ROS time then [ns]
@@ -82,6 +125,29 @@ def sim_clock() -> SimClock | None:
         if _clock is None:
             _clock = SimClock()
         return _clock
+
+
+def follow_tf(topic: str, frame: str) -> bool:
+    """Under `/use_sim_time`, take this process's simulated time from the stamps of the
+    transforms to `frame` (a robot's base frame, `R1/base_link`: its odometry) on the tf
+    topic `topic` instead of from `/clock`. Make the process's tf listener on `topic`
+    first (`ros_nav_common.shared_tf_buffer`): the transform is then in its buffer by the
+    time ROS time reaches its stamp. Time then moves only with those transforms: at
+    most as often as they come, and not at all while none come. Process-wide, like
+    `/clock`: a second call with the same topic and frame changes nothing, one with
+    another raises ValueError. Returns whether the process follows tf (False on the wall
+    clock, where nothing changes)."""
+    clock = sim_clock()
+    if clock is None:
+        return False
+    source = (rospy.resolve_name(topic), frame.lstrip("/"))
+    with _lock:
+        if clock.source is None:
+            clock.follow(*source)
+        elif clock.source != source:
+            raise ValueError(f"this process already takes its time from {clock.source[1]} "
+                             f"on {clock.source[0]}, not {source[1]} on {source[0]}")
+    return True
 
 
 def _stamp(t: int | None) -> rospy.Time | None:

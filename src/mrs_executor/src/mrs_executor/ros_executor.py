@@ -57,6 +57,9 @@ Params:
                               fast/slow: inside a region means deeper than the margin plus
                               sigmas x the position std (`mrs_executor.location`)
   ~global_frame (str, "map"), ~base_frame (str, "R/base_link"), ~tf_topic (str, "/tf")
+  ~time_source (str, "clock")  clock | tf: under /use_sim_time, the process's time from
+                              the stamps of ~base_frame's odometry transform on ~tf_topic
+                              instead of /clock (mrs_executor.ros_clock.follow_tf)
   ~navigation (str, "navigate")  navigate | move_base: the action the robot is driven by
   ~robot_radius (0.105 m), ~footprint_padding (0.03 m), ~region_margin (0.4 m),
   ~keep_to_regions (true): move_base only, as the navigator's parameters of the same
@@ -117,7 +120,7 @@ from .navigation.costmap import Costmap
 from .navigation.goals import pose_goal
 from .navigation.pose2d import quaternion_from_yaw, yaw_from_quaternion
 from .ros_handlers import make_bindings
-from .ros_nav_common import shared_tf_buffer
+from .ros_nav_common import TIME_SOURCES, shared_tf_buffer, time_from
 from .runtime import LOOKUPS, POLICIES, Execute, Navigate, Phase, Runtime, Stop, message_problem
 
 REASONS = {getattr(NavigateResult, k): k for k in
@@ -153,6 +156,7 @@ class Config:
     global_frame: str = "map"
     base_frame: str = ""              # default: "<robot>/base_link"
     tf_topic: str = "/tf"             # where the robot's transforms come from
+    time_source: str = param("clock", choices=TIME_SOURCES)   # /clock, or the odometry on tf_topic
     navigation: str = param("navigate", choices=NAVIGATIONS)
     robot_radius: float = param(0.105, at_least=0)          # [m]
     footprint_padding: float = param(0.03, at_least=0)      # [m]
@@ -239,6 +243,7 @@ class ExecutorNode:
                                  f"{', '.join(self.region_map.names)}, the automaton "
                                  f"{', '.join(automaton.regions)}", NODE)
             self.tf_buffer = shared_tf_buffer(config.tf_topic)
+        time_from(config.time_source, config.tf_topic, config.base_frame, NODE)
         if automaton.sensed:
             try:
                 margins = SensorConfig(config.enter_margin, config.exit_margin, config.sigmas)

@@ -17,7 +17,12 @@ from tf2_msgs.msg import TFMessage
 from mrs_synthesis.maps.occupancy import OccupancyMap, load_map
 from mrs_synthesis.node_edge import ParamError
 
+from . import ros_clock
 from .navigation.pose2d import quaternion_from_yaw, yaw_from_quaternion
+
+# ~time_source of the navigator and the executor: "clock", rospy's /clock; "tf", the
+# stamps of the robot's odometry transform on ~tf_topic (`time_from`)
+TIME_SOURCES = ("clock", "tf")
 
 
 def occupancy_from_msg(msg):
@@ -45,6 +50,21 @@ def shared_tf_buffer(topic="/tf"):
             buffer = tf2_ros.Buffer()
             _SHARED_BUFFERS[name] = (buffer, listen_tf(buffer, topic))
         return _SHARED_BUFFERS[name][0]
+
+
+def time_from(source, topic, base_frame, node):
+    """A node's `~time_source`: with "tf", under /use_sim_time, the process takes its
+    simulated time from the stamps of the transforms to `base_frame` (the robot's
+    odometry, `R1/odom -> R1/base_link`) on `topic` instead of from /clock
+    (`ros_clock.follow_tf`); the process's shared tf listener on `topic` comes first.
+    ParamError when another part of the process follows other transforms."""
+    if source != "tf":
+        return
+    shared_tf_buffer(topic)
+    try:
+        ros_clock.follow_tf(topic, base_frame)
+    except ValueError as exc:
+        raise ParamError("time_source", str(exc), node) from None
 
 
 def listen_tf(buffer, topic="/tf"):

@@ -45,7 +45,9 @@ Params:
   ~search ("dijkstra"|"astar"), ~obstacle_range (2.5 m),
   ~obstacle_min_map_distance (0.2 m), ~obstacle_rate (5.0 Hz),
   ~costmap_publish_frequency (1.0 Hz; 0: the costmap topic only at start),
-  ~tf_topic ("/tf");
+  ~tf_topic ("/tf"), ~time_source ("clock"|"tf": under /use_sim_time, time from the
+  stamps of the robot's odometry transform, ~base_frame_id's, on ~tf_topic instead of
+  /clock, for the whole process: mrs_executor.ros_clock.follow_tf);
   the follower's ~max_vel_x, ~max_vel_theta, ~acc_lim_x, ~acc_lim_theta, ~lookahead,
   ~rotate_in_place_angle, ~turn_gain, ~xy_goal_tolerance, ~yaw_goal_tolerance
   (mrs_executor.navigation.follower.FollowerConfig) and the state machine's
@@ -94,7 +96,16 @@ from .navigation.follower import FollowerConfig
 from .navigation.navigator import Goal, Navigator, NavigatorConfig
 from .navigation.planner import SEARCHES, GridPlanner
 from .navigation.pose2d import compose
-from .ros_nav_common import fill_pose, get_map, pose_of, pose_of_msg, robot_frames, shared_tf_buffer
+from .ros_nav_common import (
+    TIME_SOURCES,
+    fill_pose,
+    get_map,
+    pose_of,
+    pose_of_msg,
+    robot_frames,
+    shared_tf_buffer,
+    time_from,
+)
 
 NODE = "navigator"
 
@@ -121,6 +132,7 @@ class NodeConfig:
     obstacle_rate: float = param(5.0, above=0)    # [Hz]
     costmap_publish_frequency: float = param(1.0, at_least=0)   # [Hz]; 0: at start only
     tf_topic: str = "/tf"                         # where the robot's transforms come from
+    time_source: str = param("clock", choices=TIME_SOURCES)   # /clock, or the odometry on tf_topic
 
 
 def known_parameters() -> set[str]:
@@ -170,6 +182,7 @@ class NavigatorNode:
         self.position_std = None
         self.last_observed = None
         self.tf_buffer = shared_tf_buffer(node.tf_topic)
+        time_from(node.time_source, node.tf_topic, node.base_frame_id, NODE)
         self.cmd_pub = rospy.Publisher("cmd_vel", Twist, queue_size=1)
         self.gate = CommandGate(self._publish_twist)
         self.rejected = 0

@@ -47,6 +47,10 @@ INFO_TOPIC = "/mission/info"
 # executor listen to R1's transforms only instead of the whole team's /tf (a rospy node
 # pays about 0.2 ms per /tf message: docs/missions.md, "Mission speed"). /tf keeps them all.
 ROBOT_TF = "tf"
+# ... and the navigator and executor take their simulated time from the robot's odometry
+# transform there (`~time_source:=tf`) instead of /clock, whose 100 messages a simulated
+# second cost a rospy process more than its transforms (docs/missions.md, "Mission speed")
+ROBOT_TIME = "tf"
 # [m] the navigators' arrival depth: deeper than an executor needs to sense a robot inside
 # a region (mrs_executor.location: 0.05 m + 2 standard deviations of the localization,
 # 4-7 cm on the missions), so a navigation ends after the sensed region has changed
@@ -218,7 +222,8 @@ def localizer(config: MissionConfig, robot: RobotPlan, index: int,
 
 
 def navigator(config: MissionConfig, robot: RobotPlan, robot_tf: bool = False) -> PlannedProcess:
-    """The navigator of `robot`; `robot_tf`: it reads tf from the robot's own topic."""
+    """The navigator of `robot`; `robot_tf`: it reads tf from the robot's own topic, and
+    its time from the odometry there (`ROBOT_TIME`)."""
     node = f"/{robot.name}/navigator"
     argv = ["rosrun", "mrs_executor", "navigator", f"__ns:=/{robot.name}", "__name:=navigator",
             param("regions", os.path.abspath(config.regions)),
@@ -226,13 +231,14 @@ def navigator(config: MissionConfig, robot: RobotPlan, robot_tf: bool = False) -
             param("max_vel_x", float(config.max_vel_x)),
             param("arrival_margin", ARRIVAL_MARGIN)]
     if robot_tf:
-        argv.append(param("tf_topic", ROBOT_TF))
+        argv += [param("tf_topic", ROBOT_TF), param("time_source", ROBOT_TIME)]
     spec = ProcessSpec(f"{robot.name}_navigator", tuple(argv), "navigator", robot.name, node)
     return PlannedProcess(spec, ReadyCheck(node, subscribes=(f"/{robot.name}/navigate/goal",)))
 
 
 def executor(config: MissionConfig, robot: RobotPlan, robot_tf: bool = False) -> PlannedProcess:
-    """The executor of `robot`; `robot_tf`: it reads tf from the robot's own topic."""
+    """The executor of `robot`; `robot_tf`: it reads tf from the robot's own topic, and
+    its time from the odometry there (`ROBOT_TIME`)."""
     node = f"/{robot.name}/executor"
     argv = ["rosrun", "mrs_executor", "executor", f"__ns:=/{robot.name}", "__name:=executor",
             param("robot", robot.name), param("automaton", os.path.abspath(robot.automaton)),
@@ -245,7 +251,7 @@ def executor(config: MissionConfig, robot: RobotPlan, robot_tf: bool = False) ->
     if robot.mobile and robot.region:
         argv.append(param("region", robot.region))
     if robot_tf:
-        argv.append(param("tf_topic", ROBOT_TF))
+        argv += [param("tf_topic", ROBOT_TF), param("time_source", ROBOT_TIME)]
     spec = ProcessSpec(f"{robot.name}_executor", tuple(argv), "executor", robot.name, node)
     sensors = (f"/{robot.name}/sensors",) if robot.sensors else ()
     return PlannedProcess(spec, ReadyCheck(node, publishes=(f"/{robot.name}/props",

@@ -13,8 +13,13 @@ Params (of this test node):
   ~unused_goal_topic        a goal topic that must see no goal
   ~unused_names     names no node may publish or subscribe (the defaults that remapping
                     replaced; a node that kept one would show it)
-  ~publishers       {topic: [node, ...]}: the only publishers each topic may have (one
-                    publisher per topic: cmd_vel only the navigator's)
+  ~publishers       [[topic, [node, ...]], ...]: the only publishers each topic may have
+                    (one publisher per topic: cmd_vel only the navigator's)
+  ~not_subscribing  [[topic, [node, ...]], ...]: nodes that must not subscribe to the
+                    topic (a robot's nodes to /clock when they take their time from
+                    odometry)
+                    (Lists of pairs, not mappings: roslaunch stores a mapping's absolute
+                    keys, the topics, as global parameters, so the test would read none.)
   ~timeout (200) [s of ROS time]
 """
 
@@ -32,6 +37,14 @@ from mrs_msgs.msg import ExecutorStatus, NavigateActionGoal
 from mrs_synthesis.maps.regions import load_regions
 
 GOAL_TYPES = {"navigate": NavigateActionGoal, "move_base": MoveBaseActionGoal}
+
+
+def pairs(name):
+    """The [[topic, [node, ...]], ...] parameter `name` ([] when not given)."""
+    value = rospy.get_param(name, [])
+    if not (isinstance(value, list) and all(isinstance(p, list) and len(p) == 2 for p in value)):
+        raise ValueError(f"{name}: give [[topic, [node, ...]], ...], got {value!r}")
+    return value
 
 
 class TestMissionRegions(unittest.TestCase):
@@ -110,8 +123,14 @@ class TestMissionRegions(unittest.TestCase):
         for name in rospy.get_param("~unused_names", []):
             self.assertNotIn(name, used, f"{name} is still used by {used.get(name)}")
         published = dict(publishers)
-        for topic, nodes in rospy.get_param("~publishers", {}).items():
+        for topic, nodes in pairs("~publishers"):
             self.assertEqual(sorted(published.get(topic, [])), sorted(nodes), topic)
+        subscribed = dict(subscribers)
+        running = {n for _, ns in publishers for n in ns}
+        for topic, nodes in pairs("~not_subscribing"):
+            for node in nodes:
+                self.assertIn(node, running)        # so that its absence below means something
+                self.assertNotIn(node, subscribed.get(topic, []), f"{node} subscribes to {topic}")
 
 
 if __name__ == "__main__":
