@@ -5,6 +5,13 @@ find_package(catkin REQUIRED COMPONENTS mrs_msgs)
 catkin_python_setup()
 catkin_package(CATKIN_DEPENDS mrs_msgs)
 
+# The laser's ray caster (cpp/raycast.cpp), a shared library of C functions that
+# mrs_sim_bridge.raycast loads through ctypes.
+add_library(mrs_raycast SHARED cpp/raycast.cpp)
+target_include_directories(mrs_raycast PRIVATE ${catkin_INCLUDE_DIRS})
+target_compile_options(mrs_raycast PRIVATE -O2 -Wall -Wextra)
+install(TARGETS mrs_raycast LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
 # The rosrun entry points (a few lines calling a module's main()), listed one by one so
 # that catkin_lint sees each installed.
 catkin_install_python(PROGRAMS

@@ -80,10 +80,16 @@ class Laser:
                nearer: npt.ArrayLike | None = None) -> npt.NDArray[np.float32]:
         """float32 ranges [m] from hit fractions along the rays (1.0 = no hit) and, when
         given, the distances [m] to other bodies (`circle_distances`), whichever is nearer."""
-        c = self.config
-        true = np.asarray(fractions) * c.range_max
+        true = np.asarray(fractions) * self.config.range_max
         if nearer is not None:
             true = np.minimum(true, nearer)
+        return self.measure(true)
+
+    def measure(self, true: npt.NDArray[np.float64]) -> npt.NDArray[np.float32]:
+        """float32 ranges [m] from the true distances [m] along the beams (`range_max`
+        where a beam meets nothing): with the noise, +inf beyond range, -inf too near."""
+        c = self.config
+        true = np.asarray(true, dtype=np.float64)
         out = true.astype(np.float32)
         hit = true < c.range_max
         if c.noise > 0:

@@ -26,9 +26,10 @@ import numpy.typing as npt
 
 from .drive import DiffDrive, world_velocity
 from .geometry import RegionIndex
-from .laser import Laser, LaserConfig, circle_distances
+from .laser import Laser, LaserConfig
 from .objects import Event, ObjectSet
 from .odometry import Odometry, OdometryNoise, make_rng
+from .raycast import ScanCaster
 from .rules import Rules
 from .scenario import RobotSpec, Scenario, wall_clearance
 from .world import World
@@ -143,6 +144,7 @@ class Simulation:
         self.time_ns = 0
         self.steps = 0
         self.world = World(scenario.occupancy, self.dt, gui=config.gui)
+        self.caster = ScanCaster(scenario.occupancy)      # the laser's beams, in C
         self.regions = RegionIndex(scenario.regions)
         self.laser = Laser(config.laser, make_rng(config.seed, 10_000))
         n = len(scenario.robots)
@@ -242,15 +244,15 @@ class Simulation:
         return out
 
     def scan(self, robot: RobotState) -> npt.NDArray[np.float32]:
-        """The ranges of one scan of `robot` (a RobotState) from its current pose: walls by
-        one ray batch, the other robots as circles (see world.py on why)."""
+        """The ranges of one scan of `robot` (a RobotState) from its current pose: the
+        walls (the map's occupied cells, which are the world's) and the other robots as
+        circles, by `raycast.ScanCaster`; PyBullet's own ray test (`World.cast_rays`) gives
+        the same walls 0.5 mm nearer at five times the cost."""
         laser = self.laser
-        origins, ends = laser.rays(robot.x, robot.y, robot.yaw)
-        walls = self.world.cast_rays(origins, ends)
         circles = [(o.x, o.y, o.spec.radius) for o in self.robots if o is not robot]
-        others = circle_distances(robot.x, robot.y, laser.angles + robot.yaw, circles,
-                                  laser.config.range_max)
-        return laser.ranges(walls, others)
+        true = self.caster.distances(robot.x, robot.y, laser.angles + robot.yaw, circles,
+                                     laser.config.range_max)
+        return laser.measure(true)
 
     def _tick(self, out: Step, force_sensors: bool) -> None:
         """The scenario at the current time: objects, effects, then sensors."""
@@ -269,6 +271,7 @@ class Simulation:
 
     def close(self) -> None:
         self.world.close()
+        self.caster.close()
 
 
 class Pacer:

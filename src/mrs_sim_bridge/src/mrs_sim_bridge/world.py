@@ -13,11 +13,14 @@ the joints (with force and torque limits) realise the commanded planar velocity;
 with walls and other robots stop it, so a robot never passes through either. The world
 knows nothing of differential drive: `drive.py` turns (v, w) into world-frame velocities.
 
-Rays: Bullet tests a ray against every convex body whose bounding box the ray enters, by
-an iterative convex cast (about 1 us per test), and pays about 0.4 us more per ray that
-starts inside any body's bounding box, even a filtered one. So rays meet only the walls'
-mesh (exact ray-triangle tests), robot bodies stay below the laser plane, and the
-simulation intersects beams with robots analytically (`laser.circle_distances`).
+Rays: the simulation's laser does not use Bullet's (`raycast.ScanCaster` walks the map's
+cells in C, five times as fast). `cast_rays` is Bullet's ray test on the same walls, for
+the tests that hold the two side by side: Bullet tests a ray against every convex body
+whose bounding box the ray enters, by an iterative convex cast (about 1 us per test), and
+pays about 0.4 us more per ray that starts inside any body's bounding box, even a
+filtered one. So rays meet only the walls' mesh (exact ray-triangle tests, built at the
+first `cast_rays`), and robot bodies stay below the laser plane; beams meet robots
+analytically (`laser.circle_distances`).
 """
 
 from __future__ import annotations
@@ -83,10 +86,10 @@ class World:
         self.wall_ids: list[int] = []
         self.rectangles: list[Rect] = (cover_rectangles(occupancy.occupied)
                                        if occupancy is not None else [])
-        self.mesh_id: int | None = None
+        self.mesh_id: int | None = None      # the rays' mesh, built at the first cast_rays
+        self._occupancy = occupancy
         if occupancy is not None and self.rectangles:
             self._build_walls(occupancy)
-            self._build_mesh(occupancy)
 
     # -- construction ------------------------------------------------------------------
 
@@ -214,6 +217,8 @@ class World:
         n = len(origins)
         if n > MAX_RAYS:
             raise ValueError(f"{n} rays in one batch; PyBullet allows at most {MAX_RAYS}")
+        if self.mesh_id is None and self._occupancy is not None and self.rectangles:
+            self._build_mesh(self._occupancy)
         if self.mesh_id is None:
             return np.ones(n)
         hits = self.p.rayTestBatch(origins, ends, numThreads=1, collisionFilterMask=MESH_GROUP,

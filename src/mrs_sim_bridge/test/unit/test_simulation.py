@@ -11,7 +11,6 @@ from mrs_sim_bridge.laser import LaserConfig
 from mrs_sim_bridge.odometry import OdometryNoise
 from mrs_sim_bridge.scenario import load_scenario
 from mrs_sim_bridge.simulation import NS, Pacer, Schedule, SimConfig, Simulation
-from mrs_sim_bridge.world import SEAM_OVERLAP
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 EXACT = SimConfig(laser=LaserConfig(noise=0.0), odom_noise=OdometryNoise.exact())
@@ -37,7 +36,9 @@ def drive(sim, commands, seconds):
 
 def test_the_map_becomes_four_wall_rectangles(box):
     assert len(box.world.rectangles) == 4, box.world.rectangles
-    assert len(box.world.wall_ids) == 4 and box.world.mesh_id is not None
+    assert len(box.world.wall_ids) == 4 and box.world.mesh_id is None   # built when needed
+    box.world.cast_rays(np.zeros((1, 3)), np.ones((1, 3)))
+    assert box.world.mesh_id is not None
 
 
 def test_a_robot_driven_at_a_wall_stops_at_its_radius(box):
@@ -97,17 +98,14 @@ def test_every_beam_reads_the_distance_to_the_walls_and_robots(box):
     r = box.robot("R1")
     ranges = box.scan(r)
     circles = [(o.x, o.y, o.spec.radius) for o in box.robots if o is not r]
-    e = SEAM_OVERLAP                             # every wall box grows by this
-    inner = (0.1 + e, 0.1 + e, 7.9 - e, 3.9 - e)
+    inner = (0.1, 0.1, 7.9, 3.9)                 # the cells' borders, exactly
     expected = np.array([ray_distance(r.x, r.y, a, inner, circles)
                          for a in box.laser.angles + r.yaw])
     walls = np.array([ray_distance(r.x, r.y, a, inner, []) for a in box.laser.angles + r.yaw])
     on_robot = expected < walls
     assert np.count_nonzero(on_robot) > 20       # some beams end on R2 and R3
-    err = np.abs(ranges - expected)
-    # Bullet's ray test against a cylinder is within a few mm near its silhouette
-    assert err[~on_robot].max() < 1e-5, err[~on_robot].max()
-    assert err[on_robot].max() < 5e-3, err[on_robot].max()
+    err = np.abs(ranges - expected)              # float32 ranges
+    assert err.max() < 1e-5, err.max()
 
 
 def test_misses_read_inf():
