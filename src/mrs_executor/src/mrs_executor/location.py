@@ -76,13 +76,21 @@ class RegionSensor:
     def __init__(self, regions: Iterable[Region], config: SensorConfig = SensorConfig()) -> None:
         self.regions: list[tuple[str, list[tuple[float, float]]]] = [
             (r.name, list(r.polygon)) for r in regions]
+        # each polygon's bounding box, so that `update` skips the regions a point is not in
+        self._boxes = [(min(x for x, _ in poly), min(y for _, y in poly),
+                        max(x for x, _ in poly), max(y for _, y in poly))
+                       for _, poly in self.regions]
         self.config = config
         self.region: str | None = None
         self.inside = False
 
-    def depths(self, x: float, y: float) -> dict[str, float]:
-        """{region name: depth [m]} of point (x, y)."""
-        return {name: depth_in(poly, x, y) for name, poly in self.regions}
+    def containing(self, x: float, y: float) -> dict[str, float]:
+        """{region name: depth [m]} of the regions that contain point (x, y) (`depth_in`
+        >= 0), without the distances to the other regions' borders: the warehouse of
+        ten has 35 regions, and the sensor runs at ~location_rate."""
+        return {name: depth_in(poly, x, y)
+                for (name, poly), (x0, y0, x1, y1) in zip(self.regions, self._boxes)
+                if x0 <= x <= x1 and y0 <= y <= y1 and point_in_polygon(poly, x, y)}
 
     def update(self, x: float, y: float, std: float) -> tuple[str | None, bool]:
         """Feed a localized position (x, y) [m] with position standard deviation `std` [m];
@@ -91,9 +99,10 @@ class RegionSensor:
             return self.region, self.inside
         c = self.config
         slack = c.sigmas * max(std, 0.0)
-        depths = self.depths(x, y)
+        # both thresholds are >= 0, so only the regions that contain the point can pass
+        depths = self.containing(x, y)
         if self.region is not None and self.inside:
-            if depths[self.region] > c.exit_margin + slack:
+            if depths.get(self.region, -math.inf) > c.exit_margin + slack:
                 return self.region, True
             self.inside = False
         enter = c.enter_margin if self.region is not None else c.exit_margin   # at start

@@ -182,3 +182,20 @@ def test_the_sensors_point_test_is_the_maps_even_odd_rule():
         want = points_in_polygon(pts, poly)
         got = [point_in_polygon(poly, float(x), float(y)) for x, y in pts]
         assert got == list(want), r.name
+
+
+def test_the_sensor_measures_only_the_regions_that_contain_the_point():
+    """`RegionSensor.containing` (what `update` reads) is every region of positive depth,
+    at that depth, and no region of negative depth, on the home and office maps."""
+    import numpy as np
+
+    from mrs_synthesis.maps.regions import load_regions
+    for name in ("home.regions.yaml", "office.regions.yaml"):
+        regions = load_regions(os.path.join(ROOT, "maps", name)).regions
+        sensor = RegionSensor(regions)
+        rng = np.random.default_rng(5)
+        for x, y in rng.uniform(-1, 21, (2000, 2)):
+            full = {r.name: depth_in(list(r.polygon), x, y) for r in regions}
+            got = sensor.containing(x, y)
+            assert {n for n, d in full.items() if d > 0} <= set(got), (x, y)
+            assert all(got[n] == full[n] and full[n] >= 0 for n in got), (x, y)
