@@ -36,7 +36,7 @@ from typing import TYPE_CHECKING
 from . import NoPathError
 from .costmap import INSCRIBED, Costmap, Floats
 from .follower import FollowerConfig, PurePursuit
-from .goals import arrived, corridor, depth, region_cells, region_goal
+from .goals import RegionCells, arrived, corridor, depth, region_goal
 from .lineofsight import segment_cells
 from .planner import GridPlanner, Plan
 from .pose2d import PoseLike
@@ -113,6 +113,7 @@ class Navigator:
                  cost_factor: float = 3.0) -> None:
         self.costmap = costmap
         self.regions = regions
+        self.region_cells: dict[int, RegionCells] = {}   # id(costmap) -> its regions' cells
         self.config = config
         self.planner = GridPlanner(costmap, cost_factor=cost_factor, search=search)
         self.static_planner = GridPlanner(static_costmap, cost_factor=cost_factor, search=search)
@@ -184,7 +185,7 @@ class Navigator:
         return None
 
     def _arrival_margin(self, region: Region) -> float:
-        rows, cols, centres = region_cells(self.costmap, region)
+        rows, cols, centres = self._cells(self.costmap).cells[region.name]
         deepest = float(depth(self.costmap, region, rows, cols, centres).max()) if len(rows) else 0
         return min(self.config.arrival_margin, 0.5 * deepest)
 
@@ -215,8 +216,17 @@ class Navigator:
         if here is not None:
             names.add(here)
         for cm in (self.costmap, self.static_planner.costmap):
-            cm.restrict(corridor(cm, self.regions, names))
+            cm.restrict(corridor(cm, self.regions, names, self._cells(cm)))
         self.restricted = True
+
+    def _cells(self, costmap: Costmap) -> RegionCells:
+        """The regions' cells on `costmap` (one of this navigator's two), made once."""
+        if self.regions is None:
+            raise AssertionError("region cells without regions")
+        key = id(costmap)
+        if key not in self.region_cells:
+            self.region_cells[key] = RegionCells(costmap, self.regions)
+        return self.region_cells[key]
 
     def _unrestrict(self) -> None:
         if self.restricted:
