@@ -18,32 +18,28 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from mrs_synthesis.node_edge import load_library
+
 if TYPE_CHECKING:
     from mrs_synthesis.maps.occupancy import OccupancyMap
 
 LIBRARY = "libmrs_raycast.so"
 _DOUBLES = ctypes.POINTER(ctypes.c_double)
-_LIB: Any = None
+
+
+def _declare(lib: Any) -> None:
+    lib.mrs_grid_new.restype = ctypes.c_void_p
+    lib.mrs_grid_new.argtypes = (ctypes.c_int, ctypes.c_int, ctypes.c_double, _DOUBLES,
+                                 ctypes.c_void_p)
+    lib.mrs_grid_free.argtypes = (ctypes.c_void_p,)
+    lib.mrs_scan_distances.argtypes = (ctypes.c_void_p, ctypes.c_double, ctypes.c_double,
+                                       _DOUBLES, ctypes.c_int, _DOUBLES, ctypes.c_int,
+                                       ctypes.c_double, _DOUBLES)
 
 
 def library() -> Any:
     """The loaded library (once per process); FileNotFoundError when it is not built."""
-    global _LIB
-    if _LIB is None:
-        try:
-            lib = ctypes.CDLL(LIBRARY)
-        except OSError:
-            raise FileNotFoundError(f"{LIBRARY} is not on LD_LIBRARY_PATH: build the "
-                                    "workspace (catkin_make, or make setup)") from None
-        lib.mrs_grid_new.restype = ctypes.c_void_p
-        lib.mrs_grid_new.argtypes = (ctypes.c_int, ctypes.c_int, ctypes.c_double, _DOUBLES,
-                                     ctypes.c_void_p)
-        lib.mrs_grid_free.argtypes = (ctypes.c_void_p,)
-        lib.mrs_scan_distances.argtypes = (ctypes.c_void_p, ctypes.c_double, ctypes.c_double,
-                                           _DOUBLES, ctypes.c_int, _DOUBLES, ctypes.c_int,
-                                           ctypes.c_double, _DOUBLES)
-        _LIB = lib
-    return _LIB
+    return load_library(LIBRARY, _declare)
 
 
 class ScanCaster:

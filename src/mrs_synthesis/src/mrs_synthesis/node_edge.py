@@ -17,6 +17,9 @@
   of a record logged with `exc_info`.
 - `bug_text`: the line and traceback a node logs for an exception that is not the
   project's (a bug), at its error boundary.
+- `load_library(name, setup)`: one of the project's C libraries (`libmrs_mcl.so`,
+  `libmrs_raycast.so`), loaded through ctypes once per process from LD_LIBRARY_PATH,
+  where catkin's `setup.bash` puts the devel space's `lib`.
 
 No ROS is imported: a node passes rospy to `route_to_rosout`, so this module, and
 mrs_synthesis, load and are tested without ROS.
@@ -24,6 +27,7 @@ mrs_synthesis, load and are tested without ROS.
 
 from __future__ import annotations
 
+import ctypes
 import dataclasses
 import difflib
 import logging
@@ -311,3 +315,21 @@ def run_node(ros: Any, node: str, logger: str, build: Callable[[dict[str, Any]],
         ros.logfatal(error_line(node, exc))
         raise SystemExit(2) from None
     ros.spin()
+
+
+_LIBRARIES: dict[str, Any] = {}
+
+
+def load_library(name: str, setup: Callable[[Any], None] = lambda lib: None) -> Any:
+    """The C library `name` (``libmrs_mcl.so``), loaded once per process; the dynamic
+    loader looks it up on LD_LIBRARY_PATH. `setup(lib)` declares its functions' types at
+    the first load. FileNotFoundError when it is not built."""
+    if name not in _LIBRARIES:
+        try:
+            lib = ctypes.CDLL(name)
+        except OSError:
+            raise FileNotFoundError(f"{name} is not on LD_LIBRARY_PATH: build the "
+                                    "workspace (catkin_make, or make setup)") from None
+        setup(lib)
+        _LIBRARIES[name] = lib
+    return _LIBRARIES[name]

@@ -187,3 +187,12 @@ def test_the_module_needs_no_ros(monkeypatch):
     monkeypatch.delitem(sys.modules, "mrs_synthesis.node_edge")
     module = importlib.import_module("mrs_synthesis.node_edge")
     assert module.read_params(Config, {"path": "p"}, "n").path == "p"
+
+
+def test_a_library_not_built_is_one_clear_error():
+    from mrs_synthesis.node_edge import load_library
+    with pytest.raises(FileNotFoundError, match=r"^libmrs_nothing\.so is not on "
+                                                r"LD_LIBRARY_PATH: build the workspace"):
+        load_library("libmrs_nothing.so")
+    libc = load_library("libc.so.6", lambda lib: setattr(lib, "declared", True))
+    assert libc.declared and load_library("libc.so.6") is libc     # loaded once

@@ -17,6 +17,8 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 import numpy.typing as npt
 
+from mrs_synthesis.node_edge import load_library
+
 from .mcl import MclConfig, Scan, pose_problem
 
 if TYPE_CHECKING:
@@ -25,24 +27,17 @@ if TYPE_CHECKING:
 LIBRARY = "libmrs_mcl.so"
 Floats = npt.NDArray[np.float64]
 _DOUBLES = ctypes.POINTER(ctypes.c_double)
-_LIB: Any = None
+
+
+def _declare(lib: Any) -> None:
+    lib.mrs_mcl_param.restype = ctypes.c_char_p
+    lib.mrs_mcl_unimplemented.restype = ctypes.c_char_p
+    lib.mrs_mcl_filter_new.restype = ctypes.c_void_p
 
 
 def library() -> Any:
-    """The loaded library (once per process; the dynamic loader looks it up on
-    LD_LIBRARY_PATH); FileNotFoundError when it is not built."""
-    global _LIB
-    if _LIB is None:
-        try:
-            lib = ctypes.CDLL(LIBRARY)
-        except OSError:
-            raise FileNotFoundError(f"{LIBRARY} is not on LD_LIBRARY_PATH: build the "
-                                    "workspace (catkin_make, or make setup)") from None
-        lib.mrs_mcl_param.restype = ctypes.c_char_p
-        lib.mrs_mcl_unimplemented.restype = ctypes.c_char_p
-        lib.mrs_mcl_filter_new.restype = ctypes.c_void_p
-        _LIB = lib
-    return _LIB
+    """The loaded library (once per process); FileNotFoundError when it is not built."""
+    return load_library(LIBRARY, _declare)
 
 
 def doubles(values: npt.ArrayLike) -> tuple[Floats, Any]:
