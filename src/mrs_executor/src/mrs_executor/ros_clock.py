@@ -58,7 +58,6 @@ class SimClock:
         self._sub: rospy.Subscriber | None = rospy.Subscriber(
             "/clock", Clock, self._on_clock, queue_size=1)
         self.source: tuple[str, str] | None = None     # follow_tf's (topic, frame)
-        self._frame = ""
         self._closing = False
         rospy.on_shutdown(self._close)
 
@@ -83,15 +82,14 @@ class SimClock:
             self._sub.unregister()
             self._sub = None
         self.source = (topic, frame)
-        self._frame = frame
         # on the topic's one connection in this process, after the tf listener that the
         # caller made first: a transform is in the buffer before time reaches its stamp
         rospy.Subscriber(topic, TFMessage, self._on_tf)
 
     def _on_tf(self, msg: TFMessage) -> None:
-        latest = None
+        latest, frame = None, self.source[1] if self.source else ""
         for transform in msg.transforms:
-            if transform.child_frame_id.lstrip("/") == self._frame:
+            if transform.child_frame_id.lstrip("/") == frame:
                 stamp = transform.header.stamp.to_nsec()
                 latest = stamp if latest is None else max(latest, stamp)
         if latest is None or latest == self.wakeups.now:

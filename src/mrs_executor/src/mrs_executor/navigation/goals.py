@@ -64,7 +64,6 @@ class RegionCells:
     of ten's 35 regions took 14 ms a costmap."""
 
     def __init__(self, costmap: Costmap, regions: RegionMap) -> None:
-        self.shape = costmap.shape
         self.cells = {r.name: region_cells(costmap, r) for r in regions.regions}
         self.anywhere = np.zeros(costmap.shape, dtype=bool)
         for rows, cols, _ in self.cells.values():
