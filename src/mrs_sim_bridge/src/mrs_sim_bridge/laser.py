@@ -1,10 +1,10 @@
-"""A 2-D laser scanner: beam geometry, one ray batch per scan, ranges with Gaussian noise.
+"""A 2-D laser scanner: beam geometry and ranges with Gaussian noise.
 
 The scanner sits at the robot's centre, `height` above the floor, and sweeps `beams`
 beams evenly from `angle_min`, counter-clockwise (REP 103), `angle_increment` apart. Each
 ray runs from the centre to `range_max`; the first wall or robot it meets gives the range
-(never the robot itself). Walls come from one PyBullet ray batch; other robots are
-vertical cylinders, met where the beam first crosses their circle (`circle_distances`).
+(never the robot itself): the walls and the other robots, vertical cylinders, are met by
+`raycast.ScanCaster`; `rays` gives the same beams for PyBullet's ray test.
 Ranges as REP 117 and the LaserScan message say: a miss is +inf (> range_max), a return
 nearer than range_min is -inf, a hit is true range + N(0, noise^2), kept within
 [range_min, range_max].
@@ -13,7 +13,6 @@ nearer than range_min is -inf, a hit is true range + N(0, noise^2), kept within
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -76,15 +75,6 @@ class Laser:
         e[:, 2] = c.height
         return o, e
 
-    def ranges(self, fractions: npt.ArrayLike,
-               nearer: npt.ArrayLike | None = None) -> npt.NDArray[np.float32]:
-        """float32 ranges [m] from hit fractions along the rays (1.0 = no hit) and, when
-        given, the distances [m] to other bodies (`circle_distances`), whichever is nearer."""
-        true = np.asarray(fractions) * self.config.range_max
-        if nearer is not None:
-            true = np.minimum(true, nearer)
-        return self.measure(true)
-
     def measure(self, true: npt.NDArray[np.float64]) -> npt.NDArray[np.float32]:
         """float32 ranges [m] from the true distances [m] along the beams (`range_max`
         where a beam meets nothing): with the noise, +inf beyond range, -inf too near."""
@@ -99,24 +89,3 @@ class Laser:
         out[hit & (true < c.range_min)] = -np.inf
         return out
 
-
-def circle_distances(x: float, y: float, angles: Floats,
-                     circles: Sequence[tuple[float, float, float]], limit: float) -> Floats:
-    """Distance [m] along each beam from (x, y) at world angles `angles` [rad] to the first
-    of `circles` [(cx, cy, r), ...] it enters; `limit` where it meets none within `limit`.
-    A circle that contains (x, y) is not seen (as a ray does not see the body it starts in)."""
-    out = np.full(len(angles), float(limit))
-    if not circles:
-        return out
-    dx, dy = np.cos(angles), np.sin(angles)
-    for cx, cy, r in circles:
-        ox, oy = cx - x, cy - y
-        d2 = ox * ox + oy * oy
-        if d2 <= r * r or math.sqrt(d2) - r >= limit:
-            continue
-        b = dx * ox + dy * oy                    # distance along the beam to the closest point
-        disc = b * b - (d2 - r * r)
-        ok = (b > 0) & (disc >= 0)
-        t = b[ok] - np.sqrt(disc[ok])
-        out[ok] = np.minimum(out[ok], t)
-    return out

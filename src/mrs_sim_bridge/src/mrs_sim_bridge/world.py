@@ -20,7 +20,7 @@ whose bounding box the ray enters, by an iterative convex cast (about 1 us per t
 pays about 0.4 us more per ray that starts inside any body's bounding box, even a
 filtered one. So rays meet only the walls' mesh (exact ray-triangle tests, built at the
 first `cast_rays`), and robot bodies stay below the laser plane; beams meet robots
-analytically (`laser.circle_distances`).
+analytically (`raycast`).
 """
 
 from __future__ import annotations

@@ -24,7 +24,7 @@ def test_geometry_of_a_full_circle():
 def test_misses_are_plus_inf_and_near_returns_minus_inf():
     c = LaserConfig(beams=4, range_min=0.1, range_max=10.0, noise=0.0)
     laser = Laser(c, np.random.default_rng(0))
-    got = laser.ranges(np.array([1.0, 0.5, 0.005, 0.999]))
+    got = laser.measure(np.array([1.0, 0.5, 0.005, 0.999]) * c.range_max)
     assert got.dtype == np.float32
     assert got[0] == np.inf and got[2] == -np.inf, got
     assert got[1] == pytest.approx(5.0) and got[3] == pytest.approx(9.99)
@@ -35,7 +35,7 @@ def test_noise_is_gaussian_and_kept_within_the_range():
     laser = Laser(c, np.random.default_rng(1))
     fractions = np.full(10000, 0.4)
     fractions[:10] = 0.9999
-    got = laser.ranges(fractions)
+    got = laser.measure(fractions * c.range_max)
     assert got[10:].mean() == pytest.approx(4.0, abs=0.002)
     assert got[10:].std() == pytest.approx(0.05, rel=0.05)
     assert got.max() <= 10.0

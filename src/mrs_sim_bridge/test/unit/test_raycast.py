@@ -1,6 +1,6 @@
 """The C ray caster (`raycast.ScanCaster`, cpp/raycast.cpp) against an exact brute-force
 reference on random grids, against PyBullet's ray test on the missions' maps, and its
-circles against `laser.circle_distances`."""
+circles against a numpy reference (`circle_distances`)."""
 
 import math
 from pathlib import Path
@@ -8,13 +8,34 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from mrs_sim_bridge.laser import circle_distances
 from mrs_sim_bridge.raycast import ScanCaster
 from mrs_sim_bridge.scenario import load_scenario
 from mrs_sim_bridge.simulation import Simulation
 from mrs_synthesis.maps.occupancy import OccupancyMap
 
 ROOT = Path(__file__).resolve().parents[4]
+
+
+def circle_distances(x, y, angles, circles, limit):
+    """The reference in numpy (the bridge's before the C caster): distance [m] along each
+    beam from (x, y) at world angles `angles` [rad] to the first of `circles` [(cx, cy,
+    r), ...] it enters; `limit` where it meets none within `limit`. A circle that contains
+    (x, y) is not seen (as a ray does not see the body it starts in)."""
+    out = np.full(len(angles), float(limit))
+    if not circles:
+        return out
+    dx, dy = np.cos(angles), np.sin(angles)
+    for cx, cy, r in circles:
+        ox, oy = cx - x, cy - y
+        d2 = ox * ox + oy * oy
+        if d2 <= r * r or math.sqrt(d2) - r >= limit:
+            continue
+        b = dx * ox + dy * oy                    # distance along the beam to the closest point
+        disc = b * b - (d2 - r * r)
+        ok = (b > 0) & (disc >= 0)
+        t = b[ok] - np.sqrt(disc[ok])
+        out[ok] = np.minimum(out[ok], t)
+    return out
 
 
 def brute_force(grid, x, y, angles, limit):
