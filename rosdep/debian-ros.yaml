@@ -36,6 +36,9 @@ robot_state_publisher:
 rosbag:
   debian:
     bookworm: [python3-rosbag]
+rosbag_storage:
+  debian:
+    bookworm: [librosbag-storage-dev]
 roscpp:
   debian:
     bookworm: [libroscpp-dev]
@@ -69,6 +72,9 @@ tf2_msgs:
 tf2_ros:
   debian:
     bookworm: [python3-tf2-ros, libtf2-ros-dev]
+topic_tools:
+  debian:
+    bookworm: [libtopic-tools-dev]
 visualization_msgs:
   debian:
     bookworm: [python3-visualization-msgs]

@@ -11,7 +11,7 @@ cd "$root"
 
 debs=(
   build-essential cmake python3-venv python3-dev graphviz
-  catkin ros-core-dev rosbash
+  catkin ros-core-dev rosbash librosbag-storage-dev libtopic-tools-dev
   python3-rospy python3-rosbag python3-rostest python3-roslaunch python3-rosnode
   python3-rostopic python3-rosservice python3-rosparam python3-rosmsg
   python3-tf2-ros python3-tf2-msgs libtf2-ros-dev

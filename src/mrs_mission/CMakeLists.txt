@@ -1,9 +1,16 @@
 cmake_minimum_required(VERSION 3.10)
 project(mrs_mission)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS rosbag_storage roscpp topic_tools)
 catkin_python_setup()
-catkin_package()
+catkin_package(CATKIN_DEPENDS rosbag_storage roscpp topic_tools)
+
+# The mission's recorder (cpp/record.cpp): rosbag record's bag, on one thread.
+add_executable(record cpp/record.cpp)
+target_compile_options(record PRIVATE -O2 -Wall -Wextra)
+target_include_directories(record PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(record ${catkin_LIBRARIES})
+install(TARGETS record RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # LD_PRELOAD library that makes roscpp's XML-RPC server bind MRS_BIND_ADDRESS instead of
 # every address (see cpp/bind_address.c); the mission runner preloads it.

@@ -10,6 +10,9 @@
   <license>BSD-3-Clause</license>
 
   <buildtool_depend>catkin</buildtool_depend>
+  <depend>roscpp</depend>
+  <depend>rosbag_storage</depend>
+  <depend>topic_tools</depend>
   <exec_depend>mrs_msgs</exec_depend>
   <exec_depend>mrs_synthesis</exec_depend>
   <exec_depend>mrs_executor</exec_depend>

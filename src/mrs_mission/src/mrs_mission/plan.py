@@ -1,8 +1,8 @@
 """Which processes a mission runs, with which `rosrun` arguments, and when each is ready.
 
 A mission is the simulator bridge, and per robot a localizer, a navigator and an executor,
-each started with rosrun, then `rosbag record`. Simulated time starts only once the
-recorder listens: the bridge holds its clock at 0 until the recorder (`~wait_for_node`)
+each started with rosrun, then the recorder (`mrs_mission record`). Simulated time
+starts only once the recorder listens: the bridge holds its clock at 0 until the recorder (`~wait_for_node`)
 is connected to every `/R/ground_truth`, `/tf` and `/tf_static` (`~wait_for`); only the
 recorder subscribes to ground truth, last in its topic list. So the bag holds the mission,
 the bridge's tf included, from its first simulated instant.
@@ -165,7 +165,7 @@ def param(name: str, value: object) -> str:
 
 def bag_topics(robots: Sequence[RobotPlan], particles: bool = False,
                scans: bool = False) -> list[str]:
-    """The topics rosbag records; ground truth last (its subscription starts the clock).
+    """The topics the recorder records; ground truth last (its subscription starts the clock).
     Not /clock: `rosbag play --clock` publishes the clock from the record times, and a
     recorded /clock would be a second, interleaved one (time jumping back and forth).
     Laser scans (`scans`) and particle clouds (`particles`) only when asked for."""
@@ -259,15 +259,20 @@ def executor(config: MissionConfig, robot: RobotPlan, robot_tf: bool = False) ->
                                            subscribes=sensors))
 
 
+def recorder_process(bag: str, topics: Sequence[str], gates: Sequence[str]) -> PlannedProcess:
+    """The recorder, `mrs_mission record` (rosbag record's bag, on one thread; docs/
+    missions.md, "The recorder"), writing `topics` to `bag`; ready once it subscribes to
+    each of `gates`."""
+    argv = ["rosrun", "mrs_mission", "record", f"__name:={RECORDER_NODE[1:]}", "-O",
+            os.path.abspath(bag), *topics]
+    spec = ProcessSpec("recorder", tuple(argv), "recorder", node=RECORDER_NODE,
+                       stop_timeout=20.0)
+    return PlannedProcess(spec, ReadyCheck(RECORDER_NODE, subscribes=tuple(gates)))
+
+
 def recorder(config: MissionConfig) -> PlannedProcess:
     topics = bag_topics(config.robots, config.record_particles, config.record_scans)
-    argv = ["rosrun", "rosbag", "record", f"__name:={RECORDER_NODE[1:]}", "-O",
-            os.path.abspath(config.bag)]
-    argv += topics
-    spec = ProcessSpec("rosbag_record", tuple(argv), "recorder", node=RECORDER_NODE,
-                       stop_timeout=20.0)
-    gates = tuple(f"/{r.name}/ground_truth" for r in config.robots)
-    return PlannedProcess(spec, ReadyCheck(RECORDER_NODE, subscribes=gates))
+    return recorder_process(config.bag, topics, [f"/{r.name}/ground_truth" for r in config.robots])
 
 
 def plan_nodes(config: MissionConfig) -> list[PlannedProcess]:

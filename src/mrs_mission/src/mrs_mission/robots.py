@@ -32,7 +32,6 @@ from __future__ import annotations
 import dataclasses
 import json
 import math
-import os
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass, field
@@ -45,7 +44,6 @@ from mrs_synthesis.files import shown
 from mrs_synthesis.maps.regions import RegionMap
 
 from . import plan
-from .procs import ProcessSpec
 
 ROBOT_KEYS = ("topics", "frames", "localization", "initial_pose", "navigation", "radius",
               "region", "actions", "localizer_params")
@@ -297,12 +295,8 @@ def bag_topics(config: plan.MissionConfig, existing: dict[str, ExistingRobot]) -
 
 def recorder(config: plan.MissionConfig,
              existing: dict[str, ExistingRobot]) -> plan.PlannedProcess:
-    argv = ["rosrun", "rosbag", "record", f"__name:={plan.RECORDER_NODE[1:]}", "-O",
-            os.path.abspath(config.bag), *bag_topics(config, existing)]
-    spec = ProcessSpec("rosbag_record", tuple(argv), "recorder", node=plan.RECORDER_NODE,
-                       stop_timeout=20.0)
-    gates = tuple(f"/{r.name}/props" for r in config.robots)
-    return plan.PlannedProcess(spec, plan.ReadyCheck(plan.RECORDER_NODE, subscribes=gates))
+    return plan.recorder_process(config.bag, bag_topics(config, existing),
+                                 [f"/{r.name}/props" for r in config.robots])
 
 
 def _param(name: str, value: Any) -> str:

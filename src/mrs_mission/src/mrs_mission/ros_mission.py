@@ -28,8 +28,8 @@ python, and by default with one process per robot, the Python node `localizer`.
    Sets /use_sim_time, publishes /mission/info
    (latched std_msgs/String, JSON: spec, scenario, automata, ...), then starts with
    rosrun the simulator bridge and per robot a localizer, a navigator and an executor
-   (`mrs_mission.plan`), waits until the master shows them ready, then `rosbag record`
-   (simulated time starts once it listens). The bag has no /clock: replay it with
+   (`mrs_mission.plan`), waits until the master shows them ready, then the recorder
+   (`mrs_mission record`; simulated time starts once it listens). The bag has no /clock: replay it with
    `rosbag play --clock`, which publishes the clock from the record times. With --rviz,
    also mission_viz, a robot_state_publisher per robot and rviz on $DISPLAY
    (`mrs_mission.rviz`); one of those that exits is noted, and the mission goes on.
@@ -242,7 +242,7 @@ class MonitorNode:
 
 
 NO_BIND_LIBRARY = ("libmrs_bind.so is not on LD_LIBRARY_PATH (catkin_make builds it): the "
-                   "XML-RPC servers of roscpp processes (rosbag record, rosout) will listen on "
+                   "XML-RPC servers of roscpp processes (the recorder, rosout) will listen on "
                    "every address")
 
 

@@ -128,7 +128,7 @@ class TestMissionFaults(unittest.TestCase):
     def test_a_killed_recorder_is_reported_and_its_bag_reindexed(self):
         self.assertEqual(self.recorders, 1)
         self.assertEqual(self.code, 1, self.text[-2000:])
-        self.assertRegex(self.text, re.escape(f"run_mission: rosbag_record died while recording "
+        self.assertRegex(self.text, re.escape(f"run_mission: recorder died while recording "
                                               f"{self.bag} (exit status -9)"))
         self.assertIn(f"run_mission: reindexed {self.bag}.active into {self.bag}", self.text)
         self.assertFalse(os.path.exists(self.bag + ".active"))

@@ -135,7 +135,7 @@ def test_without_the_simulator_the_nodes_keep_to_tf(config):
 def test_the_recorder_records_everything_the_report_needs_ground_truth_last(config):
     rec = plan.recorder(config)
     argv = rec.spec.argv
-    assert argv[:6] == ("rosrun", "rosbag", "record", "__name:=recorder", "-O", config.bag)
+    assert argv[:6] == ("rosrun", "mrs_mission", "record", "__name:=recorder", "-O", config.bag)
     topics = list(argv[6:])
     assert topics[:5] == ["/mission/info", "/tf", "/tf_static", "/sim/events", "/map"]
     assert "/clock" not in topics        # rosbag play --clock publishes it
