@@ -3,9 +3,9 @@
 The recorder (`mrs_mission record`, as `rosbag record`) writes `BAG.active` and renames it
 to `BAG` when it closes the bag (on SIGINT). A recorder that dies (a crash, SIGKILL, the
 OOM killer) leaves `BAG.active` without its index, which `rosbag` and `mission_report`
-cannot read. `rosbag reindex` rebuilds the index from the chunks written; `reindex(active, bag)` runs it on a copy in a
-scratch directory beside the bag and, when it succeeds, moves the result to `bag` and
-removes `active`.
+cannot read. `rosbag reindex` rebuilds the index from the chunks written; `reindex(active,
+bag)` runs it on a copy in a scratch directory beside the bag and, when it succeeds, moves
+the result to `bag` and removes `active`.
 """
 
 from __future__ import annotations
