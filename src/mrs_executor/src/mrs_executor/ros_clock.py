@@ -73,11 +73,7 @@ class SimClock:
     def follow(self, topic: str, frame: str) -> None:
         """From now on take ROS time from the stamps of the transforms to `frame` on
         `topic` (a resolved name), not from `/clock` (`follow_tf`)."""
-        from rospy.impl import simtime  # rospy 1.15 keeps its /clock subscriber there
-        rospy_sub = getattr(simtime, "_clock_sub", None)
-        if rospy_sub is not None:
-            rospy_sub.unregister()
-            simtime._clock_sub = None
+        drop_rospy_clock()
         if self._sub is not None:
             self._sub.unregister()
             self._sub = None
@@ -108,6 +104,17 @@ class SimClock:
         if self._closing or rospy.is_shutdown():
             return None
         return rospy.Time.now().to_nsec()
+
+
+def drop_rospy_clock() -> None:
+    """End rospy's own `/clock` subscription (made at `init_node` under `/use_sim_time`),
+    for a process that sets ROS time itself (`rospy.rostime._set_rostime`, as that
+    subscription's callback does) from another source."""
+    from rospy.impl import simtime  # rospy 1.15 keeps its /clock subscriber there
+    rospy_sub = getattr(simtime, "_clock_sub", None)
+    if rospy_sub is not None:
+        rospy_sub.unregister()
+        simtime._clock_sub = None
 
 
 _lock = threading.Lock()

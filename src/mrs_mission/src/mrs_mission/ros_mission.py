@@ -174,7 +174,6 @@ class MonitorNode:
 
     def __init__(self, robots, info_json, simulated=True):
         import rospy
-        from rosgraph_msgs.msg import Clock
         from std_msgs.msg import String
 
         from mrs_msgs.msg import ExecutorStatus, NavigateActionGoal, NavigateActionResult, SimEvent
@@ -198,7 +197,15 @@ class MonitorNode:
         self.simulated = simulated
         self.start = None           # without the simulator: the ROS time the mission began
         if simulated:
-            rospy.Subscriber("/clock", Clock, self._on_clock, queue_size=1)
+            # time from the stamps of the first robot's ground truth (the bridge's 10 Hz)
+            # instead of /clock (100 Hz, which cost this process 6 to 10 ms of CPU per
+            # simulated second uncapped): ROS time here too, for rosout's stamps
+            from nav_msgs.msg import Odometry
+
+            from mrs_executor.ros_clock import drop_rospy_clock
+            drop_rospy_clock()
+            rospy.Subscriber(f"/{robots[0]}/ground_truth", Odometry, self._on_truth,
+                             queue_size=1)
         else:
             self.tick = threading.Thread(target=self._ros_clock, daemon=True)
             self.tick.start()
@@ -215,8 +222,9 @@ class MonitorNode:
                 self.queue.append(("clock", self.sim_time))
             time.sleep(0.1)
 
-    def _on_clock(self, msg):
-        self.sim_time = msg.clock.to_sec()
+    def _on_truth(self, msg):
+        self.rospy.rostime._set_rostime(msg.header.stamp)
+        self.sim_time = msg.header.stamp.to_sec()
         self.queue.append(("clock", self.sim_time))
 
     def drain(self):
