@@ -2,10 +2,10 @@
 
 A mission is the simulator bridge, and per robot a localizer, a navigator and an executor,
 each started with rosrun, then the recorder (`mrs_mission record`). Simulated time
-starts only once the recorder listens: the bridge holds its clock at 0 until the recorder (`~wait_for_node`)
-is connected to every `/R/ground_truth`, `/tf` and `/tf_static` (`~wait_for`); only the
-recorder subscribes to ground truth, last in its topic list. So the bag holds the mission,
-the bridge's tf included, from its first simulated instant.
+starts only once the recorder listens: the bridge holds its clock at 0 until the recorder
+(`~wait_for_node`) is connected to every `/R/ground_truth`, `/tf` and `/tf_static`
+(`~wait_for`); ground truth is last in its topic list. So the bag holds the mission, the
+bridge's tf included, from its first simulated instant.
 
 Readiness is read from the master (`master.SystemState`): a node is ready when it is
 registered with the publications and subscriptions listed in its `ReadyCheck`.
@@ -165,10 +165,10 @@ def param(name: str, value: object) -> str:
 
 def bag_topics(robots: Sequence[RobotPlan], particles: bool = False,
                scans: bool = False) -> list[str]:
-    """The topics the recorder records; ground truth last (its subscription starts the clock).
-    Not /clock: `rosbag play --clock` publishes the clock from the record times, and a
-    recorded /clock would be a second, interleaved one (time jumping back and forth).
-    Laser scans (`scans`) and particle clouds (`particles`) only when asked for."""
+    """The topics the recorder records; ground truth last (its subscription starts the
+    clock). Not /clock: `rosbag play --clock` publishes the clock from the record times,
+    and a recorded /clock would be a second, interleaved one (time jumping back and
+    forth). Laser scans (`scans`) and particle clouds (`particles`) only when asked for."""
     topics = [INFO_TOPIC, "/tf", "/tf_static", "/sim/events", "/map"]
     for r in robots:
         n = r.name
