@@ -155,9 +155,10 @@ def add_case(results, name, r):
                     source=source(g), crossing_connections=links[g],
                     ends=" ".join(sorted(ends[g])))
     # what the recorder receives per topic, on any host: the bag's growth, topic by topic
+    # (not /clock, which the recorder reads for its time but does not record)
     recorded = {}
     for c in t["connections"]:
-        if c["subscriber"] == "/recorder":
+        if c["subscriber"] == "/recorder" and c["topic"] != "/clock":
             g = generic(c["topic"])
             recorded[g] = recorded.get(g, 0) + c["bytes"]
     for g, nbytes in sorted(recorded.items(), key=lambda kv: -kv[1]):
