@@ -189,6 +189,8 @@ def _to_bool(raw: Any) -> bool:
 def _to_number(raw: Any) -> float | int:
     if isinstance(raw, bool) or not isinstance(raw, (int, float, str)):
         raise ValueError
+    if isinstance(raw, str) and "_" in raw:    # Python's float("1_0") is 10; strtod, the
+        raise ValueError                        # C++ nodes' reader, refuses it: so do we
     number = float(raw) if isinstance(raw, str) else raw
     if not math.isfinite(number):
         raise ValueError

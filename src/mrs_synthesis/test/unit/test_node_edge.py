@@ -53,6 +53,7 @@ def test_defaults_given_values_and_computed_defaults():
     ({"path": "a", "mode": "stop"}, "node: ~mode: must be one of halt, wait, got 'stop'"),
     ({"path": "a", "rate": 0}, "node: ~rate: must be > 0, got 0"),
     ({"path": "a", "rate": "fast"}, "node: ~rate: must be a number, got 'fast'"),
+    ({"path": "a", "rate": "1_0"}, "node: ~rate: must be a number, got '1_0'"),
     ({"path": "a", "rate": float("inf")}, "node: ~rate: must be a number, got inf"),
     ({"path": "a", "rate": True}, "node: ~rate: must be a number, got True"),
     ({"path": "a", "retries": -1}, "node: ~retries: must be >= 0, got -1"),
