@@ -80,6 +80,8 @@ class Recorder {
 
   void subscribe(ros::NodeHandle& nh) {
     for (const std::string& topic : args_.topics) {
+      // subscribed to in the node's namespace, recorded under the name as given (a
+      // relative name stays relative), as rosbag record does
       ros::SubscribeOptions ops;
       ops.template initByFullCallbackType<const ros::MessageEvent<topic_tools::ShapeShifter const>&>(
           topic, 10000,   // messages wait here between two batches

@@ -16,7 +16,9 @@ import rostest
 from std_msgs.msg import Int32, String
 
 COUNT = 300
-TOPICS = ["/rec/latched", "/rec/count", "/rec/absent"]
+# relative names, as a user may give them: both recorders run in /rec, subscribe to
+# /rec/count and record it as "count"
+TOPICS = ["latched", "count", "absent"]
 
 
 def wait_for(pred, timeout, what):
@@ -39,9 +41,9 @@ class TestRecord(unittest.TestCase):
         cls.ours = os.path.join(cls.dir, "ours.bag")
         cls.theirs = os.path.join(cls.dir, "rosbag.bag")
         cls.procs = [
-            subprocess.Popen(["rosrun", "mrs_mission", "record", "__name:=rec_ours", "-O",
-                              cls.ours, *TOPICS], stderr=subprocess.PIPE, text=True),
-            subprocess.Popen(["rosrun", "rosbag", "record", "__name:=rec_rosbag", "-O",
+            subprocess.Popen(["rosrun", "mrs_mission", "record", "__ns:=/rec", "__name:=ours",
+                              "-O", cls.ours, *TOPICS], stderr=subprocess.PIPE, text=True),
+            subprocess.Popen(["rosrun", "rosbag", "record", "__ns:=/rec", "__name:=rosbag", "-O",
                               cls.theirs, *TOPICS], stdout=subprocess.DEVNULL,
                              stderr=subprocess.PIPE, text=True)]
         try:
@@ -82,11 +84,11 @@ class TestRecord(unittest.TestCase):
 
     def test_every_message_in_order(self):
         _, msgs = self.read(self.ours)
-        counted = [m.data for t, m, _ in msgs if t == "/rec/count"]
+        counted = [m.data for t, m, _ in msgs if t == "count"]
         self.assertEqual(counted, list(range(COUNT)))
-        self.assertEqual([m.data for t, m, _ in msgs if t == "/rec/latched"],
+        self.assertEqual([m.data for t, m, _ in msgs if t == "latched"],
                          ["before the recorders"])
-        self.assertNotIn("/rec/absent", {t for t, _, _ in msgs})
+        self.assertNotIn("absent", {t for t, _, _ in msgs})
 
     def test_the_same_bag_as_rosbag_record(self):
         ours, ours_msgs = self.read(self.ours)
@@ -97,13 +99,13 @@ class TestRecord(unittest.TestCase):
             self.assertEqual((c.datatype, c.md5sum, c.msg_def), (t.datatype, t.md5sum, t.msg_def))
             for key in ("type", "md5sum", "message_definition", "latching", "callerid"):
                 self.assertEqual(c.header.get(key), t.header.get(key), (topic, key))
-        self.assertEqual(ours["/rec/latched"].header.get("latching"), b"1")
+        self.assertEqual(ours["latched"].header.get("latching"), b"1")
         self.assertEqual([(t, str(m)) for t, m, _ in ours_msgs],
                          [(t, str(m)) for t, m, _ in theirs_msgs])
 
     def test_record_times_are_receipt_times(self):
         _, msgs = self.read(self.ours)
-        times = [rt for t, _, rt in msgs if t == "/rec/count"]
+        times = [rt for t, _, rt in msgs if t == "count"]
         self.assertEqual(times, sorted(times))
         self.assertLessEqual(times[-1], self.end + 0.5)
         lags = [r - s for r, s in zip(times, self.sent)]
