@@ -51,10 +51,15 @@ if [ "$(cat .venv/.requirements.sha256 2>/dev/null)" != "$want" ]; then
 fi
 
 # catkin_make is incremental; -DPYTHON_EXECUTABLE makes catkin's relays and tests use .venv.
+# -DPython3_EXECUTABLE too: rosbag_storage's CMake config (mrs_mission's recorder) finds
+# Debian's pluginlib, which runs ament's templates with CMake's FindPython3, and only an
+# interpreter that sees Debian's packages (/usr/lib/python3/dist-packages: ament_package)
+# can run them, not whichever python3 is first on the PATH.
 # Its output goes to a log unless it fails.
 log=build/catkin_make.log
 mkdir -p build
-if ! catkin_make -DPYTHON_EXECUTABLE="$root/.venv/bin/python" -DCMAKE_BUILD_TYPE=Release \
+if ! catkin_make -DPYTHON_EXECUTABLE="$root/.venv/bin/python" \
+    -DPython3_EXECUTABLE="$root/.venv/bin/python" -DCMAKE_BUILD_TYPE=Release \
     >"$log" 2>&1; then
   tail -n 60 "$log"
   echo "setup: catkin_make failed; the whole output is in $log" >&2
