@@ -25,7 +25,8 @@ python, and by default with one process per robot, the Python node `localizer`.
    process binds its host's address, with a warning (ROS 1 has no authentication); the
    master, the bridge, the recorder and this runner run on the first host. Before the
    stop, the TCPROS statistics of every node go to OUT/traffic.json (`mrs_mission.traffic`).
-   Sets /use_sim_time, publishes /mission/info
+   Sets /use_sim_time (after its roscore's rosout started: rosout stays on the wall
+   clock), publishes /mission/info
    (latched std_msgs/String, JSON: spec, scenario, automata, ...), then starts with
    rosrun the simulator bridge and per robot a localizer, a navigator and an executor
    (`mrs_mission.plan`), waits until the master shows them ready, then the recorder
@@ -607,6 +608,8 @@ class Runner:
         master = self.master = Master(uri)
         master.wait_up(10.0)
         if not args.no_sim:
+            if not args.master:
+                self.rosout_on_wall_time(master)
             master.set_param("/use_sim_time", True)
         print(f"== master {uri}; logs in {logs}", flush=True)
         self.node = MonitorNode([r.name for r in config.robots], json.dumps(self.info(config)),
@@ -654,6 +657,23 @@ class Runner:
         env = master_env(uri, self.log_dir(logs, host), host.address, self.preload)
         print(f"== {planned.spec.name} on {host.name} ({host.address})", flush=True)
         return dataclasses.replace(planned, spec=place(planned.spec, host, env))
+
+    @staticmethod
+    def rosout_on_wall_time(master, timeout=10.0):
+        """Wait until roscore's rosout subscribes to /rosout (it has then read
+        /use_sim_time, which a roscpp node reads once, as it starts), so that
+        /use_sim_time, set after, leaves it on the wall clock: on simulated time it would
+        read /clock (100 Hz; 3 to 5 ms of CPU per simulated second uncapped) for nothing,
+        since what it logs and forwards carries its publishers' stamps. After `timeout`
+        [s] it goes on without."""
+        deadline = time.monotonic() + timeout
+        while time.monotonic() < deadline:
+            try:
+                if master.system_state().subscribes("/rosout", "/rosout"):
+                    return
+            except MasterError:
+                pass
+            time.sleep(0.05)
 
     def start_roscore(self, logs, attempts=3):
         """roscore on a free port of 127.0.0.1 (of the first host); another port when one

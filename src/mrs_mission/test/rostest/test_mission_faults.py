@@ -3,7 +3,8 @@
 the yard and the gate), and where its processes listen.
 
 While R1 drives: every listening socket of every process of the mission (roscpp's rosout
-and rosbag record included) is on loopback, read from the system's socket table; then a
+and the recorder included) is on loopback, read from the system's socket table, and only
+the recorder subscribes to /clock; then a
 NaN and an infinite initial pose go to /R1/initialpose: the localizer rejects both with a
 warning and keeps its estimate (every /R1/amcl_pose in the bag is finite), and R1 keeps
 going (it completes a navigation afterwards, never halts). Then the recorder is SIGKILLed:
@@ -26,6 +27,8 @@ import rosbag
 import rospy
 import rostest
 from test_mission_interrupt import ROOT, Runner
+
+from mrs_mission.master import Master
 
 DATA = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "data", "mission")
 TINY = [os.path.join(DATA, "tiny.mrs"), "--scenario", os.path.join(DATA, "faults.scenario.yaml")]
@@ -86,6 +89,7 @@ class TestMissionFaults(unittest.TestCase):
         run.wait_for(r"R1\s+-> Gate \(navigating\)")
         cls.names = {p.name() for p in psutil.Process(run.proc.pid).children(recursive=True)}
         cls.listeners = listening(run.proc.pid)
+        cls.clock_subscribers = Master(uri).system_state().subscribers.get("/clock")
         cls.before_poses = len(run.text())
         publish(uri, "/R1/initialpose", BAD_POSES)
         # R1 completes its way to the gate after the bad poses came: it is sensed there
@@ -106,6 +110,11 @@ class TestMissionFaults(unittest.TestCase):
         self.assertEqual(outside, [])
         for name in ("rosout", "record"):              # roscpp: TCPROS and XML-RPC both
             self.assertGreaterEqual(sum(1 for x in self.listeners if x[0] == name), 2, name)
+
+    def test_only_the_recorder_reads_the_clock(self):
+        # the robots' nodes take their time from their odometry, the runner from ground
+        # truth, and rosout (of the runner's roscore) runs on the wall clock
+        self.assertEqual(self.clock_subscribers, frozenset({"/recorder"}))
 
     def test_a_nan_initial_pose_is_rejected_and_the_robot_keeps_going(self):
         log = open(os.path.join(self.out, "logs", "latest", "R1_localizer.log"), errors="replace").read()
