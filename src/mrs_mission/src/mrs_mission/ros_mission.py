@@ -31,8 +31,8 @@ python, and by default with one process per robot, the Python node `localizer`.
    rosrun the simulator bridge and per robot a localizer, a navigator and an executor
    (`mrs_mission.plan`), waits until the master shows them ready, then the recorder
    (`mrs_mission record`; simulated time starts once it listens). The bag has no /clock:
-   replay it with `rosbag play --clock`, which publishes the clock from the record times. With --rviz,
-   also mission_viz, a robot_state_publisher per robot and rviz on $DISPLAY
+   replay it with `rosbag play --clock`, which publishes the clock from the record times.
+   With --rviz, also mission_viz, a robot_state_publisher per robot and rviz on $DISPLAY
    (`mrs_mission.rviz`); one of those that exits is noted, and the mission goes on.
 3. Prints one line per event (`mrs_mission.monitor`) until --duration simulated seconds have
    passed, or with --until-done every scenario object is handled, or a robot halts, or a

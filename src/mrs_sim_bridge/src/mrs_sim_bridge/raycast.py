@@ -5,8 +5,8 @@ A beam walks the grid cell by cell to the border of the first occupied cell: the
 the bridge's PyBullet world (world.py) are those cells, so the ranges are the ray tests'
 against them, less the 0.5 mm by which each PyBullet box is grown (`world.SEAM_OVERLAP`),
 at a fifth of the time (docs/simulation.md, "Laser"). The robots are circles, met where
-a beam first crosses one (not the one it starts in). catkin_make builds the library into the devel space's
-`lib`, which `setup.bash` puts on LD_LIBRARY_PATH.
+a beam first crosses one (not the one it starts in). catkin_make builds the library into
+the devel space's `lib`, which `setup.bash` puts on LD_LIBRARY_PATH.
 """
 
 from __future__ import annotations
