@@ -50,6 +50,7 @@ namespace {
 const char* const kNode = "localizer";
 const double kOdomHistory = 4.0;  // [s] of odometry kept to look poses up at scan times
 const double kOdomWait = 0.2;     // wall seconds a scan waits for the odometry of its time
+const uint32_t kScanQueue = 10;   // scans waiting for the filter: 1 s at the bridge's 10 Hz
 
 // A bad ~param: the node logs `localizer: ~name: problem` and exits 2.
 struct ParamError {
@@ -310,8 +311,12 @@ class Localizer {
         });
     odom_spinner_.reset(new ros::AsyncSpinner(1, &odom_queue_));
     odom_spinner_->start();
+    // every scan, as amcl's filter queue of 100 does: with room for one, a scan that came
+    // while this thread waited for the last one's odometry replaced the one before it, and
+    // on a busy machine two of three scans went unused (the position's uncertainty grew
+    // from 0.08 to 0.4 m while the robot drove); a scan costs far less than its period
     scan_sub_ = nh_.subscribe<sensor_msgs::LaserScan>(
-        "scan", 1, [this](const sensor_msgs::LaserScan::ConstPtr& m) {
+        "scan", kScanQueue, [this](const sensor_msgs::LaserScan::ConstPtr& m) {
           guarded("scan", [&] { onScan(m); });
         });
     initial_sub_ = nh_.subscribe<geometry_msgs::PoseWithCovarianceStamped>(

@@ -56,7 +56,10 @@ Params:
   ~enter_margin (float, 0.05), ~exit_margin (float, 0.02) [m], ~sigmas (float, 2.0):
                               fast/slow: inside a region means deeper than the margin plus
                               sigmas x the position std (`mrs_executor.location`)
-  ~global_frame (str, "map"), ~base_frame (str, "R/base_link"), ~tf_topic (str, "/tf")
+  ~global_frame (str, "map"), ~base_frame (str, "R/base_link"), ~odom_frame (str,
+                              "R/odom"): the pose is the latest odometry under the
+                              latest map -> odom (`ros_nav_common.robot_transform`)
+  ~tf_topic (str, "/tf")
   ~time_source (str, "clock")  clock | tf: under /use_sim_time, the process's time from
                               the stamps of ~base_frame's odometry transform on ~tf_topic
                               instead of /clock (mrs_executor.ros_clock.follow_tf)
@@ -90,7 +93,6 @@ from typing import Any
 import actionlib
 import numpy as np
 import rospy
-import tf2_ros
 from actionlib_msgs.msg import GoalStatus
 from geometry_msgs.msg import PoseWithCovarianceStamped
 from move_base_msgs.msg import MoveBaseAction, MoveBaseGoal
@@ -120,7 +122,7 @@ from .navigation.costmap import Costmap
 from .navigation.goals import pose_goal
 from .navigation.pose2d import quaternion_from_yaw, yaw_from_quaternion
 from .ros_handlers import make_bindings
-from .ros_nav_common import TIME_SOURCES, shared_tf_buffer, time_from
+from .ros_nav_common import TF_ERRORS, TIME_SOURCES, robot_transform, shared_tf_buffer, time_from
 from .runtime import LOOKUPS, POLICIES, Execute, Navigate, Phase, Runtime, Stop, message_problem
 
 REASONS = {getattr(NavigateResult, k): k for k in
@@ -155,6 +157,7 @@ class Config:
     sigmas: float = param(2.0, at_least=0)
     global_frame: str = "map"
     base_frame: str = ""              # default: "<robot>/base_link"
+    odom_frame: str = ""              # default: "<robot>/odom"
     tf_topic: str = "/tf"             # where the robot's transforms come from
     time_source: str = param("clock", choices=TIME_SOURCES)   # /clock, or the odometry on tf_topic
     navigation: str = param("navigate", choices=NAVIGATIONS)
@@ -184,6 +187,8 @@ def read_config(given: Mapping[str, Any], robot: str) -> Config:
                          "or start it in the robot's namespace, __ns:=R1)", NODE)
     if not config.base_frame:
         config = replace(config, base_frame=f"{config.robot}/base_link")
+    if not config.odom_frame:
+        config = replace(config, odom_frame=f"{config.robot}/odom")
     return config
 
 
@@ -371,11 +376,10 @@ class ExecutorNode:
 
     @boundary
     def _on_location(self, _event):
+        c = self.config
         try:
-            tf = self.tf_buffer.lookup_transform(self.config.global_frame, self.config.base_frame,
-                                                 rospy.Time(0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-                tf2_ros.ExtrapolationException):
+            tf = robot_transform(self.tf_buffer, c.global_frame, c.base_frame, c.odom_frame)
+        except TF_ERRORS:
             return      # no pose yet: the region stays missing (WAITING) or as it was
         t = tf.transform.translation
         region, inside = self.sensor.update(t.x, t.y, self._std)
@@ -496,9 +500,8 @@ class ExecutorNode:
         """A MoveBaseGoal in `region`: the navigator's point for it (`goals.pose_goal`)."""
         c = self.config
         try:
-            tf = self.tf_buffer.lookup_transform(c.global_frame, c.base_frame, rospy.Time(0))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-                tf2_ros.ExtrapolationException) as exc:
+            tf = robot_transform(self.tf_buffer, c.global_frame, c.base_frame, c.odom_frame)
+        except TF_ERRORS as exc:
             raise NavigationError(f"no pose of the robot ({c.global_frame} -> {c.base_frame}: "
                                   f"{exc})") from None
         t, q = tf.transform.translation, tf.transform.rotation

@@ -104,6 +104,30 @@ def get_map(path, topic="/map", timeout=30.0):
     return occupancy_from_msg(msg)
 
 
+TF_ERRORS = (tf2_ros.LookupException, tf2_ros.ConnectivityException,
+             tf2_ros.ExtrapolationException)
+
+
+def robot_transform(buffer, global_frame, base_frame, odom_frame, timeout=None):
+    """The transform `global_frame` <- `base_frame` of the robot as it is now: its latest
+    odometry (`odom_frame` <- `base_frame`) under the localizer's latest correction
+    (`global_frame` <- `odom_frame`), tf2's `lookup_transform_full` with the odometry
+    frame fixed. A plain lookup at the latest time would give the pose of the latest
+    instant both links share, the localizer's last scan: a localizer that runs late (it
+    is, when its machine is busy) would hand the controller a pose as old as that scan,
+    and a robot turning on the spot on it overshoots and swings. Without an odometry
+    frame (`odom_frame` "", or not in the tree) it is that plain lookup.
+    Raises tf2_ros's lookup errors (`TF_ERRORS`)."""
+    timeout = rospy.Duration(0) if timeout is None else timeout
+    if odom_frame and odom_frame not in (global_frame, base_frame):
+        try:
+            return buffer.lookup_transform_full(global_frame, rospy.Time(0), base_frame,
+                                                rospy.Time(0), odom_frame, timeout)
+        except TF_ERRORS:
+            pass
+    return buffer.lookup_transform(global_frame, base_frame, rospy.Time(0), timeout)
+
+
 def pose_of(transform):
     """(x, y, yaw) of a geometry_msgs/Transform."""
     t, q = transform.translation, transform.rotation

@@ -35,11 +35,13 @@ Services:
                                      when start has no frame) to goal, within tolerance
                                      [m] of a goal in collision; empty when there is none
 Pose: tf map -> <ns>/base_link (the localizer's map -> odom and the odometry tf), read
-from /tf, or from ~tf_topic (run_mission gives `tf`: the robot's own, /R1/tf) and /tf_static.
+from /tf, or from ~tf_topic (run_mission gives `tf`: the robot's own, /R1/tf) and /tf_static;
+the latest odometry under the latest map -> odom, however late the localizer's last scan
+(`ros_nav_common.robot_transform`).
 Params:
   ~regions (str, "")  regions file; its map is the navigator's map unless ~map is set
   ~map (str, "")      map_server YAML file
-  ~global_frame_id ("map"), ~base_frame_id ("<ns>/base_link")
+  ~global_frame_id ("map"), ~base_frame_id ("<ns>/base_link"), ~odom_frame_id ("<ns>/odom")
   ~controller_frequency (10.0 Hz), ~robot_radius (0.105 m), ~footprint_padding (0.03 m),
   ~inflation_radius (0.55 m), ~cost_scaling_factor (5.0), ~cost_factor (3.0),
   ~search ("dijkstra"|"astar"), ~obstacle_range (2.5 m),
@@ -70,7 +72,6 @@ from typing import Any
 import actionlib
 import numpy as np
 import rospy
-import tf2_ros
 from geometry_msgs.msg import PoseStamped, PoseWithCovarianceStamped, Twist
 from move_base_msgs.msg import MoveBaseAction, MoveBaseActionGoal, MoveBaseFeedback, MoveBaseResult
 from nav_msgs.msg import OccupancyGrid, Path
@@ -97,12 +98,14 @@ from .navigation.navigator import Goal, Navigator, NavigatorConfig
 from .navigation.planner import SEARCHES, GridPlanner
 from .navigation.pose2d import compose
 from .ros_nav_common import (
+    TF_ERRORS,
     TIME_SOURCES,
     fill_pose,
     get_map,
     pose_of,
     pose_of_msg,
     robot_frames,
+    robot_transform,
     shared_tf_buffer,
     time_from,
 )
@@ -120,6 +123,7 @@ class NodeConfig:
     map: str = ""
     global_frame_id: str = "map"
     base_frame_id: str = ""                       # "<ns>/base_link" (`read_configs`)
+    odom_frame_id: str = ""                       # "<ns>/odom" (`read_configs`)
     controller_frequency: float = param(10.0, above=0)     # [Hz]
     robot_radius: float = param(0.105, at_least=0)         # [m]
     footprint_padding: float = param(0.03, at_least=0)     # [m]
@@ -144,8 +148,9 @@ def read_configs(given: Mapping[str, Any], prefix: str
                  ) -> tuple[NodeConfig, FollowerConfig, NavigatorConfig]:
     """The node's, the follower's and the navigator's configs from the private parameters
     `given`, for a robot whose frames begin with `prefix` (its namespace, `robot_frames`)."""
-    base = (prefix + "/" if prefix else "") + "base_link"
-    node = read_params(NodeConfig, given, NODE, defaults={"base_frame_id": base})
+    frames = prefix + "/" if prefix else ""
+    node = read_params(NodeConfig, given, NODE, defaults={"base_frame_id": frames + "base_link",
+                                                          "odom_frame_id": frames + "odom"})
     return (node, read_params(FollowerConfig, given, NODE),
             read_params(NavigatorConfig, given, NODE))
 
@@ -297,12 +302,18 @@ class NavigatorNode:
         return response
 
     def lookup(self, frame, stamp=None):
-        """(x, y, yaw) of `frame` in the map frame (at `stamp`, else the latest), or None."""
+        """(x, y, yaw) of `frame` in the map frame (at `stamp`, else the latest: for the
+        robot's base, its latest odometry under the latest correction, `robot_transform`),
+        or None."""
+        n = self.node
         try:
-            tf = self.tf_buffer.lookup_transform(self.node.global_frame_id, frame,
-                                                 stamp or rospy.Time(0), rospy.Duration(0.05))
-        except (tf2_ros.LookupException, tf2_ros.ConnectivityException,
-                tf2_ros.ExtrapolationException):
+            if stamp is None and frame == n.base_frame_id:
+                tf = robot_transform(self.tf_buffer, n.global_frame_id, frame, n.odom_frame_id,
+                                     rospy.Duration(0.05))
+            else:
+                tf = self.tf_buffer.lookup_transform(n.global_frame_id, frame,
+                                                     stamp or rospy.Time(0), rospy.Duration(0.05))
+        except TF_ERRORS:
             if stamp is None:
                 return None
             return self.lookup(frame)

@@ -39,8 +39,8 @@ def test_convert_rejects_with_the_param_name(raw, kind, message):
 def test_the_navigator_reads_its_configs_with_the_namespace_frames():
     node, follower, machine = ros_navigator.read_configs(
         {"max_vel_x": 0.4, "search": "astar", "keep_to_regions": "false"}, "R1")
-    assert (node.base_frame_id, node.search, node.controller_frequency) == \
-        ("R1/base_link", "astar", 10.0)
+    assert (node.base_frame_id, node.odom_frame_id, node.search, node.controller_frequency) == \
+        ("R1/base_link", "R1/odom", "astar", 10.0)
     assert (follower.max_vel_x, machine.keep_to_regions) == (0.4, False)
 
 
@@ -144,3 +144,47 @@ def test_a_planar_pose_array_serializes_as_the_pose_array_of_its_rows():
     empty = io.BytesIO()
     PlanarPoseArray(header, np.zeros((0, 3))).serialize(empty)
     assert PoseArray().deserialize(empty.getvalue()).poses == []
+
+
+def _buffer_with_a_late_localizer():
+    """map -> R1/odom last at t = 1 s (a localizer that has not caught up); the odometry
+    R1/odom -> R1/base_link from 1 to 2 s, the robot driving 0.1 m and turning 0.1 rad
+    every 0.1 s."""
+    import rospy
+    import tf2_ros
+    from geometry_msgs.msg import TransformStamped
+    buffer = tf2_ros.Buffer(debug=False)      # its debug service needs a master
+
+    def put(parent, child, t, x, yaw):
+        m = TransformStamped()
+        m.header.frame_id, m.child_frame_id = parent, child
+        m.header.stamp = rospy.Time.from_sec(t)
+        m.transform.translation.x = x
+        m.transform.rotation.z, m.transform.rotation.w = math.sin(yaw / 2), math.cos(yaw / 2)
+        buffer.set_transform(m, "test")
+    put("map", "R1/odom", 1.0, 1.0, 0.5)
+    for i in range(11):
+        put("R1/odom", "R1/base_link", 1.0 + 0.1 * i, 0.1 * i, 0.1 * i)
+    return buffer
+
+
+def test_the_robots_pose_is_its_latest_odometry_under_the_latest_correction():
+    """A plain lookup at the latest time gives the pose of the localizer's last scan (1 s
+    old here); `robot_transform` gives the latest odometry (x 1.0, yaw 1.0 in odom) under
+    the latest map -> odom (x 1.0, yaw 0.5): the controller sees the robot where it is."""
+    from mrs_executor.ros_nav_common import pose_of, robot_transform
+    buffer = _buffer_with_a_late_localizer()
+    want = compose((1.0, 0.0, 0.5), (1.0, 0.0, 1.0))
+    got = pose_of(robot_transform(buffer, "map", "R1/base_link", "R1/odom").transform)
+    assert got == pytest.approx(want)
+    import rospy
+    stale = pose_of(buffer.lookup_transform("map", "R1/base_link", rospy.Time(0)).transform)
+    assert stale == pytest.approx((1.0, 0.0, 0.5))
+
+
+@pytest.mark.parametrize("odom", ["", "R1/no_such_frame", "map"])
+def test_without_an_odometry_frame_the_robots_pose_is_the_plain_lookup(odom):
+    from mrs_executor.ros_nav_common import pose_of, robot_transform
+    got = pose_of(robot_transform(_buffer_with_a_late_localizer(), "map", "R1/base_link",
+                                  odom).transform)
+    assert got == pytest.approx((1.0, 0.0, 0.5))

@@ -232,7 +232,8 @@ def navigator(config: plan.MissionConfig, robot: plan.RobotPlan,
               r: ExistingRobot) -> plan.PlannedProcess:
     """`plan.navigator` remapped onto the robot's topics and frames."""
     return _onto_robot(plan.navigator(config, robot), r, ("cmd_vel", "scan", "amcl_pose"),
-                       {"global_frame_id": r.frames["map"], "base_frame_id": r.frames["base"]})
+                       {"global_frame_id": r.frames["map"], "odom_frame_id": r.frames["odom"],
+                        "base_frame_id": r.frames["base"]})
 
 
 def executor(config: plan.MissionConfig, robot: plan.RobotPlan,
@@ -240,7 +241,8 @@ def executor(config: plan.MissionConfig, robot: plan.RobotPlan,
     """`plan.executor` remapped onto the robot's topics and frames, driving our navigator
     or the robot's move_base, with the file's action handlers."""
     move_base = r.navigation == "move_base"
-    params: dict[str, Any] = {"global_frame": r.frames["map"], "base_frame": r.frames["base"],
+    params: dict[str, Any] = {"global_frame": r.frames["map"], "odom_frame": r.frames["odom"],
+                              "base_frame": r.frames["base"],
                               "navigation": "move_base" if move_base else "navigate"}
     if move_base:
         params["robot_radius"] = r.radius
