@@ -5,7 +5,9 @@ each started with rosrun, then the recorder (`mrs_mission record`). Simulated ti
 starts only once the recorder listens: the bridge holds its clock at 0 until the recorder
 (`~wait_for_node`) is connected to every `/R/ground_truth`, `/tf` and `/tf_static`
 (`~wait_for`); ground truth is last in its topic list. So the bag holds the mission, the
-bridge's tf included, from its first simulated instant.
+bridge's tf included, from its first simulated instant. Until every executor has chosen
+its initial state, time runs at most at real time (`~startup_status`), so that no robot
+whose nodes are still connecting misses the mission's first seconds.
 
 Readiness is read from the master (`master.SystemState`): a node is ready when it is
 registered with the publications and subscriptions listed in its `ReadyCheck`.
@@ -195,7 +197,8 @@ def bridge(config: MissionConfig) -> PlannedProcess:
             param("scenario", os.path.abspath(config.scenario)),
             param("real_time_factor", float(config.real_time_factor)),
             param("seed", config.seed), param("wait_for", recorded),
-            param("wait_for_node", RECORDER_NODE), param("robot_tf_topic", ROBOT_TF)]
+            param("wait_for_node", RECORDER_NODE), param("robot_tf_topic", ROBOT_TF),
+            param("startup_status", [f"/{r.name}/status" for r in config.robots])]
     argv += [param(k, v) for k, v in config.bridge_params]
     spec = ProcessSpec("sim_bridge", tuple(argv), "bridge", node="/sim_bridge")
     return PlannedProcess(spec, ReadyCheck("/sim_bridge", publishes=("/clock", *gates)))

@@ -35,6 +35,10 @@ class BridgeConfig:
     queue_size: int = param(0, at_least=0)    # 0: publish synchronously (fastest)
     wait_for: tuple[str, ...] = param((), kind="a list of topic names")  # subscribed before time starts
     wait_for_node: str = ""       # when set, the subscriber must be this node
+    # executors' status topics (mrs_msgs/ExecutorStatus): until each has chosen its
+    # initial state (or halted), time runs at most at startup_real_time_factor
+    startup_status: tuple[str, ...] = param((), kind="a list of topic names")
+    startup_real_time_factor: float = param(1.0, above=0)
     robot_tf_topic: str = ""      # also each robot's odom tf on R/<this> ("tf"); "": not
     sim: SimConfig = SimConfig()
 

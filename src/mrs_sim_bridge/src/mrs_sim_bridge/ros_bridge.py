@@ -35,6 +35,9 @@ It does not publish map -> R/odom (the localizer does).
 Params: ~scenario (required), ~map (override), ~real_time_factor (0 = as fast as the
 CPU allows), ~duration [s] (0 = forever), ~seed, ~gui, ~wait_for (topics that need a
 subscriber before time starts), ~wait_for_node (that subscriber must be this node),
+~startup_status (executors' mrs_msgs/ExecutorStatus topics: until each has chosen its
+initial state or halted, time runs at most at ~startup_real_time_factor, 1.0, or at the
+cap when that is lower; run_mission gives every robot's /R/status),
 ~queue_size (0 = synchronous publishing), ~robot_tf_topic ("" = none), the rates
 ~physics_rate ~clock_rate ~odom_rate ~ground_truth_rate ~scan_rate ~sensor_rate
 ~scenario_rate [Hz], the laser ~scan_beams ~scan_range_min ~scan_range_max ~scan_noise
@@ -62,14 +65,14 @@ from rosgraph_msgs.msg import Clock
 from sensor_msgs.msg import LaserScan
 from tf2_msgs.msg import TFMessage
 
-from mrs_msgs.msg import Propositions, SimEvent
+from mrs_msgs.msg import ExecutorStatus, Propositions, SimEvent
 from mrs_synthesis.errors import MrsError
 from mrs_synthesis.node_edge import bug_text, parameter_warnings, route_to_rosout
 
 from . import ros_messages as rm
 from .params import KNOWN, NODE, read_params
 from .scenario import load_scenario
-from .simulation import Pacer, Simulation
+from .simulation import Pacer, Simulation, StartGate
 
 LOG = logging.getLogger("mrs_sim_bridge")
 REPORT_PERIOD = 10.0     # [s] of wall time between progress lines in the log
@@ -126,6 +129,21 @@ class Bridge:
         for n in self.names:
             rospy.Subscriber(f"{n}/cmd_vel", Twist, self._on_cmd_vel, n, queue_size=10)
             rospy.Subscriber(f"{n}/props", Propositions, self._on_props, n, queue_size=10)
+        self.start_gate = StartGate([rospy.resolve_name(t) for t in config.startup_status])
+        self.status_subs = [rospy.Subscriber(t, ExecutorStatus, self._on_status,
+                                             rospy.resolve_name(t), queue_size=10)
+                            for t in config.startup_status]
+
+    def startup_factor(self):
+        """The real-time factor cap until every executor has started: the start-up cap,
+        or the mission's when that is lower."""
+        c = self.config
+        if c.real_time_factor > 0:
+            return min(c.real_time_factor, c.startup_real_time_factor)
+        return c.startup_real_time_factor
+
+    def _on_status(self, msg, topic):
+        self.start_gate.report(topic, msg.state >= 0 or msg.phase == ExecutorStatus.HALTED)
 
     def _robot_publishers(self, name, queue):
         return {
@@ -246,7 +264,8 @@ class Bridge:
         """Step and publish until shutdown or ~duration; returns the real-time factor and
         the simulated seconds per second of the process's CPU time."""
         sim, config = self.sim, self.config
-        pacer = Pacer(config.real_time_factor)
+        starting = not self.start_gate.open
+        pacer = Pacer(self.startup_factor() if starting else config.real_time_factor)
         start_wall = last_report = time.monotonic()
         start_cpu = time.process_time()
         start_sim = sim.time
@@ -257,6 +276,13 @@ class Bridge:
             self.publish(step)
             if config.duration and sim.time >= config.duration:
                 break
+            if starting and self.start_gate.open:
+                starting = False
+                pacer.set_factor(config.real_time_factor)
+                for sub in self.status_subs:
+                    sub.unregister()
+                LOG.info("every executor has started at sim time %.2f s: real-time factor "
+                         "cap %s from now on", sim.time, config.real_time_factor or "none")
             pacer.wait(sim.time)
             if sim.steps % 500 == 0 and time.monotonic() - last_report > REPORT_PERIOD:
                 last_report = time.monotonic()

@@ -17,7 +17,7 @@ from __future__ import annotations
 
 import math
 import time
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from typing import ClassVar
 
@@ -274,6 +274,28 @@ class Simulation:
         self.caster.close()
 
 
+class StartGate:
+    """Whether every executor of the team has started (`report`): chosen its initial
+    state, or halted. Until then the bridge paces time at its start-up factor, so that a
+    robot whose nodes are still connecting, or whose localizer has not answered yet,
+    misses no simulated second of its mission however fast the rest could run."""
+
+    def __init__(self, topics: Sequence[str]) -> None:
+        self.waiting = set(topics)
+
+    @property
+    def open(self) -> bool:
+        return not self.waiting
+
+    def report(self, topic: str, started: bool) -> bool:
+        """The executor on status `topic` has `started` or not; True when this report
+        opens the gate."""
+        if started and topic in self.waiting:
+            self.waiting.discard(topic)
+            return not self.waiting
+        return False
+
+
 class Pacer:
     """Holds simulated time to at most `real_time_factor` times wall time (0: no cap)."""
 
@@ -283,6 +305,12 @@ class Pacer:
         self.clock, self.sleep = clock, sleep
         self.start_wall: float | None = None
         self.start_sim = 0.0
+
+    def set_factor(self, real_time_factor: float) -> None:
+        """Pace at `real_time_factor` from the next `wait` on (0: no cap), counting from
+        that instant: the time already run is not made up for."""
+        if float(real_time_factor) != self.factor:
+            self.factor, self.start_wall = float(real_time_factor), None
 
     def wait(self, sim_time: float) -> None:
         """Sleep until wall time has caught up with `sim_time` [s] at the factor."""

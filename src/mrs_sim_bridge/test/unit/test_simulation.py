@@ -10,7 +10,7 @@ import pytest
 from mrs_sim_bridge.laser import LaserConfig
 from mrs_sim_bridge.odometry import OdometryNoise
 from mrs_sim_bridge.scenario import load_scenario
-from mrs_sim_bridge.simulation import NS, Pacer, Schedule, SimConfig, Simulation
+from mrs_sim_bridge.simulation import NS, Pacer, Schedule, SimConfig, Simulation, StartGate
 
 DATA = Path(__file__).resolve().parent.parent / "data"
 EXACT = SimConfig(laser=LaserConfig(noise=0.0), odom_noise=OdometryNoise.exact())
@@ -176,6 +176,38 @@ def test_schedule_and_pacer():
     assert slept == [pytest.approx(0.4)], slept
     Pacer(0.0, clock=lambda: 0.0, sleep=slept.append).wait(10.0)
     assert len(slept) == 1
+
+
+def test_the_pacer_changes_its_factor_from_the_instant_it_is_told():
+    """The start-up pace (1x) until the team has started, then the mission's cap (4x) from
+    that instant: the seconds run at 1x are not made up for by running faster."""
+    slept, now = [], [0.0]
+    pacer = Pacer(1.0, clock=lambda: now[0], sleep=slept.append)
+    pacer.wait(0.0)
+    now[0] = 0.5
+    pacer.wait(1.0)                 # 1 s of sim at 1x: 0.5 s more of wall time
+    assert slept == [pytest.approx(0.5)]
+    now[0] = 1.0
+    pacer.set_factor(4.0)
+    pacer.wait(1.0)                 # counts from here
+    now[0] = 1.1
+    pacer.wait(3.0)                 # 2 s of sim at 4x want 0.5 s of wall time
+    assert slept[1:] == [pytest.approx(0.4)]
+    pacer.set_factor(0.0)
+    pacer.wait(100.0)
+    assert len(slept) == 2
+
+
+def test_the_start_gate_opens_once_every_executor_has_started():
+    gate = StartGate(["/R1/status", "/R2/status"])
+    assert not gate.open
+    assert gate.report("/R1/status", False) is False     # still waiting for its region
+    assert gate.report("/R1/status", True) is False      # R2 has not started
+    assert gate.report("/R3/status", True) is False      # not a topic the gate waits for
+    assert gate.report("/R2/status", True) is True       # this one opens it
+    assert gate.open
+    assert gate.report("/R2/status", True) is False      # once
+    assert StartGate([]).open
 
 
 def test_config_is_checked():
