@@ -116,16 +116,18 @@ def robot_transform(buffer, global_frame, base_frame, odom_frame, timeout=None):
     instant both links share, the localizer's last scan: a localizer that runs late (it
     is, when its machine is busy) would hand the controller a pose as old as that scan,
     and a robot turning on the spot on it overshoots and swings. Without an odometry
-    frame (`odom_frame` "", or not in the tree) it is that plain lookup.
+    frame (`odom_frame` "", or not in the tree) it is that plain lookup, which alone waits
+    up to `timeout` (a rospy.Duration; none by default) for the transform to come.
     Raises tf2_ros's lookup errors (`TF_ERRORS`)."""
-    timeout = rospy.Duration(0) if timeout is None else timeout
+    latest = rospy.Time(0)
     if odom_frame and odom_frame not in (global_frame, base_frame):
         try:
-            return buffer.lookup_transform_full(global_frame, rospy.Time(0), base_frame,
-                                                rospy.Time(0), odom_frame, timeout)
+            return buffer.lookup_transform_full(global_frame, latest, base_frame, latest,
+                                                odom_frame)
         except TF_ERRORS:
             pass
-    return buffer.lookup_transform(global_frame, base_frame, rospy.Time(0), timeout)
+    return buffer.lookup_transform(global_frame, base_frame, latest,
+                                   rospy.Duration(0) if timeout is None else timeout)
 
 
 def pose_of(transform):

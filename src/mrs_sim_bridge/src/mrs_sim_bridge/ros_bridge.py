@@ -266,6 +266,9 @@ class Bridge:
         sim, config = self.sim, self.config
         starting = not self.start_gate.open
         pacer = Pacer(self.startup_factor() if starting else config.real_time_factor)
+        if starting:
+            LOG.info("real-time factor cap %s until every executor has started (%s)",
+                     self.startup_factor(), ", ".join(sorted(self.start_gate.waiting)))
         start_wall = last_report = time.monotonic()
         start_cpu = time.process_time()
         start_sim = sim.time
