@@ -132,6 +132,11 @@ class TestLocalizerCppParams(unittest.TestCase):
             scan.publish(bad_scan)
             time.sleep(0.5)
             rospy.ServiceProxy("/cpp/global_localization", Empty)()   # still serving
+            # its pose is published before the service answers, but may still be on its
+            # way here: a SIGINT at once could end the node before it is delivered
+            until = time.monotonic() + 10
+            while len(poses) < 3 and time.monotonic() < until:
+                time.sleep(0.05)
         finally:
             proc.send_signal(signal.SIGINT)       # roscpp shuts down and flushes stdout
             out = proc.communicate(timeout=20)[0]
