@@ -42,6 +42,8 @@ import rospy
 from rosgraph_msgs.msg import Clock
 from tf2_msgs.msg import TFMessage
 
+from mrs_synthesis.node_edge import drop_rospy_clock
+
 from .wakeups import Wakeups
 
 _POLL = 0.5         # [s of wall time] how often a sleeper looks for a shutdown
@@ -73,7 +75,7 @@ class SimClock:
     def follow(self, topic: str, frame: str) -> None:
         """From now on take ROS time from the stamps of the transforms to `frame` on
         `topic` (a resolved name), not from `/clock` (`follow_tf`)."""
-        drop_rospy_clock()
+        drop_rospy_clock(rospy)
         if self._sub is not None:
             self._sub.unregister()
             self._sub = None
@@ -104,17 +106,6 @@ class SimClock:
         if self._closing or rospy.is_shutdown():
             return None
         return rospy.Time.now().to_nsec()
-
-
-def drop_rospy_clock() -> None:
-    """End rospy's own `/clock` subscription (made at `init_node` under `/use_sim_time`),
-    for a process that sets ROS time itself (`rospy.rostime._set_rostime`, as that
-    subscription's callback does) from another source."""
-    from rospy.impl import simtime  # rospy 1.15 keeps its /clock subscriber there
-    rospy_sub = getattr(simtime, "_clock_sub", None)
-    if rospy_sub is not None:
-        rospy_sub.unregister()
-        simtime._clock_sub = None
 
 
 _lock = threading.Lock()

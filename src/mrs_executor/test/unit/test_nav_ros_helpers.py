@@ -5,12 +5,15 @@ import math
 
 import numpy as np
 import pytest
+import rospy
+import tf2_ros
+from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import OccupancyGrid
 
 from mrs_executor import ros_localizer, ros_navigator
 from mrs_executor.navigation.pose2d import compose, inverse, quaternion_from_yaw
 from mrs_executor.ros_localizer import OdometryHistory
-from mrs_executor.ros_nav_common import occupancy_from_msg
+from mrs_executor.ros_nav_common import occupancy_from_msg, pose_of, robot_transform
 from mrs_synthesis.errors import MrsError
 from mrs_synthesis.node_edge import ParamError, convert
 
@@ -150,9 +153,6 @@ def _buffer_with_a_late_localizer():
     """map -> R1/odom last at t = 1 s (a localizer that has not caught up); the odometry
     R1/odom -> R1/base_link from 1 to 2 s, the robot driving 0.1 m and turning 0.1 rad
     every 0.1 s."""
-    import rospy
-    import tf2_ros
-    from geometry_msgs.msg import TransformStamped
     buffer = tf2_ros.Buffer(debug=False)      # its debug service needs a master
 
     def put(parent, child, t, x, yaw):
@@ -172,19 +172,16 @@ def test_the_robots_pose_is_its_latest_odometry_under_the_latest_correction():
     """A plain lookup at the latest time gives the pose of the localizer's last scan (1 s
     old here); `robot_transform` gives the latest odometry (x 1.0, yaw 1.0 in odom) under
     the latest map -> odom (x 1.0, yaw 0.5): the controller sees the robot where it is."""
-    from mrs_executor.ros_nav_common import pose_of, robot_transform
     buffer = _buffer_with_a_late_localizer()
     want = compose((1.0, 0.0, 0.5), (1.0, 0.0, 1.0))
     got = pose_of(robot_transform(buffer, "map", "R1/base_link", "R1/odom").transform)
     assert got == pytest.approx(want)
-    import rospy
     stale = pose_of(buffer.lookup_transform("map", "R1/base_link", rospy.Time(0)).transform)
     assert stale == pytest.approx((1.0, 0.0, 0.5))
 
 
 @pytest.mark.parametrize("odom", ["", "R1/no_such_frame", "map"])
 def test_without_an_odometry_frame_the_robots_pose_is_the_plain_lookup(odom):
-    from mrs_executor.ros_nav_common import pose_of, robot_transform
     got = pose_of(robot_transform(_buffer_with_a_late_localizer(), "map", "R1/base_link",
                                   odom).transform)
     assert got == pytest.approx((1.0, 0.0, 0.5))

@@ -66,6 +66,7 @@ import urllib.parse
 
 from mrs_synthesis.errors import FileError, MrsError, internal_error, report
 from mrs_synthesis.maps.world import regions_path_for
+from mrs_synthesis.node_edge import drop_rospy_clock
 
 from . import plan as mplan
 from . import preflight
@@ -202,9 +203,7 @@ class MonitorNode:
             # instead of /clock (100 Hz, which cost this process 6 to 10 ms of CPU per
             # simulated second uncapped): ROS time here too, for rosout's stamps
             from nav_msgs.msg import Odometry
-
-            from mrs_executor.ros_clock import drop_rospy_clock
-            drop_rospy_clock()
+            drop_rospy_clock(rospy)
             rospy.Subscriber(f"/{robots[0]}/ground_truth", Odometry, self._on_truth,
                              queue_size=1)
         else:

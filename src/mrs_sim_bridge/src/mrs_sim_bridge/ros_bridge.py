@@ -67,7 +67,12 @@ from tf2_msgs.msg import TFMessage
 
 from mrs_msgs.msg import ExecutorStatus, Propositions, SimEvent
 from mrs_synthesis.errors import MrsError
-from mrs_synthesis.node_edge import bug_text, parameter_warnings, route_to_rosout
+from mrs_synthesis.node_edge import (
+    bug_text,
+    drop_rospy_clock,
+    parameter_warnings,
+    route_to_rosout,
+)
 
 from . import ros_messages as rm
 from .params import KNOWN, NODE, read_params
@@ -76,20 +81,6 @@ from .simulation import Pacer, Simulation, StartGate
 
 LOG = logging.getLogger("mrs_sim_bridge")
 REPORT_PERIOD = 10.0     # [s] of wall time between progress lines in the log
-
-
-def own_the_clock():
-    """The bridge is the source of /clock. With /use_sim_time set, rospy subscribes every
-    node to /clock, this one too, which would read back each of its own messages; drop that
-    subscription (the bridge then sets rospy's time itself, `publish`). rospy 1.15 keeps it
-    in `rospy.impl.simtime._clock_sub`; returns whether there was one."""
-    from rospy.impl import simtime
-    sub = getattr(simtime, "_clock_sub", None)
-    if sub is None:
-        return False
-    sub.unregister()
-    simtime._clock_sub = None
-    return True
 
 
 class Bridge:
@@ -124,7 +115,9 @@ class Bridge:
                                                   queue_size=queue), TFMessage([m.tf]))
                                  for n, m in zip(self.names, self.msgs)]
         self.clock_msg = Clock()
-        self.sets_rostime = own_the_clock()
+        # the bridge is the source of /clock: with /use_sim_time rospy would subscribe it
+        # to its own messages; it sets rospy's time itself instead (`publish`)
+        self.sets_rostime = drop_rospy_clock(rospy)
         self.rejected = collections.Counter()     # (topic kind, robot) -> messages rejected
         for n in self.names:
             rospy.Subscriber(f"{n}/cmd_vel", Twist, self._on_cmd_vel, n, queue_size=10)

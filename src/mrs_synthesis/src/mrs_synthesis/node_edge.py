@@ -17,11 +17,15 @@
   of a record logged with `exc_info`.
 - `bug_text`: the line and traceback a node logs for an exception that is not the
   project's (a bug), at its error boundary.
+- `drop_rospy_clock(ros)`: ends rospy's own `/clock` subscription, for a process that
+  sets ROS time itself from another source (the bridge, which publishes the clock; nodes
+  and the runner that take their time from stamps).
 - `load_library(name, setup)`: one of the project's C libraries (`libmrs_mcl.so`,
   `libmrs_raycast.so`), loaded through ctypes once per process from LD_LIBRARY_PATH,
   where catkin's `setup.bash` puts the devel space's `lib`.
 
-No ROS is imported: a node passes rospy to `route_to_rosout`, so this module, and
+No ROS is imported: a node passes rospy to `route_to_rosout` and `drop_rospy_clock`, so
+this module, and
 mrs_synthesis, load and are tested without ROS.
 """
 
@@ -320,6 +324,21 @@ def run_node(ros: Any, node: str, logger: str, build: Callable[[dict[str, Any]],
 
 
 _LIBRARIES: dict[str, Any] = {}
+
+
+def drop_rospy_clock(ros: Any) -> bool:
+    """End the `/clock` subscription `ros` (rospy) made at `init_node` under
+    `/use_sim_time`, for a process that sets ROS time itself
+    (`rospy.rostime._set_rostime`, as that subscription's callback does) from another
+    source. rospy 1.15 keeps it in `rospy.impl.simtime._clock_sub`; returns whether there
+    was one."""
+    simtime = ros.impl.simtime
+    sub = getattr(simtime, "_clock_sub", None)
+    if sub is None:
+        return False
+    sub.unregister()
+    simtime._clock_sub = None
+    return True
 
 
 def load_library(name: str, setup: Callable[[Any], None] = lambda lib: None) -> Any:

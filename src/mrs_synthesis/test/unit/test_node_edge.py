@@ -13,6 +13,7 @@ from mrs_synthesis.node_edge import (
     ParamError,
     RosoutHandler,
     bug_text,
+    drop_rospy_clock,
     error_line,
     param,
     param_names,
@@ -197,3 +198,18 @@ def test_a_library_not_built_is_one_clear_error():
         load_library("libmrs_nothing.so")
     libc = load_library("libc.so.6", lambda lib: setattr(lib, "declared", True))
     assert libc.declared and load_library("libc.so.6") is libc     # loaded once
+
+
+def test_rospys_clock_subscription_is_dropped_once():
+    """The bridge, the runner and a node on odometry time end rospy's own /clock
+    subscription (rospy keeps it in `rospy.impl.simtime._clock_sub`)."""
+    from types import SimpleNamespace
+    dropped = []
+    sub = SimpleNamespace(unregister=lambda: dropped.append(True))
+    ros = SimpleNamespace(impl=SimpleNamespace(simtime=SimpleNamespace(_clock_sub=sub)))
+    assert drop_rospy_clock(ros) is True
+    assert dropped == [True] and ros.impl.simtime._clock_sub is None
+    assert drop_rospy_clock(ros) is False                   # none left: nothing to do
+    assert drop_rospy_clock(SimpleNamespace(impl=SimpleNamespace(simtime=SimpleNamespace()))) \
+        is False                                            # before init_node
+    assert dropped == [True]
